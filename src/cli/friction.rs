@@ -1,0 +1,27 @@
+//! `cosim friction FILE`.
+
+use std::path::Path;
+
+use super::Outcome;
+use crate::friction::LoadCellData;
+
+pub fn run(file: &Path, json: bool) -> crate::Result<Outcome> {
+    let est = LoadCellData::load(file)?.estimate();
+    if json {
+        println!("{}", serde_json::to_string_pretty(&est).expect("plain data serialises"));
+        return Ok(Outcome::Ok);
+    }
+    println!("friction identification (Eq. 7) from {}", file.display());
+    println!("{:<24} {:>8} {:>6} {:>12} {:>8} {:>9}", "case", "load kg", "pulls", "mean force", "mu", "mu std");
+    for c in &est.cases {
+        println!(
+            "{:<24} {:>8.1} {:>6} {:>12.4} {:>8.3} {:>9.4}",
+            c.name, c.load_mass_kg, c.pulls, c.mean_force, c.mu, c.mu_std
+        );
+    }
+    println!(
+        "mu_c = {:.3}  (between-case std {:.4}, range {:.3} .. {:.3})",
+        est.mu_c, est.mu_between_case_std, est.mu_range[0], est.mu_range[1]
+    );
+    Ok(Outcome::Ok)
+}

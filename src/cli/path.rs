@@ -1,0 +1,57 @@
+//! `cosim path SCENARIO [--out FILE]`: the sampled reference and its marked points as CSV.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use super::Outcome;
+use crate::error::Error;
+use crate::pipeline::analytic;
+use crate::scenario::Scenario;
+
+pub fn run(file: &Path, out: Option<PathBuf>) -> crate::Result<Outcome> {
+    let s = Scenario::load(file)?;
+    let a = analytic(&s)?;
+    let out = out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}_path.csv", s.name)));
+    let mut text = String::from("t_s,s_m,x_m,y_m,theta_rad,kappa_1pm,dkappa_ds_1pm2,v_mps,v_dot_mps2,omega_radps,omega_dot_radps2\n");
+    for r in &a.reference.samples {
+        text.push_str(&format!(
+            "{},{},{},{},{},{},{},{},{},{},{}\n",
+            r.t_s, r.s_m, r.x_m, r.y_m, r.theta_rad, r.kappa_1pm, r.dkappa_ds_1pm2, r.v_mps, r.v_dot_mps2, r.omega_radps, r.omega_dot_radps2
+        ));
+    }
+    let mut feats = String::from("label,kind,t_s,s_m,x_m,y_m,radius_m,kappa_1pm,heading_rate_sign_change\n");
+    for f in &a.features {
+        feats.push_str(&format!(
+            "{},{:?},{},{},{},{},{},{},{}\n",
+            f.label,
+            f.kind,
+            f.t_s,
+            f.s_m,
+            f.x_m,
+            f.y_m,
+            f.radius_m.map_or(String::new(), |r| r.to_string()),
+            f.kappa_1pm,
+            f.heading_rate_sign_change
+        ));
+    }
+    let feat_path = out.with_extension("features.csv");
+    for (path, body) in [(&out, text), (&feat_path, feats)] {
+        if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+            std::fs::create_dir_all(parent).map_err(|e| Error::write(parent, e))?;
+        }
+        let tmp = path.with_extension("partial");
+        let mut f = std::fs::File::create(&tmp).map_err(|e| Error::write(&tmp, e))?;
+        f.write_all(body.as_bytes()).map_err(|e| Error::write(&tmp, e))?;
+        std::fs::rename(&tmp, path).map_err(|e| Error::write(path, e))?;
+    }
+    println!(
+        "{} samples ({:.3} m, {:.3} s) -> {}; {} marked points -> {}",
+        a.reference.samples.len(),
+        a.reference.path.as_ref().map_or(0.0, |p| p.length_m()),
+        a.reference.profile.duration_s(),
+        out.display(),
+        a.features.len(),
+        feat_path.display()
+    );
+    Ok(Outcome::Ok)
+}

@@ -1,0 +1,69 @@
+//! `cosim run SCENARIO [--out DIR]`.
+
+use std::path::{Path, PathBuf};
+
+use indicatif::{ProgressBar, ProgressStyle};
+
+use super::Outcome;
+use crate::pipeline::{RunResult, run_scenario};
+use crate::report::write_outputs;
+use crate::scenario::Scenario;
+
+/// The default output folder of a scenario: `out/<name>`.
+pub fn default_out(s: &Scenario) -> PathBuf {
+    PathBuf::from("out").join(&s.name)
+}
+
+/// Runs one scenario with a progress bar on stderr (hidden when stderr is not a terminal).
+pub fn run_with_progress(s: &Scenario) -> crate::Result<RunResult> {
+    let bar = ProgressBar::new(0);
+    bar.set_style(
+        ProgressStyle::with_template("{prefix} [{bar:40}] {pos}/{len} steps ({per_sec}, eta {eta})")
+            .expect("static template")
+            .progress_chars("=> "),
+    );
+    bar.set_prefix(s.name.clone());
+    let res = run_scenario(s, |k, total| {
+        bar.set_length(total as u64);
+        bar.set_position(k as u64);
+    });
+    bar.finish_and_clear();
+    res
+}
+
+pub fn run(file: &Path, out: Option<PathBuf>) -> crate::Result<Outcome> {
+    let s = Scenario::load(file)?;
+    let res = run_with_progress(&s)?;
+    let dir = out.unwrap_or_else(|| default_out(&s));
+    write_outputs(&res, &dir)?;
+    print_verdict(&res);
+    println!("outputs in {}", dir.display());
+    Ok(Outcome::Ok)
+}
+
+/// The short verdict table at the end of a run.
+pub fn print_verdict(res: &RunResult) {
+    let c = &res.comparison;
+    let a = &res.analytic;
+    println!("scenario {}: {}", res.scenario.name, if c.pass { "PASS" } else { "DIVERGED" });
+    println!(
+        "  analytic: peak tau {:.4} / {:.4} N m, max eta {:.4}, critical speed {}",
+        a.prediction.peak_tau_nm[0],
+        a.prediction.peak_tau_nm[1],
+        a.prediction.max_eta,
+        res.critical.speed_mps.map_or("none up to 50 m/s".into(), |v| format!("{v:.3} m/s"))
+    );
+    println!(
+        "  engine:   {} steps in {:.2} s ({:.0} steps/s), final position error {:.4} m, max slip speed {:.4} / {:.4} m/s",
+        res.engine.steps.len(),
+        res.engine.wall_s,
+        res.engine.steps.len() as f64 / res.engine.wall_s.max(1e-9),
+        c.final_position_error_m,
+        c.slip[0].max_slip_speed_mps,
+        c.slip[1].max_slip_speed_mps
+    );
+    println!("  slip:     predicted {}, engine {}", c.predicted_slip, c.engine_slip);
+    for g in &c.gates {
+        println!("  {:<6} {:<28} {:>12.6}  {}", if g.pass { "ok" } else { "FAIL" }, g.metric, g.value, g.limit);
+    }
+}

@@ -1,0 +1,8 @@
+//! Predicted vs simulated: slip intervals, divergence, loads, torques, and the verdicts of a
+//! check. Takes plain outputs of the other modules.
+
+mod metrics;
+mod spec;
+
+pub use metrics::{CompareInputs, Comparison, FeatureRow, Gate, SlipComparison, compare};
+pub use spec::{Expectations, SlipThresholds, Tolerances};

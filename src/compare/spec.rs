@@ -1,0 +1,127 @@
+//! The `[slip]`, `[tolerances]` and `[expect]` sections of a scenario.
+
+use serde::{Deserialize, Serialize};
+
+/// When the engine's wheel counts as slipping.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct SlipThresholds {
+    /// Absolute floor on the contact-point slip speed, m/s (default 0.005).
+    #[serde(default = "d_floor")]
+    pub speed_floor_mps: f64,
+    /// Slip speed above this fraction of the reference speed counts too (default 0.02).
+    #[serde(default = "d_frac")]
+    pub fraction_of_speed: f64,
+    /// Shorter slip runs are ignored, s (default 0.02).
+    #[serde(default = "d_min")]
+    pub min_duration_s: f64,
+}
+fn d_floor() -> f64 {
+    0.005
+}
+fn d_frac() -> f64 {
+    0.02
+}
+fn d_min() -> f64 {
+    0.02
+}
+impl Default for SlipThresholds {
+    fn default() -> Self {
+        SlipThresholds {
+            speed_floor_mps: d_floor(),
+            fraction_of_speed: d_frac(),
+            min_duration_s: d_min(),
+        }
+    }
+}
+impl SlipThresholds {
+    /// Checks the section; the error is (field, message).
+    pub fn validate(&self) -> Result<(), (String, String)> {
+        for (n, v) in [
+            ("speed_floor_mps", self.speed_floor_mps),
+            ("fraction_of_speed", self.fraction_of_speed),
+            ("min_duration_s", self.min_duration_s),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err((n.into(), format!("must be a finite number >= 0, got {v}")));
+            }
+        }
+        if self.speed_floor_mps == 0.0 && self.fraction_of_speed == 0.0 {
+            return Err(("speed_floor_mps".into(), "a zero floor and a zero fraction would call every step slip".into()));
+        }
+        Ok(())
+    }
+
+    /// The slip-speed threshold at reference speed `v_ref_mps`, m/s.
+    pub fn threshold_mps(&self, v_ref_mps: f64) -> f64 {
+        self.speed_floor_mps.max(self.fraction_of_speed * v_ref_mps.abs())
+    }
+}
+
+/// The gates of `cosim check`. A gate that is not set is reported but not enforced.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct Tolerances {
+    /// Engine vs reference position of the axle midpoint at the end, m.
+    pub max_final_position_error_m: Option<f64>,
+    /// Engine vs reference position, worst over the run, m.
+    pub max_path_divergence_m: Option<f64>,
+    /// Engine vs reference heading, worst over the run, rad.
+    pub max_heading_divergence_rad: Option<f64>,
+    /// Engine vs analytic static loads after settling, relative.
+    pub max_static_load_error_rel: Option<f64>,
+    /// Engine vs analytic normal loads over the run, RMS, N.
+    pub max_normal_load_rms_n: Option<f64>,
+    /// Engine contact μ vs the scenario's μ, absolute.
+    pub max_contact_mu_error: Option<f64>,
+    /// RMS of the PI's torque (the model residual), N m (feedforward_pi only).
+    pub max_torque_residual_rms_nm: Option<f64>,
+    /// Intersection over union of predicted and engine slip time, when either has slip.
+    pub min_slip_iou: Option<f64>,
+    /// |first engine slip onset − first predicted onset|, s.
+    pub max_slip_onset_error_s: Option<f64>,
+    /// Whether predicted and engine must agree on whether a wheel slips at all (default true).
+    pub require_slip_agreement: Option<bool>,
+}
+
+impl Tolerances {
+    /// Checks the section; the error is (field, message).
+    pub fn validate(&self) -> Result<(), (String, String)> {
+        let all = [
+            ("max_final_position_error_m", self.max_final_position_error_m),
+            ("max_path_divergence_m", self.max_path_divergence_m),
+            ("max_heading_divergence_rad", self.max_heading_divergence_rad),
+            ("max_static_load_error_rel", self.max_static_load_error_rel),
+            ("max_normal_load_rms_n", self.max_normal_load_rms_n),
+            ("max_contact_mu_error", self.max_contact_mu_error),
+            ("max_torque_residual_rms_nm", self.max_torque_residual_rms_nm),
+            ("min_slip_iou", self.min_slip_iou),
+            ("max_slip_onset_error_s", self.max_slip_onset_error_s),
+        ];
+        for (n, v) in all {
+            if let Some(v) = v
+                && !(v.is_finite() && v >= 0.0)
+            {
+                return Err((n.into(), format!("must be a finite number >= 0, got {v}")));
+            }
+        }
+        if let Some(v) = self.min_slip_iou
+            && v > 1.0
+        {
+            return Err(("min_slip_iou".into(), format!("must be <= 1, got {v}")));
+        }
+        Ok(())
+    }
+}
+
+/// What the scenario declares will happen. Unset means "not declared".
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct Expectations {
+    /// The engine's wheels slip (true) or do not (false).
+    pub engine_slip: Option<bool>,
+    /// The analytic model predicts slip (true) or does not (false).
+    pub predicted_slip: Option<bool>,
+    /// The first engine slip starts inside this time window, s.
+    pub engine_slip_onset_window_s: Option<[f64; 2]>,
+}

@@ -1,0 +1,124 @@
+//! Critical no-slip parameters: the cruise speed, μ and payload at which max η reaches 1.
+//!
+//! The path geometry does not depend on speed, so the speed search samples the geometry once on
+//! a fine arc-length grid and re-times it for each candidate speed.
+
+use super::inverse::solve_sample;
+use super::options::ModelOptions;
+use crate::model::DdmrParams;
+use crate::trajectory::{OmegaConvention, ProfileKind, Reference, Sample, SpeedProfile};
+
+/// Path geometry on a uniform arc-length grid: (s, κ, dκ/ds).
+pub fn geometry_table(reference: &Reference, ds_m: f64) -> Vec<[f64; 3]> {
+    let Some(path) = &reference.path else {
+        return Vec::new();
+    };
+    let n = (path.length_m() / ds_m).ceil().max(1.0) as usize;
+    (0..=n)
+        .map(|k| {
+            let s = (k as f64 * ds_m).min(path.length_m());
+            let g = path.point_at(s);
+            [s, g.curvature_1pm, g.curvature_rate_1pm2]
+        })
+        .collect()
+}
+
+/// A critical-speed search over one path.
+pub struct CriticalSearch<'a> {
+    /// Robot parameters.
+    pub params: &'a DdmrParams,
+    /// Model options.
+    pub options: &'a ModelOptions,
+    /// Friction coefficient.
+    pub mu: f64,
+    /// Geometry from [`geometry_table`].
+    pub table: &'a [[f64; 3]],
+    /// The reference whose profile shape (kind, acceleration bound, Ω convention) is kept.
+    pub reference: &'a Reference,
+}
+
+impl CriticalSearch<'_> {
+    /// max η over the path driven at cruise speed `v_mps` with the reference's profile shape.
+    pub fn max_eta_at_speed(&self, v_mps: f64) -> f64 {
+        let Some(&[length, _, _]) = self.table.last() else {
+            return 0.0;
+        };
+        let spec = &self.reference.spec;
+        let profile = match spec.profile {
+            ProfileKind::Trapezoidal => SpeedProfile::trapezoidal(length, v_mps, spec.accel_limit_mps2),
+            ProfileKind::PaperConstant => SpeedProfile::constant(length, v_mps),
+        };
+        let factor = match spec.omega {
+            OmegaConvention::Kinematic => 1.0,
+            OmegaConvention::Paper => 2.0,
+        };
+        let mut max_eta = 0.0f64;
+        for &[s, k, dk] in self.table {
+            let (v, a) = profile.state_at_distance(s);
+            let sample = Sample {
+                t_s: 0.0,
+                s_m: s,
+                x_m: 0.0,
+                y_m: 0.0,
+                theta_rad: 0.0,
+                kappa_1pm: k,
+                dkappa_ds_1pm2: dk,
+                v_mps: v,
+                v_dot_mps2: a,
+                omega_radps: factor * v * k,
+                omega_dot_radps2: factor * (a * k + v * v * dk),
+            };
+            let d = solve_sample(self.params, self.options, self.mu, &sample);
+            max_eta = max_eta.max(d.eta[0]).max(d.eta[1]);
+        }
+        max_eta
+    }
+}
+
+/// Bisection for the parameter x in (lo, hi_limit] at which `f(x)` (increasing) reaches 1, to
+/// `tol`. `None` when f stays below 1 up to `hi_limit`; `Some(lo)` when it is already ≥ 1 at `lo`.
+fn crossing(f: impl Fn(f64) -> f64, lo: f64, start: f64, hi_limit: f64, tol: f64) -> Option<f64> {
+    if f(lo) >= 1.0 {
+        return Some(lo);
+    }
+    let mut a = lo;
+    let mut b = start.min(hi_limit);
+    while f(b) < 1.0 {
+        if b >= hi_limit {
+            return None;
+        }
+        a = b;
+        b = (2.0 * b).min(hi_limit);
+    }
+    while b - a > tol {
+        let m = 0.5 * (a + b);
+        if f(m) < 1.0 {
+            a = m;
+        } else {
+            b = m;
+        }
+    }
+    Some(a)
+}
+
+/// The largest cruise speed (m/s, to 1 mm/s) at which max η < 1 along the path, with the
+/// reference's profile shape; `None` when the path does not slip up to 50 m/s or is a spin.
+pub fn critical_speed_mps(search: &CriticalSearch<'_>) -> Option<f64> {
+    if search.table.is_empty() {
+        return None;
+    }
+    let start = search.reference.spec.cruise_speed_mps.max(0.01);
+    crossing(|v| search.max_eta_at_speed(v), 1e-4, start, 50.0, 1e-3)
+}
+
+/// The smallest μ at which the prediction stays below η = 1 at the same speed: η scales as 1/μ,
+/// so μ_crit = μ · max η.
+pub fn critical_mu(mu: f64, max_eta: f64) -> f64 {
+    mu * max_eta
+}
+
+/// The largest payload (kg, to 1 g) for which `max_eta_with_payload(kg)` stays below 1, searched
+/// up to `limit_kg`; `None` when no payload up to the limit makes it slip.
+pub fn critical_payload_kg(max_eta_with_payload: impl Fn(f64) -> f64, limit_kg: f64) -> Option<f64> {
+    crossing(max_eta_with_payload, 0.0, 1.0, limit_kg, 1e-3)
+}

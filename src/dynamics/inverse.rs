@@ -1,0 +1,164 @@
+//! Inverse dynamics, normal loads and friction utilisation, sample by sample.
+//!
+//! Reference point P = axle midpoint (it moves along the heading: no lateral slip). With the CoM
+//! at (d, e) in P and h above the ground, m the total mass, I_P the rigid yaw inertia about P:
+//!
+//! - CoM acceleration in the body frame: a_x = V̇ − e Ω̇ − d Ω², a_y = V Ω + d Ω̇ − e Ω²
+//! - longitudinal ground forces on the wheels: F1 + F2 = m a_x,
+//!   l (F2 − F1) = I_P Ω̇ + m (d V Ω − e V̇)
+//! - each wheel: Iw φ̈_i = τ_i − r F_i − r c N_i sgn φ̇_i, with φ̇_{1,2} = (V ∓ l Ω)/r and c the
+//!   friction reading's coefficient (μ for the paper's drag, c_rr for the traction model)
+//! - lateral: the wheels carry m a_y, split in proportion to their normal loads (equal
+//!   utilisation; the free caster carries none)
+//! - normal loads from the moments about the ground point under P (three-point support):
+//!   N1 + N2 + Nc = m g, x_c Nc = m g d − m h a_x − Ḣ_y,
+//!   l (N1 − N2) + y_c Nc = m g e − m h a_y + Ḣ_x,
+//!   with Ḣ the rate of the angular momentum about the CoM (products of inertia and wheel spin).
+//!
+//! With d = e = 0 this is the paper's reduced model:
+//! (m + 2Iw/r²) V̇ = (τ1 + τ2)/r − ΣF, (I + 2 l² Iw/r²) Ω̇ = (l/r)(τ2 − τ1) − l ΔF.
+
+use serde::Serialize;
+
+use super::options::ModelOptions;
+use crate::model::DdmrParams;
+use crate::series::{Interval, intervals};
+use crate::trajectory::Sample;
+
+/// Normal loads, N.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct WheelLoads {
+    /// Left wheel (1), right wheel (2), caster.
+    pub normal_n: [f64; 3],
+}
+
+/// The analytic state at one sample.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct DynSample {
+    /// Time, s.
+    pub t_s: f64,
+    /// Wheel torques τ1 (left), τ2 (right), N m.
+    pub tau_nm: [f64; 2],
+    /// Wheel speeds φ̇, rad/s.
+    pub wheel_speed_radps: [f64; 2],
+    /// Wheel accelerations φ̈, rad/s².
+    pub wheel_accel_radps2: [f64; 2],
+    /// Longitudinal ground force on each wheel (along the heading), N.
+    pub longitudinal_n: [f64; 2],
+    /// Lateral ground force on each wheel (along +y of the robot), N.
+    pub lateral_n: [f64; 2],
+    /// Normal loads: left, right, caster, N.
+    pub normal_n: [f64; 3],
+    /// Friction utilisation η_i = |F_i| / (μ N_i) (infinite when the wheel lifts).
+    pub eta: [f64; 2],
+}
+
+/// The analytic prediction over a whole reference.
+#[derive(Debug, Clone)]
+pub struct Prediction {
+    /// One per reference sample.
+    pub samples: Vec<DynSample>,
+    /// Predicted slip (η ≥ 1) intervals per wheel.
+    pub slip_intervals: [Vec<Interval>; 2],
+    /// Intervals where a support load goes non-positive (lift-off), any support.
+    pub lift_intervals: Vec<Interval>,
+    /// max over samples and wheels of η.
+    pub max_eta: f64,
+    /// Index of the sample where η is largest, and the wheel (0 = left).
+    pub max_eta_at: (usize, usize),
+    /// Peak |τ| per wheel, N m.
+    pub peak_tau_nm: [f64; 2],
+}
+
+impl Prediction {
+    /// 1 − max η: the friction margin (negative when slip is predicted).
+    pub fn margin(&self) -> f64 {
+        1.0 - self.max_eta
+    }
+}
+
+/// Normal loads for body-frame CoM acceleration (a_x, a_y) and angular-momentum rates Ḣ_x, Ḣ_y.
+pub fn normal_loads(p: &DdmrParams, a_x: f64, a_y: f64, hdot_x: f64, hdot_y: f64) -> WheelLoads {
+    let (m, g, h, l) = (p.mass_kg, p.gravity_mps2, p.com_height_m, p.half_track_m);
+    let (d, e) = (p.com_m[0], p.com_m[1]);
+    let [xc, yc] = p.caster_contact_m;
+    let nc = (m * g * d - m * h * a_x - hdot_y) / xc;
+    let sum = m * g - nc;
+    let diff = (m * g * e - m * h * a_y + hdot_x - yc * nc) / l;
+    WheelLoads {
+        normal_n: [0.5 * (sum + diff), 0.5 * (sum - diff), nc],
+    }
+}
+
+/// The analytic state for one reference sample.
+pub fn solve_sample(p: &DdmrParams, opts: &ModelOptions, mu: f64, s: &Sample) -> DynSample {
+    let (m, r, l) = (p.mass_kg, p.wheel_radius_m, p.half_track_m);
+    let (d, e) = (p.com_m[0], p.com_m[1]);
+    let iw = p.wheel_axial_inertia_kgm2;
+    let (v, vd, w, wd) = (s.v_mps, s.v_dot_mps2, s.omega_radps, s.omega_dot_radps2);
+    let phid = [(v - l * w) / r, (v + l * w) / r];
+    let phidd = [(vd - l * wd) / r, (vd + l * wd) / r];
+    let a_x = vd - e * wd - d * w * w;
+    let a_y = v * w + d * wd - e * w * w;
+    let f_sum = m * a_x;
+    let f_diff = (p.yaw_inertia_about_axle_kgm2 * wd + m * (d * v * w - e * vd)) / l;
+    let f = [0.5 * (f_sum - f_diff), 0.5 * (f_sum + f_diff)];
+    let [ixz, iyz] = p.product_xz_yz_kgm2;
+    let hdot_x = ixz * wd - iyz * w * w - w * iw * (phid[0] + phid[1]);
+    let hdot_y = iyz * wd + ixz * w * w + iw * (phidd[0] + phidd[1]);
+    let loads = normal_loads(p, a_x, a_y, hdot_x, hdot_y).normal_n;
+    let c = opts.resist_coefficient(mu);
+    let sgn = |x: f64| if x.abs() < 1e-12 { 0.0 } else { x.signum() };
+    let tau = [0, 1].map(|i| r * f[i] + iw * phidd[i] + r * c * loads[i].max(0.0) * sgn(phid[i]));
+    let wheel_load = loads[0] + loads[1];
+    let fy = m * a_y;
+    let lateral = [0, 1].map(|i| if wheel_load > 0.0 { fy * loads[i] / wheel_load } else { 0.5 * fy });
+    let eta = [0, 1].map(|i| {
+        if loads[i] <= 0.0 {
+            f64::INFINITY
+        } else {
+            f[i].hypot(lateral[i]) / (mu * loads[i])
+        }
+    });
+    DynSample {
+        t_s: s.t_s,
+        tau_nm: tau,
+        wheel_speed_radps: phid,
+        wheel_accel_radps2: phidd,
+        longitudinal_n: f,
+        lateral_n: lateral,
+        normal_n: loads,
+        eta,
+    }
+}
+
+/// Runs the analytic model over a reference sample stream.
+pub fn predict(p: &DdmrParams, opts: &ModelOptions, mu: f64, samples: &[Sample], min_slip_s: f64) -> Prediction {
+    let out: Vec<DynSample> = samples.iter().map(|s| solve_sample(p, opts, mu, s)).collect();
+    let t: Vec<f64> = out.iter().map(|s| s.t_s).collect();
+    let slip_intervals = [0, 1].map(|w| {
+        let mask: Vec<bool> = out.iter().map(|s| s.eta[w] >= 1.0).collect();
+        intervals(&t, &mask, min_slip_s)
+    });
+    let lift_mask: Vec<bool> = out.iter().map(|s| s.normal_n.iter().any(|n| *n <= 0.0)).collect();
+    let mut max_eta = 0.0;
+    let mut max_eta_at = (0, 0);
+    let mut peak = [0.0f64; 2];
+    for (k, s) in out.iter().enumerate() {
+        for w in 0..2 {
+            if s.eta[w] > max_eta {
+                max_eta = s.eta[w];
+                max_eta_at = (k, w);
+            }
+            peak[w] = peak[w].max(s.tau_nm[w].abs());
+        }
+    }
+    Prediction {
+        slip_intervals,
+        lift_intervals: intervals(&t, &lift_mask, 0.0),
+        samples: out,
+        max_eta,
+        max_eta_at,
+        peak_tau_nm: peak,
+    }
+}

@@ -1,0 +1,13 @@
+//! The analytic side: inverse dynamics of the DDMR (the paper's Eq. 3–5 reduced, with the CoM
+//! offset the URDF implies), normal loads with load transfer, friction utilisation, predicted
+//! slip and critical no-slip parameters.
+//!
+//! Depends on the model's lumped parameters and the trajectory's samples only.
+
+mod critical;
+mod inverse;
+mod options;
+
+pub use critical::{CriticalSearch, critical_mu, critical_payload_kg, critical_speed_mps, geometry_table};
+pub use inverse::{DynSample, Prediction, WheelLoads, normal_loads, predict, solve_sample};
+pub use options::{FrictionReading, ModelOptions};

@@ -1,0 +1,118 @@
+//! The `[engine]` section of a scenario.
+
+use serde::{Deserialize, Serialize};
+
+/// How the analytic torques drive the engine's wheels.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum DriveMode {
+    /// The feed-forward torques alone; the path divergence is a result.
+    #[default]
+    OpenLoop,
+    /// Feed-forward torques plus a wheel-speed PI toward the kinematic wheel speeds; the PI's
+    /// share of the torque is the model residual.
+    FeedforwardPi,
+}
+
+/// Engine settings. The step is the reference's `trajectory.dt_s`.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct EngineSettings {
+    /// Solver iterations per step (default 4; keep dt / iterations ≤ 0.25 ms).
+    #[serde(default = "d_iters")]
+    pub solver_iterations: usize,
+    /// Drive mode (default `open_loop`).
+    #[serde(default)]
+    pub drive: DriveMode,
+    /// PI proportional gain on wheel speed, N m per rad/s (default 0.05).
+    #[serde(default = "d_kp")]
+    pub pi_kp_nm_per_radps: f64,
+    /// PI integral gain on wheel angle, N m per rad (default 0.5).
+    #[serde(default = "d_ki")]
+    pub pi_ki_nm_per_rad: f64,
+    /// Natural frequency of the contact constraints, Hz (default 200; rapier's 60 lets the
+    /// wheels sink about 0.1 mm more and reads the static loads 0.1 % off). Measured here: the
+    /// contact chatters when `contact_frequency_hz * dt_s > 0.2` (300 Hz at 1 ms read 56 N of a
+    /// 102 N weight), so a scenario must keep the product at or below 0.2.
+    #[serde(default = "d_hz")]
+    pub contact_frequency_hz: f64,
+    /// Time the robot stands still on the ground before t = 0, s (default 0.5).
+    #[serde(default = "d_settle")]
+    pub settle_s: f64,
+    /// Use Im := Iw for the wheels on both sides (default true; rapier's friction direction
+    /// under combined slip is off by 5–14° with an anisotropic wheel).
+    #[serde(default = "d_true")]
+    pub isotropic_wheel_inertia: bool,
+    /// A wheel out of contact for longer than this is a health error, s (default 0.05).
+    #[serde(default = "d_air")]
+    pub max_airborne_s: f64,
+    /// A body faster than this is a health error, m/s (default 50).
+    #[serde(default = "d_vmax")]
+    pub max_speed_mps: f64,
+}
+
+fn d_iters() -> usize {
+    4
+}
+fn d_kp() -> f64 {
+    0.05
+}
+fn d_ki() -> f64 {
+    0.5
+}
+fn d_hz() -> f64 {
+    200.0
+}
+fn d_settle() -> f64 {
+    0.5
+}
+fn d_true() -> bool {
+    true
+}
+fn d_air() -> f64 {
+    0.05
+}
+fn d_vmax() -> f64 {
+    50.0
+}
+
+impl Default for EngineSettings {
+    fn default() -> Self {
+        EngineSettings {
+            solver_iterations: d_iters(),
+            drive: DriveMode::default(),
+            pi_kp_nm_per_radps: d_kp(),
+            pi_ki_nm_per_rad: d_ki(),
+            contact_frequency_hz: d_hz(),
+            settle_s: d_settle(),
+            isotropic_wheel_inertia: true,
+            max_airborne_s: d_air(),
+            max_speed_mps: d_vmax(),
+        }
+    }
+}
+
+impl EngineSettings {
+    /// Checks the section; the error is (field, message).
+    pub fn validate(&self) -> Result<(), (String, String)> {
+        if !(1..=100).contains(&self.solver_iterations) {
+            return Err(("solver_iterations".into(), format!("must be 1..=100, got {}", self.solver_iterations)));
+        }
+        let checks = [
+            ("pi_kp_nm_per_radps", self.pi_kp_nm_per_radps, true),
+            ("pi_ki_nm_per_rad", self.pi_ki_nm_per_rad, true),
+            ("contact_frequency_hz", self.contact_frequency_hz, false),
+            ("settle_s", self.settle_s, true),
+            ("max_airborne_s", self.max_airborne_s, false),
+            ("max_speed_mps", self.max_speed_mps, false),
+        ];
+        for (name, v, zero_ok) in checks {
+            let ok = v.is_finite() && (v > 0.0 || (zero_ok && v == 0.0));
+            if !ok {
+                let bound = if zero_ok { ">= 0" } else { "> 0" };
+                return Err((name.into(), format!("must be a finite number {bound}, got {v}")));
+            }
+        }
+        Ok(())
+    }
+}

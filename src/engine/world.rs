@@ -1,0 +1,479 @@
+//! The rapier world of one robot on flat ground.
+
+use nalgebra::{Matrix3, Vector3};
+use rapier3d_f64::math::{Pose, Rotation, Vector};
+use rapier3d_f64::prelude::*;
+use serde::Serialize;
+
+use super::convert::{from_mat, mat, to_na, vec};
+use super::settings::{DriveMode, EngineSettings};
+use crate::error::{Error, Result};
+use crate::model::{GRAVITY_MPS2, Robot};
+
+/// What drives the wheels at one step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DriveCommand {
+    /// Time, s.
+    pub t_s: f64,
+    /// Feed-forward wheel torques (left, right) about +y of the robot, N m.
+    pub tau_ff_nm: [f64; 2],
+    /// Kinematic wheel speeds (left, right), rad/s, for the PI.
+    pub wheel_speed_ref_radps: [f64; 2],
+}
+
+/// Initial pose and twist of the robot (axle midpoint on the ground plane).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct StartState {
+    /// Position of the axle midpoint, m.
+    pub x_m: f64,
+    /// Position of the axle midpoint, m.
+    pub y_m: f64,
+    /// Heading, rad.
+    pub theta_rad: f64,
+    /// Forward speed, m/s.
+    pub v_mps: f64,
+    /// Yaw rate, rad/s.
+    pub omega_radps: f64,
+}
+
+/// Everything read back at one step (after it).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct EngineStep {
+    /// Time, s.
+    pub t_s: f64,
+    /// Axle midpoint position (x, y), m.
+    pub position_m: [f64; 2],
+    /// Axle midpoint height above the ground, m.
+    pub axle_height_m: f64,
+    /// Heading (unwrapped), rad.
+    pub theta_rad: f64,
+    /// Roll and pitch, rad.
+    pub roll_pitch_rad: [f64; 2],
+    /// Forward speed of the axle midpoint, m/s.
+    pub v_mps: f64,
+    /// Lateral speed of the axle midpoint, m/s.
+    pub v_lateral_mps: f64,
+    /// Yaw rate, rad/s.
+    pub omega_radps: f64,
+    /// Wheel speeds relative to the chassis, rad/s.
+    pub wheel_speed_radps: [f64; 2],
+    /// Torque applied to each wheel, N m.
+    pub tau_applied_nm: [f64; 2],
+    /// The PI's part of it, N m.
+    pub tau_pi_nm: [f64; 2],
+    /// Normal contact forces: left, right, caster, N.
+    pub normal_n: [f64; 3],
+    /// Friction force on each wheel along the heading, N.
+    pub friction_longitudinal_n: [f64; 2],
+    /// Friction force on each wheel along the axle (+y of the robot), N.
+    pub friction_lateral_n: [f64; 2],
+    /// Contact-point velocity along the heading, m/s.
+    pub slip_longitudinal_mps: [f64; 2],
+    /// Contact-point velocity along the axle, m/s.
+    pub slip_lateral_mps: [f64; 2],
+    /// |contact-point velocity|, m/s.
+    pub slip_speed_mps: [f64; 2],
+    /// Slip ratio (r φ̇ − v_x) / max(|r φ̇|, |v_x|, 1 mm/s).
+    pub slip_ratio: [f64; 2],
+    /// Friction utilisation |F| / (μ N) of each wheel's contact.
+    pub eta: [f64; 2],
+}
+
+/// The engine's robot against the analytic model.
+#[derive(Debug, Clone, Serialize)]
+pub struct Consistency {
+    /// Total mass of the engine's bodies, kg.
+    pub mass_kg: f64,
+    /// Whole-robot CoM in the robot frame, m.
+    pub com_m: [f64; 3],
+    /// Yaw inertia about the vertical through the axle midpoint, kg m².
+    pub yaw_inertia_about_axle_kgm2: f64,
+    /// Wheel collider radius, m.
+    pub wheel_radius_m: f64,
+    /// Static normal loads after settling: left, right, caster, N.
+    pub static_normal_n: [f64; 3],
+    /// Friction coefficient read from the wheel–ground contact manifolds.
+    pub contact_mu: [f64; 2],
+    /// Friction coefficient of the caster–ground contact.
+    pub caster_contact_mu: f64,
+    /// Axle height after settling (sinkage shows as less than r), m.
+    pub axle_height_m: f64,
+}
+
+/// A whole engine run.
+#[derive(Debug, Clone)]
+pub struct EngineRun {
+    /// One per command.
+    pub steps: Vec<EngineStep>,
+    /// The engine's robot, read after settling.
+    pub consistency: Consistency,
+    /// Wall time of the stepping loop, s.
+    pub wall_s: f64,
+}
+
+struct Handles {
+    chassis: RigidBodyHandle,
+    wheels: [RigidBodyHandle; 2],
+    wheel_colliders: [ColliderHandle; 2],
+    caster_collider: ColliderHandle,
+    ground: ColliderHandle,
+}
+
+struct Sim {
+    world: PhysicsWorld,
+    h: Handles,
+    mu: f64,
+    wheel_radius_m: f64,
+    dt_s: f64,
+}
+
+fn yaw_rotation(theta: f64) -> Rotation {
+    Rotation::from_rotation_z(theta)
+}
+
+impl Sim {
+    fn new(robot: &Robot, mu: f64, settings: &EngineSettings, dt_s: f64, start: &StartState) -> Sim {
+        let mut world = PhysicsWorld::new();
+        world.gravity = Vector::new(0.0, 0.0, -GRAVITY_MPS2);
+        let ip = &mut world.integration_parameters;
+        ip.dt = dt_s;
+        ip.num_solver_iterations = settings.solver_iterations;
+        ip.friction_model = FrictionModel::Coulomb;
+        ip.static_contact_softness.natural_frequency = settings.contact_frequency_hz;
+        ip.contact_softness.natural_frequency = 0.5 * settings.contact_frequency_hz;
+
+        let r = robot.left.radius_m;
+        let rot = yaw_rotation(start.theta_rad);
+        let p_world = Vector::new(start.x_m, start.y_m, r - robot.left.center_m.z);
+        let world_from_p = Pose::from_parts(p_world, rot);
+        let dyn_body = |pose: Pose, com: &Vector3<f64>, mass: f64, inertia: &Matrix3<f64>| {
+            RigidBodyBuilder::dynamic()
+                .pose(pose)
+                .additional_mass_properties(MassProperties::with_inertia_matrix(vec(com), mass, mat(inertia)))
+                .can_sleep(false)
+                .allow_fast_rotation(true)
+        };
+        let c = &robot.chassis;
+        let chassis = world.insert_body(dyn_body(world_from_p, &c.com_m, c.mass_kg, &c.inertia_kgm2));
+        let caster_collider = world.insert_collider(
+            ColliderBuilder::ball(robot.caster.radius_m)
+                .translation(vec(&robot.caster.center_m))
+                .density(0.0)
+                .friction(0.0)
+                .friction_combine_rule(CoefficientCombineRule::Min),
+            Some(chassis),
+        );
+        let mut wheels = Vec::new();
+        let mut wheel_colliders = Vec::new();
+        for w in [&robot.left, &robot.right] {
+            let pose = Pose::from_parts(world_from_p.transform_point(vec(&w.center_m)), rot);
+            let local_com = w.part.com_m - w.center_m;
+            let body = world.insert_body(dyn_body(pose, &local_com, w.part.mass_kg, &w.part.inertia_kgm2));
+            let col = world.insert_collider(
+                ColliderBuilder::ball(w.radius_m)
+                    .density(0.0)
+                    .friction(mu)
+                    .friction_combine_rule(CoefficientCombineRule::Average),
+                Some(body),
+            );
+            let joint = RevoluteJointBuilder::new(Vector::Y)
+                .local_anchor1(vec(&w.center_m))
+                .local_anchor2(Vector::ZERO)
+                .contacts_enabled(false);
+            world.insert_impulse_joint(chassis, body, joint);
+            wheels.push(body);
+            wheel_colliders.push(col);
+        }
+        let ground = world.insert_collider(
+            ColliderBuilder::cuboid(1.0e3, 1.0e3, 0.5)
+                .translation(Vector::new(0.0, 0.0, -0.5))
+                .friction(mu)
+                .friction_combine_rule(CoefficientCombineRule::Average),
+            None,
+        );
+        Sim {
+            world,
+            h: Handles {
+                chassis,
+                wheels: [wheels[0], wheels[1]],
+                wheel_colliders: [wheel_colliders[0], wheel_colliders[1]],
+                caster_collider,
+                ground,
+            },
+            mu,
+            wheel_radius_m: r,
+            dt_s,
+        }
+    }
+
+    fn set_twist(&mut self, v: f64, omega: f64) {
+        let chassis = &self.world.bodies[self.h.chassis];
+        let rot = *chassis.rotation();
+        let p = chassis.translation();
+        let heading = rot * Vector::X;
+        let axle = rot * Vector::Y;
+        let ang = Vector::new(0.0, 0.0, omega);
+        self.world.bodies[self.h.chassis].set_linvel(heading * v, true);
+        self.world.bodies[self.h.chassis].set_angvel(ang, true);
+        for h in self.h.wheels {
+            let b = &mut self.world.bodies[h];
+            let c = b.translation();
+            let vel = heading * v + ang.cross(c - p);
+            let spin = vel.dot(heading) / self.wheel_radius_m;
+            b.set_linvel(vel, true);
+            b.set_angvel(ang + axle * spin, true);
+        }
+    }
+
+    fn apply_torques(&mut self, tau: [f64; 2]) {
+        let axle = *self.world.bodies[self.h.chassis].rotation() * Vector::Y;
+        self.world.bodies[self.h.chassis].reset_torques(true);
+        let mut reaction = Vector::ZERO;
+        for (i, h) in self.h.wheels.iter().enumerate() {
+            let b = &mut self.world.bodies[*h];
+            b.reset_torques(true);
+            b.add_torque(axle * tau[i], true);
+            reaction -= axle * tau[i];
+        }
+        self.world.bodies[self.h.chassis].add_torque(reaction, true);
+    }
+
+    /// (normal force, friction force vector on the collider `a`'s body, effective μ).
+    fn contact(&self, a: ColliderHandle) -> (f64, Vector, f64) {
+        let Some(pair) = self.world.contact_pair(a, self.h.ground) else {
+            return (0.0, Vector::ZERO, f64::NAN);
+        };
+        let sign = if pair.collider1 == a { -1.0 } else { 1.0 };
+        let mut normal = 0.0;
+        let mut friction = Vector::ZERO;
+        let mut mu = f64::NAN;
+        for m in pair.solver_manifolds() {
+            mu = m.data.friction;
+            for p in &m.points {
+                normal += p.data.impulse;
+                friction += p.data.warmstart_tangent_world;
+            }
+        }
+        (normal / self.dt_s, friction * (sign / self.dt_s), mu)
+    }
+
+    fn wheel_speeds(&self) -> [f64; 2] {
+        let ch = &self.world.bodies[self.h.chassis];
+        let axle = *ch.rotation() * Vector::Y;
+        self.h.wheels.map(|h| (self.world.bodies[h].angvel() - ch.angvel()).dot(axle))
+    }
+
+    fn read(&self, t_s: f64, tau: [f64; 2], tau_pi: [f64; 2], theta_prev: Option<f64>) -> EngineStep {
+        let ch = &self.world.bodies[self.h.chassis];
+        let rot = *ch.rotation();
+        let p = ch.translation();
+        let (yaw, pitch, roll) = rot.to_euler(glam_euler());
+        let theta = match theta_prev {
+            Some(prev) => prev + (yaw - prev + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI,
+            None => yaw,
+        };
+        let heading = Vector::new(yaw.cos(), yaw.sin(), 0.0);
+        let lateral = Vector::new(-yaw.sin(), yaw.cos(), 0.0);
+        let vp = ch.velocity_at_point(p);
+        let wheel_speed = self.wheel_speeds();
+        let mut normal = [0.0; 3];
+        let mut f_long = [0.0; 2];
+        let mut f_lat = [0.0; 2];
+        let mut s_long = [0.0; 2];
+        let mut s_lat = [0.0; 2];
+        let mut s_speed = [0.0; 2];
+        let mut s_ratio = [0.0; 2];
+        let mut eta = [0.0; 2];
+        for i in 0..2 {
+            let (n, f, _) = self.contact(self.h.wheel_colliders[i]);
+            normal[i] = n;
+            f_long[i] = f.dot(heading);
+            f_lat[i] = f.dot(lateral);
+            eta[i] = if n > 0.0 { f_long[i].hypot(f_lat[i]) / (self.mu * n) } else { 0.0 };
+            let w = &self.world.bodies[self.h.wheels[i]];
+            let c = w.translation();
+            let contact = c - Vector::Z * self.wheel_radius_m;
+            let vc = w.velocity_at_point(contact);
+            s_long[i] = vc.dot(heading);
+            s_lat[i] = vc.dot(lateral);
+            s_speed[i] = s_long[i].hypot(s_lat[i]);
+            let vx = w.linvel().dot(heading);
+            let rw = self.wheel_radius_m * wheel_speed[i];
+            s_ratio[i] = (rw - vx) / rw.abs().max(vx.abs()).max(1e-3);
+        }
+        normal[2] = self.contact(self.h.caster_collider).0;
+        EngineStep {
+            t_s,
+            position_m: [p.x, p.y],
+            axle_height_m: p.z,
+            theta_rad: theta,
+            roll_pitch_rad: [roll, pitch],
+            v_mps: vp.dot(heading),
+            v_lateral_mps: vp.dot(lateral),
+            omega_radps: ch.angvel().z,
+            wheel_speed_radps: wheel_speed,
+            tau_applied_nm: tau,
+            tau_pi_nm: tau_pi,
+            normal_n: normal,
+            friction_longitudinal_n: f_long,
+            friction_lateral_n: f_lat,
+            slip_longitudinal_mps: s_long,
+            slip_lateral_mps: s_lat,
+            slip_speed_mps: s_speed,
+            slip_ratio: s_ratio,
+            eta,
+        }
+    }
+
+    fn consistency(&self) -> Consistency {
+        let ch = &self.world.bodies[self.h.chassis];
+        let world_from_p = *ch.position();
+        let p_from_world = world_from_p.inverse();
+        let bodies = [self.h.chassis, self.h.wheels[0], self.h.wheels[1]];
+        let mut mass = 0.0;
+        let mut moment = Vector3::zeros();
+        let mut yaw_about_p = 0.0;
+        for h in bodies {
+            let b = &self.world.bodies[h];
+            let m = b.mass();
+            let com = to_na(p_from_world.transform_point(b.mass_properties().world_com));
+            let local = &b.mass_properties().local_mprops;
+            let r_local = from_mat(&local.reconstruct_inertia_matrix());
+            let rel = p_from_world * *b.position();
+            let r = from_mat(&rapier3d_f64::math::Matrix::from_quat(rel.rotation));
+            let i_about_com = r * r_local * r.transpose();
+            yaw_about_p += i_about_com[(2, 2)] + m * (com.x * com.x + com.y * com.y);
+            mass += m;
+            moment += com * m;
+        }
+        let com = moment / mass;
+        let (nl, _, mu_l) = self.contact(self.h.wheel_colliders[0]);
+        let (nr, _, mu_r) = self.contact(self.h.wheel_colliders[1]);
+        let (nc, _, mu_c) = self.contact(self.h.caster_collider);
+        Consistency {
+            mass_kg: mass,
+            com_m: [com.x, com.y, com.z],
+            yaw_inertia_about_axle_kgm2: yaw_about_p,
+            wheel_radius_m: self.world.colliders[self.h.wheel_colliders[0]]
+                .shape()
+                .as_ball()
+                .map_or(f64::NAN, |b| b.radius),
+            static_normal_n: [nl, nr, nc],
+            contact_mu: [mu_l, mu_r],
+            caster_contact_mu: mu_c,
+            axle_height_m: ch.translation().z,
+        }
+    }
+
+    fn health(&self, t_s: f64, max_speed: f64) -> Result<()> {
+        for h in [self.h.chassis, self.h.wheels[0], self.h.wheels[1]] {
+            let b = &self.world.bodies[h];
+            let finite = b.translation().is_finite() && b.linvel().is_finite() && b.angvel().is_finite();
+            if !finite {
+                return Err(Error::EngineHealth {
+                    message: "a body's pose or velocity became NaN or infinite".into(),
+                    time_s: t_s,
+                });
+            }
+            if b.linvel().length() > max_speed {
+                return Err(Error::EngineHealth {
+                    message: format!(
+                        "a body moves at {:.2} m/s, above engine.max_speed_mps = {max_speed}",
+                        b.linvel().length()
+                    ),
+                    time_s: t_s,
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+fn glam_euler() -> rapier3d_f64::glamx::EulerRot {
+    rapier3d_f64::glamx::EulerRot::ZYX
+}
+
+/// Builds the world, lets the robot settle for `settings.settle_s`, and reports the engine's
+/// robot against what the model says.
+pub fn settle_report(robot: &Robot, mu: f64, settings: &EngineSettings, dt_s: f64) -> Consistency {
+    let mut sim = Sim::new(robot, mu, settings, dt_s, &StartState::default());
+    let n = (settings.settle_s.max(dt_s) / dt_s).round() as usize;
+    for _ in 0..n {
+        sim.apply_torques([0.0; 2]);
+        sim.world.step();
+    }
+    sim.consistency()
+}
+
+/// Settles the robot at `start`, gives it the start twist, then steps once per command;
+/// `progress(step, total)` is called every 1000 steps.
+///
+/// Fails with [`Error::EngineHealth`] on a NaN, a runaway velocity, or a wheel out of contact
+/// for longer than `settings.max_airborne_s`.
+pub fn run(
+    robot: &Robot,
+    mu: f64,
+    settings: &EngineSettings,
+    dt_s: f64,
+    start: &StartState,
+    commands: &[DriveCommand],
+    mut progress: impl FnMut(usize, usize),
+) -> Result<EngineRun> {
+    let mut sim = Sim::new(robot, mu, settings, dt_s, start);
+    let n_settle = (settings.settle_s / dt_s).round() as usize;
+    for _ in 0..n_settle {
+        sim.apply_torques([0.0; 2]);
+        sim.world.step();
+    }
+    let consistency = sim.consistency();
+    if start.v_mps != 0.0 || start.omega_radps != 0.0 {
+        sim.set_twist(start.v_mps, start.omega_radps);
+    }
+    let clock = std::time::Instant::now();
+    let mut steps = Vec::with_capacity(commands.len());
+    let mut integral = [0.0f64; 2];
+    let mut airborne_s = [0.0f64; 2];
+    let mut theta_prev = Some(start.theta_rad);
+    for (k, cmd) in commands.iter().enumerate() {
+        let mut tau_pi = [0.0; 2];
+        if settings.drive == DriveMode::FeedforwardPi {
+            let speeds = sim.wheel_speeds();
+            for i in 0..2 {
+                let err = cmd.wheel_speed_ref_radps[i] - speeds[i];
+                integral[i] += err * dt_s;
+                tau_pi[i] = settings.pi_kp_nm_per_radps * err + settings.pi_ki_nm_per_rad * integral[i];
+            }
+        }
+        let tau = [cmd.tau_ff_nm[0] + tau_pi[0], cmd.tau_ff_nm[1] + tau_pi[1]];
+        sim.apply_torques(tau);
+        sim.world.step();
+        let t = cmd.t_s;
+        sim.health(t, settings.max_speed_mps)?;
+        let step = sim.read(t, tau, tau_pi, theta_prev);
+        theta_prev = Some(step.theta_rad);
+        for i in 0..2 {
+            airborne_s[i] = if step.normal_n[i] > 0.0 { 0.0 } else { airborne_s[i] + dt_s };
+            if airborne_s[i] > settings.max_airborne_s {
+                return Err(Error::EngineHealth {
+                    message: format!(
+                        "the {} wheel has been off the ground for {:.3} s (engine.max_airborne_s = {})",
+                        ["left", "right"][i],
+                        airborne_s[i],
+                        settings.max_airborne_s
+                    ),
+                    time_s: t,
+                });
+            }
+        }
+        steps.push(step);
+        if k % 1000 == 0 {
+            progress(k, commands.len());
+        }
+    }
+    Ok(EngineRun {
+        steps,
+        consistency,
+        wall_s: clock.elapsed().as_secs_f64(),
+    })
+}
+

@@ -1,0 +1,76 @@
+//! The library's error type. Every error that comes from the user's input names the file and the
+//! field; the binary maps all of them to exit code 2.
+
+use std::path::{Path, PathBuf};
+
+/// Result alias used across the library.
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// What can go wrong in cosim.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A value in an input file is missing, malformed or impossible.
+    #[error("{field}: {message} (in {})", path.display())]
+    Invalid {
+        /// The file the value came from.
+        path: PathBuf,
+        /// The field, as a dotted path (`trajectory.cruise_speed_mps`) or a URDF element.
+        field: String,
+        /// What is wrong with it.
+        message: String,
+    },
+    /// A file could not be read.
+    #[error("cannot read {}: {source}", path.display())]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// An output could not be written.
+    #[error("cannot write {}: {message}", path.display())]
+    Write {
+        /// The file or folder.
+        path: PathBuf,
+        /// What failed.
+        message: String,
+    },
+    /// The physics engine produced a state that must not be written into results.
+    #[error("engine health: {message} at t = {time_s:.4} s")]
+    EngineHealth {
+        /// What was detected.
+        message: String,
+        /// Simulation time of the detection, s.
+        time_s: f64,
+    },
+    /// A numerical procedure could not produce a result for valid-looking input.
+    #[error("{0}")]
+    Numerical(String),
+}
+
+impl Error {
+    /// An [`Error::Invalid`] for `field` of the file `path`.
+    pub fn invalid(path: &Path, field: impl Into<String>, message: impl Into<String>) -> Self {
+        Error::Invalid {
+            path: path.to_path_buf(),
+            field: field.into(),
+            message: message.into(),
+        }
+    }
+
+    /// An [`Error::Write`] for `path`.
+    pub fn write(path: &Path, message: impl std::fmt::Display) -> Self {
+        Error::Write {
+            path: path.to_path_buf(),
+            message: message.to_string(),
+        }
+    }
+}
+
+/// Reads a whole text file, mapping the failure to [`Error::Read`].
+pub fn read_text(path: &Path) -> Result<String> {
+    std::fs::read_to_string(path).map_err(|source| Error::Read {
+        path: path.to_path_buf(),
+        source,
+    })
+}

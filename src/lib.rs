@@ -1,0 +1,26 @@
+//! cosim: a co-simulation validator for differential-drive mobile robots.
+//!
+//! One URDF feeds two sides: an analytic inverse-dynamics model with wheel–road friction (after
+//! Ly et al.) and a rapier3d contact model. cosim drives the engine with the analytic torques and
+//! compares where the model predicts slip with where the engine's wheels slip.
+//!
+//! Data flows one way: [`scenario`] loads [`model`] (the robot), [`friction`] (μ) and the specs
+//! of [`trajectory`], [`dynamics`] and [`engine`]; [`pipeline`] runs the two sides and
+//! [`compare`]s them; [`report`] and [`record`] write the results; [`cli`] sits on top.
+
+pub mod cli;
+pub mod compare;
+pub mod config;
+pub mod dynamics;
+pub mod engine;
+pub mod error;
+pub mod friction;
+pub mod model;
+pub mod pipeline;
+pub mod record;
+pub mod report;
+pub mod scenario;
+pub mod series;
+pub mod trajectory;
+
+pub use error::{Error, Result};

@@ -1,0 +1,19 @@
+//! The `cosim` binary: parse, run, map the outcome to an exit code (0 ok, 1 a check diverged,
+//! 2 an error).
+
+use std::process::ExitCode;
+
+use clap::Parser;
+use cosim::cli::{Cli, Outcome};
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match cli.run() {
+        Ok(Outcome::Ok) => ExitCode::SUCCESS,
+        Ok(Outcome::Diverged) => ExitCode::from(1),
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(2)
+        }
+    }
+}

@@ -1,0 +1,13 @@
+//! The robot as cosim understands it: plain data derived from one URDF.
+//!
+//! [`urdf`] is the only user of `urdf-rs`; everything else reads [`Robot`]. The robot frame `P`
+//! has its origin at the midpoint of the driving-wheel axle, at axle height; x forward, y left,
+//! z up. The ground is the plane `z = -wheel_radius_m`.
+
+mod mass;
+mod robot;
+mod urdf;
+
+pub use mass::{RigidPart, check_inertia};
+pub use robot::{GRAVITY_MPS2, Body, Caster, DdmrParams, JointNames, Robot, Shape, VisualShape, Wheel};
+pub use urdf::load_robot;

@@ -1,0 +1,165 @@
+//! Wires the two sides: reference → analytic prediction → engine run → comparison.
+
+use std::time::Instant;
+
+use serde::Serialize;
+
+use crate::compare::{CompareInputs, Comparison, compare};
+use crate::dynamics::{
+    CriticalSearch, Prediction, critical_mu, critical_payload_kg, critical_speed_mps, geometry_table, normal_loads,
+    predict,
+};
+use crate::engine::{DriveCommand, EngineRun, StartState, run};
+use crate::error::{Error, Result};
+use crate::model::DdmrParams;
+use crate::scenario::Scenario;
+use crate::trajectory::{PathFeature, Reference, build_reference, find_features};
+
+/// Arc-length grid of the critical-speed search, m.
+const CRITICAL_GRID_M: f64 = 0.002;
+
+/// Critical no-slip parameters of a scenario (analytic).
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct Critical {
+    /// Largest cruise speed with max η < 1, m/s (`None`: no slip up to 50 m/s, or a spin).
+    pub speed_mps: Option<f64>,
+    /// Smallest μ with max η < 1 at the scenario's speed.
+    pub mu: f64,
+    /// Largest payload (at the scenario's payload position) with max η < 1, kg (`None`: none up
+    /// to 100 kg).
+    pub payload_kg: Option<f64>,
+}
+
+/// The analytic side of a scenario.
+#[derive(Debug, Clone)]
+pub struct Analytic {
+    /// Robot parameters.
+    pub params: DdmrParams,
+    /// Reference.
+    pub reference: Reference,
+    /// Marked points.
+    pub features: Vec<PathFeature>,
+    /// Prediction.
+    pub prediction: Prediction,
+    /// Static normal loads (left, right, caster), N.
+    pub static_loads_n: [f64; 3],
+}
+
+/// Everything a run produced.
+#[derive(Debug, Clone)]
+pub struct RunResult {
+    /// The scenario.
+    pub scenario: Scenario,
+    /// The analytic side.
+    pub analytic: Analytic,
+    /// Critical parameters.
+    pub critical: Critical,
+    /// The engine side.
+    pub engine: EngineRun,
+    /// The comparison.
+    pub comparison: Comparison,
+    /// Wall time of the analytic side (with the critical searches), s.
+    pub analytic_wall_s: f64,
+    /// Wall time of the whole run, s.
+    pub total_wall_s: f64,
+}
+
+/// The analytic side alone.
+pub fn analytic(s: &Scenario) -> Result<Analytic> {
+    let params = s.params();
+    let reference = build_reference(&s.trajectory).map_err(|(f, m)| Error::invalid(&s.path, format!("trajectory.{f}"), m))?;
+    let features = find_features(&reference);
+    let prediction = predict(&params, &s.model, s.mu, &reference.samples, 0.0);
+    let static_loads_n = normal_loads(&params, 0.0, 0.0, 0.0, 0.0).normal_n;
+    Ok(Analytic {
+        params,
+        reference,
+        features,
+        prediction,
+        static_loads_n,
+    })
+}
+
+/// Critical speed, μ and payload of a scenario.
+pub fn critical(s: &Scenario, a: &Analytic) -> Critical {
+    let table = geometry_table(&a.reference, CRITICAL_GRID_M);
+    let search = CriticalSearch {
+        params: &a.params,
+        options: &s.model,
+        mu: s.mu,
+        table: &table,
+        reference: &a.reference,
+    };
+    let speed_mps = critical_speed_mps(&search);
+    let max_eta_now = if table.is_empty() { a.prediction.max_eta } else { search.max_eta_at_speed(s.trajectory.cruise_speed_mps) };
+    let payload_kg = if table.is_empty() {
+        None
+    } else {
+        critical_payload_kg(
+            |kg| match s.with_payload_kg(kg) {
+                Ok(sp) => {
+                    let p = sp.params();
+                    CriticalSearch { params: &p, ..search }.max_eta_at_speed(s.trajectory.cruise_speed_mps)
+                }
+                Err(_) => f64::INFINITY,
+            },
+            100.0,
+        )
+    };
+    Critical {
+        speed_mps,
+        mu: critical_mu(s.mu, max_eta_now),
+        payload_kg,
+    }
+}
+
+/// Feed-forward commands for the engine, one per reference sample.
+pub fn commands(a: &Analytic) -> Vec<DriveCommand> {
+    a.prediction
+        .samples
+        .iter()
+        .map(|d| DriveCommand {
+            t_s: d.t_s,
+            tau_ff_nm: d.tau_nm,
+            wheel_speed_ref_radps: d.wheel_speed_radps,
+        })
+        .collect()
+}
+
+/// Runs both sides of a scenario and compares them. `progress` gets (engine step, total steps).
+pub fn run_scenario(s: &Scenario, progress: impl FnMut(usize, usize)) -> Result<RunResult> {
+    let clock = Instant::now();
+    let mut analytic = analytic(s)?;
+    analytic.prediction = predict(&analytic.params, &s.model, s.mu, &analytic.reference.samples, s.slip.min_duration_s);
+    let critical = critical(s, &analytic);
+    let analytic_wall_s = clock.elapsed().as_secs_f64();
+    let first = analytic.reference.samples[0];
+    let start = StartState {
+        x_m: first.x_m,
+        y_m: first.y_m,
+        theta_rad: first.theta_rad,
+        v_mps: first.v_mps,
+        omega_radps: first.omega_radps,
+    };
+    let engine = run(&s.robot, s.engine_mu, &s.engine, s.trajectory.dt_s, &start, &commands(&analytic), progress)?;
+    let comparison = compare(&CompareInputs {
+        reference: &analytic.reference.samples,
+        prediction: &analytic.prediction,
+        engine: &engine,
+        features: &analytic.features,
+        static_loads_n: analytic.static_loads_n,
+        mu: s.mu,
+        thresholds: &s.slip,
+        tolerances: &s.tolerances,
+        expect: &s.expect,
+    });
+    Ok(RunResult {
+        scenario: s.clone(),
+        analytic,
+        critical,
+        engine,
+        comparison,
+        analytic_wall_s,
+        total_wall_s: clock.elapsed().as_secs_f64(),
+    })
+}

@@ -1,0 +1,80 @@
+//! `summary.json`: every headline number, units in the key names.
+
+use serde_json::{Value, json};
+
+use crate::pipeline::RunResult;
+
+/// The summary of a run as JSON.
+pub fn summary_json(res: &RunResult) -> Value {
+    let s = &res.scenario;
+    let a = &res.analytic;
+    let p = &a.params;
+    let pred = &a.prediction;
+    let (k, w) = pred.max_eta_at;
+    let at = a.reference.samples.get(k).copied();
+    let e = &res.engine;
+    let steps_per_s = if e.wall_s > 0.0 { e.steps.len() as f64 / e.wall_s } else { 0.0 };
+    let d = p.com_m[0];
+    let i_eff = p.yaw_inertia_about_axle_kgm2 + 2.0 * p.half_track_m.powi(2) * p.wheel_axial_inertia_kgm2 / p.wheel_radius_m.powi(2);
+    let v = s.trajectory.cruise_speed_mps;
+    let wheel = ["left", "right"][w];
+    json!({
+        "scenario": { "name": s.name, "file": s.path.display().to_string(), "description": s.description },
+        "robot": {
+            "params": p,
+            "substitutions": s.robot.substitutions,
+            "payload_kg": s.payload.mass_kg,
+            "payload_position_m": s.payload.position_m,
+            "open_loop_yaw": {
+                "com_ahead_of_axle_m": d,
+                "stable": d > 0.0,
+                "time_constant_at_cruise_s": if d != 0.0 { Some(i_eff / (p.mass_kg * d.abs() * v)) } else { None },
+            },
+        },
+        "friction": {
+            "mu": s.mu,
+            "engine_mu": s.engine_mu,
+            "source": s.mu_source,
+            "identification": s.friction,
+            "model_reading": s.model.friction_reading,
+            "rolling_resistance": s.model.rolling_resistance,
+        },
+        "trajectory": {
+            "kind": if a.reference.path.is_some() { "nurbs_path" } else { "spin_in_place" },
+            "degree": s.trajectory.degree,
+            "length_m": a.reference.path.as_ref().map(|p| p.length_m()),
+            "duration_s": a.reference.profile.duration_s(),
+            "cruise_speed_mps": v,
+            "profile": s.trajectory.profile,
+            "omega_convention": s.trajectory.omega,
+            "dt_s": s.trajectory.dt_s,
+            "samples": a.reference.samples.len(),
+            "heading_drift_rad": a.reference.heading_drift_rad(),
+        },
+        "analytic": {
+            "peak_tau_nm": pred.peak_tau_nm,
+            "max_eta": pred.max_eta,
+            "margin": pred.margin(),
+            "max_eta_at": at.map(|r| json!({ "t_s": r.t_s, "s_m": r.s_m, "x_m": r.x_m, "y_m": r.y_m, "wheel": wheel })),
+            "static_loads_n": a.static_loads_n,
+            "lift_intervals": pred.lift_intervals,
+            "wall_s": res.analytic_wall_s,
+        },
+        "critical": {
+            "speed_mps": res.critical.speed_mps,
+            "mu": res.critical.mu,
+            "payload_kg": res.critical.payload_kg,
+        },
+        "engine": {
+            "drive": s.engine.drive,
+            "solver_iterations": s.engine.solver_iterations,
+            "consistency": e.consistency,
+            "steps": e.steps.len(),
+            "wall_s": e.wall_s,
+            "steps_per_s": steps_per_s,
+        },
+        "comparison": res.comparison,
+        "verdict": if res.comparison.pass { "pass" } else { "diverged" },
+        "total_wall_s": res.total_wall_s,
+    })
+}

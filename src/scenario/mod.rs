@@ -1,0 +1,289 @@
+//! The scenario file: TOML, strict (`deny_unknown_fields`), paths relative to the file.
+//!
+//! ```toml
+//! name = "paper"
+//! [robot]       # urdf, joint names
+//! [payload]     # mass_kg, position_m
+//! [friction]    # mu = 0.355, or load_cell_data = "../data/load_cell_table1.toml"
+//! [trajectory]  # points_m, degree, cruise_speed_mps, accel_limit_mps2, profile, omega, dt_s
+//! [model]       # friction_reading, rolling_resistance
+//! [engine]      # solver_iterations, drive, PI gains, contact stiffness, health limits
+//! [slip]        # engine slip thresholds
+//! [tolerances]  # the gates of `cosim check`
+//! [expect]      # declared slip
+//! ```
+
+use std::path::{Path, PathBuf};
+
+use nalgebra::Vector3;
+use serde::Deserialize;
+
+use crate::compare::{Expectations, SlipThresholds, Tolerances};
+use crate::dynamics::ModelOptions;
+use crate::engine::EngineSettings;
+use crate::config::parse_toml;
+use crate::error::{Error, Result, read_text};
+use crate::friction::{FrictionEstimate, LoadCellData};
+use crate::model::{DdmrParams, JointNames, Robot, load_robot};
+use crate::trajectory::TrajectorySpec;
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ScenarioFile {
+    name: Option<String>,
+    #[serde(default)]
+    description: String,
+    robot: RobotSection,
+    #[serde(default)]
+    payload: Payload,
+    friction: FrictionSection,
+    trajectory: TrajectorySpec,
+    #[serde(default)]
+    model: ModelOptions,
+    #[serde(default)]
+    engine: EngineSettings,
+    #[serde(default)]
+    slip: SlipThresholds,
+    #[serde(default)]
+    tolerances: Tolerances,
+    #[serde(default)]
+    expect: Expectations,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RobotSection {
+    urdf: PathBuf,
+    #[serde(default = "d_left")]
+    left_wheel_joint: String,
+    #[serde(default = "d_right")]
+    right_wheel_joint: String,
+    #[serde(default = "d_caster")]
+    caster_joint: String,
+}
+fn d_left() -> String {
+    JointNames::default().left_wheel
+}
+fn d_right() -> String {
+    JointNames::default().right_wheel
+}
+fn d_caster() -> String {
+    JointNames::default().caster
+}
+
+/// Extra mass rigidly carried by the chassis (the paper's load cases).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Payload {
+    /// Mass, kg (default 0).
+    #[serde(default)]
+    pub mass_kg: f64,
+    /// Position of its centre in the robot frame (axle midpoint, axle height), m
+    /// (default: 5 cm ahead of the axle, 8 cm above it).
+    #[serde(default = "d_payload_pos")]
+    pub position_m: [f64; 3],
+}
+fn d_payload_pos() -> [f64; 3] {
+    [0.05, 0.0, 0.08]
+}
+impl Default for Payload {
+    fn default() -> Self {
+        Payload {
+            mass_kg: 0.0,
+            position_m: d_payload_pos(),
+        }
+    }
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FrictionSection {
+    mu: Option<f64>,
+    load_cell_data: Option<PathBuf>,
+    engine_mu: Option<f64>,
+}
+
+/// A loaded, checked scenario: everything both sides need.
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    /// Name (from the file, else its stem).
+    pub name: String,
+    /// The scenario file.
+    pub path: PathBuf,
+    /// What it tests.
+    pub description: String,
+    /// The robot as both sides model it (payload attached, engine substitutions applied).
+    pub robot: Robot,
+    /// The robot as the URDF has it, before payload and substitutions.
+    pub urdf_robot: Robot,
+    /// The payload.
+    pub payload: Payload,
+    /// Wheel–ground friction coefficient.
+    pub mu: f64,
+    /// Where μ came from, in words.
+    pub mu_source: String,
+    /// The engine's wheel–ground μ: [`Scenario::mu`] unless `friction.engine_mu` deliberately
+    /// sets another (a floor that differs from the identified one, or a test of the gates).
+    pub engine_mu: f64,
+    /// The load-cell identification, when μ came from data.
+    pub friction: Option<FrictionEstimate>,
+    /// Reference motion.
+    pub trajectory: TrajectorySpec,
+    /// Analytic-model options.
+    pub model: ModelOptions,
+    /// Engine settings.
+    pub engine: EngineSettings,
+    /// Engine slip thresholds.
+    pub slip: SlipThresholds,
+    /// Check gates.
+    pub tolerances: Tolerances,
+    /// Declared slip.
+    pub expect: Expectations,
+}
+
+fn section<T>(path: &Path, section: &str, r: std::result::Result<T, (String, String)>) -> Result<T> {
+    r.map_err(|(field, message)| Error::invalid(path, format!("{section}.{field}"), message))
+}
+
+impl Scenario {
+    /// Reads and checks a scenario file (and the URDF and data files it names).
+    pub fn load(path: &Path) -> Result<Scenario> {
+        let text = read_text(path)?;
+        let file: ScenarioFile = parse_toml(path, &text)?;
+        let dir = path.parent().unwrap_or(Path::new("."));
+        let names = JointNames {
+            left_wheel: file.robot.left_wheel_joint.clone(),
+            right_wheel: file.robot.right_wheel_joint.clone(),
+            caster: file.robot.caster_joint.clone(),
+        };
+        let urdf_path = dir.join(&file.robot.urdf);
+        if !urdf_path.is_file() {
+            return Err(Error::invalid(
+                path,
+                "robot.urdf",
+                format!("no such file: {}", urdf_path.display()),
+            ));
+        }
+        let urdf_robot = load_robot(&urdf_path, &names)?;
+        let (mu, mu_source, friction) = match (file.friction.mu, &file.friction.load_cell_data) {
+            (Some(mu), None) => (mu, format!("given: mu = {mu}"), None),
+            (None, Some(data)) => {
+                let data_path = dir.join(data);
+                if !data_path.is_file() {
+                    return Err(Error::invalid(
+                        path,
+                        "friction.load_cell_data",
+                        format!("no such file: {}", data_path.display()),
+                    ));
+                }
+                let est = LoadCellData::load(&data_path)?.estimate();
+                (est.mu_c, format!("identified from {} (Eq. 7)", data_path.display()), Some(est))
+            }
+            _ => {
+                return Err(Error::invalid(
+                    path,
+                    "friction",
+                    "give exactly one of `mu` or `load_cell_data`",
+                ));
+            }
+        };
+        if !(mu.is_finite() && mu > 0.0 && mu <= 2.0) {
+            return Err(Error::invalid(path, "friction.mu", format!("must be in (0, 2], got {mu}")));
+        }
+        let engine_mu = file.friction.engine_mu.unwrap_or(mu);
+        if !(engine_mu.is_finite() && engine_mu > 0.0 && engine_mu <= 2.0) {
+            return Err(Error::invalid(path, "friction.engine_mu", format!("must be in (0, 2], got {engine_mu}")));
+        }
+        section(path, "trajectory", file.trajectory.validate())?;
+        section(path, "model", file.model.validate())?;
+        section(path, "engine", file.engine.validate())?;
+        let product = file.engine.contact_frequency_hz * file.trajectory.dt_s;
+        if product > 0.2 + 1e-12 {
+            return Err(Error::invalid(
+                path,
+                "engine.contact_frequency_hz",
+                format!(
+                    "{} Hz with trajectory.dt_s = {} s: the contact chatters above frequency * dt = 0.2 (got {product:.3}); lower one of them",
+                    file.engine.contact_frequency_hz, file.trajectory.dt_s
+                ),
+            ));
+        }
+        section(path, "slip", file.slip.validate())?;
+        section(path, "tolerances", file.tolerances.validate())?;
+        let mut s = Scenario {
+            name: file.name.clone().unwrap_or_else(|| {
+                path.file_stem().map_or("scenario".into(), |s| s.to_string_lossy().into_owned())
+            }),
+            path: path.to_path_buf(),
+            description: file.description.clone(),
+            robot: urdf_robot.clone(),
+            urdf_robot,
+            payload: file.payload,
+            mu,
+            mu_source,
+            engine_mu,
+            friction,
+            trajectory: file.trajectory,
+            model: file.model,
+            engine: file.engine,
+            slip: file.slip,
+            tolerances: file.tolerances,
+            expect: file.expect,
+        };
+        s.rebuild_robot()?;
+        Ok(s)
+    }
+
+    /// Re-derives [`Scenario::robot`] from the URDF robot, the payload and the engine settings.
+    fn rebuild_robot(&mut self) -> Result<()> {
+        let p = self.payload;
+        if !(p.mass_kg.is_finite() && p.mass_kg >= 0.0) {
+            return Err(Error::invalid(&self.path, "payload.mass_kg", format!("must be >= 0, got {}", p.mass_kg)));
+        }
+        if p.position_m.iter().any(|v| !v.is_finite()) {
+            return Err(Error::invalid(&self.path, "payload.position_m", "non-finite coordinate"));
+        }
+        let mut robot = self.urdf_robot.with_payload(p.mass_kg, Vector3::from(p.position_m));
+        if self.engine.isotropic_wheel_inertia {
+            robot = robot.with_isotropic_wheels();
+        }
+        robot
+            .check_support()
+            .map_err(|e| Error::invalid(&self.path, "payload.position_m", e))?;
+        self.robot = robot;
+        Ok(())
+    }
+
+    /// The lumped parameters both sides use.
+    pub fn params(&self) -> DdmrParams {
+        self.robot.params()
+    }
+
+    /// The same scenario with another cruise speed.
+    pub fn with_speed(&self, v_mps: f64) -> Result<Scenario> {
+        let mut s = self.clone();
+        s.trajectory.cruise_speed_mps = v_mps;
+        section(&s.path, "trajectory", s.trajectory.validate())?;
+        Ok(s)
+    }
+
+    /// The same scenario with another μ (both sides).
+    pub fn with_mu(&self, mu: f64) -> Result<Scenario> {
+        if !(mu.is_finite() && mu > 0.0 && mu <= 2.0) {
+            return Err(Error::invalid(&self.path, "friction.mu", format!("must be in (0, 2], got {mu}")));
+        }
+        let mut s = self.clone();
+        s.mu = mu;
+        s.engine_mu = mu;
+        s.mu_source = format!("overridden: mu = {mu}");
+        Ok(s)
+    }
+
+    /// The same scenario with another payload mass.
+    pub fn with_payload_kg(&self, kg: f64) -> Result<Scenario> {
+        let mut s = self.clone();
+        s.payload.mass_kg = kg;
+        s.rebuild_robot()?;
+        Ok(s)
+    }
+}

@@ -1,0 +1,16 @@
+//! The reference motion: NURBS interpolation through waypoints, arc-length timing with a speed
+//! profile, and an analytic sample stream (pose, curvature, V, Ω and their rates).
+//!
+//! `curvo` is used only in [`path`]. Nothing here knows the robot.
+
+mod features;
+mod path;
+mod profile;
+mod sample;
+mod spec;
+
+pub use features::{PathFeature, PathFeatureKind, find_features};
+pub use path::NurbsPath;
+pub use profile::SpeedProfile;
+pub use sample::{Reference, Sample, build_reference};
+pub use spec::{OmegaConvention, ProfileKind, TrajectorySpec};

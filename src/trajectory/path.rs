@@ -1,0 +1,186 @@
+//! The NURBS path through the waypoints (the only user of `curvo`), its arc length and its
+//! differential geometry.
+
+use curvo::prelude::{Interpolation, NurbsCurve2D};
+use nalgebra::{Point2, Vector2};
+
+/// Gauss–Legendre nodes and weights on [-1, 1], 10 points.
+const GL_X: [f64; 5] = [
+    0.148_874_338_981_631_2,
+    0.433_395_394_129_247_2,
+    0.679_409_568_299_024_4,
+    0.865_063_366_688_984_5,
+    0.973_906_528_517_171_7,
+];
+const GL_W: [f64; 5] = [
+    0.295_524_224_714_752_9,
+    0.269_266_719_309_996_4,
+    0.219_086_362_515_982_0,
+    0.149_451_349_150_580_6,
+    0.066_671_344_308_688_1,
+];
+
+/// Sub-intervals per knot span of the arc-length table.
+const SUBDIVISIONS: usize = 16;
+
+/// Geometry at one arc length.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PathPoint {
+    /// Curve parameter.
+    pub u: f64,
+    /// Position, m.
+    pub position_m: [f64; 2],
+    /// Tangent heading, rad.
+    pub heading_rad: f64,
+    /// Signed curvature κ, 1/m (positive turning left).
+    pub curvature_1pm: f64,
+    /// dκ/ds, 1/m².
+    pub curvature_rate_1pm2: f64,
+}
+
+/// A clamped NURBS curve interpolating the waypoints, with an arc-length table.
+#[derive(Debug, Clone)]
+pub struct NurbsPath {
+    curve: NurbsCurve2D<f64>,
+    /// Parameter at each table node.
+    table_u: Vec<f64>,
+    /// Arc length at each table node, m.
+    table_s: Vec<f64>,
+}
+
+impl NurbsPath {
+    /// Global interpolation (The NURBS Book A9.1: chord-length parameters, knots by averaging)
+    /// through `points_m` with the given degree.
+    pub fn interpolate(points_m: &[[f64; 2]], degree: usize) -> Result<Self, String> {
+        let pts: Vec<Point2<f64>> = points_m.iter().map(|p| Point2::new(p[0], p[1])).collect();
+        let curve = NurbsCurve2D::<f64>::interpolate(&pts, degree).map_err(|e| format!("NURBS interpolation failed: {e:#}"))?;
+        let mut table_u = Vec::new();
+        let knots = Self::distinct_knots(&curve);
+        for w in knots.windows(2) {
+            for k in 0..SUBDIVISIONS {
+                table_u.push(w[0] + (w[1] - w[0]) * k as f64 / SUBDIVISIONS as f64);
+            }
+        }
+        table_u.push(*knots.last().expect("a clamped curve has knots"));
+        let mut table_s = vec![0.0];
+        let mut path = NurbsPath {
+            curve,
+            table_u: table_u.clone(),
+            table_s: Vec::new(),
+        };
+        for w in table_u.windows(2) {
+            let last = *table_s.last().expect("non-empty");
+            table_s.push(last + path.length_between(w[0], w[1]));
+        }
+        path.table_s = table_s;
+        Ok(path)
+    }
+
+    fn distinct_knots(curve: &NurbsCurve2D<f64>) -> Vec<f64> {
+        let mut v: Vec<f64> = curve.knots().iter().copied().collect();
+        v.dedup();
+        v
+    }
+
+    /// The curve's distinct knots (the first is 0, the last 1).
+    pub fn knots(&self) -> Vec<f64> {
+        Self::distinct_knots(&self.curve)
+    }
+
+    /// The full knot vector, with multiplicities.
+    pub fn knot_vector(&self) -> Vec<f64> {
+        self.curve.knots().iter().copied().collect()
+    }
+
+    /// Control points (all weights are 1), m.
+    pub fn control_points_m(&self) -> Vec<[f64; 2]> {
+        self.curve
+            .dehomogenized_control_points()
+            .iter()
+            .map(|p| [p.x, p.y])
+            .collect()
+    }
+
+    /// Degree.
+    pub fn degree(&self) -> usize {
+        self.curve.degree()
+    }
+
+    /// Total arc length, m.
+    pub fn length_m(&self) -> f64 {
+        *self.table_s.last().expect("non-empty")
+    }
+
+    /// C(u) and its first three derivatives with respect to u.
+    pub fn derivatives(&self, u: f64) -> [Vector2<f64>; 4] {
+        let d = self.curve.rational_derivatives(u.clamp(0.0, 1.0), 3);
+        [d[0], d[1], d[2], d[3]]
+    }
+
+    fn speed(&self, u: f64) -> f64 {
+        self.derivatives(u)[1].norm()
+    }
+
+    /// Arc length between parameters a ≤ b inside one table interval (10-point Gauss–Legendre).
+    fn length_between(&self, a: f64, b: f64) -> f64 {
+        let (h, m) = (0.5 * (b - a), 0.5 * (a + b));
+        let mut acc = 0.0;
+        for (x, w) in GL_X.iter().zip(GL_W.iter()) {
+            acc += w * (self.speed(m - h * x) + self.speed(m + h * x));
+        }
+        acc * h
+    }
+
+    /// Arc length at parameter `u`, m.
+    pub fn arc_length_at(&self, u: f64) -> f64 {
+        let u = u.clamp(0.0, 1.0);
+        let i = self.table_u.partition_point(|v| *v <= u).saturating_sub(1).min(self.table_u.len() - 2);
+        self.table_s[i] + self.length_between(self.table_u[i], u)
+    }
+
+    /// Parameter at arc length `s` (Newton on the arc-length function, bracketed by the table
+    /// interval and guarded by bisection), converged to 1e-12 m.
+    pub fn parameter_at(&self, s: f64) -> f64 {
+        let s = s.clamp(0.0, self.length_m());
+        let i = self.table_s.partition_point(|v| *v <= s).saturating_sub(1).min(self.table_s.len() - 2);
+        let (mut lo, mut hi) = (self.table_u[i], self.table_u[i + 1]);
+        let (s0, s1) = (self.table_s[i], self.table_s[i + 1]);
+        let mut u = lo + (hi - lo) * if s1 > s0 { (s - s0) / (s1 - s0) } else { 0.0 };
+        for _ in 0..60 {
+            let f = s0 + self.length_between(self.table_u[i], u) - s;
+            if f.abs() < 1e-12 {
+                break;
+            }
+            if f > 0.0 {
+                hi = u;
+            } else {
+                lo = u;
+            }
+            let step = u - f / self.speed(u);
+            u = if step > lo && step < hi { step } else { 0.5 * (lo + hi) };
+        }
+        u
+    }
+
+    /// Geometry at parameter `u`.
+    pub fn point_at_parameter(&self, u: f64) -> PathPoint {
+        let [c, d1, d2, d3] = self.derivatives(u);
+        let speed = d1.norm();
+        let cross12 = d1.x * d2.y - d1.y * d2.x;
+        let cross13 = d1.x * d3.y - d1.y * d3.x;
+        let kappa = cross12 / speed.powi(3);
+        let dkappa_du = (cross13 * speed * speed - 3.0 * cross12 * d1.dot(&d2)) / speed.powi(5);
+        PathPoint {
+            u,
+            position_m: [c.x, c.y],
+            heading_rad: d1.y.atan2(d1.x),
+            curvature_1pm: kappa,
+            curvature_rate_1pm2: dkappa_du / speed,
+        }
+    }
+
+    /// Geometry at arc length `s`.
+    pub fn point_at(&self, s: f64) -> PathPoint {
+        self.point_at_parameter(self.parameter_at(s))
+    }
+}

@@ -1,0 +1,171 @@
+//! The reference sample stream consumed by the dynamics and the engine.
+
+use serde::Serialize;
+
+use super::path::NurbsPath;
+use super::profile::SpeedProfile;
+use super::spec::{OmegaConvention, ProfileKind, TrajectorySpec};
+
+/// The reference state at one instant. Ω and Ω̇ follow the spec's [`OmegaConvention`]; all other
+/// fields are geometric.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Sample {
+    /// Time, s.
+    pub t_s: f64,
+    /// Arc length travelled (rad turned, for a spin), m.
+    pub s_m: f64,
+    /// Position of the axle midpoint, m.
+    pub x_m: f64,
+    /// Position of the axle midpoint, m.
+    pub y_m: f64,
+    /// Heading (unwrapped), rad.
+    pub theta_rad: f64,
+    /// Signed path curvature, 1/m (0 for a spin).
+    pub kappa_1pm: f64,
+    /// dκ/ds, 1/m².
+    pub dkappa_ds_1pm2: f64,
+    /// Forward speed V, m/s.
+    pub v_mps: f64,
+    /// dV/dt, m/s².
+    pub v_dot_mps2: f64,
+    /// Yaw rate Ω, rad/s.
+    pub omega_radps: f64,
+    /// dΩ/dt, rad/s².
+    pub omega_dot_radps2: f64,
+}
+
+/// The sampled reference motion.
+#[derive(Debug, Clone)]
+pub struct Reference {
+    /// One sample every `spec.dt_s`, from t = 0 to the end of the profile.
+    pub samples: Vec<Sample>,
+    /// The interpolating curve (`None` for a spin in place).
+    pub path: Option<NurbsPath>,
+    /// The speed (or yaw-rate) profile.
+    pub profile: SpeedProfile,
+    /// The spec it was built from.
+    pub spec: TrajectorySpec,
+}
+
+impl Reference {
+    /// Sample period, s.
+    pub fn dt_s(&self) -> f64 {
+        self.spec.dt_s
+    }
+
+    /// ∫Ω dt over the stream (trapezoid rule) minus the geometric heading change, rad. Zero (to
+    /// the integration error) for the kinematic convention; the paper's Ω = 2V/ρ builds up a
+    /// heading error equal to the whole heading change.
+    pub fn heading_drift_rad(&self) -> f64 {
+        let dt = self.dt_s();
+        let integral: f64 = self
+            .samples
+            .windows(2)
+            .map(|w| 0.5 * (w[0].omega_radps + w[1].omega_radps) * dt)
+            .sum();
+        let first = self.samples.first().map_or(0.0, |s| s.theta_rad);
+        let last = self.samples.last().map_or(0.0, |s| s.theta_rad);
+        integral - (last - first)
+    }
+}
+
+/// Builds the reference from a validated spec. Fails with (field, message) when the curve cannot
+/// be built.
+pub fn build_reference(spec: &TrajectorySpec) -> Result<Reference, (String, String)> {
+    let dt = spec.dt_s;
+    let (path, profile) = if let Some(angle) = spec.spin_angle_rad {
+        let p = match spec.profile {
+            ProfileKind::Trapezoidal => SpeedProfile::trapezoidal(
+                angle.abs(),
+                spec.cruise_yaw_rate_radps,
+                spec.yaw_accel_limit_radps2,
+            ),
+            ProfileKind::PaperConstant => SpeedProfile::constant(angle.abs(), spec.cruise_yaw_rate_radps),
+        };
+        (None, p)
+    } else {
+        let path = NurbsPath::interpolate(&spec.points_m, spec.degree).map_err(|e| ("points_m".to_string(), e))?;
+        let len = path.length_m();
+        let p = match spec.profile {
+            ProfileKind::Trapezoidal => SpeedProfile::trapezoidal(len, spec.cruise_speed_mps, spec.accel_limit_mps2),
+            ProfileKind::PaperConstant => SpeedProfile::constant(len, spec.cruise_speed_mps),
+        };
+        (Some(path), p)
+    };
+    let n = (profile.duration_s() / dt).ceil() as usize;
+    if n > 20_000_000 {
+        return Err((
+            "dt_s".into(),
+            format!("the motion lasts {:.1} s: {n} samples at dt = {dt} s is too many", profile.duration_s()),
+        ));
+    }
+    let mut samples = Vec::with_capacity(n + 1);
+    let mut theta_prev: Option<f64> = None;
+    for k in 0..=n {
+        let t = (k as f64 * dt).min(profile.duration_s());
+        let (s, v, a) = profile.at(t);
+        let sample = match &path {
+            Some(path) => {
+                let g = path.point_at(s);
+                let mut theta = g.heading_rad;
+                if let Some(prev) = theta_prev {
+                    theta = prev + (theta - prev + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
+                        - std::f64::consts::PI;
+                }
+                theta_prev = Some(theta);
+                let (k1, k2) = (g.curvature_1pm, g.curvature_rate_1pm2);
+                Sample {
+                    t_s: t,
+                    s_m: s,
+                    x_m: g.position_m[0],
+                    y_m: g.position_m[1],
+                    theta_rad: theta,
+                    kappa_1pm: k1,
+                    dkappa_ds_1pm2: k2,
+                    v_mps: v,
+                    v_dot_mps2: a,
+                    omega_radps: v * k1,
+                    omega_dot_radps2: a * k1 + v * v * k2,
+                }
+            }
+            None => {
+                let sign = spec.spin_angle_rad.unwrap_or(1.0).signum();
+                Sample {
+                    t_s: t,
+                    s_m: s,
+                    x_m: 0.0,
+                    y_m: 0.0,
+                    theta_rad: sign * s,
+                    kappa_1pm: 0.0,
+                    dkappa_ds_1pm2: 0.0,
+                    v_mps: 0.0,
+                    v_dot_mps2: 0.0,
+                    omega_radps: sign * v,
+                    omega_dot_radps2: sign * a,
+                }
+            }
+        };
+        samples.push(sample);
+    }
+    // The last sample is the end state: at rest for a rest-to-rest profile.
+    if let (Some(last), ProfileKind::Trapezoidal) = (samples.last_mut(), spec.profile) {
+        last.v_dot_mps2 = 0.0;
+        last.omega_dot_radps2 = 0.0;
+    }
+    if spec.omega == OmegaConvention::Paper && path.is_some() {
+        for s in &mut samples {
+            s.omega_radps = 2.0 * s.v_mps * s.kappa_1pm;
+        }
+        let omegas: Vec<f64> = samples.iter().map(|s| s.omega_radps).collect();
+        for (k, s) in samples.iter_mut().enumerate() {
+            let j = k.min(omegas.len().saturating_sub(2));
+            s.omega_dot_radps2 = if omegas.len() > 1 { (omegas[j + 1] - omegas[j]) / dt } else { 0.0 };
+        }
+    }
+    Ok(Reference {
+        samples,
+        path,
+        profile,
+        spec: spec.clone(),
+    })
+}
