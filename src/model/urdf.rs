@@ -81,6 +81,8 @@ impl Converter<'_> {
                 ));
             }
         };
+        let left_joint = self.wheel_joint(&names.left_wheel, "robot.left_wheel_joint")?;
+        let right_joint = self.wheel_joint(&names.right_wheel, "robot.right_wheel_joint")?;
         // Pose of every link in the root frame, and the body it rides on.
         let mut root_from_link: BTreeMap<&str, Isometry3<f64>> = BTreeMap::new();
         let mut body_of: BTreeMap<&str, Body> = BTreeMap::new();
@@ -112,8 +114,6 @@ impl Converter<'_> {
             }
         }
 
-        let left_joint = self.wheel_joint(&names.left_wheel, "robot.left_wheel_joint")?;
-        let right_joint = self.wheel_joint(&names.right_wheel, "robot.right_wheel_joint")?;
         let left_center = root_from_link[left_joint.child.link.as_str()].translation.vector;
         let right_center = root_from_link[right_joint.child.link.as_str()].translation.vector;
         // The robot frame P: origin at the axle midpoint, axes of the root link.

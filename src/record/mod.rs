@@ -249,3 +249,32 @@ fn send_series(
     rec.send_columns(spec.path, [time], rerun::Scalars::new(values).columns_of_unit_batches()?)?;
     Ok(())
 }
+
+/// What a recording holds, read back with rerun's own decoder.
+#[derive(Debug, Clone, Default)]
+pub struct RecordingContents {
+    /// Rows per entity path of the recording store (not the blueprint).
+    pub rows_per_entity: std::collections::BTreeMap<String, usize>,
+    /// Whether a blueprint store was found.
+    pub has_blueprint: bool,
+}
+
+/// Decodes an `.rrd` file and counts the rows logged per entity path.
+pub fn read_recording(path: &Path) -> Result<RecordingContents> {
+    use rerun::external::re_log_encoding::DecoderApp;
+    use rerun::log::{Chunk, LogMsg};
+    let file = std::fs::File::open(path).map_err(|source| Error::Read { path: path.to_path_buf(), source })?;
+    let mut out = RecordingContents::default();
+    for msg in DecoderApp::decode_lazy(std::io::BufReader::new(file)) {
+        let msg = msg.map_err(|e| Error::invalid(path, "rrd", format!("cannot decode: {e}")))?;
+        if let LogMsg::ArrowMsg(store, arrow) = msg {
+            if store.kind() == rerun::StoreKind::Blueprint {
+                out.has_blueprint = true;
+                continue;
+            }
+            let chunk = Chunk::from_arrow_msg(&arrow).map_err(|e| Error::invalid(path, "rrd", format!("bad chunk: {e}")))?;
+            *out.rows_per_entity.entry(chunk.entity_path().to_string()).or_default() += chunk.num_rows();
+        }
+    }
+    Ok(out)
+}

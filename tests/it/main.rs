@@ -1,1 +1,9 @@
+//! cosim's integration tests: one binary (see Cargo.toml `[[test]]`).
 
+mod common;
+mod dynamics;
+mod engine;
+mod inputs;
+mod model;
+mod outputs;
+mod trajectory;
