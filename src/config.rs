@@ -22,7 +22,10 @@ fn toml_error(path: &Path, text: &str, e: &toml::de::Error, field: &str) -> Erro
         let line = text[..span.start.min(text.len())].matches('\n').count() + 1;
         message = format!("{message} (line {line})");
     }
-    let field = if field.is_empty() || field == "." { "toml".to_string() } else { field.to_string() };
+    let field = if field.is_empty() || field == "." {
+        "toml".to_string()
+    } else {
+        field.to_string()
+    };
     Error::invalid(path, field, message)
 }
-

@@ -6,8 +6,8 @@ use serde::Serialize;
 
 use crate::compare::{CompareInputs, Comparison, compare};
 use crate::dynamics::{
-    CriticalSearch, Prediction, critical_mu, critical_payload_kg, critical_speed_mps, geometry_table, normal_loads,
-    predict,
+    CriticalSearch, Prediction, critical_mu, critical_payload_kg, critical_speed_mps,
+    geometry_table, normal_loads, predict,
 };
 use crate::engine::{DriveCommand, EngineRun, StartState, run};
 use crate::error::{Error, Result};
@@ -67,7 +67,8 @@ pub struct RunResult {
 /// The analytic side alone.
 pub fn analytic(s: &Scenario) -> Result<Analytic> {
     let params = s.params();
-    let reference = build_reference(&s.trajectory).map_err(|(f, m)| Error::invalid(&s.path, format!("trajectory.{f}"), m))?;
+    let reference = build_reference(&s.trajectory)
+        .map_err(|(f, m)| Error::invalid(&s.path, format!("trajectory.{f}"), m))?;
     let features = find_features(&reference);
     let prediction = predict(&params, &s.model, s.mu, &reference.samples, 0.0);
     let static_loads_n = normal_loads(&params, 0.0, 0.0, 0.0, 0.0).normal_n;
@@ -91,7 +92,11 @@ pub fn critical(s: &Scenario, a: &Analytic) -> Critical {
         reference: &a.reference,
     };
     let speed_mps = critical_speed_mps(&search);
-    let max_eta_now = if table.is_empty() { a.prediction.max_eta } else { search.max_eta_at_speed(s.trajectory.cruise_speed_mps) };
+    let max_eta_now = if table.is_empty() {
+        a.prediction.max_eta
+    } else {
+        search.max_eta_at_speed(s.trajectory.cruise_speed_mps)
+    };
     let payload_kg = if table.is_empty() {
         None
     } else {
@@ -99,7 +104,11 @@ pub fn critical(s: &Scenario, a: &Analytic) -> Critical {
             |kg| match s.with_payload_kg(kg) {
                 Ok(sp) => {
                     let p = sp.params();
-                    CriticalSearch { params: &p, ..search }.max_eta_at_speed(s.trajectory.cruise_speed_mps)
+                    CriticalSearch {
+                        params: &p,
+                        ..search
+                    }
+                    .max_eta_at_speed(s.trajectory.cruise_speed_mps)
                 }
                 Err(_) => f64::INFINITY,
             },
@@ -130,7 +139,13 @@ pub fn commands(a: &Analytic) -> Vec<DriveCommand> {
 pub fn run_scenario(s: &Scenario, progress: impl FnMut(usize, usize)) -> Result<RunResult> {
     let clock = Instant::now();
     let mut analytic = analytic(s)?;
-    analytic.prediction = predict(&analytic.params, &s.model, s.mu, &analytic.reference.samples, s.slip.min_duration_s);
+    analytic.prediction = predict(
+        &analytic.params,
+        &s.model,
+        s.mu,
+        &analytic.reference.samples,
+        s.slip.min_duration_s,
+    );
     let critical = critical(s, &analytic);
     let analytic_wall_s = clock.elapsed().as_secs_f64();
     let first = analytic.reference.samples[0];
@@ -141,7 +156,15 @@ pub fn run_scenario(s: &Scenario, progress: impl FnMut(usize, usize)) -> Result<
         v_mps: first.v_mps,
         omega_radps: first.omega_radps,
     };
-    let engine = run(&s.robot, s.engine_mu, &s.engine, s.trajectory.dt_s, &start, &commands(&analytic), progress)?;
+    let engine = run(
+        &s.robot,
+        s.engine_mu,
+        &s.engine,
+        s.trajectory.dt_s,
+        &start,
+        &commands(&analytic),
+        progress,
+    )?;
     let comparison = compare(&CompareInputs {
         reference: &analytic.reference.samples,
         prediction: &analytic.prediction,

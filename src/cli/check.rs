@@ -13,7 +13,10 @@ use crate::scenario::Scenario;
 
 /// Every `*.toml` in `dir`, sorted.
 pub fn scenarios_in(dir: &Path) -> Result<Vec<PathBuf>> {
-    let rd = std::fs::read_dir(dir).map_err(|source| Error::Read { path: dir.to_path_buf(), source })?;
+    let rd = std::fs::read_dir(dir).map_err(|source| Error::Read {
+        path: dir.to_path_buf(),
+        source,
+    })?;
     let mut v: Vec<PathBuf> = rd
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|e| e == "toml"))
@@ -23,7 +26,10 @@ pub fn scenarios_in(dir: &Path) -> Result<Vec<PathBuf>> {
 }
 
 fn escape(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
 }
 
 fn junit(results: &[(PathBuf, std::result::Result<RunResult, String>)]) -> String {
@@ -39,7 +45,9 @@ fn junit(results: &[(PathBuf, std::result::Result<RunResult, String>)]) -> Strin
                     let name = escape(&g.metric);
                     let class = escape(&res.scenario.name);
                     if g.pass {
-                        cases.push_str(&format!("    <testcase classname=\"{class}\" name=\"{name}\"/>\n"));
+                        cases.push_str(&format!(
+                            "    <testcase classname=\"{class}\" name=\"{name}\"/>\n"
+                        ));
                     } else {
                         failures += 1;
                         cases.push_str(&format!(
@@ -77,13 +85,25 @@ fn write_atomic(path: &Path, body: &str) -> Result<()> {
 }
 
 pub fn run(files: Vec<PathBuf>, out: PathBuf) -> Result<Outcome> {
-    let files = if files.is_empty() { scenarios_in(Path::new("scenarios"))? } else { files };
+    let files = if files.is_empty() {
+        scenarios_in(Path::new("scenarios"))?
+    } else {
+        files
+    };
     // Load every scenario first: a bad file is an input error (exit 2), not a divergence.
-    let scenarios: Vec<Scenario> = files.iter().map(|f| Scenario::load(f)).collect::<Result<_>>()?;
+    let scenarios: Vec<Scenario> = files
+        .iter()
+        .map(|f| Scenario::load(f))
+        .collect::<Result<_>>()?;
     let clock = std::time::Instant::now();
     let results: Vec<(PathBuf, std::result::Result<RunResult, String>)> = scenarios
         .par_iter()
-        .map(|s| (s.path.clone(), run_scenario(s, |_, _| {}).map_err(|e| format!("{e:#}"))))
+        .map(|s| {
+            (
+                s.path.clone(),
+                run_scenario(s, |_, _| {}).map_err(|e| format!("{e:#}")),
+            )
+        })
         .collect();
     let mut all_pass = true;
     let mut report = Vec::new();
@@ -92,28 +112,53 @@ pub fn run(files: Vec<PathBuf>, out: PathBuf) -> Result<Outcome> {
             Ok(res) => {
                 let c = &res.comparison;
                 all_pass &= c.pass;
-                println!("{:<28} {}  ({:.1} s)", res.scenario.name, if c.pass { "PASS" } else { "DIVERGED" }, res.total_wall_s);
+                println!(
+                    "{:<28} {}  ({:.1} s)",
+                    res.scenario.name,
+                    if c.pass { "PASS" } else { "DIVERGED" },
+                    res.total_wall_s
+                );
                 for g in &c.gates {
-                    println!("  {:<28} {:<6} {:<30} {:>12.6}  {}", res.scenario.name, if g.pass { "ok" } else { "FAIL" }, g.metric, g.value, g.limit);
+                    println!(
+                        "  {:<28} {:<6} {:<30} {:>12.6}  {}",
+                        res.scenario.name,
+                        if g.pass { "ok" } else { "FAIL" },
+                        g.metric,
+                        g.value,
+                        g.limit
+                    );
                 }
                 report.push(json!({ "scenario": res.scenario.name, "file": path.display().to_string(), "pass": c.pass, "gates": c.gates, "wall_s": res.total_wall_s }));
             }
             Err(e) => {
                 all_pass = false;
                 println!("{:<28} ERROR  {e}", path.display());
-                report.push(json!({ "file": path.display().to_string(), "pass": false, "error": e }));
+                report
+                    .push(json!({ "file": path.display().to_string(), "pass": false, "error": e }));
             }
         }
     }
-    let summary = json!({ "pass": all_pass, "wall_s": clock.elapsed().as_secs_f64(), "scenarios": report });
-    write_atomic(&out.join("check.json"), &(serde_json::to_string_pretty(&summary).expect("plain data") + "\n"))?;
+    let summary =
+        json!({ "pass": all_pass, "wall_s": clock.elapsed().as_secs_f64(), "scenarios": report });
+    write_atomic(
+        &out.join("check.json"),
+        &(serde_json::to_string_pretty(&summary).expect("plain data") + "\n"),
+    )?;
     write_atomic(&out.join("junit.xml"), &junit(&results))?;
     println!(
         "{} scenarios, {} in {:.1} s; reports in {}",
         results.len(),
-        if all_pass { "all hold" } else { "some diverged" },
+        if all_pass {
+            "all hold"
+        } else {
+            "some diverged"
+        },
         clock.elapsed().as_secs_f64(),
         out.display()
     );
-    Ok(if all_pass { Outcome::Ok } else { Outcome::Diverged })
+    Ok(if all_pass {
+        Outcome::Ok
+    } else {
+        Outcome::Diverged
+    })
 }

@@ -8,11 +8,17 @@ use crate::friction::LoadCellData;
 pub fn run(file: &Path, json: bool) -> crate::Result<Outcome> {
     let est = LoadCellData::load(file)?.estimate();
     if json {
-        println!("{}", serde_json::to_string_pretty(&est).expect("plain data serialises"));
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&est).expect("plain data serialises")
+        );
         return Ok(Outcome::Ok);
     }
     println!("friction identification (Eq. 7) from {}", file.display());
-    println!("{:<24} {:>8} {:>6} {:>12} {:>8} {:>9}", "case", "load kg", "pulls", "mean force", "mu", "mu std");
+    println!(
+        "{:<24} {:>8} {:>6} {:>12} {:>8} {:>9}",
+        "case", "load kg", "pulls", "mean force", "mu", "mu std"
+    );
     for c in &est.cases {
         println!(
             "{:<24} {:>8.1} {:>6} {:>12.4} {:>8.3} {:>9.4}",

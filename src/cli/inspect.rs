@@ -18,20 +18,45 @@ pub fn run(file: &Path) -> crate::Result<Outcome> {
         let robot = load_robot(file, &JointNames::default())?;
         (robot.with_isotropic_wheels(), 0.355, settings, 0.001)
     };
-    let urdf_params = if is_toml { robot.params() } else { load_robot(file, &JointNames::default())?.params() };
+    let urdf_params = if is_toml {
+        robot.params()
+    } else {
+        load_robot(file, &JointNames::default())?.params()
+    };
     let p = urdf_params;
     println!("robot '{}' from {}", robot.name, robot.source.display());
     println!("  total mass m            {:>10.2} kg", p.mass_kg);
     println!("  wheel radius r          {:>10.4} m", p.wheel_radius_m);
     println!("  half track l            {:>10.3} m", p.half_track_m);
     println!("  wheel mass mw           {:>10.4} kg", p.wheel_mass_kg);
-    println!("  wheel inertia Iw        {:>10.4e} kg m^2 (about the axle)", p.wheel_axial_inertia_kgm2);
-    println!("  wheel inertia Im        {:>10.4e} kg m^2 (about a diameter)", p.wheel_diametral_inertia_kgm2);
-    println!("  yaw inertia about axle  {:>10.5} kg m^2", p.yaw_inertia_about_axle_kgm2);
-    println!("  yaw inertia about CoM   {:>10.5} kg m^2", p.yaw_inertia_about_com_kgm2);
-    println!("  CoM (x, y, z)           ({:.4}, {:.4}, {:.4}) m from the axle midpoint", p.com_m[0], p.com_m[1], p.com_m[2]);
-    println!("  CoM height              {:>10.4} m above the ground", p.com_height_m);
-    println!("  caster contact (x, y)   ({:.4}, {:.4}) m", p.caster_contact_m[0], p.caster_contact_m[1]);
+    println!(
+        "  wheel inertia Iw        {:>10.4e} kg m^2 (about the axle)",
+        p.wheel_axial_inertia_kgm2
+    );
+    println!(
+        "  wheel inertia Im        {:>10.4e} kg m^2 (about a diameter)",
+        p.wheel_diametral_inertia_kgm2
+    );
+    println!(
+        "  yaw inertia about axle  {:>10.5} kg m^2",
+        p.yaw_inertia_about_axle_kgm2
+    );
+    println!(
+        "  yaw inertia about CoM   {:>10.5} kg m^2",
+        p.yaw_inertia_about_com_kgm2
+    );
+    println!(
+        "  CoM (x, y, z)           ({:.4}, {:.4}, {:.4}) m from the axle midpoint",
+        p.com_m[0], p.com_m[1], p.com_m[2]
+    );
+    println!(
+        "  CoM height              {:>10.4} m above the ground",
+        p.com_height_m
+    );
+    println!(
+        "  caster contact (x, y)   ({:.4}, {:.4}) m",
+        p.caster_contact_m[0], p.caster_contact_m[1]
+    );
     let loads = normal_loads(&p, 0.0, 0.0, 0.0, 0.0).normal_n;
     println!(
         "  static loads            left {:.3} N, right {:.3} N, caster {:.3} N; sum {:.3} N = m g {:.3} N",
@@ -41,24 +66,61 @@ pub fn run(file: &Path) -> crate::Result<Outcome> {
         loads.iter().sum::<f64>(),
         p.mass_kg * p.gravity_mps2
     );
-    let stability = if p.com_m[0] > 0.0 { "stable (CoM ahead of the axle)" } else if p.com_m[0] < 0.0 { "unstable (CoM behind the axle: m d V Omega amplifies yaw)" } else { "neutral (CoM on the axle)" };
+    let stability = if p.com_m[0] > 0.0 {
+        "stable (CoM ahead of the axle)"
+    } else if p.com_m[0] < 0.0 {
+        "unstable (CoM behind the axle: m d V Omega amplifies yaw)"
+    } else {
+        "neutral (CoM on the axle)"
+    };
     println!("  open-loop yaw           {stability}");
     let both = robot.params();
     let c = settle_report(&robot, mu, &settings, dt);
     let engine_loads = normal_loads(&both, 0.0, 0.0, 0.0, 0.0).normal_n;
-    println!("engine (rapier3d, mu = {mu}, after {:.2} s settling) vs model", settings.settle_s);
+    println!(
+        "engine (rapier3d, mu = {mu}, after {:.2} s settling) vs model",
+        settings.settle_s
+    );
     for sub in &robot.substitutions {
         println!("  substitution: {sub}");
     }
     let rel = |a: f64, b: f64| 100.0 * (a - b) / b;
-    println!("  mass                    {:>10.4} kg   model {:.4} ({:+.3} %)", c.mass_kg, both.mass_kg, rel(c.mass_kg, both.mass_kg));
-    println!("  CoM                     ({:.4}, {:.4}, {:.4}) m", c.com_m[0], c.com_m[1], c.com_m[2]);
-    println!("  yaw inertia about axle  {:>10.5} kg m^2   model {:.5} ({:+.3} %)", c.yaw_inertia_about_axle_kgm2, both.yaw_inertia_about_axle_kgm2, rel(c.yaw_inertia_about_axle_kgm2, both.yaw_inertia_about_axle_kgm2));
+    println!(
+        "  mass                    {:>10.4} kg   model {:.4} ({:+.3} %)",
+        c.mass_kg,
+        both.mass_kg,
+        rel(c.mass_kg, both.mass_kg)
+    );
+    println!(
+        "  CoM                     ({:.4}, {:.4}, {:.4}) m",
+        c.com_m[0], c.com_m[1], c.com_m[2]
+    );
+    println!(
+        "  yaw inertia about axle  {:>10.5} kg m^2   model {:.5} ({:+.3} %)",
+        c.yaw_inertia_about_axle_kgm2,
+        both.yaw_inertia_about_axle_kgm2,
+        rel(
+            c.yaw_inertia_about_axle_kgm2,
+            both.yaw_inertia_about_axle_kgm2
+        )
+    );
     println!("  wheel radius            {:>10.4} m", c.wheel_radius_m);
-    println!("  axle height             {:>10.5} m (sinkage {:.2} mm)", c.axle_height_m, 1e3 * (both.wheel_radius_m - c.axle_height_m));
+    println!(
+        "  axle height             {:>10.5} m (sinkage {:.2} mm)",
+        c.axle_height_m,
+        1e3 * (both.wheel_radius_m - c.axle_height_m)
+    );
     for (k, name) in ["left", "right", "caster"].iter().enumerate() {
-        println!("  static load {name:<7}     {:>10.3} N    model {:.3} ({:+.3} %)", c.static_normal_n[k], engine_loads[k], rel(c.static_normal_n[k], engine_loads[k]));
+        println!(
+            "  static load {name:<7}     {:>10.3} N    model {:.3} ({:+.3} %)",
+            c.static_normal_n[k],
+            engine_loads[k],
+            rel(c.static_normal_n[k], engine_loads[k])
+        );
     }
-    println!("  contact mu              left {:.4}, right {:.4}, caster {:.4}", c.contact_mu[0], c.contact_mu[1], c.caster_contact_mu);
+    println!(
+        "  contact mu              left {:.4}, right {:.4}, caster {:.4}",
+        c.contact_mu[0], c.contact_mu[1], c.caster_contact_mu
+    );
     Ok(Outcome::Ok)
 }

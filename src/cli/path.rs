@@ -12,14 +12,27 @@ pub fn run(file: &Path, out: Option<PathBuf>) -> crate::Result<Outcome> {
     let s = Scenario::load(file)?;
     let a = analytic(&s)?;
     let out = out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}_path.csv", s.name)));
-    let mut text = String::from("t_s,s_m,x_m,y_m,theta_rad,kappa_1pm,dkappa_ds_1pm2,v_mps,v_dot_mps2,omega_radps,omega_dot_radps2\n");
+    let mut text = String::from(
+        "t_s,s_m,x_m,y_m,theta_rad,kappa_1pm,dkappa_ds_1pm2,v_mps,v_dot_mps2,omega_radps,omega_dot_radps2\n",
+    );
     for r in &a.reference.samples {
         text.push_str(&format!(
             "{},{},{},{},{},{},{},{},{},{},{}\n",
-            r.t_s, r.s_m, r.x_m, r.y_m, r.theta_rad, r.kappa_1pm, r.dkappa_ds_1pm2, r.v_mps, r.v_dot_mps2, r.omega_radps, r.omega_dot_radps2
+            r.t_s,
+            r.s_m,
+            r.x_m,
+            r.y_m,
+            r.theta_rad,
+            r.kappa_1pm,
+            r.dkappa_ds_1pm2,
+            r.v_mps,
+            r.v_dot_mps2,
+            r.omega_radps,
+            r.omega_dot_radps2
         ));
     }
-    let mut feats = String::from("label,kind,t_s,s_m,x_m,y_m,radius_m,kappa_1pm,heading_rate_sign_change\n");
+    let mut feats =
+        String::from("label,kind,t_s,s_m,x_m,y_m,radius_m,kappa_1pm,heading_rate_sign_change\n");
     for f in &a.features {
         feats.push_str(&format!(
             "{},{:?},{},{},{},{},{},{},{}\n",
@@ -41,7 +54,8 @@ pub fn run(file: &Path, out: Option<PathBuf>) -> crate::Result<Outcome> {
         }
         let tmp = path.with_extension("partial");
         let mut f = std::fs::File::create(&tmp).map_err(|e| Error::write(&tmp, e))?;
-        f.write_all(body.as_bytes()).map_err(|e| Error::write(&tmp, e))?;
+        f.write_all(body.as_bytes())
+            .map_err(|e| Error::write(&tmp, e))?;
         std::fs::rename(&tmp, path).map_err(|e| Error::write(path, e))?;
     }
     println!(

@@ -18,9 +18,11 @@ pub fn default_out(s: &Scenario) -> PathBuf {
 pub fn run_with_progress(s: &Scenario) -> crate::Result<RunResult> {
     let bar = ProgressBar::new(0);
     bar.set_style(
-        ProgressStyle::with_template("{prefix} [{bar:40}] {pos}/{len} steps ({per_sec}, eta {eta})")
-            .expect("static template")
-            .progress_chars("=> "),
+        ProgressStyle::with_template(
+            "{prefix} [{bar:40}] {pos}/{len} steps ({per_sec}, eta {eta})",
+        )
+        .expect("static template")
+        .progress_chars("=> "),
     );
     bar.set_prefix(s.name.clone());
     let res = run_scenario(s, |k, total| {
@@ -45,13 +47,19 @@ pub fn run(file: &Path, out: Option<PathBuf>) -> crate::Result<Outcome> {
 pub fn print_verdict(res: &RunResult) {
     let c = &res.comparison;
     let a = &res.analytic;
-    println!("scenario {}: {}", res.scenario.name, if c.pass { "PASS" } else { "DIVERGED" });
+    println!(
+        "scenario {}: {}",
+        res.scenario.name,
+        if c.pass { "PASS" } else { "DIVERGED" }
+    );
     println!(
         "  analytic: peak tau {:.4} / {:.4} N m, max eta {:.4}, critical speed {}",
         a.prediction.peak_tau_nm[0],
         a.prediction.peak_tau_nm[1],
         a.prediction.max_eta,
-        res.critical.speed_mps.map_or("none up to 50 m/s".into(), |v| format!("{v:.3} m/s"))
+        res.critical
+            .speed_mps
+            .map_or("none up to 50 m/s".into(), |v| format!("{v:.3} m/s"))
     );
     println!(
         "  engine:   {} steps in {:.2} s ({:.0} steps/s), final position error {:.4} m, max slip speed {:.4} / {:.4} m/s",
@@ -62,8 +70,17 @@ pub fn print_verdict(res: &RunResult) {
         c.slip[0].max_slip_speed_mps,
         c.slip[1].max_slip_speed_mps
     );
-    println!("  slip:     predicted {}, engine {}", c.predicted_slip, c.engine_slip);
+    println!(
+        "  slip:     predicted {}, engine {}",
+        c.predicted_slip, c.engine_slip
+    );
     for g in &c.gates {
-        println!("  {:<6} {:<28} {:>12.6}  {}", if g.pass { "ok" } else { "FAIL" }, g.metric, g.value, g.limit);
+        println!(
+            "  {:<6} {:<28} {:>12.6}  {}",
+            if g.pass { "ok" } else { "FAIL" },
+            g.metric,
+            g.value,
+            g.limit
+        );
     }
 }

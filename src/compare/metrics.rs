@@ -111,24 +111,36 @@ fn slip_for(
     let mask: Vec<bool> = steps
         .iter()
         .zip(reference)
-        .map(|(s, r)| s.slip_speed_mps[w] > thresholds.threshold_mps(r.v_mps.max(r.omega_radps.abs() * 0.1)))
+        .map(|(s, r)| {
+            s.slip_speed_mps[w] > thresholds.threshold_mps(r.v_mps.max(r.omega_radps.abs() * 0.1))
+        })
         .collect();
     let engine = intervals(&t, &mask, thresholds.min_duration_s);
     let predicted = prediction.slip_intervals[w].clone();
     let ov = overlap_s(&predicted, &engine);
     let union = total_s(&predicted) + total_s(&engine) - ov;
-    let touches = |a: &Interval, list: &[Interval]| list.iter().any(|b| a.start_s <= b.end_s && b.start_s <= a.end_s);
+    let touches = |a: &Interval, list: &[Interval]| {
+        list.iter()
+            .any(|b| a.start_s <= b.end_s && b.start_s <= a.end_s)
+    };
     SlipComparison {
         wheel: ["left", "right"][w],
-        iou: (!predicted.is_empty() || !engine.is_empty()).then(|| if union > 0.0 { ov / union } else { 1.0 }),
+        iou: (!predicted.is_empty() || !engine.is_empty())
+            .then(|| if union > 0.0 { ov / union } else { 1.0 }),
         onset_error_s: match (predicted.first(), engine.first()) {
             (Some(p), Some(e)) => Some(e.start_s - p.start_s),
             _ => None,
         },
         missed: predicted.iter().filter(|p| !touches(p, &engine)).count(),
         false_alarms: engine.iter().filter(|e| !touches(e, &predicted)).count(),
-        max_slip_speed_mps: steps.iter().map(|s| s.slip_speed_mps[w]).fold(0.0, f64::max),
-        max_abs_slip_ratio: steps.iter().map(|s| s.slip_ratio[w].abs()).fold(0.0, f64::max),
+        max_slip_speed_mps: steps
+            .iter()
+            .map(|s| s.slip_speed_mps[w])
+            .fold(0.0, f64::max),
+        max_abs_slip_ratio: steps
+            .iter()
+            .map(|s| s.slip_ratio[w].abs())
+            .fold(0.0, f64::max),
         predicted,
         engine,
     }
@@ -159,7 +171,10 @@ pub struct CompareInputs<'a> {
 /// Compares the two sides and applies the gates.
 pub fn compare(i: &CompareInputs<'_>) -> Comparison {
     let steps = &i.engine.steps;
-    let n = steps.len().min(i.reference.len()).min(i.prediction.samples.len());
+    let n = steps
+        .len()
+        .min(i.reference.len())
+        .min(i.prediction.samples.len());
     let (reference, steps, dyns) = (&i.reference[..n], &steps[..n], &i.prediction.samples[..n]);
     let slip = [0, 1].map(|w| slip_for(w, reference, i.prediction, steps, i.thresholds));
     let pos_err: Vec<f64> = steps
@@ -167,17 +182,28 @@ pub fn compare(i: &CompareInputs<'_>) -> Comparison {
         .zip(reference)
         .map(|(s, r)| (s.position_m[0] - r.x_m).hypot(s.position_m[1] - r.y_m))
         .collect();
-    let head_err: Vec<f64> = steps.iter().zip(reference).map(|(s, r)| s.theta_rad - r.theta_rad).collect();
+    let head_err: Vec<f64> = steps
+        .iter()
+        .zip(reference)
+        .map(|(s, r)| s.theta_rad - r.theta_rad)
+        .collect();
     let c = &i.engine.consistency;
     let static_load_error_rel = (0..3)
         .map(|k| ((c.static_normal_n[k] - i.static_loads_n[k]) / i.static_loads_n[k]).abs())
         .fold(0.0, f64::max);
-    let normal_load_rms_n = [0, 1, 2].map(|k| rms(steps.iter().zip(dyns).map(|(s, d)| s.normal_n[k] - d.normal_n[k])));
+    let normal_load_rms_n = [0, 1, 2].map(|k| {
+        rms(steps
+            .iter()
+            .zip(dyns)
+            .map(|(s, d)| s.normal_n[k] - d.normal_n[k]))
+    });
     let features = i
         .features
         .iter()
         .map(|f| {
-            let k = reference.partition_point(|r| r.t_s < f.t_s).min(n.saturating_sub(1));
+            let k = reference
+                .partition_point(|r| r.t_s < f.t_s)
+                .min(n.saturating_sub(1));
             FeatureRow {
                 feature: f.clone(),
                 predicted_eta: dyns[k].eta[0].max(dyns[k].eta[1]),
@@ -198,10 +224,18 @@ pub fn compare(i: &CompareInputs<'_>) -> Comparison {
         final_heading_error_rad: head_err.last().copied().unwrap_or(0.0),
         static_load_error_rel,
         normal_load_rms_n,
-        contact_mu_error: c.contact_mu.iter().map(|m| (m - i.mu).abs()).fold(0.0, f64::max),
+        contact_mu_error: c
+            .contact_mu
+            .iter()
+            .map(|m| (m - i.mu).abs())
+            .fold(0.0, f64::max),
         torque_residual_rms_nm: [0, 1].map(|w| rms(steps.iter().map(|s| s.tau_pi_nm[w]))),
-        applied_vs_feedforward_rms_nm: [0, 1]
-            .map(|w| rms(steps.iter().zip(dyns).map(|(s, d)| s.tau_applied_nm[w] - d.tau_nm[w]))),
+        applied_vs_feedforward_rms_nm: [0, 1].map(|w| {
+            rms(steps
+                .iter()
+                .zip(dyns)
+                .map(|(s, d)| s.tau_applied_nm[w] - d.tau_nm[w]))
+        }),
         features,
         gates: Vec::new(),
         pass: true,
@@ -224,23 +258,56 @@ fn gates(c: &Comparison, t: &Tolerances, e: &Expectations) -> Vec<Gate> {
             });
         }
     };
-    max_gate("final_position_error_m", c.final_position_error_m, t.max_final_position_error_m);
-    max_gate("max_path_divergence_m", c.max_path_divergence_m, t.max_path_divergence_m);
-    max_gate("max_heading_divergence_rad", c.max_heading_divergence_rad, t.max_heading_divergence_rad);
-    max_gate("static_load_error_rel", c.static_load_error_rel, t.max_static_load_error_rel);
-    max_gate("normal_load_rms_n", c.normal_load_rms_n.iter().copied().fold(0.0, f64::max), t.max_normal_load_rms_n);
-    max_gate("contact_mu_error", c.contact_mu_error, t.max_contact_mu_error);
+    max_gate(
+        "final_position_error_m",
+        c.final_position_error_m,
+        t.max_final_position_error_m,
+    );
+    max_gate(
+        "max_path_divergence_m",
+        c.max_path_divergence_m,
+        t.max_path_divergence_m,
+    );
+    max_gate(
+        "max_heading_divergence_rad",
+        c.max_heading_divergence_rad,
+        t.max_heading_divergence_rad,
+    );
+    max_gate(
+        "static_load_error_rel",
+        c.static_load_error_rel,
+        t.max_static_load_error_rel,
+    );
+    max_gate(
+        "normal_load_rms_n",
+        c.normal_load_rms_n.iter().copied().fold(0.0, f64::max),
+        t.max_normal_load_rms_n,
+    );
+    max_gate(
+        "contact_mu_error",
+        c.contact_mu_error,
+        t.max_contact_mu_error,
+    );
     max_gate(
         "torque_residual_rms_nm",
         c.torque_residual_rms_nm.iter().copied().fold(0.0, f64::max),
         t.max_torque_residual_rms_nm,
     );
-    let onset = c.slip.iter().filter_map(|s| s.onset_error_s).map(f64::abs).fold(None, |a: Option<f64>, x| Some(a.map_or(x, |a| a.max(x))));
+    let onset = c
+        .slip
+        .iter()
+        .filter_map(|s| s.onset_error_s)
+        .map(f64::abs)
+        .fold(None, |a: Option<f64>, x| Some(a.map_or(x, |a| a.max(x))));
     if let (Some(v), Some(_)) = (onset, t.max_slip_onset_error_s) {
         max_gate("slip_onset_error_s", v, t.max_slip_onset_error_s);
     }
     if let Some(limit) = t.min_slip_iou {
-        let worst = c.slip.iter().filter_map(|s| s.iou).fold(f64::INFINITY, f64::min);
+        let worst = c
+            .slip
+            .iter()
+            .filter_map(|s| s.iou)
+            .fold(f64::INFINITY, f64::min);
         if worst.is_finite() {
             out.push(Gate {
                 metric: "slip_iou".into(),
@@ -269,7 +336,12 @@ fn gates(c: &Comparison, t: &Tolerances, e: &Expectations) -> Vec<Gate> {
         bool_gate("slip_agreement", c.engine_slip == c.predicted_slip, true);
     }
     if let Some([lo, hi]) = e.engine_slip_onset_window_s {
-        let first = c.slip.iter().filter_map(|s| s.engine.first()).map(|i| i.start_s).fold(f64::INFINITY, f64::min);
+        let first = c
+            .slip
+            .iter()
+            .filter_map(|s| s.engine.first())
+            .map(|i| i.start_s)
+            .fold(f64::INFINITY, f64::min);
         out.push(Gate {
             metric: "engine_slip_onset_s".into(),
             value: first,

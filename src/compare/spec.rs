@@ -47,14 +47,18 @@ impl SlipThresholds {
             }
         }
         if self.speed_floor_mps == 0.0 && self.fraction_of_speed == 0.0 {
-            return Err(("speed_floor_mps".into(), "a zero floor and a zero fraction would call every step slip".into()));
+            return Err((
+                "speed_floor_mps".into(),
+                "a zero floor and a zero fraction would call every step slip".into(),
+            ));
         }
         Ok(())
     }
 
     /// The slip-speed threshold at reference speed `v_ref_mps`, m/s.
     pub fn threshold_mps(&self, v_ref_mps: f64) -> f64 {
-        self.speed_floor_mps.max(self.fraction_of_speed * v_ref_mps.abs())
+        self.speed_floor_mps
+            .max(self.fraction_of_speed * v_ref_mps.abs())
     }
 }
 
@@ -88,13 +92,22 @@ impl Tolerances {
     /// Checks the section; the error is (field, message).
     pub fn validate(&self) -> Result<(), (String, String)> {
         let all = [
-            ("max_final_position_error_m", self.max_final_position_error_m),
+            (
+                "max_final_position_error_m",
+                self.max_final_position_error_m,
+            ),
             ("max_path_divergence_m", self.max_path_divergence_m),
-            ("max_heading_divergence_rad", self.max_heading_divergence_rad),
+            (
+                "max_heading_divergence_rad",
+                self.max_heading_divergence_rad,
+            ),
             ("max_static_load_error_rel", self.max_static_load_error_rel),
             ("max_normal_load_rms_n", self.max_normal_load_rms_n),
             ("max_contact_mu_error", self.max_contact_mu_error),
-            ("max_torque_residual_rms_nm", self.max_torque_residual_rms_nm),
+            (
+                "max_torque_residual_rms_nm",
+                self.max_torque_residual_rms_nm,
+            ),
             ("min_slip_iou", self.min_slip_iou),
             ("max_slip_onset_error_s", self.max_slip_onset_error_s),
         ];

@@ -45,7 +45,9 @@ impl CriticalSearch<'_> {
         };
         let spec = &self.reference.spec;
         let profile = match spec.profile {
-            ProfileKind::Trapezoidal => SpeedProfile::trapezoidal(length, v_mps, spec.accel_limit_mps2),
+            ProfileKind::Trapezoidal => {
+                SpeedProfile::trapezoidal(length, v_mps, spec.accel_limit_mps2)
+            }
             ProfileKind::PaperConstant => SpeedProfile::constant(length, v_mps),
         };
         let factor = match spec.omega {
@@ -119,6 +121,9 @@ pub fn critical_mu(mu: f64, max_eta: f64) -> f64 {
 
 /// The largest payload (kg, to 1 g) for which `max_eta_with_payload(kg)` stays below 1, searched
 /// up to `limit_kg`; `None` when no payload up to the limit makes it slip.
-pub fn critical_payload_kg(max_eta_with_payload: impl Fn(f64) -> f64, limit_kg: f64) -> Option<f64> {
+pub fn critical_payload_kg(
+    max_eta_with_payload: impl Fn(f64) -> f64,
+    limit_kg: f64,
+) -> Option<f64> {
     crossing(max_eta_with_payload, 0.0, 1.0, limit_kg, 1e-3)
 }

@@ -112,7 +112,13 @@ pub fn solve_sample(p: &DdmrParams, opts: &ModelOptions, mu: f64, s: &Sample) ->
     let tau = [0, 1].map(|i| r * f[i] + iw * phidd[i] + r * c * loads[i].max(0.0) * sgn(phid[i]));
     let wheel_load = loads[0] + loads[1];
     let fy = m * a_y;
-    let lateral = [0, 1].map(|i| if wheel_load > 0.0 { fy * loads[i] / wheel_load } else { 0.5 * fy });
+    let lateral = [0, 1].map(|i| {
+        if wheel_load > 0.0 {
+            fy * loads[i] / wheel_load
+        } else {
+            0.5 * fy
+        }
+    });
     let eta = [0, 1].map(|i| {
         if loads[i] <= 0.0 {
             f64::INFINITY
@@ -133,14 +139,26 @@ pub fn solve_sample(p: &DdmrParams, opts: &ModelOptions, mu: f64, s: &Sample) ->
 }
 
 /// Runs the analytic model over a reference sample stream.
-pub fn predict(p: &DdmrParams, opts: &ModelOptions, mu: f64, samples: &[Sample], min_slip_s: f64) -> Prediction {
-    let out: Vec<DynSample> = samples.iter().map(|s| solve_sample(p, opts, mu, s)).collect();
+pub fn predict(
+    p: &DdmrParams,
+    opts: &ModelOptions,
+    mu: f64,
+    samples: &[Sample],
+    min_slip_s: f64,
+) -> Prediction {
+    let out: Vec<DynSample> = samples
+        .iter()
+        .map(|s| solve_sample(p, opts, mu, s))
+        .collect();
     let t: Vec<f64> = out.iter().map(|s| s.t_s).collect();
     let slip_intervals = [0, 1].map(|w| {
         let mask: Vec<bool> = out.iter().map(|s| s.eta[w] >= 1.0).collect();
         intervals(&t, &mask, min_slip_s)
     });
-    let lift_mask: Vec<bool> = out.iter().map(|s| s.normal_n.iter().any(|n| *n <= 0.0)).collect();
+    let lift_mask: Vec<bool> = out
+        .iter()
+        .map(|s| s.normal_n.iter().any(|n| *n <= 0.0))
+        .collect();
     let mut max_eta = 0.0;
     let mut max_eta_at = (0, 0);
     let mut peak = [0.0f64; 2];

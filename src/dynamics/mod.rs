@@ -8,6 +8,8 @@ mod critical;
 mod inverse;
 mod options;
 
-pub use critical::{CriticalSearch, critical_mu, critical_payload_kg, critical_speed_mps, geometry_table};
+pub use critical::{
+    CriticalSearch, critical_mu, critical_payload_kg, critical_speed_mps, geometry_table,
+};
 pub use inverse::{DynSample, Prediction, WheelLoads, normal_loads, predict, solve_sample};
 pub use options::{FrictionReading, ModelOptions};

@@ -41,7 +41,10 @@ impl ModelOptions {
     pub fn validate(&self) -> Result<(), (String, String)> {
         let c = self.rolling_resistance;
         if !(c.is_finite() && (0.0..1.0).contains(&c)) {
-            return Err(("rolling_resistance".into(), format!("must be in [0, 1), got {c}")));
+            return Err((
+                "rolling_resistance".into(),
+                format!("must be in [0, 1), got {c}"),
+            ));
         }
         Ok(())
     }

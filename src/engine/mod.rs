@@ -9,4 +9,6 @@ mod settings;
 mod world;
 
 pub use settings::{DriveMode, EngineSettings};
-pub use world::{Consistency, DriveCommand, EngineRun, EngineStep, StartState, push_box, run, settle_report};
+pub use world::{
+    Consistency, DriveCommand, EngineRun, EngineStep, StartState, push_box, run, settle_report,
+};

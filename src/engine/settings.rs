@@ -96,7 +96,10 @@ impl EngineSettings {
     /// Checks the section; the error is (field, message).
     pub fn validate(&self) -> Result<(), (String, String)> {
         if !(1..=100).contains(&self.solver_iterations) {
-            return Err(("solver_iterations".into(), format!("must be 1..=100, got {}", self.solver_iterations)));
+            return Err((
+                "solver_iterations".into(),
+                format!("must be 1..=100, got {}", self.solver_iterations),
+            ));
         }
         let checks = [
             ("pi_kp_nm_per_radps", self.pi_kp_nm_per_radps, true),
@@ -110,7 +113,10 @@ impl EngineSettings {
             let ok = v.is_finite() && (v > 0.0 || (zero_ok && v == 0.0));
             if !ok {
                 let bound = if zero_ok { ">= 0" } else { "> 0" };
-                return Err((name.into(), format!("must be a finite number {bound}, got {v}")));
+                return Err((
+                    name.into(),
+                    format!("must be a finite number {bound}, got {v}"),
+                ));
             }
         }
         Ok(())

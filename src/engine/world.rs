@@ -132,7 +132,13 @@ fn yaw_rotation(theta: f64) -> Rotation {
 }
 
 impl Sim {
-    fn new(robot: &Robot, mu: f64, settings: &EngineSettings, dt_s: f64, start: &StartState) -> Sim {
+    fn new(
+        robot: &Robot,
+        mu: f64,
+        settings: &EngineSettings,
+        dt_s: f64,
+        start: &StartState,
+    ) -> Sim {
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::new(0.0, 0.0, -GRAVITY_MPS2);
         let ip = &mut world.integration_parameters;
@@ -149,12 +155,17 @@ impl Sim {
         let dyn_body = |pose: Pose, com: &Vector3<f64>, mass: f64, inertia: &Matrix3<f64>| {
             RigidBodyBuilder::dynamic()
                 .pose(pose)
-                .additional_mass_properties(MassProperties::with_inertia_matrix(vec(com), mass, mat(inertia)))
+                .additional_mass_properties(MassProperties::with_inertia_matrix(
+                    vec(com),
+                    mass,
+                    mat(inertia),
+                ))
                 .can_sleep(false)
                 .allow_fast_rotation(true)
         };
         let c = &robot.chassis;
-        let chassis = world.insert_body(dyn_body(world_from_p, &c.com_m, c.mass_kg, &c.inertia_kgm2));
+        let chassis =
+            world.insert_body(dyn_body(world_from_p, &c.com_m, c.mass_kg, &c.inertia_kgm2));
         let caster_collider = world.insert_collider(
             ColliderBuilder::ball(robot.caster.radius_m)
                 .translation(vec(&robot.caster.center_m))
@@ -168,7 +179,12 @@ impl Sim {
         for w in [&robot.left, &robot.right] {
             let pose = Pose::from_parts(world_from_p.transform_point(vec(&w.center_m)), rot);
             let local_com = w.part.com_m - w.center_m;
-            let body = world.insert_body(dyn_body(pose, &local_com, w.part.mass_kg, &w.part.inertia_kgm2));
+            let body = world.insert_body(dyn_body(
+                pose,
+                &local_com,
+                w.part.mass_kg,
+                &w.part.inertia_kgm2,
+            ));
             let col = world.insert_collider(
                 ColliderBuilder::ball(w.radius_m)
                     .density(0.0)
@@ -260,16 +276,27 @@ impl Sim {
     fn wheel_speeds(&self) -> [f64; 2] {
         let ch = &self.world.bodies[self.h.chassis];
         let axle = *ch.rotation() * Vector::Y;
-        self.h.wheels.map(|h| (self.world.bodies[h].angvel() - ch.angvel()).dot(axle))
+        self.h
+            .wheels
+            .map(|h| (self.world.bodies[h].angvel() - ch.angvel()).dot(axle))
     }
 
-    fn read(&self, t_s: f64, tau: [f64; 2], tau_pi: [f64; 2], theta_prev: Option<f64>) -> EngineStep {
+    fn read(
+        &self,
+        t_s: f64,
+        tau: [f64; 2],
+        tau_pi: [f64; 2],
+        theta_prev: Option<f64>,
+    ) -> EngineStep {
         let ch = &self.world.bodies[self.h.chassis];
         let rot = *ch.rotation();
         let p = ch.translation();
         let (yaw, pitch, roll) = rot.to_euler(glam_euler());
         let theta = match theta_prev {
-            Some(prev) => prev + (yaw - prev + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI,
+            Some(prev) => {
+                prev + (yaw - prev + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
+                    - std::f64::consts::PI
+            }
             None => yaw,
         };
         let heading = Vector::new(yaw.cos(), yaw.sin(), 0.0);
@@ -289,7 +316,11 @@ impl Sim {
             normal[i] = n;
             f_long[i] = f.dot(heading);
             f_lat[i] = f.dot(lateral);
-            eta[i] = if n > 0.0 { f_long[i].hypot(f_lat[i]) / (self.mu * n) } else { 0.0 };
+            eta[i] = if n > 0.0 {
+                f_long[i].hypot(f_lat[i]) / (self.mu * n)
+            } else {
+                0.0
+            };
             let w = &self.world.bodies[self.h.wheels[i]];
             let c = w.translation();
             let contact = c - Vector::Z * self.wheel_radius_m;
@@ -368,7 +399,8 @@ impl Sim {
     fn health(&self, t_s: f64, max_speed: f64) -> Result<()> {
         for h in [self.h.chassis, self.h.wheels[0], self.h.wheels[1]] {
             let b = &self.world.bodies[h];
-            let finite = b.translation().is_finite() && b.linvel().is_finite() && b.angvel().is_finite();
+            let finite =
+                b.translation().is_finite() && b.linvel().is_finite() && b.angvel().is_finite();
             if !finite {
                 return Err(Error::EngineHealth {
                     message: "a body's pose or velocity became NaN or infinite".into(),
@@ -441,7 +473,8 @@ pub fn run(
             for i in 0..2 {
                 let err = cmd.wheel_speed_ref_radps[i] - speeds[i];
                 integral[i] += err * dt_s;
-                tau_pi[i] = settings.pi_kp_nm_per_radps * err + settings.pi_ki_nm_per_rad * integral[i];
+                tau_pi[i] =
+                    settings.pi_kp_nm_per_radps * err + settings.pi_ki_nm_per_rad * integral[i];
             }
         }
         let tau = [cmd.tau_ff_nm[0] + tau_pi[0], cmd.tau_ff_nm[1] + tau_pi[1]];
@@ -452,7 +485,11 @@ pub fn run(
         let step = sim.read(t, tau, tau_pi, theta_prev);
         theta_prev = Some(step.theta_rad);
         for i in 0..2 {
-            airborne_s[i] = if step.normal_n[i] > 0.0 { 0.0 } else { airborne_s[i] + dt_s };
+            airborne_s[i] = if step.normal_n[i] > 0.0 {
+                0.0
+            } else {
+                airborne_s[i] + dt_s
+            };
             if airborne_s[i] > settings.max_airborne_s {
                 return Err(Error::EngineHealth {
                     message: format!(
@@ -477,11 +514,17 @@ pub fn run(
     })
 }
 
-
 /// A calibration experiment of the contact model: a box of `mass_kg` (0.2 m cube, rotation
 /// locked) on the ground with friction `mu`, pushed horizontally with `force_n` for
 /// `duration_s`. Returns its final speed, m/s.
-pub fn push_box(mass_kg: f64, mu: f64, force_n: f64, duration_s: f64, settings: &EngineSettings, dt_s: f64) -> f64 {
+pub fn push_box(
+    mass_kg: f64,
+    mu: f64,
+    force_n: f64,
+    duration_s: f64,
+    settings: &EngineSettings,
+    dt_s: f64,
+) -> f64 {
     let mut world = PhysicsWorld::new();
     world.gravity = Vector::new(0.0, 0.0, -GRAVITY_MPS2);
     world.integration_parameters.dt = dt_s;
@@ -495,7 +538,10 @@ pub fn push_box(mass_kg: f64, mu: f64, force_n: f64, duration_s: f64, settings: 
             .additional_mass(mass_kg),
     );
     world.insert_collider(
-        ColliderBuilder::cuboid(0.1, 0.1, 0.1).density(0.0).friction(mu).friction_combine_rule(CoefficientCombineRule::Average),
+        ColliderBuilder::cuboid(0.1, 0.1, 0.1)
+            .density(0.0)
+            .friction(mu)
+            .friction_combine_rule(CoefficientCombineRule::Average),
         Some(body),
     );
     world.insert_collider(

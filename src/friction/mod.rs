@@ -99,20 +99,40 @@ impl LoadCellData {
 
     fn validate(&self, path: &Path) -> Result<()> {
         if !(self.robot_mass_kg.is_finite() && self.robot_mass_kg > 0.0) {
-            return Err(Error::invalid(path, "robot_mass_kg", format!("must be > 0, got {}", self.robot_mass_kg)));
+            return Err(Error::invalid(
+                path,
+                "robot_mass_kg",
+                format!("must be > 0, got {}", self.robot_mass_kg),
+            ));
         }
         if self.cases.is_empty() {
-            return Err(Error::invalid(path, "case", "at least one [[case]] is needed"));
+            return Err(Error::invalid(
+                path,
+                "case",
+                "at least one [[case]] is needed",
+            ));
         }
         for (i, c) in self.cases.iter().enumerate() {
             if !(c.load_mass_kg.is_finite() && c.load_mass_kg >= 0.0) {
-                return Err(Error::invalid(path, format!("case[{i}].load_mass_kg"), format!("must be >= 0, got {}", c.load_mass_kg)));
+                return Err(Error::invalid(
+                    path,
+                    format!("case[{i}].load_mass_kg"),
+                    format!("must be >= 0, got {}", c.load_mass_kg),
+                ));
             }
             if c.pulls.is_empty() {
-                return Err(Error::invalid(path, format!("case[{i}].pulls"), "no pulls recorded"));
+                return Err(Error::invalid(
+                    path,
+                    format!("case[{i}].pulls"),
+                    "no pulls recorded",
+                ));
             }
             if let Some(bad) = c.pulls.iter().find(|f| !(f.is_finite() && **f > 0.0)) {
-                return Err(Error::invalid(path, format!("case[{i}].pulls"), format!("every pull must be a positive number, got {bad}")));
+                return Err(Error::invalid(
+                    path,
+                    format!("case[{i}].pulls"),
+                    format!("every pull must be a positive number, got {bad}"),
+                ));
             }
         }
         Ok(())

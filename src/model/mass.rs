@@ -33,7 +33,8 @@ impl RigidPart {
     /// Inertia tensor of this part about the point `p_m` (parallel-axis theorem), kg m².
     pub fn inertia_about(&self, p_m: &Vector3<f64>) -> Matrix3<f64> {
         let r = self.com_m - p_m;
-        self.inertia_kgm2 + self.mass_kg * (Matrix3::identity() * r.norm_squared() - r * r.transpose())
+        self.inertia_kgm2
+            + self.mass_kg * (Matrix3::identity() * r.norm_squared() - r * r.transpose())
     }
 
     /// The rigid union of several parts. An empty list (or parts of zero total mass) gives

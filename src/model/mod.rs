@@ -9,5 +9,7 @@ mod robot;
 mod urdf;
 
 pub use mass::{RigidPart, check_inertia};
-pub use robot::{GRAVITY_MPS2, Body, Caster, DdmrParams, JointNames, Robot, Shape, VisualShape, Wheel};
+pub use robot::{
+    Body, Caster, DdmrParams, GRAVITY_MPS2, JointNames, Robot, Shape, VisualShape, Wheel,
+};
 pub use urdf::load_robot;

@@ -192,7 +192,8 @@ impl Robot {
     pub fn with_payload(&self, mass_kg: f64, position_m: Vector3<f64>) -> Robot {
         let mut out = self.clone();
         if mass_kg > 0.0 {
-            out.chassis = RigidPart::combine([&self.chassis, &RigidPart::point(mass_kg, position_m)]);
+            out.chassis =
+                RigidPart::combine([&self.chassis, &RigidPart::point(mass_kg, position_m)]);
         }
         out
     }

@@ -37,7 +37,11 @@ fn iso(pose: &urdf_rs::Pose) -> Isometry3<f64> {
 }
 
 fn finite_pose(pose: &urdf_rs::Pose) -> bool {
-    pose.xyz.0.iter().chain(pose.rpy.0.iter()).all(|v| v.is_finite())
+    pose.xyz
+        .0
+        .iter()
+        .chain(pose.rpy.0.iter())
+        .all(|v| v.is_finite())
 }
 
 impl Converter<'_> {
@@ -46,8 +50,12 @@ impl Converter<'_> {
     }
 
     fn robot(&self, names: &JointNames) -> Result<Robot> {
-        let links: BTreeMap<&str, &urdf_rs::Link> =
-            self.urdf.links.iter().map(|l| (l.name.as_str(), l)).collect();
+        let links: BTreeMap<&str, &urdf_rs::Link> = self
+            .urdf
+            .links
+            .iter()
+            .map(|l| (l.name.as_str(), l))
+            .collect();
         let joint_of_child: BTreeMap<&str, &urdf_rs::Joint> = self
             .urdf
             .joints
@@ -114,8 +122,12 @@ impl Converter<'_> {
             }
         }
 
-        let left_center = root_from_link[left_joint.child.link.as_str()].translation.vector;
-        let right_center = root_from_link[right_joint.child.link.as_str()].translation.vector;
+        let left_center = root_from_link[left_joint.child.link.as_str()]
+            .translation
+            .vector;
+        let right_center = root_from_link[right_joint.child.link.as_str()]
+            .translation
+            .vector;
         // The robot frame P: origin at the axle midpoint, axes of the root link.
         let origin = 0.5 * (left_center + right_center);
         let axle = left_center - right_center;
@@ -141,7 +153,10 @@ impl Converter<'_> {
             let field = format!("link '{name}'.inertial");
             let m = inertial.mass.value;
             if !m.is_finite() || m < 0.0 {
-                return Err(self.err(format!("{field}.mass"), format!("mass must be >= 0 kg, got {m}")));
+                return Err(self.err(
+                    format!("{field}.mass"),
+                    format!("mass must be >= 0 kg, got {m}"),
+                ));
             }
             if !finite_pose(&inertial.origin) {
                 return Err(self.err(format!("{field}.origin"), "non-finite number"));
@@ -244,13 +259,21 @@ impl Converter<'_> {
         if !matches!(joint.joint_type, urdf_rs::JointType::Continuous) {
             return Err(self.err(
                 format!("joint '{name}'.type"),
-                format!("a wheel joint must be continuous, got {:?}", joint.joint_type),
+                format!(
+                    "a wheel joint must be continuous, got {:?}",
+                    joint.joint_type
+                ),
             ));
         }
         Ok(joint)
     }
 
-    fn wheel(&self, joint: &urdf_rs::Joint, center_m: Vector3<f64>, part: RigidPart) -> Result<Wheel> {
+    fn wheel(
+        &self,
+        joint: &urdf_rs::Joint,
+        center_m: Vector3<f64>,
+        part: RigidPart,
+    ) -> Result<Wheel> {
         let link = joint.child.link.as_str();
         let axis = Vector3::from(joint.axis.xyz.0);
         let axis = iso(&joint.origin).rotation * axis;
@@ -266,7 +289,12 @@ impl Converter<'_> {
                 "a wheel must have a positive mass",
             ));
         }
-        let l = self.urdf.links.iter().find(|l| l.name == link).expect("joint links checked");
+        let l = self
+            .urdf
+            .links
+            .iter()
+            .find(|l| l.name == link)
+            .expect("joint links checked");
         let radius_m = l
             .collision
             .iter()
@@ -317,7 +345,12 @@ impl Converter<'_> {
                 )
             })?;
         let link = joint.child.link.as_str();
-        let l = self.urdf.links.iter().find(|l| l.name == link).expect("joint links checked");
+        let l = self
+            .urdf
+            .links
+            .iter()
+            .find(|l| l.name == link)
+            .expect("joint links checked");
         let (radius_m, local) = l
             .collision
             .iter()

@@ -30,9 +30,15 @@ fn err(path: &Path, e: impl std::fmt::Display) -> Error {
 }
 
 fn blueprint() -> Blueprint {
-    let series = |name: &str, origin: &str| TimeSeriesView::new(name).with_origin(origin.to_string()).into();
+    let series = |name: &str, origin: &str| {
+        TimeSeriesView::new(name)
+            .with_origin(origin.to_string())
+            .into()
+    };
     Blueprint::new(Horizontal::new([
-        Spatial3DView::new("robot and path").with_origin("world").into(),
+        Spatial3DView::new("robot and path")
+            .with_origin("world")
+            .into(),
         Vertical::new([
             series("V (m/s)", "plots/speed"),
             series("Omega (rad/s)", "plots/yaw_rate"),
@@ -61,7 +67,11 @@ fn rgba(c: [f32; 4]) -> rerun::Color {
 /// Green (η = 0) through yellow to red (η ≥ 1).
 fn eta_color(eta: f64) -> rerun::Color {
     let e = eta.clamp(0.0, 1.0) as f32;
-    let (r, g) = if e < 0.5 { (2.0 * e, 1.0) } else { (1.0, 2.0 - 2.0 * e) };
+    let (r, g) = if e < 0.5 {
+        (2.0 * e, 1.0)
+    } else {
+        (1.0, 2.0 - 2.0 * e)
+    };
     rerun::Color::from_rgb((r * 255.0) as u8, (g * 200.0) as u8, 40)
 }
 
@@ -74,7 +84,12 @@ fn transform(iso: &Isometry3<f64>) -> rerun::Transform3D {
     )
 }
 
-fn log_shapes(rec: &RecordingStream, res: &RunResult, root: &str, ghost: bool) -> std::result::Result<(), rerun::RecordingStreamError> {
+fn log_shapes(
+    rec: &RecordingStream,
+    res: &RunResult,
+    root: &str,
+    ghost: bool,
+) -> std::result::Result<(), rerun::RecordingStreamError> {
     for (k, v) in res.scenario.robot.visuals.iter().enumerate() {
         let body = match v.body {
             Body::Chassis => "chassis",
@@ -93,11 +108,13 @@ fn log_shapes(rec: &RecordingStream, res: &RunResult, root: &str, ghost: bool) -
         match v.shape {
             Shape::Box { half_extents_m: h } => rec.log_static(
                 path,
-                &rerun::Boxes3D::from_half_sizes([[h.x as f32, h.y as f32, h.z as f32]]).with_colors([rgba(color)]),
+                &rerun::Boxes3D::from_half_sizes([[h.x as f32, h.y as f32, h.z as f32]])
+                    .with_colors([rgba(color)]),
             )?,
             Shape::Cylinder { radius_m, length_m } => rec.log_static(
                 path,
-                &rerun::Cylinders3D::from_lengths_and_radii([length_m as f32], [radius_m as f32]).with_colors([rgba(color)]),
+                &rerun::Cylinders3D::from_lengths_and_radii([length_m as f32], [radius_m as f32])
+                    .with_colors([rgba(color)]),
             )?,
             Shape::Sphere { radius_m } => rec.log_static(
                 path,
@@ -121,7 +138,10 @@ pub fn write_recording(res: &RunResult, path: &Path) -> Result<()> {
     Ok(())
 }
 
-fn log_all(rec: &RecordingStream, res: &RunResult) -> std::result::Result<(), rerun::RecordingStreamError> {
+fn log_all(
+    rec: &RecordingStream,
+    res: &RunResult,
+) -> std::result::Result<(), rerun::RecordingStreamError> {
     let p = EntityPaths::default();
     let reference = &res.analytic.reference.samples;
     let steps = &res.engine.steps;
@@ -134,7 +154,12 @@ fn log_all(rec: &RecordingStream, res: &RunResult) -> std::result::Result<(), re
         lo = [lo[0].min(s.x_m), lo[1].min(s.y_m)];
         hi = [hi[0].max(s.x_m), hi[1].max(s.y_m)];
     }
-    let (x0, y0, x1, y1) = ((lo[0] - 0.5).floor(), (lo[1] - 0.5).floor(), (hi[0] + 0.5).ceil(), (hi[1] + 0.5).ceil());
+    let (x0, y0, x1, y1) = (
+        (lo[0] - 0.5).floor(),
+        (lo[1] - 0.5).floor(),
+        (hi[0] + 0.5).ceil(),
+        (hi[1] + 0.5).ceil(),
+    );
     let mut grid = Vec::new();
     let mut x = x0;
     while x <= x1 {
@@ -146,11 +171,28 @@ fn log_all(rec: &RecordingStream, res: &RunResult) -> std::result::Result<(), re
         grid.push(vec![[x0 as f32, y as f32, 0.0], [x1 as f32, y as f32, 0.0]]);
         y += 0.5;
     }
-    rec.log_static(p.ground, &rerun::LineStrips3D::new(grid).with_colors([rerun::Color::from_rgb(90, 90, 90)]))?;
-    let path_pts: Vec<[f32; 3]> = reference.iter().step_by(10).map(|s| [s.x_m as f32, s.y_m as f32, 0.001]).collect();
-    rec.log_static(p.reference_path, &rerun::LineStrips3D::new([path_pts]).with_colors([rerun::Color::from_rgb(80, 140, 255)]))?;
-    let track: Vec<[f32; 3]> = steps.iter().step_by(10).map(|s| [s.position_m[0] as f32, s.position_m[1] as f32, 0.002]).collect();
-    rec.log_static(p.engine_track, &rerun::LineStrips3D::new([track]).with_colors([rerun::Color::from_rgb(255, 140, 40)]))?;
+    rec.log_static(
+        p.ground,
+        &rerun::LineStrips3D::new(grid).with_colors([rerun::Color::from_rgb(90, 90, 90)]),
+    )?;
+    let path_pts: Vec<[f32; 3]> = reference
+        .iter()
+        .step_by(10)
+        .map(|s| [s.x_m as f32, s.y_m as f32, 0.001])
+        .collect();
+    rec.log_static(
+        p.reference_path,
+        &rerun::LineStrips3D::new([path_pts]).with_colors([rerun::Color::from_rgb(80, 140, 255)]),
+    )?;
+    let track: Vec<[f32; 3]> = steps
+        .iter()
+        .step_by(10)
+        .map(|s| [s.position_m[0] as f32, s.position_m[1] as f32, 0.002])
+        .collect();
+    rec.log_static(
+        p.engine_track,
+        &rerun::LineStrips3D::new([track]).with_colors([rerun::Color::from_rgb(255, 140, 40)]),
+    )?;
     let feats = &res.analytic.features;
     if !feats.is_empty() {
         rec.log_static(
@@ -183,10 +225,20 @@ fn log_all(rec: &RecordingStream, res: &RunResult) -> std::result::Result<(), re
         rec.set_duration_secs(TIMELINE, s.t_s);
         let world_from_robot = Isometry3::from_parts(
             Translation3::new(s.position_m[0], s.position_m[1], s.axle_height_m),
-            UnitQuaternion::from_euler_angles(s.roll_pitch_rad[0], s.roll_pitch_rad[1], s.theta_rad),
+            UnitQuaternion::from_euler_angles(
+                s.roll_pitch_rad[0],
+                s.roll_pitch_rad[1],
+                s.theta_rad,
+            ),
         );
-        rec.log(format!("{}/chassis", p.robot), &transform(&world_from_robot))?;
-        for (i, (name, w)) in [("left_wheel", &robot.left), ("right_wheel", &robot.right)].into_iter().enumerate() {
+        rec.log(
+            format!("{}/chassis", p.robot),
+            &transform(&world_from_robot),
+        )?;
+        for (i, (name, w)) in [("left_wheel", &robot.left), ("right_wheel", &robot.right)]
+            .into_iter()
+            .enumerate()
+        {
             let iso = world_from_robot
                 * Isometry3::from_parts(
                     Translation3::from(w.center_m),
@@ -210,18 +262,29 @@ fn log_all(rec: &RecordingStream, res: &RunResult) -> std::result::Result<(), re
             let (fl, ft) = (s.friction_longitudinal_n[i], s.friction_lateral_n[i]);
             let scale = 0.02;
             origins.push(contact);
-            vectors.push([((fl * c - ft * sn) * scale) as f32, ((fl * sn + ft * c) * scale) as f32, (s.normal_n[i] * 0.002) as f32]);
+            vectors.push([
+                ((fl * c - ft * sn) * scale) as f32,
+                ((fl * sn + ft * c) * scale) as f32,
+                (s.normal_n[i] * 0.002) as f32,
+            ]);
             colors.push(eta_color(s.eta[i]));
             let threshold = res.scenario.slip.threshold_mps(rf.v_mps);
             if s.slip_speed_mps[i] > threshold {
                 slip_points.push(contact);
             }
         }
-        rec.log(p.contact_forces, &rerun::Arrows3D::from_vectors(vectors).with_origins(origins).with_colors(colors))?;
+        rec.log(
+            p.contact_forces,
+            &rerun::Arrows3D::from_vectors(vectors)
+                .with_origins(origins)
+                .with_colors(colors),
+        )?;
         if !slip_points.is_empty() {
             rec.log(
                 p.slip_markers,
-                &rerun::Points3D::new(slip_points.iter().copied()).with_colors([rerun::Color::from_rgb(230, 30, 30)]).with_radii([0.015]),
+                &rerun::Points3D::new(slip_points.iter().copied())
+                    .with_colors([rerun::Color::from_rgb(230, 30, 30)])
+                    .with_radii([0.015]),
             )?;
         }
     }
@@ -231,7 +294,10 @@ fn log_all(rec: &RecordingStream, res: &RunResult) -> std::result::Result<(), re
     let idx: Vec<usize> = (0..n).step_by(every).collect();
     let times: Vec<f64> = idx.iter().map(|&k| steps[k].t_s).collect();
     for spec in PLOTS {
-        let values: Vec<f64> = idx.iter().map(|&k| (spec.value)(&reference[k], &dyns[k], &steps[k])).collect();
+        let values: Vec<f64> = idx
+            .iter()
+            .map(|&k| (spec.value)(&reference[k], &dyns[k], &steps[k]))
+            .collect();
         send_series(rec, spec, &times, values)?;
     }
     Ok(())
@@ -243,10 +309,20 @@ fn send_series(
     times: &[f64],
     values: Vec<f64>,
 ) -> std::result::Result<(), rerun::RecordingStreamError> {
-    rec.log_static(spec.path, &rerun::SeriesLines::new().with_names([spec.name]))?;
+    rec.log_static(
+        spec.path,
+        &rerun::SeriesLines::new().with_names([spec.name]),
+    )?;
     let time = TimeColumn::new_duration_secs(TIMELINE, times.iter().copied());
-    let values: Vec<f64> = values.into_iter().map(|v| if v.is_finite() { v } else { f64::NAN }).collect();
-    rec.send_columns(spec.path, [time], rerun::Scalars::new(values).columns_of_unit_batches()?)?;
+    let values: Vec<f64> = values
+        .into_iter()
+        .map(|v| if v.is_finite() { v } else { f64::NAN })
+        .collect();
+    rec.send_columns(
+        spec.path,
+        [time],
+        rerun::Scalars::new(values).columns_of_unit_batches()?,
+    )?;
     Ok(())
 }
 
@@ -263,7 +339,10 @@ pub struct RecordingContents {
 pub fn read_recording(path: &Path) -> Result<RecordingContents> {
     use rerun::external::re_log_encoding::DecoderApp;
     use rerun::log::{Chunk, LogMsg};
-    let file = std::fs::File::open(path).map_err(|source| Error::Read { path: path.to_path_buf(), source })?;
+    let file = std::fs::File::open(path).map_err(|source| Error::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
     let mut out = RecordingContents::default();
     for msg in DecoderApp::decode_lazy(std::io::BufReader::new(file)) {
         let msg = msg.map_err(|e| Error::invalid(path, "rrd", format!("cannot decode: {e}")))?;
@@ -272,8 +351,11 @@ pub fn read_recording(path: &Path) -> Result<RecordingContents> {
                 out.has_blueprint = true;
                 continue;
             }
-            let chunk = Chunk::from_arrow_msg(&arrow).map_err(|e| Error::invalid(path, "rrd", format!("bad chunk: {e}")))?;
-            *out.rows_per_entity.entry(chunk.entity_path().to_string()).or_default() += chunk.num_rows();
+            let chunk = Chunk::from_arrow_msg(&arrow)
+                .map_err(|e| Error::invalid(path, "rrd", format!("bad chunk: {e}")))?;
+            *out.rows_per_entity
+                .entry(chunk.entity_path().to_string())
+                .or_default() += chunk.num_rows();
         }
     }
     Ok(out)

@@ -13,8 +13,16 @@ fn intervals(v: &[Interval]) -> String {
     if v.is_empty() {
         return "none".into();
     }
-    let parts: Vec<String> = v.iter().take(6).map(|i| format!("{:.3}–{:.3} s", i.start_s, i.end_s)).collect();
-    let more = if v.len() > 6 { format!(" (+{} more)", v.len() - 6) } else { String::new() };
+    let parts: Vec<String> = v
+        .iter()
+        .take(6)
+        .map(|i| format!("{:.3}–{:.3} s", i.start_s, i.end_s))
+        .collect();
+    let more = if v.len() > 6 {
+        format!(" (+{} more)", v.len() - 6)
+    } else {
+        String::new()
+    };
     parts.join(", ") + &more
 }
 
@@ -29,32 +37,108 @@ pub fn report(res: &RunResult) -> String {
     if !s.description.is_empty() {
         let _ = writeln!(o, "{}\n", s.description.trim());
     }
-    let _ = writeln!(o, "Verdict: **{}**\n", if c.pass { "pass" } else { "diverged" });
+    let _ = writeln!(
+        o,
+        "Verdict: **{}**\n",
+        if c.pass { "pass" } else { "diverged" }
+    );
     let _ = writeln!(o, "## Setup\n\n| quantity | value |\n|---|---|");
-    let _ = writeln!(o, "| robot | {} ({}) |", s.robot.name, s.robot.source.display());
-    let _ = writeln!(o, "| mass m | {:.3} kg (payload {:.2} kg) |", p.mass_kg, s.payload.mass_kg);
-    let _ = writeln!(o, "| r, l | {:.4} m, {:.4} m |", p.wheel_radius_m, p.half_track_m);
-    let _ = writeln!(o, "| CoM (x, y, height) | {:.4}, {:.4}, {:.4} m |", p.com_m[0], p.com_m[1], p.com_height_m);
-    let _ = writeln!(o, "| yaw inertia about axle | {:.5} kg m² |", p.yaw_inertia_about_axle_kgm2);
-    let _ = writeln!(o, "| μ (analytic / engine) | {:.4} / {:.4} ({}) |", s.mu, s.engine_mu, s.mu_source);
-    let _ = writeln!(o, "| friction reading | {:?}, c_rr = {} |", s.model.friction_reading, s.model.rolling_resistance);
-    let _ = writeln!(o, "| trajectory | {:?} profile, Ω {:?}, V = {} m/s, dt = {} s, {:.2} s |", s.trajectory.profile, s.trajectory.omega, s.trajectory.cruise_speed_mps, s.trajectory.dt_s, a.reference.profile.duration_s());
-    let _ = writeln!(o, "| engine | {:?}, {} solver iterations |", s.engine.drive, s.engine.solver_iterations);
+    let _ = writeln!(
+        o,
+        "| robot | {} ({}) |",
+        s.robot.name,
+        s.robot.source.display()
+    );
+    let _ = writeln!(
+        o,
+        "| mass m | {:.3} kg (payload {:.2} kg) |",
+        p.mass_kg, s.payload.mass_kg
+    );
+    let _ = writeln!(
+        o,
+        "| r, l | {:.4} m, {:.4} m |",
+        p.wheel_radius_m, p.half_track_m
+    );
+    let _ = writeln!(
+        o,
+        "| CoM (x, y, height) | {:.4}, {:.4}, {:.4} m |",
+        p.com_m[0], p.com_m[1], p.com_height_m
+    );
+    let _ = writeln!(
+        o,
+        "| yaw inertia about axle | {:.5} kg m² |",
+        p.yaw_inertia_about_axle_kgm2
+    );
+    let _ = writeln!(
+        o,
+        "| μ (analytic / engine) | {:.4} / {:.4} ({}) |",
+        s.mu, s.engine_mu, s.mu_source
+    );
+    let _ = writeln!(
+        o,
+        "| friction reading | {:?}, c_rr = {} |",
+        s.model.friction_reading, s.model.rolling_resistance
+    );
+    let _ = writeln!(
+        o,
+        "| trajectory | {:?} profile, Ω {:?}, V = {} m/s, dt = {} s, {:.2} s |",
+        s.trajectory.profile,
+        s.trajectory.omega,
+        s.trajectory.cruise_speed_mps,
+        s.trajectory.dt_s,
+        a.reference.profile.duration_s()
+    );
+    let _ = writeln!(
+        o,
+        "| engine | {:?}, {} solver iterations |",
+        s.engine.drive, s.engine.solver_iterations
+    );
     for sub in &s.robot.substitutions {
         let _ = writeln!(o, "| substitution | {sub} |");
     }
     let pred = &a.prediction;
     let (k, w) = pred.max_eta_at;
     let at = a.reference.samples[k];
-    let _ = writeln!(o, "\n## Analytic prediction\n\n| quantity | value |\n|---|---|");
-    let _ = writeln!(o, "| peak τ1, τ2 | {:.4}, {:.4} N m |", pred.peak_tau_nm[0], pred.peak_tau_nm[1]);
-    let _ = writeln!(o, "| max η | {:.4} ({} wheel, t = {:.3} s, s = {:.3} m, at ({:.3}, {:.3}) m) |", pred.max_eta, ["left", "right"][w], at.t_s, at.s_m, at.x_m, at.y_m);
+    let _ = writeln!(
+        o,
+        "\n## Analytic prediction\n\n| quantity | value |\n|---|---|"
+    );
+    let _ = writeln!(
+        o,
+        "| peak τ1, τ2 | {:.4}, {:.4} N m |",
+        pred.peak_tau_nm[0], pred.peak_tau_nm[1]
+    );
+    let _ = writeln!(
+        o,
+        "| max η | {:.4} ({} wheel, t = {:.3} s, s = {:.3} m, at ({:.3}, {:.3}) m) |",
+        pred.max_eta,
+        ["left", "right"][w],
+        at.t_s,
+        at.s_m,
+        at.x_m,
+        at.y_m
+    );
     let _ = writeln!(o, "| friction margin 1 − max η | {:.4} |", pred.margin());
-    let _ = writeln!(o, "| critical speed | {} |", opt(res.critical.speed_mps, 3, "m/s"));
+    let _ = writeln!(
+        o,
+        "| critical speed | {} |",
+        opt(res.critical.speed_mps, 3, "m/s")
+    );
     let _ = writeln!(o, "| critical μ at this speed | {:.4} |", res.critical.mu);
-    let _ = writeln!(o, "| critical payload at this speed | {} |", opt(res.critical.payload_kg, 3, "kg"));
-    let _ = writeln!(o, "| heading drift ∫Ω dt − Δθ | {:.6} rad |", a.reference.heading_drift_rad());
-    let _ = writeln!(o, "\n## Slip: predicted vs engine\n\n| wheel | predicted | engine | IoU | onset error | missed | false | max slip speed |\n|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(
+        o,
+        "| critical payload at this speed | {} |",
+        opt(res.critical.payload_kg, 3, "kg")
+    );
+    let _ = writeln!(
+        o,
+        "| heading drift ∫Ω dt − Δθ | {:.6} rad |",
+        a.reference.heading_drift_rad()
+    );
+    let _ = writeln!(
+        o,
+        "\n## Slip: predicted vs engine\n\n| wheel | predicted | engine | IoU | onset error | missed | false | max slip speed |\n|---|---|---|---|---|---|---|---|"
+    );
     for sc in &c.slip {
         let _ = writeln!(
             o,
@@ -69,17 +153,56 @@ pub fn report(res: &RunResult) -> String {
             sc.max_slip_speed_mps
         );
     }
-    let _ = writeln!(o, "\n## Divergence, loads, torques\n\n| metric | value |\n|---|---|");
-    let _ = writeln!(o, "| final position error | {:.4} m |", c.final_position_error_m);
-    let _ = writeln!(o, "| max path divergence | {:.4} m |", c.max_path_divergence_m);
-    let _ = writeln!(o, "| max heading divergence | {:.4} rad |", c.max_heading_divergence_rad);
-    let _ = writeln!(o, "| static loads engine | {:.3}, {:.3}, {:.3} N (analytic {:.3}, {:.3}, {:.3}) |", res.engine.consistency.static_normal_n[0], res.engine.consistency.static_normal_n[1], res.engine.consistency.static_normal_n[2], a.static_loads_n[0], a.static_loads_n[1], a.static_loads_n[2]);
-    let _ = writeln!(o, "| normal load RMS difference | {:.3}, {:.3}, {:.3} N |", c.normal_load_rms_n[0], c.normal_load_rms_n[1], c.normal_load_rms_n[2]);
+    let _ = writeln!(
+        o,
+        "\n## Divergence, loads, torques\n\n| metric | value |\n|---|---|"
+    );
+    let _ = writeln!(
+        o,
+        "| final position error | {:.4} m |",
+        c.final_position_error_m
+    );
+    let _ = writeln!(
+        o,
+        "| max path divergence | {:.4} m |",
+        c.max_path_divergence_m
+    );
+    let _ = writeln!(
+        o,
+        "| max heading divergence | {:.4} rad |",
+        c.max_heading_divergence_rad
+    );
+    let _ = writeln!(
+        o,
+        "| static loads engine | {:.3}, {:.3}, {:.3} N (analytic {:.3}, {:.3}, {:.3}) |",
+        res.engine.consistency.static_normal_n[0],
+        res.engine.consistency.static_normal_n[1],
+        res.engine.consistency.static_normal_n[2],
+        a.static_loads_n[0],
+        a.static_loads_n[1],
+        a.static_loads_n[2]
+    );
+    let _ = writeln!(
+        o,
+        "| normal load RMS difference | {:.3}, {:.3}, {:.3} N |",
+        c.normal_load_rms_n[0], c.normal_load_rms_n[1], c.normal_load_rms_n[2]
+    );
     let _ = writeln!(o, "| contact μ error | {:.2e} |", c.contact_mu_error);
-    let _ = writeln!(o, "| PI residual RMS | {:.4}, {:.4} N m |", c.torque_residual_rms_nm[0], c.torque_residual_rms_nm[1]);
-    let _ = writeln!(o, "| engine steps per second | {:.0} |", res.engine.steps.len() as f64 / res.engine.wall_s.max(1e-9));
+    let _ = writeln!(
+        o,
+        "| PI residual RMS | {:.4}, {:.4} N m |",
+        c.torque_residual_rms_nm[0], c.torque_residual_rms_nm[1]
+    );
+    let _ = writeln!(
+        o,
+        "| engine steps per second | {:.0} |",
+        res.engine.steps.len() as f64 / res.engine.wall_s.max(1e-9)
+    );
     if !c.features.is_empty() {
-        let _ = writeln!(o, "\n## Marked points\n\n| point | kind | t (s) | s (m) | ρ (m) | predicted η | engine η | engine slip (m/s) | τ2 − τ1 (N m) |\n|---|---|---|---|---|---|---|---|---|");
+        let _ = writeln!(
+            o,
+            "\n## Marked points\n\n| point | kind | t (s) | s (m) | ρ (m) | predicted η | engine η | engine slip (m/s) | τ2 − τ1 (N m) |\n|---|---|---|---|---|---|---|---|---|"
+        );
         for f in &c.features {
             let _ = writeln!(
                 o,
@@ -96,9 +219,19 @@ pub fn report(res: &RunResult) -> String {
             );
         }
     }
-    let _ = writeln!(o, "\n## Gates\n\n| metric | value | limit | result |\n|---|---|---|---|");
+    let _ = writeln!(
+        o,
+        "\n## Gates\n\n| metric | value | limit | result |\n|---|---|---|---|"
+    );
     for g in &c.gates {
-        let _ = writeln!(o, "| {} | {:.6} | {} | {} |", g.metric, g.value, g.limit, if g.pass { "pass" } else { "FAIL" });
+        let _ = writeln!(
+            o,
+            "| {} | {:.6} | {} | {} |",
+            g.metric,
+            g.value,
+            g.limit,
+            if g.pass { "pass" } else { "FAIL" }
+        );
     }
     o
 }

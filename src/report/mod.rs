@@ -30,9 +30,14 @@ pub const FILES: &[&str] = &[
 
 /// Writes every output of `res` into `dir` atomically (temporary folder, then rename).
 pub fn write_outputs(res: &RunResult, dir: &Path) -> Result<()> {
-    let parent = dir.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let parent = dir
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
     std::fs::create_dir_all(parent).map_err(|e| Error::write(parent, e))?;
-    let name = dir.file_name().map_or("out".into(), |n| n.to_string_lossy().into_owned());
+    let name = dir
+        .file_name()
+        .map_or("out".into(), |n| n.to_string_lossy().into_owned());
     let tmp: PathBuf = parent.join(format!(".{name}.partial-{}", std::process::id()));
     if tmp.exists() {
         std::fs::remove_dir_all(&tmp).map_err(|e| Error::write(&tmp, e))?;
@@ -40,9 +45,11 @@ pub fn write_outputs(res: &RunResult, dir: &Path) -> Result<()> {
     std::fs::create_dir_all(&tmp).map_err(|e| Error::write(&tmp, e))?;
     let result = (|| -> Result<()> {
         let json = serde_json::to_string_pretty(&summary_json(res)).expect("plain data serialises");
-        std::fs::write(tmp.join("summary.json"), json + "\n").map_err(|e| Error::write(&tmp.join("summary.json"), e))?;
+        std::fs::write(tmp.join("summary.json"), json + "\n")
+            .map_err(|e| Error::write(&tmp.join("summary.json"), e))?;
         csv::write_timeseries(res, &tmp.join("timeseries.csv"))?;
-        std::fs::write(tmp.join("report.md"), markdown::report(res)).map_err(|e| Error::write(&tmp.join("report.md"), e))?;
+        std::fs::write(tmp.join("report.md"), markdown::report(res))
+            .map_err(|e| Error::write(&tmp.join("report.md"), e))?;
         plots::write_plots(res, &tmp)?;
         crate::record::write_recording(res, &tmp.join("recording.rrd"))?;
         Ok(())

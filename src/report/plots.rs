@@ -29,7 +29,11 @@ struct Series {
 
 fn decimate(points: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
     let step = points.len().div_ceil(MAX_POINTS).max(1);
-    points.into_iter().step_by(step).filter(|p| p.0.is_finite() && p.1.is_finite()).collect()
+    points
+        .into_iter()
+        .step_by(step)
+        .filter(|p| p.0.is_finite() && p.1.is_finite())
+        .collect()
 }
 
 fn bounds(series: &[Series]) -> ((f64, f64), (f64, f64)) {
@@ -54,7 +58,15 @@ fn bounds(series: &[Series]) -> ((f64, f64), (f64, f64)) {
     (pad(x), pad(y))
 }
 
-fn chart(path: &Path, title: &str, xl: &str, yl: &str, series: Vec<Series>, shade: &[Interval], equal: bool) -> Result<()> {
+fn chart(
+    path: &Path,
+    title: &str,
+    xl: &str,
+    yl: &str,
+    series: Vec<Series>,
+    shade: &[Interval],
+    equal: bool,
+) -> Result<()> {
     register_font();
     let io = |e: &dyn std::fmt::Display| Error::write(path, format!("plot: {e}"));
     let root = BitMapBackend::new(path, (1100, 650)).into_drawing_area();
@@ -74,17 +86,29 @@ fn chart(path: &Path, title: &str, xl: &str, yl: &str, series: Vec<Series>, shad
         .y_label_area_size(70)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(|e| io(&e))?;
-    c.configure_mesh().x_desc(xl).y_desc(yl).label_style(("sans-serif", 14)).draw().map_err(|e| io(&e))?;
+    c.configure_mesh()
+        .x_desc(xl)
+        .y_desc(yl)
+        .label_style(("sans-serif", 14))
+        .draw()
+        .map_err(|e| io(&e))?;
     for iv in shade {
-        c.draw_series(std::iter::once(Rectangle::new([(iv.start_s, y0), (iv.end_s, y1)], RGBColor(255, 200, 200).mix(0.5).filled())))
-            .map_err(|e| io(&e))?;
+        c.draw_series(std::iter::once(Rectangle::new(
+            [(iv.start_s, y0), (iv.end_s, y1)],
+            RGBColor(255, 200, 200).mix(0.5).filled(),
+        )))
+        .map_err(|e| io(&e))?;
     }
     // Unnamed series get no legend entry; empty named ones add only a legend entry.
     for s in series {
         let color = s.color;
-        let drawn = c.draw_series(LineSeries::new(s.points, color.stroke_width(2))).map_err(|e| io(&e))?;
+        let drawn = c
+            .draw_series(LineSeries::new(s.points, color.stroke_width(2)))
+            .map_err(|e| io(&e))?;
         if !s.name.is_empty() {
-            drawn.label(s.name).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+            drawn.label(s.name).legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+            });
         }
     }
     c.configure_series_labels()
@@ -116,29 +140,59 @@ pub fn write_plots(res: &RunResult, dir: &Path) -> Result<()> {
     // Path (Fig. 4), with the marked points as short crosses.
     let mut path_series = vec![
         ser("reference path", BLUE, &|k| (r[k].x_m, r[k].y_m)),
-        ser("engine track", ORANGE, &|k| (e[k].position_m[0], e[k].position_m[1])),
+        ser("engine track", ORANGE, &|k| {
+            (e[k].position_m[0], e[k].position_m[1])
+        }),
     ];
     for (kind, color, name) in [
         (PathFeatureKind::Waypoint, BLACK, "waypoints B_i"),
         (PathFeatureKind::Inflexion, GREEN, "inflexions (kappa = 0)"),
-        (PathFeatureKind::CurvatureExtremum, PURPLE, "curvature extrema"),
+        (
+            PathFeatureKind::CurvatureExtremum,
+            PURPLE,
+            "curvature extrema",
+        ),
     ] {
         let mut pts = Vec::new();
         for f in res.analytic.features.iter().filter(|f| f.kind == kind) {
             let h = 0.04;
-            pts.extend([(f.x_m - h, f.y_m), (f.x_m + h, f.y_m), (f.x_m, f.y_m), (f.x_m, f.y_m + h), (f.x_m, f.y_m - h), (f.x_m, f.y_m), (f64::NAN, f64::NAN)]);
+            pts.extend([
+                (f.x_m - h, f.y_m),
+                (f.x_m + h, f.y_m),
+                (f.x_m, f.y_m),
+                (f.x_m, f.y_m + h),
+                (f.x_m, f.y_m - h),
+                (f.x_m, f.y_m),
+                (f64::NAN, f64::NAN),
+            ]);
         }
         if !pts.is_empty() {
             // Split into separate crosses by drawing each as its own short polyline.
             for cross in pts.split(|p| p.0.is_nan()) {
                 if !cross.is_empty() {
-                    path_series.push(Series { name: String::new(), points: cross.to_vec(), color });
+                    path_series.push(Series {
+                        name: String::new(),
+                        points: cross.to_vec(),
+                        color,
+                    });
                 }
             }
-            path_series.push(Series { name: name.into(), points: Vec::new(), color });
+            path_series.push(Series {
+                name: name.into(),
+                points: Vec::new(),
+                color,
+            });
         }
     }
-    chart(&dir.join("path.png"), "path: reference and engine (cf. paper Fig. 4)", "x (m)", "y (m)", path_series, &[], true)?;
+    chart(
+        &dir.join("path.png"),
+        "path: reference and engine (cf. paper Fig. 4)",
+        "x (m)",
+        "y (m)",
+        path_series,
+        &[],
+        true,
+    )?;
     chart(
         &dir.join("omega.png"),
         "yaw rate and yaw acceleration (cf. paper Fig. 6)",
@@ -147,7 +201,9 @@ pub fn write_plots(res: &RunResult, dir: &Path) -> Result<()> {
         vec![
             ser("Omega reference", BLUE, &|k| (r[k].t_s, r[k].omega_radps)),
             ser("Omega engine", ORANGE, &|k| (e[k].t_s, e[k].omega_radps)),
-            ser("Omega dot reference", GREEN, &|k| (r[k].t_s, r[k].omega_dot_radps2)),
+            ser("Omega dot reference", GREEN, &|k| {
+                (r[k].t_s, r[k].omega_dot_radps2)
+            }),
         ],
         &[],
         false,
@@ -160,21 +216,36 @@ pub fn write_plots(res: &RunResult, dir: &Path) -> Result<()> {
         vec![
             ser("tau1 analytic", BLUE, &|k| (d[k].t_s, d[k].tau_nm[0])),
             ser("tau2 analytic", GREEN, &|k| (d[k].t_s, d[k].tau_nm[1])),
-            ser("tau1 engine", ORANGE, &|k| (e[k].t_s, e[k].tau_applied_nm[0])),
-            ser("tau2 engine", PURPLE, &|k| (e[k].t_s, e[k].tau_applied_nm[1])),
+            ser("tau1 engine", ORANGE, &|k| {
+                (e[k].t_s, e[k].tau_applied_nm[0])
+            }),
+            ser("tau2 engine", PURPLE, &|k| {
+                (e[k].t_s, e[k].tau_applied_nm[1])
+            }),
         ],
         &[],
         false,
     )?;
-    let shade: Vec<Interval> = res.analytic.prediction.slip_intervals.iter().flatten().copied().collect();
+    let shade: Vec<Interval> = res
+        .analytic
+        .prediction
+        .slip_intervals
+        .iter()
+        .flatten()
+        .copied()
+        .collect();
     chart(
         &dir.join("eta.png"),
         "friction utilisation (predicted slip shaded)",
         "t (s)",
         "eta = |F| / (mu N)",
         vec![
-            ser("eta1 predicted", BLUE, &|k| (d[k].t_s, d[k].eta[0].min(5.0))),
-            ser("eta2 predicted", GREEN, &|k| (d[k].t_s, d[k].eta[1].min(5.0))),
+            ser("eta1 predicted", BLUE, &|k| {
+                (d[k].t_s, d[k].eta[0].min(5.0))
+            }),
+            ser("eta2 predicted", GREEN, &|k| {
+                (d[k].t_s, d[k].eta[1].min(5.0))
+            }),
             ser("eta1 engine", ORANGE, &|k| (e[k].t_s, e[k].eta[0].min(5.0))),
             ser("eta2 engine", PURPLE, &|k| (e[k].t_s, e[k].eta[1].min(5.0))),
         ],
@@ -190,7 +261,9 @@ pub fn write_plots(res: &RunResult, dir: &Path) -> Result<()> {
         vec![
             ser("left", BLUE, &|k| (e[k].t_s, e[k].slip_speed_mps[0])),
             ser("right", GREEN, &|k| (e[k].t_s, e[k].slip_speed_mps[1])),
-            ser("threshold", BLACK, &|k| (e[k].t_s, slip.threshold_mps(r[k].v_mps))),
+            ser("threshold", BLACK, &|k| {
+                (e[k].t_s, slip.threshold_mps(r[k].v_mps))
+            }),
         ],
         &shade,
         false,

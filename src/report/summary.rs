@@ -13,9 +13,14 @@ pub fn summary_json(res: &RunResult) -> Value {
     let (k, w) = pred.max_eta_at;
     let at = a.reference.samples.get(k).copied();
     let e = &res.engine;
-    let steps_per_s = if e.wall_s > 0.0 { e.steps.len() as f64 / e.wall_s } else { 0.0 };
+    let steps_per_s = if e.wall_s > 0.0 {
+        e.steps.len() as f64 / e.wall_s
+    } else {
+        0.0
+    };
     let d = p.com_m[0];
-    let i_eff = p.yaw_inertia_about_axle_kgm2 + 2.0 * p.half_track_m.powi(2) * p.wheel_axial_inertia_kgm2 / p.wheel_radius_m.powi(2);
+    let i_eff = p.yaw_inertia_about_axle_kgm2
+        + 2.0 * p.half_track_m.powi(2) * p.wheel_axial_inertia_kgm2 / p.wheel_radius_m.powi(2);
     let v = s.trajectory.cruise_speed_mps;
     let wheel = ["left", "right"][w];
     json!({

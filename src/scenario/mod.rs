@@ -19,9 +19,9 @@ use nalgebra::Vector3;
 use serde::Deserialize;
 
 use crate::compare::{Expectations, SlipThresholds, Tolerances};
+use crate::config::parse_toml;
 use crate::dynamics::ModelOptions;
 use crate::engine::EngineSettings;
-use crate::config::parse_toml;
 use crate::error::{Error, Result, read_text};
 use crate::friction::{FrictionEstimate, LoadCellData};
 use crate::model::{DdmrParams, JointNames, Robot, load_robot};
@@ -141,7 +141,11 @@ pub struct Scenario {
     pub expect: Expectations,
 }
 
-fn section<T>(path: &Path, section: &str, r: std::result::Result<T, (String, String)>) -> Result<T> {
+fn section<T>(
+    path: &Path,
+    section: &str,
+    r: std::result::Result<T, (String, String)>,
+) -> Result<T> {
     r.map_err(|(field, message)| Error::invalid(path, format!("{section}.{field}"), message))
 }
 
@@ -177,7 +181,11 @@ impl Scenario {
                     ));
                 }
                 let est = LoadCellData::load(&data_path)?.estimate();
-                (est.mu_c, format!("identified from {} (Eq. 7)", data_path.display()), Some(est))
+                (
+                    est.mu_c,
+                    format!("identified from {} (Eq. 7)", data_path.display()),
+                    Some(est),
+                )
             }
             _ => {
                 return Err(Error::invalid(
@@ -188,11 +196,19 @@ impl Scenario {
             }
         };
         if !(mu.is_finite() && mu > 0.0 && mu <= 2.0) {
-            return Err(Error::invalid(path, "friction.mu", format!("must be in (0, 2], got {mu}")));
+            return Err(Error::invalid(
+                path,
+                "friction.mu",
+                format!("must be in (0, 2], got {mu}"),
+            ));
         }
         let engine_mu = file.friction.engine_mu.unwrap_or(mu);
         if !(engine_mu.is_finite() && engine_mu > 0.0 && engine_mu <= 2.0) {
-            return Err(Error::invalid(path, "friction.engine_mu", format!("must be in (0, 2], got {engine_mu}")));
+            return Err(Error::invalid(
+                path,
+                "friction.engine_mu",
+                format!("must be in (0, 2], got {engine_mu}"),
+            ));
         }
         section(path, "trajectory", file.trajectory.validate())?;
         section(path, "model", file.model.validate())?;
@@ -212,7 +228,8 @@ impl Scenario {
         section(path, "tolerances", file.tolerances.validate())?;
         let mut s = Scenario {
             name: file.name.clone().unwrap_or_else(|| {
-                path.file_stem().map_or("scenario".into(), |s| s.to_string_lossy().into_owned())
+                path.file_stem()
+                    .map_or("scenario".into(), |s| s.to_string_lossy().into_owned())
             }),
             path: path.to_path_buf(),
             description: file.description.clone(),
@@ -238,12 +255,22 @@ impl Scenario {
     fn rebuild_robot(&mut self) -> Result<()> {
         let p = self.payload;
         if !(p.mass_kg.is_finite() && p.mass_kg >= 0.0) {
-            return Err(Error::invalid(&self.path, "payload.mass_kg", format!("must be >= 0, got {}", p.mass_kg)));
+            return Err(Error::invalid(
+                &self.path,
+                "payload.mass_kg",
+                format!("must be >= 0, got {}", p.mass_kg),
+            ));
         }
         if p.position_m.iter().any(|v| !v.is_finite()) {
-            return Err(Error::invalid(&self.path, "payload.position_m", "non-finite coordinate"));
+            return Err(Error::invalid(
+                &self.path,
+                "payload.position_m",
+                "non-finite coordinate",
+            ));
         }
-        let mut robot = self.urdf_robot.with_payload(p.mass_kg, Vector3::from(p.position_m));
+        let mut robot = self
+            .urdf_robot
+            .with_payload(p.mass_kg, Vector3::from(p.position_m));
         if self.engine.isotropic_wheel_inertia {
             robot = robot.with_isotropic_wheels();
         }
@@ -270,7 +297,11 @@ impl Scenario {
     /// The same scenario with another μ (both sides).
     pub fn with_mu(&self, mu: f64) -> Result<Scenario> {
         if !(mu.is_finite() && mu > 0.0 && mu <= 2.0) {
-            return Err(Error::invalid(&self.path, "friction.mu", format!("must be in (0, 2], got {mu}")));
+            return Err(Error::invalid(
+                &self.path,
+                "friction.mu",
+                format!("must be in (0, 2], got {mu}"),
+            ));
         }
         let mut s = self.clone();
         s.mu = mu;

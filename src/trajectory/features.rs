@@ -74,14 +74,21 @@ pub fn find_features(reference: &Reference) -> Vec<PathFeature> {
     let mut out = Vec::new();
     // Waypoints at their chord-length parameters.
     let pts = &reference.spec.points_m;
-    let chords: Vec<f64> = pts.windows(2).map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1])).collect();
+    let chords: Vec<f64> = pts
+        .windows(2)
+        .map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]))
+        .collect();
     let total: f64 = chords.iter().sum();
     let mut acc = 0.0;
     for (i, _) in pts.iter().enumerate() {
         if i > 0 {
             acc += chords[i - 1];
         }
-        out.push(make(PathFeatureKind::Waypoint, format!("B{}", i + 1), acc / total));
+        out.push(make(
+            PathFeatureKind::Waypoint,
+            format!("B{}", i + 1),
+            acc / total,
+        ));
     }
     let knots = path.knots();
     for (i, u) in knots[1..knots.len() - 1].iter().enumerate() {
@@ -116,7 +123,11 @@ pub fn find_features(reference: &Reference) -> Vec<PathFeature> {
                 }
             }
             n_inflexion += 1;
-            out.push(make(PathFeatureKind::Inflexion, format!("I{n_inflexion}"), 0.5 * (lo + hi)));
+            out.push(make(
+                PathFeatureKind::Inflexion,
+                format!("I{n_inflexion}"),
+                0.5 * (lo + hi),
+            ));
         }
         last_nonzero = Some(i);
     }
@@ -147,7 +158,11 @@ pub fn find_features(reference: &Reference) -> Vec<PathFeature> {
                 }
             }
             n_extremum += 1;
-            out.push(make(PathFeatureKind::CurvatureExtremum, format!("E{n_extremum}"), 0.5 * (lo + hi)));
+            out.push(make(
+                PathFeatureKind::CurvatureExtremum,
+                format!("E{n_extremum}"),
+                0.5 * (lo + hi),
+            ));
         }
     }
     out.sort_by(|a, b| a.s_m.total_cmp(&b.s_m).then(a.kind.cmp(&b.kind)));

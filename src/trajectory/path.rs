@@ -53,7 +53,8 @@ impl NurbsPath {
     /// through `points_m` with the given degree.
     pub fn interpolate(points_m: &[[f64; 2]], degree: usize) -> Result<Self, String> {
         let pts: Vec<Point2<f64>> = points_m.iter().map(|p| Point2::new(p[0], p[1])).collect();
-        let curve = NurbsCurve2D::<f64>::interpolate(&pts, degree).map_err(|e| format!("NURBS interpolation failed: {e:#}"))?;
+        let curve = NurbsCurve2D::<f64>::interpolate(&pts, degree)
+            .map_err(|e| format!("NURBS interpolation failed: {e:#}"))?;
         let mut table_u = Vec::new();
         let knots = Self::distinct_knots(&curve);
         for w in knots.windows(2) {
@@ -134,7 +135,11 @@ impl NurbsPath {
     /// Arc length at parameter `u`, m.
     pub fn arc_length_at(&self, u: f64) -> f64 {
         let u = u.clamp(0.0, 1.0);
-        let i = self.table_u.partition_point(|v| *v <= u).saturating_sub(1).min(self.table_u.len() - 2);
+        let i = self
+            .table_u
+            .partition_point(|v| *v <= u)
+            .saturating_sub(1)
+            .min(self.table_u.len() - 2);
         self.table_s[i] + self.length_between(self.table_u[i], u)
     }
 
@@ -142,7 +147,11 @@ impl NurbsPath {
     /// interval and guarded by bisection), converged to 1e-12 m.
     pub fn parameter_at(&self, s: f64) -> f64 {
         let s = s.clamp(0.0, self.length_m());
-        let i = self.table_s.partition_point(|v| *v <= s).saturating_sub(1).min(self.table_s.len() - 2);
+        let i = self
+            .table_s
+            .partition_point(|v| *v <= s)
+            .saturating_sub(1)
+            .min(self.table_s.len() - 2);
         let (mut lo, mut hi) = (self.table_u[i], self.table_u[i + 1]);
         let (s0, s1) = (self.table_s[i], self.table_s[i + 1]);
         let mut u = lo + (hi - lo) * if s1 > s0 { (s - s0) / (s1 - s0) } else { 0.0 };
@@ -157,7 +166,11 @@ impl NurbsPath {
                 lo = u;
             }
             let step = u - f / self.speed(u);
-            u = if step > lo && step < hi { step } else { 0.5 * (lo + hi) };
+            u = if step > lo && step < hi {
+                step
+            } else {
+                0.5 * (lo + hi)
+            };
         }
         u
     }

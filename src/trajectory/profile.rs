@@ -20,7 +20,11 @@ impl SpeedProfile {
     /// `accel`; triangular when the distance is too short to reach the cruise speed.
     pub fn trapezoidal(distance: f64, cruise: f64, accel: f64) -> Self {
         let full = cruise * cruise / accel;
-        let peak_speed = if full <= distance { cruise } else { (accel * distance).sqrt() };
+        let peak_speed = if full <= distance {
+            cruise
+        } else {
+            (accel * distance).sqrt()
+        };
         let ramp_s = peak_speed / accel;
         let ramp_dist = 0.5 * peak_speed * ramp_s;
         SpeedProfile {

@@ -80,14 +80,19 @@ pub fn build_reference(spec: &TrajectorySpec) -> Result<Reference, (String, Stri
                 spec.cruise_yaw_rate_radps,
                 spec.yaw_accel_limit_radps2,
             ),
-            ProfileKind::PaperConstant => SpeedProfile::constant(angle.abs(), spec.cruise_yaw_rate_radps),
+            ProfileKind::PaperConstant => {
+                SpeedProfile::constant(angle.abs(), spec.cruise_yaw_rate_radps)
+            }
         };
         (None, p)
     } else {
-        let path = NurbsPath::interpolate(&spec.points_m, spec.degree).map_err(|e| ("points_m".to_string(), e))?;
+        let path = NurbsPath::interpolate(&spec.points_m, spec.degree)
+            .map_err(|e| ("points_m".to_string(), e))?;
         let len = path.length_m();
         let p = match spec.profile {
-            ProfileKind::Trapezoidal => SpeedProfile::trapezoidal(len, spec.cruise_speed_mps, spec.accel_limit_mps2),
+            ProfileKind::Trapezoidal => {
+                SpeedProfile::trapezoidal(len, spec.cruise_speed_mps, spec.accel_limit_mps2)
+            }
             ProfileKind::PaperConstant => SpeedProfile::constant(len, spec.cruise_speed_mps),
         };
         (Some(path), p)
@@ -96,7 +101,10 @@ pub fn build_reference(spec: &TrajectorySpec) -> Result<Reference, (String, Stri
     if n > 20_000_000 {
         return Err((
             "dt_s".into(),
-            format!("the motion lasts {:.1} s: {n} samples at dt = {dt} s is too many", profile.duration_s()),
+            format!(
+                "the motion lasts {:.1} s: {n} samples at dt = {dt} s is too many",
+                profile.duration_s()
+            ),
         ));
     }
     let mut samples = Vec::with_capacity(n + 1);
@@ -109,7 +117,8 @@ pub fn build_reference(spec: &TrajectorySpec) -> Result<Reference, (String, Stri
                 let g = path.point_at(s);
                 let mut theta = g.heading_rad;
                 if let Some(prev) = theta_prev {
-                    theta = prev + (theta - prev + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
+                    theta = prev
+                        + (theta - prev + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
                         - std::f64::consts::PI;
                 }
                 theta_prev = Some(theta);
@@ -159,7 +168,11 @@ pub fn build_reference(spec: &TrajectorySpec) -> Result<Reference, (String, Stri
         let omegas: Vec<f64> = samples.iter().map(|s| s.omega_radps).collect();
         for (k, s) in samples.iter_mut().enumerate() {
             let j = k.min(omegas.len().saturating_sub(2));
-            s.omega_dot_radps2 = if omegas.len() > 1 { (omegas[j + 1] - omegas[j]) / dt } else { 0.0 };
+            s.omega_dot_radps2 = if omegas.len() > 1 {
+                (omegas[j + 1] - omegas[j]) / dt
+            } else {
+                0.0
+            };
         }
     }
     Ok(Reference {

@@ -83,7 +83,10 @@ fn positive(field: &str, v: f64) -> Result<(), (String, String)> {
     if v.is_finite() && v > 0.0 {
         Ok(())
     } else {
-        Err((field.into(), format!("must be a finite number > 0, got {v}")))
+        Err((
+            field.into(),
+            format!("must be a finite number > 0, got {v}"),
+        ))
     }
 }
 
@@ -92,21 +95,33 @@ impl TrajectorySpec {
     pub fn validate(&self) -> Result<(), (String, String)> {
         positive("dt_s", self.dt_s)?;
         if self.dt_s > 0.05 {
-            return Err(("dt_s".into(), format!("must be <= 0.05 s, got {}", self.dt_s)));
+            return Err((
+                "dt_s".into(),
+                format!("must be <= 0.05 s, got {}", self.dt_s),
+            ));
         }
         if let Some(a) = self.spin_angle_rad {
             if !self.points_m.is_empty() {
-                return Err(("spin_angle_rad".into(), "give either points_m or spin_angle_rad, not both".into()));
+                return Err((
+                    "spin_angle_rad".into(),
+                    "give either points_m or spin_angle_rad, not both".into(),
+                ));
             }
             if !(a.is_finite() && a != 0.0) {
-                return Err(("spin_angle_rad".into(), format!("must be finite and non-zero, got {a}")));
+                return Err((
+                    "spin_angle_rad".into(),
+                    format!("must be finite and non-zero, got {a}"),
+                ));
             }
             positive("cruise_yaw_rate_radps", self.cruise_yaw_rate_radps)?;
             positive("yaw_accel_limit_radps2", self.yaw_accel_limit_radps2)?;
             return Ok(());
         }
         if !(2..=5).contains(&self.degree) {
-            return Err(("degree".into(), format!("must be 2..=5, got {}", self.degree)));
+            return Err((
+                "degree".into(),
+                format!("must be 2..=5, got {}", self.degree),
+            ));
         }
         if self.points_m.len() < self.degree + 1 {
             return Err((
@@ -121,14 +136,19 @@ impl TrajectorySpec {
         }
         for (i, p) in self.points_m.iter().enumerate() {
             if !(p[0].is_finite() && p[1].is_finite()) {
-                return Err((format!("points_m[{i}]"), format!("non-finite coordinate {p:?}")));
+                return Err((
+                    format!("points_m[{i}]"),
+                    format!("non-finite coordinate {p:?}"),
+                ));
             }
             if i > 0 {
                 let q = self.points_m[i - 1];
                 if (p[0] - q[0]).hypot(p[1] - q[1]) < 1e-6 {
                     return Err((
                         format!("points_m[{i}]"),
-                        format!("repeats the previous point {q:?} (consecutive points must be > 1 um apart)"),
+                        format!(
+                            "repeats the previous point {q:?} (consecutive points must be > 1 um apart)"
+                        ),
                     ));
                 }
             }

@@ -1,6 +1,9 @@
 //! Inverse dynamics, loads and utilisation against closed forms.
 
-use cosim::dynamics::{CriticalSearch, FrictionReading, ModelOptions, critical_speed_mps, geometry_table, predict, solve_sample};
+use cosim::dynamics::{
+    CriticalSearch, FrictionReading, ModelOptions, critical_speed_mps, geometry_table, predict,
+    solve_sample,
+};
 use cosim::model::{DdmrParams, JointNames, load_robot};
 use cosim::scenario::Scenario;
 use cosim::trajectory::{Sample, TrajectorySpec, build_reference};
@@ -8,11 +11,25 @@ use cosim::trajectory::{Sample, TrajectorySpec, build_reference};
 use crate::common::*;
 
 fn params() -> DdmrParams {
-    load_robot(&urdf(), &JointNames::default()).unwrap().params()
+    load_robot(&urdf(), &JointNames::default())
+        .unwrap()
+        .params()
 }
 
 fn sample(v: f64, vd: f64, w: f64, wd: f64) -> Sample {
-    Sample { t_s: 0.0, s_m: 0.0, x_m: 0.0, y_m: 0.0, theta_rad: 0.0, kappa_1pm: 0.0, dkappa_ds_1pm2: 0.0, v_mps: v, v_dot_mps2: vd, omega_radps: w, omega_dot_radps2: wd }
+    Sample {
+        t_s: 0.0,
+        s_m: 0.0,
+        x_m: 0.0,
+        y_m: 0.0,
+        theta_rad: 0.0,
+        kappa_1pm: 0.0,
+        dkappa_ds_1pm2: 0.0,
+        v_mps: v,
+        v_dot_mps2: vd,
+        omega_radps: w,
+        omega_dot_radps2: wd,
+    }
 }
 
 const MU: f64 = 0.355;
@@ -29,11 +46,19 @@ fn straight_line_acceleration_torques() {
         assert_close(d.tau_nm[1], expected, 1e-9, "tau2");
     }
     // The paper's drag reading adds r mu N_i to each wheel.
-    let drag = ModelOptions { friction_reading: FrictionReading::PaperDrag, ..ModelOptions::default() };
+    let drag = ModelOptions {
+        friction_reading: FrictionReading::PaperDrag,
+        ..ModelOptions::default()
+    };
     let d0 = solve_sample(&p, &o, MU, &sample(0.3, 0.5, 0.0, 0.0));
     let d1 = solve_sample(&p, &drag, MU, &sample(0.3, 0.5, 0.0, 0.0));
     for i in 0..2 {
-        assert_close(d1.tau_nm[i] - d0.tau_nm[i], p.wheel_radius_m * MU * d0.normal_n[i], 1e-12, "drag term");
+        assert_close(
+            d1.tau_nm[i] - d0.tau_nm[i],
+            p.wheel_radius_m * MU * d0.normal_n[i],
+            1e-12,
+            "drag term",
+        );
     }
 }
 
@@ -43,7 +68,8 @@ fn spin_in_place_torques() {
     for wd in [-2.0, 0.7, 3.0] {
         let d = solve_sample(&p, &ModelOptions::default(), MU, &sample(0.0, 0.0, 0.0, wd));
         let (r, l, iw) = (p.wheel_radius_m, p.half_track_m, p.wheel_axial_inertia_kgm2);
-        let expected = r * (p.yaw_inertia_about_axle_kgm2 + 2.0 * l * l * iw / (r * r)) * wd / (2.0 * l);
+        let expected =
+            r * (p.yaw_inertia_about_axle_kgm2 + 2.0 * l * l * iw / (r * r)) * wd / (2.0 * l);
         assert_close(d.tau_nm[1], expected, 1e-9, "tau2");
         assert_close(d.tau_nm[0], -expected, 1e-9, "tau1");
     }
@@ -55,10 +81,26 @@ fn the_paper_com_on_axle_form_is_the_d_zero_case() {
     p.com_m = [0.0, 0.0, p.com_m[2]];
     let (v, vd, w, wd) = (0.4, 0.2, 0.5, -0.3);
     let d = solve_sample(&p, &ModelOptions::default(), MU, &sample(v, vd, w, wd));
-    let (m, r, l, iw, i) = (p.mass_kg, p.wheel_radius_m, p.half_track_m, p.wheel_axial_inertia_kgm2, p.yaw_inertia_about_axle_kgm2);
+    let (m, r, l, iw, i) = (
+        p.mass_kg,
+        p.wheel_radius_m,
+        p.half_track_m,
+        p.wheel_axial_inertia_kgm2,
+        p.yaw_inertia_about_axle_kgm2,
+    );
     // (m + 2Iw/r²) V̇ = (τ1 + τ2)/r and (I + 2 l² Iw/r²) Ω̇ = (l/r)(τ2 − τ1).
-    assert_close((d.tau_nm[0] + d.tau_nm[1]) / r, (m + 2.0 * iw / (r * r)) * vd, 1e-9, "V equation");
-    assert_close(l / r * (d.tau_nm[1] - d.tau_nm[0]), (i + 2.0 * l * l * iw / (r * r)) * wd, 1e-9, "Omega equation");
+    assert_close(
+        (d.tau_nm[0] + d.tau_nm[1]) / r,
+        (m + 2.0 * iw / (r * r)) * vd,
+        1e-9,
+        "V equation",
+    );
+    assert_close(
+        l / r * (d.tau_nm[1] - d.tau_nm[0]),
+        (i + 2.0 * l * l * iw / (r * r)) * wd,
+        1e-9,
+        "Omega equation",
+    );
 }
 
 #[test]
@@ -68,42 +110,79 @@ fn steady_circle_lateral_demand_and_slip_speed() {
     p.product_xz_yz_kgm2 = [0.0, 0.0];
     let radius = 1.5;
     let v = 0.8;
-    let d = solve_sample(&p, &ModelOptions::default(), MU, &sample(v, 0.0, v / radius, 0.0));
+    let d = solve_sample(
+        &p,
+        &ModelOptions::default(),
+        MU,
+        &sample(v, 0.0, v / radius, 0.0),
+    );
     let demand = p.mass_kg * v * v / radius;
-    assert_close(d.lateral_n[0] + d.lateral_n[1], demand, 1e-9, "lateral demand");
-    assert_close(d.lateral_n[0] / d.lateral_n[1], d.normal_n[0] / d.normal_n[1], 1e-12, "split by load");
+    assert_close(
+        d.lateral_n[0] + d.lateral_n[1],
+        demand,
+        1e-9,
+        "lateral demand",
+    );
+    assert_close(
+        d.lateral_n[0] / d.lateral_n[1],
+        d.normal_n[0] / d.normal_n[1],
+        1e-12,
+        "split by load",
+    );
     // Equal utilisation: eta = V^2 / (R mu g) on both wheels; slip at V* = sqrt(mu g R).
     let eta = v * v / (radius * MU * p.gravity_mps2);
     assert_close(d.eta[0], eta, 1e-9, "eta1");
     assert_close(d.eta[1], eta, 1e-9, "eta2");
     // The critical-speed search on an interpolated circle at constant speed finds V*.
-    let pts: Vec<[f64; 2]> = (0..=32).map(|k| {
-        let a = std::f64::consts::PI * k as f64 / 32.0;
-        [radius * a.cos(), radius * a.sin()]
-    }).collect();
+    let pts: Vec<[f64; 2]> = (0..=32)
+        .map(|k| {
+            let a = std::f64::consts::PI * k as f64 / 32.0;
+            [radius * a.cos(), radius * a.sin()]
+        })
+        .collect();
     let spec: TrajectorySpec = cosim::config::parse_toml(
         std::path::Path::new("inline.toml"),
         &format!("points_m = {pts:?}\nprofile = \"paper_constant\"\ncruise_speed_mps = 0.5"),
     )
     .unwrap();
     let reference = build_reference(&spec).unwrap();
-    let table: Vec<[f64; 3]> = geometry_table(&reference, 0.002).into_iter().filter(|g| g[0] > 0.3 && g[0] < reference.path.as_ref().unwrap().length_m() - 0.3).collect();
-    let search = CriticalSearch { params: &p, options: &ModelOptions::default(), mu: MU, table: &table, reference: &reference };
+    let table: Vec<[f64; 3]> = geometry_table(&reference, 0.002)
+        .into_iter()
+        .filter(|g| g[0] > 0.3 && g[0] < reference.path.as_ref().unwrap().length_m() - 0.3)
+        .collect();
+    let search = CriticalSearch {
+        params: &p,
+        options: &ModelOptions::default(),
+        mu: MU,
+        table: &table,
+        reference: &reference,
+    };
     let found = critical_speed_mps(&search).unwrap();
     let closed = (MU * p.gravity_mps2 * radius).sqrt();
-    assert!((found - closed).abs() <= 1e-3 * closed + 1e-3, "critical speed {found} vs sqrt(mu g R) = {closed}");
+    assert!(
+        (found - closed).abs() <= 1e-3 * closed + 1e-3,
+        "critical speed {found} vs sqrt(mu g R) = {closed}"
+    );
 }
 
 #[test]
 fn loads_sum_to_weight_with_payload_and_mirror_paths_mirror_torques() {
-    let s = Scenario::load(&root().join("scenarios/paper.toml")).unwrap().with_payload_kg(2.0).unwrap();
+    let s = Scenario::load(&root().join("scenarios/paper.toml"))
+        .unwrap()
+        .with_payload_kg(2.0)
+        .unwrap();
     let p = s.params();
     assert_close(p.mass_kg, 12.4, 1e-12, "mass with payload");
     let reference = build_reference(&s.trajectory).unwrap();
     let pred = predict(&p, &s.model, s.mu, &reference.samples, 0.0);
     let weight = p.mass_kg * p.gravity_mps2;
     for d in &pred.samples {
-        assert_close(d.normal_n.iter().sum(), weight, 1e-9 * weight, "sum of normal loads");
+        assert_close(
+            d.normal_n.iter().sum(),
+            weight,
+            1e-9 * weight,
+            "sum of normal loads",
+        );
         assert!(d.eta.iter().all(|e| *e >= 0.0));
     }
     let mut mirrored = s.trajectory.clone();

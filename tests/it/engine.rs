@@ -2,7 +2,7 @@
 
 use cosim::dynamics::{ModelOptions, solve_sample};
 use cosim::engine::{DriveCommand, EngineSettings, StartState, push_box, run, settle_report};
-use cosim::model::{JointNames, load_robot, Robot};
+use cosim::model::{JointNames, Robot, load_robot};
 use cosim::pipeline::run_scenario;
 use cosim::scenario::Scenario;
 use cosim::trajectory::Sample;
@@ -13,12 +13,18 @@ const MU: f64 = 0.355;
 const DT: f64 = 0.001;
 
 fn robot() -> Robot {
-    load_robot(&urdf(), &JointNames::default()).unwrap().with_isotropic_wheels()
+    load_robot(&urdf(), &JointNames::default())
+        .unwrap()
+        .with_isotropic_wheels()
 }
 
 fn constant_torque(tau: f64, duration_s: f64) -> Vec<DriveCommand> {
     (1..=(duration_s / DT) as usize)
-        .map(|k| DriveCommand { t_s: k as f64 * DT, tau_ff_nm: [tau, tau], wheel_speed_ref_radps: [0.0; 2] })
+        .map(|k| DriveCommand {
+            t_s: k as f64 * DT,
+            tau_ff_nm: [tau, tau],
+            wheel_speed_ref_radps: [0.0; 2],
+        })
         .collect()
 }
 
@@ -32,25 +38,67 @@ fn accel(tau: f64) -> f64 {
 fn straight_line_acceleration_matches_the_model() {
     let s = EngineSettings::default();
     for tau in [0.1, 0.3] {
-        let out = run(&robot(), MU, &s, DT, &StartState::default(), &constant_torque(tau, 1.0), |_, _| {}).unwrap();
+        let out = run(
+            &robot(),
+            MU,
+            &s,
+            DT,
+            &StartState::default(),
+            &constant_torque(tau, 1.0),
+            |_, _| {},
+        )
+        .unwrap();
         let (a, b) = (&out.steps[499], &out.steps[999]);
         let measured = (b.v_mps - a.v_mps) / (b.t_s - a.t_s);
         let expected = accel(tau);
-        assert!((measured / expected - 1.0).abs() <= 0.005, "tau {tau}: engine a = {measured}, analytic {expected}");
-        assert!(b.slip_speed_mps.iter().all(|v| *v < 0.005), "no slip expected: {:?}", b.slip_speed_mps);
+        assert!(
+            (measured / expected - 1.0).abs() <= 0.005,
+            "tau {tau}: engine a = {measured}, analytic {expected}"
+        );
+        assert!(
+            b.slip_speed_mps.iter().all(|v| *v < 0.005),
+            "no slip expected: {:?}",
+            b.slip_speed_mps
+        );
     }
 }
 
 fn engine_slips(tau: f64) -> bool {
-    let out = run(&robot(), MU, &EngineSettings::default(), DT, &StartState::default(), &constant_torque(tau, 0.4), |_, _| {}).unwrap();
-    out.steps.last().unwrap().slip_ratio.iter().any(|s| s.abs() > 0.05)
+    let out = run(
+        &robot(),
+        MU,
+        &EngineSettings::default(),
+        DT,
+        &StartState::default(),
+        &constant_torque(tau, 0.4),
+        |_, _| {},
+    )
+    .unwrap();
+    out.steps
+        .last()
+        .unwrap()
+        .slip_ratio
+        .iter()
+        .any(|s| s.abs() > 0.05)
 }
 
 #[test]
 fn traction_limit_torque_matches_the_analytic_limit_with_load_transfer() {
     let p = robot().params();
     let eta = |tau: f64| {
-        let s = Sample { t_s: 0.0, s_m: 0.0, x_m: 0.0, y_m: 0.0, theta_rad: 0.0, kappa_1pm: 0.0, dkappa_ds_1pm2: 0.0, v_mps: 0.1, v_dot_mps2: accel(tau), omega_radps: 0.0, omega_dot_radps2: 0.0 };
+        let s = Sample {
+            t_s: 0.0,
+            s_m: 0.0,
+            x_m: 0.0,
+            y_m: 0.0,
+            theta_rad: 0.0,
+            kappa_1pm: 0.0,
+            dkappa_ds_1pm2: 0.0,
+            v_mps: 0.1,
+            v_dot_mps2: accel(tau),
+            omega_radps: 0.0,
+            omega_dot_radps2: 0.0,
+        };
         solve_sample(&p, &ModelOptions::default(), MU, &s).eta[0]
     };
     let bisect = |f: &dyn Fn(f64) -> bool| {
@@ -63,7 +111,10 @@ fn traction_limit_torque_matches_the_analytic_limit_with_load_transfer() {
     };
     let analytic = bisect(&|t| eta(t) >= 1.0);
     let engine = bisect(&engine_slips);
-    assert!((engine / analytic - 1.0).abs() <= 0.03, "slip onset torque: engine {engine:.4} N m, analytic {analytic:.4} N m");
+    assert!(
+        (engine / analytic - 1.0).abs() <= 0.03,
+        "slip onset torque: engine {engine:.4} N m, analytic {analytic:.4} N m"
+    );
 }
 
 #[test]
@@ -75,7 +126,10 @@ fn a_box_sticks_below_mu_m_g_and_slides_above_with_coulomb_acceleration() {
     let f = 1.2 * MU * m * g;
     let v = push_box(m, MU, f, 1.0, &s, DT);
     let expected = (f - MU * m * g) / m * 1.0;
-    assert!((v / expected - 1.0).abs() < 0.02, "sliding box speed {v}, Coulomb {expected}");
+    assert!(
+        (v / expected - 1.0).abs() < 0.02,
+        "sliding box speed {v}, Coulomb {expected}"
+    );
 }
 
 #[test]
@@ -85,11 +139,26 @@ fn static_loads_and_inertia_match_the_model() {
     let c = settle_report(&r, MU, &EngineSettings::default(), DT);
     let analytic = cosim::dynamics::normal_loads(&p, 0.0, 0.0, 0.0, 0.0).normal_n;
     for k in 0..3 {
-        assert!((c.static_normal_n[k] / analytic[k] - 1.0).abs() <= 0.005, "support {k}: engine {} N, analytic {} N", c.static_normal_n[k], analytic[k]);
+        assert!(
+            (c.static_normal_n[k] / analytic[k] - 1.0).abs() <= 0.005,
+            "support {k}: engine {} N, analytic {} N",
+            c.static_normal_n[k],
+            analytic[k]
+        );
     }
     assert_close(c.mass_kg, p.mass_kg, 1e-9, "engine mass");
-    assert_close(c.yaw_inertia_about_axle_kgm2, p.yaw_inertia_about_axle_kgm2, 1e-6, "engine yaw inertia");
-    assert_close(c.contact_mu[0], MU, 1e-12, "contact mu read from the manifold");
+    assert_close(
+        c.yaw_inertia_about_axle_kgm2,
+        p.yaw_inertia_about_axle_kgm2,
+        1e-6,
+        "engine yaw inertia",
+    );
+    assert_close(
+        c.contact_mu[0],
+        MU,
+        1e-12,
+        "contact mu read from the manifold",
+    );
     assert_close(c.caster_contact_mu, 0.0, 0.0, "caster friction");
 }
 
@@ -110,7 +179,11 @@ fn two_runs_are_bit_identical() {
 fn paper_path_at_0_2_mps_does_not_slip_in_the_engine() {
     let s = Scenario::load(&root().join("scenarios/paper.toml")).unwrap();
     let res = run_scenario(&s, |_, _| {}).unwrap();
-    assert!(!res.comparison.engine_slip, "engine slip on the paper path: {:?}", res.comparison.slip);
+    assert!(
+        !res.comparison.engine_slip,
+        "engine slip on the paper path: {:?}",
+        res.comparison.slip
+    );
     assert!(!res.comparison.predicted_slip);
     assert!(res.comparison.pass, "gates: {:?}", res.comparison.gates);
 }

@@ -8,23 +8,54 @@ use crate::common::*;
 fn run_writes_all_outputs_and_a_readable_recording() {
     let dir = scratch("run_paper");
     let out = dir.join("paper");
-    let o = cosim(&["run", "scenarios/paper.toml", "--out", out.to_str().unwrap()], &root());
+    let o = cosim(
+        &[
+            "run",
+            "scenarios/paper.toml",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        &root(),
+    );
     assert!(o.status.success(), "{}", stderr(&o));
     for f in cosim::report::FILES {
         let p = out.join(f);
-        assert!(p.is_file() && std::fs::metadata(&p).unwrap().len() > 0, "{f} missing");
+        assert!(
+            p.is_file() && std::fs::metadata(&p).unwrap().len() > 0,
+            "{f} missing"
+        );
     }
-    let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     let samples = summary["trajectory"]["samples"].as_u64().unwrap() as usize;
     assert_eq!(summary["verdict"], "pass");
     let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
     assert_eq!(csv.lines().count(), samples + 1, "one CSV row per sample");
     let rec = read_recording(&out.join("recording.rrd")).unwrap();
     assert!(rec.has_blueprint, "no blueprint in the recording");
-    for path in ["world/reference_path", "world/engine_track", "world/robot/chassis", "world/ghost/chassis", "world/contact_forces", "plots/torque/tau1_analytic", "plots/eta/eta2_engine"] {
-        assert!(rec.rows_per_entity.keys().any(|k| k.trim_start_matches('/') == path), "entity {path} missing: {:?}", rec.rows_per_entity.keys().collect::<Vec<_>>());
+    for path in [
+        "world/reference_path",
+        "world/engine_track",
+        "world/robot/chassis",
+        "world/ghost/chassis",
+        "world/contact_forces",
+        "plots/torque/tau1_analytic",
+        "plots/eta/eta2_engine",
+    ] {
+        assert!(
+            rec.rows_per_entity
+                .keys()
+                .any(|k| k.trim_start_matches('/') == path),
+            "entity {path} missing: {:?}",
+            rec.rows_per_entity.keys().collect::<Vec<_>>()
+        );
     }
-    let rows = rec.rows_per_entity.iter().find(|(k, _)| k.trim_start_matches('/') == "plots/torque/tau1_analytic").unwrap().1;
+    let rows = rec
+        .rows_per_entity
+        .iter()
+        .find(|(k, _)| k.trim_start_matches('/') == "plots/torque/tau1_analytic")
+        .unwrap()
+        .1;
     // Time series every 5 ms, plus the static series-style row.
     assert_eq!(*rows, samples.div_ceil(5) + 1, "rows of a time series");
 }
@@ -34,16 +65,43 @@ fn check_fails_when_the_analytic_side_is_wrong() {
     let dir = scratch("gate");
     let text = std::fs::read_to_string(root().join("scenarios/straight.toml"))
         .unwrap()
-        .replace("urdf = \"../urdf/ddmr.urdf\"", &format!("urdf = {:?}", urdf().to_str().unwrap()))
+        .replace(
+            "urdf = \"../urdf/ddmr.urdf\"",
+            &format!("urdf = {:?}", urdf().to_str().unwrap()),
+        )
         .replace("mu = 0.355", "mu = 0.355\nengine_mu = 0.03");
     let f = dir.join("wrong_mu.toml");
     std::fs::write(&f, text).unwrap();
-    let o = cosim(&["check", f.to_str().unwrap(), "--out", dir.join("report").to_str().unwrap()], &root());
+    let o = cosim(
+        &[
+            "check",
+            f.to_str().unwrap(),
+            "--out",
+            dir.join("report").to_str().unwrap(),
+        ],
+        &root(),
+    );
     let out = stdout(&o);
-    assert_eq!(o.status.code(), Some(1), "check must diverge: {out}{}", stderr(&o));
-    assert!(out.contains("FAIL") && out.contains("slip_agreement"), "the failing metric is not named:\n{out}");
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "check must diverge: {out}{}",
+        stderr(&o)
+    );
+    assert!(
+        out.contains("FAIL") && out.contains("slip_agreement"),
+        "the failing metric is not named:\n{out}"
+    );
     let junit = std::fs::read_to_string(dir.join("report/junit.xml")).unwrap();
     assert!(junit.contains("<failure"), "{junit}");
-    let o = cosim(&["check", "scenarios/straight.toml", "--out", dir.join("ok").to_str().unwrap()], &root());
+    let o = cosim(
+        &[
+            "check",
+            "scenarios/straight.toml",
+            "--out",
+            dir.join("ok").to_str().unwrap(),
+        ],
+        &root(),
+    );
     assert_eq!(o.status.code(), Some(0), "{}", stdout(&o));
 }

@@ -2,7 +2,9 @@
 
 use std::path::Path;
 
-use cosim::trajectory::{NurbsPath, PathFeatureKind, TrajectorySpec, build_reference, find_features};
+use cosim::trajectory::{
+    NurbsPath, PathFeatureKind, TrajectorySpec, build_reference, find_features,
+};
 
 use crate::common::*;
 
@@ -23,12 +25,23 @@ fn chord_params(points: &[[f64; 2]]) -> Vec<f64> {
 
 #[test]
 fn the_curve_passes_through_every_point() {
-    let pts = [[0.0, 0.0], [1.0, 1.2], [2.0, 1.4], [3.0, 0.2], [4.0, -1.2], [5.0, -1.3], [6.0, -0.2]];
+    let pts = [
+        [0.0, 0.0],
+        [1.0, 1.2],
+        [2.0, 1.4],
+        [3.0, 0.2],
+        [4.0, -1.2],
+        [5.0, -1.3],
+        [6.0, -0.2],
+    ];
     for degree in 2..=5 {
         let path = NurbsPath::interpolate(&pts, degree).unwrap();
         for (p, u) in pts.iter().zip(chord_params(&pts)) {
             let q = path.point_at_parameter(u).position_m;
-            assert!((q[0] - p[0]).hypot(q[1] - p[1]) <= 1e-9, "degree {degree}: point {p:?} missed, curve at {q:?}");
+            assert!(
+                (q[0] - p[0]).hypot(q[1] - p[1]) <= 1e-9,
+                "degree {degree}: point {p:?} missed, curve at {q:?}"
+            );
         }
     }
 }
@@ -57,28 +70,47 @@ fn knots_and_control_points_follow_a9_1() {
 #[test]
 fn circle_points_give_curvature_one_over_r_and_a_line_zero() {
     let r = 2.0;
-    let pts: Vec<[f64; 2]> = (0..=24).map(|k| {
-        let a = std::f64::consts::PI * k as f64 / 24.0;
-        [r * a.cos(), r * a.sin()]
-    }).collect();
+    let pts: Vec<[f64; 2]> = (0..=48)
+        .map(|k| {
+            let a = std::f64::consts::PI * k as f64 / 48.0;
+            [r * a.cos(), r * a.sin()]
+        })
+        .collect();
     let path = NurbsPath::interpolate(&pts, 3).unwrap();
     let len = path.length_m();
-    assert_close(len, std::f64::consts::PI * r, 1e-3 * len, "half-circle length");
+    assert_close(
+        len,
+        std::f64::consts::PI * r,
+        1e-3 * len,
+        "half-circle length",
+    );
     for k in 1..20 {
         let s = len * (0.15 + 0.7 * k as f64 / 20.0);
         let kappa = path.point_at(s).curvature_1pm;
-        assert!((kappa * r - 1.0).abs() <= 1e-3, "kappa at s = {s}: {kappa}, expected {}", 1.0 / r);
+        assert!(
+            (kappa * r - 1.0).abs() <= 1e-3,
+            "kappa at s = {s}: {kappa}, expected {}",
+            1.0 / r
+        );
     }
-    let line = NurbsPath::interpolate(&[[0.0, 0.0], [1.0, 1.0], [2.0, 2.0], [3.5, 3.5]], 3).unwrap();
+    let line =
+        NurbsPath::interpolate(&[[0.0, 0.0], [1.0, 1.0], [2.0, 2.0], [3.5, 3.5]], 3).unwrap();
     for k in 0..=10 {
         let g = line.point_at(line.length_m() * k as f64 / 10.0);
-        assert!(g.curvature_1pm.abs() < 1e-9 && g.curvature_rate_1pm2.abs() < 1e-9, "line curvature {g:?}");
+        assert!(
+            g.curvature_1pm.abs() < 1e-9 && g.curvature_rate_1pm2.abs() < 1e-9,
+            "line curvature {g:?}"
+        );
     }
 }
 
 #[test]
 fn arc_length_is_exact_and_inverts() {
-    let path = NurbsPath::interpolate(&[[0.0, 0.0], [1.0, 1.2], [2.0, 1.4], [3.0, 0.2], [4.0, -1.2]], 3).unwrap();
+    let path = NurbsPath::interpolate(
+        &[[0.0, 0.0], [1.0, 1.2], [2.0, 1.4], [3.0, 0.2], [4.0, -1.2]],
+        3,
+    )
+    .unwrap();
     // Reference length by a fine composite Simpson rule on |C'(u)|.
     let n = 200_000;
     let f = |u: f64| path.derivatives(u)[1].norm();
@@ -102,10 +134,19 @@ fn integrals_of_v_and_omega_give_length_and_heading_change() {
     ))
     .unwrap();
     let dt = reference.dt_s();
-    let int_v: f64 = reference.samples.windows(2).map(|w| 0.5 * (w[0].v_mps + w[1].v_mps) * dt).sum();
+    let int_v: f64 = reference
+        .samples
+        .windows(2)
+        .map(|w| 0.5 * (w[0].v_mps + w[1].v_mps) * dt)
+        .sum();
     let len = reference.path.as_ref().unwrap().length_m();
     assert_close(int_v, len, 1e-6, "integral of V dt vs path length");
-    assert_close(reference.heading_drift_rad(), 0.0, 1e-6, "integral of Omega dt minus heading change");
+    assert_close(
+        reference.heading_drift_rad(),
+        0.0,
+        1e-6,
+        "integral of Omega dt minus heading change",
+    );
 }
 
 #[test]
@@ -115,7 +156,12 @@ fn paper_convention_doubles_omega_and_builds_heading_error() {
     let first = paper.samples.first().unwrap().theta_rad;
     let last = paper.samples.last().unwrap().theta_rad;
     // With Omega = 2 V / rho, the integral of Omega is twice the heading change.
-    assert_close(paper.heading_drift_rad(), last - first, 1e-5, "paper heading drift");
+    assert_close(
+        paper.heading_drift_rad(),
+        last - first,
+        1e-5,
+        "paper heading drift",
+    );
 }
 
 #[test]
@@ -125,20 +171,36 @@ fn speed_profile_starts_and_ends_at_rest_within_the_limit() {
     assert_eq!(s.first().unwrap().v_mps, 0.0);
     assert_close(s.last().unwrap().v_mps, 0.0, 1e-12, "final speed");
     for x in s {
-        assert!(x.v_dot_mps2.abs() <= 0.4 + 1e-12, "acceleration {} above the limit", x.v_dot_mps2);
+        assert!(
+            x.v_dot_mps2.abs() <= 0.4 + 1e-12,
+            "acceleration {} above the limit",
+            x.v_dot_mps2
+        );
         assert!(x.v_mps <= 0.8 + 1e-12);
     }
-    let fd_max = s.windows(2).map(|w| ((w[1].v_mps - w[0].v_mps) / reference.dt_s()).abs()).fold(0.0, f64::max);
-    assert!(fd_max <= 0.4 + 1e-9, "finite-difference acceleration {fd_max}");
+    let fd_max = s
+        .windows(2)
+        .map(|w| ((w[1].v_mps - w[0].v_mps) / reference.dt_s()).abs())
+        .fold(0.0, f64::max);
+    assert!(
+        fd_max <= 0.4 + 1e-9,
+        "finite-difference acceleration {fd_max}"
+    );
 }
 
 #[test]
 fn inflexions_of_an_s_curve_are_where_kappa_vanishes() {
     // Point-symmetric S-curve about (2, 0): one inflexion, at its centre.
-    let reference = build_reference(&spec("points_m = [[0.0, -1.0], [1.0, -1.0], [2.0, 0.0], [3.0, 1.0], [4.0, 1.0]]")).unwrap();
+    let reference = build_reference(&spec(
+        "points_m = [[0.0, -1.0], [1.0, -1.0], [2.0, 0.0], [3.0, 1.0], [4.0, 1.0]]",
+    ))
+    .unwrap();
     let path = reference.path.as_ref().unwrap();
     let feats = find_features(&reference);
-    let infl: Vec<_> = feats.iter().filter(|f| f.kind == PathFeatureKind::Inflexion).collect();
+    let infl: Vec<_> = feats
+        .iter()
+        .filter(|f| f.kind == PathFeatureKind::Inflexion)
+        .collect();
     assert_eq!(infl.len(), 1, "features: {feats:?}");
     let f = infl[0];
     assert_close(f.x_m, 2.0, 1e-9, "inflexion x");
@@ -146,6 +208,9 @@ fn inflexions_of_an_s_curve_are_where_kappa_vanishes() {
     assert_close(f.s_m, 0.5 * path.length_m(), 1e-9, "inflexion arc length");
     assert!(path.point_at(f.s_m).curvature_1pm.abs() < 1e-9);
     assert!(f.heading_rate_sign_change);
-    let extrema = feats.iter().filter(|f| f.kind == PathFeatureKind::CurvatureExtremum).count();
+    let extrema = feats
+        .iter()
+        .filter(|f| f.kind == PathFeatureKind::CurvatureExtremum)
+        .count();
     assert_eq!(extrema, 2, "two bends, two curvature maxima: {feats:?}");
 }
