@@ -163,12 +163,12 @@ pub fn predict(
     let mut max_eta_at = (0, 0);
     let mut peak = [0.0f64; 2];
     for (k, s) in out.iter().enumerate() {
-        for w in 0..2 {
+        for (w, peak_w) in peak.iter_mut().enumerate() {
             if s.eta[w] > max_eta {
                 max_eta = s.eta[w];
                 max_eta_at = (k, w);
             }
-            peak[w] = peak[w].max(s.tau_nm[w].abs());
+            *peak_w = peak_w.max(s.tau_nm[w].abs());
         }
     }
     Prediction {

@@ -216,8 +216,8 @@ fn log_all(
     let mut slip_points: Vec<[f32; 3]> = Vec::new();
     for k in 0..n {
         let s = &steps[k];
-        for i in 0..2 {
-            wheel_angle[i] += s.wheel_speed_radps[i] * dt;
+        for (angle, speed) in wheel_angle.iter_mut().zip(s.wheel_speed_radps) {
+            *angle += speed * dt;
         }
         if k % frame_every != 0 && k + 1 != n {
             continue;

@@ -138,12 +138,10 @@ fn static_loads_and_inertia_match_the_model() {
     let p = r.params();
     let c = settle_report(&r, MU, &EngineSettings::default(), DT);
     let analytic = cosim::dynamics::normal_loads(&p, 0.0, 0.0, 0.0, 0.0).normal_n;
-    for k in 0..3 {
+    for (k, (engine, model)) in c.static_normal_n.iter().zip(analytic).enumerate() {
         assert!(
-            (c.static_normal_n[k] / analytic[k] - 1.0).abs() <= 0.005,
-            "support {k}: engine {} N, analytic {} N",
-            c.static_normal_n[k],
-            analytic[k]
+            (engine / model - 1.0).abs() <= 0.005,
+            "support {k}: engine {engine} N, analytic {model} N"
         );
     }
     assert_close(c.mass_kg, p.mass_kg, 1e-9, "engine mass");
