@@ -127,10 +127,12 @@ pub fn commands(a: &Analytic) -> Vec<DriveCommand> {
     a.prediction
         .samples
         .iter()
-        .map(|d| DriveCommand {
+        .zip(&a.reference.samples)
+        .map(|(d, r)| DriveCommand {
             t_s: d.t_s,
             tau_ff_nm: d.tau_nm,
             wheel_speed_ref_radps: d.wheel_speed_radps,
+            reference_position_m: [r.x_m, r.y_m],
         })
         .collect()
 }

@@ -87,6 +87,8 @@ pub struct Comparison {
     pub torque_residual_rms_nm: [f64; 2],
     /// RMS of the engine's applied minus the feed-forward torque per wheel, N m.
     pub applied_vs_feedforward_rms_nm: [f64; 2],
+    /// When the engine run was stopped for leaving the path, s.
+    pub engine_stopped_at_s: Option<f64>,
     /// Marked points.
     pub features: Vec<FeatureRow>,
     /// The gates.
@@ -236,6 +238,7 @@ pub fn compare(i: &CompareInputs<'_>) -> Comparison {
                 .zip(dyns)
                 .map(|(s, d)| s.tau_applied_nm[w] - d.tau_nm[w]))
         }),
+        engine_stopped_at_s: i.engine.stopped_at_s,
         features,
         gates: Vec::new(),
         pass: true,
@@ -325,6 +328,7 @@ fn gates(c: &Comparison, t: &Tolerances, e: &Expectations) -> Vec<Gate> {
             pass: value == expected,
         });
     };
+    bool_gate("engine_left_path", c.engine_stopped_at_s.is_some(), e.engine_leaves_path.unwrap_or(false));
     if let Some(x) = e.engine_slip {
         bool_gate("engine_slip", c.engine_slip, x);
     }

@@ -135,6 +135,8 @@ pub struct Expectations {
     pub engine_slip: Option<bool>,
     /// The analytic model predicts slip (true) or does not (false).
     pub predicted_slip: Option<bool>,
+    /// The engine run is stopped by `engine.abort_divergence_m` (default: it must not be).
+    pub engine_leaves_path: Option<bool>,
     /// The first engine slip starts inside this time window, s.
     pub engine_slip_onset_window_s: Option<[f64; 2]>,
 }

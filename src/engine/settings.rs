@@ -49,6 +49,10 @@ pub struct EngineSettings {
     /// A body faster than this is a health error, m/s (default 50).
     #[serde(default = "d_vmax")]
     pub max_speed_mps: f64,
+    /// Stop the run (a result, not an error) once the axle midpoint is farther than this from
+    /// the reference, m (default: never).
+    #[serde(default)]
+    pub abort_divergence_m: Option<f64>,
 }
 
 fn d_iters() -> usize {
@@ -88,6 +92,7 @@ impl Default for EngineSettings {
             isotropic_wheel_inertia: true,
             max_airborne_s: d_air(),
             max_speed_mps: d_vmax(),
+            abort_divergence_m: None,
         }
     }
 }
@@ -109,6 +114,11 @@ impl EngineSettings {
             ("max_airborne_s", self.max_airborne_s, false),
             ("max_speed_mps", self.max_speed_mps, false),
         ];
+        if let Some(v) = self.abort_divergence_m
+            && !(v.is_finite() && v > 0.0)
+        {
+            return Err(("abort_divergence_m".into(), format!("must be a finite number > 0, got {v}")));
+        }
         for (name, v, zero_ok) in checks {
             let ok = v.is_finite() && (v > 0.0 || (zero_ok && v == 0.0));
             if !ok {

@@ -19,6 +19,8 @@ pub struct DriveCommand {
     pub tau_ff_nm: [f64; 2],
     /// Kinematic wheel speeds (left, right), rad/s, for the PI.
     pub wheel_speed_ref_radps: [f64; 2],
+    /// Reference position of the axle midpoint, m (for `abort_divergence_m`).
+    pub reference_position_m: [f64; 2],
 }
 
 /// Initial pose and twist of the robot (axle midpoint on the ground plane).
@@ -109,6 +111,9 @@ pub struct EngineRun {
     pub consistency: Consistency,
     /// Wall time of the stepping loop, s.
     pub wall_s: f64,
+    /// Time at which the run was stopped because the robot left the path by more than
+    /// `engine.abort_divergence_m`, s (`None`: it ran to the end).
+    pub stopped_at_s: Option<f64>,
 }
 
 struct Handles {
@@ -466,6 +471,7 @@ pub fn run(
     let mut integral = [0.0f64; 2];
     let mut airborne_s = [0.0f64; 2];
     let mut theta_prev = Some(start.theta_rad);
+    let mut stopped_at_s = None;
     for (k, cmd) in commands.iter().enumerate() {
         let mut tau_pi = [0.0; 2];
         if settings.drive == DriveMode::FeedforwardPi {
@@ -502,15 +508,21 @@ pub fn run(
                 });
             }
         }
+        let off_path = (step.position_m[0] - cmd.reference_position_m[0]).hypot(step.position_m[1] - cmd.reference_position_m[1]);
         steps.push(step);
         if k % 1000 == 0 {
             progress(k, commands.len());
+        }
+        if settings.abort_divergence_m.is_some_and(|limit| off_path > limit) {
+            stopped_at_s = Some(t);
+            break;
         }
     }
     Ok(EngineRun {
         steps,
         consistency,
         wall_s: clock.elapsed().as_secs_f64(),
+        stopped_at_s,
     })
 }
 

@@ -24,6 +24,7 @@ fn constant_torque(tau: f64, duration_s: f64) -> Vec<DriveCommand> {
             t_s: k as f64 * DT,
             tau_ff_nm: [tau, tau],
             wheel_speed_ref_radps: [0.0; 2],
+            reference_position_m: [0.0; 2],
         })
         .collect()
 }
