@@ -1,10 +1,12 @@
 //! The command line: one file per subcommand over the library.
 
+mod bench;
 mod check;
 mod friction;
 mod inspect;
 mod path;
 mod run;
+mod sweep;
 
 use std::path::PathBuf;
 
@@ -57,6 +59,42 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Run a parameter grid in parallel (and the engine's critical speed by bisection).
+    Sweep {
+        /// A scenario `.toml`.
+        scenario: PathBuf,
+        /// `speed=A:B:STEP`, `mu=A:B:STEP`, `payload=A:B:STEP` (or comma lists); repeatable.
+        #[arg(long)]
+        vary: Vec<String>,
+        /// Run one slice `I/N` of the grid (for batch schedulers); merge with `sweep-merge`.
+        #[arg(long)]
+        shard: Option<String>,
+        /// Output folder (default `out/<name>_sweep`).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Skip the engine critical-speed bisection.
+        #[arg(long)]
+        no_engine_critical: bool,
+    },
+    /// Measure speed: reference sampling, analytic samples/s, engine steps/s, a run, a sweep.
+    Bench {
+        /// A scenario `.toml` (default `scenarios/paper.toml`).
+        #[arg(default_value = "scenarios/paper.toml")]
+        scenario: PathBuf,
+        /// Output folder for `bench.json`.
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+    },
+    /// Merge the CSVs of sharded sweeps.
+    SweepMerge {
+        /// Output folder.
+        out: PathBuf,
+        /// The shard CSVs.
+        shards: Vec<PathBuf>,
+        /// The parameter to plot against.
+        #[arg(long, default_value = "speed")]
+        by: String,
+    },
     /// Run scenarios and apply their tolerances; exit 1 when any diverges.
     Check {
         /// Scenario files (default: every `scenarios/*.toml`).
@@ -76,6 +114,11 @@ impl Cli {
             Command::Path { scenario, out } => path::run(&scenario, out),
             Command::Run { scenario, out } => run::run(&scenario, out),
             Command::Check { scenarios, out } => check::run(scenarios, out),
+            Command::Sweep { scenario, vary, shard, out, no_engine_critical } => {
+                sweep::run(&scenario, vary, shard, out, !no_engine_critical)
+            }
+            Command::SweepMerge { out, shards, by } => sweep::merge(&out, &shards, &by),
+            Command::Bench { scenario, out } => bench::run_bench(&scenario, out),
         }
     }
 }

@@ -10,6 +10,7 @@ mod summary;
 
 use std::path::{Path, PathBuf};
 
+pub use plots::xy_chart;
 pub use summary::summary_json;
 
 use crate::error::{Error, Result};
