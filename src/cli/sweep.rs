@@ -12,7 +12,7 @@ use rayon::prelude::*;
 
 use super::Outcome;
 use crate::error::{Error, Result};
-use crate::pipeline::{analytic, critical, run_scenario};
+use crate::pipeline::{analytic, critical, engine_critical_speed, run_scenario};
 use crate::report::xy_chart;
 use crate::scenario::Scenario;
 
@@ -119,37 +119,6 @@ fn row(index: usize, s: &Scenario) -> String {
         ),
         Err(e) => format!("{head},,,,,,,,\"{}\"", format!("{e:#}").replace('"', "'")),
     }
-}
-
-/// Whether the engine's wheels slip when the scenario runs at `v_mps` (an engine error counts
-/// as slip: the run did not hold).
-fn engine_slips_at(base: &Scenario, v_mps: f64) -> bool {
-    match base.with_speed(v_mps).and_then(|s| run_scenario(&s, |_, _| {})) {
-        Ok(r) => r.comparison.engine_slip,
-        Err(_) => true,
-    }
-}
-
-/// The engine's critical speed by bisection to `tol` m/s, bracketed from `hint`.
-fn engine_critical_speed(base: &Scenario, hint: f64, tol: f64) -> Option<f64> {
-    let mut lo = 0.0;
-    let mut hi = hint.max(0.05);
-    while !engine_slips_at(base, hi) {
-        lo = hi;
-        hi *= 1.5;
-        if hi > 20.0 {
-            return None;
-        }
-    }
-    while hi - lo > tol {
-        let m = 0.5 * (lo + hi);
-        if engine_slips_at(base, m) {
-            hi = m;
-        } else {
-            lo = m;
-        }
-    }
-    Some(lo)
 }
 
 fn write_atomic(path: &Path, body: &str) -> Result<()> {
