@@ -2,6 +2,7 @@
 
 mod bench;
 mod check;
+mod findings;
 mod friction;
 mod inspect;
 mod path;
@@ -85,6 +86,15 @@ enum Command {
         #[arg(long, default_value = "out")]
         out: PathBuf,
     },
+    /// Regenerate docs/findings.md: the paper's claims next to what cosim measures.
+    Findings {
+        /// Folder of the scenarios it runs.
+        #[arg(long, default_value = "scenarios")]
+        scenarios: PathBuf,
+        /// Output Markdown file.
+        #[arg(long, default_value = "docs/findings.md")]
+        out: PathBuf,
+    },
     /// Merge the CSVs of sharded sweeps.
     SweepMerge {
         /// Output folder.
@@ -119,6 +129,7 @@ impl Cli {
             }
             Command::SweepMerge { out, shards, by } => sweep::merge(&out, &shards, &by),
             Command::Bench { scenario, out } => bench::run_bench(&scenario, out),
+            Command::Findings { scenarios, out } => findings::run_findings(&scenarios, out),
         }
     }
 }
