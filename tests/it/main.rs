@@ -6,4 +6,5 @@ mod engine;
 mod inputs;
 mod model;
 mod outputs;
+mod properties;
 mod trajectory;
