@@ -12,6 +12,11 @@ pub enum DriveMode {
     /// Feed-forward torques plus a wheel-speed PI toward the kinematic wheel speeds; the PI's
     /// share of the torque is the model residual.
     FeedforwardPi,
+    /// rapier's joint motors track the kinematic wheel speeds (force-based, damping
+    /// `motor_damping_nms_per_rad`); cosim reads back the torque each motor applied (from the
+    /// wheel's balance about its axle: Iw dω/dt + r F_x, with the engine's contact force), for a
+    /// direct torque-against-torque comparison with the feed-forward torques.
+    Velocity,
 }
 
 /// Engine settings. The step is the reference's `trajectory.dt_s`.
@@ -30,6 +35,9 @@ pub struct EngineSettings {
     /// PI integral gain on wheel angle, N m per rad (default 0.5).
     #[serde(default = "d_ki")]
     pub pi_ki_nm_per_rad: f64,
+    /// Damping of the velocity-mode joint motors, N m per rad/s (default 50).
+    #[serde(default = "d_motor")]
+    pub motor_damping_nms_per_rad: f64,
     /// Natural frequency of the contact constraints, Hz (default 200; rapier's 60 lets the
     /// wheels sink about 0.1 mm more and reads the static loads 0.1 % off). Measured here: the
     /// contact chatters when `contact_frequency_hz * dt_s > 0.2` (300 Hz at 1 ms read 56 N of a
@@ -64,6 +72,9 @@ fn d_kp() -> f64 {
 fn d_ki() -> f64 {
     0.5
 }
+fn d_motor() -> f64 {
+    50.0
+}
 fn d_hz() -> f64 {
     200.0
 }
@@ -87,6 +98,7 @@ impl Default for EngineSettings {
             drive: DriveMode::default(),
             pi_kp_nm_per_radps: d_kp(),
             pi_ki_nm_per_rad: d_ki(),
+            motor_damping_nms_per_rad: d_motor(),
             contact_frequency_hz: d_hz(),
             settle_s: d_settle(),
             isotropic_wheel_inertia: true,
@@ -109,6 +121,7 @@ impl EngineSettings {
         let checks = [
             ("pi_kp_nm_per_radps", self.pi_kp_nm_per_radps, true),
             ("pi_ki_nm_per_rad", self.pi_ki_nm_per_rad, true),
+            ("motor_damping_nms_per_rad", self.motor_damping_nms_per_rad, false),
             ("contact_frequency_hz", self.contact_frequency_hz, false),
             ("settle_s", self.settle_s, true),
             ("max_airborne_s", self.max_airborne_s, false),

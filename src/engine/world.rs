@@ -61,7 +61,7 @@ pub struct EngineStep {
     pub wheel_speed_radps: [f64; 2],
     /// Torque applied to each wheel, N m.
     pub tau_applied_nm: [f64; 2],
-    /// The PI's part of it, N m.
+    /// The PI's part of it (in velocity mode: the motor torque minus the feed-forward), N m.
     pub tau_pi_nm: [f64; 2],
     /// Normal contact forces: left, right, caster, N.
     pub normal_n: [f64; 3],
@@ -119,6 +119,7 @@ pub struct EngineRun {
 struct Handles {
     chassis: RigidBodyHandle,
     wheels: [RigidBodyHandle; 2],
+    joints: [ImpulseJointHandle; 2],
     wheel_colliders: [ColliderHandle; 2],
     caster_collider: ColliderHandle,
     ground: ColliderHandle,
@@ -181,6 +182,7 @@ impl Sim {
         );
         let mut wheels = Vec::new();
         let mut wheel_colliders = Vec::new();
+        let mut joints = Vec::new();
         for w in [&robot.left, &robot.right] {
             let pose = Pose::from_parts(world_from_p.transform_point(vec(&w.center_m)), rot);
             let local_com = w.part.com_m - w.center_m;
@@ -197,11 +199,14 @@ impl Sim {
                     .friction_combine_rule(CoefficientCombineRule::Average),
                 Some(body),
             );
-            let joint = RevoluteJointBuilder::new(Vector::Y)
+            let mut joint = RevoluteJointBuilder::new(Vector::Y)
                 .local_anchor1(vec(&w.center_m))
                 .local_anchor2(Vector::ZERO)
                 .contacts_enabled(false);
-            world.insert_impulse_joint(chassis, body, joint);
+            if settings.drive == DriveMode::Velocity {
+                joint = joint.motor_model(MotorModel::ForceBased).motor_velocity(0.0, settings.motor_damping_nms_per_rad);
+            }
+            joints.push(world.insert_impulse_joint(chassis, body, joint));
             wheels.push(body);
             wheel_colliders.push(col);
         }
@@ -217,6 +222,7 @@ impl Sim {
             h: Handles {
                 chassis,
                 wheels: [wheels[0], wheels[1]],
+                joints: [joints[0], joints[1]],
                 wheel_colliders: [wheel_colliders[0], wheel_colliders[1]],
                 caster_collider,
                 ground,
@@ -259,12 +265,19 @@ impl Sim {
         self.world.bodies[self.h.chassis].add_torque(reaction, true);
     }
 
-    /// (normal force, friction force vector on the collider `a`'s body, effective μ).
+    /// (normal force, friction force vector on the collider `a`'s body, effective μ), averaged
+    /// over the last step.
+    ///
+    /// rapier keeps, per contact point, the step's total impulses (`impulse`, `tangent_impulse`,
+    /// summed over the solver's substeps, in the constraint's tangent basis) and the last
+    /// substep's friction impulse as a world vector (`warmstart_tangent_world`). The friction
+    /// force is the world direction of the last substep scaled to the step's total magnitude.
     fn contact(&self, a: ColliderHandle) -> (f64, Vector, f64) {
         let Some(pair) = self.world.contact_pair(a, self.h.ground) else {
             return (0.0, Vector::ZERO, f64::NAN);
         };
-        let sign = if pair.collider1 == a { -1.0 } else { 1.0 };
+        // Impulses are stored as applied to the pair's first collider.
+        let sign = if pair.collider1 == a { 1.0 } else { -1.0 };
         let mut normal = 0.0;
         let mut friction = Vector::ZERO;
         let mut mu = f64::NAN;
@@ -272,10 +285,27 @@ impl Sim {
             mu = m.data.friction;
             for p in &m.points {
                 normal += p.data.impulse;
-                friction += p.data.warmstart_tangent_world;
+                let last = p.data.warmstart_tangent_impulse.norm();
+                if last > 0.0 {
+                    friction += p.data.warmstart_tangent_world * (p.data.tangent_impulse.norm() / last);
+                }
             }
         }
         (normal / self.dt_s, friction * (sign / self.dt_s), mu)
+    }
+
+    fn set_motor_targets(&mut self, speeds: [f64; 2], damping: f64) {
+        for (h, v) in self.h.joints.iter().zip(speeds) {
+            if let Some(j) = self.world.impulse_joints.get_mut(*h, true) {
+                j.data.set_motor_velocity(JointAxis::AngX, v, damping);
+            }
+        }
+    }
+
+    /// Absolute angular velocity of each wheel about the axle, rad/s.
+    fn wheel_spins(&self) -> [f64; 2] {
+        let axle = *self.world.bodies[self.h.chassis].rotation() * Vector::Y;
+        self.h.wheels.map(|h| self.world.bodies[h].angvel().dot(axle))
     }
 
     fn wheel_speeds(&self) -> [f64; 2] {
@@ -472,6 +502,7 @@ pub fn run(
     let mut airborne_s = [0.0f64; 2];
     let mut theta_prev = Some(start.theta_rad);
     let mut stopped_at_s = None;
+    let wheel_iw = [robot.left.axial_inertia_kgm2(), robot.right.axial_inertia_kgm2()];
     for (k, cmd) in commands.iter().enumerate() {
         let mut tau_pi = [0.0; 2];
         if settings.drive == DriveMode::FeedforwardPi {
@@ -483,12 +514,30 @@ pub fn run(
                     settings.pi_kp_nm_per_radps * err + settings.pi_ki_nm_per_rad * integral[i];
             }
         }
-        let tau = [cmd.tau_ff_nm[0] + tau_pi[0], cmd.tau_ff_nm[1] + tau_pi[1]];
-        sim.apply_torques(tau);
+        let mut tau = [cmd.tau_ff_nm[0] + tau_pi[0], cmd.tau_ff_nm[1] + tau_pi[1]];
+        let spins_before = sim.wheel_spins();
+        if settings.drive == DriveMode::Velocity {
+            sim.set_motor_targets(cmd.wheel_speed_ref_radps, settings.motor_damping_nms_per_rad);
+            sim.apply_torques([0.0; 2]);
+        } else {
+            sim.apply_torques(tau);
+        }
         sim.world.step();
         let t = cmd.t_s;
         sim.health(t, settings.max_speed_mps)?;
-        let step = sim.read(t, tau, tau_pi, theta_prev);
+        let mut step = sim.read(t, tau, tau_pi, theta_prev);
+        if settings.drive == DriveMode::Velocity {
+            // The motor torque, from the wheel's own balance about its axle (isotropic wheel, so
+            // no gyroscopic term; the revolute joint carries no torque about its axis):
+            // tau = Iw dw/dt + r F_longitudinal.
+            let spins = sim.wheel_spins();
+            for i in 0..2 {
+                tau[i] = wheel_iw[i] * (spins[i] - spins_before[i]) / dt_s + sim.wheel_radius_m * step.friction_longitudinal_n[i];
+                tau_pi[i] = tau[i] - cmd.tau_ff_nm[i];
+            }
+            step.tau_applied_nm = tau;
+            step.tau_pi_nm = tau_pi;
+        }
         theta_prev = Some(step.theta_rad);
         for i in 0..2 {
             airborne_s[i] = if step.normal_n[i] > 0.0 {

@@ -162,6 +162,25 @@ fn static_loads_and_inertia_match_the_model() {
 }
 
 #[test]
+fn velocity_mode_reads_back_the_feedforward_torque() {
+    let s = Scenario::load(&root().join("scenarios/straight_velocity.toml")).unwrap();
+    let res = run_scenario(&s, |_, _| {}).unwrap();
+    // During the acceleration ramp (skip the first 200 ms while the motors take up the load).
+    for (e, d) in res.engine.steps.iter().zip(&res.analytic.prediction.samples).skip(200).take(750) {
+        for w in 0..2 {
+            assert!(
+                (e.tau_applied_nm[w] - d.tau_nm[w]).abs() <= 0.01 * d.tau_nm[w].abs(),
+                "t = {}: motor torque {} N m, analytic {} N m",
+                e.t_s,
+                e.tau_applied_nm[w],
+                d.tau_nm[w]
+            );
+            assert!((e.eta[w] - d.eta[w]).abs() <= 0.01 * d.eta[w], "t = {}: engine eta {}, predicted {}", e.t_s, e.eta[w], d.eta[w]);
+        }
+    }
+}
+
+#[test]
 fn two_runs_are_bit_identical() {
     let s = Scenario::load(&root().join("scenarios/circle_arc.toml")).unwrap();
     let a = run_scenario(&s, |_, _| {}).unwrap();
