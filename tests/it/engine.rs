@@ -205,3 +205,15 @@ fn paper_path_at_0_2_mps_does_not_slip_in_the_engine() {
     assert!(!res.comparison.predicted_slip);
     assert!(res.comparison.pass, "gates: {:?}", res.comparison.gates);
 }
+
+#[test]
+fn a_runaway_is_a_health_error_with_its_time() {
+    let err = run(&robot(), MU, &EngineSettings::default(), DT, &StartState::default(), &constant_torque(50.0, 5.0), |_, _| {}).unwrap_err();
+    match err {
+        cosim::Error::EngineHealth { time_s, ref message } => {
+            assert!(time_s > 0.0 && time_s < 5.0, "detected at {time_s} s");
+            assert!(message.contains("m/s") || message.contains("off the ground") || message.contains("NaN"), "{message}");
+        }
+        other => panic!("expected an engine health error, got {other:#}"),
+    }
+}
