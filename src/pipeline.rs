@@ -137,6 +137,18 @@ pub fn commands(a: &Analytic) -> Vec<DriveCommand> {
         .collect()
 }
 
+/// The engine's start: the reference's first pose and twist.
+pub fn start_state(a: &Analytic) -> StartState {
+    let first = a.reference.samples[0];
+    StartState {
+        x_m: first.x_m,
+        y_m: first.y_m,
+        theta_rad: first.theta_rad,
+        v_mps: first.v_mps,
+        omega_radps: first.omega_radps,
+    }
+}
+
 /// Runs both sides of a scenario and compares them. `progress` gets (engine step, total steps).
 pub fn run_scenario(s: &Scenario, progress: impl FnMut(usize, usize)) -> Result<RunResult> {
     let clock = Instant::now();
@@ -150,14 +162,7 @@ pub fn run_scenario(s: &Scenario, progress: impl FnMut(usize, usize)) -> Result<
     );
     let critical = critical(s, &analytic);
     let analytic_wall_s = clock.elapsed().as_secs_f64();
-    let first = analytic.reference.samples[0];
-    let start = StartState {
-        x_m: first.x_m,
-        y_m: first.y_m,
-        theta_rad: first.theta_rad,
-        v_mps: first.v_mps,
-        omega_radps: first.omega_radps,
-    };
+    let start = start_state(&analytic);
     let engine = run(
         &s.robot,
         s.engine_mu,
@@ -192,7 +197,10 @@ pub fn run_scenario(s: &Scenario, progress: impl FnMut(usize, usize)) -> Result<
 /// Whether the engine's wheels slip when the scenario runs at `v_mps` (an engine error counts
 /// as slip: the run did not hold).
 pub fn engine_slips_at(base: &Scenario, v_mps: f64) -> bool {
-    match base.with_speed(v_mps).and_then(|s| run_scenario(&s, |_, _| {})) {
+    match base
+        .with_speed(v_mps)
+        .and_then(|s| run_scenario(&s, |_, _| {}))
+    {
         Ok(r) => r.comparison.engine_slip,
         Err(_) => true,
     }

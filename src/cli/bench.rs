@@ -10,10 +10,10 @@ use serde_json::json;
 
 use super::Outcome;
 use crate::dynamics::predict;
-use crate::engine::{StartState, run};
+use crate::engine::run;
 use crate::error::Error;
-use crate::pipeline::{analytic, commands, run_scenario};
-use crate::report::write_outputs;
+use crate::pipeline::{analytic, commands, run_scenario, start_state};
+use crate::report::{write_atomic, write_outputs};
 use crate::scenario::Scenario;
 use crate::trajectory::build_reference;
 
@@ -32,15 +32,25 @@ fn best_of<T>(n: usize, mut f: impl FnMut() -> T) -> (f64, T) {
 pub fn run_bench(file: &Path, out: PathBuf) -> crate::Result<Outcome> {
     let s = Scenario::load(file)?;
     let (build_s, reference) = best_of(3, || build_reference(&s.trajectory));
-    let reference = reference.map_err(|(f, m)| Error::invalid(file, format!("trajectory.{f}"), m))?;
+    let reference =
+        reference.map_err(|(f, m)| Error::invalid(file, format!("trajectory.{f}"), m))?;
     let n = reference.samples.len();
     let p = s.params();
     let (predict_s, _) = best_of(3, || predict(&p, &s.model, s.mu, &reference.samples, 0.0));
     let a = analytic(&s)?;
     let cmds = commands(&a);
-    let first = a.reference.samples[0];
-    let start = StartState { x_m: first.x_m, y_m: first.y_m, theta_rad: first.theta_rad, v_mps: first.v_mps, omega_radps: first.omega_radps };
-    let (_, engine) = best_of(1, || run(&s.robot, s.engine_mu, &s.engine, s.trajectory.dt_s, &start, &cmds, |_, _| {}));
+    let start = start_state(&a);
+    let (_, engine) = best_of(1, || {
+        run(
+            &s.robot,
+            s.engine_mu,
+            &s.engine,
+            s.trajectory.dt_s,
+            &start,
+            &cmds,
+            |_, _| {},
+        )
+    });
     let engine = engine?;
     let steps_per_s = engine.steps.len() as f64 / engine.wall_s;
     let (run_s, res) = best_of(1, || run_scenario(&s, |_, _| {}));
@@ -52,7 +62,12 @@ pub fn run_bench(file: &Path, out: PathBuf) -> crate::Result<Outcome> {
     let sweep_clock = Instant::now();
     let sweep: Vec<bool> = speeds
         .par_iter()
-        .map(|v| s.with_speed(*v).and_then(|x| run_scenario(&x, |_, _| {})).map(|r| r.comparison.engine_slip).unwrap_or(true))
+        .map(|v| {
+            s.with_speed(*v)
+                .and_then(|x| run_scenario(&x, |_, _| {}))
+                .map(|r| r.comparison.engine_slip)
+                .unwrap_or(true)
+        })
         .collect();
     let sweep_s = sweep_clock.elapsed().as_secs_f64();
     let figures = json!({
@@ -68,15 +83,34 @@ pub fn run_bench(file: &Path, out: PathBuf) -> crate::Result<Outcome> {
         "sweep_20_speeds_wall_s": sweep_s,
         "sweep_engine_slip_count": sweep.iter().filter(|x| **x).count(),
     });
-    println!("benchmark on {} ({} cores, {})", s.name, figures["machine"]["cores"], figures["machine"]["profile"].as_str().unwrap_or(""));
-    println!("  build + sample reference at dt = {} s  {:>10.3} s ({n} samples)", s.trajectory.dt_s, build_s);
-    println!("  analytic samples per second          {:>10.0}", n as f64 / predict_s);
-    println!("  engine steps per second              {:>10.0}", steps_per_s);
-    println!("  cosim run (both sides, critical)     {:>10.3} s  + outputs {:.3} s", run_s, write_s);
+    println!(
+        "benchmark on {} ({} cores, {})",
+        s.name,
+        figures["machine"]["cores"],
+        figures["machine"]["profile"].as_str().unwrap_or("")
+    );
+    println!(
+        "  build + sample reference at dt = {} s  {:>10.3} s ({n} samples)",
+        s.trajectory.dt_s, build_s
+    );
+    println!(
+        "  analytic samples per second          {:>10.0}",
+        n as f64 / predict_s
+    );
+    println!(
+        "  engine steps per second              {:>10.0}",
+        steps_per_s
+    );
+    println!(
+        "  cosim run (both sides, critical)     {:>10.3} s  + outputs {:.3} s",
+        run_s, write_s
+    );
     println!("  20-point speed sweep (all cores)     {:>10.3} s", sweep_s);
     let path = out.join("bench.json");
-    std::fs::create_dir_all(&out).map_err(|e| Error::write(&out, e))?;
-    std::fs::write(&path, serde_json::to_string_pretty(&figures).expect("plain data") + "\n").map_err(|e| Error::write(&path, e))?;
+    write_atomic(
+        &path,
+        (serde_json::to_string_pretty(&figures).expect("plain data") + "\n").as_bytes(),
+    )?;
     let _ = std::fs::remove_dir_all(&tmp);
     println!("figures in {}", path.display());
     Ok(Outcome::Ok)

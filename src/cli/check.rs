@@ -9,6 +9,7 @@ use serde_json::json;
 use super::Outcome;
 use crate::error::{Error, Result};
 use crate::pipeline::{RunResult, run_scenario};
+use crate::report::write_atomic;
 use crate::scenario::Scenario;
 
 /// Every `*.toml` in `dir`, sorted.
@@ -73,15 +74,6 @@ fn junit(results: &[(PathBuf, std::result::Result<RunResult, String>)]) -> Strin
     format!(
         "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites>\n  <testsuite name=\"cosim check\" tests=\"{tests}\" failures=\"{failures}\" errors=\"{errors}\">\n{cases}  </testsuite>\n</testsuites>\n"
     )
-}
-
-fn write_atomic(path: &Path, body: &str) -> Result<()> {
-    if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
-        std::fs::create_dir_all(parent).map_err(|e| Error::write(parent, e))?;
-    }
-    let tmp = path.with_extension("partial");
-    std::fs::write(&tmp, body).map_err(|e| Error::write(&tmp, e))?;
-    std::fs::rename(&tmp, path).map_err(|e| Error::write(path, e))
 }
 
 pub fn run(files: Vec<PathBuf>, out: PathBuf) -> Result<Outcome> {

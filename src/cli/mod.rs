@@ -124,9 +124,13 @@ impl Cli {
             Command::Path { scenario, out } => path::run(&scenario, out),
             Command::Run { scenario, out } => run::run(&scenario, out),
             Command::Check { scenarios, out } => check::run(scenarios, out),
-            Command::Sweep { scenario, vary, shard, out, no_engine_critical } => {
-                sweep::run(&scenario, vary, shard, out, !no_engine_critical)
-            }
+            Command::Sweep {
+                scenario,
+                vary,
+                shard,
+                out,
+                no_engine_critical,
+            } => sweep::run(&scenario, vary, shard, out, !no_engine_critical),
             Command::SweepMerge { out, shards, by } => sweep::merge(&out, &shards, &by),
             Command::Bench { scenario, out } => bench::run_bench(&scenario, out),
             Command::Findings { scenarios, out } => findings::run_findings(&scenarios, out),

@@ -1,11 +1,10 @@
 //! `cosim path SCENARIO [--out FILE]`: the sampled reference and its marked points as CSV.
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use super::Outcome;
-use crate::error::Error;
 use crate::pipeline::analytic;
+use crate::report::write_atomic;
 use crate::scenario::Scenario;
 
 pub fn run(file: &Path, out: Option<PathBuf>) -> crate::Result<Outcome> {
@@ -48,16 +47,8 @@ pub fn run(file: &Path, out: Option<PathBuf>) -> crate::Result<Outcome> {
         ));
     }
     let feat_path = out.with_extension("features.csv");
-    for (path, body) in [(&out, text), (&feat_path, feats)] {
-        if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
-            std::fs::create_dir_all(parent).map_err(|e| Error::write(parent, e))?;
-        }
-        let tmp = path.with_extension("partial");
-        let mut f = std::fs::File::create(&tmp).map_err(|e| Error::write(&tmp, e))?;
-        f.write_all(body.as_bytes())
-            .map_err(|e| Error::write(&tmp, e))?;
-        std::fs::rename(&tmp, path).map_err(|e| Error::write(path, e))?;
-    }
+    write_atomic(&out, text.as_bytes())?;
+    write_atomic(&feat_path, feats.as_bytes())?;
     println!(
         "{} samples ({:.3} m, {:.3} s) -> {}; {} marked points -> {}",
         a.reference.samples.len(),

@@ -328,7 +328,11 @@ fn gates(c: &Comparison, t: &Tolerances, e: &Expectations) -> Vec<Gate> {
             pass: value == expected,
         });
     };
-    bool_gate("engine_left_path", c.engine_stopped_at_s.is_some(), e.engine_leaves_path.unwrap_or(false));
+    bool_gate(
+        "engine_left_path",
+        c.engine_stopped_at_s.is_some(),
+        e.engine_leaves_path.unwrap_or(false),
+    );
     if let Some(x) = e.engine_slip {
         bool_gate("engine_slip", c.engine_slip, x);
     }

@@ -121,7 +121,11 @@ impl EngineSettings {
         let checks = [
             ("pi_kp_nm_per_radps", self.pi_kp_nm_per_radps, true),
             ("pi_ki_nm_per_rad", self.pi_ki_nm_per_rad, true),
-            ("motor_damping_nms_per_rad", self.motor_damping_nms_per_rad, false),
+            (
+                "motor_damping_nms_per_rad",
+                self.motor_damping_nms_per_rad,
+                false,
+            ),
             ("contact_frequency_hz", self.contact_frequency_hz, false),
             ("settle_s", self.settle_s, true),
             ("max_airborne_s", self.max_airborne_s, false),
@@ -130,7 +134,10 @@ impl EngineSettings {
         if let Some(v) = self.abort_divergence_m
             && !(v.is_finite() && v > 0.0)
         {
-            return Err(("abort_divergence_m".into(), format!("must be a finite number > 0, got {v}")));
+            return Err((
+                "abort_divergence_m".into(),
+                format!("must be a finite number > 0, got {v}"),
+            ));
         }
         for (name, v, zero_ok) in checks {
             let ok = v.is_finite() && (v > 0.0 || (zero_ok && v == 0.0));

@@ -204,7 +204,9 @@ impl Sim {
                 .local_anchor2(Vector::ZERO)
                 .contacts_enabled(false);
             if settings.drive == DriveMode::Velocity {
-                joint = joint.motor_model(MotorModel::ForceBased).motor_velocity(0.0, settings.motor_damping_nms_per_rad);
+                joint = joint
+                    .motor_model(MotorModel::ForceBased)
+                    .motor_velocity(0.0, settings.motor_damping_nms_per_rad);
             }
             joints.push(world.insert_impulse_joint(chassis, body, joint));
             wheels.push(body);
@@ -287,7 +289,8 @@ impl Sim {
                 normal += p.data.impulse;
                 let last = p.data.warmstart_tangent_impulse.norm();
                 if last > 0.0 {
-                    friction += p.data.warmstart_tangent_world * (p.data.tangent_impulse.norm() / last);
+                    friction +=
+                        p.data.warmstart_tangent_world * (p.data.tangent_impulse.norm() / last);
                 }
             }
         }
@@ -305,7 +308,9 @@ impl Sim {
     /// Absolute angular velocity of each wheel about the axle, rad/s.
     fn wheel_spins(&self) -> [f64; 2] {
         let axle = *self.world.bodies[self.h.chassis].rotation() * Vector::Y;
-        self.h.wheels.map(|h| self.world.bodies[h].angvel().dot(axle))
+        self.h
+            .wheels
+            .map(|h| self.world.bodies[h].angvel().dot(axle))
     }
 
     fn wheel_speeds(&self) -> [f64; 2] {
@@ -502,7 +507,10 @@ pub fn run(
     let mut airborne_s = [0.0f64; 2];
     let mut theta_prev = Some(start.theta_rad);
     let mut stopped_at_s = None;
-    let wheel_iw = [robot.left.axial_inertia_kgm2(), robot.right.axial_inertia_kgm2()];
+    let wheel_iw = [
+        robot.left.axial_inertia_kgm2(),
+        robot.right.axial_inertia_kgm2(),
+    ];
     for (k, cmd) in commands.iter().enumerate() {
         let mut tau_pi = [0.0; 2];
         if settings.drive == DriveMode::FeedforwardPi {
@@ -517,7 +525,10 @@ pub fn run(
         let mut tau = [cmd.tau_ff_nm[0] + tau_pi[0], cmd.tau_ff_nm[1] + tau_pi[1]];
         let spins_before = sim.wheel_spins();
         if settings.drive == DriveMode::Velocity {
-            sim.set_motor_targets(cmd.wheel_speed_ref_radps, settings.motor_damping_nms_per_rad);
+            sim.set_motor_targets(
+                cmd.wheel_speed_ref_radps,
+                settings.motor_damping_nms_per_rad,
+            );
             sim.apply_torques([0.0; 2]);
         } else {
             sim.apply_torques(tau);
@@ -532,7 +543,8 @@ pub fn run(
             // tau = Iw dw/dt + r F_longitudinal.
             let spins = sim.wheel_spins();
             for i in 0..2 {
-                tau[i] = wheel_iw[i] * (spins[i] - spins_before[i]) / dt_s + sim.wheel_radius_m * step.friction_longitudinal_n[i];
+                tau[i] = wheel_iw[i] * (spins[i] - spins_before[i]) / dt_s
+                    + sim.wheel_radius_m * step.friction_longitudinal_n[i];
                 tau_pi[i] = tau[i] - cmd.tau_ff_nm[i];
             }
             step.tau_applied_nm = tau;
@@ -557,12 +569,16 @@ pub fn run(
                 });
             }
         }
-        let off_path = (step.position_m[0] - cmd.reference_position_m[0]).hypot(step.position_m[1] - cmd.reference_position_m[1]);
+        let off_path = (step.position_m[0] - cmd.reference_position_m[0])
+            .hypot(step.position_m[1] - cmd.reference_position_m[1]);
         steps.push(step);
         if k % 1000 == 0 {
             progress(k, commands.len());
         }
-        if settings.abort_divergence_m.is_some_and(|limit| off_path > limit) {
+        if settings
+            .abort_divergence_m
+            .is_some_and(|limit| off_path > limit)
+        {
             stopped_at_s = Some(t);
             break;
         }

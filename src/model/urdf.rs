@@ -244,18 +244,25 @@ impl Converter<'_> {
         Ok(robot)
     }
 
-    fn wheel_joint(&self, name: &str, field: &str) -> Result<&urdf_rs::Joint> {
-        let joint = self
-            .urdf
-            .joints
+    fn joint_named(&self, name: &str, field: &str) -> Result<&urdf_rs::Joint> {
+        self.urdf.joints.iter().find(|j| j.name == name).ok_or_else(|| {
+            self.err(
+                field,
+                format!("no joint named '{name}' in the URDF (set [robot] joint names in the scenario)"),
+            )
+        })
+    }
+
+    fn link_named(&self, name: &str) -> &urdf_rs::Link {
+        self.urdf
+            .links
             .iter()
-            .find(|j| j.name == name)
-            .ok_or_else(|| {
-                self.err(
-                    field,
-                    format!("no joint named '{name}' in the URDF (set [robot] joint names in the scenario)"),
-                )
-            })?;
+            .find(|l| l.name == name)
+            .expect("joint links were checked to exist")
+    }
+
+    fn wheel_joint(&self, name: &str, field: &str) -> Result<&urdf_rs::Joint> {
+        let joint = self.joint_named(name, field)?;
         if !matches!(joint.joint_type, urdf_rs::JointType::Continuous) {
             return Err(self.err(
                 format!("joint '{name}'.type"),
@@ -289,12 +296,7 @@ impl Converter<'_> {
                 "a wheel must have a positive mass",
             ));
         }
-        let l = self
-            .urdf
-            .links
-            .iter()
-            .find(|l| l.name == link)
-            .expect("joint links checked");
+        let l = self.link_named(link);
         let radius_m = l
             .collision
             .iter()
@@ -333,24 +335,9 @@ impl Converter<'_> {
         origin: Vector3<f64>,
         ground_z: f64,
     ) -> Result<Caster> {
-        let joint = self
-            .urdf
-            .joints
-            .iter()
-            .find(|j| j.name == name)
-            .ok_or_else(|| {
-                self.err(
-                    "robot.caster_joint",
-                    format!("no joint named '{name}' in the URDF (set [robot] joint names in the scenario)"),
-                )
-            })?;
+        let joint = self.joint_named(name, "robot.caster_joint")?;
         let link = joint.child.link.as_str();
-        let l = self
-            .urdf
-            .links
-            .iter()
-            .find(|l| l.name == link)
-            .expect("joint links checked");
+        let l = self.link_named(link);
         let (radius_m, local) = l
             .collision
             .iter()

@@ -29,6 +29,19 @@ pub const FILES: &[&str] = &[
     "recording.rrd",
 ];
 
+/// Writes `body` to `path` through a temporary sibling and a rename, creating the parent
+/// folder; a failure never leaves a half-written `path`.
+pub fn write_atomic(path: &Path, body: impl AsRef<[u8]>) -> Result<()> {
+    if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+        std::fs::create_dir_all(parent).map_err(|e| Error::write(parent, e))?;
+    }
+    let mut tmp = path.as_os_str().to_owned();
+    tmp.push(format!(".partial-{}", std::process::id()));
+    let tmp = PathBuf::from(tmp);
+    std::fs::write(&tmp, body).map_err(|e| Error::write(&tmp, e))?;
+    std::fs::rename(&tmp, path).map_err(|e| Error::write(path, e))
+}
+
 /// Writes every output of `res` into `dir` atomically (temporary folder, then rename).
 pub fn write_outputs(res: &RunResult, dir: &Path) -> Result<()> {
     let parent = dir

@@ -270,14 +270,31 @@ pub fn write_plots(res: &RunResult, dir: &Path) -> Result<()> {
     )
 }
 
-const PALETTE: [RGBColor; 6] = [BLUE, ORANGE, GREEN, PURPLE, RGBColor(200, 40, 40), RGBColor(90, 90, 90)];
+const PALETTE: [RGBColor; 6] = [
+    BLUE,
+    ORANGE,
+    GREEN,
+    PURPLE,
+    RGBColor(200, 40, 40),
+    RGBColor(90, 90, 90),
+];
 
 /// A line chart of named (x, y) series, for sweeps.
-pub fn xy_chart(path: &Path, title: &str, x_label: &str, y_label: &str, series: Vec<(String, Vec<(f64, f64)>)>) -> Result<()> {
+pub fn xy_chart(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: Vec<(String, Vec<(f64, f64)>)>,
+) -> Result<()> {
     let series = series
         .into_iter()
         .enumerate()
-        .map(|(k, (name, points))| Series { name, points, color: PALETTE[k % PALETTE.len()] })
+        .map(|(k, (name, points))| Series {
+            name,
+            points,
+            color: PALETTE[k % PALETTE.len()],
+        })
         .collect();
     chart(path, title, x_label, y_label, series, &[], false)
 }

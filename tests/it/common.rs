@@ -43,3 +43,20 @@ pub fn assert_close(actual: f64, expected: f64, tol: f64, what: &str) {
         (actual - expected).abs()
     );
 }
+
+/// A reference sample with the given V, V̇, Ω, Ω̇ (everything else zero).
+pub fn sample(v: f64, vd: f64, w: f64, wd: f64) -> cosim::trajectory::Sample {
+    cosim::trajectory::Sample {
+        t_s: 0.0,
+        s_m: 0.0,
+        x_m: 0.0,
+        y_m: 0.0,
+        theta_rad: 0.0,
+        kappa_1pm: 0.0,
+        dkappa_ds_1pm2: 0.0,
+        v_mps: v,
+        v_dot_mps2: vd,
+        omega_radps: w,
+        omega_dot_radps2: wd,
+    }
+}

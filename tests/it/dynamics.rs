@@ -6,7 +6,7 @@ use cosim::dynamics::{
 };
 use cosim::model::{DdmrParams, JointNames, load_robot};
 use cosim::scenario::Scenario;
-use cosim::trajectory::{Sample, TrajectorySpec, build_reference};
+use cosim::trajectory::{TrajectorySpec, build_reference};
 
 use crate::common::*;
 
@@ -14,22 +14,6 @@ fn params() -> DdmrParams {
     load_robot(&urdf(), &JointNames::default())
         .unwrap()
         .params()
-}
-
-fn sample(v: f64, vd: f64, w: f64, wd: f64) -> Sample {
-    Sample {
-        t_s: 0.0,
-        s_m: 0.0,
-        x_m: 0.0,
-        y_m: 0.0,
-        theta_rad: 0.0,
-        kappa_1pm: 0.0,
-        dkappa_ds_1pm2: 0.0,
-        v_mps: v,
-        v_dot_mps2: vd,
-        omega_radps: w,
-        omega_dot_radps2: wd,
-    }
 }
 
 const MU: f64 = 0.355;

@@ -5,7 +5,6 @@ use cosim::engine::{DriveCommand, EngineSettings, StartState, push_box, run, set
 use cosim::model::{JointNames, Robot, load_robot};
 use cosim::pipeline::run_scenario;
 use cosim::scenario::Scenario;
-use cosim::trajectory::Sample;
 
 use crate::common::*;
 
@@ -87,19 +86,7 @@ fn engine_slips(tau: f64) -> bool {
 fn traction_limit_torque_matches_the_analytic_limit_with_load_transfer() {
     let p = robot().params();
     let eta = |tau: f64| {
-        let s = Sample {
-            t_s: 0.0,
-            s_m: 0.0,
-            x_m: 0.0,
-            y_m: 0.0,
-            theta_rad: 0.0,
-            kappa_1pm: 0.0,
-            dkappa_ds_1pm2: 0.0,
-            v_mps: 0.1,
-            v_dot_mps2: accel(tau),
-            omega_radps: 0.0,
-            omega_dot_radps2: 0.0,
-        };
+        let s = sample(0.1, accel(tau), 0.0, 0.0);
         solve_sample(&p, &ModelOptions::default(), MU, &s).eta[0]
     };
     let bisect = |f: &dyn Fn(f64) -> bool| {
@@ -166,7 +153,14 @@ fn velocity_mode_reads_back_the_feedforward_torque() {
     let s = Scenario::load(&root().join("scenarios/straight_velocity.toml")).unwrap();
     let res = run_scenario(&s, |_, _| {}).unwrap();
     // During the acceleration ramp (skip the first 200 ms while the motors take up the load).
-    for (e, d) in res.engine.steps.iter().zip(&res.analytic.prediction.samples).skip(200).take(750) {
+    for (e, d) in res
+        .engine
+        .steps
+        .iter()
+        .zip(&res.analytic.prediction.samples)
+        .skip(200)
+        .take(750)
+    {
         for w in 0..2 {
             assert!(
                 (e.tau_applied_nm[w] - d.tau_nm[w]).abs() <= 0.01 * d.tau_nm[w].abs(),
@@ -175,7 +169,13 @@ fn velocity_mode_reads_back_the_feedforward_torque() {
                 e.tau_applied_nm[w],
                 d.tau_nm[w]
             );
-            assert!((e.eta[w] - d.eta[w]).abs() <= 0.01 * d.eta[w], "t = {}: engine eta {}, predicted {}", e.t_s, e.eta[w], d.eta[w]);
+            assert!(
+                (e.eta[w] - d.eta[w]).abs() <= 0.01 * d.eta[w],
+                "t = {}: engine eta {}, predicted {}",
+                e.t_s,
+                e.eta[w],
+                d.eta[w]
+            );
         }
     }
 }
@@ -208,11 +208,28 @@ fn paper_path_at_0_2_mps_does_not_slip_in_the_engine() {
 
 #[test]
 fn a_runaway_is_a_health_error_with_its_time() {
-    let err = run(&robot(), MU, &EngineSettings::default(), DT, &StartState::default(), &constant_torque(50.0, 5.0), |_, _| {}).unwrap_err();
+    let err = run(
+        &robot(),
+        MU,
+        &EngineSettings::default(),
+        DT,
+        &StartState::default(),
+        &constant_torque(50.0, 5.0),
+        |_, _| {},
+    )
+    .unwrap_err();
     match err {
-        cosim::Error::EngineHealth { time_s, ref message } => {
+        cosim::Error::EngineHealth {
+            time_s,
+            ref message,
+        } => {
             assert!(time_s > 0.0 && time_s < 5.0, "detected at {time_s} s");
-            assert!(message.contains("m/s") || message.contains("off the ground") || message.contains("NaN"), "{message}");
+            assert!(
+                message.contains("m/s")
+                    || message.contains("off the ground")
+                    || message.contains("NaN"),
+                "{message}"
+            );
         }
         other => panic!("expected an engine health error, got {other:#}"),
     }

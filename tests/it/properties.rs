@@ -15,7 +15,9 @@ fn waypoints() -> impl Strategy<Value = Vec<[f64; 2]>> {
     (4usize..9, any::<u64>()).prop_map(|(n, seed)| {
         let mut rng = seed;
         let mut next = || {
-            rng = rng.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            rng = rng
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             (rng >> 11) as f64 / (1u64 << 53) as f64
         };
         let mut pts = vec![[0.0, 0.0]];
@@ -24,7 +26,10 @@ fn waypoints() -> impl Strategy<Value = Vec<[f64; 2]>> {
             heading += (next() - 0.5) * 1.75;
             let step = 0.3 + 1.2 * next();
             let last = *pts.last().unwrap();
-            pts.push([last[0] + step * heading.cos(), last[1] + step * heading.sin()]);
+            pts.push([
+                last[0] + step * heading.cos(),
+                last[1] + step * heading.sin(),
+            ]);
         }
         pts
     })
