@@ -81,7 +81,7 @@ pub fn run(file: &Path) -> crate::Result<Outcome> {
         "engine (rapier3d, mu = {mu}, after {:.2} s settling) vs model",
         settings.settle_s
     );
-    for sub in &robot.substitutions {
+    for sub in robot.substitutions.iter().chain(&c.substitutions) {
         println!("  substitution: {sub}");
     }
     let rel = |a: f64, b: f64| 100.0 * (a - b) / b;

@@ -100,6 +100,8 @@ pub struct Consistency {
     pub caster_contact_mu: f64,
     /// Axle height after settling (sinkage shows as less than r), m.
     pub axle_height_m: f64,
+    /// How the engine's robot differs from the URDF's, in words.
+    pub substitutions: Vec<String>,
 }
 
 /// A whole engine run.
@@ -433,6 +435,14 @@ impl Sim {
             contact_mu: [mu_l, mu_r],
             caster_contact_mu: mu_c,
             axle_height_m: ch.translation().z,
+            substitutions: vec![
+                format!(
+                    "wheel collision: a ball of radius {:.4} m (one contact point, like the analytic point contact) instead of the URDF's cylinder",
+                    self.wheel_radius_m
+                ),
+                "caster: a frictionless ball fixed to the chassis (a free swivel caster carries no lateral force)".into(),
+                "chassis: no collider (only the wheels and the caster touch the ground)".into(),
+            ],
         }
     }
 

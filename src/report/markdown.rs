@@ -93,7 +93,12 @@ pub fn report(res: &RunResult) -> String {
         "| engine | {:?}, {} solver iterations |",
         s.engine.drive, s.engine.solver_iterations
     );
-    for sub in &s.robot.substitutions {
+    for sub in s
+        .robot
+        .substitutions
+        .iter()
+        .chain(&res.engine.consistency.substitutions)
+    {
         let _ = writeln!(o, "| substitution | {sub} |");
     }
     let pred = &a.prediction;
