@@ -6,7 +6,7 @@
 use super::inverse::solve_sample;
 use super::options::ModelOptions;
 use crate::model::DdmrParams;
-use crate::trajectory::{OmegaConvention, ProfileKind, Reference, Sample, SpeedProfile};
+use crate::trajectory::{OmegaConvention, Reference, Sample};
 
 /// Path geometry on a uniform arc-length grid: (s, κ, dκ/ds).
 pub fn geometry_table(reference: &Reference, ds_m: f64) -> Vec<[f64; 3]> {
@@ -44,12 +44,7 @@ impl CriticalSearch<'_> {
             return 0.0;
         };
         let spec = &self.reference.spec;
-        let profile = match spec.profile {
-            ProfileKind::Trapezoidal => {
-                SpeedProfile::trapezoidal(length, v_mps, spec.accel_limit_mps2)
-            }
-            ProfileKind::PaperConstant => SpeedProfile::constant(length, v_mps),
-        };
+        let profile = spec.path_profile(length, v_mps);
         let factor = match spec.omega {
             OmegaConvention::Kinematic => 1.0,
             OmegaConvention::Paper => 2.0,

@@ -88,13 +88,7 @@ pub fn build_reference(spec: &TrajectorySpec) -> Result<Reference, (String, Stri
     } else {
         let path = NurbsPath::interpolate(&spec.points_m, spec.degree)
             .map_err(|e| ("points_m".to_string(), e))?;
-        let len = path.length_m();
-        let p = match spec.profile {
-            ProfileKind::Trapezoidal => {
-                SpeedProfile::trapezoidal(len, spec.cruise_speed_mps, spec.accel_limit_mps2)
-            }
-            ProfileKind::PaperConstant => SpeedProfile::constant(len, spec.cruise_speed_mps),
-        };
+        let p = spec.path_profile(path.length_m(), spec.cruise_speed_mps);
         (Some(path), p)
     };
     let n = (profile.duration_s() / dt).ceil() as usize;
@@ -110,7 +104,8 @@ pub fn build_reference(spec: &TrajectorySpec) -> Result<Reference, (String, Stri
     let mut samples = Vec::with_capacity(n + 1);
     let mut theta_prev: Option<f64> = None;
     for k in 0..=n {
-        let t = (k as f64 * dt).min(profile.duration_s());
+        // Uniform times; past the end the profile holds its end state.
+        let t = k as f64 * dt;
         let (s, v, a) = profile.at(t);
         let sample = match &path {
             Some(path) => {

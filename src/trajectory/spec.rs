@@ -2,11 +2,14 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::profile::SpeedProfile;
+
 /// How speed varies along the path.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum ProfileKind {
-    /// Start at rest, accelerate at `accel_limit_mps2` to the cruise speed, cruise, stop at rest.
+    /// Start at rest, accelerate at `accel_limit_mps2` (with S-curve ramps when
+    /// `jerk_limit_mps3` is set) to the cruise speed, cruise, stop at rest.
     #[default]
     Trapezoidal,
     /// The paper's assumption: the cruise speed from t = 0 to the end (the robot starts moving).
@@ -43,6 +46,9 @@ pub struct TrajectorySpec {
     /// Bound on |V̇|, m/s² (default 0.25).
     #[serde(default = "default_accel")]
     pub accel_limit_mps2: f64,
+    /// Bound on |dV̇/dt| (S-curve ramps), m/s³ (default: none, acceleration steps).
+    #[serde(default)]
+    pub jerk_limit_mps3: Option<f64>,
     /// Cruise yaw rate of a spin, rad/s (default 1).
     #[serde(default = "default_yaw_rate")]
     pub cruise_yaw_rate_radps: f64,
@@ -91,6 +97,20 @@ fn positive(field: &str, v: f64) -> Result<(), (String, String)> {
 }
 
 impl TrajectorySpec {
+    /// The speed profile of a path of `length_m` driven at cruise speed `cruise_mps` with this
+    /// spec's profile kind and bounds.
+    pub fn path_profile(&self, length_m: f64, cruise_mps: f64) -> SpeedProfile {
+        match self.profile {
+            ProfileKind::Trapezoidal => SpeedProfile::rest_to_rest(
+                length_m,
+                cruise_mps,
+                self.accel_limit_mps2,
+                self.jerk_limit_mps3.unwrap_or(f64::INFINITY),
+            ),
+            ProfileKind::PaperConstant => SpeedProfile::constant(length_m, cruise_mps),
+        }
+    }
+
     /// Checks the section; the error is (field, message) with the field relative to the section.
     pub fn validate(&self) -> Result<(), (String, String)> {
         positive("dt_s", self.dt_s)?;
@@ -155,6 +175,9 @@ impl TrajectorySpec {
         }
         positive("cruise_speed_mps", self.cruise_speed_mps)?;
         positive("accel_limit_mps2", self.accel_limit_mps2)?;
+        if let Some(j) = self.jerk_limit_mps3 {
+            positive("jerk_limit_mps3", j)?;
+        }
         Ok(())
     }
 }

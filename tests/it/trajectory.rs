@@ -214,3 +214,42 @@ fn inflexions_of_an_s_curve_are_where_kappa_vanishes() {
         .count();
     assert_eq!(extrema, 2, "two bends, two curvature maxima: {feats:?}");
 }
+
+#[test]
+fn jerk_limited_ramps_respect_every_bound() {
+    for (v, a, j) in [(0.8, 0.4, 1.0), (0.8, 0.4, 100.0), (2.0, 1.0, 0.5)] {
+        let reference = build_reference(&spec(&format!(
+            "points_m = [[0.0, 0.0], [1.0, 0.3], [2.0, 0.0], [3.0, 0.3]]\ncruise_speed_mps = {v}\naccel_limit_mps2 = {a}\njerk_limit_mps3 = {j}"
+        )))
+        .unwrap();
+        let s = &reference.samples;
+        let dt = reference.dt_s();
+        assert_eq!(s[0].v_mps, 0.0);
+        assert_close(s.last().unwrap().v_mps, 0.0, 1e-9, "final speed");
+        let len = reference.path.as_ref().unwrap().length_m();
+        let int_v: f64 = s
+            .windows(2)
+            .map(|w| 0.5 * (w[0].v_mps + w[1].v_mps) * dt)
+            .sum();
+        assert_close(int_v, len, 1e-6, "integral of V dt");
+        for w in s.windows(2) {
+            assert!(w[0].v_mps <= v + 1e-12 && w[0].v_dot_mps2.abs() <= a + 1e-12);
+            let jerk = (w[1].v_dot_mps2 - w[0].v_dot_mps2) / dt;
+            assert!(
+                jerk.abs() <= j * (1.0 + 1e-6) + 1e-9,
+                "jerk {jerk} above {j} at t = {}",
+                w[0].t_s
+            );
+            let fd = (w[1].v_mps - w[0].v_mps) / dt;
+            let mean = 0.5 * (w[0].v_dot_mps2 + w[1].v_dot_mps2);
+            // Exact inside a phase; a phase switch inside the step costs at most j dt / 2.
+            assert!(
+                (fd - mean).abs() <= 0.5 * j * dt + 1e-9,
+                "V dot is not the derivative of V at t = {}: {fd} vs {mean} ({:?} {:?})",
+                w[0].t_s,
+                w[0],
+                w[1]
+            );
+        }
+    }
+}
