@@ -39,6 +39,11 @@ fn jump_at(t_s: &[f64], f: &[f64], t: f64) -> f64 {
     (f[k] - f[k - 1]).abs()
 }
 
+fn rms(v: impl Iterator<Item = f64>) -> f64 {
+    let (sum, n) = v.fold((0.0, 0usize), |(s, n), x| (s + x * x, n + 1));
+    if n == 0 { 0.0 } else { (sum / n as f64).sqrt() }
+}
+
 fn median_step(f: &[f64]) -> f64 {
     let mut d: Vec<f64> = f.windows(2).map(|w| (w[1] - w[0]).abs()).collect();
     d.sort_by(f64::total_cmp);
@@ -260,6 +265,35 @@ pub fn run_findings(scenarios: &Path, out: PathBuf) -> Result<Outcome> {
             mu_spread / 2.0
         );
     }
+    let near = run(scenarios, "paper_near_critical")?;
+    let max_of = |f: &dyn Fn(usize) -> f64| {
+        (0..near
+            .engine
+            .steps
+            .len()
+            .min(near.analytic.prediction.samples.len()))
+            .map(f)
+            .fold(0.0, f64::max)
+    };
+    let pred = &near.analytic.prediction.samples;
+    let eng = &near.engine.steps;
+    let _ = writeln!(o, "## 7. How the lateral force splits between the wheels\n");
+    let _ = writeln!(
+        o,
+        "The model splits the centripetal force between the wheels in proportion to their normal loads (equal utilisation; the split is statically indeterminate). The engine's rigid contacts split it their own way. On the paper path at 1.0 m/s (`paper_near_critical`), max η predicted: left {:.3}, right {:.3}; engine: left {:.3}, right {:.3}. RMS of engine − predicted η over the run: left {:.3}, right {:.3}. At the end of the run, at rest, the engine's lateral forces are {:+.3} N and {:+.3} N: they sum to {:+.4} N (the net lateral force, zero at rest as it must be) but each wheel still carries {:.3} N, a lateral preload the two rigid contacts locked in during the bends (stiction holds it; the model has no such state). The preload does no work but it uses up friction: the engine's η reaches the limit on this run although no contact-point slip above the threshold occurs. This is an engine-side state the analytic model cannot represent, and it is the largest difference between the two sides at speeds below the critical one.\n",
+        max_of(&|k| pred[k].eta[0]),
+        max_of(&|k| pred[k].eta[1]),
+        max_of(&|k| eng[k].eta[0]),
+        max_of(&|k| eng[k].eta[1]),
+        rms(pred.iter().zip(eng).map(|(p, e)| e.eta[0] - p.eta[0])),
+        rms(pred.iter().zip(eng).map(|(p, e)| e.eta[1] - p.eta[1])),
+        eng.last().map_or(0.0, |e| e.friction_lateral_n[0]),
+        eng.last().map_or(0.0, |e| e.friction_lateral_n[1]),
+        eng.last()
+            .map_or(0.0, |e| e.friction_lateral_n[0] + e.friction_lateral_n[1]),
+        eng.last().map_or(0.0, |e| 0.5
+            * (e.friction_lateral_n[0] - e.friction_lateral_n[1]).abs())
+    );
     write_atomic(&out, o.as_bytes())?;
     println!("findings -> {}", out.display());
     Ok(Outcome::Ok)
