@@ -93,6 +93,24 @@ pub fn run_findings(scenarios: &Path, out: PathBuf) -> Result<Outcome> {
         p.prediction.peak_tau_nm[1]
     );
 
+    let open = run(scenarios, "paper_open_loop")?;
+    let sink_m = paper.analytic.params.wheel_radius_m - paper.engine.consistency.axle_height_m;
+    let _ = writeln!(
+        o,
+        "Driven open loop by the analytic torques alone (`paper_open_loop`), the engine's robot ends {:.4} m from the end of the path (worst on the way {:.4} m). With the wheel-speed PI (`paper`) it ends {:.4} m off: the PI pulls the wheels toward V/r with the nominal r, while in the engine they roll on r minus a {:.3} mm contact sinkage, {:.2} % less distance per turn, up to {:.3} m over the path.\n",
+        open.comparison.final_position_error_m,
+        open.comparison.max_path_divergence_m,
+        paper.comparison.final_position_error_m,
+        1e3 * sink_m,
+        100.0 * sink_m / paper.analytic.params.wheel_radius_m,
+        sink_m / paper.analytic.params.wheel_radius_m
+            * paper
+                .analytic
+                .reference
+                .path
+                .as_ref()
+                .map_or(0.0, |p| p.length_m())
+    );
     let _ = writeln!(o, "## 2. Where do the torques jump: inflexions or knots?\n");
     let t: Vec<f64> = p.prediction.samples.iter().map(|d| d.t_s).collect();
     let diff: Vec<f64> = p
