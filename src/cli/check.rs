@@ -136,7 +136,7 @@ pub fn run(files: Vec<PathBuf>, out: PathBuf) -> Result<Outcome> {
         &out.join("check.json"),
         &(serde_json::to_string_pretty(&summary).expect("plain data") + "\n"),
     )?;
-    write_atomic(&out.join("junit.xml"), &junit(&results))?;
+    write_atomic(&out.join("junit.xml"), junit(&results))?;
     println!(
         "{} scenarios, {} in {:.1} s; reports in {}",
         results.len(),

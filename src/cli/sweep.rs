@@ -156,6 +156,9 @@ fn row(index: usize, s: &Scenario) -> String {
     }
 }
 
+/// (x, y) points of one plotted line.
+type Curve = Vec<(f64, f64)>;
+
 /// Plots of a sweep CSV: max η (predicted) and max slip speed (engine) against the first varied
 /// parameter, one line per combination of the others.
 fn plot(rows: &[Vec<String>], first: Param, dir: &Path) -> Result<()> {
@@ -165,7 +168,7 @@ fn plot(rows: &[Vec<String>], first: Param, dir: &Path) -> Result<()> {
         Param::Payload => 3,
     };
     let x = col(first);
-    let mut groups: BTreeMap<String, (Vec<(f64, f64)>, Vec<(f64, f64)>)> = BTreeMap::new();
+    let mut groups: BTreeMap<String, (Curve, Curve)> = BTreeMap::new();
     for r in rows {
         let others: Vec<String> = [1, 2, 3]
             .iter()

@@ -175,6 +175,45 @@ impl NurbsPath {
         u
     }
 
+    /// Arc length between nearby parameters a ≤ b (3-point Gauss–Legendre: exact for quintics,
+    /// error ~ (b − a)⁶ — for the short hops of a sample stream).
+    fn short_length_between(&self, a: f64, b: f64) -> f64 {
+        let (h, m) = (0.5 * (b - a), 0.5 * (a + b));
+        let x = (0.6f64).sqrt();
+        h * (5.0 / 9.0 * (self.speed(m - h * x) + self.speed(m + h * x))
+            + 8.0 / 9.0 * self.speed(m))
+    }
+
+    /// Parameter at arc length `s` ≥ `s0`, starting from a known pair (`u0`, `s0`) a short way
+    /// back (a sample stream's previous point); falls back to [`Self::parameter_at`] for a long
+    /// hop. Converged to 1e-12 m.
+    pub fn parameter_from(&self, s: f64, u0: f64, s0: f64) -> f64 {
+        let s = s.clamp(0.0, self.length_m());
+        if s < s0 || s - s0 > 0.01 {
+            return self.parameter_at(s);
+        }
+        let (mut lo, mut hi) = (u0, 1.0);
+        let mut u = (u0 + (s - s0) / self.speed(u0)).min(1.0);
+        for _ in 0..50 {
+            let f = s0 + self.short_length_between(u0, u) - s;
+            if f.abs() < 1e-12 {
+                return u;
+            }
+            if f > 0.0 {
+                hi = u;
+            } else {
+                lo = u;
+            }
+            let step = u - f / self.speed(u);
+            u = if step > lo && step < hi {
+                step
+            } else {
+                0.5 * (lo + hi)
+            };
+        }
+        self.parameter_at(s)
+    }
+
     /// Geometry at parameter `u`.
     pub fn point_at_parameter(&self, u: f64) -> PathPoint {
         let [c, d1, d2, d3] = self.derivatives(u);

@@ -103,13 +103,19 @@ pub fn build_reference(spec: &TrajectorySpec) -> Result<Reference, (String, Stri
     }
     let mut samples = Vec::with_capacity(n + 1);
     let mut theta_prev: Option<f64> = None;
+    let mut last_u_s: Option<(f64, f64)> = None;
     for k in 0..=n {
         // Uniform times; past the end the profile holds its end state.
         let t = k as f64 * dt;
         let (s, v, a) = profile.at(t);
         let sample = match &path {
             Some(path) => {
-                let g = path.point_at(s);
+                let u = match last_u_s {
+                    Some((u0, s0)) => path.parameter_from(s, u0, s0),
+                    None => path.parameter_at(s),
+                };
+                last_u_s = Some((u, s));
+                let g = path.point_at_parameter(u);
                 let mut theta = g.heading_rad;
                 if let Some(prev) = theta_prev {
                     theta = prev

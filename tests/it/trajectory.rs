@@ -125,6 +125,14 @@ fn arc_length_is_exact_and_inverts() {
         let s = path.length_m() * k as f64 / 50.0;
         assert_close(path.arc_length_at(path.parameter_at(s)), s, 1e-9, "s(u(s))");
     }
+    // The sample stream's warm-started inversion agrees with the table one.
+    let (mut u0, mut s0) = (0.0, 0.0);
+    for k in 1..=4000 {
+        let s = path.length_m() * k as f64 / 4000.0;
+        let u = path.parameter_from(s, u0, s0);
+        assert_close(u, path.parameter_at(s), 1e-11, "warm-started u(s)");
+        (u0, s0) = (u, s);
+    }
 }
 
 #[test]
