@@ -143,22 +143,20 @@ impl NurbsPath {
         self.table_s[i] + self.length_between(self.table_u[i], u)
     }
 
-    /// Parameter at arc length `s` (Newton on the arc-length function, bracketed by the table
-    /// interval and guarded by bisection), converged to 1e-12 m.
-    pub fn parameter_at(&self, s: f64) -> f64 {
-        let s = s.clamp(0.0, self.length_m());
-        let i = self
-            .table_s
-            .partition_point(|v| *v <= s)
-            .saturating_sub(1)
-            .min(self.table_s.len() - 2);
-        let (mut lo, mut hi) = (self.table_u[i], self.table_u[i + 1]);
-        let (s0, s1) = (self.table_s[i], self.table_s[i + 1]);
-        let mut u = lo + (hi - lo) * if s1 > s0 { (s - s0) / (s1 - s0) } else { 0.0 };
+    /// Newton on `excess(u)` = arc length to `u` minus the target (increasing in u, derivative
+    /// |C'(u)|) inside the bracket [lo, hi], guarded by bisection. `Some(u)` once |excess| <
+    /// 1e-12 m.
+    fn invert(
+        &self,
+        mut u: f64,
+        mut lo: f64,
+        mut hi: f64,
+        excess: impl Fn(f64) -> f64,
+    ) -> Option<f64> {
         for _ in 0..60 {
-            let f = s0 + self.length_between(self.table_u[i], u) - s;
+            let f = excess(u);
             if f.abs() < 1e-12 {
-                break;
+                return Some(u);
             }
             if f > 0.0 {
                 hi = u;
@@ -172,7 +170,24 @@ impl NurbsPath {
                 0.5 * (lo + hi)
             };
         }
-        u
+        None
+    }
+
+    /// Parameter at arc length `s` (Newton on the arc-length function, bracketed by the table
+    /// interval and guarded by bisection), converged to 1e-12 m.
+    pub fn parameter_at(&self, s: f64) -> f64 {
+        let s = s.clamp(0.0, self.length_m());
+        let i = self
+            .table_s
+            .partition_point(|v| *v <= s)
+            .saturating_sub(1)
+            .min(self.table_s.len() - 2);
+        let (lo, hi) = (self.table_u[i], self.table_u[i + 1]);
+        let (s0, s1) = (self.table_s[i], self.table_s[i + 1]);
+        let guess = lo + (hi - lo) * if s1 > s0 { (s - s0) / (s1 - s0) } else { 0.0 };
+        // 60 guarded steps halve the bracket to below 1e-18 of a knot span at worst.
+        self.invert(guess, lo, hi, |u| s0 + self.length_between(lo, u) - s)
+            .unwrap_or(guess)
     }
 
     /// Arc length between nearby parameters a ≤ b (3-point Gauss–Legendre: exact for quintics,
@@ -192,26 +207,11 @@ impl NurbsPath {
         if s < s0 || s - s0 > 0.01 {
             return self.parameter_at(s);
         }
-        let (mut lo, mut hi) = (u0, 1.0);
-        let mut u = (u0 + (s - s0) / self.speed(u0)).min(1.0);
-        for _ in 0..50 {
-            let f = s0 + self.short_length_between(u0, u) - s;
-            if f.abs() < 1e-12 {
-                return u;
-            }
-            if f > 0.0 {
-                hi = u;
-            } else {
-                lo = u;
-            }
-            let step = u - f / self.speed(u);
-            u = if step > lo && step < hi {
-                step
-            } else {
-                0.5 * (lo + hi)
-            };
-        }
-        self.parameter_at(s)
+        let guess = (u0 + (s - s0) / self.speed(u0)).min(1.0);
+        self.invert(guess, u0, 1.0, |u| {
+            s0 + self.short_length_between(u0, u) - s
+        })
+        .unwrap_or_else(|| self.parameter_at(s))
     }
 
     /// Geometry at parameter `u`.
