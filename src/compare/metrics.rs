@@ -87,6 +87,8 @@ pub struct Comparison {
     pub torque_residual_rms_nm: [f64; 2],
     /// RMS of the engine's applied minus the feed-forward torque per wheel, N m.
     pub applied_vs_feedforward_rms_nm: [f64; 2],
+    /// RMS of engine minus predicted friction utilisation per wheel (η clipped at 2).
+    pub eta_rms_difference: [f64; 2],
     /// When the engine run was stopped for leaving the path, s.
     pub engine_stopped_at_s: Option<f64>,
     /// Marked points.
@@ -232,6 +234,12 @@ pub fn compare(i: &CompareInputs<'_>) -> Comparison {
             .map(|m| (m - i.mu).abs())
             .fold(0.0, f64::max),
         torque_residual_rms_nm: [0, 1].map(|w| rms(steps.iter().map(|s| s.tau_pi_nm[w]))),
+        eta_rms_difference: [0, 1].map(|w| {
+            rms(steps
+                .iter()
+                .zip(dyns)
+                .map(|(s, d)| s.eta[w].min(2.0) - d.eta[w].min(2.0)))
+        }),
         applied_vs_feedforward_rms_nm: [0, 1].map(|w| {
             rms(steps
                 .iter()

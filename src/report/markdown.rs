@@ -195,6 +195,11 @@ pub fn report(res: &RunResult) -> String {
     let _ = writeln!(o, "| contact μ error | {:.2e} |", c.contact_mu_error);
     let _ = writeln!(
         o,
+        "| η engine − predicted, RMS | {:.4}, {:.4} |",
+        c.eta_rms_difference[0], c.eta_rms_difference[1]
+    );
+    let _ = writeln!(
+        o,
         "| PI residual RMS | {:.4}, {:.4} N m |",
         c.torque_residual_rms_nm[0], c.torque_residual_rms_nm[1]
     );

@@ -152,6 +152,9 @@ fn static_loads_and_inertia_match_the_model() {
 fn velocity_mode_reads_back_the_feedforward_torque() {
     let s = Scenario::load(&root().join("scenarios/straight_velocity.toml")).unwrap();
     let res = run_scenario(&s, |_, _| {}).unwrap();
+    for d in res.comparison.eta_rms_difference {
+        assert!(d < 0.01, "straight line: engine vs predicted eta RMS {d}");
+    }
     // During the acceleration ramp (skip the first 200 ms while the motors take up the load).
     for (e, d) in res
         .engine
