@@ -7,6 +7,13 @@ use clap::Parser;
 use cosim::cli::{Cli, Outcome};
 
 fn main() -> ExitCode {
+    // Rust ignores SIGPIPE, which turns `cosim inspect … | head` into a panic on the next
+    // print; restore the default so a closed pipe ends the process quietly, like other tools.
+    #[cfg(unix)]
+    // SAFETY: setting a signal disposition to its default at start-up, before any threads.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = Cli::parse();
     match cli.run() {
         Ok(Outcome::Ok) => ExitCode::SUCCESS,

@@ -79,3 +79,21 @@ fn friction_identification_reproduces_table_1() {
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_close(v["mu_c"].as_f64().unwrap(), est.mu_c, 0.0, "json mu_c");
 }
+
+#[test]
+fn inspect_of_a_scenario_includes_its_payload_and_the_engine_view() {
+    let o = cosim(&["inspect", "scenarios/paper_payload_2kg.toml"], &root());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    for needle in [
+        "12.40 kg",
+        "static load caster",
+        "substitution: wheel collision: a ball",
+        "contact mu",
+    ] {
+        assert!(
+            out.contains(needle),
+            "inspect output lacks {needle:?}:\n{out}"
+        );
+    }
+}
