@@ -116,7 +116,7 @@ fn slip_for(
         .iter()
         .zip(reference)
         .map(|(s, r)| {
-            s.slip_speed_mps[w] > thresholds.threshold_mps(r.v_mps.max(r.omega_radps.abs() * 0.1))
+            s.slip_speed_mps[w] > thresholds.threshold_mps(r.v_mps)
         })
         .collect();
     let engine = intervals(&t, &mask, thresholds.min_duration_s);
