@@ -196,7 +196,7 @@ pub fn run_findings(scenarios: &Path, out: PathBuf) -> Result<Outcome> {
     );
     let _ = writeln!(
         o,
-        "Reading Fms,i = μ N_i as a torque loss adds r μ N_i to each wheel: the peak torques become τ1 = {:.4} N m and τ2 = {:.4} N m (traction reading: {:.4} and {:.4} N m). A real contact has no such drag, so the extra torque is all traction: the engine's wheels start to slip at t = {} s and the robot is 5 m off the path at t = {} s. The model itself predicts no slip (max η {:.3}), so the two sides disagree completely: this reading of the paper's model cannot produce its own trajectory.\n",
+        "Reading Fms,i = μ N_i as a torque loss adds r μ N_i to each wheel. With both of the paper's conventions (`paper_conventions`: this reading and Eq. 9's Ω) the peak torques become τ1 = {:.4} N m and τ2 = {:.4} N m (traction reading: {:.4} and {:.4} N m). A real contact has no such drag, so the extra torque is all traction: the engine's wheels start to slip at t = {} s and the robot is 5 m off the path at t = {} s. The model itself predicts no slip (max η {:.3}), so the two sides disagree completely: this reading of the paper's model cannot produce its own trajectory.\n",
         drag.analytic.prediction.peak_tau_nm[0],
         drag.analytic.prediction.peak_tau_nm[1],
         p.prediction.peak_tau_nm[0],
