@@ -115,9 +115,7 @@ fn slip_for(
     let mask: Vec<bool> = steps
         .iter()
         .zip(reference)
-        .map(|(s, r)| {
-            s.slip_speed_mps[w] > thresholds.threshold_mps(r.v_mps)
-        })
+        .map(|(s, r)| s.slip_speed_mps[w] > thresholds.threshold_mps(r.v_mps))
         .collect();
     let engine = intervals(&t, &mask, thresholds.min_duration_s);
     let predicted = prediction.slip_intervals[w].clone();
