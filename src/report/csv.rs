@@ -6,7 +6,7 @@ use std::path::Path;
 use crate::error::{Error, Result};
 use crate::pipeline::RunResult;
 
-const HEADER: &str = "t_s,ref_x_m,ref_y_m,ref_theta_rad,eng_x_m,eng_y_m,eng_theta_rad,ref_v_mps,eng_v_mps,ref_omega_radps,eng_omega_radps,ref_omega_dot_radps2,tau1_ff_nm,tau2_ff_nm,tau1_eng_nm,tau2_eng_nm,n1_pred_n,n2_pred_n,nc_pred_n,n1_eng_n,n2_eng_n,nc_eng_n,eta1_pred,eta2_pred,eta1_eng,eta2_eng,slip1_mps,slip2_mps,slip_ratio1,slip_ratio2";
+const HEADER: &str = "t_s,ref_x_m,ref_y_m,ref_theta_rad,eng_x_m,eng_y_m,eng_theta_rad,ref_v_mps,eng_v_mps,ref_omega_radps,eng_omega_radps,ref_omega_dot_radps2,tau1_ff_nm,tau2_ff_nm,tau1_eng_nm,tau2_eng_nm,n1_pred_n,n2_pred_n,nc_pred_n,n1_eng_n,n2_eng_n,nc_eng_n,eta1_pred,eta2_pred,eta1_eng,eta2_eng,slip1_mps,slip2_mps,slip_ratio1,slip_ratio2,long1_pred_n,long2_pred_n,long1_eng_n,long2_eng_n,lat1_pred_n,lat2_pred_n,lat1_eng_n,lat2_eng_n";
 
 /// Writes the time series.
 pub fn write_timeseries(res: &RunResult, path: &Path) -> Result<()> {
@@ -50,6 +50,14 @@ pub fn write_timeseries(res: &RunResult, path: &Path) -> Result<()> {
             e.slip_speed_mps[1],
             e.slip_ratio[0],
             e.slip_ratio[1],
+            d.longitudinal_n[0],
+            d.longitudinal_n[1],
+            e.friction_longitudinal_n[0],
+            e.friction_longitudinal_n[1],
+            d.lateral_n[0],
+            d.lateral_n[1],
+            e.friction_lateral_n[0],
+            e.friction_lateral_n[1],
         ];
         let line: Vec<String> = row.iter().map(|v| format!("{v}")).collect();
         writeln!(w, "{}", line.join(",")).map_err(io)?;
