@@ -70,7 +70,13 @@ pub fn analytic(s: &Scenario) -> Result<Analytic> {
     let reference = build_reference(&s.trajectory)
         .map_err(|(f, m)| Error::invalid(&s.path, format!("trajectory.{f}"), m))?;
     let features = find_features(&reference);
-    let prediction = predict(&params, &s.model, s.mu, &reference.samples, 0.0);
+    let prediction = predict(
+        &params,
+        &s.model,
+        s.mu,
+        &reference.samples,
+        s.slip.min_duration_s,
+    );
     let static_loads_n = normal_loads(&params, 0.0, 0.0, 0.0, 0.0).normal_n;
     Ok(Analytic {
         params,
@@ -152,14 +158,7 @@ pub fn start_state(a: &Analytic) -> StartState {
 /// Runs both sides of a scenario and compares them. `progress` gets (engine step, total steps).
 pub fn run_scenario(s: &Scenario, progress: impl FnMut(usize, usize)) -> Result<RunResult> {
     let clock = Instant::now();
-    let mut analytic = analytic(s)?;
-    analytic.prediction = predict(
-        &analytic.params,
-        &s.model,
-        s.mu,
-        &analytic.reference.samples,
-        s.slip.min_duration_s,
-    );
+    let analytic = analytic(s)?;
     let critical = critical(s, &analytic);
     let analytic_wall_s = clock.elapsed().as_secs_f64();
     let start = start_state(&analytic);

@@ -10,20 +10,27 @@ use crate::scenario::Scenario;
 
 pub fn run(file: &Path) -> crate::Result<Outcome> {
     let is_toml = file.extension().is_some_and(|e| e == "toml");
-    let (robot, mu, settings, dt) = if is_toml {
+    // A scenario prints the robot both sides use (payload and engine substitutions applied); a
+    // bare URDF prints its own numbers and settles the engine with the default settings.
+    let (p, robot, mu, settings, dt) = if is_toml {
         let s = Scenario::load(file)?;
-        (s.robot.clone(), s.engine_mu, s.engine, s.trajectory.dt_s)
+        (
+            s.params(),
+            s.robot.clone(),
+            s.engine_mu,
+            s.engine,
+            s.trajectory.dt_s,
+        )
     } else {
-        let settings = EngineSettings::default();
-        let robot = load_robot(file, &JointNames::default())?;
-        (robot.with_isotropic_wheels(), 0.355, settings, 0.001)
+        let urdf_robot = load_robot(file, &JointNames::default())?;
+        (
+            urdf_robot.params(),
+            urdf_robot.with_isotropic_wheels(),
+            0.355,
+            EngineSettings::default(),
+            0.001,
+        )
     };
-    let urdf_params = if is_toml {
-        robot.params()
-    } else {
-        load_robot(file, &JointNames::default())?.params()
-    };
-    let p = urdf_params;
     println!("robot '{}' from {}", robot.name, robot.source.display());
     println!("  total mass m            {:>10.2} kg", p.mass_kg);
     println!("  wheel radius r          {:>10.4} m", p.wheel_radius_m);

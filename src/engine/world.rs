@@ -333,7 +333,7 @@ impl Sim {
         let ch = &self.world.bodies[self.h.chassis];
         let rot = *ch.rotation();
         let p = ch.translation();
-        let (yaw, pitch, roll) = rot.to_euler(glam_euler());
+        let (yaw, pitch, roll) = rot.to_euler(rapier3d_f64::glamx::EulerRot::ZYX);
         let theta = match theta_prev {
             Some(prev) => {
                 prev + (yaw - prev + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
@@ -471,10 +471,6 @@ impl Sim {
     }
 }
 
-fn glam_euler() -> rapier3d_f64::glamx::EulerRot {
-    rapier3d_f64::glamx::EulerRot::ZYX
-}
-
 /// Builds the world, lets the robot settle for `settings.settle_s`, and reports the engine's
 /// robot against what the model says.
 pub fn settle_report(robot: &Robot, mu: f64, settings: &EngineSettings, dt_s: f64) -> Consistency {
@@ -533,8 +529,14 @@ pub fn run(
             }
         }
         let mut tau = [cmd.tau_ff_nm[0] + tau_pi[0], cmd.tau_ff_nm[1] + tau_pi[1]];
-        let spins_before = sim.wheel_spins();
-        if settings.drive == DriveMode::Velocity {
+        let velocity_mode = settings.drive == DriveMode::Velocity;
+        // Only velocity mode needs the spins (for the motor torque read-back).
+        let spins_before = if velocity_mode {
+            sim.wheel_spins()
+        } else {
+            [0.0; 2]
+        };
+        if velocity_mode {
             sim.set_motor_targets(
                 cmd.wheel_speed_ref_radps,
                 settings.motor_damping_nms_per_rad,
@@ -547,7 +549,7 @@ pub fn run(
         let t = cmd.t_s;
         sim.health(t, settings.max_speed_mps)?;
         let mut step = sim.read(t, tau, tau_pi, theta_prev);
-        if settings.drive == DriveMode::Velocity {
+        if velocity_mode {
             // The motor torque, from the wheel's own balance about its axle (isotropic wheel, so
             // no gyroscopic term; the revolute joint carries no torque about its axis):
             // tau = Iw dw/dt + r F_longitudinal.
