@@ -302,6 +302,11 @@ fn gates(c: &Comparison, t: &Tolerances, e: &Expectations) -> Vec<Gate> {
         c.torque_residual_rms_nm.iter().copied().fold(0.0, f64::max),
         t.max_torque_residual_rms_nm,
     );
+    max_gate(
+        "eta_rms_difference",
+        c.eta_rms_difference.iter().copied().fold(0.0, f64::max),
+        t.max_eta_rms_difference,
+    );
     let onset = c
         .slip
         .iter()

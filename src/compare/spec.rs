@@ -80,6 +80,8 @@ pub struct Tolerances {
     pub max_contact_mu_error: Option<f64>,
     /// RMS of the PI's torque (the model residual), N m (feedforward_pi only).
     pub max_torque_residual_rms_nm: Option<f64>,
+    /// RMS over the run of engine η minus predicted η, worst wheel (each η capped at 2).
+    pub max_eta_rms_difference: Option<f64>,
     /// Intersection over union of predicted and engine slip time, when either has slip.
     pub min_slip_iou: Option<f64>,
     /// |first engine slip onset − first predicted onset|, s.
@@ -108,6 +110,7 @@ impl Tolerances {
                 "max_torque_residual_rms_nm",
                 self.max_torque_residual_rms_nm,
             ),
+            ("max_eta_rms_difference", self.max_eta_rms_difference),
             ("min_slip_iou", self.min_slip_iou),
             ("max_slip_onset_error_s", self.max_slip_onset_error_s),
         ];

@@ -8,8 +8,8 @@
 //!   l (F2 − F1) = I_P Ω̇ + m (d V Ω − e V̇)
 //! - each wheel: Iw φ̈_i = τ_i − r F_i − r c N_i sgn φ̇_i, with φ̇_{1,2} = (V ∓ l Ω)/r and c the
 //!   friction reading's coefficient (μ for the paper's drag, c_rr for the traction model)
-//! - lateral: the wheels carry m a_y, split in proportion to their normal loads (equal
-//!   utilisation; the free caster carries none)
+//! - lateral: the wheels carry m a_y (the free caster carries none), split by the model's
+//!   [`LateralSplit`](super::LateralSplit) rule
 //! - normal loads from the moments about the ground point under P (three-point support):
 //!   N1 + N2 + Nc = m g, x_c Nc = m g d − m h a_x − Ḣ_y,
 //!   l (N1 − N2) + y_c Nc = m g e − m h a_y + Ḣ_x,
@@ -110,15 +110,7 @@ pub fn solve_sample(p: &DdmrParams, opts: &ModelOptions, mu: f64, s: &Sample) ->
     let c = opts.resist_coefficient(mu);
     let sgn = |x: f64| if x.abs() < 1e-12 { 0.0 } else { x.signum() };
     let tau = [0, 1].map(|i| r * f[i] + iw * phidd[i] + r * c * loads[i].max(0.0) * sgn(phid[i]));
-    let wheel_load = loads[0] + loads[1];
-    let fy = m * a_y;
-    let lateral = [0, 1].map(|i| {
-        if wheel_load > 0.0 {
-            fy * loads[i] / wheel_load
-        } else {
-            0.5 * fy
-        }
-    });
+    let lateral = opts.lateral_split.split(m * a_y, [loads[0], loads[1]]);
     let eta = [0, 1].map(|i| {
         if loads[i] <= 0.0 {
             f64::INFINITY

@@ -12,4 +12,4 @@ pub use critical::{
     CriticalSearch, critical_mu, critical_payload_kg, critical_speed_mps, geometry_table,
 };
 pub use inverse::{DynSample, Prediction, WheelLoads, normal_loads, predict, solve_sample};
-pub use options::{FrictionReading, ModelOptions};
+pub use options::{FrictionReading, LateralSplit, ModelOptions};

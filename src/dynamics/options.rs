@@ -15,6 +15,35 @@ pub enum FrictionReading {
     PaperDrag,
 }
 
+/// How the two wheels share the lateral force m a_y (statically indeterminate with rigid
+/// contacts: the model needs a rule).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum LateralSplit {
+    /// In proportion to the normal loads (equal lateral utilisation of the two wheels), as a
+    /// tyre whose cornering stiffness grows with its load would share it.
+    LoadProportional,
+    /// Half each, whatever the loads: what two rigid point contacts of equal lateral compliance
+    /// share (the default: the engine follows it to 0.02 N RMS at 1 m/s on the paper path, the
+    /// load-proportional rule is 0.26 N RMS off; docs/findings.md §7).
+    #[default]
+    Equal,
+}
+
+impl LateralSplit {
+    /// The lateral force on each wheel (left, right), N, for a total `fy_n` and normal loads
+    /// `normal_n` (left, right).
+    pub fn split(self, fy_n: f64, normal_n: [f64; 2]) -> [f64; 2] {
+        let wheel_load = normal_n[0] + normal_n[1];
+        match self {
+            LateralSplit::LoadProportional if wheel_load > 0.0 => {
+                normal_n.map(|n| fy_n * n / wheel_load)
+            }
+            _ => [0.5 * fy_n; 2],
+        }
+    }
+}
+
 /// Options of the analytic model.
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
@@ -25,6 +54,9 @@ pub struct ModelOptions {
     /// Rolling-resistance coefficient c_rr of the traction reading (default 0).
     #[serde(default)]
     pub rolling_resistance: f64,
+    /// How the wheels share the lateral force (default `equal`).
+    #[serde(default)]
+    pub lateral_split: LateralSplit,
 }
 
 impl Default for ModelOptions {
@@ -32,6 +64,7 @@ impl Default for ModelOptions {
         ModelOptions {
             friction_reading: FrictionReading::Traction,
             rolling_resistance: 0.0,
+            lateral_split: LateralSplit::default(),
         }
     }
 }

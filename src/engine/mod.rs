@@ -5,6 +5,7 @@
 //! [`DriveCommand`]s in, [`EngineStep`]s out.
 
 mod convert;
+mod relax;
 mod settings;
 mod world;
 

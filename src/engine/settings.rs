@@ -44,6 +44,12 @@ pub struct EngineSettings {
     /// 102 N weight), so a scenario must keep the product at or below 0.2.
     #[serde(default = "d_hz")]
     pub contact_frequency_hz: f64,
+    /// Rolling distance over which a wheel contact forgets the friction impulse it carried, m
+    /// (default 0.01). rapier's warm start otherwise keeps an antisymmetric lateral pair between
+    /// the two wheels for ever after a bend; see `engine/relax.rs`. At rest nothing is forgotten,
+    /// so stiction is unchanged.
+    #[serde(default = "d_relax")]
+    pub friction_relaxation_length_m: f64,
     /// Time the robot stands still on the ground before t = 0, s (default 0.5).
     #[serde(default = "d_settle")]
     pub settle_s: f64,
@@ -78,6 +84,9 @@ fn d_motor() -> f64 {
 fn d_hz() -> f64 {
     200.0
 }
+fn d_relax() -> f64 {
+    0.01
+}
 fn d_settle() -> f64 {
     0.5
 }
@@ -100,6 +109,7 @@ impl Default for EngineSettings {
             pi_ki_nm_per_rad: d_ki(),
             motor_damping_nms_per_rad: d_motor(),
             contact_frequency_hz: d_hz(),
+            friction_relaxation_length_m: d_relax(),
             settle_s: d_settle(),
             isotropic_wheel_inertia: true,
             max_airborne_s: d_air(),
@@ -137,6 +147,13 @@ impl EngineSettings {
             return Err((
                 "abort_divergence_m".into(),
                 format!("must be a finite number > 0, got {v}"),
+            ));
+        }
+        let l = self.friction_relaxation_length_m;
+        if l.is_nan() || l <= 0.0 {
+            return Err((
+                "friction_relaxation_length_m".into(),
+                format!("must be > 0 (inf: never forget, rapier's own warm start), got {l}"),
             ));
         }
         for (name, v, zero_ok) in checks {

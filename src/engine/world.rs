@@ -133,6 +133,7 @@ struct Sim {
     mu: f64,
     wheel_radius_m: f64,
     dt_s: f64,
+    relaxation_length_m: f64,
 }
 
 fn yaw_rotation(theta: f64) -> Rotation {
@@ -234,7 +235,35 @@ impl Sim {
             mu,
             wheel_radius_m: r,
             dt_s,
+            relaxation_length_m: settings.friction_relaxation_length_m,
         }
+    }
+
+    /// The faster wheel's rolling speed: its centre's speed or its rim speed about the axle,
+    /// m/s.
+    fn rolling_speed_mps(&self) -> f64 {
+        let spins = self.wheel_spins();
+        self.h
+            .wheels
+            .iter()
+            .zip(spins)
+            .map(|(h, w)| {
+                let v = self.world.bodies[*h].linvel().length();
+                v.max((w * self.wheel_radius_m).abs())
+            })
+            .fold(0.0, f64::max)
+    }
+
+    /// One step, with the warm start relaxed over the distance the wheels roll in it.
+    fn step(&mut self) {
+        let c = super::relax::warmstart_coefficient(
+            self.rolling_speed_mps(),
+            self.dt_s,
+            self.world.integration_parameters.num_solver_iterations,
+            self.relaxation_length_m,
+        );
+        self.world.integration_parameters.warmstart_coefficient = c;
+        self.world.step();
     }
 
     fn set_twist(&mut self, v: f64, omega: f64) {
@@ -478,7 +507,7 @@ pub fn settle_report(robot: &Robot, mu: f64, settings: &EngineSettings, dt_s: f6
     let n = (settings.settle_s.max(dt_s) / dt_s).round() as usize;
     for _ in 0..n {
         sim.apply_torques([0.0; 2]);
-        sim.world.step();
+        sim.step();
     }
     sim.consistency()
 }
@@ -501,7 +530,7 @@ pub fn run(
     let n_settle = (settings.settle_s / dt_s).round() as usize;
     for _ in 0..n_settle {
         sim.apply_torques([0.0; 2]);
-        sim.world.step();
+        sim.step();
     }
     let consistency = sim.consistency();
     if start.v_mps != 0.0 || start.omega_radps != 0.0 {
@@ -545,7 +574,7 @@ pub fn run(
         } else {
             sim.apply_torques(tau);
         }
-        sim.world.step();
+        sim.step();
         let t = cmd.t_s;
         sim.health(t, settings.max_speed_mps)?;
         let mut step = sim.read(t, tau, tau_pi, theta_prev);

@@ -6,7 +6,7 @@
 //! [payload]     # mass_kg, position_m
 //! [friction]    # mu = 0.355, or load_cell_data = "../data/load_cell_table1.toml"
 //! [trajectory]  # points_m, degree, cruise_speed_mps, accel_limit_mps2, profile, omega, dt_s
-//! [model]       # friction_reading, rolling_resistance
+//! [model]       # friction_reading, rolling_resistance, lateral_split
 //! [engine]      # solver_iterations, drive, PI gains, contact stiffness, health limits
 //! [slip]        # engine slip thresholds
 //! [tolerances]  # the gates of `cosim check`

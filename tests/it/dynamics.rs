@@ -1,7 +1,7 @@
 //! Inverse dynamics, loads and utilisation against closed forms.
 
 use cosim::dynamics::{
-    CriticalSearch, FrictionReading, ModelOptions, critical_speed_mps, geometry_table, predict,
+    CriticalSearch, FrictionReading, LateralSplit, ModelOptions, critical_speed_mps, geometry_table, predict,
     solve_sample,
 };
 use cosim::model::{DdmrParams, JointNames, load_robot};
@@ -94,9 +94,13 @@ fn steady_circle_lateral_demand_and_slip_speed() {
     p.product_xz_yz_kgm2 = [0.0, 0.0];
     let radius = 1.5;
     let v = 0.8;
+    let lp = ModelOptions {
+        lateral_split: LateralSplit::LoadProportional,
+        ..ModelOptions::default()
+    };
     let d = solve_sample(
         &p,
-        &ModelOptions::default(),
+        &lp,
         MU,
         &sample(v, 0.0, v / radius, 0.0),
     );
@@ -136,7 +140,7 @@ fn steady_circle_lateral_demand_and_slip_speed() {
         .collect();
     let search = CriticalSearch {
         params: &p,
-        options: &ModelOptions::default(),
+        options: &lp,
         mu: MU,
         table: &table,
         reference: &reference,
@@ -177,4 +181,26 @@ fn loads_sum_to_weight_with_payload_and_mirror_paths_mirror_torques() {
         assert_close(a.tau_nm[0], b.tau_nm[1], 1e-9, "mirror tau1 -> tau2");
         assert_close(a.tau_nm[1], b.tau_nm[0], 1e-9, "mirror tau2 -> tau1");
     }
+}
+
+#[test]
+fn equal_lateral_split_halves_the_demand_and_loads_the_inner_wheel_harder() {
+    let mut p = params();
+    p.com_m = [0.0, 0.0, p.com_m[2]];
+    p.product_xz_yz_kgm2 = [0.0, 0.0];
+    let (radius, v) = (1.5, 0.8);
+    let eq = ModelOptions {
+        lateral_split: LateralSplit::Equal,
+        ..ModelOptions::default()
+    };
+    let d = solve_sample(&p, &eq, MU, &sample(v, 0.0, v / radius, 0.0));
+    let demand = p.mass_kg * v * v / radius;
+    for i in 0..2 {
+        assert_close(d.lateral_n[i], 0.5 * demand, 1e-9, "half the demand");
+        // No longitudinal force on a steady circle with the CoM on the axle.
+        let eta = 0.5 * demand / (MU * d.normal_n[i]);
+        assert_close(d.eta[i], eta, 1e-9, "eta of an equal share");
+    }
+    // A left turn moves load to the right (outer) wheel, so the inner (left) wheel works harder.
+    assert!(d.normal_n[1] > d.normal_n[0] && d.eta[0] > d.eta[1]);
 }
