@@ -680,3 +680,73 @@ pub fn push_box(
     }
     world.bodies[body].linvel().x
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{JointNames, load_robot};
+
+    /// How far the chassis moves in 5 s on a slope of `slope_deg` whose downhill direction is
+    /// along the axle (the robot parked across the slope), wheels held by their motors at zero
+    /// speed, after 0.5 s of settling; m.
+    fn creep_across_slope_m(slope_deg: f64, relaxation_length_m: f64) -> f64 {
+        let urdf = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("urdf/ddmr.urdf");
+        let robot = load_robot(&urdf, &JointNames::default())
+            .unwrap()
+            .with_isotropic_wheels();
+        let settings = EngineSettings {
+            drive: DriveMode::Velocity,
+            friction_relaxation_length_m: relaxation_length_m,
+            ..EngineSettings::default()
+        };
+        let mut sim = Sim::new(&robot, 0.355, &settings, 0.001, &StartState::default());
+        let a = slope_deg.to_radians();
+        sim.world.gravity = Vector::new(0.0, -a.sin(), -a.cos()) * GRAVITY_MPS2;
+        let mut start = Vector::ZERO;
+        for k in 0..5500 {
+            if k == 500 {
+                start = sim.world.bodies[sim.h.chassis].translation();
+            }
+            sim.set_motor_targets([0.0; 2], settings.motor_damping_nms_per_rad);
+            sim.apply_torques([0.0; 2]);
+            sim.step();
+        }
+        (sim.world.bodies[sim.h.chassis].translation() - start).length()
+    }
+
+    #[test]
+    fn a_robot_parked_across_a_10_degree_slope_holds_and_slides_above_atan_mu() {
+        // Only the wheels grip (the caster is frictionless and carries 24 % of the weight), so
+        // the robot holds while tan(slope) < μ (N1 + N2) / (m g) = 0.27, up to 15 deg: 10 deg
+        // must hold (stiction), 25 deg must slide.
+        for length in [
+            EngineSettings::default().friction_relaxation_length_m,
+            f64::INFINITY,
+        ] {
+            let held = creep_across_slope_m(10.0, length);
+            assert!(
+                held < 1e-3,
+                "L = {length} m: crept {held} m in 5 s at 10 deg"
+            );
+            let slid = creep_across_slope_m(25.0, length);
+            eprintln!("L = {length} m: creep at 10 deg {held:.3e} m, travel at 25 deg {slid:.3} m");
+            // Sliding, it accelerates at more than 1 m/s²: ask for a metre.
+            assert!(
+                slid > 1.0,
+                "L = {length} m: moved only {slid} m in 5 s at 25 deg"
+            );
+        }
+    }
+
+    #[test]
+    fn the_warm_start_is_kept_at_rest_and_forgotten_over_the_relaxation_length() {
+        use super::super::relax::warmstart_coefficient;
+        assert_eq!(warmstart_coefficient(0.0, 0.001, 4, 0.01), 1.0);
+        // Rolling L at any speed and step forgets by 1/e in total.
+        let (v, dt, n) = (0.7, 0.001, 4);
+        let steps = 0.01 / (v * dt);
+        let left = warmstart_coefficient(v, dt, n, 0.01).powf(steps * n as f64);
+        assert!((left - (-1.0f64).exp()).abs() < 1e-12, "{left}");
+        assert_eq!(warmstart_coefficient(1.0, 0.001, 4, f64::INFINITY), 1.0);
+    }
+}

@@ -1,8 +1,8 @@
 //! Inverse dynamics, loads and utilisation against closed forms.
 
 use cosim::dynamics::{
-    CriticalSearch, FrictionReading, LateralSplit, ModelOptions, critical_speed_mps, geometry_table, predict,
-    solve_sample,
+    CriticalSearch, FrictionReading, LateralSplit, ModelOptions, critical_speed_mps,
+    geometry_table, predict, solve_sample,
 };
 use cosim::model::{DdmrParams, JointNames, load_robot};
 use cosim::scenario::Scenario;
@@ -98,12 +98,7 @@ fn steady_circle_lateral_demand_and_slip_speed() {
         lateral_split: LateralSplit::LoadProportional,
         ..ModelOptions::default()
     };
-    let d = solve_sample(
-        &p,
-        &lp,
-        MU,
-        &sample(v, 0.0, v / radius, 0.0),
-    );
+    let d = solve_sample(&p, &lp, MU, &sample(v, 0.0, v / radius, 0.0));
     let demand = p.mass_kg * v * v / radius;
     assert_close(
         d.lateral_n[0] + d.lateral_n[1],

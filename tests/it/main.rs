@@ -4,6 +4,7 @@ mod common;
 mod dynamics;
 mod engine;
 mod inputs;
+mod lateral;
 mod model;
 mod outputs;
 mod properties;

@@ -1,0 +1,101 @@
+//! The engine's per-wheel lateral forces against the model's split (issue: a warm-started
+//! antisymmetric lateral pair between the two rigid wheel contacts that never relaxed).
+
+use cosim::pipeline::{RunResult, run_scenario};
+use cosim::scenario::Scenario;
+
+use crate::common::*;
+
+fn run(name: &str, relaxation_length_m: Option<f64>) -> RunResult {
+    let mut s = Scenario::load(&root().join(format!("scenarios/{name}.toml"))).unwrap();
+    if let Some(l) = relaxation_length_m {
+        s.engine.friction_relaxation_length_m = l;
+    }
+    run_scenario(&s, |_, _| {}).unwrap()
+}
+
+/// Centred moving average over `half + 1 + half` samples (shorter at the ends).
+fn smooth(x: &[f64], half: usize) -> Vec<f64> {
+    (0..x.len())
+        .map(|k| {
+            let w = &x[k.saturating_sub(half)..(k + half + 1).min(x.len())];
+            w.iter().sum::<f64>() / w.len() as f64
+        })
+        .collect()
+}
+
+#[test]
+fn on_a_steady_circle_each_wheel_carries_the_models_share_for_the_whole_arc() {
+    let res = run("circle_arc", None);
+    let cruise = res.scenario.trajectory.cruise_speed_mps;
+    let pred = &res.analytic.prediction.samples;
+    let steps = &res.engine.steps;
+    // The cruise at constant speed, from 50 ms after the ramp (the robot's own transient).
+    let first = res
+        .analytic
+        .reference
+        .samples
+        .iter()
+        .position(|s| (s.v_mps - cruise).abs() < 1e-12)
+        .unwrap()
+        + 50;
+    let last = res
+        .analytic
+        .reference
+        .samples
+        .iter()
+        .rposition(|s| (s.v_mps - cruise).abs() < 1e-12)
+        .unwrap();
+    for w in 0..2 {
+        // 21 ms averages: the engine's lateral force blips for one step now and then when its
+        // contact manifold is rebuilt.
+        let eng = smooth(
+            &steps
+                .iter()
+                .map(|s| s.friction_lateral_n[w])
+                .collect::<Vec<_>>(),
+            10,
+        );
+        let model = smooth(&pred.iter().map(|s| s.lateral_n[w]).collect::<Vec<_>>(), 10);
+        for k in first..last {
+            let rel = eng[k] / model[k] - 1.0;
+            assert!(
+                rel.abs() <= 0.02,
+                "wheel {w}, t = {:.3} s: engine {:.4} N, model {:.4} N ({:+.2} %)",
+                steps[k].t_s,
+                eng[k],
+                model[k],
+                100.0 * rel
+            );
+        }
+    }
+}
+
+#[test]
+fn after_the_paper_path_at_1_mps_no_lateral_preload_is_left_and_eta_follows_the_model() {
+    let res = run("paper_near_critical", None);
+    let rest = res.engine.steps.last().unwrap();
+    assert!(rest.v_mps.abs() < 1e-3, "not at rest: {} m/s", rest.v_mps);
+    for f in rest.friction_lateral_n {
+        assert!(f.abs() <= 0.05, "lateral force at rest {f} N");
+    }
+    for d in res.comparison.eta_rms_difference {
+        assert!(d <= 0.03, "engine vs predicted eta RMS {d} at 1 m/s");
+    }
+    // rapier's own warm start (never forget) locks in the pair this test exists to catch.
+    let locked = run("paper_near_critical", Some(f64::INFINITY));
+    let rest = locked.engine.steps.last().unwrap();
+    assert!(
+        rest.friction_lateral_n.iter().all(|f| f.abs() > 1.0),
+        "expected a locked-in pair without relaxation: {:?}",
+        rest.friction_lateral_n
+    );
+}
+
+#[test]
+fn on_the_paper_path_at_0_2_mps_per_wheel_eta_follows_the_model() {
+    let res = run("paper", None);
+    for d in res.comparison.eta_rms_difference {
+        assert!(d <= 0.01, "engine vs predicted eta RMS {d} at 0.2 m/s");
+    }
+}
