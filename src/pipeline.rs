@@ -21,11 +21,11 @@ const CRITICAL_GRID_M: f64 = 0.002;
 /// Critical no-slip parameters of a scenario (analytic).
 #[derive(Debug, Clone, Copy, Serialize)]
 pub struct Critical {
-    /// Largest cruise speed with max η < 1, m/s (`None`: no slip up to 50 m/s, or a spin).
+    /// Largest cruise speed with max η ≤ 1, m/s (`None`: no slip up to 50 m/s, or a spin).
     pub speed_mps: Option<f64>,
-    /// Smallest μ with max η < 1 at the scenario's speed.
+    /// Smallest μ with max η ≤ 1 at the scenario's speed.
     pub mu: f64,
-    /// Largest payload (at the scenario's payload position) with max η < 1, kg (`None`: none up
+    /// Largest payload (at the scenario's payload position) with max η ≤ 1, kg (`None`: none up
     /// to 100 kg).
     pub payload_kg: Option<f64>,
 }
@@ -196,20 +196,42 @@ pub fn run_scenario(s: &Scenario, progress: impl FnMut(usize, usize)) -> Result<
 /// Whether the engine's wheels slip when the scenario runs at `v_mps` (an engine error counts
 /// as slip: the run did not hold).
 pub fn engine_slips_at(base: &Scenario, v_mps: f64) -> bool {
+    engine_fails_at(base, v_mps, |c| c.engine_slip)
+}
+
+/// Whether `fails` holds for the comparison of the scenario run at `v_mps` (an engine error
+/// counts as failing).
+fn engine_fails_at(base: &Scenario, v_mps: f64, fails: impl Fn(&Comparison) -> bool) -> bool {
     match base
         .with_speed(v_mps)
         .and_then(|s| run_scenario(&s, |_, _| {}))
     {
-        Ok(r) => r.comparison.engine_slip,
+        Ok(r) => fails(&r.comparison),
         Err(_) => true,
     }
 }
 
-/// The engine's critical speed by bisection to `tol` m/s, bracketed from `hint`.
+/// The engine's critical speed by bisection to `tol` m/s, bracketed from `hint`: the largest
+/// cruise speed at which the scenario's slip criterion finds no engine slip.
 pub fn engine_critical_speed(base: &Scenario, hint: f64, tol: f64) -> Option<f64> {
+    bisect_speed(hint, tol, |v| engine_slips_at(base, v))
+}
+
+/// The largest cruise speed (bisection to `tol` m/s, bracketed from `hint`) at which the
+/// engine's two wheel contacts never reach the friction limit together: the engine's
+/// counterpart of the model's critical speed, with no slip-speed threshold involved.
+pub fn engine_friction_limit_speed(base: &Scenario, hint: f64, tol: f64) -> Option<f64> {
+    bisect_speed(hint, tol, |v| {
+        engine_fails_at(base, v, |c| c.engine_friction_limit_at_s.is_some())
+    })
+}
+
+/// Bisection for the largest speed at which `fails` is false (assumed monotone), from a bracket
+/// grown from `hint`; `None` above 20 m/s.
+fn bisect_speed(hint: f64, tol: f64, fails: impl Fn(f64) -> bool) -> Option<f64> {
     let mut lo = 0.0;
     let mut hi = hint.max(0.05);
-    while !engine_slips_at(base, hi) {
+    while !fails(hi) {
         lo = hi;
         hi *= 1.5;
         if hi > 20.0 {
@@ -218,7 +240,7 @@ pub fn engine_critical_speed(base: &Scenario, hint: f64, tol: f64) -> Option<f64
     }
     while hi - lo > tol {
         let m = 0.5 * (lo + hi);
-        if engine_slips_at(base, m) {
+        if fails(m) {
             hi = m;
         } else {
             lo = m;

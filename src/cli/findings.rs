@@ -5,8 +5,12 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use super::Outcome;
+use crate::compare::ENGINE_AT_LIMIT_ETA;
+use crate::dynamics::LateralSplit;
 use crate::error::Result;
-use crate::pipeline::{RunResult, analytic, critical, engine_critical_speed, run_scenario};
+use crate::pipeline::{
+    RunResult, analytic, critical, engine_critical_speed, engine_friction_limit_speed, run_scenario,
+};
 use crate::report::write_atomic;
 use crate::scenario::Scenario;
 use crate::trajectory::PathFeatureKind;
@@ -211,24 +215,7 @@ pub fn run_findings(scenarios: &Path, out: PathBuf) -> Result<Outcome> {
     let _ = writeln!(o, "## 5. Critical speed: predicted vs the engine\n");
     let base = load(scenarios, "paper")?;
     let predicted = paper.critical.speed_mps;
-    let engine = engine_critical_speed(&base, predicted.unwrap_or(1.0), 0.01);
-    let ratio = match (predicted, engine) {
-        (Some(p), Some(e)) => format!("{:.3}", e / p),
-        _ => "-".into(),
-    };
-    let _ = writeln!(
-        o,
-        "The largest cruise speed (same 0.25 m/s² ramps) at which the model keeps max η < 1 on the paper path is {}; the engine's wheels first slip (contact-point slip above threshold for 20 ms, bisection to 0.01 m/s) at {}; ratio engine / predicted = {ratio}. {}\n",
-        mps(predicted),
-        mps(engine),
-        match (predicted, engine) {
-            (Some(p), Some(e)) if e >= p =>
-                "The model is the conservative side: η = 1 is where a wheel starts to creep, while the engine's slip criterion needs measurable sliding.",
-            (Some(_), Some(_)) =>
-                "The engine slips before the model predicts it: the model is not conservative here.",
-            _ => "",
-        }
-    );
+    section_critical_speed(&mut o, &base, predicted)?;
 
     let _ = writeln!(
         o,
@@ -284,35 +271,178 @@ pub fn run_findings(scenarios: &Path, out: PathBuf) -> Result<Outcome> {
         );
     }
     let near = run(scenarios, "paper_near_critical")?;
-    let max_of = |f: &dyn Fn(usize) -> f64| {
-        (0..near
-            .engine
-            .steps
-            .len()
-            .min(near.analytic.prediction.samples.len()))
-            .map(f)
-            .fold(0.0, f64::max)
-    };
-    let pred = &near.analytic.prediction.samples;
-    let eng = &near.engine.steps;
     let _ = writeln!(o, "## 7. How the lateral force splits between the wheels\n");
-    let _ = writeln!(
-        o,
-        "The model splits the centripetal force between the wheels in proportion to their normal loads (equal utilisation; the split is statically indeterminate). The engine's rigid contacts split it their own way. On the paper path at 1.0 m/s (`paper_near_critical`), max η predicted: left {:.3}, right {:.3}; engine: left {:.3}, right {:.3}. RMS of engine − predicted η over the run: left {:.3}, right {:.3}. At the end of the run, at rest, the engine's lateral forces are {:+.3} N and {:+.3} N: they sum to {:+.4} N (the net lateral force, zero at rest as it must be) but each wheel still carries {:.3} N, a lateral preload the two rigid contacts locked in during the bends (stiction holds it; the model has no such state). The preload does no work but it uses up friction: the engine's η reaches the limit on this run although no contact-point slip above the threshold occurs. This is an engine-side state the analytic model cannot represent, and it is the largest difference between the two sides at speeds below the critical one.\n",
-        max_of(&|k| pred[k].eta[0]),
-        max_of(&|k| pred[k].eta[1]),
-        max_of(&|k| eng[k].eta[0]),
-        max_of(&|k| eng[k].eta[1]),
-        rms(pred.iter().zip(eng).map(|(p, e)| e.eta[0] - p.eta[0])),
-        rms(pred.iter().zip(eng).map(|(p, e)| e.eta[1] - p.eta[1])),
-        eng.last().map_or(0.0, |e| e.friction_lateral_n[0]),
-        eng.last().map_or(0.0, |e| e.friction_lateral_n[1]),
-        eng.last()
-            .map_or(0.0, |e| e.friction_lateral_n[0] + e.friction_lateral_n[1]),
-        eng.last().map_or(0.0, |e| 0.5
-            * (e.friction_lateral_n[0] - e.friction_lateral_n[1]).abs())
-    );
+    section_lateral_split(&mut o, scenarios, &near)?;
     write_atomic(&out, o.as_bytes())?;
     println!("findings -> {}", out.display());
     Ok(Outcome::Ok)
+}
+
+/// §5: the model's critical speed against the engine's, by the friction limit and by the slip
+/// criterion, and how much of the difference the criterion makes.
+fn section_critical_speed(o: &mut String, base: &Scenario, predicted: Option<f64>) -> Result<()> {
+    let hint = predicted.unwrap_or(1.0);
+    let tol = 0.005;
+    let at_limit = engine_friction_limit_speed(base, hint, tol);
+    let slipping = engine_critical_speed(base, hint, tol);
+    let ratio = |e: Option<f64>| match (predicted, e) {
+        (Some(p), Some(e)) => format!("{:+.1} %", 100.0 * (e / p - 1.0)),
+        _ => "-".into(),
+    };
+    let _ = writeln!(
+        o,
+        "The model's critical speed is the largest cruise speed (same {:.2} m/s² ramps) at which the demand never exceeds what the two wheels can carry together (max η ≤ 1; a wheel at its limit while the other has room is held there, η = 1, since neither can slide sideways alone on a rigid axle): {} on the paper path. The engine's counterpart, with no threshold involved, is the largest speed at which its two wheel contacts never reach the friction limit together (both η ≥ {ENGINE_AT_LIMIT_ETA}): {} ({} against the model; bisection to {tol} m/s). The engine's slip criterion (contact-point slip speed above max({} m/s, {} V) for {} s) first fires at {} ({}).\n",
+        base.trajectory.accel_limit_mps2,
+        mps(predicted),
+        mps(at_limit),
+        ratio(at_limit),
+        base.slip.speed_floor_mps,
+        base.slip.fraction_of_speed,
+        base.slip.min_duration_s,
+        mps(slipping),
+        ratio(slipping),
+    );
+    if let Some(v) = slipping {
+        let r = run_scenario(&base.with_speed(v)?, |_, _| {})?;
+        let steps = &r.engine.steps;
+        let dt = base.trajectory.dt_s;
+        let limit_s = steps
+            .iter()
+            .filter(|s| s.eta[0].min(s.eta[1]) >= ENGINE_AT_LIMIT_ETA)
+            .count() as f64
+            * dt;
+        let peak = steps
+            .iter()
+            .map(|s| s.slip_speed_mps[0].max(s.slip_speed_mps[1]))
+            .fold(0.0, f64::max);
+        let _ = writeln!(
+            o,
+            "At {}, the last speed the slip criterion passes, the engine's two contacts are at the friction limit together for {limit_s:.3} s and its contact points reach {:.1} mm/s (the criterion: above {:.1} mm/s for {:.0} ms): the gap between the friction limit and detected slip is the time a short excess of demand needs to build a measurable sliding speed, not a difference in the physics.\n",
+            mps(Some(v)),
+            1e3 * peak,
+            1e3 * base.slip.threshold_mps(v),
+            1e3 * base.slip.min_duration_s,
+        );
+    }
+    let creep = run_scenario(&base.with_speed(0.9 * hint)?, |_, _| {})?
+        .engine
+        .steps
+        .iter()
+        .map(|s| s.slip_speed_mps[0].max(s.slip_speed_mps[1]))
+        .fold(0.0, f64::max);
+    let _ = writeln!(
+        o,
+        "The slip criterion moves the engine's critical speed (fraction of V set to 0, so the threshold is the floor alone; model {}). Rolling without sliding, at {:.3} m/s, the engine's contact points already move at up to {:.1} mm/s (the soft contact lets a wheel sink and roll on a slightly smaller radius), so a threshold below that fires without any sliding:\n",
+        mps(predicted),
+        0.9 * hint,
+        1e3 * creep
+    );
+    let durations_s = [0.005, 0.02, 0.05];
+    let _ = writeln!(
+        o,
+        "| slip-speed threshold | {} |\n|---|---|---|---|",
+        durations_s
+            .map(|d| format!("{:.0} ms", 1e3 * d))
+            .join(" | ")
+    );
+    for floor in [0.001, 0.002, 0.005, 0.01, 0.02] {
+        let cells = durations_s.map(|d| {
+            let mut s = base.clone();
+            s.slip.speed_floor_mps = floor;
+            s.slip.fraction_of_speed = 0.0;
+            s.slip.min_duration_s = d;
+            let v = engine_critical_speed(&s, hint, tol);
+            format!("{} ({})", mps(v), ratio(v))
+        });
+        let _ = writeln!(o, "| {:.0} mm/s | {} |", 1e3 * floor, cells.join(" | "));
+    }
+    let _ = writeln!(o);
+    Ok(())
+}
+
+/// §7: the engine's per-wheel lateral force against the two split rules, and what the warm
+/// start's relaxation length does to it.
+fn section_lateral_split(o: &mut String, scenarios: &Path, near: &RunResult) -> Result<()> {
+    let s = &near.scenario;
+    let _ = writeln!(
+        o,
+        "Two rigid contacts on one axle make the split of the lateral force statically indeterminate: the model needs a rule (`model.lateral_split`), and the engine's solver picks one by how it converges. rapier warm-starts every contact with the impulse of the previous step; left as it is, that keeps whatever antisymmetric pair (the wheels squeezing each other) a bend leaves behind, for ever. cosim makes the engine's contacts forget their impulse over a rolling distance, `engine.friction_relaxation_length_m` = {} m (as a tyre relaxes its lateral deflection; at rest nothing is forgotten, so stiction holds). On the paper path at {} m/s (`{}`), RMS of engine minus model lateral force per wheel (left, right), with the model's lateral force RMS for scale:\n",
+        s.engine.friction_relaxation_length_m, s.trajectory.cruise_speed_mps, s.name
+    );
+    let _ = writeln!(
+        o,
+        "| relaxation length | vs load-proportional | vs equal | at rest after the path | engine max η (model, equal) |\n|---|---|---|---|---|"
+    );
+    let lengths = [
+        f64::INFINITY,
+        0.05,
+        s.engine.friction_relaxation_length_m,
+        0.002,
+    ];
+    for l in lengths {
+        let mut v = s.clone();
+        v.engine.friction_relaxation_length_m = l;
+        let r = if l == s.engine.friction_relaxation_length_m {
+            near.clone()
+        } else {
+            run_scenario(&v, |_, _| {})?
+        };
+        let eng = &r.engine.steps;
+        let pred = &r.analytic.prediction.samples;
+        let split = |rule: LateralSplit, w: usize| {
+            rms(pred.iter().zip(eng).map(|(p, e)| {
+                let model = rule.split(
+                    p.lateral_n[0] + p.lateral_n[1],
+                    [p.normal_n[0], p.normal_n[1]],
+                );
+                e.friction_lateral_n[w] - model[w]
+            }))
+        };
+        let rest = eng.last().map_or([0.0; 2], |e| e.friction_lateral_n);
+        let max_eta =
+            |f: &dyn Fn(usize) -> f64| (0..eng.len().min(pred.len())).map(f).fold(0.0, f64::max);
+        let _ = writeln!(
+            o,
+            "| {} | {:.3} / {:.3} N | {:.3} / {:.3} N | {:+.3} / {:+.3} N | {:.3} ({:.3}) |",
+            if l.is_finite() {
+                format!("{l} m")
+            } else {
+                "∞ (rapier's own)".into()
+            },
+            split(LateralSplit::LoadProportional, 0),
+            split(LateralSplit::LoadProportional, 1),
+            split(LateralSplit::Equal, 0),
+            split(LateralSplit::Equal, 1),
+            rest[0],
+            rest[1],
+            max_eta(&|k| eng[k].eta[0].max(eng[k].eta[1])),
+            max_eta(&|k| pred[k].eta[0].max(pred[k].eta[1])),
+        );
+    }
+    let lateral_rms = rms(near
+        .analytic
+        .prediction
+        .samples
+        .iter()
+        .flat_map(|p| p.lateral_n));
+    let open = load(scenarios, "paper_open_loop")?;
+    let open_err = |l: f64, v: f64| -> Result<f64> {
+        let mut s = open.with_speed(v)?;
+        s.engine.friction_relaxation_length_m = l;
+        Ok(run_scenario(&s, |_, _| {})?
+            .comparison
+            .final_position_error_m)
+    };
+    let l0 = open.engine.friction_relaxation_length_m;
+    let _ = writeln!(
+        o,
+        "\n(model lateral force RMS per wheel {lateral_rms:.3} N.) Once the preload is gone the engine shares the lateral force equally, not in proportion to the loads, as two rigid contacts of equal lateral compliance do; so `equal` is the model's default (with the saturation rule of §5). The relaxation length trades the preload against open-loop tracking: the shorter it is, the less of its last impulse a contact keeps and the more the robot creeps sideways in every bend. `paper_open_loop`, final position error at 0.2 / 1.0 m/s: {:.1} / {:.1} mm with rapier's own warm start, {:.1} / {:.1} mm at {l0} m, {:.1} / {:.1} mm at 0.002 m. At {l0} m the split is within a few hundredths of a newton of `equal` (at 0.05 m it is not yet) while the open-loop error stays near an independent soft-contact engine's on a like robot and path (7 mm and 31 mm, measured outside cosim and not re-run here).\n",
+        1e3 * open_err(f64::INFINITY, 0.2)?,
+        1e3 * open_err(f64::INFINITY, 1.0)?,
+        1e3 * open_err(l0, 0.2)?,
+        1e3 * open_err(l0, 1.0)?,
+        1e3 * open_err(0.002, 0.2)?,
+        1e3 * open_err(0.002, 1.0)?,
+    );
+    Ok(())
 }

@@ -13,7 +13,7 @@ use crate::trajectory::{PathFeature, Sample};
 pub struct SlipComparison {
     /// `left` or `right`.
     pub wheel: &'static str,
-    /// Predicted (η ≥ 1) intervals.
+    /// Predicted (η > 1) intervals.
     pub predicted: Vec<Interval>,
     /// Engine (slip speed above threshold) intervals.
     pub engine: Vec<Interval>,
@@ -89,6 +89,13 @@ pub struct Comparison {
     pub applied_vs_feedforward_rms_nm: [f64; 2],
     /// RMS of engine minus predicted friction utilisation per wheel (η clipped at 2).
     pub eta_rms_difference: [f64; 2],
+    /// First time the model's demand exceeds what both wheels can carry (max η > 1: the robot
+    /// slides as a whole), s.
+    pub predicted_friction_limit_at_s: Option<f64>,
+    /// First step at which both of the engine's wheel contacts are at the friction limit
+    /// together (η ≥ [`ENGINE_AT_LIMIT_ETA`]: the robot slides as a whole), s. Unlike the slip
+    /// intervals this needs no slip-speed threshold.
+    pub engine_friction_limit_at_s: Option<f64>,
     /// When the engine run was stopped for leaving the path, s.
     pub engine_stopped_at_s: Option<f64>,
     /// Marked points.
@@ -98,6 +105,10 @@ pub struct Comparison {
     /// All gates hold.
     pub pass: bool,
 }
+
+/// An engine contact at or above this utilisation is at its friction limit (rapier's sliding
+/// friction reads μN to 1e-4).
+pub const ENGINE_AT_LIMIT_ETA: f64 = 0.999;
 
 fn rms(v: impl Iterator<Item = f64>) -> f64 {
     let (sum, n) = v.fold((0.0, 0usize), |(s, n), x| (s + x * x, n + 1));
@@ -244,6 +255,14 @@ pub fn compare(i: &CompareInputs<'_>) -> Comparison {
                 .zip(dyns)
                 .map(|(s, d)| s.tau_applied_nm[w] - d.tau_nm[w]))
         }),
+        predicted_friction_limit_at_s: dyns
+            .iter()
+            .find(|d| d.eta[0].max(d.eta[1]) > 1.0)
+            .map(|d| d.t_s),
+        engine_friction_limit_at_s: steps
+            .iter()
+            .find(|s| s.eta[0].min(s.eta[1]) >= ENGINE_AT_LIMIT_ETA)
+            .map(|s| s.t_s),
         engine_stopped_at_s: i.engine.stopped_at_s,
         features,
         gates: Vec::new(),

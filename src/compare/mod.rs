@@ -4,5 +4,7 @@
 mod metrics;
 mod spec;
 
-pub use metrics::{CompareInputs, Comparison, FeatureRow, Gate, SlipComparison, compare};
+pub use metrics::{
+    CompareInputs, Comparison, ENGINE_AT_LIMIT_ETA, FeatureRow, Gate, SlipComparison, compare,
+};
 pub use spec::{Expectations, SlipThresholds, Tolerances};

@@ -72,15 +72,16 @@ impl CriticalSearch<'_> {
     }
 }
 
-/// Bisection for the parameter x in (lo, hi_limit] at which `f(x)` (increasing) reaches 1, to
-/// `tol`. `None` when f stays below 1 up to `hi_limit`; `Some(lo)` when it is already ≥ 1 at `lo`.
+/// Bisection for the parameter x in (lo, hi_limit] at which `f(x)` (increasing) passes 1, to
+/// `tol` (η = 1 exactly is a wheel held at its limit, not slip). `None` when f stays at or below
+/// 1 up to `hi_limit`; `Some(lo)` when it is already above 1 at `lo`.
 fn crossing(f: impl Fn(f64) -> f64, lo: f64, start: f64, hi_limit: f64, tol: f64) -> Option<f64> {
-    if f(lo) >= 1.0 {
+    if f(lo) > 1.0 {
         return Some(lo);
     }
     let mut a = lo;
     let mut b = start.min(hi_limit);
-    while f(b) < 1.0 {
+    while f(b) <= 1.0 {
         if b >= hi_limit {
             return None;
         }
@@ -89,7 +90,7 @@ fn crossing(f: impl Fn(f64) -> f64, lo: f64, start: f64, hi_limit: f64, tol: f64
     }
     while b - a > tol {
         let m = 0.5 * (a + b);
-        if f(m) < 1.0 {
+        if f(m) <= 1.0 {
             a = m;
         } else {
             b = m;
@@ -98,7 +99,7 @@ fn crossing(f: impl Fn(f64) -> f64, lo: f64, start: f64, hi_limit: f64, tol: f64
     Some(a)
 }
 
-/// The largest cruise speed (m/s, to 1 mm/s) at which max η < 1 along the path, with the
+/// The largest cruise speed (m/s, to 1 mm/s) at which max η ≤ 1 along the path, with the
 /// reference's profile shape; `None` when the path does not slip up to 50 m/s or is a spin.
 pub fn critical_speed_mps(search: &CriticalSearch<'_>) -> Option<f64> {
     if search.table.is_empty() {

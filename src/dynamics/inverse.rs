@@ -49,7 +49,8 @@ pub struct DynSample {
     pub lateral_n: [f64; 2],
     /// Normal loads: left, right, caster, N.
     pub normal_n: [f64; 3],
-    /// Friction utilisation η_i = |F_i| / (μ N_i) (infinite when the wheel lifts).
+    /// Friction utilisation η_i = |F_i| / (μ N_i) (infinite when the wheel lifts; exactly 1 for
+    /// a wheel held at its limit by the other, see [`LateralSplit::share`](super::LateralSplit::share)).
     pub eta: [f64; 2],
 }
 
@@ -58,7 +59,7 @@ pub struct DynSample {
 pub struct Prediction {
     /// One per reference sample.
     pub samples: Vec<DynSample>,
-    /// Predicted slip (η ≥ 1) intervals per wheel.
+    /// Predicted slip (η > 1) intervals per wheel.
     pub slip_intervals: [Vec<Interval>; 2],
     /// Intervals where a support load goes non-positive (lift-off), any support.
     pub lift_intervals: Vec<Interval>,
@@ -110,10 +111,14 @@ pub fn solve_sample(p: &DdmrParams, opts: &ModelOptions, mu: f64, s: &Sample) ->
     let c = opts.resist_coefficient(mu);
     let sgn = |x: f64| if x.abs() < 1e-12 { 0.0 } else { x.signum() };
     let tau = [0, 1].map(|i| r * f[i] + iw * phidd[i] + r * c * loads[i].max(0.0) * sgn(phid[i]));
-    let lateral = opts.lateral_split.split(m * a_y, [loads[0], loads[1]]);
+    let (lateral, held) = opts
+        .lateral_split
+        .share(m * a_y, f, [loads[0], loads[1]], mu);
     let eta = [0, 1].map(|i| {
         if loads[i] <= 0.0 {
             f64::INFINITY
+        } else if held[i] {
+            1.0
         } else {
             f[i].hypot(lateral[i]) / (mu * loads[i])
         }
@@ -144,7 +149,7 @@ pub fn predict(
         .collect();
     let t: Vec<f64> = out.iter().map(|s| s.t_s).collect();
     let slip_intervals = [0, 1].map(|w| {
-        let mask: Vec<bool> = out.iter().map(|s| s.eta[w] >= 1.0).collect();
+        let mask: Vec<bool> = out.iter().map(|s| s.eta[w] > 1.0).collect();
         intervals(&t, &mask, min_slip_s)
     });
     let lift_mask: Vec<bool> = out

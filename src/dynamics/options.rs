@@ -32,7 +32,7 @@ pub enum LateralSplit {
 
 impl LateralSplit {
     /// The lateral force on each wheel (left, right), N, for a total `fy_n` and normal loads
-    /// `normal_n` (left, right).
+    /// `normal_n` (left, right), before any wheel reaches its friction limit.
     pub fn split(self, fy_n: f64, normal_n: [f64; 2]) -> [f64; 2] {
         let wheel_load = normal_n[0] + normal_n[1];
         match self {
@@ -41,6 +41,44 @@ impl LateralSplit {
             }
             _ => [0.5 * fy_n; 2],
         }
+    }
+
+    /// The lateral force on each wheel, N, and whether it is held at its friction limit.
+    ///
+    /// The two wheels sit on one rigid axle, so neither can slide sideways alone: when the
+    /// rule's share would take one wheel past its limit √((μN)² − Fx²) while the other has room,
+    /// the saturated wheel holds at its limit (η = 1) and the other takes the rest. Only a total
+    /// beyond both limits (or a longitudinal force beyond μN) is slip.
+    pub fn share(
+        self,
+        fy_n: f64,
+        longitudinal_n: [f64; 2],
+        normal_n: [f64; 2],
+        mu: f64,
+    ) -> ([f64; 2], [bool; 2]) {
+        let mut fy = self.split(fy_n, normal_n);
+        let mut held = [false; 2];
+        let beyond = (0..2).any(|i| longitudinal_n[i].abs() >= mu * normal_n[i]);
+        if normal_n.iter().any(|n| *n <= 0.0) || beyond {
+            return (fy, held);
+        }
+        let cap = [0, 1].map(|i| {
+            let limit = mu * normal_n[i];
+            (limit * limit - longitudinal_n[i] * longitudinal_n[i])
+                .max(0.0)
+                .sqrt()
+        });
+        if fy_n.abs() > cap[0] + cap[1] {
+            return (fy, held);
+        }
+        for i in 0..2 {
+            if fy[i].abs() > cap[i] {
+                fy[i] = cap[i].copysign(fy_n);
+                fy[1 - i] = fy_n - fy[i];
+                held[i] = true;
+            }
+        }
+        (fy, held)
     }
 }
 

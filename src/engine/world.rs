@@ -471,6 +471,10 @@ impl Sim {
                 ),
                 "caster: a frictionless ball fixed to the chassis (a free swivel caster carries no lateral force)".into(),
                 "chassis: no collider (only the wheels and the caster touch the ground)".into(),
+                format!(
+                    "contact memory: the solver's warm-start impulses decay as exp(-s / {} m) with the distance s the wheels roll (rapier keeps them in full, which locks an antisymmetric lateral pair between the wheels after a bend)",
+                    self.relaxation_length_m
+                ),
             ],
         }
     }
