@@ -14,6 +14,8 @@ fn main() -> ExitCode {
     unsafe {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
+    // Before any thread starts: SIGINT/SIGTERM remove every temporary output, then exit 130/143.
+    cosim::report::install_signal_cleanup();
     let cli = Cli::parse();
     match cli.run() {
         Ok(Outcome::Ok) => ExitCode::SUCCESS,

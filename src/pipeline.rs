@@ -77,6 +77,7 @@ pub fn analytic(s: &Scenario) -> Result<Analytic> {
         &reference.samples,
         s.slip.min_duration_s,
     );
+    check_prediction(s, &prediction)?;
     let static_loads_n = normal_loads(&params, 0.0, 0.0, 0.0, 0.0).normal_n;
     Ok(Analytic {
         params,
@@ -85,6 +86,33 @@ pub fn analytic(s: &Scenario) -> Result<Analytic> {
         prediction,
         static_loads_n,
     })
+}
+
+/// Refuses a prediction the model cannot make: a driving wheel whose normal load falls to zero
+/// or below (the robot would lift it, and η is undefined), or any non-finite number.
+fn check_prediction(s: &Scenario, p: &Prediction) -> Result<()> {
+    for d in &p.samples {
+        if let Some(w) = (0..2).find(|w| d.normal_n[*w] <= 0.0) {
+            return Err(Error::invalid(
+                &s.path,
+                "trajectory.cruise_speed_mps",
+                format!(
+                    "at t = {:.3} s the analytic normal load on the {} wheel is {} N: the robot would lift that wheel, where the model (and eta) is undefined; lower the speed or the acceleration, widen the bends, or move the payload",
+                    d.t_s,
+                    ["left", "right"][w],
+                    crate::trajectory::fmt_num(d.normal_n[w])
+                ),
+            ));
+        }
+    }
+    if let Some((field, v)) = crate::report::first_non_finite("analytic", &p.samples) {
+        return Err(Error::invalid(
+            &s.path,
+            "trajectory",
+            format!("the analytic model gives {v} at {field}: the motion is outside what it covers"),
+        ));
+    }
+    Ok(())
 }
 
 /// Critical speed, μ and payload of a scenario.

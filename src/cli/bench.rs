@@ -55,7 +55,7 @@ pub fn run_bench(file: &Path, out: PathBuf) -> crate::Result<Outcome> {
     let steps_per_s = engine.steps.len() as f64 / engine.wall_s;
     let (run_s, res) = best_of(1, || run_scenario(&s, |_, _| {}));
     let res = res?;
-    let tmp = out.join("bench_run");
+    let tmp = crate::report::OutDir::check(&out.join("bench_run"), false, &[])?;
     let (write_s, w) = best_of(1, || write_outputs(&res, &tmp));
     w?;
     let speeds: Vec<f64> = (1..=20).map(|k| 0.1 * k as f64).collect();
@@ -111,7 +111,7 @@ pub fn run_bench(file: &Path, out: PathBuf) -> crate::Result<Outcome> {
         &path,
         (serde_json::to_string_pretty(&figures).expect("plain data") + "\n").as_bytes(),
     )?;
-    let _ = std::fs::remove_dir_all(&tmp);
+    let _ = std::fs::remove_dir_all(tmp.path());
     println!("figures in {}", path.display());
     Ok(Outcome::Ok)
 }

@@ -9,7 +9,7 @@ use serde_json::json;
 use super::Outcome;
 use crate::error::{Error, Result};
 use crate::pipeline::{RunResult, run_scenario};
-use crate::report::write_atomic;
+use crate::report::{check_finite, write_atomic};
 use crate::scenario::Scenario;
 
 /// Every `*.toml` in `dir`, sorted.
@@ -78,10 +78,28 @@ fn junit(results: &[(PathBuf, std::result::Result<RunResult, String>)]) -> Strin
 
 pub fn run(files: Vec<PathBuf>, out: PathBuf) -> Result<Outcome> {
     let files = if files.is_empty() {
-        scenarios_in(Path::new("scenarios"))?
+        vec![PathBuf::from("scenarios")]
     } else {
         files
     };
+    // A folder stands for the scenarios in it; an empty one is an input error, not "all hold".
+    let mut expanded = Vec::new();
+    for f in files {
+        if f.is_dir() {
+            let found = scenarios_in(&f)?;
+            if found.is_empty() {
+                return Err(Error::invalid(
+                    &f,
+                    "*.toml",
+                    "no scenario files in this folder: nothing to check",
+                ));
+            }
+            expanded.extend(found);
+        } else {
+            expanded.push(f);
+        }
+    }
+    let files = expanded;
     // Load every scenario first: a bad file is an input error (exit 2), not a divergence.
     let scenarios: Vec<Scenario> = files
         .iter()
@@ -93,7 +111,9 @@ pub fn run(files: Vec<PathBuf>, out: PathBuf) -> Result<Outcome> {
         .map(|s| {
             (
                 s.path.clone(),
-                run_scenario(s, |_, _| {}).map_err(|e| format!("{e:#}")),
+                run_scenario(s, |_, _| {})
+                    .and_then(|r| check_finite(&r).map(|()| r))
+                    .map_err(|e| format!("{e:#}")),
             )
         })
         .collect();

@@ -52,13 +52,19 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
-    /// Run the analytic model and the engine on a scenario and compare them.
+    /// Run the analytic model and the engine on a scenario and compare them; exit 0 when every
+    /// gate holds, 1 when one diverged, 2 on bad input or an engine-health error.
     Run {
         /// A scenario `.toml`.
         scenario: PathBuf,
-        /// Output folder (default `out/<name>`).
+        /// Output folder (default `out/<name>`). Replaced as a whole, but only when cosim wrote
+        /// it (it holds a `.cosim-output` file) or it is empty.
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Replace `--out` even when cosim did not write it (never `/`, the working folder, its
+        /// ancestors, or a folder holding an input file).
+        #[arg(long)]
+        force: bool,
     },
     /// Run a parameter grid in parallel (and the engine's critical speed by bisection).
     Sweep {
@@ -99,7 +105,8 @@ enum Command {
     SweepMerge {
         /// Output folder.
         out: PathBuf,
-        /// The shard CSVs.
+        /// The shard CSVs (every shard of one sweep, each once).
+        #[arg(required = true)]
         shards: Vec<PathBuf>,
         /// The parameter to plot against.
         #[arg(long, default_value = "speed")]
@@ -122,7 +129,11 @@ impl Cli {
             Command::Inspect { file } => inspect::run(&file),
             Command::Friction { file, json } => friction::run(&file, json),
             Command::Path { scenario, out } => path::run(&scenario, out),
-            Command::Run { scenario, out } => run::run(&scenario, out),
+            Command::Run {
+                scenario,
+                out,
+                force,
+            } => run::run(&scenario, out, force),
             Command::Check { scenarios, out } => check::run(scenarios, out),
             Command::Sweep {
                 scenario,

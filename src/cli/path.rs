@@ -4,13 +4,17 @@ use std::path::{Path, PathBuf};
 
 use super::Outcome;
 use crate::pipeline::analytic;
-use crate::report::write_atomic;
+use crate::report::{check_out_file, write_atomic};
 use crate::scenario::Scenario;
 
 pub fn run(file: &Path, out: Option<PathBuf>) -> crate::Result<Outcome> {
     let s = Scenario::load(file)?;
-    let a = analytic(&s)?;
     let out = out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}_path.csv", s.name)));
+    let feat_path = out.with_extension("features.csv");
+    // Before the computation: both outputs must be writable files.
+    check_out_file(&out)?;
+    check_out_file(&feat_path)?;
+    let a = analytic(&s)?;
     let mut text = String::from(
         "t_s,s_m,x_m,y_m,theta_rad,kappa_1pm,dkappa_ds_1pm2,v_mps,v_dot_mps2,omega_radps,omega_dot_radps2\n",
     );
@@ -46,7 +50,6 @@ pub fn run(file: &Path, out: Option<PathBuf>) -> crate::Result<Outcome> {
             f.heading_rate_sign_change
         ));
     }
-    let feat_path = out.with_extension("features.csv");
     write_atomic(&out, text.as_bytes())?;
     write_atomic(&feat_path, feats.as_bytes())?;
     println!(

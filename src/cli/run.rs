@@ -6,7 +6,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 use super::Outcome;
 use crate::pipeline::{RunResult, run_scenario};
-use crate::report::write_outputs;
+use crate::report::{OutDir, write_outputs};
 use crate::scenario::Scenario;
 
 /// The default output folder of a scenario: `out/<name>`.
@@ -33,14 +33,29 @@ pub fn run_with_progress(s: &Scenario) -> crate::Result<RunResult> {
     res
 }
 
-pub fn run(file: &Path, out: Option<PathBuf>) -> crate::Result<Outcome> {
+/// Checks that the outputs of `s` may go to `dir` (see [`OutDir::check`]).
+pub fn check_out(s: &Scenario, dir: &Path, force: bool) -> crate::Result<OutDir> {
+    let inputs = s.input_files();
+    let inputs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
+    OutDir::check(dir, force, &inputs)
+}
+
+pub fn run(file: &Path, out: Option<PathBuf>, force: bool) -> crate::Result<Outcome> {
     let s = Scenario::load(file)?;
-    let res = run_with_progress(&s)?;
     let dir = out.unwrap_or_else(|| default_out(&s));
-    write_outputs(&res, &dir)?;
+    // Before the computation: a refused output path costs nothing.
+    check_out(&s, &dir, force)?;
+    let res = run_with_progress(&s)?;
+    crate::report::check_finite(&res)?;
+    // Again at write time: the folder may have changed during the run.
+    write_outputs(&res, &check_out(&s, &dir, force)?)?;
     print_verdict(&res);
     println!("outputs in {}", dir.display());
-    Ok(Outcome::Ok)
+    Ok(if res.comparison.pass {
+        Outcome::Ok
+    } else {
+        Outcome::Diverged
+    })
 }
 
 /// The short verdict table at the end of a run.

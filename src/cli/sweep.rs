@@ -13,9 +13,10 @@ use rayon::prelude::*;
 use super::Outcome;
 use crate::error::{Error, Result};
 use crate::pipeline::{analytic, critical, engine_critical_speed, run_scenario};
-use crate::report::write_atomic;
+use crate::report::{check_finite, write_atomic};
 use crate::report::xy_chart;
 use crate::scenario::Scenario;
+use crate::trajectory::fmt_num;
 
 /// A swept parameter.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
@@ -83,10 +84,15 @@ pub fn parse_axis(text: &str) -> std::result::Result<Axis, String> {
         if step <= 0.0 || b < a {
             return Err(format!("--vary {text}: need A <= B and STEP > 0"));
         }
-        let n = ((b - a) / step + 1e-9).floor() as usize;
-        if n > 100_000 {
-            return Err(format!("--vary {text}: {} points is too many", n + 1));
+        // Counted in floating point first: a tiny STEP must not overflow the count.
+        let n_f = ((b - a) / step + 1e-9).floor();
+        if !(n_f.is_finite() && n_f < MAX_AXIS_POINTS as f64) {
+            return Err(format!(
+                "--vary {text}: {} points on one axis is above the limit of {MAX_AXIS_POINTS}",
+                fmt_num(n_f + 1.0)
+            ));
         }
+        let n = n_f as usize;
         (0..=n)
             .map(|k| ((a + step * k as f64) * 1e9).round() / 1e9)
             .collect()
@@ -100,6 +106,12 @@ pub fn parse_axis(text: &str) -> std::result::Result<Axis, String> {
     }
     Ok(Axis { param, values })
 }
+
+/// Most values on one `--vary` axis.
+pub const MAX_AXIS_POINTS: usize = 100_000;
+
+/// Most points in a whole grid (before sharding): every point is a full simulation.
+pub const MAX_GRID_POINTS: usize = 1_000_000;
 
 /// Parses `I/N`.
 pub fn parse_shard(text: &str) -> std::result::Result<(usize, usize), String> {
@@ -118,28 +130,59 @@ pub fn parse_shard(text: &str) -> std::result::Result<(usize, usize), String> {
     Ok((i, n))
 }
 
-const HEADER: &str = "index,speed_mps,mu,payload_kg,max_eta_predicted,margin,predicted_slip,critical_speed_predicted_mps,engine_slip,max_slip_speed_mps,final_position_error_m,error";
+const HEADER: &str = "index,speed_mps,mu,payload_kg,max_eta_predicted,margin,predicted_slip,critical_speed_predicted_mps,engine_slip,max_slip_speed_mps,final_position_error_m,scenario,grid_points,error";
 
+/// Columns of [`HEADER`].
+const COLUMNS: usize = 14;
+
+/// The columns that hold a number (or nothing, when the run failed) after the index.
+const NUMERIC: [usize; 8] = [1, 2, 3, 4, 5, 7, 9, 10];
+
+/// The base scenario with one grid point applied; an impossible value is blamed on the
+/// command line's `--vary`, with the scenario field it would set.
 fn apply(base: &Scenario, point: &BTreeMap<Param, f64>) -> Result<Scenario> {
     let mut s = base.clone();
     for (p, v) in point {
-        s = match p {
-            Param::Speed => s.with_speed(*v)?,
-            Param::Mu => s.with_mu(*v)?,
-            Param::Payload => s.with_payload_kg(*v)?,
+        let r = match p {
+            Param::Speed => s.with_speed(*v),
+            Param::Mu => s.with_mu(*v),
+            Param::Payload => s.with_payload_kg(*v),
         };
+        s = r.map_err(|e| {
+            let why = match e {
+                Error::Invalid { field, message, .. } => format!("{field} {message}"),
+                other => format!("{other:#}"),
+            };
+            let name = ["speed", "mu", "payload"][*p as usize];
+            Error::invalid(
+                Path::new("<command line>"),
+                format!("--vary {name}={}", fmt_num(*v)),
+                why,
+            )
+        })?;
     }
     Ok(s)
 }
 
-fn row(index: usize, s: &Scenario) -> String {
+/// The grid point with index `k` (the last axis varies fastest).
+fn point_at(axes: &[Axis], mut k: usize) -> BTreeMap<Param, f64> {
+    let mut point = BTreeMap::new();
+    for a in axes.iter().rev() {
+        point.insert(a.param, a.values[k % a.values.len()]);
+        k /= a.values.len();
+    }
+    point
+}
+
+fn row(index: usize, grid_points: usize, s: &Scenario) -> String {
+    let tail = format!("{},{grid_points}", s.name);
     let head = format!(
         "{index},{},{},{}",
         s.trajectory.cruise_speed_mps, s.mu, s.payload.mass_kg
     );
-    match run_scenario(s, |_, _| {}) {
+    match run_scenario(s, |_, _| {}).and_then(|r| check_finite(&r).map(|()| r)) {
         Ok(r) => format!(
-            "{head},{},{},{},{},{},{},{},",
+            "{head},{},{},{},{},{},{},{},{tail},",
             r.analytic.prediction.max_eta,
             r.analytic.prediction.margin(),
             r.comparison.predicted_slip,
@@ -152,7 +195,10 @@ fn row(index: usize, s: &Scenario) -> String {
                 .max(r.comparison.slip[1].max_slip_speed_mps),
             r.comparison.final_position_error_m
         ),
-        Err(e) => format!("{head},,,,,,,,\"{}\"", format!("{e:#}").replace('"', "'")),
+        Err(e) => format!(
+            "{head},,,,,,,,{tail},\"{}\"",
+            format!("{e:#}").replace('"', "'")
+        ),
     }
 }
 
@@ -214,7 +260,7 @@ fn parse_rows(text: &str) -> Vec<Vec<String>> {
     text.lines()
         .skip(1)
         .filter(|l| !l.trim().is_empty())
-        .map(|l| l.splitn(12, ',').map(str::to_string).collect())
+        .map(|l| l.splitn(COLUMNS, ',').map(str::to_string).collect())
         .collect()
 }
 
@@ -244,25 +290,28 @@ pub fn run(
         .transpose()
         .map_err(bad)?
         .unwrap_or((0, 1));
-    // The grid, in a fixed order.
-    let mut grid: Vec<BTreeMap<Param, f64>> = vec![BTreeMap::new()];
-    for a in &axes {
-        grid = grid
-            .into_iter()
-            .flat_map(|p| {
-                a.values.iter().map(move |v| {
-                    let mut q = p.clone();
-                    q.insert(a.param, *v);
-                    q
-                })
-            })
-            .collect();
-    }
-    let points: Vec<(usize, Scenario)> = grid
+    // The grid, in a fixed order, never materialised: its size is bounded up front and a shard
+    // decodes its own indices.
+    let grid_points = axes
         .iter()
-        .enumerate()
-        .filter(|(k, _)| k % shard_n == shard_i)
-        .map(|(k, p)| apply(&base, p).map(|s| (k, s)))
+        .try_fold(1usize, |n, a| n.checked_mul(a.values.len()))
+        .filter(|n| *n <= MAX_GRID_POINTS)
+        .ok_or_else(|| {
+            let n: f64 = axes.iter().map(|a| a.values.len() as f64).product();
+            bad(format!(
+                "the grid has {} points, above the limit of {MAX_GRID_POINTS} (each point is a full simulation)",
+                fmt_num(n)
+            ))
+        })?;
+    // Every value of every axis must be possible on its own, before any run.
+    for a in &axes {
+        for v in &a.values {
+            apply(&base, &BTreeMap::from([(a.param, *v)]))?;
+        }
+    }
+    let points: Vec<(usize, Scenario)> = (shard_i..grid_points)
+        .step_by(shard_n)
+        .map(|k| apply(&base, &point_at(&axes, k)).map(|s| (k, s)))
         .collect::<Result<_>>()?;
     let out = out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}_sweep", base.name)));
     let bar = ProgressBar::new(points.len() as u64);
@@ -275,7 +324,7 @@ pub fn run(
     let rows: Vec<String> = points
         .par_iter()
         .map(|(k, s)| {
-            let r = row(*k, s);
+            let r = row(*k, grid_points, s);
             bar.inc(1);
             r
         })
@@ -330,25 +379,75 @@ pub fn run(
     Ok(Outcome::Ok)
 }
 
-/// `cosim sweep-merge OUT SHARD.csv...`: one CSV (sorted by grid index) and its plots.
+/// `cosim sweep-merge OUT SHARD.csv...`: one CSV (sorted by grid index) and its plots. The
+/// shards must come from one sweep (one scenario, one grid size), each index exactly once, and
+/// together cover the whole grid.
 pub fn merge(out: &Path, shards: &[PathBuf], first: &str) -> Result<Outcome> {
-    let first = parse_axis(&format!("{first}=0"))
-        .map_err(|m| Error::invalid(Path::new("<command line>"), "--by", m))?
-        .param;
-    let mut rows: BTreeMap<usize, Vec<String>> = BTreeMap::new();
+    let cli = Path::new("<command line>");
+    let first = match first {
+        "speed" => Param::Speed,
+        "mu" => Param::Mu,
+        "payload" => Param::Payload,
+        other => {
+            return Err(Error::invalid(
+                cli,
+                "--by",
+                format!("unknown parameter '{other}' (speed, mu, payload)"),
+            ));
+        }
+    };
+    if shards.is_empty() {
+        return Err(Error::invalid(cli, "SHARDS", "give at least one shard CSV"));
+    }
+    let mut rows: BTreeMap<usize, (Vec<String>, &Path)> = BTreeMap::new();
+    let mut sweep: Option<(String, usize, &Path)> = None;
     for f in shards {
         let text = crate::error::read_text(f)?;
         if text.lines().next() != Some(HEADER) {
             return Err(Error::invalid(f, "header", "not a cosim sweep CSV"));
         }
-        for r in parse_rows(&text) {
-            let k: usize = r[0]
-                .parse()
-                .map_err(|_| Error::invalid(f, "index", format!("bad index '{}'", r[0])))?;
-            rows.insert(k, r);
+        for (line, r) in parse_rows(&text).into_iter().enumerate() {
+            let at = |what: &str| format!("row {}{what}", line + 2);
+            let (k, name, n) = check_row(&r).map_err(|m| Error::invalid(f, at(""), m))?;
+            match &sweep {
+                None => sweep = Some((name.to_string(), n, f.as_path())),
+                Some((s0, n0, f0)) if s0 != name || *n0 != n => {
+                    return Err(Error::invalid(
+                        f,
+                        at(" scenario, grid_points"),
+                        format!(
+                            "from scenario '{name}' with {n} grid points, but {} is from '{s0}' with {n0}: shards of different sweeps",
+                            f0.display()
+                        ),
+                    ));
+                }
+                _ => {}
+            }
+            if let Some((_, f0)) = rows.get(&k) {
+                return Err(Error::invalid(
+                    f,
+                    at(" index"),
+                    format!("grid index {k} is also in {}: a shard given twice?", f0.display()),
+                ));
+            }
+            rows.insert(k, (r, f.as_path()));
         }
     }
-    let body: Vec<String> = rows.values().map(|r| r.join(",")).collect();
+    let Some((_, n, _)) = sweep else {
+        return Err(Error::invalid(&shards[0], "rows", "the shards hold no rows"));
+    };
+    let missing: Vec<usize> = (0..n).filter(|k| !rows.contains_key(k)).collect();
+    if let Some(k) = missing.first() {
+        return Err(Error::invalid(
+            cli,
+            "SHARDS",
+            format!(
+                "{} of the {n} grid points are in no shard (the first: index {k}): a shard is missing",
+                missing.len()
+            ),
+        ));
+    }
+    let body: Vec<String> = rows.values().map(|(r, _)| r.join(",")).collect();
     let text = format!("{HEADER}\n{}\n", body.join("\n"));
     write_atomic(&out.join("sweep.csv"), text.as_bytes())?;
     plot(&parse_rows(&text), first, out)?;
@@ -359,4 +458,30 @@ pub fn merge(out: &Path, shards: &[PathBuf], first: &str) -> Result<Outcome> {
         out.join("sweep.csv").display()
     );
     Ok(Outcome::Ok)
+}
+
+/// Checks one shard row: every column, numbers where numbers belong, the index inside the grid.
+/// Gives (index, scenario, grid points).
+fn check_row(r: &[String]) -> std::result::Result<(usize, &str, usize), String> {
+    if r.len() != COLUMNS {
+        return Err(format!("has {} columns, not {COLUMNS}", r.len()));
+    }
+    let k: usize = r[0]
+        .parse()
+        .map_err(|_| format!("index '{}' is not a whole number", r[0]))?;
+    let n: usize = r[12]
+        .parse()
+        .map_err(|_| format!("grid_points '{}' is not a whole number", r[12]))?;
+    if k >= n {
+        return Err(format!("index {k} is outside the grid of {n} points"));
+    }
+    for c in NUMERIC {
+        let v = &r[c];
+        let required = c <= 3;
+        if (required || !v.is_empty()) && !v.parse::<f64>().is_ok_and(f64::is_finite) {
+            let col = HEADER.split(',').nth(c).unwrap_or("?");
+            return Err(format!("{col} '{v}' is not a finite number"));
+        }
+    }
+    Ok((k, &r[11], n))
 }

@@ -41,10 +41,10 @@ pub struct EngineSettings {
     /// Natural frequency of the contact constraints, Hz (default 200; rapier's 60 lets the
     /// wheels sink about 0.1 mm more and reads the static loads 0.1 % off). Measured here: the
     /// contact chatters when `contact_frequency_hz * dt_s > 0.2` (300 Hz at 1 ms read 56 N of a
-    /// 102 N weight), so a scenario must keep the product at or below 0.2.
+    /// 102 N weight), so a scenario must keep the product at or below 0.2. At least 10 Hz.
     #[serde(default = "d_hz")]
     pub contact_frequency_hz: f64,
-    /// Time the robot stands still on the ground before t = 0, s (default 0.5).
+    /// Time the robot stands still on the ground before t = 0, s, at most 60 (default 0.5).
     #[serde(default = "d_settle")]
     pub settle_s: f64,
     /// Use Im := Iw for the wheels on both sides (default true; rapier's friction direction

@@ -127,6 +127,9 @@ struct Handles {
     ground: ColliderHandle,
 }
 
+/// Half extent of the ground in x and y, m (grown to fit a longer path).
+const GROUND_HALF_EXTENT_M: f64 = 1.0e3;
+
 struct Sim {
     world: PhysicsWorld,
     h: Handles,
@@ -215,7 +218,7 @@ impl Sim {
             wheel_colliders.push(col);
         }
         let ground = world.insert_collider(
-            ColliderBuilder::cuboid(1.0e3, 1.0e3, 0.5)
+            ColliderBuilder::cuboid(GROUND_HALF_EXTENT_M, GROUND_HALF_EXTENT_M, 0.5)
                 .translation(Vector::new(0.0, 0.0, -0.5))
                 .friction(mu)
                 .friction_combine_rule(CoefficientCombineRule::Average),
@@ -234,6 +237,18 @@ impl Sim {
             mu,
             wheel_radius_m: r,
             dt_s,
+        }
+    }
+
+    /// Grows the ground to cover ±`half_extent_m` in x and y: a path reaching past the default
+    /// ±1 km drove off its edge (a wheel "off the ground" at the end of a 1 km path).
+    fn fit_ground(&mut self, half_extent_m: f64) {
+        if half_extent_m > GROUND_HALF_EXTENT_M {
+            self.world.colliders[self.h.ground].set_shape(SharedShape::cuboid(
+                half_extent_m,
+                half_extent_m,
+                0.5,
+            ));
         }
     }
 
@@ -498,6 +513,12 @@ pub fn run(
     mut progress: impl FnMut(usize, usize),
 ) -> Result<EngineRun> {
     let mut sim = Sim::new(robot, mu, settings, dt_s, start);
+    let reach_m = commands
+        .iter()
+        .flat_map(|c| c.reference_position_m)
+        .chain([start.x_m, start.y_m])
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    sim.fit_ground(reach_m + 100.0);
     let n_settle = (settings.settle_s / dt_s).round() as usize;
     for _ in 0..n_settle {
         sim.apply_torques([0.0; 2]);

@@ -10,12 +10,19 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result, read_text};
+use crate::trajectory::{fmt_num, within};
+
+/// Largest friction coefficient a pull may give (the scenario's `friction.mu` bound too).
+pub const MAX_MU: f64 = 2.0;
+
+/// Largest robot or load mass, kg.
+pub const MAX_MASS_KG: f64 = 1.0e4;
 
 /// A load-cell data file.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LoadCellData {
-    /// Mass of the robot being pulled, kg.
+    /// Mass of the robot being pulled, kg, in [0.01, 1e4].
     pub robot_mass_kg: f64,
     /// Unit of the pulls: `"kgf"` or `"N"`.
     pub force_unit: ForceUnit,
@@ -35,15 +42,26 @@ pub enum ForceUnit {
     Newton,
 }
 
+impl ForceUnit {
+    /// The unit as written in the file.
+    pub fn symbol(self) -> &'static str {
+        match self {
+            ForceUnit::Kgf => "kgf",
+            ForceUnit::Newton => "N",
+        }
+    }
+}
+
 /// One load case.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LoadCase {
     /// Label.
     pub name: String,
-    /// Extra load on the robot, kg.
+    /// Extra load on the robot, kg, in [0, 1e4].
     pub load_mass_kg: f64,
-    /// The recorded pull forces, in [`LoadCellData::force_unit`].
+    /// The recorded pull forces, in [`LoadCellData::force_unit`]: positive, and each giving a
+    /// friction coefficient of at most [`MAX_MU`].
     pub pulls: Vec<f64>,
 }
 
@@ -98,13 +116,9 @@ impl LoadCellData {
     }
 
     fn validate(&self, path: &Path) -> Result<()> {
-        if !(self.robot_mass_kg.is_finite() && self.robot_mass_kg > 0.0) {
-            return Err(Error::invalid(
-                path,
-                "robot_mass_kg",
-                format!("must be > 0, got {}", self.robot_mass_kg),
-            ));
-        }
+        let bad = |field: String, (_, m): (String, String)| Error::invalid(path, field, m);
+        within("", self.robot_mass_kg, 0.01, MAX_MASS_KG, "kg")
+            .map_err(|e| bad("robot_mass_kg".into(), e))?;
         if self.cases.is_empty() {
             return Err(Error::invalid(
                 path,
@@ -113,13 +127,8 @@ impl LoadCellData {
             ));
         }
         for (i, c) in self.cases.iter().enumerate() {
-            if !(c.load_mass_kg.is_finite() && c.load_mass_kg >= 0.0) {
-                return Err(Error::invalid(
-                    path,
-                    format!("case[{i}].load_mass_kg"),
-                    format!("must be >= 0, got {}", c.load_mass_kg),
-                ));
-            }
+            within("", c.load_mass_kg, 0.0, MAX_MASS_KG, "kg")
+                .map_err(|e| bad(format!("case[{i}].load_mass_kg"), e))?;
             if c.pulls.is_empty() {
                 return Err(Error::invalid(
                     path,
@@ -131,19 +140,38 @@ impl LoadCellData {
                 return Err(Error::invalid(
                     path,
                     format!("case[{i}].pulls"),
-                    format!("every pull must be a positive number, got {bad}"),
+                    format!("every pull must be a positive number, got {}", fmt_num(*bad)),
+                ));
+            }
+            let weight = (self.robot_mass_kg + c.load_mass_kg) * self.g();
+            if let Some(f) = c.pulls.iter().find(|f| **f / weight > MAX_MU) {
+                return Err(Error::invalid(
+                    path,
+                    format!("case[{i}].pulls"),
+                    format!(
+                        "a pull of {} {} on {} kg gives mu = {}, above {MAX_MU}: check the unit and the masses",
+                        fmt_num(*f),
+                        self.force_unit.symbol(),
+                        fmt_num(self.robot_mass_kg + c.load_mass_kg),
+                        fmt_num(f / weight)
+                    ),
                 ));
             }
         }
         Ok(())
     }
 
-    /// Eq. 7: μ per case and μ_c.
-    pub fn estimate(&self) -> FrictionEstimate {
-        let g = match self.force_unit {
+    /// The weight of 1 kg in the file's force unit.
+    fn g(&self) -> f64 {
+        match self.force_unit {
             ForceUnit::Kgf => 1.0,
             ForceUnit::Newton => crate::model::GRAVITY_MPS2,
-        };
+        }
+    }
+
+    /// Eq. 7: μ per case and μ_c.
+    pub fn estimate(&self) -> FrictionEstimate {
+        let g = self.g();
         let cases: Vec<CaseFriction> = self
             .cases
             .iter()

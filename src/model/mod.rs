@@ -4,10 +4,12 @@
 //! has its origin at the midpoint of the driving-wheel axle, at axle height; x forward, y left,
 //! z up. The ground is the plane `z = -wheel_radius_m`.
 
+mod limits;
 mod mass;
 mod robot;
 mod urdf;
 
+pub use limits::check_com_height;
 pub use mass::{RigidPart, check_inertia};
 pub use robot::{
     Body, Caster, DdmrParams, GRAVITY_MPS2, JointNames, Robot, Shape, VisualShape, Wheel,

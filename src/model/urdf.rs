@@ -19,7 +19,10 @@ pub fn load_robot(path: &Path, names: &JointNames) -> Result<Robot> {
     let text = read_text(path)?;
     let urdf = urdf_rs::read_from_string(&text)
         .map_err(|e| Error::invalid(path, "robot", format!("malformed URDF: {e}")))?;
-    Converter { path, urdf: &urdf }.robot(names)
+    super::limits::check_urdf(path, &urdf)?;
+    let robot = Converter { path, urdf: &urdf }.robot(names)?;
+    super::limits::check_robot(path, &robot)?;
+    Ok(robot)
 }
 
 struct Converter<'a> {

@@ -1,20 +1,30 @@
 //! The run's files: `summary.json`, `timeseries.csv`, `report.md`, PNG plots and the recording.
 //!
 //! Everything is written into a temporary sibling folder that is renamed into place at the end,
-//! so a failed run never leaves half a result (and never clobbers the previous one).
+//! so a failed run never leaves half a result (and never clobbers the previous one). Which
+//! existing paths a run may replace is [`OutDir::check`]'s rule; every temporary is removed on an
+//! error and on SIGINT/SIGTERM ([`install_signal_cleanup`]).
 
 mod csv;
+mod finite;
 mod markdown;
 mod plots;
+mod outdir;
 mod summary;
+mod temps;
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 pub use plots::xy_chart;
 pub use summary::summary_json;
 
+pub use finite::first_non_finite;
+pub use outdir::{MARKER, OutDir, check_out_file};
+pub use temps::install_signal_cleanup;
+
 use crate::error::{Error, Result};
 use crate::pipeline::RunResult;
+use temps::Temp;
 
 /// The files a run writes, relative to its output folder.
 pub const FILES: &[&str] = &[
@@ -30,55 +40,84 @@ pub const FILES: &[&str] = &[
 ];
 
 /// Writes `body` to `path` through a temporary sibling and a rename, creating the parent
-/// folder; a failure never leaves a half-written `path`.
+/// folder; a failure (or a signal) never leaves a half-written `path` or a temporary behind.
 pub fn write_atomic(path: &Path, body: impl AsRef<[u8]>) -> Result<()> {
-    if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
-        std::fs::create_dir_all(parent).map_err(|e| Error::write(parent, e))?;
-    }
-    let mut tmp = path.as_os_str().to_owned();
-    tmp.push(format!(".partial-{}", std::process::id()));
-    let tmp = PathBuf::from(tmp);
-    std::fs::write(&tmp, body).map_err(|e| Error::write(&tmp, e))?;
-    std::fs::rename(&tmp, path).map_err(|e| Error::write(path, e))
+    let path = check_out_file(path)?;
+    let parent = path.parent().unwrap_or(Path::new("."));
+    std::fs::create_dir_all(parent).map_err(|e| Error::write(parent, e))?;
+    let tmp = Temp::new_in(parent, "partial");
+    std::fs::write(tmp.path(), body).map_err(|e| Error::write(&path, e))?;
+    tmp.commit(|t| std::fs::rename(t, &path).map_err(|e| Error::write(&path, e)))
 }
 
-/// Writes every output of `res` into `dir` atomically (temporary folder, then rename).
-pub fn write_outputs(res: &RunResult, dir: &Path) -> Result<()> {
-    let parent = dir
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
+/// Refuses a result that holds a non-finite number anywhere in what [`write_outputs`] writes:
+/// JSON cannot carry one (it would read as `null`, "not available"), and it means the inputs
+/// lie outside what the models cover.
+pub fn check_finite(res: &RunResult) -> Result<()> {
+    let a = &res.analytic;
+    let e = &res.engine;
+    let found = first_non_finite("robot.params", &a.params)
+        .or_else(|| first_non_finite("reference", &a.reference.samples))
+        .or_else(|| first_non_finite("analytic.samples", &a.prediction.samples))
+        .or_else(|| first_non_finite("analytic.peak_tau_nm", &a.prediction.peak_tau_nm))
+        .or_else(|| first_non_finite("analytic.max_eta", &a.prediction.max_eta))
+        .or_else(|| first_non_finite("analytic.static_loads_n", &a.static_loads_n))
+        .or_else(|| first_non_finite("analytic.lift_intervals", &a.prediction.lift_intervals))
+        .or_else(|| first_non_finite("critical", &res.critical))
+        .or_else(|| first_non_finite("engine.consistency", &e.consistency))
+        .or_else(|| first_non_finite("engine.steps", &e.steps))
+        .or_else(|| first_non_finite("comparison", &res.comparison))
+        .or_else(|| first_non_finite("trajectory.heading_drift_rad", &a.reference.heading_drift_rad()))
+        .or_else(|| {
+            first_non_finite(
+                "trajectory.length_m",
+                &a.reference.path.as_ref().map(|p| p.length_m()),
+            )
+        });
+    match found {
+        None => Ok(()),
+        Some((field, v)) => Err(Error::invalid(
+            &res.scenario.path,
+            field,
+            format!(
+                "the run produced {v}: the scenario lies outside what the models cover, so nothing was written"
+            ),
+        )),
+    }
+}
+
+/// Writes every output of `res` into `dir` atomically (temporary folder, then rename), with the
+/// [`MARKER`] file that lets a later run replace it.
+pub fn write_outputs(res: &RunResult, dir: &OutDir) -> Result<()> {
+    let dir = dir.path();
+    let parent = dir.parent().unwrap_or(Path::new("."));
     std::fs::create_dir_all(parent).map_err(|e| Error::write(parent, e))?;
-    let name = dir
-        .file_name()
-        .map_or("out".into(), |n| n.to_string_lossy().into_owned());
-    let tmp: PathBuf = parent.join(format!(".{name}.partial-{}", std::process::id()));
-    if tmp.exists() {
-        std::fs::remove_dir_all(&tmp).map_err(|e| Error::write(&tmp, e))?;
-    }
-    std::fs::create_dir_all(&tmp).map_err(|e| Error::write(&tmp, e))?;
-    let result = (|| -> Result<()> {
-        let json = serde_json::to_string_pretty(&summary_json(res)).expect("plain data serialises");
-        std::fs::write(tmp.join("summary.json"), json + "\n")
-            .map_err(|e| Error::write(&tmp.join("summary.json"), e))?;
-        csv::write_timeseries(res, &tmp.join("timeseries.csv"))?;
-        std::fs::write(tmp.join("report.md"), markdown::report(res))
-            .map_err(|e| Error::write(&tmp.join("report.md"), e))?;
-        plots::write_plots(res, &tmp)?;
-        crate::record::write_recording(res, &tmp.join("recording.rrd"))?;
-        Ok(())
-    })();
-    if let Err(e) = result {
-        let _ = std::fs::remove_dir_all(&tmp);
-        return Err(e);
-    }
-    if dir.exists() {
-        let old = parent.join(format!(".{name}.old-{}", std::process::id()));
-        std::fs::rename(dir, &old).map_err(|e| Error::write(dir, e))?;
-        std::fs::rename(&tmp, dir).map_err(|e| Error::write(dir, e))?;
-        let _ = std::fs::remove_dir_all(&old);
-    } else {
-        std::fs::rename(&tmp, dir).map_err(|e| Error::write(dir, e))?;
-    }
-    Ok(())
+    let tmp = Temp::new_in(parent, "partial");
+    let t = tmp.path();
+    std::fs::create_dir(t).map_err(|e| Error::write(t, e))?;
+    let file = |name: &str, body: &[u8]| {
+        std::fs::write(t.join(name), body).map_err(|e| Error::write(&dir.join(name), e))
+    };
+    file(MARKER, b"written by cosim; `cosim run --out` replaces only folders holding this file\n")?;
+    let json = serde_json::to_string_pretty(&summary_json(res)).expect("plain data serialises");
+    file("summary.json", (json + "\n").as_bytes())?;
+    csv::write_timeseries(res, &t.join("timeseries.csv"))?;
+    file("report.md", markdown::report(res).as_bytes())?;
+    plots::write_plots(res, t)?;
+    crate::record::write_recording(res, &t.join("recording.rrd"))?;
+    let old = Temp::new_in(parent, "old");
+    tmp.commit(|t| {
+        let replacing = std::fs::symlink_metadata(dir).is_ok();
+        if replacing {
+            std::fs::rename(dir, old.path()).map_err(|e| Error::write(dir, e))?;
+        }
+        std::fs::rename(t, dir).map_err(|e| {
+            if replacing {
+                // Put the previous output back.
+                let _ = std::fs::rename(old.path(), dir);
+            }
+            Error::write(dir, e)
+        })
+    })
+    // `old` is removed when it drops here.
 }

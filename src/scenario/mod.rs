@@ -24,12 +24,39 @@ use crate::dynamics::ModelOptions;
 use crate::engine::EngineSettings;
 use crate::error::{Error, Result, read_text};
 use crate::friction::{FrictionEstimate, LoadCellData};
-use crate::model::{DdmrParams, JointNames, Robot, load_robot};
+use crate::model::{DdmrParams, JointNames, Robot, check_com_height, load_robot};
 use crate::trajectory::TrajectorySpec;
+
+mod bounds;
+
+pub use bounds::{MAX_NAME_BYTES, MAX_PAYLOAD_KG, check_name};
+
+/// Why an input file cannot be read, before it is opened: missing, a folder, a symbolic-link
+/// loop, or not a regular file.
+fn check_input_file(file: &Path) -> std::result::Result<(), String> {
+    match std::fs::metadata(file) {
+        Ok(m) if m.is_file() => Ok(()),
+        Ok(m) if m.is_dir() => Err(format!("{} is a folder, not a file", file.display())),
+        Ok(_) => Err(format!("{} is not a regular file", file.display())),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            if std::fs::symlink_metadata(file).is_ok() {
+                Err(format!("{} is a link to a missing file", file.display()))
+            } else {
+                Err(format!("no such file: {}", file.display()))
+            }
+        }
+        Err(e) if e.raw_os_error() == Some(libc::ELOOP) => Err(format!(
+            "{} is a loop of symbolic links",
+            file.display()
+        )),
+        Err(e) => Err(format!("cannot read {}: {e}", file.display())),
+    }
+}
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct ScenarioFile {
+    /// A plain file name (it names `out/<name>`): see [`check_name`].
     name: Option<String>,
     #[serde(default)]
     description: String,
@@ -75,11 +102,12 @@ fn d_caster() -> String {
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Payload {
-    /// Mass, kg (default 0).
+    /// Mass, kg, in [0, 100] (default 0).
     #[serde(default)]
     pub mass_kg: f64,
     /// Position of its centre in the robot frame (axle midpoint, axle height), m
-    /// (default: 5 cm ahead of the axle, 8 cm above it).
+    /// (default: 5 cm ahead of the axle, 8 cm above it); each coordinate within ±5 m, and above
+    /// the ground (z > −wheel radius).
     #[serde(default = "d_payload_pos")]
     pub position_m: [f64; 3],
 }
@@ -139,6 +167,8 @@ pub struct Scenario {
     pub tolerances: Tolerances,
     /// Declared slip.
     pub expect: Expectations,
+    /// The load-cell data file, when μ came from one.
+    pub load_cell_path: Option<PathBuf>,
 }
 
 fn section<T>(
@@ -160,26 +190,22 @@ impl Scenario {
             right_wheel: file.robot.right_wheel_joint.clone(),
             caster: file.robot.caster_joint.clone(),
         };
+        let name = match &file.name {
+            Some(n) => n.clone(),
+            None => path
+                .file_stem()
+                .map_or("scenario".into(), |s| s.to_string_lossy().into_owned()),
+        };
+        check_name(&name).map_err(|m| Error::invalid(path, "name", m))?;
         let urdf_path = dir.join(&file.robot.urdf);
-        if !urdf_path.is_file() {
-            return Err(Error::invalid(
-                path,
-                "robot.urdf",
-                format!("no such file: {}", urdf_path.display()),
-            ));
-        }
+        check_input_file(&urdf_path).map_err(|m| Error::invalid(path, "robot.urdf", m))?;
         let urdf_robot = load_robot(&urdf_path, &names)?;
         let (mu, mu_source, friction) = match (file.friction.mu, &file.friction.load_cell_data) {
             (Some(mu), None) => (mu, format!("given: mu = {mu}"), None),
             (None, Some(data)) => {
                 let data_path = dir.join(data);
-                if !data_path.is_file() {
-                    return Err(Error::invalid(
-                        path,
-                        "friction.load_cell_data",
-                        format!("no such file: {}", data_path.display()),
-                    ));
-                }
+                check_input_file(&data_path)
+                    .map_err(|m| Error::invalid(path, "friction.load_cell_data", m))?;
                 let est = LoadCellData::load(&data_path)?.estimate();
                 (
                     est.mu_c,
@@ -213,6 +239,7 @@ impl Scenario {
         section(path, "trajectory", file.trajectory.validate())?;
         section(path, "model", file.model.validate())?;
         section(path, "engine", file.engine.validate())?;
+        section(path, "engine", bounds::engine(&file.engine))?;
         let product = file.engine.contact_frequency_hz * file.trajectory.dt_s;
         if product > 0.2 + 1e-12 {
             return Err(Error::invalid(
@@ -226,11 +253,10 @@ impl Scenario {
         }
         section(path, "slip", file.slip.validate())?;
         section(path, "tolerances", file.tolerances.validate())?;
+        section(path, "expect", bounds::expect(&file.expect))?;
+        let load_cell_path = file.friction.load_cell_data.as_ref().map(|d| dir.join(d));
         let mut s = Scenario {
-            name: file.name.clone().unwrap_or_else(|| {
-                path.file_stem()
-                    .map_or("scenario".into(), |s| s.to_string_lossy().into_owned())
-            }),
+            name,
             path: path.to_path_buf(),
             description: file.description.clone(),
             robot: urdf_robot.clone(),
@@ -246,6 +272,7 @@ impl Scenario {
             slip: file.slip,
             tolerances: file.tolerances,
             expect: file.expect,
+            load_cell_path,
         };
         s.rebuild_robot()?;
         Ok(s)
@@ -254,20 +281,8 @@ impl Scenario {
     /// Re-derives [`Scenario::robot`] from the URDF robot, the payload and the engine settings.
     fn rebuild_robot(&mut self) -> Result<()> {
         let p = self.payload;
-        if !(p.mass_kg.is_finite() && p.mass_kg >= 0.0) {
-            return Err(Error::invalid(
-                &self.path,
-                "payload.mass_kg",
-                format!("must be >= 0, got {}", p.mass_kg),
-            ));
-        }
-        if p.position_m.iter().any(|v| !v.is_finite()) {
-            return Err(Error::invalid(
-                &self.path,
-                "payload.position_m",
-                "non-finite coordinate",
-            ));
-        }
+        let r = self.urdf_robot.params().wheel_radius_m;
+        bounds::payload(&p, r).map_err(|(f, m)| Error::invalid(&self.path, f, m))?;
         let mut robot = self
             .urdf_robot
             .with_payload(p.mass_kg, Vector3::from(p.position_m));
@@ -276,9 +291,17 @@ impl Scenario {
         }
         robot
             .check_support()
+            .and_then(|()| check_com_height(&robot))
             .map_err(|e| Error::invalid(&self.path, "payload.position_m", e))?;
         self.robot = robot;
         Ok(())
+    }
+
+    /// The files the scenario reads: itself, the URDF and the load-cell data (if any).
+    pub fn input_files(&self) -> Vec<PathBuf> {
+        let mut v = vec![self.path.clone(), self.urdf_robot.source.clone()];
+        v.extend(self.load_cell_path.clone());
+        v
     }
 
     /// The lumped parameters both sides use.

@@ -4,7 +4,31 @@ use serde::Serialize;
 
 use super::path::NurbsPath;
 use super::profile::SpeedProfile;
-use super::spec::{OmegaConvention, ProfileKind, TrajectorySpec};
+use super::spec::{MAX_SAMPLES, OmegaConvention, ProfileKind, TrajectorySpec, fmt_num};
+
+/// Largest heading change between two samples beyond what the curvature accounts for, rad.
+const MAX_HEADING_JUMP_RAD: f64 = 0.5;
+
+/// Refuses a cusp: a heading that jumps between two samples by more than the curvature turns
+/// it (Δθ ≈ κ Δs on a smooth curve; a curve whose tangent vanishes flips the heading by π).
+fn check_heading_continuity(samples: &[Sample]) -> Result<(), (String, String)> {
+    for w in samples.windows(2) {
+        let turned = 0.5 * (w[0].kappa_1pm + w[1].kappa_1pm) * (w[1].s_m - w[0].s_m);
+        let jump = w[1].theta_rad - w[0].theta_rad;
+        if !(jump.is_finite() && turned.is_finite())
+            || (jump - turned).abs() > MAX_HEADING_JUMP_RAD
+        {
+            return Err((
+                "points_m".into(),
+                format!(
+                    "the curve has a cusp near ({:.3}, {:.3}) m at s = {:.3} m: its heading jumps by {:.3} rad in one sample; move the points so that the path does not double back",
+                    w[0].x_m, w[0].y_m, w[0].s_m, jump
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
 
 /// The reference state at one instant. Ω and Ω̇ follow the spec's [`OmegaConvention`]; all other
 /// fields are geometric.
@@ -88,19 +112,42 @@ pub fn build_reference(spec: &TrajectorySpec) -> Result<Reference, (String, Stri
     } else {
         let path = NurbsPath::interpolate(&spec.points_m, spec.degree)
             .map_err(|e| ("points_m".to_string(), e))?;
-        let p = spec.path_profile(path.length_m(), spec.cruise_speed_mps);
+        let length = path.length_m();
+        if !(length.is_finite() && length > 0.0) {
+            return Err((
+                "points_m".into(),
+                format!("the curve through the points has no usable length ({length})"),
+            ));
+        }
+        let p = spec.path_profile(length, spec.cruise_speed_mps);
         (Some(path), p)
     };
-    let n = (profile.duration_s() / dt).ceil() as usize;
-    if n > 20_000_000 {
+    let duration = profile.duration_s();
+    let n_f = (duration / dt).ceil();
+    if !(n_f.is_finite() && n_f <= MAX_SAMPLES as f64) {
+        let (field, what) = match &path {
+            Some(p) => ("cruise_speed_mps", format!(
+                "a {} m path at cruise_speed_mps = {}",
+                fmt_num(p.length_m()),
+                fmt_num(spec.cruise_speed_mps)
+            )),
+            None => ("cruise_yaw_rate_radps", format!(
+                "a spin of {} rad at cruise_yaw_rate_radps = {}",
+                fmt_num(spec.spin_angle_rad.unwrap_or(0.0)),
+                fmt_num(spec.cruise_yaw_rate_radps)
+            )),
+        };
         return Err((
-            "dt_s".into(),
+            field.into(),
             format!(
-                "the motion lasts {:.1} s: {n} samples at dt = {dt} s is too many",
-                profile.duration_s()
+                "the motion ({what}) lasts {} s: {} samples at dt_s = {} s is above the limit of {MAX_SAMPLES} (a run keeps every step in memory); drive faster, raise dt_s or shorten the path",
+                fmt_num(duration),
+                fmt_num(n_f),
+                fmt_num(dt)
             ),
         ));
     }
+    let n = n_f as usize;
     let mut samples = Vec::with_capacity(n + 1);
     let mut theta_prev: Option<f64> = None;
     let mut last_u_s: Option<(f64, f64)> = None;
@@ -156,6 +203,9 @@ pub fn build_reference(spec: &TrajectorySpec) -> Result<Reference, (String, Stri
             }
         };
         samples.push(sample);
+    }
+    if path.is_some() {
+        check_heading_continuity(&samples)?;
     }
     // The last sample is the end state: at rest for a rest-to-rest profile.
     if let (Some(last), ProfileKind::Trapezoidal) = (samples.last_mut(), spec.profile) {

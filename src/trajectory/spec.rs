@@ -31,28 +31,32 @@ pub enum OmegaConvention {
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct TrajectorySpec {
-    /// Waypoints (x, y) in the world, m. The interpolating curve passes through each.
+    /// Waypoints (x, y) in the world, m. The interpolating curve passes through each. Each
+    /// coordinate within ±10 km; consecutive points at least 1 cm apart; consecutive chords
+    /// turning by at most 150° (a path that doubles back has a cusp the robot cannot follow).
     #[serde(default)]
     pub points_m: Vec<[f64; 2]>,
-    /// Instead of a path: spin in place by this angle, rad (sign = direction).
+    /// Instead of a path: spin in place by this angle, rad (sign = direction), 1e-3 ≤ |angle| ≤
+    /// 200π (100 turns).
     #[serde(default)]
     pub spin_angle_rad: Option<f64>,
     /// NURBS degree, 2..=5 (default 3).
     #[serde(default = "default_degree")]
     pub degree: usize,
-    /// Cruise speed V along the path, m/s (the paper: 0.2).
+    /// Cruise speed V along the path, m/s, in [1e-3, 50] (the paper: 0.2).
     #[serde(default = "default_speed")]
     pub cruise_speed_mps: f64,
-    /// Bound on |V̇|, m/s² (default 0.25).
+    /// Bound on |V̇|, m/s², in [1e-3, 100] (default 0.25).
     #[serde(default = "default_accel")]
     pub accel_limit_mps2: f64,
-    /// Bound on |dV̇/dt| (S-curve ramps), m/s³ (default: none, acceleration steps).
+    /// Bound on |dV̇/dt| (S-curve ramps), m/s³, in [1e-2, 1e4] (default: none, acceleration
+    /// steps).
     #[serde(default)]
     pub jerk_limit_mps3: Option<f64>,
-    /// Cruise yaw rate of a spin, rad/s (default 1).
+    /// Cruise yaw rate of a spin, rad/s, in [1e-3, 50] (default 1).
     #[serde(default = "default_yaw_rate")]
     pub cruise_yaw_rate_radps: f64,
-    /// Bound on |Ω̇| of a spin, rad/s² (default 2).
+    /// Bound on |Ω̇| of a spin, rad/s², in [1e-3, 1000] (default 2).
     #[serde(default = "default_yaw_accel")]
     pub yaw_accel_limit_radps2: f64,
     /// Speed profile (default `trapezoidal`).
@@ -61,7 +65,8 @@ pub struct TrajectorySpec {
     /// Ω convention (default `kinematic`; `paper` for Eq. 9 as printed).
     #[serde(default)]
     pub omega: OmegaConvention,
-    /// Sample period of the reference, which is also the engine's step, s (default 0.001).
+    /// Sample period of the reference, which is also the engine's step, s, in [1e-5, 0.05]
+    /// (default 0.001). The whole motion may take at most [`MAX_SAMPLES`] samples.
     #[serde(default = "default_dt")]
     pub dt_s: f64,
 }
@@ -85,13 +90,42 @@ fn default_dt() -> f64 {
     0.001
 }
 
-fn positive(field: &str, v: f64) -> Result<(), (String, String)> {
-    if v.is_finite() && v > 0.0 {
+/// Most samples a motion may take: a run keeps every step of both sides in memory (about
+/// 0.6 kB a sample, so about 0.6 GB at the limit).
+pub const MAX_SAMPLES: usize = 1_000_000;
+
+/// Largest |coordinate| of a waypoint, m.
+pub const MAX_COORDINATE_M: f64 = 1.0e4;
+
+/// Smallest distance between consecutive waypoints, m: finer features than this are below a
+/// wheel's contact patch and make the curvature meaningless.
+pub const MIN_POINT_SPACING_M: f64 = 0.01;
+
+/// Largest turn between consecutive chords of the waypoints, degrees.
+pub const MAX_CHORD_TURN_DEG: f64 = 150.0;
+
+/// A number written for a message: plain when moderate, in scientific notation when extreme.
+pub fn fmt_num(v: f64) -> String {
+    if v == 0.0 || (v.is_finite() && (1e-3..1e6).contains(&v.abs())) {
+        format!("{v}")
+    } else {
+        format!("{v:.3e}")
+    }
+}
+
+/// `v` must be finite and within [lo, hi].
+pub fn within(field: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<(), (String, String)> {
+    if v.is_finite() && v >= lo && v <= hi {
         Ok(())
     } else {
         Err((
             field.into(),
-            format!("must be a finite number > 0, got {v}"),
+            format!(
+                "must be a finite number in [{}, {}] {unit}, got {}",
+                fmt_num(lo),
+                fmt_num(hi),
+                fmt_num(v)
+            ),
         ))
     }
 }
@@ -111,15 +145,10 @@ impl TrajectorySpec {
         }
     }
 
-    /// Checks the section; the error is (field, message) with the field relative to the section.
+    /// Checks the section against the bounds in the field docs; the error is (field, message)
+    /// with the field relative to the section.
     pub fn validate(&self) -> Result<(), (String, String)> {
-        positive("dt_s", self.dt_s)?;
-        if self.dt_s > 0.05 {
-            return Err((
-                "dt_s".into(),
-                format!("must be <= 0.05 s, got {}", self.dt_s),
-            ));
-        }
+        within("dt_s", self.dt_s, 1e-5, 0.05, "s")?;
         if let Some(a) = self.spin_angle_rad {
             if !self.points_m.is_empty() {
                 return Err((
@@ -127,14 +156,10 @@ impl TrajectorySpec {
                     "give either points_m or spin_angle_rad, not both".into(),
                 ));
             }
-            if !(a.is_finite() && a != 0.0) {
-                return Err((
-                    "spin_angle_rad".into(),
-                    format!("must be finite and non-zero, got {a}"),
-                ));
-            }
-            positive("cruise_yaw_rate_radps", self.cruise_yaw_rate_radps)?;
-            positive("yaw_accel_limit_radps2", self.yaw_accel_limit_radps2)?;
+            let turns_limit = 200.0 * std::f64::consts::PI;
+            within("spin_angle_rad", a.abs(), 1e-3, turns_limit, "rad (magnitude)")?;
+            within("cruise_yaw_rate_radps", self.cruise_yaw_rate_radps, 1e-3, 50.0, "rad/s")?;
+            within("yaw_accel_limit_radps2", self.yaw_accel_limit_radps2, 1e-3, 1000.0, "rad/s^2")?;
             return Ok(());
         }
         if !(2..=5).contains(&self.degree) {
@@ -154,29 +179,65 @@ impl TrajectorySpec {
                 ),
             ));
         }
-        for (i, p) in self.points_m.iter().enumerate() {
+        self.validate_points()?;
+        within("cruise_speed_mps", self.cruise_speed_mps, 1e-3, 50.0, "m/s")?;
+        within("accel_limit_mps2", self.accel_limit_mps2, 1e-3, 100.0, "m/s^2")?;
+        if let Some(j) = self.jerk_limit_mps3 {
+            within("jerk_limit_mps3", j, 1e-2, 1e4, "m/s^3")?;
+        }
+        Ok(())
+    }
+
+    /// The waypoints: finite, within ±[`MAX_COORDINATE_M`], at least [`MIN_POINT_SPACING_M`]
+    /// apart, chords turning by at most [`MAX_CHORD_TURN_DEG`].
+    fn validate_points(&self) -> Result<(), (String, String)> {
+        let pts = &self.points_m;
+        for (i, p) in pts.iter().enumerate() {
+            let field = format!("points_m[{i}]");
             if !(p[0].is_finite() && p[1].is_finite()) {
+                return Err((field, format!("non-finite coordinate {p:?}")));
+            }
+            if p.iter().any(|c| c.abs() > MAX_COORDINATE_M) {
                 return Err((
-                    format!("points_m[{i}]"),
-                    format!("non-finite coordinate {p:?}"),
+                    field,
+                    format!(
+                        "({}, {}) m is farther than {} m from the origin in x or y",
+                        fmt_num(p[0]),
+                        fmt_num(p[1]),
+                        fmt_num(MAX_COORDINATE_M)
+                    ),
                 ));
             }
             if i > 0 {
-                let q = self.points_m[i - 1];
-                if (p[0] - q[0]).hypot(p[1] - q[1]) < 1e-6 {
+                let q = pts[i - 1];
+                let d = (p[0] - q[0]).hypot(p[1] - q[1]);
+                if d < MIN_POINT_SPACING_M {
                     return Err((
-                        format!("points_m[{i}]"),
+                        field,
                         format!(
-                            "repeats the previous point {q:?} (consecutive points must be > 1 um apart)"
+                            "is {} m from the previous point {q:?}; consecutive points must be at least {MIN_POINT_SPACING_M} m apart",
+                            fmt_num(d)
                         ),
                     ));
                 }
             }
-        }
-        positive("cruise_speed_mps", self.cruise_speed_mps)?;
-        positive("accel_limit_mps2", self.accel_limit_mps2)?;
-        if let Some(j) = self.jerk_limit_mps3 {
-            positive("jerk_limit_mps3", j)?;
+            if i > 1 {
+                let (a, b) = (pts[i - 2], pts[i - 1]);
+                let (u, v) = ([b[0] - a[0], b[1] - a[1]], [p[0] - b[0], p[1] - b[1]]);
+                let turn = (u[0] * v[1] - u[1] * v[0])
+                    .atan2(u[0] * v[0] + u[1] * v[1])
+                    .abs()
+                    .to_degrees();
+                if turn > MAX_CHORD_TURN_DEG {
+                    return Err((
+                        field,
+                        format!(
+                            "the path turns by {turn:.1} degrees at points_m[{}] (at most {MAX_CHORD_TURN_DEG}): a path that doubles back has a cusp where the heading flips",
+                            i - 1
+                        ),
+                    ));
+                }
+            }
         }
         Ok(())
     }

@@ -3,6 +3,7 @@
 mod common;
 mod dynamics;
 mod engine;
+mod hostile;
 mod inputs;
 mod model;
 mod outputs;

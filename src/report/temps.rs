@@ -1,0 +1,114 @@
+//! Temporary outputs, registered so that an error, SIGINT or SIGTERM removes every one of them.
+//!
+//! A [`Temp`] removes its path when dropped (an error path) unless [`Temp::commit`] renamed it
+//! into place. The signal thread started by [`install_signal_cleanup`] removes every registered
+//! temporary and exits with 128 + the signal number (130 for SIGINT, 143 for SIGTERM); it takes
+//! the same lock as [`Temp::commit`], so a rename into place is never cut in half.
+
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use crate::error::Result;
+
+/// The registered temporaries.
+static TEMPS: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+/// A counter that keeps temporary names unique within the process.
+static NEXT: AtomicUsize = AtomicUsize::new(0);
+
+fn registry() -> std::sync::MutexGuard<'static, Vec<PathBuf>> {
+    TEMPS.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// Removes a file or a folder, whichever `path` is (a missing path is fine).
+pub fn remove_any(path: &Path) {
+    match std::fs::symlink_metadata(path) {
+        Ok(m) if m.is_dir() => {
+            let _ = std::fs::remove_dir_all(path);
+        }
+        Ok(_) => {
+            let _ = std::fs::remove_file(path);
+        }
+        Err(_) => {}
+    }
+}
+
+/// A temporary path next to a final output, removed on drop unless committed.
+#[derive(Debug)]
+pub struct Temp {
+    path: PathBuf,
+}
+
+impl Temp {
+    /// A fresh temporary name in `parent` (short: at most ~40 bytes, whatever the output's
+    /// name), registered for removal. Nothing is created yet.
+    pub fn new_in(parent: &Path, kind: &str) -> Temp {
+        let n = NEXT.fetch_add(1, Ordering::Relaxed);
+        let path = parent.join(format!(".cosim-{kind}-{}-{n}", std::process::id()));
+        registry().push(path.clone());
+        Temp { path }
+    }
+
+    /// The temporary path.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Runs `install` (the renames that move the temporary into place) under the registry lock,
+    /// then forgets the temporary. On an error the temporary is removed.
+    pub fn commit(self, install: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
+        let mut reg = registry();
+        let result = install(&self.path);
+        if result.is_err() {
+            remove_any(&self.path);
+        }
+        reg.retain(|p| p != &self.path);
+        drop(reg);
+        std::mem::forget(self);
+        result
+    }
+}
+
+impl Drop for Temp {
+    fn drop(&mut self) {
+        let mut reg = registry();
+        remove_any(&self.path);
+        reg.retain(|p| p != &self.path);
+    }
+}
+
+/// Blocks SIGINT and SIGTERM in this thread (and so in every thread started after it) and
+/// starts a thread that waits for them, removes every registered temporary and exits with
+/// 128 + the signal. Call first thing in `main`, before any other thread exists.
+#[cfg(unix)]
+pub fn install_signal_cleanup() {
+    // SAFETY: plain libc signal-mask calls on a zeroed, then initialised, sigset_t; run before
+    // any other thread exists, so every later thread inherits the mask.
+    let set = unsafe {
+        let mut set: libc::sigset_t = std::mem::zeroed();
+        libc::sigemptyset(&mut set);
+        libc::sigaddset(&mut set, libc::SIGINT);
+        libc::sigaddset(&mut set, libc::SIGTERM);
+        libc::pthread_sigmask(libc::SIG_BLOCK, &set, std::ptr::null_mut());
+        set
+    };
+    std::thread::spawn(move || {
+        loop {
+            let mut sig: libc::c_int = 0;
+            // SAFETY: `set` is an initialised signal set; `sig` is a valid out pointer.
+            if unsafe { libc::sigwait(&set, &mut sig) } == 0 {
+                let reg = registry();
+                for p in reg.iter() {
+                    remove_any(p);
+                }
+                // Exit holding the lock: no rename into place can start after the removal.
+                std::process::exit(128 + sig);
+            }
+        }
+    });
+}
+
+/// No signal handling off Unix.
+#[cfg(not(unix))]
+pub fn install_signal_cleanup() {}

@@ -1,0 +1,108 @@
+//! Physical bounds on scenario values that the sections' own checks do not cover: the name (it
+//! names the default output folder), the payload, the engine's settling time and contact
+//! stiffness, the declared slip-onset window. Each bound is stated in the field's doc too.
+
+use super::Payload;
+use crate::compare::Expectations;
+use crate::engine::EngineSettings;
+use crate::trajectory::{fmt_num, within};
+
+/// Longest scenario name, bytes.
+pub const MAX_NAME_BYTES: usize = 100;
+
+/// Largest payload, kg (the critical-payload search also stops there).
+pub const MAX_PAYLOAD_KG: f64 = 100.0;
+
+/// Largest |coordinate| of the payload position, m.
+pub const MAX_PAYLOAD_OFFSET_M: f64 = 5.0;
+
+/// Longest settling time before t = 0, s.
+pub const MAX_SETTLE_S: f64 = 60.0;
+
+/// Softest contact, Hz: below it the wheels sink into the ground under the robot's weight.
+pub const MIN_CONTACT_FREQUENCY_HZ: f64 = 10.0;
+
+type Check = Result<(), (String, String)>;
+
+/// A scenario name is a plain file name (it names `out/<name>`): 1 to [`MAX_NAME_BYTES`]
+/// bytes of letters, digits, `_`, `-`, `.` and `+`, not starting with `.`.
+pub fn check_name(name: &str) -> Result<(), String> {
+    let plain = |c: char| c.is_alphanumeric() || "_-.+".contains(c);
+    if name.is_empty() {
+        Err("must not be empty (it names the output folder out/<name>)".into())
+    } else if name.len() > MAX_NAME_BYTES {
+        Err(format!(
+            "is {} bytes long; at most {MAX_NAME_BYTES} (it names the output folder out/<name>)",
+            name.len()
+        ))
+    } else if name.starts_with('.') {
+        Err(format!("{name:?} must not start with '.' (it names the output folder out/<name>)"))
+    } else if let Some(c) = name.chars().find(|c| !plain(*c)) {
+        Err(format!(
+            "{name:?} holds {c:?}: use letters, digits, '_', '-', '.' and '+' only (it names the output folder out/<name>)"
+        ))
+    } else {
+        Ok(())
+    }
+}
+
+/// `payload.mass_kg` in [0, [`MAX_PAYLOAD_KG`]]; `payload.position_m` within
+/// ±[`MAX_PAYLOAD_OFFSET_M`] and above the ground (z > −wheel radius, z measured from the axle).
+pub fn payload(p: &Payload, wheel_radius_m: f64) -> Check {
+    within("payload.mass_kg", p.mass_kg, 0.0, MAX_PAYLOAD_KG, "kg")?;
+    for (axis, v) in ["x", "y", "z"].iter().zip(p.position_m) {
+        within(
+            "payload.position_m",
+            v,
+            -MAX_PAYLOAD_OFFSET_M,
+            MAX_PAYLOAD_OFFSET_M,
+            &format!("m ({axis})"),
+        )?;
+    }
+    let z = p.position_m[2];
+    if z <= -wheel_radius_m {
+        return Err((
+            "payload.position_m".into(),
+            format!(
+                "z = {} m puts the payload {} m below the ground (z is measured from the axle, {} m above the ground)",
+                fmt_num(z),
+                fmt_num(-z - wheel_radius_m),
+                fmt_num(wheel_radius_m)
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// `settle_s` ≤ [`MAX_SETTLE_S`]; `contact_frequency_hz` ≥ [`MIN_CONTACT_FREQUENCY_HZ`].
+pub fn engine(e: &EngineSettings) -> Check {
+    within("settle_s", e.settle_s, 0.0, MAX_SETTLE_S, "s")?;
+    within(
+        "contact_frequency_hz",
+        e.contact_frequency_hz,
+        MIN_CONTACT_FREQUENCY_HZ,
+        1.0e4,
+        "Hz",
+    )
+}
+
+/// `engine_slip_onset_window_s = [from, to]` with 0 ≤ from ≤ to, both finite.
+pub fn expect(x: &Expectations) -> Check {
+    let Some([a, b]) = x.engine_slip_onset_window_s else {
+        return Ok(());
+    };
+    let field = "engine_slip_onset_window_s";
+    if !(a.is_finite() && b.is_finite() && a >= 0.0 && b >= 0.0) {
+        return Err((
+            field.into(),
+            format!("[{}, {}]: both ends must be finite times >= 0 s", fmt_num(a), fmt_num(b)),
+        ));
+    }
+    if a > b {
+        return Err((
+            field.into(),
+            format!("[{}, {}]: the window must start before it ends", fmt_num(a), fmt_num(b)),
+        ));
+    }
+    Ok(())
+}
