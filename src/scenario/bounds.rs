@@ -16,6 +16,9 @@ pub const MAX_PAYLOAD_KG: f64 = 100.0;
 /// Largest |coordinate| of the payload position, m.
 pub const MAX_PAYLOAD_OFFSET_M: f64 = 5.0;
 
+/// Friction coefficients cosim accepts (μ and the engine's μ).
+pub const MU_RANGE: [f64; 2] = [0.01, 2.0];
+
 /// Longest settling time before t = 0, s.
 pub const MAX_SETTLE_S: f64 = 60.0;
 
@@ -72,6 +75,11 @@ pub fn payload(p: &Payload, wheel_radius_m: f64) -> Check {
         ));
     }
     Ok(())
+}
+
+/// A friction coefficient within [`MU_RANGE`].
+pub fn mu(field: &str, v: f64) -> Check {
+    within(field, v, MU_RANGE[0], MU_RANGE[1], "")
 }
 
 /// `settle_s` ≤ [`MAX_SETTLE_S`]; `contact_frequency_hz` ≥ [`MIN_CONTACT_FREQUENCY_HZ`].

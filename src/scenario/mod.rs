@@ -126,8 +126,10 @@ impl Default for Payload {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct FrictionSection {
+    /// Wheel–ground μ, in [0.01, 2] (as is one identified from `load_cell_data`).
     mu: Option<f64>,
     load_cell_data: Option<PathBuf>,
+    /// The engine's μ, in [0.01, 2] (default: `mu`).
     engine_mu: Option<f64>,
 }
 
@@ -176,7 +178,14 @@ fn section<T>(
     section: &str,
     r: std::result::Result<T, (String, String)>,
 ) -> Result<T> {
-    r.map_err(|(field, message)| Error::invalid(path, format!("{section}.{field}"), message))
+    r.map_err(|(field, message)| {
+        let field = if section.is_empty() {
+            field
+        } else {
+            format!("{section}.{field}")
+        };
+        Error::invalid(path, field, message)
+    })
 }
 
 impl Scenario {
@@ -221,21 +230,14 @@ impl Scenario {
                 ));
             }
         };
-        if !(mu.is_finite() && mu > 0.0 && mu <= 2.0) {
-            return Err(Error::invalid(
-                path,
-                "friction.mu",
-                format!("must be in (0, 2], got {mu}"),
-            ));
-        }
+        let mu_field = if friction.is_some() {
+            "friction.load_cell_data"
+        } else {
+            "friction.mu"
+        };
+        section(path, "", bounds::mu(mu_field, mu))?;
         let engine_mu = file.friction.engine_mu.unwrap_or(mu);
-        if !(engine_mu.is_finite() && engine_mu > 0.0 && engine_mu <= 2.0) {
-            return Err(Error::invalid(
-                path,
-                "friction.engine_mu",
-                format!("must be in (0, 2], got {engine_mu}"),
-            ));
-        }
+        section(path, "", bounds::mu("friction.engine_mu", engine_mu))?;
         section(path, "trajectory", file.trajectory.validate())?;
         section(path, "model", file.model.validate())?;
         section(path, "engine", file.engine.validate())?;
@@ -319,13 +321,7 @@ impl Scenario {
 
     /// The same scenario with another μ (both sides).
     pub fn with_mu(&self, mu: f64) -> Result<Scenario> {
-        if !(mu.is_finite() && mu > 0.0 && mu <= 2.0) {
-            return Err(Error::invalid(
-                &self.path,
-                "friction.mu",
-                format!("must be in (0, 2], got {mu}"),
-            ));
-        }
+        section(&self.path, "", bounds::mu("friction.mu", mu))?;
         let mut s = self.clone();
         s.mu = mu;
         s.engine_mu = mu;

@@ -107,7 +107,9 @@ pub const MAX_CHORD_TURN_DEG: f64 = 150.0;
 /// A number written for a message: plain when moderate, in scientific notation when extreme.
 pub fn fmt_num(v: f64) -> String {
     if v == 0.0 || (v.is_finite() && (1e-3..1e6).contains(&v.abs())) {
-        format!("{v}")
+        // At most 6 decimals, trailing zeros dropped: 0.355, 647.805426, 20.
+        let s = format!("{v:.6}");
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
     } else {
         format!("{v:.3e}")
     }
@@ -121,9 +123,10 @@ pub fn within(field: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<(), (
         Err((
             field.into(),
             format!(
-                "must be a finite number in [{}, {}] {unit}, got {}",
+                "must be a finite number in [{}, {}]{}{unit}, got {}",
                 fmt_num(lo),
                 fmt_num(hi),
+                if unit.is_empty() { "" } else { " " },
                 fmt_num(v)
             ),
         ))

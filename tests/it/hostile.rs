@@ -242,9 +242,9 @@ fn unbounded_work_is_refused_up_front() {
 fn a_path_longer_than_a_kilometre_stays_on_the_ground() {
     // The ground used to end at ±1 km: a wheel "left the ground" at the end of a 1 km path.
     let dir = scratch("hostile_long");
-    let text = tiny("long", "dt_s = 0.002", "").replace(
+    let text = tiny("long", "", "").replace(
         "points_m = [[0.0, 0.0], [0.2, 0.0], [0.4, 0.0], [0.6, 0.0]]\ncruise_speed_mps = 0.3\naccel_limit_mps2 = 0.5",
-        "points_m = [[0,0],[400,0],[800,0],[1200,0]]\ncruise_speed_mps = 25\naccel_limit_mps2 = 3",
+        "points_m = [[0,0],[400,0],[800,0],[1200,0]]\ncruise_speed_mps = 10\naccel_limit_mps2 = 1",
     );
     let f = write(&dir, "long.toml", &text);
     let o = cosim(&["run", s(&f), "--out", s(&dir.join("o"))], &dir);
