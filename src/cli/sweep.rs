@@ -86,9 +86,9 @@ pub fn parse_axis(text: &str) -> std::result::Result<Axis, String> {
         }
         // Counted in floating point first: a tiny STEP must not overflow the count.
         let n_f = ((b - a) / step + 1e-9).floor();
-        if !(n_f.is_finite() && n_f < MAX_AXIS_POINTS as f64) {
+        if !(n_f.is_finite() && n_f < MAX_GRID_POINTS as f64) {
             return Err(format!(
-                "--vary {text}: {} points on one axis is above the limit of {MAX_AXIS_POINTS}",
+                "--vary {text}: {} points on one axis, above the grid limit of {MAX_GRID_POINTS}",
                 fmt_num(n_f + 1.0)
             ));
         }
@@ -106,9 +106,6 @@ pub fn parse_axis(text: &str) -> std::result::Result<Axis, String> {
     }
     Ok(Axis { param, values })
 }
-
-/// Most values on one `--vary` axis.
-pub const MAX_AXIS_POINTS: usize = 100_000;
 
 /// Most points in a whole grid (before sharding): every point is a full simulation.
 pub const MAX_GRID_POINTS: usize = 1_000_000;

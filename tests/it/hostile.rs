@@ -294,11 +294,15 @@ fn nonsense_is_refused_with_the_field_named() {
         refused(&cosim(&["run", s(&f)], &dir), &[&name, field]);
         refused(&cosim(&["check", s(&f)], &dir), &[&name, field]);
     }
-    // The paper's path at 20 m/s lifts a wheel in the model: eta would be infinite.
+    // The paper's path at a constant 20 m/s lifts a wheel in the model: eta would be infinite.
+    // (With the default acceleration limit the robot never gets above ~1.8 m/s on it.)
     let paper = std::fs::read_to_string(root().join("scenarios/paper.toml"))
         .unwrap()
         .replace("\"../", &format!("\"{}/", root().display()))
-        .replace("cruise_speed_mps = 0.2", "cruise_speed_mps = 20");
+        .replace(
+            "cruise_speed_mps = 0.2",
+            "cruise_speed_mps = 20\nprofile = \"paper_constant\"",
+        );
     let f = write(&dir, "fast.toml", &paper);
     refused(&cosim(&["run", s(&f)], &dir), &["fast.toml", "trajectory.cruise_speed_mps", "lift"]);
     // The CoM of the URDF below the floor.
