@@ -109,7 +109,9 @@ fn check_prediction(s: &Scenario, p: &Prediction) -> Result<()> {
         return Err(Error::invalid(
             &s.path,
             "trajectory",
-            format!("the analytic model gives {v} at {field}: the motion is outside what it covers"),
+            format!(
+                "the analytic model gives {v} at {field}: the motion is outside what it covers"
+            ),
         ));
     }
     Ok(())

@@ -13,8 +13,8 @@ use rayon::prelude::*;
 use super::Outcome;
 use crate::error::{Error, Result};
 use crate::pipeline::{analytic, critical, engine_critical_speed, run_scenario};
-use crate::report::{check_finite, write_atomic};
 use crate::report::xy_chart;
+use crate::report::{check_finite, write_atomic};
 use crate::scenario::Scenario;
 use crate::trajectory::fmt_num;
 
@@ -424,14 +424,21 @@ pub fn merge(out: &Path, shards: &[PathBuf], first: &str) -> Result<Outcome> {
                 return Err(Error::invalid(
                     f,
                     at(" index"),
-                    format!("grid index {k} is also in {}: a shard given twice?", f0.display()),
+                    format!(
+                        "grid index {k} is also in {}: a shard given twice?",
+                        f0.display()
+                    ),
                 ));
             }
             rows.insert(k, (r, f.as_path()));
         }
     }
     let Some((_, n, _)) = sweep else {
-        return Err(Error::invalid(&shards[0], "rows", "the shards hold no rows"));
+        return Err(Error::invalid(
+            &shards[0],
+            "rows",
+            "the shards hold no rows",
+        ));
     };
     let missing: Vec<usize> = (0..n).filter(|k| !rows.contains_key(k)).collect();
     if let Some(k) = missing.first() {

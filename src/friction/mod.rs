@@ -140,7 +140,10 @@ impl LoadCellData {
                 return Err(Error::invalid(
                     path,
                     format!("case[{i}].pulls"),
-                    format!("every pull must be a positive number, got {}", fmt_num(*bad)),
+                    format!(
+                        "every pull must be a positive number, got {}",
+                        fmt_num(*bad)
+                    ),
                 ));
             }
             let weight = (self.robot_mass_kg + c.load_mass_kg) * self.g();

@@ -36,7 +36,11 @@ pub fn check_urdf(path: &Path, urdf: &urdf_rs::Robot) -> Result<()> {
         if m > MAX_LINK_MASS_KG {
             return bad(
                 format!("link '{}'.inertial.mass", l.name),
-                format!("{} kg is above the {} kg bound", sci(m), sci(MAX_LINK_MASS_KG)),
+                format!(
+                    "{} kg is above the {} kg bound",
+                    sci(m),
+                    sci(MAX_LINK_MASS_KG)
+                ),
             );
         }
     }
@@ -60,11 +64,15 @@ pub fn check_robot(path: &Path, robot: &Robot) -> Result<()> {
         if !(lo..=hi).contains(&w.radius_m) {
             return bad(
                 format!("link '{}'.collision", w.link),
-                format!("wheel radius {} m is outside [{lo}, {hi}] m", sci(w.radius_m)),
+                format!(
+                    "wheel radius {} m is outside [{lo}, {hi}] m",
+                    sci(w.radius_m)
+                ),
             );
         }
     }
-    check_com_height(robot).map_err(|m| Error::invalid(path, "inertial origins (whole-robot CoM)", m))
+    check_com_height(robot)
+        .map_err(|m| Error::invalid(path, "inertial origins (whole-robot CoM)", m))
 }
 
 /// The whole-robot CoM must lie above the ground and at most [`MAX_COM_HEIGHT_M`] above it.

@@ -8,8 +8,8 @@
 mod csv;
 mod finite;
 mod markdown;
-mod plots;
 mod outdir;
+mod plots;
 mod summary;
 mod temps;
 
@@ -67,7 +67,12 @@ pub fn check_finite(res: &RunResult) -> Result<()> {
         .or_else(|| first_non_finite("engine.consistency", &e.consistency))
         .or_else(|| first_non_finite("engine.steps", &e.steps))
         .or_else(|| first_non_finite("comparison", &res.comparison))
-        .or_else(|| first_non_finite("trajectory.heading_drift_rad", &a.reference.heading_drift_rad()))
+        .or_else(|| {
+            first_non_finite(
+                "trajectory.heading_drift_rad",
+                &a.reference.heading_drift_rad(),
+            )
+        })
         .or_else(|| {
             first_non_finite(
                 "trajectory.length_m",
@@ -98,7 +103,10 @@ pub fn write_outputs(res: &RunResult, dir: &OutDir) -> Result<()> {
     let file = |name: &str, body: &[u8]| {
         std::fs::write(t.join(name), body).map_err(|e| Error::write(&dir.join(name), e))
     };
-    file(MARKER, b"written by cosim; `cosim run --out` replaces only folders holding this file\n")?;
+    file(
+        MARKER,
+        b"written by cosim; `cosim run --out` replaces only folders holding this file\n",
+    )?;
     let json = serde_json::to_string_pretty(&summary_json(res)).expect("plain data serialises");
     file("summary.json", (json + "\n").as_bytes())?;
     csv::write_timeseries(res, &t.join("timeseries.csv"))?;

@@ -39,7 +39,9 @@ pub fn check_name(name: &str) -> Result<(), String> {
             name.len()
         ))
     } else if name.starts_with('.') {
-        Err(format!("{name:?} must not start with '.' (it names the output folder out/<name>)"))
+        Err(format!(
+            "{name:?} must not start with '.' (it names the output folder out/<name>)"
+        ))
     } else if let Some(c) = name.chars().find(|c| !plain(*c)) {
         Err(format!(
             "{name:?} holds {c:?}: use letters, digits, '_', '-', '.' and '+' only (it names the output folder out/<name>)"
@@ -103,13 +105,21 @@ pub fn expect(x: &Expectations) -> Check {
     if !(a.is_finite() && b.is_finite() && a >= 0.0 && b >= 0.0) {
         return Err((
             field.into(),
-            format!("[{}, {}]: both ends must be finite times >= 0 s", fmt_num(a), fmt_num(b)),
+            format!(
+                "[{}, {}]: both ends must be finite times >= 0 s",
+                fmt_num(a),
+                fmt_num(b)
+            ),
         ));
     }
     if a > b {
         return Err((
             field.into(),
-            format!("[{}, {}]: the window must start before it ends", fmt_num(a), fmt_num(b)),
+            format!(
+                "[{}, {}]: the window must start before it ends",
+                fmt_num(a),
+                fmt_num(b)
+            ),
         ));
     }
     Ok(())

@@ -15,8 +15,7 @@ fn check_heading_continuity(samples: &[Sample]) -> Result<(), (String, String)> 
     for w in samples.windows(2) {
         let turned = 0.5 * (w[0].kappa_1pm + w[1].kappa_1pm) * (w[1].s_m - w[0].s_m);
         let jump = w[1].theta_rad - w[0].theta_rad;
-        if !(jump.is_finite() && turned.is_finite())
-            || (jump - turned).abs() > MAX_HEADING_JUMP_RAD
+        if !(jump.is_finite() && turned.is_finite()) || (jump - turned).abs() > MAX_HEADING_JUMP_RAD
         {
             return Err((
                 "points_m".into(),
@@ -126,16 +125,22 @@ pub fn build_reference(spec: &TrajectorySpec) -> Result<Reference, (String, Stri
     let n_f = (duration / dt).ceil();
     if !(n_f.is_finite() && n_f <= MAX_SAMPLES as f64) {
         let (field, what) = match &path {
-            Some(p) => ("cruise_speed_mps", format!(
-                "a {} m path at cruise_speed_mps = {}",
-                fmt_num(p.length_m()),
-                fmt_num(spec.cruise_speed_mps)
-            )),
-            None => ("cruise_yaw_rate_radps", format!(
-                "a spin of {} rad at cruise_yaw_rate_radps = {}",
-                fmt_num(spec.spin_angle_rad.unwrap_or(0.0)),
-                fmt_num(spec.cruise_yaw_rate_radps)
-            )),
+            Some(p) => (
+                "cruise_speed_mps",
+                format!(
+                    "a {} m path at cruise_speed_mps = {}",
+                    fmt_num(p.length_m()),
+                    fmt_num(spec.cruise_speed_mps)
+                ),
+            ),
+            None => (
+                "cruise_yaw_rate_radps",
+                format!(
+                    "a spin of {} rad at cruise_yaw_rate_radps = {}",
+                    fmt_num(spec.spin_angle_rad.unwrap_or(0.0)),
+                    fmt_num(spec.cruise_yaw_rate_radps)
+                ),
+            ),
         };
         return Err((
             field.into(),

@@ -160,9 +160,27 @@ impl TrajectorySpec {
                 ));
             }
             let turns_limit = 200.0 * std::f64::consts::PI;
-            within("spin_angle_rad", a.abs(), 1e-3, turns_limit, "rad (magnitude)")?;
-            within("cruise_yaw_rate_radps", self.cruise_yaw_rate_radps, 1e-3, 50.0, "rad/s")?;
-            within("yaw_accel_limit_radps2", self.yaw_accel_limit_radps2, 1e-3, 1000.0, "rad/s^2")?;
+            within(
+                "spin_angle_rad",
+                a.abs(),
+                1e-3,
+                turns_limit,
+                "rad (magnitude)",
+            )?;
+            within(
+                "cruise_yaw_rate_radps",
+                self.cruise_yaw_rate_radps,
+                1e-3,
+                50.0,
+                "rad/s",
+            )?;
+            within(
+                "yaw_accel_limit_radps2",
+                self.yaw_accel_limit_radps2,
+                1e-3,
+                1000.0,
+                "rad/s^2",
+            )?;
             return Ok(());
         }
         if !(2..=5).contains(&self.degree) {
@@ -184,7 +202,13 @@ impl TrajectorySpec {
         }
         self.validate_points()?;
         within("cruise_speed_mps", self.cruise_speed_mps, 1e-3, 50.0, "m/s")?;
-        within("accel_limit_mps2", self.accel_limit_mps2, 1e-3, 100.0, "m/s^2")?;
+        within(
+            "accel_limit_mps2",
+            self.accel_limit_mps2,
+            1e-3,
+            100.0,
+            "m/s^2",
+        )?;
         if let Some(j) = self.jerk_limit_mps3 {
             within("jerk_limit_mps3", j, 1e-2, 1e4, "m/s^3")?;
         }

@@ -40,7 +40,10 @@ fn refused(o: &Output, needles: &[&str]) {
         .map(str::len)
         .max()
         .unwrap_or(0);
-    assert!(longest_digits < 30, "a {longest_digits}-digit number: {err}");
+    assert!(
+        longest_digits < 30,
+        "a {longest_digits}-digit number: {err}"
+    );
 }
 
 /// Names in `dir` that look like cosim temporaries.
@@ -68,7 +71,10 @@ fn an_output_folder_holding_a_users_file_is_left_intact() {
     );
     // A regular file at --out is not turned into a folder either.
     let file = write(&dir, "results", "a user's file");
-    refused(&cosim(&["run", s(&f), "--out", s(&file)], &dir), &["results"]);
+    refused(
+        &cosim(&["run", s(&f), "--out", s(&file)], &dir),
+        &["results"],
+    );
     assert_eq!(std::fs::read_to_string(&file).unwrap(), "a user's file");
     // Never the working folder, an ancestor of it or of an input, or '/', even with --force.
     for bad in [".", "/", "..", "sub/.", s(&dir)] {
@@ -113,7 +119,14 @@ fn cosim_replaces_its_own_output_folder_and_force_replaces_others() {
 fn scenario_names_are_plain_file_names() {
     let dir = scratch("hostile_names");
     let long = "n".repeat(250);
-    for name in ["", "../scenarios", "/tmp/x", ".hidden", "a,b", long.as_str()] {
+    for name in [
+        "",
+        "../scenarios",
+        "/tmp/x",
+        ".hidden",
+        "a,b",
+        long.as_str(),
+    ] {
         let f = write(&dir, "n.toml", &tiny(name, "", ""));
         refused(&cosim(&["run", s(&f)], &dir), &["n.toml", "name"]);
     }
@@ -193,11 +206,7 @@ fn extreme_numbers_do_not_panic() {
         &cosim(&["sweep", s(&st), "--vary", "speed=0.1:1:1e-300"], &dir),
         &["--vary", "limit"],
     );
-    let short = write(
-        &dir,
-        "short.csv",
-        &format!("{}\n0,1\n", sweep_header()),
-    );
+    let short = write(&dir, "short.csv", &format!("{}\n0,1\n", sweep_header()));
     refused(
         &cosim(&["sweep-merge", s(&dir.join("m")), s(&short)], &dir),
         &["short.csv", "columns"],
@@ -207,8 +216,15 @@ fn extreme_numbers_do_not_panic() {
 #[test]
 fn unbounded_work_is_refused_up_front() {
     let dir = scratch("hostile_hangs");
-    let f = write(&dir, "settle.toml", &tiny("t", "", "[engine]\nsettle_s = 1e9\n"));
-    refused(&cosim(&["run", s(&f)], &dir), &["settle.toml", "engine.settle_s"]);
+    let f = write(
+        &dir,
+        "settle.toml",
+        &tiny("t", "", "[engine]\nsettle_s = 1e9\n"),
+    );
+    refused(
+        &cosim(&["run", s(&f)], &dir),
+        &["settle.toml", "engine.settle_s"],
+    );
     let st = root().join("scenarios/straight.toml");
     let o = cosim(
         &[
@@ -257,7 +273,10 @@ fn nonsense_is_refused_with_the_field_named() {
     let pts = "points_m = [[0.0, 0.0], [0.2, 0.0], [0.4, 0.0], [0.6, 0.0]]";
     let cases: Vec<(String, &str)> = vec![
         (
-            tiny("t", "", "").replace(pts, "points_m = [[0,0],[1.1e-6,0],[2.2e-6,1e-7],[3.3e-6,0]]"),
+            tiny("t", "", "").replace(
+                pts,
+                "points_m = [[0,0],[1.1e-6,0],[2.2e-6,1e-7],[3.3e-6,0]]",
+            ),
             "trajectory.points_m[1]",
         ),
         (
@@ -276,11 +295,19 @@ fn nonsense_is_refused_with_the_field_named() {
         ),
         (spin("spin_angle_rad = 1e-300"), "trajectory.spin_angle_rad"),
         (
-            tiny("t", "", "[payload]\nmass_kg = 1.0\nposition_m = [0.05, 0, -5]\n"),
+            tiny(
+                "t",
+                "",
+                "[payload]\nmass_kg = 1.0\nposition_m = [0.05, 0, -5]\n",
+            ),
             "payload.position_m",
         ),
         (
-            tiny("t", "", "[expect]\nengine_slip_onset_window_s = [nan, -5]\n"),
+            tiny(
+                "t",
+                "",
+                "[expect]\nengine_slip_onset_window_s = [nan, -5]\n",
+            ),
             "expect.engine_slip_onset_window_s",
         ),
         (
@@ -304,13 +331,23 @@ fn nonsense_is_refused_with_the_field_named() {
             "cruise_speed_mps = 20\nprofile = \"paper_constant\"",
         );
     let f = write(&dir, "fast.toml", &paper);
-    refused(&cosim(&["run", s(&f)], &dir), &["fast.toml", "trajectory.cruise_speed_mps", "lift"]);
+    refused(
+        &cosim(&["run", s(&f)], &dir),
+        &["fast.toml", "trajectory.cruise_speed_mps", "lift"],
+    );
     // The CoM of the URDF below the floor.
     let good = std::fs::read_to_string(urdf()).unwrap();
     let from = "<origin xyz=\"0.05 0 0.03\" rpy=\"0 0 0\"/>";
     assert!(good.contains(from), "fixture");
-    let low = write(&dir, "low.urdf", &good.replacen(from, "<origin xyz=\"0.05 0 -3\" rpy=\"0 0 0\"/>", 1));
-    refused(&cosim(&["inspect", s(&low)], &dir), &["low.urdf", "below the ground"]);
+    let low = write(
+        &dir,
+        "low.urdf",
+        &good.replacen(from, "<origin xyz=\"0.05 0 -3\" rpy=\"0 0 0\"/>", 1),
+    );
+    refused(
+        &cosim(&["inspect", s(&low)], &dir),
+        &["low.urdf", "below the ground"],
+    );
 }
 
 fn spin(line: &str) -> String {
@@ -338,7 +375,10 @@ fn friction_data_out_of_physical_range_is_refused() {
     {
         let name = format!("lc{i}.toml");
         let f = write(&dir, &name, text);
-        refused(&cosim(&["friction", s(&f), "--json"], &dir), &[&name, field]);
+        refused(
+            &cosim(&["friction", s(&f), "--json"], &dir),
+            &[&name, field],
+        );
     }
 }
 
@@ -355,11 +395,31 @@ fn sweep_row(k: usize, scenario: &str, n: usize, speed: &str) -> String {
 fn sweep_merge_refuses_shards_that_do_not_make_one_sweep() {
     let dir = scratch("hostile_merge");
     let h = sweep_header();
-    let a = write(&dir, "a.csv", &format!("{h}\n{}\n", sweep_row(0, "s1", 2, "0.2")));
-    let b = write(&dir, "b.csv", &format!("{h}\n{}\n", sweep_row(1, "s1", 2, "0.4")));
-    let other = write(&dir, "other.csv", &format!("{h}\n{}\n", sweep_row(1, "s2", 2, "0.4")));
-    let word = write(&dir, "word.csv", &format!("{h}\n{}\n", sweep_row(1, "s1", 2, "abc")));
-    let nan = write(&dir, "nan.csv", &format!("{h}\n{}\n", sweep_row(1, "s1", 2, "nan")));
+    let a = write(
+        &dir,
+        "a.csv",
+        &format!("{h}\n{}\n", sweep_row(0, "s1", 2, "0.2")),
+    );
+    let b = write(
+        &dir,
+        "b.csv",
+        &format!("{h}\n{}\n", sweep_row(1, "s1", 2, "0.4")),
+    );
+    let other = write(
+        &dir,
+        "other.csv",
+        &format!("{h}\n{}\n", sweep_row(1, "s2", 2, "0.4")),
+    );
+    let word = write(
+        &dir,
+        "word.csv",
+        &format!("{h}\n{}\n", sweep_row(1, "s1", 2, "abc")),
+    );
+    let nan = write(
+        &dir,
+        "nan.csv",
+        &format!("{h}\n{}\n", sweep_row(1, "s1", 2, "nan")),
+    );
     let m = dir.join("m");
     let merge = |files: &[&Path]| {
         let mut args = vec!["sweep-merge", s(&m)];
@@ -374,7 +434,10 @@ fn sweep_merge_refuses_shards_that_do_not_make_one_sweep() {
     assert_eq!(merge(&[]).status.code(), Some(2), "no shard files");
     let o = merge(&[&a, &b]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    let o = cosim(&["sweep-merge", s(&m), s(&a), s(&b), "--by", "temperature"], &dir);
+    let o = cosim(
+        &["sweep-merge", s(&m), s(&a), s(&b), "--by", "temperature"],
+        &dir,
+    );
     refused(&o, &["--by", "temperature"]);
     assert!(!stderr(&o).contains("--vary"), "{}", stderr(&o));
 }
@@ -383,8 +446,14 @@ fn sweep_merge_refuses_shards_that_do_not_make_one_sweep() {
 fn check_over_an_empty_folder_is_an_input_error() {
     let dir = scratch("hostile_check_empty");
     std::fs::create_dir_all(dir.join("scenarios")).unwrap();
-    refused(&cosim(&["check"], &dir), &["scenarios", "no scenario files"]);
-    refused(&cosim(&["check", "scenarios"], &dir), &["no scenario files"]);
+    refused(
+        &cosim(&["check"], &dir),
+        &["scenarios", "no scenario files"],
+    );
+    refused(
+        &cosim(&["check", "scenarios"], &dir),
+        &["no scenario files"],
+    );
 }
 
 #[test]
@@ -398,7 +467,10 @@ fn run_exits_1_when_a_gate_diverges() {
     let o = cosim(&["run", s(&f), "--out", s(&dir.join("o"))], &dir);
     assert_eq!(o.status.code(), Some(1), "{}{}", stdout(&o), stderr(&o));
     assert!(stdout(&o).contains("DIVERGED"));
-    assert!(dir.join("o/summary.json").is_file(), "a divergence still writes outputs");
+    assert!(
+        dir.join("o/summary.json").is_file(),
+        "a divergence still writes outputs"
+    );
 }
 
 #[test]
@@ -409,7 +481,10 @@ fn messages_blame_the_right_field() {
             tiny("t", "", "").replace("cruise_speed_mps = 0.3", "cruise_speed_mps = 1e-9"),
             "trajectory.cruise_speed_mps",
         ),
-        (tiny("t", "jerk_limit_mps3 = 1e-12", ""), "trajectory.jerk_limit_mps3"),
+        (
+            tiny("t", "jerk_limit_mps3 = 1e-12", ""),
+            "trajectory.jerk_limit_mps3",
+        ),
         (
             spin("spin_angle_rad = 1.0\ncruise_yaw_rate_radps = 1e-300"),
             "trajectory.cruise_yaw_rate_radps",
@@ -445,15 +520,32 @@ fn messages_blame_the_right_field() {
     let dup = good.replacen("</robot>", "<link name=\"left_wheel\"/>\n</robot>", 1);
     for (name, text, needle) in [
         ("dup.urdf", dup, "appears twice"),
-        ("mass.urdf", good.replacen(mass, "<mass value=\"1e300\"/>", 1), "inertial.mass"),
-        ("high.urdf", good.replacen(com, "<origin xyz=\"0.05 0 1e6\" rpy=\"0 0 0\"/>", 1), "CoM"),
+        (
+            "mass.urdf",
+            good.replacen(mass, "<mass value=\"1e300\"/>", 1),
+            "inertial.mass",
+        ),
+        (
+            "high.urdf",
+            good.replacen(com, "<origin xyz=\"0.05 0 1e6\" rpy=\"0 0 0\"/>", 1),
+            "CoM",
+        ),
     ] {
         let u = write(&dir, name, &text);
         refused(&cosim(&["inspect", s(&u)], &dir), &[name, needle]);
     }
     // --vary values are the command line's, not the scenario file's.
     let st = root().join("scenarios/straight.toml");
-    let o = cosim(&["sweep", s(&st), "--vary", "mu=0,0.3", "--no-engine-critical"], &dir);
+    let o = cosim(
+        &[
+            "sweep",
+            s(&st),
+            "--vary",
+            "mu=0,0.3",
+            "--no-engine-critical",
+        ],
+        &dir,
+    );
     refused(&o, &["--vary mu=0", "<command line>"]);
     assert!(!stderr(&o).contains("straight.toml"), "{}", stderr(&o));
 }
@@ -474,21 +566,39 @@ fn mutated(field: usize, v: f64) -> String {
     let x = toml_float(v);
     let pts = "points_m = [[0.0, 0.0], [0.2, 0.0], [0.4, 0.0], [0.6, 0.0]]";
     match field {
-        0 => tiny("p", "", "").replace("cruise_speed_mps = 0.3", &format!("cruise_speed_mps = {x}")),
-        1 => tiny("p", "", "").replace("accel_limit_mps2 = 0.5", &format!("accel_limit_mps2 = {x}")),
+        0 => {
+            tiny("p", "", "").replace("cruise_speed_mps = 0.3", &format!("cruise_speed_mps = {x}"))
+        }
+        1 => {
+            tiny("p", "", "").replace("accel_limit_mps2 = 0.5", &format!("accel_limit_mps2 = {x}"))
+        }
         2 => tiny("p", &format!("jerk_limit_mps3 = {x}"), ""),
         3 => tiny("p", &format!("dt_s = {x}"), ""),
         4 => tiny("p", "", "").replace("mu = 0.355", &format!("mu = {x}")),
         5 => tiny("p", "", &format!("[payload]\nmass_kg = {x}\n")),
-        6 => tiny("p", "", &format!("[payload]\nmass_kg = 1.0\nposition_m = [0.05, 0.0, {x}]\n")),
+        6 => tiny(
+            "p",
+            "",
+            &format!("[payload]\nmass_kg = 1.0\nposition_m = [0.05, 0.0, {x}]\n"),
+        ),
         7 => tiny("p", "", &format!("[engine]\nsettle_s = {x}\n")),
         8 => tiny("p", "", &format!("[engine]\ncontact_frequency_hz = {x}\n")),
         9 => tiny("p", "", &format!("[engine]\nmax_airborne_s = {x}\n")),
         10 => tiny("p", "", &format!("[slip]\nspeed_floor_mps = {x}\n")),
         11 => tiny("p", "", "").replace("mu = 0.355", &format!("mu = 0.355\nengine_mu = {x}")),
-        12 => tiny("p", "", "").replace(pts, &format!("points_m = [[0.0, 0.0], [{x}, 0.0], [0.4, 0.0], [0.6, 0.0]]")),
-        13 => tiny("p", "", "").replace(pts, &format!("points_m = [[0.0, 0.0], [0.2, {x}], [0.4, 0.0], [0.6, 0.0]]")),
-        _ => tiny("p", "", &format!("[tolerances]\nmax_final_position_error_m = {x}\n")),
+        12 => tiny("p", "", "").replace(
+            pts,
+            &format!("points_m = [[0.0, 0.0], [{x}, 0.0], [0.4, 0.0], [0.6, 0.0]]"),
+        ),
+        13 => tiny("p", "", "").replace(
+            pts,
+            &format!("points_m = [[0.0, 0.0], [0.2, {x}], [0.4, 0.0], [0.6, 0.0]]"),
+        ),
+        _ => tiny(
+            "p",
+            "",
+            &format!("[tolerances]\nmax_final_position_error_m = {x}\n"),
+        ),
     }
 }
 
