@@ -2,9 +2,10 @@
 //!
 //! A run's folder is replaced as a whole. cosim replaces only a folder it wrote itself (one that
 //! holds the [`MARKER`] file) or an empty one; anything else is refused unless `--force` is
-//! given. Even with `--force` it never replaces `/`, the working folder or one of its ancestors,
-//! a folder that holds one of the run's input files, or anything but a folder, a regular file or
-//! a symbolic link (the link itself is replaced, never its target).
+//! given. Even with `--force` it never replaces `/` or a folder directly under it, a mount
+//! point, the working folder, the home folder or one of their ancestors, a folder that holds one
+//! of the run's input files, or anything but a folder, a regular file or a symbolic link (the
+//! link itself is replaced, never its target).
 
 use std::path::{Component, Path, PathBuf};
 
@@ -63,6 +64,24 @@ pub fn resolve(path: &Path) -> Result<PathBuf> {
     Ok(parent.join(name))
 }
 
+/// Whether `dir` is a folder on another device than its parent (a mount point).
+#[cfg(unix)]
+fn is_mount_point(dir: &Path) -> bool {
+    use std::os::unix::fs::MetadataExt;
+    let (Ok(d), Some(Ok(p))) = (
+        std::fs::symlink_metadata(dir),
+        dir.parent().map(std::fs::metadata),
+    ) else {
+        return false;
+    };
+    d.is_dir() && d.dev() != p.dev()
+}
+
+#[cfg(not(unix))]
+fn is_mount_point(_: &Path) -> bool {
+    false
+}
+
 /// Whether `dir` holds the marker, or nothing at all.
 fn written_by_cosim(dir: &Path) -> bool {
     if dir.join(MARKER).is_file() {
@@ -80,6 +99,18 @@ impl OutDir {
             && cwd.starts_with(&target)
         {
             return protected("it is the working folder or one of its ancestors");
+        }
+        if let Some(home) =
+            std::env::var_os("HOME").and_then(|h| PathBuf::from(h).canonicalize().ok())
+            && home.starts_with(&target)
+        {
+            return protected("it is the home folder or one of its ancestors");
+        }
+        if target.parent().is_some_and(|p| p.parent().is_none()) {
+            return protected("it is a top-level folder of the file system");
+        }
+        if is_mount_point(&target) {
+            return protected("it is a mount point");
         }
         for input in inputs {
             if let Ok(i) = input.canonicalize()
