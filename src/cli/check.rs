@@ -9,7 +9,7 @@ use serde_json::json;
 use super::Outcome;
 use crate::error::{Error, Result};
 use crate::pipeline::{RunResult, run_scenario};
-use crate::report::{check_finite, write_atomic};
+use crate::report::{check_finite, check_out_folder, write_atomic};
 use crate::scenario::Scenario;
 
 /// Every `*.toml` in `dir`, sorted.
@@ -105,6 +105,7 @@ pub fn run(files: Vec<PathBuf>, out: PathBuf) -> Result<Outcome> {
         .iter()
         .map(|f| Scenario::load(f))
         .collect::<Result<_>>()?;
+    check_out_folder(&out)?;
     let clock = std::time::Instant::now();
     let results: Vec<(PathBuf, std::result::Result<RunResult, String>)> = scenarios
         .par_iter()

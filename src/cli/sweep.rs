@@ -14,7 +14,7 @@ use super::Outcome;
 use crate::error::{Error, Result};
 use crate::pipeline::{analytic, critical, engine_critical_speed, run_scenario};
 use crate::report::xy_chart;
-use crate::report::{check_finite, write_atomic};
+use crate::report::{check_finite, check_out_folder, write_atomic};
 use crate::scenario::Scenario;
 use crate::trajectory::fmt_num;
 
@@ -311,6 +311,7 @@ pub fn run(
         .map(|k| apply(&base, &point_at(&axes, k)).map(|s| (k, s)))
         .collect::<Result<_>>()?;
     let out = out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}_sweep", base.name)));
+    check_out_folder(&out)?;
     let bar = ProgressBar::new(points.len() as u64);
     bar.set_style(
         ProgressStyle::with_template("sweep [{bar:40}] {pos}/{len} ({eta})")
@@ -396,6 +397,7 @@ pub fn merge(out: &Path, shards: &[PathBuf], first: &str) -> Result<Outcome> {
     if shards.is_empty() {
         return Err(Error::invalid(cli, "SHARDS", "give at least one shard CSV"));
     }
+    check_out_folder(out)?;
     let mut rows: BTreeMap<usize, (Vec<String>, &Path)> = BTreeMap::new();
     let mut sweep: Option<(String, usize, &Path)> = None;
     for f in shards {

@@ -19,7 +19,7 @@ pub use plots::xy_chart;
 pub use summary::summary_json;
 
 pub use finite::first_non_finite;
-pub use outdir::{MARKER, OutDir, check_out_file};
+pub use outdir::{MARKER, OutDir, check_out_file, check_out_folder};
 pub use temps::install_signal_cleanup;
 
 use crate::error::{Error, Result};

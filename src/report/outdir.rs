@@ -165,3 +165,14 @@ pub fn check_out_file(path: &Path) -> Result<PathBuf> {
         _ => Ok(target),
     }
 }
+
+/// Checks, before any computation, a folder that outputs are written into file by file (a
+/// sweep's or a check's: other files in it are left alone): a plain name, and a folder if it
+/// exists.
+pub fn check_out_folder(path: &Path) -> Result<()> {
+    let target = resolve(path)?;
+    match std::fs::metadata(&target) {
+        Ok(m) if !m.is_dir() => Err(refuse(path, "it exists and is not a folder")),
+        _ => Ok(()),
+    }
+}

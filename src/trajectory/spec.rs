@@ -90,8 +90,8 @@ fn default_dt() -> f64 {
     0.001
 }
 
-/// Most samples a motion may take: a run keeps every step of both sides in memory (about
-/// 0.6 kB a sample, so about 0.6 GB at the limit).
+/// Most samples a motion may take: a run keeps every step of both sides in memory (measured:
+/// about 1 kB a sample with its outputs, so about 1 GB at the limit; 1000 s at dt = 1 ms).
 pub const MAX_SAMPLES: usize = 1_000_000;
 
 /// Largest |coordinate| of a waypoint, m.

@@ -75,6 +75,22 @@ fn an_output_folder_holding_a_users_file_is_left_intact() {
         &cosim(&["run", s(&f), "--out", s(&file)], &dir),
         &["results"],
     );
+    // Nor by a sweep or a check (refused before their computation).
+    let sweep = [
+        "sweep",
+        s(&f),
+        "--vary",
+        "speed=0.2",
+        "--no-engine-critical",
+    ];
+    refused(
+        &cosim(&[&sweep[..], &["--out", s(&file)]].concat(), &dir),
+        &["results"],
+    );
+    refused(
+        &cosim(&["check", s(&f), "--out", s(&file)], &dir),
+        &["results"],
+    );
     assert_eq!(std::fs::read_to_string(&file).unwrap(), "a user's file");
     // Never the working folder, an ancestor of it or of an input, or '/', even with --force.
     for bad in [".", "/", "..", "sub/.", s(&dir)] {
