@@ -1,15 +1,57 @@
 //! `cosim inspect URDF|SCENARIO`.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use super::Outcome;
 use crate::dynamics::normal_loads;
 use crate::engine::{EngineSettings, settle_report};
-use crate::model::{JointNames, load_robot};
+use crate::error::Error;
+use crate::model::{JointNames, load_robot_with};
 use crate::scenario::Scenario;
 
-pub fn run(file: &Path) -> crate::Result<Outcome> {
+/// What `inspect` takes besides the file, for a bare URDF (a scenario names these in `[robot]`).
+#[derive(Debug, Clone, Default, clap::Args)]
+pub struct UrdfArgs {
+    /// The left wheel's continuous joint (default: detected).
+    #[arg(long)]
+    pub left_wheel_joint: Option<String>,
+    /// The right wheel's continuous joint (default: detected).
+    #[arg(long)]
+    pub right_wheel_joint: Option<String>,
+    /// A caster joint, repeatable for up to four casters (default: detected).
+    #[arg(long)]
+    pub caster_joint: Vec<String>,
+    /// A folder searched for `package://` mesh URIs, before `ROS_PACKAGE_PATH`; repeatable.
+    #[arg(long)]
+    pub package_path: Vec<PathBuf>,
+}
+
+impl UrdfArgs {
+    fn names(&self) -> JointNames {
+        JointNames {
+            left_wheel: self.left_wheel_joint.clone(),
+            right_wheel: self.right_wheel_joint.clone(),
+            casters: self.caster_joint.clone(),
+        }
+    }
+
+    fn is_empty(&self) -> bool {
+        self.left_wheel_joint.is_none()
+            && self.right_wheel_joint.is_none()
+            && self.caster_joint.is_empty()
+            && self.package_path.is_empty()
+    }
+}
+
+pub fn run(file: &Path, args: &UrdfArgs) -> crate::Result<Outcome> {
     let is_toml = file.extension().is_some_and(|e| e == "toml");
+    if is_toml && !args.is_empty() {
+        return Err(Error::invalid(
+            file,
+            "robot",
+            "joint names and package paths of a scenario go in its [robot] section (left_wheel_joint, right_wheel_joint, caster_joints, package_path), not on the command line",
+        ));
+    }
     // A scenario prints the robot both sides use (payload and engine substitutions applied); a
     // bare URDF prints its own numbers and settles the engine with the default settings.
     let (p, robot, mu, settings, dt) = if is_toml {
@@ -22,7 +64,7 @@ pub fn run(file: &Path) -> crate::Result<Outcome> {
             s.trajectory.dt_s,
         )
     } else {
-        let urdf_robot = load_robot(file, &JointNames::default())?;
+        let urdf_robot = load_robot_with(file, &args.names(), &args.package_path)?;
         (
             urdf_robot.params(),
             urdf_robot.with_isotropic_wheels(),
@@ -60,11 +102,22 @@ pub fn run(file: &Path) -> crate::Result<Outcome> {
         "  CoM height              {:>10.4} m above the ground",
         p.com_height_m
     );
-    println!(
-        "  caster contact (x, y)   ({:.4}, {:.4}) m",
-        p.caster_contact_m[0], p.caster_contact_m[1]
-    );
-    let loads = normal_loads(&p, 0.0, 0.0, 0.0, 0.0).normal_n;
+    print_joints(&robot);
+    let static_loads = normal_loads(&p, 0.0, 0.0, 0.0, 0.0);
+    for (c, n) in robot.casters.iter().zip(static_loads.caster_n) {
+        let at = c.contact_m();
+        println!(
+            "  caster '{}'  contact ({:.4}, {:.4}) m, {}, static load {n:.3} N",
+            c.joint, at.x, at.y, c.geometry
+        );
+    }
+    if robot.casters.len() > 1 {
+        println!(
+            "  load rule               {} supports are statically indeterminate: equal contact stiffness (loads linear in the contact position), in the model and the engine",
+            robot.casters.len() + 2
+        );
+    }
+    let loads = static_loads.normal_n;
     println!(
         "  static loads            left {:.3} N, right {:.3} N, caster {:.3} N; sum {:.3} N = m g {:.3} N",
         loads[0],
@@ -117,6 +170,18 @@ pub fn run(file: &Path) -> crate::Result<Outcome> {
         c.axle_height_m,
         1e3 * (both.wheel_radius_m - c.axle_height_m)
     );
+    let model_casters = normal_loads(&both, 0.0, 0.0, 0.0, 0.0).caster_n;
+    if robot.casters.len() > 1 {
+        for (k, caster) in robot.casters.iter().enumerate() {
+            println!(
+                "  static load '{}'  {:>10.3} N    model {:.3} ({:+.3} %)",
+                caster.joint,
+                c.caster_static_normal_n[k],
+                model_casters[k],
+                rel(c.caster_static_normal_n[k], model_casters[k])
+            );
+        }
+    }
     for (k, name) in ["left", "right", "caster"].iter().enumerate() {
         println!(
             "  static load {name:<7}     {:>10.3} N    model {:.3} ({:+.3} %)",
@@ -130,4 +195,20 @@ pub fn run(file: &Path) -> crate::Result<Outcome> {
         c.contact_mu[0], c.contact_mu[1], c.caster_contact_mu
     );
     Ok(Outcome::Ok)
+}
+
+/// The joints both sides use, and which of them were detected.
+fn print_joints(robot: &crate::model::Robot) {
+    println!(
+        "  wheel joints            left '{}', right '{}'",
+        robot.left.joint, robot.right.joint
+    );
+    let casters: Vec<String> = robot.casters.iter().map(|c| format!("'{}'", c.joint)).collect();
+    println!("  caster joints           {}", casters.join(", "));
+    for d in &robot.detected {
+        println!("  detected: {d}");
+    }
+    for w in &robot.warnings {
+        println!("  warning: {w}");
+    }
 }

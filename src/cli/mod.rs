@@ -35,6 +35,9 @@ enum Command {
     Inspect {
         /// A `.urdf` or a scenario `.toml`.
         file: PathBuf,
+        /// Overrides and search paths for a bare URDF.
+        #[command(flatten)]
+        urdf: inspect::UrdfArgs,
     },
     /// Identify μ from load-cell pulls (the paper's Eq. 7).
     Friction {
@@ -119,7 +122,7 @@ impl Cli {
     /// Runs the command.
     pub fn run(self) -> crate::Result<Outcome> {
         match self.command {
-            Command::Inspect { file } => inspect::run(&file),
+            Command::Inspect { file, urdf } => inspect::run(&file, &urdf),
             Command::Friction { file, json } => friction::run(&file, json),
             Command::Path { scenario, out } => path::run(&scenario, out),
             Command::Run { scenario, out } => run::run(&scenario, out),

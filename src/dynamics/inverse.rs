@@ -10,7 +10,8 @@
 //!   friction reading's coefficient (μ for the paper's drag, c_rr for the traction model)
 //! - lateral: the wheels carry m a_y, split in proportion to their normal loads (equal
 //!   utilisation; the free caster carries none)
-//! - normal loads from the moments about the ground point under P (three-point support):
+//! - normal loads from the moments about the ground point under P (three-point support; with
+//!   more casters, the equal-stiffness rule of `model::split_loads`):
 //!   N1 + N2 + Nc = m g, x_c Nc = m g d − m h a_x − Ḣ_y,
 //!   l (N1 − N2) + y_c Nc = m g e − m h a_y + Ḣ_x,
 //!   with Ḣ the rate of the angular momentum about the CoM (products of inertia and wheel spin).
@@ -21,15 +22,17 @@
 use serde::Serialize;
 
 use super::options::ModelOptions;
-use crate::model::DdmrParams;
+use crate::model::{DdmrParams, MAX_CASTERS};
 use crate::series::{Interval, intervals};
 use crate::trajectory::Sample;
 
 /// Normal loads, N.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct WheelLoads {
-    /// Left wheel (1), right wheel (2), caster.
+    /// Left wheel (1), right wheel (2), all casters together.
     pub normal_n: [f64; 3],
+    /// Each caster (entries past the number of casters are 0).
+    pub caster_n: [f64; MAX_CASTERS],
 }
 
 /// The analytic state at one sample.
@@ -78,15 +81,24 @@ impl Prediction {
 }
 
 /// Normal loads for body-frame CoM acceleration (a_x, a_y) and angular-momentum rates Ḣ_x, Ḣ_y.
+///
+/// The three equilibrium equations about the ground point under P (ΣN = m g,
+/// Σ x N = m g d − m h a_x − Ḣ_y, Σ y N = m g e − m h a_y + Ḣ_x) fix the loads of two wheels and
+/// one caster; with more casters the loads follow the equal-stiffness rule of
+/// [`crate::model::split_loads`] (linear in the contact position), statically and in motion.
 pub fn normal_loads(p: &DdmrParams, a_x: f64, a_y: f64, hdot_x: f64, hdot_y: f64) -> WheelLoads {
-    let (m, g, h, l) = (p.mass_kg, p.gravity_mps2, p.com_height_m, p.half_track_m);
+    let (m, g, h) = (p.mass_kg, p.gravity_mps2, p.com_height_m);
     let (d, e) = (p.com_m[0], p.com_m[1]);
-    let [xc, yc] = p.caster_contact_m;
-    let nc = (m * g * d - m * h * a_x - hdot_y) / xc;
-    let sum = m * g - nc;
-    let diff = (m * g * e - m * h * a_y + hdot_x - yc * nc) / l;
+    let all = p.support_loads(
+        m * g,
+        m * g * d - m * h * a_x - hdot_y,
+        m * g * e - m * h * a_y + hdot_x,
+    );
+    let mut caster_n = [0.0; MAX_CASTERS];
+    caster_n.copy_from_slice(&all[2..]);
     WheelLoads {
-        normal_n: [0.5 * (sum + diff), 0.5 * (sum - diff), nc],
+        normal_n: [all[0], all[1], caster_n.iter().sum()],
+        caster_n,
     }
 }
 

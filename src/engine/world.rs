@@ -8,7 +8,7 @@ use serde::Serialize;
 use super::convert::{from_mat, mat, to_na, vec};
 use super::settings::{DriveMode, EngineSettings};
 use crate::error::{Error, Result};
-use crate::model::{GRAVITY_MPS2, Robot};
+use crate::model::{GRAVITY_MPS2, RigidPart, Robot};
 
 /// What drives the wheels at one step.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -92,11 +92,13 @@ pub struct Consistency {
     pub yaw_inertia_about_axle_kgm2: f64,
     /// Wheel collider radius, m.
     pub wheel_radius_m: f64,
-    /// Static normal loads after settling: left, right, caster, N.
+    /// Static normal loads after settling: left, right, all casters together, N.
     pub static_normal_n: [f64; 3],
+    /// Static normal load of each caster after settling, N (they sum to `static_normal_n[2]`).
+    pub caster_static_normal_n: Vec<f64>,
     /// Friction coefficient read from the wheel–ground contact manifolds.
     pub contact_mu: [f64; 2],
-    /// Friction coefficient of the caster–ground contact.
+    /// Friction coefficient of the caster–ground contacts (the largest, if several).
     pub caster_contact_mu: f64,
     /// Axle height after settling (sinkage shows as less than r), m.
     pub axle_height_m: f64,
@@ -123,13 +125,36 @@ struct Handles {
     wheels: [RigidBodyHandle; 2],
     joints: [ImpulseJointHandle; 2],
     wheel_colliders: [ColliderHandle; 2],
-    caster_collider: ColliderHandle,
+    casters: Vec<RigidBodyHandle>,
+    caster_colliders: Vec<ColliderHandle>,
     ground: ColliderHandle,
+}
+
+/// The body that carries each caster's ball in the engine: a point at the ball centre with the
+/// mass and axial inertia of a wheel (both taken out of the chassis, so the whole robot is
+/// unchanged). rapier's soft contacts are stiff in proportion to the mass behind the contact (the
+/// constraint's projected mass), so with every support on a body of the same mass every contact
+/// has the same stiffness: the engine follows the model's equal-stiffness load rule
+/// (`model::split_loads`) when more than three supports make the loads indeterminate.
+fn caster_parts(robot: &Robot) -> Vec<RigidPart> {
+    let mass_kg = 0.5 * (robot.left.part.mass_kg + robot.right.part.mass_kg);
+    let iw = 0.5 * (robot.left.axial_inertia_kgm2() + robot.right.axial_inertia_kgm2());
+    robot
+        .casters
+        .iter()
+        .map(|c| RigidPart {
+            mass_kg,
+            com_m: c.center_m,
+            inertia_kgm2: Matrix3::from_diagonal_element(iw),
+        })
+        .collect()
 }
 
 struct Sim {
     world: PhysicsWorld,
     h: Handles,
+    /// One substitution statement per caster.
+    caster_words: Vec<String>,
     mu: f64,
     wheel_radius_m: f64,
     dt_s: f64,
@@ -171,17 +196,34 @@ impl Sim {
                 .can_sleep(false)
                 .allow_fast_rotation(true)
         };
-        let c = &robot.chassis;
+        let parts = caster_parts(robot);
+        let c = robot.chassis.without(&parts);
         let chassis =
             world.insert_body(dyn_body(world_from_p, &c.com_m, c.mass_kg, &c.inertia_kgm2));
-        let caster_collider = world.insert_collider(
-            ColliderBuilder::ball(robot.caster.radius_m)
-                .translation(vec(&robot.caster.center_m))
-                .density(0.0)
-                .friction(0.0)
-                .friction_combine_rule(CoefficientCombineRule::Min),
-            Some(chassis),
-        );
+        let mut casters = Vec::new();
+        let mut caster_colliders = Vec::new();
+        for (caster, part) in robot.casters.iter().zip(&parts) {
+            let pose = Pose::from_parts(world_from_p.transform_point(vec(&caster.center_m)), rot);
+            let body = world.insert_body(dyn_body(
+                pose,
+                &Vector3::zeros(),
+                part.mass_kg,
+                &part.inertia_kgm2,
+            ));
+            caster_colliders.push(world.insert_collider(
+                ColliderBuilder::ball(caster.radius_m)
+                    .density(0.0)
+                    .friction(0.0)
+                    .friction_combine_rule(CoefficientCombineRule::Min),
+                Some(body),
+            ));
+            let joint = FixedJointBuilder::new()
+                .local_anchor1(vec(&caster.center_m))
+                .local_anchor2(Vector::ZERO)
+                .contacts_enabled(false);
+            world.insert_impulse_joint(chassis, body, joint);
+            casters.push(body);
+        }
         let mut wheels = Vec::new();
         let mut wheel_colliders = Vec::new();
         let mut joints = Vec::new();
@@ -221,14 +263,28 @@ impl Sim {
                 .friction_combine_rule(CoefficientCombineRule::Average),
             None,
         );
+        let caster_words = robot
+            .casters
+            .iter()
+            .zip(&parts)
+            .map(|(c, part)| {
+                let p = c.contact_m();
+                format!(
+                    "caster '{}' ({}): a frictionless ball of radius {:.4} m touching the ground at its lowest point ({:.4}, {:.4}) m, on its own body of {:.4} kg (a wheel's mass, taken out of the chassis) fixed to the chassis, so that every support has the same contact stiffness (a free caster carries no lateral force)",
+                    c.joint, c.geometry, c.radius_m, p.x, p.y, part.mass_kg
+                )
+            })
+            .collect();
         Sim {
             world,
+            caster_words,
             h: Handles {
                 chassis,
                 wheels: [wheels[0], wheels[1]],
                 joints: [joints[0], joints[1]],
                 wheel_colliders: [wheel_colliders[0], wheel_colliders[1]],
-                caster_collider,
+                casters,
+                caster_colliders,
                 ground,
             },
             mu,
@@ -246,6 +302,12 @@ impl Sim {
         let ang = Vector::new(0.0, 0.0, omega);
         self.world.bodies[self.h.chassis].set_linvel(heading * v, true);
         self.world.bodies[self.h.chassis].set_angvel(ang, true);
+        for h in &self.h.casters {
+            let b = &mut self.world.bodies[*h];
+            let c = b.translation();
+            b.set_linvel(heading * v + ang.cross(c - p), true);
+            b.set_angvel(ang, true);
+        }
         for h in self.h.wheels {
             let b = &mut self.world.bodies[h];
             let c = b.translation();
@@ -374,7 +436,7 @@ impl Sim {
             let rw = self.wheel_radius_m * wheel_speed[i];
             s_ratio[i] = (rw - vx) / rw.abs().max(vx.abs()).max(1e-3);
         }
-        normal[2] = self.contact(self.h.caster_collider).0;
+        normal[2] = self.caster_loads().iter().sum();
         EngineStep {
             t_s,
             position_m: [p.x, p.y],
@@ -402,7 +464,10 @@ impl Sim {
         let ch = &self.world.bodies[self.h.chassis];
         let world_from_p = *ch.position();
         let p_from_world = world_from_p.inverse();
-        let bodies = [self.h.chassis, self.h.wheels[0], self.h.wheels[1]];
+        let bodies: Vec<RigidBodyHandle> = [self.h.chassis, self.h.wheels[0], self.h.wheels[1]]
+            .into_iter()
+            .chain(self.h.casters.iter().copied())
+            .collect();
         let mut mass = 0.0;
         let mut moment = Vector3::zeros();
         let mut yaw_about_p = 0.0;
@@ -422,7 +487,14 @@ impl Sim {
         let com = moment / mass;
         let (nl, _, mu_l) = self.contact(self.h.wheel_colliders[0]);
         let (nr, _, mu_r) = self.contact(self.h.wheel_colliders[1]);
-        let (nc, _, mu_c) = self.contact(self.h.caster_collider);
+        let caster_loads = self.caster_loads();
+        let nc: f64 = caster_loads.iter().sum();
+        let mu_c = self
+            .h
+            .caster_colliders
+            .iter()
+            .map(|h| self.contact(*h).2)
+            .fold(f64::NAN, f64::max);
         Consistency {
             mass_kg: mass,
             com_m: [com.x, com.y, com.z],
@@ -432,6 +504,7 @@ impl Sim {
                 .as_ball()
                 .map_or(f64::NAN, |b| b.radius),
             static_normal_n: [nl, nr, nc],
+            caster_static_normal_n: caster_loads,
             contact_mu: [mu_l, mu_r],
             caster_contact_mu: mu_c,
             axle_height_m: ch.translation().z,
@@ -440,10 +513,25 @@ impl Sim {
                     "wheel collision: a ball of radius {:.4} m (one contact point, like the analytic point contact) instead of the URDF's cylinder",
                     self.wheel_radius_m
                 ),
-                "caster: a frictionless ball fixed to the chassis (a free swivel caster carries no lateral force)".into(),
-                "chassis: no collider (only the wheels and the caster touch the ground)".into(),
-            ],
+                "chassis: no collider (only the wheels and the casters touch the ground)".into(),
+            ]
+            .into_iter()
+            .chain(self.caster_substitutions())
+            .collect(),
         }
+    }
+
+    /// Normal load of each caster, N.
+    fn caster_loads(&self) -> Vec<f64> {
+        self.h
+            .caster_colliders
+            .iter()
+            .map(|h| self.contact(*h).0)
+            .collect()
+    }
+
+    fn caster_substitutions(&self) -> Vec<String> {
+        self.caster_words.clone()
     }
 
     fn health(&self, t_s: f64, max_speed: f64) -> Result<()> {

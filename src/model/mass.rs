@@ -60,6 +60,28 @@ impl RigidPart {
     }
 }
 
+impl RigidPart {
+    /// This part with `others` (rigidly inside it) taken out: the inverse of
+    /// [`RigidPart::combine`], so `combine([self.without(o), o...]) == self` up to rounding.
+    pub fn without<'a>(&self, others: impl IntoIterator<Item = &'a RigidPart>) -> RigidPart {
+        let others: Vec<&RigidPart> = others.into_iter().collect();
+        let mass_kg = self.mass_kg - others.iter().map(|p| p.mass_kg).sum::<f64>();
+        let com_m = (self.com_m * self.mass_kg
+            - others
+                .iter()
+                .fold(Vector3::zeros(), |acc, p| acc + p.com_m * p.mass_kg))
+            / mass_kg;
+        let inertia_kgm2 = others
+            .iter()
+            .fold(self.inertia_about(&com_m), |acc, p| acc - p.inertia_about(&com_m));
+        RigidPart {
+            mass_kg,
+            com_m,
+            inertia_kgm2,
+        }
+    }
+}
+
 /// Checks that a symmetric inertia tensor is physically valid: finite, positive-definite and
 /// satisfying the triangle inequalities of its principal moments.
 ///

@@ -5,11 +5,14 @@
 //! z up. The ground is the plane `z = -wheel_radius_m`.
 
 mod mass;
+mod mesh;
 mod robot;
+mod support;
 mod urdf;
 
 pub use mass::{RigidPart, check_inertia};
 pub use robot::{
     Body, Caster, DdmrParams, GRAVITY_MPS2, JointNames, Robot, Shape, VisualShape, Wheel,
 };
-pub use urdf::load_robot;
+pub use support::{CasterContacts, MAX_CASTERS, MAX_SUPPORTS, split_loads};
+pub use urdf::{load_robot, load_robot_with};

@@ -5,28 +5,33 @@ use std::path::PathBuf;
 use nalgebra::{Isometry3, Matrix3, Vector3};
 
 use super::mass::RigidPart;
+use super::support::{CasterContacts, split_loads};
 
 /// Standard gravity used throughout, m/s² (the paper's g).
 pub const GRAVITY_MPS2: f64 = 9.81;
 
-/// Names of the joints that identify the driven wheels and the caster in a URDF.
-#[derive(Debug, Clone, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
+/// Names of the joints that identify the driven wheels and the casters in a URDF. Anything left
+/// unnamed is detected: the wheels are the two continuous joints that mirror each other across
+/// the robot's x–z plane with a cylinder or sphere collision; the casters are the other links
+/// whose collision geometry touches the wheels' ground plane at rest.
+#[derive(Debug, Clone, Default, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct JointNames {
-    /// Continuous joint of the left wheel (paper's wheel 1).
-    pub left_wheel: String,
-    /// Continuous joint of the right wheel (paper's wheel 2).
-    pub right_wheel: String,
-    /// Fixed joint of the ball caster.
-    pub caster: String,
+    /// Continuous joint of the left wheel (paper's wheel 1); `None`: detect.
+    pub left_wheel: Option<String>,
+    /// Continuous joint of the right wheel (paper's wheel 2); `None`: detect.
+    pub right_wheel: Option<String>,
+    /// Joints of the casters (fixed, or a swivel); empty: detect.
+    pub casters: Vec<String>,
 }
 
-impl Default for JointNames {
-    fn default() -> Self {
+impl JointNames {
+    /// Everything named: the two wheel joints and the caster joints.
+    pub fn named(left: &str, right: &str, casters: &[&str]) -> Self {
         JointNames {
-            left_wheel: "left_wheel_joint".into(),
-            right_wheel: "right_wheel_joint".into(),
-            caster: "caster_joint".into(),
+            left_wheel: Some(left.into()),
+            right_wheel: Some(right.into()),
+            casters: casters.iter().map(|c| c.to_string()).collect(),
         }
     }
 }
@@ -42,8 +47,8 @@ pub enum Body {
     RightWheel,
 }
 
-/// A drawable primitive from the URDF's `<visual>` elements.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// A drawable shape from the URDF's `<visual>` elements.
+#[derive(Debug, Clone, PartialEq)]
 pub enum Shape {
     /// An axis-aligned box, half extents in m.
     Box {
@@ -61,6 +66,20 @@ pub enum Shape {
     Sphere {
         /// Radius, m.
         radius_m: f64,
+    },
+    /// A capsule along its local z axis (`length_m` between the centres of its end spheres).
+    Capsule {
+        /// Radius, m.
+        radius_m: f64,
+        /// Length of the cylindrical part, m.
+        length_m: f64,
+    },
+    /// A mesh file that resolved (STL, OBJ, glTF or GLB), drawn as it is.
+    Mesh {
+        /// The resolved file.
+        path: PathBuf,
+        /// Scale along the mesh's axes.
+        scale: [f64; 3],
     },
 }
 
@@ -109,17 +128,26 @@ impl Wheel {
     }
 }
 
-/// The ball caster: frictionless, carries only a normal force.
+/// A caster: frictionless, it carries only a normal force. Whatever its collision shape, it
+/// touches the ground at the geometry's lowest point at rest; the engine puts a frictionless ball
+/// of `radius_m` there (for a sphere, the sphere itself).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Caster {
-    /// Its fixed joint.
+    /// Its joint (fixed, or the swivel).
     pub joint: String,
-    /// Its link.
+    /// Its link (the child of `joint`).
     pub link: String,
-    /// Ball centre in `P`, m.
+    /// The collision geometry, in words (`box 0.030 x 0.009 x 0.020 m`).
+    pub geometry: String,
+    /// Centre of the ball that stands in for it, in `P`, m (its lowest point is the contact).
     pub center_m: Vector3<f64>,
-    /// Ball radius, m.
+    /// Radius of that ball, m.
     pub radius_m: f64,
+    /// Movable joints of the caster (swivel, caster wheel) that both sides hold fixed.
+    pub folded_joints: Vec<String>,
+    /// How far the geometry's lowest point was above (+) or below (-) the wheels' ground plane;
+    /// the ball is placed on the plane, m.
+    pub ground_offset_m: f64,
 }
 
 impl Caster {
@@ -142,10 +170,14 @@ pub struct Robot {
     pub left: Wheel,
     /// Wheel 2.
     pub right: Wheel,
-    /// The caster.
-    pub caster: Caster,
+    /// The casters (one to four).
+    pub casters: Vec<Caster>,
     /// Drawable geometry.
     pub visuals: Vec<VisualShape>,
+    /// What was detected rather than named, in words (for `cosim inspect`).
+    pub detected: Vec<String>,
+    /// Problems that did not stop the load (unresolved meshes), in words.
+    pub warnings: Vec<String>,
     /// Changes made to the URDF's numbers so that both sides model the same robot, in words.
     pub substitutions: Vec<String>,
 }
@@ -176,8 +208,8 @@ pub struct DdmrParams {
     /// Products of inertia Ixz, Iyz of the whole robot about its CoM, kg m² (they couple yaw
     /// acceleration into roll and pitch moments, hence into normal loads).
     pub product_xz_yz_kgm2: [f64; 2],
-    /// Caster contact point (x, y) in `P`, m.
-    pub caster_contact_m: [f64; 2],
+    /// Caster contact points (x, y) in `P`, m (one to four).
+    pub caster_contacts_m: CasterContacts,
     /// Gravity, m/s².
     pub gravity_mps2: f64,
 }
@@ -220,7 +252,14 @@ impl Robot {
         let r = 0.5 * (self.left.radius_m + self.right.radius_m);
         let l = 0.5 * (self.left.center_m - self.right.center_m).norm();
         let about_p = whole.inertia_about(&Vector3::zeros());
-        let c = self.caster.contact_m();
+        let contacts: Vec<[f64; 2]> = self
+            .casters
+            .iter()
+            .map(|c| {
+                let p = c.contact_m();
+                [p.x, p.y]
+            })
+            .collect();
         DdmrParams {
             mass_kg: whole.mass_kg,
             com_m: [whole.com_m.x, whole.com_m.y, whole.com_m.z],
@@ -235,38 +274,71 @@ impl Robot {
             yaw_inertia_about_axle_kgm2: about_p[(2, 2)],
             yaw_inertia_about_com_kgm2: whole.inertia_kgm2[(2, 2)],
             product_xz_yz_kgm2: [whole.inertia_kgm2[(0, 2)], whole.inertia_kgm2[(1, 2)]],
-            caster_contact_m: [c.x, c.y],
+            caster_contacts_m: CasterContacts::new(&contacts),
             gravity_mps2: GRAVITY_MPS2,
         }
     }
 
-    /// Checks that the whole-robot CoM lies strictly inside the support triangle (both wheel
-    /// contacts and the caster contact), so that all three static loads are positive.
+    /// Checks that every support carries a positive static load: for one caster, that the
+    /// whole-robot CoM lies strictly inside the support triangle; for more, that the equal
+    /// stiffness rule (see [`super::split_loads`]) loads every support.
     pub fn check_support(&self) -> Result<(), String> {
         let p = self.params();
-        let l = p.half_track_m;
-        let tri = [
-            [0.0, l],
-            [p.caster_contact_m[0], p.caster_contact_m[1]],
-            [0.0, -l],
-        ];
-        let q = [p.com_m[0], p.com_m[1]];
-        let cross = |a: [f64; 2], b: [f64; 2]| {
-            (b[0] - a[0]) * (q[1] - a[1]) - (b[1] - a[1]) * (q[0] - a[0])
-        };
-        let s = [
-            cross(tri[0], tri[1]),
-            cross(tri[1], tri[2]),
-            cross(tri[2], tri[0]),
-        ];
-        let inside = s.iter().all(|v| *v > 0.0) || s.iter().all(|v| *v < 0.0);
-        if inside {
-            Ok(())
-        } else {
-            Err(format!(
-                "the CoM ({:.4}, {:.4}) m is outside the support triangle of the wheels (0, +-{l:.4}) and the caster ({:.4}, {:.4}) m",
-                q[0], q[1], p.caster_contact_m[0], p.caster_contact_m[1]
-            ))
+        let loads = p.static_support_loads();
+        let n = 2 + p.caster_contacts_m.len();
+        if loads[..n].iter().all(|v| *v > 0.0) {
+            return Ok(());
         }
+        let l = p.half_track_m;
+        let list = p
+            .caster_contacts_m
+            .as_slice()
+            .iter()
+            .map(|c| format!("({:.4}, {:.4})", c[0], c[1]))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let (shape, what) = if n == 3 {
+            ("triangle", "the caster")
+        } else {
+            ("polygon", "the casters")
+        };
+        let names = ["left wheel".to_string(), "right wheel".to_string()]
+            .into_iter()
+            .chain(self.casters.iter().map(|c| format!("caster '{}'", c.joint)));
+        let bad = names
+            .zip(loads)
+            .filter(|(_, v)| !(*v > 0.0))
+            .map(|(name, v)| format!("{name} {v:.3} N"))
+            .collect::<Vec<_>>()
+            .join(", ");
+        Err(format!(
+            "the CoM ({:.4}, {:.4}) m is outside the support {shape} of the wheels (0, +-{l:.4}) and {what} {list} m, or too close to its edge for the equal-stiffness load rule: static loads {bad}",
+            p.com_m[0], p.com_m[1]
+        ))
+    }
+}
+
+impl DdmrParams {
+    /// Static normal loads of every support (left, right, then each caster), N.
+    pub fn static_support_loads(&self) -> [f64; super::MAX_SUPPORTS] {
+        let w = self.mass_kg * self.gravity_mps2;
+        self.support_loads(w, w * self.com_m[0], w * self.com_m[1])
+    }
+
+    /// Loads of every support (left, right, then each caster) for a total vertical load
+    /// `force_n` and the moments Σ x N and Σ y N about the ground point under the axle midpoint,
+    /// by the equal-stiffness rule, N.
+    pub fn support_loads(
+        &self,
+        force_n: f64,
+        moment_x_n_m: f64,
+        moment_y_n_m: f64,
+    ) -> [f64; super::MAX_SUPPORTS] {
+        let l = self.half_track_m;
+        let points: Vec<[f64; 2]> = [[0.0, l], [0.0, -l]]
+            .into_iter()
+            .chain(self.caster_contacts_m.as_slice().iter().copied())
+            .collect();
+        split_loads(&points, force_n, moment_x_n_m, moment_y_n_m)
     }
 }

@@ -120,9 +120,39 @@ fn log_shapes(
                 path,
                 &rerun::Ellipsoids3D::from_radii([radius_m as f32]).with_colors([rgba(color)]),
             )?,
+            Shape::Capsule { radius_m, length_m } => rec.log_static(
+                path,
+                &rerun::Capsules3D::from_lengths_and_radii([length_m as f32], [radius_m as f32])
+                    .with_translations([[0.0, 0.0, -0.5 * length_m as f32]])
+                    .with_colors([rgba(color)]),
+            )?,
+            Shape::Mesh {
+                path: ref file,
+                scale,
+            } => log_mesh(rec, &path, file, scale, color)?,
         }
     }
     Ok(())
+}
+
+/// A mesh file (STL, OBJ, glTF, GLB) drawn as it is, scaled; a file that cannot be read now (it
+/// resolved when the URDF was loaded) is left out.
+fn log_mesh(
+    rec: &RecordingStream,
+    path: &str,
+    file: &Path,
+    scale: [f64; 3],
+    color: [f32; 4],
+) -> std::result::Result<(), rerun::RecordingStreamError> {
+    let Ok(asset) = rerun::Asset3D::from_file_path(file) else {
+        return Ok(());
+    };
+    let child = format!("{path}/mesh");
+    rec.log_static(
+        child.clone(),
+        &rerun::Transform3D::from_scale(scale.map(|v| v as f32)),
+    )?;
+    rec.log_static(child, &asset.with_albedo_factor(rgba(color)))
 }
 
 /// Writes the recording of a run to `path` (an `.rrd`).

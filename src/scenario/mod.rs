@@ -2,7 +2,7 @@
 //!
 //! ```toml
 //! name = "paper"
-//! [robot]       # urdf, joint names
+//! [robot]       # urdf; optional joint names (else detected), package_path
 //! [payload]     # mass_kg, position_m
 //! [friction]    # mu = 0.355, or load_cell_data = "../data/load_cell_table1.toml"
 //! [trajectory]  # points_m, degree, cruise_speed_mps, accel_limit_mps2, profile, omega, dt_s
@@ -24,7 +24,7 @@ use crate::dynamics::ModelOptions;
 use crate::engine::EngineSettings;
 use crate::error::{Error, Result, read_text};
 use crate::friction::{FrictionEstimate, LoadCellData};
-use crate::model::{DdmrParams, JointNames, Robot, load_robot};
+use crate::model::{DdmrParams, JointNames, MAX_CASTERS, Robot, load_robot_with};
 use crate::trajectory::TrajectorySpec;
 
 #[derive(Debug, Clone, Deserialize)]
@@ -50,25 +50,50 @@ struct ScenarioFile {
     expect: Expectations,
 }
 
+/// `[robot]`: the URDF and, optionally, the joints it would otherwise detect.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RobotSection {
     urdf: PathBuf,
-    #[serde(default = "d_left")]
-    left_wheel_joint: String,
-    #[serde(default = "d_right")]
-    right_wheel_joint: String,
-    #[serde(default = "d_caster")]
-    caster_joint: String,
+    /// Default: detected (the mirrored pair of continuous wheel joints).
+    left_wheel_joint: Option<String>,
+    right_wheel_joint: Option<String>,
+    /// One caster joint (kept for older scenarios); or `caster_joints` for one to four.
+    caster_joint: Option<String>,
+    caster_joints: Option<Vec<String>>,
+    /// Folders searched for `package://` mesh URIs (relative to the scenario), before
+    /// `ROS_PACKAGE_PATH`.
+    #[serde(default)]
+    package_path: Vec<PathBuf>,
 }
-fn d_left() -> String {
-    JointNames::default().left_wheel
-}
-fn d_right() -> String {
-    JointNames::default().right_wheel
-}
-fn d_caster() -> String {
-    JointNames::default().caster
+
+impl RobotSection {
+    fn names(&self, path: &Path) -> Result<JointNames> {
+        let casters = match (&self.caster_joint, &self.caster_joints) {
+            (Some(_), Some(_)) => {
+                return Err(Error::invalid(
+                    path,
+                    "robot.caster_joints",
+                    "give `caster_joint` or `caster_joints`, not both",
+                ));
+            }
+            (Some(one), None) => vec![one.clone()],
+            (None, Some(list)) if list.is_empty() || list.len() > MAX_CASTERS => {
+                return Err(Error::invalid(
+                    path,
+                    "robot.caster_joints",
+                    format!("one to {MAX_CASTERS} joint names, got {}", list.len()),
+                ));
+            }
+            (None, Some(list)) => list.clone(),
+            (None, None) => Vec::new(),
+        };
+        Ok(JointNames {
+            left_wheel: self.left_wheel_joint.clone(),
+            right_wheel: self.right_wheel_joint.clone(),
+            casters,
+        })
+    }
 }
 
 /// Extra mass rigidly carried by the chassis (the paper's load cases).
@@ -155,11 +180,9 @@ impl Scenario {
         let text = read_text(path)?;
         let file: ScenarioFile = parse_toml(path, &text)?;
         let dir = path.parent().unwrap_or(Path::new("."));
-        let names = JointNames {
-            left_wheel: file.robot.left_wheel_joint.clone(),
-            right_wheel: file.robot.right_wheel_joint.clone(),
-            caster: file.robot.caster_joint.clone(),
-        };
+        let names = file.robot.names(path)?;
+        let package_paths: Vec<PathBuf> =
+            file.robot.package_path.iter().map(|p| dir.join(p)).collect();
         let urdf_path = dir.join(&file.robot.urdf);
         if !urdf_path.is_file() {
             return Err(Error::invalid(
@@ -168,7 +191,7 @@ impl Scenario {
                 format!("no such file: {}", urdf_path.display()),
             ));
         }
-        let urdf_robot = load_robot(&urdf_path, &names)?;
+        let urdf_robot = load_robot_with(&urdf_path, &names, &package_paths)?;
         let (mu, mu_source, friction) = match (file.friction.mu, &file.friction.load_cell_data) {
             (Some(mu), None) => (mu, format!("given: mu = {mu}"), None),
             (None, Some(data)) => {

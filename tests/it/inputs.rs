@@ -34,13 +34,8 @@ fn write(dir: &Path, name: &str, text: &str) -> String {
 fn bad_urdfs_are_rejected_with_the_element_named() {
     let dir = scratch("bad_urdf");
     let good = std::fs::read_to_string(urdf()).unwrap();
-    let cases: [(&str, &str, &str, &str); 7] = [
-        (
-            "missing_joint.urdf",
-            "name=\"left_wheel_joint\"",
-            "name=\"lw\"",
-            "left_wheel_joint",
-        ),
+    // A named joint that is missing: tests/it/robots.rs (joints are detected unless named).
+    let cases: [(&str, &str, &str, &str); 6] = [
         (
             "fixed_wheel.urdf",
             "name=\"left_wheel_joint\" type=\"continuous\"",

@@ -1,0 +1,120 @@
+//! Mesh files named by a URDF: where they are (`package://`, `file://`, relative paths) and, for
+//! collision meshes, their vertices (STL, binary or ASCII, and OBJ).
+
+use std::path::{Path, PathBuf};
+
+use nalgebra::Vector3;
+
+/// The environment variable of ROS 1 package roots (colon-separated folders).
+pub const ROS_PACKAGE_PATH: &str = "ROS_PACKAGE_PATH";
+
+/// Where to look for `package://` URIs: the given folders first, then `ROS_PACKAGE_PATH`.
+pub fn package_roots(given: &[PathBuf]) -> Vec<PathBuf> {
+    let env = std::env::var_os(ROS_PACKAGE_PATH).unwrap_or_default();
+    given
+        .iter()
+        .cloned()
+        .chain(std::env::split_paths(&env).filter(|p| !p.as_os_str().is_empty()))
+        .collect()
+}
+
+/// The file a mesh URI names, if it exists. `package://PKG/REST` is looked up as `ROOT/PKG/REST`
+/// and, for a root that is itself the package folder, `ROOT/REST`; `file://` is an absolute
+/// path; anything else is relative to the URDF's folder.
+pub fn resolve(uri: &str, urdf_dir: &Path, roots: &[PathBuf]) -> Option<PathBuf> {
+    if let Some(rest) = uri.strip_prefix("package://") {
+        let (pkg, inner) = rest.split_once('/')?;
+        return roots.iter().find_map(|root| {
+            let nested = root.join(pkg).join(inner);
+            if nested.is_file() {
+                return Some(nested);
+            }
+            let own = root.file_name().is_some_and(|n| n == pkg);
+            let direct = root.join(inner);
+            (own && direct.is_file()).then_some(direct)
+        });
+    }
+    let path = match uri.strip_prefix("file://") {
+        Some(abs) => PathBuf::from(abs),
+        None => urdf_dir.join(uri),
+    };
+    path.is_file().then_some(path)
+}
+
+/// The mesh formats cosim can draw (rerun's `Asset3D`).
+pub fn drawable(path: &Path) -> bool {
+    extension(path).is_some_and(|e| matches!(e.as_str(), "stl" | "obj" | "gltf" | "glb"))
+}
+
+fn extension(path: &Path) -> Option<String> {
+    path.extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase())
+}
+
+/// The vertices of an STL or OBJ file, in its own units and frame.
+pub fn vertices(path: &Path) -> Result<Vec<Vector3<f64>>, String> {
+    let bytes = std::fs::read(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let out = match extension(path).as_deref() {
+        Some("stl") => stl_vertices(&bytes)?,
+        Some("obj") => obj_vertices(&String::from_utf8_lossy(&bytes))?,
+        _ => {
+            return Err(format!(
+                "{}: only STL and OBJ collision meshes can be read (convert it, or use a primitive)",
+                path.display()
+            ));
+        }
+    };
+    if out.is_empty() {
+        return Err(format!("{}: the mesh has no vertices", path.display()));
+    }
+    if out.iter().any(|v| !v.iter().all(|c| c.is_finite())) {
+        return Err(format!("{}: a vertex is not a finite number", path.display()));
+    }
+    Ok(out)
+}
+
+fn stl_vertices(bytes: &[u8]) -> Result<Vec<Vector3<f64>>, String> {
+    // A binary STL is an 80-byte header, a triangle count, and 50 bytes per triangle. An ASCII one
+    // starts with "solid" (some binary files do too, so the size decides).
+    if bytes.len() >= 84 {
+        let n = u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as usize;
+        if n.checked_mul(50).and_then(|b| b.checked_add(84)) == Some(bytes.len()) {
+            let f = |o: usize| f32::from_le_bytes([bytes[o], bytes[o + 1], bytes[o + 2], bytes[o + 3]]);
+            let mut out = Vec::with_capacity(3 * n);
+            for t in 0..n {
+                for v in 0..3 {
+                    let o = 84 + 50 * t + 12 + 12 * v;
+                    out.push(Vector3::new(f(o).into(), f(o + 4).into(), f(o + 8).into()));
+                }
+            }
+            return Ok(out);
+        }
+    }
+    let text = String::from_utf8_lossy(bytes);
+    if !text.trim_start().starts_with("solid") {
+        return Err("not an STL file (neither a binary STL of matching size nor ASCII `solid`)".into());
+    }
+    text.lines()
+        .filter_map(|l| l.trim().strip_prefix("vertex "))
+        .map(parse_xyz)
+        .collect()
+}
+
+fn obj_vertices(text: &str) -> Result<Vec<Vector3<f64>>, String> {
+    text.lines()
+        .filter_map(|l| l.trim().strip_prefix("v "))
+        .map(parse_xyz)
+        .collect()
+}
+
+fn parse_xyz(s: &str) -> Result<Vector3<f64>, String> {
+    let v: Vec<f64> = s
+        .split_whitespace()
+        .take(3)
+        .map(|t| t.parse::<f64>().map_err(|e| format!("bad vertex {s:?}: {e}")))
+        .collect::<Result<_, _>>()?;
+    match v.as_slice() {
+        [x, y, z] => Ok(Vector3::new(*x, *y, *z)),
+        _ => Err(format!("bad vertex {s:?}: expected three numbers")),
+    }
+}

@@ -1,0 +1,88 @@
+//! How the weight of a robot on more than three support points is shared.
+//!
+//! Two wheels and one caster are statically determinate: the three equilibrium equations (vertical
+//! force, moments about x and y) fix the three normal loads. With two to four casters (four to six
+//! supports) they do not, and cosim uses one stated rule on both sides: **equal contact
+//! stiffness**. The chassis is rigid and every contact is a linear spring of the same stiffness,
+//! so the contact deflections, and with them the loads, are linear in the contact position:
+//! `N_k = a + b x_k + c y_k`; the three equilibrium equations fix `a, b, c`. This is the
+//! minimum-norm load vector that satisfies equilibrium, and for three supports it is the exact
+//! static solution. The engine follows the same rule (see `engine::world`: every support sits on
+//! a body of the same mass, and rapier's soft contacts are stiff in proportion to that mass).
+
+use nalgebra::{Matrix3, Vector3};
+
+/// At most this many casters (so at most six support points).
+pub const MAX_CASTERS: usize = 4;
+
+/// Two wheels and up to [`MAX_CASTERS`] casters.
+pub const MAX_SUPPORTS: usize = 2 + MAX_CASTERS;
+
+/// The contact points (x, y) of up to [`MAX_CASTERS`] casters in the robot frame, m.
+///
+/// A fixed-size, `Copy` list (it lives in [`super::DdmrParams`]); serialised as the used entries.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CasterContacts {
+    count: usize,
+    xy_m: [[f64; 2]; MAX_CASTERS],
+}
+
+impl CasterContacts {
+    /// The list of `points` (at most [`MAX_CASTERS`]; extra points are ignored, the URDF loader
+    /// rejects them first).
+    pub fn new(points: &[[f64; 2]]) -> Self {
+        let mut xy_m = [[0.0; 2]; MAX_CASTERS];
+        let count = points.len().min(MAX_CASTERS);
+        xy_m[..count].copy_from_slice(&points[..count]);
+        CasterContacts { count, xy_m }
+    }
+
+    /// The used entries.
+    pub fn as_slice(&self) -> &[[f64; 2]] {
+        &self.xy_m[..self.count]
+    }
+
+    /// Number of casters.
+    pub fn len(&self) -> usize {
+        self.count
+    }
+
+    /// No casters.
+    pub fn is_empty(&self) -> bool {
+        self.count == 0
+    }
+}
+
+impl serde::Serialize for CasterContacts {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        self.as_slice().serialize(s)
+    }
+}
+
+/// Normal loads of the supports at `points_m` (x, y in the robot frame, m) under the equal
+/// stiffness rule, for a total vertical load `force_n` and the moments `moment_x_n_m = Σ x_k N_k`
+/// and `moment_y_n_m = Σ y_k N_k` that equilibrium requires. Entries past `points_m.len()` are 0;
+/// all entries are NaN when the points are collinear (no plane through them is fixed).
+pub fn split_loads(
+    points_m: &[[f64; 2]],
+    force_n: f64,
+    moment_x_n_m: f64,
+    moment_y_n_m: f64,
+) -> [f64; MAX_SUPPORTS] {
+    let basis = |p: &[f64; 2]| Vector3::new(1.0, p[0], p[1]);
+    let gram = points_m
+        .iter()
+        .fold(Matrix3::zeros(), |acc, p| acc + basis(p) * basis(p).transpose());
+    let rhs = Vector3::new(force_n, moment_x_n_m, moment_y_n_m);
+    let mut out = [0.0; MAX_SUPPORTS];
+    // Collinear points make the Gram matrix singular (relative to its scale).
+    let scale = gram.norm().max(f64::MIN_POSITIVE);
+    let coeffs = gram
+        .try_inverse()
+        .filter(|_| gram.determinant().abs() > 1e-12 * scale.powi(3))
+        .map(|inv| inv * rhs);
+    for (k, p) in points_m.iter().take(MAX_SUPPORTS).enumerate() {
+        out[k] = coeffs.map_or(f64::NAN, |c| basis(p).dot(&c));
+    }
+    out
+}
