@@ -307,7 +307,7 @@ impl Robot {
             .chain(self.casters.iter().map(|c| format!("caster '{}'", c.joint)));
         let bad = names
             .zip(loads)
-            .filter(|(_, v)| !(*v > 0.0))
+            .filter(|(_, v)| v.is_nan() || *v <= 0.0)
             .map(|(name, v)| format!("{name} {v:.3} N"))
             .collect::<Vec<_>>()
             .join(", ");

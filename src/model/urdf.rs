@@ -628,7 +628,7 @@ impl Converter<'_> {
                     "wheels: '{}' (left) and '{}' (right): the continuous joints with a round collision that mirror each other across the x-z plane",
                     l.name, r.name
                 ));
-                Ok((l, r))
+                Ok((*l, *r))
             }
             [] => {
                 // A joint of another type that mirrors a candidate is most likely a wheel joint

@@ -152,7 +152,7 @@ fn log_mesh(
         child.clone(),
         &rerun::Transform3D::from_scale(scale.map(|v| v as f32)),
     )?;
-    rec.log_static(child, &asset.with_albedo_factor(rgba(color)))
+    rec.log_static(child, &asset.with_albedo_factor(rgba(color).0))
 }
 
 /// Writes the recording of a run to `path` (an `.rrd`).

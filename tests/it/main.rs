@@ -7,4 +7,5 @@ mod inputs;
 mod model;
 mod outputs;
 mod properties;
+mod robots;
 mod trajectory;

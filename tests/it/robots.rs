@@ -1,0 +1,434 @@
+//! Real differential-drive URDFs: ROS-style trees, casters of any shape, one to four of them,
+//! detection, overrides and mesh files (the gallery in `urdf/gallery`).
+
+use std::path::{Path, PathBuf};
+use std::process::Output;
+
+use cosim::dynamics::normal_loads;
+use cosim::engine::{DriveCommand, EngineSettings, StartState, run, settle_report};
+use cosim::model::{JointNames, Robot, Shape, load_robot, load_robot_with};
+use cosim::pipeline::run_scenario;
+use cosim::scenario::Scenario;
+
+use crate::common::*;
+
+const MU: f64 = 0.355;
+const DT: f64 = 0.001;
+
+fn gallery(name: &str) -> PathBuf {
+    root().join("urdf/gallery").join(name)
+}
+
+fn load(name: &str) -> Robot {
+    load_robot(&gallery(name), &JointNames::default())
+        .unwrap_or_else(|e| panic!("{name}: {e:#}"))
+}
+
+/// `cosim` with `ROS_PACKAGE_PATH` set to `ros_package_path` (or removed).
+fn cosim_env(args: &[&str], ros_package_path: Option<&Path>) -> Output {
+    let mut cmd = std::process::Command::new(env!("CARGO_BIN_EXE_cosim"));
+    cmd.args(args).current_dir(root());
+    match ros_package_path {
+        Some(p) => cmd.env("ROS_PACKAGE_PATH", p),
+        None => cmd.env_remove("ROS_PACKAGE_PATH"),
+    };
+    cmd.output().expect("the cosim binary runs")
+}
+
+#[track_caller]
+fn assert_input_error(o: &Output, file: &str, element: &str) {
+    let err = stderr(o);
+    assert_eq!(o.status.code(), Some(2), "exit code; stderr: {err}");
+    assert!(!err.contains("panicked"), "panic: {err}");
+    assert!(err.contains(file), "does not name the file {file}: {err}");
+    assert!(err.contains(element), "does not name {element:?}: {err}");
+}
+
+/// Engine vs model static loads of every support, after settling; returns the worst relative
+/// error. Also checks that the model's loads sum to m g.
+fn static_load_error(robot: &Robot) -> f64 {
+    let r = robot.with_isotropic_wheels();
+    let p = r.params();
+    let model = normal_loads(&p, 0.0, 0.0, 0.0, 0.0);
+    let weight = p.mass_kg * p.gravity_mps2;
+    let sum: f64 = model.normal_n.iter().sum();
+    assert_close(sum, weight, 1e-9 * weight, "model loads sum to m g");
+    let c = settle_report(&r, MU, &EngineSettings::default(), DT);
+    let engine: Vec<f64> = c.static_normal_n[..2]
+        .iter()
+        .chain(&c.caster_static_normal_n)
+        .copied()
+        .collect();
+    let model: Vec<f64> = model.normal_n[..2]
+        .iter()
+        .chain(&model.caster_n[..robot.casters.len()])
+        .copied()
+        .collect();
+    assert_eq!(engine.len(), model.len());
+    let worst = engine
+        .iter()
+        .zip(&model)
+        .map(|(e, m)| (e / m - 1.0).abs())
+        .fold(0.0, f64::max);
+    eprintln!(
+        "{}: static loads engine {engine:.4?} N, model {model:.4?} N, worst {:.3} %",
+        robot.name,
+        100.0 * worst
+    );
+    worst
+}
+
+/// Engine straight-line acceleration under equal constant torques against
+/// a = (τ1 + τ2) / (r (m + 2 Iw / r²)); returns the relative error.
+fn acceleration_error(robot: &Robot, accel_mps2: f64) -> f64 {
+    let r = robot.with_isotropic_wheels();
+    let p = r.params();
+    let rw = p.wheel_radius_m;
+    let inertial_mass = p.mass_kg + 2.0 * p.wheel_axial_inertia_kgm2 / (rw * rw);
+    let tau = 0.5 * accel_mps2 * rw * inertial_mass;
+    let commands: Vec<DriveCommand> = (1..=1000)
+        .map(|k| DriveCommand {
+            t_s: k as f64 * DT,
+            tau_ff_nm: [tau, tau],
+            wheel_speed_ref_radps: [0.0; 2],
+            reference_position_m: [0.0; 2],
+        })
+        .collect();
+    let out = run(
+        &r,
+        MU,
+        &EngineSettings::default(),
+        DT,
+        &StartState::default(),
+        &commands,
+        |_, _| {},
+    )
+    .unwrap();
+    let (a, b) = (&out.steps[499], &out.steps[999]);
+    let measured = (b.v_mps - a.v_mps) / (b.t_s - a.t_s);
+    let expected = 2.0 * tau / (rw * inertial_mass);
+    let err = measured / expected - 1.0;
+    eprintln!(
+        "{}: straight-line acceleration engine {measured:.5} m/s^2, closed form {expected:.5} m/s^2 ({:+.3} %)",
+        robot.name,
+        100.0 * err
+    );
+    err
+}
+
+#[test]
+fn casters_of_every_shape_touch_at_their_lowest_point() {
+    // Box (rotated rpy = -1.57 0 0, 0.5 mm above the plane): the centre of its bottom face.
+    let ros = load("ros_box_caster.urdf");
+    assert_eq!(ros.casters.len(), 1);
+    let c = &ros.casters[0];
+    assert_eq!(c.joint, "caster_back_joint");
+    assert!(c.geometry.starts_with("box"), "{}", c.geometry);
+    let at = c.contact_m();
+    assert_close(at.x, -0.081, 1e-4, "box caster contact x");
+    assert_close(at.y, 0.0, 1e-4, "box caster contact y");
+    assert_close(at.z, -0.033, 1e-12, "on the wheels' ground plane");
+    assert_close(c.ground_offset_m, 0.0005, 5e-5, "box bottom above the plane");
+    // Capsules lying along x: the midpoint of their lowest line.
+    let two = load("two_rear_casters.urdf");
+    let ys: Vec<f64> = two.casters.iter().map(|c| c.contact_m().y).collect();
+    assert_eq!(two.casters.len(), 2);
+    for c in &two.casters {
+        assert!(c.geometry.starts_with("capsule"), "{}", c.geometry);
+        assert_close(c.contact_m().x, -0.177, 1e-9, "capsule caster x");
+    }
+    assert_close(ys[0].abs(), 0.064, 1e-9, "capsule caster |y|");
+    assert_close(ys[0] + ys[1], 0.0, 1e-9, "one caster each side");
+    // A swivel caster with its wheel (a cylinder): one free caster under the small wheel,
+    // 15 mm trailing; and a sphere.
+    let fr = load("front_rear_casters.urdf");
+    let front = fr
+        .casters
+        .iter()
+        .find(|c| c.joint == "front_caster_swivel_joint")
+        .expect("the swivel is the caster's joint");
+    assert_eq!(
+        front.folded_joints,
+        ["front_caster_swivel_joint", "front_caster_wheel_joint"]
+    );
+    assert!(front.geometry.starts_with("cylinder"), "{}", front.geometry);
+    assert_close(front.contact_m().x, 0.185, 1e-9, "swivel caster contact x");
+    let rear = fr.casters.iter().find(|c| c.joint == "rear_caster_joint");
+    let rear = rear.expect("sphere caster");
+    assert_close(rear.contact_m().x, -0.18, 1e-12, "sphere caster contact x");
+    assert_close(rear.radius_m, 0.02, 0.0, "a sphere keeps its radius");
+    assert!(
+        fr.substitutions
+            .iter()
+            .any(|s| s.contains("front_caster_wheel_joint") && s.contains("held fixed")),
+        "{:?}",
+        fr.substitutions
+    );
+    // An STL mesh (a pyramid on its apex): the apex.
+    let stl = load("stl_visual.urdf");
+    let apex = stl.casters[0].contact_m();
+    assert!(stl.casters[0].geometry.contains("caster_cone.stl"));
+    assert_close(apex.x, 0.16, 1e-9, "mesh caster apex x");
+    assert_close(apex.y, 0.0, 1e-9, "mesh caster apex y");
+}
+
+#[test]
+fn wheels_and_casters_are_detected_whatever_their_names() {
+    for (file, left, right, casters) in [
+        (
+            "ros_box_caster.urdf",
+            "wheel_left_joint",
+            "wheel_right_joint",
+            vec!["caster_back_joint"],
+        ),
+        (
+            "two_rear_casters.urdf",
+            "wheel_left_joint",
+            "wheel_right_joint",
+            vec!["caster_back_right_joint", "caster_back_left_joint"],
+        ),
+        (
+            "front_rear_casters.urdf",
+            "left_drive",
+            "right_drive",
+            vec!["front_caster_swivel_joint", "rear_caster_joint"],
+        ),
+        (
+            "stl_visual.urdf",
+            "left_wheel_joint",
+            "right_wheel_joint",
+            vec!["caster_joint"],
+        ),
+    ] {
+        let r = load(file);
+        assert_eq!((r.left.joint.as_str(), r.right.joint.as_str()), (left, right));
+        let found: Vec<&str> = r.casters.iter().map(|c| c.joint.as_str()).collect();
+        assert_eq!(found, casters, "{file}");
+        assert_eq!(r.detected.len(), 2, "{file}: {:?}", r.detected);
+    }
+    // The ROS-style tree: a massless root without <inertial>, a fixed chain (imu, scan) folded
+    // into the chassis; the wheel frames are rotated by rpy = -1.57 0 0 with axis 0 0 1.
+    let ros = load("ros_box_caster.urdf");
+    let p = ros.params();
+    assert_close(p.mass_kg, 0.8257 + 2.0 * 0.0285 + 0.005 + 0.114, 1e-12, "mass");
+    assert_close(p.wheel_radius_m, 0.033, 1e-15, "wheel radius");
+    assert_close(p.half_track_m, 0.08, 1e-12, "half track");
+    assert_close(p.wheel_axial_inertia_kgm2, 1.552e-5, 1e-10, "Iw about the rotated axle");
+}
+
+#[test]
+fn inspect_detects_and_takes_overrides_through_the_binary() {
+    let ros = gallery("ros_box_caster.urdf");
+    let ros = ros.to_str().unwrap();
+    let o = cosim_env(&["inspect", ros], None);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    for needle in [
+        "left 'wheel_left_joint', right 'wheel_right_joint'",
+        "detected: wheels",
+        "detected: casters: 'caster_back_joint'",
+        "box 0.03 x 0.009 x 0.02 m",
+        "substitution: caster 'caster_back_joint'",
+        "static load caster",
+    ] {
+        assert!(out.contains(needle), "inspect lacks {needle:?}:\n{out}");
+    }
+    // Named joints are used as given and not reported as detected.
+    let o = cosim_env(
+        &[
+            "inspect",
+            ros,
+            "--left-wheel-joint",
+            "wheel_left_joint",
+            "--right-wheel-joint",
+            "wheel_right_joint",
+            "--caster-joint",
+            "caster_back_joint",
+        ],
+        None,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!stdout(&o).contains("detected:"), "{}", stdout(&o));
+    // A name that is not in the URDF names the field and the joint.
+    let o = cosim_env(&["inspect", ros, "--caster-joint", "no_such_joint"], None);
+    assert_input_error(&o, "ros_box_caster.urdf", "robot.caster_joint");
+    assert!(stderr(&o).contains("no_such_joint"));
+    // The URDF's own wheel joint renamed: detection finds it, a stale name fails with the field.
+    let dir = scratch("robots_overrides");
+    let good = std::fs::read_to_string(urdf()).unwrap();
+    let renamed = dir.join("missing_joint.urdf");
+    std::fs::write(&renamed, good.replacen("name=\"left_wheel_joint\"", "name=\"lw\"", 1)).unwrap();
+    let renamed = renamed.to_str().unwrap();
+    let o = cosim_env(&["inspect", renamed], None);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("left 'lw'"), "{}", stdout(&o));
+    let o = cosim_env(
+        &["inspect", renamed, "--left-wheel-joint", "left_wheel_joint"],
+        None,
+    );
+    assert_input_error(&o, "missing_joint.urdf", "robot.left_wheel_joint");
+    // Two mirrored pairs of wheel joints (a second axle) are ambiguous until named.
+    let second_axle = good.replacen(
+        "</robot>",
+        r#"<link name="l2"><inertial><mass value="0.1"/><inertia ixx="1e-4" ixy="0" ixz="0" iyy="1e-4" iyz="0" izz="1e-4"/></inertial><collision><geometry><sphere radius="0.0475"/></geometry></collision></link>
+<link name="r2"><inertial><mass value="0.1"/><inertia ixx="1e-4" ixy="0" ixz="0" iyy="1e-4" iyz="0" izz="1e-4"/></inertial><collision><geometry><sphere radius="0.0475"/></geometry></collision></link>
+<joint name="l2_joint" type="continuous"><origin xyz="-0.3 0.15 0"/><parent link="base_link"/><child link="l2"/><axis xyz="0 1 0"/></joint>
+<joint name="r2_joint" type="continuous"><origin xyz="-0.3 -0.15 0"/><parent link="base_link"/><child link="r2"/><axis xyz="0 1 0"/></joint>
+</robot>"#,
+        1,
+    );
+    let two_axles = dir.join("two_axles.urdf");
+    std::fs::write(&two_axles, second_axle).unwrap();
+    let two_axles = two_axles.to_str().unwrap();
+    let o = cosim_env(&["inspect", two_axles], None);
+    assert_input_error(&o, "two_axles.urdf", "robot (wheel joints)");
+    assert!(stderr(&o).contains("--left-wheel-joint"), "{}", stderr(&o));
+    let o = cosim_env(
+        &[
+            "inspect",
+            two_axles,
+            "--left-wheel-joint",
+            "left_wheel_joint",
+            "--right-wheel-joint",
+            "right_wheel_joint",
+            "--caster-joint",
+            "caster_joint",
+        ],
+        None,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+}
+
+#[test]
+fn package_uris_resolve_from_the_option_or_ros_package_path_and_never_fail() {
+    let stl = gallery("stl_visual.urdf");
+    let stl = stl.to_str().unwrap();
+    let urdf_dir = root().join("urdf");
+    // Not found: drawn as the collision primitive, with exactly one warning naming the URI.
+    let o = cosim_env(&["inspect", stl], None);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert_eq!(err.matches("warning:").count(), 1, "{err}");
+    assert!(err.contains("package://gallery/meshes/deck.stl"), "{err}");
+    let r = load_robot(&gallery("stl_visual.urdf"), &JointNames::default()).unwrap();
+    assert!(
+        r.visuals
+            .iter()
+            .any(|v| v.link == "base_link" && matches!(v.shape, Shape::Box { .. })),
+        "the deck falls back to its collision box"
+    );
+    // The relative mesh of the caster resolves against the URDF's folder and is drawn as is.
+    let is_mesh = |v: &cosim::model::VisualShape, file: &str| {
+        matches!(&v.shape, Shape::Mesh { path, .. } if path.ends_with(file))
+    };
+    assert!(r.visuals.iter().any(|v| is_mesh(v, "caster_cone.stl")));
+    // --package-path, and ROS_PACKAGE_PATH: found, no warning.
+    let dir = urdf_dir.to_str().unwrap();
+    for o in [
+        cosim_env(&["inspect", stl, "--package-path", dir], None),
+        cosim_env(&["inspect", stl], Some(&urdf_dir)),
+    ] {
+        assert!(o.status.success(), "{}", stderr(&o));
+        assert!(!stderr(&o).contains("warning"), "{}", stderr(&o));
+    }
+    let r = load_robot_with(&gallery("stl_visual.urdf"), &JointNames::default(), &[urdf_dir])
+        .unwrap();
+    assert!(r.warnings.is_empty(), "{:?}", r.warnings);
+    assert!(r.visuals.iter().any(|v| is_mesh(v, "deck.stl")));
+}
+
+#[test]
+fn a_xacro_file_is_refused_with_the_advice_to_run_xacro() {
+    let dir = scratch("robots_xacro");
+    let f = dir.join("robot.urdf.xacro");
+    std::fs::write(
+        &f,
+        "<?xml version=\"1.0\"?>\n<robot name=\"r\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\">\n<xacro:property name=\"r\" value=\"0.03\"/>\n<link name=\"base_link\"/>\n</robot>\n",
+    )
+    .unwrap();
+    let o = cosim_env(&["inspect", f.to_str().unwrap()], None);
+    assert_input_error(&o, "robot.urdf.xacro", "xacro");
+    assert!(stderr(&o).contains("run xacro") || stderr(&o).contains("xacro xacro"));
+}
+
+#[test]
+fn gallery_static_loads_and_acceleration_match_closed_forms() {
+    for (file, accel_mps2) in [
+        ("ros_box_caster.urdf", 0.3),
+        ("two_rear_casters.urdf", 0.3),
+        ("front_rear_casters.urdf", 0.3),
+        ("stl_visual.urdf", 0.3),
+    ] {
+        let r = load(file);
+        let worst = static_load_error(&r);
+        assert!(worst <= 0.005, "{file}: static load error {worst}");
+        let err = acceleration_error(&r, accel_mps2);
+        assert!(err.abs() <= 0.005, "{file}: acceleration error {err}");
+    }
+}
+
+/// RMS of engine minus model normal loads over a run, relative to the weight.
+fn normal_load_rms_rel(s: &Scenario) -> [f64; 3] {
+    let res = run_scenario(s, |_, _| {}).unwrap();
+    let w = s.params().mass_kg * s.params().gravity_mps2;
+    let rms = res.comparison.normal_load_rms_n.map(|v| v / w);
+    eprintln!(
+        "{} ({} casters): normal-load RMS engine vs model {:.4?} N = {:.3?} % of m g; static error {:.3} %",
+        s.name,
+        s.robot.casters.len(),
+        res.comparison.normal_load_rms_n,
+        rms.map(|v| 100.0 * v),
+        100.0 * res.comparison.static_load_error_rel
+    );
+    rms
+}
+
+#[test]
+fn four_supports_follow_the_equal_stiffness_rule_in_motion_as_tightly_as_three() {
+    let s4 = Scenario::load(&root().join("scenarios/gallery_front_rear_casters.toml")).unwrap();
+    assert_eq!(s4.robot.casters.len(), 2);
+    // The same robot and path on three supports: only the front caster named.
+    let text = std::fs::read_to_string(&s4.path).unwrap().replacen(
+        "[robot]",
+        "[robot]\ncaster_joints = [\"front_caster_swivel_joint\"]",
+        1,
+    );
+    let dir = scratch("robots_three_point");
+    let three = dir.join("three.toml");
+    std::fs::write(
+        &three,
+        text.replace("../urdf/", &format!("{}/urdf/", root().display())),
+    )
+    .unwrap();
+    let s3 = Scenario::load(&three).unwrap();
+    assert_eq!(s3.robot.casters.len(), 1);
+    let rms4 = normal_load_rms_rel(&s4);
+    let rms3 = normal_load_rms_rel(&s3);
+    for k in 0..3 {
+        assert!(
+            rms4[k] <= 0.01,
+            "support {k}: 4-point RMS {:.3} % of m g",
+            100.0 * rms4[k]
+        );
+        assert!(
+            rms4[k] <= 2.0 * rms3[k].max(0.002),
+            "support {k}: 4-point RMS {:.3} % vs 3-point {:.3} % of m g",
+            100.0 * rms4[k],
+            100.0 * rms3[k]
+        );
+    }
+}
+
+#[test]
+fn gallery_scenarios_run_and_pass_their_gates() {
+    for name in ["gallery_ros_box_caster", "gallery_front_rear_casters"] {
+        let s = Scenario::load(&root().join(format!("scenarios/{name}.toml"))).unwrap();
+        let res = run_scenario(&s, |_, _| {}).unwrap();
+        assert!(res.comparison.pass, "{name}: gates {:?}", res.comparison.gates);
+        assert!(
+            res.comparison.static_load_error_rel <= 0.005,
+            "{name}: static load error {}",
+            res.comparison.static_load_error_rel
+        );
+    }
+}
