@@ -44,6 +44,18 @@ fn assert_input_error(o: &Output, file: &str, element: &str) {
     assert!(err.contains(element), "does not name {element:?}: {err}");
 }
 
+/// The engine settings for a robot: the defaults (1 ms, 4 solver iterations), and 8 iterations
+/// (0.125 ms substeps) on more than three supports. rapier's split of an indeterminate support
+/// converges to the equal-stiffness rule in proportion to the substep: measured on
+/// `front_rear_casters`, worst static load error 3.8 / 0.86 / 0.22 / 0.05 % at 1, 4, 8, 16
+/// iterations per 1 ms step.
+fn settings_for(robot: &Robot) -> EngineSettings {
+    EngineSettings {
+        solver_iterations: if robot.casters.len() > 1 { 8 } else { 4 },
+        ..EngineSettings::default()
+    }
+}
+
 /// Engine vs model static loads of every support, after settling; returns the worst relative
 /// error. Also checks that the model's loads sum to m g.
 fn static_load_error(robot: &Robot) -> f64 {
@@ -53,7 +65,7 @@ fn static_load_error(robot: &Robot) -> f64 {
     let weight = p.mass_kg * p.gravity_mps2;
     let sum: f64 = model.normal_n.iter().sum();
     assert_close(sum, weight, 1e-9 * weight, "model loads sum to m g");
-    let c = settle_report(&r, MU, &EngineSettings::default(), DT);
+    let c = settle_report(&r, MU, &settings_for(robot), DT);
     let engine: Vec<f64> = c.static_normal_n[..2]
         .iter()
         .chain(&c.caster_static_normal_n)
@@ -97,7 +109,7 @@ fn acceleration_error(robot: &Robot, accel_mps2: f64) -> f64 {
     let out = run(
         &r,
         MU,
-        &EngineSettings::default(),
+        &settings_for(robot),
         DT,
         &StartState::default(),
         &commands,
@@ -384,15 +396,16 @@ fn normal_load_rms_rel(s: &Scenario) -> [f64; 3] {
 }
 
 #[test]
-fn four_supports_follow_the_equal_stiffness_rule_in_motion_as_tightly_as_three() {
+fn four_supports_follow_the_equal_stiffness_rule_in_motion() {
     let s4 = Scenario::load(&root().join("scenarios/gallery_front_rear_casters.toml")).unwrap();
     assert_eq!(s4.robot.casters.len(), 2);
     // The same robot and path on three supports: only the front caster named.
     let text = std::fs::read_to_string(&s4.path).unwrap().replacen(
-        "[robot]",
-        "[robot]\ncaster_joints = [\"front_caster_swivel_joint\"]",
+        "caster_joints = [\"front_caster_swivel_joint\", \"rear_caster_joint\"]",
+        "caster_joints = [\"front_caster_swivel_joint\"]",
         1,
     );
+    assert!(text.contains("caster_joints = [\"front_caster_swivel_joint\"]"));
     let dir = scratch("robots_three_point");
     let three = dir.join("three.toml");
     std::fs::write(
@@ -404,18 +417,16 @@ fn four_supports_follow_the_equal_stiffness_rule_in_motion_as_tightly_as_three()
     assert_eq!(s3.robot.casters.len(), 1);
     let rms4 = normal_load_rms_rel(&s4);
     let rms3 = normal_load_rms_rel(&s3);
+    // Not as tight as three supports (measured 0.003 N RMS there): the engine's split drifts
+    // towards the sliding casters in proportion to speed and step while the wheels roll.
     for k in 0..3 {
         assert!(
-            rms4[k] <= 0.01,
-            "support {k}: 4-point RMS {:.3} % of m g",
-            100.0 * rms4[k]
-        );
-        assert!(
-            rms4[k] <= 2.0 * rms3[k].max(0.002),
-            "support {k}: 4-point RMS {:.3} % vs 3-point {:.3} % of m g",
+            rms4[k] <= 0.003,
+            "support {k}: 4-point RMS {:.3} % of m g (3-point {:.3} %)",
             100.0 * rms4[k],
             100.0 * rms3[k]
         );
+        assert!(rms3[k] <= 0.0005, "support {k}: 3-point RMS {:.3} % of m g", 100.0 * rms3[k]);
     }
 }
 
@@ -431,4 +442,35 @@ fn gallery_scenarios_run_and_pass_their_gates() {
             res.comparison.static_load_error_rel
         );
     }
+}
+
+#[test]
+fn the_engine_split_of_four_supports_converges_to_the_rule_as_the_substep_shrinks() {
+    let r = load("front_rear_casters.urdf").with_isotropic_wheels();
+    let model = normal_loads(&r.params(), 0.0, 0.0, 0.0, 0.0);
+    let model: Vec<f64> = [model.normal_n[0], model.normal_n[1]]
+        .into_iter()
+        .chain(model.caster_n[..2].iter().copied())
+        .collect();
+    let worst = |iters: usize| {
+        let s = EngineSettings {
+            solver_iterations: iters,
+            ..EngineSettings::default()
+        };
+        let c = settle_report(&r, MU, &s, DT);
+        let engine = [c.static_normal_n[0], c.static_normal_n[1]]
+            .into_iter()
+            .chain(c.caster_static_normal_n.iter().copied());
+        engine
+            .zip(&model)
+            .map(|(e, m)| (e / m - 1.0).abs())
+            .fold(0.0, f64::max)
+    };
+    let errors: Vec<f64> = [1, 4, 16].map(worst).to_vec();
+    eprintln!(
+        "four supports, 1 ms step, 1 / 4 / 16 solver iterations: worst static load error {:.3?} %",
+        errors.iter().map(|e| 100.0 * e).collect::<Vec<_>>()
+    );
+    assert!(errors[0] > errors[1] && errors[1] > errors[2], "{errors:?}");
+    assert!(errors[2] < 0.001, "{errors:?}");
 }
