@@ -203,7 +203,11 @@ fn print_joints(robot: &crate::model::Robot) {
         "  wheel joints            left '{}', right '{}'",
         robot.left.joint, robot.right.joint
     );
-    let casters: Vec<String> = robot.casters.iter().map(|c| format!("'{}'", c.joint)).collect();
+    let casters: Vec<String> = robot
+        .casters
+        .iter()
+        .map(|c| format!("'{}'", c.joint))
+        .collect();
     println!("  caster joints           {}", casters.join(", "));
     for d in &robot.detected {
         println!("  detected: {d}");

@@ -210,13 +210,15 @@ impl Sim {
                 part.mass_kg,
                 &part.inertia_kgm2,
             ));
-            caster_colliders.push(world.insert_collider(
-                ColliderBuilder::ball(caster.radius_m)
-                    .density(0.0)
-                    .friction(0.0)
-                    .friction_combine_rule(CoefficientCombineRule::Min),
-                Some(body),
-            ));
+            caster_colliders.push(
+                world.insert_collider(
+                    ColliderBuilder::ball(caster.radius_m)
+                        .density(0.0)
+                        .friction(0.0)
+                        .friction_combine_rule(CoefficientCombineRule::Min),
+                    Some(body),
+                ),
+            );
             let joint = FixedJointBuilder::new()
                 .local_anchor1(vec(&caster.center_m))
                 .local_anchor2(Vector::ZERO)

@@ -71,9 +71,9 @@ impl RigidPart {
                 .iter()
                 .fold(Vector3::zeros(), |acc, p| acc + p.com_m * p.mass_kg))
             / mass_kg;
-        let inertia_kgm2 = others
-            .iter()
-            .fold(self.inertia_about(&com_m), |acc, p| acc - p.inertia_about(&com_m));
+        let inertia_kgm2 = others.iter().fold(self.inertia_about(&com_m), |acc, p| {
+            acc - p.inertia_about(&com_m)
+        });
         RigidPart {
             mass_kg,
             com_m,

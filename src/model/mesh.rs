@@ -68,7 +68,10 @@ pub fn vertices(path: &Path) -> Result<Vec<Vector3<f64>>, String> {
         return Err(format!("{}: the mesh has no vertices", path.display()));
     }
     if out.iter().any(|v| !v.iter().all(|c| c.is_finite())) {
-        return Err(format!("{}: a vertex is not a finite number", path.display()));
+        return Err(format!(
+            "{}: a vertex is not a finite number",
+            path.display()
+        ));
     }
     Ok(out)
 }
@@ -79,7 +82,8 @@ fn stl_vertices(bytes: &[u8]) -> Result<Vec<Vector3<f64>>, String> {
     if bytes.len() >= 84 {
         let n = u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as usize;
         if n.checked_mul(50).and_then(|b| b.checked_add(84)) == Some(bytes.len()) {
-            let f = |o: usize| f32::from_le_bytes([bytes[o], bytes[o + 1], bytes[o + 2], bytes[o + 3]]);
+            let f =
+                |o: usize| f32::from_le_bytes([bytes[o], bytes[o + 1], bytes[o + 2], bytes[o + 3]]);
             let mut out = Vec::with_capacity(3 * n);
             for t in 0..n {
                 for v in 0..3 {
@@ -92,7 +96,9 @@ fn stl_vertices(bytes: &[u8]) -> Result<Vec<Vector3<f64>>, String> {
     }
     let text = String::from_utf8_lossy(bytes);
     if !text.trim_start().starts_with("solid") {
-        return Err("not an STL file (neither a binary STL of matching size nor ASCII `solid`)".into());
+        return Err(
+            "not an STL file (neither a binary STL of matching size nor ASCII `solid`)".into(),
+        );
     }
     text.lines()
         .filter_map(|l| l.trim().strip_prefix("vertex "))
@@ -111,7 +117,10 @@ fn parse_xyz(s: &str) -> Result<Vector3<f64>, String> {
     let v: Vec<f64> = s
         .split_whitespace()
         .take(3)
-        .map(|t| t.parse::<f64>().map_err(|e| format!("bad vertex {s:?}: {e}")))
+        .map(|t| {
+            t.parse::<f64>()
+                .map_err(|e| format!("bad vertex {s:?}: {e}"))
+        })
         .collect::<Result<_, _>>()?;
     match v.as_slice() {
         [x, y, z] => Ok(Vector3::new(*x, *y, *z)),

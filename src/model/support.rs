@@ -70,9 +70,9 @@ pub fn split_loads(
     moment_y_n_m: f64,
 ) -> [f64; MAX_SUPPORTS] {
     let basis = |p: &[f64; 2]| Vector3::new(1.0, p[0], p[1]);
-    let gram = points_m
-        .iter()
-        .fold(Matrix3::zeros(), |acc, p| acc + basis(p) * basis(p).transpose());
+    let gram = points_m.iter().fold(Matrix3::zeros(), |acc, p| {
+        acc + basis(p) * basis(p).transpose()
+    });
     let rhs = Vector3::new(force_n, moment_x_n_m, moment_y_n_m);
     let mut out = [0.0; MAX_SUPPORTS];
     // Collinear points make the Gram matrix singular (relative to its scale).

@@ -49,7 +49,11 @@ pub fn load_robot(path: &Path, names: &JointNames) -> Result<Robot> {
 
 /// [`load_robot`], with `package_paths` searched for `package://` URIs before
 /// `ROS_PACKAGE_PATH`.
-pub fn load_robot_with(path: &Path, names: &JointNames, package_paths: &[PathBuf]) -> Result<Robot> {
+pub fn load_robot_with(
+    path: &Path,
+    names: &JointNames,
+    package_paths: &[PathBuf],
+) -> Result<Robot> {
     let text = read_text(path)?;
     if is_xacro(path, &text) {
         return Err(Error::invalid(
@@ -290,7 +294,10 @@ impl Converter<'_> {
         let joints = &self.urdf.joints;
         let mut body_of: BTreeMap<&str, Body> =
             tree.links.keys().map(|l| (*l, Body::Chassis)).collect();
-        for (j, body) in [(left_joint, Body::LeftWheel), (right_joint, Body::RightWheel)] {
+        for (j, body) in [
+            (left_joint, Body::LeftWheel),
+            (right_joint, Body::RightWheel),
+        ] {
             for l in tree.subtree(j.child.link.as_str(), joints) {
                 body_of.insert(l, body);
             }
@@ -320,10 +327,8 @@ impl Converter<'_> {
             ));
         }
 
-        let (parts, visuals, warnings) = self.parts_and_visuals(&tree, &body_of, origin, [
-            left_center,
-            right_center,
-        ])?;
+        let (parts, visuals, mut warnings) =
+            self.parts_and_visuals(&tree, &body_of, origin, [left_center, right_center])?;
         let root = tree.root;
         let part = |b: Body| RigidPart::combine(parts.get(&b).into_iter().flatten());
         let chassis = part(Body::Chassis);
@@ -336,8 +341,18 @@ impl Converter<'_> {
         check_inertia(&chassis.inertia_kgm2)
             .map_err(|e| self.err(format!("link '{root}'.inertial.inertia"), e))?;
 
-        let left = self.wheel(left_joint, &tree, left_center - origin, part(Body::LeftWheel))?;
-        let right = self.wheel(right_joint, &tree, right_center - origin, part(Body::RightWheel))?;
+        let left = self.wheel(
+            left_joint,
+            &tree,
+            left_center - origin,
+            part(Body::LeftWheel),
+        )?;
+        let right = self.wheel(
+            right_joint,
+            &tree,
+            right_center - origin,
+            part(Body::RightWheel),
+        )?;
         if (left.radius_m - right.radius_m).abs() > 1e-9 * left.radius_m.max(right.radius_m) {
             return Err(self.err(
                 format!("link '{}'.collision", right.link),
@@ -348,7 +363,15 @@ impl Converter<'_> {
             ));
         }
         let ground_z = left.center_m.z - left.radius_m;
-        let casters = self.pick_casters(names, &tree, &body_of, origin, ground_z, &mut detected)?;
+        let casters = self.pick_casters(
+            names,
+            &tree,
+            &body_of,
+            origin,
+            ground_z,
+            &mut detected,
+            &mut warnings,
+        )?;
         let mut substitutions: Vec<String> = held
             .iter()
             .map(|j| {
@@ -399,7 +422,11 @@ impl Converter<'_> {
         body_of: &BTreeMap<&str, Body>,
         origin: Vector3<f64>,
         wheel_centers: [Vector3<f64>; 2],
-    ) -> Result<(BTreeMap<Body, Vec<RigidPart>>, Vec<VisualShape>, Vec<String>)> {
+    ) -> Result<(
+        BTreeMap<Body, Vec<RigidPart>>,
+        Vec<VisualShape>,
+        Vec<String>,
+    )> {
         let mut parts: BTreeMap<Body, Vec<RigidPart>> = BTreeMap::new();
         let mut visuals = Vec::new();
         let mut unresolved = Vec::new();
@@ -535,19 +562,23 @@ impl Converter<'_> {
     }
 
     fn joint_named(&self, name: &str, field: &str) -> Result<&urdf_rs::Joint> {
-        self.urdf.joints.iter().find(|j| j.name == name).ok_or_else(|| {
-            let joints = self
-                .urdf
-                .joints
-                .iter()
-                .map(|j| j.name.as_str())
-                .collect::<Vec<_>>()
-                .join(", ");
-            self.err(
-                field,
-                format!("no joint named '{name}' in the URDF (its joints: {joints})"),
-            )
-        })
+        self.urdf
+            .joints
+            .iter()
+            .find(|j| j.name == name)
+            .ok_or_else(|| {
+                let joints = self
+                    .urdf
+                    .joints
+                    .iter()
+                    .map(|j| j.name.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", ");
+                self.err(
+                    field,
+                    format!("no joint named '{name}' in the URDF (its joints: {joints})"),
+                )
+            })
     }
 
     fn wheel_joint(&self, name: &str, field: &str) -> Result<&urdf_rs::Joint> {
@@ -599,7 +630,11 @@ impl Converter<'_> {
         if let (Some(l), Some(r)) = (named_left, named_right) {
             return Ok((l, r));
         }
-        let center = |j: &urdf_rs::Joint| tree.root_from_link[j.child.link.as_str()].translation.vector;
+        let center = |j: &urdf_rs::Joint| {
+            tree.root_from_link[j.child.link.as_str()]
+                .translation
+                .vector
+        };
         let candidates: Vec<&urdf_rs::Joint> = self
             .urdf
             .joints
@@ -635,9 +670,7 @@ impl Converter<'_> {
                 // with the wrong type: say so, naming it.
                 let near_miss = self.urdf.joints.iter().find(|j| {
                     !matches!(j.joint_type, urdf_rs::JointType::Continuous)
-                        && candidates
-                            .iter()
-                            .any(|c| mirrored(j, c) || mirrored(c, j))
+                        && candidates.iter().any(|c| mirrored(j, c) || mirrored(c, j))
                 });
                 if let Some(j) = near_miss {
                     return Err(self.err(
@@ -835,6 +868,28 @@ impl Converter<'_> {
         Ok(out)
     }
 
+    /// The lowest point of a link's collision geometry for detection: a collision mesh that does
+    /// not resolve (or cannot be read) leaves that element out, with a warning.
+    fn detectable_lowest(
+        &self,
+        link: &str,
+        tree: &Tree<'_>,
+        warnings: &mut Vec<String>,
+    ) -> Result<Option<Lowest>> {
+        let mut out: Option<Lowest> = None;
+        for c in &tree.links[link].collision {
+            match self.collision_lowest(link, c, &tree.root_from_link[link]) {
+                Ok(Some(low)) => out = Some(Lowest::merge(out, low)),
+                Ok(None) => {}
+                Err(e) if matches!(c.geometry, urdf_rs::Geometry::Mesh { .. }) => warnings.push(
+                    format!("not considered as a caster, its collision mesh is unusable: {e}"),
+                ),
+                Err(e) => return Err(e),
+            }
+        }
+        Ok(out)
+    }
+
     /// Caster units found by detection: (joint, links) for every link other than the wheels
     /// and the root whose collision touches the ground plane; below a movable joint, the unit is
     /// that joint's whole subtree (a swivel caster with its wheel).
@@ -844,6 +899,7 @@ impl Converter<'_> {
         body_of: &BTreeMap<&str, Body>,
         origin_z: f64,
         ground_z: f64,
+        warnings: &mut Vec<String>,
     ) -> Result<Vec<(&'t urdf_rs::Joint, Vec<&'t str>)>> {
         let mut units: Vec<(&urdf_rs::Joint, Vec<&str>)> = Vec::new();
         let mut seen = BTreeSet::new();
@@ -852,7 +908,7 @@ impl Converter<'_> {
             if body_of[link] != Body::Chassis {
                 continue;
             }
-            let Some(low) = self.lowest_of(&[link], tree)? else {
+            let Some(low) = self.detectable_lowest(link, tree, warnings)? else {
                 continue;
             };
             let z = low.z_m - origin_z;
@@ -871,12 +927,16 @@ impl Converter<'_> {
             let path = tree.path_to(link);
             let unit_joint = path.iter().find(|p| !is_fixed(p)).copied().unwrap_or(j);
             if seen.insert(unit_joint.name.as_str()) {
-                units.push((unit_joint, tree.subtree(unit_joint.child.link.as_str(), &self.urdf.joints)));
+                units.push((
+                    unit_joint,
+                    tree.subtree(unit_joint.child.link.as_str(), &self.urdf.joints),
+                ));
             }
         }
         Ok(units)
     }
 
+    #[allow(clippy::too_many_arguments)]
     fn pick_casters(
         &self,
         names: &JointNames,
@@ -885,15 +945,21 @@ impl Converter<'_> {
         origin: Vector3<f64>,
         ground_z: f64,
         detected: &mut Vec<String>,
+        warnings: &mut Vec<String>,
     ) -> Result<Vec<Caster>> {
         let hint = "name them with [robot] caster_joints = [...] in the scenario, or --caster-joint (repeatable)";
         let units: Vec<(&urdf_rs::Joint, Vec<&str>)> = if names.casters.is_empty() {
-            let units = self.detect_casters(tree, body_of, origin.z, ground_z)?;
+            let units = self.detect_casters(tree, body_of, origin.z, ground_z, warnings)?;
             if units.is_empty() {
+                let skipped = if warnings.is_empty() {
+                    String::new()
+                } else {
+                    format!(" ({})", warnings.join("; "))
+                };
                 return Err(self.err(
                     "robot (caster joints)",
                     format!(
-                        "no caster: no link other than the wheels has a collision geometry touching the wheels' ground plane z = {ground_z:.4} m (within 1 mm) at rest; {hint}"
+                        "no caster: no link other than the wheels has a collision geometry touching the wheels' ground plane z = {ground_z:.4} m (within 1 mm) at rest; {hint}{skipped}"
                     ),
                 ));
             }
@@ -916,7 +982,10 @@ impl Converter<'_> {
                 };
                 let j = self.joint_named(name, &field)?;
                 if body_of[j.child.link.as_str()] != Body::Chassis {
-                    return Err(self.err(field, format!("joint '{name}' is a driven wheel or below one")));
+                    return Err(self.err(
+                        field,
+                        format!("joint '{name}' is a driven wheel or below one"),
+                    ));
                 }
                 units.push((j, tree.subtree(j.child.link.as_str(), &self.urdf.joints)));
             }
@@ -928,7 +997,11 @@ impl Converter<'_> {
                 format!(
                     "{} casters ({}); cosim handles one to {MAX_CASTERS}: {hint}",
                     units.len(),
-                    units.iter().map(|(j, _)| format!("'{}'", j.name)).collect::<Vec<_>>().join(", ")
+                    units
+                        .iter()
+                        .map(|(j, _)| format!("'{}'", j.name))
+                        .collect::<Vec<_>>()
+                        .join(", ")
                 ),
             ));
         }

@@ -181,8 +181,12 @@ impl Scenario {
         let file: ScenarioFile = parse_toml(path, &text)?;
         let dir = path.parent().unwrap_or(Path::new("."));
         let names = file.robot.names(path)?;
-        let package_paths: Vec<PathBuf> =
-            file.robot.package_path.iter().map(|p| dir.join(p)).collect();
+        let package_paths: Vec<PathBuf> = file
+            .robot
+            .package_path
+            .iter()
+            .map(|p| dir.join(p))
+            .collect();
         let urdf_path = dir.join(&file.robot.urdf);
         if !urdf_path.is_file() {
             return Err(Error::invalid(

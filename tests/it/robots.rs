@@ -20,8 +20,7 @@ fn gallery(name: &str) -> PathBuf {
 }
 
 fn load(name: &str) -> Robot {
-    load_robot(&gallery(name), &JointNames::default())
-        .unwrap_or_else(|e| panic!("{name}: {e:#}"))
+    load_robot(&gallery(name), &JointNames::default()).unwrap_or_else(|e| panic!("{name}: {e:#}"))
 }
 
 /// `cosim` with `ROS_PACKAGE_PATH` set to `ros_package_path` (or removed).
@@ -140,7 +139,12 @@ fn casters_of_every_shape_touch_at_their_lowest_point() {
     assert_close(at.x, -0.081, 1e-4, "box caster contact x");
     assert_close(at.y, 0.0, 1e-4, "box caster contact y");
     assert_close(at.z, -0.033, 1e-12, "on the wheels' ground plane");
-    assert_close(c.ground_offset_m, 0.0005, 5e-5, "box bottom above the plane");
+    assert_close(
+        c.ground_offset_m,
+        0.0005,
+        5e-5,
+        "box bottom above the plane",
+    );
     // Capsules lying along x: the midpoint of their lowest line.
     let two = load("two_rear_casters.urdf");
     let ys: Vec<f64> = two.casters.iter().map(|c| c.contact_m().y).collect();
@@ -213,7 +217,10 @@ fn wheels_and_casters_are_detected_whatever_their_names() {
         ),
     ] {
         let r = load(file);
-        assert_eq!((r.left.joint.as_str(), r.right.joint.as_str()), (left, right));
+        assert_eq!(
+            (r.left.joint.as_str(), r.right.joint.as_str()),
+            (left, right)
+        );
         let found: Vec<&str> = r.casters.iter().map(|c| c.joint.as_str()).collect();
         assert_eq!(found, casters, "{file}");
         assert_eq!(r.detected.len(), 2, "{file}: {:?}", r.detected);
@@ -222,10 +229,20 @@ fn wheels_and_casters_are_detected_whatever_their_names() {
     // into the chassis; the wheel frames are rotated by rpy = -1.57 0 0 with axis 0 0 1.
     let ros = load("ros_box_caster.urdf");
     let p = ros.params();
-    assert_close(p.mass_kg, 0.8257 + 2.0 * 0.0285 + 0.005 + 0.114, 1e-12, "mass");
+    assert_close(
+        p.mass_kg,
+        0.8257 + 2.0 * 0.0285 + 0.005 + 0.114,
+        1e-12,
+        "mass",
+    );
     assert_close(p.wheel_radius_m, 0.033, 1e-15, "wheel radius");
     assert_close(p.half_track_m, 0.08, 1e-12, "half track");
-    assert_close(p.wheel_axial_inertia_kgm2, 1.552e-5, 1e-10, "Iw about the rotated axle");
+    assert_close(
+        p.wheel_axial_inertia_kgm2,
+        1.552e-5,
+        1e-10,
+        "Iw about the rotated axle",
+    );
 }
 
 #[test]
@@ -269,7 +286,11 @@ fn inspect_detects_and_takes_overrides_through_the_binary() {
     let dir = scratch("robots_overrides");
     let good = std::fs::read_to_string(urdf()).unwrap();
     let renamed = dir.join("missing_joint.urdf");
-    std::fs::write(&renamed, good.replacen("name=\"left_wheel_joint\"", "name=\"lw\"", 1)).unwrap();
+    std::fs::write(
+        &renamed,
+        good.replacen("name=\"left_wheel_joint\"", "name=\"lw\"", 1),
+    )
+    .unwrap();
     let renamed = renamed.to_str().unwrap();
     let o = cosim_env(&["inspect", renamed], None);
     assert!(o.status.success(), "{}", stderr(&o));
@@ -330,9 +351,7 @@ fn package_uris_resolve_from_the_option_or_ros_package_path_and_never_fail() {
         "the deck falls back to its collision box"
     );
     // The relative mesh of the caster resolves against the URDF's folder and is drawn as is.
-    let is_mesh = |v: &cosim::model::VisualShape, file: &str| {
-        matches!(&v.shape, Shape::Mesh { path, .. } if path.ends_with(file))
-    };
+    let is_mesh = |v: &cosim::model::VisualShape, file: &str| matches!(&v.shape, Shape::Mesh { path, .. } if path.ends_with(file));
     assert!(r.visuals.iter().any(|v| is_mesh(v, "caster_cone.stl")));
     // --package-path, and ROS_PACKAGE_PATH: found, no warning.
     let dir = urdf_dir.to_str().unwrap();
@@ -343,8 +362,12 @@ fn package_uris_resolve_from_the_option_or_ros_package_path_and_never_fail() {
         assert!(o.status.success(), "{}", stderr(&o));
         assert!(!stderr(&o).contains("warning"), "{}", stderr(&o));
     }
-    let r = load_robot_with(&gallery("stl_visual.urdf"), &JointNames::default(), &[urdf_dir])
-        .unwrap();
+    let r = load_robot_with(
+        &gallery("stl_visual.urdf"),
+        &JointNames::default(),
+        &[urdf_dir],
+    )
+    .unwrap();
     assert!(r.warnings.is_empty(), "{:?}", r.warnings);
     assert!(r.visuals.iter().any(|v| is_mesh(v, "deck.stl")));
 }
@@ -426,7 +449,11 @@ fn four_supports_follow_the_equal_stiffness_rule_in_motion() {
             100.0 * rms4[k],
             100.0 * rms3[k]
         );
-        assert!(rms3[k] <= 0.0005, "support {k}: 3-point RMS {:.3} % of m g", 100.0 * rms3[k]);
+        assert!(
+            rms3[k] <= 0.0005,
+            "support {k}: 3-point RMS {:.3} % of m g",
+            100.0 * rms3[k]
+        );
     }
 }
 
@@ -435,7 +462,11 @@ fn gallery_scenarios_run_and_pass_their_gates() {
     for name in ["gallery_ros_box_caster", "gallery_front_rear_casters"] {
         let s = Scenario::load(&root().join(format!("scenarios/{name}.toml"))).unwrap();
         let res = run_scenario(&s, |_, _| {}).unwrap();
-        assert!(res.comparison.pass, "{name}: gates {:?}", res.comparison.gates);
+        assert!(
+            res.comparison.pass,
+            "{name}: gates {:?}",
+            res.comparison.gates
+        );
         assert!(
             res.comparison.static_load_error_rel <= 0.005,
             "{name}: static load error {}",
@@ -473,4 +504,51 @@ fn the_engine_split_of_four_supports_converges_to_the_rule_as_the_substep_shrink
     );
     assert!(errors[0] > errors[1] && errors[1] > errors[2], "{errors:?}");
     assert!(errors[2] < 0.001, "{errors:?}");
+}
+
+#[test]
+fn resolved_meshes_are_drawn_in_the_recording_and_missing_ones_are_not_fatal() {
+    let dir = scratch("robots_recording");
+    let scenario = |package_path: &str| {
+        format!(
+            "name = \"stl\"\n[robot]\nurdf = {:?}\n{package_path}\n[friction]\nmu = 0.355\n[trajectory]\npoints_m = [[0.0, 0.0], [0.3, 0.0], [0.6, 0.0], [0.9, 0.0]]\ncruise_speed_mps = 0.2\naccel_limit_mps2 = 0.3\n",
+            gallery("stl_visual.urdf").to_str().unwrap()
+        )
+    };
+    let urdf_dir = format!(
+        "package_path = [{:?}]",
+        root().join("urdf").to_str().unwrap()
+    );
+    for (name, package_path, deck_drawn) in
+        [("found", urdf_dir.as_str(), true), ("missing", "", false)]
+    {
+        let f = dir.join(format!("{name}.toml"));
+        std::fs::write(&f, scenario(package_path)).unwrap();
+        let out = dir.join(name);
+        let o = cosim_env(
+            &["run", f.to_str().unwrap(), "--out", out.to_str().unwrap()],
+            None,
+        );
+        assert!(o.status.success(), "{name}: {}", stderr(&o));
+        assert_eq!(
+            stderr(&o).matches("warning:").count(),
+            usize::from(!deck_drawn),
+            "{}",
+            stderr(&o)
+        );
+        let rrd = std::fs::read(out.join("recording.rrd")).unwrap();
+        let has = |needle: &str| rrd.windows(needle.len()).any(|w| w == needle.as_bytes());
+        // The STL bytes are in the recording (its header survives the compression).
+        assert_eq!(has("solid deck"), deck_drawn, "{name}: the deck's STL");
+    }
+    // A collision mesh that does not resolve: detection skips it with a warning (here leaving no
+    // caster, an input error); named, the caster's mesh is an input error naming the element.
+    let copy = dir.join("moved.urdf");
+    std::fs::copy(gallery("stl_visual.urdf"), &copy).unwrap();
+    let copy = copy.to_str().unwrap();
+    let o = cosim_env(&["inspect", copy], None);
+    assert_input_error(&o, "moved.urdf", "robot (caster joints)");
+    assert!(stderr(&o).contains("caster_cone.stl"), "{}", stderr(&o));
+    let o = cosim_env(&["inspect", copy, "--caster-joint", "caster_joint"], None);
+    assert_input_error(&o, "moved.urdf", "link 'caster_link'.collision.mesh");
 }
