@@ -65,11 +65,15 @@ pub fn run(file: &Path, args: &UrdfArgs) -> crate::Result<Outcome> {
         )
     } else {
         let urdf_robot = load_robot_with(file, &args.names(), &args.package_path)?;
+        let settings = EngineSettings {
+            solver_iterations: bare_urdf_iterations(urdf_robot.casters.len()),
+            ..EngineSettings::default()
+        };
         (
             urdf_robot.params(),
             urdf_robot.with_isotropic_wheels(),
             0.355,
-            EngineSettings::default(),
+            settings,
             0.001,
         )
     };
@@ -138,7 +142,9 @@ pub fn run(file: &Path, args: &UrdfArgs) -> crate::Result<Outcome> {
     let c = settle_report(&robot, mu, &settings, dt);
     let engine_loads = normal_loads(&both, 0.0, 0.0, 0.0, 0.0).normal_n;
     println!(
-        "engine (rapier3d, mu = {mu}, after {:.2} s settling) vs model",
+        "engine (rapier3d, mu = {mu}, step {} ms x {} solver iterations, after {:.2} s settling) vs model",
+        1e3 * dt,
+        settings.solver_iterations,
         settings.settle_s
     );
     for sub in robot.substitutions.iter().chain(&c.substitutions) {
@@ -195,6 +201,14 @@ pub fn run(file: &Path, args: &UrdfArgs) -> crate::Result<Outcome> {
         c.contact_mu[0], c.contact_mu[1], c.caster_contact_mu
     );
     Ok(Outcome::Ok)
+}
+
+/// Solver iterations for settling a bare URDF: the default 4, and 8 on more than three supports.
+/// rapier's split of an indeterminate support converges to the equal-stiffness rule in
+/// proportion to the substep (measured worst static error 0.86 % at 1 ms x 4, 0.22 % at 1 ms x 8;
+/// tests/it/robots.rs).
+fn bare_urdf_iterations(casters: usize) -> usize {
+    if casters > 1 { 8 } else { 4 }
 }
 
 /// The joints both sides use, and which of them were detected.

@@ -552,3 +552,46 @@ fn resolved_meshes_are_drawn_in_the_recording_and_missing_ones_are_not_fatal() {
     let o = cosim_env(&["inspect", copy, "--caster-joint", "caster_joint"], None);
     assert_input_error(&o, "moved.urdf", "link 'caster_link'.collision.mesh");
 }
+
+#[test]
+fn a_scenario_names_one_caster_or_several_but_not_both_ways() {
+    let dir = scratch("robots_scenario_names");
+    let base = |robot_lines: &str| {
+        format!(
+            "name = \"t\"\n[robot]\nurdf = {:?}\n{robot_lines}\n[friction]\nmu = 0.355\n[trajectory]\npoints_m = [[0.0, 0.0], [1.0, 0.0], [2.0, 0.0], [3.0, 0.0]]\n",
+            gallery("two_rear_casters.urdf").to_str().unwrap()
+        )
+    };
+    let write = |name: &str, text: String| {
+        let f = dir.join(name);
+        std::fs::write(&f, text).unwrap();
+        f
+    };
+    // The single `caster_joint` still works (three supports).
+    let one = write(
+        "one.toml",
+        base("caster_joint = \"caster_back_left_joint\""),
+    );
+    let s = Scenario::load(&one).unwrap();
+    assert_eq!(s.robot.casters.len(), 1);
+    assert_eq!(s.robot.casters[0].joint, "caster_back_left_joint");
+    // `caster_joints`, and nothing named (detected): both rear casters.
+    let list = "caster_joints = [\"caster_back_left_joint\", \"caster_back_right_joint\"]";
+    for f in [write("two.toml", base(list)), write("none.toml", base(""))] {
+        assert_eq!(Scenario::load(&f).unwrap().robot.casters.len(), 2);
+    }
+    let both = write(
+        "both.toml",
+        base(&format!(
+            "caster_joint = \"caster_back_left_joint\"\n{list}"
+        )),
+    );
+    let o = cosim_env(&["inspect", both.to_str().unwrap()], None);
+    assert_input_error(&o, "both.toml", "robot.caster_joints");
+    let five = write(
+        "five.toml",
+        base("caster_joints = [\"a\", \"b\", \"c\", \"d\", \"e\"]"),
+    );
+    let o = cosim_env(&["inspect", five.to_str().unwrap()], None);
+    assert_input_error(&o, "five.toml", "robot.caster_joints");
+}
