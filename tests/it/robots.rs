@@ -595,3 +595,57 @@ fn a_scenario_names_one_caster_or_several_but_not_both_ways() {
     let o = cosim_env(&["inspect", five.to_str().unwrap()], None);
     assert_input_error(&o, "five.toml", "robot.caster_joints");
 }
+
+#[test]
+fn every_gallery_robot_inspects_runs_and_holds_its_gates_through_the_binary() {
+    let dir = scratch("robots_gallery_check");
+    for file in [
+        "ros_box_caster.urdf",
+        "two_rear_casters.urdf",
+        "front_rear_casters.urdf",
+        "stl_visual.urdf",
+    ] {
+        let urdf = gallery(file);
+        let o = cosim_env(&["inspect", urdf.to_str().unwrap()], None);
+        assert!(o.status.success(), "{file}: {}", stderr(&o));
+        let out = stdout(&o);
+        let line = out.lines().find(|l| l.contains("static loads ")).unwrap();
+        let sum = line.split("sum ").nth(1).unwrap();
+        let (a, b) = sum.split_once(" N = m g ").unwrap();
+        assert_eq!(
+            a,
+            b.trim_end_matches(" N"),
+            "{file}: loads sum to m g: {line}"
+        );
+        // A gentle S-bend with the wheel-speed PI (two of these robots have the CoM behind the
+        // axle), on the substep four supports need.
+        let four = load(file).casters.len() > 1;
+        let scenario = format!(
+            "name = {:?}\n[robot]\nurdf = {:?}\n[friction]\nmu = 0.355\n[trajectory]\npoints_m = [[0.0, 0.0], [0.4, 0.1], [0.8, 0.0], [1.2, -0.1], [1.6, 0.0]]\ncruise_speed_mps = 0.2\naccel_limit_mps2 = 0.3\ndt_s = {}\n[engine]\ndrive = \"feedforward_pi\"\npi_kp_nm_per_radps = 0.005\npi_ki_nm_per_rad = 0.05\n[tolerances]\nmax_static_load_error_rel = 0.005\nmax_path_divergence_m = 0.02\nmax_normal_load_rms_n = {}\n",
+            file.trim_end_matches(".urdf"),
+            urdf.to_str().unwrap(),
+            if four { 0.0005 } else { 0.001 },
+            0.003 * load(file).params().mass_kg * 9.81,
+        );
+        let f = dir.join(file.replace(".urdf", ".toml"));
+        std::fs::write(&f, scenario).unwrap();
+        let o = cosim_env(
+            &[
+                "check",
+                f.to_str().unwrap(),
+                "--out",
+                dir.join("out").to_str().unwrap(),
+            ],
+            Some(&root().join("urdf")),
+        );
+        assert!(o.status.success(), "{file}: {}\n{}", stdout(&o), stderr(&o));
+        eprintln!(
+            "{}",
+            stdout(&o)
+                .lines()
+                .filter(|l| l.contains("normal_load") || l.contains("static_load"))
+                .collect::<Vec<_>>()
+                .join("\n")
+        );
+    }
+}
