@@ -8,7 +8,7 @@ use serde::Serialize;
 use super::convert::{from_mat, mat, to_na, vec};
 use super::settings::{DriveMode, EngineSettings};
 use crate::error::{Error, Result};
-use crate::model::{GRAVITY_MPS2, RigidPart, Robot};
+use crate::model::{GRAVITY_MPS2, Robot};
 
 /// What drives the wheels at one step.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -130,26 +130,6 @@ struct Handles {
     ground: ColliderHandle,
 }
 
-/// The body that carries each caster's ball in the engine: a point at the ball centre with the
-/// mass and axial inertia of a wheel (both taken out of the chassis, so the whole robot is
-/// unchanged). rapier's soft contacts are stiff in proportion to the mass behind the contact (the
-/// constraint's projected mass), so with every support on a body of the same mass every contact
-/// has the same stiffness: the engine follows the model's equal-stiffness load rule
-/// (`model::split_loads`) when more than three supports make the loads indeterminate.
-fn caster_parts(robot: &Robot) -> Vec<RigidPart> {
-    let mass_kg = 0.5 * (robot.left.part.mass_kg + robot.right.part.mass_kg);
-    let iw = 0.5 * (robot.left.axial_inertia_kgm2() + robot.right.axial_inertia_kgm2());
-    robot
-        .casters
-        .iter()
-        .map(|c| RigidPart {
-            mass_kg,
-            com_m: c.center_m,
-            inertia_kgm2: Matrix3::from_diagonal_element(iw),
-        })
-        .collect()
-}
-
 struct Sim {
     world: PhysicsWorld,
     h: Handles,
@@ -196,7 +176,7 @@ impl Sim {
                 .can_sleep(false)
                 .allow_fast_rotation(true)
         };
-        let parts = caster_parts(robot);
+        let parts = robot.caster_stand_ins();
         let c = robot.chassis.without(&parts);
         let chassis =
             world.insert_body(dyn_body(world_from_p, &c.com_m, c.mass_kg, &c.inertia_kgm2));

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use nalgebra::{Isometry3, Matrix3, Vector3};
 
-use super::mass::RigidPart;
+use super::mass::{RigidPart, check_inertia};
 use super::support::{CasterContacts, split_loads};
 
 /// Standard gravity used throughout, m/s² (the paper's g).
@@ -244,6 +244,40 @@ impl Robot {
             ));
         }
         out
+    }
+
+    /// The body that carries each caster's ball in the engine: a point at the ball centre with
+    /// the mass and axial inertia of a wheel, both taken out of the chassis (so the whole robot is
+    /// unchanged). rapier's soft contacts are stiff in proportion to the mass behind the contact
+    /// (the constraint's projected mass), so with every support on a body of the same mass every
+    /// contact has the same stiffness: the engine follows the equal-stiffness load rule
+    /// ([`super::split_loads`]) when more than three supports make the loads indeterminate.
+    pub fn caster_stand_ins(&self) -> Vec<RigidPart> {
+        let mass_kg = 0.5 * (self.left.part.mass_kg + self.right.part.mass_kg);
+        let iw = 0.5 * (self.left.axial_inertia_kgm2() + self.right.axial_inertia_kgm2());
+        self.casters
+            .iter()
+            .map(|c| RigidPart {
+                mass_kg,
+                com_m: c.center_m,
+                inertia_kgm2: Matrix3::from_diagonal_element(iw),
+            })
+            .collect()
+    }
+
+    /// Checks that the chassis can give up the casters' stand-in bodies
+    /// ([`Robot::caster_stand_ins`]): what remains must have a positive mass and a valid inertia.
+    pub fn check_caster_stand_ins(&self) -> Result<(), String> {
+        let stand_ins = self.caster_stand_ins();
+        let rest = self.chassis.without(&stand_ins);
+        let taken: f64 = stand_ins.iter().map(|p| p.mass_kg).sum();
+        if rest.mass_kg <= 0.0 || check_inertia(&rest.inertia_kgm2).is_err() {
+            return Err(format!(
+                "the engine carries each caster on a body of a wheel's mass taken out of the chassis ({taken:.4} kg in all), but the chassis ({:.4} kg) is too light or too small in inertia for that",
+                self.chassis.mass_kg
+            ));
+        }
+        Ok(())
     }
 
     /// The lumped model parameters.

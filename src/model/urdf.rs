@@ -411,6 +411,9 @@ impl Converter<'_> {
         robot
             .check_support()
             .map_err(|e| self.err(format!("link '{root}'.inertial.origin (CoM)"), e))?;
+        robot
+            .check_caster_stand_ins()
+            .map_err(|e| self.err(format!("link '{root}'.inertial.mass"), e))?;
         Ok(robot)
     }
 

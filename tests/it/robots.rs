@@ -649,3 +649,59 @@ fn every_gallery_robot_inspects_runs_and_holds_its_gates_through_the_binary() {
         );
     }
 }
+
+#[test]
+fn the_caster_stand_ins_leave_the_whole_robot_unchanged_or_are_refused() {
+    use cosim::model::RigidPart;
+    let r = load("front_rear_casters.urdf");
+    let stand_ins = r.caster_stand_ins();
+    let rest = r.chassis.without(&stand_ins);
+    let back = RigidPart::combine(std::iter::once(&rest).chain(&stand_ins));
+    assert_close(back.mass_kg, r.chassis.mass_kg, 1e-12, "mass");
+    assert!((back.com_m - r.chassis.com_m).norm() < 1e-12, "CoM");
+    assert!(
+        (back.inertia_kgm2 - r.chassis.inertia_kgm2).norm() < 1e-12,
+        "inertia"
+    );
+    // A chassis lighter than the stand-ins it must give up.
+    let dir = scratch("robots_light_chassis");
+    let f = dir.join("light.urdf");
+    let good = std::fs::read_to_string(urdf()).unwrap();
+    std::fs::write(
+        &f,
+        good.replacen("<mass value=\"9.870\"/>", "<mass value=\"0.2\"/>", 1),
+    )
+    .unwrap();
+    let o = cosim_env(&["inspect", f.to_str().unwrap()], None);
+    assert_input_error(&o, "light.urdf", "link 'base_link'.inertial.mass");
+}
+
+#[test]
+fn the_equal_stiffness_rule_is_equilibrium_plus_loads_linear_in_position() {
+    use cosim::model::split_loads;
+    // Three supports: the statically determinate answer (caster at x = 0.2, CoM at d = 0.05).
+    let (w, l) = (100.0, 0.15);
+    let three = split_loads(&[[0.0, l], [0.0, -l], [0.2, 0.0]], w, w * 0.05, 0.0);
+    assert_close(three[2], w * 0.05 / 0.2, 1e-12, "caster load");
+    assert_close(three[0], 0.5 * (w - three[2]), 1e-12, "wheel load");
+    // A diamond (front and rear caster): equilibrium, and loads affine in x (equal slopes).
+    let pts = [[0.0, l], [0.0, -l], [0.185, 0.0], [-0.18, 0.0]];
+    let (d, e) = (0.021, 0.01);
+    let n = split_loads(&pts, w, w * d, w * e);
+    let sum: f64 = n.iter().sum();
+    let mx: f64 = pts.iter().zip(n).map(|(p, n)| p[0] * n).sum();
+    let my: f64 = pts.iter().zip(n).map(|(p, n)| p[1] * n).sum();
+    assert_close(sum, w, 1e-12, "vertical balance");
+    assert_close(mx, w * d, 1e-12, "pitch balance");
+    assert_close(my, w * e, 1e-12, "roll balance");
+    let axle = 0.5 * (n[0] + n[1]);
+    assert_close(
+        (n[2] - axle) / 0.185,
+        (n[3] - axle) / -0.18,
+        1e-9,
+        "one slope in x",
+    );
+    assert!(n[4] == 0.0 && n[5] == 0.0, "unused entries");
+    // Collinear supports fix no plane.
+    assert!(split_loads(&[[0.0, l], [0.0, -l], [0.0, 0.0]], w, 0.0, 0.0)[0].is_nan());
+}
