@@ -457,7 +457,7 @@ impl Converter<'_> {
                 let rgba = v
                     .material
                     .as_ref()
-                    .and_then(|m| m.color.as_ref())
+                    .and_then(|m| m.color.as_ref().or_else(|| self.named_color(&m.name)))
                     .map(|c| c.rgba.0.map(|x| x as f32))
                     .unwrap_or([0.7, 0.7, 0.7, 1.0]);
                 let mut push = |shape: Shape, pose: &urdf_rs::Pose| {
@@ -535,6 +535,15 @@ impl Converter<'_> {
             com_m: frame.translation.vector - origin,
             inertia_kgm2: rot.matrix() * tensor * rot.matrix().transpose(),
         })
+    }
+
+    /// The colour of a material defined at the top level of the URDF and used by name.
+    fn named_color(&self, name: &str) -> Option<&urdf_rs::Color> {
+        self.urdf
+            .materials
+            .iter()
+            .find(|m| m.name == name)
+            .and_then(|m| m.color.as_ref())
     }
 
     /// A drawable shape, or the URI of a mesh that did not resolve to a drawable file.

@@ -243,6 +243,10 @@ fn wheels_and_casters_are_detected_whatever_their_names() {
         1e-10,
         "Iw about the rotated axle",
     );
+    // Materials defined at the top level and used by name keep their colour (here on the
+    // collision box the missing base mesh falls back to).
+    let base = ros.visuals.iter().find(|v| v.link == "base_link").unwrap();
+    assert_eq!(base.rgba, [0.4, 0.4, 0.4, 1.0]);
 }
 
 #[test]

@@ -14,6 +14,10 @@
   Numbers are [design] values of this test robot (the CoM is behind the axle, towards the caster).
 -->
 <robot name="gallery_ros_box_caster">
+  <!-- materials defined once and used by name, as in ROS description packages -->
+  <material name="light_black"><color rgba="0.4 0.4 0.4 1"/></material>
+  <material name="dark"><color rgba="0.1 0.1 0.1 1"/></material>
+
   <link name="base_footprint"/>
 
   <joint name="base_joint" type="fixed">
@@ -26,7 +30,7 @@
     <visual>
       <origin xyz="-0.032 0 0" rpy="0 0 0"/>
       <geometry><mesh filename="package://gallery_description/meshes/base.stl" scale="0.001 0.001 0.001"/></geometry>
-      <material name="light_black"><color rgba="0.4 0.4 0.4 1"/></material>
+      <material name="light_black"/>
     </visual>
     <collision>
       <origin xyz="-0.032 0 0.070" rpy="0 0 0"/>
@@ -50,7 +54,7 @@
     <visual>
       <origin xyz="0 0 0" rpy="1.57 0 0"/>
       <geometry><mesh filename="package://gallery_description/meshes/left_tire.stl" scale="0.001 0.001 0.001"/></geometry>
-      <material name="dark"><color rgba="0.1 0.1 0.1 1"/></material>
+      <material name="dark"/>
     </visual>
     <collision>
       <origin xyz="0 0 0" rpy="0 0 0"/>
@@ -75,7 +79,7 @@
     <visual>
       <origin xyz="0 0 0" rpy="1.57 0 0"/>
       <geometry><mesh filename="package://gallery_description/meshes/right_tire.stl" scale="0.001 0.001 0.001"/></geometry>
-      <material name="dark"><color rgba="0.1 0.1 0.1 1"/></material>
+      <material name="dark"/>
     </visual>
     <collision>
       <origin xyz="0 0 0" rpy="0 0 0"/>
@@ -123,7 +127,7 @@
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <geometry><mesh filename="package://gallery_description/meshes/lds.stl" scale="0.001 0.001 0.001"/></geometry>
-      <material name="dark"><color rgba="0.1 0.1 0.1 1"/></material>
+      <material name="dark"/>
     </visual>
     <collision>
       <origin xyz="0.015 0 -0.0065" rpy="0 0 0"/>
