@@ -138,6 +138,7 @@ struct Sim {
     mu: f64,
     wheel_radius_m: f64,
     dt_s: f64,
+    relaxation_length_m: f64,
 }
 
 fn yaw_rotation(theta: f64) -> Rotation {
@@ -272,7 +273,35 @@ impl Sim {
             mu,
             wheel_radius_m: r,
             dt_s,
+            relaxation_length_m: settings.friction_relaxation_length_m,
         }
+    }
+
+    /// The faster wheel's rolling speed: its centre's speed or its rim speed about the axle,
+    /// m/s.
+    fn rolling_speed_mps(&self) -> f64 {
+        let spins = self.wheel_spins();
+        self.h
+            .wheels
+            .iter()
+            .zip(spins)
+            .map(|(h, w)| {
+                let v = self.world.bodies[*h].linvel().length();
+                v.max((w * self.wheel_radius_m).abs())
+            })
+            .fold(0.0, f64::max)
+    }
+
+    /// One step, with the warm start relaxed over the distance the wheels roll in it.
+    fn step(&mut self) {
+        let c = super::relax::warmstart_coefficient(
+            self.rolling_speed_mps(),
+            self.dt_s,
+            self.world.integration_parameters.num_solver_iterations,
+            self.relaxation_length_m,
+        );
+        self.world.integration_parameters.warmstart_coefficient = c;
+        self.world.step();
     }
 
     fn set_twist(&mut self, v: f64, omega: f64) {
@@ -548,7 +577,7 @@ pub fn settle_report(robot: &Robot, mu: f64, settings: &EngineSettings, dt_s: f6
     let n = (settings.settle_s.max(dt_s) / dt_s).round() as usize;
     for _ in 0..n {
         sim.apply_torques([0.0; 2]);
-        sim.world.step();
+        sim.step();
     }
     sim.consistency()
 }
@@ -571,7 +600,7 @@ pub fn run(
     let n_settle = (settings.settle_s / dt_s).round() as usize;
     for _ in 0..n_settle {
         sim.apply_torques([0.0; 2]);
-        sim.world.step();
+        sim.step();
     }
     let consistency = sim.consistency();
     if start.v_mps != 0.0 || start.omega_radps != 0.0 {
@@ -615,7 +644,7 @@ pub fn run(
         } else {
             sim.apply_torques(tau);
         }
-        sim.world.step();
+        sim.step();
         let t = cmd.t_s;
         sim.health(t, settings.max_speed_mps)?;
         let mut step = sim.read(t, tau, tau_pi, theta_prev);
@@ -720,4 +749,74 @@ pub fn push_box(
         world.step();
     }
     world.bodies[body].linvel().x
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{JointNames, load_robot};
+
+    /// How far the chassis moves in 5 s on a slope of `slope_deg` whose downhill direction is
+    /// along the axle (the robot parked across the slope), wheels held by their motors at zero
+    /// speed, after 0.5 s of settling; m.
+    fn creep_across_slope_m(slope_deg: f64, relaxation_length_m: f64) -> f64 {
+        let urdf = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("urdf/ddmr.urdf");
+        let robot = load_robot(&urdf, &JointNames::default())
+            .unwrap()
+            .with_isotropic_wheels();
+        let settings = EngineSettings {
+            drive: DriveMode::Velocity,
+            friction_relaxation_length_m: relaxation_length_m,
+            ..EngineSettings::default()
+        };
+        let mut sim = Sim::new(&robot, 0.355, &settings, 0.001, &StartState::default());
+        let a = slope_deg.to_radians();
+        sim.world.gravity = Vector::new(0.0, -a.sin(), -a.cos()) * GRAVITY_MPS2;
+        let mut start = Vector::ZERO;
+        for k in 0..5500 {
+            if k == 500 {
+                start = sim.world.bodies[sim.h.chassis].translation();
+            }
+            sim.set_motor_targets([0.0; 2], settings.motor_damping_nms_per_rad);
+            sim.apply_torques([0.0; 2]);
+            sim.step();
+        }
+        (sim.world.bodies[sim.h.chassis].translation() - start).length()
+    }
+
+    #[test]
+    fn a_robot_parked_across_a_10_degree_slope_holds_and_slides_above_atan_mu() {
+        // Only the wheels grip (the caster is frictionless and carries 24 % of the weight), so
+        // the robot holds while tan(slope) < μ (N1 + N2) / (m g) = 0.27, up to 15 deg: 10 deg
+        // must hold (stiction), 25 deg must slide.
+        for length in [
+            EngineSettings::default().friction_relaxation_length_m,
+            f64::INFINITY,
+        ] {
+            let held = creep_across_slope_m(10.0, length);
+            assert!(
+                held < 1e-3,
+                "L = {length} m: crept {held} m in 5 s at 10 deg"
+            );
+            let slid = creep_across_slope_m(25.0, length);
+            eprintln!("L = {length} m: creep at 10 deg {held:.3e} m, travel at 25 deg {slid:.3} m");
+            // Sliding, it accelerates at more than 1 m/s²: ask for a metre.
+            assert!(
+                slid > 1.0,
+                "L = {length} m: moved only {slid} m in 5 s at 25 deg"
+            );
+        }
+    }
+
+    #[test]
+    fn the_warm_start_is_kept_at_rest_and_forgotten_over_the_relaxation_length() {
+        use super::super::relax::warmstart_coefficient;
+        assert_eq!(warmstart_coefficient(0.0, 0.001, 4, 0.01), 1.0);
+        // Rolling L at any speed and step forgets by 1/e in total.
+        let (v, dt, n) = (0.7, 0.001, 4);
+        let steps = 0.01 / (v * dt);
+        let left = warmstart_coefficient(v, dt, n, 0.01).powf(steps * n as f64);
+        assert!((left - (-1.0f64).exp()).abs() < 1e-12, "{left}");
+        assert_eq!(warmstart_coefficient(1.0, 0.001, 4, f64::INFINITY), 1.0);
+    }
 }
