@@ -46,7 +46,7 @@ fn assert_input_error(o: &Output, file: &str, element: &str) {
 /// The engine settings for a robot: the defaults (1 ms, 4 solver iterations), and 8 iterations
 /// (0.125 ms substeps) on more than three supports. rapier's split of an indeterminate support
 /// converges to the equal-stiffness rule in proportion to the substep: measured on
-/// `front_rear_casters`, worst static load error 3.8 / 0.86 / 0.22 / 0.05 % at 1, 4, 8, 16
+/// `front_rear_casters`, worst static load error 11 / 0.86 / 0.22 / 0.05 % at 1, 4, 8, 16
 /// iterations per 1 ms step.
 fn settings_for(robot: &Robot) -> EngineSettings {
     EngineSettings {
