@@ -709,3 +709,43 @@ fn the_equal_stiffness_rule_is_equilibrium_plus_loads_linear_in_position() {
     // Collinear supports fix no plane.
     assert!(split_loads(&[[0.0, l], [0.0, -l], [0.0, 0.0]], w, 0.0, 0.0)[0].is_nan());
 }
+
+/// A measurement, not a gate (`cargo test measure_rolling_drift -- --ignored --nocapture`): on four
+/// supports the engine moves load from the rolling wheels to the sliding casters in proportion to
+/// (v dt)², consistent with rapier following a wheel's contact point in the wheel's rotating frame
+/// through the substeps of a step. Measured at 1 ms: +0.010, +0.041, +0.163, +0.651 N on the
+/// casters at 0.1, 0.2, 0.4, 0.8 m/s; at 0.5 ms a quarter of that.
+#[test]
+#[ignore]
+fn measure_rolling_drift() {
+    let r = load("front_rear_casters.urdf").with_isotropic_wheels();
+    for dt in [0.001, 0.0005] {
+        for v in [0.0, 0.1, 0.2, 0.4, 0.8] {
+            let commands: Vec<DriveCommand> = (1..=(1.0 / dt) as usize)
+                .map(|k| DriveCommand {
+                    t_s: k as f64 * dt,
+                    tau_ff_nm: [0.0, 0.0],
+                    wheel_speed_ref_radps: [0.0; 2],
+                    reference_position_m: [0.0; 2],
+                })
+                .collect();
+            let s = EngineSettings::default();
+            let start = StartState {
+                v_mps: v,
+                ..StartState::default()
+            };
+            let out = run(&r, MU, &s, dt, &start, &commands, |_, _| {}).unwrap();
+            let n = out.steps.len();
+            let tail = &out.steps[n / 2..];
+            let mean =
+                |k: usize| tail.iter().map(|s| s.normal_n[k]).sum::<f64>() / tail.len() as f64;
+            eprintln!(
+                "dt {dt} v {v}: wheels {:.4} {:.4} casters {:.4} end v {:.3}",
+                mean(0),
+                mean(1),
+                mean(2),
+                out.steps[n - 1].v_mps
+            );
+        }
+    }
+}
