@@ -388,6 +388,12 @@ impl Converter<'_> {
                 }
             })
             .collect();
+        if casters.len() > 1 {
+            substitutions.push(format!(
+                "{} supports are statically indeterminate: both sides share the load by equal contact stiffness (loads linear in the contact position, fixed by the three equilibrium equations), statically and in motion",
+                casters.len() + 2
+            ));
+        }
         for c in casters.iter().filter(|c| c.ground_offset_m.abs() > 1e-9) {
             substitutions.push(format!(
                 "caster '{}': its lowest point is {:+.2} mm off the wheels' ground plane; its contact is taken on the plane",

@@ -180,6 +180,13 @@ fn casters_of_every_shape_touch_at_their_lowest_point() {
         "{:?}",
         fr.substitutions
     );
+    assert!(
+        fr.substitutions
+            .iter()
+            .any(|s| s.contains("4 supports") && s.contains("equal contact stiffness")),
+        "{:?}",
+        fr.substitutions
+    );
     // An STL mesh (a pyramid on its apex): the apex.
     let stl = load("stl_visual.urdf");
     let apex = stl.casters[0].contact_m();
