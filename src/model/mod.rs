@@ -6,7 +6,9 @@
 
 mod limits;
 mod mass;
+mod mesh;
 mod robot;
+mod support;
 mod urdf;
 
 pub use limits::check_com_height;
@@ -14,4 +16,5 @@ pub use mass::{RigidPart, check_inertia};
 pub use robot::{
     Body, Caster, DdmrParams, GRAVITY_MPS2, JointNames, Robot, Shape, VisualShape, Wheel,
 };
-pub use urdf::load_robot;
+pub use support::{CasterContacts, MAX_CASTERS, MAX_SUPPORTS, split_loads};
+pub use urdf::{load_robot, load_robot_with};

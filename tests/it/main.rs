@@ -9,4 +9,5 @@ mod lateral;
 mod model;
 mod outputs;
 mod properties;
+mod robots;
 mod trajectory;
