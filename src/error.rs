@@ -43,9 +43,38 @@ pub enum Error {
         /// Simulation time of the detection, s.
         time_s: f64,
     },
-    /// A numerical procedure could not produce a result for valid-looking input.
-    #[error("{0}")]
-    Numerical(String),
+}
+
+/// A bad value in one field of an input section, before the file it came from is known: the
+/// field's dotted name within the section and what is wrong with it.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct FieldError {
+    /// The field, relative to its section (`cruise_speed_mps`, `points_m[3]`).
+    pub field: String,
+    /// What is wrong with it.
+    pub message: String,
+}
+
+impl FieldError {
+    /// A field error.
+    pub fn new(field: impl Into<String>, message: impl Into<String>) -> Self {
+        FieldError {
+            field: field.into(),
+            message: message.into(),
+        }
+    }
+
+    /// The [`Error::Invalid`] it is in the file `path`, under `section` (empty: top level).
+    pub fn in_file(self, path: &Path, section: &str) -> Error {
+        let field = if section.is_empty() {
+            self.field
+        } else if self.field.is_empty() {
+            section.to_string()
+        } else {
+            format!("{section}.{}", self.field)
+        };
+        Error::invalid(path, field, self.message)
+    }
 }
 
 impl Error {

@@ -67,8 +67,7 @@ pub struct RunResult {
 /// The analytic side alone.
 pub fn analytic(s: &Scenario) -> Result<Analytic> {
     let params = s.params();
-    let reference = build_reference(&s.trajectory)
-        .map_err(|(f, m)| Error::invalid(&s.path, format!("trajectory.{f}"), m))?;
+    let reference = build_reference(&s.trajectory).map_err(|e| e.in_file(&s.path, "trajectory"))?;
     let features = find_features(&reference);
     let prediction = predict(
         &params,

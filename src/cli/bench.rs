@@ -11,7 +11,6 @@ use serde_json::json;
 use super::Outcome;
 use crate::dynamics::predict;
 use crate::engine::run;
-use crate::error::Error;
 use crate::pipeline::{analytic, commands, run_scenario, start_state};
 use crate::report::{write_atomic, write_outputs};
 use crate::scenario::Scenario;
@@ -32,8 +31,7 @@ fn best_of<T>(n: usize, mut f: impl FnMut() -> T) -> (f64, T) {
 pub fn run_bench(file: &Path, out: PathBuf) -> crate::Result<Outcome> {
     let s = Scenario::load(file)?;
     let (build_s, reference) = best_of(3, || build_reference(&s.trajectory));
-    let reference =
-        reference.map_err(|(f, m)| Error::invalid(file, format!("trajectory.{f}"), m))?;
+    let reference = reference.map_err(|e| e.in_file(file, "trajectory"))?;
     let n = reference.samples.len();
     let p = s.params();
     let (predict_s, _) = best_of(3, || predict(&p, &s.model, s.mu, &reference.samples, 0.0));

@@ -1,5 +1,6 @@
 //! The `[slip]`, `[tolerances]` and `[expect]` sections of a scenario.
 
+use crate::error::FieldError;
 use serde::{Deserialize, Serialize};
 
 /// When the engine's wheel counts as slipping.
@@ -36,20 +37,23 @@ impl Default for SlipThresholds {
 }
 impl SlipThresholds {
     /// Checks the section; the error is (field, message).
-    pub fn validate(&self) -> Result<(), (String, String)> {
+    pub fn validate(&self) -> Result<(), FieldError> {
         for (n, v) in [
             ("speed_floor_mps", self.speed_floor_mps),
             ("fraction_of_speed", self.fraction_of_speed),
             ("min_duration_s", self.min_duration_s),
         ] {
             if !(v.is_finite() && v >= 0.0) {
-                return Err((n.into(), format!("must be a finite number >= 0, got {v}")));
+                return Err(FieldError::new(
+                    n,
+                    format!("must be a finite number >= 0, got {v}"),
+                ));
             }
         }
         if self.speed_floor_mps == 0.0 && self.fraction_of_speed == 0.0 {
-            return Err((
-                "speed_floor_mps".into(),
-                "a zero floor and a zero fraction would call every step slip".into(),
+            return Err(FieldError::new(
+                "speed_floor_mps",
+                "a zero floor and a zero fraction would call every step slip",
             ));
         }
         Ok(())
@@ -92,7 +96,7 @@ pub struct Tolerances {
 
 impl Tolerances {
     /// Checks the section; the error is (field, message).
-    pub fn validate(&self) -> Result<(), (String, String)> {
+    pub fn validate(&self) -> Result<(), FieldError> {
         let all = [
             (
                 "max_final_position_error_m",
@@ -118,13 +122,19 @@ impl Tolerances {
             if let Some(v) = v
                 && !(v.is_finite() && v >= 0.0)
             {
-                return Err((n.into(), format!("must be a finite number >= 0, got {v}")));
+                return Err(FieldError::new(
+                    n,
+                    format!("must be a finite number >= 0, got {v}"),
+                ));
             }
         }
         if let Some(v) = self.min_slip_iou
             && v > 1.0
         {
-            return Err(("min_slip_iou".into(), format!("must be <= 1, got {v}")));
+            return Err(FieldError::new(
+                "min_slip_iou",
+                format!("must be <= 1, got {v}"),
+            ));
         }
         Ok(())
     }

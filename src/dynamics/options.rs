@@ -1,5 +1,6 @@
 //! The `[model]` section of a scenario.
 
+use crate::error::FieldError;
 use serde::{Deserialize, Serialize};
 
 /// How the paper's friction term Fms enters the wheel equations.
@@ -109,11 +110,11 @@ impl Default for ModelOptions {
 
 impl ModelOptions {
     /// Checks the section; the error is (field, message).
-    pub fn validate(&self) -> Result<(), (String, String)> {
+    pub fn validate(&self) -> Result<(), FieldError> {
         let c = self.rolling_resistance;
         if !(c.is_finite() && (0.0..1.0).contains(&c)) {
-            return Err((
-                "rolling_resistance".into(),
+            return Err(FieldError::new(
+                "rolling_resistance",
                 format!("must be in [0, 1), got {c}"),
             ));
         }

@@ -1,5 +1,6 @@
 //! The `[engine]` section of a scenario.
 
+use crate::error::FieldError;
 use serde::{Deserialize, Serialize};
 
 /// How the analytic torques drive the engine's wheels.
@@ -121,10 +122,10 @@ impl Default for EngineSettings {
 
 impl EngineSettings {
     /// Checks the section; the error is (field, message).
-    pub fn validate(&self) -> Result<(), (String, String)> {
+    pub fn validate(&self) -> Result<(), FieldError> {
         if !(1..=100).contains(&self.solver_iterations) {
-            return Err((
-                "solver_iterations".into(),
+            return Err(FieldError::new(
+                "solver_iterations",
                 format!("must be 1..=100, got {}", self.solver_iterations),
             ));
         }
@@ -144,15 +145,15 @@ impl EngineSettings {
         if let Some(v) = self.abort_divergence_m
             && !(v.is_finite() && v > 0.0)
         {
-            return Err((
-                "abort_divergence_m".into(),
+            return Err(FieldError::new(
+                "abort_divergence_m",
                 format!("must be a finite number > 0, got {v}"),
             ));
         }
         let l = self.friction_relaxation_length_m;
         if l.is_nan() || l <= 0.0 {
-            return Err((
-                "friction_relaxation_length_m".into(),
+            return Err(FieldError::new(
+                "friction_relaxation_length_m",
                 format!("must be > 0 (inf: never forget, rapier's own warm start), got {l}"),
             ));
         }
@@ -160,8 +161,8 @@ impl EngineSettings {
             let ok = v.is_finite() && (v > 0.0 || (zero_ok && v == 0.0));
             if !ok {
                 let bound = if zero_ok { ">= 0" } else { "> 0" };
-                return Err((
-                    name.into(),
+                return Err(FieldError::new(
+                    name,
                     format!("must be a finite number {bound}, got {v}"),
                 ));
             }

@@ -9,7 +9,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::{Error, Result, read_text};
+use crate::error::{Error, FieldError, Result, read_text};
 use crate::trajectory::{fmt_num, within};
 
 /// Largest friction coefficient a pull may give (the scenario's `friction.mu` bound too).
@@ -116,7 +116,7 @@ impl LoadCellData {
     }
 
     fn validate(&self, path: &Path) -> Result<()> {
-        let bad = |field: String, (_, m): (String, String)| Error::invalid(path, field, m);
+        let bad = |field: String, e: FieldError| Error::invalid(path, field, e.message);
         within("", self.robot_mass_kg, 0.01, MAX_MASS_KG, "kg")
             .map_err(|e| bad("robot_mass_kg".into(), e))?;
         if self.cases.is_empty() {

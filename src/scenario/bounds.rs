@@ -5,6 +5,7 @@
 use super::Payload;
 use crate::compare::Expectations;
 use crate::engine::EngineSettings;
+use crate::error::FieldError;
 use crate::trajectory::{fmt_num, within};
 
 /// Longest scenario name, bytes.
@@ -25,7 +26,7 @@ pub const MAX_SETTLE_S: f64 = 60.0;
 /// Softest contact, Hz: below it the wheels sink into the ground under the robot's weight.
 pub const MIN_CONTACT_FREQUENCY_HZ: f64 = 10.0;
 
-type Check = Result<(), (String, String)>;
+type Check = Result<(), FieldError>;
 
 /// A scenario name is a plain file name (it names `out/<name>`): 1 to [`MAX_NAME_BYTES`]
 /// bytes of letters, digits, `_`, `-`, `.` and `+`, not starting with `.`.
@@ -66,8 +67,8 @@ pub fn payload(p: &Payload, wheel_radius_m: f64) -> Check {
     }
     let z = p.position_m[2];
     if z <= -wheel_radius_m {
-        return Err((
-            "payload.position_m".into(),
+        return Err(FieldError::new(
+            "payload.position_m",
             format!(
                 "z = {} m puts the payload {} m below the ground (z is measured from the axle, {} m above the ground)",
                 fmt_num(z),
@@ -103,8 +104,8 @@ pub fn expect(x: &Expectations) -> Check {
     };
     let field = "engine_slip_onset_window_s";
     if !(a.is_finite() && b.is_finite() && a >= 0.0 && b >= 0.0) {
-        return Err((
-            field.into(),
+        return Err(FieldError::new(
+            field,
             format!(
                 "[{}, {}]: both ends must be finite times >= 0 s",
                 fmt_num(a),
@@ -113,8 +114,8 @@ pub fn expect(x: &Expectations) -> Check {
         ));
     }
     if a > b {
-        return Err((
-            field.into(),
+        return Err(FieldError::new(
+            field,
             format!(
                 "[{}, {}]: the window must start before it ends",
                 fmt_num(a),

@@ -22,7 +22,7 @@ use crate::compare::{Expectations, SlipThresholds, Tolerances};
 use crate::config::parse_toml;
 use crate::dynamics::ModelOptions;
 use crate::engine::EngineSettings;
-use crate::error::{Error, Result, read_text};
+use crate::error::{Error, FieldError, Result, read_text};
 use crate::friction::{FrictionEstimate, LoadCellData};
 use crate::model::{DdmrParams, JointNames, MAX_CASTERS, Robot, check_com_height, load_robot_with};
 use crate::trajectory::TrajectorySpec;
@@ -197,19 +197,8 @@ pub struct Scenario {
     pub load_cell_path: Option<PathBuf>,
 }
 
-fn section<T>(
-    path: &Path,
-    section: &str,
-    r: std::result::Result<T, (String, String)>,
-) -> Result<T> {
-    r.map_err(|(field, message)| {
-        let field = if section.is_empty() {
-            field
-        } else {
-            format!("{section}.{field}")
-        };
-        Error::invalid(path, field, message)
-    })
+fn section<T>(path: &Path, section: &str, r: std::result::Result<T, FieldError>) -> Result<T> {
+    r.map_err(|e| e.in_file(path, section))
 }
 
 impl Scenario {
@@ -310,7 +299,7 @@ impl Scenario {
     fn rebuild_robot(&mut self) -> Result<()> {
         let p = self.payload;
         let r = self.urdf_robot.params().wheel_radius_m;
-        bounds::payload(&p, r).map_err(|(f, m)| Error::invalid(&self.path, f, m))?;
+        bounds::payload(&p, r).map_err(|e| e.in_file(&self.path, ""))?;
         let mut robot = self
             .urdf_robot
             .with_payload(p.mass_kg, Vector3::from(p.position_m));

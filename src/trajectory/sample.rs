@@ -5,20 +5,21 @@ use serde::Serialize;
 use super::path::NurbsPath;
 use super::profile::SpeedProfile;
 use super::spec::{MAX_SAMPLES, OmegaConvention, ProfileKind, TrajectorySpec, fmt_num};
+use crate::error::FieldError;
 
 /// Largest heading change between two samples beyond what the curvature accounts for, rad.
 const MAX_HEADING_JUMP_RAD: f64 = 0.5;
 
 /// Refuses a cusp: a heading that jumps between two samples by more than the curvature turns
 /// it (Δθ ≈ κ Δs on a smooth curve; a curve whose tangent vanishes flips the heading by π).
-fn check_heading_continuity(samples: &[Sample]) -> Result<(), (String, String)> {
+fn check_heading_continuity(samples: &[Sample]) -> Result<(), FieldError> {
     for w in samples.windows(2) {
         let turned = 0.5 * (w[0].kappa_1pm + w[1].kappa_1pm) * (w[1].s_m - w[0].s_m);
         let jump = w[1].theta_rad - w[0].theta_rad;
         if !(jump.is_finite() && turned.is_finite()) || (jump - turned).abs() > MAX_HEADING_JUMP_RAD
         {
-            return Err((
-                "points_m".into(),
+            return Err(FieldError::new(
+                "points_m",
                 format!(
                     "the curve has a cusp near ({:.3}, {:.3}) m at s = {:.3} m: its heading jumps by {:.3} rad in one sample; move the points so that the path does not double back",
                     w[0].x_m, w[0].y_m, w[0].s_m, jump
@@ -94,7 +95,7 @@ impl Reference {
 
 /// Builds the reference from a validated spec. Fails with (field, message) when the curve cannot
 /// be built.
-pub fn build_reference(spec: &TrajectorySpec) -> Result<Reference, (String, String)> {
+pub fn build_reference(spec: &TrajectorySpec) -> Result<Reference, FieldError> {
     let dt = spec.dt_s;
     let (path, profile) = if let Some(angle) = spec.spin_angle_rad {
         let p = match spec.profile {
@@ -110,11 +111,11 @@ pub fn build_reference(spec: &TrajectorySpec) -> Result<Reference, (String, Stri
         (None, p)
     } else {
         let path = NurbsPath::interpolate(&spec.points_m, spec.degree)
-            .map_err(|e| ("points_m".to_string(), e))?;
+            .map_err(|e| FieldError::new("points_m", e))?;
         let length = path.length_m();
         if !(length.is_finite() && length > 0.0) {
-            return Err((
-                "points_m".into(),
+            return Err(FieldError::new(
+                "points_m",
                 format!("the curve through the points has no usable length ({length})"),
             ));
         }
@@ -142,8 +143,8 @@ pub fn build_reference(spec: &TrajectorySpec) -> Result<Reference, (String, Stri
                 ),
             ),
         };
-        return Err((
-            field.into(),
+        return Err(FieldError::new(
+            field,
             format!(
                 "the motion ({what}) lasts {} s: {} samples at dt_s = {} s is above the limit of {MAX_SAMPLES} (a run keeps every step in memory); drive faster, raise dt_s or shorten the path",
                 fmt_num(duration),

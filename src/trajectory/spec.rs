@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::profile::SpeedProfile;
+use crate::error::FieldError;
 
 /// How speed varies along the path.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, Default)]
@@ -116,12 +117,12 @@ pub fn fmt_num(v: f64) -> String {
 }
 
 /// `v` must be finite and within [lo, hi].
-pub fn within(field: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<(), (String, String)> {
+pub fn within(field: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<(), FieldError> {
     if v.is_finite() && v >= lo && v <= hi {
         Ok(())
     } else {
-        Err((
-            field.into(),
+        Err(FieldError::new(
+            field,
             format!(
                 "must be a finite number in [{}, {}]{}{unit}, got {}",
                 fmt_num(lo),
@@ -150,13 +151,13 @@ impl TrajectorySpec {
 
     /// Checks the section against the bounds in the field docs; the error is (field, message)
     /// with the field relative to the section.
-    pub fn validate(&self) -> Result<(), (String, String)> {
+    pub fn validate(&self) -> Result<(), FieldError> {
         within("dt_s", self.dt_s, 1e-5, 0.05, "s")?;
         if let Some(a) = self.spin_angle_rad {
             if !self.points_m.is_empty() {
-                return Err((
-                    "spin_angle_rad".into(),
-                    "give either points_m or spin_angle_rad, not both".into(),
+                return Err(FieldError::new(
+                    "spin_angle_rad",
+                    "give either points_m or spin_angle_rad, not both",
                 ));
             }
             let turns_limit = 200.0 * std::f64::consts::PI;
@@ -184,14 +185,14 @@ impl TrajectorySpec {
             return Ok(());
         }
         if !(2..=5).contains(&self.degree) {
-            return Err((
-                "degree".into(),
+            return Err(FieldError::new(
+                "degree",
                 format!("must be 2..=5, got {}", self.degree),
             ));
         }
         if self.points_m.len() < self.degree + 1 {
-            return Err((
-                "points_m".into(),
+            return Err(FieldError::new(
+                "points_m",
                 format!(
                     "a degree-{} curve needs at least {} points, got {}",
                     self.degree,
@@ -217,15 +218,18 @@ impl TrajectorySpec {
 
     /// The waypoints: finite, within ±[`MAX_COORDINATE_M`], at least [`MIN_POINT_SPACING_M`]
     /// apart, chords turning by at most [`MAX_CHORD_TURN_DEG`].
-    fn validate_points(&self) -> Result<(), (String, String)> {
+    fn validate_points(&self) -> Result<(), FieldError> {
         let pts = &self.points_m;
         for (i, p) in pts.iter().enumerate() {
             let field = format!("points_m[{i}]");
             if !(p[0].is_finite() && p[1].is_finite()) {
-                return Err((field, format!("non-finite coordinate {p:?}")));
+                return Err(FieldError::new(
+                    field,
+                    format!("non-finite coordinate {p:?}"),
+                ));
             }
             if p.iter().any(|c| c.abs() > MAX_COORDINATE_M) {
-                return Err((
+                return Err(FieldError::new(
                     field,
                     format!(
                         "({}, {}) m is farther than {} m from the origin in x or y",
@@ -239,7 +243,7 @@ impl TrajectorySpec {
                 let q = pts[i - 1];
                 let d = (p[0] - q[0]).hypot(p[1] - q[1]);
                 if d < MIN_POINT_SPACING_M {
-                    return Err((
+                    return Err(FieldError::new(
                         field,
                         format!(
                             "is {} m from the previous point {q:?}; consecutive points must be at least {MIN_POINT_SPACING_M} m apart",
@@ -256,7 +260,7 @@ impl TrajectorySpec {
                     .abs()
                     .to_degrees();
                 if turn > MAX_CHORD_TURN_DEG {
-                    return Err((
+                    return Err(FieldError::new(
                         field,
                         format!(
                             "the path turns by {turn:.1} degrees at points_m[{}] (at most {MAX_CHORD_TURN_DEG}): a path that doubles back has a cusp where the heading flips",
