@@ -6,7 +6,8 @@
 //!
 //! Data flows one way: [`scenario`] loads [`model`] (the robot), [`friction`] (μ) and the specs
 //! of [`trajectory`], [`dynamics`] and [`engine`]; [`pipeline`] runs the two sides and
-//! [`compare`]s them; [`report`] and [`record`] write the results; [`cli`] sits on top.
+//! [`compare`]s them; [`report`] and [`record`] write the results, [`findings`] the findings document; [`cli`]
+//! sits on top.
 
 pub mod cli;
 pub mod compare;
@@ -14,6 +15,7 @@ pub mod config;
 pub mod dynamics;
 pub mod engine;
 pub mod error;
+pub mod findings;
 pub mod friction;
 pub mod model;
 pub mod pipeline;

@@ -62,3 +62,56 @@ pub fn overlap_s(a: &[Interval], b: &[Interval]) -> f64 {
 pub fn total_s(a: &[Interval]) -> f64 {
     a.iter().map(Interval::duration_s).sum()
 }
+
+/// Root mean square of `v` (0 for none).
+pub fn rms(v: impl Iterator<Item = f64>) -> f64 {
+    let (sum, n) = v.fold((0.0, 0usize), |(s, n), x| (s + x * x, n + 1));
+    if n == 0 { 0.0 } else { (sum / n as f64).sqrt() }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn intervals_keep_runs_at_least_min_duration_long_and_close_at_the_end() {
+        let t: Vec<f64> = (0..10).map(|k| k as f64 * 0.01).collect();
+        let mask = [
+            false, true, true, false, true, false, true, true, true, true,
+        ];
+        let got = intervals(&t, &mask, 0.005);
+        // A run spans first to last sample: the single sample at 0.04 s lasts 0 s, under 5 ms; the
+        // last run closes at the end of the series.
+        assert_eq!(got.len(), 2, "{got:?}");
+        assert!((got[0].start_s - 0.01).abs() < 1e-12);
+        assert!((got[1].start_s - 0.06).abs() < 1e-12);
+        assert!((got[1].end_s - 0.09).abs() < 1e-12);
+        assert!(intervals(&t, &[false; 10], 0.0).is_empty());
+    }
+
+    #[test]
+    fn overlap_and_total_of_interval_sets() {
+        let a = [
+            Interval {
+                start_s: 0.0,
+                end_s: 1.0,
+            },
+            Interval {
+                start_s: 2.0,
+                end_s: 3.0,
+            },
+        ];
+        let b = [Interval {
+            start_s: 0.5,
+            end_s: 2.5,
+        }];
+        assert!((overlap_s(&a, &b) - 1.0).abs() < 1e-12);
+        assert!((total_s(&a) - 2.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn rms_of_nothing_is_zero_and_of_a_constant_its_magnitude() {
+        assert_eq!(rms(std::iter::empty()), 0.0);
+        assert!((rms([-2.0, 2.0, -2.0].into_iter()) - 2.0).abs() < 1e-15);
+    }
+}

@@ -72,9 +72,9 @@ pub fn run(file: &Path, args: &UrdfArgs) -> crate::Result<Outcome> {
         (
             urdf_robot.params(),
             urdf_robot.with_isotropic_wheels(),
-            0.355,
+            crate::friction::PAPER_MU_C,
             settings,
-            0.001,
+            crate::trajectory::DEFAULT_DT_S,
         )
     };
     println!("robot '{}' from {}", robot.name, robot.source.display());

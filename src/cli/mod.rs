@@ -2,7 +2,6 @@
 
 mod bench;
 mod check;
-mod findings;
 mod friction;
 mod inspect;
 mod path;
@@ -147,7 +146,12 @@ impl Cli {
             } => sweep::run(&scenario, vary, shard, out, !no_engine_critical),
             Command::SweepMerge { out, shards, by } => sweep::merge(&out, &shards, &by),
             Command::Bench { scenario, out } => bench::run_bench(&scenario, out),
-            Command::Findings { scenarios, out } => findings::run_findings(&scenarios, out),
+            Command::Findings { scenarios, out } => {
+                let doc = crate::findings::generate(&scenarios)?;
+                crate::report::write_atomic(&out, doc.as_bytes())?;
+                println!("findings -> {}", out.display());
+                Ok(Outcome::Ok)
+            }
         }
     }
 }

@@ -5,11 +5,11 @@ use serde::Serialize;
 use super::spec::{Expectations, SlipThresholds, Tolerances};
 use crate::dynamics::Prediction;
 use crate::engine::{EngineRun, EngineStep};
-use crate::series::{Interval, intervals, overlap_s, total_s};
+use crate::series::{Interval, intervals, overlap_s, rms, total_s};
 use crate::trajectory::{PathFeature, Sample};
 
 /// Predicted vs engine slip for one wheel.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Default, Serialize)]
 pub struct SlipComparison {
     /// `left` or `right`.
     pub wheel: &'static str,
@@ -61,7 +61,7 @@ pub struct Gate {
 }
 
 /// Everything the comparison measured.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Default, Serialize)]
 pub struct Comparison {
     /// Per wheel.
     pub slip: [SlipComparison; 2],
@@ -109,11 +109,6 @@ pub struct Comparison {
 /// An engine contact at or above this utilisation is at its friction limit (rapier's sliding
 /// friction reads μN to 1e-4).
 pub const ENGINE_AT_LIMIT_ETA: f64 = 0.999;
-
-fn rms(v: impl Iterator<Item = f64>) -> f64 {
-    let (sum, n) = v.fold((0.0, 0usize), |(s, n), x| (s + x * x, n + 1));
-    if n == 0 { 0.0 } else { (sum / n as f64).sqrt() }
-}
 
 fn slip_for(
     w: usize,
@@ -388,4 +383,57 @@ fn gates(c: &Comparison, t: &Tolerances, e: &Expectations) -> Vec<Gate> {
         });
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn names(g: &[Gate]) -> Vec<&str> {
+        g.iter().map(|g| g.metric.as_str()).collect()
+    }
+
+    #[test]
+    fn unset_tolerances_make_no_gate_and_slip_agreement_is_the_undeclared_default() {
+        let c = Comparison::default();
+        let none = gates(&c, &Tolerances::default(), &Expectations::default());
+        assert_eq!(names(&none), ["engine_left_path", "slip_agreement"]);
+        let declared = Expectations {
+            engine_slip: Some(false),
+            ..Expectations::default()
+        };
+        let g = gates(&c, &Tolerances::default(), &declared);
+        assert_eq!(names(&g), ["engine_left_path", "engine_slip"]);
+        let both = Tolerances {
+            require_slip_agreement: Some(true),
+            ..Tolerances::default()
+        };
+        let g = gates(&c, &both, &declared);
+        assert_eq!(
+            names(&g),
+            ["engine_left_path", "engine_slip", "slip_agreement"]
+        );
+    }
+
+    #[test]
+    fn a_set_tolerance_gates_its_metric_at_the_limit() {
+        let c = Comparison {
+            eta_rms_difference: [0.004, 0.012],
+            ..Comparison::default()
+        };
+        let t = |limit| Tolerances {
+            max_eta_rms_difference: Some(limit),
+            ..Tolerances::default()
+        };
+        let gate = |limit| {
+            gates(&c, &t(limit), &Expectations::default())
+                .into_iter()
+                .find(|g| g.metric == "eta_rms_difference")
+                .unwrap()
+        };
+        // The worst wheel is gated.
+        assert_eq!(gate(0.01).value, 0.012);
+        assert!(!gate(0.01).pass);
+        assert!(gate(0.012).pass);
+    }
 }

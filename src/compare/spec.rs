@@ -66,7 +66,8 @@ impl SlipThresholds {
     }
 }
 
-/// The gates of `cosim check`. A gate that is not set is reported but not enforced.
+/// The gates of `cosim check`. A tolerance that is not set makes no gate (its metric is still in
+/// `summary.json`).
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize, Default)]
 #[serde(deny_unknown_fields)]
 pub struct Tolerances {
@@ -90,7 +91,8 @@ pub struct Tolerances {
     pub min_slip_iou: Option<f64>,
     /// |first engine slip onset − first predicted onset|, s.
     pub max_slip_onset_error_s: Option<f64>,
-    /// Whether predicted and engine must agree on whether a wheel slips at all (default true).
+    /// Whether predicted and engine must agree on whether a wheel slips at all (default: yes,
+    /// unless `[expect]` declares `engine_slip` or `predicted_slip`, which then gate instead).
     pub require_slip_agreement: Option<bool>,
 }
 

@@ -13,4 +13,6 @@ pub use features::{PathFeature, PathFeatureKind, find_features};
 pub use path::NurbsPath;
 pub use profile::SpeedProfile;
 pub use sample::{Reference, Sample, build_reference};
-pub use spec::{MAX_SAMPLES, OmegaConvention, ProfileKind, TrajectorySpec, fmt_num, within};
+pub use spec::{
+    DEFAULT_DT_S, MAX_SAMPLES, OmegaConvention, ProfileKind, TrajectorySpec, fmt_num, within,
+};

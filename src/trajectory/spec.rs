@@ -87,8 +87,11 @@ fn default_yaw_rate() -> f64 {
 fn default_yaw_accel() -> f64 {
     2.0
 }
+/// The default sample period and engine step, s.
+pub const DEFAULT_DT_S: f64 = 0.001;
+
 fn default_dt() -> f64 {
-    0.001
+    DEFAULT_DT_S
 }
 
 /// Most samples a motion may take: a run keeps every step of both sides in memory (measured:

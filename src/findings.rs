@@ -1,18 +1,18 @@
-//! `cosim findings [--out docs/findings.md]`: the paper's claims next to what cosim measures.
-//! Every number in the file comes from runs made by this command.
+//! The findings document (`docs/findings.md`): the paper's claims next to what cosim measures.
+//! Every number in it comes from runs made while it is generated, except the independent
+//! engine's figures quoted in §7, which say so.
 
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use super::Outcome;
 use crate::compare::ENGINE_AT_LIMIT_ETA;
 use crate::dynamics::LateralSplit;
 use crate::error::Result;
 use crate::pipeline::{
     RunResult, analytic, critical, engine_critical_speed, engine_friction_limit_speed, run_scenario,
 };
-use crate::report::write_atomic;
 use crate::scenario::Scenario;
+use crate::series::rms;
 use crate::trajectory::PathFeatureKind;
 
 fn load(root: &Path, name: &str) -> Result<Scenario> {
@@ -25,6 +25,11 @@ fn run(root: &Path, name: &str) -> Result<RunResult> {
 
 fn mps(v: Option<f64>) -> String {
     v.map_or("none".into(), |v| format!("{v:.3} m/s"))
+}
+
+/// A scenario's `engine.abort_divergence_m`, m.
+fn fmt_limit(limit_m: Option<f64>) -> String {
+    limit_m.map_or("(no limit)".into(), |m| format!("{m}"))
 }
 
 fn first_engine_slip(r: &RunResult) -> Option<f64> {
@@ -43,18 +48,14 @@ fn jump_at(t_s: &[f64], f: &[f64], t: f64) -> f64 {
     (f[k] - f[k - 1]).abs()
 }
 
-fn rms(v: impl Iterator<Item = f64>) -> f64 {
-    let (sum, n) = v.fold((0.0, 0usize), |(s, n), x| (s + x * x, n + 1));
-    if n == 0 { 0.0 } else { (sum / n as f64).sqrt() }
-}
-
 fn median_step(f: &[f64]) -> f64 {
     let mut d: Vec<f64> = f.windows(2).map(|w| (w[1] - w[0]).abs()).collect();
     d.sort_by(f64::total_cmp);
     d.get(d.len() / 2).copied().unwrap_or(0.0)
 }
 
-pub fn run_findings(scenarios: &Path, out: PathBuf) -> Result<Outcome> {
+/// The findings document, from runs of the scenarios in `scenarios` (Markdown).
+pub fn generate(scenarios: &Path) -> Result<String> {
     let mut o = String::new();
     let _ = writeln!(
         o,
@@ -127,7 +128,8 @@ pub fn run_findings(scenarios: &Path, out: PathBuf) -> Result<Outcome> {
     let med = median_step(&diff);
     let _ = writeln!(
         o,
-        "Change of τ2 − τ1 across one 1 ms step at each marked point of the cubic path (median step over the run: {med:.2e} N m):\n"
+        "Change of τ2 − τ1 across one {:.0} ms step at each marked point of the cubic path (median step over the run: {med:.2e} N m):\n",
+        1e3 * paper.scenario.trajectory.dt_s
     );
     let _ = writeln!(
         o,
@@ -179,7 +181,7 @@ pub fn run_findings(scenarios: &Path, out: PathBuf) -> Result<Outcome> {
     let _ = writeln!(o, "## 3. The effect of Ω = 2V/ρ (Eq. 9 as printed)\n");
     let _ = writeln!(
         o,
-        "Kinematics gives Ω = V/ρ. Integrated over the path, Eq. 9's Ω = 2V/ρ turns the robot by {:.3} rad more than the path does (the path's own heading change from start to end is {:.3} rad; the kinematic convention's drift is {:.1e} rad). Driven with those wheel speeds, the engine's robot leaves the path by 0.5 m at t = {} s.\n",
+        "Kinematics gives Ω = V/ρ. Integrated over the path, Eq. 9's Ω = 2V/ρ turns the robot by {:.3} rad more than the path does (the path's own heading change from start to end is {:.3} rad; the kinematic convention's drift is {:.1e} rad). Driven with those wheel speeds, the engine's robot leaves the path by {} m at t = {} s.\n",
         om.analytic.reference.heading_drift_rad(),
         om.analytic
             .reference
@@ -188,6 +190,7 @@ pub fn run_findings(scenarios: &Path, out: PathBuf) -> Result<Outcome> {
             .map_or(0.0, |s| s.theta_rad)
             - om.analytic.reference.samples[0].theta_rad,
         p.reference.heading_drift_rad(),
+        fmt_limit(om.scenario.engine.abort_divergence_m),
         om.comparison
             .engine_stopped_at_s
             .map_or("(never)".into(), |t| format!("{t:.2}"))
@@ -200,12 +203,13 @@ pub fn run_findings(scenarios: &Path, out: PathBuf) -> Result<Outcome> {
     );
     let _ = writeln!(
         o,
-        "Reading Fms,i = μ N_i as a torque loss adds r μ N_i to each wheel. With both of the paper's conventions (`paper_conventions`: this reading and Eq. 9's Ω) the peak torques become τ1 = {:.4} N m and τ2 = {:.4} N m (traction reading: {:.4} and {:.4} N m). A real contact has no such drag, so the extra torque is all traction: the engine's wheels start to slip at t = {} s and the robot is 5 m off the path at t = {} s. The model itself predicts no slip (max η {:.3}), so the two sides disagree completely: this reading of the paper's model cannot produce its own trajectory.\n",
+        "Reading Fms,i = μ N_i as a torque loss adds r μ N_i to each wheel. With both of the paper's conventions (`paper_conventions`: this reading and Eq. 9's Ω) the peak torques become τ1 = {:.4} N m and τ2 = {:.4} N m (traction reading: {:.4} and {:.4} N m). A real contact has no such drag, so the extra torque is all traction: the engine's wheels start to slip at t = {} s and the robot is {} m off the path at t = {} s. The model itself predicts no slip (max η {:.3}), so the two sides disagree completely: this reading of the paper's model cannot produce its own trajectory.\n",
         drag.analytic.prediction.peak_tau_nm[0],
         drag.analytic.prediction.peak_tau_nm[1],
         p.prediction.peak_tau_nm[0],
         p.prediction.peak_tau_nm[1],
         first_engine_slip(&drag).map_or("(never)".into(), |t| format!("{t:.2}")),
+        fmt_limit(drag.scenario.engine.abort_divergence_m),
         drag.comparison
             .engine_stopped_at_s
             .map_or("(never)".into(), |t| format!("{t:.2}")),
@@ -273,9 +277,7 @@ pub fn run_findings(scenarios: &Path, out: PathBuf) -> Result<Outcome> {
     let near = run(scenarios, "paper_near_critical")?;
     let _ = writeln!(o, "## 7. How the lateral force splits between the wheels\n");
     section_lateral_split(&mut o, scenarios, &near)?;
-    write_atomic(&out, o.as_bytes())?;
-    println!("findings -> {}", out.display());
-    Ok(Outcome::Ok)
+    Ok(o)
 }
 
 /// §5: the model's critical speed against the engine's, by the friction limit and by the slip
