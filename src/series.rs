@@ -63,6 +63,12 @@ pub fn total_s(a: &[Interval]) -> f64 {
     a.iter().map(Interval::duration_s).sum()
 }
 
+/// `angle_rad` moved by whole turns to within half a turn of `prev_rad` (heading unwrapping).
+pub fn unwrap_near(prev_rad: f64, angle_rad: f64) -> f64 {
+    use std::f64::consts::{PI, TAU};
+    prev_rad + (angle_rad - prev_rad + PI).rem_euclid(TAU) - PI
+}
+
 /// Root mean square of `v` (0 for none).
 pub fn rms(v: impl Iterator<Item = f64>) -> f64 {
     let (sum, n) = v.fold((0.0, 0usize), |(s, n), x| (s + x * x, n + 1));

@@ -130,14 +130,10 @@ pub fn run(file: &Path, args: &UrdfArgs) -> crate::Result<Outcome> {
         loads.iter().sum::<f64>(),
         p.mass_kg * p.gravity_mps2
     );
-    let stability = if p.com_m[0] > 0.0 {
-        "stable (CoM ahead of the axle)"
-    } else if p.com_m[0] < 0.0 {
-        "unstable (CoM behind the axle: m d V Omega amplifies yaw)"
-    } else {
-        "neutral (CoM on the axle)"
-    };
-    println!("  open-loop yaw           {stability}");
+    println!(
+        "  open-loop yaw           {}",
+        crate::dynamics::OpenLoopYaw::of(&p, 1.0).describe()
+    );
     let both = robot.params();
     let c = settle_report(&robot, mu, &settings, dt);
     let engine_loads = normal_loads(&both, 0.0, 0.0, 0.0, 0.0).normal_n;

@@ -6,6 +6,7 @@
 use super::inverse::solve_sample;
 use super::options::ModelOptions;
 use crate::model::DdmrParams;
+use crate::trajectory::MAX_CRUISE_SPEED_MPS;
 use crate::trajectory::{OmegaConvention, Reference, Sample};
 
 /// Path geometry on a uniform arc-length grid: (s, κ, dκ/ds).
@@ -100,13 +101,20 @@ fn crossing(f: impl Fn(f64) -> f64, lo: f64, start: f64, hi_limit: f64, tol: f64
 }
 
 /// The largest cruise speed (m/s, to 1 mm/s) at which max η ≤ 1 along the path, with the
-/// reference's profile shape; `None` when the path does not slip up to 50 m/s or is a spin.
+/// reference's profile shape; `None` when the path does not slip up to
+/// [`MAX_CRUISE_SPEED_MPS`] or is a spin.
 pub fn critical_speed_mps(search: &CriticalSearch<'_>) -> Option<f64> {
     if search.table.is_empty() {
         return None;
     }
     let start = search.reference.spec.cruise_speed_mps.max(0.01);
-    crossing(|v| search.max_eta_at_speed(v), 1e-4, start, 50.0, 1e-3)
+    crossing(
+        |v| search.max_eta_at_speed(v),
+        1e-4,
+        start,
+        MAX_CRUISE_SPEED_MPS,
+        1e-3,
+    )
 }
 
 /// The smallest μ at which the prediction stays below η = 1 at the same speed: η scales as 1/μ,

@@ -9,7 +9,7 @@ mod relax;
 mod settings;
 mod world;
 
-pub use settings::{DriveMode, EngineSettings};
+pub use settings::{DriveMode, EngineSettings, MAX_CONTACT_FREQUENCY_TIMES_DT};
 pub use world::{
     Consistency, DriveCommand, EngineRun, EngineStep, StartState, push_box, run, settle_report,
 };

@@ -3,6 +3,10 @@
 use crate::error::FieldError;
 use serde::{Deserialize, Serialize};
 
+/// The largest `contact_frequency_hz * dt_s` at which the contact holds still: measured here,
+/// 300 Hz at 1 ms (0.3) chattered and read 56 N of a 102 N weight.
+pub const MAX_CONTACT_FREQUENCY_TIMES_DT: f64 = 0.2;
+
 /// How the analytic torques drive the engine's wheels.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, Default)]
 #[serde(rename_all = "snake_case")]
@@ -41,8 +45,9 @@ pub struct EngineSettings {
     pub motor_damping_nms_per_rad: f64,
     /// Natural frequency of the contact constraints, Hz (default 200; rapier's 60 lets the
     /// wheels sink about 0.1 mm more and reads the static loads 0.1 % off). Measured here: the
-    /// contact chatters when `contact_frequency_hz * dt_s > 0.2` (300 Hz at 1 ms read 56 N of a
-    /// 102 N weight), so a scenario must keep the product at or below 0.2. At least 10 Hz.
+    /// contact chatters when `contact_frequency_hz * dt_s` exceeds
+    /// [`MAX_CONTACT_FREQUENCY_TIMES_DT`], so a scenario must keep the product at or below it. At
+    /// least 10 Hz.
     #[serde(default = "d_hz")]
     pub contact_frequency_hz: f64,
     /// Rolling distance over which a wheel contact forgets the friction impulse it carried, m

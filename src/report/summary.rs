@@ -2,6 +2,7 @@
 
 use serde_json::{Value, json};
 
+use crate::dynamics::OpenLoopYaw;
 use crate::pipeline::RunResult;
 
 /// The summary of a run as JSON.
@@ -18,10 +19,6 @@ pub fn summary_json(res: &RunResult) -> Value {
     } else {
         0.0
     };
-    let d = p.com_m[0];
-    let i_eff = p.yaw_inertia_about_axle_kgm2
-        + 2.0 * p.half_track_m.powi(2) * p.wheel_axial_inertia_kgm2 / p.wheel_radius_m.powi(2);
-    let v = s.trajectory.cruise_speed_mps;
     let wheel = ["left", "right"][w];
     json!({
         "scenario": { "name": s.name, "file": s.path.display().to_string(), "description": s.description },
@@ -30,11 +27,7 @@ pub fn summary_json(res: &RunResult) -> Value {
             "substitutions": s.robot.substitutions,
             "payload_kg": s.payload.mass_kg,
             "payload_position_m": s.payload.position_m,
-            "open_loop_yaw": {
-                "com_ahead_of_axle_m": d,
-                "stable": d > 0.0,
-                "time_constant_at_cruise_s": if d != 0.0 { Some(i_eff / (p.mass_kg * d.abs() * v)) } else { None },
-            },
+            "open_loop_yaw": OpenLoopYaw::of(p, s.trajectory.cruise_speed_mps),
         },
         "friction": {
             "mu": s.mu,
@@ -49,7 +42,7 @@ pub fn summary_json(res: &RunResult) -> Value {
             "degree": s.trajectory.degree,
             "length_m": a.reference.path.as_ref().map(|p| p.length_m()),
             "duration_s": a.reference.profile.duration_s(),
-            "cruise_speed_mps": v,
+            "cruise_speed_mps": s.trajectory.cruise_speed_mps,
             "profile": s.trajectory.profile,
             "omega_convention": s.trajectory.omega,
             "dt_s": s.trajectory.dt_s,

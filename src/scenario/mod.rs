@@ -21,7 +21,7 @@ use serde::Deserialize;
 use crate::compare::{Expectations, SlipThresholds, Tolerances};
 use crate::config::parse_toml;
 use crate::dynamics::ModelOptions;
-use crate::engine::EngineSettings;
+use crate::engine::{EngineSettings, MAX_CONTACT_FREQUENCY_TIMES_DT};
 use crate::error::{Error, FieldError, Result, read_text};
 use crate::friction::{FrictionEstimate, LoadCellData};
 use crate::model::{DdmrParams, JointNames, MAX_CASTERS, Robot, check_com_height, load_robot_with};
@@ -258,12 +258,12 @@ impl Scenario {
         section(path, "engine", file.engine.validate())?;
         section(path, "engine", bounds::engine(&file.engine))?;
         let product = file.engine.contact_frequency_hz * file.trajectory.dt_s;
-        if product > 0.2 + 1e-12 {
+        if product > MAX_CONTACT_FREQUENCY_TIMES_DT + 1e-12 {
             return Err(Error::invalid(
                 path,
                 "engine.contact_frequency_hz",
                 format!(
-                    "{} Hz with trajectory.dt_s = {} s: the contact chatters above frequency * dt = 0.2 (got {product:.3}); lower one of them",
+                    "{} Hz with trajectory.dt_s = {} s: the contact chatters above frequency * dt = {MAX_CONTACT_FREQUENCY_TIMES_DT} (got {product:.3}); lower one of them",
                     file.engine.contact_frequency_hz, file.trajectory.dt_s
                 ),
             ));

@@ -14,5 +14,6 @@ pub use path::NurbsPath;
 pub use profile::SpeedProfile;
 pub use sample::{Reference, Sample, build_reference};
 pub use spec::{
-    DEFAULT_DT_S, MAX_SAMPLES, OmegaConvention, ProfileKind, TrajectorySpec, fmt_num, within,
+    DEFAULT_DT_S, MAX_CRUISE_SPEED_MPS, MAX_SAMPLES, OmegaConvention, ProfileKind, TrajectorySpec,
+    fmt_num, within,
 };

@@ -171,9 +171,7 @@ pub fn build_reference(spec: &TrajectorySpec) -> Result<Reference, FieldError> {
                 let g = path.point_at_parameter(u);
                 let mut theta = g.heading_rad;
                 if let Some(prev) = theta_prev {
-                    theta = prev
-                        + (theta - prev + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
-                        - std::f64::consts::PI;
+                    theta = crate::series::unwrap_near(prev, theta);
                 }
                 theta_prev = Some(theta);
                 let (k1, k2) = (g.curvature_1pm, g.curvature_rate_1pm2);

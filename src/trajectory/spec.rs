@@ -108,6 +108,10 @@ pub const MIN_POINT_SPACING_M: f64 = 0.01;
 /// Largest turn between consecutive chords of the waypoints, degrees.
 pub const MAX_CHORD_TURN_DEG: f64 = 150.0;
 
+/// The fastest cruise speed a scenario may ask for, and the top of the critical-speed search,
+/// m/s.
+pub const MAX_CRUISE_SPEED_MPS: f64 = 50.0;
+
 /// A number written for a message: plain when moderate, in scientific notation when extreme.
 pub fn fmt_num(v: f64) -> String {
     if v == 0.0 || (v.is_finite() && (1e-3..1e6).contains(&v.abs())) {
@@ -205,7 +209,13 @@ impl TrajectorySpec {
             ));
         }
         self.validate_points()?;
-        within("cruise_speed_mps", self.cruise_speed_mps, 1e-3, 50.0, "m/s")?;
+        within(
+            "cruise_speed_mps",
+            self.cruise_speed_mps,
+            1e-3,
+            MAX_CRUISE_SPEED_MPS,
+            "m/s",
+        )?;
         within(
             "accel_limit_mps2",
             self.accel_limit_mps2,
