@@ -188,12 +188,26 @@ fn two_runs_are_bit_identical() {
     let s = Scenario::load(&root().join("scenarios/circle_arc.toml")).unwrap();
     let a = run_scenario(&s, |_, _| {}).unwrap();
     let b = run_scenario(&s, |_, _| {}).unwrap();
+    // Debug prints every f64 to round trip (and the sign of zero): equal text is equal bits.
     assert_eq!(a.engine.steps.len(), b.engine.steps.len());
     for (x, y) in a.engine.steps.iter().zip(&b.engine.steps) {
-        let bits = |s: &cosim::engine::EngineStep| serde_json::to_value(s).unwrap().to_string();
-        assert_eq!(bits(x), bits(y), "step at t = {} differs", x.t_s);
-        assert_eq!(x.position_m[0].to_bits(), y.position_m[0].to_bits());
+        assert_eq!(
+            format!("{x:?}"),
+            format!("{y:?}"),
+            "step at t = {} differs",
+            x.t_s
+        );
     }
+    let (pa, pb) = (
+        &a.analytic.prediction.samples,
+        &b.analytic.prediction.samples,
+    );
+    assert_eq!(format!("{pa:?}"), format!("{pb:?}"), "predictions differ");
+    assert_eq!(
+        format!("{:?}", a.comparison),
+        format!("{:?}", b.comparison),
+        "comparisons differ"
+    );
 }
 
 #[test]

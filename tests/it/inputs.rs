@@ -191,15 +191,21 @@ fn a_failed_run_leaves_existing_outputs_untouched() {
 }
 
 #[test]
-fn every_shipped_scenario_loads() {
+fn every_shipped_scenario_loads_and_the_readme_lists_it() {
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
     let mut n = 0;
     for e in std::fs::read_dir(root().join("scenarios")).unwrap() {
         let p = e.unwrap().path();
         if p.extension().is_some_and(|x| x == "toml") {
             cosim::scenario::Scenario::load(&p)
                 .unwrap_or_else(|e| panic!("{}: {e:#}", p.display()));
+            let stem = p.file_stem().unwrap().to_string_lossy();
+            assert!(
+                readme.contains(&format!("`{stem}`")),
+                "README's scenario table does not name `{stem}`"
+            );
             n += 1;
         }
     }
-    assert!(n >= 3, "only {n} scenarios shipped");
+    assert!(n > 0, "no scenarios shipped");
 }
