@@ -54,6 +54,24 @@ fn median_step(f: &[f64]) -> f64 {
     d.get(d.len() / 2).copied().unwrap_or(0.0)
 }
 
+/// The scenarios of `scenarios` and every file they read: what the findings must not
+/// overwrite.
+pub fn input_files(scenarios: &Path) -> Result<Vec<std::path::PathBuf>> {
+    let mut files = Vec::new();
+    let entries = std::fs::read_dir(scenarios).map_err(|source| crate::Error::Read {
+        path: scenarios.to_path_buf(),
+        source,
+    })?;
+    for entry in entries.flatten() {
+        let p = entry.path();
+        files.push(p.clone());
+        if p.extension().is_some_and(|e| e == "toml") {
+            files.extend(Scenario::load(&p)?.input_files());
+        }
+    }
+    Ok(files)
+}
+
 /// The findings document, from runs of the scenarios in `scenarios` (Markdown).
 pub fn generate(scenarios: &Path) -> Result<String> {
     let mut o = String::new();
@@ -293,7 +311,7 @@ fn section_critical_speed(o: &mut String, base: &Scenario, predicted: Option<f64
     };
     let _ = writeln!(
         o,
-        "The model's critical speed is the largest cruise speed (same {:.2} m/s² ramps) at which the demand never exceeds what the two wheels can carry together (max η ≤ 1; a wheel at its limit while the other has room is held there, η = 1, since neither can slide sideways alone on a rigid axle): {} on the paper path. The engine's counterpart, with no threshold involved, is the largest speed at which its two wheel contacts never reach the friction limit together (both η ≥ {ENGINE_AT_LIMIT_ETA}): {} ({} against the model; bisection to {tol} m/s). The engine's slip criterion (contact-point slip speed above max({} m/s, {} V) for {} s) first fires at {} ({}).\n",
+        "The model's critical speed is the largest cruise speed (same {:.2} m/s² ramps) at which the demand never exceeds what the two wheels can carry together (max η ≤ 1; a wheel at its limit while the other has room is held there, η = 1, since neither can slide sideways alone on a rigid axle): {} on the paper path. The engine's counterpart, with no threshold involved, is the largest speed at which its two wheel contacts never reach the friction limit together (both η ≥ {ENGINE_AT_LIMIT_ETA}): {} ({} against the model; bisection to {tol} m/s). The engine's slip criterion (contact-point slip speed above max({} m/s, {} V) for {} s) holds up to {} ({}) and fires above it.\n",
         base.trajectory.accel_limit_mps2,
         mps(predicted),
         mps(at_limit),

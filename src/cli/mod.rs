@@ -147,6 +147,10 @@ impl Cli {
             Command::SweepMerge { out, shards, by } => sweep::merge(&out, &shards, &by),
             Command::Bench { scenario, out } => bench::run_bench(&scenario, out),
             Command::Findings { scenarios, out } => {
+                crate::report::check_out_file_against(
+                    &out,
+                    &crate::findings::input_files(&scenarios)?,
+                )?;
                 let doc = crate::findings::generate(&scenarios)?;
                 crate::report::write_atomic(&out, doc.as_bytes())?;
                 println!("findings -> {}", out.display());

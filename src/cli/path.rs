@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 
 use super::Outcome;
 use crate::pipeline::analytic;
-use crate::report::{check_out_file, write_atomic};
+use crate::report::{check_out_file_against, write_atomic};
 use crate::scenario::Scenario;
 
 pub fn run(file: &Path, out: Option<PathBuf>) -> crate::Result<Outcome> {
@@ -12,8 +12,9 @@ pub fn run(file: &Path, out: Option<PathBuf>) -> crate::Result<Outcome> {
     let out = out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}_path.csv", s.name)));
     let feat_path = out.with_extension("features.csv");
     // Before the computation: both outputs must be writable files.
-    check_out_file(&out)?;
-    check_out_file(&feat_path)?;
+    let inputs = s.input_files();
+    check_out_file_against(&out, &inputs)?;
+    check_out_file_against(&feat_path, &inputs)?;
     let a = analytic(&s)?;
     let mut text = String::from(
         "t_s,s_m,x_m,y_m,theta_rad,kappa_1pm,dkappa_ds_1pm2,v_mps,v_dot_mps2,omega_radps,omega_dot_radps2\n",

@@ -178,6 +178,8 @@ pub struct Robot {
     pub detected: Vec<String>,
     /// Problems that did not stop the load (unresolved meshes), in words.
     pub warnings: Vec<String>,
+    /// Every mesh file the URDF names that resolved (visual and collision): inputs of a run.
+    pub mesh_files: Vec<PathBuf>,
     /// Changes made to the URDF's numbers so that both sides model the same robot, in words.
     pub substitutions: Vec<String>,
 }

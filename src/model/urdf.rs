@@ -213,6 +213,28 @@ impl Converter<'_> {
         Error::invalid(self.path, field, message)
     }
 
+    /// Every mesh file named by a visual or a collision that resolves.
+    fn mesh_files(&self) -> Vec<PathBuf> {
+        let mut files: Vec<PathBuf> = self
+            .urdf
+            .links
+            .iter()
+            .flat_map(|l| {
+                let visuals = l.visual.iter().map(|v| &v.geometry);
+                visuals.chain(l.collision.iter().map(|c| &c.geometry))
+            })
+            .filter_map(|g| match g {
+                urdf_rs::Geometry::Mesh { filename, .. } => {
+                    mesh::resolve(filename, self.urdf_dir(), &self.roots)
+                }
+                _ => None,
+            })
+            .collect();
+        files.sort();
+        files.dedup();
+        files
+    }
+
     fn urdf_dir(&self) -> &Path {
         self.path.parent().unwrap_or(Path::new("."))
     }
@@ -414,6 +436,7 @@ impl Converter<'_> {
             detected,
             warnings,
             substitutions,
+            mesh_files: self.mesh_files(),
         };
         robot
             .check_support()
@@ -1001,6 +1024,9 @@ impl Converter<'_> {
                 } else {
                     format!("robot.caster_joints[{k}]")
                 };
+                if names.casters[..k].contains(name) {
+                    return Err(self.err(field, format!("joint '{name}' is named twice")));
+                }
                 let j = self.joint_named(name, &field)?;
                 if body_of[j.child.link.as_str()] != Body::Chassis {
                     return Err(self.err(

@@ -3,7 +3,7 @@
 //! Everything is written into a temporary sibling folder that is renamed into place at the end,
 //! so a failed run never leaves half a result (and never clobbers the previous one). Which
 //! existing paths a run may replace is [`OutDir::check`]'s rule; every temporary is removed on an
-//! error and on SIGINT/SIGTERM ([`install_signal_cleanup`]).
+//! error and on SIGINT/SIGTERM/SIGHUP ([`install_signal_cleanup`]).
 
 mod csv;
 mod finite;
@@ -19,7 +19,7 @@ pub use plots::xy_chart;
 pub use summary::summary_json;
 
 pub use finite::first_non_finite;
-pub use outdir::{MARKER, OutDir, check_out_file, check_out_folder};
+pub use outdir::{MARKER, OutDir, check_out_file, check_out_file_against, check_out_folder};
 pub use temps::install_signal_cleanup;
 
 use crate::error::{Error, Result};

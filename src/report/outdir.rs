@@ -166,6 +166,23 @@ pub fn check_out_file(path: &Path) -> Result<PathBuf> {
     }
 }
 
+/// [`check_out_file`], before any computation, for a command's single output file, which must
+/// not be one of the command's `inputs` under any name.
+pub fn check_out_file_against(path: &Path, inputs: &[PathBuf]) -> Result<PathBuf> {
+    let target = check_out_file(path)?;
+    if let Ok(out) = std::fs::canonicalize(&target) {
+        for input in inputs {
+            if std::fs::canonicalize(input).is_ok_and(|i| i == out) {
+                return Err(refuse(
+                    path,
+                    format!("it is an input of this command ({})", input.display()),
+                ));
+            }
+        }
+    }
+    Ok(target)
+}
+
 /// Checks, before any computation, a folder that outputs are written into file by file (a
 /// sweep's or a check's: other files in it are left alone): a plain name, and a folder if it
 /// exists.

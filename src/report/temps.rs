@@ -1,8 +1,8 @@
-//! Temporary outputs, registered so that an error, SIGINT or SIGTERM removes every one of them.
+//! Temporary outputs, registered so that an error, SIGINT, SIGTERM or SIGHUP removes every one of them.
 //!
 //! A [`Temp`] removes its path when dropped (an error path) unless [`Temp::commit`] renamed it
 //! into place. The signal thread started by [`install_signal_cleanup`] removes every registered
-//! temporary and exits with 128 + the signal number (130 for SIGINT, 143 for SIGTERM); it takes
+//! temporary and exits with 128 + the signal number (130 for SIGINT, 143 for SIGTERM, 129 for SIGHUP); it takes
 //! the same lock as [`Temp::commit`], so a rename into place is never cut in half.
 
 use std::path::{Path, PathBuf};
@@ -78,7 +78,7 @@ impl Drop for Temp {
     }
 }
 
-/// Blocks SIGINT and SIGTERM in this thread (and so in every thread started after it) and
+/// Blocks SIGINT, SIGTERM and SIGHUP (a closed terminal or SSH session) in this thread (and so in every thread started after it) and
 /// starts a thread that waits for them, removes every registered temporary and exits with
 /// 128 + the signal. Call first thing in `main`, before any other thread exists.
 #[cfg(unix)]
@@ -90,6 +90,7 @@ pub fn install_signal_cleanup() {
         libc::sigemptyset(&mut set);
         libc::sigaddset(&mut set, libc::SIGINT);
         libc::sigaddset(&mut set, libc::SIGTERM);
+        libc::sigaddset(&mut set, libc::SIGHUP);
         libc::pthread_sigmask(libc::SIG_BLOCK, &set, std::ptr::null_mut());
         set
     };

@@ -114,6 +114,13 @@ impl RobotSection {
             (None, Some(list)) => list.clone(),
             (None, None) => Vec::new(),
         };
+        if let Some(k) = (1..casters.len()).find(|&k| casters[..k].contains(&casters[k])) {
+            return Err(Error::invalid(
+                path,
+                format!("robot.caster_joints[{k}]"),
+                format!("joint '{}' is named twice", casters[k]),
+            ));
+        }
         Ok(JointNames {
             left_wheel: self.left_wheel_joint.clone(),
             right_wheel: self.right_wheel_joint.clone(),
@@ -314,10 +321,12 @@ impl Scenario {
         Ok(())
     }
 
-    /// The files the scenario reads: itself, the URDF and the load-cell data (if any).
+    /// The files the scenario reads: itself, the URDF, the meshes it names and the load-cell
+    /// data (if any).
     pub fn input_files(&self) -> Vec<PathBuf> {
         let mut v = vec![self.path.clone(), self.urdf_robot.source.clone()];
         v.extend(self.load_cell_path.clone());
+        v.extend(self.urdf_robot.mesh_files.iter().cloned());
         v
     }
 

@@ -163,9 +163,14 @@ fn path_into_an_existing_folder_is_refused_without_a_partial() {
 }
 
 #[test]
-fn sigterm_in_the_write_phase_leaves_no_temporary() {
+fn sigterm_or_sighup_in_the_write_phase_leaves_no_temporary() {
+    signal_in_the_write_phase(libc::SIGTERM, "hostile_sigterm");
+    signal_in_the_write_phase(libc::SIGHUP, "hostile_sighup");
+}
+
+fn signal_in_the_write_phase(sig: libc::c_int, scratch_name: &str) {
     use std::time::{Duration, Instant};
-    let dir = scratch("hostile_sigterm");
+    let dir = scratch(scratch_name);
     let f = write(&dir, "t.toml", &tiny("t", "", ""));
     let out = dir.join("o");
     let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_cosim"))
@@ -182,7 +187,7 @@ fn sigterm_in_the_write_phase_leaves_no_temporary() {
             seen = true;
             // SAFETY: sending a signal to our own child process by its id.
             unsafe {
-                libc::kill(child.id() as libc::pid_t, libc::SIGTERM);
+                libc::kill(child.id() as libc::pid_t, sig);
             }
             break;
         }
@@ -193,7 +198,11 @@ fn sigterm_in_the_write_phase_leaves_no_temporary() {
     }
     let status = child.wait().unwrap();
     assert!(seen, "the write phase was never seen (status {status:?})");
-    assert_eq!(status.code(), Some(143), "exit code after SIGTERM");
+    assert_eq!(
+        status.code(),
+        Some(128 + sig),
+        "exit code after signal {sig}"
+    );
     assert!(temporaries(&dir).is_empty(), "{:?}", temporaries(&dir));
     assert!(!out.exists(), "half an output was installed");
 }
@@ -662,4 +671,58 @@ proptest::proptest! {
             proptest::prop_assert!(!csv.contains("inf") && !csv.contains("NaN"), "field {} = {}: non-finite in timeseries.csv", field, v);
         }
     }
+}
+
+#[test]
+fn a_single_output_file_is_never_one_of_the_commands_inputs() {
+    let dir = scratch("hostile_out_is_input");
+    let f = write(&dir, "t.toml", &tiny("t", "", ""));
+    let before = std::fs::read(&f).unwrap();
+    refused(
+        &cosim(&["path", s(&f), "--out", s(&f)], &dir),
+        &["t.toml", "input of this command"],
+    );
+    assert_eq!(
+        std::fs::read(&f).unwrap(),
+        before,
+        "the scenario was overwritten"
+    );
+    // findings checks its output against every scenario and what they read, before computing.
+    let scenarios = dir.join("scenarios");
+    std::fs::create_dir_all(&scenarios).unwrap();
+    let g = write(&scenarios, "t.toml", &tiny("t", "", ""));
+    let before = std::fs::read(&g).unwrap();
+    let o = cosim(
+        &["findings", "--scenarios", s(&scenarios), "--out", s(&g)],
+        &dir,
+    );
+    refused(&o, &["t.toml", "input of this command"]);
+    assert_eq!(
+        std::fs::read(&g).unwrap(),
+        before,
+        "the scenario was overwritten"
+    );
+}
+
+#[test]
+fn force_never_replaces_a_folder_holding_a_mesh_the_urdf_reads() {
+    let dir = scratch("hostile_force_meshes");
+    let gallery = root().join("urdf/gallery");
+    std::fs::create_dir_all(dir.join("meshes")).unwrap();
+    let robot = dir.join("stl_visual.urdf");
+    std::fs::copy(gallery.join("stl_visual.urdf"), &robot).unwrap();
+    for m in ["caster_cone.stl", "deck.stl"] {
+        std::fs::copy(gallery.join("meshes").join(m), dir.join("meshes").join(m)).unwrap();
+    }
+    let text = tiny("t", "", "").replace(urdf().to_str().unwrap(), robot.to_str().unwrap());
+    let f = write(&dir, "t.toml", &text);
+    let meshes = dir.join("meshes");
+    refused(
+        &cosim(&["run", s(&f), "--out", s(&meshes), "--force"], &dir),
+        &["meshes"],
+    );
+    assert!(
+        meshes.join("caster_cone.stl").is_file(),
+        "the caster mesh was deleted"
+    );
 }

@@ -605,6 +605,12 @@ fn a_scenario_names_one_caster_or_several_but_not_both_ways() {
     );
     let o = cosim_env(&["inspect", five.to_str().unwrap()], None);
     assert_input_error(&o, "five.toml", "robot.caster_joints");
+    let twice = write(
+        "twice.toml",
+        base("caster_joints = [\"caster_back_left_joint\", \"caster_back_left_joint\"]"),
+    );
+    let o = cosim_env(&["inspect", twice.to_str().unwrap()], None);
+    assert_input_error(&o, "twice.toml", "robot.caster_joints[1]");
 }
 
 #[test]
