@@ -10,6 +10,10 @@ use super::support::{CasterContacts, split_loads};
 /// Standard gravity used throughout, m/s² (the paper's g).
 pub const GRAVITY_MPS2: f64 = 9.81;
 
+/// The smallest share of the weight a support may carry at rest: nearer the edge of the support
+/// polygon, the engine's contact sinkage pitches the robot past it.
+pub const MIN_SUPPORT_LOAD_FRACTION: f64 = 0.02;
+
 /// Names of the joints that identify the driven wheels and the casters in a URDF. Anything left
 /// unnamed is detected: the wheels are the two continuous joints that mirror each other across
 /// the robot's x–z plane with a cylinder or sphere collision; the casters are the other links
@@ -322,7 +326,8 @@ impl Robot {
         let p = self.params();
         let loads = p.static_support_loads();
         let n = 2 + p.caster_contacts_m.len();
-        if loads[..n].iter().all(|v| *v > 0.0) {
+        let min_n = MIN_SUPPORT_LOAD_FRACTION * p.mass_kg * p.gravity_mps2;
+        if loads[..n].iter().all(|v| *v >= min_n) {
             return Ok(());
         }
         let l = p.half_track_m;
@@ -343,13 +348,15 @@ impl Robot {
             .chain(self.casters.iter().map(|c| format!("caster '{}'", c.joint)));
         let bad = names
             .zip(loads)
-            .filter(|(_, v)| v.is_nan() || *v <= 0.0)
+            .filter(|(_, v)| v.is_nan() || *v < min_n)
             .map(|(name, v)| format!("{name} {v:.3} N"))
             .collect::<Vec<_>>()
             .join(", ");
         Err(format!(
-            "the CoM ({:.4}, {:.4}) m is outside the support {shape} of the wheels (0, +-{l:.4}) and {what} {list} m, or too close to its edge for the equal-stiffness load rule: static loads {bad}",
-            p.com_m[0], p.com_m[1]
+            "the CoM ({:.4}, {:.4}) m is outside the support {shape} of the wheels (0, +-{l:.4}) and {what} {list} m, or so close to its edge that a support carries less than {:.0} % of the weight ({min_n:.3} N): static loads {bad}. The engine's soft contacts let the wheels sink and the robot pitch by more than such a margin (measured: a robot balancing with 0.8 % of its weight on the caster tipped over in the engine)",
+            p.com_m[0],
+            p.com_m[1],
+            100.0 * MIN_SUPPORT_LOAD_FRACTION
         ))
     }
 }

@@ -726,3 +726,24 @@ fn force_never_replaces_a_folder_holding_a_mesh_the_urdf_reads() {
         "the caster mesh was deleted"
     );
 }
+
+#[test]
+fn a_robot_balancing_on_its_wheels_is_refused_with_the_support_named() {
+    let dir = scratch("hostile_balance");
+    // The paper robot with 5 kg on the chassis: at x = -0.09 m the caster keeps 1.4 % of the
+    // weight (under the 2 % bound), at x = -0.08 m 3 %.
+    let at = |x: f64| format!("[payload]\nmass_kg = 5.0\nposition_m = [{x}, 0.0, 0.05]\n");
+    let tipping = write(&dir, "tipping.toml", &tiny("tipping", "", &at(-0.09)));
+    refused(
+        &cosim(&["run", s(&tipping)], &dir),
+        &[
+            "tipping.toml",
+            "payload.position_m",
+            "2 % of the weight",
+            "caster",
+        ],
+    );
+    let held = write(&dir, "held.toml", &tiny("held", "", &at(-0.08)));
+    let o = cosim(&["inspect", s(&held)], &dir);
+    assert!(o.status.success(), "{}", stderr(&o));
+}
