@@ -21,7 +21,8 @@ fn sci(v: f64) -> String {
     crate::trajectory::fmt_num(v)
 }
 
-/// Checks the parsed URDF: unique link and joint names, link masses within bounds.
+/// Checks the parsed URDF: unique link and joint names, link masses within bounds, a direction
+/// for every rotating joint's axis.
 pub fn check_urdf(path: &Path, urdf: &urdf_rs::Robot) -> Result<()> {
     let bad = |field: String, message: String| Err(Error::invalid(path, field, message));
     let mut seen = BTreeSet::new();
@@ -50,6 +51,20 @@ pub fn check_urdf(path: &Path, urdf: &urdf_rs::Robot) -> Result<()> {
             return bad(
                 format!("joint '{}'", j.name),
                 "appears twice: joint names must be unique".into(),
+            );
+        }
+        let moves = matches!(
+            j.joint_type,
+            urdf_rs::JointType::Continuous | urdf_rs::JointType::Revolute
+        );
+        let [x, y, z] = *j.axis.xyz;
+        let norm = (x * x + y * y + z * z).sqrt();
+        if moves && !(norm.is_finite() && norm > 1e-9) {
+            return bad(
+                format!("joint '{}'.axis", j.name),
+                format!(
+                    "xyz = [{x}, {y}, {z}] is not a direction: a rotating joint needs a non-zero axis"
+                ),
             );
         }
     }

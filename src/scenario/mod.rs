@@ -227,7 +227,14 @@ impl Scenario {
                 .file_stem()
                 .map_or("scenario".into(), |s| s.to_string_lossy().into_owned()),
         };
-        check_name(&name).map_err(|m| Error::invalid(path, "name", m))?;
+        check_name(&name).map_err(|m| match file.name {
+            Some(_) => Error::invalid(path, "name", m),
+            None => Error::invalid(
+                path,
+                "name",
+                format!("not set, so the file's name is the scenario's, and {m}: set `name`"),
+            ),
+        })?;
         let urdf_path = dir.join(&file.robot.urdf);
         check_input_file(&urdf_path).map_err(|m| Error::invalid(path, "robot.urdf", m))?;
         let urdf_robot = load_robot_with(&urdf_path, &names, &package_paths)?;

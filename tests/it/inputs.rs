@@ -35,7 +35,7 @@ fn bad_urdfs_are_rejected_with_the_element_named() {
     let dir = scratch("bad_urdf");
     let good = std::fs::read_to_string(urdf()).unwrap();
     // A named joint that is missing: tests/it/robots.rs (joints are detected unless named).
-    let cases: [(&str, &str, &str, &str); 6] = [
+    let cases: [(&str, &str, &str, &str); 7] = [
         (
             "fixed_wheel.urdf",
             "name=\"left_wheel_joint\" type=\"continuous\"",
@@ -67,6 +67,12 @@ fn bad_urdfs_are_rejected_with_the_element_named() {
             "outside the support triangle",
         ),
         ("malformed.urdf", "</robot>", "", "malformed URDF"),
+        (
+            "zero_axis.urdf",
+            "<axis xyz=\"0 1 0\"/>",
+            "<axis xyz=\"0 0 0\"/>",
+            "'.axis",
+        ),
     ];
     for (name, from, to, field) in cases {
         assert!(
