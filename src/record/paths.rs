@@ -13,16 +13,34 @@ pub struct EntityPaths {
     pub reference_path: &'static str,
     /// The engine's track of the axle midpoint.
     pub engine_track: &'static str,
-    /// Waypoints, knots, inflexions and curvature extrema.
+    /// Waypoints, knots, inflexions and curvature extrema, as dots.
     pub features: &'static str,
+    /// Inflexions and curvature extrema, labelled (`I1`, `E2 ρ=0.42 m`).
+    pub feature_labels: &'static str,
     /// The robot at its engine pose.
     pub robot: &'static str,
     /// The robot's deck at the reference pose.
     pub ghost: &'static str,
     /// Wheel contact-force arrows.
     pub contact_forces: &'static str,
-    /// Where slip happened.
+    /// Where slip happened (the comparison's engine slip intervals), so far.
     pub slip_markers: &'static str,
+    /// Top-down map: the reference path.
+    pub map_reference_path: &'static str,
+    /// Top-down map: the engine's track, coloured by its η.
+    pub map_engine_track: &'static str,
+    /// Top-down map: every slip point of the run.
+    pub map_slip_markers: &'static str,
+    /// Top-down map: marked points, as dots.
+    pub map_features: &'static str,
+    /// Top-down map: inflexions and curvature extrema, labelled.
+    pub map_feature_labels: &'static str,
+    /// Top-down map: the robot's footprint at the current time.
+    pub map_robot_footprint: &'static str,
+    /// Top-down map: a marker of fixed screen size at the robot's position.
+    pub map_robot_marker: &'static str,
+    /// The per-point table (Markdown).
+    pub points_table: &'static str,
 }
 
 impl Default for EntityPaths {
@@ -32,13 +50,92 @@ impl Default for EntityPaths {
             reference_path: "world/reference_path",
             engine_track: "world/engine_track",
             features: "world/features",
+            feature_labels: "world/feature_labels",
             robot: "world/robot",
             ghost: "world/ghost",
             contact_forces: "world/contact_forces",
             slip_markers: "world/slip_markers",
+            map_reference_path: "map/reference_path",
+            map_engine_track: "map/engine_track",
+            map_slip_markers: "map/slip_markers",
+            map_features: "map/features",
+            map_feature_labels: "map/feature_labels",
+            map_robot_footprint: "map/robot/footprint",
+            map_robot_marker: "map/robot/marker",
+            points_table: "table/marked_points",
         }
     }
 }
+
+/// Colour of the slip markers (magenta, apart from the green→red η scale).
+pub const SLIP_RGB: [u8; 3] = [255, 40, 255];
+
+/// How a series is drawn: colour and line width (UI points).
+#[derive(Debug, Clone, Copy)]
+pub struct Style {
+    /// sRGB colour.
+    pub rgb: [u8; 3],
+    /// Line width, UI points.
+    pub width_pt: f32,
+}
+
+/// A reference (kinematic) series: thick grey.
+pub const REF: Style = Style {
+    rgb: [170, 170, 170],
+    width_pt: 3.0,
+};
+/// An engine series without a wheel: thin yellow.
+pub const ENGINE: Style = Style {
+    rgb: [255, 205, 60],
+    width_pt: 1.5,
+};
+/// Left wheel, analytic side: thick light blue.
+pub const LEFT_MODEL: Style = Style {
+    rgb: [130, 180, 255],
+    width_pt: 3.0,
+};
+/// Left wheel, engine side: thin deep blue.
+pub const LEFT_ENGINE: Style = Style {
+    rgb: [40, 100, 235],
+    width_pt: 1.5,
+};
+/// Right wheel, analytic side: thick light orange.
+pub const RIGHT_MODEL: Style = Style {
+    rgb: [255, 195, 120],
+    width_pt: 3.0,
+};
+/// Right wheel, engine side: thin deep orange.
+pub const RIGHT_ENGINE: Style = Style {
+    rgb: [235, 110, 20],
+    width_pt: 1.5,
+};
+/// Caster, analytic side: thick light green.
+pub const CASTER_MODEL: Style = Style {
+    rgb: [160, 225, 160],
+    width_pt: 3.0,
+};
+/// Caster, engine side: thin deep green.
+pub const CASTER_ENGINE: Style = Style {
+    rgb: [40, 160, 60],
+    width_pt: 1.5,
+};
+/// A limit line (η = 1, the slip threshold): red.
+pub const LIMIT: Style = Style {
+    rgb: [235, 50, 50],
+    width_pt: 2.0,
+};
+
+/// The plot groups, each one time-series view (`plots/<group>`), in story order: wheel
+/// torques, η with the η = 1 line, slip speed with the threshold, normal loads; then the
+/// kinematics (V, Ω, Ω̇).
+pub const STORY: &[&str] = &["torque", "eta", "slip_speed", "normal_load"];
+/// The kinematic plot groups.
+pub const KINEMATICS: &[&str] = &["speed", "yaw_rate", "yaw_accel"];
+
+/// The η = 1 line (where the friction cone is reached).
+pub const ETA_LIMIT: &str = "plots/eta/limit";
+/// The slip-speed threshold line, m/s.
+pub const SLIP_THRESHOLD: &str = "plots/slip_speed/threshold";
 
 /// One time series of the recording.
 pub struct SeriesSpec {
@@ -46,6 +143,8 @@ pub struct SeriesSpec {
     pub path: &'static str,
     /// Legend name.
     pub name: &'static str,
+    /// How it is drawn.
+    pub style: Style,
     /// Value at one sample.
     pub value: fn(&Sample, &DynSample, &EngineStep) -> f64,
 }
@@ -55,106 +154,127 @@ pub const PLOTS: &[SeriesSpec] = &[
     SeriesSpec {
         path: "plots/speed/reference",
         name: "V reference",
+        style: REF,
         value: |r, _, _| r.v_mps,
     },
     SeriesSpec {
         path: "plots/speed/engine",
         name: "V engine",
+        style: ENGINE,
         value: |_, _, e| e.v_mps,
     },
     SeriesSpec {
         path: "plots/yaw_rate/reference",
-        name: "Omega reference",
+        name: "Ω reference",
+        style: REF,
         value: |r, _, _| r.omega_radps,
     },
     SeriesSpec {
         path: "plots/yaw_rate/engine",
-        name: "Omega engine",
+        name: "Ω engine",
+        style: ENGINE,
         value: |_, _, e| e.omega_radps,
     },
     SeriesSpec {
         path: "plots/yaw_accel/reference",
-        name: "Omega dot reference",
+        name: "Ω̇ reference",
+        style: REF,
         value: |r, _, _| r.omega_dot_radps2,
     },
     SeriesSpec {
         path: "plots/torque/tau1_analytic",
-        name: "tau1 analytic",
+        name: "τ1 analytic",
+        style: LEFT_MODEL,
         value: |_, d, _| d.tau_nm[0],
     },
     SeriesSpec {
         path: "plots/torque/tau2_analytic",
-        name: "tau2 analytic",
+        name: "τ2 analytic",
+        style: RIGHT_MODEL,
         value: |_, d, _| d.tau_nm[1],
     },
     SeriesSpec {
         path: "plots/torque/tau1_engine",
-        name: "tau1 engine",
+        name: "τ1 engine",
+        style: LEFT_ENGINE,
         value: |_, _, e| e.tau_applied_nm[0],
     },
     SeriesSpec {
         path: "plots/torque/tau2_engine",
-        name: "tau2 engine",
+        name: "τ2 engine",
+        style: RIGHT_ENGINE,
         value: |_, _, e| e.tau_applied_nm[1],
     },
     SeriesSpec {
         path: "plots/normal_load/n1_analytic",
         name: "N1 analytic",
+        style: LEFT_MODEL,
         value: |_, d, _| d.normal_n[0],
     },
     SeriesSpec {
         path: "plots/normal_load/n2_analytic",
         name: "N2 analytic",
+        style: RIGHT_MODEL,
         value: |_, d, _| d.normal_n[1],
     },
     SeriesSpec {
         path: "plots/normal_load/caster_analytic",
         name: "N caster analytic",
+        style: CASTER_MODEL,
         value: |_, d, _| d.normal_n[2],
     },
     SeriesSpec {
         path: "plots/normal_load/n1_engine",
         name: "N1 engine",
+        style: LEFT_ENGINE,
         value: |_, _, e| e.normal_n[0],
     },
     SeriesSpec {
         path: "plots/normal_load/n2_engine",
         name: "N2 engine",
+        style: RIGHT_ENGINE,
         value: |_, _, e| e.normal_n[1],
     },
     SeriesSpec {
         path: "plots/normal_load/caster_engine",
         name: "N caster engine",
+        style: CASTER_ENGINE,
         value: |_, _, e| e.normal_n[2],
     },
     SeriesSpec {
         path: "plots/eta/eta1_predicted",
-        name: "eta1 predicted",
+        name: "η1 predicted",
+        style: LEFT_MODEL,
         value: |_, d, _| d.eta[0],
     },
     SeriesSpec {
         path: "plots/eta/eta2_predicted",
-        name: "eta2 predicted",
+        name: "η2 predicted",
+        style: RIGHT_MODEL,
         value: |_, d, _| d.eta[1],
     },
     SeriesSpec {
         path: "plots/eta/eta1_engine",
-        name: "eta1 engine",
+        name: "η1 engine",
+        style: LEFT_ENGINE,
         value: |_, _, e| e.eta[0],
     },
     SeriesSpec {
         path: "plots/eta/eta2_engine",
-        name: "eta2 engine",
+        name: "η2 engine",
+        style: RIGHT_ENGINE,
         value: |_, _, e| e.eta[1],
     },
     SeriesSpec {
         path: "plots/slip_speed/left",
         name: "slip speed left",
+        style: LEFT_ENGINE,
         value: |_, _, e| e.slip_speed_mps[0],
     },
     SeriesSpec {
         path: "plots/slip_speed/right",
         name: "slip speed right",
+        style: RIGHT_ENGINE,
         value: |_, _, e| e.slip_speed_mps[1],
     },
 ];

@@ -1,0 +1,174 @@
+//! The views of the recording and how they share the window: on the left the 3D view (eye on
+//! the robot) with the per-point table as a second tab, above the top-down map; on the right
+//! the story plots (torques, η with η = 1, slip speed with its threshold, normal loads) with
+//! the kinematics as a second tab. The side panels start collapsed.
+
+use std::collections::BTreeMap;
+
+use rerun::external::re_sdk_types::blueprint::archetypes as bp;
+use rerun::external::re_sdk_types::blueprint::components as bpc;
+use rerun::external::re_sdk_types::datatypes as dt;
+use rerun::{AsComponents, RecordingStream, RecordingStreamResult};
+
+use super::TIMELINE;
+use super::blueprint::{BlueprintLog, ContainerKind, Panels, ViewSpec};
+use super::geometry::Rect;
+use super::map::map_bounds;
+use super::paths::{EntityPaths, KINEMATICS, STORY};
+use super::plots::{GroupValues, plot_layout};
+
+/// What the layout needs to know about the run.
+pub struct LayoutInputs<'a> {
+    /// Where the run happens, m.
+    pub extent: Rect,
+    /// The robot's start pose (x, y, θ), m and rad.
+    pub start_pose: [f64; 3],
+    /// The robot's longest footprint side, m.
+    pub robot_size_m: f64,
+    /// Duration of the run, s.
+    pub duration_s: f64,
+    /// Each plot group's values.
+    pub groups: &'a BTreeMap<String, GroupValues>,
+}
+
+/// Distance of the eye from the robot, in robot sizes.
+const EYE_DISTANCE_ROBOTS: f64 = 4.5;
+
+/// The 3D eye: behind the robot's start pose and above it, looking at the robot, following it.
+pub fn eye(inp: &LayoutInputs<'_>) -> bp::EyeControls3D {
+    let [x, y, theta] = inp.start_pose;
+    let d = EYE_DISTANCE_ROBOTS * inp.robot_size_m.max(0.05);
+    let target = [x as f32, y as f32, 0.0];
+    let position = [
+        (x - 0.8 * d * theta.cos() + 0.35 * d * theta.sin()) as f32,
+        (y - 0.8 * d * theta.sin() - 0.35 * d * theta.cos()) as f32,
+        (0.55 * d) as f32,
+    ];
+    bp::EyeControls3D::new()
+        .with_position(position)
+        .with_look_target(target)
+        .with_eye_up([0.0, 0.0, 1.0])
+        .with_tracking_entity(format!("{}/chassis", EntityPaths::default().robot))
+}
+
+fn view_3d(b: &mut BlueprintLog, inp: &LayoutInputs<'_>) -> RecordingStreamResult<String> {
+    b.view(ViewSpec {
+        class: "3D",
+        name: "3D: robot (eye follows it), path, contact forces",
+        origin: "world",
+        properties: vec![
+            Box::new(eye(inp)),
+            Box::new(bp::LineGrid3D::new().with_visible(false)),
+        ],
+    })
+}
+
+fn view_map(b: &mut BlueprintLog, inp: &LayoutInputs<'_>) -> RecordingStreamResult<String> {
+    let (x, y) = map_bounds(&inp.extent);
+    let bounds = bpc::VisualBounds2D(dt::Range2D {
+        x_range: dt::Range1D(x),
+        y_range: dt::Range1D(y),
+    });
+    b.view(ViewSpec {
+        class: "2D",
+        name: "map from above: track coloured by η (green→red), slip in magenta",
+        origin: "map",
+        properties: vec![Box::new(bp::VisualBounds2D::new(bounds))],
+    })
+}
+
+fn view_table(b: &mut BlueprintLog) -> RecordingStreamResult<String> {
+    let p = EntityPaths::default();
+    b.view(ViewSpec {
+        class: "TextDocument",
+        name: "marked points: ρ, η, slip",
+        origin: p.points_table,
+        properties: Vec::new(),
+    })
+}
+
+/// The title of a plot group's view (with units).
+pub fn plot_title(group: &str) -> &'static str {
+    match group {
+        "torque" => "wheel torque τ (N m): blue left, orange right; thick analytic, thin engine",
+        "eta" => {
+            "friction use η: blue left, orange right; thick predicted, thin engine; red η = 1 (slip)"
+        }
+        "slip_speed" => "engine slip speed (m/s): blue left, orange right; red the slip threshold",
+        "normal_load" => {
+            "normal load N (N): blue left, orange right, green caster; thick analytic, thin engine"
+        }
+        "speed" => "V (m/s)",
+        "yaw_rate" => "Ω (rad/s)",
+        "yaw_accel" => "Ω̇ (rad/s²)",
+        _ => "",
+    }
+}
+
+fn view_plot(
+    b: &mut BlueprintLog,
+    inp: &LayoutInputs<'_>,
+    group: &str,
+) -> RecordingStreamResult<String> {
+    let layout = inp.groups.get(group).map(plot_layout);
+    let mut properties: Vec<Box<dyn AsComponents>> = vec![Box::new(
+        bp::TimeAxis::new().with_view_range(bpc::TimeRange(dt::TimeRange {
+            start: dt::TimeRangeBoundary::Absolute(dt::TimeInt(0)),
+            end: dt::TimeRangeBoundary::Absolute(dt::TimeInt((inp.duration_s * 1e9).ceil() as i64)),
+        })),
+    )];
+    if let Some(l) = layout {
+        let legend = bp::PlotLegend::new().with_visible(l.legend.is_some());
+        let legend = match l.legend {
+            Some(corner) => legend.with_corner(corner),
+            None => legend,
+        };
+        properties.push(Box::new(legend));
+        properties
+            .push(Box::new(bp::ScalarAxis::new().with_range(
+                rerun::components::Range1D::new(l.range[0], l.range[1]),
+            )));
+    }
+    let origin = format!("plots/{group}");
+    b.view(ViewSpec {
+        class: "TimeSeries",
+        name: plot_title(group),
+        origin: &origin,
+        properties,
+    })
+}
+
+/// Logs the layout and sends it to `rec` as the recording's blueprint.
+pub fn send_blueprint(rec: &RecordingStream, inp: &LayoutInputs<'_>) -> RecordingStreamResult<()> {
+    let mut b = BlueprintLog::new("cosim")?;
+    let v3d = view_3d(&mut b, inp)?;
+    let table = view_table(&mut b)?;
+    let top = b.container(ContainerKind::Tabs, "3D and table", &[v3d, table], &[])?;
+    let map = view_map(&mut b, inp)?;
+    let left = b.container(ContainerKind::Vertical, "scene", &[top, map], &[0.5, 0.5])?;
+    let story: Vec<String> = STORY
+        .iter()
+        .map(|g| view_plot(&mut b, inp, g))
+        .collect::<RecordingStreamResult<_>>()?;
+    let story = b.container(ContainerKind::Vertical, "the story", &story, &[])?;
+    let kin: Vec<String> = KINEMATICS
+        .iter()
+        .map(|g| view_plot(&mut b, inp, g))
+        .collect::<RecordingStreamResult<_>>()?;
+    let kin = b.container(ContainerKind::Vertical, "kinematics", &kin, &[])?;
+    let right = b.container(ContainerKind::Tabs, "plots", &[story, kin], &[])?;
+    let root = b.container(
+        ContainerKind::Horizontal,
+        "cosim",
+        &[left, right],
+        &[0.55, 0.45],
+    )?;
+    let panels = Panels {
+        blueprint: bpc::PanelState::Collapsed,
+        selection: bpc::PanelState::Collapsed,
+        time: bp::TimePanelBlueprint::new()
+            .with_state(bpc::PanelState::Collapsed)
+            .with_timeline(bpc::TimelineName(TIMELINE.into())),
+    };
+    b.send(rec, &root, panels)
+}
