@@ -230,6 +230,40 @@ mod tests {
         );
     }
 
+    fn feature(kind: PathFeatureKind, label: &str, x_m: f64, radius_m: Option<f64>) -> PathFeature {
+        PathFeature {
+            kind,
+            label: label.into(),
+            s_m: x_m,
+            t_s: x_m,
+            x_m,
+            y_m: 0.0,
+            radius_m,
+            kappa_1pm: radius_m.map_or(0.0, |r| 1.0 / r),
+            heading_rate_sign_change: kind == PathFeatureKind::Inflexion,
+        }
+    }
+
+    #[test]
+    fn labels_only_at_inflexions_and_extrema_one_per_place() {
+        use PathFeatureKind::*;
+        let feats = [
+            feature(Waypoint, "B1", 0.0, Some(2.0)),
+            feature(Knot, "K1", 1.0, Some(0.5)),
+            feature(CurvatureExtremum, "E1", 1.0, Some(0.5)),
+            feature(Inflexion, "I1", 2.0, None),
+            feature(CurvatureExtremum, "E2", 3.0, Some(0.416)),
+        ];
+        let got: Vec<String> = labels(&feats).into_iter().map(|l| l.text).collect();
+        assert_eq!(got, ["E1 ρ=0.50 m", "I1", "E2 ρ=0.42 m"]);
+        let twice = [
+            feature(Inflexion, "I1", 2.0, None),
+            feature(CurvatureExtremum, "E1", 2.0, Some(1.0)),
+        ];
+        let got: Vec<String> = labels(&twice).into_iter().map(|l| l.text).collect();
+        assert_eq!(got, ["I1 · E1 ρ=1.00 m"]);
+    }
+
     #[test]
     fn eta_colour_runs_green_to_red() {
         assert_eq!(eta_rgb(0.0), [0, 200, 40]);

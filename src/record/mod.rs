@@ -134,6 +134,28 @@ fn log_table(rec: &RecordingStream, res: &RunResult, p: &EntityPaths) -> Recordi
     rec.log_static(p.points_table, &rerun::TextDocument::from_markdown(md))
 }
 
+/// One view of a recording's blueprint, read back.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ViewInfo {
+    /// The viewer's class (`3D`, `2D`, `TimeSeries`, `TextDocument`).
+    pub class: String,
+    /// Display name.
+    pub name: String,
+    /// Space origin (the view shows `$origin/**`).
+    pub origin: String,
+    /// The property archetypes set on it (`EyeControls3D`, `PlotLegend`, ...).
+    pub properties: Vec<String>,
+}
+
+impl ViewInfo {
+    /// Whether the view shows entity `path` (`$origin/**`).
+    pub fn covers(&self, path: &str) -> bool {
+        let origin = self.origin.trim_matches('/');
+        let path = path.trim_start_matches('/');
+        origin.is_empty() || path == origin || path.starts_with(&format!("{origin}/"))
+    }
+}
+
 /// What a recording holds, read back with rerun's own decoder.
 #[derive(Debug, Clone, Default)]
 pub struct RecordingContents {
@@ -141,9 +163,72 @@ pub struct RecordingContents {
     pub rows_per_entity: std::collections::BTreeMap<String, usize>,
     /// Whether a blueprint store was found.
     pub has_blueprint: bool,
+    /// The blueprint's views, by blueprint path (`view/<id>`).
+    pub views: std::collections::BTreeMap<String, ViewInfo>,
+    /// Every entity path of the blueprint store (containers, panels, view properties).
+    pub blueprint_entities: std::collections::BTreeSet<String>,
 }
 
-/// Decodes an `.rrd` file and counts the rows logged per entity path.
+/// Reads the view fields and property names out of one blueprint chunk.
+fn read_blueprint_chunk(out: &mut RecordingContents, chunk: &rerun::log::Chunk) {
+    use rerun::external::re_sdk_types::blueprint::archetypes::ViewBlueprint;
+    use rerun::external::re_sdk_types::blueprint::components::{ViewClass, ViewOrigin};
+    let path = chunk.entity_path().to_string();
+    let path = path.trim_start_matches('/').to_string();
+    out.blueprint_entities.insert(path.clone());
+    let mut parts = path.splitn(3, '/');
+    let (Some("view"), Some(id)) = (parts.next(), parts.next()) else {
+        return;
+    };
+    let view = out.views.entry(format!("view/{id}")).or_default();
+    if let Some(property) = parts.next() {
+        if property != "ViewContents" && !view.properties.iter().any(|p| p == property) {
+            view.properties.push(property.to_string());
+        }
+        return;
+    }
+    let last = |v: Vec<String>| v.into_iter().last();
+    let class = chunk
+        .iter_component::<ViewClass>(ViewBlueprint::descriptor_class_identifier().component)
+        .flat_map(|c| {
+            c.as_slice()
+                .iter()
+                .map(|v| v.0.to_string())
+                .collect::<Vec<_>>()
+        })
+        .collect();
+    let name = chunk
+        .iter_component::<rerun::components::Name>(
+            ViewBlueprint::descriptor_display_name().component,
+        )
+        .flat_map(|c| {
+            c.as_slice()
+                .iter()
+                .map(|v| v.0.to_string())
+                .collect::<Vec<_>>()
+        })
+        .collect();
+    let origin = chunk
+        .iter_component::<ViewOrigin>(ViewBlueprint::descriptor_space_origin().component)
+        .flat_map(|c| {
+            c.as_slice()
+                .iter()
+                .map(|v| v.0.to_string())
+                .collect::<Vec<_>>()
+        })
+        .collect();
+    if let Some(c) = last(class) {
+        view.class = c;
+    }
+    if let Some(n) = last(name) {
+        view.name = n;
+    }
+    if let Some(o) = last(origin) {
+        view.origin = o;
+    }
+}
+
+/// Decodes an `.rrd` file: the rows logged per entity path and the blueprint's views.
 pub fn read_recording(path: &Path) -> Result<RecordingContents> {
     use rerun::external::re_log_encoding::DecoderApp;
     use rerun::log::{Chunk, LogMsg};
@@ -155,12 +240,13 @@ pub fn read_recording(path: &Path) -> Result<RecordingContents> {
     for msg in DecoderApp::decode_lazy(std::io::BufReader::new(file)) {
         let msg = msg.map_err(|e| Error::invalid(path, "rrd", format!("cannot decode: {e}")))?;
         if let LogMsg::ArrowMsg(store, arrow) = msg {
-            if store.kind() == rerun::StoreKind::Blueprint {
-                out.has_blueprint = true;
-                continue;
-            }
             let chunk = Chunk::from_arrow_msg(&arrow)
                 .map_err(|e| Error::invalid(path, "rrd", format!("bad chunk: {e}")))?;
+            if store.kind() == rerun::StoreKind::Blueprint {
+                out.has_blueprint = true;
+                read_blueprint_chunk(&mut out, &chunk);
+                continue;
+            }
             *out.rows_per_entity
                 .entry(chunk.entity_path().to_string())
                 .or_default() += chunk.num_rows();

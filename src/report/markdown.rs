@@ -208,26 +208,15 @@ pub fn report(res: &RunResult) -> String {
         "| engine steps per second | {:.0} |",
         res.engine.steps.len() as f64 / res.engine.wall_s.max(1e-9)
     );
-    if !c.features.is_empty() {
-        let _ = writeln!(
+    if let Some(table) = crate::record::points_table(&c.features, crate::record::STORY_KINDS) {
+        let _ = write!(
             o,
-            "\n## Marked points\n\n| point | kind | t (s) | s (m) | ρ (m) | predicted η | engine η | engine slip (m/s) | τ2 − τ1 (N m) |\n|---|---|---|---|---|---|---|---|---|"
+            "\n## Marked points: inflexions, knots, curvature extrema\n\nThe per-point story (also in the recording's table view): radius ρ, the larger η of the two wheels predicted and in the engine, the engine's larger slip speed.\n\n{table}"
         );
-        for f in &c.features {
-            let _ = writeln!(
-                o,
-                "| {} | {:?} | {:.3} | {:.3} | {} | {:.4} | {:.4} | {:.5} | {:.5} |",
-                f.feature.label,
-                f.feature.kind,
-                f.feature.t_s,
-                f.feature.s_m,
-                opt(f.feature.radius_m, 3, ""),
-                f.predicted_eta,
-                f.engine_eta,
-                f.engine_slip_speed_mps,
-                f.torque_difference_nm
-            );
-        }
+    }
+    let waypoints = [crate::trajectory::PathFeatureKind::Waypoint];
+    if let Some(table) = crate::record::points_table(&c.features, &waypoints) {
+        let _ = write!(o, "\n## Waypoints\n\n{table}");
     }
     let _ = writeln!(
         o,
