@@ -129,6 +129,17 @@ fn log_table(rec: &RecordingStream, res: &RunResult, p: &EntityPaths) -> Recordi
         if c.engine_slip { "yes" } else { "no" },
         res.scenario.slip.min_duration_s
     );
+    for sc in &c.slip {
+        let spans: Vec<String> = sc
+            .engine
+            .iter()
+            .map(|i| format!("{:.3}–{:.3} s", i.start_s, i.end_s))
+            .collect();
+        if !spans.is_empty() {
+            md += &format!("- engine slip, {} wheel: {}\n", sc.wheel, spans.join(", "));
+        }
+    }
+    md += "\n";
     md += &points_table(&c.features, STORY_KINDS)
         .unwrap_or_else(|| "No inflexions, knots or curvature extrema on this path.\n".into());
     rec.log_static(p.points_table, &rerun::TextDocument::from_markdown(md))
