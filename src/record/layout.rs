@@ -1,7 +1,7 @@
-//! The views of the recording and how they share the window: on the left the 3D view (eye on
-//! the robot) with the per-point table as a second tab, above the top-down map; on the right
-//! the story plots (torques, η with η = 1, slip speed with its threshold, normal loads) with
-//! the kinematics as a second tab. The side panels start collapsed.
+//! The views of the recording and how they share the window: at the top the 3D view (eye on
+//! the robot, the per-point table as a second tab) beside the top-down map; below, the story
+//! plots two by two (torques and η with η = 1; slip speed with its threshold and normal loads),
+//! the kinematics on a second tab. The side panels start collapsed.
 
 use std::collections::BTreeMap;
 
@@ -32,7 +32,7 @@ pub struct LayoutInputs<'a> {
 }
 
 /// Distance of the eye from the robot, in robot sizes.
-const EYE_DISTANCE_ROBOTS: f64 = 4.5;
+const EYE_DISTANCE_ROBOTS: f64 = 3.5;
 
 /// The 3D eye: behind the robot's start pose and above it, looking at the robot, following it.
 pub fn eye(inp: &LayoutInputs<'_>) -> bp::EyeControls3D {
@@ -143,25 +143,34 @@ pub fn send_blueprint(rec: &RecordingStream, inp: &LayoutInputs<'_>) -> Recordin
     let mut b = BlueprintLog::new("cosim")?;
     let v3d = view_3d(&mut b, inp)?;
     let table = view_table(&mut b)?;
-    let top = b.container(ContainerKind::Tabs, "3D and table", &[v3d, table], &[])?;
+    let scene = b.container(ContainerKind::Tabs, "3D and table", &[v3d, table], &[])?;
     let map = view_map(&mut b, inp)?;
-    let left = b.container(ContainerKind::Vertical, "scene", &[top, map], &[0.5, 0.5])?;
+    let top = b.container(
+        ContainerKind::Horizontal,
+        "scene",
+        &[scene, map],
+        &[0.5, 0.5],
+    )?;
+    let mut plot = |group: &str| view_plot(&mut b, inp, group);
     let story: Vec<String> = STORY
         .iter()
-        .map(|g| view_plot(&mut b, inp, g))
+        .map(|g| plot(g))
         .collect::<RecordingStreamResult<_>>()?;
-    let story = b.container(ContainerKind::Vertical, "the story", &story, &[])?;
     let kin: Vec<String> = KINEMATICS
         .iter()
-        .map(|g| view_plot(&mut b, inp, g))
+        .map(|g| plot(g))
         .collect::<RecordingStreamResult<_>>()?;
-    let kin = b.container(ContainerKind::Vertical, "kinematics", &kin, &[])?;
-    let right = b.container(ContainerKind::Tabs, "plots", &[story, kin], &[])?;
+    let (left, right) = story.split_at(story.len().div_ceil(2));
+    let left = b.container(ContainerKind::Vertical, "torque and η", left, &[])?;
+    let right = b.container(ContainerKind::Vertical, "slip and loads", right, &[])?;
+    let story = b.container(ContainerKind::Horizontal, "the story", &[left, right], &[])?;
+    let kin = b.container(ContainerKind::Horizontal, "kinematics", &kin, &[])?;
+    let plots = b.container(ContainerKind::Tabs, "plots", &[story, kin], &[])?;
     let root = b.container(
-        ContainerKind::Horizontal,
+        ContainerKind::Vertical,
         "cosim",
-        &[left, right],
-        &[0.55, 0.45],
+        &[top, plots],
+        &[0.45, 0.55],
     )?;
     let panels = Panels {
         blueprint: bpc::PanelState::Collapsed,

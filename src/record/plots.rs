@@ -135,7 +135,7 @@ fn send_series(
 /// Share of a plot's width a legend takes.
 const LEGEND_WIDTH_SHARE: f64 = 0.25;
 /// Height of a plot's data area in the default layout, UI points.
-const PLOT_HEIGHT_PT: f64 = 170.0;
+const PLOT_HEIGHT_PT: f64 = 200.0;
 /// Height of one legend entry and of the legend's frame, UI points.
 const LEGEND_ROW_PT: f64 = 20.0;
 const LEGEND_FRAME_PT: f64 = 12.0;
