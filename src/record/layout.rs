@@ -1,5 +1,5 @@
-//! The views of the recording and how they share the window: at the top the 3D view (eye on
-//! the robot, the per-point table as a second tab) beside the top-down map; below, the story
+//! The views of the recording and how they share the window: at the top the 3D view (framing
+//! the run, the per-point table as a second tab) beside the top-down map; below, the story
 //! plots two by two (torques and η with η = 1; slip speed with its threshold and normal loads),
 //! the kinematics on a second tab. The side panels start collapsed.
 
@@ -21,40 +21,45 @@ use super::plots::{GroupValues, plot_layout};
 pub struct LayoutInputs<'a> {
     /// Where the run happens, m.
     pub extent: Rect,
-    /// The robot's start pose (x, y, θ), m and rad.
-    pub start_pose: [f64; 3],
-    /// The robot's longest footprint side, m.
-    pub robot_size_m: f64,
     /// Duration of the run, s.
     pub duration_s: f64,
     /// Each plot group's values.
     pub groups: &'a BTreeMap<String, GroupValues>,
 }
 
-/// Distance of the eye from the robot, in robot sizes.
-const EYE_DISTANCE_ROBOTS: f64 = 3.5;
+/// Elevation of the eye above the ground plane, rad.
+const EYE_ELEVATION_RAD: f64 = 0.95;
+/// Distance of the eye from the centre of the run, per metre of the run's width (x) and of its
+/// depth (y): enough to hold the whole run in the default view's field.
+const EYE_PER_WIDTH: f64 = 0.62;
+const EYE_PER_DEPTH: f64 = 1.25;
 
-/// The 3D eye: behind the robot's start pose and above it, looking at the robot, following it.
+/// The 3D eye: south of the run and above it, looking at its centre, far enough to frame the
+/// whole run (rerun 0.36 does not follow `tracking_entity` for a plain entity, measured; the
+/// robot carries a yellow marker of fixed screen size instead).
 pub fn eye(inp: &LayoutInputs<'_>) -> bp::EyeControls3D {
-    let [x, y, theta] = inp.start_pose;
-    let d = EYE_DISTANCE_ROBOTS * inp.robot_size_m.max(0.05);
-    let target = [x as f32, y as f32, 0.0];
+    let e = &inp.extent;
+    let [cx, cy] = e.center_m();
+    let width_m = e.x_max_m - e.x_min_m;
+    let depth_m = e.y_max_m - e.y_min_m;
+    let d = (EYE_PER_WIDTH * width_m)
+        .max(EYE_PER_DEPTH * depth_m)
+        .max(0.5);
     let position = [
-        (x - 0.8 * d * theta.cos() + 0.35 * d * theta.sin()) as f32,
-        (y - 0.8 * d * theta.sin() - 0.35 * d * theta.cos()) as f32,
-        (0.55 * d) as f32,
+        cx as f32,
+        (cy - d * EYE_ELEVATION_RAD.cos()) as f32,
+        (d * EYE_ELEVATION_RAD.sin()) as f32,
     ];
     bp::EyeControls3D::new()
         .with_position(position)
-        .with_look_target(target)
+        .with_look_target([cx as f32, cy as f32, 0.0])
         .with_eye_up([0.0, 0.0, 1.0])
-        .with_tracking_entity(format!("{}/chassis", EntityPaths::default().robot))
 }
 
 fn view_3d(b: &mut BlueprintLog, inp: &LayoutInputs<'_>) -> RecordingStreamResult<String> {
     b.view(ViewSpec {
         class: "3D",
-        name: "3D: robot (eye follows it), path, contact forces",
+        name: "3D: robot (yellow marker), path, contact forces, slip in magenta",
         origin: "world",
         properties: vec![
             Box::new(eye(inp)),

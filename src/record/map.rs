@@ -167,8 +167,8 @@ pub fn log_robot(
     rec.log(
         p.map_robot_marker,
         &rerun::Points2D::new([to_map(s.position_m[0], s.position_m[1])])
-            .with_colors([rerun::Color::from_unmultiplied_rgba(255, 255, 255, 90)])
-            .with_radii([rerun::Radius::new_ui_points(12.0)])
+            .with_colors([rerun::Color::from_unmultiplied_rgba(255, 215, 0, 200)])
+            .with_radii([rerun::Radius::new_ui_points(7.0)])
             .with_draw_order(0.5),
     )
 }

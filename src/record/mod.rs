@@ -1,8 +1,9 @@
 //! The Rerun recording (the only user of the rerun SDK), written with a blueprint that opens on
 //! the story of a run:
-//! - a 3D view whose eye follows the robot (drawn from the URDF geometry at its engine pose,
-//!   with a ghost at the reference pose and contact-force arrows coloured by η) over a ground
-//!   sized to the run, labels only at inflexions and curvature extrema;
+//! - a 3D view framing the run: the robot (drawn from the URDF geometry at its engine pose,
+//!   with a yellow marker of fixed screen size above it, with a ghost at the reference pose and
+//!   contact-force arrows coloured by η) over a ground sized to the run, labels only at
+//!   inflexions and curvature extrema;
 //! - a top-down map: reference path, engine track coloured by η, slip points, marked points,
 //!   the robot's footprint now;
 //! - time series grouped as the story (torques, η with η = 1, slip speed with the threshold,
@@ -75,13 +76,8 @@ fn log_all(rec: &RecordingStream, res: &RunResult) -> RecordingStreamResult<()> 
     scene::log_slip(rec, res, &p, &slipping)?;
     log_frames(rec, res, &p)?;
     let groups = plots::log_series(rec, res)?;
-    let start = res.engine.steps.first();
     let inputs = layout::LayoutInputs {
         extent,
-        start_pose: start.map_or([0.0; 3], |s| {
-            [s.position_m[0], s.position_m[1], s.theta_rad]
-        }),
-        robot_size_m: footprint(&res.scenario.robot).size_m(),
         duration_s: res.engine.steps.last().map_or(0.0, |s| s.t_s),
         groups: &groups,
     };

@@ -19,6 +19,8 @@ pub struct EntityPaths {
     pub feature_labels: &'static str,
     /// The robot at its engine pose.
     pub robot: &'static str,
+    /// A marker of fixed screen size at the robot, so it shows at the run's scale.
+    pub robot_marker: &'static str,
     /// The robot's deck at the reference pose.
     pub ghost: &'static str,
     /// Wheel contact-force arrows.
@@ -52,6 +54,7 @@ impl Default for EntityPaths {
             features: "world/features",
             feature_labels: "world/feature_labels",
             robot: "world/robot",
+            robot_marker: "world/robot_marker",
             ghost: "world/ghost",
             contact_forces: "world/contact_forces",
             slip_markers: "world/slip_markers",

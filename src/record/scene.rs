@@ -15,6 +15,9 @@ use crate::pipeline::RunResult;
 
 /// Height of the path lines above the ground, m (so the ground does not hide them).
 const LINE_LIFT_M: f32 = 0.003;
+/// Height of the engine's track, m: clearly above the reference path, or far from the eye the
+/// two coincide in depth and the path hides the track.
+const TRACK_LIFT_M: f32 = 0.03;
 
 fn rgb(c: [u8; 3]) -> rerun::Color {
     rerun::Color::from_rgb(c[0], c[1], c[2])
@@ -119,13 +122,7 @@ pub fn log_paths(
     let track: Vec<[f32; 3]> = steps
         .iter()
         .step_by(every)
-        .map(|s| {
-            [
-                s.position_m[0] as f32,
-                s.position_m[1] as f32,
-                2.0 * LINE_LIFT_M,
-            ]
-        })
+        .map(|s| [s.position_m[0] as f32, s.position_m[1] as f32, TRACK_LIFT_M])
         .collect();
     rec.log_static(
         p.engine_track,
@@ -308,6 +305,13 @@ pub fn log_frame(
         UnitQuaternion::from_euler_angles(0.0, 0.0, rf.theta_rad),
     );
     rec.log(format!("{}/chassis", p.ghost), &transform(&ghost))?;
+    let t = world_from_robot.translation.vector;
+    rec.log(
+        p.robot_marker,
+        &rerun::Points3D::new([[t.x as f32, t.y as f32, (t.z + 0.25) as f32]])
+            .with_colors([rerun::Color::from_unmultiplied_rgba(255, 215, 0, 220)])
+            .with_radii([rerun::Radius::new_ui_points(7.0)]),
+    )?;
     let (c, sn) = (s.theta_rad.cos(), s.theta_rad.sin());
     let (mut origins, mut vectors, mut colors) = (Vec::new(), Vec::new(), Vec::new());
     for (i, w) in [&robot.left, &robot.right].into_iter().enumerate() {

@@ -57,6 +57,7 @@ fn run_writes_all_outputs_and_a_readable_recording() {
         "world/features",
         "world/feature_labels",
         "world/robot/chassis",
+        "world/robot_marker",
         "world/ghost/chassis",
         "world/contact_forces",
         "map/reference_path",
