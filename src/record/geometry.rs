@@ -149,12 +149,19 @@ pub fn footprint_outline(fp: &Rect, x_m: f64, y_m: f64, theta_rad: f64) -> Vec<V
     vec![outline, heading]
 }
 
-/// Per step, whether wheel `w` is inside one of `intervals` (the comparison's engine slip
-/// intervals: above the threshold for at least `slip.min_duration_s`).
+/// Per time of `times_s` (ascending), whether it lies inside one of `intervals` (sorted,
+/// disjoint: the comparison's engine slip intervals, above the threshold for at least
+/// `slip.min_duration_s`).
 pub fn in_intervals(times_s: &[f64], intervals: &[Interval]) -> Vec<bool> {
+    let mut next = 0;
     times_s
         .iter()
-        .map(|&t| intervals.iter().any(|i| i.start_s <= t && t <= i.end_s))
+        .map(|&t| {
+            while next < intervals.len() && intervals[next].end_s < t {
+                next += 1;
+            }
+            intervals.get(next).is_some_and(|i| i.start_s <= t)
+        })
         .collect()
 }
 
@@ -220,13 +227,19 @@ mod tests {
 
     #[test]
     fn interval_membership_is_closed() {
-        let iv = [Interval {
-            start_s: 1.0,
-            end_s: 2.0,
-        }];
+        let iv = [
+            Interval {
+                start_s: 1.0,
+                end_s: 2.0,
+            },
+            Interval {
+                start_s: 3.0,
+                end_s: 3.0,
+            },
+        ];
         assert_eq!(
-            in_intervals(&[0.5, 1.0, 1.5, 2.0, 2.5], &iv),
-            [false, true, true, true, false]
+            in_intervals(&[0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5], &iv),
+            [false, true, true, true, false, true, false]
         );
     }
 

@@ -186,3 +186,51 @@ pub fn send_blueprint(rec: &RecordingStream, inp: &LayoutInputs<'_>) -> Recordin
     };
     b.send(rec, &root, panels)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn inputs(extent: Rect, groups: &BTreeMap<String, GroupValues>) -> LayoutInputs<'_> {
+        LayoutInputs {
+            extent,
+            duration_s: 1.0,
+            groups,
+        }
+    }
+
+    fn field(eye: &bp::EyeControls3D, name: &str) -> Vec<f32> {
+        use rerun::external::arrow::array::AsArray;
+        use rerun::external::arrow::datatypes::Float32Type;
+        let batches = eye.as_serialized_batches();
+        let b = batches
+            .iter()
+            .find(|b| b.descriptor.component.as_str().ends_with(name))
+            .unwrap_or_else(|| panic!("{name} not set"));
+        let list = b.array.as_fixed_size_list();
+        let values = list.values().as_primitive::<Float32Type>();
+        (0..values.len()).map(|i| values.value(i)).collect()
+    }
+
+    #[test]
+    fn the_eye_looks_at_the_run_from_far_enough_to_hold_it() {
+        let groups = BTreeMap::new();
+        let run = Rect {
+            x_min_m: -1.0,
+            x_max_m: 13.0,
+            y_min_m: -1.0,
+            y_max_m: 5.0,
+        };
+        let e = eye(&inputs(run, &groups));
+        let target = field(&e, "look_target");
+        assert_eq!(target, [6.0, 2.0, 0.0]);
+        let pos = field(&e, "position");
+        let d =
+            ((pos[0] - target[0]).powi(2) + (pos[1] - target[1]).powi(2) + pos[2].powi(2)).sqrt();
+        assert!((d - 0.62 * 14.0).abs() < 1e-3, "distance {d}");
+        assert!(
+            pos[1] < target[1] && pos[2] > 0.0,
+            "south of the run and above it: {pos:?}"
+        );
+    }
+}

@@ -174,6 +174,31 @@ pub struct RecordingContents {
     pub views: std::collections::BTreeMap<String, ViewInfo>,
     /// Every entity path of the blueprint store (containers, panels, view properties).
     pub blueprint_entities: std::collections::BTreeSet<String>,
+    /// Each container's contents (blueprint paths), by container path (`container/<id>`).
+    pub containers: std::collections::BTreeMap<String, Vec<String>>,
+    /// The viewport's root container (`container/<id>`).
+    pub root_container: Option<String>,
+}
+
+impl RecordingContents {
+    /// The views the viewer lays out: those reachable from the viewport's root container.
+    pub fn shown_views(&self) -> Vec<&ViewInfo> {
+        let mut out = Vec::new();
+        let mut todo: Vec<&str> = self.root_container.iter().map(String::as_str).collect();
+        let mut seen = std::collections::BTreeSet::new();
+        while let Some(node) = todo.pop() {
+            if !seen.insert(node) {
+                continue;
+            }
+            if let Some(v) = self.views.get(node) {
+                out.push(v);
+            }
+            if let Some(children) = self.containers.get(node) {
+                todo.extend(children.iter().map(String::as_str));
+            }
+        }
+        out
+    }
 }
 
 /// Reads the view fields and property names out of one blueprint chunk.
@@ -183,6 +208,7 @@ fn read_blueprint_chunk(out: &mut RecordingContents, chunk: &rerun::log::Chunk) 
     let path = chunk.entity_path().to_string();
     let path = path.trim_start_matches('/').to_string();
     out.blueprint_entities.insert(path.clone());
+    read_layout(out, chunk, &path);
     let mut parts = path.splitn(3, '/');
     let (Some("view"), Some(id)) = (parts.next(), parts.next()) else {
         return;
@@ -232,6 +258,39 @@ fn read_blueprint_chunk(out: &mut RecordingContents, chunk: &rerun::log::Chunk) 
     }
     if let Some(o) = last(origin) {
         view.origin = o;
+    }
+}
+
+/// Reads a container's contents or the viewport's root container out of a blueprint chunk.
+fn read_layout(out: &mut RecordingContents, chunk: &rerun::log::Chunk, path: &str) {
+    use rerun::external::re_sdk_types::blueprint::archetypes::{
+        ContainerBlueprint, ViewportBlueprint,
+    };
+    use rerun::external::re_sdk_types::blueprint::components::{IncludedContent, RootContainer};
+    if path.starts_with("container/") {
+        let contents: Vec<String> = chunk
+            .iter_component::<IncludedContent>(ContainerBlueprint::descriptor_contents().component)
+            .flat_map(|c| {
+                c.as_slice()
+                    .iter()
+                    .map(|v| v.0.to_string().trim_start_matches('/').to_string())
+                    .collect::<Vec<_>>()
+            })
+            .collect();
+        if !contents.is_empty() {
+            out.containers.insert(path.to_string(), contents);
+        }
+    } else if path == "viewport" {
+        let root = chunk
+            .iter_component::<RootContainer>(
+                ViewportBlueprint::descriptor_root_container().component,
+            )
+            .flat_map(|c| c.as_slice().to_vec())
+            .last();
+        if let Some(r) = root {
+            let id = rerun::external::uuid::Uuid::from_bytes(r.0.bytes);
+            out.root_container = Some(format!("container/{id}"));
+        }
     }
 }
 

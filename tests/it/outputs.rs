@@ -91,10 +91,15 @@ fn run_writes_all_outputs_and_a_readable_recording() {
     assert_eq!(*rows, samples.div_ceil(5) + 1, "rows of a time series");
 }
 
-/// The blueprint has the views of the story, each with the properties that frame it, and every
-/// entity of the recording is shown by some view.
+/// The blueprint lays out the views of the story, each with the properties that frame it, and
+/// every entity of the recording is shown by some laid-out view.
 fn assert_blueprint_covers_everything(rec: &RecordingContents) {
-    let views: Vec<_> = rec.views.values().collect();
+    let views = rec.shown_views();
+    assert_eq!(
+        views.len(),
+        rec.views.len(),
+        "views logged but not laid out"
+    );
     let of_class = |c: &str| views.iter().filter(|v| v.class == c).collect::<Vec<_>>();
     let has = |v: &cosim::record::ViewInfo, p: &str| v.properties.iter().any(|q| q == p);
     let v3d = of_class("3D");
