@@ -185,33 +185,48 @@ pub fn start_state(a: &Analytic) -> StartState {
     }
 }
 
-/// Runs both sides of a scenario and compares them. `progress` gets (engine step, total steps).
-pub fn run_scenario(s: &Scenario, progress: impl FnMut(usize, usize)) -> Result<RunResult> {
-    let clock = Instant::now();
-    let analytic = analytic(s)?;
-    let critical = critical(s, &analytic);
-    let analytic_wall_s = clock.elapsed().as_secs_f64();
-    let start = start_state(&analytic);
+/// The engine run of a scenario's analytic side, compared with it.
+fn engine_and_compare(
+    s: &Scenario,
+    a: &Analytic,
+    progress: impl FnMut(usize, usize),
+) -> Result<(EngineRun, Comparison)> {
     let engine = run(
         &s.robot,
         s.engine_mu,
         &s.engine,
         s.trajectory.dt_s,
-        &start,
-        &commands(&analytic),
+        &start_state(a),
+        &commands(a),
         progress,
     )?;
     let comparison = compare(&CompareInputs {
-        reference: &analytic.reference.samples,
-        prediction: &analytic.prediction,
+        reference: &a.reference.samples,
+        prediction: &a.prediction,
         engine: &engine,
-        features: &analytic.features,
-        static_loads_n: analytic.static_loads_n,
+        features: &a.features,
+        static_loads_n: a.static_loads_n,
         mu: s.mu,
         thresholds: &s.slip,
         tolerances: &s.tolerances,
         expect: &s.expect,
     });
+    Ok((engine, comparison))
+}
+
+/// Runs both sides of a scenario and compares them; the critical searches run on one core
+/// while the engine runs on the other. `progress` gets (engine step, total steps).
+pub fn run_scenario(
+    s: &Scenario,
+    progress: impl FnMut(usize, usize) + Send,
+) -> Result<RunResult> {
+    let clock = Instant::now();
+    let analytic = analytic(s)?;
+    let ((critical, analytic_wall_s), sides) = rayon::join(
+        || (critical(s, &analytic), clock.elapsed().as_secs_f64()),
+        || engine_and_compare(s, &analytic, progress),
+    );
+    let (engine, comparison) = sides?;
     Ok(RunResult {
         scenario: s.clone(),
         analytic,
@@ -219,6 +234,33 @@ pub fn run_scenario(s: &Scenario, progress: impl FnMut(usize, usize)) -> Result<
         engine,
         comparison,
         analytic_wall_s,
+        total_wall_s: clock.elapsed().as_secs_f64(),
+    })
+}
+
+/// What a verdict needs and nothing more: both sides of a scenario and their comparison,
+/// without the critical searches (`cosim check`, the speed sweeps and the bisections).
+#[derive(Debug, Clone)]
+pub struct Verdict {
+    /// The analytic side.
+    pub analytic: Analytic,
+    /// The engine side.
+    pub engine: EngineRun,
+    /// The comparison.
+    pub comparison: Comparison,
+    /// Wall time of the whole run, s.
+    pub total_wall_s: f64,
+}
+
+/// Runs both sides of a scenario and compares them, without the critical searches.
+pub fn verdict(s: &Scenario) -> Result<Verdict> {
+    let clock = Instant::now();
+    let analytic = analytic(s)?;
+    let (engine, comparison) = engine_and_compare(s, &analytic, |_, _| {})?;
+    Ok(Verdict {
+        analytic,
+        engine,
+        comparison,
         total_wall_s: clock.elapsed().as_secs_f64(),
     })
 }
@@ -232,10 +274,7 @@ pub fn engine_slips_at(base: &Scenario, v_mps: f64) -> bool {
 /// Whether `fails` holds for the comparison of the scenario run at `v_mps` (an engine error
 /// counts as failing).
 fn engine_fails_at(base: &Scenario, v_mps: f64, fails: impl Fn(&Comparison) -> bool) -> bool {
-    match base
-        .with_speed(v_mps)
-        .and_then(|s| run_scenario(&s, |_, _| {}))
-    {
+    match base.with_speed(v_mps).and_then(|s| verdict(&s)) {
         Ok(r) => fails(&r.comparison),
         Err(_) => true,
     }

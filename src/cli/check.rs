@@ -8,8 +8,8 @@ use serde_json::json;
 
 use super::Outcome;
 use crate::error::{Error, Result};
-use crate::pipeline::{RunResult, run_scenario};
-use crate::report::{check_finite, check_out_folder, write_atomic};
+use crate::pipeline::{Verdict, verdict};
+use crate::report::{check_finite_verdict, check_out_folder, write_atomic};
 use crate::scenario::Scenario;
 
 /// Every `*.toml` in `dir`, sorted.
@@ -33,18 +33,21 @@ fn escape(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
-fn junit(results: &[(PathBuf, std::result::Result<RunResult, String>)]) -> String {
+/// One checked scenario: its file and its verdict (or the error it ended with).
+pub(crate) type Checked<'a> = (PathBuf, std::result::Result<(&'a Scenario, Verdict), String>);
+
+fn junit(results: &[Checked]) -> String {
     let mut cases = String::new();
     let mut tests = 0;
     let mut failures = 0;
     let mut errors = 0;
     for (path, r) in results {
         match r {
-            Ok(res) => {
+            Ok((s, res)) => {
                 for g in &res.comparison.gates {
                     tests += 1;
                     let name = escape(&g.metric);
-                    let class = escape(&res.scenario.name);
+                    let class = escape(&s.name);
                     if g.pass {
                         cases.push_str(&format!(
                             "    <testcase classname=\"{class}\" name=\"{name}\"/>\n"
@@ -74,6 +77,42 @@ fn junit(results: &[(PathBuf, std::result::Result<RunResult, String>)]) -> Strin
     format!(
         "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites>\n  <testsuite name=\"cosim check\" tests=\"{tests}\" failures=\"{failures}\" errors=\"{errors}\">\n{cases}  </testsuite>\n</testsuites>\n"
     )
+}
+
+/// A scenario's engine steps, roughly (its waypoints' polyline, or its spin, at cruise speed):
+/// only to start the longest runs first.
+fn estimated_steps(s: &Scenario) -> f64 {
+    let t = &s.trajectory;
+    let polyline_m: f64 = t
+        .points_m
+        .windows(2)
+        .map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]))
+        .sum();
+    let duration_s = match t.spin_angle_rad {
+        Some(angle) => angle.abs() / t.cruise_yaw_rate_radps,
+        None => polyline_m / t.cruise_speed_mps,
+    };
+    duration_s / t.dt_s
+}
+
+/// Runs every scenario on all cores, the longest first (by engine steps), and returns the
+/// verdicts in the scenarios' order.
+pub(crate) fn check_all(scenarios: &[Scenario]) -> Vec<Checked<'_>> {
+    let mut order: Vec<usize> = (0..scenarios.len()).collect();
+    order.sort_by(|&i, &j| estimated_steps(&scenarios[j]).total_cmp(&estimated_steps(&scenarios[i])));
+    let mut done: Vec<(usize, Checked)> = order
+        .par_iter()
+        .with_max_len(1)
+        .map(|&i| {
+            let s = &scenarios[i];
+            let r = verdict(s)
+                .and_then(|v| check_finite_verdict(s, &v).map(|()| (s, v)))
+                .map_err(|e| format!("{e:#}"));
+            (i, (s.path.clone(), r))
+        })
+        .collect();
+    done.sort_by_key(|(i, _)| *i);
+    done.into_iter().map(|(_, c)| c).collect()
 }
 
 pub fn run(files: Vec<PathBuf>, out: PathBuf) -> Result<Outcome> {
@@ -107,41 +146,31 @@ pub fn run(files: Vec<PathBuf>, out: PathBuf) -> Result<Outcome> {
         .collect::<Result<_>>()?;
     check_out_folder(&out)?;
     let clock = std::time::Instant::now();
-    let results: Vec<(PathBuf, std::result::Result<RunResult, String>)> = scenarios
-        .par_iter()
-        .map(|s| {
-            (
-                s.path.clone(),
-                run_scenario(s, |_, _| {})
-                    .and_then(|r| check_finite(&r).map(|()| r))
-                    .map_err(|e| format!("{e:#}")),
-            )
-        })
-        .collect();
+    let results = check_all(&scenarios);
     let mut all_pass = true;
     let mut report = Vec::new();
     for (path, r) in &results {
         match r {
-            Ok(res) => {
+            Ok((s, res)) => {
                 let c = &res.comparison;
                 all_pass &= c.pass;
                 println!(
                     "{:<28} {}  ({:.1} s)",
-                    res.scenario.name,
+                    s.name,
                     if c.pass { "PASS" } else { "DIVERGED" },
                     res.total_wall_s
                 );
                 for g in &c.gates {
                     println!(
                         "  {:<28} {:<6} {:<30} {:>12.6}  {}",
-                        res.scenario.name,
+                        s.name,
                         if g.pass { "ok" } else { "FAIL" },
                         g.metric,
                         g.value,
                         g.limit
                     );
                 }
-                report.push(json!({ "scenario": res.scenario.name, "file": path.display().to_string(), "pass": c.pass, "gates": c.gates, "wall_s": res.total_wall_s }));
+                report.push(json!({ "scenario": s.name, "file": path.display().to_string(), "pass": c.pass, "gates": c.gates, "wall_s": res.total_wall_s }));
             }
             Err(e) => {
                 all_pass = false;

@@ -462,7 +462,7 @@ impl Sim {
             let rw = self.wheel_radius_m * wheel_speed[i];
             s_ratio[i] = (rw - vx) / rw.abs().max(vx.abs()).max(1e-3);
         }
-        normal[2] = self.caster_loads().iter().sum();
+        normal[2] = self.caster_load_sum_n();
         EngineStep {
             t_s,
             position_m: [p.x, p.y],
@@ -560,6 +560,16 @@ impl Sim {
             .collect()
     }
 
+    /// Sum of the casters' normal loads, N (as `caster_loads().iter().sum()`, without the
+    /// vector: this runs every step).
+    fn caster_load_sum_n(&self) -> f64 {
+        self.h
+            .caster_colliders
+            .iter()
+            .map(|h| self.contact(*h).0)
+            .sum()
+    }
+
     fn caster_substitutions(&self) -> Vec<String> {
         self.caster_words.clone()
     }
@@ -641,10 +651,14 @@ pub fn run(
         robot.left.axial_inertia_kgm2(),
         robot.right.axial_inertia_kgm2(),
     ];
+    // What the last step's readout already holds of the state the next step starts from (the
+    // state does not change in between): read once, not again.
+    let mut speeds_now: Option<[f64; 2]> = None;
+    let mut spins_now: Option<[f64; 2]> = None;
     for (k, cmd) in commands.iter().enumerate() {
         let mut tau_pi = [0.0; 2];
         if settings.drive == DriveMode::FeedforwardPi {
-            let speeds = sim.wheel_speeds();
+            let speeds = speeds_now.unwrap_or_else(|| sim.wheel_speeds());
             for i in 0..2 {
                 let err = cmd.wheel_speed_ref_radps[i] - speeds[i];
                 integral[i] += err * dt_s;
@@ -656,7 +670,7 @@ pub fn run(
         let velocity_mode = settings.drive == DriveMode::Velocity;
         // Only velocity mode needs the spins (for the motor torque read-back).
         let spins_before = if velocity_mode {
-            sim.wheel_spins()
+            spins_now.unwrap_or_else(|| sim.wheel_spins())
         } else {
             [0.0; 2]
         };
@@ -685,7 +699,9 @@ pub fn run(
             }
             step.tau_applied_nm = tau;
             step.tau_pi_nm = tau_pi;
+            spins_now = Some(spins);
         }
+        speeds_now = Some(step.wheel_speed_radps);
         theta_prev = Some(step.theta_rad);
         for i in 0..2 {
             airborne_s[i] = if step.normal_n[i] > 0.0 {

@@ -2,7 +2,6 @@
 //! (`comparison.slip[0].max_slip_speed_mps`). JSON has no NaN or infinity (serde_json writes
 //! `null`, indistinguishable from "not available"), so a result holding one must not be written.
 
-use std::fmt::Write;
 
 use serde::Serialize;
 use serde::ser;
@@ -76,9 +75,7 @@ impl Compound<'_> {
     fn element<T: Serialize + ?Sized>(&mut self, v: &T) -> Result<(), Stop> {
         let i = self.index;
         self.index += 1;
-        self.below(v, |p| {
-            let _ = write!(p, "[{i}]");
-        })
+        self.below(v, |p| push_index(p, i))
     }
     fn field<T: Serialize + ?Sized>(&mut self, key: &str, v: &T) -> Result<(), Stop> {
         self.below(v, |p| {
@@ -88,6 +85,25 @@ impl Compound<'_> {
             p.push_str(key);
         })
     }
+}
+
+/// Appends `[i]` to `p` (the walk does this for every element: without the formatting
+/// machinery, which cost more than the walk itself).
+fn push_index(p: &mut String, i: usize) {
+    let mut digits = [0u8; 20];
+    let mut n = i;
+    let mut k = digits.len();
+    loop {
+        k -= 1;
+        digits[k] = b'0' + (n % 10) as u8;
+        n /= 10;
+        if n == 0 {
+            break;
+        }
+    }
+    p.push('[');
+    p.push_str(std::str::from_utf8(&digits[k..]).expect("ASCII digits"));
+    p.push(']');
 }
 
 macro_rules! ignore {
@@ -250,5 +266,25 @@ impl ser::SerializeMap for Compound<'_> {
     }
     fn end(self) -> Result<(), Stop> {
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::first_non_finite;
+
+    #[test]
+    fn the_path_names_every_index_down_to_the_number() {
+        let mut rows = vec![[1.0, 2.0]; 123_457];
+        assert_eq!(first_non_finite("x", &rows), None);
+        rows[123_456][1] = f64::NAN;
+        let (path, v) = first_non_finite("x", &rows).unwrap();
+        assert_eq!(path, "x[123456][1]");
+        assert!(v.is_nan());
+        rows[0][0] = f64::INFINITY;
+        assert_eq!(
+            first_non_finite("x", &rows),
+            Some(("x[0][0]".to_string(), f64::INFINITY))
+        );
     }
 }

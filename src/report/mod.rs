@@ -15,6 +15,8 @@ mod temps;
 
 use std::path::Path;
 
+use rayon::prelude::*;
+
 pub use plots::xy_chart;
 pub use summary::summary_json;
 
@@ -22,8 +24,11 @@ pub use finite::first_non_finite;
 pub use outdir::{MARKER, OutDir, check_out_file, check_out_folder};
 pub use temps::install_signal_cleanup;
 
+use crate::compare::Comparison;
+use crate::engine::EngineRun;
 use crate::error::{Error, Result};
-use crate::pipeline::RunResult;
+use crate::pipeline::{Analytic, Critical, RunResult, Verdict};
+use crate::scenario::Scenario;
 use temps::Temp;
 
 /// The files a run writes, relative to its output folder.
@@ -54,19 +59,45 @@ pub fn write_atomic(path: &Path, body: impl AsRef<[u8]>) -> Result<()> {
 /// JSON cannot carry one (it would read as `null`, "not available"), and it means the inputs
 /// lie outside what the models cover.
 pub fn check_finite(res: &RunResult) -> Result<()> {
-    let a = &res.analytic;
-    let e = &res.engine;
-    let found = first_non_finite("robot.params", &a.params)
+    let sides = Sides {
+        analytic: &res.analytic,
+        engine: &res.engine,
+        comparison: &res.comparison,
+    };
+    refuse_non_finite(&res.scenario, first_non_finite_in(&sides, Some(&res.critical)))
+}
+
+/// [`check_finite`] for a verdict (no critical searches).
+pub fn check_finite_verdict(s: &Scenario, v: &Verdict) -> Result<()> {
+    let sides = Sides {
+        analytic: &v.analytic,
+        engine: &v.engine,
+        comparison: &v.comparison,
+    };
+    refuse_non_finite(s, first_non_finite_in(&sides, None))
+}
+
+/// The parts of a run that every result has.
+struct Sides<'a> {
+    analytic: &'a Analytic,
+    engine: &'a EngineRun,
+    comparison: &'a Comparison,
+}
+
+fn first_non_finite_in(sides: &Sides, critical: Option<&Critical>) -> Option<(String, f64)> {
+    let a = sides.analytic;
+    let e = sides.engine;
+    first_non_finite("robot.params", &a.params)
         .or_else(|| first_non_finite("reference", &a.reference.samples))
         .or_else(|| first_non_finite("analytic.samples", &a.prediction.samples))
         .or_else(|| first_non_finite("analytic.peak_tau_nm", &a.prediction.peak_tau_nm))
         .or_else(|| first_non_finite("analytic.max_eta", &a.prediction.max_eta))
         .or_else(|| first_non_finite("analytic.static_loads_n", &a.static_loads_n))
         .or_else(|| first_non_finite("analytic.lift_intervals", &a.prediction.lift_intervals))
-        .or_else(|| first_non_finite("critical", &res.critical))
+        .or_else(|| critical.and_then(|c| first_non_finite("critical", c)))
         .or_else(|| first_non_finite("engine.consistency", &e.consistency))
         .or_else(|| first_non_finite("engine.steps", &e.steps))
-        .or_else(|| first_non_finite("comparison", &res.comparison))
+        .or_else(|| first_non_finite("comparison", sides.comparison))
         .or_else(|| {
             first_non_finite(
                 "trajectory.heading_drift_rad",
@@ -78,17 +109,45 @@ pub fn check_finite(res: &RunResult) -> Result<()> {
                 "trajectory.length_m",
                 &a.reference.path.as_ref().map(|p| p.length_m()),
             )
-        });
+        })
+}
+
+fn refuse_non_finite(s: &Scenario, found: Option<(String, f64)>) -> Result<()> {
     match found {
         None => Ok(()),
         Some((field, v)) => Err(Error::invalid(
-            &res.scenario.path,
+            &s.path,
             field,
             format!(
                 "the run produced {v}: the scenario lies outside what the models cover, so nothing was written"
             ),
         )),
     }
+}
+
+/// Writes the files of `res` into the temporary folder `t` (standing for `dir` in messages), one
+/// writer per task on all cores; the first error in [`FILES`]' order is the one reported.
+fn write_files(res: &RunResult, dir: &Path, t: &Path) -> Result<()> {
+    let file = |name: &str, body: &[u8]| {
+        std::fs::write(t.join(name), body).map_err(|e| Error::write(&dir.join(name), e))
+    };
+    let summary = || {
+        file(
+            MARKER,
+            b"written by cosim; `cosim run --out` replaces only folders holding this file\n",
+        )?;
+        let json =
+            serde_json::to_string_pretty(&summary_json(res)).expect("plain data serialises");
+        file("summary.json", (json + "\n").as_bytes())
+    };
+    let timeseries = || csv::write_timeseries(res, &t.join("timeseries.csv"));
+    let report = || file("report.md", markdown::report(res).as_bytes());
+    let plots = || plots::write_plots(res, t);
+    let recording = || crate::record::write_recording(res, &t.join("recording.rrd"));
+    let writers: [&(dyn Fn() -> Result<()> + Sync); 5] =
+        [&summary, &timeseries, &report, &plots, &recording];
+    let done: Vec<Result<()>> = writers.par_iter().map(|w| w()).collect();
+    done.into_iter().collect()
 }
 
 /// Writes every output of `res` into `dir` atomically (temporary folder, then rename), with the
@@ -100,19 +159,7 @@ pub fn write_outputs(res: &RunResult, dir: &OutDir) -> Result<()> {
     let tmp = Temp::new_in(parent, "partial");
     let t = tmp.path();
     std::fs::create_dir(t).map_err(|e| Error::write(t, e))?;
-    let file = |name: &str, body: &[u8]| {
-        std::fs::write(t.join(name), body).map_err(|e| Error::write(&dir.join(name), e))
-    };
-    file(
-        MARKER,
-        b"written by cosim; `cosim run --out` replaces only folders holding this file\n",
-    )?;
-    let json = serde_json::to_string_pretty(&summary_json(res)).expect("plain data serialises");
-    file("summary.json", (json + "\n").as_bytes())?;
-    csv::write_timeseries(res, &t.join("timeseries.csv"))?;
-    file("report.md", markdown::report(res).as_bytes())?;
-    plots::write_plots(res, t)?;
-    crate::record::write_recording(res, &t.join("recording.rrd"))?;
+    write_files(res, dir, t)?;
     let old = Temp::new_in(parent, "old");
     tmp.commit(|t| {
         let replacing = std::fs::symlink_metadata(dir).is_ok();

@@ -4,6 +4,7 @@ use std::path::Path;
 use std::sync::Once;
 
 use plotters::prelude::*;
+use rayon::prelude::*;
 
 use crate::error::{Error, Result};
 use crate::pipeline::RunResult;
@@ -25,15 +26,6 @@ struct Series {
     name: String,
     points: Vec<(f64, f64)>,
     color: RGBColor,
-}
-
-fn decimate(points: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
-    let step = points.len().div_ceil(MAX_POINTS).max(1);
-    points
-        .into_iter()
-        .step_by(step)
-        .filter(|p| p.0.is_finite() && p.1.is_finite())
-        .collect()
 }
 
 fn bounds(series: &[Series]) -> ((f64, f64), (f64, f64)) {
@@ -126,24 +118,60 @@ const ORANGE: RGBColor = RGBColor(240, 130, 20);
 const GREEN: RGBColor = RGBColor(30, 150, 60);
 const PURPLE: RGBColor = RGBColor(140, 60, 170);
 
-/// Writes `path.png`, `omega.png`, `torque.png`, `eta.png` and `slip.png` into `dir`.
+/// The three time series of a run, aligned, with the stride that keeps a plotted series at
+/// most [`MAX_POINTS`] points.
+struct Data<'a> {
+    r: &'a [crate::trajectory::Sample],
+    d: &'a [crate::dynamics::DynSample],
+    e: &'a [crate::engine::EngineStep],
+    n: usize,
+    stride: usize,
+}
+
+impl<'a> Data<'a> {
+    fn of(res: &'a RunResult) -> Data<'a> {
+        let r = &res.analytic.reference.samples;
+        let d = &res.analytic.prediction.samples;
+        let e = &res.engine.steps;
+        let n = e.len().min(r.len()).min(d.len());
+        Data {
+            r,
+            d,
+            e,
+            n,
+            stride: n.div_ceil(MAX_POINTS).max(1),
+        }
+    }
+
+    /// A series of every `stride`-th sample (only those are read), finite points only.
+    fn ser(&self, name: &str, color: RGBColor, f: impl Fn(usize) -> (f64, f64)) -> Series {
+        Series {
+            name: name.into(),
+            points: (0..self.n)
+                .step_by(self.stride)
+                .map(f)
+                .filter(|p| p.0.is_finite() && p.1.is_finite())
+                .collect(),
+            color,
+        }
+    }
+}
+
+/// One plot of a run, written into a folder.
+type Plot = fn(&RunResult, &Path) -> Result<()>;
+
+/// Writes `path.png`, `omega.png`, `torque.png`, `eta.png` and `slip.png` into `dir`, one per
+/// task on all cores (the first error in that order is the one reported).
 pub fn write_plots(res: &RunResult, dir: &Path) -> Result<()> {
-    let r = &res.analytic.reference.samples;
-    let d = &res.analytic.prediction.samples;
-    let e = &res.engine.steps;
-    let n = e.len().min(r.len()).min(d.len());
-    let ser = |name: &str, color: RGBColor, f: &dyn Fn(usize) -> (f64, f64)| Series {
-        name: name.into(),
-        points: decimate((0..n).map(f).collect()),
-        color,
-    };
-    // Path (Fig. 4), with the marked points as short crosses.
-    let mut path_series = vec![
-        ser("reference path", BLUE, &|k| (r[k].x_m, r[k].y_m)),
-        ser("engine track", ORANGE, &|k| {
-            (e[k].position_m[0], e[k].position_m[1])
-        }),
-    ];
+    const PLOTS: [Plot; 5] = [path_plot, omega_plot, torque_plot, eta_plot, slip_plot];
+    let done: Vec<Result<()>> = PLOTS.par_iter().map(|p| p(res, dir)).collect();
+    done.into_iter().collect()
+}
+
+/// The marked points of the path as short crosses, one unnamed series each, and a named empty
+/// series per kind for the legend.
+fn feature_crosses(res: &RunResult) -> Vec<Series> {
+    let mut out = Vec::new();
     for (kind, color, name) in [
         (PathFeatureKind::Waypoint, BLACK, "waypoints B_i"),
         (PathFeatureKind::Inflexion, GREEN, "inflexions (kappa = 0)"),
@@ -153,105 +181,132 @@ pub fn write_plots(res: &RunResult, dir: &Path) -> Result<()> {
             "curvature extrema",
         ),
     ] {
-        let mut pts = Vec::new();
+        let mut any = false;
         for f in res.analytic.features.iter().filter(|f| f.kind == kind) {
             let h = 0.04;
-            pts.extend([
-                (f.x_m - h, f.y_m),
-                (f.x_m + h, f.y_m),
-                (f.x_m, f.y_m),
-                (f.x_m, f.y_m + h),
-                (f.x_m, f.y_m - h),
-                (f.x_m, f.y_m),
-                (f64::NAN, f64::NAN),
-            ]);
+            any = true;
+            out.push(Series {
+                name: String::new(),
+                points: vec![
+                    (f.x_m - h, f.y_m),
+                    (f.x_m + h, f.y_m),
+                    (f.x_m, f.y_m),
+                    (f.x_m, f.y_m + h),
+                    (f.x_m, f.y_m - h),
+                    (f.x_m, f.y_m),
+                ],
+                color,
+            });
         }
-        if !pts.is_empty() {
-            // Split into separate crosses by drawing each as its own short polyline.
-            for cross in pts.split(|p| p.0.is_nan()) {
-                if !cross.is_empty() {
-                    path_series.push(Series {
-                        name: String::new(),
-                        points: cross.to_vec(),
-                        color,
-                    });
-                }
-            }
-            path_series.push(Series {
+        if any {
+            out.push(Series {
                 name: name.into(),
                 points: Vec::new(),
                 color,
             });
         }
     }
+    out
+}
+
+/// Path (Fig. 4), with the marked points as short crosses.
+fn path_plot(res: &RunResult, dir: &Path) -> Result<()> {
+    let x = Data::of(res);
+    let (r, e) = (x.r, x.e);
+    let mut series = vec![
+        x.ser("reference path", BLUE, |k| (r[k].x_m, r[k].y_m)),
+        x.ser("engine track", ORANGE, |k| {
+            (e[k].position_m[0], e[k].position_m[1])
+        }),
+    ];
+    series.extend(feature_crosses(res));
     chart(
         &dir.join("path.png"),
         "path: reference and engine (cf. paper Fig. 4)",
         "x (m)",
         "y (m)",
-        path_series,
+        series,
         &[],
         true,
-    )?;
+    )
+}
+
+fn omega_plot(res: &RunResult, dir: &Path) -> Result<()> {
+    let x = Data::of(res);
+    let (r, e) = (x.r, x.e);
     chart(
         &dir.join("omega.png"),
         "yaw rate and yaw acceleration (cf. paper Fig. 6)",
         "t (s)",
         "rad/s, rad/s^2",
         vec![
-            ser("Omega reference", BLUE, &|k| (r[k].t_s, r[k].omega_radps)),
-            ser("Omega engine", ORANGE, &|k| (e[k].t_s, e[k].omega_radps)),
-            ser("Omega dot reference", GREEN, &|k| {
+            x.ser("Omega reference", BLUE, |k| (r[k].t_s, r[k].omega_radps)),
+            x.ser("Omega engine", ORANGE, |k| (e[k].t_s, e[k].omega_radps)),
+            x.ser("Omega dot reference", GREEN, |k| {
                 (r[k].t_s, r[k].omega_dot_radps2)
             }),
         ],
         &[],
         false,
-    )?;
+    )
+}
+
+fn torque_plot(res: &RunResult, dir: &Path) -> Result<()> {
+    let x = Data::of(res);
+    let (d, e) = (x.d, x.e);
     chart(
         &dir.join("torque.png"),
         "wheel torques (cf. paper Fig. 7)",
         "t (s)",
         "N m",
         vec![
-            ser("tau1 analytic", BLUE, &|k| (d[k].t_s, d[k].tau_nm[0])),
-            ser("tau2 analytic", GREEN, &|k| (d[k].t_s, d[k].tau_nm[1])),
-            ser("tau1 engine", ORANGE, &|k| {
+            x.ser("tau1 analytic", BLUE, |k| (d[k].t_s, d[k].tau_nm[0])),
+            x.ser("tau2 analytic", GREEN, |k| (d[k].t_s, d[k].tau_nm[1])),
+            x.ser("tau1 engine", ORANGE, |k| {
                 (e[k].t_s, e[k].tau_applied_nm[0])
             }),
-            ser("tau2 engine", PURPLE, &|k| {
+            x.ser("tau2 engine", PURPLE, |k| {
                 (e[k].t_s, e[k].tau_applied_nm[1])
             }),
         ],
         &[],
         false,
-    )?;
-    let shade: Vec<Interval> = res
-        .analytic
+    )
+}
+
+/// The predicted slip intervals of both wheels, for shading.
+fn predicted_slip(res: &RunResult) -> Vec<Interval> {
+    res.analytic
         .prediction
         .slip_intervals
         .iter()
         .flatten()
         .copied()
-        .collect();
+        .collect()
+}
+
+fn eta_plot(res: &RunResult, dir: &Path) -> Result<()> {
+    let x = Data::of(res);
+    let (d, e) = (x.d, x.e);
     chart(
         &dir.join("eta.png"),
         "friction utilisation (predicted slip shaded)",
         "t (s)",
         "eta = |F| / (mu N)",
         vec![
-            ser("eta1 predicted", BLUE, &|k| {
-                (d[k].t_s, d[k].eta[0].min(5.0))
-            }),
-            ser("eta2 predicted", GREEN, &|k| {
-                (d[k].t_s, d[k].eta[1].min(5.0))
-            }),
-            ser("eta1 engine", ORANGE, &|k| (e[k].t_s, e[k].eta[0].min(5.0))),
-            ser("eta2 engine", PURPLE, &|k| (e[k].t_s, e[k].eta[1].min(5.0))),
+            x.ser("eta1 predicted", BLUE, |k| (d[k].t_s, d[k].eta[0].min(5.0))),
+            x.ser("eta2 predicted", GREEN, |k| (d[k].t_s, d[k].eta[1].min(5.0))),
+            x.ser("eta1 engine", ORANGE, |k| (e[k].t_s, e[k].eta[0].min(5.0))),
+            x.ser("eta2 engine", PURPLE, |k| (e[k].t_s, e[k].eta[1].min(5.0))),
         ],
-        &shade,
+        &predicted_slip(res),
         false,
-    )?;
+    )
+}
+
+fn slip_plot(res: &RunResult, dir: &Path) -> Result<()> {
+    let x = Data::of(res);
+    let (r, e) = (x.r, x.e);
     let slip = &res.scenario.slip;
     chart(
         &dir.join("slip.png"),
@@ -259,13 +314,13 @@ pub fn write_plots(res: &RunResult, dir: &Path) -> Result<()> {
         "t (s)",
         "m/s",
         vec![
-            ser("left", BLUE, &|k| (e[k].t_s, e[k].slip_speed_mps[0])),
-            ser("right", GREEN, &|k| (e[k].t_s, e[k].slip_speed_mps[1])),
-            ser("threshold", BLACK, &|k| {
+            x.ser("left", BLUE, |k| (e[k].t_s, e[k].slip_speed_mps[0])),
+            x.ser("right", GREEN, |k| (e[k].t_s, e[k].slip_speed_mps[1])),
+            x.ser("threshold", BLACK, |k| {
                 (e[k].t_s, slip.threshold_mps(r[k].v_mps))
             }),
         ],
-        &shade,
+        &predicted_slip(res),
         false,
     )
 }
