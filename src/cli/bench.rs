@@ -16,7 +16,7 @@ use crate::dynamics::predict;
 use crate::engine::run;
 use crate::error::{Error, Result};
 use crate::pipeline::{analytic, commands, run_scenario, start_state, verdict};
-use crate::report::{OutDir, check_finite, write_atomic, write_outputs};
+use crate::report::{OutDir, check_and_write, write_atomic};
 use crate::scenario::Scenario;
 use crate::trajectory::build_reference;
 
@@ -81,8 +81,7 @@ fn engine_rate(s: &Scenario) -> Result<(f64, usize)> {
 /// check and every output, into `dir`.
 fn whole_run(s: &Scenario, dir: &Path) -> Result<()> {
     let res = run_scenario(s, |_, _| {})?;
-    check_finite(&res)?;
-    write_outputs(&res, &OutDir::check(dir, false, &[])?)
+    check_and_write(&res, &OutDir::check(dir, false, &[])?)
 }
 
 /// The 20-point speed sweep (0.1 to 2.0 m/s, verdicts only) on all cores; how many slipped.

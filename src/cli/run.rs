@@ -6,7 +6,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 use super::Outcome;
 use crate::pipeline::{RunResult, run_scenario};
-use crate::report::{OutDir, write_outputs};
+use crate::report::{OutDir, check_and_write};
 use crate::scenario::Scenario;
 
 /// The default output folder of a scenario: `out/<name>`.
@@ -46,9 +46,9 @@ pub fn run(file: &Path, out: Option<PathBuf>, force: bool) -> crate::Result<Outc
     // Before the computation: a refused output path costs nothing.
     check_out(&s, &dir, force)?;
     let res = run_with_progress(&s)?;
-    crate::report::check_finite(&res)?;
-    // Again at write time: the folder may have changed during the run.
-    write_outputs(&res, &check_out(&s, &dir, force)?)?;
+    // Again at write time: the folder may have changed during the run. The finiteness check
+    // runs beside the writers; nothing is moved into place unless it holds.
+    check_and_write(&res, &check_out(&s, &dir, force)?)?;
     print_verdict(&res);
     println!("outputs in {}", dir.display());
     Ok(if res.comparison.pass {

@@ -46,11 +46,54 @@ fn format_rows(res: &RunResult, ks: std::ops::Range<usize>) -> String {
             if i > 0 {
                 out.push(',');
             }
-            let _ = write!(out, "{v}");
+            push_display(&mut out, *v);
         }
         out.push('\n');
     }
     out
+}
+
+/// Appends `v` exactly as `format!("{v}")` writes it (the shortest digits that read back as
+/// `v`, positional, no exponent), from ryu's digits: the standard formatter took 80 % of the
+/// time of writing the time series.
+fn push_display(out: &mut String, v: f64) {
+    if !v.is_finite() || v == 0.0 {
+        let _ = write!(out, "{v}");
+        return;
+    }
+    let mut buf = ryu::Buffer::new();
+    let (digits, exp) = shortest_digits(buf.format_finite(v.abs()));
+    if v < 0.0 {
+        out.push('-');
+    }
+    // v = 0.d1 d2 ... dn × 10^exp.
+    let n = digits.len() as i32;
+    if exp <= 0 {
+        out.push_str("0.");
+        out.extend(std::iter::repeat_n('0', (-exp) as usize));
+        out.push_str(&digits);
+    } else if exp >= n {
+        out.push_str(&digits);
+        out.extend(std::iter::repeat_n('0', (exp - n) as usize));
+    } else {
+        out.push_str(&digits[..exp as usize]);
+        out.push('.');
+        out.push_str(&digits[exp as usize..]);
+    }
+}
+
+/// The significant digits (no leading or trailing zeros) of ryu's text of a positive number,
+/// and the exponent `e` with value = 0.digits × 10^e.
+fn shortest_digits(text: &str) -> (String, i32) {
+    let (mantissa, e10) = match text.split_once('e') {
+        Some((m, e)) => (m, e.parse::<i32>().expect("ryu writes an integer exponent")),
+        None => (text, 0),
+    };
+    let (int, frac) = mantissa.split_once('.').unwrap_or((mantissa, ""));
+    let all: String = int.chars().chain(frac.chars()).collect();
+    let lead = all.len() - all.trim_start_matches('0').len();
+    let digits = all.trim_start_matches('0').trim_end_matches('0').to_string();
+    (digits, int.len() as i32 - lead as i32 + e10)
 }
 
 /// The values of row `k`, in [`HEADER`]'s order.
@@ -98,4 +141,54 @@ fn row(res: &RunResult, k: usize) -> [f64; 38] {
         e.friction_lateral_n[0],
         e.friction_lateral_n[1],
     ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::push_display;
+
+    fn shown(v: f64) -> String {
+        let mut s = String::new();
+        push_display(&mut s, v);
+        s
+    }
+
+    #[test]
+    fn numbers_are_written_as_the_standard_formatter_writes_them() {
+        let edge = [
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            0.1,
+            0.2 + 0.1,
+            1e-7,
+            -1.5e-12,
+            123456.789,
+            1e15,
+            1e16,
+            1e21,
+            1.7976931348623157e308,
+            5e-324,
+            2.2250738585072014e-308,
+            0.001,
+            100.0,
+            12.5,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ];
+        for v in edge {
+            assert_eq!(shown(v), format!("{v}"), "{v:e}");
+        }
+        // A deterministic spread of bit patterns over the whole range.
+        let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
+        for _ in 0..200_000 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            let v = f64::from_bits(x);
+            assert_eq!(shown(v), format!("{v}"), "bits {x:#x}");
+        }
+    }
 }

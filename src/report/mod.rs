@@ -153,13 +153,30 @@ fn write_files(res: &RunResult, dir: &Path, t: &Path) -> Result<()> {
 /// Writes every output of `res` into `dir` atomically (temporary folder, then rename), with the
 /// [`MARKER`] file that lets a later run replace it.
 pub fn write_outputs(res: &RunResult, dir: &OutDir) -> Result<()> {
+    write_outputs_if(res, dir, || Ok(()))
+}
+
+/// [`check_finite`] and [`write_outputs`] together: the check runs beside the writers, and the
+/// outputs are moved into place only if it holds (otherwise nothing is written).
+pub fn check_and_write(res: &RunResult, dir: &OutDir) -> Result<()> {
+    write_outputs_if(res, dir, || check_finite(res))
+}
+
+/// [`write_outputs`], committed only if `check` (run beside the writers) holds.
+fn write_outputs_if(
+    res: &RunResult,
+    dir: &OutDir,
+    check: impl FnOnce() -> Result<()> + Send,
+) -> Result<()> {
     let dir = dir.path();
     let parent = dir.parent().unwrap_or(Path::new("."));
     std::fs::create_dir_all(parent).map_err(|e| Error::write(parent, e))?;
     let tmp = Temp::new_in(parent, "partial");
     let t = tmp.path();
     std::fs::create_dir(t).map_err(|e| Error::write(t, e))?;
-    write_files(res, dir, t)?;
+    let (held, written) = rayon::join(check, || write_files(res, dir, t));
+    held?;
+    written?;
     let old = Temp::new_in(parent, "old");
     tmp.commit(|t| {
         let replacing = std::fs::symlink_metadata(dir).is_ok();
