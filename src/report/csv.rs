@@ -57,7 +57,7 @@ fn format_rows(res: &RunResult, ks: std::ops::Range<usize>) -> String {
 /// `v`, positional, no exponent), from ryu's digits: the standard formatter took 80 % of the
 /// time of writing the time series.
 fn push_display(out: &mut String, v: f64) {
-    if !v.is_finite() || v == 0.0 {
+    if !v.is_finite() || v == 0.0 || halfway_possible(v) {
         let _ = write!(out, "{v}");
         return;
     }
@@ -80,6 +80,35 @@ fn push_display(out: &mut String, v: f64) {
         out.push('.');
         out.push_str(&digits[exp as usize..]);
     }
+}
+
+/// Whether `v` may lie exactly halfway between two shortest candidates, where ryu (ties to
+/// even) and the standard formatter (ties away) choose differently: only when the exact decimal
+/// expansion of `v` has at most 18 significant digits (a short dyadic fraction, or an integer
+/// above 2^53), which a lower bound on that count excludes for almost every measured number.
+fn halfway_possible(v: f64) -> bool {
+    const LOG10_2: f64 = std::f64::consts::LOG10_2;
+    const LOG10_5: f64 = 1.0 - std::f64::consts::LOG10_2;
+    let bits = v.to_bits();
+    let biased = ((bits >> 52) & 0x7ff) as i32;
+    let fraction = bits & ((1u64 << 52) - 1);
+    let (mut m, mut e) = if biased == 0 {
+        (fraction, -1074)
+    } else {
+        (fraction | (1u64 << 52), biased - 1075)
+    };
+    let zeros = m.trailing_zeros();
+    m >>= zeros;
+    e += zeros as i32;
+    // v = m × 2^e with m odd, of `bits_m` bits: its exact decimal expansion has at least
+    // 1 + floor(lower) significant digits.
+    let bits_m = (64 - m.leading_zeros()) as i32;
+    let lower = if e >= 0 {
+        f64::from(bits_m - 1 + e) * LOG10_2
+    } else {
+        f64::from(bits_m - 1) * LOG10_2 + f64::from(-e) * LOG10_5
+    };
+    lower < 19.0
 }
 
 /// The significant digits (no leading or trailing zeros) of ryu's text of a positive number,
@@ -177,6 +206,11 @@ mod tests {
             f64::NAN,
             f64::INFINITY,
             f64::NEG_INFINITY,
+            // Exactly halfway between 1658206780088562.2 and .3 (ryu alone writes .2).
+            f64::from_bits(0x4317_9085_685d_83c9),
+            9007199254740993.0,
+            0.25,
+            0.375,
         ];
         for v in edge {
             assert_eq!(shown(v), format!("{v}"), "{v:e}");
@@ -189,6 +223,11 @@ mod tests {
             x ^= x << 17;
             let v = f64::from_bits(x);
             assert_eq!(shown(v), format!("{v}"), "bits {x:#x}");
+            // And in the range of measured numbers (1e-6 to 1e4, either sign).
+            let scale = 10f64.powi((x % 11) as i32 - 6);
+            let m = (x >> 11) as f64 / (1u64 << 53) as f64 * scale;
+            let m = if x & 1 == 0 { m } else { -m };
+            assert_eq!(shown(m), format!("{m}"), "{m:e}");
         }
     }
 }
