@@ -2,17 +2,25 @@
 //! (`comparison.slip[0].max_slip_speed_mps`). JSON has no NaN or infinity (serde_json writes
 //! `null`, indistinguishable from "not available"), so a result holding one must not be written.
 
-
 use serde::Serialize;
 use serde::ser;
 
 /// The path (below `root`) and value of the first non-finite number in `value`, if any.
+///
+/// A first walk only looks at the numbers; the path is traced (a second walk) only when one is
+/// not finite, which almost never happens: the traced walk cost twice the plain one.
 pub fn first_non_finite(root: &str, value: &impl Serialize) -> Option<(String, f64)> {
+    walk(root, value, false)?;
+    walk(root, value, true)
+}
+
+fn walk(root: &str, value: &impl Serialize, track: bool) -> Option<(String, f64)> {
     let mut found = None;
     let mut path = root.to_string();
     let _ = value.serialize(Finder {
         path: &mut path,
         found: &mut found,
+        track,
     });
     found
 }
@@ -37,6 +45,8 @@ impl ser::Error for Stop {
 struct Finder<'a> {
     path: &'a mut String,
     found: &'a mut Option<(String, f64)>,
+    /// Whether the path is traced (else it stays the root).
+    track: bool,
 }
 
 impl Finder<'_> {
@@ -63,11 +73,15 @@ impl Compound<'_> {
         v: &T,
         extend: impl FnOnce(&mut String),
     ) -> Result<(), Stop> {
+        let track = self.finder.track;
         let len = self.finder.path.len();
-        extend(self.finder.path);
+        if track {
+            extend(self.finder.path);
+        }
         let r = v.serialize(Finder {
             path: &mut *self.finder.path,
             found: &mut *self.finder.found,
+            track,
         });
         self.finder.path.truncate(len);
         r
@@ -252,6 +266,10 @@ impl ser::SerializeMap for Compound<'_> {
     type Ok = ();
     type Error = Stop;
     fn serialize_key<T: Serialize + ?Sized>(&mut self, k: &T) -> Result<(), Stop> {
+        if !self.finder.track {
+            self.index += 1;
+            return Ok(());
+        }
         // Keys are strings here (JSON); anything else is named by its position.
         self.key = serde_json::to_value(k)
             .ok()
