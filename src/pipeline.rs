@@ -216,10 +216,7 @@ fn engine_and_compare(
 
 /// Runs both sides of a scenario and compares them; the critical searches run on one core
 /// while the engine runs on the other. `progress` gets (engine step, total steps).
-pub fn run_scenario(
-    s: &Scenario,
-    progress: impl FnMut(usize, usize) + Send,
-) -> Result<RunResult> {
+pub fn run_scenario(s: &Scenario, progress: impl FnMut(usize, usize) + Send) -> Result<RunResult> {
     let clock = Instant::now();
     let analytic = analytic(s)?;
     let ((critical, analytic_wall_s), sides) = rayon::join(

@@ -140,7 +140,10 @@ fn print_figures(s: &Scenario, f: &Figures, cores: usize) {
     } else {
         "release"
     };
-    println!("benchmark on {} ({cores} cores, {profile}; medians)", s.name);
+    println!(
+        "benchmark on {} ({cores} cores, {profile}; medians)",
+        s.name
+    );
     println!(
         "  build + sample reference at dt = {} s  {:>10.3} s ({} samples)",
         s.trajectory.dt_s, f.build_s, f.samples

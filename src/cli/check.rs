@@ -34,7 +34,10 @@ fn escape(s: &str) -> String {
 }
 
 /// One checked scenario: its file and its verdict (or the error it ended with).
-pub(crate) type Checked<'a> = (PathBuf, std::result::Result<(&'a Scenario, Verdict), String>);
+pub(crate) type Checked<'a> = (
+    PathBuf,
+    std::result::Result<(&'a Scenario, Verdict), String>,
+);
 
 fn junit(results: &[Checked]) -> String {
     let mut cases = String::new();
@@ -99,7 +102,9 @@ fn estimated_steps(s: &Scenario) -> f64 {
 /// verdicts in the scenarios' order.
 pub(crate) fn check_all(scenarios: &[Scenario]) -> Vec<Checked<'_>> {
     let mut order: Vec<usize> = (0..scenarios.len()).collect();
-    order.sort_by(|&i, &j| estimated_steps(&scenarios[j]).total_cmp(&estimated_steps(&scenarios[i])));
+    order.sort_by(|&i, &j| {
+        estimated_steps(&scenarios[j]).total_cmp(&estimated_steps(&scenarios[i]))
+    });
     let mut done: Vec<(usize, Checked)> = order
         .par_iter()
         .with_max_len(1)

@@ -64,7 +64,10 @@ pub fn check_finite(res: &RunResult) -> Result<()> {
         engine: &res.engine,
         comparison: &res.comparison,
     };
-    refuse_non_finite(&res.scenario, first_non_finite_in(&sides, Some(&res.critical)))
+    refuse_non_finite(
+        &res.scenario,
+        first_non_finite_in(&sides, Some(&res.critical)),
+    )
 }
 
 /// [`check_finite`] for a verdict (no critical searches).
@@ -136,8 +139,7 @@ fn write_files(res: &RunResult, dir: &Path, t: &Path) -> Result<()> {
             MARKER,
             b"written by cosim; `cosim run --out` replaces only folders holding this file\n",
         )?;
-        let json =
-            serde_json::to_string_pretty(&summary_json(res)).expect("plain data serialises");
+        let json = serde_json::to_string_pretty(&summary_json(res)).expect("plain data serialises");
         file("summary.json", (json + "\n").as_bytes())
     };
     let timeseries = || csv::write_timeseries(res, &t.join("timeseries.csv"));

@@ -295,7 +295,9 @@ fn eta_plot(res: &RunResult, dir: &Path) -> Result<()> {
         "eta = |F| / (mu N)",
         vec![
             x.ser("eta1 predicted", BLUE, |k| (d[k].t_s, d[k].eta[0].min(5.0))),
-            x.ser("eta2 predicted", GREEN, |k| (d[k].t_s, d[k].eta[1].min(5.0))),
+            x.ser("eta2 predicted", GREEN, |k| {
+                (d[k].t_s, d[k].eta[1].min(5.0))
+            }),
             x.ser("eta1 engine", ORANGE, |k| (e[k].t_s, e[k].eta[0].min(5.0))),
             x.ser("eta2 engine", PURPLE, |k| (e[k].t_s, e[k].eta[1].min(5.0))),
         ],
