@@ -23,16 +23,41 @@ use crate::trajectory::build_reference;
 /// Repetitions of the short figures (the sweep and `check` run three times).
 const REPEATS: usize = 5;
 
-/// The median of `n` wall times of `f`, s, and the last value it returned.
-fn median_of<T>(n: usize, mut f: impl FnMut() -> T) -> (f64, T) {
+/// CPU time this process has used so far (user + system, all threads), s.
+fn cpu_s() -> f64 {
+    // SAFETY: getrusage only writes the struct it is given.
+    let mut u: libc::rusage = unsafe { std::mem::zeroed() };
+    if unsafe { libc::getrusage(libc::RUSAGE_SELF, &mut u) } != 0 {
+        return f64::NAN;
+    }
+    let s = |t: libc::timeval| t.tv_sec as f64 + t.tv_usec as f64 * 1e-6;
+    s(u.ru_utime) + s(u.ru_stime)
+}
+
+/// A figure measured `n` times: the median wall time and the median CPU time, s (on a loaded
+/// machine the wall time grows, the CPU time much less: CPU / cores bounds an idle run's wall).
+#[derive(Debug, Clone, Copy)]
+struct Timed {
+    wall_s: f64,
+    cpu_s: f64,
+}
+
+/// `f` timed `n` times ([`Timed`]), and the last value it returned.
+fn median_of<T>(n: usize, mut f: impl FnMut() -> T) -> (Timed, T) {
     let mut walls = Vec::with_capacity(n);
+    let mut cpus = Vec::with_capacity(n);
     let mut last = None;
     for _ in 0..n.max(1) {
-        let t = Instant::now();
+        let (t, c) = (Instant::now(), cpu_s());
         last = Some(f());
         walls.push(t.elapsed().as_secs_f64());
+        cpus.push(cpu_s() - c);
     }
-    (median(&mut walls), last.expect("n >= 1"))
+    let timed = Timed {
+        wall_s: median(&mut walls),
+        cpu_s: median(&mut cpus),
+    };
+    (timed, last.expect("n >= 1"))
 }
 
 fn median(v: &mut [f64]) -> f64 {
@@ -47,10 +72,10 @@ struct Figures {
     analytic_samples_per_s: f64,
     engine_steps_per_s: f64,
     engine_steps: usize,
-    run_wall_s: f64,
-    sweep_wall_s: f64,
+    run: Timed,
+    sweep: Timed,
     sweep_slip_count: usize,
-    check_wall_s: f64,
+    check: Timed,
     check_scenarios: usize,
 }
 
@@ -100,36 +125,36 @@ fn sweep(s: &Scenario) -> usize {
 }
 
 fn measure(file: &Path, s: &Scenario, out: &Path) -> Result<Figures> {
-    let (build_s, reference) = median_of(REPEATS, || build_reference(&s.trajectory));
+    let (build, reference) = median_of(REPEATS, || build_reference(&s.trajectory));
     let reference =
         reference.map_err(|(f, m)| Error::invalid(file, format!("trajectory.{f}"), m))?;
     let samples = reference.samples.len();
     let p = s.params();
-    let (predict_s, _) = median_of(REPEATS, || {
+    let (predict, _) = median_of(REPEATS, || {
         predict(&p, &s.model, s.mu, &reference.samples, 0.0)
     });
     let (engine_steps_per_s, engine_steps) = engine_rate(s)?;
     let dir = out.join("bench_run");
-    let (run_wall_s, ran) = median_of(REPEATS, || whole_run(s, &dir));
+    let (run, ran) = median_of(REPEATS, || whole_run(s, &dir));
     let _ = std::fs::remove_dir_all(&dir);
     ran?;
-    let (sweep_wall_s, sweep_slip_count) = median_of(3, || sweep(s));
+    let (sweep, sweep_slip_count) = median_of(3, || sweep(s));
     let folder = file.parent().unwrap_or(Path::new("."));
     let suite: Vec<Scenario> = scenarios_in(folder)?
         .iter()
         .map(|f| Scenario::load(f))
         .collect::<Result<_>>()?;
-    let (check_wall_s, _) = median_of(3, || check_all(&suite).len());
+    let (check, _) = median_of(3, || check_all(&suite).len());
     Ok(Figures {
-        build_s,
+        build_s: build.wall_s,
         samples,
-        analytic_samples_per_s: samples as f64 / predict_s,
+        analytic_samples_per_s: samples as f64 / predict.wall_s,
         engine_steps_per_s,
         engine_steps,
-        run_wall_s,
-        sweep_wall_s,
+        run,
+        sweep,
         sweep_slip_count,
-        check_wall_s,
+        check,
         check_scenarios: suite.len(),
     })
 }
@@ -156,17 +181,18 @@ fn print_figures(s: &Scenario, f: &Figures, cores: usize) {
         "  engine steps per second (readout)    {:>10.0}   goal >= 184000",
         f.engine_steps_per_s
     );
-    println!(
-        "  cosim run (both sides, all outputs)  {:>10.3} s goal <= 0.5 s",
-        f.run_wall_s
-    );
-    println!(
-        "  20-point speed sweep (all cores)     {:>10.3} s goal <= 4 s",
-        f.sweep_wall_s
-    );
-    println!(
-        "  cosim check ({} scenarios)           {:>10.3} s goal <= 3 s",
-        f.check_scenarios, f.check_wall_s
+    let timed = |what: &str, t: Timed, goal: &str| {
+        println!(
+            "  {what:<36} {:>10.3} s wall, {:.3} s CPU; goal {goal}",
+            t.wall_s, t.cpu_s
+        );
+    };
+    timed("cosim run (both sides, all outputs)", f.run, "<= 0.5 s");
+    timed("20-point speed sweep (all cores)", f.sweep, "<= 4 s");
+    timed(
+        &format!("cosim check ({} scenarios)", f.check_scenarios),
+        f.check,
+        "<= 3 s",
     );
 }
 
@@ -184,10 +210,13 @@ pub fn run_bench(file: &Path, out: PathBuf) -> Result<Outcome> {
         "analytic_samples_per_s": f.analytic_samples_per_s,
         "engine_steps_per_s": f.engine_steps_per_s,
         "engine_steps": f.engine_steps,
-        "run_wall_s": f.run_wall_s,
-        "sweep_20_speeds_wall_s": f.sweep_wall_s,
+        "run_wall_s": f.run.wall_s,
+        "run_cpu_s": f.run.cpu_s,
+        "sweep_20_speeds_wall_s": f.sweep.wall_s,
+        "sweep_20_speeds_cpu_s": f.sweep.cpu_s,
         "sweep_engine_slip_count": f.sweep_slip_count,
-        "check_wall_s": f.check_wall_s,
+        "check_wall_s": f.check.wall_s,
+        "check_cpu_s": f.check.cpu_s,
         "check_scenarios": f.check_scenarios,
         "goals": {
             "engine_steps_per_s_min": 184000,

@@ -86,7 +86,8 @@ enum Command {
         #[arg(long)]
         no_engine_critical: bool,
     },
-    /// Measure speed: reference sampling, analytic samples/s, engine steps/s, a run, a sweep.
+    /// Measure speed (medians): reference sampling, analytic samples/s, engine steps/s, a whole
+    /// run with its outputs, a 20-point sweep and `check` over the scenario's folder.
     Bench {
         /// A scenario `.toml` (default `scenarios/paper.toml`).
         #[arg(default_value = "scenarios/paper.toml")]
