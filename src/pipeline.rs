@@ -66,9 +66,18 @@ pub struct RunResult {
 
 /// The analytic side alone.
 pub fn analytic(s: &Scenario) -> Result<Analytic> {
+    analytic_from(s, build_reference(&s.trajectory))
+}
+
+/// What [`build_reference`] made of a trajectory (its error: field, message).
+pub type BuiltReference = std::result::Result<Reference, (String, String)>;
+
+/// The analytic side from the scenario's reference, already built (scenarios with the same
+/// `[trajectory]` share one).
+pub fn analytic_from(s: &Scenario, built: BuiltReference) -> Result<Analytic> {
     let params = s.params();
-    let reference = build_reference(&s.trajectory)
-        .map_err(|(f, m)| Error::invalid(&s.path, format!("trajectory.{f}"), m))?;
+    let reference =
+        built.map_err(|(f, m)| Error::invalid(&s.path, format!("trajectory.{f}"), m))?;
     let features = find_features(&reference);
     let prediction = predict(
         &params,
@@ -251,8 +260,13 @@ pub struct Verdict {
 
 /// Runs both sides of a scenario and compares them, without the critical searches.
 pub fn verdict(s: &Scenario) -> Result<Verdict> {
+    verdict_with(s, || build_reference(&s.trajectory))
+}
+
+/// [`verdict`], with the reference from `reference` (a shared one, for instance).
+pub fn verdict_with(s: &Scenario, reference: impl FnOnce() -> BuiltReference) -> Result<Verdict> {
     let clock = Instant::now();
-    let analytic = analytic(s)?;
+    let analytic = analytic_from(s, reference())?;
     let (engine, comparison) = engine_and_compare(s, &analytic, |_, _| {})?;
     Ok(Verdict {
         analytic,

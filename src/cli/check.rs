@@ -2,15 +2,18 @@
 //! divergence.
 
 use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
 
 use rayon::prelude::*;
 use serde_json::json;
 
 use super::Outcome;
 use crate::error::{Error, Result};
-use crate::pipeline::{Verdict, verdict};
+use crate::pipeline::{BuiltReference, Verdict, verdict_with};
 use crate::report::{check_finite_verdict, check_out_folder, write_atomic};
 use crate::scenario::Scenario;
+use crate::trajectory::TrajectorySpec;
+use crate::trajectory::build_reference;
 
 /// Every `*.toml` in `dir`, sorted.
 pub fn scenarios_in(dir: &Path) -> Result<Vec<PathBuf>> {
@@ -82,6 +85,40 @@ fn junit(results: &[Checked]) -> String {
     )
 }
 
+/// One reference per distinct `[trajectory]` among the scenarios, built once by whichever run
+/// needs it first (the others wait for it): the same spec gives the same reference bit for bit.
+struct SharedReferences<'a> {
+    /// Per scenario, the index of its trajectory's slot.
+    slot_of: Vec<usize>,
+    /// Per distinct trajectory: its spec and, once built, its reference.
+    slots: Vec<(&'a TrajectorySpec, OnceLock<BuiltReference>)>,
+}
+
+impl<'a> SharedReferences<'a> {
+    fn of(scenarios: &'a [Scenario]) -> Self {
+        let mut slots: Vec<(&TrajectorySpec, OnceLock<BuiltReference>)> = Vec::new();
+        let slot_of = scenarios
+            .iter()
+            .map(
+                |s| match slots.iter().position(|(t, _)| **t == s.trajectory) {
+                    Some(k) => k,
+                    None => {
+                        slots.push((&s.trajectory, OnceLock::new()));
+                        slots.len() - 1
+                    }
+                },
+            )
+            .collect();
+        SharedReferences { slot_of, slots }
+    }
+
+    /// The reference of scenario `i` (a copy of the shared one).
+    fn reference(&self, i: usize) -> BuiltReference {
+        let (spec, cell) = &self.slots[self.slot_of[i]];
+        cell.get_or_init(|| build_reference(spec)).clone()
+    }
+}
+
 /// A scenario's engine steps, roughly (its waypoints' polyline, or its spin, at cruise speed):
 /// only to start the longest runs first.
 fn estimated_steps(s: &Scenario) -> f64 {
@@ -101,6 +138,7 @@ fn estimated_steps(s: &Scenario) -> f64 {
 /// Runs every scenario on all cores, the longest first (by engine steps), and returns the
 /// verdicts in the scenarios' order.
 pub(crate) fn check_all(scenarios: &[Scenario]) -> Vec<Checked<'_>> {
+    let shared = SharedReferences::of(scenarios);
     let mut order: Vec<usize> = (0..scenarios.len()).collect();
     order.sort_by(|&i, &j| {
         estimated_steps(&scenarios[j]).total_cmp(&estimated_steps(&scenarios[i]))
@@ -110,7 +148,7 @@ pub(crate) fn check_all(scenarios: &[Scenario]) -> Vec<Checked<'_>> {
         .with_max_len(1)
         .map(|&i| {
             let s = &scenarios[i];
-            let r = verdict(s)
+            let r = verdict_with(s, || shared.reference(i))
                 .and_then(|v| check_finite_verdict(s, &v).map(|()| (s, v)))
                 .map_err(|e| format!("{e:#}"));
             (i, (s.path.clone(), r))
