@@ -247,3 +247,31 @@ pub fn run(files: Vec<PathBuf>, out: PathBuf) -> Result<Outcome> {
         Outcome::Diverged
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn load(name: &str) -> Scenario {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
+        Scenario::load(&root.join(name)).unwrap()
+    }
+
+    #[test]
+    fn scenarios_with_the_same_trajectory_share_a_reference_equal_to_their_own() {
+        // paper and paper_open_loop differ only in the drive; paper_degree2 in the path.
+        let scenarios = [
+            load("paper.toml"),
+            load("paper_degree2.toml"),
+            load("paper_open_loop.toml"),
+        ];
+        let shared = SharedReferences::of(&scenarios);
+        assert_eq!(shared.slots.len(), 2);
+        assert_eq!(shared.slot_of, vec![0, 1, 0]);
+        for (i, s) in scenarios.iter().enumerate() {
+            let own = build_reference(&s.trajectory).unwrap();
+            let got = shared.reference(i).unwrap();
+            assert_eq!(got.samples, own.samples, "{}", s.name);
+        }
+    }
+}
