@@ -656,17 +656,13 @@ pub fn run(
     let mut speeds_now: Option<[f64; 2]> = None;
     let mut spins_now: Option<[f64; 2]> = None;
     for (k, cmd) in commands.iter().enumerate() {
-        let mut tau_pi = [0.0; 2];
-        if settings.drive == DriveMode::FeedforwardPi {
+        let tau_pi = if settings.drive == DriveMode::FeedforwardPi {
             let speeds = speeds_now.unwrap_or_else(|| sim.wheel_speeds());
-            for i in 0..2 {
-                let err = cmd.wheel_speed_ref_radps[i] - speeds[i];
-                integral[i] += err * dt_s;
-                tau_pi[i] =
-                    settings.pi_kp_nm_per_radps * err + settings.pi_ki_nm_per_rad * integral[i];
-            }
-        }
-        let mut tau = [cmd.tau_ff_nm[0] + tau_pi[0], cmd.tau_ff_nm[1] + tau_pi[1]];
+            pi_torque_nm(settings, cmd, speeds, &mut integral, dt_s)
+        } else {
+            [0.0; 2]
+        };
+        let tau = [cmd.tau_ff_nm[0] + tau_pi[0], cmd.tau_ff_nm[1] + tau_pi[1]];
         let velocity_mode = settings.drive == DriveMode::Velocity;
         // Only velocity mode needs the spins (for the motor torque read-back).
         let spins_before = if velocity_mode {
@@ -688,39 +684,21 @@ pub fn run(
         sim.health(t, settings.max_speed_mps)?;
         let mut step = sim.read(t, tau, tau_pi, theta_prev);
         if velocity_mode {
-            // The motor torque, from the wheel's own balance about its axle (isotropic wheel, so
-            // no gyroscopic term; the revolute joint carries no torque about its axis):
-            // tau = Iw dw/dt + r F_longitudinal.
             let spins = sim.wheel_spins();
-            for i in 0..2 {
-                tau[i] = wheel_iw[i] * (spins[i] - spins_before[i]) / dt_s
-                    + sim.wheel_radius_m * step.friction_longitudinal_n[i];
-                tau_pi[i] = tau[i] - cmd.tau_ff_nm[i];
-            }
-            step.tau_applied_nm = tau;
-            step.tau_pi_nm = tau_pi;
+            let spin_change = [spins[0] - spins_before[0], spins[1] - spins_before[1]];
+            motor_torque_readback(
+                &mut step,
+                cmd,
+                wheel_iw,
+                spin_change,
+                sim.wheel_radius_m,
+                dt_s,
+            );
             spins_now = Some(spins);
         }
         speeds_now = Some(step.wheel_speed_radps);
         theta_prev = Some(step.theta_rad);
-        for i in 0..2 {
-            airborne_s[i] = if step.normal_n[i] > 0.0 {
-                0.0
-            } else {
-                airborne_s[i] + dt_s
-            };
-            if airborne_s[i] > settings.max_airborne_s {
-                return Err(Error::EngineHealth {
-                    message: format!(
-                        "the {} wheel has been off the ground for {:.3} s (engine.max_airborne_s = {})",
-                        ["left", "right"][i],
-                        airborne_s[i],
-                        settings.max_airborne_s
-                    ),
-                    time_s: t,
-                });
-            }
-        }
+        count_airborne(&mut airborne_s, &step, dt_s, settings.max_airborne_s)?;
         let off_path = (step.position_m[0] - cmd.reference_position_m[0])
             .hypot(step.position_m[1] - cmd.reference_position_m[1]);
         steps.push(step);
@@ -741,6 +719,70 @@ pub fn run(
         wall_s: clock.elapsed().as_secs_f64(),
         stopped_at_s,
     })
+}
+
+/// The wheel-speed PI's torques, N m, with its integral advanced by one step.
+fn pi_torque_nm(
+    settings: &EngineSettings,
+    cmd: &DriveCommand,
+    speeds_radps: [f64; 2],
+    integral: &mut [f64; 2],
+    dt_s: f64,
+) -> [f64; 2] {
+    let mut tau_pi = [0.0; 2];
+    for i in 0..2 {
+        let err = cmd.wheel_speed_ref_radps[i] - speeds_radps[i];
+        integral[i] += err * dt_s;
+        tau_pi[i] = settings.pi_kp_nm_per_radps * err + settings.pi_ki_nm_per_rad * integral[i];
+    }
+    tau_pi
+}
+
+/// Velocity mode: the motor torque, from the wheel's own balance about its axle (isotropic
+/// wheel, so no gyroscopic term; the revolute joint carries no torque about its axis):
+/// tau = Iw dw/dt + r F_longitudinal, with `spin_change_radps` the step's change of each
+/// wheel's spin.
+fn motor_torque_readback(
+    step: &mut EngineStep,
+    cmd: &DriveCommand,
+    wheel_iw_kgm2: [f64; 2],
+    spin_change_radps: [f64; 2],
+    wheel_radius_m: f64,
+    dt_s: f64,
+) {
+    for i in 0..2 {
+        let tau = wheel_iw_kgm2[i] * spin_change_radps[i] / dt_s
+            + wheel_radius_m * step.friction_longitudinal_n[i];
+        step.tau_applied_nm[i] = tau;
+        step.tau_pi_nm[i] = tau - cmd.tau_ff_nm[i];
+    }
+}
+
+/// Advances each wheel's time off the ground; an error once one exceeds `max_airborne_s`.
+fn count_airborne(
+    airborne_s: &mut [f64; 2],
+    step: &EngineStep,
+    dt_s: f64,
+    max_airborne_s: f64,
+) -> Result<()> {
+    for i in 0..2 {
+        airborne_s[i] = if step.normal_n[i] > 0.0 {
+            0.0
+        } else {
+            airborne_s[i] + dt_s
+        };
+        if airborne_s[i] > max_airborne_s {
+            return Err(Error::EngineHealth {
+                message: format!(
+                    "the {} wheel has been off the ground for {:.3} s (engine.max_airborne_s = {max_airborne_s})",
+                    ["left", "right"][i],
+                    airborne_s[i],
+                ),
+                time_s: step.t_s,
+            });
+        }
+    }
+    Ok(())
 }
 
 /// A calibration experiment of the contact model: a box of `mass_kg` (0.2 m cube, rotation
