@@ -66,8 +66,17 @@ pub struct RunResult {
 
 /// The analytic side alone.
 pub fn analytic(s: &Scenario) -> Result<Analytic> {
+    analytic_from(s, build_reference(&s.trajectory))
+}
+
+/// What [`build_reference`] made of a trajectory (its error: field, message).
+pub type BuiltReference = std::result::Result<Reference, crate::error::FieldError>;
+
+/// The analytic side from the scenario's reference, already built (scenarios with the same
+/// `[trajectory]` share one).
+pub fn analytic_from(s: &Scenario, built: BuiltReference) -> Result<Analytic> {
     let params = s.params();
-    let reference = build_reference(&s.trajectory).map_err(|e| e.in_file(&s.path, "trajectory"))?;
+    let reference = built.map_err(|e| e.in_file(&s.path, "trajectory"))?;
     let features = find_features(&reference);
     let prediction = predict(
         &params,
@@ -184,33 +193,45 @@ pub fn start_state(a: &Analytic) -> StartState {
     }
 }
 
-/// Runs both sides of a scenario and compares them. `progress` gets (engine step, total steps).
-pub fn run_scenario(s: &Scenario, progress: impl FnMut(usize, usize)) -> Result<RunResult> {
-    let clock = Instant::now();
-    let analytic = analytic(s)?;
-    let critical = critical(s, &analytic);
-    let analytic_wall_s = clock.elapsed().as_secs_f64();
-    let start = start_state(&analytic);
+/// The engine run of a scenario's analytic side, compared with it.
+fn engine_and_compare(
+    s: &Scenario,
+    a: &Analytic,
+    progress: impl FnMut(usize, usize),
+) -> Result<(EngineRun, Comparison)> {
     let engine = run(
         &s.robot,
         s.engine_mu,
         &s.engine,
         s.trajectory.dt_s,
-        &start,
-        &commands(&analytic),
+        &start_state(a),
+        &commands(a),
         progress,
     )?;
     let comparison = compare(&CompareInputs {
-        reference: &analytic.reference.samples,
-        prediction: &analytic.prediction,
+        reference: &a.reference.samples,
+        prediction: &a.prediction,
         engine: &engine,
-        features: &analytic.features,
-        static_loads_n: analytic.static_loads_n,
+        features: &a.features,
+        static_loads_n: a.static_loads_n,
         mu: s.mu,
         thresholds: &s.slip,
         tolerances: &s.tolerances,
         expect: &s.expect,
     });
+    Ok((engine, comparison))
+}
+
+/// Runs both sides of a scenario and compares them; the critical searches run on one core
+/// while the engine runs on the other. `progress` gets (engine step, total steps).
+pub fn run_scenario(s: &Scenario, progress: impl FnMut(usize, usize) + Send) -> Result<RunResult> {
+    let clock = Instant::now();
+    let analytic = analytic(s)?;
+    let ((critical, analytic_wall_s), sides) = rayon::join(
+        || (critical(s, &analytic), clock.elapsed().as_secs_f64()),
+        || engine_and_compare(s, &analytic, progress),
+    );
+    let (engine, comparison) = sides?;
     Ok(RunResult {
         scenario: s.clone(),
         analytic,
@@ -218,6 +239,38 @@ pub fn run_scenario(s: &Scenario, progress: impl FnMut(usize, usize)) -> Result<
         engine,
         comparison,
         analytic_wall_s,
+        total_wall_s: clock.elapsed().as_secs_f64(),
+    })
+}
+
+/// What a verdict needs and nothing more: both sides of a scenario and their comparison,
+/// without the critical searches (`cosim check`, the speed sweeps and the bisections).
+#[derive(Debug, Clone)]
+pub struct Verdict {
+    /// The analytic side.
+    pub analytic: Analytic,
+    /// The engine side.
+    pub engine: EngineRun,
+    /// The comparison.
+    pub comparison: Comparison,
+    /// Wall time of the whole run, s.
+    pub total_wall_s: f64,
+}
+
+/// Runs both sides of a scenario and compares them, without the critical searches.
+pub fn verdict(s: &Scenario) -> Result<Verdict> {
+    verdict_with(s, || build_reference(&s.trajectory))
+}
+
+/// [`verdict`], with the reference from `reference` (a shared one, for instance).
+pub fn verdict_with(s: &Scenario, reference: impl FnOnce() -> BuiltReference) -> Result<Verdict> {
+    let clock = Instant::now();
+    let analytic = analytic_from(s, reference())?;
+    let (engine, comparison) = engine_and_compare(s, &analytic, |_, _| {})?;
+    Ok(Verdict {
+        analytic,
+        engine,
+        comparison,
         total_wall_s: clock.elapsed().as_secs_f64(),
     })
 }
@@ -231,10 +284,7 @@ pub fn engine_slips_at(base: &Scenario, v_mps: f64) -> bool {
 /// Whether `fails` holds for the comparison of the scenario run at `v_mps` (an engine error
 /// counts as failing).
 fn engine_fails_at(base: &Scenario, v_mps: f64, fails: impl Fn(&Comparison) -> bool) -> bool {
-    match base
-        .with_speed(v_mps)
-        .and_then(|s| run_scenario(&s, |_, _| {}))
-    {
+    match base.with_speed(v_mps).and_then(|s| verdict(&s)) {
         Ok(r) => fails(&r.comparison),
         Err(_) => true,
     }

@@ -2,15 +2,18 @@
 //! divergence.
 
 use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
 
 use rayon::prelude::*;
 use serde_json::json;
 
 use super::Outcome;
 use crate::error::{Error, Result};
-use crate::pipeline::{RunResult, run_scenario};
-use crate::report::{check_finite, check_out_folder, write_atomic};
+use crate::pipeline::{BuiltReference, Verdict, verdict_with};
+use crate::report::{check_finite_verdict, check_out_folder, write_atomic};
 use crate::scenario::Scenario;
+use crate::trajectory::TrajectorySpec;
+use crate::trajectory::build_reference;
 
 /// Every `*.toml` in `dir`, sorted.
 pub fn scenarios_in(dir: &Path) -> Result<Vec<PathBuf>> {
@@ -33,18 +36,24 @@ fn escape(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
-fn junit(results: &[(PathBuf, std::result::Result<RunResult, String>)]) -> String {
+/// One checked scenario: its file and its verdict (or the error it ended with).
+pub(crate) type Checked<'a> = (
+    PathBuf,
+    std::result::Result<(&'a Scenario, Verdict), String>,
+);
+
+fn junit(results: &[Checked]) -> String {
     let mut cases = String::new();
     let mut tests = 0;
     let mut failures = 0;
     let mut errors = 0;
     for (path, r) in results {
         match r {
-            Ok(res) => {
+            Ok((s, res)) => {
                 for g in &res.comparison.gates {
                     tests += 1;
                     let name = escape(&g.metric);
-                    let class = escape(&res.scenario.name);
+                    let class = escape(&s.name);
                     if g.pass {
                         cases.push_str(&format!(
                             "    <testcase classname=\"{class}\" name=\"{name}\"/>\n"
@@ -74,6 +83,79 @@ fn junit(results: &[(PathBuf, std::result::Result<RunResult, String>)]) -> Strin
     format!(
         "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites>\n  <testsuite name=\"cosim check\" tests=\"{tests}\" failures=\"{failures}\" errors=\"{errors}\">\n{cases}  </testsuite>\n</testsuites>\n"
     )
+}
+
+/// One reference per distinct `[trajectory]` among the scenarios, built once by whichever run
+/// needs it first (the others wait for it): the same spec gives the same reference bit for bit.
+struct SharedReferences<'a> {
+    /// Per scenario, the index of its trajectory's slot.
+    slot_of: Vec<usize>,
+    /// Per distinct trajectory: its spec and, once built, its reference.
+    slots: Vec<(&'a TrajectorySpec, OnceLock<BuiltReference>)>,
+}
+
+impl<'a> SharedReferences<'a> {
+    fn of(scenarios: &'a [Scenario]) -> Self {
+        let mut slots: Vec<(&TrajectorySpec, OnceLock<BuiltReference>)> = Vec::new();
+        let slot_of = scenarios
+            .iter()
+            .map(
+                |s| match slots.iter().position(|(t, _)| **t == s.trajectory) {
+                    Some(k) => k,
+                    None => {
+                        slots.push((&s.trajectory, OnceLock::new()));
+                        slots.len() - 1
+                    }
+                },
+            )
+            .collect();
+        SharedReferences { slot_of, slots }
+    }
+
+    /// The reference of scenario `i` (a copy of the shared one).
+    fn reference(&self, i: usize) -> BuiltReference {
+        let (spec, cell) = &self.slots[self.slot_of[i]];
+        cell.get_or_init(|| build_reference(spec)).clone()
+    }
+}
+
+/// A scenario's engine steps, roughly (its waypoints' polyline, or its spin, at cruise speed):
+/// only to start the longest runs first.
+fn estimated_steps(s: &Scenario) -> f64 {
+    let t = &s.trajectory;
+    let polyline_m: f64 = t
+        .points_m
+        .windows(2)
+        .map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]))
+        .sum();
+    let duration_s = match t.spin_angle_rad {
+        Some(angle) => angle.abs() / t.cruise_yaw_rate_radps,
+        None => polyline_m / t.cruise_speed_mps,
+    };
+    duration_s / t.dt_s
+}
+
+/// Runs every scenario on all cores, the longest first (by engine steps), and returns the
+/// verdicts in the scenarios' order.
+pub(crate) fn check_all(scenarios: &[Scenario]) -> Vec<Checked<'_>> {
+    let shared = SharedReferences::of(scenarios);
+    let mut order: Vec<usize> = (0..scenarios.len()).collect();
+    order.sort_by(|&i, &j| {
+        estimated_steps(&scenarios[j]).total_cmp(&estimated_steps(&scenarios[i]))
+    });
+    let mut done: Vec<(usize, Checked)> = order
+        .par_iter()
+        .with_max_len(1)
+        .map(|&i| {
+            let s = &scenarios[i];
+            let r = verdict_with(s, || shared.reference(i))
+                .and_then(|v| check_finite_verdict(s, &v).map(|()| (s, v)))
+                .map_err(|e| format!("{e:#}"));
+            (i, (s.path.clone(), r))
+        })
+        .collect();
+    done.sort_by_key(|(i, _)| *i);
+    done.into_iter().map(|(_, c)| c).collect()
 }
 
 pub fn run(files: Vec<PathBuf>, out: PathBuf) -> Result<Outcome> {
@@ -107,41 +189,31 @@ pub fn run(files: Vec<PathBuf>, out: PathBuf) -> Result<Outcome> {
         .collect::<Result<_>>()?;
     check_out_folder(&out)?;
     let clock = std::time::Instant::now();
-    let results: Vec<(PathBuf, std::result::Result<RunResult, String>)> = scenarios
-        .par_iter()
-        .map(|s| {
-            (
-                s.path.clone(),
-                run_scenario(s, |_, _| {})
-                    .and_then(|r| check_finite(&r).map(|()| r))
-                    .map_err(|e| format!("{e:#}")),
-            )
-        })
-        .collect();
+    let results = check_all(&scenarios);
     let mut all_pass = true;
     let mut report = Vec::new();
     for (path, r) in &results {
         match r {
-            Ok(res) => {
+            Ok((s, res)) => {
                 let c = &res.comparison;
                 all_pass &= c.pass;
                 println!(
                     "{:<28} {}  ({:.1} s)",
-                    res.scenario.name,
+                    s.name,
                     if c.pass { "PASS" } else { "DIVERGED" },
                     res.total_wall_s
                 );
                 for g in &c.gates {
                     println!(
                         "  {:<28} {:<6} {:<30} {:>12.6}  {}",
-                        res.scenario.name,
+                        s.name,
                         if g.pass { "ok" } else { "FAIL" },
                         g.metric,
                         g.value,
                         g.limit
                     );
                 }
-                report.push(json!({ "scenario": res.scenario.name, "file": path.display().to_string(), "pass": c.pass, "gates": c.gates, "wall_s": res.total_wall_s }));
+                report.push(json!({ "scenario": s.name, "file": path.display().to_string(), "pass": c.pass, "gates": c.gates, "wall_s": res.total_wall_s }));
             }
             Err(e) => {
                 all_pass = false;
@@ -174,4 +246,32 @@ pub fn run(files: Vec<PathBuf>, out: PathBuf) -> Result<Outcome> {
     } else {
         Outcome::Diverged
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn load(name: &str) -> Scenario {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
+        Scenario::load(&root.join(name)).unwrap()
+    }
+
+    #[test]
+    fn scenarios_with_the_same_trajectory_share_a_reference_equal_to_their_own() {
+        // paper and paper_open_loop differ only in the drive; paper_degree2 in the path.
+        let scenarios = [
+            load("paper.toml"),
+            load("paper_degree2.toml"),
+            load("paper_open_loop.toml"),
+        ];
+        let shared = SharedReferences::of(&scenarios);
+        assert_eq!(shared.slots.len(), 2);
+        assert_eq!(shared.slot_of, vec![0, 1, 0]);
+        for (i, s) in scenarios.iter().enumerate() {
+            let own = build_reference(&s.trajectory).unwrap();
+            let got = shared.reference(i).unwrap();
+            assert_eq!(got.samples, own.samples, "{}", s.name);
+        }
+    }
 }

@@ -2,18 +2,25 @@
 //! (`comparison.slip[0].max_slip_speed_mps`). JSON has no NaN or infinity (serde_json writes
 //! `null`, indistinguishable from "not available"), so a result holding one must not be written.
 
-use std::fmt::Write;
-
 use serde::Serialize;
 use serde::ser;
 
 /// The path (below `root`) and value of the first non-finite number in `value`, if any.
+///
+/// A first walk only looks at the numbers; the path is traced (a second walk) only when one is
+/// not finite, which almost never happens: the traced walk cost twice the plain one.
 pub fn first_non_finite(root: &str, value: &impl Serialize) -> Option<(String, f64)> {
+    walk(root, value, false)?;
+    walk(root, value, true)
+}
+
+fn walk(root: &str, value: &impl Serialize, track: bool) -> Option<(String, f64)> {
     let mut found = None;
     let mut path = root.to_string();
     let _ = value.serialize(Finder {
         path: &mut path,
         found: &mut found,
+        track,
     });
     found
 }
@@ -38,6 +45,8 @@ impl ser::Error for Stop {
 struct Finder<'a> {
     path: &'a mut String,
     found: &'a mut Option<(String, f64)>,
+    /// Whether the path is traced (else it stays the root).
+    track: bool,
 }
 
 impl Finder<'_> {
@@ -64,11 +73,15 @@ impl Compound<'_> {
         v: &T,
         extend: impl FnOnce(&mut String),
     ) -> Result<(), Stop> {
+        let track = self.finder.track;
         let len = self.finder.path.len();
-        extend(self.finder.path);
+        if track {
+            extend(self.finder.path);
+        }
         let r = v.serialize(Finder {
             path: &mut *self.finder.path,
             found: &mut *self.finder.found,
+            track,
         });
         self.finder.path.truncate(len);
         r
@@ -76,9 +89,7 @@ impl Compound<'_> {
     fn element<T: Serialize + ?Sized>(&mut self, v: &T) -> Result<(), Stop> {
         let i = self.index;
         self.index += 1;
-        self.below(v, |p| {
-            let _ = write!(p, "[{i}]");
-        })
+        self.below(v, |p| push_index(p, i))
     }
     fn field<T: Serialize + ?Sized>(&mut self, key: &str, v: &T) -> Result<(), Stop> {
         self.below(v, |p| {
@@ -88,6 +99,25 @@ impl Compound<'_> {
             p.push_str(key);
         })
     }
+}
+
+/// Appends `[i]` to `p` (the walk does this for every element: without the formatting
+/// machinery, which cost more than the walk itself).
+fn push_index(p: &mut String, i: usize) {
+    let mut digits = [0u8; 20];
+    let mut n = i;
+    let mut k = digits.len();
+    loop {
+        k -= 1;
+        digits[k] = b'0' + (n % 10) as u8;
+        n /= 10;
+        if n == 0 {
+            break;
+        }
+    }
+    p.push('[');
+    p.push_str(std::str::from_utf8(&digits[k..]).expect("ASCII digits"));
+    p.push(']');
 }
 
 macro_rules! ignore {
@@ -236,6 +266,10 @@ impl ser::SerializeMap for Compound<'_> {
     type Ok = ();
     type Error = Stop;
     fn serialize_key<T: Serialize + ?Sized>(&mut self, k: &T) -> Result<(), Stop> {
+        if !self.finder.track {
+            self.index += 1;
+            return Ok(());
+        }
         // Keys are strings here (JSON); anything else is named by its position.
         self.key = serde_json::to_value(k)
             .ok()
@@ -250,5 +284,25 @@ impl ser::SerializeMap for Compound<'_> {
     }
     fn end(self) -> Result<(), Stop> {
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::first_non_finite;
+
+    #[test]
+    fn the_path_names_every_index_down_to_the_number() {
+        let mut rows = vec![[1.0, 2.0]; 123_457];
+        assert_eq!(first_non_finite("x", &rows), None);
+        rows[123_456][1] = f64::NAN;
+        let (path, v) = first_non_finite("x", &rows).unwrap();
+        assert_eq!(path, "x[123456][1]");
+        assert!(v.is_nan());
+        rows[0][0] = f64::INFINITY;
+        assert_eq!(
+            first_non_finite("x", &rows),
+            Some(("x[0][0]".to_string(), f64::INFINITY))
+        );
     }
 }
