@@ -20,6 +20,7 @@ fn main() -> ExitCode {
     match cli.run() {
         Ok(Outcome::Ok) => ExitCode::SUCCESS,
         Ok(Outcome::Diverged) => ExitCode::from(1),
+        Ok(Outcome::Errored) => ExitCode::from(2),
         Err(e) => {
             eprintln!("error: {e:#}");
             ExitCode::from(2)

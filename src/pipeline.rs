@@ -101,9 +101,15 @@ pub fn analytic_from(s: &Scenario, built: BuiltReference) -> Result<Analytic> {
 fn check_prediction(s: &Scenario, p: &Prediction) -> Result<()> {
     for d in &p.samples {
         if let Some(w) = (0..2).find(|w| d.normal_n[*w] <= 0.0) {
+            // A spin's load transfer comes from its yaw acceleration, a path's from its speed.
+            let field = if s.trajectory.spin_angle_rad.is_some() {
+                "trajectory.yaw_accel_limit_radps2"
+            } else {
+                "trajectory.cruise_speed_mps"
+            };
             return Err(Error::invalid(
                 &s.path,
-                "trajectory.cruise_speed_mps",
+                field,
                 format!(
                     "at t = {:.3} s the analytic normal load on the {} wheel is {} N: the robot would lift that wheel, where the model (and eta) is undefined; lower the speed or the acceleration, widen the bends, or move the payload",
                     d.t_s,
@@ -306,14 +312,14 @@ pub fn engine_friction_limit_speed(base: &Scenario, hint: f64, tol: f64) -> Opti
 }
 
 /// Bisection for the largest speed at which `fails` is false (assumed monotone), from a bracket
-/// grown from `hint`; `None` above 20 m/s.
+/// grown from `hint`; `None` above [`crate::trajectory::MAX_CRUISE_SPEED_MPS`].
 fn bisect_speed(hint: f64, tol: f64, fails: impl Fn(f64) -> bool) -> Option<f64> {
     let mut lo = 0.0;
     let mut hi = hint.max(0.05);
     while !fails(hi) {
         lo = hi;
         hi *= 1.5;
-        if hi > 20.0 {
+        if hi > crate::trajectory::MAX_CRUISE_SPEED_MPS {
             return None;
         }
     }

@@ -191,6 +191,7 @@ pub fn run(files: Vec<PathBuf>, out: PathBuf) -> Result<Outcome> {
     let clock = std::time::Instant::now();
     let results = check_all(&scenarios);
     let mut all_pass = true;
+    let mut errored = 0usize;
     let mut report = Vec::new();
     for (path, r) in &results {
         match r {
@@ -217,6 +218,7 @@ pub fn run(files: Vec<PathBuf>, out: PathBuf) -> Result<Outcome> {
             }
             Err(e) => {
                 all_pass = false;
+                errored += 1;
                 println!("{:<28} ERROR  {e}", path.display());
                 report
                     .push(json!({ "file": path.display().to_string(), "pass": false, "error": e }));
@@ -234,14 +236,18 @@ pub fn run(files: Vec<PathBuf>, out: PathBuf) -> Result<Outcome> {
         "{} scenarios, {} in {:.1} s; reports in {}",
         results.len(),
         if all_pass {
-            "all hold"
+            "all hold".to_string()
+        } else if errored > 0 {
+            format!("{errored} could not run")
         } else {
-            "some diverged"
+            "some diverged".to_string()
         },
         clock.elapsed().as_secs_f64(),
         out.display()
     );
-    Ok(if all_pass {
+    Ok(if errored > 0 {
+        Outcome::Errored
+    } else if all_pass {
         Outcome::Ok
     } else {
         Outcome::Diverged

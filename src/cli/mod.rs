@@ -18,6 +18,9 @@ pub enum Outcome {
     Ok,
     /// A check diverged (exit code 1).
     Diverged,
+    /// A scenario of a check could not run: an engine-health error or a non-finite result
+    /// (exit code 2, like an input error); the reports are still written.
+    Errored,
 }
 
 /// cosim: analytic DDMR dynamics with wheel–road friction, checked against a rapier3d contact model.

@@ -127,10 +127,10 @@ pub fn parse_shard(text: &str) -> std::result::Result<(usize, usize), String> {
     Ok((i, n))
 }
 
-const HEADER: &str = "index,speed_mps,mu,payload_kg,max_eta_predicted,margin,predicted_slip,critical_speed_predicted_mps,engine_slip,max_slip_speed_mps,final_position_error_m,scenario,grid_points,error";
+const HEADER: &str = "index,speed_mps,mu,payload_kg,max_eta_predicted,margin,predicted_slip,critical_speed_predicted_mps,engine_slip,max_slip_speed_mps,final_position_error_m,scenario,grid_points,grid,error";
 
 /// Columns of [`HEADER`].
-const COLUMNS: usize = 14;
+const COLUMNS: usize = 15;
 
 /// The columns that hold a number (or nothing, when the run failed) after the index.
 const NUMERIC: [usize; 8] = [1, 2, 3, 4, 5, 7, 9, 10];
@@ -171,8 +171,20 @@ fn point_at(axes: &[Axis], mut k: usize) -> BTreeMap<Param, f64> {
     point
 }
 
-fn row(index: usize, grid_points: usize, s: &Scenario) -> String {
-    let tail = format!("{},{grid_points}", s.name);
+/// The grid in one CSV field: each axis as `param:first..last/count`, in axis order.
+fn grid_id(axes: &[Axis]) -> String {
+    axes.iter()
+        .map(|a| {
+            let name = ["speed", "mu", "payload"][a.param as usize];
+            let (first, last) = (a.values[0], a.values[a.values.len() - 1]);
+            format!("{name}:{first}..{last}/{}", a.values.len())
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+fn row(index: usize, grid_points: usize, grid: &str, s: &Scenario) -> String {
+    let tail = format!("{},{grid_points},{grid}", s.name);
     let head = format!(
         "{index},{},{},{}",
         s.trajectory.cruise_speed_mps, s.mu, s.payload.mass_kg
@@ -306,6 +318,7 @@ pub fn run(
             apply(&base, &BTreeMap::from([(a.param, *v)]))?;
         }
     }
+    let grid = grid_id(&axes);
     let points: Vec<(usize, Scenario)> = (shard_i..grid_points)
         .step_by(shard_n)
         .map(|k| apply(&base, &point_at(&axes, k)).map(|s| (k, s)))
@@ -322,7 +335,7 @@ pub fn run(
     let rows: Vec<String> = points
         .par_iter()
         .map(|(k, s)| {
-            let r = row(*k, grid_points, s);
+            let r = row(*k, grid_points, &grid, s);
             bar.inc(1);
             r
         })
@@ -399,7 +412,7 @@ pub fn merge(out: &Path, shards: &[PathBuf], first: &str) -> Result<Outcome> {
     }
     check_out_folder(out)?;
     let mut rows: BTreeMap<usize, (Vec<String>, &Path)> = BTreeMap::new();
-    let mut sweep: Option<(String, usize, &Path)> = None;
+    let mut sweep: Option<(String, usize, String, &Path)> = None;
     for f in shards {
         let text = crate::error::read_text(f)?;
         if text.lines().next() != Some(HEADER) {
@@ -407,15 +420,15 @@ pub fn merge(out: &Path, shards: &[PathBuf], first: &str) -> Result<Outcome> {
         }
         for (line, r) in parse_rows(&text).into_iter().enumerate() {
             let at = |what: &str| format!("row {}{what}", line + 2);
-            let (k, name, n) = check_row(&r).map_err(|m| Error::invalid(f, at(""), m))?;
+            let (k, name, n, grid) = check_row(&r).map_err(|m| Error::invalid(f, at(""), m))?;
             match &sweep {
-                None => sweep = Some((name.to_string(), n, f.as_path())),
-                Some((s0, n0, f0)) if s0 != name || *n0 != n => {
+                None => sweep = Some((name.to_string(), n, grid.to_string(), f.as_path())),
+                Some((s0, n0, g0, f0)) if s0 != name || *n0 != n || g0 != grid => {
                     return Err(Error::invalid(
                         f,
-                        at(" scenario, grid_points"),
+                        at(" scenario, grid_points, grid"),
                         format!(
-                            "from scenario '{name}' with {n} grid points, but {} is from '{s0}' with {n0}: shards of different sweeps",
+                            "from scenario '{name}', grid {grid} ({n} points), but {} is from '{s0}', grid {g0} ({n0} points): shards of different sweeps",
                             f0.display()
                         ),
                     ));
@@ -435,7 +448,7 @@ pub fn merge(out: &Path, shards: &[PathBuf], first: &str) -> Result<Outcome> {
             rows.insert(k, (r, f.as_path()));
         }
     }
-    let Some((_, n, _)) = sweep else {
+    let Some((_, n, _, _)) = sweep else {
         return Err(Error::invalid(
             &shards[0],
             "rows",
@@ -467,8 +480,8 @@ pub fn merge(out: &Path, shards: &[PathBuf], first: &str) -> Result<Outcome> {
 }
 
 /// Checks one shard row: every column, numbers where numbers belong, the index inside the grid.
-/// Gives (index, scenario, grid points).
-fn check_row(r: &[String]) -> std::result::Result<(usize, &str, usize), String> {
+/// Gives (index, scenario, grid points, grid).
+fn check_row(r: &[String]) -> std::result::Result<(usize, &str, usize, &str), String> {
     if r.len() != COLUMNS {
         return Err(format!("has {} columns, not {COLUMNS}", r.len()));
     }
@@ -478,6 +491,11 @@ fn check_row(r: &[String]) -> std::result::Result<(usize, &str, usize), String> 
     let n: usize = r[12]
         .parse()
         .map_err(|_| format!("grid_points '{}' is not a whole number", r[12]))?;
+    if n > MAX_GRID_POINTS {
+        return Err(format!(
+            "grid_points {n} is above the limit of {MAX_GRID_POINTS}: not a cosim sweep"
+        ));
+    }
     if k >= n {
         return Err(format!("index {k} is outside the grid of {n} points"));
     }
@@ -489,5 +507,5 @@ fn check_row(r: &[String]) -> std::result::Result<(usize, &str, usize), String> 
             return Err(format!("{col} '{v}' is not a finite number"));
         }
     }
-    Ok((k, &r[11], n))
+    Ok((k, &r[11], n, &r[13]))
 }

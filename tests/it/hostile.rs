@@ -409,11 +409,15 @@ fn friction_data_out_of_physical_range_is_refused() {
 
 /// The header of a sweep CSV, from a real (one-point) sweep.
 fn sweep_header() -> String {
-    "index,speed_mps,mu,payload_kg,max_eta_predicted,margin,predicted_slip,critical_speed_predicted_mps,engine_slip,max_slip_speed_mps,final_position_error_m,scenario,grid_points,error".into()
+    "index,speed_mps,mu,payload_kg,max_eta_predicted,margin,predicted_slip,critical_speed_predicted_mps,engine_slip,max_slip_speed_mps,final_position_error_m,scenario,grid_points,grid,error".into()
 }
 
 fn sweep_row(k: usize, scenario: &str, n: usize, speed: &str) -> String {
-    format!("{k},{speed},0.3,0,0.1,0.9,false,2.0,false,0.001,0.002,{scenario},{n},")
+    grid_row(k, scenario, n, speed, "speed:0.2..0.4/2")
+}
+
+fn grid_row(k: usize, scenario: &str, n: usize, speed: &str, grid: &str) -> String {
+    format!("{k},{speed},0.3,0,0.1,0.9,false,2.0,false,0.001,0.002,{scenario},{n},{grid},")
 }
 
 #[test]
@@ -445,6 +449,19 @@ fn sweep_merge_refuses_shards_that_do_not_make_one_sweep() {
         "nan.csv",
         &format!("{h}\n{}\n", sweep_row(1, "s1", 2, "nan")),
     );
+    let other_grid = write(
+        &dir,
+        "other_grid.csv",
+        &format!("{h}\n{}\n", grid_row(1, "s1", 2, "0.4", "mu:0.2..0.4/2")),
+    );
+    let huge = write(
+        &dir,
+        "huge.csv",
+        &format!(
+            "{h}\n{}\n",
+            sweep_row(1, "s1", 100_000_000_000_000_000, "0.4")
+        ),
+    );
     let m = dir.join("m");
     let merge = |files: &[&Path]| {
         let mut args = vec!["sweep-merge", s(&m)];
@@ -452,6 +469,11 @@ fn sweep_merge_refuses_shards_that_do_not_make_one_sweep() {
         cosim(&args, &dir)
     };
     refused(&merge(&[&a, &other]), &["other.csv", "different sweeps"]);
+    refused(
+        &merge(&[&a, &other_grid]),
+        &["other_grid.csv", "different sweeps"],
+    );
+    refused(&merge(&[&a, &huge]), &["huge.csv", "grid_points"]);
     refused(&merge(&[&a, &a]), &["a.csv", "twice"]);
     refused(&merge(&[&a]), &["missing"]);
     refused(&merge(&[&a, &word]), &["word.csv", "speed_mps"]);
@@ -746,4 +768,25 @@ fn a_robot_balancing_on_its_wheels_is_refused_with_the_support_named() {
     let held = write(&dir, "held.toml", &tiny("held", "", &at(-0.08)));
     let o = cosim(&["inspect", s(&held)], &dir);
     assert!(o.status.success(), "{}", stderr(&o));
+}
+
+#[test]
+fn check_exits_2_when_a_scenario_cannot_run() {
+    let dir = scratch("hostile_check_error");
+    let f = write(
+        &dir,
+        "kp.toml",
+        &tiny(
+            "kp",
+            "",
+            "[engine]\ndrive = \"feedforward_pi\"\npi_kp_nm_per_radps = 1e300\n",
+        ),
+    );
+    let o = cosim(&["check", s(&f), "--out", s(&dir.join("ck"))], &dir);
+    assert_eq!(o.status.code(), Some(2), "{}", stdout(&o));
+    assert!(stdout(&o).contains("could not run"), "{}", stdout(&o));
+    assert!(
+        dir.join("ck/check.json").is_file(),
+        "the reports are still written"
+    );
 }
