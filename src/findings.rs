@@ -98,7 +98,7 @@ pub fn generate(scenarios: &Path) -> Result<String> {
         paper.scenario.mu,
         p.prediction.max_eta,
         p.prediction.margin(),
-        ["left", "right"][w],
+        crate::model::WHEEL_NAMES[w],
         at.t_s,
         at.s_m,
         if at.v_dot_mps2 > 0.0 {

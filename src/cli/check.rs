@@ -10,7 +10,7 @@ use serde_json::json;
 use super::Outcome;
 use crate::error::{Error, Result};
 use crate::pipeline::{BuiltReference, Verdict, verdict_with};
-use crate::report::{check_finite_verdict, check_out_folder, write_atomic};
+use crate::report::{JunitCase, check_finite_verdict, check_out_folder, junit, write_atomic};
 use crate::scenario::Scenario;
 use crate::trajectory::TrajectorySpec;
 use crate::trajectory::build_reference;
@@ -29,60 +29,27 @@ pub fn scenarios_in(dir: &Path) -> Result<Vec<PathBuf>> {
     Ok(v)
 }
 
-fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
-
 /// One checked scenario: its file and its verdict (or the error it ended with).
 pub(crate) type Checked<'a> = (
     PathBuf,
     std::result::Result<(&'a Scenario, Verdict), String>,
 );
 
-fn junit(results: &[Checked]) -> String {
-    let mut cases = String::new();
-    let mut tests = 0;
-    let mut failures = 0;
-    let mut errors = 0;
-    for (path, r) in results {
-        match r {
-            Ok((s, res)) => {
-                for g in &res.comparison.gates {
-                    tests += 1;
-                    let name = escape(&g.metric);
-                    let class = escape(&s.name);
-                    if g.pass {
-                        cases.push_str(&format!(
-                            "    <testcase classname=\"{class}\" name=\"{name}\"/>\n"
-                        ));
-                    } else {
-                        failures += 1;
-                        cases.push_str(&format!(
-                            "    <testcase classname=\"{class}\" name=\"{name}\"><failure message=\"{} = {} not {}\"/></testcase>\n",
-                            name,
-                            g.value,
-                            escape(&g.limit)
-                        ));
-                    }
-                }
-            }
-            Err(e) => {
-                tests += 1;
-                errors += 1;
-                cases.push_str(&format!(
-                    "    <testcase classname=\"{}\" name=\"run\"><error message=\"{}\"/></testcase>\n",
-                    escape(&path.display().to_string()),
-                    escape(e)
-                ));
-            }
-        }
-    }
-    format!(
-        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites>\n  <testsuite name=\"cosim check\" tests=\"{tests}\" failures=\"{failures}\" errors=\"{errors}\">\n{cases}  </testsuite>\n</testsuites>\n"
-    )
+/// The JUnit cases of a check's results.
+fn junit_cases<'a>(results: &'a [Checked<'a>]) -> Vec<JunitCase<'a>> {
+    results
+        .iter()
+        .map(|(path, r)| match r {
+            Ok((s, res)) => JunitCase::Gates {
+                scenario: &s.name,
+                gates: &res.comparison.gates,
+            },
+            Err(e) => JunitCase::Error {
+                file: path.display().to_string(),
+                message: e,
+            },
+        })
+        .collect()
 }
 
 /// One reference per distinct `[trajectory]` among the scenarios, built once by whichever run
@@ -231,7 +198,7 @@ pub fn run(files: Vec<PathBuf>, out: PathBuf) -> Result<Outcome> {
         &out.join("check.json"),
         &(serde_json::to_string_pretty(&summary).expect("plain data") + "\n"),
     )?;
-    write_atomic(&out.join("junit.xml"), junit(&results))?;
+    write_atomic(&out.join("junit.xml"), junit(&junit_cases(&results)))?;
     println!(
         "{} scenarios, {} in {:.1} s; reports in {}",
         results.len(),

@@ -132,7 +132,7 @@ fn slip_for(
             .any(|b| a.start_s <= b.end_s && b.start_s <= a.end_s)
     };
     SlipComparison {
-        wheel: ["left", "right"][w],
+        wheel: crate::model::WHEEL_NAMES[w],
         iou: (!predicted.is_empty() || !engine.is_empty())
             .then(|| if union > 0.0 { ov / union } else { 1.0 }),
         onset_error_s: match (predicted.first(), engine.first()) {

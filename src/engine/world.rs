@@ -163,6 +163,8 @@ impl Sim {
         ip.num_solver_iterations = settings.solver_iterations;
         ip.friction_model = FrictionModel::Coulomb;
         ip.static_contact_softness.natural_frequency = settings.contact_frequency_hz;
+        // Body–body contacts (none on this robot: only wheels and casters touch, and only the
+        // ground) at half the frequency, rapier's own ratio of the two defaults.
         ip.contact_softness.natural_frequency = 0.5 * settings.contact_frequency_hz;
 
         let r = robot.left.radius_m;
@@ -295,6 +297,16 @@ impl Sim {
             .fold(0.0, f64::max)
     }
 
+    /// Stands the robot on the ground for `settle_s` with no torque (at least one step, so that
+    /// the contacts exist to be read).
+    fn settle(&mut self, settle_s: f64) {
+        let n = (settle_s.max(self.dt_s) / self.dt_s).round() as usize;
+        for _ in 0..n {
+            self.apply_torques([0.0; 2]);
+            self.step();
+        }
+    }
+
     /// One step, with the warm start relaxed over the distance the wheels roll in it.
     fn step(&mut self) {
         let c = super::relax::warmstart_coefficient(
@@ -422,13 +434,7 @@ impl Sim {
         let rot = *ch.rotation();
         let p = ch.translation();
         let (yaw, pitch, roll) = rot.to_euler(rapier3d_f64::glamx::EulerRot::ZYX);
-        let theta = match theta_prev {
-            Some(prev) => {
-                prev + (yaw - prev + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
-                    - std::f64::consts::PI
-            }
-            None => yaw,
-        };
+        let theta = theta_prev.map_or(yaw, |prev| crate::series::unwrap_near(prev, yaw));
         let heading = Vector::new(yaw.cos(), yaw.sin(), 0.0);
         let lateral = Vector::new(-yaw.sin(), yaw.cos(), 0.0);
         let vp = ch.velocity_at_point(p);
@@ -603,11 +609,7 @@ impl Sim {
 /// robot against what the model says.
 pub fn settle_report(robot: &Robot, mu: f64, settings: &EngineSettings, dt_s: f64) -> Consistency {
     let mut sim = Sim::new(robot, mu, settings, dt_s, &StartState::default());
-    let n = (settings.settle_s.max(dt_s) / dt_s).round() as usize;
-    for _ in 0..n {
-        sim.apply_torques([0.0; 2]);
-        sim.step();
-    }
+    sim.settle(settings.settle_s);
     sim.consistency()
 }
 
@@ -632,11 +634,7 @@ pub fn run(
         .chain([start.x_m, start.y_m])
         .fold(0.0f64, |m, v| m.max(v.abs()));
     sim.fit_ground(reach_m + 100.0);
-    let n_settle = (settings.settle_s / dt_s).round() as usize;
-    for _ in 0..n_settle {
-        sim.apply_torques([0.0; 2]);
-        sim.step();
-    }
+    sim.settle(settings.settle_s);
     let consistency = sim.consistency();
     if start.v_mps != 0.0 || start.omega_radps != 0.0 {
         sim.set_twist(start.v_mps, start.omega_radps);
@@ -765,18 +763,21 @@ fn count_airborne(
     dt_s: f64,
     max_airborne_s: f64,
 ) -> Result<()> {
-    for i in 0..2 {
-        airborne_s[i] = if step.normal_n[i] > 0.0 {
+    for (i, (air_s, name)) in airborne_s
+        .iter_mut()
+        .zip(crate::model::WHEEL_NAMES)
+        .enumerate()
+    {
+        *air_s = if step.normal_n[i] > 0.0 {
             0.0
         } else {
-            airborne_s[i] + dt_s
+            *air_s + dt_s
         };
-        if airborne_s[i] > max_airborne_s {
+        if *air_s > max_airborne_s {
             return Err(Error::EngineHealth {
                 message: format!(
-                    "the {} wheel has been off the ground for {:.3} s (engine.max_airborne_s = {max_airborne_s})",
-                    ["left", "right"][i],
-                    airborne_s[i],
+                    "the {name} wheel has been off the ground for {:.3} s (engine.max_airborne_s = {max_airborne_s})",
+                    *air_s,
                 ),
                 time_s: step.t_s,
             });

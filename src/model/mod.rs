@@ -14,7 +14,8 @@ mod urdf;
 pub use limits::check_com_height;
 pub use mass::{RigidPart, check_inertia};
 pub use robot::{
-    Body, Caster, DdmrParams, GRAVITY_MPS2, JointNames, Robot, Shape, VisualShape, Wheel,
+    Body, Caster, DdmrParams, GRAVITY_MPS2, JointNames, MIN_SUPPORT_LOAD_FRACTION, Robot, Shape,
+    VisualShape, WHEEL_NAMES, Wheel,
 };
 pub use support::{CasterContacts, MAX_CASTERS, MAX_SUPPORTS, split_loads};
 pub use urdf::{load_robot, load_robot_with};

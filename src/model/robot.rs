@@ -10,6 +10,9 @@ use super::support::{CasterContacts, split_loads};
 /// Standard gravity used throughout, m/s² (the paper's g).
 pub const GRAVITY_MPS2: f64 = 9.81;
 
+/// The driven wheels' names in outputs, in the paper's order (wheel 1 = left, wheel 2 = right).
+pub const WHEEL_NAMES: [&str; 2] = ["left", "right"];
+
 /// The smallest share of the weight a support may carry at rest: nearer the edge of the support
 /// polygon, the engine's contact sinkage pitches the robot past it.
 pub const MIN_SUPPORT_LOAD_FRACTION: f64 = 0.02;

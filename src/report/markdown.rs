@@ -117,7 +117,7 @@ pub fn report(res: &RunResult) -> String {
         o,
         "| max η | {:.4} ({} wheel, t = {:.3} s, s = {:.3} m, at ({:.3}, {:.3}) m) |",
         pred.max_eta,
-        ["left", "right"][w],
+        crate::model::WHEEL_NAMES[w],
         at.t_s,
         at.s_m,
         at.x_m,

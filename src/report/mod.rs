@@ -7,6 +7,7 @@
 
 mod csv;
 mod finite;
+mod junit;
 mod markdown;
 mod outdir;
 mod plots;
@@ -21,6 +22,7 @@ pub use plots::xy_chart;
 pub use summary::summary_json;
 
 pub use finite::first_non_finite;
+pub use junit::{JunitCase, junit};
 pub use outdir::{MARKER, OutDir, check_out_file, check_out_file_against, check_out_folder};
 pub use temps::install_signal_cleanup;
 

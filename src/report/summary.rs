@@ -19,7 +19,7 @@ pub fn summary_json(res: &RunResult) -> Value {
     } else {
         0.0
     };
-    let wheel = ["left", "right"][w];
+    let wheel = crate::model::WHEEL_NAMES[w];
     json!({
         "scenario": { "name": s.name, "file": s.path.display().to_string(), "description": s.description },
         "robot": {

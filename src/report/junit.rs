@@ -1,0 +1,109 @@
+//! A JUnit XML report of check gates, for CI systems that read one.
+
+use crate::compare::Gate;
+
+/// One scenario of a check, as JUnit sees it.
+pub enum JunitCase<'a> {
+    /// It ran: each gate is a test case of the suite named after the scenario.
+    Gates {
+        /// The scenario's name.
+        scenario: &'a str,
+        /// Its gates.
+        gates: &'a [Gate],
+    },
+    /// It could not run: one errored case named after its file.
+    Error {
+        /// The scenario file.
+        file: String,
+        /// Why.
+        message: &'a str,
+    },
+}
+
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// The JUnit XML document of `cases`.
+pub fn junit(cases: &[JunitCase<'_>]) -> String {
+    let mut body = String::new();
+    let (mut tests, mut failures, mut errors) = (0, 0, 0);
+    for case in cases {
+        match case {
+            JunitCase::Gates { scenario, gates } => {
+                let class = escape(scenario);
+                for g in gates.iter() {
+                    tests += 1;
+                    let name = escape(&g.metric);
+                    if g.pass {
+                        body.push_str(&format!(
+                            "    <testcase classname=\"{class}\" name=\"{name}\"/>\n"
+                        ));
+                    } else {
+                        failures += 1;
+                        body.push_str(&format!(
+                            "    <testcase classname=\"{class}\" name=\"{name}\"><failure message=\"{name} = {} not {}\"/></testcase>\n",
+                            g.value,
+                            escape(&g.limit)
+                        ));
+                    }
+                }
+            }
+            JunitCase::Error { file, message } => {
+                tests += 1;
+                errors += 1;
+                body.push_str(&format!(
+                    "    <testcase classname=\"{}\" name=\"run\"><error message=\"{}\"/></testcase>\n",
+                    escape(file),
+                    escape(message)
+                ));
+            }
+        }
+    }
+    format!(
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites>\n  <testsuite name=\"cosim check\" tests=\"{tests}\" failures=\"{failures}\" errors=\"{errors}\">\n{body}  </testsuite>\n</testsuites>\n"
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn gates_and_errors_are_counted_and_escaped() {
+        let gates = [
+            Gate {
+                metric: "a".into(),
+                value: 1.0,
+                limit: "<= 2".into(),
+                pass: true,
+            },
+            Gate {
+                metric: "b".into(),
+                value: 3.0,
+                limit: "<= 2".into(),
+                pass: false,
+            },
+        ];
+        let xml = junit(&[
+            JunitCase::Gates {
+                scenario: "s&1",
+                gates: &gates,
+            },
+            JunitCase::Error {
+                file: "x.toml".into(),
+                message: "bad \"value\"",
+            },
+        ]);
+        assert!(
+            xml.contains("tests=\"3\" failures=\"1\" errors=\"1\""),
+            "{xml}"
+        );
+        assert!(xml.contains("classname=\"s&amp;1\""), "{xml}");
+        assert!(xml.contains("b = 3 not &lt;= 2"), "{xml}");
+        assert!(xml.contains("bad &quot;value&quot;"), "{xml}");
+    }
+}
