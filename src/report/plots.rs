@@ -26,6 +26,16 @@ struct Series {
     name: String,
     points: Vec<(f64, f64)>,
     color: RGBColor,
+    width_px: u32,
+}
+
+impl Series {
+    /// Drawn wide, under the thin series drawn after it: the model's curve stays visible where
+    /// the engine's lies on it.
+    fn thick(mut self) -> Self {
+        self.width_px = 5;
+        self
+    }
 }
 
 fn bounds(series: &[Series]) -> ((f64, f64), (f64, f64)) {
@@ -93,13 +103,13 @@ fn chart(
     }
     // Unnamed series get no legend entry; empty named ones add only a legend entry.
     for s in series {
-        let color = s.color;
+        let (color, width) = (s.color, s.width_px);
         let drawn = c
-            .draw_series(LineSeries::new(s.points, color.stroke_width(2)))
+            .draw_series(LineSeries::new(s.points, color.stroke_width(width)))
             .map_err(|e| io(&e))?;
         if !s.name.is_empty() {
             drawn.label(s.name).legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(width))
             });
         }
     }
@@ -153,6 +163,7 @@ impl<'a> Data<'a> {
                 .filter(|p| p.0.is_finite() && p.1.is_finite())
                 .collect(),
             color,
+            width_px: 2,
         }
     }
 }
@@ -196,6 +207,7 @@ fn feature_crosses(res: &RunResult) -> Vec<Series> {
                     (f.x_m, f.y_m),
                 ],
                 color,
+                width_px: 2,
             });
         }
         if any {
@@ -203,6 +215,7 @@ fn feature_crosses(res: &RunResult) -> Vec<Series> {
                 name: name.into(),
                 points: Vec::new(),
                 color,
+                width_px: 2,
             });
         }
     }
@@ -214,7 +227,8 @@ fn path_plot(res: &RunResult, dir: &Path) -> Result<()> {
     let x = Data::of(res);
     let (r, e) = (x.r, x.e);
     let mut series = vec![
-        x.ser("reference path", BLUE, |k| (r[k].x_m, r[k].y_m)),
+        x.ser("reference path", BLUE, |k| (r[k].x_m, r[k].y_m))
+            .thick(),
         x.ser("engine track", ORANGE, |k| {
             (e[k].position_m[0], e[k].position_m[1])
         }),
@@ -240,7 +254,8 @@ fn omega_plot(res: &RunResult, dir: &Path) -> Result<()> {
         "t (s)",
         "rad/s, rad/s^2",
         vec![
-            x.ser("Omega reference", BLUE, |k| (r[k].t_s, r[k].omega_radps)),
+            x.ser("Omega reference", BLUE, |k| (r[k].t_s, r[k].omega_radps))
+                .thick(),
             x.ser("Omega engine", ORANGE, |k| (e[k].t_s, e[k].omega_radps)),
             x.ser("Omega dot reference", GREEN, |k| {
                 (r[k].t_s, r[k].omega_dot_radps2)
@@ -260,8 +275,10 @@ fn torque_plot(res: &RunResult, dir: &Path) -> Result<()> {
         "t (s)",
         "N m",
         vec![
-            x.ser("tau1 analytic", BLUE, |k| (d[k].t_s, d[k].tau_nm[0])),
-            x.ser("tau2 analytic", GREEN, |k| (d[k].t_s, d[k].tau_nm[1])),
+            x.ser("tau1 analytic", BLUE, |k| (d[k].t_s, d[k].tau_nm[0]))
+                .thick(),
+            x.ser("tau2 analytic", GREEN, |k| (d[k].t_s, d[k].tau_nm[1]))
+                .thick(),
             x.ser("tau1 engine", ORANGE, |k| {
                 (e[k].t_s, e[k].tau_applied_nm[0])
             }),
@@ -290,14 +307,16 @@ fn eta_plot(res: &RunResult, dir: &Path) -> Result<()> {
     let (d, e) = (x.d, x.e);
     chart(
         &dir.join("eta.png"),
-        "friction utilisation (predicted slip shaded)",
+        "friction utilisation: predicted thick, engine thin (predicted slip shaded)",
         "t (s)",
         "eta = |F| / (mu N)",
         vec![
-            x.ser("eta1 predicted", BLUE, |k| (d[k].t_s, d[k].eta[0].min(5.0))),
+            x.ser("eta1 predicted", BLUE, |k| (d[k].t_s, d[k].eta[0].min(5.0)))
+                .thick(),
             x.ser("eta2 predicted", GREEN, |k| {
                 (d[k].t_s, d[k].eta[1].min(5.0))
-            }),
+            })
+            .thick(),
             x.ser("eta1 engine", ORANGE, |k| (e[k].t_s, e[k].eta[0].min(5.0))),
             x.ser("eta2 engine", PURPLE, |k| (e[k].t_s, e[k].eta[1].min(5.0))),
         ],
@@ -351,6 +370,7 @@ pub fn xy_chart(
             name,
             points,
             color: PALETTE[k % PALETTE.len()],
+            width_px: 2,
         })
         .collect();
     chart(path, title, x_label, y_label, series, &[], false)
