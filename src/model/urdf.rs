@@ -77,6 +77,15 @@ pub fn load_robot_with(
     Ok(robot)
 }
 
+/// `'a', 'b'`: the joints of caster units, quoted, for a message.
+fn joint_list<T>(units: &[(&urdf_rs::Joint, T)]) -> String {
+    units
+        .iter()
+        .map(|(j, _)| format!("'{}'", j.name))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 fn is_xacro(path: &Path, text: &str) -> bool {
     path.extension().is_some_and(|e| e == "xacro")
         || text.contains("xmlns:xacro")
@@ -1009,11 +1018,7 @@ impl Converter<'_> {
             }
             detected.push(format!(
                 "casters: {} (links other than the wheels whose collision touches the ground plane at rest)",
-                units
-                    .iter()
-                    .map(|(j, _)| format!("'{}'", j.name))
-                    .collect::<Vec<_>>()
-                    .join(", ")
+                joint_list(&units)
             ));
             units
         } else {
@@ -1044,11 +1049,7 @@ impl Converter<'_> {
                 format!(
                     "{} casters ({}); cosim handles one to {MAX_CASTERS}: {hint}",
                     units.len(),
-                    units
-                        .iter()
-                        .map(|(j, _)| format!("'{}'", j.name))
-                        .collect::<Vec<_>>()
-                        .join(", ")
+                    joint_list(&units)
                 ),
             ));
         }

@@ -202,6 +202,18 @@ impl RecordingContents {
 }
 
 /// Reads the view fields and property names out of one blueprint chunk.
+/// Every value of the component `id` (of type `C`) in `chunk`, as text.
+fn strings<C: rerun::Component>(
+    chunk: &rerun::log::Chunk,
+    id: rerun::ComponentIdentifier,
+    text: impl Fn(&C) -> String,
+) -> Vec<String> {
+    chunk
+        .iter_component::<C>(id)
+        .flat_map(|c| c.as_slice().iter().map(&text).collect::<Vec<_>>())
+        .collect()
+}
+
 fn read_blueprint_chunk(out: &mut RecordingContents, chunk: &rerun::log::Chunk) {
     use rerun::external::re_sdk_types::blueprint::archetypes::ViewBlueprint;
     use rerun::external::re_sdk_types::blueprint::components::{ViewClass, ViewOrigin};
@@ -221,35 +233,21 @@ fn read_blueprint_chunk(out: &mut RecordingContents, chunk: &rerun::log::Chunk) 
         return;
     }
     let last = |v: Vec<String>| v.into_iter().last();
-    let class = chunk
-        .iter_component::<ViewClass>(ViewBlueprint::descriptor_class_identifier().component)
-        .flat_map(|c| {
-            c.as_slice()
-                .iter()
-                .map(|v| v.0.to_string())
-                .collect::<Vec<_>>()
-        })
-        .collect();
-    let name = chunk
-        .iter_component::<rerun::components::Name>(
-            ViewBlueprint::descriptor_display_name().component,
-        )
-        .flat_map(|c| {
-            c.as_slice()
-                .iter()
-                .map(|v| v.0.to_string())
-                .collect::<Vec<_>>()
-        })
-        .collect();
-    let origin = chunk
-        .iter_component::<ViewOrigin>(ViewBlueprint::descriptor_space_origin().component)
-        .flat_map(|c| {
-            c.as_slice()
-                .iter()
-                .map(|v| v.0.to_string())
-                .collect::<Vec<_>>()
-        })
-        .collect();
+    let class = strings::<ViewClass>(
+        chunk,
+        ViewBlueprint::descriptor_class_identifier().component,
+        |v| v.0.to_string(),
+    );
+    let name = strings::<rerun::components::Name>(
+        chunk,
+        ViewBlueprint::descriptor_display_name().component,
+        |v| v.0.to_string(),
+    );
+    let origin = strings::<ViewOrigin>(
+        chunk,
+        ViewBlueprint::descriptor_space_origin().component,
+        |v| v.0.to_string(),
+    );
     if let Some(c) = last(class) {
         view.class = c;
     }
