@@ -6,8 +6,8 @@ use serde::Serialize;
 
 use crate::compare::{CompareInputs, Comparison, compare};
 use crate::dynamics::{
-    CriticalSearch, Prediction, critical_mu, critical_payload_kg, critical_speed_mps,
-    geometry_table, normal_loads, predict,
+    CriticalSearch, Prediction, critical_payload_kg, critical_speed_mps, geometry_table,
+    normal_loads, predict,
 };
 use crate::engine::{DriveCommand, EngineRun, StartState, run};
 use crate::error::{Error, Result};
@@ -23,7 +23,10 @@ const CRITICAL_GRID_M: f64 = 0.002;
 pub struct Critical {
     /// Largest cruise speed with max η ≤ 1, m/s (`None`: no slip up to 50 m/s, or a spin).
     pub speed_mps: Option<f64>,
-    /// Smallest μ with max η ≤ 1 at the scenario's speed.
+    /// Smallest μ with max η ≤ 1 at the scenario's speed: the friction law's
+    /// [`critical_mu`](crate::friction::FrictionLaw::critical_mu) of max η. The model's forces
+    /// and loads do not depend on μ, so this is exact, except where the lateral split holds a
+    /// wheel at its limit (max η = 1 exactly): there it is μ itself, an upper bound.
     pub mu: f64,
     /// Largest payload (at the scenario's payload position) with max η ≤ 1, kg (`None`: none up
     /// to 100 kg).
@@ -81,7 +84,7 @@ pub fn analytic_from(s: &Scenario, built: BuiltReference) -> Result<Analytic> {
     let prediction = predict(
         &params,
         &s.model,
-        s.mu,
+        s.friction_law(),
         &reference.samples,
         s.slip.min_duration_s,
     );
@@ -137,7 +140,7 @@ pub fn critical(s: &Scenario, a: &Analytic) -> Critical {
     let search = CriticalSearch {
         params: &a.params,
         options: &s.model,
-        mu: s.mu,
+        law: s.friction_law(),
         table: &table,
         reference: &a.reference,
     };
@@ -167,7 +170,7 @@ pub fn critical(s: &Scenario, a: &Analytic) -> Critical {
     };
     Critical {
         speed_mps,
-        mu: critical_mu(s.mu, max_eta_now),
+        mu: s.friction_law().critical_mu(max_eta_now),
         payload_kg,
     }
 }
@@ -207,7 +210,7 @@ fn engine_and_compare(
 ) -> Result<(EngineRun, Comparison)> {
     let engine = run(
         &s.robot,
-        s.engine_mu,
+        s.engine_friction_law().coulomb_mu(),
         &s.engine,
         s.trajectory.dt_s,
         &start_state(a),

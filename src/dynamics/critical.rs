@@ -1,10 +1,12 @@
-//! Critical no-slip parameters: the cruise speed, μ and payload at which max η reaches 1.
+//! Critical no-slip parameters: the cruise speed and payload at which max η reaches 1 (the
+//! critical μ is the friction law's [`FrictionLaw::critical_mu`] of max η).
 //!
 //! The path geometry does not depend on speed, so the speed search samples the geometry once on
 //! a fine arc-length grid and re-times it for each candidate speed.
 
 use super::inverse::solve_sample;
 use super::options::ModelOptions;
+use crate::friction::FrictionLaw;
 use crate::model::DdmrParams;
 use crate::trajectory::MAX_CRUISE_SPEED_MPS;
 use crate::trajectory::{OmegaConvention, Reference, Sample};
@@ -30,8 +32,8 @@ pub struct CriticalSearch<'a> {
     pub params: &'a DdmrParams,
     /// Model options.
     pub options: &'a ModelOptions,
-    /// Friction coefficient.
-    pub mu: f64,
+    /// The wheel–ground friction law.
+    pub law: FrictionLaw,
     /// Geometry from [`geometry_table`].
     pub table: &'a [[f64; 3]],
     /// The reference whose profile shape (kind, acceleration bound, Ω convention) is kept.
@@ -66,7 +68,7 @@ impl CriticalSearch<'_> {
                 omega_radps: factor * v * k,
                 omega_dot_radps2: factor * (a * k + v * v * dk),
             };
-            let d = solve_sample(self.params, self.options, self.mu, &sample);
+            let d = solve_sample(self.params, self.options, self.law, &sample);
             max_eta = max_eta.max(d.eta[0]).max(d.eta[1]);
         }
         max_eta
@@ -115,12 +117,6 @@ pub fn critical_speed_mps(search: &CriticalSearch<'_>) -> Option<f64> {
         MAX_CRUISE_SPEED_MPS,
         1e-3,
     )
-}
-
-/// The smallest μ at which the prediction stays below η = 1 at the same speed: η scales as 1/μ,
-/// so μ_crit = μ · max η.
-pub fn critical_mu(mu: f64, max_eta: f64) -> f64 {
-    mu * max_eta
 }
 
 /// The largest payload (kg, to 1 g) for which `max_eta_with_payload(kg)` stays below 1, searched

@@ -10,6 +10,8 @@
 //!   friction reading's coefficient (μ for the paper's drag, c_rr for the traction model)
 //! - lateral: the wheels carry m a_y (the free caster carries none), split by the model's
 //!   [`LateralSplit`](super::LateralSplit) rule
+//! - friction utilisation: η_i of (F_i, lateral_i) at N_i under the
+//!   [`FrictionLaw`](crate::friction::FrictionLaw)
 //! - normal loads from the moments about the ground point under P (three-point support; with
 //!   more casters, the equal-stiffness rule of `model::split_loads`):
 //!   N1 + N2 + Nc = m g, x_c Nc = m g d − m h a_x − Ḣ_y,
@@ -22,6 +24,7 @@
 use serde::Serialize;
 
 use super::options::ModelOptions;
+use crate::friction::FrictionLaw;
 use crate::model::{DdmrParams, MAX_CASTERS};
 use crate::series::{Interval, intervals};
 use crate::trajectory::Sample;
@@ -52,8 +55,9 @@ pub struct DynSample {
     pub lateral_n: [f64; 2],
     /// Normal loads: left, right, caster, N.
     pub normal_n: [f64; 3],
-    /// Friction utilisation η_i = |F_i| / (μ N_i) (infinite when the wheel lifts; exactly 1 for
-    /// a wheel held at its limit by the other, see [`LateralSplit::share`](super::LateralSplit::share)).
+    /// Friction utilisation η_i = |F_i| / (μ N_i) for Coulomb ([`FrictionLaw::utilisation`]:
+    /// infinite when the wheel lifts; exactly 1 for a wheel held at its limit by the other, see
+    /// [`LateralSplit::share`](super::LateralSplit::share)).
     pub eta: [f64; 2],
 }
 
@@ -103,8 +107,15 @@ pub fn normal_loads(p: &DdmrParams, a_x: f64, a_y: f64, hdot_x: f64, hdot_y: f64
     }
 }
 
-/// The analytic state for one reference sample.
-pub fn solve_sample(p: &DdmrParams, opts: &ModelOptions, mu: f64, s: &Sample) -> DynSample {
+/// The analytic state for one reference sample under the friction law `law` (a bare μ is the
+/// Coulomb law).
+pub fn solve_sample(
+    p: &DdmrParams,
+    opts: &ModelOptions,
+    law: impl Into<FrictionLaw>,
+    s: &Sample,
+) -> DynSample {
+    let law = law.into();
     let (m, r, l) = (p.mass_kg, p.wheel_radius_m, p.half_track_m);
     let (d, e) = (p.com_m[0], p.com_m[1]);
     let iw = p.wheel_axial_inertia_kgm2;
@@ -120,19 +131,18 @@ pub fn solve_sample(p: &DdmrParams, opts: &ModelOptions, mu: f64, s: &Sample) ->
     let hdot_x = ixz * wd - iyz * w * w - w * iw * (phid[0] + phid[1]);
     let hdot_y = iyz * wd + ixz * w * w + iw * (phidd[0] + phidd[1]);
     let loads = normal_loads(p, a_x, a_y, hdot_x, hdot_y).normal_n;
-    let c = opts.resist_coefficient(mu);
+    let c = opts.resist_coefficient(&law);
     let sgn = |x: f64| if x.abs() < 1e-12 { 0.0 } else { x.signum() };
     let tau = [0, 1].map(|i| r * f[i] + iw * phidd[i] + r * c * loads[i].max(0.0) * sgn(phid[i]));
     let (lateral, held) = opts
         .lateral_split
-        .share(m * a_y, f, [loads[0], loads[1]], mu);
+        .share(m * a_y, f, [loads[0], loads[1]], &law);
+    // `share` holds a wheel only when both carry a positive load.
     let eta = [0, 1].map(|i| {
-        if loads[i] <= 0.0 {
-            f64::INFINITY
-        } else if held[i] {
+        if held[i] {
             1.0
         } else {
-            f[i].hypot(lateral[i]) / (mu * loads[i])
+            law.utilisation(f[i], lateral[i], loads[i])
         }
     });
     DynSample {
@@ -147,17 +157,19 @@ pub fn solve_sample(p: &DdmrParams, opts: &ModelOptions, mu: f64, s: &Sample) ->
     }
 }
 
-/// Runs the analytic model over a reference sample stream.
+/// Runs the analytic model over a reference sample stream under the friction law `law` (a bare
+/// μ is the Coulomb law).
 pub fn predict(
     p: &DdmrParams,
     opts: &ModelOptions,
-    mu: f64,
+    law: impl Into<FrictionLaw>,
     samples: &[Sample],
     min_slip_s: f64,
 ) -> Prediction {
+    let law = law.into();
     let out: Vec<DynSample> = samples
         .iter()
-        .map(|s| solve_sample(p, opts, mu, s))
+        .map(|s| solve_sample(p, opts, law, s))
         .collect();
     let t: Vec<f64> = out.iter().map(|s| s.t_s).collect();
     let slip_intervals = [0, 1].map(|w| {

@@ -9,9 +9,7 @@ mod inverse;
 mod options;
 mod stability;
 
-pub use critical::{
-    CriticalSearch, critical_mu, critical_payload_kg, critical_speed_mps, geometry_table,
-};
+pub use critical::{CriticalSearch, critical_payload_kg, critical_speed_mps, geometry_table};
 pub use inverse::{DynSample, Prediction, WheelLoads, normal_loads, predict, solve_sample};
 pub use options::{FrictionReading, LateralSplit, ModelOptions};
 pub use stability::OpenLoopYaw;

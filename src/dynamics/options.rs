@@ -1,6 +1,7 @@
 //! The `[model]` section of a scenario.
 
 use crate::error::FieldError;
+use crate::friction::FrictionLaw;
 use serde::{Deserialize, Serialize};
 
 /// How the paper's friction term Fms enters the wheel equations.
@@ -12,7 +13,8 @@ pub enum FrictionReading {
     #[default]
     Traction,
     /// The paper's reading: Fms,i = μ N_i resists each wheel's rotation like a Coulomb drag, so
-    /// the feed-forward torques carry an extra r μ N_i.
+    /// the feed-forward torques carry an extra r μ N_i (μ: the friction law's
+    /// [`FrictionLaw::coulomb_mu`]).
     PaperDrag,
 }
 
@@ -47,24 +49,26 @@ impl LateralSplit {
     /// The lateral force on each wheel, N, and whether it is held at its friction limit.
     ///
     /// The two wheels sit on one rigid axle, so neither can slide sideways alone: when the
-    /// rule's share would take one wheel past its limit √((μN)² − Fx²) while the other has room,
-    /// the saturated wheel holds at its limit (η = 1) and the other takes the rest. Only a total
-    /// beyond both limits (or a longitudinal force beyond μN) is slip.
+    /// rule's share would take one wheel past its limit √(L² − Fx²) (L = `law`'s
+    /// [`FrictionLaw::limit_n`] of its load, μN for Coulomb) while the other has room, the
+    /// saturated wheel holds at its limit (η = 1) and the other takes the rest. Only a total
+    /// beyond both limits (or a longitudinal force beyond L) is slip; with a load of zero or
+    /// less on either wheel the rule's share stands and nothing is held.
     pub fn share(
         self,
         fy_n: f64,
         longitudinal_n: [f64; 2],
         normal_n: [f64; 2],
-        mu: f64,
+        law: &FrictionLaw,
     ) -> ([f64; 2], [bool; 2]) {
         let mut fy = self.split(fy_n, normal_n);
         let mut held = [false; 2];
-        let beyond = (0..2).any(|i| longitudinal_n[i].abs() >= mu * normal_n[i]);
+        let beyond = (0..2).any(|i| longitudinal_n[i].abs() >= law.limit_n(normal_n[i]));
         if normal_n.iter().any(|n| *n <= 0.0) || beyond {
             return (fy, held);
         }
         let cap = [0, 1].map(|i| {
-            let limit = mu * normal_n[i];
+            let limit = law.limit_n(normal_n[i]);
             (limit * limit - longitudinal_n[i] * longitudinal_n[i])
                 .max(0.0)
                 .sqrt()
@@ -121,11 +125,34 @@ impl ModelOptions {
         Ok(())
     }
 
-    /// The coefficient of the resisting term r c N in each wheel's torque balance.
-    pub fn resist_coefficient(&self, mu: f64) -> f64 {
+    /// The coefficient c of the resisting term r c N in each wheel's torque balance: c_rr for
+    /// the traction reading, the law's Coulomb μ for the paper's drag.
+    pub fn resist_coefficient(&self, law: &FrictionLaw) -> f64 {
         match self.friction_reading {
             FrictionReading::Traction => self.rolling_resistance,
-            FrictionReading::PaperDrag => mu,
+            FrictionReading::PaperDrag => law.coulomb_mu(),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::LateralSplit;
+    use crate::friction::FrictionLaw;
+
+    #[test]
+    fn a_share_past_the_laws_limit_holds_that_wheel_and_the_other_takes_the_rest() {
+        // Loads 10 and 30 N at μ = 0.5: limits 5 and 15 N. Equal halves of 16 N would take the
+        // left wheel to 8 N; it holds at 5 N and the right wheel carries 11 N.
+        let law = FrictionLaw::Coulomb { mu: 0.5 };
+        let (fy, held) = LateralSplit::Equal.share(16.0, [0.0, 0.0], [10.0, 30.0], &law);
+        assert_eq!(fy, [5.0, 11.0]);
+        assert_eq!(held, [true, false]);
+        // Beyond both limits together: the rule's share stands and nothing is held (slip).
+        let (fy, held) = LateralSplit::Equal.share(21.0, [0.0, 0.0], [10.0, 30.0], &law);
+        assert_eq!((fy, held), ([10.5, 10.5], [false, false]));
+        // A larger μ leaves room on both wheels.
+        let (fy, held) = LateralSplit::Equal.share(16.0, [0.0, 0.0], [10.0, 30.0], &1.0.into());
+        assert_eq!((fy, held), ([8.0, 8.0], [false, false]));
     }
 }

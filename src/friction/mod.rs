@@ -1,9 +1,14 @@
-//! Friction identification from load-cell pulls (the paper's Eq. 7).
+//! Wheel–ground friction: the law both sides consult ([`FrictionLaw`], in `law.rs`) and the
+//! identification of its coefficient from load-cell pulls (the paper's Eq. 7, here).
 //!
 //! For each load case the robot (mass `m`) carrying a load `m_L` is pulled until it slides; the
 //! pull force in kgf over the total mass in kg is the friction coefficient (g cancels). The
 //! identified coefficient is the mean over the cases; the spread within and between cases is
 //! kept as the uncertainty.
+
+mod law;
+
+pub use law::FrictionLaw;
 
 use std::path::Path;
 

@@ -23,7 +23,7 @@ use crate::config::parse_toml;
 use crate::dynamics::ModelOptions;
 use crate::engine::{EngineSettings, MAX_CONTACT_FREQUENCY_TIMES_DT};
 use crate::error::{Error, FieldError, Result, read_text};
-use crate::friction::{FrictionEstimate, LoadCellData};
+use crate::friction::{FrictionEstimate, FrictionLaw, LoadCellData};
 use crate::model::{DdmrParams, JointNames, MAX_CASTERS, Robot, check_com_height, load_robot_with};
 use crate::trajectory::TrajectorySpec;
 
@@ -335,6 +335,17 @@ impl Scenario {
         v.extend(self.load_cell_path.clone());
         v.extend(self.urdf_robot.mesh_files.iter().cloned());
         v
+    }
+
+    /// The analytic model's wheel–ground friction law: Coulomb with [`Scenario::mu`] (the only
+    /// law a scenario file can give).
+    pub(crate) fn friction_law(&self) -> FrictionLaw {
+        FrictionLaw::Coulomb { mu: self.mu }
+    }
+
+    /// The engine's wheel–ground friction law: Coulomb with [`Scenario::engine_mu`].
+    pub(crate) fn engine_friction_law(&self) -> FrictionLaw {
+        FrictionLaw::Coulomb { mu: self.engine_mu }
     }
 
     /// The lumped parameters both sides use.

@@ -136,7 +136,7 @@ fn steady_circle_lateral_demand_and_slip_speed() {
     let search = CriticalSearch {
         params: &p,
         options: &lp,
-        mu: MU,
+        law: MU.into(),
         table: &table,
         reference: &reference,
     };

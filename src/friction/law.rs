@@ -1,0 +1,152 @@
+//! The wheel–ground friction law: the one place both sides ask what the ground can carry.
+//!
+//! The analytic model asks it for the traction limit under a normal load
+//! ([`FrictionLaw::limit_n`]), the utilisation η of a (longitudinal, lateral) force pair
+//! ([`FrictionLaw::utilisation`]) and the coefficient at which a utilisation reaches 1
+//! ([`FrictionLaw::critical_mu`]). The engine's contacts are rapier's Coulomb friction only;
+//! they get the Coulomb coefficient that stands for the law ([`FrictionLaw::coulomb_mu`]).
+//!
+//! The law is an enum, not a trait: it is plain data (`Copy`, `PartialEq`, read and written by
+//! serde) that a scenario can hold and the critical searches copy into their inner loop, and
+//! each method is one `match` over the variants. A new law (Stribeck, slip-dependent) is one
+//! new variant plus its tests, and the compiler lists every method that needs its case; a trait
+//! object would give up `Copy`, `PartialEq` and the serde derives and put a `dyn` or a type
+//! parameter on `CriticalSearch` and every function that passes the law on.
+
+use serde::{Deserialize, Serialize};
+
+/// A wheel–ground friction law.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "law", rename_all = "snake_case", deny_unknown_fields)]
+pub enum FrictionLaw {
+    /// Coulomb friction: the contact carries any tangential force up to μ N, whatever the slip.
+    Coulomb {
+        /// The friction coefficient μ.
+        mu: f64,
+    },
+}
+
+impl From<f64> for FrictionLaw {
+    /// A bare coefficient is the Coulomb law with it (what a scenario's `friction.mu` means).
+    fn from(mu: f64) -> Self {
+        FrictionLaw::Coulomb { mu }
+    }
+}
+
+impl FrictionLaw {
+    /// The largest tangential force the contact can carry under the normal load `normal_n`, N:
+    /// μ N for Coulomb.
+    pub(crate) fn limit_n(&self, normal_n: f64) -> f64 {
+        match *self {
+            FrictionLaw::Coulomb { mu } => mu * normal_n,
+        }
+    }
+
+    /// Friction utilisation η = |(F_long, F_lat)| / limit(N) of the force pair `long_n`,
+    /// `lat_n` (N) under the normal load `normal_n` (N); the contact slips where η > 1.
+    ///
+    /// A load of zero or less has no traction to give, so η is infinite there. That is the
+    /// model's rule for a wheel it would lift (and the pipeline refuses such a prediction on a
+    /// driven wheel before any η is reported). The engine's read-back of a wheel out of contact
+    /// measures no force on no load and reports η = 0: it asks this law only for a wheel with a
+    /// positive load.
+    pub(crate) fn utilisation(&self, long_n: f64, lat_n: f64, normal_n: f64) -> f64 {
+        if normal_n <= 0.0 {
+            f64::INFINITY
+        } else {
+            long_n.hypot(lat_n) / self.limit_n(normal_n)
+        }
+    }
+
+    /// The coefficient at which a motion whose utilisation under this law is `eta` has η = 1,
+    /// the forces and loads of the motion being fixed: Coulomb's η = |F| / (μ N) is ∝ 1/μ, so
+    /// it is μ η.
+    pub(crate) fn critical_mu(&self, eta: f64) -> f64 {
+        match *self {
+            FrictionLaw::Coulomb { mu } => mu * eta,
+        }
+    }
+
+    /// The Coulomb coefficient that stands for this law where only Coulomb friction exists: the
+    /// engine's wheel and ground colliders (rapier's `FrictionModel::Coulomb`) and the paper's
+    /// drag reading Fms = μ N. For Coulomb, μ itself.
+    pub(crate) fn coulomb_mu(&self) -> f64 {
+        match *self {
+            FrictionLaw::Coulomb { mu } => mu,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::FrictionLaw;
+
+    const MU: f64 = 0.355;
+
+    #[test]
+    fn the_coulomb_limit_is_mu_times_the_load() {
+        let law = FrictionLaw::Coulomb { mu: MU };
+        assert_eq!(law.limit_n(40.0), MU * 40.0);
+        assert_eq!(law.limit_n(0.0), 0.0);
+        assert_eq!(FrictionLaw::from(0.5).limit_n(10.0), 5.0);
+    }
+
+    #[test]
+    fn utilisation_of_a_3_4_5_force_pair() {
+        // |(3, 4)| = 5 N on 20 N at μ = 0.5: limit 10 N, η = 0.5.
+        let law = FrictionLaw::Coulomb { mu: 0.5 };
+        assert_eq!(law.utilisation(3.0, 4.0, 20.0), 0.5);
+        assert_eq!(law.utilisation(-3.0, 4.0, 20.0), 0.5);
+        assert_eq!(law.utilisation(0.0, 0.0, 20.0), 0.0);
+        // At the limit exactly: η = 1 (held, not slip).
+        assert_eq!(law.utilisation(6.0, 8.0, 20.0), 1.0);
+    }
+
+    #[test]
+    fn utilisation_is_the_hypot_over_mu_n_bit_for_bit() {
+        // The model's outputs depend on this exact operation order.
+        let law = FrictionLaw::Coulomb { mu: MU };
+        let (f, lat, n) = (1.234_567, -0.765_432_1, 41.3);
+        assert_eq!(
+            law.utilisation(f, lat, n).to_bits(),
+            (f.hypot(lat) / (MU * n)).to_bits()
+        );
+    }
+
+    #[test]
+    fn an_unloaded_wheel_has_infinite_utilisation() {
+        let law = FrictionLaw::Coulomb { mu: MU };
+        assert_eq!(law.utilisation(1.0, 0.0, 0.0), f64::INFINITY);
+        assert_eq!(law.utilisation(0.0, 0.0, 0.0), f64::INFINITY);
+        assert_eq!(law.utilisation(1.0, 2.0, -3.0), f64::INFINITY);
+    }
+
+    #[test]
+    fn the_critical_mu_brings_the_utilisation_to_one() {
+        let law = FrictionLaw::Coulomb { mu: 0.5 };
+        let eta = law.utilisation(3.0, 4.0, 20.0);
+        let critical = law.critical_mu(eta);
+        assert_eq!(critical, 0.25);
+        assert_eq!(FrictionLaw::from(critical).utilisation(3.0, 4.0, 20.0), 1.0);
+        // A utilisation above 1 needs a larger coefficient.
+        assert_eq!(law.critical_mu(2.0), 1.0);
+        assert_eq!(FrictionLaw::from(MU).critical_mu(0.7), MU * 0.7);
+    }
+
+    #[test]
+    fn the_engine_gets_the_coulomb_coefficient() {
+        assert_eq!(FrictionLaw::Coulomb { mu: MU }.coulomb_mu(), MU);
+    }
+
+    #[test]
+    fn the_law_reads_and_writes_as_tagged_data() {
+        let law = FrictionLaw::Coulomb { mu: MU };
+        let text = serde_json::to_string(&law).unwrap();
+        assert_eq!(text, r#"{"law":"coulomb","mu":0.355}"#);
+        assert_eq!(serde_json::from_str::<FrictionLaw>(&text).unwrap(), law);
+        assert!(serde_json::from_str::<FrictionLaw>(r#"{"law":"stribeck","mu":0.3}"#).is_err());
+        assert!(
+            serde_json::from_str::<FrictionLaw>(r#"{"law":"coulomb","mu":0.3,"nu":1}"#).is_err()
+        );
+    }
+}
