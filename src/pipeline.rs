@@ -24,7 +24,7 @@ pub struct Critical {
     /// Largest cruise speed with max η ≤ 1, m/s (`None`: no slip up to 50 m/s, or a spin).
     pub speed_mps: Option<f64>,
     /// Smallest μ with max η ≤ 1 at the scenario's speed: the friction law's
-    /// [`critical_mu`](crate::friction::FrictionLaw::critical_mu) of max η. The model's forces
+    /// `critical_mu` of max η ([`FrictionLaw`](crate::friction::FrictionLaw)). The model's forces
     /// and loads do not depend on μ, so this is exact, except where the lateral split holds a
     /// wheel at its limit (max η = 1 exactly): there it is μ itself, an upper bound.
     pub mu: f64,

@@ -13,8 +13,8 @@ pub enum FrictionReading {
     #[default]
     Traction,
     /// The paper's reading: Fms,i = μ N_i resists each wheel's rotation like a Coulomb drag, so
-    /// the feed-forward torques carry an extra r μ N_i (μ: the friction law's
-    /// [`FrictionLaw::coulomb_mu`]).
+    /// the feed-forward torques carry an extra r μ N_i (μ: the `coulomb_mu` of
+    /// the [`FrictionLaw`]).
     PaperDrag,
 }
 
@@ -50,7 +50,7 @@ impl LateralSplit {
     ///
     /// The two wheels sit on one rigid axle, so neither can slide sideways alone: when the
     /// rule's share would take one wheel past its limit √(L² − Fx²) (L = `law`'s
-    /// [`FrictionLaw::limit_n`] of its load, μN for Coulomb) while the other has room, the
+    /// `limit_n` of its load, μN for Coulomb) while the other has room, the
     /// saturated wheel holds at its limit (η = 1) and the other takes the rest. Only a total
     /// beyond both limits (or a longitudinal force beyond L) is slip; with a load of zero or
     /// less on either wheel the rule's share stands and nothing is held.
