@@ -223,7 +223,7 @@ fn engine_and_compare(
         engine: &engine,
         features: &a.features,
         static_loads_n: a.static_loads_n,
-        mu: s.mu,
+        mu: s.friction_law().coulomb_mu(),
         thresholds: &s.slip,
         tolerances: &s.tolerances,
         expect: &s.expect,

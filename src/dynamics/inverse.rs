@@ -55,9 +55,9 @@ pub struct DynSample {
     pub lateral_n: [f64; 2],
     /// Normal loads: left, right, caster, N.
     pub normal_n: [f64; 3],
-    /// Friction utilisation η_i = |F_i| / (μ N_i) for Coulomb (`utilisation` of the [`FrictionLaw`]:
-    /// infinite when the wheel lifts; exactly 1 for a wheel held at its limit by the other, see
-    /// [`LateralSplit::share`](super::LateralSplit::share)).
+    /// Friction utilisation η_i = |F_i| / (μ N_i) for Coulomb (`utilisation` of the
+    /// [`FrictionLaw`]: infinite when the wheel lifts; exactly 1 for a wheel held at its limit by
+    /// the other, see [`LateralSplit::share`](super::LateralSplit::share)).
     pub eta: [f64; 2],
 }
 

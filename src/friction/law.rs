@@ -4,14 +4,16 @@
 //! ([`FrictionLaw::limit_n`]), the utilisation η of a (longitudinal, lateral) force pair
 //! ([`FrictionLaw::utilisation`]) and the coefficient at which a utilisation reaches 1
 //! ([`FrictionLaw::critical_mu`]). The engine's contacts are rapier's Coulomb friction only;
-//! they get the Coulomb coefficient that stands for the law ([`FrictionLaw::coulomb_mu`]).
+//! the pipeline gives the engine the Coulomb coefficient that stands for the law
+//! ([`FrictionLaw::coulomb_mu`]).
 //!
-//! The law is an enum, not a trait: it is plain data (`Copy`, `PartialEq`, read and written by
-//! serde) that a scenario can hold and the critical searches copy into their inner loop, and
-//! each method is one `match` over the variants. A new law (Stribeck, slip-dependent) is one
-//! new variant plus its tests, and the compiler lists every method that needs its case; a trait
-//! object would give up `Copy`, `PartialEq` and the serde derives and put a `dyn` or a type
-//! parameter on `CriticalSearch` and every function that passes the law on.
+//! The law is an enum, not a trait: it is plain data (`Copy`: the critical searches pass it by
+//! value to every sample; `PartialEq`; read and written by serde as
+//! `{"law": "coulomb", "mu": 0.355}`), and each method is one `match` over the variants. A new
+//! law (Stribeck, slip-dependent) is one new variant plus its tests, and the compiler lists
+//! every method that needs its case; a trait object would give up `Copy`, `PartialEq` and the
+//! serde derives and put a `dyn` or a type parameter on `CriticalSearch` and every function
+//! that passes the law on.
 
 use serde::{Deserialize, Serialize};
 
@@ -46,10 +48,10 @@ impl FrictionLaw {
     /// `lat_n` (N) under the normal load `normal_n` (N); the contact slips where η > 1.
     ///
     /// A load of zero or less has no traction to give, so η is infinite there. That is the
-    /// model's rule for a wheel it would lift (and the pipeline refuses such a prediction on a
-    /// driven wheel before any η is reported). The engine's read-back of a wheel out of contact
-    /// measures no force on no load and reports η = 0: it asks this law only for a wheel with a
-    /// positive load.
+    /// model's rule for a wheel it would lift (the pipeline refuses a prediction in which a
+    /// driven wheel lifts, and the critical searches count it as slip). The engine's read-back
+    /// keeps its own rule for a wheel out of contact: no force measured on no load reads η = 0;
+    /// on a positive load it computes the same |F| / (μ N).
     pub(crate) fn utilisation(&self, long_n: f64, lat_n: f64, normal_n: f64) -> f64 {
         if normal_n <= 0.0 {
             f64::INFINITY
