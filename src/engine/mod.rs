@@ -2,14 +2,25 @@
 //! driven by wheel torques, with what the contacts did read back at every step.
 //!
 //! This is the only module that knows rapier (and parry). Its inputs and outputs are plain data:
-//! [`DriveCommand`]s in, [`EngineStep`]s out.
+//! [`DriveCommand`]s in, [`EngineStep`]s out. Files by job: `types` (that boundary), `settings`
+//! (the `[engine]` section), `control` (the drive law: PI, velocity-mode targets, the motor
+//! torque read-back; no rapier, so another backend can reuse it), `build` (the physics every
+//! world shares, and the robot's world), `drive` (actuation and stepping), `relax` (the contacts'
+//! warm-start relaxation), `readback` (contacts, state, consistency, health), `run` (the run
+//! loop), `calibrate` (calibration worlds on the same physics).
 
+mod build;
+mod calibrate;
+mod control;
 mod convert;
+mod drive;
+mod readback;
 mod relax;
+mod run;
 mod settings;
-mod world;
+mod types;
 
+pub use calibrate::push_box;
+pub use run::{run, settle_report};
 pub use settings::{DriveMode, EngineSettings, MAX_CONTACT_FREQUENCY_TIMES_DT};
-pub use world::{
-    Consistency, DriveCommand, EngineRun, EngineStep, StartState, push_box, run, settle_report,
-};
+pub use types::{Consistency, DriveCommand, EngineRun, EngineStep, StartState};

@@ -28,3 +28,19 @@ pub(crate) fn warmstart_coefficient(
     let rolled_m = rolling_speed_mps.abs() * dt_s / substeps.max(1) as f64;
     (-rolled_m / length_m).exp()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::warmstart_coefficient;
+
+    #[test]
+    fn the_warm_start_is_kept_at_rest_and_forgotten_over_the_relaxation_length() {
+        assert_eq!(warmstart_coefficient(0.0, 0.001, 4, 0.01), 1.0);
+        // Rolling L at any speed and step forgets by 1/e in total.
+        let (v, dt, n) = (0.7, 0.001, 4);
+        let steps = 0.01 / (v * dt);
+        let left = warmstart_coefficient(v, dt, n, 0.01).powf(steps * n as f64);
+        assert!((left - (-1.0f64).exp()).abs() < 1e-12, "{left}");
+        assert_eq!(warmstart_coefficient(1.0, 0.001, 4, f64::INFINITY), 1.0);
+    }
+}

@@ -7,7 +7,7 @@
 //! so the contact deflections, and with them the loads, are linear in the contact position:
 //! `N_k = a + b x_k + c y_k`; the three equilibrium equations fix `a, b, c`. This is the
 //! minimum-norm load vector that satisfies equilibrium, and for three supports it is the exact
-//! static solution. The engine follows the same rule (see `engine::world`: every support sits on
+//! static solution. The engine follows the same rule (see `engine::build`: every support sits on
 //! a body of the same mass, and rapier's soft contacts are stiff in proportion to that mass).
 
 use nalgebra::{Matrix3, Vector3};

@@ -1,0 +1,249 @@
+//! Building worlds: the physics every cosim world shares (gravity, step, solver, Coulomb
+//! friction, contact softness, the ground, how a collider's μ combines with the ground's), and
+//! the robot's world on top of it.
+
+use nalgebra::{Matrix3, Vector3};
+use rapier3d_f64::math::{Pose, Rotation, Vector};
+use rapier3d_f64::prelude::*;
+
+use super::convert::{mat, vec};
+use super::settings::{DriveMode, EngineSettings};
+use super::types::StartState;
+use crate::model::{GRAVITY_MPS2, RigidPart, Robot};
+
+/// Half extent of the ground in x and y, m (grown to fit a longer path).
+pub(super) const GROUND_HALF_EXTENT_M: f64 = 1.0e3;
+
+/// Half thickness of the ground slab, m (its top face is z = 0).
+const GROUND_HALF_THICKNESS_M: f64 = 0.5;
+
+/// An empty world with the physics of every cosim world: gravity along −z, the step `dt_s`,
+/// `settings.solver_iterations`, Coulomb friction and contact constraints at
+/// `settings.contact_frequency_hz`.
+pub(super) fn physics_world(settings: &EngineSettings, dt_s: f64) -> PhysicsWorld {
+    let mut world = PhysicsWorld::new();
+    world.gravity = Vector::new(0.0, 0.0, -GRAVITY_MPS2);
+    let ip = &mut world.integration_parameters;
+    ip.dt = dt_s;
+    ip.num_solver_iterations = settings.solver_iterations;
+    ip.friction_model = FrictionModel::Coulomb;
+    ip.static_contact_softness.natural_frequency = settings.contact_frequency_hz;
+    // Body–body contacts (none on this robot: only wheels and casters touch, and only the
+    // ground) at half the frequency, rapier's own ratio of the two defaults.
+    ip.contact_softness.natural_frequency = 0.5 * settings.contact_frequency_hz;
+    world
+}
+
+/// A collider that grips the ground with friction coefficient `mu` (the ground has the same
+/// `mu`, and the pair's coefficient is their average, so the contact's is `mu`).
+pub(super) fn gripping(collider: ColliderBuilder, mu: f64) -> ColliderBuilder {
+    collider
+        .friction(mu)
+        .friction_combine_rule(CoefficientCombineRule::Average)
+}
+
+/// The ground: a slab covering ±`half_extent_m` in x and y, its top face at z = 0, with friction
+/// coefficient `mu`.
+pub(super) fn ground(half_extent_m: f64, mu: f64) -> ColliderBuilder {
+    gripping(
+        ColliderBuilder::cuboid(half_extent_m, half_extent_m, GROUND_HALF_THICKNESS_M)
+            .translation(Vector::new(0.0, 0.0, -GROUND_HALF_THICKNESS_M)),
+        mu,
+    )
+}
+
+/// The handles of the robot's bodies, joints and colliders, and of the ground.
+pub(super) struct Handles {
+    pub(super) chassis: RigidBodyHandle,
+    pub(super) wheels: [RigidBodyHandle; 2],
+    pub(super) joints: [ImpulseJointHandle; 2],
+    pub(super) wheel_colliders: [ColliderHandle; 2],
+    pub(super) casters: Vec<RigidBodyHandle>,
+    pub(super) caster_colliders: Vec<ColliderHandle>,
+    pub(super) ground: ColliderHandle,
+}
+
+/// The rapier world of one robot on flat ground, and what the read-back needs to know of it.
+pub(super) struct Sim {
+    pub(super) world: PhysicsWorld,
+    pub(super) h: Handles,
+    /// One substitution statement per caster.
+    pub(super) caster_words: Vec<String>,
+    pub(super) mu: f64,
+    pub(super) wheel_radius_m: f64,
+    pub(super) dt_s: f64,
+    pub(super) relaxation_length_m: f64,
+    /// The wheels' absolute spins about the axle in the world's current state, rad/s: set
+    /// from the bodies whenever their velocities change (a step, a twist), so that the warm-start
+    /// relaxation and the velocity-mode torque read-back share one computation.
+    pub(super) spins_radps: [f64; 2],
+}
+
+fn yaw_rotation(theta: f64) -> Rotation {
+    Rotation::from_rotation_z(theta)
+}
+
+/// A dynamic body at `pose` carrying the mass properties given (centre of mass `com` in the
+/// body's frame), never put to sleep.
+fn dynamic_body(
+    pose: Pose,
+    com: &Vector3<f64>,
+    mass: f64,
+    inertia: &Matrix3<f64>,
+) -> RigidBodyBuilder {
+    RigidBodyBuilder::dynamic()
+        .pose(pose)
+        .additional_mass_properties(MassProperties::with_inertia_matrix(
+            vec(com),
+            mass,
+            mat(inertia),
+        ))
+        .can_sleep(false)
+        .allow_fast_rotation(true)
+}
+
+impl Sim {
+    /// The robot standing at `start` (at rest) on the ground, wheels and ground with friction
+    /// `mu`.
+    pub(super) fn new(
+        robot: &Robot,
+        mu: f64,
+        settings: &EngineSettings,
+        dt_s: f64,
+        start: &StartState,
+    ) -> Sim {
+        let mut world = physics_world(settings, dt_s);
+        let r = robot.left.radius_m;
+        let rot = yaw_rotation(start.theta_rad);
+        let p_world = Vector::new(start.x_m, start.y_m, r - robot.left.center_m.z);
+        let world_from_p = Pose::from_parts(p_world, rot);
+        let parts = robot.caster_stand_ins();
+        let c = robot.chassis.without(&parts);
+        let chassis = world.insert_body(dynamic_body(
+            world_from_p,
+            &c.com_m,
+            c.mass_kg,
+            &c.inertia_kgm2,
+        ));
+        let (casters, caster_colliders) =
+            insert_casters(&mut world, robot, &parts, chassis, world_from_p, rot);
+        let mut wheels = Vec::new();
+        let mut wheel_colliders = Vec::new();
+        let mut joints = Vec::new();
+        for w in [&robot.left, &robot.right] {
+            let pose = Pose::from_parts(world_from_p.transform_point(vec(&w.center_m)), rot);
+            let local_com = w.part.com_m - w.center_m;
+            let body = world.insert_body(dynamic_body(
+                pose,
+                &local_com,
+                w.part.mass_kg,
+                &w.part.inertia_kgm2,
+            ));
+            let col = world.insert_collider(
+                gripping(ColliderBuilder::ball(w.radius_m).density(0.0), mu),
+                Some(body),
+            );
+            let mut joint = RevoluteJointBuilder::new(Vector::Y)
+                .local_anchor1(vec(&w.center_m))
+                .local_anchor2(Vector::ZERO)
+                .contacts_enabled(false);
+            if settings.drive == DriveMode::Velocity {
+                joint = joint
+                    .motor_model(MotorModel::ForceBased)
+                    .motor_velocity(0.0, settings.motor_damping_nms_per_rad);
+            }
+            joints.push(world.insert_impulse_joint(chassis, body, joint));
+            wheels.push(body);
+            wheel_colliders.push(col);
+        }
+        let ground = world.insert_collider(ground(GROUND_HALF_EXTENT_M, mu), None);
+        let mut sim = Sim {
+            world,
+            caster_words: caster_words(robot, &parts),
+            h: Handles {
+                chassis,
+                wheels: [wheels[0], wheels[1]],
+                joints: [joints[0], joints[1]],
+                wheel_colliders: [wheel_colliders[0], wheel_colliders[1]],
+                casters,
+                caster_colliders,
+                ground,
+            },
+            mu,
+            wheel_radius_m: r,
+            dt_s,
+            relaxation_length_m: settings.friction_relaxation_length_m,
+            spins_radps: [0.0; 2],
+        };
+        sim.spins_radps = sim.wheel_spins();
+        sim
+    }
+
+    /// Grows the ground to cover ±`half_extent_m` in x and y: a path reaching past the default
+    /// ±1 km drove off its edge (a wheel "off the ground" at the end of a 1 km path).
+    pub(super) fn fit_ground(&mut self, half_extent_m: f64) {
+        if half_extent_m > GROUND_HALF_EXTENT_M {
+            self.world.colliders[self.h.ground].set_shape(SharedShape::cuboid(
+                half_extent_m,
+                half_extent_m,
+                GROUND_HALF_THICKNESS_M,
+            ));
+        }
+    }
+}
+
+/// Each caster as a frictionless ball on its own body (`parts`, the mass taken out of the
+/// chassis), fixed to the chassis at its place in the robot frame `world_from_p` (rotation
+/// `rot`); returns the bodies and their colliders.
+fn insert_casters(
+    world: &mut PhysicsWorld,
+    robot: &Robot,
+    parts: &[RigidPart],
+    chassis: RigidBodyHandle,
+    world_from_p: Pose,
+    rot: Rotation,
+) -> (Vec<RigidBodyHandle>, Vec<ColliderHandle>) {
+    let mut casters = Vec::new();
+    let mut caster_colliders = Vec::new();
+    for (caster, part) in robot.casters.iter().zip(parts) {
+        let pose = Pose::from_parts(world_from_p.transform_point(vec(&caster.center_m)), rot);
+        let body = world.insert_body(dynamic_body(
+            pose,
+            &Vector3::zeros(),
+            part.mass_kg,
+            &part.inertia_kgm2,
+        ));
+        caster_colliders.push(
+            world.insert_collider(
+                ColliderBuilder::ball(caster.radius_m)
+                    .density(0.0)
+                    .friction(0.0)
+                    .friction_combine_rule(CoefficientCombineRule::Min),
+                Some(body),
+            ),
+        );
+        let joint = FixedJointBuilder::new()
+            .local_anchor1(vec(&caster.center_m))
+            .local_anchor2(Vector::ZERO)
+            .contacts_enabled(false);
+        world.insert_impulse_joint(chassis, body, joint);
+        casters.push(body);
+    }
+    (casters, caster_colliders)
+}
+
+/// One substitution statement per caster, for the consistency report.
+fn caster_words(robot: &Robot, parts: &[RigidPart]) -> Vec<String> {
+    robot
+        .casters
+        .iter()
+        .zip(parts)
+        .map(|(c, part)| {
+            let p = c.contact_m();
+            format!(
+                "caster '{}' ({}): a frictionless ball of radius {:.4} m touching the ground at its lowest point ({:.4}, {:.4}) m, on its own body of {:.4} kg (a wheel's mass, taken out of the chassis) fixed to the chassis, so that every support has the same contact stiffness (a free caster carries no lateral force)",
+                c.joint, c.geometry, c.radius_m, p.x, p.y, part.mass_kg
+            )
+        })
+        .collect()
+}

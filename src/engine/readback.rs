@@ -1,0 +1,251 @@
+//! Read-back: what the contacts did in the last step, the robot's state, the consistency report
+//! after settling, and the health checks.
+
+use nalgebra::Vector3;
+use rapier3d_f64::math::Vector;
+use rapier3d_f64::prelude::*;
+
+use super::build::Sim;
+use super::convert::{from_mat, to_na};
+use super::types::{Consistency, EngineStep};
+use crate::error::{Error, Result};
+
+impl Sim {
+    /// The faster wheel's rolling speed: its centre's speed or its rim speed about the axle
+    /// (from the cached spins), m/s.
+    pub(super) fn rolling_speed_mps(&self) -> f64 {
+        self.h
+            .wheels
+            .iter()
+            .zip(self.spins_radps)
+            .map(|(h, w)| {
+                let v = self.world.bodies[*h].linvel().length();
+                v.max((w * self.wheel_radius_m).abs())
+            })
+            .fold(0.0, f64::max)
+    }
+
+    /// (normal force, friction force vector on the collider `a`'s body, effective μ), averaged
+    /// over the last step.
+    ///
+    /// rapier keeps, per contact point, the step's total impulses (`impulse`, `tangent_impulse`,
+    /// summed over the solver's substeps, in the constraint's tangent basis) and the last
+    /// substep's friction impulse as a world vector (`warmstart_tangent_world`). The friction
+    /// force is the world direction of the last substep scaled to the step's total magnitude.
+    fn contact(&self, a: ColliderHandle) -> (f64, Vector, f64) {
+        let Some(pair) = self.world.contact_pair(a, self.h.ground) else {
+            return (0.0, Vector::ZERO, f64::NAN);
+        };
+        // Impulses are stored as applied to the pair's first collider.
+        let sign = if pair.collider1 == a { 1.0 } else { -1.0 };
+        let mut normal = 0.0;
+        let mut friction = Vector::ZERO;
+        let mut mu = f64::NAN;
+        for m in pair.solver_manifolds() {
+            mu = m.data.friction;
+            for p in &m.points {
+                normal += p.data.impulse;
+                let last = p.data.warmstart_tangent_impulse.norm();
+                if last > 0.0 {
+                    friction +=
+                        p.data.warmstart_tangent_world * (p.data.tangent_impulse.norm() / last);
+                }
+            }
+        }
+        (normal / self.dt_s, friction * (sign / self.dt_s), mu)
+    }
+
+    /// Absolute angular velocity of each wheel about the axle, rad/s.
+    pub(super) fn wheel_spins(&self) -> [f64; 2] {
+        let axle = *self.world.bodies[self.h.chassis].rotation() * Vector::Y;
+        self.h
+            .wheels
+            .map(|h| self.world.bodies[h].angvel().dot(axle))
+    }
+
+    /// Angular velocity of each wheel about the axle relative to the chassis, rad/s.
+    pub(super) fn wheel_speeds(&self) -> [f64; 2] {
+        let ch = &self.world.bodies[self.h.chassis];
+        let axle = *ch.rotation() * Vector::Y;
+        self.h
+            .wheels
+            .map(|h| (self.world.bodies[h].angvel() - ch.angvel()).dot(axle))
+    }
+
+    /// The state after the last step at time `t_s`, its heading unwrapped near `theta_prev_rad`;
+    /// the torques are left at zero for the caller, who knows what drove the wheels.
+    pub(super) fn read(&self, t_s: f64, theta_prev_rad: f64) -> EngineStep {
+        let ch = &self.world.bodies[self.h.chassis];
+        let rot = *ch.rotation();
+        let p = ch.translation();
+        let (yaw, pitch, roll) = rot.to_euler(rapier3d_f64::glamx::EulerRot::ZYX);
+        let theta = crate::series::unwrap_near(theta_prev_rad, yaw);
+        let heading = Vector::new(yaw.cos(), yaw.sin(), 0.0);
+        let lateral = Vector::new(-yaw.sin(), yaw.cos(), 0.0);
+        let vp = ch.velocity_at_point(p);
+        let wheel_speed = self.wheel_speeds();
+        let mut normal = [0.0; 3];
+        let mut f_long = [0.0; 2];
+        let mut f_lat = [0.0; 2];
+        let mut s_long = [0.0; 2];
+        let mut s_lat = [0.0; 2];
+        let mut s_speed = [0.0; 2];
+        let mut s_ratio = [0.0; 2];
+        let mut eta = [0.0; 2];
+        for i in 0..2 {
+            let (n, f, _) = self.contact(self.h.wheel_colliders[i]);
+            normal[i] = n;
+            f_long[i] = f.dot(heading);
+            f_lat[i] = f.dot(lateral);
+            eta[i] = if n > 0.0 {
+                f_long[i].hypot(f_lat[i]) / (self.mu * n)
+            } else {
+                0.0
+            };
+            let w = &self.world.bodies[self.h.wheels[i]];
+            let c = w.translation();
+            let contact = c - Vector::Z * self.wheel_radius_m;
+            let vc = w.velocity_at_point(contact);
+            s_long[i] = vc.dot(heading);
+            s_lat[i] = vc.dot(lateral);
+            s_speed[i] = s_long[i].hypot(s_lat[i]);
+            let vx = w.linvel().dot(heading);
+            let rw = self.wheel_radius_m * wheel_speed[i];
+            s_ratio[i] = (rw - vx) / rw.abs().max(vx.abs()).max(1e-3);
+        }
+        normal[2] = self.caster_load_sum_n();
+        EngineStep {
+            t_s,
+            position_m: [p.x, p.y],
+            axle_height_m: p.z,
+            theta_rad: theta,
+            roll_pitch_rad: [roll, pitch],
+            v_mps: vp.dot(heading),
+            v_lateral_mps: vp.dot(lateral),
+            omega_radps: ch.angvel().z,
+            wheel_speed_radps: wheel_speed,
+            tau_applied_nm: [0.0; 2],
+            tau_pi_nm: [0.0; 2],
+            normal_n: normal,
+            friction_longitudinal_n: f_long,
+            friction_lateral_n: f_lat,
+            slip_longitudinal_mps: s_long,
+            slip_lateral_mps: s_lat,
+            slip_speed_mps: s_speed,
+            slip_ratio: s_ratio,
+            eta,
+        }
+    }
+
+    /// The engine's robot as built and settled: mass, CoM, yaw inertia, contact radius, static
+    /// loads, contact μ, axle height, and what it substitutes for the URDF.
+    pub(super) fn consistency(&self) -> Consistency {
+        let ch = &self.world.bodies[self.h.chassis];
+        let world_from_p = *ch.position();
+        let p_from_world = world_from_p.inverse();
+        let bodies: Vec<RigidBodyHandle> = [self.h.chassis, self.h.wheels[0], self.h.wheels[1]]
+            .into_iter()
+            .chain(self.h.casters.iter().copied())
+            .collect();
+        let mut mass = 0.0;
+        let mut moment = Vector3::zeros();
+        let mut yaw_about_p = 0.0;
+        for h in bodies {
+            let b = &self.world.bodies[h];
+            let m = b.mass();
+            let com = to_na(p_from_world.transform_point(b.mass_properties().world_com));
+            let local = &b.mass_properties().local_mprops;
+            let r_local = from_mat(&local.reconstruct_inertia_matrix());
+            let rel = p_from_world * *b.position();
+            let r = from_mat(&rapier3d_f64::math::Matrix::from_quat(rel.rotation));
+            let i_about_com = r * r_local * r.transpose();
+            yaw_about_p += i_about_com[(2, 2)] + m * (com.x * com.x + com.y * com.y);
+            mass += m;
+            moment += com * m;
+        }
+        let com = moment / mass;
+        let (nl, _, mu_l) = self.contact(self.h.wheel_colliders[0]);
+        let (nr, _, mu_r) = self.contact(self.h.wheel_colliders[1]);
+        let caster_loads = self.caster_loads();
+        let nc: f64 = caster_loads.iter().sum();
+        let mu_c = self
+            .h
+            .caster_colliders
+            .iter()
+            .map(|h| self.contact(*h).2)
+            .fold(f64::NAN, f64::max);
+        Consistency {
+            mass_kg: mass,
+            com_m: [com.x, com.y, com.z],
+            yaw_inertia_about_axle_kgm2: yaw_about_p,
+            wheel_radius_m: self.world.colliders[self.h.wheel_colliders[0]]
+                .shape()
+                .as_ball()
+                .map_or(f64::NAN, |b| b.radius),
+            static_normal_n: [nl, nr, nc],
+            caster_static_normal_n: caster_loads,
+            contact_mu: [mu_l, mu_r],
+            caster_contact_mu: mu_c,
+            axle_height_m: ch.translation().z,
+            substitutions: vec![
+                format!(
+                    "wheel collision: a ball of radius {:.4} m (one contact point, like the analytic point contact) instead of the URDF's cylinder",
+                    self.wheel_radius_m
+                ),
+                "chassis: no collider (only the wheels and the casters touch the ground)".into(),
+                format!(
+                    "contact memory: the solver's warm-start impulses decay as exp(-s / {} m) with the distance s the wheels roll (rapier keeps them in full, which locks an antisymmetric lateral pair between the wheels after a bend)",
+                    self.relaxation_length_m
+                ),
+            ]
+            .into_iter()
+            .chain(self.caster_words.iter().cloned())
+            .collect(),
+        }
+    }
+
+    /// Normal load of each caster, N.
+    fn caster_loads(&self) -> Vec<f64> {
+        self.h
+            .caster_colliders
+            .iter()
+            .map(|h| self.contact(*h).0)
+            .collect()
+    }
+
+    /// Sum of the casters' normal loads, N (as `caster_loads().iter().sum()`, without the
+    /// vector: this runs every step).
+    fn caster_load_sum_n(&self) -> f64 {
+        self.h
+            .caster_colliders
+            .iter()
+            .map(|h| self.contact(*h).0)
+            .sum()
+    }
+
+    /// An error at `t_s` if the chassis or a wheel has a non-finite pose or velocity, or moves
+    /// faster than `max_speed` (m/s).
+    pub(super) fn health(&self, t_s: f64, max_speed: f64) -> Result<()> {
+        for h in [self.h.chassis, self.h.wheels[0], self.h.wheels[1]] {
+            let b = &self.world.bodies[h];
+            let finite =
+                b.translation().is_finite() && b.linvel().is_finite() && b.angvel().is_finite();
+            if !finite {
+                return Err(Error::EngineHealth {
+                    message: "a body's pose or velocity became NaN or infinite".into(),
+                    time_s: t_s,
+                });
+            }
+            if b.linvel().length() > max_speed {
+                return Err(Error::EngineHealth {
+                    message: format!(
+                        "a body moves at {:.2} m/s, above engine.max_speed_mps = {max_speed}",
+                        b.linvel().length()
+                    ),
+                    time_s: t_s,
+                });
+            }
+        }
+        Ok(())
+    }
+}

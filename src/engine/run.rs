@@ -1,0 +1,172 @@
+//! The run: build the robot's world, settle it, launch it, then step once per command with the
+//! controller driving the wheels, reading back every step and checking its health.
+
+use super::build::Sim;
+use super::control::{Actuation, Controller, motor_torque_nm};
+use super::settings::EngineSettings;
+use super::types::{Consistency, DriveCommand, EngineRun, EngineStep, StartState};
+use crate::error::{Error, Result};
+use crate::model::Robot;
+
+/// Builds the world, lets the robot settle for `settings.settle_s`, and reports the engine's
+/// robot against what the model says.
+pub fn settle_report(robot: &Robot, mu: f64, settings: &EngineSettings, dt_s: f64) -> Consistency {
+    let mut sim = Sim::new(robot, mu, settings, dt_s, &StartState::default());
+    sim.settle(settings.settle_s);
+    sim.consistency()
+}
+
+/// Settles the robot at `start`, gives it the start twist, then steps once per command;
+/// `progress(step, total)` is called every 1000 steps.
+///
+/// Fails with [`Error::EngineHealth`] on a NaN, a runaway velocity, or a wheel out of contact
+/// for longer than `settings.max_airborne_s`.
+pub fn run(
+    robot: &Robot,
+    mu: f64,
+    settings: &EngineSettings,
+    dt_s: f64,
+    start: &StartState,
+    commands: &[DriveCommand],
+    mut progress: impl FnMut(usize, usize),
+) -> Result<EngineRun> {
+    let mut sim = Sim::new(robot, mu, settings, dt_s, start);
+    sim.fit_ground(reach_m(start, commands) + 100.0);
+    sim.settle(settings.settle_s);
+    let consistency = sim.consistency();
+    if start.v_mps != 0.0 || start.omega_radps != 0.0 {
+        sim.set_twist(start.v_mps, start.omega_radps);
+    }
+    let clock = std::time::Instant::now();
+    let mut stepper = Stepper::new(robot, settings, dt_s, start);
+    let mut steps = Vec::with_capacity(commands.len());
+    let mut stopped_at_s = None;
+    for (k, cmd) in commands.iter().enumerate() {
+        let step = stepper.step(&mut sim, cmd)?;
+        let off_path_m = (step.position_m[0] - cmd.reference_position_m[0])
+            .hypot(step.position_m[1] - cmd.reference_position_m[1]);
+        steps.push(step);
+        if k % 1000 == 0 {
+            progress(k, commands.len());
+        }
+        if settings
+            .abort_divergence_m
+            .is_some_and(|limit| off_path_m > limit)
+        {
+            stopped_at_s = Some(cmd.t_s);
+            break;
+        }
+    }
+    Ok(EngineRun {
+        steps,
+        consistency,
+        wall_s: clock.elapsed().as_secs_f64(),
+        stopped_at_s,
+    })
+}
+
+/// The farthest |x| or |y| the run reaches: the start and every reference position, m.
+fn reach_m(start: &StartState, commands: &[DriveCommand]) -> f64 {
+    commands
+        .iter()
+        .flat_map(|c| c.reference_position_m)
+        .chain([start.x_m, start.y_m])
+        .fold(0.0f64, |m, v| m.max(v.abs()))
+}
+
+/// What the run loop carries from one step to the next.
+struct Stepper {
+    controller: Controller,
+    dt_s: f64,
+    max_speed_mps: f64,
+    max_airborne_s: f64,
+    /// Axial inertia of each wheel, kg m² (for the velocity-mode torque read-back).
+    wheel_iw_kgm2: [f64; 2],
+    /// Each wheel's time off the ground so far, s.
+    airborne_s: [f64; 2],
+    /// The last step's heading, rad (the start's before the first step).
+    theta_prev_rad: f64,
+    /// The last step's wheel speeds, rad/s: the state the next step starts from, already read
+    /// (`None` before the first step).
+    wheel_speeds_radps: Option<[f64; 2]>,
+}
+
+impl Stepper {
+    fn new(robot: &Robot, settings: &EngineSettings, dt_s: f64, start: &StartState) -> Self {
+        Stepper {
+            controller: Controller::new(settings, dt_s),
+            dt_s,
+            max_speed_mps: settings.max_speed_mps,
+            max_airborne_s: settings.max_airborne_s,
+            wheel_iw_kgm2: [
+                robot.left.axial_inertia_kgm2(),
+                robot.right.axial_inertia_kgm2(),
+            ],
+            airborne_s: [0.0; 2],
+            theta_prev_rad: start.theta_rad,
+            wheel_speeds_radps: None,
+        }
+    }
+
+    /// Drives the wheels for `cmd`, steps, checks the health and reads the step back.
+    fn step(&mut self, sim: &mut Sim, cmd: &DriveCommand) -> Result<EngineStep> {
+        let last_speeds = self.wheel_speeds_radps;
+        let actuation = self
+            .controller
+            .actuation(cmd, || last_speeds.unwrap_or_else(|| sim.wheel_speeds()));
+        let spins_before = sim.spins_radps;
+        sim.actuate(&actuation);
+        sim.step();
+        sim.health(cmd.t_s, self.max_speed_mps)?;
+        let mut step = sim.read(cmd.t_s, self.theta_prev_rad);
+        (step.tau_applied_nm, step.tau_pi_nm) = match actuation {
+            Actuation::Torque { tau_nm, tau_pi_nm } => (tau_nm, tau_pi_nm),
+            Actuation::MotorSpeed { .. } => {
+                let spins = sim.spins_radps;
+                let spin_change = [spins[0] - spins_before[0], spins[1] - spins_before[1]];
+                let tau = motor_torque_nm(
+                    self.wheel_iw_kgm2,
+                    spin_change,
+                    step.friction_longitudinal_n,
+                    sim.wheel_radius_m,
+                    self.dt_s,
+                );
+                (tau, [tau[0] - cmd.tau_ff_nm[0], tau[1] - cmd.tau_ff_nm[1]])
+            }
+        };
+        self.wheel_speeds_radps = Some(step.wheel_speed_radps);
+        self.theta_prev_rad = step.theta_rad;
+        count_airborne(&mut self.airborne_s, &step, self.dt_s, self.max_airborne_s)?;
+        Ok(step)
+    }
+}
+
+/// Advances each wheel's time off the ground; an error once one exceeds `max_airborne_s`.
+fn count_airborne(
+    airborne_s: &mut [f64; 2],
+    step: &EngineStep,
+    dt_s: f64,
+    max_airborne_s: f64,
+) -> Result<()> {
+    for (i, (air_s, name)) in airborne_s
+        .iter_mut()
+        .zip(crate::model::WHEEL_NAMES)
+        .enumerate()
+    {
+        *air_s = if step.normal_n[i] > 0.0 {
+            0.0
+        } else {
+            *air_s + dt_s
+        };
+        if *air_s > max_airborne_s {
+            return Err(Error::EngineHealth {
+                message: format!(
+                    "the {name} wheel has been off the ground for {:.3} s (engine.max_airborne_s = {max_airborne_s})",
+                    *air_s,
+                ),
+                time_s: step.t_s,
+            });
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,114 @@
+//! The engine's boundary: what goes in (commands, the start state) and what comes out (the
+//! per-step read-back, the consistency report, the whole run). Plain data, no rapier types.
+
+use serde::Serialize;
+
+/// What drives the wheels at one step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DriveCommand {
+    /// Time, s.
+    pub t_s: f64,
+    /// Feed-forward wheel torques (left, right) about +y of the robot, N m.
+    pub tau_ff_nm: [f64; 2],
+    /// Kinematic wheel speeds (left, right), rad/s, for the PI.
+    pub wheel_speed_ref_radps: [f64; 2],
+    /// Reference position of the axle midpoint, m (for `abort_divergence_m`).
+    pub reference_position_m: [f64; 2],
+}
+
+/// Initial pose and twist of the robot (axle midpoint on the ground plane).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct StartState {
+    /// Position of the axle midpoint, m.
+    pub x_m: f64,
+    /// Position of the axle midpoint, m.
+    pub y_m: f64,
+    /// Heading, rad.
+    pub theta_rad: f64,
+    /// Forward speed, m/s.
+    pub v_mps: f64,
+    /// Yaw rate, rad/s.
+    pub omega_radps: f64,
+}
+
+/// Everything read back at one step (after it).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct EngineStep {
+    /// Time, s.
+    pub t_s: f64,
+    /// Axle midpoint position (x, y), m.
+    pub position_m: [f64; 2],
+    /// Axle midpoint height above the ground, m.
+    pub axle_height_m: f64,
+    /// Heading (unwrapped), rad.
+    pub theta_rad: f64,
+    /// Roll and pitch, rad.
+    pub roll_pitch_rad: [f64; 2],
+    /// Forward speed of the axle midpoint, m/s.
+    pub v_mps: f64,
+    /// Lateral speed of the axle midpoint, m/s.
+    pub v_lateral_mps: f64,
+    /// Yaw rate, rad/s.
+    pub omega_radps: f64,
+    /// Wheel speeds relative to the chassis, rad/s.
+    pub wheel_speed_radps: [f64; 2],
+    /// Torque applied to each wheel, N m.
+    pub tau_applied_nm: [f64; 2],
+    /// The PI's part of it (in velocity mode: the motor torque minus the feed-forward), N m.
+    pub tau_pi_nm: [f64; 2],
+    /// Normal contact forces: left, right, caster, N.
+    pub normal_n: [f64; 3],
+    /// Friction force on each wheel along the heading, N.
+    pub friction_longitudinal_n: [f64; 2],
+    /// Friction force on each wheel along the axle (+y of the robot), N.
+    pub friction_lateral_n: [f64; 2],
+    /// Contact-point velocity along the heading, m/s.
+    pub slip_longitudinal_mps: [f64; 2],
+    /// Contact-point velocity along the axle, m/s.
+    pub slip_lateral_mps: [f64; 2],
+    /// |contact-point velocity|, m/s.
+    pub slip_speed_mps: [f64; 2],
+    /// Slip ratio (r φ̇ − v_x) / max(|r φ̇|, |v_x|, 1 mm/s).
+    pub slip_ratio: [f64; 2],
+    /// Friction utilisation |F| / (μ N) of each wheel's contact.
+    pub eta: [f64; 2],
+}
+
+/// The engine's robot against the analytic model.
+#[derive(Debug, Clone, Serialize)]
+pub struct Consistency {
+    /// Total mass of the engine's bodies, kg.
+    pub mass_kg: f64,
+    /// Whole-robot CoM in the robot frame, m.
+    pub com_m: [f64; 3],
+    /// Yaw inertia about the vertical through the axle midpoint, kg m².
+    pub yaw_inertia_about_axle_kgm2: f64,
+    /// Wheel collider radius, m.
+    pub wheel_radius_m: f64,
+    /// Static normal loads after settling: left, right, all casters together, N.
+    pub static_normal_n: [f64; 3],
+    /// Static normal load of each caster after settling, N (they sum to `static_normal_n[2]`).
+    pub caster_static_normal_n: Vec<f64>,
+    /// Friction coefficient read from the wheel–ground contact manifolds.
+    pub contact_mu: [f64; 2],
+    /// Friction coefficient of the caster–ground contacts (the largest, if several).
+    pub caster_contact_mu: f64,
+    /// Axle height after settling (sinkage shows as less than r), m.
+    pub axle_height_m: f64,
+    /// How the engine's robot differs from the URDF's, in words.
+    pub substitutions: Vec<String>,
+}
+
+/// A whole engine run.
+#[derive(Debug, Clone)]
+pub struct EngineRun {
+    /// One per command.
+    pub steps: Vec<EngineStep>,
+    /// The engine's robot, read after settling.
+    pub consistency: Consistency,
+    /// Wall time of the stepping loop, s.
+    pub wall_s: f64,
+    /// Time at which the run was stopped because the robot left the path by more than
+    /// `engine.abort_divergence_m`, s (`None`: it ran to the end).
+    pub stopped_at_s: Option<f64>,
+}
