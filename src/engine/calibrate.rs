@@ -1,14 +1,23 @@
-//! Calibration worlds: experiments on the contact model with a closed-form answer.
+//! Calibration worlds: experiments on the robot's contact model (the same physics, ground and
+//! friction as the robot's world, see [`super::build`]) with a closed-form answer.
 
 use rapier3d_f64::math::Vector;
 use rapier3d_f64::prelude::*;
 
+use super::build::{GROUND_HALF_EXTENT_M, gripping, ground, physics_world};
+use super::drive::settle_steps;
 use super::settings::EngineSettings;
-use crate::model::GRAVITY_MPS2;
+
+/// How long the box stands on the ground before it is pushed, s.
+const BOX_SETTLE_S: f64 = 0.2;
 
 /// A calibration experiment of the contact model: a box of `mass_kg` (0.2 m cube, rotation
-/// locked) on the ground with friction `mu`, pushed horizontally with `force_n` for
+/// locked) on the ground with friction `mu`, in a world with the robot's physics
+/// (`settings`, `dt_s`), stood for [`BOX_SETTLE_S`] and then pushed horizontally with `force_n` for
 /// `duration_s`. Returns its final speed, m/s.
+///
+/// The robot's warm-start relaxation (`engine/relax.rs`) is a law of rolling wheels and is not
+/// applied: the box keeps rapier's own warm start.
 pub fn push_box(
     mass_kg: f64,
     mu: f64,
@@ -17,11 +26,7 @@ pub fn push_box(
     settings: &EngineSettings,
     dt_s: f64,
 ) -> f64 {
-    let mut world = PhysicsWorld::new();
-    world.gravity = Vector::new(0.0, 0.0, -GRAVITY_MPS2);
-    world.integration_parameters.dt = dt_s;
-    world.integration_parameters.num_solver_iterations = settings.solver_iterations;
-    world.integration_parameters.friction_model = FrictionModel::Coulomb;
+    let mut world = physics_world(settings, dt_s);
     let body = world.insert_body(
         RigidBodyBuilder::dynamic()
             .translation(Vector::new(0.0, 0.0, 0.1))
@@ -30,20 +35,11 @@ pub fn push_box(
             .additional_mass(mass_kg),
     );
     world.insert_collider(
-        ColliderBuilder::cuboid(0.1, 0.1, 0.1)
-            .density(0.0)
-            .friction(mu)
-            .friction_combine_rule(CoefficientCombineRule::Average),
+        gripping(ColliderBuilder::cuboid(0.1, 0.1, 0.1).density(0.0), mu),
         Some(body),
     );
-    world.insert_collider(
-        ColliderBuilder::cuboid(10.0, 10.0, 0.5)
-            .translation(Vector::new(0.0, 0.0, -0.5))
-            .friction(mu)
-            .friction_combine_rule(CoefficientCombineRule::Average),
-        None,
-    );
-    for _ in 0..(0.2 / dt_s) as usize {
+    world.insert_collider(ground(GROUND_HALF_EXTENT_M, mu), None);
+    for _ in 0..settle_steps(BOX_SETTLE_S, dt_s) {
         world.step();
     }
     for _ in 0..(duration_s / dt_s).round() as usize {
