@@ -126,45 +126,18 @@ impl Sim {
             &c.inertia_kgm2,
         ));
         let (casters, caster_colliders) =
-            insert_casters(&mut world, robot, &parts, chassis, world_from_p, rot);
-        let mut wheels = Vec::new();
-        let mut wheel_colliders = Vec::new();
-        let mut joints = Vec::new();
-        for w in [&robot.left, &robot.right] {
-            let pose = Pose::from_parts(world_from_p.transform_point(vec(&w.center_m)), rot);
-            let local_com = w.part.com_m - w.center_m;
-            let body = world.insert_body(dynamic_body(
-                pose,
-                &local_com,
-                w.part.mass_kg,
-                &w.part.inertia_kgm2,
-            ));
-            let col = world.insert_collider(
-                gripping(ColliderBuilder::ball(w.radius_m).density(0.0), mu),
-                Some(body),
-            );
-            let mut joint = RevoluteJointBuilder::new(Vector::Y)
-                .local_anchor1(vec(&w.center_m))
-                .local_anchor2(Vector::ZERO)
-                .contacts_enabled(false);
-            if settings.drive == DriveMode::Velocity {
-                joint = joint
-                    .motor_model(MotorModel::ForceBased)
-                    .motor_velocity(0.0, settings.motor_damping_nms_per_rad);
-            }
-            joints.push(world.insert_impulse_joint(chassis, body, joint));
-            wheels.push(body);
-            wheel_colliders.push(col);
-        }
+            insert_casters(&mut world, robot, &parts, chassis, world_from_p);
+        let (wheels, joints, wheel_colliders) =
+            insert_wheels(&mut world, robot, mu, settings, chassis, world_from_p);
         let ground = world.insert_collider(ground(GROUND_HALF_EXTENT_M, mu), None);
         let mut sim = Sim {
             world,
             caster_words: caster_words(robot, &parts),
             h: Handles {
                 chassis,
-                wheels: [wheels[0], wheels[1]],
-                joints: [joints[0], joints[1]],
-                wheel_colliders: [wheel_colliders[0], wheel_colliders[1]],
+                wheels,
+                joints,
+                wheel_colliders,
                 casters,
                 caster_colliders,
                 ground,
@@ -193,20 +166,19 @@ impl Sim {
 }
 
 /// Each caster as a frictionless ball on its own body (`parts`, the mass taken out of the
-/// chassis), fixed to the chassis at its place in the robot frame `world_from_p` (rotation
-/// `rot`); returns the bodies and their colliders.
+/// chassis), fixed to the chassis at its place in the robot frame `world_from_p`; returns the
+/// bodies and their colliders.
 fn insert_casters(
     world: &mut PhysicsWorld,
     robot: &Robot,
     parts: &[RigidPart],
     chassis: RigidBodyHandle,
     world_from_p: Pose,
-    rot: Rotation,
 ) -> (Vec<RigidBodyHandle>, Vec<ColliderHandle>) {
     let mut casters = Vec::new();
     let mut caster_colliders = Vec::new();
     for (caster, part) in robot.casters.iter().zip(parts) {
-        let pose = Pose::from_parts(world_from_p.transform_point(vec(&caster.center_m)), rot);
+        let pose = placed(world_from_p, &caster.center_m);
         let body = world.insert_body(dynamic_body(
             pose,
             &Vector3::zeros(),
@@ -230,6 +202,60 @@ fn insert_casters(
         casters.push(body);
     }
     (casters, caster_colliders)
+}
+
+/// The two wheels as balls of their radius gripping the ground with `mu`, on revolute joints
+/// about the chassis's y axis (with velocity motors in velocity mode), at their places in the
+/// robot frame `world_from_p`; returns (left, right) bodies, joints and colliders.
+fn insert_wheels(
+    world: &mut PhysicsWorld,
+    robot: &Robot,
+    mu: f64,
+    settings: &EngineSettings,
+    chassis: RigidBodyHandle,
+    world_from_p: Pose,
+) -> (
+    [RigidBodyHandle; 2],
+    [ImpulseJointHandle; 2],
+    [ColliderHandle; 2],
+) {
+    let inserted = [&robot.left, &robot.right].map(|w| {
+        let local_com = w.part.com_m - w.center_m;
+        let body = world.insert_body(dynamic_body(
+            placed(world_from_p, &w.center_m),
+            &local_com,
+            w.part.mass_kg,
+            &w.part.inertia_kgm2,
+        ));
+        let collider = world.insert_collider(
+            gripping(ColliderBuilder::ball(w.radius_m).density(0.0), mu),
+            Some(body),
+        );
+        let mut joint = RevoluteJointBuilder::new(Vector::Y)
+            .local_anchor1(vec(&w.center_m))
+            .local_anchor2(Vector::ZERO)
+            .contacts_enabled(false);
+        if settings.drive == DriveMode::Velocity {
+            joint = joint
+                .motor_model(MotorModel::ForceBased)
+                .motor_velocity(0.0, settings.motor_damping_nms_per_rad);
+        }
+        let joint = world.insert_impulse_joint(chassis, body, joint);
+        (body, joint, collider)
+    });
+    (
+        inserted.map(|(body, _, _)| body),
+        inserted.map(|(_, joint, _)| joint),
+        inserted.map(|(_, _, collider)| collider),
+    )
+}
+
+/// The pose of a body centred at `center_m` in the robot frame `world_from_p`, aligned with it.
+fn placed(world_from_p: Pose, center_m: &Vector3<f64>) -> Pose {
+    Pose::from_parts(
+        world_from_p.transform_point(vec(center_m)),
+        world_from_p.rotation,
+    )
 }
 
 /// One substitution statement per caster, for the consistency report.
