@@ -210,7 +210,7 @@ fn engine_and_compare(
 ) -> Result<(EngineRun, Comparison)> {
     let engine = run(
         &s.robot,
-        s.engine_friction_law().coulomb_mu(),
+        s.engine_friction_law(),
         &s.engine,
         s.trajectory.dt_s,
         &start_state(a),

@@ -10,6 +10,7 @@ use super::convert::{mat, vec};
 use super::settings::{DriveMode, EngineSettings};
 use super::types::StartState;
 use crate::model::{GRAVITY_MPS2, RigidPart, Robot};
+use crate::friction::FrictionLaw;
 
 /// Half extent of the ground in x and y, m (grown to fit a longer path).
 pub(super) const GROUND_HALF_EXTENT_M: f64 = 1.0e3;
@@ -69,7 +70,8 @@ pub(super) struct Sim {
     pub(super) h: Handles,
     /// One substitution statement per caster.
     pub(super) caster_words: Vec<String>,
-    pub(super) mu: f64,
+    /// The wheel–ground friction law; rapier's contacts carry its Coulomb coefficient.
+    pub(super) law: FrictionLaw,
     pub(super) wheel_radius_m: f64,
     pub(super) dt_s: f64,
     pub(super) relaxation_length_m: f64,
@@ -103,15 +105,16 @@ fn dynamic_body(
 }
 
 impl Sim {
-    /// The robot standing at `start` (at rest) on the ground, wheels and ground with friction
-    /// `mu`.
+    /// The robot standing at `start` (at rest) on the ground, wheels and ground gripping with
+    /// the Coulomb coefficient of `law`.
     pub(super) fn new(
         robot: &Robot,
-        mu: f64,
+        law: FrictionLaw,
         settings: &EngineSettings,
         dt_s: f64,
         start: &StartState,
     ) -> Sim {
+        let mu = law.coulomb_mu();
         let mut world = physics_world(settings, dt_s);
         let r = robot.left.radius_m;
         let rot = yaw_rotation(start.theta_rad);
@@ -142,7 +145,7 @@ impl Sim {
                 caster_colliders,
                 ground,
             },
-            mu,
+            law,
             wheel_radius_m: r,
             dt_s,
             relaxation_length_m: settings.friction_relaxation_length_m,

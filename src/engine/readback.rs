@@ -97,8 +97,9 @@ impl Sim {
             normal[i] = n;
             f_long[i] = f.dot(heading);
             f_lat[i] = f.dot(lateral);
+            // A wheel out of contact carries no force: η 0, not the law's ∞ for no load.
             eta[i] = if n > 0.0 {
-                f_long[i].hypot(f_lat[i]) / (self.mu * n)
+                self.law.utilisation(f_long[i], f_lat[i], n)
             } else {
                 0.0
             };

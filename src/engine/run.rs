@@ -6,12 +6,18 @@ use super::control::{Actuation, Controller, motor_torque_nm};
 use super::settings::EngineSettings;
 use super::types::{Consistency, DriveCommand, EngineRun, EngineStep, StartState};
 use crate::error::{Error, Result};
+use crate::friction::FrictionLaw;
 use crate::model::Robot;
 
 /// Builds the world, lets the robot settle for `settings.settle_s`, and reports the engine's
 /// robot against what the model says.
-pub fn settle_report(robot: &Robot, mu: f64, settings: &EngineSettings, dt_s: f64) -> Consistency {
-    let mut sim = Sim::new(robot, mu, settings, dt_s, &StartState::default());
+pub fn settle_report(
+    robot: &Robot,
+    law: impl Into<FrictionLaw>,
+    settings: &EngineSettings,
+    dt_s: f64,
+) -> Consistency {
+    let mut sim = Sim::new(robot, law.into(), settings, dt_s, &StartState::default());
     sim.settle(settings.settle_s);
     sim.consistency()
 }
@@ -23,14 +29,14 @@ pub fn settle_report(robot: &Robot, mu: f64, settings: &EngineSettings, dt_s: f6
 /// for longer than `settings.max_airborne_s`.
 pub fn run(
     robot: &Robot,
-    mu: f64,
+    law: impl Into<FrictionLaw>,
     settings: &EngineSettings,
     dt_s: f64,
     start: &StartState,
     commands: &[DriveCommand],
     mut progress: impl FnMut(usize, usize),
 ) -> Result<EngineRun> {
-    let mut sim = Sim::new(robot, mu, settings, dt_s, start);
+    let mut sim = Sim::new(robot, law.into(), settings, dt_s, start);
     sim.fit_ground(reach_m(start, commands) + 100.0);
     sim.settle(settings.settle_s);
     let consistency = sim.consistency();
