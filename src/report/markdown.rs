@@ -26,13 +26,22 @@ fn intervals(v: &[Interval]) -> String {
     parts.join(", ") + &more
 }
 
-/// The report as Markdown.
+/// The report as Markdown: a title and verdict, then one section after another.
 pub fn report(res: &RunResult) -> String {
-    let s = &res.scenario;
-    let a = &res.analytic;
-    let c = &res.comparison;
-    let p = &a.params;
     let mut o = String::new();
+    title(&mut o, res);
+    setup(&mut o, res);
+    prediction(&mut o, res);
+    slip(&mut o, res);
+    divergence(&mut o, res);
+    marked_points(&mut o, res);
+    gates(&mut o, res);
+    o
+}
+
+/// The title, the scenario's description and the verdict.
+fn title(o: &mut String, res: &RunResult) {
+    let s = &res.scenario;
     let _ = writeln!(o, "# cosim report: {}\n", s.name);
     if !s.description.is_empty() {
         let _ = writeln!(o, "{}\n", s.description.trim());
@@ -40,8 +49,19 @@ pub fn report(res: &RunResult) -> String {
     let _ = writeln!(
         o,
         "Verdict: **{}**\n",
-        if c.pass { "pass" } else { "diverged" }
+        if res.comparison.pass {
+            "pass"
+        } else {
+            "diverged"
+        }
     );
+}
+
+/// The setup table: robot, mass, geometry, friction, trajectory, engine, substitutions.
+fn setup(o: &mut String, res: &RunResult) {
+    let s = &res.scenario;
+    let a = &res.analytic;
+    let p = &a.params;
     let _ = writeln!(o, "## Setup\n\n| quantity | value |\n|---|---|");
     let _ = writeln!(
         o,
@@ -101,6 +121,11 @@ pub fn report(res: &RunResult) -> String {
     {
         let _ = writeln!(o, "| substitution | {sub} |");
     }
+}
+
+/// The analytic prediction table: peak torques, max η and where, critical values, heading drift.
+fn prediction(o: &mut String, res: &RunResult) {
+    let a = &res.analytic;
     let pred = &a.prediction;
     let (k, w) = pred.max_eta_at;
     let at = a.reference.samples[k];
@@ -140,11 +165,15 @@ pub fn report(res: &RunResult) -> String {
         "| heading drift ∫Ω dt − Δθ | {:.6} rad |",
         a.reference.heading_drift_rad()
     );
+}
+
+/// The slip table: predicted vs engine intervals per wheel.
+fn slip(o: &mut String, res: &RunResult) {
     let _ = writeln!(
         o,
         "\n## Slip: predicted vs engine\n\n| wheel | predicted | engine | IoU | onset error | missed | false | max slip speed |\n|---|---|---|---|---|---|---|---|"
     );
-    for sc in &c.slip {
+    for sc in &res.comparison.slip {
         let _ = writeln!(
             o,
             "| {} | {} | {} | {} | {} | {} | {} | {:.4} m/s |",
@@ -158,6 +187,12 @@ pub fn report(res: &RunResult) -> String {
             sc.max_slip_speed_mps
         );
     }
+}
+
+/// The divergence, loads and torques table.
+fn divergence(o: &mut String, res: &RunResult) {
+    let a = &res.analytic;
+    let c = &res.comparison;
     let _ = writeln!(
         o,
         "\n## Divergence, loads, torques\n\n| metric | value |\n|---|---|"
@@ -208,6 +243,11 @@ pub fn report(res: &RunResult) -> String {
         "| engine steps per second | {:.0} |",
         res.engine.steps.len() as f64 / res.engine.wall_s.max(1e-9)
     );
+}
+
+/// The marked-points and waypoints tables, each only when there are such points.
+fn marked_points(o: &mut String, res: &RunResult) {
+    let c = &res.comparison;
     if let Some(table) = crate::record::points_table(&c.features, crate::record::STORY_KINDS) {
         let _ = write!(
             o,
@@ -218,11 +258,15 @@ pub fn report(res: &RunResult) -> String {
     if let Some(table) = crate::record::points_table(&c.features, &waypoints) {
         let _ = write!(o, "\n## Waypoints\n\n{table}");
     }
+}
+
+/// The gates table: each gate's value, limit and result.
+fn gates(o: &mut String, res: &RunResult) {
     let _ = writeln!(
         o,
         "\n## Gates\n\n| metric | value | limit | result |\n|---|---|---|---|"
     );
-    for g in &c.gates {
+    for g in &res.comparison.gates {
         let _ = writeln!(
             o,
             "| {} | {:.6} | {} | {} |",
@@ -232,5 +276,4 @@ pub fn report(res: &RunResult) -> String {
             if g.pass { "pass" } else { "FAIL" }
         );
     }
-    o
 }
