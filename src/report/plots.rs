@@ -60,6 +60,110 @@ fn bounds(series: &[Series]) -> ((f64, f64), (f64, f64)) {
     (pad(x), pad(y))
 }
 
+/// The x and y ranges of a chart: the series' padded bounds, widened on one axis when `equal`
+/// so that a metre is as long on both axes of the 1100 × 650 px image.
+fn axes(series: &[Series], equal: bool) -> ((f64, f64), (f64, f64)) {
+    let ((mut x0, mut x1), (mut y0, mut y1)) = bounds(series);
+    if equal {
+        let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
+        let half = 0.5 * (x1 - x0).max((y1 - y0) * 1100.0 / 650.0);
+        (x0, x1) = (cx - half, cx + half);
+        let half_y = half * 650.0 / 1100.0;
+        (y0, y1) = (cy - half_y, cy + half_y);
+    }
+    ((x0, x1), (y0, y1))
+}
+
+/// Where the legend may go, most preferred first.
+const LEGEND_PLACES: [SeriesLabelPosition; 9] = [
+    SeriesLabelPosition::UpperRight,
+    SeriesLabelPosition::UpperLeft,
+    SeriesLabelPosition::LowerRight,
+    SeriesLabelPosition::LowerLeft,
+    SeriesLabelPosition::UpperMiddle,
+    SeriesLabelPosition::LowerMiddle,
+    SeriesLabelPosition::MiddleRight,
+    SeriesLabelPosition::MiddleLeft,
+    SeriesLabelPosition::MiddleMiddle,
+];
+
+/// A pixel rectangle `[x0, y0, x1, y1]`.
+type PixelBox = [i32; 4];
+
+/// The legend box at `place` in a plotting area of `area_px` = (width, height), in the area's
+/// pixels, laid out as plotters lays out series labels (5 px from the edges).
+fn legend_box(place: &SeriesLabelPosition, size_px: (i32, i32), area_px: (i32, i32)) -> PixelBox {
+    use SeriesLabelPosition::*;
+    let (w, h) = size_px;
+    let x = match place {
+        UpperLeft | MiddleLeft | LowerLeft => 5,
+        UpperMiddle | MiddleMiddle | LowerMiddle => (area_px.0 - w) / 2,
+        UpperRight | MiddleRight | LowerRight => area_px.0 - w - 5,
+        Coordinate(x, _) => *x,
+    };
+    let y = match place {
+        UpperLeft | UpperMiddle | UpperRight => 5,
+        MiddleLeft | MiddleMiddle | MiddleRight => (area_px.1 - h) / 2,
+        LowerLeft | LowerMiddle | LowerRight => area_px.1 - h - 5,
+        Coordinate(_, y) => *y,
+    };
+    [x, y, x + w, y + h]
+}
+
+/// Whether the segment from `a` to `b` (pixels) touches the box: checked at sub-pixel steps.
+fn segment_hits(a: (i32, i32), b: (i32, i32), r: &PixelBox) -> bool {
+    let inside = |x: f64, y: f64| {
+        x >= f64::from(r[0]) && x <= f64::from(r[2]) && y >= f64::from(r[1]) && y <= f64::from(r[3])
+    };
+    let (dx, dy) = (f64::from(b.0 - a.0), f64::from(b.1 - a.1));
+    let steps = (dx.abs().max(dy.abs()) * 2.0).ceil().max(1.0);
+    (0..=steps as u32).any(|k| {
+        let t = f64::from(k) / steps;
+        inside(f64::from(a.0) + t * dx, f64::from(a.1) + t * dy)
+    })
+}
+
+/// The first of [`LEGEND_PLACES`] where a legend of `size_px` covers the fewest segments of
+/// the lines (pixels in the plotting area of `area_px`).
+fn legend_place(
+    lines_px: &[Vec<(i32, i32)>],
+    size_px: (i32, i32),
+    area_px: (i32, i32),
+) -> SeriesLabelPosition {
+    let covered = |place: &SeriesLabelPosition| {
+        let r = legend_box(place, size_px, area_px);
+        lines_px
+            .iter()
+            .map(|line| match line.len() {
+                0 => 0,
+                1 => usize::from(segment_hits(line[0], line[0], &r)),
+                _ => line
+                    .windows(2)
+                    .filter(|w| segment_hits(w[0], w[1], &r))
+                    .count(),
+            })
+            .sum::<usize>()
+    };
+    LEGEND_PLACES
+        .iter()
+        .min_by_key(|place| covered(place))
+        .cloned()
+        .unwrap_or(SeriesLabelPosition::UpperRight)
+}
+
+/// The size in pixels of the legend of these labels, as plotters sizes it: the text block plus
+/// a 30 px line sample and a 10 px margin all round.
+fn legend_size_px(labels: &[&str], font: &TextStyle) -> (i32, i32) {
+    let mut text = MultiLineText::<_, &str>::new((0, 0), font);
+    for l in labels {
+        text.push_line(*l);
+    }
+    let (w, h) = text
+        .estimate_dimension()
+        .unwrap_or((200, 20 * labels.len() as i32));
+    (w + 30 + 2 * 10, h + 2 * 10)
+}
+
 fn chart(
     path: &Path,
     title: &str,
@@ -73,14 +177,7 @@ fn chart(
     let io = |e: &dyn std::fmt::Display| Error::write(path, format!("plot: {e}"));
     let root = BitMapBackend::new(path, (1100, 650)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| io(&e))?;
-    let ((mut x0, mut x1), (mut y0, mut y1)) = bounds(&series);
-    if equal {
-        let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
-        let half = 0.5 * (x1 - x0).max((y1 - y0) * 1100.0 / 650.0);
-        (x0, x1) = (cx - half, cx + half);
-        let half_y = half * 650.0 / 1100.0;
-        (y0, y1) = (cy - half_y, cy + half_y);
-    }
+    let ((x0, x1), (y0, y1)) = axes(&series, equal);
     let mut c = ChartBuilder::on(&root)
         .caption(title, ("sans-serif", 24))
         .margin(12)
@@ -101,6 +198,32 @@ fn chart(
         )))
         .map_err(|e| io(&e))?;
     }
+    // The legend goes where it covers the fewest drawn segments, so it hides no data it can avoid.
+    let base = c.plotting_area().get_base_pixel();
+    let lines_px: Vec<Vec<(i32, i32)>> = series
+        .iter()
+        .map(|s| {
+            s.points
+                .iter()
+                .map(|p| {
+                    let (x, y) = c.backend_coord(p);
+                    (x - base.0, y - base.1)
+                })
+                .collect()
+        })
+        .collect();
+    let font: TextStyle = ("sans-serif", 14).into_font().into();
+    let labels: Vec<&str> = series
+        .iter()
+        .filter(|s| !s.name.is_empty())
+        .map(|s| s.name.as_str())
+        .collect();
+    let (area_w, area_h) = c.plotting_area().dim_in_pixel();
+    let place = legend_place(
+        &lines_px,
+        legend_size_px(&labels, &font),
+        (area_w as i32, area_h as i32),
+    );
     // Unnamed series get no legend entry; empty named ones add only a legend entry.
     for s in series {
         let (color, width) = (s.color, s.width_px);
@@ -114,9 +237,10 @@ fn chart(
         }
     }
     c.configure_series_labels()
+        .position(place)
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
-        .label_font(("sans-serif", 14))
+        .label_font(font)
         .draw()
         .map_err(|e| io(&e))?;
     root.present().map_err(|e| io(&e))?;
@@ -374,4 +498,38 @@ pub fn xy_chart(
         })
         .collect();
     chart(path, title, x_label, y_label, series, &[], false)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn legend_avoids_the_corner_with_data() {
+        let area = (1000, 600);
+        let size = (200, 100);
+        // A line across the top right: the legend goes elsewhere (upper left is next).
+        let top_right = vec![vec![(700, 20), (990, 20)]];
+        assert_eq!(
+            legend_place(&top_right, size, area),
+            SeriesLabelPosition::UpperLeft
+        );
+        // A segment crossing the upper-right box without a point in it still counts.
+        let through = vec![vec![(900, 0), (900, 599)]];
+        assert_ne!(
+            legend_place(&through, size, area),
+            SeriesLabelPosition::UpperRight
+        );
+        // Nothing drawn: the first preference.
+        assert_eq!(
+            legend_place(&[], size, area),
+            SeriesLabelPosition::UpperRight
+        );
+    }
+
+    #[test]
+    fn legend_box_matches_plotters_layout() {
+        let b = legend_box(&SeriesLabelPosition::LowerRight, (200, 100), (1000, 600));
+        assert_eq!(b, [795, 495, 995, 595]);
+    }
 }
