@@ -5,6 +5,7 @@
 //! `view/<id>/<Archetype>` in the blueprint store, so this module logs the whole blueprint
 //! itself, with the same entity layout the builder uses, and sends it with the recording.
 
+use super::paths;
 use rerun::external::re_log_types::{BlueprintActivationCommand, LogMsg};
 use rerun::external::re_sdk_types::blueprint::archetypes as bp;
 use rerun::external::re_sdk_types::blueprint::components as bpc;
@@ -61,9 +62,9 @@ impl BlueprintLog {
 
     /// Logs a view; returns its blueprint path (`view/<id>`).
     pub fn view(&mut self, spec: ViewSpec<'_>) -> RecordingStreamResult<String> {
-        let path = format!("view/{}", self.id());
+        let path = paths::view(self.id());
         self.stream.log(
-            format!("{path}/ViewContents"),
+            paths::view_property(&path, paths::VIEW_CONTENTS),
             &bp::ViewContents::new([bpc::QueryExpression("$origin/**".into())]),
         )?;
         self.stream.log(
@@ -78,7 +79,7 @@ impl BlueprintLog {
                 continue;
             };
             self.stream.log_serialized_batches(
-                format!("{path}/{}", archetype.short_name()),
+                paths::view_property(&path, archetype.short_name()),
                 false,
                 batches,
             )?;
@@ -95,7 +96,7 @@ impl BlueprintLog {
         children: &[String],
         shares: &[f32],
     ) -> RecordingStreamResult<String> {
-        let path = format!("container/{}", self.id());
+        let path = paths::container(self.id());
         let mut arch = bp::ContainerBlueprint::new(kind)
             .with_display_name(name)
             .with_contents(
@@ -134,21 +135,21 @@ impl BlueprintLog {
             .and_then(|s| Uuid::parse_str(s).ok())
             .expect("a container path made by BlueprintLog");
         self.stream.log(
-            "viewport",
+            paths::VIEWPORT,
             &bp::ViewportBlueprint::new()
                 .with_root_container(bpc::RootContainer(root_id.into()))
                 .with_auto_layout(false)
                 .with_auto_views(false),
         )?;
         self.stream.log(
-            "blueprint_panel",
+            paths::PANELS[0],
             &bp::PanelBlueprint::new().with_state(panels.blueprint),
         )?;
         self.stream.log(
-            "selection_panel",
+            paths::PANELS[1],
             &bp::PanelBlueprint::new().with_state(panels.selection),
         )?;
-        self.stream.log("time_panel", &panels.time)?;
+        self.stream.log(paths::PANELS[2], &panels.time)?;
         let msgs: Vec<LogMsg> = self.storage.take();
         let Some(blueprint_id) = msgs.first().map(|m| m.store_id().clone()) else {
             return Ok(());

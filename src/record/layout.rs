@@ -14,7 +14,7 @@ use super::TIMELINE;
 use super::blueprint::{BlueprintLog, ContainerKind, Panels, ViewSpec};
 use super::geometry::Rect;
 use super::map::map_bounds;
-use super::paths::{EntityPaths, KINEMATICS, STORY};
+use super::paths::{self, EntityPaths, KINEMATICS, STORY};
 use super::plots::{GroupValues, plot_layout};
 
 /// What the layout needs to know about the run.
@@ -60,7 +60,7 @@ fn view_3d(b: &mut BlueprintLog, inp: &LayoutInputs<'_>) -> RecordingStreamResul
     b.view(ViewSpec {
         class: "3D",
         name: "3D: robot (yellow marker), path, contact forces, slip in magenta",
-        origin: "world",
+        origin: paths::WORLD,
         properties: vec![
             Box::new(eye(inp)),
             Box::new(bp::LineGrid3D::new().with_visible(false)),
@@ -77,7 +77,7 @@ fn view_map(b: &mut BlueprintLog, inp: &LayoutInputs<'_>) -> RecordingStreamResu
     b.view(ViewSpec {
         class: "2D",
         name: "map from above: track coloured by η (green→red), slip in magenta",
-        origin: "map",
+        origin: paths::MAP,
         properties: vec![Box::new(bp::VisualBounds2D::new(bounds))],
     })
 }
@@ -134,7 +134,7 @@ fn view_plot(
                 rerun::components::Range1D::new(l.range[0], l.range[1]),
             )));
     }
-    let origin = format!("plots/{group}");
+    let origin = paths::plot_group(group);
     b.view(ViewSpec {
         class: "TimeSeries",
         name: plot_title(group),

@@ -66,7 +66,7 @@ fn log_all(rec: &RecordingStream, res: &RunResult) -> RecordingStreamResult<()> 
     let p = EntityPaths::default();
     let extent = geometry::run_extent(res);
     let slipping = slip_mask(res);
-    rec.log_static("world", &rerun::ViewCoordinates::RIGHT_HAND_Z_UP())?;
+    rec.log_static(paths::WORLD, &rerun::ViewCoordinates::RIGHT_HAND_Z_UP())?;
     scene::log_ground(rec, &p, &extent)?;
     scene::log_paths(rec, res, &p)?;
     scene::log_shapes(rec, res, p.robot, false)?;
@@ -222,12 +222,12 @@ fn read_blueprint_chunk(out: &mut RecordingContents, chunk: &rerun::log::Chunk) 
     out.blueprint_entities.insert(path.clone());
     read_layout(out, chunk, &path);
     let mut parts = path.splitn(3, '/');
-    let (Some("view"), Some(id)) = (parts.next(), parts.next()) else {
+    let (Some(paths::VIEW), Some(id)) = (parts.next(), parts.next()) else {
         return;
     };
-    let view = out.views.entry(format!("view/{id}")).or_default();
+    let view = out.views.entry(paths::view(id)).or_default();
     if let Some(property) = parts.next() {
-        if property != "ViewContents" && !view.properties.iter().any(|p| p == property) {
+        if property != paths::VIEW_CONTENTS && !view.properties.iter().any(|p| p == property) {
             view.properties.push(property.to_string());
         }
         return;
@@ -265,7 +265,7 @@ fn read_layout(out: &mut RecordingContents, chunk: &rerun::log::Chunk, path: &st
         ContainerBlueprint, ViewportBlueprint,
     };
     use rerun::external::re_sdk_types::blueprint::components::{IncludedContent, RootContainer};
-    if path.starts_with("container/") {
+    if path.starts_with(&paths::container("")) {
         let contents: Vec<String> = chunk
             .iter_component::<IncludedContent>(ContainerBlueprint::descriptor_contents().component)
             .flat_map(|c| {
@@ -278,7 +278,7 @@ fn read_layout(out: &mut RecordingContents, chunk: &rerun::log::Chunk, path: &st
         if !contents.is_empty() {
             out.containers.insert(path.to_string(), contents);
         }
-    } else if path == "viewport" {
+    } else if path == paths::VIEWPORT {
         let root = chunk
             .iter_component::<RootContainer>(
                 ViewportBlueprint::descriptor_root_container().component,
@@ -287,7 +287,7 @@ fn read_layout(out: &mut RecordingContents, chunk: &rerun::log::Chunk, path: &st
             .last();
         if let Some(r) = root {
             let id = rerun::external::uuid::Uuid::from_bytes(r.0.bytes);
-            out.root_container = Some(format!("container/{id}"));
+            out.root_container = Some(paths::container(id));
         }
     }
 }

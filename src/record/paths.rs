@@ -1,14 +1,77 @@
-//! Entity paths of the recording, in one place.
+//! Entity paths of the recording, in one place: the recording store's (scene, map, table,
+//! plots) and the blueprint store's (views, containers, viewport, panels).
 
 use crate::dynamics::DynSample;
 use crate::engine::EngineStep;
+use crate::model::Body;
 use crate::trajectory::Sample;
+
+/// The 3D scene's root entity (the 3D view's origin; it carries the Z-up coordinates).
+pub const WORLD: &str = "world";
+/// The top-down map's root entity (the map view's origin).
+pub const MAP: &str = "map";
+
+/// The entity of `body` of the robot drawn under `root` (the robot or its ghost):
+/// `<root>/chassis`, `<root>/left_wheel`, `<root>/right_wheel`.
+pub fn body(root: &str, body: Body) -> String {
+    let name = match body {
+        Body::Chassis => "chassis",
+        Body::LeftWheel => "left_wheel",
+        Body::RightWheel => "right_wheel",
+    };
+    format!("{root}/{name}")
+}
+
+/// The entity of visual shape `k` (of URDF link `link`) on `on_body` of the robot under
+/// `root`: `<root>/<body>/<link>_<k>`.
+pub fn visual_shape(root: &str, on_body: Body, link: &str, k: usize) -> String {
+    format!("{}/{link}_{k}", body(root, on_body))
+}
+
+/// The entity of a visual shape's mesh asset: `<shape>/mesh`.
+pub fn mesh(shape: &str) -> String {
+    format!("{shape}/mesh")
+}
+
+/// A plot group's entity (`plots/<group>`), the origin of its time-series view.
+pub fn plot_group(group: &str) -> String {
+    format!("plots/{group}")
+}
+
+/// The blueprint store's prefix of view paths (`view/<id>`).
+pub const VIEW: &str = "view";
+/// The blueprint store's prefix of container paths (`container/<id>`).
+pub const CONTAINER: &str = "container";
+/// The blueprint store's viewport entity.
+pub const VIEWPORT: &str = "viewport";
+/// The blueprint store's panel entities: blueprint, selection, time.
+pub const PANELS: [&str; 3] = ["blueprint_panel", "selection_panel", "time_panel"];
+/// The property of a view that holds its query (not a view property archetype).
+pub const VIEW_CONTENTS: &str = "ViewContents";
+
+/// A view's blueprint path: `view/<id>`.
+pub fn view(id: impl std::fmt::Display) -> String {
+    format!("{VIEW}/{id}")
+}
+
+/// A container's blueprint path: `container/<id>`.
+pub fn container(id: impl std::fmt::Display) -> String {
+    format!("{CONTAINER}/{id}")
+}
+
+/// The blueprint path of `property` (an archetype's short name, or [`VIEW_CONTENTS`]) of the
+/// view at `view_path`: `<view>/<property>`.
+pub fn view_property(view_path: &str, property: &str) -> String {
+    format!("{view_path}/{property}")
+}
 
 /// The 3D entity paths.
 #[derive(Debug, Clone, Copy)]
 pub struct EntityPaths {
     /// Ground grid.
     pub ground: &'static str,
+    /// The ground's plate under the grid.
+    pub ground_plate: &'static str,
     /// The reference path.
     pub reference_path: &'static str,
     /// The engine's track of the axle midpoint.
@@ -49,6 +112,7 @@ impl Default for EntityPaths {
     fn default() -> Self {
         EntityPaths {
             ground: "world/ground",
+            ground_plate: "world/ground/plate",
             reference_path: "world/reference_path",
             engine_track: "world/engine_track",
             features: "world/features",
@@ -281,3 +345,40 @@ pub const PLOTS: &[SeriesSpec] = &[
         value: |_, _, e| e.slip_speed_mps[1],
     },
 ];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn built_paths_are_the_recorded_ones() {
+        let p = EntityPaths::default();
+        assert_eq!(body(p.robot, Body::Chassis), "world/robot/chassis");
+        assert_eq!(body(p.ghost, Body::RightWheel), "world/ghost/right_wheel");
+        let shape = visual_shape(p.robot, Body::LeftWheel, "wheel_l", 3);
+        assert_eq!(shape, "world/robot/left_wheel/wheel_l_3");
+        assert_eq!(mesh(&shape), "world/robot/left_wheel/wheel_l_3/mesh");
+        assert_eq!(plot_group("eta"), "plots/eta");
+        assert!(ETA_LIMIT.starts_with(&plot_group("eta")));
+        assert!(p.ground_plate.starts_with(p.ground));
+        assert_eq!(
+            view_property(&view(7), VIEW_CONTENTS),
+            "view/7/ViewContents"
+        );
+        assert_eq!(container("x"), "container/x");
+    }
+
+    #[test]
+    fn every_series_is_under_a_plot_group() {
+        for s in PLOTS {
+            let groups = STORY.iter().chain(KINEMATICS);
+            assert!(
+                groups
+                    .clone()
+                    .any(|g| s.path.starts_with(&(plot_group(g) + "/"))),
+                "{} is under no plot group",
+                s.path
+            );
+        }
+    }
+}

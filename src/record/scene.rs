@@ -9,7 +9,7 @@ use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use rerun::{RecordingStream, RecordingStreamResult};
 
 use super::geometry::{Rect, eta_rgb, labels};
-use super::paths::{EntityPaths, SLIP_RGB};
+use super::paths::{self, EntityPaths, SLIP_RGB};
 use crate::model::{Body, Shape};
 use crate::pipeline::RunResult;
 
@@ -86,7 +86,7 @@ pub fn log_ground(
     )?;
     let (a, b, c, d) = (x0 as f32, y0 as f32, x1 as f32, y1 as f32);
     rec.log_static(
-        format!("{}/plate", p.ground),
+        p.ground_plate,
         &rerun::Mesh3D::new([
             [a, b, -0.002],
             [c, b, -0.002],
@@ -199,15 +199,10 @@ pub fn log_shapes(
     ghost: bool,
 ) -> RecordingStreamResult<()> {
     for (k, v) in res.scenario.robot.visuals.iter().enumerate() {
-        let body = match v.body {
-            Body::Chassis => "chassis",
-            Body::LeftWheel => "left_wheel",
-            Body::RightWheel => "right_wheel",
-        };
         if ghost && v.body != Body::Chassis {
             continue;
         }
-        let path = format!("{root}/{body}/{}_{k}", v.link);
+        let path = paths::visual_shape(root, v.body, &v.link, k);
         let color = if ghost { [0.3, 0.6, 1.0, 0.35] } else { v.rgba };
         rec.log_static(path.clone(), &transform(&v.body_from_shape))?;
         match v.shape {
@@ -256,7 +251,7 @@ fn log_mesh(
     let Ok(asset) = rerun::Asset3D::from_file_path(file) else {
         return Ok(());
     };
-    let child = format!("{path}/mesh");
+    let child = paths::mesh(path);
     rec.log_static(
         child.clone(),
         &rerun::Transform3D::from_scale(scale.map(|v| v as f32)),
@@ -285,26 +280,29 @@ pub fn log_frame(
     let robot = &res.scenario.robot;
     let world_from_robot = world_from_robot(res, k);
     rec.log(
-        format!("{}/chassis", p.robot),
+        paths::body(p.robot, Body::Chassis),
         &transform(&world_from_robot),
     )?;
-    for (i, (name, w)) in [("left_wheel", &robot.left), ("right_wheel", &robot.right)]
-        .into_iter()
-        .enumerate()
+    for (i, (body, w)) in [
+        (Body::LeftWheel, &robot.left),
+        (Body::RightWheel, &robot.right),
+    ]
+    .into_iter()
+    .enumerate()
     {
         let iso = world_from_robot
             * Isometry3::from_parts(
                 Translation3::from(w.center_m),
                 UnitQuaternion::from_axis_angle(&Vector3::y_axis(), wheel_angle_rad[i]),
             );
-        rec.log(format!("{}/{name}", p.robot), &transform(&iso))?;
+        rec.log(paths::body(p.robot, body), &transform(&iso))?;
     }
     let rf = &res.analytic.reference.samples[k];
     let ghost = Isometry3::from_parts(
         Translation3::new(rf.x_m, rf.y_m, robot.left.radius_m),
         UnitQuaternion::from_euler_angles(0.0, 0.0, rf.theta_rad),
     );
-    rec.log(format!("{}/chassis", p.ghost), &transform(&ghost))?;
+    rec.log(paths::body(p.ghost, Body::Chassis), &transform(&ghost))?;
     let t = world_from_robot.translation.vector;
     rec.log(
         p.robot_marker,
