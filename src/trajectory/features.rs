@@ -71,30 +71,65 @@ pub fn find_features(reference: &Reference) -> Vec<PathFeature> {
             heading_rate_sign_change: kind == PathFeatureKind::Inflexion,
         }
     };
-    let mut out = Vec::new();
-    // Waypoints at their chord-length parameters.
-    let pts = &reference.spec.points_m;
-    let chords: Vec<f64> = pts
+    let knots = path.knots();
+    let grid = scan_grid(&knots);
+    let ks: Vec<f64> = grid.iter().map(|u| kappa(path, *u)).collect();
+    let found = [
+        (
+            PathFeatureKind::Waypoint,
+            "B",
+            waypoint_parameters(&reference.spec.points_m),
+        ),
+        (
+            PathFeatureKind::Knot,
+            "K",
+            knots[1..knots.len() - 1].to_vec(),
+        ),
+        (
+            PathFeatureKind::Inflexion,
+            "I",
+            inflexion_parameters(path, &grid, &ks),
+        ),
+        (
+            PathFeatureKind::CurvatureExtremum,
+            "E",
+            extremum_parameters(path, &grid, &ks),
+        ),
+    ];
+    let mut out: Vec<PathFeature> = found
+        .into_iter()
+        .flat_map(|(kind, prefix, us)| {
+            us.into_iter()
+                .enumerate()
+                .map(|(i, u)| make(kind, format!("{prefix}{}", i + 1), u))
+                .collect::<Vec<_>>()
+        })
+        .collect();
+    out.sort_by(|a, b| a.s_m.total_cmp(&b.s_m).then(a.kind.cmp(&b.kind)));
+    out
+}
+
+/// The waypoints' chord-length parameters: the first at 0, each next one further by its chord
+/// over the polygon's length.
+fn waypoint_parameters(points_m: &[[f64; 2]]) -> Vec<f64> {
+    let chords: Vec<f64> = points_m
         .windows(2)
         .map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]))
         .collect();
     let total: f64 = chords.iter().sum();
     let mut acc = 0.0;
-    for (i, _) in pts.iter().enumerate() {
+    let mut out = Vec::with_capacity(points_m.len());
+    for i in 0..points_m.len() {
         if i > 0 {
             acc += chords[i - 1];
         }
-        out.push(make(
-            PathFeatureKind::Waypoint,
-            format!("B{}", i + 1),
-            acc / total,
-        ));
+        out.push(acc / total);
     }
-    let knots = path.knots();
-    for (i, u) in knots[1..knots.len() - 1].iter().enumerate() {
-        out.push(make(PathFeatureKind::Knot, format!("K{}", i + 1), *u));
-    }
-    // Scan each span for sign changes of κ and local maxima of |κ|.
+    out
+}
+
+/// The scan parameters: [`SCAN_PER_SPAN`] evenly spaced in each knot span, then 1.
+fn scan_grid(knots: &[f64]) -> Vec<f64> {
     let mut grid = Vec::new();
     for w in knots.windows(2) {
         for k in 0..SCAN_PER_SPAN {
@@ -102,8 +137,13 @@ pub fn find_features(reference: &Reference) -> Vec<PathFeature> {
         }
     }
     grid.push(1.0);
-    let ks: Vec<f64> = grid.iter().map(|u| kappa(path, *u)).collect();
-    let mut n_inflexion = 0;
+    grid
+}
+
+/// Where κ changes sign between two successive non-straight scan points (`ks` is κ on `grid`),
+/// each bisected to 1e-15 in the parameter.
+fn inflexion_parameters(path: &NurbsPath, grid: &[f64], ks: &[f64]) -> Vec<f64> {
+    let mut out = Vec::new();
     let mut last_nonzero: Option<usize> = None;
     for i in 0..grid.len() {
         if ks[i].abs() < STRAIGHT_1PM {
@@ -122,49 +162,68 @@ pub fn find_features(reference: &Reference) -> Vec<PathFeature> {
                     hi = mid;
                 }
             }
-            n_inflexion += 1;
-            out.push(make(
-                PathFeatureKind::Inflexion,
-                format!("I{n_inflexion}"),
-                0.5 * (lo + hi),
-            ));
+            out.push(0.5 * (lo + hi));
         }
         last_nonzero = Some(i);
     }
-    let mut n_extremum = 0;
+    out
+}
+
+/// Where |κ| has a local maximum above 1e-6 1/m on the scan (`ks` is κ on `grid`), each refined
+/// by a golden-section search on its two neighbouring scan intervals.
+fn extremum_parameters(path: &NurbsPath, grid: &[f64], ks: &[f64]) -> Vec<f64> {
+    let mut out = Vec::new();
     for i in 1..grid.len() - 1 {
         let (a, b, c) = (ks[i - 1].abs(), ks[i].abs(), ks[i + 1].abs());
         if b > 1e-6 && b >= a && b > c {
-            // Golden-section search for the maximum of |κ| on [u_{i-1}, u_{i+1}].
-            let (mut lo, mut hi) = (grid[i - 1], grid[i + 1]);
-            let phi = 0.5 * (5f64.sqrt() - 1.0);
-            let f = |u: f64| -kappa(path, u).abs();
-            let mut x1 = hi - phi * (hi - lo);
-            let mut x2 = lo + phi * (hi - lo);
-            let (mut f1, mut f2) = (f(x1), f(x2));
-            while hi - lo > 1e-12 {
-                if f1 < f2 {
-                    hi = x2;
-                    x2 = x1;
-                    f2 = f1;
-                    x1 = hi - phi * (hi - lo);
-                    f1 = f(x1);
-                } else {
-                    lo = x1;
-                    x1 = x2;
-                    f1 = f2;
-                    x2 = lo + phi * (hi - lo);
-                    f2 = f(x2);
-                }
-            }
-            n_extremum += 1;
-            out.push(make(
-                PathFeatureKind::CurvatureExtremum,
-                format!("E{n_extremum}"),
-                0.5 * (lo + hi),
-            ));
+            out.push(max_abs_kappa(path, grid[i - 1], grid[i + 1]));
         }
     }
-    out.sort_by(|a, b| a.s_m.total_cmp(&b.s_m).then(a.kind.cmp(&b.kind)));
     out
+}
+
+/// Golden-section search for the maximum of |κ| on [lo, hi], to 1e-12 in the parameter.
+fn max_abs_kappa(path: &NurbsPath, mut lo: f64, mut hi: f64) -> f64 {
+    let phi = 0.5 * (5f64.sqrt() - 1.0);
+    let f = |u: f64| -kappa(path, u).abs();
+    let mut x1 = hi - phi * (hi - lo);
+    let mut x2 = lo + phi * (hi - lo);
+    let (mut f1, mut f2) = (f(x1), f(x2));
+    while hi - lo > 1e-12 {
+        if f1 < f2 {
+            hi = x2;
+            x2 = x1;
+            f2 = f1;
+            x1 = hi - phi * (hi - lo);
+            f1 = f(x1);
+        } else {
+            lo = x1;
+            x1 = x2;
+            f1 = f2;
+            x2 = lo + phi * (hi - lo);
+            f2 = f(x2);
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn waypoints_at_chord_fractions() {
+        let u = waypoint_parameters(&[[0.0, 0.0], [3.0, 4.0], [3.0, 9.0], [3.0, 19.0]]);
+        assert_eq!(u, vec![0.0, 0.25, 0.5, 1.0]);
+    }
+
+    #[test]
+    fn scan_grid_covers_each_span_then_one() {
+        let g = scan_grid(&[0.0, 0.5, 1.0]);
+        assert_eq!(g.len(), 2 * SCAN_PER_SPAN + 1);
+        assert_eq!(g[0], 0.0);
+        assert_eq!(g[SCAN_PER_SPAN], 0.5);
+        assert_eq!(*g.last().unwrap(), 1.0);
+        assert!(g.windows(2).all(|w| w[0] < w[1]));
+    }
 }
