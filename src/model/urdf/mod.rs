@@ -1,0 +1,371 @@
+//! The only module (with the files below it) that knows `urdf-rs`: a URDF file in, a [`Robot`] out.
+//!
+//! What a real URDF may contain and how cosim reads it:
+//! - any tree with one root (a massless `base_footprint` is fine); links without `<inertial>` or
+//!   with zero mass add nothing; every link not below a wheel joint is part of the chassis;
+//! - wheels: the two continuous joints that mirror each other across the root's x–z plane with a
+//!   cylinder or sphere collision (named joints override); rotated joint frames
+//!   (`rpy="-1.57 0 0"`, `axis="0 0 1"`) are resolved to the root frame;
+//! - casters: one to four, of any collision shape (sphere, box, cylinder, capsule, STL/OBJ mesh);
+//!   the contact point is the geometry's lowest point at rest. A caster with a swivel (a
+//!   continuous joint) and a wheel below it is one free caster; its joints are held fixed;
+//! - every other movable joint is held at its zero position (stated as a substitution);
+//! - mesh URIs (`package://`, `file://`, relative) resolve against the package roots and the
+//!   URDF's folder; a visual mesh that does not resolve is drawn as its link's collision
+//!   primitive, with one warning;
+//! - a `.xacro` file is refused with the advice to run xacro first.
+//!
+//! The files below it, one job each: `tree` (the link tree and joint lookup), `wheels`,
+//! `casters`, `contact` (a collision geometry's lowest point), `inertial` (mass properties),
+//! `visuals` (drawable shapes); this file reads the URDF and assembles the [`Robot`].
+
+mod casters;
+mod contact;
+mod inertial;
+mod tree;
+mod visuals;
+mod wheels;
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use nalgebra::Vector3;
+
+use super::mass::{RigidPart, check_inertia};
+use super::mesh;
+use super::robot::{Body, Caster, JointNames, Robot, Wheel};
+use crate::error::{Error, Result, read_text};
+use tree::{Tree, is_fixed};
+
+/// Reads and checks the URDF at `path`; `names` say which joints are the wheels and the casters
+/// (anything unnamed is detected). Mesh URIs resolve against `ROS_PACKAGE_PATH`.
+///
+/// Fails with [`Error::Invalid`] naming the element when a wheel joint is missing or not
+/// continuous, the wheels differ in radius, a mass is not positive, an inertia is not
+/// positive-definite, a caster does not touch the wheels' ground plane, detection finds no
+/// unique answer, or some support would carry no load.
+pub fn load_robot(path: &Path, names: &JointNames) -> Result<Robot> {
+    load_robot_with(path, names, &[])
+}
+
+/// [`load_robot`], with `package_paths` searched for `package://` URIs before
+/// `ROS_PACKAGE_PATH`.
+pub fn load_robot_with(
+    path: &Path,
+    names: &JointNames,
+    package_paths: &[PathBuf],
+) -> Result<Robot> {
+    let text = read_text(path)?;
+    if is_xacro(path, &text) {
+        return Err(Error::invalid(
+            path,
+            "robot",
+            "this is a xacro file, not a URDF: expand it first (ROS 2: `ros2 run xacro xacro FILE.urdf.xacro > FILE.urdf`, ROS 1: `rosrun xacro xacro ...`) and give cosim the .urdf",
+        ));
+    }
+    let urdf = urdf_rs::read_from_string(&text)
+        .map_err(|e| Error::invalid(path, "robot", format!("malformed URDF: {e}")))?;
+    let converter = Converter {
+        path,
+        urdf: &urdf,
+        roots: mesh::package_roots(package_paths),
+    };
+    super::limits::check_urdf(path, &urdf)?;
+    let robot = converter.robot(names)?;
+    for w in &robot.warnings {
+        eprintln!("warning: {}: {w}", path.display());
+    }
+    Ok(robot)
+}
+
+fn is_xacro(path: &Path, text: &str) -> bool {
+    path.extension().is_some_and(|e| e == "xacro")
+        || text.contains("xmlns:xacro")
+        || text.contains("<xacro:")
+}
+
+struct Converter<'a> {
+    path: &'a Path,
+    urdf: &'a urdf_rs::Robot,
+    roots: Vec<PathBuf>,
+}
+
+impl Converter<'_> {
+    fn err(&self, field: impl Into<String>, message: impl Into<String>) -> Error {
+        Error::invalid(self.path, field, message)
+    }
+
+    /// Every mesh file named by a visual or a collision that resolves.
+    fn mesh_files(&self) -> Vec<PathBuf> {
+        let mut files: Vec<PathBuf> = self
+            .urdf
+            .links
+            .iter()
+            .flat_map(|l| {
+                let visuals = l.visual.iter().map(|v| &v.geometry);
+                visuals.chain(l.collision.iter().map(|c| &c.geometry))
+            })
+            .filter_map(|g| match g {
+                urdf_rs::Geometry::Mesh { filename, .. } => {
+                    mesh::resolve(filename, self.urdf_dir(), &self.roots)
+                }
+                _ => None,
+            })
+            .collect();
+        files.sort();
+        files.dedup();
+        files
+    }
+
+    fn urdf_dir(&self) -> &Path {
+        self.path.parent().unwrap_or(Path::new("."))
+    }
+
+    /// The robot: the link tree, the wheels, the robot frame at the axle, mass properties and
+    /// shapes per body, the casters and the substitutions made, checked as a whole.
+    fn robot(&self, names: &JointNames) -> Result<Robot> {
+        let tree = self.tree()?;
+        let mut detected = Vec::new();
+        let (left_joint, right_joint) = self.pick_wheels(names, &tree, &mut detected)?;
+        let body_of = self.bodies(&tree, [left_joint, right_joint]);
+        let [left_center, right_center] = [left_joint, right_joint].map(|j| {
+            tree.root_from_link[j.child.link.as_str()]
+                .translation
+                .vector
+        });
+        let origin = self.robot_origin(left_joint, left_center, right_center)?;
+        let parts = self.parts(&tree, &body_of, origin)?;
+        let (visuals, mut warnings) =
+            self.visuals(&tree, &body_of, origin, [left_center, right_center]);
+        let part = |b: Body| RigidPart::combine(parts.get(&b).into_iter().flatten());
+        let chassis = self.chassis(tree.root, part(Body::Chassis))?;
+        let left = self.wheel(
+            left_joint,
+            &tree,
+            left_center - origin,
+            part(Body::LeftWheel),
+        )?;
+        let right = self.wheel(
+            right_joint,
+            &tree,
+            right_center - origin,
+            part(Body::RightWheel),
+        )?;
+        self.check_same_radius(&left, &right)?;
+        let ground_z = left.center_m.z - left.radius_m;
+        let casters = self.pick_casters(
+            names,
+            &tree,
+            &body_of,
+            origin,
+            ground_z,
+            &mut detected,
+            &mut warnings,
+        )?;
+        let substitutions = substitutions(&self.held_joints(&left, &right), &casters);
+        let robot = Robot {
+            name: self.urdf.name.clone(),
+            source: self.path.to_path_buf(),
+            chassis,
+            left,
+            right,
+            casters,
+            visuals,
+            detected,
+            warnings,
+            substitutions,
+            mesh_files: self.mesh_files(),
+        };
+        self.check_robot(tree.root, robot)
+    }
+
+    /// Which body each link belongs to: a wheel joint's subtree to that wheel, the rest to the
+    /// chassis.
+    fn bodies<'t>(
+        &'t self,
+        tree: &Tree<'t>,
+        [left, right]: [&'t urdf_rs::Joint; 2],
+    ) -> BTreeMap<&'t str, Body> {
+        let mut body_of: BTreeMap<&str, Body> =
+            tree.links.keys().map(|l| (*l, Body::Chassis)).collect();
+        for (j, body) in [(left, Body::LeftWheel), (right, Body::RightWheel)] {
+            for l in tree.subtree(j.child.link.as_str(), &self.urdf.joints) {
+                body_of.insert(l, body);
+            }
+        }
+        body_of
+    }
+
+    /// The origin of the robot frame P in the root frame: the axle midpoint (P has the root
+    /// link's axes). Fails unless the left wheel sits on the +y side of the right one along y.
+    fn robot_origin(
+        &self,
+        left_joint: &urdf_rs::Joint,
+        left_center: Vector3<f64>,
+        right_center: Vector3<f64>,
+    ) -> Result<Vector3<f64>> {
+        let axle = left_center - right_center;
+        if axle.norm() <= 0.0 || (axle.normalize().y) < 1.0 - 1e-6 {
+            return Err(self.err(
+                format!("joint '{}'.origin", left_joint.name),
+                format!(
+                    "the left wheel must sit on the +y side of the right wheel along the root link's y axis (REP-103: x forward, y left); the axle runs along ({:.3}, {:.3}, {:.3})",
+                    axle.x, axle.y, axle.z
+                ),
+            ));
+        }
+        Ok(0.5 * (left_center + right_center))
+    }
+
+    /// The chassis part, refused when it has no mass or its inertia is not positive-definite.
+    fn chassis(&self, root: &str, chassis: RigidPart) -> Result<RigidPart> {
+        if chassis.mass_kg <= 0.0 {
+            return Err(self.err(
+                format!("link '{root}'.inertial.mass"),
+                "the chassis has no mass: the links fixed to the root weigh 0 kg",
+            ));
+        }
+        check_inertia(&chassis.inertia_kgm2)
+            .map_err(|e| self.err(format!("link '{root}'.inertial.inertia"), e))?;
+        Ok(chassis)
+    }
+
+    /// Refuses wheels whose radii differ by more than 1e-9 relative.
+    fn check_same_radius(&self, left: &Wheel, right: &Wheel) -> Result<()> {
+        if (left.radius_m - right.radius_m).abs() > 1e-9 * left.radius_m.max(right.radius_m) {
+            return Err(self.err(
+                format!("link '{}'.collision", right.link),
+                format!(
+                    "the wheels differ in radius: left {} m, right {} m",
+                    left.radius_m, right.radius_m
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The movable joints other than the wheels', in URDF order: each is held at zero.
+    fn held_joints(&self, left: &Wheel, right: &Wheel) -> Vec<&urdf_rs::Joint> {
+        let wheel_names = [left.joint.as_str(), right.joint.as_str()];
+        self.urdf
+            .joints
+            .iter()
+            .filter(|j| !is_fixed(j) && !wheel_names.contains(&j.name.as_str()))
+            .collect()
+    }
+
+    /// The robot's checks as a whole: its supports, its physical bounds, its caster stand-ins.
+    fn check_robot(&self, root: &str, robot: Robot) -> Result<Robot> {
+        robot
+            .check_support()
+            .map_err(|e| self.err(format!("link '{root}'.inertial.origin (CoM)"), e))?;
+        // The physical bounds first: a CoM far off also breaks the stand-in check below.
+        super::limits::check_robot(self.path, &robot)?;
+        robot
+            .check_caster_stand_ins()
+            .map_err(|e| self.err(format!("link '{root}'.inertial.mass"), e))?;
+        Ok(robot)
+    }
+}
+
+/// The substitutions cosim makes, in words: each held joint (a caster's, or one whose link
+/// rides with the chassis), how more than one caster shares the load, and each caster whose
+/// contact is moved onto the wheels' ground plane.
+fn substitutions(held: &[&urdf_rs::Joint], casters: &[Caster]) -> Vec<String> {
+    let mut substitutions: Vec<String> = held
+        .iter()
+        .map(|j| {
+            let caster = casters.iter().find(|c| c.folded_joints.contains(&j.name));
+            match caster {
+                Some(c) => format!(
+                    "joint '{}' ({:?}) of caster '{}': held fixed at zero (a free caster carries only a normal load either way)",
+                    j.name, j.joint_type, c.joint
+                ),
+                None => format!(
+                    "joint '{}' ({:?}): held fixed at zero; link '{}' rides with the chassis",
+                    j.name, j.joint_type, j.child.link
+                ),
+            }
+        })
+        .collect();
+    if casters.len() > 1 {
+        substitutions.push(format!(
+            "{} supports are statically indeterminate: both sides share the load by equal contact stiffness (loads linear in the contact position, fixed by the three equilibrium equations), statically and in motion",
+            casters.len() + 2
+        ));
+    }
+    for c in casters.iter().filter(|c| c.ground_offset_m.abs() > 1e-9) {
+        substitutions.push(format!(
+            "caster '{}': its lowest point is {:+.2} mm off the wheels' ground plane; its contact is taken on the plane",
+            c.joint,
+            1e3 * c.ground_offset_m
+        ));
+    }
+    substitutions
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A chassis, two wheels at y = ±`wheel_y_m` (joints `lw`, `rw`), a ball caster and an
+    /// arm on a revolute joint.
+    fn urdf(wheel_y_m: f64) -> String {
+        let inertial = r#"<inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>"#;
+        let wheel = |name: &str, y: f64| {
+            format!(
+                r#"<link name="{name}">{inertial}<collision><origin rpy="1.5708 0 0"/><geometry><cylinder radius="0.05" length="0.02"/></geometry></collision></link>
+<joint name="{name}_j" type="continuous"><parent link="base"/><child link="{name}"/><origin xyz="0 {y} 0"/><axis xyz="0 1 0"/></joint>"#
+            )
+        };
+        format!(
+            r#"<robot name="t"><link name="base">{inertial}</link>
+{}
+{}
+<link name="ball">{inertial}<collision><geometry><sphere radius="0.02"/></geometry></collision></link>
+<joint name="ball_j" type="fixed"><parent link="base"/><child link="ball"/><origin xyz="-0.2 0 -0.03"/></joint>
+<link name="arm">{inertial}</link>
+<joint name="arm_j" type="revolute"><parent link="base"/><child link="arm"/><origin xyz="0 0 0.1"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+</robot>"#,
+            wheel("lw", wheel_y_m),
+            wheel("rw", -wheel_y_m)
+        )
+    }
+
+    fn convert(text: &str, names: &JointNames) -> Result<Robot> {
+        let urdf = urdf_rs::read_from_string(text).expect("a valid URDF");
+        let converter = Converter {
+            path: Path::new("t.urdf"),
+            urdf: &urdf,
+            roots: Vec::new(),
+        };
+        converter.robot(names)
+    }
+
+    #[test]
+    fn robot_frame_at_the_axle_with_the_other_movable_joint_held() {
+        let robot = convert(&urdf(0.1), &JointNames::default()).expect("converts");
+        assert_eq!(
+            (robot.left.joint.as_str(), robot.right.joint.as_str()),
+            ("lw_j", "rw_j")
+        );
+        assert!((robot.left.center_m.y - 0.1).abs() < 1e-12);
+        assert!((robot.left.center_m.y + robot.right.center_m.y).abs() < 1e-12);
+        assert_eq!(robot.casters.len(), 1);
+        assert_eq!(robot.substitutions.len(), 1, "{:?}", robot.substitutions);
+        assert!(robot.substitutions[0].starts_with("joint 'arm_j' (Revolute): held fixed"));
+    }
+
+    #[test]
+    fn left_wheel_on_the_right_side_is_refused() {
+        let names = JointNames {
+            left_wheel: Some("rw_j".into()),
+            right_wheel: Some("lw_j".into()),
+            casters: Vec::new(),
+        };
+        let e = convert(&urdf(0.1), &names)
+            .expect_err("left wheel on -y")
+            .to_string();
+        assert!(e.contains("+y side of the right wheel"), "{e}");
+    }
+}

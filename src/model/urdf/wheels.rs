@@ -1,0 +1,197 @@
+//! The driven wheels: the named wheel joints, or the pair detected as continuous joints with a
+//! round collision that mirror each other across the root's x–z plane; each wheel's radius,
+//! axis and mass.
+
+use nalgebra::Vector3;
+
+use super::Converter;
+use super::tree::Tree;
+use crate::error::Result;
+use crate::model::mass::RigidPart;
+use crate::model::robot::{JointNames, Wheel};
+
+/// Two wheel joints mirror each other when their centres agree to this, m.
+const MIRROR_TOLERANCE_M: f64 = 1e-3;
+
+impl Converter<'_> {
+    fn wheel_joint(&self, name: &str, field: &str) -> Result<&urdf_rs::Joint> {
+        let joint = self.joint_named(name, field)?;
+        if !matches!(joint.joint_type, urdf_rs::JointType::Continuous) {
+            return Err(self.err(
+                format!("joint '{name}'.type"),
+                format!(
+                    "a wheel joint must be continuous, got {:?}",
+                    joint.joint_type
+                ),
+            ));
+        }
+        Ok(joint)
+    }
+
+    /// Whether a joint looks like a driven wheel: continuous, on the chassis, axis along y, and a
+    /// cylinder or sphere collision on its child.
+    fn is_wheel_candidate(&self, j: &urdf_rs::Joint, tree: &Tree<'_>) -> bool {
+        let axis = tree.joint_rotation(j) * Vector3::from(j.axis.xyz.0);
+        matches!(j.joint_type, urdf_rs::JointType::Continuous)
+            && tree.rigid_to_root(j.parent.link.as_str())
+            && axis.norm() > 0.0
+            && axis.normalize().y.abs() >= 1.0 - 1e-6
+            && tree.links[j.child.link.as_str()].collision.iter().any(|c| {
+                matches!(
+                    c.geometry,
+                    urdf_rs::Geometry::Cylinder { .. } | urdf_rs::Geometry::Sphere { .. }
+                )
+            })
+    }
+
+    pub(super) fn pick_wheels<'t>(
+        &'t self,
+        names: &JointNames,
+        tree: &Tree<'_>,
+        detected: &mut Vec<String>,
+    ) -> Result<(&'t urdf_rs::Joint, &'t urdf_rs::Joint)> {
+        let named_left = names
+            .left_wheel
+            .as_deref()
+            .map(|n| self.wheel_joint(n, "robot.left_wheel_joint"))
+            .transpose()?;
+        let named_right = names
+            .right_wheel
+            .as_deref()
+            .map(|n| self.wheel_joint(n, "robot.right_wheel_joint"))
+            .transpose()?;
+        if let (Some(l), Some(r)) = (named_left, named_right) {
+            return Ok((l, r));
+        }
+        let center = |j: &urdf_rs::Joint| {
+            tree.root_from_link[j.child.link.as_str()]
+                .translation
+                .vector
+        };
+        let candidates: Vec<&urdf_rs::Joint> = self
+            .urdf
+            .joints
+            .iter()
+            .filter(|j| self.is_wheel_candidate(j, tree))
+            .collect();
+        let mirrored = |a: &urdf_rs::Joint, b: &urdf_rs::Joint| {
+            let (ca, cb) = (center(a), center(b));
+            ca.y > 0.0
+                && cb.y < 0.0
+                && (ca.x - cb.x).abs() <= MIRROR_TOLERANCE_M
+                && (ca.z - cb.z).abs() <= MIRROR_TOLERANCE_M
+                && (ca.y + cb.y).abs() <= MIRROR_TOLERANCE_M
+        };
+        let lefts: Vec<&urdf_rs::Joint> = named_left.map_or(candidates.clone(), |l| vec![l]);
+        let rights: Vec<&urdf_rs::Joint> = named_right.map_or(candidates.clone(), |r| vec![r]);
+        let pairs: Vec<(&urdf_rs::Joint, &urdf_rs::Joint)> = lefts
+            .iter()
+            .flat_map(|a| rights.iter().map(move |b| (*a, *b)))
+            .filter(|(a, b)| a.name != b.name && mirrored(a, b))
+            .collect();
+        let hint = "name them with [robot] left_wheel_joint / right_wheel_joint in the scenario, or --left-wheel-joint / --right-wheel-joint";
+        match pairs.as_slice() {
+            [(l, r)] => {
+                detected.push(format!(
+                    "wheels: '{}' (left) and '{}' (right): the continuous joints with a round collision that mirror each other across the x-z plane",
+                    l.name, r.name
+                ));
+                Ok((*l, *r))
+            }
+            [] => {
+                // A joint of another type that mirrors a candidate is most likely a wheel joint
+                // with the wrong type: say so, naming it.
+                let near_miss = self.urdf.joints.iter().find(|j| {
+                    !matches!(j.joint_type, urdf_rs::JointType::Continuous)
+                        && candidates.iter().any(|c| mirrored(j, c) || mirrored(c, j))
+                });
+                if let Some(j) = near_miss {
+                    return Err(self.err(
+                        format!("joint '{}'.type", j.name),
+                        format!(
+                            "it mirrors a wheel joint but a wheel joint must be continuous, got {:?}",
+                            j.joint_type
+                        ),
+                    ));
+                }
+                let list = candidates
+                    .iter()
+                    .map(|j| {
+                        let c = center(j);
+                        format!("'{}' at ({:.4}, {:.4}, {:.4}) m", j.name, c.x, c.y, c.z)
+                    })
+                    .collect::<Vec<_>>()
+                    .join(", ");
+                Err(self.err(
+                    "robot (wheel joints)",
+                    format!(
+                        "no pair of continuous joints with a cylinder or sphere collision mirrors across the root link's x-z plane (within 1 mm); candidates: [{list}]; {hint}"
+                    ),
+                ))
+            }
+            many => {
+                let list = many
+                    .iter()
+                    .map(|(l, r)| format!("('{}', '{}')", l.name, r.name))
+                    .collect::<Vec<_>>()
+                    .join(", ");
+                Err(self.err(
+                    "robot (wheel joints)",
+                    format!("{} mirrored pairs of wheel joints could be the driven wheels: {list}; {hint}", many.len()),
+                ))
+            }
+        }
+    }
+
+    pub(super) fn wheel(
+        &self,
+        joint: &urdf_rs::Joint,
+        tree: &Tree<'_>,
+        center_m: Vector3<f64>,
+        part: RigidPart,
+    ) -> Result<Wheel> {
+        let link = joint.child.link.as_str();
+        let axis = tree.joint_rotation(joint) * Vector3::from(joint.axis.xyz.0);
+        if axis.norm() == 0.0 || axis.normalize().y.abs() < 1.0 - 1e-6 {
+            return Err(self.err(
+                format!("joint '{}'.axis", joint.name),
+                "a wheel axis must be along the robot's y axis",
+            ));
+        }
+        if part.mass_kg <= 0.0 {
+            return Err(self.err(
+                format!("link '{link}'.inertial.mass"),
+                "a wheel must have a positive mass",
+            ));
+        }
+        let radius_m = tree.links[link]
+            .collision
+            .iter()
+            .find_map(|c| match c.geometry {
+                urdf_rs::Geometry::Cylinder { radius, .. } | urdf_rs::Geometry::Sphere { radius } => {
+                    Some(radius)
+                }
+                _ => None,
+            })
+            .ok_or_else(|| {
+                self.err(
+                    format!("link '{link}'.collision"),
+                    "a wheel needs a cylinder or sphere collision geometry (its radius is the rolling radius)",
+                )
+            })?;
+        if !(radius_m.is_finite() && radius_m > 0.0) {
+            return Err(self.err(
+                format!("link '{link}'.collision.radius"),
+                format!("the wheel radius must be > 0 m, got {radius_m}"),
+            ));
+        }
+        Ok(Wheel {
+            joint: joint.name.clone(),
+            link: link.to_string(),
+            center_m,
+            radius_m,
+            part,
+            axis_sign: axis.y.signum(),
+        })
+    }
+}
