@@ -126,6 +126,14 @@ macro_rules! ignore {
     };
 }
 
+/// The serializer methods that open a compound (sequence, tuple, map, struct, variants): each
+/// walks the compound's elements with [`Finder::compound`].
+macro_rules! compound {
+    ($ret:ty; $($name:ident($($arg:ty),*)),*) => {
+        $(fn $name(self, $(_: $arg),*) -> Result<$ret, Stop> { Ok(self.compound()) })*
+    };
+}
+
 impl<'a> ser::Serializer for Finder<'a> {
     type Ok = ();
     type Error = Stop;
@@ -176,39 +184,11 @@ impl<'a> ser::Serializer for Finder<'a> {
     ) -> Result<(), Stop> {
         v.serialize(self)
     }
-    fn serialize_seq(self, _: Option<usize>) -> Result<Compound<'a>, Stop> {
-        Ok(self.compound())
-    }
-    fn serialize_tuple(self, _: usize) -> Result<Compound<'a>, Stop> {
-        Ok(self.compound())
-    }
-    fn serialize_tuple_struct(self, _: &'static str, _: usize) -> Result<Compound<'a>, Stop> {
-        Ok(self.compound())
-    }
-    fn serialize_tuple_variant(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Compound<'a>, Stop> {
-        Ok(self.compound())
-    }
-    fn serialize_map(self, _: Option<usize>) -> Result<Compound<'a>, Stop> {
-        Ok(self.compound())
-    }
-    fn serialize_struct(self, _: &'static str, _: usize) -> Result<Compound<'a>, Stop> {
-        Ok(self.compound())
-    }
-    fn serialize_struct_variant(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Compound<'a>, Stop> {
-        Ok(self.compound())
-    }
+    compound!(Compound<'a>; serialize_seq(Option<usize>), serialize_tuple(usize),
+        serialize_tuple_struct(&'static str, usize),
+        serialize_tuple_variant(&'static str, u32, &'static str, usize),
+        serialize_map(Option<usize>), serialize_struct(&'static str, usize),
+        serialize_struct_variant(&'static str, u32, &'static str, usize));
 }
 
 impl<'a> Finder<'a> {

@@ -139,18 +139,11 @@ impl Converter<'_> {
             self.visuals(&tree, &body_of, origin, [left_center, right_center]);
         let part = |b: Body| RigidPart::combine(parts.get(&b).into_iter().flatten());
         let chassis = self.chassis(tree.root, part(Body::Chassis))?;
-        let left = self.wheel(
-            left_joint,
-            &tree,
-            left_center - origin,
-            part(Body::LeftWheel),
-        )?;
-        let right = self.wheel(
-            right_joint,
-            &tree,
-            right_center - origin,
-            part(Body::RightWheel),
-        )?;
+        let wheel = |joint, center_m: Vector3<f64>, body| {
+            self.wheel(joint, &tree, center_m - origin, part(body))
+        };
+        let left = wheel(left_joint, left_center, Body::LeftWheel)?;
+        let right = wheel(right_joint, right_center, Body::RightWheel)?;
         self.check_same_radius(&left, &right)?;
         let ground_z = left.center_m.z - left.radius_m;
         let casters = self.pick_casters(
