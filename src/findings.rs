@@ -9,7 +9,7 @@ use crate::compare::ENGINE_AT_LIMIT_ETA;
 use crate::dynamics::LateralSplit;
 use crate::error::Result;
 use crate::pipeline::{
-    RunResult, analytic, critical, engine_critical_speed, engine_friction_limit_speed, run_scenario,
+    RunResult, critical_of, engine_critical, engine_friction_limit_speed, run_scenario, speed_ratio,
 };
 use crate::scenario::Scenario;
 use crate::series::rms;
@@ -70,6 +70,14 @@ pub fn input_files(scenarios: &Path) -> Result<Vec<std::path::PathBuf>> {
         }
     }
     Ok(files)
+}
+
+/// Writes the findings document ([`generate`]) to `out`, which must not be one of the
+/// scenarios' [`input_files`] (checked before any run).
+pub fn write(scenarios: &Path, out: &Path) -> Result<()> {
+    crate::report::check_out_file_against(out, &input_files(scenarios)?)?;
+    let doc = generate(scenarios)?;
+    crate::report::write_atomic(out, doc.as_bytes())
 }
 
 /// The findings document, from runs of the scenarios in `scenarios` (Markdown).
@@ -262,8 +270,7 @@ pub fn generate(scenarios: &Path) -> Result<String> {
         ));
         for (name, mu) in cases {
             let s = base.with_mu(mu)?;
-            let a = analytic(&s)?;
-            let v = critical(&s, &a).speed_mps;
+            let v = critical_of(&s)?.speed_mps;
             speeds.push(v);
             let _ = writeln!(o, "| {name} | {mu:.4} | 0 | {} |", mps(v));
         }
@@ -271,8 +278,7 @@ pub fn generate(scenarios: &Path) -> Result<String> {
     let mut loaded = Vec::new();
     for kg in [1.0, 2.0] {
         let s = base.with_payload_kg(kg)?;
-        let a = analytic(&s)?;
-        let v = critical(&s, &a).speed_mps;
+        let v = critical_of(&s)?.speed_mps;
         loaded.push(v);
         let _ = writeln!(o, "| load case | {:.4} | {kg} | {} |", s.mu, mps(v));
     }
@@ -304,10 +310,9 @@ fn section_critical_speed(o: &mut String, base: &Scenario, predicted: Option<f64
     let hint = predicted.unwrap_or(1.0);
     let tol = 0.005;
     let at_limit = engine_friction_limit_speed(base, hint, tol);
-    let slipping = engine_critical_speed(base, hint, tol);
-    let ratio = |e: Option<f64>| match (predicted, e) {
-        (Some(p), Some(e)) => format!("{:+.1} %", 100.0 * (e / p - 1.0)),
-        _ => "-".into(),
+    let slipping = engine_critical(base, predicted, 1.0, tol).engine_mps;
+    let ratio = |e: Option<f64>| {
+        speed_ratio(predicted, e).map_or("-".into(), |r| format!("{:+.1} %", 100.0 * (r - 1.0)))
     };
     let _ = writeln!(
         o,
@@ -371,7 +376,7 @@ fn section_critical_speed(o: &mut String, base: &Scenario, predicted: Option<f64
             s.slip.speed_floor_mps = floor;
             s.slip.fraction_of_speed = 0.0;
             s.slip.min_duration_s = d;
-            let v = engine_critical_speed(&s, hint, tol);
+            let v = engine_critical(&s, predicted, 1.0, tol).engine_mps;
             format!("{} ({})", mps(v), ratio(v))
         });
         let _ = writeln!(o, "| {:.0} mm/s | {} |", 1e3 * floor, cells.join(" | "));

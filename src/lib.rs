@@ -17,12 +17,15 @@ pub mod engine;
 pub mod error;
 pub mod findings;
 pub mod friction;
+pub(crate) mod inspect;
 pub mod model;
 pub mod pipeline;
 pub mod record;
 pub mod report;
 pub mod scenario;
 pub mod series;
+pub(crate) mod suite;
+pub(crate) mod sweep;
 pub mod trajectory;
 
 pub use error::{Error, Result};

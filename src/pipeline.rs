@@ -172,6 +172,11 @@ pub fn critical(s: &Scenario, a: &Analytic) -> Critical {
     }
 }
 
+/// Critical speed, μ and payload of a scenario, from its analytic side alone.
+pub(crate) fn critical_of(s: &Scenario) -> Result<Critical> {
+    Ok(critical(s, &analytic(s)?))
+}
+
 /// Feed-forward commands for the engine, one per reference sample.
 pub fn commands(a: &Analytic) -> Vec<DriveCommand> {
     a.prediction
@@ -199,13 +204,14 @@ pub fn start_state(a: &Analytic) -> StartState {
     }
 }
 
-/// The engine run of a scenario's analytic side, compared with it.
-fn engine_and_compare(
+/// The engine driven by a scenario's analytic side (its commands, from its start state).
+/// `progress` gets (engine step, total steps).
+pub(crate) fn engine_run(
     s: &Scenario,
     a: &Analytic,
     progress: impl FnMut(usize, usize),
-) -> Result<(EngineRun, Comparison)> {
-    let engine = run(
+) -> Result<EngineRun> {
+    run(
         &s.robot,
         s.engine_mu,
         &s.engine,
@@ -213,7 +219,16 @@ fn engine_and_compare(
         &start_state(a),
         &commands(a),
         progress,
-    )?;
+    )
+}
+
+/// The engine run of a scenario's analytic side, compared with it.
+fn engine_and_compare(
+    s: &Scenario,
+    a: &Analytic,
+    progress: impl FnMut(usize, usize),
+) -> Result<(EngineRun, Comparison)> {
+    let engine = engine_run(s, a, progress)?;
     let comparison = compare(&CompareInputs {
         reference: &a.reference.samples,
         prediction: &a.prediction,
@@ -300,6 +315,49 @@ fn engine_fails_at(base: &Scenario, v_mps: f64, fails: impl Fn(&Comparison) -> b
 /// cruise speed at which the scenario's slip criterion finds no engine slip.
 pub fn engine_critical_speed(base: &Scenario, hint: f64, tol: f64) -> Option<f64> {
     bisect_speed(hint, tol, |v| engine_slips_at(base, v))
+}
+
+/// The model's critical speed next to the engine's (by the slip criterion, [`engine_critical`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct EngineCritical {
+    /// The model's critical speed, m/s (`None`: none found).
+    pub(crate) predicted_mps: Option<f64>,
+    /// The engine's critical speed, m/s (`None`: no slip up to the largest cruise speed).
+    pub(crate) engine_mps: Option<f64>,
+    /// The bisection's tolerance, m/s.
+    pub(crate) tolerance_mps: f64,
+}
+
+impl EngineCritical {
+    /// Engine over predicted critical speed (`None` unless both exist and the prediction is
+    /// above zero).
+    pub(crate) fn engine_over_predicted(&self) -> Option<f64> {
+        speed_ratio(self.predicted_mps, self.engine_mps)
+    }
+}
+
+/// `engine_mps / predicted_mps`, when both exist and the prediction is above zero.
+pub(crate) fn speed_ratio(predicted_mps: Option<f64>, engine_mps: Option<f64>) -> Option<f64> {
+    match (predicted_mps, engine_mps) {
+        (Some(p), Some(e)) if p > 0.0 => Some(e / p),
+        _ => None,
+    }
+}
+
+/// The engine's critical speed ([`engine_critical_speed`], to `tol` m/s) next to the model's
+/// `predicted_mps`: the bisection is bracketed from the prediction, or from `fallback_hint_mps`
+/// when there is none.
+pub(crate) fn engine_critical(
+    base: &Scenario,
+    predicted_mps: Option<f64>,
+    fallback_hint_mps: f64,
+    tol: f64,
+) -> EngineCritical {
+    EngineCritical {
+        predicted_mps,
+        engine_mps: engine_critical_speed(base, predicted_mps.unwrap_or(fallback_hint_mps), tol),
+        tolerance_mps: tol,
+    }
 }
 
 /// The largest cruise speed (bisection to `tol` m/s, bracketed from `hint`) at which the

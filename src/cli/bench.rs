@@ -7,17 +7,16 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use rayon::prelude::*;
 use serde_json::json;
 
 use super::Outcome;
-use super::check::{check_all, scenarios_in};
 use crate::dynamics::predict;
-use crate::engine::run;
 use crate::error::Result;
-use crate::pipeline::{analytic, commands, run_scenario, start_state, verdict};
+use crate::pipeline::{analytic, engine_run, run_scenario};
 use crate::report::{OutDir, check_and_write, write_atomic};
 use crate::scenario::Scenario;
+use crate::suite::{check_all, scenarios_in};
+use crate::sweep::engine_slip_count;
 use crate::trajectory::build_reference;
 
 /// Repetitions of the short figures (the sweep and `check` run three times).
@@ -82,20 +81,10 @@ struct Figures {
 /// Engine steps per second on `s` (the stepping loop with its readout), median of `REPEATS`.
 fn engine_rate(s: &Scenario) -> Result<(f64, usize)> {
     let a = analytic(s)?;
-    let cmds = commands(&a);
-    let start = start_state(&a);
     let mut rates = Vec::new();
     let mut steps = 0;
     for _ in 0..REPEATS {
-        let e = run(
-            &s.robot,
-            s.engine_mu,
-            &s.engine,
-            s.trajectory.dt_s,
-            &start,
-            &cmds,
-            |_, _| {},
-        )?;
+        let e = engine_run(s, &a, |_, _| {})?;
         steps = e.steps.len();
         rates.push(steps as f64 / e.wall_s);
     }
@@ -112,16 +101,7 @@ fn whole_run(s: &Scenario, dir: &Path) -> Result<()> {
 /// The 20-point speed sweep (0.1 to 2.0 m/s, verdicts only) on all cores; how many slipped.
 fn sweep(s: &Scenario) -> usize {
     let speeds: Vec<f64> = (1..=20).map(|k| 0.1 * k as f64).collect();
-    speeds
-        .par_iter()
-        .map(|v| {
-            s.with_speed(*v)
-                .and_then(|x| verdict(&x))
-                .map(|r| r.comparison.engine_slip)
-                .unwrap_or(true)
-        })
-        .filter(|slipped| *slipped)
-        .count()
+    engine_slip_count(s, &speeds)
 }
 
 fn measure(file: &Path, s: &Scenario, out: &Path) -> Result<Figures> {
@@ -195,10 +175,26 @@ fn print_figures(s: &Scenario, f: &Figures, cores: usize) {
     );
 }
 
-pub fn run_bench(file: &Path, out: PathBuf) -> Result<Outcome> {
+#[derive(Debug, Clone, clap::Args)]
+pub struct BenchCommand {
+    /// A scenario `.toml` (default `scenarios/paper.toml`).
+    #[arg(default_value = "scenarios/paper.toml")]
+    scenario: PathBuf,
+    /// Output folder for `bench.json`.
+    #[arg(long, default_value = "out")]
+    out: PathBuf,
+}
+
+impl BenchCommand {
+    pub fn run(&self) -> Result<Outcome> {
+        run_bench(&self.scenario, &self.out)
+    }
+}
+
+fn run_bench(file: &Path, out: &Path) -> Result<Outcome> {
     let s = Scenario::load(file)?;
-    crate::report::check_out_folder(&out)?;
-    let f = measure(file, &s, &out)?;
+    crate::report::check_out_folder(out)?;
+    let f = measure(file, &s, out)?;
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let figures = json!({
         "scenario": s.name,

@@ -1,11 +1,26 @@
 //! `cosim friction FILE`.
 
-use std::path::Path;
+use std::path::PathBuf;
 
 use super::Outcome;
 use crate::friction::LoadCellData;
 
-pub fn run(file: &Path, json: bool) -> crate::Result<Outcome> {
+#[derive(Debug, Clone, clap::Args)]
+pub struct FrictionCommand {
+    /// A load-cell data TOML file.
+    file: PathBuf,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    json: bool,
+}
+
+impl FrictionCommand {
+    pub fn run(&self) -> crate::Result<Outcome> {
+        run(&self.file, self.json)
+    }
+}
+
+fn run(file: &std::path::Path, json: bool) -> crate::Result<Outcome> {
     let est = LoadCellData::load(file)?.estimate();
     if json {
         println!(

@@ -7,7 +7,22 @@ use crate::pipeline::analytic;
 use crate::report::{check_out_file_against, write_atomic};
 use crate::scenario::Scenario;
 
-pub fn run(file: &Path, out: Option<PathBuf>) -> crate::Result<Outcome> {
+#[derive(Debug, Clone, clap::Args)]
+pub struct PathCommand {
+    /// A scenario `.toml`.
+    scenario: PathBuf,
+    /// Output CSV (default `out/<name>_path.csv`).
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+impl PathCommand {
+    pub fn run(&self) -> crate::Result<Outcome> {
+        run(&self.scenario, self.out.clone())
+    }
+}
+
+fn run(file: &Path, out: Option<PathBuf>) -> crate::Result<Outcome> {
     let s = Scenario::load(file)?;
     let out = out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}_path.csv", s.name)));
     let feat_path = out.with_extension("features.csv");

@@ -40,7 +40,27 @@ pub fn check_out(s: &Scenario, dir: &Path, force: bool) -> crate::Result<OutDir>
     OutDir::check(dir, force, &inputs)
 }
 
-pub fn run(file: &Path, out: Option<PathBuf>, force: bool) -> crate::Result<Outcome> {
+#[derive(Debug, Clone, clap::Args)]
+pub struct RunCommand {
+    /// A scenario `.toml`.
+    scenario: PathBuf,
+    /// Output folder (default `out/<name>`). Replaced as a whole, but only when cosim wrote
+    /// it (it holds a `.cosim-output` file) or it is empty.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Replace `--out` even when cosim did not write it (never `/`, the working folder, its
+    /// ancestors, or a folder holding an input file).
+    #[arg(long)]
+    force: bool,
+}
+
+impl RunCommand {
+    pub fn run(&self) -> crate::Result<Outcome> {
+        run(&self.scenario, self.out.clone(), self.force)
+    }
+}
+
+fn run(file: &Path, out: Option<PathBuf>, force: bool) -> crate::Result<Outcome> {
     let s = Scenario::load(file)?;
     let dir = out.unwrap_or_else(|| default_out(&s));
     // Before the computation: a refused output path costs nothing.
