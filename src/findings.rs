@@ -304,13 +304,16 @@ pub fn generate(scenarios: &Path) -> Result<String> {
     Ok(o)
 }
 
+/// Where §5's bisections start when the model finds no critical speed, m/s.
+const HINT_WITHOUT_PREDICTION_MPS: f64 = 1.0;
+
 /// §5: the model's critical speed against the engine's, by the friction limit and by the slip
 /// criterion, and how much of the difference the criterion makes.
 fn section_critical_speed(o: &mut String, base: &Scenario, predicted: Option<f64>) -> Result<()> {
-    let hint = predicted.unwrap_or(1.0);
+    let hint = predicted.unwrap_or(HINT_WITHOUT_PREDICTION_MPS);
     let tol = 0.005;
     let at_limit = engine_friction_limit_speed(base, hint, tol);
-    let slipping = engine_critical(base, predicted, 1.0, tol).engine_mps;
+    let slipping = engine_critical(base, predicted, HINT_WITHOUT_PREDICTION_MPS, tol).engine_mps;
     let ratio = |e: Option<f64>| {
         speed_ratio(predicted, e).map_or("-".into(), |r| format!("{:+.1} %", 100.0 * (r - 1.0)))
     };
@@ -376,7 +379,7 @@ fn section_critical_speed(o: &mut String, base: &Scenario, predicted: Option<f64
             s.slip.speed_floor_mps = floor;
             s.slip.fraction_of_speed = 0.0;
             s.slip.min_duration_s = d;
-            let v = engine_critical(&s, predicted, 1.0, tol).engine_mps;
+            let v = engine_critical(&s, predicted, HINT_WITHOUT_PREDICTION_MPS, tol).engine_mps;
             format!("{} ({})", mps(v), ratio(v))
         });
         let _ = writeln!(o, "| {:.0} mm/s | {} |", 1e3 * floor, cells.join(" | "));

@@ -7,7 +7,9 @@
 //! Data flows one way: [`scenario`] loads [`model`] (the robot), [`friction`] (μ) and the specs
 //! of [`trajectory`], [`dynamics`] and [`engine`]; [`pipeline`] runs the two sides and
 //! [`compare`]s them; [`report`] and [`record`] write the results, [`findings`] the findings document; [`cli`]
-//! sits on top.
+//! sits on top, over three crate-private modules that hold its commands' logic: `sweep` (a
+//! parameter grid, its CSV and plots), `suite` (many scenarios checked at once) and `inspect`
+//! (a robot's parameters against the engine's view of them).
 
 pub mod cli;
 pub mod compare;

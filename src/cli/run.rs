@@ -10,12 +10,12 @@ use crate::report::{OutDir, check_and_write};
 use crate::scenario::Scenario;
 
 /// The default output folder of a scenario: `out/<name>`.
-pub fn default_out(s: &Scenario) -> PathBuf {
+fn default_out(s: &Scenario) -> PathBuf {
     PathBuf::from("out").join(&s.name)
 }
 
 /// Runs one scenario with a progress bar on stderr (hidden when stderr is not a terminal).
-pub fn run_with_progress(s: &Scenario) -> crate::Result<RunResult> {
+fn run_with_progress(s: &Scenario) -> crate::Result<RunResult> {
     let bar = ProgressBar::new(0);
     bar.set_style(
         ProgressStyle::with_template(
@@ -34,7 +34,7 @@ pub fn run_with_progress(s: &Scenario) -> crate::Result<RunResult> {
 }
 
 /// Checks that the outputs of `s` may go to `dir` (see [`OutDir::check`]).
-pub fn check_out(s: &Scenario, dir: &Path, force: bool) -> crate::Result<OutDir> {
+fn check_out(s: &Scenario, dir: &Path, force: bool) -> crate::Result<OutDir> {
     let inputs = s.input_files();
     let inputs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
     OutDir::check(dir, force, &inputs)
@@ -79,7 +79,7 @@ fn run(file: &Path, out: Option<PathBuf>, force: bool) -> crate::Result<Outcome>
 }
 
 /// The short verdict table at the end of a run.
-pub fn print_verdict(res: &RunResult) {
+fn print_verdict(res: &RunResult) {
     let c = &res.comparison;
     let a = &res.analytic;
     println!(
