@@ -110,7 +110,7 @@ fn measure(file: &Path, s: &Scenario, out: &Path) -> Result<Figures> {
     let samples = reference.samples.len();
     let p = s.params();
     let (predict, _) = median_of(REPEATS, || {
-        predict(&p, &s.model, s.mu, &reference.samples, 0.0)
+        predict(&p, &s.model, s.friction_law(), &reference.samples, 0.0)
     });
     let (engine_steps_per_s, engine_steps) = engine_rate(s)?;
     let dir = out.join("bench_run");
