@@ -124,7 +124,13 @@ impl SpeedProfile {
         if t < self.ramp_s {
             return self.in_ramp(t);
         }
-        let ramp_dist = self.in_ramp(self.ramp_s).0;
+        // No ramp (the paper's constant speed) covers no distance; `in_ramp` would read its
+        // infinite acceleration over zero time as NaN (and `min` below would hide it).
+        let ramp_dist = if self.ramp_s > 0.0 {
+            self.in_ramp(self.ramp_s).0
+        } else {
+            0.0
+        };
         if t <= self.ramp_s + self.cruise_s || self.ramp_s == 0.0 {
             return (
                 (ramp_dist + v * (t - self.ramp_s)).min(self.distance),
@@ -162,5 +168,20 @@ impl SpeedProfile {
         }
         let (_, v, a) = self.at(self.time_at(s));
         (v, a)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_constant_profile_covers_its_distance_at_its_speed() {
+        let p = SpeedProfile::constant(1.0, 0.5);
+        assert_eq!(p.duration_s(), 2.0);
+        for t in [0.0, 0.5, 1.0, 1.5, 2.0] {
+            assert_eq!(p.at(t), (0.5 * t, 0.5, 0.0), "t = {t}");
+        }
+        assert_eq!(p.time_at(0.25), 0.5);
     }
 }
