@@ -13,11 +13,11 @@
 
 pub mod cli;
 pub mod compare;
-pub mod config;
+pub(crate) mod config;
 pub mod dynamics;
 pub mod engine;
 pub mod error;
-pub mod findings;
+pub(crate) mod findings;
 pub mod friction;
 pub(crate) mod inspect;
 pub mod model;
@@ -25,7 +25,7 @@ pub mod pipeline;
 pub mod record;
 pub mod report;
 pub mod scenario;
-pub mod series;
+pub(crate) mod series;
 pub(crate) mod suite;
 pub(crate) mod sweep;
 pub mod trajectory;

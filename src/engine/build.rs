@@ -9,8 +9,8 @@ use rapier3d_f64::prelude::*;
 use super::convert::{mat, vec};
 use super::settings::{DriveMode, EngineSettings};
 use super::types::StartState;
-use crate::model::{GRAVITY_MPS2, RigidPart, Robot};
 use crate::friction::FrictionLaw;
+use crate::model::{GRAVITY_MPS2, RigidPart, Robot};
 
 /// Half extent of the ground in x and y, m (grown to fit a longer path).
 pub(super) const GROUND_HALF_EXTENT_M: f64 = 1.0e3;

@@ -1,4 +1,4 @@
-//! Calibration worlds: experiments on the robot's contact model (the same physics, ground and
+//! Calibration worlds (built for the unit tests only): experiments on the robot's contact model (the same physics, ground and
 //! friction as the robot's world, see [`super::build`]) with a closed-form answer.
 
 use rapier3d_f64::math::Vector;
@@ -18,7 +18,7 @@ const BOX_SETTLE_S: f64 = 0.2;
 ///
 /// The robot's warm-start relaxation (`engine/relax.rs`) is a law of rolling wheels and is not
 /// applied: the box keeps rapier's own warm start.
-pub fn push_box(
+pub(super) fn push_box(
     mass_kg: f64,
     mu: f64,
     force_n: f64,
@@ -49,4 +49,27 @@ pub fn push_box(
         world.step();
     }
     world.bodies[body].linvel().x
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::friction::PAPER_MU_C as MU;
+    use crate::model::GRAVITY_MPS2;
+    use crate::trajectory::DEFAULT_DT_S as DT;
+
+    #[test]
+    fn a_box_sticks_below_mu_m_g_and_slides_above_with_coulomb_acceleration() {
+        let s = EngineSettings::default();
+        let (m, g) = (10.0, GRAVITY_MPS2);
+        let stuck = push_box(m, MU, 0.99 * MU * m * g, 1.0, &s, DT);
+        assert!(stuck.abs() < 1e-3, "box moved at 0.99 mu m g: {stuck} m/s");
+        let f = 1.2 * MU * m * g;
+        let v = push_box(m, MU, f, 1.0, &s, DT);
+        let expected = (f - MU * m * g) / m * 1.0;
+        assert!(
+            (v / expected - 1.0).abs() < 0.02,
+            "sliding box speed {v}, Coulomb {expected}"
+        );
+    }
 }

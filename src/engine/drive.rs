@@ -108,8 +108,8 @@ mod tests {
     use super::super::settings::{DriveMode, EngineSettings};
     use super::super::types::StartState;
     use super::*;
-    use crate::model::{GRAVITY_MPS2, JointNames, load_robot};
     use crate::friction::PAPER_MU_C;
+    use crate::model::{GRAVITY_MPS2, JointNames, load_robot};
     use crate::trajectory::DEFAULT_DT_S;
 
     /// How far the chassis moves in 5 s on a slope of `slope_deg` whose downhill direction is
@@ -125,7 +125,13 @@ mod tests {
             friction_relaxation_length_m: relaxation_length_m,
             ..EngineSettings::default()
         };
-        let mut sim = Sim::new(&robot, PAPER_MU_C.into(), &settings, DEFAULT_DT_S, &StartState::default());
+        let mut sim = Sim::new(
+            &robot,
+            PAPER_MU_C.into(),
+            &settings,
+            DEFAULT_DT_S,
+            &StartState::default(),
+        );
         let a = slope_deg.to_radians();
         sim.world.gravity = Vector::new(0.0, -a.sin(), -a.cos()) * GRAVITY_MPS2;
         let mut start = Vector::ZERO;
@@ -177,7 +183,13 @@ mod tests {
         let urdf = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("urdf/ddmr.urdf");
         let robot = load_robot(&urdf, &JointNames::default()).unwrap();
         let settings = EngineSettings::default();
-        let mut sim = Sim::new(&robot, PAPER_MU_C.into(), &settings, DEFAULT_DT_S, &StartState::default());
+        let mut sim = Sim::new(
+            &robot,
+            PAPER_MU_C.into(),
+            &settings,
+            DEFAULT_DT_S,
+            &StartState::default(),
+        );
         sim.set_twist(0.5, 0.0);
         assert_eq!(sim.spins_radps, sim.wheel_spins());
         assert!(sim.spins_radps[0] > 1.0, "{:?}", sim.spins_radps);

@@ -12,6 +12,7 @@
 //! on the same physics).
 
 mod build;
+#[cfg(test)]
 mod calibrate;
 mod control;
 mod convert;
@@ -22,7 +23,6 @@ mod run;
 mod settings;
 mod types;
 
-pub use calibrate::push_box;
 pub use run::{run, settle_report};
 pub use settings::{DriveMode, EngineSettings, MAX_CONTACT_FREQUENCY_TIMES_DT};
 pub use types::{Consistency, DriveCommand, EngineRun, EngineStep, StartState};

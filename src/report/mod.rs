@@ -33,19 +33,6 @@ use crate::pipeline::{Analytic, Critical, RunResult, Verdict};
 use crate::scenario::Scenario;
 use temps::Temp;
 
-/// The files a run writes, relative to its output folder.
-pub const FILES: &[&str] = &[
-    "summary.json",
-    "timeseries.csv",
-    "report.md",
-    "path.png",
-    "omega.png",
-    "torque.png",
-    "eta.png",
-    "slip.png",
-    "recording.rrd",
-];
-
 /// Writes `body` to `path` through a temporary sibling and a rename, creating the parent
 /// folder; a failure (or a signal) never leaves a half-written `path` or a temporary behind.
 pub fn write_atomic(path: &Path, body: impl AsRef<[u8]>) -> Result<()> {
@@ -131,7 +118,8 @@ fn refuse_non_finite(s: &Scenario, found: Option<(String, f64)>) -> Result<()> {
 }
 
 /// Writes the files of `res` into the temporary folder `t` (standing for `dir` in messages), one
-/// writer per task on all cores; the first error in [`FILES`]' order is the one reported.
+/// writer per task on all cores (the summary with the marker, the time series, the report, the
+/// plots, the recording); the first error in that order is the one reported.
 fn write_files(res: &RunResult, dir: &Path, t: &Path) -> Result<()> {
     let file = |name: &str, body: &[u8]| {
         std::fs::write(t.join(name), body).map_err(|e| Error::write(&dir.join(name), e))

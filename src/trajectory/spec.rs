@@ -142,6 +142,13 @@ pub fn within(field: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<(), F
 }
 
 impl TrajectorySpec {
+    /// A `[trajectory]` section read from TOML `text` (a program that writes its own paths; a
+    /// scenario file is read by [`Scenario::load`](crate::scenario::Scenario::load)). Errors
+    /// name `source` and the field; the values are not yet checked (see [`Self::validate`]).
+    pub fn parse(source: &std::path::Path, text: &str) -> crate::Result<TrajectorySpec> {
+        crate::config::parse_toml(source, text)
+    }
+
     /// The speed profile of a path of `length_m` driven at cruise speed `cruise_mps` with this
     /// spec's profile kind and bounds.
     pub fn path_profile(&self, length_m: f64, cruise_mps: f64) -> SpeedProfile {

@@ -123,7 +123,7 @@ fn steady_circle_lateral_demand_and_slip_speed() {
             [radius * a.cos(), radius * a.sin()]
         })
         .collect();
-    let spec: TrajectorySpec = cosim::config::parse_toml(
+    let spec = TrajectorySpec::parse(
         std::path::Path::new("inline.toml"),
         &format!("points_m = {pts:?}\nprofile = \"paper_constant\"\ncruise_speed_mps = 0.5"),
     )

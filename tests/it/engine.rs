@@ -1,7 +1,7 @@
 //! The rapier side against closed forms and the analytic model.
 
 use cosim::dynamics::{ModelOptions, solve_sample};
-use cosim::engine::{DriveCommand, EngineSettings, StartState, push_box, run, settle_report};
+use cosim::engine::{DriveCommand, EngineSettings, StartState, run, settle_report};
 use cosim::model::{JointNames, Robot, load_robot};
 use cosim::pipeline::run_scenario;
 use cosim::scenario::Scenario;
@@ -102,21 +102,6 @@ fn traction_limit_torque_matches_the_analytic_limit_with_load_transfer() {
     assert!(
         (engine / analytic - 1.0).abs() <= 0.03,
         "slip onset torque: engine {engine:.4} N m, analytic {analytic:.4} N m"
-    );
-}
-
-#[test]
-fn a_box_sticks_below_mu_m_g_and_slides_above_with_coulomb_acceleration() {
-    let s = EngineSettings::default();
-    let (m, g) = (10.0, 9.81);
-    let stuck = push_box(m, MU, 0.99 * MU * m * g, 1.0, &s, DT);
-    assert!(stuck.abs() < 1e-3, "box moved at 0.99 mu m g: {stuck} m/s");
-    let f = 1.2 * MU * m * g;
-    let v = push_box(m, MU, f, 1.0, &s, DT);
-    let expected = (f - MU * m * g) / m * 1.0;
-    assert!(
-        (v / expected - 1.0).abs() < 0.02,
-        "sliding box speed {v}, Coulomb {expected}"
     );
 }
 

@@ -42,7 +42,7 @@ proptest! {
     fn random_paths_keep_the_invariants(pts in waypoints(), degree in 2usize..=3, v in 0.05f64..2.0, a in 0.1f64..3.0, mu in 0.1f64..1.0) {
         let degree = degree.min(pts.len() - 1);
         let text = format!("points_m = {pts:?}\ndegree = {degree}\ncruise_speed_mps = {v}\naccel_limit_mps2 = {a}\ndt_s = 0.005");
-        let spec: TrajectorySpec = cosim::config::parse_toml(Path::new("prop.toml"), &text).unwrap();
+        let spec = TrajectorySpec::parse(Path::new("prop.toml"), &text).unwrap();
         spec.validate().unwrap();
         let path = NurbsPath::interpolate(&pts, degree).unwrap();
         let reference = build_reference(&spec).unwrap();

@@ -9,7 +9,7 @@ use cosim::trajectory::{
 use crate::common::*;
 
 fn spec(text: &str) -> TrajectorySpec {
-    let s: TrajectorySpec = cosim::config::parse_toml(Path::new("inline.toml"), text).unwrap();
+    let s = TrajectorySpec::parse(Path::new("inline.toml"), text).unwrap();
     s.validate().unwrap();
     s
 }
