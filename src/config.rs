@@ -7,7 +7,7 @@ use serde::de::DeserializeOwned;
 use crate::error::{Error, Result};
 
 /// Parses TOML into `T`, naming the failing field (dotted path) and the line.
-pub fn parse_toml<T: DeserializeOwned>(path: &Path, text: &str) -> Result<T> {
+pub(crate) fn parse_toml<T: DeserializeOwned>(path: &Path, text: &str) -> Result<T> {
     let de = toml::Deserializer::parse(text).map_err(|e| toml_error(path, text, &e, ""))?;
     serde_path_to_error::deserialize(de).map_err(|e| {
         let field = e.path().to_string();

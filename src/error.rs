@@ -97,7 +97,7 @@ impl Error {
 }
 
 /// Reads a whole text file, mapping the failure to [`Error::Read`].
-pub fn read_text(path: &Path) -> Result<String> {
+pub(crate) fn read_text(path: &Path) -> Result<String> {
     std::fs::read_to_string(path).map_err(|source| Error::Read {
         path: path.to_path_buf(),
         source,

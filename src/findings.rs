@@ -56,7 +56,7 @@ fn median_step(f: &[f64]) -> f64 {
 
 /// The scenarios of `scenarios` and every file they read: what the findings must not
 /// overwrite.
-pub fn input_files(scenarios: &Path) -> Result<Vec<std::path::PathBuf>> {
+pub(crate) fn input_files(scenarios: &Path) -> Result<Vec<std::path::PathBuf>> {
     let mut files = Vec::new();
     let entries = std::fs::read_dir(scenarios).map_err(|source| crate::Error::Read {
         path: scenarios.to_path_buf(),
@@ -74,14 +74,14 @@ pub fn input_files(scenarios: &Path) -> Result<Vec<std::path::PathBuf>> {
 
 /// Writes the findings document ([`generate`]) to `out`, which must not be one of the
 /// scenarios' [`input_files`] (checked before any run).
-pub fn write(scenarios: &Path, out: &Path) -> Result<()> {
+pub(crate) fn write(scenarios: &Path, out: &Path) -> Result<()> {
     crate::report::check_out_file_against(out, &input_files(scenarios)?)?;
     let doc = generate(scenarios)?;
     crate::report::write_atomic(out, doc.as_bytes())
 }
 
 /// The findings document, from runs of the scenarios in `scenarios` (Markdown).
-pub fn generate(scenarios: &Path) -> Result<String> {
+pub(crate) fn generate(scenarios: &Path) -> Result<String> {
     let mut o = String::new();
     let _ = writeln!(
         o,

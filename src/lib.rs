@@ -4,12 +4,19 @@
 //! Ly et al.) and a rapier3d contact model. cosim drives the engine with the analytic torques and
 //! compares where the model predicts slip with where the engine's wheels slip.
 //!
-//! Data flows one way: [`scenario`] loads [`model`] (the robot), [`friction`] (μ) and the specs
-//! of [`trajectory`], [`dynamics`] and [`engine`]; [`pipeline`] runs the two sides and
-//! [`compare`]s them; [`report`] and [`record`] write the results, [`findings`] the findings document; [`cli`]
-//! sits on top, over three crate-private modules that hold its commands' logic: `sweep` (a
-//! parameter grid, its CSV and plots), `suite` (many scenarios checked at once) and `inspect`
-//! (a robot's parameters against the engine's view of them).
+//! Data flows one way: [`scenario`] loads [`model`] (the robot), [`friction`] (the wheel–ground
+//! law and its identification from load-cell pulls) and the specs of [`trajectory`],
+//! [`dynamics`] and [`engine`]; [`pipeline`] runs the two sides and [`compare`]s them;
+//! [`report`] and [`record`] write the results; [`cli`] sits on top.
+//!
+//! The library's surface is what a program using cosim needs: [`Scenario::load`],
+//! [`run_scenario`] and its [`RunResult`], the writers ([`report::check_and_write`],
+//! [`record::write_recording`]), and each side's own entry points for custom runs
+//! ([`model::load_robot`], [`trajectory::build_reference`], [`dynamics::predict`],
+//! [`engine::run`]). Everything else is crate-private: the TOML reader (`config`), the
+//! findings document (`findings`), the command logic under the CLI (`sweep`: a parameter grid,
+//! its CSV and plots; `suite`: many scenarios checked at once; `inspect`: a robot's parameters
+//! against the engine's view of them) and the small series helpers (`series`).
 
 pub mod cli;
 pub mod compare;
@@ -31,3 +38,5 @@ pub(crate) mod sweep;
 pub mod trajectory;
 
 pub use error::{Error, Result};
+pub use pipeline::{RunResult, run_scenario};
+pub use scenario::Scenario;

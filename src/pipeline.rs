@@ -73,11 +73,11 @@ pub fn analytic(s: &Scenario) -> Result<Analytic> {
 }
 
 /// What [`build_reference`] made of a trajectory (its error: field, message).
-pub type BuiltReference = std::result::Result<Reference, crate::error::FieldError>;
+pub(crate) type BuiltReference = std::result::Result<Reference, crate::error::FieldError>;
 
 /// The analytic side from the scenario's reference, already built (scenarios with the same
 /// `[trajectory]` share one).
-pub fn analytic_from(s: &Scenario, built: BuiltReference) -> Result<Analytic> {
+pub(crate) fn analytic_from(s: &Scenario, built: BuiltReference) -> Result<Analytic> {
     let params = s.params();
     let reference = built.map_err(|e| e.in_file(&s.path, "trajectory"))?;
     let features = find_features(&reference);
@@ -181,7 +181,7 @@ pub(crate) fn critical_of(s: &Scenario) -> Result<Critical> {
 }
 
 /// Feed-forward commands for the engine, one per reference sample.
-pub fn commands(a: &Analytic) -> Vec<DriveCommand> {
+pub(crate) fn commands(a: &Analytic) -> Vec<DriveCommand> {
     a.prediction
         .samples
         .iter()
@@ -196,7 +196,7 @@ pub fn commands(a: &Analytic) -> Vec<DriveCommand> {
 }
 
 /// The engine's start: the reference's first pose and twist.
-pub fn start_state(a: &Analytic) -> StartState {
+pub(crate) fn start_state(a: &Analytic) -> StartState {
     let first = a.reference.samples[0];
     StartState {
         x_m: first.x_m,
@@ -287,7 +287,10 @@ pub fn verdict(s: &Scenario) -> Result<Verdict> {
 }
 
 /// [`verdict`], with the reference from `reference` (a shared one, for instance).
-pub fn verdict_with(s: &Scenario, reference: impl FnOnce() -> BuiltReference) -> Result<Verdict> {
+pub(crate) fn verdict_with(
+    s: &Scenario,
+    reference: impl FnOnce() -> BuiltReference,
+) -> Result<Verdict> {
     let clock = Instant::now();
     let analytic = analytic_from(s, reference())?;
     let (engine, comparison) = engine_and_compare(s, &analytic, |_, _| {})?;
@@ -301,7 +304,7 @@ pub fn verdict_with(s: &Scenario, reference: impl FnOnce() -> BuiltReference) ->
 
 /// Whether the engine's wheels slip when the scenario runs at `v_mps` (an engine error counts
 /// as slip: the run did not hold).
-pub fn engine_slips_at(base: &Scenario, v_mps: f64) -> bool {
+pub(crate) fn engine_slips_at(base: &Scenario, v_mps: f64) -> bool {
     engine_fails_at(base, v_mps, |c| c.engine_slip)
 }
 

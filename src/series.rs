@@ -20,7 +20,7 @@ impl Interval {
 
 /// The maximal runs of `true` in `mask` sampled at times `t_s`, as intervals, keeping those of
 /// at least `min_duration_s`.
-pub fn intervals(t_s: &[f64], mask: &[bool], min_duration_s: f64) -> Vec<Interval> {
+pub(crate) fn intervals(t_s: &[f64], mask: &[bool], min_duration_s: f64) -> Vec<Interval> {
     let mut out = Vec::new();
     let mut start: Option<usize> = None;
     for i in 0..=mask.len() {
@@ -44,7 +44,7 @@ pub fn intervals(t_s: &[f64], mask: &[bool], min_duration_s: f64) -> Vec<Interva
 }
 
 /// Total length of the intersection of two sorted interval lists, s.
-pub fn overlap_s(a: &[Interval], b: &[Interval]) -> f64 {
+pub(crate) fn overlap_s(a: &[Interval], b: &[Interval]) -> f64 {
     let mut total = 0.0;
     for x in a {
         for y in b {
@@ -59,18 +59,18 @@ pub fn overlap_s(a: &[Interval], b: &[Interval]) -> f64 {
 }
 
 /// Total length of a list of disjoint intervals, s.
-pub fn total_s(a: &[Interval]) -> f64 {
+pub(crate) fn total_s(a: &[Interval]) -> f64 {
     a.iter().map(Interval::duration_s).sum()
 }
 
 /// `angle_rad` moved by whole turns to within half a turn of `prev_rad` (heading unwrapping).
-pub fn unwrap_near(prev_rad: f64, angle_rad: f64) -> f64 {
+pub(crate) fn unwrap_near(prev_rad: f64, angle_rad: f64) -> f64 {
     use std::f64::consts::{PI, TAU};
     prev_rad + (angle_rad - prev_rad + PI).rem_euclid(TAU) - PI
 }
 
 /// Root mean square of `v` (0 for none).
-pub fn rms(v: impl Iterator<Item = f64>) -> f64 {
+pub(crate) fn rms(v: impl Iterator<Item = f64>) -> f64 {
     let (sum, n) = v.fold((0.0, 0usize), |(s, n), x| (s + x * x, n + 1));
     if n == 0 { 0.0 } else { (sum / n as f64).sqrt() }
 }

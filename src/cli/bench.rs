@@ -176,7 +176,7 @@ fn print_figures(s: &Scenario, f: &Figures, cores: usize) {
 }
 
 #[derive(Debug, Clone, clap::Args)]
-pub struct BenchCommand {
+pub(super) struct BenchCommand {
     /// A scenario `.toml` (default `scenarios/paper.toml`).
     #[arg(default_value = "scenarios/paper.toml")]
     scenario: PathBuf,
@@ -186,7 +186,7 @@ pub struct BenchCommand {
 }
 
 impl BenchCommand {
-    pub fn run(&self) -> Result<Outcome> {
+    pub(super) fn run(&self) -> Result<Outcome> {
         run_bench(&self.scenario, &self.out)
     }
 }

@@ -10,7 +10,7 @@ use crate::scenario::Scenario;
 use crate::suite::{check_all, check_json, junit_xml, scenarios_in};
 
 #[derive(Debug, Clone, clap::Args)]
-pub struct CheckCommand {
+pub(super) struct CheckCommand {
     /// Scenario files (default: every `scenarios/*.toml`).
     scenarios: Vec<PathBuf>,
     /// Folder for `check.json` and `junit.xml`.
@@ -19,7 +19,7 @@ pub struct CheckCommand {
 }
 
 impl CheckCommand {
-    pub fn run(&self) -> Result<Outcome> {
+    pub(super) fn run(&self) -> Result<Outcome> {
         let files = if self.scenarios.is_empty() {
             vec![PathBuf::from("scenarios")]
         } else {

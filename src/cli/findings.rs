@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use super::Outcome;
 
 #[derive(Debug, Clone, clap::Args)]
-pub struct FindingsCommand {
+pub(super) struct FindingsCommand {
     /// Folder of the scenarios it runs.
     #[arg(long, default_value = "scenarios")]
     scenarios: PathBuf,
@@ -15,7 +15,7 @@ pub struct FindingsCommand {
 }
 
 impl FindingsCommand {
-    pub fn run(&self) -> crate::Result<Outcome> {
+    pub(super) fn run(&self) -> crate::Result<Outcome> {
         crate::findings::write(&self.scenarios, &self.out)?;
         println!("findings -> {}", self.out.display());
         Ok(Outcome::Ok)

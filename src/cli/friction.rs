@@ -6,7 +6,7 @@ use super::Outcome;
 use crate::friction::LoadCellData;
 
 #[derive(Debug, Clone, clap::Args)]
-pub struct FrictionCommand {
+pub(super) struct FrictionCommand {
     /// A load-cell data TOML file.
     file: PathBuf,
     /// Print JSON instead of a table.
@@ -15,7 +15,7 @@ pub struct FrictionCommand {
 }
 
 impl FrictionCommand {
-    pub fn run(&self) -> crate::Result<Outcome> {
+    pub(super) fn run(&self) -> crate::Result<Outcome> {
         run(&self.file, self.json)
     }
 }

@@ -10,7 +10,7 @@ use crate::model::JointNames;
 use crate::scenario::Scenario;
 
 #[derive(Debug, Clone, clap::Args)]
-pub struct InspectCommand {
+pub(super) struct InspectCommand {
     /// A `.urdf` or a scenario `.toml`.
     file: PathBuf,
     /// Overrides and search paths for a bare URDF.
@@ -20,7 +20,7 @@ pub struct InspectCommand {
 
 /// What `inspect` takes besides the file, for a bare URDF (a scenario names these in `[robot]`).
 #[derive(Debug, Clone, Default, clap::Args)]
-pub struct UrdfArgs {
+pub(super) struct UrdfArgs {
     /// The left wheel's continuous joint (default: detected).
     #[arg(long)]
     pub left_wheel_joint: Option<String>,
@@ -53,7 +53,7 @@ impl UrdfArgs {
 }
 
 impl InspectCommand {
-    pub fn run(&self) -> crate::Result<Outcome> {
+    pub(super) fn run(&self) -> crate::Result<Outcome> {
         let (file, args) = (&self.file, &self.urdf);
         let is_toml = file.extension().is_some_and(|e| e == "toml");
         if is_toml && !args.is_empty() {

@@ -8,7 +8,7 @@ use crate::report::{check_out_file_against, write_atomic};
 use crate::scenario::Scenario;
 
 #[derive(Debug, Clone, clap::Args)]
-pub struct PathCommand {
+pub(super) struct PathCommand {
     /// A scenario `.toml`.
     scenario: PathBuf,
     /// Output CSV (default `out/<name>_path.csv`).
@@ -17,7 +17,7 @@ pub struct PathCommand {
 }
 
 impl PathCommand {
-    pub fn run(&self) -> crate::Result<Outcome> {
+    pub(super) fn run(&self) -> crate::Result<Outcome> {
         run(&self.scenario, self.out.clone())
     }
 }

@@ -41,7 +41,7 @@ fn check_out(s: &Scenario, dir: &Path, force: bool) -> crate::Result<OutDir> {
 }
 
 #[derive(Debug, Clone, clap::Args)]
-pub struct RunCommand {
+pub(super) struct RunCommand {
     /// A scenario `.toml`.
     scenario: PathBuf,
     /// Output folder (default `out/<name>`). Replaced as a whole, but only when cosim wrote
@@ -55,7 +55,7 @@ pub struct RunCommand {
 }
 
 impl RunCommand {
-    pub fn run(&self) -> crate::Result<Outcome> {
+    pub(super) fn run(&self) -> crate::Result<Outcome> {
         run(&self.scenario, self.out.clone(), self.force)
     }
 }

@@ -17,7 +17,7 @@ use crate::sweep::{Grid, Shard, critical_json, csv, parse_axes, plot, run_points
 const ENGINE_CRITICAL_TOLERANCE_MPS: f64 = 0.01;
 
 #[derive(Debug, Clone, clap::Args)]
-pub struct SweepCommand {
+pub(super) struct SweepCommand {
     /// A scenario `.toml`.
     scenario: PathBuf,
     /// `speed=A:B:STEP`, `mu=A:B:STEP`, `payload=A:B:STEP` (or comma lists); repeatable.
@@ -35,7 +35,7 @@ pub struct SweepCommand {
 }
 
 impl SweepCommand {
-    pub fn run(&self) -> Result<Outcome> {
+    pub(super) fn run(&self) -> Result<Outcome> {
         let base = Scenario::load(&self.scenario)?;
         let bad = |m: String| Error::invalid(Path::new("<command line>"), "--vary/--shard", m);
         let axes = parse_axes(&self.vary).map_err(bad)?;

@@ -9,7 +9,7 @@ use crate::report::{check_out_folder, write_atomic};
 use crate::sweep::{Param, csv, merge_shards, plot};
 
 #[derive(Debug, Clone, clap::Args)]
-pub struct SweepMergeCommand {
+pub(super) struct SweepMergeCommand {
     /// Output folder.
     out: PathBuf,
     /// The shard CSVs (every shard of one sweep, each once).
@@ -21,7 +21,7 @@ pub struct SweepMergeCommand {
 }
 
 impl SweepMergeCommand {
-    pub fn run(&self) -> Result<Outcome> {
+    pub(super) fn run(&self) -> Result<Outcome> {
         let cli = Path::new("<command line>");
         let by = Param::from_name(&self.by).ok_or_else(|| {
             Error::invalid(

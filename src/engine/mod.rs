@@ -24,5 +24,6 @@ mod settings;
 mod types;
 
 pub use run::{run, settle_report};
-pub use settings::{DriveMode, EngineSettings, MAX_CONTACT_FREQUENCY_TIMES_DT};
+pub(crate) use settings::MAX_CONTACT_FREQUENCY_TIMES_DT;
+pub use settings::{DriveMode, EngineSettings};
 pub use types::{Consistency, DriveCommand, EngineRun, EngineStep, StartState};

@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 
 /// The largest `contact_frequency_hz * dt_s` at which the contact holds still: measured here,
 /// 300 Hz at 1 ms (0.3) chattered and read 56 N of a 102 N weight.
-pub const MAX_CONTACT_FREQUENCY_TIMES_DT: f64 = 0.2;
+pub(crate) const MAX_CONTACT_FREQUENCY_TIMES_DT: f64 = 0.2;
 
 /// How the analytic torques drive the engine's wheels.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, Default)]

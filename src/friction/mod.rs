@@ -18,14 +18,14 @@ use crate::error::{Error, FieldError, Result, read_text};
 use crate::trajectory::{fmt_num, within};
 
 /// Largest friction coefficient a pull may give (the scenario's `friction.mu` bound too).
-pub const MAX_MU: f64 = 2.0;
+pub(crate) const MAX_MU: f64 = 2.0;
 
 /// μ_c the paper identified from its Table 1 (Eq. 7), for a bare URDF that no scenario gives a
 /// μ for.
 pub const PAPER_MU_C: f64 = 0.355;
 
 /// Largest robot or load mass, kg.
-pub const MAX_MASS_KG: f64 = 1.0e4;
+pub(crate) const MAX_MASS_KG: f64 = 1.0e4;
 
 /// A load-cell data file.
 #[derive(Debug, Clone, Deserialize)]

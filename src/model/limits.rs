@@ -9,13 +9,13 @@ use super::Robot;
 use crate::error::{Error, Result};
 
 /// Largest mass of one link, kg.
-pub const MAX_LINK_MASS_KG: f64 = 1.0e4;
+pub(super) const MAX_LINK_MASS_KG: f64 = 1.0e4;
 
 /// Largest height of the whole-robot CoM above the ground, m.
-pub const MAX_COM_HEIGHT_M: f64 = 10.0;
+pub(super) const MAX_COM_HEIGHT_M: f64 = 10.0;
 
 /// Wheel radii cosim accepts, m.
-pub const WHEEL_RADIUS_RANGE_M: [f64; 2] = [0.005, 2.0];
+pub(super) const WHEEL_RADIUS_RANGE_M: [f64; 2] = [0.005, 2.0];
 
 fn sci(v: f64) -> String {
     crate::trajectory::fmt_num(v)
@@ -23,7 +23,7 @@ fn sci(v: f64) -> String {
 
 /// Checks the parsed URDF: unique link and joint names, link masses within bounds, a direction
 /// for every rotating joint's axis.
-pub fn check_urdf(path: &Path, urdf: &urdf_rs::Robot) -> Result<()> {
+pub(super) fn check_urdf(path: &Path, urdf: &urdf_rs::Robot) -> Result<()> {
     let bad = |field: String, message: String| Err(Error::invalid(path, field, message));
     let mut seen = BTreeSet::new();
     for l in &urdf.links {
@@ -72,7 +72,7 @@ pub fn check_urdf(path: &Path, urdf: &urdf_rs::Robot) -> Result<()> {
 }
 
 /// Checks the robot derived from the URDF: wheel radii and CoM height within bounds.
-pub fn check_robot(path: &Path, robot: &Robot) -> Result<()> {
+pub(super) fn check_robot(path: &Path, robot: &Robot) -> Result<()> {
     let bad = |field: String, message: String| Err(Error::invalid(path, field, message));
     for w in [&robot.left, &robot.right] {
         let [lo, hi] = WHEEL_RADIUS_RANGE_M;
@@ -92,7 +92,7 @@ pub fn check_robot(path: &Path, robot: &Robot) -> Result<()> {
 
 /// The whole-robot CoM must lie above the ground and at most [`MAX_COM_HEIGHT_M`] above it.
 /// Also checked with a payload attached (see the scenario's `payload.position_m`).
-pub fn check_com_height(robot: &Robot) -> std::result::Result<(), String> {
+pub(crate) fn check_com_height(robot: &Robot) -> std::result::Result<(), String> {
     let h = robot.params().com_height_m;
     if h > 0.0 && h <= MAX_COM_HEIGHT_M {
         Ok(())

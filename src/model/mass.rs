@@ -86,7 +86,7 @@ impl RigidPart {
 /// satisfying the triangle inequalities of its principal moments.
 ///
 /// Returns a description of the first violation.
-pub fn check_inertia(inertia: &Matrix3<f64>) -> Result<(), String> {
+pub(super) fn check_inertia(inertia: &Matrix3<f64>) -> Result<(), String> {
     if inertia.iter().any(|v| !v.is_finite()) {
         return Err("inertia has a non-finite element".into());
     }

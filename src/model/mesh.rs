@@ -6,10 +6,10 @@ use std::path::{Path, PathBuf};
 use nalgebra::Vector3;
 
 /// The environment variable of ROS 1 package roots (colon-separated folders).
-pub const ROS_PACKAGE_PATH: &str = "ROS_PACKAGE_PATH";
+pub(super) const ROS_PACKAGE_PATH: &str = "ROS_PACKAGE_PATH";
 
 /// Where to look for `package://` URIs: the given folders first, then `ROS_PACKAGE_PATH`.
-pub fn package_roots(given: &[PathBuf]) -> Vec<PathBuf> {
+pub(super) fn package_roots(given: &[PathBuf]) -> Vec<PathBuf> {
     let env = std::env::var_os(ROS_PACKAGE_PATH).unwrap_or_default();
     given
         .iter()
@@ -21,7 +21,7 @@ pub fn package_roots(given: &[PathBuf]) -> Vec<PathBuf> {
 /// The file a mesh URI names, if it exists. `package://PKG/REST` is looked up as `ROOT/PKG/REST`
 /// and, for a root that is itself the package folder, `ROOT/REST`; `file://` is an absolute
 /// path; anything else is relative to the URDF's folder.
-pub fn resolve(uri: &str, urdf_dir: &Path, roots: &[PathBuf]) -> Option<PathBuf> {
+pub(super) fn resolve(uri: &str, urdf_dir: &Path, roots: &[PathBuf]) -> Option<PathBuf> {
     if let Some(rest) = uri.strip_prefix("package://") {
         let (pkg, inner) = rest.split_once('/')?;
         return roots.iter().find_map(|root| {
@@ -42,7 +42,7 @@ pub fn resolve(uri: &str, urdf_dir: &Path, roots: &[PathBuf]) -> Option<PathBuf>
 }
 
 /// The mesh formats cosim can draw (rerun's `Asset3D`).
-pub fn drawable(path: &Path) -> bool {
+pub(super) fn drawable(path: &Path) -> bool {
     extension(path).is_some_and(|e| matches!(e.as_str(), "stl" | "obj" | "gltf" | "glb"))
 }
 
@@ -52,7 +52,7 @@ fn extension(path: &Path) -> Option<String> {
 }
 
 /// The vertices of an STL or OBJ file, in its own units and frame.
-pub fn vertices(path: &Path) -> Result<Vec<Vector3<f64>>, String> {
+pub(super) fn vertices(path: &Path) -> Result<Vec<Vector3<f64>>, String> {
     let bytes = std::fs::read(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
     let out = match extension(path).as_deref() {
         Some("stl") => stl_vertices(&bytes)?,

@@ -11,8 +11,8 @@ mod robot;
 mod support;
 mod urdf;
 
-pub use limits::check_com_height;
-pub use mass::{RigidPart, check_inertia};
+pub(crate) use limits::check_com_height;
+pub use mass::RigidPart;
 pub use robot::{
     Body, Caster, DdmrParams, GRAVITY_MPS2, JointNames, MIN_SUPPORT_LOAD_FRACTION, Robot, Shape,
     VisualShape, WHEEL_NAMES, Wheel,

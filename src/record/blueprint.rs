@@ -13,14 +13,14 @@ use rerun::external::uuid::Uuid;
 use rerun::{AsComponents, RecordingStream, RecordingStreamBuilder, RecordingStreamResult};
 
 /// Container kinds, as the viewer names them.
-pub use bpc::ContainerKind;
+pub(super) use bpc::ContainerKind;
 
 /// High bits of every id in this blueprint (ids are deterministic, so two runs of one scenario
 /// write the same blueprint).
 const ID_PREFIX: u64 = 0xc051_0000_0000_0012;
 
 /// A blueprint under construction: a memory blueprint stream and an id counter.
-pub struct BlueprintLog {
+pub(super) struct BlueprintLog {
     stream: RecordingStream,
     storage: rerun::sink::MemorySinkStorage,
     next_id: u64,
@@ -28,7 +28,7 @@ pub struct BlueprintLog {
 
 /// One view: its class (`3D`, `2D`, `TimeSeries`, `TextDocument`), name, origin and the
 /// property archetypes (logged at `view/<id>/<archetype short name>`).
-pub struct ViewSpec<'a> {
+pub(super) struct ViewSpec<'a> {
     /// The viewer's class identifier.
     pub class: &'static str,
     /// Display name.
@@ -41,7 +41,7 @@ pub struct ViewSpec<'a> {
 
 impl BlueprintLog {
     /// A new, empty blueprint for application `app_id`.
-    pub fn new(app_id: &'static str) -> RecordingStreamResult<Self> {
+    pub(super) fn new(app_id: &'static str) -> RecordingStreamResult<Self> {
         let (stream, storage) = RecordingStreamBuilder::new(app_id)
             .recording_id(rerun::external::re_log_types::RecordingId::random())
             .blueprint()
@@ -61,7 +61,7 @@ impl BlueprintLog {
     }
 
     /// Logs a view; returns its blueprint path (`view/<id>`).
-    pub fn view(&mut self, spec: ViewSpec<'_>) -> RecordingStreamResult<String> {
+    pub(super) fn view(&mut self, spec: ViewSpec<'_>) -> RecordingStreamResult<String> {
         let path = paths::view(self.id());
         self.stream.log(
             paths::view_property(&path, paths::VIEW_CONTENTS),
@@ -89,7 +89,7 @@ impl BlueprintLog {
 
     /// Logs a container of `children` (blueprint paths) with layout `shares` (columns of a
     /// horizontal container, rows of a vertical one; empty for even shares); returns its path.
-    pub fn container(
+    pub(super) fn container(
         &mut self,
         kind: ContainerKind,
         name: &str,
@@ -123,7 +123,7 @@ impl BlueprintLog {
 
     /// Logs the viewport (rooted at container `root`) and the three panels, then sends the
     /// blueprint to `rec` as its active and default blueprint.
-    pub fn send(
+    pub(super) fn send(
         self,
         rec: &RecordingStream,
         root: &str,
@@ -167,7 +167,7 @@ impl BlueprintLog {
 }
 
 /// The states of the viewer's side panels.
-pub struct Panels {
+pub(super) struct Panels {
     /// The blueprint (and sources) panel on the left.
     pub blueprint: bpc::PanelState,
     /// The selection panel on the right.

@@ -10,7 +10,7 @@ use crate::trajectory::{PathFeature, PathFeatureKind};
 
 /// An axis-aligned rectangle in the ground plane, m.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Rect {
+pub(super) struct Rect {
     /// Smallest x, m.
     pub x_min_m: f64,
     /// Largest x, m.
@@ -23,7 +23,7 @@ pub struct Rect {
 
 impl Rect {
     /// The smallest rectangle holding `points` (`None` when there are none).
-    pub fn around(points: impl IntoIterator<Item = [f64; 2]>) -> Option<Rect> {
+    pub(super) fn around(points: impl IntoIterator<Item = [f64; 2]>) -> Option<Rect> {
         let mut r: Option<Rect> = None;
         for [x, y] in points {
             let g = r.get_or_insert(Rect {
@@ -41,7 +41,7 @@ impl Rect {
     }
 
     /// Grown by `margin_m` on every side, then to at least `min_side_m` along each axis.
-    pub fn padded(self, margin_m: f64, min_side_m: f64) -> Rect {
+    pub(super) fn padded(self, margin_m: f64, min_side_m: f64) -> Rect {
         let grow = |lo: f64, hi: f64| {
             let (lo, hi) = (lo - margin_m, hi + margin_m);
             let extra = 0.5 * (min_side_m - (hi - lo)).max(0.0);
@@ -58,7 +58,7 @@ impl Rect {
     }
 
     /// Centre, m.
-    pub fn center_m(&self) -> [f64; 2] {
+    pub(super) fn center_m(&self) -> [f64; 2] {
         [
             0.5 * (self.x_min_m + self.x_max_m),
             0.5 * (self.y_min_m + self.y_max_m),
@@ -66,13 +66,13 @@ impl Rect {
     }
 
     /// The longer side, m.
-    pub fn size_m(&self) -> f64 {
+    pub(super) fn size_m(&self) -> f64 {
         (self.x_max_m - self.x_min_m).max(self.y_max_m - self.y_min_m)
     }
 }
 
 /// Where the run happens: the reference path and the engine's track, with the robot's reach.
-pub fn run_extent(res: &RunResult) -> Rect {
+pub(super) fn run_extent(res: &RunResult) -> Rect {
     let reach_m = footprint(&res.scenario.robot).size_m();
     let pts = res
         .analytic
@@ -98,7 +98,7 @@ pub fn run_extent(res: &RunResult) -> Rect {
 
 /// The robot's outline seen from above, in the chassis frame `P` (x forward, y left), m: the
 /// chassis primitives and the wheels.
-pub fn footprint(robot: &Robot) -> Rect {
+pub(super) fn footprint(robot: &Robot) -> Rect {
     let mut pts: Vec<[f64; 2]> = Vec::new();
     for v in robot.visuals.iter().filter(|v| v.body == Body::Chassis) {
         let c = v.body_from_shape.translation.vector;
@@ -135,7 +135,12 @@ pub fn footprint(robot: &Robot) -> Rect {
 }
 
 /// The footprint's outline (closed) and a heading tick, in the world, at pose (x, y, θ).
-pub fn footprint_outline(fp: &Rect, x_m: f64, y_m: f64, theta_rad: f64) -> Vec<Vec<[f64; 2]>> {
+pub(super) fn footprint_outline(
+    fp: &Rect,
+    x_m: f64,
+    y_m: f64,
+    theta_rad: f64,
+) -> Vec<Vec<[f64; 2]>> {
     let (c, s) = (theta_rad.cos(), theta_rad.sin());
     let at = |px: f64, py: f64| [x_m + c * px - s * py, y_m + s * px + c * py];
     let outline = vec![
@@ -152,7 +157,7 @@ pub fn footprint_outline(fp: &Rect, x_m: f64, y_m: f64, theta_rad: f64) -> Vec<V
 /// Per time of `times_s` (ascending), whether it lies inside one of `intervals` (sorted,
 /// disjoint: the comparison's engine slip intervals, above the threshold for at least
 /// `slip.min_duration_s`).
-pub fn in_intervals(times_s: &[f64], intervals: &[Interval]) -> Vec<bool> {
+pub(super) fn in_intervals(times_s: &[f64], intervals: &[Interval]) -> Vec<bool> {
     let mut next = 0;
     times_s
         .iter()
@@ -168,7 +173,7 @@ pub fn in_intervals(times_s: &[f64], intervals: &[Interval]) -> Vec<bool> {
 /// A label worth showing: an inflexion or a curvature extremum (features at one place merge,
 /// the first one's label leads).
 #[derive(Debug, Clone, PartialEq)]
-pub struct Label {
+pub(super) struct Label {
     /// Position, m.
     pub xy_m: [f64; 2],
     /// Short text (`I1`, `E2 ρ=0.42 m`).
@@ -179,7 +184,7 @@ pub struct Label {
 const SAME_PLACE_M: f64 = 0.01;
 
 /// The labels of inflexions and curvature extrema, one per place, short.
-pub fn labels(features: &[PathFeature]) -> Vec<Label> {
+pub(super) fn labels(features: &[PathFeature]) -> Vec<Label> {
     let mut out: Vec<Label> = Vec::new();
     for f in features.iter().filter(|f| {
         matches!(
@@ -202,7 +207,7 @@ pub fn labels(features: &[PathFeature]) -> Vec<Label> {
 }
 
 /// Green (η = 0) through yellow to red (η ≥ 1), sRGB.
-pub fn eta_rgb(eta: f64) -> [u8; 3] {
+pub(super) fn eta_rgb(eta: f64) -> [u8; 3] {
     let e = eta.clamp(0.0, 1.0) as f32;
     let (r, g) = if e < 0.5 {
         (2.0 * e, 1.0)

@@ -18,7 +18,7 @@ use super::paths::{self, EntityPaths, KINEMATICS, STORY};
 use super::plots::{GroupValues, plot_layout};
 
 /// What the layout needs to know about the run.
-pub struct LayoutInputs<'a> {
+pub(super) struct LayoutInputs<'a> {
     /// Where the run happens, m.
     pub extent: Rect,
     /// Duration of the run, s.
@@ -37,7 +37,7 @@ const EYE_PER_DEPTH: f64 = 1.25;
 /// The 3D eye: south of the run and above it, looking at its centre, far enough to frame the
 /// whole run (rerun 0.36 does not follow `tracking_entity` for a plain entity, measured; the
 /// robot carries a yellow marker of fixed screen size instead).
-pub fn eye(inp: &LayoutInputs<'_>) -> bp::EyeControls3D {
+pub(super) fn eye(inp: &LayoutInputs<'_>) -> bp::EyeControls3D {
     let e = &inp.extent;
     let [cx, cy] = e.center_m();
     let width_m = e.x_max_m - e.x_min_m;
@@ -93,7 +93,7 @@ fn view_table(b: &mut BlueprintLog) -> RecordingStreamResult<String> {
 }
 
 /// The title of a plot group's view (with units).
-pub fn plot_title(group: &str) -> &'static str {
+pub(super) fn plot_title(group: &str) -> &'static str {
     match group {
         "torque" => "wheel torque τ (N m): blue left, orange right; thick analytic, thin engine",
         "eta" => {
@@ -144,7 +144,10 @@ fn view_plot(
 }
 
 /// Logs the layout and sends it to `rec` as the recording's blueprint.
-pub fn send_blueprint(rec: &RecordingStream, inp: &LayoutInputs<'_>) -> RecordingStreamResult<()> {
+pub(super) fn send_blueprint(
+    rec: &RecordingStream,
+    inp: &LayoutInputs<'_>,
+) -> RecordingStreamResult<()> {
     let mut b = BlueprintLog::new("cosim")?;
     let v3d = view_3d(&mut b, inp)?;
     let table = view_table(&mut b)?;

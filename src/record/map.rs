@@ -12,12 +12,12 @@ use super::paths::{EntityPaths, SLIP_RGB};
 use crate::pipeline::RunResult;
 
 /// Map coordinates of a ground point (x, y), m.
-pub fn to_map(x_m: f64, y_m: f64) -> [f32; 2] {
+pub(super) fn to_map(x_m: f64, y_m: f64) -> [f32; 2] {
     [x_m as f32, -y_m as f32]
 }
 
 /// The map's visible range for the run's `extent`: (x range, y range) in map coordinates.
-pub fn map_bounds(extent: &Rect) -> ([f64; 2], [f64; 2]) {
+pub(super) fn map_bounds(extent: &Rect) -> ([f64; 2], [f64; 2]) {
     (
         [extent.x_min_m, extent.x_max_m],
         [-extent.y_max_m, -extent.y_min_m],
@@ -28,7 +28,7 @@ pub fn map_bounds(extent: &Rect) -> ([f64; 2], [f64; 2]) {
 const TRACK_SEGMENTS: usize = 3000;
 
 /// Everything static on the map: paths, slip points, marked points.
-pub fn log_map(
+pub(super) fn log_map(
     rec: &RecordingStream,
     res: &RunResult,
     p: &EntityPaths,
@@ -144,7 +144,7 @@ fn log_features(
 }
 
 /// The robot on the map at step `k`: its footprint and a marker of fixed screen size.
-pub fn log_robot(
+pub(super) fn log_robot(
     rec: &RecordingStream,
     res: &RunResult,
     p: &EntityPaths,

@@ -30,10 +30,9 @@ use std::path::Path;
 
 use rerun::{RecordingStream, RecordingStreamBuilder, RecordingStreamResult};
 
-pub use geometry::{Label, Rect, footprint, in_intervals, labels};
-pub use paths::{ETA_LIMIT, EntityPaths, SLIP_THRESHOLD};
-pub use plots::{GroupValues, PlotLayout, plot_layout};
-pub use table::{STORY_KINDS, points_table};
+use geometry::in_intervals;
+use paths::EntityPaths;
+pub(crate) use table::{STORY_KINDS, points_table};
 
 use crate::error::{Error, Result};
 use crate::pipeline::RunResult;
@@ -60,7 +59,7 @@ pub fn write_recording(res: &RunResult, path: &Path) -> Result<()> {
 }
 
 /// Per engine step and wheel, whether the comparison counts the wheel as slipping then.
-pub fn slip_mask(res: &RunResult) -> Vec<[bool; 2]> {
+pub(crate) fn slip_mask(res: &RunResult) -> Vec<[bool; 2]> {
     let times: Vec<f64> = res.engine.steps.iter().map(|s| s.t_s).collect();
     let [l, r] = [0, 1].map(|w| in_intervals(&times, &res.comparison.slip[w].engine));
     l.into_iter().zip(r).map(|(a, b)| [a, b]).collect()

@@ -7,13 +7,13 @@ use crate::model::Body;
 use crate::trajectory::Sample;
 
 /// The 3D scene's root entity (the 3D view's origin; it carries the Z-up coordinates).
-pub const WORLD: &str = "world";
+pub(super) const WORLD: &str = "world";
 /// The top-down map's root entity (the map view's origin).
-pub const MAP: &str = "map";
+pub(super) const MAP: &str = "map";
 
 /// The entity of `body` of the robot drawn under `root` (the robot or its ghost):
 /// `<root>/chassis`, `<root>/left_wheel`, `<root>/right_wheel`.
-pub fn body(root: &str, body: Body) -> String {
+pub(super) fn body(root: &str, body: Body) -> String {
     let name = match body {
         Body::Chassis => "chassis",
         Body::LeftWheel => "left_wheel",
@@ -24,50 +24,50 @@ pub fn body(root: &str, body: Body) -> String {
 
 /// The entity of visual shape `k` (of URDF link `link`) on `on_body` of the robot under
 /// `root`: `<root>/<body>/<link>_<k>`.
-pub fn visual_shape(root: &str, on_body: Body, link: &str, k: usize) -> String {
+pub(super) fn visual_shape(root: &str, on_body: Body, link: &str, k: usize) -> String {
     format!("{}/{link}_{k}", body(root, on_body))
 }
 
 /// The entity of a visual shape's mesh asset: `<shape>/mesh`.
-pub fn mesh(shape: &str) -> String {
+pub(super) fn mesh(shape: &str) -> String {
     format!("{shape}/mesh")
 }
 
 /// A plot group's entity (`plots/<group>`), the origin of its time-series view.
-pub fn plot_group(group: &str) -> String {
+pub(super) fn plot_group(group: &str) -> String {
     format!("plots/{group}")
 }
 
 /// The blueprint store's prefix of view paths (`view/<id>`).
-pub const VIEW: &str = "view";
+pub(super) const VIEW: &str = "view";
 /// The blueprint store's prefix of container paths (`container/<id>`).
-pub const CONTAINER: &str = "container";
+pub(super) const CONTAINER: &str = "container";
 /// The blueprint store's viewport entity.
-pub const VIEWPORT: &str = "viewport";
+pub(super) const VIEWPORT: &str = "viewport";
 /// The blueprint store's panel entities: blueprint, selection, time.
-pub const PANELS: [&str; 3] = ["blueprint_panel", "selection_panel", "time_panel"];
+pub(super) const PANELS: [&str; 3] = ["blueprint_panel", "selection_panel", "time_panel"];
 /// The property of a view that holds its query (not a view property archetype).
-pub const VIEW_CONTENTS: &str = "ViewContents";
+pub(super) const VIEW_CONTENTS: &str = "ViewContents";
 
 /// A view's blueprint path: `view/<id>`.
-pub fn view(id: impl std::fmt::Display) -> String {
+pub(super) fn view(id: impl std::fmt::Display) -> String {
     format!("{VIEW}/{id}")
 }
 
 /// A container's blueprint path: `container/<id>`.
-pub fn container(id: impl std::fmt::Display) -> String {
+pub(super) fn container(id: impl std::fmt::Display) -> String {
     format!("{CONTAINER}/{id}")
 }
 
 /// The blueprint path of `property` (an archetype's short name, or [`VIEW_CONTENTS`]) of the
 /// view at `view_path`: `<view>/<property>`.
-pub fn view_property(view_path: &str, property: &str) -> String {
+pub(super) fn view_property(view_path: &str, property: &str) -> String {
     format!("{view_path}/{property}")
 }
 
 /// The 3D entity paths.
 #[derive(Debug, Clone, Copy)]
-pub struct EntityPaths {
+pub(super) struct EntityPaths {
     /// Ground grid.
     pub ground: &'static str,
     /// The ground's plate under the grid.
@@ -135,11 +135,11 @@ impl Default for EntityPaths {
 }
 
 /// Colour of the slip markers (magenta, apart from the green→red η scale).
-pub const SLIP_RGB: [u8; 3] = [255, 40, 255];
+pub(super) const SLIP_RGB: [u8; 3] = [255, 40, 255];
 
 /// How a series is drawn: colour and line width (UI points).
 #[derive(Debug, Clone, Copy)]
-pub struct Style {
+pub(super) struct Style {
     /// sRGB colour.
     pub rgb: [u8; 3],
     /// Line width, UI points.
@@ -147,47 +147,47 @@ pub struct Style {
 }
 
 /// A reference (kinematic) series: thick grey.
-pub const REF: Style = Style {
+pub(super) const REF: Style = Style {
     rgb: [170, 170, 170],
     width_pt: 3.0,
 };
 /// An engine series without a wheel: thin yellow.
-pub const ENGINE: Style = Style {
+pub(super) const ENGINE: Style = Style {
     rgb: [255, 205, 60],
     width_pt: 1.5,
 };
 /// Left wheel, analytic side: thick light blue.
-pub const LEFT_MODEL: Style = Style {
+pub(super) const LEFT_MODEL: Style = Style {
     rgb: [130, 180, 255],
     width_pt: 3.0,
 };
 /// Left wheel, engine side: thin deep blue.
-pub const LEFT_ENGINE: Style = Style {
+pub(super) const LEFT_ENGINE: Style = Style {
     rgb: [40, 100, 235],
     width_pt: 1.5,
 };
 /// Right wheel, analytic side: thick light orange.
-pub const RIGHT_MODEL: Style = Style {
+pub(super) const RIGHT_MODEL: Style = Style {
     rgb: [255, 195, 120],
     width_pt: 3.0,
 };
 /// Right wheel, engine side: thin deep orange.
-pub const RIGHT_ENGINE: Style = Style {
+pub(super) const RIGHT_ENGINE: Style = Style {
     rgb: [235, 110, 20],
     width_pt: 1.5,
 };
 /// Caster, analytic side: thick light green.
-pub const CASTER_MODEL: Style = Style {
+pub(super) const CASTER_MODEL: Style = Style {
     rgb: [160, 225, 160],
     width_pt: 3.0,
 };
 /// Caster, engine side: thin deep green.
-pub const CASTER_ENGINE: Style = Style {
+pub(super) const CASTER_ENGINE: Style = Style {
     rgb: [40, 160, 60],
     width_pt: 1.5,
 };
 /// A limit line (η = 1, the slip threshold): red.
-pub const LIMIT: Style = Style {
+pub(super) const LIMIT: Style = Style {
     rgb: [235, 50, 50],
     width_pt: 2.0,
 };
@@ -195,17 +195,17 @@ pub const LIMIT: Style = Style {
 /// The plot groups, each one time-series view (`plots/<group>`), in story order: wheel
 /// torques, η with the η = 1 line, slip speed with the threshold, normal loads; then the
 /// kinematics (V, Ω, Ω̇).
-pub const STORY: &[&str] = &["torque", "eta", "slip_speed", "normal_load"];
+pub(super) const STORY: &[&str] = &["torque", "eta", "slip_speed", "normal_load"];
 /// The kinematic plot groups.
-pub const KINEMATICS: &[&str] = &["speed", "yaw_rate", "yaw_accel"];
+pub(super) const KINEMATICS: &[&str] = &["speed", "yaw_rate", "yaw_accel"];
 
 /// The η = 1 line (where the friction cone is reached).
-pub const ETA_LIMIT: &str = "plots/eta/limit";
+pub(super) const ETA_LIMIT: &str = "plots/eta/limit";
 /// The slip-speed threshold line, m/s.
-pub const SLIP_THRESHOLD: &str = "plots/slip_speed/threshold";
+pub(super) const SLIP_THRESHOLD: &str = "plots/slip_speed/threshold";
 
 /// One time series of the recording.
-pub struct SeriesSpec {
+pub(super) struct SeriesSpec {
     /// Entity path.
     pub path: &'static str,
     /// Legend name.
@@ -217,7 +217,7 @@ pub struct SeriesSpec {
 }
 
 /// Every time series, analytic and engine side by side.
-pub const PLOTS: &[SeriesSpec] = &[
+pub(super) const PLOTS: &[SeriesSpec] = &[
     SeriesSpec {
         path: "plots/speed/reference",
         name: "V reference",

@@ -11,11 +11,11 @@ use super::paths::{ETA_LIMIT, LIMIT, PLOTS, SLIP_THRESHOLD, Style};
 use crate::pipeline::RunResult;
 
 /// Period of the time-series rows, s.
-pub const SERIES_PERIOD_S: f64 = 0.005;
+pub(super) const SERIES_PERIOD_S: f64 = 0.005;
 
 /// The values of one plot group (every series of one view), for its axis and legend.
 #[derive(Debug, Clone, Default)]
-pub struct GroupValues {
+pub(super) struct GroupValues {
     /// Sample times, s (shared by every series of the run).
     pub times_s: Vec<f64>,
     /// Each series' values at those times.
@@ -27,11 +27,11 @@ pub struct GroupValues {
 }
 
 /// The tails a robust axis leaves out, per end.
-pub const ROBUST_TAIL_SHARE: f64 = 0.005;
+pub(super) const ROBUST_TAIL_SHARE: f64 = 0.005;
 
 /// How a plot view is set up: the value range and the legend corner.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PlotLayout {
+pub(super) struct PlotLayout {
     /// Value axis range (low, high), in the series' unit.
     pub range: [f64; 2],
     /// Where the legend goes; `None` hides it (too many entries to fit beside the data: the
@@ -40,13 +40,13 @@ pub struct PlotLayout {
 }
 
 /// The group of a plot path `plots/<group>/<series>`.
-pub fn group_of(path: &str) -> &str {
+pub(super) fn group_of(path: &str) -> &str {
     path.split('/').nth(1).unwrap_or("")
 }
 
 /// Logs every series (with the η = 1 line and the slip threshold) and returns each group's
 /// values.
-pub fn log_series(
+pub(super) fn log_series(
     rec: &RecordingStream,
     res: &RunResult,
 ) -> RecordingStreamResult<BTreeMap<String, GroupValues>> {
@@ -140,7 +140,7 @@ const PLOT_HEIGHT_PT: f64 = 200.0;
 const LEGEND_ROW_PT: f64 = 20.0;
 const LEGEND_FRAME_PT: f64 = 12.0;
 /// Most legend entries shown; a larger legend would take most of the plot's height.
-pub const MAX_LEGEND_ENTRIES: usize = 3;
+pub(super) const MAX_LEGEND_ENTRIES: usize = 3;
 
 /// Share of the plot's height a legend of `entries` takes.
 fn legend_height_share(entries: usize) -> f64 {
@@ -152,7 +152,7 @@ const PAD_SHARE: f64 = 0.06;
 /// The value range of a group (its data and the values it must show, padded), and the corner
 /// with the fewest samples under a legend; when that corner is not empty the range grows
 /// towards it so the legend sits over blank space.
-pub fn plot_layout(g: &GroupValues) -> PlotLayout {
+pub(super) fn plot_layout(g: &GroupValues) -> PlotLayout {
     let [data_lo, data_hi] = quantile_range(g);
     let (mut lo, mut hi) = g
         .must_show

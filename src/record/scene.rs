@@ -42,7 +42,7 @@ fn transform(iso: &Isometry3<f64>) -> rerun::Transform3D {
 }
 
 /// Grid spacing of the ground for a run of extent `size_m`, m.
-pub fn grid_spacing_m(size_m: f64) -> f64 {
+pub(super) fn grid_spacing_m(size_m: f64) -> f64 {
     if size_m > 8.0 {
         1.0
     } else if size_m > 3.0 {
@@ -53,7 +53,7 @@ pub fn grid_spacing_m(size_m: f64) -> f64 {
 }
 
 /// The ground: a grey plate over `extent` and a grid on it.
-pub fn log_ground(
+pub(super) fn log_ground(
     rec: &RecordingStream,
     p: &EntityPaths,
     extent: &Rect,
@@ -99,7 +99,7 @@ pub fn log_ground(
 }
 
 /// The reference path, the engine's track and the marked points.
-pub fn log_paths(
+pub(super) fn log_paths(
     rec: &RecordingStream,
     res: &RunResult,
     p: &EntityPaths,
@@ -159,7 +159,7 @@ pub fn log_paths(
 
 /// Every slip point of the run, at the slipping wheel's contact (static, so they show at any
 /// time).
-pub fn log_slip(
+pub(super) fn log_slip(
     rec: &RecordingStream,
     res: &RunResult,
     p: &EntityPaths,
@@ -192,7 +192,7 @@ pub fn log_slip(
 }
 
 /// The robot's (or the ghost's) shapes, static in their bodies' frames.
-pub fn log_shapes(
+pub(super) fn log_shapes(
     rec: &RecordingStream,
     res: &RunResult,
     root: &str,
@@ -260,7 +260,7 @@ fn log_mesh(
 }
 
 /// The robot's engine pose at step `k`, world from chassis frame.
-pub fn world_from_robot(res: &RunResult, k: usize) -> Isometry3<f64> {
+pub(super) fn world_from_robot(res: &RunResult, k: usize) -> Isometry3<f64> {
     let s = &res.engine.steps[k];
     Isometry3::from_parts(
         Translation3::new(s.position_m[0], s.position_m[1], s.axle_height_m),
@@ -269,7 +269,7 @@ pub fn world_from_robot(res: &RunResult, k: usize) -> Isometry3<f64> {
 }
 
 /// One 3D frame at step `k`: robot, wheels turned by `wheel_angle_rad`, ghost, contact forces.
-pub fn log_frame(
+pub(super) fn log_frame(
     rec: &RecordingStream,
     res: &RunResult,
     p: &EntityPaths,

@@ -7,7 +7,7 @@ use crate::compare::FeatureRow;
 use crate::trajectory::PathFeatureKind;
 
 /// The kinds the per-point story is about: inflexions, knots and curvature extrema.
-pub const STORY_KINDS: &[PathFeatureKind] = &[
+pub(crate) const STORY_KINDS: &[PathFeatureKind] = &[
     PathFeatureKind::Inflexion,
     PathFeatureKind::Knot,
     PathFeatureKind::CurvatureExtremum,
@@ -24,7 +24,7 @@ fn kind_name(kind: PathFeatureKind) -> &'static str {
 
 /// The Markdown table of the rows of `rows` whose kind is in `kinds`, in path order; `None`
 /// when no row is of those kinds.
-pub fn points_table(rows: &[FeatureRow], kinds: &[PathFeatureKind]) -> Option<String> {
+pub(crate) fn points_table(rows: &[FeatureRow], kinds: &[PathFeatureKind]) -> Option<String> {
     let picked: Vec<&FeatureRow> = rows
         .iter()
         .filter(|r| kinds.contains(&r.feature.kind))

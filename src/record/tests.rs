@@ -4,8 +4,9 @@
 
 use std::path::PathBuf;
 
+use super::paths::{ETA_LIMIT, SLIP_THRESHOLD};
 use super::read::{RecordingContents, ViewInfo, read_recording};
-use super::{ETA_LIMIT, SLIP_THRESHOLD, slip_mask, write_recording};
+use super::{slip_mask, write_recording};
 use crate::pipeline::run_scenario;
 use crate::scenario::Scenario;
 

@@ -16,7 +16,7 @@ const ROWS_PER_CHUNK: usize = 4096;
 
 /// Writes the time series: the rows are formatted in chunks on all cores and written in order
 /// (the bytes do not depend on the number of cores).
-pub fn write_timeseries(res: &RunResult, path: &Path) -> Result<()> {
+pub(super) fn write_timeseries(res: &RunResult, path: &Path) -> Result<()> {
     let f = std::fs::File::create(path).map_err(|e| Error::write(path, e))?;
     let mut w = std::io::BufWriter::new(f);
     let io = |e: std::io::Error| Error::write(path, e);

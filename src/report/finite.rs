@@ -9,7 +9,7 @@ use serde::ser;
 ///
 /// A first walk only looks at the numbers; the path is traced (a second walk) only when one is
 /// not finite, which almost never happens: the traced walk cost twice the plain one.
-pub fn first_non_finite(root: &str, value: &impl Serialize) -> Option<(String, f64)> {
+pub(crate) fn first_non_finite(root: &str, value: &impl Serialize) -> Option<(String, f64)> {
     walk(root, value, false)?;
     walk(root, value, true)
 }

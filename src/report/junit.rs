@@ -3,7 +3,7 @@
 use crate::compare::Gate;
 
 /// One scenario of a check, as JUnit sees it.
-pub enum JunitCase<'a> {
+pub(crate) enum JunitCase<'a> {
     /// It ran: each gate is a test case of the suite named after the scenario.
     Gates {
         /// The scenario's name.
@@ -28,7 +28,7 @@ fn escape(s: &str) -> String {
 }
 
 /// The JUnit XML document of `cases`.
-pub fn junit(cases: &[JunitCase<'_>]) -> String {
+pub(crate) fn junit(cases: &[JunitCase<'_>]) -> String {
     let mut body = String::new();
     let (mut tests, mut failures, mut errors) = (0, 0, 0);
     for case in cases {

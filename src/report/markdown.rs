@@ -27,7 +27,7 @@ fn intervals(v: &[Interval]) -> String {
 }
 
 /// The report as Markdown: a title and verdict, then one section after another.
-pub fn report(res: &RunResult) -> String {
+pub(super) fn report(res: &RunResult) -> String {
     let mut o = String::new();
     title(&mut o, res);
     setup(&mut o, res);

@@ -18,12 +18,13 @@ use std::path::Path;
 
 use rayon::prelude::*;
 
-pub use plots::xy_chart;
-pub use summary::summary_json;
+pub(crate) use plots::xy_chart;
+use summary::summary_json;
 
-pub use finite::first_non_finite;
-pub use junit::{JunitCase, junit};
-pub use outdir::{MARKER, OutDir, check_out_file, check_out_file_against, check_out_folder};
+pub(crate) use finite::first_non_finite;
+pub(crate) use junit::{JunitCase, junit};
+pub use outdir::OutDir;
+pub(crate) use outdir::{MARKER, check_out_file, check_out_file_against, check_out_folder};
 pub use temps::install_signal_cleanup;
 
 use crate::compare::Comparison;
@@ -35,7 +36,7 @@ use temps::Temp;
 
 /// Writes `body` to `path` through a temporary sibling and a rename, creating the parent
 /// folder; a failure (or a signal) never leaves a half-written `path` or a temporary behind.
-pub fn write_atomic(path: &Path, body: impl AsRef<[u8]>) -> Result<()> {
+pub(crate) fn write_atomic(path: &Path, body: impl AsRef<[u8]>) -> Result<()> {
     let path = check_out_file(path)?;
     let parent = path.parent().unwrap_or(Path::new("."));
     std::fs::create_dir_all(parent).map_err(|e| Error::write(parent, e))?;
@@ -60,7 +61,7 @@ pub fn check_finite(res: &RunResult) -> Result<()> {
 }
 
 /// [`check_finite`] for a verdict (no critical searches).
-pub fn check_finite_verdict(s: &Scenario, v: &Verdict) -> Result<()> {
+pub(crate) fn check_finite_verdict(s: &Scenario, v: &Verdict) -> Result<()> {
     let sides = Sides {
         analytic: &v.analytic,
         engine: &v.engine,

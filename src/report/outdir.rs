@@ -12,7 +12,7 @@ use std::path::{Component, Path, PathBuf};
 use crate::error::{Error, Result};
 
 /// The marker file cosim writes into every output folder it creates.
-pub const MARKER: &str = ".cosim-output";
+pub(crate) const MARKER: &str = ".cosim-output";
 
 /// Longest file name most file systems accept, bytes.
 const NAME_MAX_BYTES: usize = 255;
@@ -29,7 +29,7 @@ fn refuse(path: &Path, why: impl std::fmt::Display) -> Error {
 
 /// `path` made absolute, with its existing parent resolved (symbolic links, `..`), and its last
 /// name, which must be a plain name (not `.`, `..` or `/`) of at most 255 bytes.
-pub fn resolve(path: &Path) -> Result<PathBuf> {
+pub(super) fn resolve(path: &Path) -> Result<PathBuf> {
     let last = path.components().next_back();
     let name = match last {
         Some(Component::Normal(n)) => n.to_owned(),
@@ -155,7 +155,7 @@ impl OutDir {
 
 /// Checks, before any computation, that a single output file may be written at `path`: a plain
 /// name, not an existing folder or special file (an existing regular file is replaced).
-pub fn check_out_file(path: &Path) -> Result<PathBuf> {
+pub(crate) fn check_out_file(path: &Path) -> Result<PathBuf> {
     let target = resolve(path)?;
     match std::fs::symlink_metadata(&target) {
         Ok(m) if m.is_dir() => Err(refuse(path, "it is an existing folder, not a file")),
@@ -168,7 +168,7 @@ pub fn check_out_file(path: &Path) -> Result<PathBuf> {
 
 /// [`check_out_file`], before any computation, for a command's single output file, which must
 /// not be one of the command's `inputs` under any name.
-pub fn check_out_file_against(path: &Path, inputs: &[PathBuf]) -> Result<PathBuf> {
+pub(crate) fn check_out_file_against(path: &Path, inputs: &[PathBuf]) -> Result<PathBuf> {
     let target = check_out_file(path)?;
     if let Ok(out) = std::fs::canonicalize(&target) {
         for input in inputs {
@@ -186,7 +186,7 @@ pub fn check_out_file_against(path: &Path, inputs: &[PathBuf]) -> Result<PathBuf
 /// Checks, before any computation, a folder that outputs are written into file by file (a
 /// sweep's or a check's: other files in it are left alone): a plain name, and a folder if it
 /// exists.
-pub fn check_out_folder(path: &Path) -> Result<()> {
+pub(crate) fn check_out_folder(path: &Path) -> Result<()> {
     let target = resolve(path)?;
     match std::fs::metadata(&target) {
         Ok(m) if !m.is_dir() => Err(refuse(path, "it exists and is not a folder")),

@@ -297,7 +297,7 @@ type Plot = fn(&RunResult, &Path) -> Result<()>;
 
 /// Writes `path.png`, `omega.png`, `torque.png`, `eta.png` and `slip.png` into `dir`, one per
 /// task on all cores (the first error in that order is the one reported).
-pub fn write_plots(res: &RunResult, dir: &Path) -> Result<()> {
+pub(super) fn write_plots(res: &RunResult, dir: &Path) -> Result<()> {
     const PLOTS: [Plot; 5] = [path_plot, omega_plot, torque_plot, eta_plot, slip_plot];
     let done: Vec<Result<()>> = PLOTS.par_iter().map(|p| p(res, dir)).collect();
     done.into_iter().collect()
@@ -480,7 +480,7 @@ const PALETTE: [RGBColor; 6] = [
 ];
 
 /// A line chart of named (x, y) series, for sweeps.
-pub fn xy_chart(
+pub(crate) fn xy_chart(
     path: &Path,
     title: &str,
     x_label: &str,

@@ -6,7 +6,7 @@ use crate::dynamics::OpenLoopYaw;
 use crate::pipeline::RunResult;
 
 /// The summary of a run as JSON.
-pub fn summary_json(res: &RunResult) -> Value {
+pub(super) fn summary_json(res: &RunResult) -> Value {
     let s = &res.scenario;
     let a = &res.analytic;
     let p = &a.params;

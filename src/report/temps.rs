@@ -22,7 +22,7 @@ fn registry() -> std::sync::MutexGuard<'static, Vec<PathBuf>> {
 }
 
 /// Removes a file or a folder, whichever `path` is (a missing path is fine).
-pub fn remove_any(path: &Path) {
+pub(super) fn remove_any(path: &Path) {
     match std::fs::symlink_metadata(path) {
         Ok(m) if m.is_dir() => {
             let _ = std::fs::remove_dir_all(path);
@@ -36,14 +36,14 @@ pub fn remove_any(path: &Path) {
 
 /// A temporary path next to a final output, removed on drop unless committed.
 #[derive(Debug)]
-pub struct Temp {
+pub(super) struct Temp {
     path: PathBuf,
 }
 
 impl Temp {
     /// A fresh temporary name in `parent` (short: at most ~40 bytes, whatever the output's
     /// name), registered for removal. Nothing is created yet.
-    pub fn new_in(parent: &Path, kind: &str) -> Temp {
+    pub(super) fn new_in(parent: &Path, kind: &str) -> Temp {
         let n = NEXT.fetch_add(1, Ordering::Relaxed);
         let path = parent.join(format!(".cosim-{kind}-{}-{n}", std::process::id()));
         registry().push(path.clone());
@@ -51,13 +51,13 @@ impl Temp {
     }
 
     /// The temporary path.
-    pub fn path(&self) -> &Path {
+    pub(super) fn path(&self) -> &Path {
         &self.path
     }
 
     /// Runs `install` (the renames that move the temporary into place) under the registry lock,
     /// then forgets the temporary. On an error the temporary is removed.
-    pub fn commit(self, install: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
+    pub(super) fn commit(self, install: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
         let mut reg = registry();
         let result = install(&self.path);
         if result.is_err() {

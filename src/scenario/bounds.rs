@@ -9,28 +9,28 @@ use crate::error::FieldError;
 use crate::trajectory::{fmt_num, within};
 
 /// Longest scenario name, bytes.
-pub const MAX_NAME_BYTES: usize = 100;
+pub(super) const MAX_NAME_BYTES: usize = 100;
 
 /// Largest payload, kg (the critical-payload search also stops there).
-pub const MAX_PAYLOAD_KG: f64 = 100.0;
+pub(super) const MAX_PAYLOAD_KG: f64 = 100.0;
 
 /// Largest |coordinate| of the payload position, m.
-pub const MAX_PAYLOAD_OFFSET_M: f64 = 5.0;
+pub(super) const MAX_PAYLOAD_OFFSET_M: f64 = 5.0;
 
 /// Friction coefficients cosim accepts (μ and the engine's μ).
-pub const MU_RANGE: [f64; 2] = [0.01, 2.0];
+pub(super) const MU_RANGE: [f64; 2] = [0.01, 2.0];
 
 /// Longest settling time before t = 0, s.
-pub const MAX_SETTLE_S: f64 = 60.0;
+pub(super) const MAX_SETTLE_S: f64 = 60.0;
 
 /// Softest contact, Hz: below it the wheels sink into the ground under the robot's weight.
-pub const MIN_CONTACT_FREQUENCY_HZ: f64 = 10.0;
+pub(super) const MIN_CONTACT_FREQUENCY_HZ: f64 = 10.0;
 
 type Check = Result<(), FieldError>;
 
 /// A scenario name is a plain file name (it names `out/<name>`): 1 to [`MAX_NAME_BYTES`]
 /// bytes of letters, digits, `_`, `-`, `.` and `+`, not starting with `.`.
-pub fn check_name(name: &str) -> Result<(), String> {
+pub(crate) fn check_name(name: &str) -> Result<(), String> {
     let plain = |c: char| c.is_alphanumeric() || "_-.+".contains(c);
     if name.is_empty() {
         Err("must not be empty (it names the output folder out/<name>)".into())
@@ -54,7 +54,7 @@ pub fn check_name(name: &str) -> Result<(), String> {
 
 /// `payload.mass_kg` in [0, [`MAX_PAYLOAD_KG`]]; `payload.position_m` within
 /// ±[`MAX_PAYLOAD_OFFSET_M`] and above the ground (z > −wheel radius, z measured from the axle).
-pub fn payload(p: &Payload, wheel_radius_m: f64) -> Check {
+pub(super) fn payload(p: &Payload, wheel_radius_m: f64) -> Check {
     within("payload.mass_kg", p.mass_kg, 0.0, MAX_PAYLOAD_KG, "kg")?;
     for (axis, v) in ["x", "y", "z"].iter().zip(p.position_m) {
         within(
@@ -81,12 +81,12 @@ pub fn payload(p: &Payload, wheel_radius_m: f64) -> Check {
 }
 
 /// A friction coefficient within [`MU_RANGE`].
-pub fn mu(field: &str, v: f64) -> Check {
+pub(super) fn mu(field: &str, v: f64) -> Check {
     within(field, v, MU_RANGE[0], MU_RANGE[1], "")
 }
 
 /// `settle_s` ≤ [`MAX_SETTLE_S`]; `contact_frequency_hz` ≥ [`MIN_CONTACT_FREQUENCY_HZ`].
-pub fn engine(e: &EngineSettings) -> Check {
+pub(super) fn engine(e: &EngineSettings) -> Check {
     within("settle_s", e.settle_s, 0.0, MAX_SETTLE_S, "s")?;
     within(
         "contact_frequency_hz",
@@ -98,7 +98,7 @@ pub fn engine(e: &EngineSettings) -> Check {
 }
 
 /// `engine_slip_onset_window_s = [from, to]` with 0 ≤ from ≤ to, both finite.
-pub fn expect(x: &Expectations) -> Check {
+pub(super) fn expect(x: &Expectations) -> Check {
     let Some([a, b]) = x.engine_slip_onset_window_s else {
         return Ok(());
     };

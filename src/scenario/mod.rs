@@ -29,7 +29,7 @@ use crate::trajectory::TrajectorySpec;
 
 mod bounds;
 
-pub use bounds::{MAX_NAME_BYTES, MAX_PAYLOAD_KG, check_name};
+pub(crate) use bounds::check_name;
 
 /// Why an input file cannot be read, before it is opened: missing, a folder, a symbolic-link
 /// loop, or not a regular file.

@@ -99,14 +99,14 @@ fn default_dt() -> f64 {
 pub const MAX_SAMPLES: usize = 1_000_000;
 
 /// Largest |coordinate| of a waypoint, m.
-pub const MAX_COORDINATE_M: f64 = 1.0e4;
+pub(super) const MAX_COORDINATE_M: f64 = 1.0e4;
 
 /// Smallest distance between consecutive waypoints, m: finer features than this are below a
 /// wheel's contact patch and make the curvature meaningless.
-pub const MIN_POINT_SPACING_M: f64 = 0.01;
+pub(super) const MIN_POINT_SPACING_M: f64 = 0.01;
 
 /// Largest turn between consecutive chords of the waypoints, degrees.
-pub const MAX_CHORD_TURN_DEG: f64 = 150.0;
+pub(super) const MAX_CHORD_TURN_DEG: f64 = 150.0;
 
 /// The fastest cruise speed a scenario may ask for, and the top of the critical-speed search,
 /// m/s.
