@@ -237,7 +237,8 @@ fn engine_text(i: &Inspected, c: &Consistency) -> String {
             );
         }
     }
-    for (k, name) in ["left", "right", "caster"].iter().enumerate() {
+    let supports = crate::model::WHEEL_NAMES.into_iter().chain(["caster"]);
+    for (k, name) in supports.enumerate() {
         let _ = writeln!(
             o,
             "  static load {name:<7}     {:>10.3} N    model {:.3} ({:+.3} %)",

@@ -17,7 +17,8 @@ use serde::{Deserialize, Serialize};
 use crate::error::{Error, FieldError, Result, read_text};
 use crate::trajectory::{fmt_num, within};
 
-/// Largest friction coefficient a pull may give (the scenario's `friction.mu` bound too).
+/// Largest friction coefficient a pull may give, and the top of the scenario's μ range
+/// (`scenario::bounds::MU_RANGE`).
 pub(crate) const MAX_MU: f64 = 2.0;
 
 /// μ_c the paper identified from its Table 1 (Eq. 7), for a bare URDF that no scenario gives a

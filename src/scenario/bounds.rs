@@ -17,8 +17,9 @@ pub(super) const MAX_PAYLOAD_KG: f64 = 100.0;
 /// Largest |coordinate| of the payload position, m.
 pub(super) const MAX_PAYLOAD_OFFSET_M: f64 = 5.0;
 
-/// Friction coefficients cosim accepts (μ and the engine's μ).
-pub(super) const MU_RANGE: [f64; 2] = [0.01, 2.0];
+/// Friction coefficients cosim accepts (μ and the engine's μ); the top is the one a load-cell
+/// pull may give.
+pub(super) const MU_RANGE: [f64; 2] = [0.01, crate::friction::MAX_MU];
 
 /// Longest settling time before t = 0, s.
 pub(super) const MAX_SETTLE_S: f64 = 60.0;
