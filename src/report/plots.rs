@@ -164,6 +164,35 @@ fn legend_size_px(labels: &[&str], font: &TextStyle) -> (i32, i32) {
     (w + 30 + 2 * 10, h + 2 * 10)
 }
 
+/// Index ranges of the polyline `px` (pixels) with no turn sharper than 60° inside them;
+/// consecutive runs share their corner point. Plotters joins the segments of a wide stroke with
+/// miters, and at a sharp turn (the curve reversing within a pixel or two, as at a jump) a
+/// miter reaches far past the data, across the chart and its labels; drawn run by run, such a
+/// corner gets square ends instead.
+fn smooth_runs(px: &[(i32, i32)]) -> Vec<std::ops::Range<usize>> {
+    let mut runs = Vec::new();
+    let mut start = 0;
+    let mut last: Option<(i32, i32)> = None;
+    for i in 1..px.len() {
+        let d = (px[i].0 - px[i - 1].0, px[i].1 - px[i - 1].1);
+        if d == (0, 0) {
+            continue;
+        }
+        if let Some(a) = last {
+            let dot = f64::from(a.0 * d.0 + a.1 * d.1);
+            let norms =
+                f64::from(a.0 * a.0 + a.1 * a.1).sqrt() * f64::from(d.0 * d.0 + d.1 * d.1).sqrt();
+            if dot < 0.5 * norms {
+                runs.push(start..i);
+                start = i - 1;
+            }
+        }
+        last = Some(d);
+    }
+    runs.push(start..px.len().max(start));
+    runs
+}
+
 fn chart(
     path: &Path,
     title: &str,
@@ -224,11 +253,27 @@ fn chart(
         legend_size_px(&labels, &font),
         (area_w as i32, area_h as i32),
     );
-    // Unnamed series get no legend entry; empty named ones add only a legend entry.
-    for s in series {
+    // Unnamed series get no legend entry; empty named ones add only a legend entry. A wide
+    // series is drawn run by run, split at its sharp turns (see `smooth_runs`).
+    for (s, px) in series.into_iter().zip(&lines_px) {
         let (color, width) = (s.color, s.width_px);
+        let runs = if width > 1 {
+            smooth_runs(px)
+        } else {
+            vec![0..s.points.len()]
+        };
+        for run in &runs[1..] {
+            c.draw_series(LineSeries::new(
+                s.points[run.clone()].iter().copied(),
+                color.stroke_width(width),
+            ))
+            .map_err(|e| io(&e))?;
+        }
         let drawn = c
-            .draw_series(LineSeries::new(s.points, color.stroke_width(width)))
+            .draw_series(LineSeries::new(
+                s.points[runs[0].clone()].iter().copied(),
+                color.stroke_width(width),
+            ))
             .map_err(|e| io(&e))?;
         if !s.name.is_empty() {
             drawn.label(s.name).legend(move |(x, y)| {
@@ -503,6 +548,25 @@ pub(crate) fn xy_chart(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_wide_line_is_split_at_its_sharp_turns_only() {
+        // A gentle bend, a reversal (a jump up and back), a sharp turn after a repeated pixel,
+        // and a right angle.
+        let px = [
+            (0, 0),
+            (10, 1),
+            (20, 3),
+            (21, -40),
+            (22, 4),
+            (22, 4),
+            (30, 5),
+            (30, 20),
+        ];
+        assert_eq!(smooth_runs(&px), vec![0..3, 2..4, 3..6, 5..7, 6..8]);
+        assert_eq!(smooth_runs(&[]), vec![0..0]);
+        assert_eq!(smooth_runs(&[(1, 1)]), vec![0..1]);
+    }
 
     #[test]
     fn legend_avoids_the_corner_with_data() {
