@@ -109,8 +109,19 @@ mod tests {
     use super::super::types::StartState;
     use super::*;
     use crate::friction::PAPER_MU_C;
-    use crate::model::{GRAVITY_MPS2, JointNames, load_robot};
+    use crate::model::{GRAVITY_MPS2, JointNames, Robot, load_robot};
     use crate::trajectory::DEFAULT_DT_S;
+
+    /// `robot` standing at the origin with the paper's μ and step.
+    fn at_rest(robot: &Robot, settings: &EngineSettings) -> Sim {
+        Sim::new(
+            robot,
+            PAPER_MU_C.into(),
+            settings,
+            DEFAULT_DT_S,
+            &StartState::default(),
+        )
+    }
 
     /// How far the chassis moves in 5 s on a slope of `slope_deg` whose downhill direction is
     /// along the axle (the robot parked across the slope), wheels held by their motors at zero
@@ -125,13 +136,7 @@ mod tests {
             friction_relaxation_length_m: relaxation_length_m,
             ..EngineSettings::default()
         };
-        let mut sim = Sim::new(
-            &robot,
-            PAPER_MU_C.into(),
-            &settings,
-            DEFAULT_DT_S,
-            &StartState::default(),
-        );
+        let mut sim = at_rest(&robot, &settings);
         let a = slope_deg.to_radians();
         sim.world.gravity = Vector::new(0.0, -a.sin(), -a.cos()) * GRAVITY_MPS2;
         let mut start = Vector::ZERO;
@@ -183,13 +188,7 @@ mod tests {
         let urdf = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("urdf/ddmr.urdf");
         let robot = load_robot(&urdf, &JointNames::default()).unwrap();
         let settings = EngineSettings::default();
-        let mut sim = Sim::new(
-            &robot,
-            PAPER_MU_C.into(),
-            &settings,
-            DEFAULT_DT_S,
-            &StartState::default(),
-        );
+        let mut sim = at_rest(&robot, &settings);
         sim.set_twist(0.5, 0.0);
         assert_eq!(sim.spins_radps, sim.wheel_spins());
         assert!(sim.spins_radps[0] > 1.0, "{:?}", sim.spins_radps);
