@@ -18,6 +18,7 @@ use std::path::Path;
 
 use rayon::prelude::*;
 
+pub(crate) use csv::{features_csv, reference_csv};
 pub(crate) use plots::xy_chart;
 use summary::summary_json;
 
