@@ -123,6 +123,28 @@ pub fn fmt_num(v: f64) -> String {
     }
 }
 
+/// `v` as [`fmt_num`] writes it, with more digits where that would not read as less than `bound`
+/// (0.0099999 against 0.01 is "0.0099999", not "0.01"); `v` at or above `bound` is [`fmt_num`]'s.
+pub(crate) fn fmt_num_below(v: f64, bound: f64) -> String {
+    let reads_below = |s: &String| s.parse::<f64>().is_ok_and(|p| p < bound);
+    let shown = fmt_num(v);
+    if v >= bound || !v.is_finite() || reads_below(&shown) {
+        return shown;
+    }
+    let fixed = v == 0.0 || (1e-3..1e6).contains(&v.abs());
+    (7..=17)
+        .map(|digits| {
+            if fixed {
+                let s = format!("{v:.digits$}");
+                s.trim_end_matches('0').trim_end_matches('.').to_string()
+            } else {
+                format!("{v:.digits$e}", digits = digits - 3)
+            }
+        })
+        .find(reads_below)
+        .unwrap_or_else(|| v.to_string())
+}
+
 /// `v` must be finite and within [lo, hi].
 pub fn within(field: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<(), FieldError> {
     if v.is_finite() && v >= lo && v <= hi {
@@ -267,7 +289,7 @@ impl TrajectorySpec {
                         field,
                         format!(
                             "is {} m from the previous point {q:?}; consecutive points must be at least {MIN_POINT_SPACING_M} m apart",
-                            fmt_num(d)
+                            fmt_num_below(d, MIN_POINT_SPACING_M)
                         ),
                     ));
                 }
@@ -291,5 +313,50 @@ impl TrajectorySpec {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_value_just_below_a_bound_does_not_print_as_the_bound() {
+        assert_eq!(fmt_num(0.0099999), "0.01");
+        assert_eq!(fmt_num_below(0.0099999, 0.01), "0.0099999");
+        let tiny = 0.01 - 1e-17;
+        let shown = fmt_num_below(tiny, 0.01);
+        assert!(shown.parse::<f64>().unwrap() < 0.01, "{shown}");
+        assert_eq!(fmt_num_below(9.99999e-4, 1e-3), "9.99999e-4");
+    }
+
+    #[test]
+    fn a_value_that_already_reads_below_or_is_not_below_is_printed_as_fmt_num_does() {
+        for (v, bound) in [
+            (0.005, 0.01),
+            (0.0, 0.01),
+            (0.01, 0.01),
+            (2.0, 0.01),
+            (1e-5, 0.01),
+        ] {
+            assert_eq!(fmt_num_below(v, bound), fmt_num(v), "{v}");
+        }
+    }
+
+    #[test]
+    fn a_spacing_just_under_the_bound_is_reported_with_a_value_other_than_the_bound() {
+        let spec = TrajectorySpec::parse(
+            std::path::Path::new("test.toml"),
+            "points_m = [[0.0, 0.0], [0.0099999, 0.0], [1.0, 0.0], [2.0, 0.0]]\n",
+        )
+        .unwrap();
+        let e = spec.validate_points().unwrap_err();
+        assert_eq!(e.field, "points_m[1]");
+        assert!(
+            e.message
+                .starts_with("is 0.0099999 m from the previous point"),
+            "{}",
+            e.message
+        );
     }
 }
