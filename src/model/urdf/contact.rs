@@ -65,8 +65,68 @@ impl Lowest {
     }
 }
 
+/// A point given in the collision frame, in the root frame.
+fn at(pose: &Isometry3<f64>, p: Vector3<f64>) -> Vector3<f64> {
+    (pose * Point3::from(p)).coords
+}
+
+/// The lowest point of a sphere of radius `r` at `pose`.
+fn sphere_lowest(pose: &Isometry3<f64>, r: f64) -> Option<Lowest> {
+    let center = pose.translation.vector;
+    Lowest::of_points(&[center - Vector3::z() * r], r, format!("sphere r = {r} m"))
+}
+
+/// The lowest corner(s) of a box of edge lengths `size` (m) at `pose`.
+fn box_lowest(pose: &Isometry3<f64>, size: [f64; 3]) -> Option<Lowest> {
+    let h = Vector3::from(size) * 0.5;
+    let corners: Vec<Vector3<f64>> = (0..8)
+        .map(|k| {
+            let s = |b: usize| if k & b == 0 { -1.0 } else { 1.0 };
+            at(pose, Vector3::new(s(1) * h.x, s(2) * h.y, s(4) * h.z))
+        })
+        .collect();
+    let [a, b, d] = size;
+    Lowest::of_points(&corners, h.min(), format!("box {a} x {b} x {d} m"))
+}
+
+/// The lowest point(s) of a cylinder of radius `r` and length `len` (along its z) at `pose`.
+fn cylinder_lowest(pose: &Isometry3<f64>, r: f64, len: f64) -> Option<Lowest> {
+    let center = pose.translation.vector;
+    let axis = pose.rotation * Vector3::z();
+    let radial = Vector3::z() - axis * axis.z;
+    let lows: Vec<Vector3<f64>> = [-1.0, 1.0]
+        .iter()
+        .map(|s| {
+            let end = center + axis * (s * 0.5 * len);
+            // A disc that is level to within the flat tolerance touches with its
+            // centre; otherwise its rim touches at the point furthest down.
+            let dz = r * radial.norm();
+            let xy = if 2.0 * dz <= FLAT_TOLERANCE_M {
+                end
+            } else {
+                end - radial.normalize() * r
+            };
+            Vector3::new(xy.x, xy.y, end.z - dz)
+        })
+        .collect();
+    Lowest::of_points(&lows, r, format!("cylinder r = {r} m, length {len} m"))
+}
+
+/// The lowest point(s) of a capsule of radius `r` and length `len` (along its z) at `pose`.
+fn capsule_lowest(pose: &Isometry3<f64>, r: f64, len: f64) -> Option<Lowest> {
+    let center = pose.translation.vector;
+    let axis = pose.rotation * Vector3::z();
+    let ends: Vec<Vector3<f64>> = [-0.5, 0.5]
+        .iter()
+        .map(|s| center + axis * (s * len) - Vector3::z() * r)
+        .collect();
+    Lowest::of_points(&ends, r, format!("capsule r = {r} m, length {len} m"))
+}
+
 impl Converter<'_> {
-    /// The lowest point of one collision element in the root frame.
+    /// The lowest point of one collision element in the root frame; a radius, a length or an
+    /// edge that is not > 0 m, and a mesh that does not resolve or read, is an error naming the
+    /// element.
     fn collision_lowest(
         &self,
         link: &str,
@@ -74,9 +134,6 @@ impl Converter<'_> {
         root_from_link: &Isometry3<f64>,
     ) -> Result<Option<Lowest>> {
         let pose = root_from_link * iso(&c.origin);
-        let at = |p: Vector3<f64>| (pose * Point3::from(p)).coords;
-        let center = pose.translation.vector;
-        let axis = pose.rotation * Vector3::z();
         let field = format!("link '{link}'.collision");
         let positive = |v: f64, what: &str| {
             if v.is_finite() && v > 0.0 {
@@ -87,76 +144,57 @@ impl Converter<'_> {
         };
         let lowest = match &c.geometry {
             urdf_rs::Geometry::Sphere { radius } => {
-                let r = positive(*radius, "radius")?;
-                Lowest::of_points(&[center - Vector3::z() * r], r, format!("sphere r = {r} m"))
+                sphere_lowest(&pose, positive(*radius, "radius")?)
             }
             urdf_rs::Geometry::Box { size } => {
                 for v in size.0 {
                     positive(v, "size")?;
                 }
-                let h = Vector3::from(size.0) * 0.5;
-                let corners: Vec<Vector3<f64>> = (0..8)
-                    .map(|k| {
-                        let s = |b: usize| if k & b == 0 { -1.0 } else { 1.0 };
-                        at(Vector3::new(s(1) * h.x, s(2) * h.y, s(4) * h.z))
-                    })
-                    .collect();
-                let [a, b, d] = size.0;
-                Lowest::of_points(&corners, h.min(), format!("box {a} x {b} x {d} m"))
+                box_lowest(&pose, size.0)
             }
             urdf_rs::Geometry::Cylinder { radius, length } => {
                 let r = positive(*radius, "radius")?;
-                let len = positive(*length, "length")?;
-                let radial = Vector3::z() - axis * axis.z;
-                let lows: Vec<Vector3<f64>> = [-1.0, 1.0]
-                    .iter()
-                    .map(|s| {
-                        let end = center + axis * (s * 0.5 * len);
-                        // A disc that is level to within the flat tolerance touches with its
-                        // centre; otherwise its rim touches at the point furthest down.
-                        let dz = r * radial.norm();
-                        let xy = if 2.0 * dz <= FLAT_TOLERANCE_M {
-                            end
-                        } else {
-                            end - radial.normalize() * r
-                        };
-                        Vector3::new(xy.x, xy.y, end.z - dz)
-                    })
-                    .collect();
-                Lowest::of_points(&lows, r, format!("cylinder r = {r} m, length {len} m"))
+                cylinder_lowest(&pose, r, positive(*length, "length")?)
             }
             urdf_rs::Geometry::Capsule { radius, length } => {
                 let r = positive(*radius, "radius")?;
-                let len = positive(*length, "length")?;
-                let ends: Vec<Vector3<f64>> = [-0.5, 0.5]
-                    .iter()
-                    .map(|s| center + axis * (s * len) - Vector3::z() * r)
-                    .collect();
-                Lowest::of_points(&ends, r, format!("capsule r = {r} m, length {len} m"))
+                capsule_lowest(&pose, r, positive(*length, "length")?)
             }
             urdf_rs::Geometry::Mesh { filename, scale } => {
-                let Some(file) = mesh::resolve(filename, self.urdf_dir(), &self.roots) else {
-                    return Err(self.err(
-                        format!("{field}.mesh"),
-                        format!(
-                            "'{filename}' not found: its lowest point is needed for the contact (give --package-path DIR, [robot] package_path, or set ROS_PACKAGE_PATH)"
-                        ),
-                    ));
-                };
-                let s = Vector3::from(scale.map_or([1.0; 3], |s| s.0));
-                let points: Vec<Vector3<f64>> = mesh::vertices(&file)
-                    .map_err(|e| self.err(format!("{field}.mesh"), e))?
-                    .into_iter()
-                    .map(|v| at(v.component_mul(&s)))
-                    .collect();
-                Lowest::of_points(
-                    &points,
-                    MESH_CASTER_BALL_M,
-                    format!("mesh {}", file.display()),
-                )
+                let scale = Vector3::from(scale.map_or([1.0; 3], |s| s.0));
+                self.mesh_lowest(&pose, &field, filename, scale)?
             }
         };
         Ok(lowest)
+    }
+
+    /// The lowest vertices of the mesh `filename` scaled by `scale` at `pose`; a file that does
+    /// not resolve or cannot be read is an error on `{field}.mesh`.
+    fn mesh_lowest(
+        &self,
+        pose: &Isometry3<f64>,
+        field: &str,
+        filename: &str,
+        scale: Vector3<f64>,
+    ) -> Result<Option<Lowest>> {
+        let Some(file) = mesh::resolve(filename, self.urdf_dir(), &self.roots) else {
+            return Err(self.err(
+                format!("{field}.mesh"),
+                format!(
+                    "'{filename}' not found: its lowest point is needed for the contact (give --package-path DIR, [robot] package_path, or set ROS_PACKAGE_PATH)"
+                ),
+            ));
+        };
+        let points: Vec<Vector3<f64>> = mesh::vertices(&file)
+            .map_err(|e| self.err(format!("{field}.mesh"), e))?
+            .into_iter()
+            .map(|v| at(pose, v.component_mul(&scale)))
+            .collect();
+        Ok(Lowest::of_points(
+            &points,
+            MESH_CASTER_BALL_M,
+            format!("mesh {}", file.display()),
+        ))
     }
 
     /// The lowest point of the collision geometry of `links`, in the root frame.

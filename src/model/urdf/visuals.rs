@@ -10,6 +10,26 @@ use super::tree::{Tree, iso};
 use crate::model::mesh;
 use crate::model::robot::{Body, Shape, VisualShape};
 
+/// A link's placement: where its shapes go and in which body's frame.
+struct Placement<'a> {
+    link: &'a str,
+    body: Body,
+    root_from_link: Isometry3<f64>,
+    /// The body's origin in the root frame, m.
+    body_origin_m: Vector3<f64>,
+}
+
+impl Placement<'_> {
+    /// A shape at `pose` in the link's frame, in the body's frame.
+    fn body_from_shape(&self, pose: &urdf_rs::Pose) -> Isometry3<f64> {
+        let root_from_shape = self.root_from_link * iso(pose);
+        Isometry3::from_parts(
+            Translation3::from(root_from_shape.translation.vector - self.body_origin_m),
+            root_from_shape.rotation,
+        )
+    }
+}
+
 impl Converter<'_> {
     /// The drawable shapes of every link, posed in their body's frame (the chassis's origin is
     /// `origin`, a wheel's its centre, all in the root frame), and the warning about meshes
@@ -24,68 +44,88 @@ impl Converter<'_> {
         let mut visuals = Vec::new();
         let mut unresolved = Vec::new();
         for (name, link) in &tree.links {
-            let root_from = tree.root_from_link[name];
             let body = body_of[name];
-            let body_origin = match body {
-                Body::Chassis => origin,
-                Body::LeftWheel => wheel_centers[0],
-                Body::RightWheel => wheel_centers[1],
+            let place = Placement {
+                link: name,
+                body,
+                root_from_link: tree.root_from_link[name],
+                body_origin_m: match body {
+                    Body::Chassis => origin,
+                    Body::LeftWheel => wheel_centers[0],
+                    Body::RightWheel => wheel_centers[1],
+                },
             };
-            let posed = |pose: &urdf_rs::Pose| {
-                let root_from_shape = root_from * iso(pose);
-                Isometry3::from_parts(
-                    Translation3::from(root_from_shape.translation.vector - body_origin),
-                    root_from_shape.rotation,
-                )
+            self.link_visuals(link, &place, &mut visuals, &mut unresolved);
+        }
+        let warnings = self.unresolved_warning(&unresolved).into_iter().collect();
+        (visuals, warnings)
+    }
+
+    /// Pushes the shapes of one link's visuals onto `visuals`; a visual mesh that does not
+    /// resolve is named in `unresolved`, and the first one draws the link's collision primitives
+    /// (in that visual's colour) instead.
+    fn link_visuals(
+        &self,
+        link: &urdf_rs::Link,
+        place: &Placement<'_>,
+        visuals: &mut Vec<VisualShape>,
+        unresolved: &mut Vec<String>,
+    ) {
+        let mut fallback_drawn = false;
+        for v in &link.visual {
+            let rgba = self.rgba(v);
+            let mut push = |shape: Shape, pose: &urdf_rs::Pose| {
+                visuals.push(VisualShape {
+                    link: place.link.to_string(),
+                    body: place.body,
+                    body_from_shape: place.body_from_shape(pose),
+                    shape,
+                    rgba,
+                })
             };
-            let mut fallback_drawn = false;
-            for v in &link.visual {
-                let rgba = v
-                    .material
-                    .as_ref()
-                    .and_then(|m| m.color.as_ref().or_else(|| self.named_color(&m.name)))
-                    .map(|c| c.rgba.0.map(|x| x as f32))
-                    .unwrap_or([0.7, 0.7, 0.7, 1.0]);
-                let mut push = |shape: Shape, pose: &urdf_rs::Pose| {
-                    visuals.push(VisualShape {
-                        link: name.to_string(),
-                        body,
-                        body_from_shape: posed(pose),
-                        shape,
-                        rgba,
-                    })
-                };
-                match self.shape_of(&v.geometry) {
-                    Ok(shape) => push(shape, &v.origin),
-                    Err(uri) => {
-                        unresolved.push(format!("'{uri}' (link '{name}')"));
-                        if !fallback_drawn {
-                            fallback_drawn = true;
-                            for c in &link.collision {
-                                if let Ok(shape) = self.shape_of(&c.geometry) {
-                                    push(shape, &c.origin);
-                                }
+            match self.shape_of(&v.geometry) {
+                Ok(shape) => push(shape, &v.origin),
+                Err(uri) => {
+                    unresolved.push(format!("'{uri}' (link '{}')", place.link));
+                    if !fallback_drawn {
+                        fallback_drawn = true;
+                        for c in &link.collision {
+                            if let Ok(shape) = self.shape_of(&c.geometry) {
+                                push(shape, &c.origin);
                             }
                         }
                     }
                 }
             }
         }
-        let mut warnings = Vec::new();
-        if !unresolved.is_empty() {
-            let roots = self
-                .roots
-                .iter()
-                .map(|r| r.display().to_string())
-                .collect::<Vec<_>>()
-                .join(", ");
-            warnings.push(format!(
-                "{} mesh visual(s) not found or not drawable (STL, OBJ, glTF, GLB), drawn as their links' collision primitives instead: {} (package roots searched: [{roots}] from --package-path, [robot] package_path and ROS_PACKAGE_PATH)",
-                unresolved.len(),
-                unresolved.join(", ")
-            ));
+    }
+
+    /// A visual's colour: its material's, or the named top-level material's, else light grey.
+    fn rgba(&self, v: &urdf_rs::Visual) -> [f32; 4] {
+        v.material
+            .as_ref()
+            .and_then(|m| m.color.as_ref().or_else(|| self.named_color(&m.name)))
+            .map(|c| c.rgba.0.map(|x| x as f32))
+            .unwrap_or([0.7, 0.7, 0.7, 1.0])
+    }
+
+    /// The one warning naming the `unresolved` visual meshes and the package roots searched
+    /// (`None` when every mesh resolved).
+    fn unresolved_warning(&self, unresolved: &[String]) -> Option<String> {
+        if unresolved.is_empty() {
+            return None;
         }
-        (visuals, warnings)
+        let roots = self
+            .roots
+            .iter()
+            .map(|r| r.display().to_string())
+            .collect::<Vec<_>>()
+            .join(", ");
+        Some(format!(
+            "{} mesh visual(s) not found or not drawable (STL, OBJ, glTF, GLB), drawn as their links' collision primitives instead: {} (package roots searched: [{roots}] from --package-path, [robot] package_path and ROS_PACKAGE_PATH)",
+            unresolved.len(),
+            unresolved.join(", ")
+        ))
     }
 
     /// The colour of a material defined at the top level of the URDF and used by name.

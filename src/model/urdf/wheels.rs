@@ -6,12 +6,46 @@ use nalgebra::Vector3;
 
 use super::Converter;
 use super::tree::Tree;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::model::mass::RigidPart;
 use crate::model::robot::{JointNames, Wheel};
 
 /// Two wheel joints mirror each other when their centres agree to this, m.
 const MIRROR_TOLERANCE_M: f64 = 1e-3;
+
+/// How to settle an undetected or ambiguous wheel pair, for the error.
+const WHEEL_NAMES_HINT: &str = "name them with [robot] left_wheel_joint / right_wheel_joint in the scenario, or --left-wheel-joint / --right-wheel-joint";
+
+/// The centre of a joint's child link in the root frame, m.
+fn center_m(j: &urdf_rs::Joint, tree: &Tree<'_>) -> Vector3<f64> {
+    tree.root_from_link[j.child.link.as_str()]
+        .translation
+        .vector
+}
+
+/// Whether `a` (left, y > 0) and `b` (right, y < 0) mirror each other across the root's x–z
+/// plane, within [`MIRROR_TOLERANCE_M`].
+fn mirrored(a: &urdf_rs::Joint, b: &urdf_rs::Joint, tree: &Tree<'_>) -> bool {
+    let (ca, cb) = (center_m(a, tree), center_m(b, tree));
+    ca.y > 0.0
+        && cb.y < 0.0
+        && (ca.x - cb.x).abs() <= MIRROR_TOLERANCE_M
+        && (ca.z - cb.z).abs() <= MIRROR_TOLERANCE_M
+        && (ca.y + cb.y).abs() <= MIRROR_TOLERANCE_M
+}
+
+/// The (left, right) pairs of distinct joints from `lefts` × `rights` that mirror, in that order.
+fn mirrored_pairs<'t>(
+    lefts: &[&'t urdf_rs::Joint],
+    rights: &[&'t urdf_rs::Joint],
+    tree: &Tree<'_>,
+) -> Vec<(&'t urdf_rs::Joint, &'t urdf_rs::Joint)> {
+    lefts
+        .iter()
+        .flat_map(|a| rights.iter().map(move |b| (*a, *b)))
+        .filter(|(a, b)| a.name != b.name && mirrored(a, b, tree))
+        .collect()
+}
 
 impl Converter<'_> {
     fn wheel_joint(&self, name: &str, field: &str) -> Result<&urdf_rs::Joint> {
@@ -44,12 +78,56 @@ impl Converter<'_> {
             })
     }
 
+    /// The two driven wheel joints: both named, or the one mirrored pair among the candidates
+    /// (a named side fixes that side); a detection is noted in `detected`.
     pub(super) fn pick_wheels<'t>(
         &'t self,
         names: &JointNames,
         tree: &Tree<'_>,
         detected: &mut Vec<String>,
     ) -> Result<(&'t urdf_rs::Joint, &'t urdf_rs::Joint)> {
+        let (named_left, named_right) = self.named_wheels(names)?;
+        if let (Some(l), Some(r)) = (named_left, named_right) {
+            return Ok((l, r));
+        }
+        let candidates: Vec<&urdf_rs::Joint> = self
+            .urdf
+            .joints
+            .iter()
+            .filter(|j| self.is_wheel_candidate(j, tree))
+            .collect();
+        let lefts: Vec<&urdf_rs::Joint> = named_left.map_or(candidates.clone(), |l| vec![l]);
+        let rights: Vec<&urdf_rs::Joint> = named_right.map_or(candidates.clone(), |r| vec![r]);
+        let pairs = mirrored_pairs(&lefts, &rights, tree);
+        match pairs.as_slice() {
+            [(l, r)] => {
+                detected.push(format!(
+                    "wheels: '{}' (left) and '{}' (right): the continuous joints with a round collision that mirror each other across the x-z plane",
+                    l.name, r.name
+                ));
+                Ok((*l, *r))
+            }
+            [] => Err(self.no_wheel_pair(&candidates, tree)),
+            many => {
+                let list = many
+                    .iter()
+                    .map(|(l, r)| format!("('{}', '{}')", l.name, r.name))
+                    .collect::<Vec<_>>()
+                    .join(", ");
+                Err(self.err(
+                    "robot (wheel joints)",
+                    format!("{} mirrored pairs of wheel joints could be the driven wheels: {list}; {WHEEL_NAMES_HINT}", many.len()),
+                ))
+            }
+        }
+    }
+
+    /// The left and the right wheel joint where `names` names them (each checked continuous, the
+    /// left first).
+    fn named_wheels(
+        &self,
+        names: &JointNames,
+    ) -> Result<(Option<&urdf_rs::Joint>, Option<&urdf_rs::Joint>)> {
         let named_left = names
             .left_wheel
             .as_deref()
@@ -60,87 +138,42 @@ impl Converter<'_> {
             .as_deref()
             .map(|n| self.wheel_joint(n, "robot.right_wheel_joint"))
             .transpose()?;
-        if let (Some(l), Some(r)) = (named_left, named_right) {
-            return Ok((l, r));
-        }
-        let center = |j: &urdf_rs::Joint| {
-            tree.root_from_link[j.child.link.as_str()]
-                .translation
-                .vector
-        };
-        let candidates: Vec<&urdf_rs::Joint> = self
-            .urdf
-            .joints
-            .iter()
-            .filter(|j| self.is_wheel_candidate(j, tree))
-            .collect();
-        let mirrored = |a: &urdf_rs::Joint, b: &urdf_rs::Joint| {
-            let (ca, cb) = (center(a), center(b));
-            ca.y > 0.0
-                && cb.y < 0.0
-                && (ca.x - cb.x).abs() <= MIRROR_TOLERANCE_M
-                && (ca.z - cb.z).abs() <= MIRROR_TOLERANCE_M
-                && (ca.y + cb.y).abs() <= MIRROR_TOLERANCE_M
-        };
-        let lefts: Vec<&urdf_rs::Joint> = named_left.map_or(candidates.clone(), |l| vec![l]);
-        let rights: Vec<&urdf_rs::Joint> = named_right.map_or(candidates.clone(), |r| vec![r]);
-        let pairs: Vec<(&urdf_rs::Joint, &urdf_rs::Joint)> = lefts
-            .iter()
-            .flat_map(|a| rights.iter().map(move |b| (*a, *b)))
-            .filter(|(a, b)| a.name != b.name && mirrored(a, b))
-            .collect();
-        let hint = "name them with [robot] left_wheel_joint / right_wheel_joint in the scenario, or --left-wheel-joint / --right-wheel-joint";
-        match pairs.as_slice() {
-            [(l, r)] => {
-                detected.push(format!(
-                    "wheels: '{}' (left) and '{}' (right): the continuous joints with a round collision that mirror each other across the x-z plane",
-                    l.name, r.name
-                ));
-                Ok((*l, *r))
-            }
-            [] => {
-                // A joint of another type that mirrors a candidate is most likely a wheel joint
-                // with the wrong type: say so, naming it.
-                let near_miss = self.urdf.joints.iter().find(|j| {
-                    !matches!(j.joint_type, urdf_rs::JointType::Continuous)
-                        && candidates.iter().any(|c| mirrored(j, c) || mirrored(c, j))
-                });
-                if let Some(j) = near_miss {
-                    return Err(self.err(
-                        format!("joint '{}'.type", j.name),
-                        format!(
-                            "it mirrors a wheel joint but a wheel joint must be continuous, got {:?}",
-                            j.joint_type
-                        ),
-                    ));
-                }
-                let list = candidates
+        Ok((named_left, named_right))
+    }
+
+    /// The error when no pair of `candidates` mirrors: a joint of another type that mirrors a
+    /// candidate is most likely a wheel joint with the wrong type, and is named; otherwise the
+    /// candidates are listed with their centres.
+    fn no_wheel_pair(&self, candidates: &[&urdf_rs::Joint], tree: &Tree<'_>) -> Error {
+        let near_miss = self.urdf.joints.iter().find(|j| {
+            !matches!(j.joint_type, urdf_rs::JointType::Continuous)
+                && candidates
                     .iter()
-                    .map(|j| {
-                        let c = center(j);
-                        format!("'{}' at ({:.4}, {:.4}, {:.4}) m", j.name, c.x, c.y, c.z)
-                    })
-                    .collect::<Vec<_>>()
-                    .join(", ");
-                Err(self.err(
-                    "robot (wheel joints)",
-                    format!(
-                        "no pair of continuous joints with a cylinder or sphere collision mirrors across the root link's x-z plane (within 1 mm); candidates: [{list}]; {hint}"
-                    ),
-                ))
-            }
-            many => {
-                let list = many
-                    .iter()
-                    .map(|(l, r)| format!("('{}', '{}')", l.name, r.name))
-                    .collect::<Vec<_>>()
-                    .join(", ");
-                Err(self.err(
-                    "robot (wheel joints)",
-                    format!("{} mirrored pairs of wheel joints could be the driven wheels: {list}; {hint}", many.len()),
-                ))
-            }
+                    .any(|c| mirrored(j, c, tree) || mirrored(c, j, tree))
+        });
+        if let Some(j) = near_miss {
+            return self.err(
+                format!("joint '{}'.type", j.name),
+                format!(
+                    "it mirrors a wheel joint but a wheel joint must be continuous, got {:?}",
+                    j.joint_type
+                ),
+            );
         }
+        let list = candidates
+            .iter()
+            .map(|j| {
+                let c = center_m(j, tree);
+                format!("'{}' at ({:.4}, {:.4}, {:.4}) m", j.name, c.x, c.y, c.z)
+            })
+            .collect::<Vec<_>>()
+            .join(", ");
+        self.err(
+            "robot (wheel joints)",
+            format!(
+                "no pair of continuous joints with a cylinder or sphere collision mirrors across the root link's x-z plane (within 1 mm); candidates: [{list}]; {WHEEL_NAMES_HINT}"
+            ),
+        )
     }
 
     pub(super) fn wheel(
