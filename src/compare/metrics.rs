@@ -3,7 +3,7 @@
 use serde::Serialize;
 
 use super::spec::{Expectations, SlipThresholds, Tolerances};
-use crate::dynamics::Prediction;
+use crate::dynamics::{DynSample, Prediction};
 use crate::engine::{EngineRun, EngineStep};
 use crate::series::{Interval, intervals, overlap_s, rms, total_s};
 use crate::trajectory::{PathFeature, Sample};
@@ -185,28 +185,104 @@ pub fn compare(i: &CompareInputs<'_>) -> Comparison {
         .min(i.prediction.samples.len());
     let (reference, steps, dyns) = (&i.reference[..n], &steps[..n], &i.prediction.samples[..n]);
     let slip = [0, 1].map(|w| slip_for(w, reference, i.prediction, steps, i.thresholds));
-    let pos_err: Vec<f64> = steps
+    let pos_err = position_errors_m(steps, reference);
+    let head_err = heading_errors_rad(steps, reference);
+    let c = &i.engine.consistency;
+    let mut cmp = Comparison {
+        predicted_slip: slip.iter().any(|s| !s.predicted.is_empty()),
+        engine_slip: slip.iter().any(|s| !s.engine.is_empty()),
+        final_position_error_m: pos_err.last().copied().unwrap_or(0.0),
+        max_path_divergence_m: pos_err.iter().copied().fold(0.0, f64::max),
+        max_heading_divergence_rad: head_err.iter().map(|e| e.abs()).fold(0.0, f64::max),
+        final_heading_error_rad: head_err.last().copied().unwrap_or(0.0),
+        static_load_error_rel: static_load_error_rel(&c.static_normal_n, &i.static_loads_n),
+        normal_load_rms_n: [0, 1, 2]
+            .map(|k| rms_difference(steps, dyns, |s, d| s.normal_n[k] - d.normal_n[k])),
+        contact_mu_error: contact_mu_error(&c.contact_mu, i.mu),
+        torque_residual_rms_nm: [0, 1].map(|w| rms(steps.iter().map(|s| s.tau_pi_nm[w]))),
+        eta_rms_difference: [0, 1]
+            .map(|w| rms_difference(steps, dyns, |s, d| s.eta[w].min(2.0) - d.eta[w].min(2.0))),
+        applied_vs_feedforward_rms_nm: [0, 1]
+            .map(|w| rms_difference(steps, dyns, |s, d| s.tau_applied_nm[w] - d.tau_nm[w])),
+        predicted_friction_limit_at_s: predicted_friction_limit_at_s(dyns),
+        engine_friction_limit_at_s: engine_friction_limit_at_s(steps),
+        engine_stopped_at_s: i.engine.stopped_at_s,
+        features: feature_rows(i.features, reference, steps, dyns),
+        gates: Vec::new(),
+        pass: true,
+        slip,
+    };
+    cmp.gates = gates(&cmp, i.tolerances, i.expect);
+    cmp.pass = cmp.gates.iter().all(|g| g.pass);
+    cmp
+}
+
+/// Per step, the distance between the engine's and the reference's axle midpoint, m.
+fn position_errors_m(steps: &[EngineStep], reference: &[Sample]) -> Vec<f64> {
+    steps
         .iter()
         .zip(reference)
         .map(|(s, r)| (s.position_m[0] - r.x_m).hypot(s.position_m[1] - r.y_m))
-        .collect();
-    let head_err: Vec<f64> = steps
+        .collect()
+}
+
+/// Per step, the engine's heading minus the reference's, rad.
+fn heading_errors_rad(steps: &[EngineStep], reference: &[Sample]) -> Vec<f64> {
+    steps
         .iter()
         .zip(reference)
         .map(|(s, r)| s.theta_rad - r.theta_rad)
-        .collect();
-    let c = &i.engine.consistency;
-    let static_load_error_rel = (0..3)
-        .map(|k| ((c.static_normal_n[k] - i.static_loads_n[k]) / i.static_loads_n[k]).abs())
-        .fold(0.0, f64::max);
-    let normal_load_rms_n = [0, 1, 2].map(|k| {
-        rms(steps
-            .iter()
-            .zip(dyns)
-            .map(|(s, d)| s.normal_n[k] - d.normal_n[k]))
-    });
-    let features = i
-        .features
+        .collect()
+}
+
+/// Worst |engine − analytic| / analytic static load over the three contacts.
+fn static_load_error_rel(engine_n: &[f64; 3], analytic_n: &[f64; 3]) -> f64 {
+    (0..3)
+        .map(|k| ((engine_n[k] - analytic_n[k]) / analytic_n[k]).abs())
+        .fold(0.0, f64::max)
+}
+
+/// Worst |engine contact μ − μ| over the wheels.
+fn contact_mu_error(contact_mu: &[f64], mu: f64) -> f64 {
+    contact_mu
+        .iter()
+        .map(|m| (m - mu).abs())
+        .fold(0.0, f64::max)
+}
+
+/// RMS over the run of `diff` between each engine step and its predicted sample.
+fn rms_difference(
+    steps: &[EngineStep],
+    dyns: &[DynSample],
+    diff: impl Fn(&EngineStep, &DynSample) -> f64,
+) -> f64 {
+    rms(steps.iter().zip(dyns).map(|(s, d)| diff(s, d)))
+}
+
+/// First time the model's max η exceeds 1, s.
+fn predicted_friction_limit_at_s(dyns: &[DynSample]) -> Option<f64> {
+    dyns.iter()
+        .find(|d| d.eta[0].max(d.eta[1]) > 1.0)
+        .map(|d| d.t_s)
+}
+
+/// First step at which both engine contacts are at [`ENGINE_AT_LIMIT_ETA`], s.
+fn engine_friction_limit_at_s(steps: &[EngineStep]) -> Option<f64> {
+    steps
+        .iter()
+        .find(|s| s.eta[0].min(s.eta[1]) >= ENGINE_AT_LIMIT_ETA)
+        .map(|s| s.t_s)
+}
+
+/// Both sides at each marked point: the first sample at or after it (the last one if none).
+fn feature_rows(
+    features: &[PathFeature],
+    reference: &[Sample],
+    steps: &[EngineStep],
+    dyns: &[DynSample],
+) -> Vec<FeatureRow> {
+    let n = reference.len();
+    features
         .iter()
         .map(|f| {
             let k = reference
@@ -220,115 +296,122 @@ pub fn compare(i: &CompareInputs<'_>) -> Comparison {
                 torque_difference_nm: dyns[k].tau_nm[1] - dyns[k].tau_nm[0],
             }
         })
-        .collect();
-    let predicted_slip = slip.iter().any(|s| !s.predicted.is_empty());
-    let engine_slip = slip.iter().any(|s| !s.engine.is_empty());
-    let mut cmp = Comparison {
-        predicted_slip,
-        engine_slip,
-        final_position_error_m: pos_err.last().copied().unwrap_or(0.0),
-        max_path_divergence_m: pos_err.iter().copied().fold(0.0, f64::max),
-        max_heading_divergence_rad: head_err.iter().map(|e| e.abs()).fold(0.0, f64::max),
-        final_heading_error_rad: head_err.last().copied().unwrap_or(0.0),
-        static_load_error_rel,
-        normal_load_rms_n,
-        contact_mu_error: c
-            .contact_mu
-            .iter()
-            .map(|m| (m - i.mu).abs())
-            .fold(0.0, f64::max),
-        torque_residual_rms_nm: [0, 1].map(|w| rms(steps.iter().map(|s| s.tau_pi_nm[w]))),
-        eta_rms_difference: [0, 1].map(|w| {
-            rms(steps
-                .iter()
-                .zip(dyns)
-                .map(|(s, d)| s.eta[w].min(2.0) - d.eta[w].min(2.0)))
-        }),
-        applied_vs_feedforward_rms_nm: [0, 1].map(|w| {
-            rms(steps
-                .iter()
-                .zip(dyns)
-                .map(|(s, d)| s.tau_applied_nm[w] - d.tau_nm[w]))
-        }),
-        predicted_friction_limit_at_s: dyns
-            .iter()
-            .find(|d| d.eta[0].max(d.eta[1]) > 1.0)
-            .map(|d| d.t_s),
-        engine_friction_limit_at_s: steps
-            .iter()
-            .find(|s| s.eta[0].min(s.eta[1]) >= ENGINE_AT_LIMIT_ETA)
-            .map(|s| s.t_s),
-        engine_stopped_at_s: i.engine.stopped_at_s,
-        features,
-        gates: Vec::new(),
-        pass: true,
-        slip,
-    };
-    cmp.gates = gates(&cmp, i.tolerances, i.expect);
-    cmp.pass = cmp.gates.iter().all(|g| g.pass);
-    cmp
+        .collect()
 }
 
-fn gates(c: &Comparison, t: &Tolerances, e: &Expectations) -> Vec<Gate> {
-    let mut out = Vec::new();
-    let mut max_gate = |metric: &str, value: f64, limit: Option<f64>| {
-        if let Some(limit) = limit {
-            out.push(Gate {
-                metric: metric.into(),
-                value,
-                limit: format!("<= {limit}"),
-                pass: value <= limit,
-            });
+impl Gate {
+    fn new(metric: &str, value: f64, limit: String, pass: bool) -> Gate {
+        Gate {
+            metric: metric.into(),
+            value,
+            limit,
+            pass,
         }
-    };
-    max_gate(
-        "final_position_error_m",
-        c.final_position_error_m,
-        t.max_final_position_error_m,
-    );
-    max_gate(
-        "max_path_divergence_m",
-        c.max_path_divergence_m,
-        t.max_path_divergence_m,
-    );
-    max_gate(
-        "max_heading_divergence_rad",
-        c.max_heading_divergence_rad,
-        t.max_heading_divergence_rad,
-    );
-    max_gate(
-        "static_load_error_rel",
-        c.static_load_error_rel,
-        t.max_static_load_error_rel,
-    );
-    max_gate(
-        "normal_load_rms_n",
-        c.normal_load_rms_n.iter().copied().fold(0.0, f64::max),
-        t.max_normal_load_rms_n,
-    );
-    max_gate(
-        "contact_mu_error",
-        c.contact_mu_error,
-        t.max_contact_mu_error,
-    );
-    max_gate(
-        "torque_residual_rms_nm",
-        c.torque_residual_rms_nm.iter().copied().fold(0.0, f64::max),
-        t.max_torque_residual_rms_nm,
-    );
-    max_gate(
-        "eta_rms_difference",
-        c.eta_rms_difference.iter().copied().fold(0.0, f64::max),
-        t.max_eta_rms_difference,
-    );
-    let onset = c
-        .slip
-        .iter()
+    }
+
+    /// `value <= limit`.
+    fn at_most(metric: &str, value: f64, limit: f64) -> Gate {
+        Gate::new(metric, value, format!("<= {limit}"), value <= limit)
+    }
+
+    /// `value >= limit`.
+    fn at_least(metric: &str, value: f64, limit: f64) -> Gate {
+        Gate::new(metric, value, format!(">= {limit}"), value >= limit)
+    }
+
+    /// `value == expected`, with the value as 1 (true) or 0 (false).
+    fn equals(metric: &str, value: bool, expected: bool) -> Gate {
+        let v = if value { 1.0 } else { 0.0 };
+        Gate::new(metric, v, format!("== {expected}"), value == expected)
+    }
+
+    /// `lo <= value <= hi`.
+    fn within(metric: &str, value: f64, [lo, hi]: [f64; 2]) -> Gate {
+        Gate::new(
+            metric,
+            value,
+            format!("in [{lo}, {hi}]"),
+            value >= lo && value <= hi,
+        )
+    }
+}
+
+/// The worst of per-wheel (or per-contact) values, 0 for none.
+fn worst(values: &[f64]) -> f64 {
+    values.iter().copied().fold(0.0, f64::max)
+}
+
+/// The check's gates: the set tolerances, the slip timing, the declared expectations.
+fn gates(c: &Comparison, t: &Tolerances, e: &Expectations) -> Vec<Gate> {
+    let mut out = tolerance_gates(c, t);
+    out.extend(slip_timing_gates(c, t));
+    out.extend(expectation_gates(c, t, e));
+    out
+}
+
+/// One `<=` gate per set upper tolerance on a measured quantity (unset ones make none).
+fn tolerance_gates(c: &Comparison, t: &Tolerances) -> Vec<Gate> {
+    [
+        (
+            "final_position_error_m",
+            c.final_position_error_m,
+            t.max_final_position_error_m,
+        ),
+        (
+            "max_path_divergence_m",
+            c.max_path_divergence_m,
+            t.max_path_divergence_m,
+        ),
+        (
+            "max_heading_divergence_rad",
+            c.max_heading_divergence_rad,
+            t.max_heading_divergence_rad,
+        ),
+        (
+            "static_load_error_rel",
+            c.static_load_error_rel,
+            t.max_static_load_error_rel,
+        ),
+        (
+            "normal_load_rms_n",
+            worst(&c.normal_load_rms_n),
+            t.max_normal_load_rms_n,
+        ),
+        (
+            "contact_mu_error",
+            c.contact_mu_error,
+            t.max_contact_mu_error,
+        ),
+        (
+            "torque_residual_rms_nm",
+            worst(&c.torque_residual_rms_nm),
+            t.max_torque_residual_rms_nm,
+        ),
+        (
+            "eta_rms_difference",
+            worst(&c.eta_rms_difference),
+            t.max_eta_rms_difference,
+        ),
+    ]
+    .into_iter()
+    .filter_map(|(metric, value, limit)| limit.map(|limit| Gate::at_most(metric, value, limit)))
+    .collect()
+}
+
+/// The worst |engine − predicted onset| over the wheels where both slip, s.
+fn worst_onset_error_s(slip: &[SlipComparison]) -> Option<f64> {
+    slip.iter()
         .filter_map(|s| s.onset_error_s)
         .map(f64::abs)
-        .fold(None, |a: Option<f64>, x| Some(a.map_or(x, |a| a.max(x))));
-    if let (Some(v), Some(_)) = (onset, t.max_slip_onset_error_s) {
-        max_gate("slip_onset_error_s", v, t.max_slip_onset_error_s);
+        .fold(None, |a: Option<f64>, x| Some(a.map_or(x, |a| a.max(x))))
+}
+
+/// The slip onset and overlap gates, when set and measurable (some wheel slips on both sides
+/// for the onset, on either side for the overlap).
+fn slip_timing_gates(c: &Comparison, t: &Tolerances) -> Vec<Gate> {
+    let mut out = Vec::new();
+    if let (Some(v), Some(limit)) = (worst_onset_error_s(&c.slip), t.max_slip_onset_error_s) {
+        out.push(Gate::at_most("slip_onset_error_s", v, limit));
     }
     if let Some(limit) = t.min_slip_iou {
         let worst = c
@@ -337,50 +420,43 @@ fn gates(c: &Comparison, t: &Tolerances, e: &Expectations) -> Vec<Gate> {
             .filter_map(|s| s.iou)
             .fold(f64::INFINITY, f64::min);
         if worst.is_finite() {
-            out.push(Gate {
-                metric: "slip_iou".into(),
-                value: worst,
-                limit: format!(">= {limit}"),
-                pass: worst >= limit,
-            });
+            out.push(Gate::at_least("slip_iou", worst, limit));
         }
     }
-    let mut bool_gate = |metric: &str, value: bool, expected: bool| {
-        out.push(Gate {
-            metric: metric.into(),
-            value: if value { 1.0 } else { 0.0 },
-            limit: format!("== {expected}"),
-            pass: value == expected,
-        });
-    };
-    bool_gate(
+    out
+}
+
+/// The declared outcome: whether the engine leaves the path (always gated, default no), the
+/// declared slip on each side, the two sides' agreement (by default when neither is declared)
+/// and the engine's slip onset window.
+fn expectation_gates(c: &Comparison, t: &Tolerances, e: &Expectations) -> Vec<Gate> {
+    let mut out = vec![Gate::equals(
         "engine_left_path",
         c.engine_stopped_at_s.is_some(),
         e.engine_leaves_path.unwrap_or(false),
-    );
+    )];
     if let Some(x) = e.engine_slip {
-        bool_gate("engine_slip", c.engine_slip, x);
+        out.push(Gate::equals("engine_slip", c.engine_slip, x));
     }
     if let Some(x) = e.predicted_slip {
-        bool_gate("predicted_slip", c.predicted_slip, x);
+        out.push(Gate::equals("predicted_slip", c.predicted_slip, x));
     }
     let declared = e.engine_slip.is_some() || e.predicted_slip.is_some();
     if t.require_slip_agreement.unwrap_or(!declared) {
-        bool_gate("slip_agreement", c.engine_slip == c.predicted_slip, true);
+        out.push(Gate::equals(
+            "slip_agreement",
+            c.engine_slip == c.predicted_slip,
+            true,
+        ));
     }
-    if let Some([lo, hi]) = e.engine_slip_onset_window_s {
+    if let Some(window) = e.engine_slip_onset_window_s {
         let first = c
             .slip
             .iter()
             .filter_map(|s| s.engine.first())
             .map(|i| i.start_s)
             .fold(f64::INFINITY, f64::min);
-        out.push(Gate {
-            metric: "engine_slip_onset_s".into(),
-            value: first,
-            limit: format!("in [{lo}, {hi}]"),
-            pass: first >= lo && first <= hi,
-        });
+        out.push(Gate::within("engine_slip_onset_s", first, window));
     }
     out
 }
@@ -435,5 +511,43 @@ mod tests {
         assert_eq!(gate(0.01).value, 0.012);
         assert!(!gate(0.01).pass);
         assert!(gate(0.012).pass);
+    }
+
+    #[test]
+    fn a_gate_holds_at_its_limit_and_says_which_way() {
+        let g = Gate::at_most("m", 0.5, 0.5);
+        assert!(g.pass);
+        assert_eq!(g.limit, "<= 0.5");
+        assert!(!Gate::at_most("m", 0.6, 0.5).pass);
+        assert!(Gate::at_least("m", 0.5, 0.5).pass);
+        assert!(!Gate::at_least("m", 0.4, 0.5).pass);
+        let b = Gate::equals("m", true, false);
+        assert_eq!(
+            (b.value, b.limit.as_str(), b.pass),
+            (1.0, "== false", false)
+        );
+        assert_eq!(Gate::equals("m", false, false).value, 0.0);
+        let w = Gate::within("m", 2.0, [1.0, 2.0]);
+        assert_eq!((w.limit.as_str(), w.pass), ("in [1, 2]", true));
+        assert!(!Gate::within("m", 2.5, [1.0, 2.0]).pass);
+        // No engine slip onset (infinite) is outside any window.
+        assert!(!Gate::within("m", f64::INFINITY, [1.0, 2.0]).pass);
+    }
+
+    #[test]
+    fn the_onset_error_is_the_largest_magnitude_over_wheels_that_have_one() {
+        let wheel = |e: Option<f64>| SlipComparison {
+            onset_error_s: e,
+            ..SlipComparison::default()
+        };
+        assert_eq!(worst_onset_error_s(&[wheel(None), wheel(None)]), None);
+        assert_eq!(
+            worst_onset_error_s(&[wheel(Some(0.1)), wheel(Some(-0.3))]),
+            Some(0.3)
+        );
+        assert_eq!(
+            worst_onset_error_s(&[wheel(None), wheel(Some(-0.2))]),
+            Some(0.2)
+        );
     }
 }
