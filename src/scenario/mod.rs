@@ -208,26 +208,23 @@ fn section<T>(path: &Path, section: &str, r: std::result::Result<T, FieldError>)
     r.map_err(|e| e.in_file(path, section))
 }
 
-impl Scenario {
-    /// Reads and checks a scenario file (and the URDF and data files it names).
-    pub fn load(path: &Path) -> Result<Scenario> {
+impl ScenarioFile {
+    /// Reads and parses the scenario file (strict TOML, no checks beyond its shape).
+    fn read(path: &Path) -> Result<ScenarioFile> {
         let text = read_text(path)?;
-        let file: ScenarioFile = parse_toml(path, &text)?;
-        let dir = path.parent().unwrap_or(Path::new("."));
-        let names = file.robot.names(path)?;
-        let package_paths: Vec<PathBuf> = file
-            .robot
-            .package_path
-            .iter()
-            .map(|p| dir.join(p))
-            .collect();
-        let name = match &file.name {
+        parse_toml(path, &text)
+    }
+
+    /// The scenario's name: `name`, else the file's stem; a plain file name (see
+    /// [`check_name`]).
+    fn scenario_name(&self, path: &Path) -> Result<String> {
+        let name = match &self.name {
             Some(n) => n.clone(),
             None => path
                 .file_stem()
                 .map_or("scenario".into(), |s| s.to_string_lossy().into_owned()),
         };
-        check_name(&name).map_err(|m| match file.name {
+        check_name(&name).map_err(|m| match self.name {
             Some(_) => Error::invalid(path, "name", m),
             None => Error::invalid(
                 path,
@@ -235,10 +232,66 @@ impl Scenario {
                 format!("not set, so the file's name is the scenario's, and {m}: set `name`"),
             ),
         })?;
-        let urdf_path = dir.join(&file.robot.urdf);
+        Ok(name)
+    }
+
+    /// Checks every section that needs no robot: trajectory, model, engine (and its contact
+    /// frequency against the time step), slip, tolerances and expect, in that order.
+    fn validate_sections(&self, path: &Path) -> Result<()> {
+        section(path, "trajectory", self.trajectory.validate())?;
+        section(path, "model", self.model.validate())?;
+        section(path, "engine", self.engine.validate())?;
+        section(path, "engine", bounds::engine(&self.engine))?;
+        self.check_contact_chatter(path)?;
+        section(path, "slip", self.slip.validate())?;
+        section(path, "tolerances", self.tolerances.validate())?;
+        section(path, "expect", bounds::expect(&self.expect))
+    }
+
+    /// `engine.contact_frequency_hz * trajectory.dt_s` at most
+    /// [`MAX_CONTACT_FREQUENCY_TIMES_DT`], above which the contact chatters.
+    fn check_contact_chatter(&self, path: &Path) -> Result<()> {
+        let product = self.engine.contact_frequency_hz * self.trajectory.dt_s;
+        if product > MAX_CONTACT_FREQUENCY_TIMES_DT + 1e-12 {
+            return Err(Error::invalid(
+                path,
+                "engine.contact_frequency_hz",
+                format!(
+                    "{} Hz with trajectory.dt_s = {} s: the contact chatters above frequency * dt = {MAX_CONTACT_FREQUENCY_TIMES_DT} (got {product:.3}); lower one of them",
+                    self.engine.contact_frequency_hz, self.trajectory.dt_s
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
+impl RobotSection {
+    /// The robot of the URDF (relative to `dir`, the scenario's folder), with the joints
+    /// `names` and the mesh folders of `package_path`.
+    fn load(&self, path: &Path, dir: &Path, names: &JointNames) -> Result<Robot> {
+        let package_paths: Vec<PathBuf> = self.package_path.iter().map(|p| dir.join(p)).collect();
+        let urdf_path = dir.join(&self.urdf);
         check_input_file(&urdf_path).map_err(|m| Error::invalid(path, "robot.urdf", m))?;
-        let urdf_robot = load_robot_with(&urdf_path, &names, &package_paths)?;
-        let (mu, mu_source, friction) = match (file.friction.mu, &file.friction.load_cell_data) {
+        load_robot_with(&urdf_path, names, &package_paths)
+    }
+}
+
+/// `[friction]` resolved: μ on both sides, where it came from and, when identified, the
+/// estimate and its data file.
+struct ResolvedFriction {
+    mu: f64,
+    mu_source: String,
+    engine_mu: f64,
+    estimate: Option<FrictionEstimate>,
+    load_cell_path: Option<PathBuf>,
+}
+
+impl FrictionSection {
+    /// μ given or identified from the load-cell data (relative to `dir`), and the engine's μ,
+    /// each checked to lie in the allowed range.
+    fn resolve(&self, path: &Path, dir: &Path) -> Result<ResolvedFriction> {
+        let (mu, mu_source, estimate) = match (self.mu, &self.load_cell_data) {
             (Some(mu), None) => (mu, format!("given: mu = {mu}"), None),
             (None, Some(data)) => {
                 let data_path = dir.join(data);
@@ -259,51 +312,53 @@ impl Scenario {
                 ));
             }
         };
-        let mu_field = if friction.is_some() {
+        let mu_field = if estimate.is_some() {
             "friction.load_cell_data"
         } else {
             "friction.mu"
         };
         section(path, "", bounds::mu(mu_field, mu))?;
-        let engine_mu = file.friction.engine_mu.unwrap_or(mu);
+        let engine_mu = self.engine_mu.unwrap_or(mu);
         section(path, "", bounds::mu("friction.engine_mu", engine_mu))?;
-        section(path, "trajectory", file.trajectory.validate())?;
-        section(path, "model", file.model.validate())?;
-        section(path, "engine", file.engine.validate())?;
-        section(path, "engine", bounds::engine(&file.engine))?;
-        let product = file.engine.contact_frequency_hz * file.trajectory.dt_s;
-        if product > MAX_CONTACT_FREQUENCY_TIMES_DT + 1e-12 {
-            return Err(Error::invalid(
-                path,
-                "engine.contact_frequency_hz",
-                format!(
-                    "{} Hz with trajectory.dt_s = {} s: the contact chatters above frequency * dt = {MAX_CONTACT_FREQUENCY_TIMES_DT} (got {product:.3}); lower one of them",
-                    file.engine.contact_frequency_hz, file.trajectory.dt_s
-                ),
-            ));
-        }
-        section(path, "slip", file.slip.validate())?;
-        section(path, "tolerances", file.tolerances.validate())?;
-        section(path, "expect", bounds::expect(&file.expect))?;
-        let load_cell_path = file.friction.load_cell_data.as_ref().map(|d| dir.join(d));
-        let mut s = Scenario {
-            name,
-            path: path.to_path_buf(),
-            description: file.description.clone(),
-            robot: urdf_robot.clone(),
-            urdf_robot,
-            payload: file.payload,
+        Ok(ResolvedFriction {
             mu,
             mu_source,
             engine_mu,
-            friction,
+            estimate,
+            load_cell_path: self.load_cell_data.as_ref().map(|d| dir.join(d)),
+        })
+    }
+}
+
+impl Scenario {
+    /// Reads and checks a scenario file (and the URDF and data files it names): parse, joint
+    /// names, name, robot, friction, the other sections, then the robot with its payload.
+    pub fn load(path: &Path) -> Result<Scenario> {
+        let file = ScenarioFile::read(path)?;
+        let dir = path.parent().unwrap_or(Path::new("."));
+        let names = file.robot.names(path)?;
+        let name = file.scenario_name(path)?;
+        let urdf_robot = file.robot.load(path, dir, &names)?;
+        let friction = file.friction.resolve(path, dir)?;
+        file.validate_sections(path)?;
+        let mut s = Scenario {
+            name,
+            path: path.to_path_buf(),
+            description: file.description,
+            robot: urdf_robot.clone(),
+            urdf_robot,
+            payload: file.payload,
+            mu: friction.mu,
+            mu_source: friction.mu_source,
+            engine_mu: friction.engine_mu,
+            friction: friction.estimate,
             trajectory: file.trajectory,
             model: file.model,
             engine: file.engine,
             slip: file.slip,
             tolerances: file.tolerances,
             expect: file.expect,
-            load_cell_path,
+            load_cell_path: friction.load_cell_path,
         };
         s.rebuild_robot()?;
         Ok(s)
