@@ -1,6 +1,7 @@
-//! A suite of scenarios checked together (`cosim check`, `cosim bench`): every scenario's
-//! verdict on all cores, the longest first, each distinct reference built once; and the
-//! suite's reports (`check.json`, JUnit cases).
+//! A suite of scenarios checked together (`cosim check`, `cosim bench`): the scenario files a
+//! list of files and folders stands for, loaded before anything runs; every scenario's verdict
+//! on all cores, the longest first, each distinct reference built once; the tally; and the
+//! suite's reports (`check.json`, `junit.xml`).
 
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
@@ -10,7 +11,7 @@ use serde_json::json;
 
 use crate::error::{Error, Result};
 use crate::pipeline::{BuiltReference, Verdict, verdict_with};
-use crate::report::{JunitCase, check_finite_verdict, junit};
+use crate::report::{JunitCase, check_finite_verdict, junit, write_atomic};
 use crate::scenario::Scenario;
 use crate::trajectory::TrajectorySpec;
 use crate::trajectory::build_reference;
@@ -27,6 +28,34 @@ pub(crate) fn scenarios_in(dir: &Path) -> Result<Vec<PathBuf>> {
         .collect();
     v.sort();
     Ok(v)
+}
+
+/// The scenario files `paths` stand for: a folder stands for the `*.toml` in it (an empty one
+/// is an input error, not "all hold"), a file for itself; in the order given.
+pub(crate) fn expand_scenario_paths(paths: &[PathBuf]) -> Result<Vec<PathBuf>> {
+    let mut expanded = Vec::new();
+    for f in paths {
+        if f.is_dir() {
+            let found = scenarios_in(f)?;
+            if found.is_empty() {
+                return Err(Error::invalid(
+                    f,
+                    "*.toml",
+                    "no scenario files in this folder: nothing to check",
+                ));
+            }
+            expanded.extend(found);
+        } else {
+            expanded.push(f.clone());
+        }
+    }
+    Ok(expanded)
+}
+
+/// Loads every scenario file, stopping at the first that does not load: a bad file is an input
+/// error, found before anything runs.
+pub(crate) fn load_all(files: &[PathBuf]) -> Result<Vec<Scenario>> {
+    files.iter().map(|f| Scenario::load(f)).collect()
 }
 
 /// One checked scenario: its file and its verdict (or the error it ended with).
@@ -125,6 +154,50 @@ pub(crate) fn check_all(scenarios: &[Scenario]) -> Vec<Checked<'_>> {
     done.into_iter().map(|(_, c)| c).collect()
 }
 
+/// How a check came out: whether every scenario ran and held, and how many could not run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Tally {
+    /// Every scenario ran and all its gates hold.
+    pub(crate) all_pass: bool,
+    /// Scenarios that ended with an error.
+    pub(crate) errored: usize,
+}
+
+impl Tally {
+    /// The tally of a check's results.
+    pub(crate) fn of(results: &[Checked<'_>]) -> Tally {
+        Tally::of_outcomes(
+            results
+                .iter()
+                .map(|(_, r)| r.as_ref().ok().map(|(_, v)| v.comparison.pass)),
+        )
+    }
+
+    /// The tally of per-scenario outcomes: `Some(pass)` for a run, `None` for an error.
+    fn of_outcomes(outcomes: impl Iterator<Item = Option<bool>>) -> Tally {
+        let mut t = Tally {
+            all_pass: true,
+            errored: 0,
+        };
+        for o in outcomes {
+            match o {
+                Some(pass) => t.all_pass &= pass,
+                None => {
+                    t.all_pass = false;
+                    t.errored += 1;
+                }
+            }
+        }
+        t
+    }
+}
+
+/// Writes a check's `check.json` (with the wall time `wall_s`) and `junit.xml` into `out`.
+pub(crate) fn write_reports(out: &Path, results: &[Checked<'_>], wall_s: f64) -> Result<()> {
+    write_atomic(&out.join("check.json"), check_json(results, wall_s))?;
+    write_atomic(&out.join("junit.xml"), junit_xml(results))
+}
+
 /// The JUnit XML of a check's results (one case per scenario, or its error).
 pub(crate) fn junit_xml(results: &[Checked<'_>]) -> String {
     junit(&junit_cases(results))
@@ -133,22 +206,18 @@ pub(crate) fn junit_xml(results: &[Checked<'_>]) -> String {
 /// `check.json` of a check's results: whether all held, the wall time and, per scenario, its
 /// gates (or its error).
 pub(crate) fn check_json(results: &[Checked<'_>], wall_s: f64) -> String {
-    let mut all_pass = true;
     let report: Vec<serde_json::Value> = results
         .iter()
         .map(|(path, r)| match r {
             Ok((s, res)) => {
                 let c = &res.comparison;
-                all_pass &= c.pass;
                 json!({ "scenario": s.name, "file": path.display().to_string(), "pass": c.pass, "gates": c.gates, "wall_s": res.total_wall_s })
             }
-            Err(e) => {
-                all_pass = false;
-                json!({ "file": path.display().to_string(), "pass": false, "error": e })
-            }
+            Err(e) => json!({ "file": path.display().to_string(), "pass": false, "error": e }),
         })
         .collect();
-    let summary = json!({ "pass": all_pass, "wall_s": wall_s, "scenarios": report });
+    let summary =
+        json!({ "pass": Tally::of(results).all_pass, "wall_s": wall_s, "scenarios": report });
     serde_json::to_string_pretty(&summary).expect("plain data") + "\n"
 }
 
@@ -177,5 +246,53 @@ mod tests {
             let got = shared.reference(i).unwrap();
             assert_eq!(got.samples, own.samples, "{}", s.name);
         }
+    }
+
+    #[test]
+    fn a_folder_stands_for_its_scenarios_and_one_without_any_is_an_error() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let file = root.join("scenarios/paper.toml");
+        let got = expand_scenario_paths(&[file.clone(), root.join("scenarios")]).unwrap();
+        assert_eq!(got[0], file);
+        assert_eq!(got[1..], scenarios_in(&root.join("scenarios")).unwrap()[..]);
+        assert!(got.len() > 2);
+        let err = expand_scenario_paths(&[root.join("src/cli")]).unwrap_err();
+        assert!(
+            err.to_string().contains("no scenario files in this folder"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn a_check_holds_only_when_every_scenario_runs_and_passes() {
+        let t = |o: &[Option<bool>]| Tally::of_outcomes(o.iter().copied());
+        assert_eq!(
+            t(&[]),
+            Tally {
+                all_pass: true,
+                errored: 0
+            }
+        );
+        assert_eq!(
+            t(&[Some(true), Some(true)]),
+            Tally {
+                all_pass: true,
+                errored: 0
+            }
+        );
+        assert_eq!(
+            t(&[Some(true), Some(false)]),
+            Tally {
+                all_pass: false,
+                errored: 0
+            }
+        );
+        assert_eq!(
+            t(&[None, Some(true), None]),
+            Tally {
+                all_pass: false,
+                errored: 2
+            }
+        );
     }
 }
