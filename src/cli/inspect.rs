@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use super::Outcome;
+use super::{Outcome, PackagePaths};
 use crate::error::Error;
 use crate::inspect::Inspected;
 use crate::model::JointNames;
@@ -30,9 +30,8 @@ pub(super) struct UrdfArgs {
     /// A caster joint, repeatable for up to four casters (default: detected).
     #[arg(long)]
     pub caster_joint: Vec<String>,
-    /// A folder searched for `package://` mesh URIs, before `ROS_PACKAGE_PATH`; repeatable.
-    #[arg(long)]
-    pub package_path: Vec<PathBuf>,
+    #[command(flatten)]
+    pub package_paths: PackagePaths,
 }
 
 impl UrdfArgs {
@@ -48,7 +47,7 @@ impl UrdfArgs {
         self.left_wheel_joint.is_none()
             && self.right_wheel_joint.is_none()
             && self.caster_joint.is_empty()
-            && self.package_path.is_empty()
+            && self.package_paths.package_path.is_empty()
     }
 }
 
@@ -66,7 +65,7 @@ impl InspectCommand {
         let inspected = if is_toml {
             Inspected::of_scenario(&Scenario::load(file)?)
         } else {
-            Inspected::of_urdf(file, &args.names(), &args.package_path)?
+            Inspected::of_urdf(file, &args.names(), &args.package_paths.package_path)?
         };
         // The model's numbers first: the engine's need a settling run.
         print!("{}", inspected.model_text());

@@ -11,7 +11,17 @@ mod run;
 mod sweep;
 mod sweep_merge;
 
+use std::path::PathBuf;
+
 use clap::{Parser, Subcommand};
+
+/// `--package-path DIR`, for the commands that load a robot (`inspect`, `run`).
+#[derive(Debug, Clone, Default, clap::Args)]
+struct PackagePaths {
+    /// A folder searched for `package://` mesh URIs, before `ROS_PACKAGE_PATH`; repeatable.
+    #[arg(long)]
+    package_path: Vec<PathBuf>,
+}
 
 /// What a command ended with.
 pub enum Outcome {

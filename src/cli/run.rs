@@ -1,10 +1,10 @@
-//! `cosim run SCENARIO [--out DIR]`.
+//! `cosim run SCENARIO [--out DIR] [--force] [--package-path DIR]...`.
 
 use std::path::{Path, PathBuf};
 
 use indicatif::{ProgressBar, ProgressStyle};
 
-use super::Outcome;
+use super::{Outcome, PackagePaths};
 use crate::pipeline::{RunResult, run_scenario};
 use crate::report::{OutDir, check_and_write};
 use crate::scenario::Scenario;
@@ -52,16 +52,29 @@ pub(super) struct RunCommand {
     /// ancestors, or a folder holding an input file).
     #[arg(long)]
     force: bool,
+    /// Searched before the scenario's `[robot] package_path`.
+    #[command(flatten)]
+    package_paths: PackagePaths,
 }
 
 impl RunCommand {
     pub(super) fn run(&self) -> crate::Result<Outcome> {
-        run(&self.scenario, self.out.clone(), self.force)
+        run(
+            &self.scenario,
+            self.out.clone(),
+            self.force,
+            &self.package_paths.package_path,
+        )
     }
 }
 
-fn run(file: &Path, out: Option<PathBuf>, force: bool) -> crate::Result<Outcome> {
-    let s = Scenario::load(file)?;
+fn run(
+    file: &Path,
+    out: Option<PathBuf>,
+    force: bool,
+    package_paths: &[PathBuf],
+) -> crate::Result<Outcome> {
+    let s = Scenario::load_with_package_paths(file, package_paths)?;
     let dir = out.unwrap_or_else(|| default_out(&s));
     // Before the computation: a refused output path costs nothing.
     check_out(&s, &dir, force)?;

@@ -268,9 +268,20 @@ impl ScenarioFile {
 
 impl RobotSection {
     /// The robot of the URDF (relative to `dir`, the scenario's folder), with the joints
-    /// `names` and the mesh folders of `package_path`.
-    fn load(&self, path: &Path, dir: &Path, names: &JointNames) -> Result<Robot> {
-        let package_paths: Vec<PathBuf> = self.package_path.iter().map(|p| dir.join(p)).collect();
+    /// `names`; `package://` meshes are looked up in `first_paths`, then in the folders of
+    /// `package_path`.
+    fn load(
+        &self,
+        path: &Path,
+        dir: &Path,
+        names: &JointNames,
+        first_paths: &[PathBuf],
+    ) -> Result<Robot> {
+        let package_paths: Vec<PathBuf> = first_paths
+            .iter()
+            .cloned()
+            .chain(self.package_path.iter().map(|p| dir.join(p)))
+            .collect();
         let urdf_path = dir.join(&self.urdf);
         check_input_file(&urdf_path).map_err(|m| Error::invalid(path, "robot.urdf", m))?;
         load_robot_with(&urdf_path, names, &package_paths)
@@ -334,11 +345,20 @@ impl Scenario {
     /// Reads and checks a scenario file (and the URDF and data files it names): parse, joint
     /// names, name, robot, friction, the other sections, then the robot with its payload.
     pub fn load(path: &Path) -> Result<Scenario> {
+        Self::load_with_package_paths(path, &[])
+    }
+
+    /// [`Scenario::load`], with `package_paths` searched for `package://` mesh URIs before the
+    /// scenario's `[robot] package_path` (and `ROS_PACKAGE_PATH`).
+    pub(crate) fn load_with_package_paths(
+        path: &Path,
+        package_paths: &[PathBuf],
+    ) -> Result<Scenario> {
         let file = ScenarioFile::read(path)?;
         let dir = path.parent().unwrap_or(Path::new("."));
         let names = file.robot.names(path)?;
         let name = file.scenario_name(path)?;
-        let urdf_robot = file.robot.load(path, dir, &names)?;
+        let urdf_robot = file.robot.load(path, dir, &names, package_paths)?;
         let friction = file.friction.resolve(path, dir)?;
         file.validate_sections(path)?;
         let mut s = Scenario {

@@ -526,20 +526,23 @@ fn resolved_meshes_are_drawn_in_the_recording_and_missing_ones_are_not_fatal() {
             gallery("stl_visual.urdf").to_str().unwrap()
         )
     };
-    let urdf_dir = format!(
-        "package_path = [{:?}]",
-        root().join("urdf").to_str().unwrap()
-    );
-    for (name, package_path, deck_drawn) in
-        [("found", urdf_dir.as_str(), true), ("missing", "", false)]
-    {
+    let urdf_dir = root().join("urdf");
+    let urdf_dir = urdf_dir.to_str().unwrap();
+    let in_scenario = format!("package_path = [{urdf_dir:?}]");
+    // The package root in `[robot]`, on the command line, or nowhere.
+    for (name, package_path, option, deck_drawn) in [
+        ("found", in_scenario.as_str(), None, true),
+        ("option", "", Some(urdf_dir), true),
+        ("missing", "", None, false),
+    ] {
         let f = dir.join(format!("{name}.toml"));
         std::fs::write(&f, scenario(package_path)).unwrap();
         let out = dir.join(name);
-        let o = cosim_env(
-            &["run", f.to_str().unwrap(), "--out", out.to_str().unwrap()],
-            None,
-        );
+        let mut args = vec!["run", f.to_str().unwrap(), "--out", out.to_str().unwrap()];
+        if let Some(p) = option {
+            args.extend(["--package-path", p]);
+        }
+        let o = cosim_env(&args, None);
         assert!(o.status.success(), "{name}: {}", stderr(&o));
         assert_eq!(
             stderr(&o).matches("warning:").count(),
