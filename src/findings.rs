@@ -1,6 +1,7 @@
 //! The findings document (`docs/findings.md`): the paper's claims next to what cosim measures.
-//! Every number in it comes from runs made while it is generated, except the independent
-//! engine's figures quoted in §7, which say so.
+//! Every measured number in it comes from runs made while it is generated (the settings it
+//! names, such as §7's relaxation lengths and speeds, are the constants those runs use),
+//! except the independent engine's figures quoted in §7, which say so.
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -136,7 +137,8 @@ fn section_paper_slip(o: &mut String, scenarios: &Path, paper: &RunResult) -> Re
     let at = p.reference.samples[k];
     let _ = writeln!(
         o,
-        "## 1. Does the robot slip on the paper's path at 0.2 m/s?\n"
+        "## 1. Does the robot slip on the paper's path at {:.1} m/s?\n",
+        paper.scenario.trajectory.cruise_speed_mps
     );
     let _ = writeln!(
         o,
@@ -238,9 +240,10 @@ fn section_torque_jumps(o: &mut String, scenarios: &Path, paper: &RunResult) -> 
     let d2 = run(scenarios, "paper_degree2")?;
     let _ = writeln!(
         o,
-        "\nWith a cubic NURBS, κ is continuous: Ω passes through zero smoothly at a true inflexion (no jump), while dκ/ds, hence Ω̇ and τ2 − τ1, jumps by a finite amount at the knots. The paper's \"sudden jump from positive to negative\" of Ω is not a property of a C² curve. A degree-2 curve does jump: its largest one-step change of Ω is {:.2e} rad/s against {:.2e} rad/s for the cubic, yet at 0.2 m/s the engine still reports no slip (max slip speed {:.2e} m/s).\n",
+        "\nWith a cubic NURBS, κ is continuous: Ω passes through zero smoothly at a true inflexion (no jump), while dκ/ds, hence Ω̇ and τ2 − τ1, jumps by a finite amount at the knots. The paper's \"sudden jump from positive to negative\" of Ω is not a property of a C² curve. A degree-2 curve does jump: its largest one-step change of Ω is {:.2e} rad/s against {:.2e} rad/s for the cubic, yet at {:.1} m/s the engine still reports no slip (max slip speed {:.2e} m/s).\n",
         max_step(&omega_radps(&d2)),
         max_step(&omega),
+        d2.scenario.trajectory.cruise_speed_mps,
         d2.comparison.slip[0]
             .max_slip_speed_mps
             .max(d2.comparison.slip[1].max_slip_speed_mps)
@@ -512,6 +515,13 @@ impl SplitRow {
 
 /// §7: the engine's per-wheel lateral force against the two split rules, and what the warm
 /// start's relaxation length does to it.
+/// The relaxation lengths §7 runs besides rapier's own (∞) and the scenario's: one long enough
+/// to keep some preload, one shorter than the default, m.
+const LONG_RELAXATION_M: f64 = 0.05;
+const SHORT_RELAXATION_M: f64 = 0.002;
+/// The cruise speeds of §7's open-loop runs, m/s.
+const OPEN_LOOP_SPEEDS_MPS: [f64; 2] = [0.2, 1.0];
+
 fn section_lateral_split(o: &mut String, scenarios: &Path, near: &RunResult) -> Result<()> {
     let s = &near.scenario;
     let _ = writeln!(o, "## 7. How the lateral force splits between the wheels\n");
@@ -526,9 +536,9 @@ fn section_lateral_split(o: &mut String, scenarios: &Path, near: &RunResult) -> 
     );
     let lengths = [
         f64::INFINITY,
-        0.05,
+        LONG_RELAXATION_M,
         s.engine.friction_relaxation_length_m,
-        0.002,
+        SHORT_RELAXATION_M,
     ];
     for l in lengths {
         let row = if l == s.engine.friction_relaxation_length_m {
@@ -564,10 +574,15 @@ fn section_lateral_split(o: &mut String, scenarios: &Path, near: &RunResult) -> 
         .flat_map(|p| p.lateral_n));
     let open = load(scenarios, "paper_open_loop")?;
     let l0 = open.engine.friction_relaxation_length_m;
-    let err_mm = open_loop_errors_mm(&open, [f64::INFINITY, l0, 0.002], [0.2, 1.0])?;
+    let err_mm = open_loop_errors_mm(
+        &open,
+        [f64::INFINITY, l0, SHORT_RELAXATION_M],
+        OPEN_LOOP_SPEEDS_MPS,
+    )?;
+    let [v_slow, v_fast] = OPEN_LOOP_SPEEDS_MPS;
     let _ = writeln!(
         o,
-        "\n(model lateral force RMS per wheel {lateral_rms:.3} N.) Once the preload is gone the engine shares the lateral force equally, not in proportion to the loads, as two rigid contacts of equal lateral compliance do; so `equal` is the model's default (with the saturation rule of §5). The relaxation length trades the preload against open-loop tracking: the shorter it is, the less of its last impulse a contact keeps and the more the robot creeps sideways in every bend. `paper_open_loop`, final position error at 0.2 / 1.0 m/s: {:.1} / {:.1} mm with rapier's own warm start, {:.1} / {:.1} mm at {l0} m, {:.1} / {:.1} mm at 0.002 m. At {l0} m the split is within a few hundredths of a newton of `equal` (at 0.05 m it is not yet) while the open-loop error stays near an independent soft-contact engine's on a like robot and path (7 mm and 31 mm, measured outside cosim and not re-run here).\n",
+        "\n(model lateral force RMS per wheel {lateral_rms:.3} N.) Once the preload is gone the engine shares the lateral force equally, not in proportion to the loads, as two rigid contacts of equal lateral compliance do; so `equal` is the model's default (with the saturation rule of §5). The relaxation length trades the preload against open-loop tracking: the shorter it is, the less of its last impulse a contact keeps and the more the robot creeps sideways in every bend. `paper_open_loop`, final position error at {v_slow:.1} / {v_fast:.1} m/s: {:.1} / {:.1} mm with rapier's own warm start, {:.1} / {:.1} mm at {l0} m, {:.1} / {:.1} mm at {SHORT_RELAXATION_M} m. At {l0} m the split is within a few hundredths of a newton of `equal` (at {LONG_RELAXATION_M} m it is not yet) while the open-loop error stays near an independent soft-contact engine's on a like robot and path (7 mm and 31 mm, measured outside cosim and not re-run here).\n",
         err_mm[0][0], err_mm[0][1], err_mm[1][0], err_mm[1][1], err_mm[2][0], err_mm[2][1],
     );
     Ok(())
