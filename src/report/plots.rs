@@ -257,10 +257,12 @@ fn chart(
     // series is drawn run by run, split at its sharp turns (see `smooth_runs`).
     for (s, px) in series.into_iter().zip(&lines_px) {
         let (color, width) = (s.color, s.width_px);
+        // A one-pixel line has no joins to miter: it is drawn whole.
+        let whole = 0..s.points.len();
         let runs = if width > 1 {
             smooth_runs(px)
         } else {
-            vec![0..s.points.len()]
+            vec![whole]
         };
         for run in &runs[1..] {
             c.draw_series(LineSeries::new(
