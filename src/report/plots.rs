@@ -193,6 +193,71 @@ fn smooth_runs(px: &[(i32, i32)]) -> Vec<std::ops::Range<usize>> {
     runs
 }
 
+/// A chart of `chart`: f64 axes on the bitmap backend.
+type Chart<'a> = ChartContext<
+    'a,
+    BitMapBackend<'a>,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+/// Each series' points in the plotting area's pixels.
+fn pixel_lines(c: &Chart<'_>, series: &[Series]) -> Vec<Vec<(i32, i32)>> {
+    let base = c.plotting_area().get_base_pixel();
+    series
+        .iter()
+        .map(|s| {
+            s.points
+                .iter()
+                .map(|p| {
+                    let (x, y) = c.backend_coord(p);
+                    (x - base.0, y - base.1)
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// Draws the series (their pixel polylines `lines_px`) in order, each named one with its
+/// legend entry. Unnamed series get no legend entry; empty named ones add only a legend entry.
+/// A wide series is drawn run by run, split at its sharp turns (see [`smooth_runs`]).
+fn draw_lines(
+    c: &mut Chart<'_>,
+    series: Vec<Series>,
+    lines_px: &[Vec<(i32, i32)>],
+    path: &Path,
+) -> Result<()> {
+    let io = |e: &dyn std::fmt::Display| Error::write(path, format!("plot: {e}"));
+    for (s, px) in series.into_iter().zip(lines_px) {
+        let (color, width) = (s.color, s.width_px);
+        // A one-pixel line has no joins to miter: it is drawn whole.
+        let whole = 0..s.points.len();
+        let runs = if width > 1 {
+            smooth_runs(px)
+        } else {
+            vec![whole]
+        };
+        for run in &runs[1..] {
+            c.draw_series(LineSeries::new(
+                s.points[run.clone()].iter().copied(),
+                color.stroke_width(width),
+            ))
+            .map_err(|e| io(&e))?;
+        }
+        let drawn = c
+            .draw_series(LineSeries::new(
+                s.points[runs[0].clone()].iter().copied(),
+                color.stroke_width(width),
+            ))
+            .map_err(|e| io(&e))?;
+        if !s.name.is_empty() {
+            drawn.label(s.name).legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(width))
+            });
+        }
+    }
+    Ok(())
+}
+
 fn chart(
     path: &Path,
     title: &str,
@@ -228,19 +293,7 @@ fn chart(
         .map_err(|e| io(&e))?;
     }
     // The legend goes where it covers the fewest drawn segments, so it hides no data it can avoid.
-    let base = c.plotting_area().get_base_pixel();
-    let lines_px: Vec<Vec<(i32, i32)>> = series
-        .iter()
-        .map(|s| {
-            s.points
-                .iter()
-                .map(|p| {
-                    let (x, y) = c.backend_coord(p);
-                    (x - base.0, y - base.1)
-                })
-                .collect()
-        })
-        .collect();
+    let lines_px = pixel_lines(&c, &series);
     let font: TextStyle = ("sans-serif", 14).into_font().into();
     let labels: Vec<&str> = series
         .iter()
@@ -253,36 +306,7 @@ fn chart(
         legend_size_px(&labels, &font),
         (area_w as i32, area_h as i32),
     );
-    // Unnamed series get no legend entry; empty named ones add only a legend entry. A wide
-    // series is drawn run by run, split at its sharp turns (see `smooth_runs`).
-    for (s, px) in series.into_iter().zip(&lines_px) {
-        let (color, width) = (s.color, s.width_px);
-        // A one-pixel line has no joins to miter: it is drawn whole.
-        let whole = 0..s.points.len();
-        let runs = if width > 1 {
-            smooth_runs(px)
-        } else {
-            vec![whole]
-        };
-        for run in &runs[1..] {
-            c.draw_series(LineSeries::new(
-                s.points[run.clone()].iter().copied(),
-                color.stroke_width(width),
-            ))
-            .map_err(|e| io(&e))?;
-        }
-        let drawn = c
-            .draw_series(LineSeries::new(
-                s.points[runs[0].clone()].iter().copied(),
-                color.stroke_width(width),
-            ))
-            .map_err(|e| io(&e))?;
-        if !s.name.is_empty() {
-            drawn.label(s.name).legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(width))
-            });
-        }
-    }
+    draw_lines(&mut c, series, &lines_px, path)?;
     c.configure_series_labels()
         .position(place)
         .background_style(WHITE.mix(0.85))
