@@ -433,6 +433,17 @@ fn mu_cases(est: &FrictionEstimate) -> Vec<(String, f64)> {
     cases
 }
 
+/// The payloads §6 runs, kg.
+const PAYLOADS_KG: [f64; 2] = [1.0, 2.0];
+
+/// `n` as an English word, for prose ("three load cases"); digits above ten.
+fn count_word(n: usize) -> String {
+    const WORDS: [&str; 11] = [
+        "no", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten",
+    ];
+    WORDS.get(n).map_or(n.to_string(), |w| (*w).to_string())
+}
+
 /// §6: the model's critical speed for each identified μ and with a payload, and the spread
 /// of μ carried to it.
 fn section_load_and_mu(o: &mut String, base: &Scenario, predicted: Option<f64>) -> Result<()> {
@@ -453,15 +464,24 @@ fn section_load_and_mu(o: &mut String, base: &Scenario, predicted: Option<f64>) 
         }
     }
     let mut loaded = Vec::new();
-    for kg in [1.0, 2.0] {
+    for kg in PAYLOADS_KG {
         let s = base.with_payload_kg(kg)?;
         let v = critical_of(&s)?.speed_mps;
         loaded.push(v);
         let _ = writeln!(o, "| load case | {:.4} | {kg} | {} |", s.mu, mps(v));
     }
-    if let (Some(est), Some(Some(lo)), Some(Some(hi)), Some(v0)) =
-        (&base.friction, speeds.first(), speeds.get(2), predicted)
-    {
+    // The spread of the critical speed over the load cases (the rows before the ±1σ ones).
+    let case_speeds: Option<Vec<f64>> = base
+        .friction
+        .as_ref()
+        .map(|est| speeds.iter().take(est.cases.len()).copied().collect())
+        .and_then(|v: Vec<Option<f64>>| v.into_iter().collect());
+    let span = case_speeds.filter(|v| !v.is_empty()).map(|v| {
+        let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        (lo, hi)
+    });
+    if let (Some(est), Some((lo, hi)), Some(v0)) = (&base.friction, span, predicted) {
         let mu_spread = 100.0 * (est.mu_range[1] - est.mu_range[0]) / est.mu_c;
         let v_spread = 100.0 * (hi - lo) / v0;
         let load_shift = loaded
@@ -471,8 +491,10 @@ fn section_load_and_mu(o: &mut String, base: &Scenario, predicted: Option<f64>) 
             .map_or(0.0, |v| 100.0 * (v - v0) / v0);
         let _ = writeln!(
             o,
-            "\nAcross the paper's three load cases μ spans {mu_spread:.1} % of μ_c and the critical speed {v_spread:.1} % of its μ_c value (on curves η ∝ V²/μ, so V_crit ∝ √μ would give {:.1} %). A 2 kg payload moves the critical speed by {load_shift:+.2} %: friction and inertia scale together.\n",
-            mu_spread / 2.0
+            "\nAcross the paper's {} load cases μ spans {mu_spread:.1} % of μ_c and the critical speed {v_spread:.1} % of its μ_c value (on curves η ∝ V²/μ, so V_crit ∝ √μ would give {:.1} %). A {} kg payload moves the critical speed by {load_shift:+.2} %: friction and inertia scale together.\n",
+            count_word(est.cases.len()),
+            mu_spread / 2.0,
+            PAYLOADS_KG[PAYLOADS_KG.len() - 1]
         );
     }
     Ok(())

@@ -21,7 +21,8 @@ const CRITICAL_GRID_M: f64 = 0.002;
 /// Critical no-slip parameters of a scenario (analytic).
 #[derive(Debug, Clone, Copy, Serialize)]
 pub struct Critical {
-    /// Largest cruise speed with max η ≤ 1, m/s (`None`: no slip up to 50 m/s, or a spin).
+    /// Largest cruise speed with max η ≤ 1, m/s (`None`: no slip up to
+    /// [`MAX_CRUISE_SPEED_MPS`](crate::trajectory::MAX_CRUISE_SPEED_MPS), or a spin).
     pub speed_mps: Option<f64>,
     /// Smallest μ with max η ≤ 1 at the scenario's speed: the friction law's
     /// `critical_mu` of max η ([`FrictionLaw`](crate::friction::FrictionLaw)). The model's forces

@@ -47,7 +47,6 @@ impl UrdfArgs {
         self.left_wheel_joint.is_none()
             && self.right_wheel_joint.is_none()
             && self.caster_joint.is_empty()
-            && self.package_paths.package_path.is_empty()
     }
 }
 
@@ -59,11 +58,14 @@ impl InspectCommand {
             return Err(Error::invalid(
                 file,
                 "robot",
-                "joint names and package paths of a scenario go in its [robot] section (left_wheel_joint, right_wheel_joint, caster_joints, package_path), not on the command line",
+                "joint names of a scenario go in its [robot] section (left_wheel_joint, right_wheel_joint, caster_joints), not on the command line",
             ));
         }
         let inspected = if is_toml {
-            Inspected::of_scenario(&Scenario::load(file)?)
+            Inspected::of_scenario(&Scenario::load_with_package_paths(
+                file,
+                &args.package_paths.package_path,
+            )?)
         } else {
             Inspected::of_urdf(file, &args.names(), &args.package_paths.package_path)?
         };

@@ -18,7 +18,8 @@ use clap::{Parser, Subcommand};
 /// `--package-path DIR`, for the commands that load a robot (`inspect`, `run`).
 #[derive(Debug, Clone, Default, clap::Args)]
 struct PackagePaths {
-    /// A folder searched for `package://` mesh URIs, before `ROS_PACKAGE_PATH`; repeatable.
+    /// A folder searched for `package://` mesh URIs (repeatable): before a scenario's
+    /// `[robot] package_path`, then `ROS_PACKAGE_PATH`.
     #[arg(long)]
     package_path: Vec<PathBuf>,
 }

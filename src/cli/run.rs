@@ -8,6 +8,7 @@ use super::{Outcome, PackagePaths};
 use crate::pipeline::{RunResult, run_scenario};
 use crate::report::{OutDir, check_and_write};
 use crate::scenario::Scenario;
+use crate::trajectory::MAX_CRUISE_SPEED_MPS;
 
 /// The default output folder of a scenario: `out/<name>`.
 fn default_out(s: &Scenario) -> PathBuf {
@@ -52,7 +53,6 @@ pub(super) struct RunCommand {
     /// ancestors, or a folder holding an input file).
     #[arg(long)]
     force: bool,
-    /// Searched before the scenario's `[robot] package_path`.
     #[command(flatten)]
     package_paths: PackagePaths,
 }
@@ -105,9 +105,10 @@ fn print_verdict(res: &RunResult) {
         a.prediction.peak_tau_nm[0],
         a.prediction.peak_tau_nm[1],
         a.prediction.max_eta,
-        res.critical
-            .speed_mps
-            .map_or("none up to 50 m/s".into(), |v| format!("{v:.3} m/s"))
+        res.critical.speed_mps.map_or(
+            format!("none up to {MAX_CRUISE_SPEED_MPS} m/s"),
+            |v| format!("{v:.3} m/s")
+        )
     );
     println!(
         "  engine:   {} steps in {:.2} s ({:.0} steps/s), final position error {:.4} m, max slip speed {:.4} / {:.4} m/s",

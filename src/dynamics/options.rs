@@ -49,8 +49,8 @@ impl LateralSplit {
     /// The lateral force on each wheel, N, and whether it is held at its friction limit.
     ///
     /// The two wheels sit on one rigid axle, so neither can slide sideways alone: when the
-    /// rule's share would take one wheel past its limit √(L² − Fx²) (L = `law`'s
-    /// `limit_n` of its load, μN for Coulomb) while the other has room, the
+    /// rule's share would take one wheel past its lateral room (`law`'s `lateral_room_n`:
+    /// √(L² − Fx²), L = μN for Coulomb) while the other has room, the
     /// saturated wheel holds at its limit (η = 1) and the other takes the rest. Only a total
     /// beyond both limits (or a longitudinal force beyond L) is slip; with a load of zero or
     /// less on either wheel the rule's share stands and nothing is held.
@@ -67,12 +67,7 @@ impl LateralSplit {
         if normal_n.iter().any(|n| *n <= 0.0) || beyond {
             return (fy, held);
         }
-        let cap = [0, 1].map(|i| {
-            let limit = law.limit_n(normal_n[i]);
-            (limit * limit - longitudinal_n[i] * longitudinal_n[i])
-                .max(0.0)
-                .sqrt()
-        });
+        let cap = [0, 1].map(|i| law.lateral_room_n(longitudinal_n[i], normal_n[i]));
         if fy_n.abs() > cap[0] + cap[1] {
             return (fy, held);
         }

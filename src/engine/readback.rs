@@ -97,12 +97,7 @@ impl Sim {
             normal[i] = n;
             f_long[i] = f.dot(heading);
             f_lat[i] = f.dot(lateral);
-            // A wheel out of contact carries no force: η 0, not the law's ∞ for no load.
-            eta[i] = if n > 0.0 {
-                self.law.utilisation(f_long[i], f_lat[i], n)
-            } else {
-                0.0
-            };
+            eta[i] = self.law.measured_utilisation(f_long[i], f_lat[i], n);
             let w = &self.world.bodies[self.h.wheels[i]];
             let c = w.translation();
             let contact = c - Vector::Z * self.wheel_radius_m;

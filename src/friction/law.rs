@@ -1,25 +1,22 @@
 //! The wheel–ground friction law: the one place both sides ask what the ground can carry.
 //!
-//! The analytic model asks it for the traction limit under a normal load
-//! ([`FrictionLaw::limit_n`]), the utilisation η of a (longitudinal, lateral) force pair
-//! ([`FrictionLaw::utilisation`]) and the coefficient at which a utilisation reaches 1
-//! ([`FrictionLaw::critical_mu`]). The engine's contacts are rapier's Coulomb friction only;
-//! the pipeline gives the engine the Coulomb coefficient that stands for the law
-//! ([`FrictionLaw::coulomb_mu`]).
+//! The analytic model asks it for the traction limit under a normal load (`limit_n`), the
+//! utilisation η of a (longitudinal, lateral) force pair (`utilisation`), the lateral force a
+//! wheel has room for beside its longitudinal one (`lateral_room_n`, for the lateral split)
+//! and the coefficient at which a utilisation reaches 1 (`critical_mu`). The engine's contacts
+//! are rapier's Coulomb friction only: it builds them with the Coulomb coefficient that stands
+//! for the law (`coulomb_mu`) and reads back η with `measured_utilisation`.
 //!
 //! The law is an enum, not a trait: it is plain data (`Copy`: the critical searches pass it by
-//! value to every sample; `PartialEq`; read and written by serde as
-//! `{"law": "coulomb", "mu": 0.355}`), and each method is one `match` over the variants. A new
+//! value to every sample; `PartialEq`), and each method is one `match` over the variants. A new
 //! law (Stribeck, slip-dependent) is one new variant plus its tests, and the compiler lists
-//! every method that needs its case; a trait object would give up `Copy`, `PartialEq` and the
-//! serde derives and put a `dyn` or a type parameter on `CriticalSearch` and every function
-//! that passes the law on.
-
-use serde::{Deserialize, Serialize};
+//! every method that needs its case; a trait object would give up `Copy` and `PartialEq` and
+//! put a `dyn` or a type parameter on `CriticalSearch` and every function that passes the law
+//! on. A law that depends on the slip itself would also need the engine to leave rapier's
+//! Coulomb contacts (a custom contact modification): `coulomb_mu` is where that shows.
 
 /// A wheel–ground friction law.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "law", rename_all = "snake_case", deny_unknown_fields)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum FrictionLaw {
     /// Coulomb friction: the contact carries any tangential force up to μ N, whatever the slip.
     Coulomb {
@@ -50,13 +47,35 @@ impl FrictionLaw {
     /// A load of zero or less has no traction to give, so η is infinite there. That is the
     /// model's rule for a wheel it would lift (the pipeline refuses a prediction in which a
     /// driven wheel lifts, and the critical searches count it as slip). The engine's read-back
-    /// keeps its own rule for a wheel out of contact: no force measured on no load reads η = 0;
-    /// on a positive load it computes the same |F| / (μ N).
+    /// uses [`Self::measured_utilisation`], which reads a wheel out of contact as η = 0.
     pub(crate) fn utilisation(&self, long_n: f64, lat_n: f64, normal_n: f64) -> f64 {
         if normal_n <= 0.0 {
             f64::INFINITY
         } else {
             long_n.hypot(lat_n) / self.limit_n(normal_n)
+        }
+    }
+
+    /// The utilisation the engine reports for a contact that measured the force pair `long_n`,
+    /// `lat_n` (N) under the normal load `normal_n` (N): [`Self::utilisation`] on a positive
+    /// load; a wheel out of contact (no load) carries no force and reads η = 0, not ∞.
+    pub(crate) fn measured_utilisation(&self, long_n: f64, lat_n: f64, normal_n: f64) -> f64 {
+        if normal_n > 0.0 {
+            self.utilisation(long_n, lat_n, normal_n)
+        } else {
+            0.0
+        }
+    }
+
+    /// The largest lateral force a contact under `normal_n` (N) can add to the longitudinal
+    /// force `long_n` (N) before it slips, N: √(L² − F_long²) with L = [`Self::limit_n`] (the
+    /// friction circle of an isotropic law), 0 once `long_n` alone reaches L.
+    pub(crate) fn lateral_room_n(&self, long_n: f64, normal_n: f64) -> f64 {
+        match *self {
+            FrictionLaw::Coulomb { .. } => {
+                let limit = self.limit_n(normal_n);
+                (limit * limit - long_n * long_n).max(0.0).sqrt()
+            }
         }
     }
 
@@ -116,6 +135,24 @@ mod tests {
     }
 
     #[test]
+    fn the_lateral_room_is_the_rest_of_the_friction_circle() {
+        // μ = 0.5 on 20 N: L = 10 N; with 6 N along, 8 N are left across.
+        let law = FrictionLaw::Coulomb { mu: 0.5 };
+        assert_eq!(law.lateral_room_n(6.0, 20.0), 8.0);
+        assert_eq!(law.lateral_room_n(-6.0, 20.0), 8.0);
+        assert_eq!(law.lateral_room_n(0.0, 20.0), 10.0);
+        assert_eq!(law.lateral_room_n(12.0, 20.0), 0.0);
+    }
+
+    #[test]
+    fn the_engine_reads_an_unloaded_wheel_as_unused_not_infinite() {
+        let law = FrictionLaw::Coulomb { mu: 0.5 };
+        assert_eq!(law.measured_utilisation(3.0, 4.0, 20.0), 0.5);
+        assert_eq!(law.measured_utilisation(0.0, 0.0, 0.0), 0.0);
+        assert_eq!(law.measured_utilisation(1.0, 0.0, -1.0), 0.0);
+    }
+
+    #[test]
     fn an_unloaded_wheel_has_infinite_utilisation() {
         let law = FrictionLaw::Coulomb { mu: MU };
         assert_eq!(law.utilisation(1.0, 0.0, 0.0), f64::INFINITY);
@@ -138,17 +175,5 @@ mod tests {
     #[test]
     fn the_engine_gets_the_coulomb_coefficient() {
         assert_eq!(FrictionLaw::Coulomb { mu: MU }.coulomb_mu(), MU);
-    }
-
-    #[test]
-    fn the_law_reads_and_writes_as_tagged_data() {
-        let law = FrictionLaw::Coulomb { mu: MU };
-        let text = serde_json::to_string(&law).unwrap();
-        assert_eq!(text, r#"{"law":"coulomb","mu":0.355}"#);
-        assert_eq!(serde_json::from_str::<FrictionLaw>(&text).unwrap(), law);
-        assert!(serde_json::from_str::<FrictionLaw>(r#"{"law":"stribeck","mu":0.3}"#).is_err());
-        assert!(
-            serde_json::from_str::<FrictionLaw>(r#"{"law":"coulomb","mu":0.3,"nu":1}"#).is_err()
-        );
     }
 }

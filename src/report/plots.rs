@@ -7,6 +7,7 @@ use plotters::prelude::*;
 use rayon::prelude::*;
 
 use crate::error::{Error, Result};
+use crate::model::WHEEL_NAMES;
 use crate::pipeline::RunResult;
 use crate::series::Interval;
 use crate::trajectory::PathFeatureKind;
@@ -530,8 +531,10 @@ fn slip_plot(res: &RunResult, dir: &Path) -> Result<()> {
         "t (s)",
         "m/s",
         vec![
-            x.ser("left", BLUE, |k| (e[k].t_s, e[k].slip_speed_mps[0])),
-            x.ser("right", GREEN, |k| (e[k].t_s, e[k].slip_speed_mps[1])),
+            x.ser(WHEEL_NAMES[0], BLUE, |k| (e[k].t_s, e[k].slip_speed_mps[0])),
+            x.ser(WHEEL_NAMES[1], GREEN, |k| {
+                (e[k].t_s, e[k].slip_speed_mps[1])
+            }),
             x.ser("threshold", BLACK, |k| {
                 (e[k].t_s, slip.threshold_mps(r[k].v_mps))
             }),

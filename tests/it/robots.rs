@@ -384,6 +384,38 @@ fn package_uris_resolve_from_the_option_or_ros_package_path_and_never_fail() {
 }
 
 #[test]
+fn inspect_of_a_scenario_takes_package_paths_but_not_joint_names() {
+    let dir = scratch("robots_inspect_scenario_package_path");
+    let f = dir.join("stl.toml");
+    let urdf = gallery("stl_visual.urdf");
+    std::fs::write(
+        &f,
+        format!(
+            "[robot]\nurdf = {:?}\n\n[friction]\nmu = 0.355\n\n[trajectory]\npoints_m = [[0.0, 0.0], [0.3, 0.0], [0.6, 0.0], [0.9, 0.0]]\ncruise_speed_mps = 0.1\n",
+            urdf.to_str().unwrap()
+        ),
+    )
+    .unwrap();
+    let f = f.to_str().unwrap();
+    let unresolved = cosim_env(&["inspect", f], None);
+    assert!(unresolved.status.success(), "{}", stderr(&unresolved));
+    assert!(stderr(&unresolved).contains("package://gallery/meshes/deck.stl"));
+    let urdf_dir = root().join("urdf");
+    let resolved = cosim_env(
+        &["inspect", f, "--package-path", urdf_dir.to_str().unwrap()],
+        None,
+    );
+    assert!(resolved.status.success(), "{}", stderr(&resolved));
+    assert!(
+        !stderr(&resolved).contains("warning"),
+        "{}",
+        stderr(&resolved)
+    );
+    let named = cosim_env(&["inspect", f, "--left-wheel-joint", "x"], None);
+    assert_input_error(&named, "stl.toml", "[robot]");
+}
+
+#[test]
 fn a_xacro_file_is_refused_with_the_advice_to_run_xacro() {
     let dir = scratch("robots_xacro");
     let f = dir.join("robot.urdf.xacro");
