@@ -18,6 +18,7 @@
 //! its CSV and plots; `suite`: many scenarios checked at once; `inspect`: a robot's parameters
 //! against the engine's view of them) and the small series helpers (`series`).
 
+pub(crate) mod bench;
 pub mod cli;
 pub mod compare;
 pub(crate) mod config;

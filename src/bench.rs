@@ -1,0 +1,199 @@
+//! Speed figures of one scenario, measured (never asserted), each the median of several
+//! repetitions: reference build and sampling, analytic samples per second, engine steps per
+//! second (with the per-step readout), a whole run (both sides, critical searches, all
+//! outputs), a 20-point speed sweep and a check of the scenario's folder, on all cores.
+//! `cosim bench` prints them and writes them as `bench.json`.
+
+use std::path::Path;
+use std::time::Instant;
+
+use crate::dynamics::predict;
+use crate::error::Result;
+use crate::pipeline::{analytic, engine_run, run_scenario};
+use crate::report::{OutDir, check_and_write};
+use crate::scenario::Scenario;
+use crate::suite::{check_all, scenarios_in};
+use crate::sweep::engine_slip_count;
+use crate::trajectory::build_reference;
+
+/// Repetitions of the short figures (the sweep and the check run [`LONG_REPEATS`] times).
+pub(crate) const REPEATS: usize = 5;
+
+/// Repetitions of the sweep and the check.
+const LONG_REPEATS: usize = 3;
+
+/// CPU time this process has used so far (user + system, all threads), s (NaN if the system
+/// does not say).
+fn cpu_s() -> f64 {
+    // SAFETY: getrusage only writes the struct it is given.
+    let mut u: libc::rusage = unsafe { std::mem::zeroed() };
+    if unsafe { libc::getrusage(libc::RUSAGE_SELF, &mut u) } != 0 {
+        return f64::NAN;
+    }
+    let s = |t: libc::timeval| t.tv_sec as f64 + t.tv_usec as f64 * 1e-6;
+    s(u.ru_utime) + s(u.ru_stime)
+}
+
+/// A figure measured `n` times: the median wall time and the median CPU time, s (on a loaded
+/// machine the wall time grows, the CPU time much less: CPU / cores bounds an idle run's wall).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Timed {
+    /// Median wall time, s.
+    pub(crate) wall_s: f64,
+    /// Median CPU time (all threads), s.
+    pub(crate) cpu_s: f64,
+}
+
+/// `f` timed `n` times (at least once; [`Timed`]), and the last value it returned.
+fn median_of<T>(n: usize, mut f: impl FnMut() -> T) -> (Timed, T) {
+    let mut walls = Vec::with_capacity(n);
+    let mut cpus = Vec::with_capacity(n);
+    let mut last = None;
+    for _ in 0..n.max(1) {
+        let (t, c) = (Instant::now(), cpu_s());
+        last = Some(f());
+        walls.push(t.elapsed().as_secs_f64());
+        cpus.push(cpu_s() - c);
+    }
+    let timed = Timed {
+        wall_s: median(&mut walls),
+        cpu_s: median(&mut cpus),
+    };
+    (timed, last.expect("n >= 1"))
+}
+
+/// The median of `v` (the upper one of an even count); sorts `v`.
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// The measured figures of one scenario.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Figures {
+    /// Median wall time of building and sampling the reference, s.
+    pub(crate) build_s: f64,
+    /// How many reference samples.
+    pub(crate) samples: usize,
+    /// Analytic prediction rate, samples per second (median wall time).
+    pub(crate) analytic_samples_per_s: f64,
+    /// Engine rate with the per-step readout, steps per second (median of [`REPEATS`] runs).
+    pub(crate) engine_steps_per_s: f64,
+    /// How many engine steps one run takes.
+    pub(crate) engine_steps: usize,
+    /// A whole run: both sides, the critical searches, every output.
+    pub(crate) run: Timed,
+    /// The 20-point speed sweep (verdicts only) on all cores.
+    pub(crate) sweep: Timed,
+    /// How many of the sweep's 20 speeds slipped in the engine.
+    pub(crate) sweep_slip_count: usize,
+    /// Checking every scenario in the scenario's folder.
+    pub(crate) check: Timed,
+    /// How many scenarios that folder holds.
+    pub(crate) check_scenarios: usize,
+}
+
+/// Engine steps per second on `s` (the stepping loop with its readout), median of [`REPEATS`],
+/// and the steps of one run.
+fn engine_rate(s: &Scenario) -> Result<(f64, usize)> {
+    let a = analytic(s)?;
+    let mut rates = Vec::new();
+    let mut steps = 0;
+    for _ in 0..REPEATS {
+        let e = engine_run(s, &a, |_, _| {})?;
+        steps = e.steps.len();
+        rates.push(steps as f64 / e.wall_s);
+    }
+    Ok((median(&mut rates), steps))
+}
+
+/// What `cosim run` does after loading: both sides, the critical searches, the finiteness
+/// check and every output, into `dir`.
+fn whole_run(s: &Scenario, dir: &Path) -> Result<()> {
+    let res = run_scenario(s, |_, _| {})?;
+    check_and_write(&res, &OutDir::check(dir, false, &[])?)
+}
+
+/// The 20-point speed sweep (0.1 to 2.0 m/s, verdicts only) on all cores; how many slipped.
+fn sweep(s: &Scenario) -> usize {
+    let speeds: Vec<f64> = (1..=20).map(|k| 0.1 * k as f64).collect();
+    engine_slip_count(s, &speeds)
+}
+
+/// The figures of `s` (loaded from `file`; the check covers `file`'s folder). The whole run
+/// writes into `out/bench_run`, removed afterwards.
+pub(crate) fn measure(file: &Path, s: &Scenario, out: &Path) -> Result<Figures> {
+    let (build, reference) = median_of(REPEATS, || build_reference(&s.trajectory));
+    let reference = reference.map_err(|e| e.in_file(file, "trajectory"))?;
+    let samples = reference.samples.len();
+    let p = s.params();
+    let (predict, _) = median_of(REPEATS, || {
+        predict(&p, &s.model, s.friction_law(), &reference.samples, 0.0)
+    });
+    let (engine_steps_per_s, engine_steps) = engine_rate(s)?;
+    let dir = out.join("bench_run");
+    let (run, ran) = median_of(REPEATS, || whole_run(s, &dir));
+    let _ = std::fs::remove_dir_all(&dir);
+    ran?;
+    let (sweep, sweep_slip_count) = median_of(LONG_REPEATS, || sweep(s));
+    let folder = file.parent().unwrap_or(Path::new("."));
+    let suite: Vec<Scenario> = scenarios_in(folder)?
+        .iter()
+        .map(|f| Scenario::load(f))
+        .collect::<Result<_>>()?;
+    let (check, _) = median_of(LONG_REPEATS, || check_all(&suite).len());
+    Ok(Figures {
+        build_s: build.wall_s,
+        samples,
+        analytic_samples_per_s: samples as f64 / predict.wall_s,
+        engine_steps_per_s,
+        engine_steps,
+        run,
+        sweep,
+        sweep_slip_count,
+        check,
+        check_scenarios: suite.len(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_median_is_the_middle_value_and_the_upper_of_an_even_count() {
+        assert_eq!(median(&mut [3.0, 1.0, 2.0]), 2.0);
+        assert_eq!(median(&mut [4.0, 1.0, 3.0, 2.0]), 3.0);
+        assert_eq!(median(&mut [7.0]), 7.0);
+    }
+
+    #[test]
+    fn median_of_runs_n_times_at_least_once_and_keeps_the_last_value() {
+        let mut calls = 0;
+        let (t, last) = median_of(4, || {
+            calls += 1;
+            calls
+        });
+        assert_eq!((calls, last), (4, 4));
+        assert!(t.wall_s >= 0.0 && t.cpu_s >= 0.0, "{t:?}");
+        let mut calls = 0;
+        let (_, last) = median_of(0, || {
+            calls += 1;
+            calls
+        });
+        assert_eq!(last, 1);
+    }
+
+    #[test]
+    fn cpu_time_is_finite_and_grows_with_work() {
+        let before = cpu_s();
+        let mut x = 0u64;
+        let clock = Instant::now();
+        while clock.elapsed().as_secs_f64() < 0.05 {
+            x = std::hint::black_box(x.wrapping_mul(6364136223846793005).wrapping_add(1));
+        }
+        let after = cpu_s();
+        assert!(before.is_finite() && after.is_finite());
+        assert!(after > before, "{before} -> {after}");
+    }
+}
