@@ -7,15 +7,21 @@
 //! grid.
 
 use std::collections::BTreeMap;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
 
 use rayon::prelude::*;
 
 use crate::error::{Error, Result};
-use crate::pipeline::{EngineCritical, engine_slips_at, run_scenario};
-use crate::report::{check_finite, xy_chart};
+use crate::pipeline::{
+    EngineCritical, critical_of, engine_critical, engine_slips_at, run_scenario,
+};
+use crate::report::{check_finite, check_out_folder, write_atomic, xy_chart};
 use crate::scenario::Scenario;
 use crate::trajectory::fmt_num;
+
+/// Tolerance of the engine critical-speed bisection, m/s.
+const ENGINE_CRITICAL_TOLERANCE_MPS: f64 = 0.01;
 
 /// Most points in a whole grid (before sharding): every point is a full simulation.
 pub(crate) const MAX_GRID_POINTS: usize = 1_000_000;
@@ -125,7 +131,7 @@ pub(crate) fn parse_axis(text: &str) -> std::result::Result<Axis, String> {
 }
 
 /// Parses every `--vary`; at least one is needed.
-pub(crate) fn parse_axes(vary: &[String]) -> std::result::Result<Vec<Axis>, String> {
+fn parse_axes(vary: &[String]) -> std::result::Result<Vec<Axis>, String> {
     let axes: Vec<Axis> = vary
         .iter()
         .map(|v| parse_axis(v))
@@ -362,11 +368,7 @@ pub(crate) fn run_point(index: usize, grid: &Grid, s: &Scenario) -> Row {
 }
 
 /// Runs `points` on all cores, in their order; `done` is called after each.
-pub(crate) fn run_points(
-    grid: &Grid,
-    points: &[(usize, Scenario)],
-    done: impl Fn() + Sync,
-) -> Vec<Row> {
+fn run_points(grid: &Grid, points: &[(usize, Scenario)], done: impl Fn() + Sync) -> Vec<Row> {
     points
         .par_iter()
         .map(|(k, s)| {
@@ -384,6 +386,108 @@ pub(crate) fn engine_slip_count(base: &Scenario, speeds: &[f64]) -> usize {
         .par_iter()
         .filter(|v| engine_slips_at(base, **v))
         .count()
+}
+
+/// A sweep ready to run: one shard of a grid over a base scenario, every point's scenario
+/// built and checked, and the folder it writes into.
+#[derive(Debug, Clone)]
+pub(crate) struct Sweep {
+    grid: Grid,
+    /// The parameter the plots are drawn against: the first `--vary` given.
+    x: Param,
+    shard: Shard,
+    points: Vec<(usize, Scenario)>,
+    out: PathBuf,
+}
+
+/// What running a [`Sweep`] gave.
+#[derive(Debug, Clone)]
+pub(crate) struct Swept {
+    /// One row a point of the shard, in grid order.
+    pub(crate) rows: Vec<Row>,
+    /// The CSV the rows were written to ([`Shard::csv_name`] in the output folder).
+    pub(crate) csv_path: PathBuf,
+    /// Wall time of running the points, s.
+    pub(crate) grid_s: f64,
+}
+
+impl Sweep {
+    /// The sweep of `base` over the `--vary` axes, restricted to `shard` (`I/N`; `None`: the
+    /// whole grid), into `out`. Checked before any run, in this order: the axes, the shard,
+    /// the grid's size, every value on its own and every point, the output folder; a bad axis,
+    /// shard or grid is blamed on the command line.
+    pub(crate) fn new(
+        base: &Scenario,
+        vary: &[String],
+        shard: Option<&str>,
+        out: &Path,
+    ) -> Result<Sweep> {
+        let bad = |m: String| Error::invalid(Path::new("<command line>"), "--vary/--shard", m);
+        let axes = parse_axes(vary).map_err(bad)?;
+        let x = axes[0].param;
+        let shard = shard
+            .map(Shard::parse)
+            .transpose()
+            .map_err(bad)?
+            .unwrap_or(Shard::WHOLE);
+        let grid = Grid::new(axes).map_err(bad)?;
+        let points = grid.scenarios(base, shard)?;
+        check_out_folder(out)?;
+        Ok(Sweep {
+            grid,
+            x,
+            shard,
+            points,
+            out: out.to_path_buf(),
+        })
+    }
+
+    /// How many points this shard runs.
+    pub(crate) fn len(&self) -> usize {
+        self.points.len()
+    }
+
+    /// Whether this shard is the one that finds the critical speeds (the first; so a sharded
+    /// sweep bisects once).
+    pub(crate) fn finds_critical(&self) -> bool {
+        self.shard.index == 0
+    }
+
+    /// Runs the points on all cores (`done` is called after each), writes their CSV and, for
+    /// the whole grid, the plots against the first parameter given.
+    pub(crate) fn run(&self, done: impl Fn() + Sync) -> Result<Swept> {
+        let clock = Instant::now();
+        let rows = run_points(&self.grid, &self.points, done);
+        let grid_s = clock.elapsed().as_secs_f64();
+        let csv_path = self.out.join(self.shard.csv_name());
+        write_atomic(&csv_path, csv(&rows).as_bytes())?;
+        if self.shard.is_whole() {
+            plot(&rows, self.x, &self.out)?;
+        }
+        Ok(Swept {
+            rows,
+            csv_path,
+            grid_s,
+        })
+    }
+
+    /// The base scenario's critical speed, predicted and by the engine (bisection on engine
+    /// runs to [`ENGINE_CRITICAL_TOLERANCE_MPS`], from the predicted speed or else the cruise
+    /// speed), written as `critical.json` in the output folder.
+    pub(crate) fn critical(&self, base: &Scenario) -> Result<EngineCritical> {
+        let predicted = critical_of(base)?.speed_mps;
+        let c = engine_critical(
+            base,
+            predicted,
+            base.trajectory.cruise_speed_mps,
+            ENGINE_CRITICAL_TOLERANCE_MPS,
+        );
+        write_atomic(
+            &self.out.join("critical.json"),
+            critical_json(&base.name, &c).as_bytes(),
+        )?;
+        Ok(c)
+    }
 }
 
 /// The CSV header of a sweep.
@@ -497,46 +601,33 @@ fn parse_line(line: &str) -> std::result::Result<Row, String> {
 }
 
 /// Reads the shards' CSVs (every shard of one sweep, each once) into one grid's rows, sorted by
-/// index: the shards must come from one sweep (one scenario, one grid), hold each index exactly
-/// once, and together cover the whole grid.
+/// index: at least one shard must be given, and the shards must come from one sweep (one
+/// scenario, one grid), hold each index exactly once, and together cover the whole grid. Each
+/// row is checked as it is read, so the first bad row in the order given is the one blamed.
 pub(crate) fn merge_shards(shards: &[impl AsRef<Path>]) -> Result<Vec<Row>> {
-    let cli = Path::new("<command line>");
+    let Some(first_file) = shards.first() else {
+        return Err(Error::invalid(
+            Path::new("<command line>"),
+            "SHARDS",
+            "give at least one shard CSV",
+        ));
+    };
     let mut rows: BTreeMap<usize, (Row, &Path)> = BTreeMap::new();
     // The first row read, and its file: what every other row must match.
-    let mut first: Option<(String, usize, String, &Path)> = None;
+    let mut first: Option<(Row, &Path)> = None;
     for f in shards {
         let f = f.as_ref();
-        let text = crate::error::read_text(f)?;
-        if text.lines().next() != Some(HEADER) {
-            return Err(Error::invalid(f, "header", "not a cosim sweep CSV"));
-        }
-        let lines = text.lines().skip(1).filter(|l| !l.trim().is_empty());
-        for (line, text) in lines.enumerate() {
-            let at = |what: &str| format!("row {}{what}", line + 2);
-            let r = parse_line(text).map_err(|m| Error::invalid(f, at(""), m))?;
+        let text = read_shard(f)?;
+        for row in shard_rows(f, &text) {
+            let (line, r) = row?;
             match &first {
-                None => first = Some((r.scenario.clone(), r.grid_points, r.grid.clone(), f)),
-                Some((s0, n0, g0, f0))
-                    if *s0 != r.scenario || *n0 != r.grid_points || *g0 != r.grid =>
-                {
-                    return Err(Error::invalid(
-                        f,
-                        at(" scenario, grid_points, grid"),
-                        format!(
-                            "from scenario '{}', grid {} ({} points), but {} is from '{s0}', grid {g0} ({n0} points): shards of different sweeps",
-                            r.scenario,
-                            r.grid,
-                            r.grid_points,
-                            f0.display()
-                        ),
-                    ));
-                }
-                _ => {}
+                None => first = Some((r.clone(), f)),
+                Some((r0, f0)) => same_sweep(r0, f0, &r, f, line)?,
             }
             if let Some((_, f0)) = rows.get(&r.index) {
                 return Err(Error::invalid(
                     f,
-                    at(" index"),
+                    format!("row {line} index"),
                     format!(
                         "grid index {} is also in {}: a shard given twice?",
                         r.index,
@@ -547,25 +638,79 @@ pub(crate) fn merge_shards(shards: &[impl AsRef<Path>]) -> Result<Vec<Row>> {
             rows.insert(r.index, (r, f));
         }
     }
-    let Some((_, n, _, _)) = first else {
+    let Some((r0, _)) = first else {
         return Err(Error::invalid(
-            shards[0].as_ref(),
+            first_file.as_ref(),
             "rows",
             "the shards hold no rows",
         ));
     };
-    let missing: Vec<usize> = (0..n).filter(|k| !rows.contains_key(k)).collect();
-    if let Some(k) = missing.first() {
-        return Err(Error::invalid(
-            cli,
+    covers_grid(r0.grid_points, |k| rows.contains_key(&k))?;
+    Ok(rows.into_values().map(|(r, _)| r).collect())
+}
+
+/// The text of shard CSV `f`, refused unless its first line is a sweep's [`HEADER`].
+fn read_shard(f: &Path) -> Result<String> {
+    let text = crate::error::read_text(f)?;
+    if text.lines().next() != Some(HEADER) {
+        return Err(Error::invalid(f, "header", "not a cosim sweep CSV"));
+    }
+    Ok(text)
+}
+
+/// The rows of shard CSV `text` (read from `f`) after its header, blank lines skipped, each
+/// with its row number (the header is 1, the first row after it 2; blank lines are not
+/// counted); a row that does not parse is an error blamed on its number.
+fn shard_rows<'a>(f: &'a Path, text: &'a str) -> impl Iterator<Item = Result<(usize, Row)>> + 'a {
+    text.lines()
+        .skip(1)
+        .filter(|l| !l.trim().is_empty())
+        .enumerate()
+        .map(move |(k, line)| {
+            let n = k + 2;
+            parse_line(line)
+                .map(|r| (n, r))
+                .map_err(|m| Error::invalid(f, format!("row {n}"), m))
+        })
+}
+
+/// Refuses row `r` (line `line` of `f`) unless it comes from the same sweep (scenario, grid
+/// size, grid) as row `r0` of `f0`.
+fn same_sweep(r0: &Row, f0: &Path, r: &Row, f: &Path, line: usize) -> Result<()> {
+    if r0.scenario == r.scenario && r0.grid_points == r.grid_points && r0.grid == r.grid {
+        return Ok(());
+    }
+    Err(Error::invalid(
+        f,
+        format!("row {line} scenario, grid_points, grid"),
+        format!(
+            "from scenario '{}', grid {} ({} points), but {} is from '{}', grid {} ({} points): shards of different sweeps",
+            r.scenario,
+            r.grid,
+            r.grid_points,
+            f0.display(),
+            r0.scenario,
+            r0.grid,
+            r0.grid_points,
+        ),
+    ))
+}
+
+/// Refuses a grid of `n` points unless `has(k)` for every index `k`, naming how many are
+/// missing and the first.
+fn covers_grid(n: usize, has: impl Fn(usize) -> bool) -> Result<()> {
+    let missing: Vec<usize> = (0..n).filter(|k| !has(*k)).collect();
+    match missing.first() {
+        None => Ok(()),
+        Some(k) => Err(Error::invalid(
+            Path::new("<command line>"),
             "SHARDS",
             format!(
                 "{} of the {n} grid points are in no shard (the first: index {k}): a shard is missing",
                 missing.len()
             ),
-        ));
+        )),
     }
-    Ok(rows.into_values().map(|(r, _)| r).collect())
 }
 
 /// (x, y) points of one plotted line.
@@ -621,7 +766,7 @@ pub(crate) fn plot(rows: &[Row], x: Param, dir: &Path) -> Result<()> {
 }
 
 /// `critical.json` of a sweep: the base scenario's critical speed, predicted and by the engine.
-pub(crate) fn critical_json(scenario: &str, c: &EngineCritical) -> String {
+fn critical_json(scenario: &str, c: &EngineCritical) -> String {
     let json = serde_json::json!({
         "scenario": scenario,
         "critical_speed_predicted_mps": c.predicted_mps,
@@ -793,6 +938,79 @@ mod tests {
             let e = parse_line(line).unwrap_err();
             assert!(e.contains(needle), "{line}: {e}");
         }
+    }
+
+    /// A fresh folder for one test's shard files.
+    fn shard_dir(test: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("cosim-sweep-{}-{test}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
+    /// Writes `rows` as shard `name` in `dir`.
+    fn shard(dir: &Path, name: &str, rows: &[Row]) -> PathBuf {
+        let path = dir.join(name);
+        std::fs::write(&path, csv(rows)).unwrap();
+        path
+    }
+
+    fn merge_error(shards: &[PathBuf]) -> String {
+        merge_shards(shards).unwrap_err().to_string()
+    }
+
+    #[test]
+    fn no_shards_are_an_error_not_a_panic() {
+        let none: [PathBuf; 0] = [];
+        let e = merge_shards(&none).unwrap_err().to_string();
+        assert!(e.contains("SHARDS: give at least one shard CSV"), "{e}");
+    }
+
+    #[test]
+    fn shards_merge_into_one_sorted_grid() {
+        let dir = shard_dir("merge");
+        let r0 = row(0, Ok(measured(None)));
+        let r1 = row(1, Err("failed".into()));
+        let b = shard(&dir, "b.csv", std::slice::from_ref(&r1));
+        let a = shard(&dir, "a.csv", std::slice::from_ref(&r0));
+        assert_eq!(merge_shards(&[b, a]).unwrap(), vec![r0, r1]);
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn bad_shard_sets_are_refused_with_the_reason() {
+        let dir = shard_dir("refuse");
+        let (r0, r1) = (row(0, Ok(measured(None))), row(1, Ok(measured(None))));
+        let a = shard(&dir, "a.csv", std::slice::from_ref(&r0));
+        let both = shard(&dir, "both.csv", &[r0.clone(), r1.clone()]);
+        let mut other = r1.clone();
+        other.scenario = "t".into();
+        let other = shard(&dir, "other.csv", &[other]);
+        let empty = dir.join("empty.csv");
+        std::fs::write(&empty, format!("{HEADER}\n\n")).unwrap();
+        let foreign = dir.join("foreign.csv");
+        std::fs::write(&foreign, "a,b\n").unwrap();
+        for (shards, needle) in [
+            (
+                vec![a.clone()],
+                "1 of the 2 grid points are in no shard (the first: index 1)",
+            ),
+            (
+                vec![a.clone(), both.clone()],
+                "row 2 index: grid index 0 is also in",
+            ),
+            (
+                vec![a.clone(), other],
+                "row 2 scenario, grid_points, grid: from scenario 't'",
+            ),
+            (vec![empty.clone()], "rows: the shards hold no rows"),
+            (vec![empty, foreign], "header: not a cosim sweep CSV"),
+        ] {
+            let e = merge_error(&shards);
+            assert!(e.contains(needle), "{shards:?}: {e}");
+        }
+        assert_eq!(merge_shards(&[both]).unwrap(), vec![r0, r1]);
+        let _ = std::fs::remove_dir_all(&dir);
     }
 
     #[test]

@@ -1,20 +1,15 @@
-//! `cosim sweep SCENARIO --vary NAME=A:B:STEP ...`: a parameter grid run in parallel
-//! ([`crate::sweep`]), and the critical speed predicted vs found by the engine (bisection on
-//! engine runs).
+//! `cosim sweep SCENARIO --vary NAME=A:B:STEP ...`: a parameter grid run in parallel, and the
+//! critical speed predicted vs found by the engine (bisection on engine runs), both by
+//! [`crate::sweep::Sweep`]; this prints the progress and the results.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use indicatif::{ProgressBar, ProgressStyle};
 
 use super::Outcome;
-use crate::error::{Error, Result};
-use crate::pipeline::{critical_of, engine_critical};
-use crate::report::{check_out_folder, write_atomic};
+use crate::error::Result;
 use crate::scenario::Scenario;
-use crate::sweep::{Grid, Shard, critical_json, csv, parse_axes, plot, run_points};
-
-/// Tolerance of the engine critical-speed bisection, m/s.
-const ENGINE_CRITICAL_TOLERANCE_MPS: f64 = 0.01;
+use crate::sweep::Sweep;
 
 #[derive(Debug, Clone, clap::Args)]
 pub(super) struct SweepCommand {
@@ -37,56 +32,28 @@ pub(super) struct SweepCommand {
 impl SweepCommand {
     pub(super) fn run(&self) -> Result<Outcome> {
         let base = Scenario::load(&self.scenario)?;
-        let bad = |m: String| Error::invalid(Path::new("<command line>"), "--vary/--shard", m);
-        let axes = parse_axes(&self.vary).map_err(bad)?;
-        // The plots are against the first parameter given.
-        let first = axes[0].param;
-        let shard = self
-            .shard
-            .as_deref()
-            .map(Shard::parse)
-            .transpose()
-            .map_err(bad)?
-            .unwrap_or(Shard::WHOLE);
-        let grid = Grid::new(axes).map_err(bad)?;
-        let points = grid.scenarios(&base, shard)?;
         let out = self
             .out
             .clone()
             .unwrap_or_else(|| PathBuf::from("out").join(format!("{}_sweep", base.name)));
-        check_out_folder(&out)?;
-        let bar = ProgressBar::new(points.len() as u64);
+        let sweep = Sweep::new(&base, &self.vary, self.shard.as_deref(), &out)?;
+        let bar = ProgressBar::new(sweep.len() as u64);
         bar.set_style(
             ProgressStyle::with_template("sweep [{bar:40}] {pos}/{len} ({eta})")
                 .expect("static template")
                 .progress_chars("=> "),
         );
-        let clock = std::time::Instant::now();
-        let rows = run_points(&grid, &points, || bar.inc(1));
+        let swept = sweep.run(|| bar.inc(1));
         bar.finish_and_clear();
-        let grid_s = clock.elapsed().as_secs_f64();
-        let csv_path = out.join(shard.csv_name());
-        write_atomic(&csv_path, csv(&rows).as_bytes())?;
-        if shard.is_whole() {
-            plot(&rows, first, &out)?;
-        }
+        let swept = swept?;
         println!(
-            "{} grid points in {grid_s:.1} s -> {}",
-            rows.len(),
-            csv_path.display()
+            "{} grid points in {:.1} s -> {}",
+            swept.rows.len(),
+            swept.grid_s,
+            swept.csv_path.display()
         );
-        if !self.no_engine_critical && shard.index == 0 {
-            let predicted = critical_of(&base)?.speed_mps;
-            let c = engine_critical(
-                &base,
-                predicted,
-                base.trajectory.cruise_speed_mps,
-                ENGINE_CRITICAL_TOLERANCE_MPS,
-            );
-            write_atomic(
-                &out.join("critical.json"),
-                critical_json(&base.name, &c).as_bytes(),
-            )?;
+        if !self.no_engine_critical && sweep.finds_critical() {
+            let c = sweep.critical(&base)?;
             let mps = |v: Option<f64>| v.map_or("none".into(), |v| format!("{v:.3} m/s"));
             println!(
                 "critical speed: predicted {}, engine {}, ratio {}",

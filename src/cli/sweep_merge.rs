@@ -30,9 +30,6 @@ impl SweepMergeCommand {
                 format!("unknown parameter '{}' (speed, mu, payload)", self.by),
             )
         })?;
-        if self.shards.is_empty() {
-            return Err(Error::invalid(cli, "SHARDS", "give at least one shard CSV"));
-        }
         check_out_folder(&self.out)?;
         let rows = merge_shards(&self.shards)?;
         let csv_path = self.out.join("sweep.csv");
