@@ -22,18 +22,6 @@ pub(crate) const REPEATS: usize = 5;
 /// Repetitions of the sweep and the check.
 const LONG_REPEATS: usize = 3;
 
-/// CPU time this process has used so far (user + system, all threads), s (NaN if the system
-/// does not say).
-fn cpu_s() -> f64 {
-    // SAFETY: getrusage only writes the struct it is given.
-    let mut u: libc::rusage = unsafe { std::mem::zeroed() };
-    if unsafe { libc::getrusage(libc::RUSAGE_SELF, &mut u) } != 0 {
-        return f64::NAN;
-    }
-    let s = |t: libc::timeval| t.tv_sec as f64 + t.tv_usec as f64 * 1e-6;
-    s(u.ru_utime) + s(u.ru_stime)
-}
-
 /// A figure measured `n` times: the median wall time and the median CPU time, s (on a loaded
 /// machine the wall time grows, the CPU time much less: CPU / cores bounds an idle run's wall).
 #[derive(Debug, Clone, Copy)]
@@ -50,10 +38,10 @@ fn median_of<T>(n: usize, mut f: impl FnMut() -> T) -> (Timed, T) {
     let mut cpus = Vec::with_capacity(n);
     let mut last = None;
     for _ in 0..n.max(1) {
-        let (t, c) = (Instant::now(), cpu_s());
+        let (t, c) = (Instant::now(), crate::os::cpu_time_s());
         last = Some(f());
         walls.push(t.elapsed().as_secs_f64());
-        cpus.push(cpu_s() - c);
+        cpus.push(crate::os::cpu_time_s() - c);
     }
     let timed = Timed {
         wall_s: median(&mut walls),
@@ -186,13 +174,13 @@ mod tests {
 
     #[test]
     fn cpu_time_is_finite_and_grows_with_work() {
-        let before = cpu_s();
+        let before = crate::os::cpu_time_s();
         let mut x = 0u64;
         let clock = Instant::now();
         while clock.elapsed().as_secs_f64() < 0.05 {
             x = std::hint::black_box(x.wrapping_mul(6364136223846793005).wrapping_add(1));
         }
-        let after = cpu_s();
+        let after = crate::os::cpu_time_s();
         assert!(before.is_finite() && after.is_finite());
         assert!(after > before, "{before} -> {after}");
     }

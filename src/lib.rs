@@ -16,7 +16,8 @@
 //! [`engine::run`]). Everything else is crate-private: the TOML reader (`config`), the
 //! findings document (`findings`), the command logic under the CLI (`sweep`: a parameter grid,
 //! its CSV and plots; `suite`: many scenarios checked at once; `inspect`: a robot's parameters
-//! against the engine's view of them) and the small series helpers (`series`).
+//! against the engine's view of them; `bench`: the speed figures), the operating-system calls
+//! (`os`, the only libc user) and the small series helpers (`series`).
 
 pub(crate) mod bench;
 pub mod cli;
@@ -29,6 +30,7 @@ pub(crate) mod findings;
 pub mod friction;
 pub(crate) mod inspect;
 pub mod model;
+pub(crate) mod os;
 pub mod pipeline;
 pub mod record;
 pub mod report;

@@ -7,15 +7,9 @@ use clap::Parser;
 use cosim::cli::{Cli, Outcome};
 
 fn main() -> ExitCode {
-    // Rust ignores SIGPIPE, which turns `cosim inspect … | head` into a panic on the next
-    // print; restore the default so a closed pipe ends the process quietly, like other tools.
-    #[cfg(unix)]
-    // SAFETY: setting a signal disposition to its default at start-up, before any threads.
-    unsafe {
-        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
-    }
-    // Before any thread starts: SIGINT/SIGTERM remove every temporary output, then exit 130/143.
-    cosim::report::install_signal_cleanup();
+    // Before any thread starts: a closed pipe ends the process quietly, and SIGINT/SIGTERM/
+    // SIGHUP remove every temporary output, then exit 128 + the signal.
+    cosim::cli::prepare_process();
     let cli = Cli::parse();
     match cli.run() {
         Ok(Outcome::Ok) => ExitCode::SUCCESS,

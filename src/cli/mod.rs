@@ -24,6 +24,16 @@ struct PackagePaths {
     package_path: Vec<PathBuf>,
 }
 
+/// Sets up the process for the commands; call first thing in `main`, before any thread
+/// starts: the default SIGPIPE action (so `cosim … | head` ends quietly instead of panicking
+/// on the next print), and the signal thread that removes every temporary output on
+/// SIGINT/SIGTERM/SIGHUP.
+pub fn prepare_process() {
+    #[cfg(unix)]
+    crate::os::restore_default_sigpipe();
+    crate::report::install_signal_cleanup();
+}
+
 /// What a command ended with.
 pub enum Outcome {
     /// Everything held.

@@ -26,7 +26,7 @@ pub(crate) use finite::first_non_finite;
 pub(crate) use junit::{JunitCase, junit};
 pub use outdir::OutDir;
 pub(crate) use outdir::{MARKER, check_out_file, check_out_file_against, check_out_folder};
-pub use temps::install_signal_cleanup;
+pub(crate) use temps::install_signal_cleanup;
 
 use crate::compare::Comparison;
 use crate::engine::EngineRun;

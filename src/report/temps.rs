@@ -82,23 +82,11 @@ impl Drop for Temp {
 /// starts a thread that waits for them, removes every registered temporary and exits with
 /// 128 + the signal. Call first thing in `main`, before any other thread exists.
 #[cfg(unix)]
-pub fn install_signal_cleanup() {
-    // SAFETY: plain libc signal-mask calls on a zeroed, then initialised, sigset_t; run before
-    // any other thread exists, so every later thread inherits the mask.
-    let set = unsafe {
-        let mut set: libc::sigset_t = std::mem::zeroed();
-        libc::sigemptyset(&mut set);
-        libc::sigaddset(&mut set, libc::SIGINT);
-        libc::sigaddset(&mut set, libc::SIGTERM);
-        libc::sigaddset(&mut set, libc::SIGHUP);
-        libc::pthread_sigmask(libc::SIG_BLOCK, &set, std::ptr::null_mut());
-        set
-    };
+pub(crate) fn install_signal_cleanup() {
+    let signals = crate::os::TerminationSignals::block();
     std::thread::spawn(move || {
         loop {
-            let mut sig: libc::c_int = 0;
-            // SAFETY: `set` is an initialised signal set; `sig` is a valid out pointer.
-            if unsafe { libc::sigwait(&set, &mut sig) } == 0 {
+            if let Some(sig) = signals.wait() {
                 let reg = registry();
                 for p in reg.iter() {
                     remove_any(p);
@@ -112,4 +100,4 @@ pub fn install_signal_cleanup() {
 
 /// No signal handling off Unix.
 #[cfg(not(unix))]
-pub fn install_signal_cleanup() {}
+pub(crate) fn install_signal_cleanup() {}

@@ -45,7 +45,7 @@ fn check_input_file(file: &Path) -> std::result::Result<(), String> {
                 Err(format!("no such file: {}", file.display()))
             }
         }
-        Err(e) if e.raw_os_error() == Some(libc::ELOOP) => {
+        Err(e) if crate::os::is_symlink_loop(&e) => {
             Err(format!("{} is a loop of symbolic links", file.display()))
         }
         Err(e) => Err(format!("cannot read {}: {e}", file.display())),
