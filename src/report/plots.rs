@@ -165,11 +165,11 @@ fn legend_size_px(labels: &[&str], font: &TextStyle) -> (i32, i32) {
     (w + 30 + 2 * 10, h + 2 * 10)
 }
 
-/// Index ranges of the polyline `px` (pixels) with no turn sharper than 60° inside them;
+/// Index ranges of the polyline `px` (pixels) with no turn sharper than 120° inside them;
 /// consecutive runs share their corner point. Plotters joins the segments of a wide stroke with
-/// miters, and at a sharp turn (the curve reversing within a pixel or two, as at a jump) a
-/// miter reaches far past the data, across the chart and its labels; drawn run by run, such a
-/// corner gets square ends instead.
+/// miters, w / (2 cos(turn / 2)) long: at most the width up to 120°, but at a reversal (the
+/// curve turning back within a pixel or two, as at a jump) far past the data, across the chart
+/// and its labels. Drawn run by run, such a corner gets square ends instead.
 fn smooth_runs(px: &[(i32, i32)]) -> Vec<std::ops::Range<usize>> {
     let mut runs = Vec::new();
     let mut start = 0;
@@ -183,7 +183,7 @@ fn smooth_runs(px: &[(i32, i32)]) -> Vec<std::ops::Range<usize>> {
             let dot = f64::from(a.0 * d.0 + a.1 * d.1);
             let norms =
                 f64::from(a.0 * a.0 + a.1 * a.1).sqrt() * f64::from(d.0 * d.0 + d.1 * d.1).sqrt();
-            if dot < 0.5 * norms {
+            if dot < -0.5 * norms {
                 runs.push(start..i);
                 start = i - 1;
             }
@@ -580,8 +580,8 @@ mod tests {
 
     #[test]
     fn a_wide_line_is_split_at_its_sharp_turns_only() {
-        // A gentle bend, a reversal (a jump up and back), a sharp turn after a repeated pixel,
-        // and a right angle.
+        // A gentle bend, a 100° turn, a reversal (a jump up and back), a right angle after a
+        // repeated pixel, and a reversal after another repeated pixel.
         let px = [
             (0, 0),
             (10, 1),
@@ -591,8 +591,10 @@ mod tests {
             (22, 4),
             (30, 5),
             (30, 20),
+            (30, 20),
+            (31, 0),
         ];
-        assert_eq!(smooth_runs(&px), vec![0..3, 2..4, 3..6, 5..7, 6..8]);
+        assert_eq!(smooth_runs(&px), vec![0..4, 3..9, 8..10]);
         assert_eq!(smooth_runs(&[]), vec![0..0]);
         assert_eq!(smooth_runs(&[(1, 1)]), vec![0..1]);
     }
