@@ -11,6 +11,11 @@ use crate::error::Result;
 use crate::report::write_atomic;
 use crate::scenario::Scenario;
 
+/// The speed goals of issue 13 (reported beside the figures, never asserted).
+const GOAL_ENGINE_STEPS_PER_S: u32 = 184_000;
+const GOAL_RUN_WALL_S: f64 = 0.5;
+const GOAL_SWEEP_WALL_S: f64 = 4.0;
+const GOAL_CHECK_WALL_S: f64 = 3.0;
 fn print_figures(s: &Scenario, f: &Figures, cores: usize) {
     let profile = if cfg!(debug_assertions) {
         "dev profile"
@@ -30,7 +35,7 @@ fn print_figures(s: &Scenario, f: &Figures, cores: usize) {
         f.analytic_samples_per_s
     );
     println!(
-        "  engine steps per second (readout)    {:>10.0}   goal >= 184000",
+        "  engine steps per second (readout)    {:>10.0}   goal >= {GOAL_ENGINE_STEPS_PER_S}",
         f.engine_steps_per_s
     );
     let timed = |what: &str, t: Timed, goal: &str| {
@@ -39,12 +44,20 @@ fn print_figures(s: &Scenario, f: &Figures, cores: usize) {
             t.wall_s, t.cpu_s
         );
     };
-    timed("cosim run (both sides, all outputs)", f.run, "<= 0.5 s");
-    timed("20-point speed sweep (all cores)", f.sweep, "<= 4 s");
+    timed(
+        "cosim run (both sides, all outputs)",
+        f.run,
+        &format!("<= {GOAL_RUN_WALL_S} s"),
+    );
+    timed(
+        "20-point speed sweep (all cores)",
+        f.sweep,
+        &format!("<= {GOAL_SWEEP_WALL_S} s"),
+    );
     timed(
         &format!("cosim check ({} scenarios)", f.check_scenarios),
         f.check,
-        "<= 3 s",
+        &format!("<= {GOAL_CHECK_WALL_S} s"),
     );
 }
 
@@ -87,10 +100,10 @@ fn run_bench(file: &Path, out: &Path) -> Result<Outcome> {
         "check_cpu_s": f.check.cpu_s,
         "check_scenarios": f.check_scenarios,
         "goals": {
-            "engine_steps_per_s_min": 184000,
-            "run_wall_s_max": 0.5,
-            "sweep_20_speeds_wall_s_max": 4.0,
-            "check_wall_s_max": 3.0,
+            "engine_steps_per_s_min": GOAL_ENGINE_STEPS_PER_S,
+            "run_wall_s_max": GOAL_RUN_WALL_S,
+            "sweep_20_speeds_wall_s_max": GOAL_SWEEP_WALL_S,
+            "check_wall_s_max": GOAL_CHECK_WALL_S,
         },
     });
     print_figures(&s, &f, cores);

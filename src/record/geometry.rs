@@ -72,6 +72,14 @@ impl Rect {
 }
 
 /// Where the run happens: the reference path and the engine's track, with the robot's reach.
+/// Most points a static line of the recording gets (the reference path, the engine track).
+const MAX_LINE_POINTS: usize = 4000;
+
+/// The stride that keeps a line of `len` points within [`MAX_LINE_POINTS`] (at least 1).
+pub(super) fn line_stride(len: usize) -> usize {
+    (len / MAX_LINE_POINTS).max(1)
+}
+
 pub(super) fn run_extent(res: &RunResult) -> Rect {
     let reach_m = footprint(&res.scenario.robot).size_m();
     let pts = res

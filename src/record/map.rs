@@ -7,7 +7,7 @@
 
 use rerun::{RecordingStream, RecordingStreamResult};
 
-use super::geometry::{Rect, eta_rgb, footprint, footprint_outline, labels};
+use super::geometry::{Rect, eta_rgb, footprint, footprint_outline, labels, line_stride};
 use super::paths::{EntityPaths, SLIP_RGB};
 use crate::pipeline::RunResult;
 
@@ -35,7 +35,7 @@ pub(super) fn log_map(
     slipping: &[[bool; 2]],
 ) -> RecordingStreamResult<()> {
     let reference = &res.analytic.reference.samples;
-    let every = (reference.len() / 4000).max(1);
+    let every = line_stride(reference.len());
     let path: Vec<[f32; 2]> = reference
         .iter()
         .step_by(every)

@@ -8,7 +8,7 @@ use std::path::Path;
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use rerun::{RecordingStream, RecordingStreamResult};
 
-use super::geometry::{Rect, eta_rgb, labels};
+use super::geometry::{Rect, eta_rgb, labels, line_stride};
 use super::paths::{self, EntityPaths, SLIP_RGB};
 use crate::model::{Body, Shape};
 use crate::pipeline::RunResult;
@@ -105,7 +105,7 @@ pub(super) fn log_paths(
     p: &EntityPaths,
 ) -> RecordingStreamResult<()> {
     let reference = &res.analytic.reference.samples;
-    let every = (reference.len() / 4000).max(1);
+    let every = line_stride(reference.len());
     let path_pts: Vec<[f32; 3]> = reference
         .iter()
         .step_by(every)
@@ -118,7 +118,7 @@ pub(super) fn log_paths(
             .with_radii([rerun::Radius::new_ui_points(2.5)]),
     )?;
     let steps = &res.engine.steps;
-    let every = (steps.len() / 4000).max(1);
+    let every = line_stride(steps.len());
     let track: Vec<[f32; 3]> = steps
         .iter()
         .step_by(every)
