@@ -12,7 +12,7 @@ use crate::error::Result;
 use crate::pipeline::{analytic, engine_run, run_scenario};
 use crate::report::{OutDir, check_and_write};
 use crate::scenario::Scenario;
-use crate::suite::{check_all, scenarios_in};
+use crate::suite::{check_all, load_all, scenarios_in};
 use crate::sweep::engine_slip_count;
 use crate::trajectory::build_reference;
 
@@ -125,10 +125,7 @@ pub(crate) fn measure(file: &Path, s: &Scenario, out: &Path) -> Result<Figures> 
     ran?;
     let (sweep, sweep_slip_count) = median_of(LONG_REPEATS, || sweep(s));
     let folder = file.parent().unwrap_or(Path::new("."));
-    let suite: Vec<Scenario> = scenarios_in(folder)?
-        .iter()
-        .map(|f| Scenario::load(f))
-        .collect::<Result<_>>()?;
+    let suite = load_all(&scenarios_in(folder)?)?;
     let (check, _) = median_of(LONG_REPEATS, || check_all(&suite).len());
     Ok(Figures {
         build_s: build.wall_s,

@@ -239,7 +239,7 @@ fn engine_and_compare(
         engine: &engine,
         features: &a.features,
         static_loads_n: a.static_loads_n,
-        mu: s.friction_law().coulomb_mu(),
+        mu: s.mu,
         thresholds: &s.slip,
         tolerances: &s.tolerances,
         expect: &s.expect,
@@ -284,16 +284,13 @@ pub struct Verdict {
 
 /// Runs both sides of a scenario and compares them, without the critical searches.
 pub fn verdict(s: &Scenario) -> Result<Verdict> {
-    verdict_with(s, || build_reference(&s.trajectory))
+    verdict_with(s, build_reference(&s.trajectory))
 }
 
-/// [`verdict`], with the reference from `reference` (a shared one, for instance).
-pub(crate) fn verdict_with(
-    s: &Scenario,
-    reference: impl FnOnce() -> BuiltReference,
-) -> Result<Verdict> {
+/// [`verdict`], with the reference `reference` (a shared one, for instance).
+pub(crate) fn verdict_with(s: &Scenario, reference: BuiltReference) -> Result<Verdict> {
     let clock = Instant::now();
-    let analytic = analytic_from(s, reference())?;
+    let analytic = analytic_from(s, reference)?;
     let (engine, comparison) = engine_and_compare(s, &analytic, |_, _| {})?;
     Ok(Verdict {
         analytic,

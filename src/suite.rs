@@ -136,15 +136,14 @@ fn estimated_steps(s: &Scenario) -> f64 {
 pub(crate) fn check_all(scenarios: &[Scenario]) -> Vec<Checked<'_>> {
     let shared = SharedReferences::of(scenarios);
     let mut order: Vec<usize> = (0..scenarios.len()).collect();
-    order.sort_by(|&i, &j| {
-        estimated_steps(&scenarios[j]).total_cmp(&estimated_steps(&scenarios[i]))
-    });
+    let steps: Vec<f64> = scenarios.iter().map(estimated_steps).collect();
+    order.sort_by(|&i, &j| steps[j].total_cmp(&steps[i]));
     let mut done: Vec<(usize, Checked)> = order
         .par_iter()
         .with_max_len(1)
         .map(|&i| {
             let s = &scenarios[i];
-            let r = verdict_with(s, || shared.reference(i))
+            let r = verdict_with(s, shared.reference(i))
                 .and_then(|v| check_finite_verdict(s, &v).map(|()| (s, v)))
                 .map_err(|e| format!("{e:#}"));
             (i, (s.path.clone(), r))

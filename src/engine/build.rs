@@ -75,10 +75,6 @@ pub(super) struct Sim {
     pub(super) wheel_radius_m: f64,
     pub(super) dt_s: f64,
     pub(super) relaxation_length_m: f64,
-    /// The wheels' absolute spins about the axle in the world's current state, rad/s: set
-    /// from the bodies whenever their velocities change (a step, a twist), so that the warm-start
-    /// relaxation and the velocity-mode torque read-back share one computation.
-    pub(super) spins_radps: [f64; 2],
 }
 
 fn yaw_rotation(theta: f64) -> Rotation {
@@ -133,7 +129,7 @@ impl Sim {
         let (wheels, joints, wheel_colliders) =
             insert_wheels(&mut world, robot, mu, settings, chassis, world_from_p);
         let ground = world.insert_collider(ground(GROUND_HALF_EXTENT_M, mu), None);
-        let mut sim = Sim {
+        Sim {
             world,
             caster_words: caster_words(robot, &parts),
             h: Handles {
@@ -149,10 +145,7 @@ impl Sim {
             wheel_radius_m: r,
             dt_s,
             relaxation_length_m: settings.friction_relaxation_length_m,
-            spins_radps: [0.0; 2],
-        };
-        sim.spins_radps = sim.wheel_spins();
-        sim
+        }
     }
 
     /// Grows the ground to cover ±`half_extent_m` in x and y: a path reaching past the default

@@ -16,8 +16,8 @@ pub(super) fn settle_steps(settle_s: f64, dt_s: f64) -> usize {
 impl Sim {
     /// Stands the robot on the ground for `settle_s` with no torque (see [`settle_steps`]).
     pub(super) fn settle(&mut self, settle_s: f64) {
+        self.apply_torques([0.0; 2]);
         for _ in 0..settle_steps(settle_s, self.dt_s) {
-            self.apply_torques([0.0; 2]);
             self.step();
         }
     }
@@ -32,7 +32,6 @@ impl Sim {
         );
         self.world.integration_parameters.warmstart_coefficient = c;
         self.world.step();
-        self.spins_radps = self.wheel_spins();
     }
 
     /// Gives the whole robot the forward speed `v` (m/s) along its heading and the yaw rate
@@ -60,7 +59,6 @@ impl Sim {
             b.set_linvel(vel, true);
             b.set_angvel(ang + axle * spin, true);
         }
-        self.spins_radps = self.wheel_spins();
     }
 
     /// Gives the wheels what the controller asks for the next step.
@@ -71,8 +69,9 @@ impl Sim {
                 speed_radps,
                 damping_nms_per_rad,
             } => {
+                // No torque: none was ever applied in this mode, and rapier keeps a body's
+                // torques until they are reset.
                 self.set_motor_targets(speed_radps, damping_nms_per_rad);
-                self.apply_torques([0.0; 2]);
             }
         }
     }
@@ -184,16 +183,19 @@ mod tests {
     }
 
     #[test]
-    fn the_cached_spins_follow_a_step_and_a_twist() {
+    fn a_twist_spins_each_wheel_to_roll_without_slip() {
         let urdf = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("urdf/ddmr.urdf");
         let robot = load_robot(&urdf, &JointNames::default()).unwrap();
         let settings = EngineSettings::default();
         let mut sim = at_rest(&robot, &settings);
-        sim.set_twist(0.5, 0.0);
-        assert_eq!(sim.spins_radps, sim.wheel_spins());
-        assert!(sim.spins_radps[0] > 1.0, "{:?}", sim.spins_radps);
-        sim.apply_torques([0.2, -0.2]);
-        sim.step();
-        assert_eq!(sim.spins_radps, sim.wheel_spins());
+        sim.set_twist(0.5, 0.3);
+        // Each wheel's lowest point is at rest while its centre moves.
+        for h in sim.h.wheels {
+            let w = &sim.world.bodies[h];
+            let contact = w.translation() - Vector::Z * sim.wheel_radius_m;
+            let slip = w.velocity_at_point(contact).length();
+            assert!(w.linvel().length() > 0.4, "{}", w.linvel().length());
+            assert!(slip < 1e-3, "contact point moves at {slip} m/s");
+        }
     }
 }

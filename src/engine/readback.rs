@@ -17,7 +17,7 @@ impl Sim {
         self.h
             .wheels
             .iter()
-            .zip(self.spins_radps)
+            .zip(self.wheel_spins())
             .map(|(h, w)| {
                 let v = self.world.bodies[*h].linvel().length();
                 v.max((w * self.wheel_radius_m).abs())
@@ -200,23 +200,19 @@ impl Sim {
         }
     }
 
-    /// Normal load of each caster, N.
-    fn caster_loads(&self) -> Vec<f64> {
-        self.h
-            .caster_colliders
-            .iter()
-            .map(|h| self.contact(*h).0)
-            .collect()
+    /// The normal load of each caster, N, in order.
+    fn caster_normals_n(&self) -> impl Iterator<Item = f64> + '_ {
+        self.h.caster_colliders.iter().map(|h| self.contact(*h).0)
     }
 
-    /// Sum of the casters' normal loads, N (as `caster_loads().iter().sum()`, without the
-    /// vector: this runs every step).
+    /// Normal load of each caster, N.
+    fn caster_loads(&self) -> Vec<f64> {
+        self.caster_normals_n().collect()
+    }
+
+    /// Sum of the casters' normal loads, N (without a vector: this runs every step).
     fn caster_load_sum_n(&self) -> f64 {
-        self.h
-            .caster_colliders
-            .iter()
-            .map(|h| self.contact(*h).0)
-            .sum()
+        self.caster_normals_n().sum()
     }
 
     /// An error at `t_s` if the chassis or a wheel has a non-finite pose or velocity, or moves

@@ -49,16 +49,17 @@ pub fn run(
     let mut stopped_at_s = None;
     for (k, cmd) in commands.iter().enumerate() {
         let step = stepper.step(&mut sim, cmd)?;
-        let off_path_m = (step.position_m[0] - cmd.reference_position_m[0])
-            .hypot(step.position_m[1] - cmd.reference_position_m[1]);
+        let off_path = |limit_m: f64| {
+            (step.position_m[0] - cmd.reference_position_m[0])
+                .hypot(step.position_m[1] - cmd.reference_position_m[1])
+                > limit_m
+        };
+        let left_path = settings.abort_divergence_m.is_some_and(off_path);
         steps.push(step);
         if k % 1000 == 0 {
             progress(k, commands.len());
         }
-        if settings
-            .abort_divergence_m
-            .is_some_and(|limit| off_path_m > limit)
-        {
+        if left_path {
             stopped_at_s = Some(cmd.t_s);
             break;
         }
@@ -120,7 +121,7 @@ impl Stepper {
         let actuation = self
             .controller
             .actuation(cmd, || last_speeds.unwrap_or_else(|| sim.wheel_speeds()));
-        let spins_before = sim.spins_radps;
+        let spins_before = sim.wheel_spins();
         sim.actuate(&actuation);
         sim.step();
         sim.health(cmd.t_s, self.max_speed_mps)?;
@@ -128,7 +129,7 @@ impl Stepper {
         (step.tau_applied_nm, step.tau_pi_nm) = match actuation {
             Actuation::Torque { tau_nm, tau_pi_nm } => (tau_nm, tau_pi_nm),
             Actuation::MotorSpeed { .. } => {
-                let spins = sim.spins_radps;
+                let spins = sim.wheel_spins();
                 let spin_change = [spins[0] - spins_before[0], spins[1] - spins_before[1]];
                 let tau = motor_torque_nm(
                     self.wheel_iw_kgm2,

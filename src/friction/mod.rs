@@ -14,7 +14,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::{Error, FieldError, Result, read_text};
+use crate::error::{Error, Result, read_text};
 use crate::trajectory::{fmt_num, within};
 
 /// Largest friction coefficient a pull may give, and the top of the scenario's μ range
@@ -126,9 +126,8 @@ impl LoadCellData {
     }
 
     fn validate(&self, path: &Path) -> Result<()> {
-        let bad = |field: String, e: FieldError| Error::invalid(path, field, e.message);
-        within("", self.robot_mass_kg, 0.01, MAX_MASS_KG, "kg")
-            .map_err(|e| bad("robot_mass_kg".into(), e))?;
+        within("robot_mass_kg", self.robot_mass_kg, 0.01, MAX_MASS_KG, "kg")
+            .map_err(|e| e.in_file(path, ""))?;
         if self.cases.is_empty() {
             return Err(Error::invalid(
                 path,
@@ -137,8 +136,14 @@ impl LoadCellData {
             ));
         }
         for (i, c) in self.cases.iter().enumerate() {
-            within("", c.load_mass_kg, 0.0, MAX_MASS_KG, "kg")
-                .map_err(|e| bad(format!("case[{i}].load_mass_kg"), e))?;
+            within(
+                &format!("case[{i}].load_mass_kg"),
+                c.load_mass_kg,
+                0.0,
+                MAX_MASS_KG,
+                "kg",
+            )
+            .map_err(|e| e.in_file(path, ""))?;
             if c.pulls.is_empty() {
                 return Err(Error::invalid(
                     path,

@@ -7,7 +7,9 @@
 
 use rerun::{RecordingStream, RecordingStreamResult};
 
-use super::geometry::{Rect, eta_rgb, footprint, footprint_outline, labels, line_stride};
+use super::geometry::{
+    MAX_LINE_POINTS, Rect, eta_rgb, footprint, footprint_outline, labels, line_stride,
+};
 use super::paths::{EntityPaths, SLIP_RGB};
 use crate::pipeline::RunResult;
 
@@ -35,7 +37,7 @@ pub(super) fn log_map(
     slipping: &[[bool; 2]],
 ) -> RecordingStreamResult<()> {
     let reference = &res.analytic.reference.samples;
-    let every = line_stride(reference.len());
+    let every = line_stride(reference.len(), MAX_LINE_POINTS);
     let path: Vec<[f32; 2]> = reference
         .iter()
         .step_by(every)
@@ -84,7 +86,7 @@ fn log_track(rec: &RecordingStream, res: &RunResult, p: &EntityPaths) -> Recordi
     if steps.len() < 2 {
         return Ok(());
     }
-    let every = (steps.len() / TRACK_SEGMENTS).max(1);
+    let every = line_stride(steps.len(), TRACK_SEGMENTS);
     let picked: Vec<usize> = (0..steps.len())
         .step_by(every)
         .chain([steps.len() - 1])

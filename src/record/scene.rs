@@ -8,7 +8,7 @@ use std::path::Path;
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use rerun::{RecordingStream, RecordingStreamResult};
 
-use super::geometry::{Rect, eta_rgb, labels, line_stride};
+use super::geometry::{MAX_LINE_POINTS, Rect, eta_rgb, labels, line_stride};
 use super::paths::{self, EntityPaths, SLIP_RGB};
 use crate::model::{Body, Shape};
 use crate::pipeline::RunResult;
@@ -105,7 +105,7 @@ pub(super) fn log_paths(
     p: &EntityPaths,
 ) -> RecordingStreamResult<()> {
     let reference = &res.analytic.reference.samples;
-    let every = line_stride(reference.len());
+    let every = line_stride(reference.len(), MAX_LINE_POINTS);
     let path_pts: Vec<[f32; 3]> = reference
         .iter()
         .step_by(every)
@@ -118,7 +118,7 @@ pub(super) fn log_paths(
             .with_radii([rerun::Radius::new_ui_points(2.5)]),
     )?;
     let steps = &res.engine.steps;
-    let every = line_stride(steps.len());
+    let every = line_stride(steps.len(), MAX_LINE_POINTS);
     let track: Vec<[f32; 3]> = steps
         .iter()
         .step_by(every)
