@@ -12,7 +12,8 @@ use crate::engine::EngineStep;
 use crate::error::Result;
 use crate::friction::FrictionEstimate;
 use crate::pipeline::{
-    RunResult, critical_of, engine_critical, engine_friction_limit_speed, run_scenario, speed_ratio,
+    RunResult, critical_speed_of, engine_critical, engine_friction_limit_speed, run_scenario,
+    speed_ratio,
 };
 use crate::scenario::Scenario;
 use crate::series::rms;
@@ -458,7 +459,7 @@ fn section_load_and_mu(o: &mut String, base: &Scenario, predicted: Option<f64>) 
     let mut speeds = Vec::new();
     if let Some(est) = &base.friction {
         for (name, mu) in mu_cases(est) {
-            let v = critical_of(&base.with_mu(mu)?)?.speed_mps;
+            let v = critical_speed_of(&base.with_mu(mu)?)?;
             speeds.push(v);
             let _ = writeln!(o, "| {name} | {mu:.4} | 0 | {} |", mps(v));
         }
@@ -466,7 +467,7 @@ fn section_load_and_mu(o: &mut String, base: &Scenario, predicted: Option<f64>) 
     let mut loaded = Vec::new();
     for kg in PAYLOADS_KG {
         let s = base.with_payload_kg(kg)?;
-        let v = critical_of(&s)?.speed_mps;
+        let v = critical_speed_of(&s)?;
         loaded.push(v);
         let _ = writeln!(o, "| load case | {:.4} | {kg} | {} |", s.mu, mps(v));
     }

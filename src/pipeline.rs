@@ -135,16 +135,28 @@ fn check_prediction(s: &Scenario, p: &Prediction) -> Result<()> {
     Ok(())
 }
 
-/// Critical speed, μ and payload of a scenario.
-pub fn critical(s: &Scenario, a: &Analytic) -> Critical {
-    let table = geometry_table(&a.reference, CRITICAL_GRID_M);
-    let search = CriticalSearch {
+/// The critical searches' view of a scenario's analytic side over the geometry `table`.
+fn search<'a>(s: &'a Scenario, a: &'a Analytic, table: &'a [[f64; 3]]) -> CriticalSearch<'a> {
+    CriticalSearch {
         params: &a.params,
         options: &s.model,
         law: s.friction_law(),
-        table: &table,
+        table,
         reference: &a.reference,
-    };
+    }
+}
+
+/// The model's critical speed of a scenario's analytic side alone (the first of
+/// [`critical`]'s searches), m/s.
+pub(crate) fn critical_speed(s: &Scenario, a: &Analytic) -> Option<f64> {
+    let table = geometry_table(&a.reference, CRITICAL_GRID_M);
+    critical_speed_mps(&search(s, a, &table))
+}
+
+/// Critical speed, μ and payload of a scenario.
+pub fn critical(s: &Scenario, a: &Analytic) -> Critical {
+    let table = geometry_table(&a.reference, CRITICAL_GRID_M);
+    let search = search(s, a, &table);
     let speed_mps = critical_speed_mps(&search);
     let max_eta_now = if table.is_empty() {
         a.prediction.max_eta
@@ -176,9 +188,9 @@ pub fn critical(s: &Scenario, a: &Analytic) -> Critical {
     }
 }
 
-/// Critical speed, μ and payload of a scenario, from its analytic side alone.
-pub(crate) fn critical_of(s: &Scenario) -> Result<Critical> {
-    Ok(critical(s, &analytic(s)?))
+/// The model's critical speed of a scenario ([`critical_speed`]), m/s.
+pub(crate) fn critical_speed_of(s: &Scenario) -> Result<Option<f64>> {
+    Ok(critical_speed(s, &analytic(s)?))
 }
 
 /// Feed-forward commands for the engine, one per reference sample.

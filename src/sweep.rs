@@ -14,9 +14,9 @@ use rayon::prelude::*;
 
 use crate::error::{Error, Result};
 use crate::pipeline::{
-    EngineCritical, critical_of, engine_critical, engine_slips_at, run_scenario,
+    EngineCritical, critical_speed, critical_speed_of, engine_critical, engine_slips_at, verdict,
 };
-use crate::report::{check_finite, check_out_folder, write_atomic, xy_chart};
+use crate::report::{check_finite_verdict, check_out_folder, write_atomic, xy_chart};
 use crate::scenario::Scenario;
 use crate::trajectory::fmt_num;
 
@@ -341,13 +341,15 @@ impl Row {
 /// Runs grid point `index` (scenario `s`) and gives its row; a failed run (or a non-finite
 /// result) gives a row with the error.
 pub(crate) fn run_point(index: usize, grid: &Grid, s: &Scenario) -> Row {
-    let outcome = run_scenario(s, |_, _| {})
-        .and_then(|r| check_finite(&r).map(|()| r))
+    // Both sides and the model's critical speed only: the μ and payload searches of
+    // `run_scenario` would be thrown away.
+    let outcome = verdict(s)
+        .and_then(|r| check_finite_verdict(s, &r).map(|()| r))
         .map(|r| Measured {
             max_eta_predicted: r.analytic.prediction.max_eta,
             margin: r.analytic.prediction.margin(),
             predicted_slip: r.comparison.predicted_slip,
-            critical_speed_predicted_mps: r.critical.speed_mps,
+            critical_speed_predicted_mps: critical_speed(s, &r.analytic),
             engine_slip: r.comparison.engine_slip,
             max_slip_speed_mps: r.comparison.slip[0]
                 .max_slip_speed_mps
@@ -475,7 +477,7 @@ impl Sweep {
     /// runs to [`ENGINE_CRITICAL_TOLERANCE_MPS`], from the predicted speed or else the cruise
     /// speed), written as `critical.json` in the output folder.
     pub(crate) fn critical(&self, base: &Scenario) -> Result<EngineCritical> {
-        let predicted = critical_of(base)?.speed_mps;
+        let predicted = critical_speed_of(base)?;
         let c = engine_critical(
             base,
             predicted,
