@@ -93,10 +93,10 @@ pub(crate) fn generate(scenarios: &Path) -> Result<String> {
     section_torque_jumps(&mut o, scenarios, &paper)?;
     section_omega(&mut o, scenarios, &paper)?;
     section_friction_drag(&mut o, scenarios, &paper)?;
-    let base = load(scenarios, "paper")?;
+    let base = &paper.scenario;
     let predicted = paper.critical.speed_mps;
-    section_critical_speed(&mut o, &base, predicted)?;
-    section_load_and_mu(&mut o, &base, predicted)?;
+    section_critical_speed(&mut o, base, predicted)?;
+    section_load_and_mu(&mut o, base, predicted)?;
     let near = run(scenarios, "paper_near_critical")?;
     section_lateral_split(&mut o, scenarios, &near)?;
     Ok(o)

@@ -71,12 +71,14 @@ impl Inspected {
     }
 }
 
-/// Solver iterations for settling a bare URDF: the default 4, and 8 on more than three supports.
+/// Solver iterations for settling a bare URDF: the engine's default (4), and twice that on more
+/// than three supports.
 /// rapier's split of an indeterminate support converges to the equal-stiffness rule in
 /// proportion to the substep (measured worst static error 0.86 % at 1 ms x 4, 0.22 % at 1 ms x 8;
 /// tests/it/robots.rs).
 fn bare_urdf_iterations(casters: usize) -> usize {
-    if casters > 1 { 8 } else { 4 }
+    let default = EngineSettings::default().solver_iterations;
+    if casters > 1 { 2 * default } else { default }
 }
 
 /// The model's side: lumped parameters, joints, casters with their static loads, the load rule
