@@ -255,6 +255,7 @@ mod tests {
         assert_eq!(got[0], file);
         assert_eq!(got[1..], scenarios_in(&root.join("scenarios")).unwrap()[..]);
         assert!(got.len() > 2);
+        assert!(got[1..].contains(&file) && got[1..].contains(&root.join("scenarios/spin.toml")));
         let err = expand_scenario_paths(&[root.join("src/cli")]).unwrap_err();
         assert!(
             err.to_string().contains("no scenario files in this folder"),

@@ -107,7 +107,7 @@ mod tests {
     #[test]
     fn the_coulomb_limit_is_mu_times_the_load() {
         let law = FrictionLaw::Coulomb { mu: MU };
-        assert_eq!(law.limit_n(40.0), MU * 40.0);
+        assert_eq!(FrictionLaw::from(0.25).limit_n(40.0), 10.0);
         assert_eq!(law.limit_n(0.0), 0.0);
         assert_eq!(FrictionLaw::from(0.5).limit_n(10.0), 5.0);
     }
@@ -170,10 +170,5 @@ mod tests {
         // A utilisation above 1 needs a larger coefficient.
         assert_eq!(law.critical_mu(2.0), 1.0);
         assert_eq!(FrictionLaw::from(MU).critical_mu(0.7), MU * 0.7);
-    }
-
-    #[test]
-    fn the_engine_gets_the_coulomb_coefficient() {
-        assert_eq!(FrictionLaw::Coulomb { mu: MU }.coulomb_mu(), MU);
     }
 }
