@@ -9,8 +9,9 @@ use std::time::Instant;
 
 use crate::dynamics::predict;
 use crate::error::Result;
+use crate::output::{Mode, OutDir};
 use crate::pipeline::{analytic, engine_run, run_scenario};
-use crate::report::{OutDir, check_and_write};
+use crate::report::check_and_write;
 use crate::scenario::Scenario;
 use crate::suite::{check_all, load_all, scenarios_in};
 use crate::sweep::engine_slip_count;
@@ -99,7 +100,7 @@ fn engine_rate(s: &Scenario) -> Result<(f64, usize)> {
 /// check and every output, into `dir`.
 fn whole_run(s: &Scenario, dir: &Path) -> Result<()> {
     let res = run_scenario(s, |_, _| {})?;
-    check_and_write(&res, &OutDir::check(dir, false, &[])?)
+    check_and_write(&res, &OutDir::check(dir, Mode::Replace, false, &[])?)
 }
 
 /// The 20-point speed sweep (0.1 to 2.0 m/s, verdicts only) on all cores; how many slipped.

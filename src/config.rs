@@ -29,3 +29,43 @@ fn toml_error(path: &Path, text: &str, e: &toml::de::Error, field: &str) -> Erro
     };
     Error::invalid(path, field, message)
 }
+
+/// Exactly `N` numbers, for `#[serde(deserialize_with = "exact")]` on a `[f64; N]` field:
+/// serde's own arrays take the first `N` of a longer list and drop the rest without a word.
+pub(crate) fn exact<'de, D, const N: usize>(d: D) -> std::result::Result<[f64; N], D::Error>
+where
+    D: serde::Deserializer<'de>,
+{
+    let v = <Vec<f64> as serde::Deserialize>::deserialize(d)?;
+    v.try_into().map_err(|v: Vec<f64>| {
+        serde::de::Error::invalid_length(v.len(), &format!("{N} numbers").as_str())
+    })
+}
+
+/// [`exact`] for an optional field (`#[serde(default, deserialize_with = "exact_opt")]`).
+pub(crate) fn exact_opt<'de, D, const N: usize>(
+    d: D,
+) -> std::result::Result<Option<[f64; N]>, D::Error>
+where
+    D: serde::Deserializer<'de>,
+{
+    exact(d).map(Some)
+}
+
+/// [`exact`] for every row of a list (`#[serde(deserialize_with = "exact_rows")]`).
+pub(crate) fn exact_rows<'de, D, const N: usize>(
+    d: D,
+) -> std::result::Result<Vec<[f64; N]>, D::Error>
+where
+    D: serde::Deserializer<'de>,
+{
+    let rows = <Vec<Vec<f64>> as serde::Deserialize>::deserialize(d)?;
+    rows.into_iter()
+        .enumerate()
+        .map(|(k, v)| {
+            let n = v.len();
+            v.try_into()
+                .map_err(|_| serde::de::Error::custom(format!("row {k} has {n} numbers, not {N}")))
+        })
+        .collect()
+}

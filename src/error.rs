@@ -96,10 +96,71 @@ impl Error {
     }
 }
 
-/// Reads a whole text file, mapping the failure to [`Error::Read`].
+/// The largest text input cosim reads (a scenario, a URDF, a load-cell table, a sweep shard),
+/// bytes: 64 MiB, a hundred times a large expanded URDF with its inertias (a few hundred kB).
+pub(crate) const MAX_TEXT_INPUT_BYTES: u64 = 64 << 20;
+
+/// The largest binary input cosim reads (a mesh), bytes: 512 MiB (a binary STL of about ten
+/// million triangles).
+pub(crate) const MAX_BINARY_INPUT_BYTES: u64 = 512 << 20;
+
+/// Reads a whole text file of at most [`MAX_TEXT_INPUT_BYTES`], mapping every failure to
+/// [`Error::Read`]; see [`read_bytes`] for what is refused before the file is opened.
 pub(crate) fn read_text(path: &Path) -> Result<String> {
-    std::fs::read_to_string(path).map_err(|source| Error::Read {
+    let bytes = read_bounded(path, MAX_TEXT_INPUT_BYTES)?;
+    String::from_utf8(bytes).map_err(|e| Error::Read {
+        path: path.to_path_buf(),
+        source: std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!(
+                "it is not UTF-8 text (at byte {})",
+                e.utf8_error().valid_up_to()
+            ),
+        ),
+    })
+}
+
+/// Reads a whole binary file of at most [`MAX_BINARY_INPUT_BYTES`].
+pub(crate) fn read_bytes(path: &Path) -> Result<Vec<u8>> {
+    read_bounded(path, MAX_BINARY_INPUT_BYTES)
+}
+
+/// Reads `path`, which must be a regular file (after links) of at most `max` bytes: a FIFO, a
+/// device (`/dev/zero`) or a folder is refused before it is opened (opening a FIFO would
+/// block), and the read stops past `max` whatever the file claims its size is.
+fn read_bounded(path: &Path, max: u64) -> Result<Vec<u8>> {
+    use std::io::Read;
+    let fail = |source: std::io::Error| Error::Read {
         path: path.to_path_buf(),
         source,
-    })
+    };
+    let refuse = |m: String| fail(std::io::Error::new(std::io::ErrorKind::InvalidInput, m));
+    let meta = std::fs::metadata(path).map_err(fail)?;
+    if !meta.is_file() {
+        let kind = if meta.is_dir() {
+            "a folder"
+        } else {
+            "a FIFO, socket or device"
+        };
+        return Err(refuse(format!("it is {kind}, not a regular file")));
+    }
+    let too_big = || {
+        refuse(format!(
+            "it is larger than the {} MiB cosim reads",
+            max >> 20
+        ))
+    };
+    if meta.len() > max {
+        return Err(too_big());
+    }
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)
+        .map_err(fail)?
+        .take(max + 1)
+        .read_to_end(&mut bytes)
+        .map_err(fail)?;
+    if bytes.len() as u64 > max {
+        return Err(too_big());
+    }
+    Ok(bytes)
 }

@@ -20,7 +20,7 @@ pub(crate) struct Inspected {
     /// The engine's μ.
     mu: f64,
     /// The engine's settings.
-    settings: EngineSettings,
+    pub(crate) settings: EngineSettings,
     /// The engine's step, s.
     dt_s: f64,
 }
@@ -65,10 +65,59 @@ impl Inspected {
 
     /// The engine's side of the report: it settles the robot in the engine (a short run) and
     /// sets the engine's numbers against the model's.
-    pub(crate) fn engine_text(&self) -> String {
+    /// Also what is wrong with the settled robot if the engine did not hold it up
+    /// ([`settled_problem`]).
+    pub(crate) fn engine_report(&self) -> (String, Option<String>) {
         let c = settle_report(&self.robot, self.mu, &self.settings, self.dt_s);
-        engine_text(self, &c)
+        (engine_text(self, &c), settled_problem(self, &c))
     }
+}
+
+/// Most a settled wheel may sink into the ground, as a fraction of its radius, before the
+/// engine is taken not to hold the robot up: a tenth (a stiff contact sinks well under 1 %;
+/// a tenth shrinks the rolling radius by as much).
+const MAX_SETTLED_SINK_FRACTION: f64 = 0.1;
+
+/// Most the settled static loads may differ from the weight, as a fraction of it: 5 %.
+const MAX_SETTLED_LOAD_ERROR: f64 = 0.05;
+
+/// What is wrong with the engine's settled robot `c`, if anything: a non-finite number, wheels
+/// sunk by more than [`MAX_SETTLED_SINK_FRACTION`] of their radius, or static loads off the
+/// weight by more than [`MAX_SETTLED_LOAD_ERROR`].
+fn settled_problem(i: &Inspected, c: &Consistency) -> Option<String> {
+    let p = i.robot.params();
+    let numbers = [
+        c.mass_kg,
+        c.yaw_inertia_about_axle_kgm2,
+        c.axle_height_m,
+        c.caster_contact_mu,
+    ]
+    .into_iter()
+    .chain(c.static_normal_n)
+    .chain(c.contact_mu)
+    .chain(c.com_m)
+    .chain(c.caster_static_normal_n.iter().copied());
+    if numbers.into_iter().any(|v| !v.is_finite()) {
+        return Some("the settled robot holds a non-finite number (a load, μ or the pose): the engine did not hold it up".into());
+    }
+    let sink_m = p.wheel_radius_m - c.axle_height_m;
+    if sink_m > MAX_SETTLED_SINK_FRACTION * p.wheel_radius_m {
+        return Some(format!(
+            "the wheels sank {:.1} mm into the ground while settling (wheel radius {:.1} mm; at most {} of it): the engine did not hold the robot up",
+            1e3 * sink_m,
+            1e3 * p.wheel_radius_m,
+            MAX_SETTLED_SINK_FRACTION
+        ));
+    }
+    let weight_n = p.mass_kg * crate::model::GRAVITY_MPS2;
+    let sum_n: f64 = c.static_normal_n.iter().sum();
+    if ((sum_n - weight_n) / weight_n).abs() > MAX_SETTLED_LOAD_ERROR {
+        return Some(format!(
+            "the settled static loads sum to {sum_n:.2} N against the weight {weight_n:.2} N (more than {} % apart): the engine did not hold the robot up",
+            100.0 * MAX_SETTLED_LOAD_ERROR
+        ));
+    }
+    None
 }
 
 /// Solver iterations for settling a bare URDF: the engine's default (4), and twice that on more

@@ -7,17 +7,20 @@
 //! Data flows one way: [`scenario`] loads [`model`] (the robot), [`friction`] (the wheel–ground
 //! law and its identification from load-cell pulls) and the specs of [`trajectory`],
 //! [`dynamics`] and [`engine`]; [`pipeline`] runs the two sides and [`compare`]s them;
-//! [`report`] and [`record`] write the results; [`cli`] sits on top.
+//! [`report`] and [`record`] write the results, through [`output`] (which paths a command may
+//! write, and writing them whole or not at all); [`cli`] sits on top. Below them all, `finite`
+//! finds a non-finite number in a result and [`error`] reads bounded input files.
 //!
 //! The library's surface is what a program using cosim needs: [`Scenario::load`],
-//! [`run_scenario`] and its [`RunResult`], the writers ([`report::check_and_write`],
-//! [`record::write_recording`]), and each side's own entry points for custom runs
+//! [`run_scenario`] and its [`RunResult`], the writers ([`report::check_and_write`] into an
+//! [`output::OutDir`], [`record::write_recording`]), and each side's own entry points for custom runs
 //! ([`model::load_robot`], [`trajectory::build_reference`], [`dynamics::predict`],
 //! [`engine::run`]). Everything else is crate-private: the TOML reader (`config`), the
 //! findings document (`findings`), the command logic under the CLI (`sweep`: a parameter grid,
 //! its CSV and plots; `suite`: many scenarios checked at once; `inspect`: a robot's parameters
 //! against the engine's view of them; `bench`: the speed figures), the operating-system calls
-//! (`os`, the only libc user) and the small series helpers (`series`).
+//! (`os`, the only libc user), the finiteness check (`finite`) and the small series helpers
+//! (`series`).
 
 pub(crate) mod bench;
 pub mod cli;
@@ -27,10 +30,12 @@ pub mod dynamics;
 pub mod engine;
 pub mod error;
 pub(crate) mod findings;
+pub(crate) mod finite;
 pub mod friction;
 pub(crate) mod inspect;
 pub mod model;
 pub(crate) mod os;
+pub mod output;
 pub mod pipeline;
 pub mod record;
 pub mod report;

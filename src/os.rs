@@ -58,3 +58,44 @@ impl TerminationSignals {
         (unsafe { libc::sigwait(&self.0, &mut sig) } == 0).then_some(sig)
     }
 }
+
+/// Whether a process with this id exists (it may belong to another user): `kill(pid, 0)`
+/// succeeds or fails only for lack of permission.
+#[cfg(unix)]
+pub(crate) fn process_exists(pid: u32) -> bool {
+    let Ok(pid) = libc::pid_t::try_from(pid) else {
+        return false;
+    };
+    if pid <= 0 {
+        return false;
+    }
+    // SAFETY: signal 0 sends nothing; it only checks that the process exists.
+    if unsafe { libc::kill(pid, 0) } == 0 {
+        return true;
+    }
+    std::io::Error::last_os_error().raw_os_error() == Some(libc::EPERM)
+}
+
+/// Off Unix every process is taken to exist (nothing is ever cleared as stale).
+#[cfg(not(unix))]
+pub(crate) fn process_exists(_: u32) -> bool {
+    true
+}
+
+/// Whether this process may remove entries from the folder `dir` (write and search
+/// permission, as `access(2)` judges them for the real user).
+#[cfg(unix)]
+pub(crate) fn may_change_folder(dir: &std::path::Path) -> bool {
+    use std::os::unix::ffi::OsStrExt;
+    let Ok(c) = std::ffi::CString::new(dir.as_os_str().as_bytes()) else {
+        return false;
+    };
+    // SAFETY: a valid NUL-terminated path; access only reads it.
+    unsafe { libc::access(c.as_ptr(), libc::W_OK | libc::X_OK) == 0 }
+}
+
+/// Off Unix the removal itself is the test.
+#[cfg(not(unix))]
+pub(crate) fn may_change_folder(_: &std::path::Path) -> bool {
+    true
+}

@@ -123,7 +123,7 @@ fn check_prediction(s: &Scenario, p: &Prediction) -> Result<()> {
             ));
         }
     }
-    if let Some((field, v)) = crate::report::first_non_finite("analytic", &p.samples) {
+    if let Some((field, v)) = crate::finite::first_non_finite("analytic", &p.samples) {
         return Err(Error::invalid(
             &s.path,
             "trajectory",

@@ -10,8 +10,9 @@ use rayon::prelude::*;
 use serde_json::json;
 
 use crate::error::{Error, Result};
+use crate::output::OutDir;
 use crate::pipeline::{BuiltReference, Verdict, verdict_with};
-use crate::report::{JunitCase, check_finite_verdict, junit, write_atomic};
+use crate::report::{JunitCase, check_finite_verdict, junit};
 use crate::scenario::Scenario;
 use crate::trajectory::TrajectorySpec;
 use crate::trajectory::build_reference;
@@ -192,9 +193,11 @@ impl Tally {
 }
 
 /// Writes a check's `check.json` (with the wall time `wall_s`) and `junit.xml` into `out`.
-pub(crate) fn write_reports(out: &Path, results: &[Checked<'_>], wall_s: f64) -> Result<()> {
-    write_atomic(&out.join("check.json"), check_json(results, wall_s))?;
-    write_atomic(&out.join("junit.xml"), junit_xml(results))
+pub(crate) fn write_reports(out: &OutDir, results: &[Checked<'_>], wall_s: f64) -> Result<()> {
+    out.add(|t| {
+        t.write("check.json", check_json(results, wall_s))?;
+        t.write("junit.xml", junit_xml(results))
+    })
 }
 
 /// The JUnit XML of a check's results (one case per scenario, or its error).

@@ -13,10 +13,11 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 use crate::error::{Error, Result};
+use crate::output::{Mode, OutDir};
 use crate::pipeline::{
     EngineCritical, critical_speed, critical_speed_of, engine_critical, engine_slips_at, verdict,
 };
-use crate::report::{check_finite_verdict, check_out_folder, write_atomic, xy_chart};
+use crate::report::{check_finite_verdict, xy_chart};
 use crate::scenario::Scenario;
 use crate::trajectory::fmt_num;
 
@@ -142,6 +143,30 @@ fn parse_axes(vary: &[String]) -> std::result::Result<Vec<Axis>, String> {
     Ok(axes)
 }
 
+impl Axis {
+    /// The axis in one CSV token: `param:first..last/count` when its values are evenly
+    /// spaced (as `A:B:STEP` makes them), else every value, `param=v1;v2;...`.
+    fn id(&self) -> String {
+        let v = &self.values;
+        let (first, last) = (v[0], v[v.len() - 1]);
+        let step = if v.len() > 1 {
+            (last - first) / (v.len() - 1) as f64
+        } else {
+            0.0
+        };
+        let even = v.iter().enumerate().all(|(k, x)| {
+            let expected = first + step * k as f64;
+            (x - expected).abs() <= 1e-9 * expected.abs().max(1.0)
+        });
+        if even {
+            format!("{}:{first}..{last}/{}", self.param.flag(), v.len())
+        } else {
+            let list: Vec<String> = v.iter().map(f64::to_string).collect();
+            format!("{}={}", self.param.flag(), list.join(";"))
+        }
+    }
+}
+
 /// One slice of a grid: the points `index`, `index + count`, `index + 2 count`, ...
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) struct Shard {
@@ -188,8 +213,7 @@ impl Shard {
     }
 }
 
-/// A parameter grid: the axes sorted by parameter (a parameter given twice keeps its first
-/// axis), the last varying fastest. Never materialised: a point is decoded from its index.
+/// A parameter grid: the axes sorted by parameter, the last varying fastest. Never materialised: a point is decoded from its index.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Grid {
     axes: Vec<Axis>,
@@ -198,10 +222,18 @@ pub(crate) struct Grid {
 }
 
 impl Grid {
-    /// The grid of `axes`; refused above [`MAX_GRID_POINTS`] points.
+    /// The grid of `axes`; refused above [`MAX_GRID_POINTS`] points, or when a parameter has
+    /// two axes.
     pub(crate) fn new(mut axes: Vec<Axis>) -> std::result::Result<Grid, String> {
+        for (k, a) in axes.iter().enumerate() {
+            if axes[..k].iter().any(|b| b.param == a.param) {
+                return Err(format!(
+                    "--vary {} is given twice: give each parameter once (a comma list takes any values)",
+                    a.param.flag()
+                ));
+            }
+        }
         axes.sort_by_key(|a| a.param);
-        axes.dedup_by_key(|a| a.param);
         let points = axes
             .iter()
             .try_fold(1usize, |n, a| n.checked_mul(a.values.len()))
@@ -231,34 +263,39 @@ impl Grid {
         point
     }
 
-    /// The grid in one CSV field: each axis as `param:first..last/count`, in axis order.
+    /// The grid in one CSV field: each axis's [`Axis::id`], in axis order; two grids with
+    /// different points have different ids.
     pub(crate) fn id(&self) -> String {
-        self.axes
-            .iter()
-            .map(|a| {
-                let (first, last) = (a.values[0], a.values[a.values.len() - 1]);
-                format!("{}:{first}..{last}/{}", a.param.flag(), a.values.len())
-            })
-            .collect::<Vec<_>>()
-            .join(" ")
+        self.axes.iter().map(Axis::id).collect::<Vec<_>>().join(" ")
     }
 
-    /// The scenarios of `shard`'s points, with their grid indices. Every value of every axis is
-    /// checked on its own first, so an impossible one is refused before any run.
-    pub(crate) fn scenarios(
-        &self,
-        base: &Scenario,
-        shard: Shard,
-    ) -> Result<Vec<(usize, Scenario)>> {
+    /// The grid indices of `shard`'s points, after every value of every axis is checked on
+    /// its own against `base`, so that an impossible one is refused before any run. No point's
+    /// scenario is built here: each is built when it runs.
+    pub(crate) fn shard_points(&self, base: &Scenario, shard: Shard) -> Result<Vec<usize>> {
         for a in &self.axes {
             for v in &a.values {
                 apply(base, &BTreeMap::from([(a.param, *v)]))?;
             }
         }
-        (shard.index..self.points)
-            .step_by(shard.count)
-            .map(|k| apply(base, &self.point(k)).map(|s| (k, s)))
-            .collect()
+        Ok((shard.index..self.points).step_by(shard.count).collect())
+    }
+
+    /// An upper estimate of the engine steps that `points` take on `base`: the base motion's
+    /// duration over its time step, scaled up by base speed / point speed for slower points.
+    fn estimated_steps(&self, base: &Scenario, points: &[usize]) -> Result<f64> {
+        let t = &base.trajectory;
+        let duration_s = crate::trajectory::motion_duration_s(t)
+            .map_err(|e| e.in_file(&base.path, "trajectory"))?;
+        let base_steps = duration_s / t.dt_s;
+        let speed_axis = self.axes.iter().position(|a| a.param == Param::Speed);
+        Ok(points
+            .iter()
+            .map(|&k| {
+                let v = speed_axis.map_or(t.cruise_speed_mps, |_| self.point(k)[&Param::Speed]);
+                base_steps * (t.cruise_speed_mps / v).max(1.0)
+            })
+            .sum())
     }
 }
 
@@ -369,17 +406,41 @@ pub(crate) fn run_point(index: usize, grid: &Grid, s: &Scenario) -> Row {
     }
 }
 
-/// Runs `points` on all cores, in their order; `done` is called after each.
-fn run_points(grid: &Grid, points: &[(usize, Scenario)], done: impl Fn() + Sync) -> Vec<Row> {
+/// Runs `points` of `grid` over `base` on all cores, in their order, each point's scenario built
+/// as it runs; `done` is called after each.
+fn run_points(grid: &Grid, base: &Scenario, points: &[usize], done: impl Fn() + Sync) -> Vec<Row> {
     points
         .par_iter()
-        .map(|(k, s)| {
-            let r = run_point(*k, grid, s);
+        .map(|&k| {
+            let point = grid.point(k);
+            let r = match apply(base, &point) {
+                Ok(s) => run_point(k, grid, &s),
+                Err(e) => Row {
+                    index: k,
+                    speed_mps: point
+                        .get(&Param::Speed)
+                        .copied()
+                        .unwrap_or(base.trajectory.cruise_speed_mps),
+                    mu: point.get(&Param::Mu).copied().unwrap_or(base.mu),
+                    payload_kg: point
+                        .get(&Param::Payload)
+                        .copied()
+                        .unwrap_or(base.payload.mass_kg),
+                    outcome: Err(format!("{e:#}")),
+                    scenario: base.name.clone(),
+                    grid_points: grid.len(),
+                    grid: grid.id(),
+                },
+            };
             done();
             r
         })
         .collect()
 }
+
+/// The most engine steps one shard of a sweep may take: 10⁹, about three hours of one core at
+/// 100 000 steps/s. A larger grid is cut with `--shard I/N`.
+pub(crate) const MAX_SHARD_ENGINE_STEPS: f64 = 1e9;
 
 /// How many of `speeds` make the base scenario's engine slip ([`engine_slips_at`]), run on
 /// all cores.
@@ -390,16 +451,18 @@ pub(crate) fn engine_slip_count(base: &Scenario, speeds: &[f64]) -> usize {
         .count()
 }
 
-/// A sweep ready to run: one shard of a grid over a base scenario, every point's scenario
-/// built and checked, and the folder it writes into.
+/// A sweep ready to run: one shard of a grid over a base scenario, every axis value checked,
+/// its work within [`MAX_SHARD_ENGINE_STEPS`], and the folder it writes into.
 #[derive(Debug, Clone)]
 pub(crate) struct Sweep {
     grid: Grid,
     /// The parameter the plots are drawn against: the first `--vary` given.
     x: Param,
     shard: Shard,
-    points: Vec<(usize, Scenario)>,
-    out: PathBuf,
+    base: Scenario,
+    /// The grid indices this shard runs.
+    points: Vec<usize>,
+    out: OutDir,
 }
 
 /// What running a [`Sweep`] gave.
@@ -423,6 +486,7 @@ impl Sweep {
         vary: &[String],
         shard: Option<&str>,
         out: &Path,
+        force: bool,
     ) -> Result<Sweep> {
         let bad = |m: String| Error::invalid(Path::new("<command line>"), "--vary/--shard", m);
         let axes = parse_axes(vary).map_err(bad)?;
@@ -433,15 +497,47 @@ impl Sweep {
             .map_err(bad)?
             .unwrap_or(Shard::WHOLE);
         let grid = Grid::new(axes).map_err(bad)?;
-        let points = grid.scenarios(base, shard)?;
-        check_out_folder(out)?;
+        let points = grid.shard_points(base, shard)?;
+        let steps = grid.estimated_steps(base, &points)?;
+        if steps > MAX_SHARD_ENGINE_STEPS {
+            return Err(bad(format!(
+                "this {} runs {} grid points of about {} engine steps in all, above the limit of \
+                 {} (about three hours of one core): cut it with --shard I/N or use fewer points",
+                if shard.is_whole() { "sweep" } else { "shard" },
+                points.len(),
+                fmt_num(steps.round()),
+                fmt_num(MAX_SHARD_ENGINE_STEPS)
+            )));
+        }
+        let inputs = base.input_files();
+        let inputs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
+        let out = OutDir::check(out, Mode::Add, force, &inputs)?;
         Ok(Sweep {
             grid,
             x,
             shard,
+            base: base.clone(),
             points,
-            out: out.to_path_buf(),
+            out,
         })
+    }
+
+    /// Refused once written (exit 2): a sweep whose every point failed has no result, only the
+    /// errors in its CSV.
+    pub(crate) fn refuse_all_failed(&self, swept: &Swept) -> Result<()> {
+        let mut errors = swept.rows.iter().map(|r| r.outcome.as_ref().err());
+        match errors.next() {
+            Some(Some(first)) if errors.all(|e| e.is_some()) => Err(Error::invalid(
+                &self.base.path,
+                "sweep",
+                format!(
+                    "every one of the {} grid points failed ({} holds each error); the first: {first}",
+                    swept.rows.len(),
+                    swept.csv_path.display()
+                ),
+            )),
+            _ => Ok(()),
+        }
     }
 
     /// How many points this shard runs.
@@ -459,13 +555,17 @@ impl Sweep {
     /// the whole grid, the plots against the first parameter given.
     pub(crate) fn run(&self, done: impl Fn() + Sync) -> Result<Swept> {
         let clock = Instant::now();
-        let rows = run_points(&self.grid, &self.points, done);
+        let rows = run_points(&self.grid, &self.base, &self.points, done);
         let grid_s = clock.elapsed().as_secs_f64();
-        let csv_path = self.out.join(self.shard.csv_name());
-        write_atomic(&csv_path, csv(&rows).as_bytes())?;
-        if self.shard.is_whole() {
-            plot(&rows, self.x, &self.out)?;
-        }
+        let name = self.shard.csv_name();
+        self.out.add(|t| {
+            t.write(&name, csv(&rows))?;
+            if self.shard.is_whole() {
+                plot(&rows, self.x, t.path())?;
+            }
+            Ok(())
+        })?;
+        let csv_path = self.out.path().join(name);
         Ok(Swept {
             rows,
             csv_path,
@@ -484,10 +584,8 @@ impl Sweep {
             base.trajectory.cruise_speed_mps,
             ENGINE_CRITICAL_TOLERANCE_MPS,
         );
-        write_atomic(
-            &self.out.join("critical.json"),
-            critical_json(&base.name, &c).as_bytes(),
-        )?;
+        self.out
+            .add(|t| t.write("critical.json", critical_json(&base.name, &c)))?;
         Ok(c)
     }
 }
@@ -503,7 +601,7 @@ const COLUMNS: usize = 15;
 /// quotes turned into single ones.
 fn csv_line(r: &Row) -> String {
     let head = format!("{},{},{},{}", r.index, r.speed_mps, r.mu, r.payload_kg);
-    let tail = format!("{},{},{}", r.scenario, r.grid_points, r.grid);
+    let tail = format!("{},{},{}", text_cell(&r.scenario), r.grid_points, r.grid);
     match &r.outcome {
         Ok(m) => format!(
             "{head},{},{},{},{},{},{},{},{tail},",
@@ -516,8 +614,55 @@ fn csv_line(r: &Row) -> String {
             m.max_slip_speed_mps,
             m.final_position_error_m
         ),
-        Err(e) => format!("{head},,,,,,,,{tail},\"{}\"", e.replace('"', "'")),
+        Err(e) => format!(
+            "{head},,,,,,,,{tail},\"{}\"",
+            text_cell(&e.replace('"', "'"))
+        ),
     }
+}
+
+/// The first characters that make a spreadsheet read a cell as a formula.
+const FORMULA_STARTS: [char; 6] = ['=', '+', '-', '@', '\t', '\r'];
+
+/// A text cell as spreadsheet tools expect it: one that would read as a formula gets a
+/// leading `'` (read back off by [`parse_line`]).
+fn text_cell(text: &str) -> String {
+    if text.starts_with(FORMULA_STARTS) {
+        format!("'{text}")
+    } else {
+        text.to_string()
+    }
+}
+
+/// A text cell read back: [`text_cell`]'s leading `'` removed.
+fn untext_cell(cell: &str) -> &str {
+    match cell.strip_prefix('\'') {
+        Some(rest) if rest.starts_with(FORMULA_STARTS) => rest,
+        _ => cell,
+    }
+}
+
+/// Whether `id` has the form [`Grid::id`] writes: space-separated axes, each
+/// `param:first..last/count` or `param=v1;v2;...`, with numbers.
+fn is_grid_id(id: &str) -> bool {
+    let number = |s: &str| s.parse::<f64>().is_ok_and(f64::is_finite);
+    let param = |s: &str| Param::from_name(s).is_some();
+    !id.is_empty()
+        && id.split(' ').all(|axis| {
+            if let Some((p, list)) = axis.split_once('=') {
+                param(p) && list.split(';').all(number)
+            } else if let Some((p, range)) = axis.split_once(':') {
+                let Some((ends, count)) = range.split_once('/') else {
+                    return false;
+                };
+                let Some((a, b)) = ends.split_once("..") else {
+                    return false;
+                };
+                param(p) && number(a) && number(b) && count.parse::<usize>().is_ok()
+            } else {
+                false
+            }
+        })
 }
 
 /// The sweep CSV of `rows`, in their order.
@@ -562,6 +707,14 @@ fn parse_line(line: &str) -> std::result::Result<Row, String> {
             _ => return Err(format!("{} '{v}' is not a finite number", col(c))),
         }
     }
+    let scenario = untext_cell(r[11]);
+    crate::scenario::check_name(scenario).map_err(|m| format!("scenario {m}"))?;
+    if !is_grid_id(r[13]) {
+        return Err(format!(
+            "grid '{}' is not a grid as cosim writes it (speed:0.2..1/5 mu=0.3;0.4 ...)",
+            r[13]
+        ));
+    }
     let error = r[14];
     let outcome = if error.is_empty() {
         let flag = |c: usize| match r[c] {
@@ -588,7 +741,7 @@ fn parse_line(line: &str) -> std::result::Result<Row, String> {
             ));
         }
         let quoted = error.strip_prefix('"').unwrap_or(error);
-        Err(quoted.strip_suffix('"').unwrap_or(quoted).to_string())
+        Err(untext_cell(quoted.strip_suffix('"').unwrap_or(quoted)).to_string())
     };
     Ok(Row {
         index,
@@ -596,7 +749,7 @@ fn parse_line(line: &str) -> std::result::Result<Row, String> {
         mu: num[2].unwrap_or_default(),
         payload_kg: num[3].unwrap_or_default(),
         outcome,
-        scenario: r[11].to_string(),
+        scenario: scenario.to_string(),
         grid_points,
         grid: r[13].to_string(),
     })
@@ -837,11 +990,16 @@ mod tests {
     }
 
     #[test]
-    fn the_grid_sorts_its_axes_keeps_a_repeated_one_once_and_varies_the_last_fastest() {
+    fn the_grid_sorts_its_axes_refuses_a_repeated_one_and_varies_the_last_fastest() {
+        let repeated = Grid::new(vec![axis("payload=0,1"), axis("payload=5")]);
+        assert!(
+            repeated
+                .unwrap_err()
+                .contains("--vary payload is given twice")
+        );
         let grid = Grid::new(vec![
             axis("payload=0,1"),
             axis("speed=0.3,0.5"),
-            axis("payload=5"),
             axis("mu=0.3:0.5:0.1"),
         ])
         .unwrap();
@@ -910,32 +1068,72 @@ mod tests {
     }
 
     #[test]
+    fn grids_with_different_points_have_different_ids_that_read_back() {
+        let even = Grid::new(vec![axis("speed=0.3,0.4,0.5")]).unwrap();
+        let range = Grid::new(vec![axis("speed=0.3:0.5:0.1")]).unwrap();
+        let uneven = Grid::new(vec![axis("speed=0.3,0.45,0.5"), axis("mu=0.3")]).unwrap();
+        assert_eq!(even.id(), range.id());
+        assert_eq!(even.id(), "speed:0.3..0.5/3");
+        assert_eq!(uneven.id(), "speed=0.3;0.45;0.5 mu:0.3..0.3/1");
+        for id in [even.id(), uneven.id()] {
+            assert!(is_grid_id(&id), "{id}");
+        }
+        for bad in [
+            "",
+            "=1+1",
+            "speed:0.3..0.5",
+            "speed=0.3;x",
+            "wind:0..1/2",
+            "speed:a..1/2",
+        ] {
+            assert!(!is_grid_id(bad), "{bad}");
+        }
+    }
+
+    #[test]
+    fn text_cells_that_read_as_formulas_get_a_leading_quote_and_lose_it_when_read() {
+        for (text, cell) in [
+            ("=1+1", "'=1+1"),
+            ("-x", "'-x"),
+            ("@A", "'@A"),
+            ("plain", "plain"),
+        ] {
+            assert_eq!(text_cell(text), cell);
+            assert_eq!(untext_cell(cell), text);
+        }
+        assert_eq!(untext_cell("'quoted"), "'quoted");
+    }
+
+    #[test]
     fn malformed_rows_are_refused() {
-        let good = "0,0.2,0.3,0,0.1,0.9,false,,true,0.001,0.002,s,2,g,";
+        let good = "0,0.2,0.3,0,0.1,0.9,false,,true,0.001,0.002,s,2,speed:0.2..0.4/2,";
         assert!(parse_line(good).is_ok());
         for (line, needle) in [
             ("0,1", "columns"),
             (
-                "x,0.2,0.3,0,0.1,0.9,false,,true,0.001,0.002,s,2,g,",
+                "x,0.2,0.3,0,0.1,0.9,false,,true,0.001,0.002,s,2,speed:0.2..0.4/2,",
                 "index",
             ),
             (
-                "2,0.2,0.3,0,0.1,0.9,false,,true,0.001,0.002,s,2,g,",
+                "2,0.2,0.3,0,0.1,0.9,false,,true,0.001,0.002,s,2,speed:0.2..0.4/2,",
                 "outside",
             ),
             (
-                "0,nan,0.3,0,0.1,0.9,false,,true,0.001,0.002,s,2,g,",
+                "0,nan,0.3,0,0.1,0.9,false,,true,0.001,0.002,s,2,speed:0.2..0.4/2,",
                 "speed_mps",
             ),
             (
-                "0,0.2,0.3,0,,0.9,false,,true,0.001,0.002,s,2,g,",
+                "0,0.2,0.3,0,,0.9,false,,true,0.001,0.002,s,2,speed:0.2..0.4/2,",
                 "max_eta_predicted",
             ),
             (
-                "0,0.2,0.3,0,0.1,0.9,no,,true,0.001,0.002,s,2,g,",
+                "0,0.2,0.3,0,0.1,0.9,no,,true,0.001,0.002,s,2,speed:0.2..0.4/2,",
                 "predicted_slip",
             ),
-            ("0,0.2,0.3,0,0.1,,,,,,,s,2,g,\"e\"", "beside an error"),
+            (
+                "0,0.2,0.3,0,0.1,,,,,,,s,2,speed:0.2..0.4/2,\"e\"",
+                "beside an error",
+            ),
         ] {
             let e = parse_line(line).unwrap_err();
             assert!(e.contains(needle), "{line}: {e}");

@@ -5,10 +5,10 @@ use std::path::{Path, PathBuf};
 
 use serde_json::json;
 
-use super::Outcome;
+use super::{Force, Outcome};
 use crate::bench::{Figures, REPEATS, Timed, measure};
 use crate::error::Result;
-use crate::report::write_atomic;
+use crate::output::{Mode, OutDir};
 use crate::scenario::Scenario;
 
 /// The speed goals of issue 13 (reported beside the figures, never asserted).
@@ -66,21 +66,26 @@ pub(super) struct BenchCommand {
     /// A scenario `.toml` (default `scenarios/paper.toml`).
     #[arg(default_value = "scenarios/paper.toml")]
     scenario: PathBuf,
-    /// Output folder for `bench.json`.
-    #[arg(long, default_value = "out")]
+    /// Output folder for `bench.json` (added to it, if cosim wrote it or it is new or
+    /// empty).
+    #[arg(long, default_value = "out/bench")]
     out: PathBuf,
+    #[command(flatten)]
+    force: Force,
 }
 
 impl BenchCommand {
     pub(super) fn run(&self) -> Result<Outcome> {
-        run_bench(&self.scenario, &self.out)
+        run_bench(&self.scenario, &self.out, self.force.force)
     }
 }
 
-fn run_bench(file: &Path, out: &Path) -> Result<Outcome> {
+fn run_bench(file: &Path, out: &Path, force: bool) -> Result<Outcome> {
     let s = Scenario::load(file)?;
-    crate::report::check_out_folder(out)?;
-    let f = measure(file, &s, out)?;
+    let inputs = s.input_files();
+    let inputs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
+    let out = OutDir::check(out, Mode::Add, force, &inputs)?;
+    let f = measure(file, &s, out.path())?;
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let figures = json!({
         "scenario": s.name,
@@ -107,11 +112,13 @@ fn run_bench(file: &Path, out: &Path) -> Result<Outcome> {
         },
     });
     print_figures(&s, &f, cores);
-    let path = out.join("bench.json");
-    write_atomic(
-        &path,
-        (serde_json::to_string_pretty(&figures).expect("plain data") + "\n").as_bytes(),
-    )?;
+    let path = out.path().join("bench.json");
+    out.add(|t| {
+        t.write(
+            "bench.json",
+            serde_json::to_string_pretty(&figures).expect("plain data") + "\n",
+        )
+    })?;
     println!("figures in {}", path.display());
     Ok(Outcome::Ok)
 }

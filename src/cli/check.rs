@@ -1,20 +1,23 @@
 //! `cosim check [SCENARIO...]`: run each scenario ([`crate::suite`]), apply its tolerances,
 //! report, exit 1 on any divergence.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
-use super::Outcome;
+use super::{Force, Outcome};
 use crate::error::Result;
-use crate::report::check_out_folder;
+use crate::output::{Mode, OutDir};
 use crate::suite::{Checked, Tally, check_all, expand_scenario_paths, load_all, write_reports};
 
 #[derive(Debug, Clone, clap::Args)]
 pub(super) struct CheckCommand {
     /// Scenario files (default: every `scenarios/*.toml`).
     scenarios: Vec<PathBuf>,
-    /// Folder for `check.json` and `junit.xml`.
+    /// Folder for `check.json` and `junit.xml`: added to it, if cosim wrote it (it holds a
+    /// `.cosim-output` file) or it is new or empty.
     #[arg(long, default_value = "out/check")]
     out: PathBuf,
+    #[command(flatten)]
+    force: Force,
 }
 
 impl CheckCommand {
@@ -26,8 +29,9 @@ impl CheckCommand {
         };
         // Load every scenario first: a bad file is an input error (exit 2), not a divergence.
         let scenarios = load_all(&expand_scenario_paths(&files)?)?;
-        let out = &self.out;
-        check_out_folder(out)?;
+        let inputs: Vec<PathBuf> = scenarios.iter().flat_map(|s| s.input_files()).collect();
+        let inputs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
+        let out = &OutDir::check(&self.out, Mode::Add, self.force.force, &inputs)?;
         let clock = std::time::Instant::now();
         let results = check_all(&scenarios);
         print_results(&results);
@@ -44,7 +48,7 @@ impl CheckCommand {
                 "some diverged".to_string()
             },
             clock.elapsed().as_secs_f64(),
-            out.display()
+            out.path().display()
         );
         Ok(if tally.errored > 0 {
             Outcome::Errored

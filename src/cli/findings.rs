@@ -2,21 +2,24 @@
 
 use std::path::PathBuf;
 
-use super::Outcome;
+use super::{Force, Outcome};
 
 #[derive(Debug, Clone, clap::Args)]
 pub(super) struct FindingsCommand {
     /// Folder of the scenarios it runs.
     #[arg(long, default_value = "scenarios")]
     scenarios: PathBuf,
-    /// Output Markdown file.
+    /// Output Markdown file: replaced only if `findings` wrote it (it begins with the
+    /// document's title) or it does not exist.
     #[arg(long, default_value = "docs/findings.md")]
     out: PathBuf,
+    #[command(flatten)]
+    force: Force,
 }
 
 impl FindingsCommand {
     pub(super) fn run(&self) -> crate::Result<Outcome> {
-        crate::findings::write(&self.scenarios, &self.out)?;
+        crate::findings::write(&self.scenarios, &self.out, self.force.force)?;
         println!("findings -> {}", self.out.display());
         Ok(Outcome::Ok)
     }

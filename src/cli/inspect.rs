@@ -71,7 +71,14 @@ impl InspectCommand {
         };
         // The model's numbers first: the engine's need a settling run.
         print!("{}", inspected.model_text());
-        print!("{}", inspected.engine_text());
-        Ok(Outcome::Ok)
+        let (text, problem) = inspected.engine_report();
+        print!("{text}");
+        match problem {
+            None => Ok(Outcome::Ok),
+            Some(message) => Err(Error::EngineHealth {
+                message,
+                time_s: inspected.settings.settle_s,
+            }),
+        }
     }
 }

@@ -24,6 +24,16 @@ struct PackagePaths {
     package_path: Vec<PathBuf>,
 }
 
+/// `--force`, for the commands that write (each also has `--out`).
+#[derive(Debug, Clone, Copy, Default, clap::Args)]
+struct Force {
+    /// Write to `--out` even when cosim did not write it before (a folder without a
+    /// `.cosim-output` file, or a file it did not write); never `/`, a mount point, the working
+    /// or home folder, their ancestors, or one of the command's inputs.
+    #[arg(long)]
+    force: bool,
+}
+
 /// Sets up the process for the commands; call first thing in `main`, before any thread
 /// starts: the default SIGPIPE action (so `cosim … | head` ends quietly instead of panicking
 /// on the next print), and the signal thread that removes every temporary output on
@@ -31,7 +41,7 @@ struct PackagePaths {
 pub fn prepare_process() {
     #[cfg(unix)]
     crate::os::restore_default_sigpipe();
-    crate::report::install_signal_cleanup();
+    crate::output::install_signal_cleanup();
 }
 
 /// What a command ended with.

@@ -1,48 +1,51 @@
-//! `cosim path SCENARIO [--out FILE]`: the sampled reference and its marked points as CSV.
+//! `cosim path SCENARIO [--out DIR] [--force]`: the sampled reference and its marked points as
+//! CSV (`reference.csv`, `features.csv` in the output folder).
 
 use std::path::{Path, PathBuf};
 
-use super::Outcome;
+use super::{Force, Outcome};
+use crate::output::{Mode, OutDir};
 use crate::pipeline::analytic;
-use crate::report::{check_out_file_against, features_csv, reference_csv, write_atomic};
+use crate::report::{features_csv, reference_csv};
 use crate::scenario::Scenario;
 
 #[derive(Debug, Clone, clap::Args)]
 pub(super) struct PathCommand {
     /// A scenario `.toml`.
     scenario: PathBuf,
-    /// Output CSV (default `out/<name>_path.csv`).
+    /// Output folder (default `out/<name>_path`): `reference.csv` and `features.csv` are
+    /// added to it, if cosim wrote it (it holds a `.cosim-output` file) or it is new or empty.
     #[arg(long)]
     out: Option<PathBuf>,
+    #[command(flatten)]
+    force: Force,
 }
 
 impl PathCommand {
     pub(super) fn run(&self) -> crate::Result<Outcome> {
-        run(&self.scenario, self.out.clone())
+        run(&self.scenario, self.out.clone(), self.force.force)
     }
 }
 
-fn run(file: &Path, out: Option<PathBuf>) -> crate::Result<Outcome> {
+fn run(file: &Path, out: Option<PathBuf>, force: bool) -> crate::Result<Outcome> {
     let s = Scenario::load(file)?;
-    let out = out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}_path.csv", s.name)));
-    let feat_path = out.with_extension("features.csv");
-    // Before the computation: both outputs must be writable files.
+    let out = out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}_path", s.name)));
+    // Before the computation: the folder must be one cosim may write into.
     let inputs = s.input_files();
-    check_out_file_against(&out, &inputs)?;
-    check_out_file_against(&feat_path, &inputs)?;
+    let inputs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
+    let dir = OutDir::check(&out, Mode::Add, force, &inputs)?;
     let a = analytic(&s)?;
-    let text = reference_csv(&a.reference);
-    let feats = features_csv(&a.features);
-    write_atomic(&out, text.as_bytes())?;
-    write_atomic(&feat_path, feats.as_bytes())?;
+    dir.add(|t| {
+        t.write("reference.csv", reference_csv(&a.reference))?;
+        t.write("features.csv", features_csv(&a.features))
+    })?;
     println!(
-        "{} samples ({:.3} m, {:.3} s) -> {}; {} marked points -> {}",
+        "{} samples ({:.3} m, {:.3} s), {} marked points -> {}/{{reference,features}}.csv",
         a.reference.samples.len(),
         a.reference.path.as_ref().map_or(0.0, |p| p.length_m()),
         a.reference.profile.duration_s(),
-        out.display(),
         a.features.len(),
-        feat_path.display()
+        dir.path().display()
     );
     Ok(Outcome::Ok)
 }

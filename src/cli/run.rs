@@ -5,8 +5,9 @@ use std::path::{Path, PathBuf};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use super::{Outcome, PackagePaths};
+use crate::output::{Mode, OutDir};
 use crate::pipeline::{RunResult, run_scenario};
-use crate::report::{OutDir, check_and_write};
+use crate::report::check_and_write;
 use crate::scenario::Scenario;
 use crate::trajectory::MAX_CRUISE_SPEED_MPS;
 
@@ -38,7 +39,7 @@ fn run_with_progress(s: &Scenario) -> crate::Result<RunResult> {
 fn check_out(s: &Scenario, dir: &Path, force: bool) -> crate::Result<OutDir> {
     let inputs = s.input_files();
     let inputs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
-    OutDir::check(dir, force, &inputs)
+    OutDir::check(dir, Mode::Replace, force, &inputs)
 }
 
 #[derive(Debug, Clone, clap::Args)]

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use indicatif::{ProgressBar, ProgressStyle};
 
-use super::Outcome;
+use super::{Force, Outcome};
 use crate::error::Result;
 use crate::scenario::Scenario;
 use crate::sweep::Sweep;
@@ -19,11 +19,14 @@ pub(super) struct SweepCommand {
     #[arg(long)]
     vary: Vec<String>,
     /// Run one slice `I/N` of the grid (for batch schedulers); merge with `sweep-merge`.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     shard: Option<String>,
-    /// Output folder (default `out/<name>_sweep`).
+    /// Output folder (default `out/<name>_sweep`): the CSV, plots and `critical.json` are
+    /// added to it, if cosim wrote it (it holds a `.cosim-output` file) or it is new or empty.
     #[arg(long)]
     out: Option<PathBuf>,
+    #[command(flatten)]
+    force: Force,
     /// Skip the engine critical-speed bisection.
     #[arg(long)]
     no_engine_critical: bool,
@@ -36,7 +39,13 @@ impl SweepCommand {
             .out
             .clone()
             .unwrap_or_else(|| PathBuf::from("out").join(format!("{}_sweep", base.name)));
-        let sweep = Sweep::new(&base, &self.vary, self.shard.as_deref(), &out)?;
+        let sweep = Sweep::new(
+            &base,
+            &self.vary,
+            self.shard.as_deref(),
+            &out,
+            self.force.force,
+        )?;
         let bar = ProgressBar::new(sweep.len() as u64);
         bar.set_style(
             ProgressStyle::with_template("sweep [{bar:40}] {pos}/{len} ({eta})")
@@ -52,6 +61,7 @@ impl SweepCommand {
             swept.grid_s,
             swept.csv_path.display()
         );
+        sweep.refuse_all_failed(&swept)?;
         if !self.no_engine_critical && sweep.finds_critical() {
             let c = sweep.critical(&base)?;
             let mps = |v: Option<f64>| v.map_or("none".into(), |v| format!("{v:.3} m/s"));

@@ -3,14 +3,15 @@
 
 use std::path::{Path, PathBuf};
 
-use super::Outcome;
+use super::{Force, Outcome};
 use crate::error::{Error, Result};
-use crate::report::{check_out_folder, write_atomic};
+use crate::output::{Mode, OutDir};
 use crate::sweep::{Param, csv, merge_shards, plot};
 
 #[derive(Debug, Clone, clap::Args)]
 pub(super) struct SweepMergeCommand {
-    /// Output folder.
+    /// Output folder: `sweep.csv` and the plots are added to it, if cosim wrote it (it holds a
+    /// `.cosim-output` file) or it is new or empty; it may hold the shards.
     out: PathBuf,
     /// The shard CSVs (every shard of one sweep, each once).
     #[arg(required = true)]
@@ -18,6 +19,8 @@ pub(super) struct SweepMergeCommand {
     /// The parameter to plot against.
     #[arg(long, default_value = "speed")]
     by: String,
+    #[command(flatten)]
+    force: Force,
 }
 
 impl SweepMergeCommand {
@@ -30,11 +33,14 @@ impl SweepMergeCommand {
                 format!("unknown parameter '{}' (speed, mu, payload)", self.by),
             )
         })?;
-        check_out_folder(&self.out)?;
+        let inputs: Vec<&Path> = self.shards.iter().map(PathBuf::as_path).collect();
+        let dir = OutDir::check(&self.out, Mode::Add, self.force.force, &inputs)?;
         let rows = merge_shards(&self.shards)?;
-        let csv_path = self.out.join("sweep.csv");
-        write_atomic(&csv_path, csv(&rows).as_bytes())?;
-        plot(&rows, by, &self.out)?;
+        dir.add(|t| {
+            t.write("sweep.csv", csv(&rows))?;
+            plot(&rows, by, t.path())
+        })?;
+        let csv_path = dir.path().join("sweep.csv");
         println!(
             "{} rows from {} shards -> {}",
             rows.len(),

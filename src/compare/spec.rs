@@ -153,5 +153,6 @@ pub struct Expectations {
     /// The engine run is stopped by `engine.abort_divergence_m` (default: it must not be).
     pub engine_leaves_path: Option<bool>,
     /// The first engine slip starts inside this time window `[from, to]`, s (0 ≤ from ≤ to).
+    #[serde(default, deserialize_with = "crate::config::exact_opt")]
     pub engine_slip_onset_window_s: Option<[f64; 2]>,
 }

@@ -18,10 +18,28 @@ pub(super) fn package_roots(given: &[PathBuf]) -> Vec<PathBuf> {
         .collect()
 }
 
+/// Whether a `package://` URI would leave its package's folder: a package name that is not a
+/// plain name, or a path inside it with `..`, a root or a prefix. Such a URI never resolves.
+pub(super) fn leaves_package(uri: &str) -> bool {
+    use std::path::Component;
+    let Some(rest) = uri.strip_prefix("package://") else {
+        return false;
+    };
+    let Some((pkg, inner)) = rest.split_once('/') else {
+        return false;
+    };
+    let plain = |p: &Path| p.components().all(|c| matches!(c, Component::Normal(_)));
+    pkg.is_empty() || !plain(Path::new(pkg)) || !plain(Path::new(inner))
+}
+
 /// The file a mesh URI names, if it exists. `package://PKG/REST` is looked up as `ROOT/PKG/REST`
-/// and, for a root that is itself the package folder, `ROOT/REST`; `file://` is an absolute
-/// path; anything else is relative to the URDF's folder.
+/// and, for a root that is itself the package folder, `ROOT/REST` (never outside the package:
+/// see [`leaves_package`]); `file://` is an absolute path; anything else is relative to the
+/// URDF's folder.
 pub(super) fn resolve(uri: &str, urdf_dir: &Path, roots: &[PathBuf]) -> Option<PathBuf> {
+    if leaves_package(uri) {
+        return None;
+    }
     if let Some(rest) = uri.strip_prefix("package://") {
         let (pkg, inner) = rest.split_once('/')?;
         return roots.iter().find_map(|root| {
@@ -53,7 +71,7 @@ fn extension(path: &Path) -> Option<String> {
 
 /// The vertices of an STL or OBJ file, in its own units and frame.
 pub(super) fn vertices(path: &Path) -> Result<Vec<Vector3<f64>>, String> {
-    let bytes = std::fs::read(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let bytes = crate::error::read_bytes(path).map_err(|e| e.to_string())?;
     let out = match extension(path).as_deref() {
         Some("stl") => stl_vertices(&bytes)?,
         Some("obj") => obj_vertices(&String::from_utf8_lossy(&bytes))?,

@@ -1,20 +1,14 @@
 //! The run's files: `summary.json`, `timeseries.csv`, `report.md`, PNG plots and the recording.
 //!
-//! Everything is written into a temporary sibling folder that is renamed into place at the end,
-//! so a failed run never leaves half a result (and never clobbers the previous one). Which
-//! existing paths a run may replace is [`OutDir::check`]'s rule; every temporary is removed on an
-//! error and on SIGINT/SIGTERM/SIGHUP ([`install_signal_cleanup`]).
+//! Everything is written into a temporary sibling folder that is renamed into place at the end
+//! ([`OutDir::replace`]), so a failed run never leaves half a result (and never clobbers the
+//! previous one). Which existing paths a run may replace is [`OutDir::check`]'s rule.
 
 mod csv;
-mod finite;
 mod junit;
 mod markdown;
-mod outdir;
 mod plots;
 mod summary;
-mod temps;
-
-use std::path::Path;
 
 use rayon::prelude::*;
 
@@ -22,29 +16,15 @@ pub(crate) use csv::{features_csv, reference_csv};
 pub(crate) use plots::xy_chart;
 use summary::summary_json;
 
-pub(crate) use finite::first_non_finite;
+use crate::finite::first_non_finite;
 pub(crate) use junit::{JunitCase, junit};
-pub use outdir::OutDir;
-pub(crate) use outdir::{MARKER, check_out_file, check_out_file_against, check_out_folder};
-pub(crate) use temps::install_signal_cleanup;
 
 use crate::compare::Comparison;
 use crate::engine::EngineRun;
 use crate::error::{Error, Result};
+use crate::output::{OutDir, Staging};
 use crate::pipeline::{Analytic, Critical, RunResult, Verdict};
 use crate::scenario::Scenario;
-use temps::Temp;
-
-/// Writes `body` to `path` through a temporary sibling and a rename, creating the parent
-/// folder; a failure (or a signal) never leaves a half-written `path` or a temporary behind.
-pub(crate) fn write_atomic(path: &Path, body: impl AsRef<[u8]>) -> Result<()> {
-    let path = check_out_file(path)?;
-    let parent = path.parent().unwrap_or(Path::new("."));
-    std::fs::create_dir_all(parent).map_err(|e| Error::write(parent, e))?;
-    let tmp = Temp::new_in(parent, "partial");
-    std::fs::write(tmp.path(), body).map_err(|e| Error::write(&path, e))?;
-    tmp.commit(|t| std::fs::rename(t, &path).map_err(|e| Error::write(&path, e)))
-}
 
 /// Refuses a result that holds a non-finite number anywhere in what [`write_outputs`] writes:
 /// JSON cannot carry one (it would read as `null`, "not available"), and it means the inputs
@@ -119,24 +99,18 @@ fn refuse_non_finite(s: &Scenario, found: Option<(String, f64)>) -> Result<()> {
     }
 }
 
-/// Writes the files of `res` into the temporary folder `t` (standing for `dir` in messages), one
-/// writer per task on all cores (the summary with the marker, the time series, the report, the
-/// plots, the recording); the first error in that order is the one reported.
-fn write_files(res: &RunResult, dir: &Path, t: &Path) -> Result<()> {
-    let file = |name: &str, body: &[u8]| {
-        std::fs::write(t.join(name), body).map_err(|e| Error::write(&dir.join(name), e))
-    };
+/// Writes the files of `res` into the temporary folder `t`, one writer per task on all cores
+/// (the summary, the time series, the report, the plots, the recording); the first error in
+/// that order is the one reported.
+fn write_files(res: &RunResult, t: &Staging) -> Result<()> {
+    let file = |name: &str, body: &[u8]| t.write(name, body);
     let summary = || {
-        file(
-            MARKER,
-            b"written by cosim; `cosim run --out` replaces only folders holding this file\n",
-        )?;
         let json = serde_json::to_string_pretty(&summary_json(res)).expect("plain data serialises");
         file("summary.json", (json + "\n").as_bytes())
     };
     let timeseries = || csv::write_timeseries(res, &t.join("timeseries.csv"));
     let report = || file("report.md", markdown::report(res).as_bytes());
-    let plots = || plots::write_plots(res, t);
+    let plots = || plots::write_plots(res, t.path());
     let recording = || crate::record::write_recording(res, &t.join("recording.rrd"));
     let writers: [&(dyn Fn() -> Result<()> + Sync); 5] =
         [&summary, &timeseries, &report, &plots, &recording];
@@ -145,7 +119,7 @@ fn write_files(res: &RunResult, dir: &Path, t: &Path) -> Result<()> {
 }
 
 /// Writes every output of `res` into `dir` atomically (temporary folder, then rename), with the
-/// [`MARKER`] file that lets a later run replace it.
+/// marker file that lets a later run replace it.
 pub fn write_outputs(res: &RunResult, dir: &OutDir) -> Result<()> {
     write_outputs_if(res, dir, || Ok(()))
 }
@@ -162,28 +136,9 @@ fn write_outputs_if(
     dir: &OutDir,
     check: impl FnOnce() -> Result<()> + Send,
 ) -> Result<()> {
-    let dir = dir.path();
-    let parent = dir.parent().unwrap_or(Path::new("."));
-    std::fs::create_dir_all(parent).map_err(|e| Error::write(parent, e))?;
-    let tmp = Temp::new_in(parent, "partial");
-    let t = tmp.path();
-    std::fs::create_dir(t).map_err(|e| Error::write(t, e))?;
-    let (held, written) = rayon::join(check, || write_files(res, dir, t));
-    held?;
-    written?;
-    let old = Temp::new_in(parent, "old");
-    tmp.commit(|t| {
-        let replacing = std::fs::symlink_metadata(dir).is_ok();
-        if replacing {
-            std::fs::rename(dir, old.path()).map_err(|e| Error::write(dir, e))?;
-        }
-        std::fs::rename(t, dir).map_err(|e| {
-            if replacing {
-                // Put the previous output back.
-                let _ = std::fs::rename(old.path(), dir);
-            }
-            Error::write(dir, e)
-        })
+    dir.replace(|t| {
+        let (held, written) = rayon::join(check, || write_files(res, t));
+        held?;
+        written
     })
-    // `old` is removed when it drops here.
 }

@@ -114,12 +114,57 @@ impl RobotSection {
             (None, Some(list)) => list.clone(),
             (None, None) => Vec::new(),
         };
-        if let Some(k) = (1..casters.len()).find(|&k| casters[..k].contains(&casters[k])) {
-            return Err(Error::invalid(
-                path,
-                format!("robot.caster_joints[{k}]"),
-                format!("joint '{}' is named twice", casters[k]),
-            ));
+        let caster_field = |k: usize| {
+            if self.caster_joints.is_some() {
+                format!("robot.caster_joints[{k}]")
+            } else {
+                "robot.caster_joint".to_string()
+            }
+        };
+        let wheels = [
+            ("robot.left_wheel_joint", &self.left_wheel_joint),
+            ("robot.right_wheel_joint", &self.right_wheel_joint),
+        ];
+        let named = wheels
+            .iter()
+            .filter_map(|(f, n)| n.as_ref().map(|n| (f.to_string(), n)))
+            .chain(
+                casters
+                    .iter()
+                    .enumerate()
+                    .map(|(k, c)| (caster_field(k), c)),
+            );
+        for (field, name) in named {
+            if name.trim().is_empty() {
+                return Err(Error::invalid(
+                    path,
+                    field,
+                    "a joint name must not be empty",
+                ));
+            }
+            if name.trim() != name {
+                return Err(Error::invalid(
+                    path,
+                    field,
+                    format!("joint name {name:?} has spaces at its start or end"),
+                ));
+            }
+        }
+        for (k, c) in casters.iter().enumerate() {
+            if wheels.iter().any(|(_, w)| w.as_ref() == Some(c)) {
+                return Err(Error::invalid(
+                    path,
+                    caster_field(k),
+                    format!("joint '{c}' is named as a wheel too"),
+                ));
+            }
+            if casters[..k].contains(c) {
+                return Err(Error::invalid(
+                    path,
+                    caster_field(k),
+                    format!("joint '{c}' is named twice"),
+                ));
+            }
         }
         Ok(JointNames {
             left_wheel: self.left_wheel_joint.clone(),
@@ -139,7 +184,7 @@ pub struct Payload {
     /// Position of its centre in the robot frame (axle midpoint, axle height), m
     /// (default: 5 cm ahead of the axle, 8 cm above it); each coordinate within ±5 m, and above
     /// the ground (z > −wheel radius).
-    #[serde(default = "d_payload_pos")]
+    #[serde(default = "d_payload_pos", deserialize_with = "crate::config::exact")]
     pub position_m: [f64; 3],
 }
 fn d_payload_pos() -> [f64; 3] {
@@ -284,7 +329,28 @@ impl RobotSection {
             .collect();
         let urdf_path = dir.join(&self.urdf);
         check_input_file(&urdf_path).map_err(|m| Error::invalid(path, "robot.urdf", m))?;
-        load_robot_with(&urdf_path, names, &package_paths)
+        load_robot_with(&urdf_path, names, &package_paths).map_err(|e| match e {
+            // A joint this scenario named is the scenario's field, checked against the URDF.
+            Error::Invalid {
+                field,
+                message,
+                path: urdf,
+            } if field.starts_with("robot.") => Error::invalid(
+                path,
+                self.scenario_field(&field),
+                format!("{message} (in {})", urdf.display()),
+            ),
+            other => other,
+        })
+    }
+
+    /// The scenario's own name for a joint field the robot loader blames: it says
+    /// `robot.caster_joint` for a single caster, whichever key named it.
+    fn scenario_field(&self, field: &str) -> String {
+        match field {
+            "robot.caster_joint" if self.caster_joints.is_some() => "robot.caster_joints[0]".into(),
+            other => other.to_string(),
+        }
     }
 }
 

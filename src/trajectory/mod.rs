@@ -12,6 +12,7 @@ mod spec;
 pub use features::{PathFeature, PathFeatureKind, find_features};
 pub use path::NurbsPath;
 pub use profile::SpeedProfile;
+pub(crate) use sample::motion_duration_s;
 pub use sample::{Reference, Sample, build_reference};
 pub use spec::{
     DEFAULT_DT_S, MAX_CRUISE_SPEED_MPS, MAX_SAMPLES, OmegaConvention, ProfileKind, TrajectorySpec,

@@ -93,6 +93,12 @@ impl Reference {
     }
 }
 
+/// How long the motion of a validated spec lasts, s: its profile's duration, without sampling
+/// it (for estimating the work of many runs up front).
+pub(crate) fn motion_duration_s(spec: &TrajectorySpec) -> Result<f64, FieldError> {
+    Ok(motion(spec)?.1.duration_s())
+}
+
 /// Builds the reference from a validated spec: the motion (a path and its speed profile, or a
 /// spin's yaw profile), sampled every `dt_s`, checked for cusps, its end state at rest for a
 /// rest-to-rest profile and, under the paper's Ω convention, the paper's Ω and Ω̇. Fails with

@@ -32,10 +32,11 @@ pub enum OmegaConvention {
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct TrajectorySpec {
-    /// Waypoints (x, y) in the world, m. The interpolating curve passes through each. Each
-    /// coordinate within ±10 km; consecutive points at least 1 cm apart; consecutive chords
-    /// turning by at most 150° (a path that doubles back has a cusp the robot cannot follow).
-    #[serde(default)]
+    /// Waypoints (x, y) in the world, m, at most 1000. The interpolating curve passes through
+    /// each. Each coordinate within ±10 km; consecutive points at least 1 cm apart; consecutive
+    /// chords turning by at most 150° (a path that doubles back has a cusp the robot cannot
+    /// follow).
+    #[serde(default, deserialize_with = "crate::config::exact_rows")]
     pub points_m: Vec<[f64; 2]>,
     /// Instead of a path: spin in place by this angle, rad (sign = direction), 1e-3 ≤ |angle| ≤
     /// 200π (100 turns).
@@ -100,6 +101,11 @@ pub const MAX_SAMPLES: usize = 1_000_000;
 
 /// Largest |coordinate| of a waypoint, m.
 pub(super) const MAX_COORDINATE_M: f64 = 1.0e4;
+
+/// Most waypoints a path may have: the global interpolation solves a dense system (curvo),
+/// whose time grows with the cube of the count (measured: 500 points 1.6 s, 1000 points 5 s,
+/// 2000 points 29 s for `cosim path`). A denser plan is thinned before it is given.
+pub(super) const MAX_WAYPOINTS: usize = 1000;
 
 /// Smallest distance between consecutive waypoints, m: finer features than this are below a
 /// wheel's contact patch and make the curvature meaningless.
@@ -224,6 +230,15 @@ impl TrajectorySpec {
             return Err(FieldError::new(
                 "degree",
                 format!("must be 2..=5, got {}", self.degree),
+            ));
+        }
+        if self.points_m.len() > MAX_WAYPOINTS {
+            return Err(FieldError::new(
+                "points_m",
+                format!(
+                    "{} points, above the limit of {MAX_WAYPOINTS} (the interpolation's time grows with the cube of the count): thin the path",
+                    self.points_m.len()
+                ),
             ));
         }
         if self.points_m.len() < self.degree + 1 {

@@ -150,16 +150,26 @@ fn scenario_names_are_plain_file_names() {
 }
 
 #[test]
-fn path_into_an_existing_folder_is_refused_without_a_partial() {
+fn path_into_a_users_folder_is_refused_without_a_partial() {
     let dir = scratch("hostile_path_dir");
     let f = write(&dir, "t.toml", &tiny("t", "", ""));
     let target = dir.join("existing");
     std::fs::create_dir_all(&target).unwrap();
+    std::fs::write(target.join("features.csv"), "mine\n").unwrap();
     refused(
         &cosim(&["path", s(&f), "--out", s(&target)], &dir),
-        &["existing", "folder"],
+        &["existing", "not written by cosim"],
+    );
+    assert_eq!(
+        std::fs::read_to_string(target.join("features.csv")).unwrap(),
+        "mine\n"
     );
     assert!(temporaries(&dir).is_empty(), "{:?}", temporaries(&dir));
+    assert!(
+        temporaries(&target).is_empty(),
+        "{:?}",
+        temporaries(&target)
+    );
 }
 
 #[test]
@@ -701,7 +711,7 @@ fn a_single_output_file_is_never_one_of_the_commands_inputs() {
     let f = write(&dir, "t.toml", &tiny("t", "", ""));
     let before = std::fs::read(&f).unwrap();
     refused(
-        &cosim(&["path", s(&f), "--out", s(&f)], &dir),
+        &cosim(&["path", s(&f), "--out", s(&f), "--force"], &dir),
         &["t.toml", "input of this command"],
     );
     assert_eq!(

@@ -9,5 +9,7 @@ mod lateral;
 mod model;
 mod outputs;
 mod properties;
+mod reliability;
 mod robots;
 mod trajectory;
+mod user_files;

@@ -167,7 +167,7 @@ fn sharded_sweeps_merge_into_the_whole_grid() {
 #[test]
 fn path_writes_the_sampled_reference() {
     let dir = scratch("path");
-    let out = dir.join("p.csv");
+    let out = dir.join("p");
     let o = cosim(
         &[
             "path",
@@ -178,9 +178,9 @@ fn path_writes_the_sampled_reference() {
         &root(),
     );
     assert!(o.status.success(), "{}", stderr(&o));
-    let csv = std::fs::read_to_string(&out).unwrap();
+    let csv = std::fs::read_to_string(out.join("reference.csv")).unwrap();
     assert!(csv.starts_with("t_s,s_m,x_m,y_m,theta_rad,kappa_1pm"));
     assert!(csv.lines().count() > 1000);
-    let feats = std::fs::read_to_string(dir.join("p.features.csv")).unwrap();
+    let feats = std::fs::read_to_string(out.join("features.csv")).unwrap();
     assert!(feats.contains("Waypoint") && feats.contains("B9"));
 }

@@ -1,5 +1,10 @@
 //! Temporary outputs, registered so that an error, SIGINT, SIGTERM or SIGHUP removes every one of them.
 //!
+//! A temporary is named `.cosim-KIND-PID-N` in the folder of the output it stands for. A
+//! process killed outright (SIGKILL, power loss) cannot remove its own; the next cosim that makes
+//! a temporary in that folder removes every `.cosim-partial-*` and `.cosim-old-*` whose process
+//! no longer exists ([`clear_stale`]).
+//!
 //! A [`Temp`] removes its path when dropped (an error path) unless [`Temp::commit`] renamed it
 //! into place. The signal thread started by [`install_signal_cleanup`] removes every registered
 //! temporary and exits with 128 + the signal number (130 for SIGINT, 143 for SIGTERM, 129 for SIGHUP); it takes
@@ -44,6 +49,7 @@ impl Temp {
     /// A fresh temporary name in `parent` (short: at most ~40 bytes, whatever the output's
     /// name), registered for removal. Nothing is created yet.
     pub(super) fn new_in(parent: &Path, kind: &str) -> Temp {
+        clear_stale(parent);
         let n = NEXT.fetch_add(1, Ordering::Relaxed);
         let path = parent.join(format!(".cosim-{kind}-{}-{n}", std::process::id()));
         registry().push(path.clone());
@@ -78,6 +84,45 @@ impl Drop for Temp {
     }
 }
 
+/// The kinds of temporaries cosim makes.
+const KINDS: [&str; 2] = ["partial", "old"];
+
+/// The process id in a temporary's name `.cosim-KIND-PID-N`, if `name` is one.
+fn owner_pid(name: &str) -> Option<u32> {
+    let rest = name.strip_prefix(".cosim-")?;
+    let (kind, rest) = rest.split_once('-')?;
+    if !KINDS.contains(&kind) {
+        return None;
+    }
+    let (pid, n) = rest.split_once('-')?;
+    n.parse::<usize>().ok()?;
+    pid.parse().ok()
+}
+
+/// Removes the temporaries in `dir` left by processes that no longer exist (or by an earlier
+/// process that had this one's id and is not in this process's registry).
+pub(super) fn clear_stale(dir: &Path) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    let own = std::process::id();
+    for entry in entries.flatten() {
+        let name = entry.file_name();
+        let Some(pid) = name.to_str().and_then(owner_pid) else {
+            continue;
+        };
+        let path = entry.path();
+        let stale = if pid == own {
+            !registry().contains(&path)
+        } else {
+            !crate::os::process_exists(pid)
+        };
+        if stale {
+            remove_any(&path);
+        }
+    }
+}
+
 /// Blocks SIGINT, SIGTERM and SIGHUP (a closed terminal or SSH session) in this thread (and so in every thread started after it) and
 /// starts a thread that waits for them, removes every registered temporary and exits with
 /// 128 + the signal. Call first thing in `main`, before any other thread exists.
@@ -101,3 +146,19 @@ pub(crate) fn install_signal_cleanup() {
 /// No signal handling off Unix.
 #[cfg(not(unix))]
 pub(crate) fn install_signal_cleanup() {}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_cosim_temporary_names_carry_an_owner() {
+        assert_eq!(owner_pid(".cosim-partial-123-0"), Some(123));
+        assert_eq!(owner_pid(".cosim-old-7-12"), Some(7));
+        assert_eq!(owner_pid(".cosim-output"), None);
+        assert_eq!(owner_pid(".cosim-partial-123"), None);
+        assert_eq!(owner_pid(".cosim-other-123-0"), None);
+        assert_eq!(owner_pid("cosim-partial-123-0"), None);
+        assert_eq!(owner_pid(".cosim-partial-x-0"), None);
+    }
+}

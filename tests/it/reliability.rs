@@ -1,0 +1,377 @@
+//! Hostile inputs of the second sweep (issue 23): no input hangs or is read without bound, no
+//! grid is accepted that cannot finish, nothing is silently truncated, and the sweep CSV is
+//! safe to open in a spreadsheet.
+
+use std::path::{Path, PathBuf};
+use std::process::Output;
+
+use crate::common::*;
+
+fn tiny_text(extra: &str) -> String {
+    format!(
+        "name = \"t\"\n[robot]\nurdf = {:?}\n[friction]\nmu = 0.355\n[trajectory]\npoints_m = [[0.0, 0.0], [0.2, 0.0], [0.4, 0.0], [0.6, 0.0]]\ncruise_speed_mps = 0.3\naccel_limit_mps2 = 0.5\n{extra}",
+        urdf().to_str().unwrap()
+    )
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// Exit 2, no panic, and every needle in stderr.
+#[track_caller]
+fn refused(o: &Output, needles: &[&str]) {
+    let err = stderr(o);
+    assert_eq!(o.status.code(), Some(2), "exit code; stderr: {err}");
+    assert!(!err.contains("panicked"), "panic: {err}");
+    for n in needles {
+        assert!(err.contains(n), "message does not name {n:?}: {err}");
+    }
+}
+
+/// Runs cosim with a time limit (a hang fails the test instead of blocking it).
+fn cosim_within(args: &[&str], cwd: &Path, limit_s: u64) -> Output {
+    use std::time::{Duration, Instant};
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_cosim"))
+        .args(args)
+        .current_dir(cwd)
+        .stdin(std::process::Stdio::null())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let clock = Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if clock.elapsed() > Duration::from_secs(limit_s) {
+            let _ = child.kill();
+            panic!("cosim {args:?} did not finish within {limit_s} s");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    child.wait_with_output().unwrap()
+}
+
+fn mkfifo(p: &Path) {
+    let status = std::process::Command::new("mkfifo")
+        .arg(p)
+        .status()
+        .unwrap();
+    assert!(status.success(), "mkfifo");
+}
+
+#[test]
+fn a_fifo_or_a_device_as_any_input_is_refused_without_blocking() {
+    let dir = scratch("rel_fifo");
+    let fifo = dir.join("pipe.toml");
+    mkfifo(&fifo);
+    let urdf_fifo = dir.join("robot.urdf");
+    mkfifo(&urdf_fifo);
+    let csv_fifo = dir.join("shard.csv");
+    mkfifo(&csv_fifo);
+    let folder = dir.join("suite");
+    std::fs::create_dir_all(&folder).unwrap();
+    mkfifo(&folder.join("a.toml"));
+    for (args, name) in [
+        (vec!["run", s(&fifo)], "pipe.toml"),
+        (vec!["inspect", s(&urdf_fifo)], "robot.urdf"),
+        (vec!["friction", s(&fifo)], "pipe.toml"),
+        (
+            vec!["sweep-merge", s(&dir.join("m")), s(&csv_fifo)],
+            "shard.csv",
+        ),
+        (vec!["check", s(&folder)], "a.toml"),
+        (vec!["run", "/dev/zero"], "/dev/zero"),
+        (vec!["friction", "/dev/urandom"], "/dev/urandom"),
+        (
+            vec!["sweep-merge", s(&dir.join("m")), "/dev/zero"],
+            "/dev/zero",
+        ),
+    ] {
+        let o = cosim_within(&args, &dir, 30);
+        refused(&o, &[name, "not a regular file"]);
+    }
+}
+
+#[test]
+fn an_input_larger_than_the_bound_is_refused_before_it_is_read() {
+    let dir = scratch("rel_size");
+    let big = dir.join("big.toml");
+    let f = std::fs::File::create(&big).unwrap();
+    // A sparse file: 65 MiB that take no disk.
+    f.set_len(65 << 20).unwrap();
+    refused(
+        &cosim_within(&["run", s(&big)], &dir, 30),
+        &["big.toml", "64 MiB"],
+    );
+}
+
+#[test]
+fn arrays_of_the_wrong_length_are_refused_not_truncated() {
+    let dir = scratch("rel_arrays");
+    let cases = [
+        (
+            tiny_text("").replace(
+                "points_m = [[0.0, 0.0], [0.2, 0.0], [0.4, 0.0], [0.6, 0.0]]",
+                "points_m = [[0.0, 0.0, 5.0], [0.2, 0.0, 5.0], [0.4, 0.0, 5.0], [0.6, 0.0, 5.0]]",
+            ),
+            "trajectory.points_m",
+        ),
+        (
+            tiny_text("").replace(
+                "points_m = [[0.0, 0.0], [0.2, 0.0], [0.4, 0.0], [0.6, 0.0]]",
+                "points_m = [[0.0, 0.0], [0.2, 0.0], [0.4], [0.6, 0.0]]",
+            ),
+            "trajectory.points_m",
+        ),
+        (
+            tiny_text("[payload]\nmass_kg = 1.0\nposition_m = [0.0, 0.0, 0.05, 1.0]\n"),
+            "payload.position_m",
+        ),
+        (
+            tiny_text("[expect]\nengine_slip_onset_window_s = [0.0, 10.0, 3.0]\n"),
+            "expect.engine_slip_onset_window_s",
+        ),
+    ];
+    for (k, (text, field)) in cases.iter().enumerate() {
+        let f = write(&dir, &format!("a{k}.toml"), text);
+        refused(
+            &cosim(&["run", s(&f)], &dir),
+            &[&format!("a{k}.toml"), field],
+        );
+    }
+}
+
+#[test]
+fn a_grid_that_cannot_finish_or_repeats_an_axis_is_refused_up_front() {
+    let dir = scratch("rel_grid");
+    let f = write(&dir, "t.toml", &tiny_text(""));
+    let o = cosim_within(
+        &[
+            "sweep",
+            s(&f),
+            "--vary",
+            "speed=0.1:1.099:0.001",
+            "--vary",
+            "mu=0.1:1.099:0.001",
+        ],
+        &dir,
+        60,
+    );
+    refused(&o, &["--vary", "engine steps", "--shard"]);
+    let o = cosim(
+        &[
+            "sweep",
+            s(&f),
+            "--vary",
+            "speed=0.2,0.3",
+            "--vary",
+            "speed=0.4",
+        ],
+        &dir,
+    );
+    refused(&o, &["--vary speed", "twice"]);
+}
+
+/// The header of a sweep CSV.
+const HEADER: &str = "index,speed_mps,mu,payload_kg,max_eta_predicted,margin,predicted_slip,critical_speed_predicted_mps,engine_slip,max_slip_speed_mps,final_position_error_m,scenario,grid_points,grid,error";
+
+#[test]
+fn sweep_merge_keeps_grids_apart_and_spreadsheet_formulas_out() {
+    let dir = scratch("rel_merge");
+    let f = write(&dir, "t.toml", &tiny_text(""));
+    // Two real shards of two grids with the same ends and count.
+    let run = |vary: &str, shard: &str, out: &str| {
+        let o = cosim(
+            &[
+                "sweep",
+                s(&f),
+                "--vary",
+                vary,
+                "--shard",
+                shard,
+                "--no-engine-critical",
+                "--out",
+                out,
+            ],
+            &dir,
+        );
+        assert!(o.status.success(), "{}", stderr(&o));
+    };
+    run("speed=0.3,0.4,0.5", "0/2", "a");
+    run("speed=0.3,0.45,0.5", "1/2", "b");
+    let o = cosim(
+        &[
+            "sweep-merge",
+            "m",
+            "a/sweep.shard-0-of-2.csv",
+            "b/sweep.shard-1-of-2.csv",
+        ],
+        &dir,
+    );
+    refused(&o, &["shards of different sweeps"]);
+    // Hand-edited shards: a formula where the scenario's name or the grid belongs.
+    let row = |scenario: &str, grid: &str| {
+        format!("0,0.3,0.3,0,0.1,0.9,false,2,false,0.001,0.002,{scenario},1,{grid},")
+    };
+    for (k, (scenario, grid)) in [
+        ("=HYPERLINK(\"x\")", "speed:0.3..0.3/1"),
+        ("t", "=1+1"),
+        ("@SUM(A1)", "speed:0.3..0.3/1"),
+    ]
+    .iter()
+    .enumerate()
+    {
+        let p = write(
+            &dir,
+            &format!("f{k}.csv"),
+            &format!("{HEADER}\n{}\n", row(scenario, grid)),
+        );
+        refused(
+            &cosim(&["sweep-merge", "m", s(&p)], &dir),
+            &[&format!("f{k}.csv"), "row 2"],
+        );
+    }
+    // An error cell that would read as a formula is written with a leading quote.
+    let p = write(
+        &dir,
+        "err.csv",
+        &format!("{HEADER}\n0,0.3,0.3,0,,,,,,,,t,1,speed:0.3..0.3/1,\"=cmd|' /C calc'!A0\"\n"),
+    );
+    let o = cosim(&["sweep-merge", "m", s(&p)], &dir);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let merged = std::fs::read_to_string(dir.join("m/sweep.csv")).unwrap();
+    let cell = merged.lines().nth(1).unwrap().rsplit(",\"").next().unwrap();
+    assert!(cell.starts_with("'="), "{merged}");
+}
+
+#[test]
+fn a_sweep_whose_every_point_fails_is_an_error() {
+    let dir = scratch("rel_all_failed");
+    // Every point moves faster than the engine's health bound allows: an engine-health error.
+    let f = write(
+        &dir,
+        "t.toml",
+        &tiny_text("[engine]\nmax_speed_mps = 0.1\n"),
+    );
+    let o = cosim(
+        &[
+            "sweep",
+            s(&f),
+            "--vary",
+            "speed=0.3,0.4",
+            "--no-engine-critical",
+            "--out",
+            "o",
+        ],
+        &dir,
+    );
+    refused(
+        &o,
+        &[
+            "t.toml",
+            "every one of the 2 grid points failed",
+            "max_speed_mps",
+        ],
+    );
+    let text = std::fs::read_to_string(dir.join("o/sweep.csv")).unwrap();
+    assert_eq!(
+        text.lines().count(),
+        3,
+        "the CSV with each error is still written: {text}"
+    );
+}
+
+#[test]
+fn a_package_uri_that_leaves_its_package_is_refused() {
+    let dir = scratch("rel_package_escape");
+    let pkg = dir.join("pkgs/robot_pkg");
+    std::fs::create_dir_all(&pkg).unwrap();
+    std::fs::create_dir_all(dir.join("secret")).unwrap();
+    let text = std::fs::read_to_string(root().join("urdf/gallery/ros_box_caster.urdf")).unwrap();
+    let start = text.find("<collision>").unwrap();
+    let caster = text[start..].find("<box").map(|i| start + i);
+    assert!(caster.is_some(), "the gallery robot has a box collision");
+    // The box caster's collision becomes a mesh named through the package, escaping it.
+    let end = text[caster.unwrap()..].find("/>").unwrap() + caster.unwrap() + 2;
+    let escaped = format!(
+        "{}<mesh filename=\"package://robot_pkg/../../secret/x.stl\"/>{}",
+        &text[..caster.unwrap()],
+        &text[end..]
+    );
+    // A real mesh where the URI points: it must not be opened.
+    std::fs::copy(
+        root().join("urdf/gallery/meshes/deck.stl"),
+        dir.join("secret/x.stl"),
+    )
+    .unwrap();
+    let u = write(&dir, "escape.urdf", &escaped);
+    let o = cosim(
+        &["inspect", s(&u), "--package-path", s(&dir.join("pkgs"))],
+        &dir,
+    );
+    assert!(!stderr(&o).contains("panicked"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("'package://robot_pkg/../../secret/x.stl' leaves its package's folder"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn a_bad_joint_name_in_a_scenario_names_the_scenario_and_its_field() {
+    let dir = scratch("rel_joint_names");
+    let with_robot = |robot_lines: &str| {
+        tiny_text("").replace("[friction]", &format!("{robot_lines}\n[friction]"))
+    };
+    for (k, (lines, field, words)) in [
+        ("caster_joints = [\"ghost\"]", "robot.caster_joints[0]", "ghost"),
+        ("caster_joints = [\"\"]", "robot.caster_joints[0]", "empty"),
+        ("caster_joints = [\"caster_joint \"]", "robot.caster_joints[0]", "spaces"),
+        ("caster_joint = \"ghost\"", "robot.caster_joint", "ghost"),
+        ("left_wheel_joint = \"left_wheel_joint\"\nright_wheel_joint = \"right_wheel_joint\"\ncaster_joints = [\"left_wheel_joint\"]", "robot.caster_joints[0]", "wheel"),
+    ]
+    .iter()
+    .enumerate()
+    {
+        let f = write(&dir, &format!("j{k}.toml"), &with_robot(lines));
+        let o = cosim(&["run", s(&f)], &dir);
+        refused(&o, &[&format!("j{k}.toml"), field, words]);
+        assert!(!stderr(&o).contains("robot.caster_joint:") || *field == "robot.caster_joint", "{}", stderr(&o));
+    }
+}
+
+#[test]
+fn a_path_with_more_waypoints_than_the_bound_is_refused_at_once() {
+    let dir = scratch("rel_waypoints");
+    let pts: Vec<String> = (0..1001)
+        .map(|i| format!("[{}, {}]", 0.05 * i as f64, 0.3 * (0.05 * i as f64).sin()))
+        .collect();
+    let text = tiny_text("").replace(
+        "points_m = [[0.0, 0.0], [0.2, 0.0], [0.4, 0.0], [0.6, 0.0]]",
+        &format!("points_m = [{}]", pts.join(", ")),
+    );
+    let f = write(&dir, "dense.toml", &text);
+    refused(
+        &cosim_within(&["path", s(&f)], &dir, 30),
+        &["dense.toml", "trajectory.points_m", "1001 points", "1000"],
+    );
+}
+
+#[test]
+fn inspect_refuses_a_robot_the_engine_lets_sink_into_the_floor() {
+    let dir = scratch("rel_sink");
+    // A 9 t chassis on 0.27 kg wheels: the soft contacts cannot hold it (about 0.43 m deep).
+    let text = std::fs::read_to_string(urdf())
+        .unwrap()
+        .replace("<mass value=\"9.870\"/>", "<mass value=\"9000\"/>");
+    let u = write(&dir, "heavy.urdf", &text);
+    let o = cosim(&["inspect", s(&u)], &dir);
+    refused(&o, &["engine health", "sank", "did not hold the robot up"]);
+    assert!(stdout(&o).contains("axle height"), "the report is still printed");
+}
