@@ -192,12 +192,25 @@ impl Tally {
     }
 }
 
-/// Writes a check's `check.json` (with the wall time `wall_s`) and `junit.xml` into `out`.
+/// Writes a check's `check.json`, `junit.xml` and `timings.json` (the wall time `wall_s` and
+/// each scenario's: the only file that differs between two checks) into `out`.
 pub(crate) fn write_reports(out: &OutDir, results: &[Checked<'_>], wall_s: f64) -> Result<()> {
     out.add(|t| {
-        t.write("check.json", check_json(results, wall_s))?;
-        t.write("junit.xml", junit_xml(results))
+        t.write("check.json", check_json(results))?;
+        t.write("junit.xml", junit_xml(results))?;
+        t.write("timings.json", timings_json(results, wall_s))
     })
+}
+
+/// `timings.json` of a check: its wall time and each scenario's.
+fn timings_json(results: &[Checked<'_>], wall_s: f64) -> String {
+    let scenarios: Vec<serde_json::Value> = results
+        .iter()
+        .filter_map(|(_, r)| r.as_ref().ok())
+        .map(|(s, res)| json!({ "scenario": s.name, "wall_s": res.total_wall_s }))
+        .collect();
+    let t = json!({ "wall_s": wall_s, "scenarios": scenarios });
+    serde_json::to_string_pretty(&t).expect("plain data") + "\n"
 }
 
 /// The JUnit XML of a check's results (one case per scenario, or its error).
@@ -205,21 +218,20 @@ pub(crate) fn junit_xml(results: &[Checked<'_>]) -> String {
     junit(&junit_cases(results))
 }
 
-/// `check.json` of a check's results: whether all held, the wall time and, per scenario, its
-/// gates (or its error).
-pub(crate) fn check_json(results: &[Checked<'_>], wall_s: f64) -> String {
+/// `check.json` of a check's results: whether all held and, per scenario, its gates (or its
+/// error).
+pub(crate) fn check_json(results: &[Checked<'_>]) -> String {
     let report: Vec<serde_json::Value> = results
         .iter()
         .map(|(path, r)| match r {
             Ok((s, res)) => {
                 let c = &res.comparison;
-                json!({ "scenario": s.name, "file": path.display().to_string(), "pass": c.pass, "gates": c.gates, "wall_s": res.total_wall_s })
+                json!({ "scenario": s.name, "file": path.display().to_string(), "pass": c.pass, "gates": c.gates })
             }
             Err(e) => json!({ "file": path.display().to_string(), "pass": false, "error": e }),
         })
         .collect();
-    let summary =
-        json!({ "pass": Tally::of(results).all_pass, "wall_s": wall_s, "scenarios": report });
+    let summary = json!({ "pass": Tally::of(results).all_pass, "scenarios": report });
     serde_json::to_string_pretty(&summary).expect("plain data") + "\n"
 }
 

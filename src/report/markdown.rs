@@ -238,11 +238,6 @@ fn divergence(o: &mut String, res: &RunResult) {
         "| PI residual RMS | {:.4}, {:.4} N m |",
         c.torque_residual_rms_nm[0], c.torque_residual_rms_nm[1]
     );
-    let _ = writeln!(
-        o,
-        "| engine steps per second | {:.0} |",
-        res.engine.steps.len() as f64 / res.engine.wall_s.max(1e-9)
-    );
 }
 
 /// The marked-points and waypoints tables, each only when there are such points.

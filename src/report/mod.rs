@@ -14,7 +14,7 @@ use rayon::prelude::*;
 
 pub(crate) use csv::{features_csv, reference_csv};
 pub(crate) use plots::xy_chart;
-use summary::summary_json;
+use summary::{summary_json, timings_json};
 
 use crate::finite::first_non_finite;
 pub(crate) use junit::{JunitCase, junit};
@@ -106,7 +106,9 @@ fn write_files(res: &RunResult, t: &Staging) -> Result<()> {
     let file = |name: &str, body: &[u8]| t.write(name, body);
     let summary = || {
         let json = serde_json::to_string_pretty(&summary_json(res)).expect("plain data serialises");
-        file("summary.json", (json + "\n").as_bytes())
+        file("summary.json", (json + "\n").as_bytes())?;
+        let json = serde_json::to_string_pretty(&timings_json(res)).expect("plain data serialises");
+        file("timings.json", (json + "\n").as_bytes())
     };
     let timeseries = || csv::write_timeseries(res, &t.join("timeseries.csv"));
     let report = || file("report.md", markdown::report(res).as_bytes());

@@ -1,11 +1,31 @@
-//! `summary.json`: every headline number, units in the key names.
+//! `summary.json`: every headline number, units in the key names; and `timings.json`, the only
+//! file of a run that differs between two runs of one scenario (wall times, steps per second).
 
 use serde_json::{Value, json};
 
 use crate::dynamics::OpenLoopYaw;
 use crate::pipeline::RunResult;
 
-/// The summary of a run as JSON.
+/// How long the run took: wall times and the engine's rate, kept apart from the results so that
+/// every other file compares byte for byte between runs.
+pub(super) fn timings_json(res: &RunResult) -> Value {
+    let e = &res.engine;
+    let steps_per_s = if e.wall_s > 0.0 {
+        e.steps.len() as f64 / e.wall_s
+    } else {
+        0.0
+    };
+    json!({
+        "scenario": res.scenario.name,
+        "analytic_wall_s": res.analytic_wall_s,
+        "engine_wall_s": e.wall_s,
+        "engine_steps": e.steps.len(),
+        "engine_steps_per_s": steps_per_s,
+        "total_wall_s": res.total_wall_s,
+    })
+}
+
+/// The summary of a run as JSON (no timings: see [`timings_json`]).
 pub(super) fn summary_json(res: &RunResult) -> Value {
     let s = &res.scenario;
     let a = &res.analytic;
@@ -14,11 +34,6 @@ pub(super) fn summary_json(res: &RunResult) -> Value {
     let (k, w) = pred.max_eta_at;
     let at = a.reference.samples.get(k).copied();
     let e = &res.engine;
-    let steps_per_s = if e.wall_s > 0.0 {
-        e.steps.len() as f64 / e.wall_s
-    } else {
-        0.0
-    };
     let wheel = crate::model::WHEEL_NAMES[w];
     json!({
         "scenario": { "name": s.name, "file": s.path.display().to_string(), "description": s.description },
@@ -56,7 +71,6 @@ pub(super) fn summary_json(res: &RunResult) -> Value {
             "max_eta_at": at.map(|r| json!({ "t_s": r.t_s, "s_m": r.s_m, "x_m": r.x_m, "y_m": r.y_m, "wheel": wheel })),
             "static_loads_n": a.static_loads_n,
             "lift_intervals": pred.lift_intervals,
-            "wall_s": res.analytic_wall_s,
         },
         "critical": {
             "speed_mps": res.critical.speed_mps,
@@ -68,11 +82,8 @@ pub(super) fn summary_json(res: &RunResult) -> Value {
             "solver_iterations": s.engine.solver_iterations,
             "consistency": e.consistency,
             "steps": e.steps.len(),
-            "wall_s": e.wall_s,
-            "steps_per_s": steps_per_s,
         },
         "comparison": res.comparison,
         "verdict": if res.comparison.pass { "pass" } else { "diverged" },
-        "total_wall_s": res.total_wall_s,
     })
 }

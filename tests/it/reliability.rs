@@ -373,5 +373,38 @@ fn inspect_refuses_a_robot_the_engine_lets_sink_into_the_floor() {
     let u = write(&dir, "heavy.urdf", &text);
     let o = cosim(&["inspect", s(&u)], &dir);
     refused(&o, &["engine health", "sank", "did not hold the robot up"]);
-    assert!(stdout(&o).contains("axle height"), "the report is still printed");
+    assert!(
+        stdout(&o).contains("axle height"),
+        "the report is still printed"
+    );
+}
+
+#[test]
+fn two_runs_write_byte_identical_results_apart_from_timings() {
+    let dir = scratch("rel_identical");
+    let f = write(&dir, "t.toml", &tiny_text(""));
+    for out in ["a", "b"] {
+        let o = cosim(&["run", s(&f), "--out", out], &dir);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let o = cosim(&["check", s(&f), "--out", &format!("check_{out}")], &dir);
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    let mut compared = 0;
+    for (a, b) in [("a", "b"), ("check_a", "check_b")] {
+        for e in std::fs::read_dir(dir.join(a)).unwrap().flatten() {
+            let name = e.file_name().to_string_lossy().into_owned();
+            // The recording carries its own id and clock (`rerun rrd compare` finds it equal).
+            if name == "timings.json" || name == "recording.rrd" {
+                continue;
+            }
+            let (x, y) = (
+                std::fs::read(e.path()).unwrap(),
+                std::fs::read(dir.join(b).join(&name)).unwrap(),
+            );
+            assert!(x == y, "{a}/{name} differs between two runs");
+            compared += 1;
+        }
+        assert!(dir.join(a).join("timings.json").is_file());
+    }
+    assert!(compared >= 8, "compared {compared} files");
 }
