@@ -44,6 +44,16 @@ pub fn prepare_process() {
     crate::output::install_signal_cleanup();
 }
 
+/// `cosim --version`: the version and the enabled cargo features.
+const VERSION: &str = if crate::record::ENABLED {
+    concat!(env!("CARGO_PKG_VERSION"), " (features: record)")
+} else {
+    concat!(
+        env!("CARGO_PKG_VERSION"),
+        " (features: none; no recording: build with the default features for one)"
+    )
+};
+
 /// What a command ended with.
 pub enum Outcome {
     /// Everything held.
@@ -57,7 +67,7 @@ pub enum Outcome {
 
 /// cosim: analytic DDMR dynamics with wheel–road friction, checked against a rapier3d contact model.
 #[derive(Debug, Parser)]
-#[command(name = "cosim", version, about)]
+#[command(name = "cosim", version = VERSION, about)]
 pub struct Cli {
     #[command(subcommand)]
     command: Command,

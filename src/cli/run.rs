@@ -85,6 +85,11 @@ fn run(
     check_and_write(&res, &check_out(&s, &dir, force)?)?;
     print_verdict(&res);
     println!("outputs in {}", dir.display());
+    if !crate::record::ENABLED {
+        println!(
+            "  no recording.rrd: this cosim was built without the `record` feature (cargo install --path . with the default features writes one)"
+        );
+    }
     Ok(if res.comparison.pass {
         Outcome::Ok
     } else {

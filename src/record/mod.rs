@@ -12,41 +12,63 @@
 //!
 //! Slip markers use the comparison's engine slip intervals (threshold and
 //! `slip.min_duration_s`), the same intervals the verdict counts.
+//!
+//! Everything here but the per-point table (which `report.md` shares) is behind the `record`
+//! cargo feature (on by default): a build without it has no rerun SDK and writes no recording.
 
+#[cfg(feature = "record")]
 mod blueprint;
+#[cfg(feature = "record")]
 mod geometry;
+#[cfg(feature = "record")]
 mod layout;
+#[cfg(feature = "record")]
 mod map;
+#[cfg(feature = "record")]
 mod paths;
+#[cfg(feature = "record")]
 mod plots;
-#[cfg(test)]
+#[cfg(all(test, feature = "record"))]
 mod read;
+#[cfg(feature = "record")]
 mod scene;
 mod table;
-#[cfg(test)]
+#[cfg(all(test, feature = "record"))]
 mod tests;
 
+#[cfg(feature = "record")]
 use std::path::Path;
 
+#[cfg(feature = "record")]
 use rerun::{RecordingStream, RecordingStreamBuilder, RecordingStreamResult};
 
+#[cfg(feature = "record")]
 use geometry::in_intervals;
+#[cfg(feature = "record")]
 use paths::EntityPaths;
 pub(crate) use table::{STORY_KINDS, points_table};
 
+#[cfg(feature = "record")]
 use crate::error::{Error, Result};
+#[cfg(feature = "record")]
 use crate::pipeline::RunResult;
+
+/// Whether this build writes recordings (the `record` cargo feature).
+pub const ENABLED: bool = cfg!(feature = "record");
 
 /// The recording's timeline.
 pub const TIMELINE: &str = "sim_time";
 /// Period of the 3D frames, s.
+#[cfg(feature = "record")]
 const FRAME_PERIOD_S: f64 = 1.0 / 30.0;
 
+#[cfg(feature = "record")]
 fn err(path: &Path, e: impl std::fmt::Display) -> Error {
     Error::write(path, format!("rerun: {e}"))
 }
 
 /// Writes the recording of a run to `path` (an `.rrd`).
+#[cfg(feature = "record")]
 pub fn write_recording(res: &RunResult, path: &Path) -> Result<()> {
     let rec = RecordingStreamBuilder::new("cosim")
         .recording_name(res.scenario.name.clone())
@@ -59,12 +81,14 @@ pub fn write_recording(res: &RunResult, path: &Path) -> Result<()> {
 }
 
 /// Per engine step and wheel, whether the comparison counts the wheel as slipping then.
+#[cfg(feature = "record")]
 pub(crate) fn slip_mask(res: &RunResult) -> Vec<[bool; 2]> {
     let times: Vec<f64> = res.engine.steps.iter().map(|s| s.t_s).collect();
     let [l, r] = [0, 1].map(|w| in_intervals(&times, &res.comparison.slip[w].engine));
     l.into_iter().zip(r).map(|(a, b)| [a, b]).collect()
 }
 
+#[cfg(feature = "record")]
 fn log_all(rec: &RecordingStream, res: &RunResult) -> RecordingStreamResult<()> {
     let p = EntityPaths::default();
     let extent = geometry::run_extent(res);
@@ -88,6 +112,7 @@ fn log_all(rec: &RecordingStream, res: &RunResult) -> RecordingStreamResult<()> 
 }
 
 /// The 3D frames and the robot on the map, every [`FRAME_PERIOD_S`].
+#[cfg(feature = "record")]
 fn log_frames(
     rec: &RecordingStream,
     res: &RunResult,
@@ -118,6 +143,7 @@ fn log_frames(
 }
 
 /// The per-point table as a Markdown document, headed by the slip verdict.
+#[cfg(feature = "record")]
 fn log_table(rec: &RecordingStream, res: &RunResult, p: &EntityPaths) -> RecordingStreamResult<()> {
     let c = &res.comparison;
     let mut md = format!(

@@ -113,7 +113,10 @@ fn write_files(res: &RunResult, t: &Staging) -> Result<()> {
     let timeseries = || csv::write_timeseries(res, &t.join("timeseries.csv"));
     let report = || file("report.md", markdown::report(res).as_bytes());
     let plots = || plots::write_plots(res, t.path());
+    #[cfg(feature = "record")]
     let recording = || crate::record::write_recording(res, &t.join("recording.rrd"));
+    #[cfg(not(feature = "record"))]
+    let recording = || Ok(());
     let writers: [&(dyn Fn() -> Result<()> + Sync); 5] =
         [&summary, &timeseries, &report, &plots, &recording];
     let done: Vec<Result<()>> = writers.par_iter().map(|w| w()).collect();

@@ -17,11 +17,20 @@ fn run_writes_every_output_file() {
         &root(),
     );
     assert!(o.status.success(), "{}", stderr(&o));
+    // A build without the `record` feature writes everything but the recording, and says so.
+    let rrd = out.join("recording.rrd");
+    assert_eq!(rrd.is_file(), cfg!(feature = "record"));
+    assert_eq!(
+        stdout(&o).contains("no recording.rrd: this cosim was built without the `record` feature"),
+        !cfg!(feature = "record"),
+        "{}",
+        stdout(&o)
+    );
     for f in [
         "summary.json",
         "report.md",
         "timeseries.csv",
-        "recording.rrd",
+        "timings.json",
         "torque.png",
         "eta.png",
         "slip.png",
@@ -183,4 +192,21 @@ fn path_writes_the_sampled_reference() {
     assert!(csv.lines().count() > 1000);
     let feats = std::fs::read_to_string(out.join("features.csv")).unwrap();
     assert!(feats.contains("Waypoint") && feats.contains("B9"));
+}
+
+#[test]
+fn version_names_the_enabled_features() {
+    let o = cosim(&["--version"], &root());
+    assert!(o.status.success());
+    let v = stdout(&o);
+    assert!(
+        v.starts_with(&format!("cosim {}", env!("CARGO_PKG_VERSION"))),
+        "{v}"
+    );
+    let expected = if cfg!(feature = "record") {
+        "(features: record)"
+    } else {
+        "(features: none;"
+    };
+    assert!(v.contains(expected), "{v}");
 }

@@ -582,10 +582,12 @@ fn resolved_meshes_are_drawn_in_the_recording_and_missing_ones_are_not_fatal() {
             "{}",
             stderr(&o)
         );
-        let rrd = std::fs::read(out.join("recording.rrd")).unwrap();
-        let has = |needle: &str| rrd.windows(needle.len()).any(|w| w == needle.as_bytes());
-        // The STL bytes are in the recording (its header survives the compression).
-        assert_eq!(has("solid deck"), deck_drawn, "{name}: the deck's STL");
+        if cfg!(feature = "record") {
+            let rrd = std::fs::read(out.join("recording.rrd")).unwrap();
+            let has = |needle: &str| rrd.windows(needle.len()).any(|w| w == needle.as_bytes());
+            // The STL bytes are in the recording (its header survives the compression).
+            assert_eq!(has("solid deck"), deck_drawn, "{name}: the deck's STL");
+        }
     }
     // A collision mesh that does not resolve: detection skips it with a warning (here leaving no
     // caster, an input error); named, the caster's mesh is an input error naming the element.
