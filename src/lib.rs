@@ -44,6 +44,7 @@ pub(crate) mod series;
 pub(crate) mod suite;
 pub(crate) mod sweep;
 pub mod trajectory;
+pub(crate) mod units;
 
 pub use error::{Error, Result};
 pub use pipeline::{RunResult, run_scenario};

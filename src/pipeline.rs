@@ -118,7 +118,7 @@ fn check_prediction(s: &Scenario, p: &Prediction) -> Result<()> {
                     "at t = {:.3} s the analytic normal load on the {} wheel is {} N: the robot would lift that wheel, where the model (and eta) is undefined; lower the speed or the acceleration, widen the bends, or move the payload",
                     d.t_s,
                     crate::model::WHEEL_NAMES[w],
-                    crate::trajectory::fmt_num(d.normal_n[w])
+                    crate::units::fmt_num(d.normal_n[w])
                 ),
             ));
         }

@@ -19,7 +19,7 @@ use crate::pipeline::{
 };
 use crate::report::{check_finite_verdict, xy_chart};
 use crate::scenario::Scenario;
-use crate::trajectory::fmt_num;
+use crate::units::fmt_num;
 
 /// Tolerance of the engine critical-speed bisection, m/s.
 const ENGINE_CRITICAL_TOLERANCE_MPS: f64 = 0.01;

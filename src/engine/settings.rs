@@ -7,6 +7,16 @@ use serde::{Deserialize, Serialize};
 /// 300 Hz at 1 ms (0.3) chattered and read 56 N of a 102 N weight.
 pub(crate) const MAX_CONTACT_FREQUENCY_TIMES_DT: f64 = 0.2;
 
+/// Longest settling time, s.
+const MAX_SETTLE_S: f64 = 60.0;
+
+/// Softest contact accepted, Hz: below it the wheels sink into the ground under the robot's
+/// weight.
+const MIN_CONTACT_FREQUENCY_HZ: f64 = 10.0;
+
+/// Stiffest contact accepted, Hz.
+const MAX_CONTACT_FREQUENCY_HZ: f64 = 1.0e4;
+
 /// How the analytic torques drive the engine's wheels.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, Default)]
 #[serde(rename_all = "snake_case")]
@@ -24,110 +34,78 @@ pub enum DriveMode {
     Velocity,
 }
 
-/// Engine settings. The step is the reference's `trajectory.dt_s`.
+/// Engine settings. The step is the reference's `trajectory.dt_s`. A field a scenario leaves
+/// out takes its value from [`EngineSettings::default`], the one place the defaults are written.
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, default)]
 pub struct EngineSettings {
     /// Solver iterations per step (default 4; keep dt / iterations ≤ 0.25 ms).
-    #[serde(default = "d_iters")]
     pub solver_iterations: usize,
     /// Drive mode (default `open_loop`).
-    #[serde(default)]
     pub drive: DriveMode,
     /// PI proportional gain on wheel speed, N m per rad/s (default 0.05).
-    #[serde(default = "d_kp")]
     pub pi_kp_nm_per_radps: f64,
     /// PI integral gain on wheel angle, N m per rad (default 0.5).
-    #[serde(default = "d_ki")]
     pub pi_ki_nm_per_rad: f64,
     /// Damping of the velocity-mode joint motors, N m per rad/s (default 50).
-    #[serde(default = "d_motor")]
     pub motor_damping_nms_per_rad: f64,
     /// Natural frequency of the contact constraints, Hz (default 200; rapier's 60 lets the
     /// wheels sink about 0.1 mm more and reads the static loads 0.1 % off). Measured here: the
     /// contact chatters when `contact_frequency_hz * dt_s` exceeds
     /// [`MAX_CONTACT_FREQUENCY_TIMES_DT`], so a scenario must keep the product at or below it. At
     /// least 10 Hz.
-    #[serde(default = "d_hz")]
     pub contact_frequency_hz: f64,
     /// Rolling distance over which a wheel contact forgets the friction impulse it carried, m
     /// (default 0.01). rapier's warm start otherwise keeps an antisymmetric lateral pair between
     /// the two wheels for ever after a bend; see `engine/relax.rs`. At rest nothing is forgotten,
     /// so stiction is unchanged.
-    #[serde(default = "d_relax")]
     pub friction_relaxation_length_m: f64,
     /// Time the robot stands still on the ground before t = 0, s, at most 60 (default 0.5).
-    #[serde(default = "d_settle")]
     pub settle_s: f64,
     /// Use Im := Iw for the wheels on both sides (default true; rapier's friction direction
     /// under combined slip is off by 5–14° with an anisotropic wheel).
-    #[serde(default = "d_true")]
     pub isotropic_wheel_inertia: bool,
     /// A wheel out of contact for longer than this is a health error, s (default 0.05).
-    #[serde(default = "d_air")]
     pub max_airborne_s: f64,
     /// A body faster than this is a health error, m/s (default 50).
-    #[serde(default = "d_vmax")]
     pub max_speed_mps: f64,
     /// Stop the run (a result, not an error) once the axle midpoint is farther than this from
     /// the reference, m (default: never).
-    #[serde(default)]
     pub abort_divergence_m: Option<f64>,
-}
-
-fn d_iters() -> usize {
-    4
-}
-fn d_kp() -> f64 {
-    0.05
-}
-fn d_ki() -> f64 {
-    0.5
-}
-fn d_motor() -> f64 {
-    50.0
-}
-fn d_hz() -> f64 {
-    200.0
-}
-fn d_relax() -> f64 {
-    0.01
-}
-fn d_settle() -> f64 {
-    0.5
-}
-fn d_true() -> bool {
-    true
-}
-fn d_air() -> f64 {
-    0.05
-}
-fn d_vmax() -> f64 {
-    50.0
 }
 
 impl Default for EngineSettings {
     fn default() -> Self {
         EngineSettings {
-            solver_iterations: d_iters(),
+            solver_iterations: 4,
             drive: DriveMode::default(),
-            pi_kp_nm_per_radps: d_kp(),
-            pi_ki_nm_per_rad: d_ki(),
-            motor_damping_nms_per_rad: d_motor(),
-            contact_frequency_hz: d_hz(),
-            friction_relaxation_length_m: d_relax(),
-            settle_s: d_settle(),
+            pi_kp_nm_per_radps: 0.05,
+            pi_ki_nm_per_rad: 0.5,
+            motor_damping_nms_per_rad: 50.0,
+            contact_frequency_hz: 200.0,
+            friction_relaxation_length_m: 0.01,
+            settle_s: 0.5,
             isotropic_wheel_inertia: true,
-            max_airborne_s: d_air(),
-            max_speed_mps: d_vmax(),
+            max_airborne_s: 0.05,
+            max_speed_mps: 50.0,
             abort_divergence_m: None,
         }
     }
 }
 
 impl EngineSettings {
-    /// Checks the section; the error is (field, message).
+    /// Checks the section against the bounds its field docs state (the one place they are
+    /// checked; the time step's bound `MAX_CONTACT_FREQUENCY_TIMES_DT` needs the trajectory and
+    /// is checked with it); the error is (field, message).
     pub fn validate(&self) -> Result<(), FieldError> {
+        crate::units::within("settle_s", self.settle_s, 0.0, MAX_SETTLE_S, "s")?;
+        crate::units::within(
+            "contact_frequency_hz",
+            self.contact_frequency_hz,
+            MIN_CONTACT_FREQUENCY_HZ,
+            MAX_CONTACT_FREQUENCY_HZ,
+            "Hz",
+        )?;
         if !(1..=100).contains(&self.solver_iterations) {
             return Err(FieldError::new(
                 "solver_iterations",

@@ -15,7 +15,7 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result, read_text};
-use crate::trajectory::{fmt_num, within};
+use crate::units::{fmt_num, within};
 
 /// Largest friction coefficient a pull may give, and the top of the scenario's μ range
 /// (`scenario::bounds::MU_RANGE`).

@@ -18,7 +18,7 @@ pub(super) const MAX_COM_HEIGHT_M: f64 = 10.0;
 pub(super) const WHEEL_RADIUS_RANGE_M: [f64; 2] = [0.005, 2.0];
 
 fn sci(v: f64) -> String {
-    crate::trajectory::fmt_num(v)
+    crate::units::fmt_num(v)
 }
 
 /// Checks the parsed URDF: unique link and joint names, link masses within bounds, a direction

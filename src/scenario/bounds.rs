@@ -1,12 +1,11 @@
 //! Physical bounds on scenario values that the sections' own checks do not cover: the name (it
-//! names the default output folder), the payload, the engine's settling time and contact
-//! stiffness, the declared slip-onset window. Each bound is stated in the field's doc too.
+//! names the default output folder), the payload, the declared slip-onset window (the
+//! engine's own bounds are checked by `EngineSettings::validate`). Each bound is stated in the field's doc too.
 
 use super::Payload;
 use crate::compare::Expectations;
-use crate::engine::EngineSettings;
 use crate::error::FieldError;
-use crate::trajectory::{fmt_num, within};
+use crate::units::{fmt_num, within};
 
 /// Longest scenario name, bytes.
 pub(super) const MAX_NAME_BYTES: usize = 100;
@@ -20,12 +19,6 @@ pub(super) const MAX_PAYLOAD_OFFSET_M: f64 = 5.0;
 /// Friction coefficients cosim accepts (μ and the engine's μ); the top is the one a load-cell
 /// pull may give.
 pub(super) const MU_RANGE: [f64; 2] = [0.01, crate::friction::MAX_MU];
-
-/// Longest settling time before t = 0, s.
-pub(super) const MAX_SETTLE_S: f64 = 60.0;
-
-/// Softest contact, Hz: below it the wheels sink into the ground under the robot's weight.
-pub(super) const MIN_CONTACT_FREQUENCY_HZ: f64 = 10.0;
 
 type Check = Result<(), FieldError>;
 
@@ -84,18 +77,6 @@ pub(super) fn payload(p: &Payload, wheel_radius_m: f64) -> Check {
 /// A friction coefficient within [`MU_RANGE`].
 pub(super) fn mu(field: &str, v: f64) -> Check {
     within(field, v, MU_RANGE[0], MU_RANGE[1], "")
-}
-
-/// `settle_s` ≤ [`MAX_SETTLE_S`]; `contact_frequency_hz` ≥ [`MIN_CONTACT_FREQUENCY_HZ`].
-pub(super) fn engine(e: &EngineSettings) -> Check {
-    within("settle_s", e.settle_s, 0.0, MAX_SETTLE_S, "s")?;
-    within(
-        "contact_frequency_hz",
-        e.contact_frequency_hz,
-        MIN_CONTACT_FREQUENCY_HZ,
-        1.0e4,
-        "Hz",
-    )
 }
 
 /// `engine_slip_onset_window_s = [from, to]` with 0 ≤ from ≤ to, both finite.

@@ -286,7 +286,6 @@ impl ScenarioFile {
         section(path, "trajectory", self.trajectory.validate())?;
         section(path, "model", self.model.validate())?;
         section(path, "engine", self.engine.validate())?;
-        section(path, "engine", bounds::engine(&self.engine))?;
         self.check_contact_chatter(path)?;
         section(path, "slip", self.slip.validate())?;
         section(path, "tolerances", self.tolerances.validate())?;

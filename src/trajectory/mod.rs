@@ -16,5 +16,4 @@ pub(crate) use sample::motion_duration_s;
 pub use sample::{Reference, Sample, build_reference};
 pub use spec::{
     DEFAULT_DT_S, MAX_CRUISE_SPEED_MPS, MAX_SAMPLES, OmegaConvention, ProfileKind, TrajectorySpec,
-    fmt_num, within,
 };

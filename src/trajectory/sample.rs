@@ -4,8 +4,9 @@ use serde::Serialize;
 
 use super::path::NurbsPath;
 use super::profile::SpeedProfile;
-use super::spec::{MAX_SAMPLES, OmegaConvention, ProfileKind, TrajectorySpec, fmt_num};
+use super::spec::{MAX_SAMPLES, OmegaConvention, ProfileKind, TrajectorySpec};
 use crate::error::FieldError;
+use crate::units::fmt_num;
 
 /// Largest heading change between two samples beyond what the curvature accounts for, rad.
 const MAX_HEADING_JUMP_RAD: f64 = 0.5;

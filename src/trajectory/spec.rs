@@ -4,6 +4,7 @@ use serde::{Deserialize, Serialize};
 
 use super::profile::SpeedProfile;
 use crate::error::FieldError;
+use crate::units::{fmt_num, fmt_num_below, within};
 
 /// How speed varies along the path.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, Default)]
@@ -117,57 +118,6 @@ pub(super) const MAX_CHORD_TURN_DEG: f64 = 150.0;
 /// The fastest cruise speed a scenario may ask for, and the top of the critical-speed search,
 /// m/s.
 pub const MAX_CRUISE_SPEED_MPS: f64 = 50.0;
-
-/// A number written for a message: plain when moderate, in scientific notation when extreme.
-pub fn fmt_num(v: f64) -> String {
-    if v == 0.0 || (v.is_finite() && (1e-3..1e6).contains(&v.abs())) {
-        // At most 6 decimals, trailing zeros dropped: 0.355, 647.805426, 20.
-        let s = format!("{v:.6}");
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        format!("{v:.3e}")
-    }
-}
-
-/// `v` as [`fmt_num`] writes it, with more digits where that would not read as less than `bound`
-/// (0.0099999 against 0.01 is "0.0099999", not "0.01"); `v` at or above `bound` is [`fmt_num`]'s.
-pub(crate) fn fmt_num_below(v: f64, bound: f64) -> String {
-    let reads_below = |s: &String| s.parse::<f64>().is_ok_and(|p| p < bound);
-    let shown = fmt_num(v);
-    if v >= bound || !v.is_finite() || reads_below(&shown) {
-        return shown;
-    }
-    let fixed = v == 0.0 || (1e-3..1e6).contains(&v.abs());
-    (7..=17)
-        .map(|digits| {
-            if fixed {
-                let s = format!("{v:.digits$}");
-                s.trim_end_matches('0').trim_end_matches('.').to_string()
-            } else {
-                format!("{v:.digits$e}", digits = digits - 3)
-            }
-        })
-        .find(reads_below)
-        .unwrap_or_else(|| v.to_string())
-}
-
-/// `v` must be finite and within [lo, hi].
-pub fn within(field: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<(), FieldError> {
-    if v.is_finite() && v >= lo && v <= hi {
-        Ok(())
-    } else {
-        Err(FieldError::new(
-            field,
-            format!(
-                "must be a finite number in [{}, {}]{}{unit}, got {}",
-                fmt_num(lo),
-                fmt_num(hi),
-                if unit.is_empty() { "" } else { " " },
-                fmt_num(v)
-            ),
-        ))
-    }
-}
 
 impl TrajectorySpec {
     /// A `[trajectory]` section read from TOML `text` (a program that writes its own paths; a
