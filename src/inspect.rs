@@ -152,6 +152,16 @@ fn model_text(p: &DdmrParams, robot: &Robot) -> String {
         "  open-loop yaw           {}",
         OpenLoopYaw::of(p, 1.0).describe()
     );
+    o.push_str(&plausibility_text(robot));
+    o
+}
+
+/// The plausibility report of the URDF's mass numbers (issue 19 item 9).
+fn plausibility_text(robot: &Robot) -> String {
+    let mut o = String::from("  plausibility (the URDF's mass numbers against its geometry)\n");
+    for line in robot.plausibility.lines() {
+        let _ = writeln!(o, "    {line}");
+    }
     o
 }
 

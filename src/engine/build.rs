@@ -256,6 +256,12 @@ fn placed(world_from_p: Pose, center_m: &Vector3<f64>) -> Pose {
 
 /// One substitution statement per caster, for the consistency report.
 fn caster_words(robot: &Robot, parts: &[RigidPart]) -> Vec<String> {
+    let scale = robot.caster_stand_in_scale();
+    let share = if scale >= 1.0 {
+        "a wheel's mass, so that every support has the same contact stiffness".to_string()
+    } else {
+        format!("{scale:.3} of a wheel's mass: its contact is {scale:.3} times as stiff as a wheel's")
+    };
     robot
         .casters
         .iter()
@@ -263,8 +269,8 @@ fn caster_words(robot: &Robot, parts: &[RigidPart]) -> Vec<String> {
         .map(|(c, part)| {
             let p = c.contact_m();
             format!(
-                "caster '{}' ({}): a frictionless ball of radius {:.4} m touching the ground at its lowest point ({:.4}, {:.4}) m, on its own body of {:.4} kg (a wheel's mass, taken out of the chassis) fixed to the chassis, so that every support has the same contact stiffness (a free caster carries no lateral force)",
-                c.joint, c.geometry, c.radius_m, p.x, p.y, part.mass_kg
+                "caster '{}' ({}): a frictionless ball of radius {:.4} m touching the ground at its lowest point ({:.4}, {:.4}) m, on its own body of {:.4} kg taken out of the chassis and fixed to it ({}; a free caster carries no lateral force)",
+                c.joint, c.geometry, c.radius_m, p.x, p.y, part.mass_kg, share
             )
         })
         .collect()

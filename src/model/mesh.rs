@@ -1,5 +1,6 @@
-//! Mesh files named by a URDF: where they are (`package://`, `file://`, relative paths) and, for
-//! collision meshes, their vertices (STL, binary or ASCII, and OBJ).
+//! Mesh files named by a URDF: where they are (`package://`, `file://`, relative paths), for
+//! collision meshes their vertices (STL, binary or ASCII, OBJ and COLLADA), and the triangles of
+//! COLLADA visuals. The only user of `mesh-loader` (COLLADA).
 
 use std::path::{Path, PathBuf};
 
@@ -51,15 +52,22 @@ fn extension(path: &Path) -> Option<String> {
         .map(|e| e.to_string_lossy().to_ascii_lowercase())
 }
 
-/// The vertices of an STL or OBJ file, in its own units and frame.
+/// The vertices of an STL, OBJ or COLLADA (`.dae`) file, in its own frame (a COLLADA file's
+/// `<unit>` and up axis applied, see [`triangles`]). Errors name the file and what is wrong.
 pub(super) fn vertices(path: &Path) -> Result<Vec<Vector3<f64>>, String> {
     let bytes = std::fs::read(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let in_file = |e: String| format!("{}: {e}", path.display());
     let out = match extension(path).as_deref() {
-        Some("stl") => stl_vertices(&bytes)?,
-        Some("obj") => obj_vertices(&String::from_utf8_lossy(&bytes))?,
+        Some("stl") => stl_vertices(&bytes).map_err(in_file)?,
+        Some("obj") => obj_vertices(&String::from_utf8_lossy(&bytes)).map_err(in_file)?,
+        Some("dae") => collada(path, &bytes)?
+            .0
+            .into_iter()
+            .map(|v| Vector3::new(v[0].into(), v[1].into(), v[2].into()))
+            .collect(),
         _ => {
             return Err(format!(
-                "{}: only STL and OBJ collision meshes can be read (convert it, or use a primitive)",
+                "{}: only STL, OBJ and COLLADA collision meshes can be read (convert it, or use a primitive)",
                 path.display()
             ));
         }
@@ -95,15 +103,89 @@ fn stl_vertices(bytes: &[u8]) -> Result<Vec<Vector3<f64>>, String> {
         }
     }
     let text = String::from_utf8_lossy(bytes);
+    let binary_size = |n: usize| {
+        format!(
+            "a binary STL whose header counts {n} triangles is 84 + 50 x {n} = {} bytes, this file has {} (truncated?)",
+            84 + 50 * n as u128,
+            bytes.len()
+        )
+    };
+    let count = (bytes.len() >= 84)
+        .then(|| u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as usize);
     if !text.trim_start().starts_with("solid") {
-        return Err(
-            "not an STL file (neither a binary STL of matching size nor ASCII `solid`)".into(),
-        );
+        return Err(match count {
+            Some(n) => binary_size(n),
+            None => format!(
+                "not an STL file: {} bytes, shorter than a binary STL's 84-byte header, and not ASCII `solid`",
+                bytes.len()
+            ),
+        });
     }
-    text.lines()
+    let out: Vec<Vector3<f64>> = text
+        .lines()
         .filter_map(|l| l.trim().strip_prefix("vertex "))
         .map(parse_xyz)
-        .collect()
+        .collect::<Result<_, _>>()?;
+    if out.is_empty()
+        && let Some(n) = count
+    {
+        // A binary STL's header may start with "solid" too.
+        return Err(binary_size(n));
+    }
+    if out.len() % 3 != 0 {
+        return Err(format!(
+            "an ASCII STL has 3 vertices per facet, this one {} (truncated?)",
+            out.len()
+        ));
+    }
+    Ok(out)
+}
+
+/// The triangles of a COLLADA file: vertices (its `<unit>` applied by `mesh-loader`, a `Y_UP` or
+/// `X_UP` file turned to z up as ROS viewers do), triangles. An error names the file.
+pub(super) fn collada(path: &Path, bytes: &[u8]) -> Result<(Vec<[f32; 3]>, Vec<[u32; 3]>), String> {
+    let scene = mesh_loader::Loader::default()
+        .merge_meshes(true)
+        .load_collada_from_slice(bytes, path)
+        .map_err(|e| format!("{}: not a readable COLLADA file: {e}", path.display()))?;
+    let mut vertices = Vec::new();
+    let mut triangles = Vec::new();
+    for m in scene.meshes {
+        let base = vertices.len() as u32;
+        vertices.extend(m.vertices);
+        triangles.extend(m.faces.into_iter().map(|f| f.map(|i| i + base)));
+    }
+    let up = up_axis(&String::from_utf8_lossy(bytes));
+    for v in &mut vertices {
+        *v = match up {
+            // The root turns assimp (hence RViz) applies: Y up (x, y, z) -> (x, -z, y), X up
+            // (x, y, z) -> (-y, x, z).
+            'Y' => [v[0], -v[2], v[1]],
+            'X' => [-v[1], v[0], v[2]],
+            _ => *v,
+        };
+    }
+    if vertices.is_empty() || triangles.is_empty() {
+        return Err(format!("{}: the COLLADA file has no triangles", path.display()));
+    }
+    if vertices.iter().flatten().any(|c| !c.is_finite()) {
+        return Err(format!("{}: a vertex is not a finite number", path.display()));
+    }
+    Ok((vertices, triangles))
+}
+
+/// The up axis a COLLADA file's `<asset>` declares: 'X', 'Y' or 'Z' (the default).
+fn up_axis(text: &str) -> char {
+    text.split_once("<up_axis>")
+        .and_then(|(_, rest)| rest.trim_start().chars().next())
+        .filter(|c| matches!(c, 'X' | 'Y'))
+        .unwrap_or('Z')
+}
+
+/// Whether a mesh file is COLLADA (`.dae`): cosim reads its triangles ([`collada`]) and the
+/// recording draws them as a triangle mesh.
+pub(super) fn is_collada(path: &Path) -> bool {
+    extension(path).is_some_and(|e| e == "dae")
 }
 
 fn obj_vertices(text: &str) -> Result<Vec<Vector3<f64>>, String> {

@@ -7,15 +7,20 @@
 mod limits;
 mod mass;
 mod mesh;
+mod plausibility;
 mod robot;
 mod support;
 mod urdf;
 
 pub(crate) use limits::check_com_height;
 pub use mass::RigidPart;
+pub use plausibility::{
+    ChassisGyration, MASSIVE_LINK_FRACTION, MIN_CHASSIS_GYRATION_RATIO, MIN_WHEEL_GYRATION_RATIO,
+    MassWithoutGeometry, Plausibility, WheelGyration,
+};
 pub use robot::{
     Body, Caster, DdmrParams, GRAVITY_MPS2, JointNames, MIN_SUPPORT_LOAD_FRACTION, Robot, Shape,
-    VisualShape, WHEEL_NAMES, Wheel,
+    TriMesh, VisualShape, WHEEL_NAMES, Wheel, MIN_STAND_IN_SCALE,
 };
 pub use support::{CasterContacts, MAX_CASTERS, MAX_SUPPORTS, split_loads};
 pub use urdf::{load_robot, load_robot_with};

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use nalgebra::{Isometry3, Matrix3, Vector3};
 
-use super::mass::{RigidPart, check_inertia};
+use super::mass::RigidPart;
 use super::support::{CasterContacts, split_loads};
 
 /// Standard gravity used throughout, m/s² (the paper's g).
@@ -16,6 +16,26 @@ pub const WHEEL_NAMES: [&str; 2] = ["left", "right"];
 /// The smallest share of the weight a support may carry at rest: nearer the edge of the support
 /// polygon, the engine's contact sinkage pitches the robot past it.
 pub const MIN_SUPPORT_LOAD_FRACTION: f64 = 0.02;
+
+/// The smallest share of a wheel's mass a caster's engine stand-in may get: its contact is then a
+/// hundredth as stiff as a wheel's (rapier's soft contacts are stiff in proportion to the mass
+/// behind them), sinking a hundred times as far under the same load.
+pub const MIN_STAND_IN_SCALE: f64 = 0.01;
+
+/// The share of its mass the chassis keeps at least when it gives up the caster stand-ins.
+pub const STAND_IN_KEEP_MASS: f64 = 0.25;
+/// The share of its smallest principal second moment the chassis keeps at least when it gives up
+/// the caster stand-ins.
+pub const STAND_IN_KEEP_MOMENT: f64 = 0.1;
+
+/// The smallest principal second moment ∫ u² dm of a part with inertia tensor `inertia` about its
+/// CoM (the second-moment tensor is ½ tr(I) 1 − I), kg m², and its axis.
+fn smallest_second_moment(inertia: &Matrix3<f64>) -> (f64, Vector3<f64>) {
+    let second = Matrix3::identity() * (0.5 * inertia.trace()) - inertia;
+    let eig = second.symmetric_eigen();
+    let k = eig.eigenvalues.imin();
+    (eig.eigenvalues[k], eig.eigenvectors.column(k).into_owned())
+}
 
 /// Names of the joints that identify the driven wheels and the casters in a URDF. Anything left
 /// unnamed is detected: the wheels are the two continuous joints that mirror each other across
@@ -81,6 +101,9 @@ pub enum Shape {
         /// Length of the cylindrical part, m.
         length_m: f64,
     },
+    /// Triangles read from a mesh file the recording cannot draw as a file (COLLADA `.dae`),
+    /// drawn as a triangle mesh.
+    Triangles(std::sync::Arc<TriMesh>),
     /// A mesh file that resolved (STL, OBJ, glTF or GLB), drawn as it is.
     Mesh {
         /// The resolved file.
@@ -88,6 +111,27 @@ pub enum Shape {
         /// Scale along the mesh's axes.
         scale: [f64; 3],
     },
+}
+
+/// A triangle mesh read from a file, in the file's frame, its unit (COLLADA `<unit>`) and up axis
+/// applied.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TriMesh {
+    /// The file it came from.
+    pub path: PathBuf,
+    /// Vertices, m (before `scale_xyz`).
+    pub vertices: Vec<[f32; 3]>,
+    /// Triangles, indices into `vertices`.
+    pub triangles: Vec<[u32; 3]>,
+    /// The URDF's scale along the mesh's axes.
+    pub scale_xyz: [f64; 3],
+}
+
+impl TriMesh {
+    /// The URDF's scale as a vector.
+    pub fn scale(&self) -> Vector3<f64> {
+        Vector3::from(self.scale_xyz)
+    }
 }
 
 /// One visual primitive, posed in the frame of its body.
@@ -122,6 +166,8 @@ pub struct Wheel {
     /// +1 when a positive joint angle rolls the robot forward (axis +y), -1 when the URDF's
     /// axis is -y.
     pub axis_sign: f64,
+    /// When the collision is a mesh: the cylinder taken from it, in words (a substitution).
+    pub mesh_cylinder: Option<String>,
 }
 
 impl Wheel {
@@ -189,6 +235,8 @@ pub struct Robot {
     pub mesh_files: Vec<PathBuf>,
     /// Changes made to the URDF's numbers so that both sides model the same robot, in words.
     pub substitutions: Vec<String>,
+    /// How plausible the URDF's mass numbers are against its geometry.
+    pub plausibility: super::plausibility::Plausibility,
 }
 
 /// The lumped parameters of the reduced DDMR model, derived from a [`Robot`].
@@ -256,37 +304,112 @@ impl Robot {
     }
 
     /// The body that carries each caster's ball in the engine: a point at the ball centre with
-    /// the mass and axial inertia of a wheel, both taken out of the chassis (so the whole robot is
-    /// unchanged). rapier's soft contacts are stiff in proportion to the mass behind the contact
-    /// (the constraint's projected mass), so with every support on a body of the same mass every
-    /// contact has the same stiffness: the engine follows the equal-stiffness load rule
-    /// ([`super::split_loads`]) when more than three supports make the loads indeterminate.
+    /// [`Robot::caster_stand_in_scale`] times the mass and axial inertia of a wheel (the inertia
+    /// at most a ring's, m r²), all taken out of the chassis (so the whole robot is unchanged).
+    /// rapier's soft contacts are stiff in proportion to the mass behind the contact (the
+    /// constraint's projected mass: the body's mass, as the contact lies under its CoM), so at
+    /// scale 1 every support has the same stiffness and the engine follows the equal-stiffness
+    /// load rule ([`super::split_loads`]) when more than three supports make the loads
+    /// indeterminate.
     pub fn caster_stand_ins(&self) -> Vec<RigidPart> {
-        let mass_kg = 0.5 * (self.left.part.mass_kg + self.right.part.mass_kg);
-        let iw = 0.5 * (self.left.axial_inertia_kgm2() + self.right.axial_inertia_kgm2());
+        self.stand_ins_at(self.caster_stand_in_scale())
+    }
+
+    /// The stand-ins at `scale` of a wheel's mass and (capped) axial inertia.
+    fn stand_ins_at(&self, scale: f64) -> Vec<RigidPart> {
+        let (l, r) = (&self.left, &self.right);
+        let mass_kg = 0.5 * (l.part.mass_kg + r.part.mass_kg);
+        let iw = 0.5 * (l.axial_inertia_kgm2() + r.axial_inertia_kgm2());
+        let ring = mass_kg * l.radius_m * l.radius_m;
         self.casters
             .iter()
             .map(|c| RigidPart {
-                mass_kg,
+                mass_kg: scale * mass_kg,
                 com_m: c.center_m,
-                inertia_kgm2: Matrix3::from_diagonal_element(iw),
+                inertia_kgm2: Matrix3::from_diagonal_element(scale * iw.min(ring)),
             })
             .collect()
     }
 
-    /// Checks that the chassis can give up the casters' stand-in bodies
-    /// ([`Robot::caster_stand_ins`]): what remains must have a positive mass and a valid inertia.
-    pub fn check_caster_stand_ins(&self) -> Result<(), String> {
-        let stand_ins = self.caster_stand_ins();
-        let rest = self.chassis.without(&stand_ins);
-        let taken: f64 = stand_ins.iter().map(|p| p.mass_kg).sum();
-        if rest.mass_kg <= 0.0 || check_inertia(&rest.inertia_kgm2).is_err() {
-            return Err(format!(
-                "the engine carries each caster on a body of a wheel's mass taken out of the chassis ({taken:.4} kg in all), but the chassis ({:.4} kg) is too light or too small in inertia for that",
-                self.chassis.mass_kg
+    /// Whether the chassis keeps at least [`STAND_IN_KEEP_MASS`] of its mass and
+    /// [`STAND_IN_KEEP_MOMENT`] of its smallest principal second moment when the stand-ins at
+    /// `scale` are taken out of it.
+    fn chassis_keeps_enough(&self, scale: f64) -> bool {
+        let rest = self.chassis.without(&self.stand_ins_at(scale));
+        let min_moment = |p: &RigidPart| smallest_second_moment(&p.inertia_kgm2).0;
+        rest.mass_kg >= STAND_IN_KEEP_MASS * self.chassis.mass_kg
+            && rest.inertia_kgm2.iter().all(|v| v.is_finite())
+            && min_moment(&rest) >= STAND_IN_KEEP_MOMENT * min_moment(&self.chassis)
+    }
+
+    /// The share of a wheel's mass each caster's stand-in body gets: 1 (every support equally
+    /// stiff) when the chassis keeps at least a quarter of its mass and a tenth of its smallest
+    /// principal second moment ∫ u² dm after giving them up, else the largest share that keeps both
+    /// (bisection, 60 halvings). The rule cannot make the chassis invalid: what remains is the
+    /// chassis less point-like parts, its second-moment tensor is a Schur complement affine in
+    /// the share, hence concave, so the shares that keep the bound form one interval from 0.
+    pub fn caster_stand_in_scale(&self) -> f64 {
+        if self.casters.is_empty() || self.chassis_keeps_enough(1.0) {
+            return 1.0;
+        }
+        let (mut lo, mut hi) = (0.0, 1.0);
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if self.chassis_keeps_enough(mid) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        lo
+    }
+
+    /// Checks that the caster stand-ins ([`Robot::caster_stand_ins`]) get at least
+    /// [`MIN_STAND_IN_SCALE`] of a wheel's mass; otherwise returns the field of the chassis link
+    /// `heaviest_link` whose numbers decide it (`inertial.mass` when the chassis is too light
+    /// for the share, else `inertial.inertia`) and the message saying what to change.
+    pub fn check_caster_stand_ins(&self, heaviest_link: &str) -> Result<(), (String, String)> {
+        let scale = self.caster_stand_in_scale();
+        if scale >= MIN_STAND_IN_SCALE {
+            return Ok(());
+        }
+        let wheel_kg = 0.5 * (self.left.part.mass_kg + self.right.part.mass_kg);
+        let n = self.casters.len() as f64;
+        let head = format!(
+            "the engine carries each caster on a body of its own, taken out of the chassis, of a share of a wheel's mass that keeps the chassis at least a quarter of its mass and a tenth of its smallest second moment; this {:.4} kg chassis can give only {scale:.4} of a wheel's {wheel_kg:.4} kg per caster, below the {MIN_STAND_IN_SCALE} that keeps a caster's contact stiff enough (rapier's soft contacts are stiff in proportion to the mass behind them)",
+            self.chassis.mass_kg
+        );
+        let by_mass = (1.0 - STAND_IN_KEEP_MASS) * self.chassis.mass_kg / (n * wheel_kg);
+        if by_mass < MIN_STAND_IN_SCALE {
+            return Err((
+                format!("link '{heaviest_link}'.inertial.mass"),
+                format!(
+                    "{head}: the chassis is too light for its {n} caster(s); it needs at least {:.4} kg",
+                    n * MIN_STAND_IN_SCALE * wheel_kg / (1.0 - STAND_IN_KEEP_MASS)
+                ),
             ));
         }
-        Ok(())
+        let (moment, axis) = smallest_second_moment(&self.chassis.inertia_kgm2);
+        Err((
+            format!("link '{heaviest_link}'.inertial.inertia"),
+            format!(
+                "{head}: its inertia is nearly flat for its mass (smallest second moment {moment:.3e} kg m^2 about its CoM, along ({:.2}, {:.2}, {:.2})); give the link the inertia of its geometry (a solid box a x b x c of mass m: ixx = m (b^2 + c^2) / 12, iyy = m (a^2 + c^2) / 12, izz = m (a^2 + b^2) / 12)",
+                axis.x, axis.y, axis.z
+            ),
+        ))
+    }
+
+    /// The substitution made for the caster stand-ins when they get less than a wheel's mass.
+    pub fn stand_in_substitution(&self) -> Option<String> {
+        let scale = self.caster_stand_in_scale();
+        (scale < 1.0).then(|| {
+            let m = 0.5 * (self.left.part.mass_kg + self.right.part.mass_kg);
+            format!(
+                "caster stand-ins: {:.4} kg each, {scale:.3} of a wheel's {m:.4} kg (the most the {:.4} kg chassis gives up keeping a quarter of its mass and a tenth of its smallest second moment); their contacts are {scale:.3} times as stiff as the wheels' (rapier's soft contacts are stiff in proportion to the mass behind them), so with more than three supports the engine's static split departs from the equal-stiffness rule unless the supports are determinate (one caster, or two mirrored across the x-z plane under a CoM on it)",
+                scale * m,
+                self.chassis.mass_kg
+            )
+        })
     }
 
     /// The lumped model parameters.

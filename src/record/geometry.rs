@@ -1,7 +1,7 @@
 //! Plain geometry of the recording: the extent of the run, the robot's footprint, where the
 //! engine's wheels slipped, the labels worth showing.
 
-use nalgebra::Point3;
+use nalgebra::{Point3, Vector3};
 
 use crate::model::{Body, Robot, Shape};
 use crate::pipeline::RunResult;
@@ -127,6 +127,13 @@ pub(super) fn footprint(robot: &Robot) -> Rect {
             | Shape::Capsule { radius_m, .. } => {
                 pts.push([c.x - radius_m, c.y - radius_m]);
                 pts.push([c.x + radius_m, c.y + radius_m]);
+            }
+            Shape::Triangles(ref mesh) => {
+                for p in &mesh.vertices {
+                    let local = Point3::from(Vector3::from(p.map(f64::from)).component_mul(&mesh.scale()));
+                    let q = v.body_from_shape * local;
+                    pts.push([q.x, q.y]);
+                }
             }
             Shape::Mesh { .. } => {}
         }

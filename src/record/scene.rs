@@ -10,7 +10,7 @@ use rerun::{RecordingStream, RecordingStreamResult};
 
 use super::geometry::{MAX_LINE_POINTS, Rect, eta_rgb, labels, line_stride};
 use super::paths::{self, EntityPaths, SLIP_RGB};
-use crate::model::{Body, Shape};
+use crate::model::{Body, Shape, TriMesh};
 use crate::pipeline::RunResult;
 
 /// Height of the path lines above the ground, m (so the ground does not hide them).
@@ -234,6 +234,7 @@ pub(super) fn log_shapes(
                 path: ref file,
                 scale,
             } => log_mesh(rec, &path, file, scale, color)?,
+            Shape::Triangles(ref mesh) => log_triangles(rec, &path, mesh, color)?,
         }
     }
     Ok(())
@@ -257,6 +258,48 @@ fn log_mesh(
         &rerun::Transform3D::from_scale(scale.map(|v| v as f32)),
     )?;
     rec.log_static(child, &asset.with_albedo_factor(rgba(color).0))
+}
+
+/// Triangles read from a mesh file (COLLADA) drawn as a `Mesh3D`, scaled.
+fn log_triangles(
+    rec: &RecordingStream,
+    path: &str,
+    mesh: &TriMesh,
+    color: [f32; 4],
+) -> RecordingStreamResult<()> {
+    let child = paths::mesh(path);
+    rec.log_static(
+        child.clone(),
+        &rerun::Transform3D::from_scale(mesh.scale_xyz.map(|v| v as f32)),
+    )?;
+    rec.log_static(
+        child,
+        &rerun::Mesh3D::new(mesh.vertices.iter().copied())
+            .with_triangle_indices(mesh.triangles.iter().copied())
+            .with_vertex_normals(vertex_normals(mesh))
+            .with_albedo_factor(rgba(color).0),
+    )
+}
+
+/// Per-vertex normals, the area-weighted mean of the faces around each vertex (for shading).
+fn vertex_normals(mesh: &TriMesh) -> Vec<[f32; 3]> {
+    let v = |i: u32| Vector3::from(mesh.vertices[i as usize].map(f64::from));
+    let mut sum = vec![Vector3::<f64>::zeros(); mesh.vertices.len()];
+    for t in &mesh.triangles {
+        if t.iter().any(|&i| i as usize >= mesh.vertices.len()) {
+            continue;
+        }
+        let n = (v(t[1]) - v(t[0])).cross(&(v(t[2]) - v(t[0])));
+        for &i in t {
+            sum[i as usize] += n;
+        }
+    }
+    sum.into_iter()
+        .map(|n| {
+            let n = n.try_normalize(1e-30).unwrap_or_else(Vector3::z);
+            [n.x as f32, n.y as f32, n.z as f32]
+        })
+        .collect()
 }
 
 /// The robot's engine pose at step `k`, world from chassis frame.

@@ -36,6 +36,7 @@ pub(super) fn report(res: &RunResult) -> String {
     divergence(&mut o, res);
     marked_points(&mut o, res);
     gates(&mut o, res);
+    plausibility(&mut o, res);
     o
 }
 
@@ -275,5 +276,49 @@ fn gates(o: &mut String, res: &RunResult) {
             g.limit,
             if g.pass { "pass" } else { "FAIL" }
         );
+    }
+}
+
+/// Issue 19 (robots as published): the URDF's mass numbers against its geometry, each number
+/// that looks like a placeholder with what it moves.
+fn plausibility(o: &mut String, res: &RunResult) {
+    let p = &res.scenario.robot.plausibility;
+    let _ = writeln!(
+        o,
+        "\n## Plausibility of the URDF's mass numbers\n\n| part | number | against | ratio (rule) |\n|---|---|---|---|"
+    );
+    for w in &p.wheels {
+        let _ = writeln!(
+            o,
+            "| wheel `{}` | radius of gyration about the axle {:.4} m | radius {:.4} m | {:.2} (<= 1, >= {}) |",
+            w.link,
+            w.radius_of_gyration_m,
+            w.radius_m,
+            w.gyration_over_radius,
+            crate::model::MIN_WHEEL_GYRATION_RATIO
+        );
+    }
+    let c = &p.chassis;
+    let _ = writeln!(
+        o,
+        "| chassis | yaw radius of gyration {:.4} m | reach from its CoM {:.4} m | {:.2} (<= 1, >= {}) |",
+        c.yaw_radius_of_gyration_m,
+        c.reach_m,
+        c.gyration_over_reach,
+        crate::model::MIN_CHASSIS_GYRATION_RATIO
+    );
+    for m in &p.mass_without_geometry {
+        let _ = writeln!(
+            o,
+            "| link `{}` | {:.3} kg, no geometry | total {:.3} kg | moves the CoM {:.1} mm |",
+            m.link,
+            m.mass_kg,
+            p.total_mass_kg,
+            1e3 * m.com_shift_m
+        );
+    }
+    let _ = writeln!(o, "\nTotal mass {:.3} kg.", p.total_mass_kg);
+    for w in &p.warnings {
+        let _ = writeln!(o, "\n- **warning:** {w}");
     }
 }

@@ -74,5 +74,7 @@ pub(super) fn summary_json(res: &RunResult) -> Value {
         "comparison": res.comparison,
         "verdict": if res.comparison.pass { "pass" } else { "diverged" },
         "total_wall_s": res.total_wall_s,
+        // Issue 19 (robots as published): the plausibility of the URDF's mass numbers.
+        "plausibility": s.robot.plausibility,
     })
 }

@@ -9,5 +9,6 @@ mod lateral;
 mod model;
 mod outputs;
 mod properties;
+mod robot_physics;
 mod robots;
 mod trajectory;

@@ -161,7 +161,8 @@ impl Converter<'_> {
                 capsule_lowest(&pose, r, positive(*length, "length")?)
             }
             urdf_rs::Geometry::Mesh { filename, scale } => {
-                let scale = Vector3::from(scale.map_or([1.0; 3], |s| s.0));
+                let scale = super::mesh_wheel::check_scale(scale.map_or([1.0; 3], |s| s.0))
+                    .map_err(|e| self.err(format!("{field}.mesh.scale"), e))?;
                 self.mesh_lowest(&pose, &field, filename, scale)?
             }
         };

@@ -22,6 +22,7 @@
 mod casters;
 mod contact;
 mod inertial;
+mod mesh_wheel;
 mod tree;
 mod visuals;
 mod wheels;
@@ -33,6 +34,7 @@ use nalgebra::Vector3;
 
 use super::mass::{RigidPart, check_inertia};
 use super::mesh;
+use super::plausibility::Plausibility;
 use super::robot::{Body, Caster, JointNames, Robot, Wheel};
 use crate::error::{Error, Result, read_text};
 use tree::{Tree, is_fixed};
@@ -72,7 +74,7 @@ pub fn load_robot_with(
     };
     super::limits::check_urdf(path, &urdf)?;
     let robot = converter.robot(names)?;
-    for w in &robot.warnings {
+    for w in robot.warnings.iter().chain(&robot.plausibility.warnings) {
         eprintln!("warning: {}: {w}", path.display());
     }
     Ok(robot)
@@ -156,7 +158,7 @@ impl Converter<'_> {
             &mut warnings,
         )?;
         let substitutions = substitutions(&self.held_joints(&left, &right), &casters);
-        let robot = Robot {
+        let mut robot = Robot {
             name: self.urdf.name.clone(),
             source: self.path.to_path_buf(),
             chassis,
@@ -168,8 +170,15 @@ impl Converter<'_> {
             warnings,
             substitutions,
             mesh_files: self.mesh_files(),
+            plausibility: Plausibility::default(),
         };
-        self.check_robot(tree.root, robot)
+        let mesh_wheels = [&robot.left, &robot.right].map(|w| w.mesh_cylinder.clone());
+        robot.substitutions.extend(mesh_wheels.into_iter().flatten());
+        robot.substitutions.extend(robot.stand_in_substitution());
+        let heaviest = self.heaviest_chassis_link(&body_of, tree.root);
+        let without_geometry = self.mass_without_geometry(&tree, &body_of, &parts);
+        robot.plausibility = Plausibility::assess(&robot, &without_geometry, heaviest);
+        self.check_robot(tree.root, heaviest, robot)
     }
 
     /// Which body each link belongs to: a wheel joint's subtree to that wheel, the rest to the
@@ -248,16 +257,56 @@ impl Converter<'_> {
     }
 
     /// The robot's checks as a whole: its supports, its physical bounds, its caster stand-ins.
-    fn check_robot(&self, root: &str, robot: Robot) -> Result<Robot> {
+    fn check_robot(&self, root: &str, heaviest: &str, robot: Robot) -> Result<Robot> {
         robot
             .check_support()
             .map_err(|e| self.err(format!("link '{root}'.inertial.origin (CoM)"), e))?;
         // The physical bounds first: a CoM far off also breaks the stand-in check below.
         super::limits::check_robot(self.path, &robot)?;
         robot
-            .check_caster_stand_ins()
-            .map_err(|e| self.err(format!("link '{root}'.inertial.mass"), e))?;
+            .check_caster_stand_ins(heaviest)
+            .map_err(|(field, e)| self.err(field, e))?;
         Ok(robot)
+    }
+
+    /// The heaviest link that rides with the chassis (not below a wheel joint): the one whose
+    /// numbers decide the chassis's mass distribution (`root` when none has mass).
+    fn heaviest_chassis_link<'t>(
+        &'t self,
+        body_of: &BTreeMap<&str, Body>,
+        root: &'t str,
+    ) -> &'t str {
+        self.urdf
+            .links
+            .iter()
+            .filter(|l| body_of.get(l.name.as_str()) == Some(&Body::Chassis))
+            .filter(|l| l.inertial.mass.value > 0.0)
+            .max_by(|a, b| a.inertial.mass.value.total_cmp(&b.inertial.mass.value))
+            .map_or(root, |l| l.name.as_str())
+    }
+
+    /// The links with mass but neither a visual nor a collision, with their mass properties in
+    /// `P` (`parts` per body, in the tree's link order).
+    fn mass_without_geometry(
+        &self,
+        tree: &Tree<'_>,
+        body_of: &BTreeMap<&str, Body>,
+        parts: &BTreeMap<Body, Vec<RigidPart>>,
+    ) -> Vec<(String, RigidPart)> {
+        let mut index: BTreeMap<Body, usize> = BTreeMap::new();
+        let mut out = Vec::new();
+        for (name, link) in &tree.links {
+            let body = body_of[name];
+            let k = index.entry(body).or_default();
+            let part = parts.get(&body).and_then(|p| p.get(*k)).copied();
+            *k += 1;
+            if link.visual.is_empty() && link.collision.is_empty() {
+                if let Some(p) = part.filter(|p| p.mass_kg > 0.0) {
+                    out.push((name.to_string(), p));
+                }
+            }
+        }
+        out
     }
 }
 

@@ -1,14 +1,16 @@
 //! The drawable shapes: each link's `<visual>` elements placed on their body, coloured by
-//! their material; a mesh that does not resolve is drawn as its link's collision primitives.
+//! their material; COLLADA meshes read as triangles; a mesh that does not resolve or read is drawn
+//! as its link's collision shapes, and the warning says whether anything was drawn.
 
 use std::collections::BTreeMap;
+use std::sync::Arc;
 
 use nalgebra::{Isometry3, Translation3, Vector3};
 
 use super::Converter;
 use super::tree::{Tree, iso};
 use crate::model::mesh;
-use crate::model::robot::{Body, Shape, VisualShape};
+use crate::model::robot::{Body, Shape, TriMesh, VisualShape};
 
 /// A link's placement: where its shapes go and in which body's frame.
 struct Placement<'a> {
@@ -62,8 +64,8 @@ impl Converter<'_> {
     }
 
     /// Pushes the shapes of one link's visuals onto `visuals`; a visual mesh that does not
-    /// resolve is named in `unresolved`, and the first one draws the link's collision primitives
-    /// (in that visual's colour) instead.
+    /// resolve or read is named in `unresolved` with the reason and what is drawn instead: the
+    /// first one draws the link's drawable collision shapes (in that visual's colour).
     fn link_visuals(
         &self,
         link: &urdf_rs::Link,
@@ -71,7 +73,8 @@ impl Converter<'_> {
         visuals: &mut Vec<VisualShape>,
         unresolved: &mut Vec<String>,
     ) {
-        let mut fallback_drawn = false;
+        // How many collision shapes stand in for the link's undrawable visuals (drawn once).
+        let mut fallback: Option<usize> = None;
         for v in &link.visual {
             let rgba = self.rgba(v);
             let mut push = |shape: Shape, pose: &urdf_rs::Pose| {
@@ -85,16 +88,27 @@ impl Converter<'_> {
             };
             match self.shape_of(&v.geometry) {
                 Ok(shape) => push(shape, &v.origin),
-                Err(uri) => {
-                    unresolved.push(format!("'{uri}' (link '{}')", place.link));
-                    if !fallback_drawn {
-                        fallback_drawn = true;
+                Err(why) => {
+                    let first = fallback.is_none();
+                    let drawn = *fallback.get_or_insert_with(|| {
+                        let mut n = 0;
                         for c in &link.collision {
                             if let Ok(shape) = self.shape_of(&c.geometry) {
                                 push(shape, &c.origin);
+                                n += 1;
                             }
                         }
-                    }
+                        n
+                    });
+                    let instead = match drawn {
+                        0 if link.collision.is_empty() => {
+                            "not drawn: the link has no collision to draw instead".to_string()
+                        }
+                        0 => "not drawn: its collision cannot be drawn either".to_string(),
+                        n if first => format!("drawn as its {n} collision shape(s) instead"),
+                        _ => "its link's collision shapes are drawn instead".to_string(),
+                    };
+                    unresolved.push(format!("link '{}': {why}; {instead}", place.link));
                 }
             }
         }
@@ -122,9 +136,9 @@ impl Converter<'_> {
             .collect::<Vec<_>>()
             .join(", ");
         Some(format!(
-            "{} mesh visual(s) not found or not drawable (STL, OBJ, glTF, GLB), drawn as their links' collision primitives instead: {} (package roots searched: [{roots}] from --package-path, [robot] package_path and ROS_PACKAGE_PATH)",
+            "{} mesh visual(s) not found or not drawable (STL, OBJ, glTF, GLB, COLLADA): {} (package roots searched: [{roots}] from --package-path, [robot] package_path and ROS_PACKAGE_PATH)",
             unresolved.len(),
-            unresolved.join(", ")
+            unresolved.join("; ")
         ))
     }
 
@@ -137,7 +151,7 @@ impl Converter<'_> {
             .and_then(|m| m.color.as_ref())
     }
 
-    /// A drawable shape, or the URI of a mesh that did not resolve to a drawable file.
+    /// A drawable shape, or why a mesh cannot be drawn (naming its URI or file).
     fn shape_of(&self, g: &urdf_rs::Geometry) -> std::result::Result<Shape, String> {
         Ok(match g {
             urdf_rs::Geometry::Box { size } => Shape::Box {
@@ -153,12 +167,27 @@ impl Converter<'_> {
             },
             urdf_rs::Geometry::Sphere { radius } => Shape::Sphere { radius_m: *radius },
             urdf_rs::Geometry::Mesh { filename, scale } => {
+                let scale_xyz = scale.map_or([1.0; 3], |s| s.0);
                 match mesh::resolve(filename, self.urdf_dir(), &self.roots) {
+                    None => return Err(format!("'{filename}' not found")),
                     Some(path) if mesh::drawable(&path) => Shape::Mesh {
                         path,
-                        scale: scale.map_or([1.0; 3], |s| s.0),
+                        scale: scale_xyz,
                     },
-                    _ => return Err(filename.clone()),
+                    Some(path) if mesh::is_collada(&path) => {
+                        let bytes = std::fs::read(&path)
+                            .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+                        let (vertices, triangles) = mesh::collada(&path, &bytes)?;
+                        Shape::Triangles(Arc::new(TriMesh {
+                            path,
+                            vertices,
+                            triangles,
+                            scale_xyz,
+                        }))
+                    }
+                    Some(path) => {
+                        return Err(format!("{}: not a format cosim draws", path.display()));
+                    }
                 }
             }
         })

@@ -73,7 +73,9 @@ impl Converter<'_> {
             && tree.links[j.child.link.as_str()].collision.iter().any(|c| {
                 matches!(
                     c.geometry,
-                    urdf_rs::Geometry::Cylinder { .. } | urdf_rs::Geometry::Sphere { .. }
+                    urdf_rs::Geometry::Cylinder { .. }
+                        | urdf_rs::Geometry::Sphere { .. }
+                        | urdf_rs::Geometry::Mesh { .. }
                 )
             })
     }
@@ -197,7 +199,7 @@ impl Converter<'_> {
                 "a wheel must have a positive mass",
             ));
         }
-        let radius_m = tree.links[link]
+        let round = tree.links[link]
             .collision
             .iter()
             .find_map(|c| match c.geometry {
@@ -205,13 +207,24 @@ impl Converter<'_> {
                     Some(radius)
                 }
                 _ => None,
-            })
-            .ok_or_else(|| {
-                self.err(
-                    format!("link '{link}'.collision"),
-                    "a wheel needs a cylinder or sphere collision geometry (its radius is the rolling radius)",
-                )
-            })?;
+            });
+        let mut mesh_cylinder = None;
+        let radius_m = match round {
+            Some(r) => r,
+            None => {
+                let m = self
+                    .mesh_wheel_cylinder(link, tree, axis.normalize())?
+                    .ok_or_else(|| {
+                        self.err(
+                            format!("link '{link}'.collision"),
+                            "a wheel needs a cylinder, sphere or mesh collision geometry (its radius is the rolling radius)",
+                        )
+                    })?;
+                let r = m.radius_m;
+                mesh_cylinder = Some(m.words);
+                r
+            }
+        };
         if !(radius_m.is_finite() && radius_m > 0.0) {
             return Err(self.err(
                 format!("link '{link}'.collision.radius"),
@@ -225,6 +238,7 @@ impl Converter<'_> {
             radius_m,
             part,
             axis_sign: axis.y.signum(),
+            mesh_cylinder,
         })
     }
 }

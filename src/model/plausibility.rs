@@ -1,0 +1,289 @@
+//! A plausibility report on a robot's mass numbers: each wheel's and the chassis's radius of
+//! gyration against its geometry, links with mass but no geometry, the total mass, and a
+//! warning wherever a number looks like a placeholder, with the number that gives it away and
+//! the figures it moves.
+//!
+//! The rules (mass cannot lie outside the geometry that holds it):
+//! - a wheel's radius of gyration about its axle, k = √(Iw / m), is at most its radius r (a
+//!   ring); below [`MIN_WHEEL_GYRATION_RATIO`] r the wheel is too light in rotation for any
+//!   wheel (a solid disc has 0.71 r);
+//! - the chassis's yaw radius of gyration about its own CoM is at most the distance from that CoM
+//!   to the farthest point of the robot's drawn geometry seen from above (visuals, wheels,
+//!   caster contacts); below [`MIN_CHASSIS_GYRATION_RATIO`] of it, a placeholder;
+//! - a link heavier than [`MASSIVE_LINK_FRACTION`] of the robot with neither a visual nor a
+//!   collision is named with how far it moves the CoM.
+
+use nalgebra::{Point3, Vector3};
+
+use super::mass::RigidPart;
+use super::mesh;
+use super::robot::{Body, Robot, Shape};
+
+/// Below this share of its radius a wheel's radius of gyration about the axle is a placeholder.
+pub const MIN_WHEEL_GYRATION_RATIO: f64 = 0.2;
+/// Below this share of its reach the chassis's yaw radius of gyration is a placeholder.
+pub const MIN_CHASSIS_GYRATION_RATIO: f64 = 0.1;
+/// A link without geometry heavier than this share of the robot's mass is named.
+pub const MASSIVE_LINK_FRACTION: f64 = 0.01;
+
+/// One wheel's numbers against its geometry.
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
+pub struct WheelGyration {
+    /// The wheel's link.
+    pub link: String,
+    /// Its mass, kg.
+    pub mass_kg: f64,
+    /// Its inertia about the axle Iw, kg m².
+    pub axial_inertia_kgm2: f64,
+    /// Its rolling radius r, m.
+    pub radius_m: f64,
+    /// √(Iw / m), m.
+    pub radius_of_gyration_m: f64,
+    /// The radius of gyration over the radius (≤ 1 for any wheel).
+    pub gyration_over_radius: f64,
+}
+
+/// The chassis's yaw numbers against the robot's extent.
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
+pub struct ChassisGyration {
+    /// The chassis's mass (every link not below a wheel joint), kg.
+    pub mass_kg: f64,
+    /// Its yaw inertia about its own CoM, kg m².
+    pub yaw_inertia_kgm2: f64,
+    /// √(Izz / m), m.
+    pub yaw_radius_of_gyration_m: f64,
+    /// The horizontal distance from the chassis CoM to the farthest point of the robot's
+    /// geometry (visuals, wheels, caster contacts), m.
+    pub reach_m: f64,
+    /// The radius of gyration over the reach (≤ 1 for mass inside the geometry).
+    pub gyration_over_reach: f64,
+}
+
+/// A link with mass and neither a visual nor a collision.
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
+pub struct MassWithoutGeometry {
+    /// The link.
+    pub link: String,
+    /// Its mass, kg.
+    pub mass_kg: f64,
+    /// How far it moves the robot's CoM (the CoM with it minus the CoM without it), m.
+    pub com_shift_m: f64,
+}
+
+/// The plausibility report of a robot's mass numbers.
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
+pub struct Plausibility {
+    /// Total mass of the robot as the URDF gives it, kg.
+    pub total_mass_kg: f64,
+    /// Left, then right.
+    pub wheels: Vec<WheelGyration>,
+    /// The chassis.
+    pub chassis: ChassisGyration,
+    /// Links heavier than [`MASSIVE_LINK_FRACTION`] of the robot without geometry.
+    pub mass_without_geometry: Vec<MassWithoutGeometry>,
+    /// Numbers that look like placeholders: the number, the rule it breaks, what it moves.
+    pub warnings: Vec<String>,
+}
+
+impl Plausibility {
+    /// The report on `robot` (its wheels, chassis and visuals), the links with mass but no
+    /// geometry, `without_geometry` (name and mass properties in `P`, any mass), and the
+    /// chassis's heaviest link `chassis_link` (named in a chassis warning).
+    pub fn assess(
+        robot: &Robot,
+        without_geometry: &[(String, RigidPart)],
+        chassis_link: &str,
+    ) -> Plausibility {
+        let whole = robot.whole();
+        let total_mass_kg = whole.mass_kg;
+        let mut warnings = Vec::new();
+        let wheels: Vec<WheelGyration> = [&robot.left, &robot.right]
+            .into_iter()
+            .map(|w| {
+                let iw = w.axial_inertia_kgm2();
+                let k = (iw / w.part.mass_kg).sqrt();
+                WheelGyration {
+                    link: w.link.clone(),
+                    mass_kg: w.part.mass_kg,
+                    axial_inertia_kgm2: iw,
+                    radius_m: w.radius_m,
+                    radius_of_gyration_m: k,
+                    gyration_over_radius: k / w.radius_m,
+                }
+            })
+            .collect();
+        let extra_kg: f64 = wheels
+            .iter()
+            .map(|w| w.axial_inertia_kgm2 / (w.radius_m * w.radius_m))
+            .sum();
+        for w in &wheels {
+            if w.gyration_over_radius > 1.0 || w.gyration_over_radius < MIN_WHEEL_GYRATION_RATIO {
+                let why = if w.gyration_over_radius > 1.0 {
+                    "larger than the wheel: no wheel whose mass lies within its radius has it (a ring has k = r, a solid disc 0.71 r)"
+                } else {
+                    "far below any wheel's (a solid disc has k = 0.71 r)"
+                };
+                warnings.push(format!(
+                    "link '{}'.inertial.inertia: the wheel's inertia about its axle Iw = {:.4e} kg m^2 on {:.4} kg gives a radius of gyration of {:.4} m = {:.2} r (r = {:.4} m), {why}; it looks like a placeholder. Iw sets the effective mass m + 2 Iw / r^2 = {:.3} kg ({:.3} kg of it from both wheels' Iw; a solid disc's would give {:.3} kg) and the yaw term 2 l^2 Iw / r^2: it moves the feed-forward torques, eta and the critical speed",
+                    w.link,
+                    w.axial_inertia_kgm2,
+                    w.mass_kg,
+                    w.radius_of_gyration_m,
+                    w.gyration_over_radius,
+                    w.radius_m,
+                    total_mass_kg + extra_kg,
+                    extra_kg,
+                    total_mass_kg + (robot.left.part.mass_kg + robot.right.part.mass_kg) * 0.5,
+                ));
+            }
+        }
+        let chassis = chassis_gyration(robot);
+        if chassis.gyration_over_reach > 1.0
+            || chassis.gyration_over_reach < MIN_CHASSIS_GYRATION_RATIO
+        {
+            let why = if chassis.gyration_over_reach > 1.0 {
+                "larger than the farthest point of the robot's geometry from the chassis CoM: mass inside the geometry cannot have it"
+            } else {
+                "a small fraction of the robot's extent (a uniform box has k = its half-diagonal / 1.73)"
+            };
+            let p = robot.params();
+            warnings.push(format!(
+                "link '{chassis_link}'.inertial.inertia (the heaviest chassis link): the chassis's Izz = {:.4} kg m^2 about its CoM on {:.3} kg gives a yaw radius of gyration of {:.4} m = {:.2} of its reach {:.4} m, {why}; it looks like a placeholder. It sets the robot's yaw inertia about the axle ({:.4} kg m^2), hence the torque difference in bends, eta and the critical speed",
+                chassis.yaw_inertia_kgm2,
+                chassis.mass_kg,
+                chassis.yaw_radius_of_gyration_m,
+                chassis.gyration_over_reach,
+                chassis.reach_m,
+                p.yaw_inertia_about_axle_kgm2,
+            ));
+        }
+        let mut mass_without_geometry = Vec::new();
+        for (link, part) in without_geometry {
+            if part.mass_kg <= MASSIVE_LINK_FRACTION * total_mass_kg {
+                continue;
+            }
+            let rest_kg = total_mass_kg - part.mass_kg;
+            let com_shift_m = if rest_kg > 0.0 {
+                (part.mass_kg / rest_kg) * (part.com_m - whole.com_m).norm()
+            } else {
+                0.0
+            };
+            warnings.push(format!(
+                "link '{link}'.inertial.mass: {:.3} kg ({:.1} % of the robot's {:.3} kg) on a link with neither a visual nor a collision (a dummy link?); it is counted: it moves the CoM by {:.1} mm, the static loads and the total mass",
+                part.mass_kg,
+                100.0 * part.mass_kg / total_mass_kg,
+                total_mass_kg,
+                1e3 * com_shift_m
+            ));
+            mass_without_geometry.push(MassWithoutGeometry {
+                link: link.clone(),
+                mass_kg: part.mass_kg,
+                com_shift_m,
+            });
+        }
+        Plausibility {
+            total_mass_kg,
+            wheels,
+            chassis,
+            mass_without_geometry,
+            warnings,
+        }
+    }
+
+    /// The report as indented lines for `cosim inspect` and the reports.
+    pub fn lines(&self) -> Vec<String> {
+        let mut o = vec![format!("total mass {:.3} kg", self.total_mass_kg)];
+        for w in &self.wheels {
+            o.push(format!(
+                "wheel '{}': radius of gyration about the axle {:.4} m = {:.2} of its radius {:.4} m (rule: <= 1, >= {MIN_WHEEL_GYRATION_RATIO})",
+                w.link, w.radius_of_gyration_m, w.gyration_over_radius, w.radius_m
+            ));
+        }
+        let c = &self.chassis;
+        o.push(format!(
+            "chassis: yaw radius of gyration {:.4} m = {:.2} of its reach {:.4} m (rule: <= 1, >= {MIN_CHASSIS_GYRATION_RATIO})",
+            c.yaw_radius_of_gyration_m, c.gyration_over_reach, c.reach_m
+        ));
+        for m in &self.mass_without_geometry {
+            o.push(format!(
+                "link '{}': {:.3} kg without geometry",
+                m.link, m.mass_kg
+            ));
+        }
+        o.extend(self.warnings.iter().map(|w| format!("warning: {w}")));
+        o
+    }
+}
+
+/// The chassis's yaw radius of gyration against the farthest point of the robot's geometry.
+fn chassis_gyration(robot: &Robot) -> ChassisGyration {
+    let c = &robot.chassis;
+    let outline = outline_m(robot);
+    let reach_m = outline
+        .iter()
+        .map(|p| (p[0] - c.com_m.x).hypot(p[1] - c.com_m.y))
+        .fold(0.0, f64::max);
+    let izz = c.inertia_kgm2[(2, 2)];
+    let k = (izz / c.mass_kg).sqrt();
+    ChassisGyration {
+        mass_kg: c.mass_kg,
+        yaw_inertia_kgm2: izz,
+        yaw_radius_of_gyration_m: k,
+        reach_m,
+        gyration_over_reach: if reach_m > 0.0 { k / reach_m } else { f64::INFINITY },
+    }
+}
+
+/// The robot seen from above: points (x, y) in `P` of every visual (primitives by their bounding
+/// box, meshes by their vertices when readable), the wheels' rims and the caster contacts, m.
+fn outline_m(robot: &Robot) -> Vec<[f64; 2]> {
+    let mut pts = Vec::new();
+    for v in &robot.visuals {
+        let offset = match v.body {
+            Body::Chassis => Vector3::zeros(),
+            Body::LeftWheel => robot.left.center_m,
+            Body::RightWheel => robot.right.center_m,
+        };
+        let local: Vec<Vector3<f64>> = match &v.shape {
+            Shape::Box { half_extents_m: h } => corners(*h),
+            Shape::Cylinder { radius_m, length_m } | Shape::Capsule { radius_m, length_m } => {
+                corners(Vector3::new(*radius_m, *radius_m, 0.5 * length_m + radius_m))
+            }
+            Shape::Sphere { radius_m } => corners(Vector3::repeat(*radius_m)),
+            Shape::Mesh { path, scale } => mesh::vertices(path)
+                .map(|vs| {
+                    vs.into_iter()
+                        .map(|p| p.component_mul(&Vector3::from(*scale)))
+                        .collect()
+                })
+                .unwrap_or_default(),
+            Shape::Triangles(t) => t
+                .vertices
+                .iter()
+                .map(|p| Vector3::new(p[0] as f64, p[1] as f64, p[2] as f64).component_mul(&t.scale()))
+                .collect(),
+        };
+        for p in local {
+            let q = v.body_from_shape * Point3::from(p);
+            pts.push([q.x + offset.x, q.y + offset.y]);
+        }
+    }
+    for w in [&robot.left, &robot.right] {
+        pts.push([w.center_m.x + w.radius_m, w.center_m.y]);
+        pts.push([w.center_m.x - w.radius_m, w.center_m.y]);
+    }
+    for c in &robot.casters {
+        let p = c.contact_m();
+        pts.push([p.x, p.y]);
+    }
+    pts
+}
+
+fn corners(h: Vector3<f64>) -> Vec<Vector3<f64>> {
+    (0..8)
+        .map(|k| {
+            let s = |b: usize| if k & b == 0 { -1.0 } else { 1.0 };
+            Vector3::new(s(1) * h.x, s(2) * h.y, s(4) * h.z)
+        })
+        .collect()
+}
