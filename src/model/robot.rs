@@ -370,11 +370,21 @@ impl Robot {
     /// for the share, else `inertial.inertia`) and the message saying what to change.
     pub fn check_caster_stand_ins(&self, heaviest_link: &str) -> Result<(), (String, String)> {
         let scale = self.caster_stand_in_scale();
+        let wheel_kg = 0.5 * (self.left.part.mass_kg + self.right.part.mass_kg);
+        let n = self.casters.len() as f64;
+        if scale < 1.0 && self.split_depends_on_stiffness() {
+            return Err((
+                format!("link '{heaviest_link}'.inertial.mass"),
+                format!(
+                    "{} supports share the weight by their contact stiffness, and the engine gives every support the same stiffness by carrying each caster on a body of a wheel's mass ({wheel_kg:.4} kg) taken out of the chassis; this {:.4} kg chassis can give only {scale:.4} of that per caster (keeping a quarter of its mass and a tenth of its smallest second moment), and softer casters would take another share than the model's (measured: a rear caster unloaded). Name a determinate set of casters instead (--caster-joint J, or [robot] caster_joints: one caster, or two mirrored across the x-z plane)",
+                    self.casters.len() + 2,
+                    self.chassis.mass_kg
+                ),
+            ));
+        }
         if scale >= MIN_STAND_IN_SCALE {
             return Ok(());
         }
-        let wheel_kg = 0.5 * (self.left.part.mass_kg + self.right.part.mass_kg);
-        let n = self.casters.len() as f64;
         let head = format!(
             "the engine carries each caster on a body of its own, taken out of the chassis, of a share of a wheel's mass that keeps the chassis at least a quarter of its mass and a tenth of its smallest second moment; this {:.4} kg chassis can give only {scale:.4} of a wheel's {wheel_kg:.4} kg per caster, below the {MIN_STAND_IN_SCALE} that keeps a caster's contact stiff enough (rapier's soft contacts are stiff in proportion to the mass behind them)",
             self.chassis.mass_kg
@@ -399,13 +409,31 @@ impl Robot {
         ))
     }
 
+    /// Whether the static split between the supports depends on their contact stiffness: more
+    /// than one caster, unless two mirror each other across the x–z plane (within 1 mm) under a
+    /// CoM on it (within 1 mm), which symmetry and the three equilibrium equations fix.
+    pub fn split_depends_on_stiffness(&self) -> bool {
+        const TOL_M: f64 = 1e-3;
+        match self.casters.as_slice() {
+            [] | [_] => false,
+            [a, b] => {
+                let (pa, pb) = (a.contact_m(), b.contact_m());
+                let com_y = self.whole().com_m.y;
+                !((pa.x - pb.x).abs() <= TOL_M
+                    && (pa.y + pb.y).abs() <= TOL_M
+                    && com_y.abs() <= TOL_M)
+            }
+            _ => true,
+        }
+    }
+
     /// The substitution made for the caster stand-ins when they get less than a wheel's mass.
     pub fn stand_in_substitution(&self) -> Option<String> {
         let scale = self.caster_stand_in_scale();
         (scale < 1.0).then(|| {
             let m = 0.5 * (self.left.part.mass_kg + self.right.part.mass_kg);
             format!(
-                "caster stand-ins: {:.4} kg each, {scale:.3} of a wheel's {m:.4} kg (the most the {:.4} kg chassis gives up keeping a quarter of its mass and a tenth of its smallest second moment); their contacts are {scale:.3} times as stiff as the wheels' (rapier's soft contacts are stiff in proportion to the mass behind them), so with more than three supports the engine's static split departs from the equal-stiffness rule unless the supports are determinate (one caster, or two mirrored across the x-z plane under a CoM on it)",
+                "caster stand-ins: {:.4} kg each, {scale:.3} of a wheel's {m:.4} kg (the most the {:.4} kg chassis gives up keeping a quarter of its mass and a tenth of its smallest second moment); their contacts are {scale:.3} times as stiff as the wheels' (rapier's soft contacts are stiff in proportion to the mass behind them), which leaves the loads as they are: the supports are determinate (one caster, or two mirrored across the x-z plane under a CoM on it; any other set with such casters is refused)",
                 scale * m,
                 self.chassis.mass_kg
             )

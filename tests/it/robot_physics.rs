@@ -130,6 +130,37 @@ fn heavy_wheels_load_with_a_stated_stand_in_share_and_static_loads_match_the_clo
 }
 
 #[test]
+fn heavy_wheels_on_an_indeterminate_support_are_refused_with_a_way_on() {
+    // The same robot with one caster in front and one behind: four supports in a line, whose
+    // split depends on the contact stiffness. Measured with stand-ins of 0.185 of a wheel's mass
+    // (softer casters): the engine left the rear caster unloaded (0 N against the rule's 23.7 N).
+    let dir = scratch("robot_physics_heavy_front_rear");
+    let f = dir.join("heavy_front_rear.urdf");
+    let text = std::fs::read_to_string(gallery("heavy_wheels.urdf")).unwrap();
+    let moved = text
+        .replace("origin xyz=\"0.30 0.13 0.075\"", "origin xyz=\"0.30 0 0.075\"")
+        .replace("origin xyz=\"0.30 -0.13 0.075\"", "origin xyz=\"-0.22 0 0.075\"");
+    assert_ne!(moved, text);
+    std::fs::write(&f, moved).unwrap();
+    let o = cosim_clean(&["inspect", f.to_str().unwrap()]);
+    assert_input_error(
+        &o,
+        &[
+            "heavy_front_rear.urdf",
+            "link 'base_link'.inertial.mass",
+            "can give only 0.18",
+            "Name a determinate set of casters",
+        ],
+    );
+    // The way on: name the front caster alone (three supports, determinate).
+    let o = cosim_clean(&["inspect", f.to_str().unwrap(), "--caster-joint", "left_caster_swivel"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for (line, pct) in static_load_errors_pct(&stdout(&o)) {
+        assert!(pct.abs() <= 0.5, "{line}");
+    }
+}
+
+#[test]
 fn heavy_wheels_run_and_hold_their_gates() {
     let dir = scratch("robot_physics_heavy_run");
     let f = scenario(&dir, "heavy_wheels", &gallery("heavy_wheels.urdf"), 0.0005);
@@ -148,7 +179,10 @@ fn a_huge_wheel_inertia_is_named_on_the_wheel_link_and_no_longer_refuses_the_cha
     let dir = scratch("robot_physics_huge_wheel_inertia");
     let f = dir.join("huge_iw.urdf");
     let text = std::fs::read_to_string(gallery("front_rear_casters.urdf")).unwrap();
-    let huge = text.replace("iyy=\"3.75e-4\"", "iyy=\"9\"");
+    let huge = text.replace(
+        "ixx=\"1.975e-4\" ixy=\"0\" ixz=\"0\" iyy=\"3.75e-4\" iyz=\"0\" izz=\"1.975e-4\"",
+        "ixx=\"4.6\" ixy=\"0\" ixz=\"0\" iyy=\"9\" iyz=\"0\" izz=\"4.6\"",
+    );
     assert_ne!(huge, text);
     std::fs::write(&f, huge).unwrap();
     let (out, err) = inspect_ok(&f);

@@ -703,7 +703,7 @@ fn every_gallery_robot_inspects_runs_and_holds_its_gates_through_the_binary() {
 }
 
 #[test]
-fn the_caster_stand_ins_leave_the_whole_robot_unchanged_or_are_refused() {
+fn the_caster_stand_ins_leave_the_whole_robot_unchanged_take_a_share_or_are_refused() {
     use cosim::model::RigidPart;
     let r = load("front_rear_casters.urdf");
     let stand_ins = r.caster_stand_ins();
@@ -715,7 +715,8 @@ fn the_caster_stand_ins_leave_the_whole_robot_unchanged_or_are_refused() {
         (back.inertia_kgm2 - r.chassis.inertia_kgm2).norm() < 1e-12,
         "inertia"
     );
-    // A chassis lighter than the stand-ins it must give up.
+    // A chassis lighter than the stand-in it would give up at a wheel's mass: the stand-in gets
+    // the share that keeps a quarter of the chassis's mass (stated), the loads are determinate.
     let dir = scratch("robots_light_chassis");
     let f = dir.join("light.urdf");
     let good = std::fs::read_to_string(urdf()).unwrap();
@@ -725,7 +726,29 @@ fn the_caster_stand_ins_leave_the_whole_robot_unchanged_or_are_refused() {
     )
     .unwrap();
     let o = cosim_env(&["inspect", f.to_str().unwrap()], None);
-    assert_input_error(&o, "light.urdf", "link 'base_link'.inertial.mass");
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains("substitution: caster stand-ins: 0.1500 kg each, 0.566 of a wheel's 0.2650 kg"),
+        "{}",
+        stdout(&o)
+    );
+    // A flat chassis inertia (ixx + iyy = izz: no mass off its plane) cannot give up any: refused
+    // on the link's inertia, with what to change.
+    let f = dir.join("flat.urdf");
+    let flat = good.replacen(
+        "<inertia ixx=\"0.114\" ixy=\"-0.001\" ixz=\"-0.004\" iyy=\"0.126\" iyz=\"0.007\" izz=\"0.131\"/>",
+        "<inertia ixx=\"0.05\" ixy=\"0\" ixz=\"0\" iyy=\"0.07\" iyz=\"0\" izz=\"0.12\"/>",
+        1,
+    );
+    assert_ne!(flat, good);
+    std::fs::write(&f, flat).unwrap();
+    let o = cosim_env(&["inspect", f.to_str().unwrap()], None);
+    assert_input_error(&o, "flat.urdf", "link 'base_link'.inertial.inertia");
+    assert!(
+        stderr(&o).contains("give the link the inertia of its geometry"),
+        "{}",
+        stderr(&o)
+    );
 }
 
 #[test]
