@@ -195,3 +195,33 @@ fn slip_markers_are_the_comparisons_slip_intervals() {
         rec.rows_per_entity.keys().collect::<Vec<_>>()
     );
 }
+
+#[test]
+fn collada_visuals_are_logged_as_triangle_meshes_on_their_links() {
+    let dir = scratch("collada");
+    let urdf = root().join("urdf/gallery/dae_visuals.urdf");
+    let f = dir.join("dae.toml");
+    std::fs::write(
+        &f,
+        format!(
+            "name = \"dae\"\n[robot]\nurdf = {:?}\n[friction]\nmu = 0.355\n[trajectory]\npoints_m = [[0.0, 0.0], [0.3, 0.0], [0.6, 0.0], [0.9, 0.0]]\ncruise_speed_mps = 0.2\naccel_limit_mps2 = 0.3\n",
+            urdf.to_str().unwrap()
+        ),
+    )
+    .unwrap();
+    let s = Scenario::load(&f).unwrap();
+    let res = run_scenario(&s, |_, _| {}).unwrap();
+    let out = dir.join("dae.rrd");
+    write_recording(&res, &out).unwrap();
+    let rec = read_recording(&out).unwrap();
+    // body.dae on base_link, bumper.dae on the bumper: each a shape with a mesh child (and,
+    // behind the robot, the ghost's copies).
+    for link in ["base_link", "bumper"] {
+        let mesh = rec
+            .rows_per_entity
+            .keys()
+            .filter(|k| k.contains("world/robot/chassis/") && k.contains(link) && k.ends_with("/mesh"))
+            .count();
+        assert_eq!(mesh, 1, "{link}: {:?}", rec.rows_per_entity.keys().collect::<Vec<_>>());
+    }
+}
