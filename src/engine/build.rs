@@ -260,7 +260,9 @@ fn caster_words(robot: &Robot, parts: &[RigidPart]) -> Vec<String> {
     let share = if scale >= 1.0 {
         "a wheel's mass, so that every support has the same contact stiffness".to_string()
     } else {
-        format!("{scale:.3} of a wheel's mass: its contact is {scale:.3} times as stiff as a wheel's")
+        format!(
+            "{scale:.3} of a wheel's mass: its contact is {scale:.3} times as stiff as a wheel's"
+        )
     };
     robot
         .casters

@@ -132,7 +132,7 @@ fn stl_vertices(bytes: &[u8]) -> Result<Vec<Vector3<f64>>, String> {
         // A binary STL's header may start with "solid" too.
         return Err(binary_size(n));
     }
-    if out.len() % 3 != 0 {
+    if !out.len().is_multiple_of(3) {
         return Err(format!(
             "an ASCII STL has 3 vertices per facet, this one {} (truncated?)",
             out.len()
@@ -141,9 +141,12 @@ fn stl_vertices(bytes: &[u8]) -> Result<Vec<Vector3<f64>>, String> {
     Ok(out)
 }
 
+/// A triangle mesh: vertices (m) and triangles (indices into them).
+pub(super) type Triangles = (Vec<[f32; 3]>, Vec<[u32; 3]>);
+
 /// The triangles of a COLLADA file: vertices (its `<unit>` applied by `mesh-loader`, a `Y_UP` or
 /// `X_UP` file turned to z up as ROS viewers do), triangles. An error names the file.
-pub(super) fn collada(path: &Path, bytes: &[u8]) -> Result<(Vec<[f32; 3]>, Vec<[u32; 3]>), String> {
+pub(super) fn collada(path: &Path, bytes: &[u8]) -> Result<Triangles, String> {
     let scene = mesh_loader::Loader::default()
         .merge_meshes(true)
         .load_collada_from_slice(bytes, path)
@@ -166,10 +169,26 @@ pub(super) fn collada(path: &Path, bytes: &[u8]) -> Result<(Vec<[f32; 3]>, Vec<[
         };
     }
     if vertices.is_empty() || triangles.is_empty() {
-        return Err(format!("{}: the COLLADA file has no triangles", path.display()));
+        return Err(format!(
+            "{}: the COLLADA file has no triangles",
+            path.display()
+        ));
+    }
+    if triangles
+        .iter()
+        .flatten()
+        .any(|&i| i as usize >= vertices.len())
+    {
+        return Err(format!(
+            "{}: a triangle indexes a missing vertex",
+            path.display()
+        ));
     }
     if vertices.iter().flatten().any(|c| !c.is_finite()) {
-        return Err(format!("{}: a vertex is not a finite number", path.display()));
+        return Err(format!(
+            "{}: a vertex is not a finite number",
+            path.display()
+        ));
     }
     Ok((vertices, triangles))
 }

@@ -19,8 +19,8 @@ pub use plausibility::{
     MassWithoutGeometry, Plausibility, WheelGyration,
 };
 pub use robot::{
-    Body, Caster, DdmrParams, GRAVITY_MPS2, JointNames, MIN_SUPPORT_LOAD_FRACTION, Robot, Shape,
-    TriMesh, VisualShape, WHEEL_NAMES, Wheel, MIN_STAND_IN_SCALE,
+    Body, Caster, DdmrParams, GRAVITY_MPS2, JointNames, MIN_STAND_IN_SCALE,
+    MIN_SUPPORT_LOAD_FRACTION, Robot, Shape, TriMesh, VisualShape, WHEEL_NAMES, Wheel,
 };
 pub use support::{CasterContacts, MAX_CASTERS, MAX_SUPPORTS, split_loads};
 pub use urdf::{load_robot, load_robot_with};

@@ -230,7 +230,11 @@ fn chassis_gyration(robot: &Robot) -> ChassisGyration {
         yaw_inertia_kgm2: izz,
         yaw_radius_of_gyration_m: k,
         reach_m,
-        gyration_over_reach: if reach_m > 0.0 { k / reach_m } else { f64::INFINITY },
+        gyration_over_reach: if reach_m > 0.0 {
+            k / reach_m
+        } else {
+            f64::INFINITY
+        },
     }
 }
 
@@ -247,7 +251,11 @@ fn outline_m(robot: &Robot) -> Vec<[f64; 2]> {
         let local: Vec<Vector3<f64>> = match &v.shape {
             Shape::Box { half_extents_m: h } => corners(*h),
             Shape::Cylinder { radius_m, length_m } | Shape::Capsule { radius_m, length_m } => {
-                corners(Vector3::new(*radius_m, *radius_m, 0.5 * length_m + radius_m))
+                corners(Vector3::new(
+                    *radius_m,
+                    *radius_m,
+                    0.5 * length_m + radius_m,
+                ))
             }
             Shape::Sphere { radius_m } => corners(Vector3::repeat(*radius_m)),
             Shape::Mesh { path, scale } => mesh::vertices(path)
@@ -260,7 +268,9 @@ fn outline_m(robot: &Robot) -> Vec<[f64; 2]> {
             Shape::Triangles(t) => t
                 .vertices
                 .iter()
-                .map(|p| Vector3::new(p[0] as f64, p[1] as f64, p[2] as f64).component_mul(&t.scale()))
+                .map(|p| {
+                    Vector3::new(p[0] as f64, p[1] as f64, p[2] as f64).component_mul(&t.scale())
+                })
                 .collect(),
         };
         for p in local {

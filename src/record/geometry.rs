@@ -130,7 +130,8 @@ pub(super) fn footprint(robot: &Robot) -> Rect {
             }
             Shape::Triangles(ref mesh) => {
                 for p in &mesh.vertices {
-                    let local = Point3::from(Vector3::from(p.map(f64::from)).component_mul(&mesh.scale()));
+                    let local =
+                        Point3::from(Vector3::from(p.map(f64::from)).component_mul(&mesh.scale()));
                     let q = v.body_from_shape * local;
                     pts.push([q.x, q.y]);
                 }

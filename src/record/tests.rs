@@ -220,8 +220,15 @@ fn collada_visuals_are_logged_as_triangle_meshes_on_their_links() {
         let mesh = rec
             .rows_per_entity
             .keys()
-            .filter(|k| k.contains("world/robot/chassis/") && k.contains(link) && k.ends_with("/mesh"))
+            .filter(|k| {
+                k.contains("world/robot/chassis/") && k.contains(link) && k.ends_with("/mesh")
+            })
             .count();
-        assert_eq!(mesh, 1, "{link}: {:?}", rec.rows_per_entity.keys().collect::<Vec<_>>());
+        assert_eq!(
+            mesh,
+            1,
+            "{link}: {:?}",
+            rec.rows_per_entity.keys().collect::<Vec<_>>()
+        );
     }
 }

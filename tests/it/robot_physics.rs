@@ -25,12 +25,7 @@ fn cosim_clean(args: &[&str]) -> Output {
 #[track_caller]
 fn inspect_ok(file: &Path) -> (String, String) {
     let o = cosim_clean(&["inspect", file.to_str().unwrap()]);
-    assert!(
-        o.status.success(),
-        "{}: {}",
-        file.display(),
-        stderr(&o)
-    );
+    assert!(o.status.success(), "{}: {}", file.display(), stderr(&o));
     (stdout(&o), stderr(&o))
 }
 
@@ -122,10 +117,17 @@ fn heavy_wheels_load_with_a_stated_stand_in_share_and_static_loads_match_the_clo
     }
     eprintln!("heavy_wheels: share {share}\n{errors:#?}");
     // The shipped gallery robots keep stand-ins of a full wheel's mass (equal stiffness).
-    for file in ["front_rear_casters.urdf", "two_rear_casters.urdf", "ros_box_caster.urdf"] {
+    for file in [
+        "front_rear_casters.urdf",
+        "two_rear_casters.urdf",
+        "ros_box_caster.urdf",
+    ] {
         let (out, _) = inspect_ok(&gallery(file));
         assert!(!out.contains("caster stand-ins:"), "{file}: {out}");
-        assert!(out.contains("(a wheel's mass, so that every support has the same contact stiffness"), "{file}: {out}");
+        assert!(
+            out.contains("(a wheel's mass, so that every support has the same contact stiffness"),
+            "{file}: {out}"
+        );
     }
 }
 
@@ -138,8 +140,14 @@ fn heavy_wheels_on_an_indeterminate_support_are_refused_with_a_way_on() {
     let f = dir.join("heavy_front_rear.urdf");
     let text = std::fs::read_to_string(gallery("heavy_wheels.urdf")).unwrap();
     let moved = text
-        .replace("origin xyz=\"0.30 0.13 0.075\"", "origin xyz=\"0.30 0 0.075\"")
-        .replace("origin xyz=\"0.30 -0.13 0.075\"", "origin xyz=\"-0.22 0 0.075\"");
+        .replace(
+            "origin xyz=\"0.30 0.13 0.075\"",
+            "origin xyz=\"0.30 0 0.075\"",
+        )
+        .replace(
+            "origin xyz=\"0.30 -0.13 0.075\"",
+            "origin xyz=\"-0.22 0 0.075\"",
+        );
     assert_ne!(moved, text);
     std::fs::write(&f, moved).unwrap();
     let o = cosim_clean(&["inspect", f.to_str().unwrap()]);
@@ -153,7 +161,12 @@ fn heavy_wheels_on_an_indeterminate_support_are_refused_with_a_way_on() {
         ],
     );
     // The way on: name the front caster alone (three supports, determinate).
-    let o = cosim_clean(&["inspect", f.to_str().unwrap(), "--caster-joint", "left_caster_swivel"]);
+    let o = cosim_clean(&[
+        "inspect",
+        f.to_str().unwrap(),
+        "--caster-joint",
+        "left_caster_swivel",
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     for (line, pct) in static_load_errors_pct(&stdout(&o)) {
         assert!(pct.abs() <= 0.5, "{line}");
@@ -168,7 +181,8 @@ fn heavy_wheels_run_and_hold_their_gates() {
     let s = summary(&dir.join("out"));
     let subs = s["robot"]["substitutions"].as_array().unwrap();
     assert!(
-        subs.iter().any(|v| v.as_str().unwrap().starts_with("caster stand-ins:")),
+        subs.iter()
+            .any(|v| v.as_str().unwrap().starts_with("caster stand-ins:")),
         "{subs:?}"
     );
     assert_eq!(s["verdict"], "pass", "{}", s["comparison"]);
@@ -201,10 +215,15 @@ fn a_huge_wheel_inertia_is_named_on_the_wheel_link_and_no_longer_refuses_the_cha
 fn a_mesh_wheel_collision_gives_its_cylinder_from_the_mesh_extent_about_the_axle() {
     let (out, _) = inspect_ok(&gallery("mesh_wheels.urdf"));
     // tyre.stl: a 72-segment cylinder r = 0.06 m, width 0.04 m (f32 vertices).
-    assert!(out.contains("wheel radius r              0.0600 m"), "{out}");
+    assert!(
+        out.contains("wheel radius r              0.0600 m"),
+        "{out}"
+    );
     for side in ["l", "r"] {
         assert!(
-            out.contains(&format!("substitution: wheel '{side}_wheel_link': its collision mesh ")),
+            out.contains(&format!(
+                "substitution: wheel '{side}_wheel_link': its collision mesh "
+            )),
             "{out}"
         );
     }
@@ -215,7 +234,10 @@ fn a_mesh_wheel_collision_gives_its_cylinder_from_the_mesh_extent_about_the_axle
     for (line, pct) in static_load_errors_pct(&out) {
         assert!(pct.abs() <= 0.5, "{line}");
     }
-    assert!(out.contains("wheel radius                0.0600 m"), "{out}");
+    assert!(
+        out.contains("wheel radius                0.0600 m"),
+        "{out}"
+    );
     let dir = scratch("robot_physics_mesh_wheels");
     let f = scenario(&dir, "mesh_wheels", &gallery("mesh_wheels.urdf"), 0.001);
     run_ok(&f, &dir.join("out"));
@@ -227,12 +249,19 @@ fn a_mesh_wheel_collision_gives_its_cylinder_from_the_mesh_extent_about_the_axle
         "wheel radius from the mesh",
     );
     let report = std::fs::read_to_string(dir.join("out/report.md")).unwrap();
-    assert!(report.contains("is taken as a cylinder r = 0.0600 m"), "{report}");
+    assert!(
+        report.contains("is taken as a cylinder r = 0.0600 m"),
+        "{report}"
+    );
 }
 
 /// A copy of `stl_visual.urdf` with its meshes in `dir`, the caster's collision line edited by
 /// `edit`, and the caster mesh replaced by `caster_stl` when given.
-fn stl_visual_copy(dir: &Path, edit: impl Fn(&str) -> String, caster_stl: Option<&[u8]>) -> PathBuf {
+fn stl_visual_copy(
+    dir: &Path,
+    edit: impl Fn(&str) -> String,
+    caster_stl: Option<&[u8]>,
+) -> PathBuf {
     std::fs::create_dir_all(dir.join("meshes")).unwrap();
     for m in ["deck.stl", "caster_cone.stl"] {
         std::fs::copy(gallery("meshes").join(m), dir.join("meshes").join(m)).unwrap();
@@ -262,7 +291,12 @@ fn a_truncated_stl_or_a_nan_mesh_scale_says_which_file_and_what_is_wrong() {
         ],
     );
     // Named, the same file is the caster's error.
-    let o = cosim_clean(&["inspect", f.to_str().unwrap(), "--caster-joint", "caster_joint"]);
+    let o = cosim_clean(&[
+        "inspect",
+        f.to_str().unwrap(),
+        "--caster-joint",
+        "caster_joint",
+    ]);
     assert_input_error(&o, &["link 'caster_link'.collision.mesh", "truncated?"]);
     // A NaN scale on the caster's collision mesh.
     let dir = scratch("robot_physics_nan_scale");
@@ -281,7 +315,11 @@ fn a_truncated_stl_or_a_nan_mesh_scale_says_which_file_and_what_is_wrong() {
     let o = cosim_clean(&["inspect", f.to_str().unwrap()]);
     assert_input_error(
         &o,
-        &["no caster", "link 'caster_link'.collision.mesh.scale", "got NaN 1 1"],
+        &[
+            "no caster",
+            "link 'caster_link'.collision.mesh.scale",
+            "got NaN 1 1",
+        ],
     );
 }
 
@@ -312,12 +350,17 @@ fn collada_visuals_are_drawn_and_an_undrawable_one_is_said_so_truthfully() {
         .unwrap_or_else(|| panic!("no warning: {err}"));
     assert!(warning.contains("2 mesh visual(s)"), "{warning}");
     assert!(
-        warning.contains("link 'base_link': ") && warning.contains("body.dae: not a readable COLLADA file"),
+        warning.contains("link 'base_link': ")
+            && warning.contains("body.dae: not a readable COLLADA file"),
         "{warning}"
     );
-    assert!(warning.contains("drawn as its 1 collision shape(s) instead"), "{warning}");
     assert!(
-        warning.contains("link 'bumper': ") && warning.contains("not drawn: its collision cannot be drawn either"),
+        warning.contains("drawn as its 1 collision shape(s) instead"),
+        "{warning}"
+    );
+    assert!(
+        warning.contains("link 'bumper': ")
+            && warning.contains("not drawn: its collision cannot be drawn either"),
         "{warning}"
     );
 }
@@ -327,21 +370,38 @@ fn collada_visuals_are_drawn_and_an_undrawable_one_is_said_so_truthfully() {
 #[test]
 fn placeholder_inertias_are_flagged_with_the_number_that_gives_them_away_and_what_they_move() {
     let (out, err) = inspect_ok(&gallery("placeholder_inertia.urdf"));
-    assert!(out.contains("plausibility (the URDF's mass numbers against its geometry)"), "{out}");
+    assert!(
+        out.contains("plausibility (the URDF's mass numbers against its geometry)"),
+        "{out}"
+    );
     assert!(out.contains("total mass 4.700 kg"), "{out}");
     // 0.030 kg m^2 on 0.51 kg: k = 0.2425 m = 2.69 r.
     let wheel = "link 'left_hub'.inertial.inertia: the wheel's inertia about its axle Iw = 3.0000e-2 kg m^2 on 0.5100 kg gives a radius of gyration of 0.2425 m = 2.69 r (r = 0.0900 m)";
-    let chassis = "link 'base_link'.inertial.inertia (the heaviest chassis link): the chassis's Izz";
+    let chassis =
+        "link 'base_link'.inertial.inertia (the heaviest chassis link): the chassis's Izz";
     let dummy = "link 'left_sonar_mount'.inertial.mass: 0.200 kg (4.3 % of the robot's 4.700 kg) on a link with neither a visual nor a collision";
     for text in [&out, &err] {
-        for needle in [wheel, chassis, dummy, "it moves the feed-forward torques, eta and the critical speed"] {
+        for needle in [
+            wheel,
+            chassis,
+            dummy,
+            "it moves the feed-forward torques, eta and the critical speed",
+        ] {
             assert!(text.contains(needle), "{needle:?} not in {text}");
         }
     }
     // The effective mass the placeholder gives: m + 2 Iw / r^2 = 4.7 + 7.407 kg.
-    assert!(out.contains("m + 2 Iw / r^2 = 12.107 kg (7.407 kg of it from both wheels' Iw"), "{out}");
+    assert!(
+        out.contains("m + 2 Iw / r^2 = 12.107 kg (7.407 kg of it from both wheels' Iw"),
+        "{out}"
+    );
     let dir = scratch("robot_physics_placeholder");
-    let f = scenario(&dir, "placeholder", &gallery("placeholder_inertia.urdf"), 0.001);
+    let f = scenario(
+        &dir,
+        "placeholder",
+        &gallery("placeholder_inertia.urdf"),
+        0.001,
+    );
     run_ok(&f, &dir.join("out"));
     let s = summary(&dir.join("out"));
     let p = &s["plausibility"];
@@ -351,12 +411,25 @@ fn placeholder_inertias_are_flagged_with_the_number_that_gives_them_away_and_wha
         1e-9,
         "wheel k / r",
     );
-    assert!(p["chassis"]["gyration_over_reach"].as_f64().unwrap() > 1.0, "{p}");
-    assert_eq!(p["mass_without_geometry"].as_array().unwrap().len(), 2, "{p}");
+    assert!(
+        p["chassis"]["gyration_over_reach"].as_f64().unwrap() > 1.0,
+        "{p}"
+    );
+    assert_eq!(
+        p["mass_without_geometry"].as_array().unwrap().len(),
+        2,
+        "{p}"
+    );
     assert_eq!(p["warnings"].as_array().unwrap().len(), 5, "{p}");
     let report = std::fs::read_to_string(dir.join("out/report.md")).unwrap();
-    assert!(report.contains("## Plausibility of the URDF's mass numbers"), "{report}");
-    assert!(report.contains("- **warning:** link 'left_hub'.inertial.inertia"), "{report}");
+    assert!(
+        report.contains("## Plausibility of the URDF's mass numbers"),
+        "{report}"
+    );
+    assert!(
+        report.contains("- **warning:** link 'left_hub'.inertial.inertia"),
+        "{report}"
+    );
 }
 
 #[test]

@@ -728,7 +728,9 @@ fn the_caster_stand_ins_leave_the_whole_robot_unchanged_take_a_share_or_are_refu
     let o = cosim_env(&["inspect", f.to_str().unwrap()], None);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(
-        stdout(&o).contains("substitution: caster stand-ins: 0.1500 kg each, 0.566 of a wheel's 0.2650 kg"),
+        stdout(&o).contains(
+            "substitution: caster stand-ins: 0.1500 kg each, 0.566 of a wheel's 0.2650 kg"
+        ),
         "{}",
         stdout(&o)
     );

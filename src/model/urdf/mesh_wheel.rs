@@ -73,10 +73,7 @@ impl Converter<'_> {
             "wheel '{link}': its collision mesh {} is taken as a cylinder r = {radius_m:.4} m (the largest distance of a vertex from the joint axis), width {width_m:.4} m (its extent along the axis)",
             file.display()
         );
-        Ok(Some(MeshCylinder {
-            radius_m,
-            words,
-        }))
+        Ok(Some(MeshCylinder { radius_m, words }))
     }
 }
 

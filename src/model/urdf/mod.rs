@@ -173,7 +173,9 @@ impl Converter<'_> {
             plausibility: Plausibility::default(),
         };
         let mesh_wheels = [&robot.left, &robot.right].map(|w| w.mesh_cylinder.clone());
-        robot.substitutions.extend(mesh_wheels.into_iter().flatten());
+        robot
+            .substitutions
+            .extend(mesh_wheels.into_iter().flatten());
         robot.substitutions.extend(robot.stand_in_substitution());
         let heaviest = self.heaviest_chassis_link(&body_of, tree.root);
         let without_geometry = self.mass_without_geometry(&tree, &body_of, &parts);
@@ -300,10 +302,11 @@ impl Converter<'_> {
             let k = index.entry(body).or_default();
             let part = parts.get(&body).and_then(|p| p.get(*k)).copied();
             *k += 1;
-            if link.visual.is_empty() && link.collision.is_empty() {
-                if let Some(p) = part.filter(|p| p.mass_kg > 0.0) {
-                    out.push((name.to_string(), p));
-                }
+            if link.visual.is_empty()
+                && link.collision.is_empty()
+                && let Some(p) = part.filter(|p| p.mass_kg > 0.0)
+            {
+                out.push((name.to_string(), p));
             }
         }
         out

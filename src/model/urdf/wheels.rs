@@ -203,9 +203,8 @@ impl Converter<'_> {
             .collision
             .iter()
             .find_map(|c| match c.geometry {
-                urdf_rs::Geometry::Cylinder { radius, .. } | urdf_rs::Geometry::Sphere { radius } => {
-                    Some(radius)
-                }
+                urdf_rs::Geometry::Cylinder { radius, .. }
+                | urdf_rs::Geometry::Sphere { radius } => Some(radius),
                 _ => None,
             });
         let mut mesh_cylinder = None;
