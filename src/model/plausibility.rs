@@ -124,7 +124,7 @@ impl Plausibility {
                     "far below any wheel's (a solid disc has k = 0.71 r)"
                 };
                 warnings.push(format!(
-                    "link '{}'.inertial.inertia: the wheel's inertia about its axle Iw = {:.4e} kg m^2 on {:.4} kg gives a radius of gyration of {:.4} m = {:.2} r (r = {:.4} m), {why}; it looks like a placeholder. Iw sets the effective mass m + 2 Iw / r^2 = {:.3} kg ({:.3} kg of it from both wheels' Iw; a solid disc's would give {:.3} kg) and the yaw term 2 l^2 Iw / r^2: it moves the feed-forward torques, eta and the critical speed",
+                    "link '{}'.inertial.inertia: the wheel's inertia about its axle Iw = {:.4e} kg m^2 on {:.4} kg gives a radius of gyration of {:.4} m = {:.2} r (r = {:.4} m), {why}; it looks like a placeholder. Iw sets the effective mass m + 2 Iw / r^2 = {:.3} kg ({:.3} kg of it from both wheels' Iw; with solid-disc wheels it would be {:.3} kg) and the yaw term 2 l^2 Iw / r^2: it moves the feed-forward torques, eta and the critical speed",
                     w.link,
                     w.axial_inertia_kgm2,
                     w.mass_kg,
