@@ -451,3 +451,74 @@ fn the_shipped_robots_raise_no_plausibility_warning() {
     let section = out.split("plausibility (").nth(1).unwrap();
     assert!(!section.contains("warning:"), "ddmr.urdf: {section}");
 }
+
+#[test]
+fn the_chassis_left_after_the_stand_ins_is_always_a_valid_rigid_body() {
+    use cosim::model::{JointNames, RigidPart, load_robot};
+    // Every gallery robot, and chassis 1x..1/8x as heavy as the heavy-wheel robot's (same
+    // inertia per kg): what the chassis keeps has >= 1/4 of its mass and a positive-definite
+    // inertia that satisfies the triangle inequalities, and the whole robot is unchanged.
+    let text = std::fs::read_to_string(gallery("heavy_wheels.urdf")).unwrap();
+    let dir = scratch("robot_physics_chassis_valid");
+    let mut robots: Vec<PathBuf> = [
+        "ros_box_caster.urdf",
+        "two_rear_casters.urdf",
+        "front_rear_casters.urdf",
+        "heavy_wheels.urdf",
+        "mesh_wheels.urdf",
+        "dae_visuals.urdf",
+        "placeholder_inertia.urdf",
+    ]
+    .iter()
+    .map(|f| gallery(f))
+    .collect();
+    for k in [2.0, 4.0, 8.0] {
+        let f = dir.join(format!("light_{k}.urdf"));
+        let light = text.replace(
+            "<mass value=\"10.0\"/>",
+            &format!("<mass value=\"{}\"/>", 10.0 / k),
+        );
+        // The box inertia scales with the mass.
+        let light = light
+            .replace("ixx=\"0.12933\"", &format!("ixx=\"{:.6}\"", 0.12933 / k))
+            .replace("iyy=\"0.16833\"", &format!("iyy=\"{:.6}\"", 0.16833 / k))
+            .replace("izz=\"0.25500\"", &format!("izz=\"{:.6}\"", 0.255 / k));
+        std::fs::write(&f, light).unwrap();
+        robots.push(f);
+    }
+    for f in robots {
+        let r = load_robot(&f, &JointNames::default())
+            .unwrap_or_else(|e| panic!("{}: {e:#}", f.display()));
+        let stand_ins = r.caster_stand_ins();
+        let rest = r.chassis.without(&stand_ins);
+        assert!(
+            rest.mass_kg >= 0.25 * r.chassis.mass_kg - 1e-12,
+            "{}",
+            f.display()
+        );
+        let mut p: Vec<f64> = rest
+            .inertia_kgm2
+            .symmetric_eigen()
+            .eigenvalues
+            .iter()
+            .copied()
+            .collect();
+        p.sort_by(f64::total_cmp);
+        assert!(
+            p[0] > 0.0 && p[0] + p[1] >= p[2],
+            "{}: principal moments {p:?}",
+            f.display()
+        );
+        let back = RigidPart::combine(std::iter::once(&rest).chain(&stand_ins));
+        assert!(
+            (back.inertia_kgm2 - r.chassis.inertia_kgm2).norm() < 1e-9,
+            "{}",
+            f.display()
+        );
+        eprintln!(
+            "{}: stand-in share {:.3}",
+            f.file_name().unwrap().to_string_lossy(),
+            r.caster_stand_in_scale()
+        );
+    }
+}
