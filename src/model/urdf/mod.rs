@@ -4,15 +4,19 @@
 //! - any tree with one root (a massless `base_footprint` is fine); links without `<inertial>` or
 //!   with zero mass add nothing; every link not below a wheel joint is part of the chassis;
 //! - wheels: the two continuous joints that mirror each other across the root's x–z plane with a
-//!   cylinder or sphere collision (named joints override); rotated joint frames
+//!   cylinder, sphere or mesh collision (a mesh gives the cylinder of its extent about the joint
+//!   axis, stated; named joints override); rotated joint frames
 //!   (`rpy="-1.57 0 0"`, `axis="0 0 1"`) are resolved to the root frame;
 //! - casters: one to four, of any collision shape (sphere, box, cylinder, capsule, STL/OBJ mesh);
 //!   the contact point is the geometry's lowest point at rest. A caster with a swivel (a
 //!   continuous joint) and a wheel below it is one free caster; its joints are held fixed;
 //! - every other movable joint is held at its zero position (stated as a substitution);
 //! - mesh URIs (`package://`, `file://`, relative) resolve against the package roots and the
-//!   URDF's folder; a visual mesh that does not resolve is drawn as its link's collision
-//!   primitive, with one warning;
+//!   URDF's folder; COLLADA visuals are read as triangles; a visual mesh that does not resolve
+//!   or read is drawn as its link's collision shapes where they can be drawn, with one warning
+//!   saying which;
+//! - the caster stand-ins' share of a wheel's mass and the plausibility report (radii of
+//!   gyration against the geometry, mass without geometry) are worked out here too;
 //! - a `.xacro` file is refused with the advice to run xacro first.
 //!
 //! The files below it, one job each: `tree` (the link tree and joint lookup), `wheels`,
