@@ -10,6 +10,7 @@ mod model;
 mod outputs;
 mod properties;
 mod reliability;
+mod robot_physics;
 mod robots;
 mod trajectory;
 mod user_files;
