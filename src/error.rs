@@ -19,6 +19,15 @@ pub enum Error {
         /// What is wrong with it.
         message: String,
     },
+    /// Several values in one input file are missing, malformed or impossible: every one of them,
+    /// each with its field (one value gives [`Error::Invalid`]).
+    #[error("{} problems:{} (in {})", problems.len(), list(problems), path.display())]
+    Problems {
+        /// The file the values came from.
+        path: PathBuf,
+        /// Each field and what is wrong with it, in the file's order.
+        problems: Vec<FieldError>,
+    },
     /// A file could not be read.
     #[error("cannot read {}: {source}", path.display())]
     Read {
@@ -77,7 +86,28 @@ impl FieldError {
     }
 }
 
+/// `problems` one a line, indented.
+fn list(problems: &[FieldError]) -> String {
+    problems
+        .iter()
+        .map(|p| format!("\n  {}: {}", p.field, p.message))
+        .collect()
+}
+
 impl Error {
+    /// Every problem of the file `path` in one error: [`Error::Invalid`] for one,
+    /// [`Error::Problems`] for more. `problems` must not be empty.
+    pub fn problems(path: &Path, mut problems: Vec<FieldError>) -> Self {
+        if problems.len() == 1 {
+            let p = problems.remove(0);
+            return Error::invalid(path, p.field, p.message);
+        }
+        Error::Problems {
+            path: path.to_path_buf(),
+            problems,
+        }
+    }
+
     /// An [`Error::Invalid`] for `field` of the file `path`.
     pub fn invalid(path: &Path, field: impl Into<String>, message: impl Into<String>) -> Self {
         Error::Invalid {

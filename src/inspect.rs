@@ -172,6 +172,9 @@ fn joints_text(robot: &Robot) -> String {
     for d in &robot.detected {
         let _ = writeln!(o, "  detected: {d}");
     }
+    for c in &robot.considered {
+        let _ = writeln!(o, "  considered: {c}");
+    }
     for w in &robot.warnings {
         let _ = writeln!(o, "  warning: {w}");
     }

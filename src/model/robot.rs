@@ -183,6 +183,9 @@ pub struct Robot {
     pub visuals: Vec<VisualShape>,
     /// What was detected rather than named, in words (for `cosim inspect`).
     pub detected: Vec<String>,
+    /// Every continuous joint the wheel detection considered and why it took or left it, in
+    /// words (for `cosim inspect`; empty when both wheels are named).
+    pub considered: Vec<String>,
     /// Problems that did not stop the load (unresolved meshes), in words.
     pub warnings: Vec<String>,
     /// Every mesh file the URDF names that resolved (visual and collision): inputs of a run.

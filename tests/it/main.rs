@@ -9,5 +9,6 @@ mod lateral;
 mod model;
 mod outputs;
 mod properties;
+mod published;
 mod robots;
 mod trajectory;

@@ -311,7 +311,8 @@ fn inspect_detects_and_takes_overrides_through_the_binary() {
         None,
     );
     assert_input_error(&o, "missing_joint.urdf", "robot.left_wheel_joint");
-    // Two mirrored pairs of wheel joints (a second axle) are ambiguous until named.
+    // Two mirrored pairs of wheel joints on the ground (a second axle) are not a differential
+    // drive, named or not, until the second pair is named as casters.
     let second_axle = good.replacen(
         "</robot>",
         r#"<link name="l2"><inertial><mass value="0.1"/><inertia ixx="1e-4" ixy="0" ixz="0" iyy="1e-4" iyz="0" izz="1e-4"/></inertial><collision><geometry><sphere radius="0.0475"/></geometry></collision></link>
@@ -326,20 +327,26 @@ fn inspect_detects_and_takes_overrides_through_the_binary() {
     let two_axles = two_axles.to_str().unwrap();
     let o = cosim_env(&["inspect", two_axles], None);
     assert_input_error(&o, "two_axles.urdf", "robot (wheel joints)");
-    assert!(stderr(&o).contains("--left-wheel-joint"), "{}", stderr(&o));
-    let o = cosim_env(
-        &[
-            "inspect",
-            two_axles,
-            "--left-wheel-joint",
-            "left_wheel_joint",
-            "--right-wheel-joint",
-            "right_wheel_joint",
-            "--caster-joint",
-            "caster_joint",
-        ],
-        None,
+    assert!(
+        stderr(&o).contains("not a differential drive (4 driven wheels"),
+        "{}",
+        stderr(&o)
     );
+    let named = [
+        "inspect",
+        two_axles,
+        "--left-wheel-joint",
+        "left_wheel_joint",
+        "--right-wheel-joint",
+        "right_wheel_joint",
+        "--caster-joint",
+        "caster_joint",
+    ];
+    let o = cosim_env(&named, None);
+    assert_input_error(&o, "two_axles.urdf", "not a differential drive");
+    let mut with_casters = named.to_vec();
+    with_casters.extend(["--caster-joint", "l2_joint", "--caster-joint", "r2_joint"]);
+    let o = cosim_env(&with_casters, None);
     assert!(o.status.success(), "{}", stderr(&o));
 }
 

@@ -1,5 +1,12 @@
 //! The casters: the named caster joints, or the links other than the wheels whose collision
 //! touches the wheels' ground plane at rest; each caster's contact point and stand-in ball.
+//!
+//! **Supports off the plane.** A support whose lowest point is within [`GROUND_TOLERANCE_M`]
+//! above or [`GROUND_SNAP_M`] below the wheels' ground plane is taken on the plane (stated): a
+//! tyre, a suspension or the floor takes up that much (iRobot Create 3's caster is 2.25 mm below
+//! its wheels with the wheel drops at zero). Further below, the robot would rest on it and the
+//! wheels would not touch: refused. A link up to [`NEAR_ABOVE_M`] above the plane (Kobuki's back
+//! caster, 2 mm up) carries no load at rest: it is left out, named with its height.
 
 use std::collections::{BTreeMap, BTreeSet};
 
@@ -11,8 +18,18 @@ use crate::error::Result;
 use crate::model::robot::{Body, Caster, JointNames};
 use crate::model::support::MAX_CASTERS;
 
-/// A caster or a wheel must rest on the wheels' ground plane within this, m.
-const GROUND_TOLERANCE_M: f64 = 1e-3;
+/// A support up to this above the wheels' ground plane touches it, m.
+pub(super) const GROUND_TOLERANCE_M: f64 = 1e-3;
+
+/// A support up to this below the wheels' ground plane is brought to it, m.
+pub(super) const GROUND_SNAP_M: f64 = 3e-3;
+
+/// A link up to this above the wheels' ground plane is named as left out, m.
+const NEAR_ABOVE_M: f64 = 5e-3;
+
+/// A link near the ground but above it: its caster unit's joint, the link, its height above the
+/// plane (m) and its geometry in words.
+type Above<'t> = (&'t str, &'t str, f64, String);
 
 /// `'a', 'b'`: the joints of caster units, quoted, for a message.
 fn joint_list<T>(units: &[(&urdf_rs::Joint, T)]) -> String {
@@ -23,10 +40,19 @@ fn joint_list<T>(units: &[(&urdf_rs::Joint, T)]) -> String {
         .join(", ")
 }
 
+/// A link above the plane, in words.
+fn above_words((joint, link, height_m, words): &Above<'_>) -> String {
+    format!(
+        "link '{link}' (joint '{joint}'): its lowest point ({words}) is {:.2} mm above the wheels' ground plane",
+        1e3 * height_m
+    )
+}
+
 impl Converter<'_> {
     /// Caster units found by detection: (joint, links) for every link other than the wheels
     /// and the root whose collision touches the ground plane; below a movable joint, the unit is
     /// that joint's whole subtree (a swivel caster with its wheel).
+    #[allow(clippy::too_many_arguments)]
     fn detect_casters<'t>(
         &'t self,
         tree: &Tree<'t>,
@@ -34,6 +60,7 @@ impl Converter<'_> {
         origin_z: f64,
         ground_z: f64,
         warnings: &mut Vec<String>,
+        above: &mut Vec<Above<'t>>,
     ) -> Result<Vec<(&'t urdf_rs::Joint, Vec<&'t str>)>> {
         let mut units: Vec<(&urdf_rs::Joint, Vec<&str>)> = Vec::new();
         let mut seen = BTreeSet::new();
@@ -46,20 +73,24 @@ impl Converter<'_> {
                 continue;
             };
             let z = low.z_m - origin_z;
-            if z < ground_z - GROUND_TOLERANCE_M {
+            if z < ground_z - GROUND_SNAP_M {
                 return Err(self.err(
                     format!("link '{link}'.collision"),
                     format!(
-                        "reaches {:.2} mm below the wheels' ground plane: the robot would rest on it; lower the wheels or raise it",
-                        1e3 * (ground_z - z)
+                        "reaches {:.2} mm below the wheels' ground plane, more than the {} mm cosim takes up: the robot would rest on it and not on its wheels; lower the wheels or raise it",
+                        1e3 * (ground_z - z),
+                        1e3 * GROUND_SNAP_M
                     ),
                 ));
             }
-            if z > ground_z + GROUND_TOLERANCE_M {
-                continue;
-            }
             let path = tree.path_to(link);
             let unit_joint = path.iter().find(|p| !is_fixed(p)).copied().unwrap_or(j);
+            if z > ground_z + GROUND_TOLERANCE_M {
+                if z <= ground_z + NEAR_ABOVE_M {
+                    above.push((unit_joint.name.as_str(), link, z - ground_z, low.words));
+                }
+                continue;
+            }
             if seen.insert(unit_joint.name.as_str()) {
                 units.push((
                     unit_joint,
@@ -80,20 +111,28 @@ impl Converter<'_> {
         ground_z: f64,
         detected: &mut Vec<String>,
         warnings: &mut Vec<String>,
-    ) -> Result<Vec<Caster>> {
+    ) -> Result<(Vec<Caster>, Vec<String>)> {
         let hint = "name them with [robot] caster_joints = [...] in the scenario, or --caster-joint (repeatable)";
+        let mut above = Vec::new();
         let units: Vec<(&urdf_rs::Joint, Vec<&str>)> = if names.casters.is_empty() {
-            let units = self.detect_casters(tree, body_of, origin.z, ground_z, warnings)?;
+            let units =
+                self.detect_casters(tree, body_of, origin.z, ground_z, warnings, &mut above)?;
             if units.is_empty() {
-                let skipped = if warnings.is_empty() {
+                let skipped: Vec<String> = warnings
+                    .iter()
+                    .cloned()
+                    .chain(above.iter().map(above_words))
+                    .collect();
+                let skipped = if skipped.is_empty() {
                     String::new()
                 } else {
-                    format!(" ({})", warnings.join("; "))
+                    format!(" ({})", skipped.join("; "))
                 };
                 return Err(self.err(
                     "robot (caster joints)",
                     format!(
-                        "no caster: no link other than the wheels has a collision geometry touching the wheels' ground plane z = {ground_z:.4} m (within 1 mm) at rest; {hint}{skipped}"
+                        "no caster: no link other than the wheels has a collision geometry touching the wheels' ground plane z = {ground_z:.4} m (from 1 mm above to {} mm below) at rest; {hint}{skipped}",
+                        1e3 * GROUND_SNAP_M
                     ),
                 ));
             }
@@ -134,10 +173,22 @@ impl Converter<'_> {
                 ),
             ));
         }
-        units
+        let casters = units
             .iter()
             .map(|(j, links)| self.caster(j, links, tree, origin, ground_z))
-            .collect()
+            .collect::<Result<Vec<Caster>>>()?;
+        let taken: Vec<&str> = units.iter().map(|(j, _)| j.name.as_str()).collect();
+        let left_out = above
+            .iter()
+            .filter(|a| !taken.contains(&a.0))
+            .map(|a| {
+                format!(
+                    "{}: left out of the supports (it carries no load at rest)",
+                    above_words(a)
+                )
+            })
+            .collect();
+        Ok((casters, left_out))
     }
 
     fn caster(
@@ -158,12 +209,12 @@ impl Converter<'_> {
         })?;
         let contact = low.point_m - origin;
         let offset = contact.z - ground_z;
-        if offset.abs() > GROUND_TOLERANCE_M {
+        if !(-GROUND_SNAP_M..=GROUND_TOLERANCE_M).contains(&offset) {
             return Err(self.err(
                 format!("joint '{name}'.origin"),
                 format!(
-                    "the caster's lowest point ({}) is at z = {:.4} m but the wheels touch z = {ground_z:.4} m: it must rest on the same ground plane (within 1 mm)",
-                    low.words, contact.z
+                    "the caster's lowest point ({}) is at z = {:.4} m but the wheels touch z = {ground_z:.4} m: it must rest on the same ground plane (from 1 mm above to {} mm below)",
+                    low.words, contact.z, 1e3 * GROUND_SNAP_M
                 ),
             ));
         }

@@ -54,7 +54,9 @@ impl Converter<'_> {
         let tensor = Matrix3::new(
             i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz,
         );
-        if m > 0.0 {
+        // A zero tensor is a light link repaired to a point mass (`problems`), which already
+        // refused every other invalid inertia.
+        if m > 0.0 && tensor != Matrix3::zeros() {
             check_inertia(&tensor).map_err(|e| self.err(format!("{field}.inertia"), e))?;
         }
         let frame = root_from * iso(&inertial.origin);

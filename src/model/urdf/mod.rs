@@ -3,9 +3,15 @@
 //! What a real URDF may contain and how cosim reads it:
 //! - any tree with one root (a massless `base_footprint` is fine); links without `<inertial>` or
 //!   with zero mass add nothing; every link not below a wheel joint is part of the chassis;
+//! - every problem of the file's elements in one error, each with its element path; a link
+//!   lighter than 0.1 % of the robot is repaired instead (`problems`); urdf-rs's own parse errors
+//!   are located at their element and line (`xml`);
 //! - wheels: the two continuous joints that mirror each other across the root's x–z plane with a
-//!   cylinder or sphere collision (named joints override); rotated joint frames
-//!   (`rpy="-1.57 0 0"`, `axis="0 0 1"`) are resolved to the root frame;
+//!   cylinder or sphere collision (named joints override), hanging from the chassis through
+//!   fixed or passive (prismatic, revolute) joints; rotated joint frames (`rpy="-1.57 0 0"`,
+//!   `axis="0 0 1"`) are resolved to the root frame; the passive joints are held where the wheels
+//!   and the chassis's supports rest on one plane (`passive`); more continuous wheel joints on
+//!   the ground than the pair are "not a differential drive" unless named as casters;
 //! - casters: one to four, of any collision shape (sphere, box, cylinder, capsule, STL/OBJ mesh);
 //!   the contact point is the geometry's lowest point at rest. A caster with a swivel (a
 //!   continuous joint) and a wheel below it is one free caster; its joints are held fixed;
@@ -13,18 +19,24 @@
 //! - mesh URIs (`package://`, `file://`, relative) resolve against the package roots and the
 //!   URDF's folder; a visual mesh that does not resolve is drawn as its link's collision
 //!   primitive, with one warning;
-//! - a `.xacro` file is refused with the advice to run xacro first.
+//! - a file that needs xacro (a `xacro:` element, a `${...}` or `$(...)` outside comments) is
+//!   refused with the advice to run xacro first; a `xmlns:xacro` declaration needs nothing.
 //!
-//! The files below it, one job each: `tree` (the link tree and joint lookup), `wheels`,
-//! `casters`, `contact` (a collision geometry's lowest point), `inertial` (mass properties),
-//! `visuals` (drawable shapes); this file reads the URDF and assembles the [`Robot`].
+//! The files below it, one job each: `xml` (the light scan before urdf-rs), `problems` (every
+//! element's problems, light-link repairs), `tree` (the link tree and joint lookup), `wheels`,
+//! `passive` (joints between the chassis and a wheel), `casters`, `contact` (a collision
+//! geometry's lowest point), `inertial` (mass properties), `visuals` (drawable shapes); this file
+//! reads the URDF and assembles the [`Robot`].
 
 mod casters;
 mod contact;
 mod inertial;
+mod passive;
+mod problems;
 mod tree;
 mod visuals;
 mod wheels;
+mod xml;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -34,7 +46,8 @@ use nalgebra::Vector3;
 use super::mass::{RigidPart, check_inertia};
 use super::mesh;
 use super::robot::{Body, Caster, JointNames, Robot, Wheel};
-use crate::error::{Error, Result, read_text};
+use crate::error::{Error, FieldError, Result, read_text};
+use problems::Repairs;
 use tree::{Tree, is_fixed};
 
 /// Reads and checks the URDF at `path`; `names` say which joints are the wheels and the casters
@@ -56,21 +69,14 @@ pub fn load_robot_with(
     package_paths: &[PathBuf],
 ) -> Result<Robot> {
     let text = read_text(path)?;
-    if is_xacro(path, &text) {
-        return Err(Error::invalid(
-            path,
-            "robot",
-            "this is a xacro file, not a URDF: expand it first (ROS 2: `ros2 run xacro xacro FILE.urdf.xacro > FILE.urdf`, ROS 1: `rosrun xacro xacro ...`) and give cosim the .urdf",
-        ));
-    }
-    let urdf = urdf_rs::read_from_string(&text)
-        .map_err(|e| Error::invalid(path, "robot", format!("malformed URDF: {e}")))?;
+    let mut urdf = parse(path, &text)?;
+    let repairs = problems::check_and_repair(&mut urdf).map_err(|p| Error::problems(path, p))?;
     let converter = Converter {
         path,
         urdf: &urdf,
         roots: mesh::package_roots(package_paths),
+        repairs,
     };
-    super::limits::check_urdf(path, &urdf)?;
     let robot = converter.robot(names)?;
     for w in &robot.warnings {
         eprintln!("warning: {}: {w}", path.display());
@@ -78,16 +84,61 @@ pub fn load_robot_with(
     Ok(robot)
 }
 
-fn is_xacro(path: &Path, text: &str) -> bool {
-    path.extension().is_some_and(|e| e == "xacro")
-        || text.contains("xmlns:xacro")
-        || text.contains("<xacro:")
+/// The text of a URDF read by urdf-rs, after the light scan (`xml`): the nesting depth bounded,
+/// the root `<robot>`, nothing to expand with xacro; urdf-rs's errors located at their elements.
+fn parse(path: &Path, text: &str) -> Result<urdf_rs::Robot> {
+    let scan = match xml::scan(text) {
+        Ok(scan) => Some(scan),
+        Err(xml::ScanError::TooDeep(line)) => {
+            return Err(Error::invalid(
+                path,
+                format!("robot (line {line})"),
+                format!(
+                    "the XML nests deeper than {} elements, cosim's bound (a URDF nests about 6 deep)",
+                    xml::MAX_DEPTH
+                ),
+            ));
+        }
+        // Not well-formed: urdf-rs says where.
+        Err(xml::ScanError::Malformed) => None,
+    };
+    if let Some(scan) = &scan {
+        if scan.root_name() != "robot" {
+            return Err(Error::invalid(
+                path,
+                "robot (line 1)",
+                format!(
+                    "the root element is <{}>, not <robot>: this is not a URDF (an SDF <model> or <sdf> is converted with `gz sdf` or written as URDF)",
+                    scan.root_name()
+                ),
+            ));
+        }
+        if let Some(at) = scan.needs_xacro() {
+            return Err(Error::invalid(
+                path,
+                "robot",
+                format!(
+                    "this file needs xacro ({at}): expand it first (ROS 2: `ros2 run xacro xacro FILE.urdf.xacro > FILE.urdf`, ROS 1: `rosrun xacro xacro ...`) and give cosim the .urdf"
+                ),
+            ));
+        }
+    }
+    urdf_rs::read_from_string(text).map_err(|e| {
+        let located: Vec<FieldError> = scan.map(|s| s.locate(text)).unwrap_or_default();
+        if located.is_empty() {
+            Error::invalid(path, "robot", format!("malformed URDF: {e}"))
+        } else {
+            Error::problems(path, located)
+        }
+    })
 }
 
 struct Converter<'a> {
     path: &'a Path,
     urdf: &'a urdf_rs::Robot,
     roots: Vec<PathBuf>,
+    /// The light links repaired before (see `problems`).
+    repairs: Repairs,
 }
 
 impl Converter<'_> {
@@ -124,10 +175,15 @@ impl Converter<'_> {
     /// The robot: the link tree, the wheels, the robot frame at the axle, mass properties and
     /// shapes per body, the casters and the substitutions made, checked as a whole.
     fn robot(&self, names: &JointNames) -> Result<Robot> {
-        let tree = self.tree()?;
         let mut detected = Vec::new();
-        let (left_joint, right_joint) = self.pick_wheels(names, &tree, &mut detected)?;
+        let mut considered = Vec::new();
+        let at_zero = self.tree()?;
+        let (left_joint, right_joint) =
+            self.pick_wheels(names, &at_zero, &mut detected, &mut considered)?;
+        let (positions, passive_notes) = self.hold_passive(&at_zero, [left_joint, right_joint]);
+        let tree = self.tree_at(&positions)?;
         let body_of = self.bodies(&tree, [left_joint, right_joint]);
+        self.check_wheel_repairs(&body_of)?;
         let [left_center, right_center] = [left_joint, right_joint].map(|j| {
             tree.root_from_link[j.child.link.as_str()]
                 .translation
@@ -137,16 +193,25 @@ impl Converter<'_> {
         let parts = self.parts(&tree, &body_of, origin)?;
         let (visuals, mut warnings) =
             self.visuals(&tree, &body_of, origin, [left_center, right_center]);
+        warnings.extend(self.repairs.iter().map(|r| r.note.clone()));
         let part = |b: Body| RigidPart::combine(parts.get(&b).into_iter().flatten());
         let chassis = self.chassis(tree.root, part(Body::Chassis))?;
+        let robot_mass_kg = RigidPart::combine(parts.values().flatten()).mass_kg;
         let wheel = |joint, center_m: Vector3<f64>, body| {
-            self.wheel(joint, &tree, center_m - origin, part(body))
+            self.wheel(joint, &tree, center_m - origin, part(body), robot_mass_kg)
         };
         let left = wheel(left_joint, left_center, Body::LeftWheel)?;
         let right = wheel(right_joint, right_center, Body::RightWheel)?;
         self.check_same_radius(&left, &right)?;
         let ground_z = left.center_m.z - left.radius_m;
-        let casters = self.pick_casters(
+        self.check_two_driven(
+            names,
+            &tree,
+            [left_joint, right_joint],
+            ground_z + origin.z,
+            casters::GROUND_SNAP_M,
+        )?;
+        let (casters, left_out) = self.pick_casters(
             names,
             &tree,
             &body_of,
@@ -155,7 +220,13 @@ impl Converter<'_> {
             &mut detected,
             &mut warnings,
         )?;
-        let substitutions = substitutions(&self.held_joints(&left, &right), &casters);
+        let mut substitutions = passive_notes;
+        substitutions.extend(substitutions_of(
+            &self.held_joints(&tree, [left_joint, right_joint]),
+            &casters,
+        ));
+        substitutions.extend(left_out);
+        substitutions.extend(self.repairs.iter().map(|r| r.note.clone()));
         let robot = Robot {
             name: self.urdf.name.clone(),
             source: self.path.to_path_buf(),
@@ -165,11 +236,36 @@ impl Converter<'_> {
             casters,
             visuals,
             detected,
+            considered,
             warnings,
             substitutions,
             mesh_files: self.mesh_files(),
         };
         self.check_robot(tree.root, robot)
+    }
+
+    /// Refuses a repaired link (see `problems`) that belongs to a driven wheel: the wheel's
+    /// inertia and rolling radius are its own numbers.
+    fn check_wheel_repairs(&self, body_of: &BTreeMap<&str, Body>) -> Result<()> {
+        let bad: Vec<FieldError> = self
+            .repairs
+            .iter()
+            .filter(|r| body_of.get(r.link.as_str()) != Some(&Body::Chassis))
+            .map(|r| {
+                FieldError::new(
+                    &r.problem.field,
+                    format!(
+                        "{}; a driven wheel's link is not repaired (its inertia and radius are the wheel's): fix it in the URDF",
+                        r.problem.message
+                    ),
+                )
+            })
+            .collect();
+        if bad.is_empty() {
+            Ok(())
+        } else {
+            Err(Error::problems(self.path, bad))
+        }
     }
 
     /// Which body each link belongs to: a wheel joint's subtree to that wheel, the rest to the
@@ -237,13 +333,18 @@ impl Converter<'_> {
         Ok(())
     }
 
-    /// The movable joints other than the wheels', in URDF order: each is held at zero.
-    fn held_joints(&self, left: &Wheel, right: &Wheel) -> Vec<&urdf_rs::Joint> {
-        let wheel_names = [left.joint.as_str(), right.joint.as_str()];
+    /// The movable joints other than the wheels' and those between the chassis and a wheel
+    /// (stated by `hold_passive`), in URDF order: each is held at zero.
+    fn held_joints(&self, tree: &Tree<'_>, wheels: [&urdf_rs::Joint; 2]) -> Vec<&urdf_rs::Joint> {
+        let to_wheels: Vec<&str> = wheels
+            .iter()
+            .flat_map(|w| tree.path_to(w.child.link.as_str()))
+            .map(|j| j.name.as_str())
+            .collect();
         self.urdf
             .joints
             .iter()
-            .filter(|j| !is_fixed(j) && !wheel_names.contains(&j.name.as_str()))
+            .filter(|j| !is_fixed(j) && !to_wheels.contains(&j.name.as_str()))
             .collect()
     }
 
@@ -264,7 +365,7 @@ impl Converter<'_> {
 /// The substitutions cosim makes, in words: each held joint (a caster's, or one whose link
 /// rides with the chassis), how more than one caster shares the load, and each caster whose
 /// contact is moved onto the wheels' ground plane.
-fn substitutions(held: &[&urdf_rs::Joint], casters: &[Caster]) -> Vec<String> {
+fn substitutions_of(held: &[&urdf_rs::Joint], casters: &[Caster]) -> Vec<String> {
     let mut substitutions: Vec<String> = held
         .iter()
         .map(|j| {
@@ -289,9 +390,11 @@ fn substitutions(held: &[&urdf_rs::Joint], casters: &[Caster]) -> Vec<String> {
     }
     for c in casters.iter().filter(|c| c.ground_offset_m.abs() > 1e-9) {
         substitutions.push(format!(
-            "caster '{}': its lowest point is {:+.2} mm off the wheels' ground plane; its contact is taken on the plane",
+            "caster '{}': its lowest point is {:+.2} mm off the wheels' ground plane; its contact is taken on the plane (a support from {} mm above to {} mm below it is: a tyre, a suspension or the floor takes up that much)",
             c.joint,
-            1e3 * c.ground_offset_m
+            1e3 * c.ground_offset_m,
+            1e3 * casters::GROUND_TOLERANCE_M,
+            1e3 * casters::GROUND_SNAP_M
         ));
     }
     substitutions
@@ -331,6 +434,7 @@ mod tests {
             path: Path::new("t.urdf"),
             urdf: &urdf,
             roots: Vec::new(),
+            repairs: Repairs::new(),
         };
         converter.robot(names)
     }

@@ -1,9 +1,9 @@
-//! The link tree of a URDF at the zero joint positions: link poses in the root frame, the
-//! joint above each link, and joint lookup by name.
+//! The link tree of a URDF with its movable joints at given positions (zero unless held
+//! elsewhere): link poses in the root frame, the joint above each link, and joint lookup by name.
 
 use std::collections::BTreeMap;
 
-use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 
 use super::Converter;
 use crate::error::Result;
@@ -25,7 +25,30 @@ pub(super) fn finite_pose(pose: &urdf_rs::Pose) -> bool {
         .all(|v| v.is_finite())
 }
 
-/// The kinematic tree at the zero joint positions.
+/// The motion of joint `j` at position `q` (m for a prismatic joint, rad for a rotating one), in
+/// the joint's frame.
+pub(super) fn motion(j: &urdf_rs::Joint, q: f64) -> Isometry3<f64> {
+    let axis = Vector3::from(j.axis.xyz.0);
+    if q == 0.0 || axis.norm() == 0.0 {
+        return Isometry3::identity();
+    }
+    match j.joint_type {
+        urdf_rs::JointType::Prismatic => Isometry3::from_parts(
+            Translation3::from(axis.normalize() * q),
+            UnitQuaternion::identity(),
+        ),
+        urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => Isometry3::from_parts(
+            Translation3::identity(),
+            UnitQuaternion::from_axis_angle(&Unit::new_normalize(axis), q),
+        ),
+        _ => Isometry3::identity(),
+    }
+}
+
+/// Positions of the joints held away from zero, by joint name (m or rad).
+pub(super) type Positions = BTreeMap<String, f64>;
+
+/// The kinematic tree with the joints at their [`Positions`].
 pub(super) struct Tree<'a> {
     pub(super) root: &'a str,
     /// Pose of every link in the root frame.
@@ -65,11 +88,6 @@ impl<'a> Tree<'a> {
         out
     }
 
-    /// Whether `link` is fixed to the root through fixed joints only.
-    pub(super) fn rigid_to_root(&self, link: &str) -> bool {
-        self.path_to(link).iter().all(|j| is_fixed(j))
-    }
-
     /// Rotation of a joint's frame in the root frame.
     pub(super) fn joint_rotation(&self, j: &urdf_rs::Joint) -> UnitQuaternion<f64> {
         self.root_from_link[j.parent.link.as_str()].rotation * iso(&j.origin).rotation
@@ -81,7 +99,13 @@ pub(super) fn is_fixed(j: &urdf_rs::Joint) -> bool {
 }
 
 impl Converter<'_> {
+    /// The tree with every joint at zero.
     pub(super) fn tree(&self) -> Result<Tree<'_>> {
+        self.tree_at(&Positions::new())
+    }
+
+    /// The tree with the joints of `positions` there and the others at zero.
+    pub(super) fn tree_at(&self, positions: &Positions) -> Result<Tree<'_>> {
         let links: BTreeMap<&str, &urdf_rs::Link> = self
             .urdf
             .links
@@ -134,7 +158,11 @@ impl Converter<'_> {
                 if root_from_link.contains_key(child) {
                     return Err(self.err(format!("joint '{}'", j.name), "the links form a loop"));
                 }
-                root_from_link.insert(child, root_from_link[parent] * iso(&j.origin));
+                let q = positions.get(&j.name).copied().unwrap_or(0.0);
+                root_from_link.insert(
+                    child,
+                    root_from_link[parent] * iso(&j.origin) * motion(j, q),
+                );
                 frontier.push(child);
             }
         }

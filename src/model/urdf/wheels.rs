@@ -13,6 +13,11 @@ use crate::model::robot::{JointNames, Wheel};
 /// Two wheel joints mirror each other when their centres agree to this, m.
 const MIRROR_TOLERANCE_M: f64 = 1e-3;
 
+/// A driven wheel must weigh at least this share of the robot: the engine's contact solver
+/// cannot carry a lighter body between the chassis and the ground (a 1e-12 kg wheel ends in an
+/// engine-health error). The gallery's lightest wheels weigh 2.8 % of their robot.
+pub(super) const MIN_WHEEL_MASS_FRACTION: f64 = 1e-4;
+
 /// How to settle an undetected or ambiguous wheel pair, for the error.
 const WHEEL_NAMES_HINT: &str = "name them with [robot] left_wheel_joint / right_wheel_joint in the scenario, or --left-wheel-joint / --right-wheel-joint";
 
@@ -47,6 +52,27 @@ fn mirrored_pairs<'t>(
         .collect()
 }
 
+/// A joint's axis in the root frame, of unit length (zero when the file's axis is zero).
+fn root_axis(j: &urdf_rs::Joint, tree: &Tree<'_>) -> Vector3<f64> {
+    let axis = tree.joint_rotation(j) * Vector3::from(j.axis.xyz.0);
+    axis.try_normalize(0.0).unwrap_or(axis)
+}
+
+/// Whether a unit axis runs across the robot (along the root's y axis).
+fn across(axis: &Vector3<f64>) -> bool {
+    axis.y.abs() >= 1.0 - 1e-6
+}
+
+/// The radius of a link's first cylinder or sphere collision, m.
+pub(super) fn round_radius(link: &urdf_rs::Link) -> Option<f64> {
+    link.collision.iter().find_map(|c| match c.geometry {
+        urdf_rs::Geometry::Cylinder { radius, .. } | urdf_rs::Geometry::Sphere { radius } => {
+            Some(radius)
+        }
+        _ => None,
+    })
+}
+
 impl Converter<'_> {
     fn wheel_joint(&self, name: &str, field: &str) -> Result<&urdf_rs::Joint> {
         let joint = self.joint_named(name, field)?;
@@ -62,53 +88,124 @@ impl Converter<'_> {
         Ok(joint)
     }
 
-    /// Whether a joint looks like a driven wheel: continuous, on the chassis, axis along y, and a
-    /// cylinder or sphere collision on its child.
-    fn is_wheel_candidate(&self, j: &urdf_rs::Joint, tree: &Tree<'_>) -> bool {
-        let axis = tree.joint_rotation(j) * Vector3::from(j.axis.xyz.0);
-        matches!(j.joint_type, urdf_rs::JointType::Continuous)
-            && tree.rigid_to_root(j.parent.link.as_str())
-            && axis.norm() > 0.0
-            && axis.normalize().y.abs() >= 1.0 - 1e-6
-            && tree.links[j.child.link.as_str()].collision.iter().any(|c| {
-                matches!(
-                    c.geometry,
-                    urdf_rs::Geometry::Cylinder { .. } | urdf_rs::Geometry::Sphere { .. }
-                )
-            })
+    /// Why a continuous joint is not a driven-wheel candidate (`None`: it is one). A candidate
+    /// hangs from the chassis through fixed or passive (prismatic, revolute) joints only, turns
+    /// about an axis across the robot (the root's y) and has a cylinder or sphere collision.
+    fn not_a_candidate(&self, j: &urdf_rs::Joint, tree: &Tree<'_>) -> Option<String> {
+        for p in tree.path_to(j.parent.link.as_str()) {
+            match p.joint_type {
+                urdf_rs::JointType::Continuous => {
+                    return Some(format!(
+                        "below the continuous joint '{}' (a caster's wheel on its swivel)",
+                        p.name
+                    ));
+                }
+                urdf_rs::JointType::Floating
+                | urdf_rs::JointType::Planar
+                | urdf_rs::JointType::Spherical => {
+                    return Some(format!("below the {:?} joint '{}'", p.joint_type, p.name));
+                }
+                _ => {}
+            }
+        }
+        let axis = root_axis(j, tree);
+        if !across(&axis) {
+            return Some(format!(
+                "its axis runs along ({:.3}, {:.3}, {:.3}) in the root frame, not across the robot (the root's y axis)",
+                axis.x, axis.y, axis.z
+            ));
+        }
+        if round_radius(tree.links[j.child.link.as_str()]).is_none() {
+            return Some(format!(
+                "link '{}' has no cylinder or sphere collision",
+                j.child.link
+            ));
+        }
+        None
+    }
+
+    /// Every continuous joint with the reason it is not a candidate (`None` for a candidate).
+    fn assess<'t>(&'t self, tree: &Tree<'_>) -> Vec<(&'t urdf_rs::Joint, Option<String>)> {
+        self.urdf
+            .joints
+            .iter()
+            .filter(|j| matches!(j.joint_type, urdf_rs::JointType::Continuous))
+            .map(|j| (j, self.not_a_candidate(j, tree)))
+            .collect()
     }
 
     /// The two driven wheel joints: both named, or the one mirrored pair among the candidates
-    /// (a named side fixes that side); a detection is noted in `detected`.
+    /// (a named side fixes that side); a detection is noted in `detected`, and every continuous
+    /// joint it considered, with why it took or left it, in `considered`.
     pub(super) fn pick_wheels<'t>(
         &'t self,
         names: &JointNames,
         tree: &Tree<'_>,
         detected: &mut Vec<String>,
+        considered: &mut Vec<String>,
     ) -> Result<(&'t urdf_rs::Joint, &'t urdf_rs::Joint)> {
         let (named_left, named_right) = self.named_wheels(names)?;
         if let (Some(l), Some(r)) = (named_left, named_right) {
             return Ok((l, r));
         }
-        let candidates: Vec<&urdf_rs::Joint> = self
-            .urdf
-            .joints
+        let assessed = self.assess(tree);
+        let candidates: Vec<&urdf_rs::Joint> = assessed
             .iter()
-            .filter(|j| self.is_wheel_candidate(j, tree))
+            .filter(|(_, why)| why.is_none())
+            .map(|(j, _)| *j)
             .collect();
         let lefts: Vec<&urdf_rs::Joint> = named_left.map_or(candidates.clone(), |l| vec![l]);
         let rights: Vec<&urdf_rs::Joint> = named_right.map_or(candidates.clone(), |r| vec![r]);
         let pairs = mirrored_pairs(&lefts, &rights, tree);
+        let words = |taken: Option<(&str, &str)>| -> Vec<String> {
+            assessed
+                .iter()
+                .map(|(j, why)| {
+                    let verdict = match (why, taken) {
+                        (Some(why), _) => format!("left out: {why}"),
+                        (None, Some((l, _))) if l == j.name => "taken: the left wheel".into(),
+                        (None, Some((_, r))) if r == j.name => "taken: the right wheel".into(),
+                        (None, Some(_)) => {
+                            "left out: a candidate, but not in the mirrored pair".into()
+                        }
+                        (None, None) => {
+                            let c = center_m(j, tree);
+                            format!("a candidate at ({:.4}, {:.4}, {:.4}) m", c.x, c.y, c.z)
+                        }
+                    };
+                    format!("continuous joint '{}': {verdict}", j.name)
+                })
+                .collect()
+        };
         match pairs.as_slice() {
             [(l, r)] => {
                 detected.push(format!(
                     "wheels: '{}' (left) and '{}' (right): the continuous joints with a round collision that mirror each other across the x-z plane",
                     l.name, r.name
                 ));
+                considered.extend(words(Some((l.name.as_str(), r.name.as_str()))));
                 Ok((*l, *r))
             }
-            [] => Err(self.no_wheel_pair(&candidates, tree)),
+            [] => Err(self.no_wheel_pair(&candidates, tree, &words(None))),
             many => {
+                // More than one axle on the ground is not a differential drive.
+                let ground = many
+                    .iter()
+                    .map(|(l, _)| self.bottom_z(l, tree))
+                    .fold(f64::INFINITY, f64::min);
+                let on_ground: Vec<&urdf_rs::Joint> = candidates
+                    .iter()
+                    .copied()
+                    .filter(|j| {
+                        many.iter()
+                            .any(|(l, r)| l.name == j.name || r.name == j.name)
+                    })
+                    .filter(|j| !names.casters.contains(&j.name))
+                    .filter(|j| (self.bottom_z(j, tree) - ground).abs() <= MIRROR_TOLERANCE_M)
+                    .collect();
+                if on_ground.len() > 2 {
+                    return Err(self.not_a_ddmr(&on_ground));
+                }
                 let list = many
                     .iter()
                     .map(|(l, r)| format!("('{}', '{}')", l.name, r.name))
@@ -120,6 +217,72 @@ impl Converter<'_> {
                 ))
             }
         }
+    }
+
+    /// The lowest point of a wheel candidate's round collision in the root frame (its centre
+    /// less its radius), m.
+    fn bottom_z(&self, j: &urdf_rs::Joint, tree: &Tree<'_>) -> f64 {
+        let radius = round_radius(tree.links[j.child.link.as_str()]).unwrap_or(0.0);
+        center_m(j, tree).z - radius
+    }
+
+    /// "not a differential drive": `driven` are the continuous wheel joints on the ground.
+    fn not_a_ddmr(&self, driven: &[&urdf_rs::Joint]) -> Error {
+        let list = driven
+            .iter()
+            .map(|j| format!("'{}'", j.name))
+            .collect::<Vec<_>>()
+            .join(", ");
+        self.err(
+            "robot (wheel joints)",
+            format!(
+                "not a differential drive ({} driven wheels: {list}): cosim models two driven wheels on one axle and free casters, and these continuous joints all turn a round wheel across the robot on the ground. If all but two roll freely, name those as casters ([robot] caster_joints = [...] in the scenario, or --caster-joint)",
+                driven.len()
+            ),
+        )
+    }
+
+    /// Refuses the robot when continuous joints other than the wheel pair `[left, right]` turn
+    /// candidate wheels in mirrored pairs (another axle) that touch the ground plane `ground_z`
+    /// (within `band_m` below and 1 mm above), unless they are named as casters. A candidate
+    /// without a mirror partner (a centre idler wheel) is left to the casters.
+    pub(super) fn check_two_driven(
+        &self,
+        names: &JointNames,
+        tree: &Tree<'_>,
+        [left, right]: [&urdf_rs::Joint; 2],
+        ground_z: f64,
+        band_m: f64,
+    ) -> Result<()> {
+        let others: Vec<&urdf_rs::Joint> = self
+            .assess(tree)
+            .into_iter()
+            .filter(|(j, why)| {
+                why.is_none()
+                    && j.name != left.name
+                    && j.name != right.name
+                    && !names.casters.contains(&j.name)
+            })
+            .map(|(j, _)| j)
+            .filter(|j| {
+                let dz = self.bottom_z(j, tree) - ground_z;
+                (-band_m..=MIRROR_TOLERANCE_M).contains(&dz)
+            })
+            .collect();
+        let others: Vec<&urdf_rs::Joint> = others
+            .iter()
+            .copied()
+            .filter(|a| {
+                others
+                    .iter()
+                    .any(|b| mirrored(a, b, tree) || mirrored(b, a, tree))
+            })
+            .collect();
+        if others.is_empty() {
+            return Ok(());
+        }
+        let driven: Vec<&urdf_rs::Joint> = [left, right].into_iter().chain(others).collect();
+        Err(self.not_a_ddmr(&driven))
     }
 
     /// The left and the right wheel joint where `names` names them (each checked continuous, the
@@ -144,7 +307,12 @@ impl Converter<'_> {
     /// The error when no pair of `candidates` mirrors: a joint of another type that mirrors a
     /// candidate is most likely a wheel joint with the wrong type, and is named; otherwise the
     /// candidates are listed with their centres.
-    fn no_wheel_pair(&self, candidates: &[&urdf_rs::Joint], tree: &Tree<'_>) -> Error {
+    fn no_wheel_pair(
+        &self,
+        candidates: &[&urdf_rs::Joint],
+        tree: &Tree<'_>,
+        considered: &[String],
+    ) -> Error {
         let near_miss = self.urdf.joints.iter().find(|j| {
             !matches!(j.joint_type, urdf_rs::JointType::Continuous)
                 && candidates
@@ -160,18 +328,15 @@ impl Converter<'_> {
                 ),
             );
         }
-        let list = candidates
-            .iter()
-            .map(|j| {
-                let c = center_m(j, tree);
-                format!("'{}' at ({:.4}, {:.4}, {:.4}) m", j.name, c.x, c.y, c.z)
-            })
-            .collect::<Vec<_>>()
-            .join(", ");
+        let list = if considered.is_empty() {
+            "the URDF has no continuous joint".to_string()
+        } else {
+            considered.join("; ")
+        };
         self.err(
             "robot (wheel joints)",
             format!(
-                "no pair of continuous joints with a cylinder or sphere collision mirrors across the root link's x-z plane (within 1 mm); candidates: [{list}]; {WHEEL_NAMES_HINT}"
+                "no pair of continuous joints with a cylinder or sphere collision, across the robot, mirrors across the root link's x-z plane (within 1 mm): {list}; {WHEEL_NAMES_HINT}"
             ),
         )
     }
@@ -182,31 +347,33 @@ impl Converter<'_> {
         tree: &Tree<'_>,
         center_m: Vector3<f64>,
         part: RigidPart,
+        robot_mass_kg: f64,
     ) -> Result<Wheel> {
         let link = joint.child.link.as_str();
-        let axis = tree.joint_rotation(joint) * Vector3::from(joint.axis.xyz.0);
-        if axis.norm() == 0.0 || axis.normalize().y.abs() < 1.0 - 1e-6 {
+        let axis = root_axis(joint, tree);
+        if !across(&axis) {
             return Err(self.err(
                 format!("joint '{}'.axis", joint.name),
-                "a wheel axis must be along the robot's y axis",
+                format!(
+                    "a wheel axis must be along the robot's y axis; it runs along ({:.3}, {:.3}, {:.3}) in the root frame",
+                    axis.x, axis.y, axis.z
+                ),
             ));
         }
-        if part.mass_kg <= 0.0 {
+        let min_kg = MIN_WHEEL_MASS_FRACTION * robot_mass_kg;
+        if !(part.mass_kg >= min_kg && part.mass_kg > 0.0) {
             return Err(self.err(
                 format!("link '{link}'.inertial.mass"),
-                "a wheel must have a positive mass",
+                format!(
+                    "a wheel of {} kg on a {} kg robot: a wheel must weigh at least {} % of the robot ({} kg); the engine cannot carry a lighter one",
+                    crate::trajectory::fmt_num(part.mass_kg),
+                    crate::trajectory::fmt_num(robot_mass_kg),
+                    crate::trajectory::fmt_num(100.0 * MIN_WHEEL_MASS_FRACTION),
+                    crate::trajectory::fmt_num(min_kg)
+                ),
             ));
         }
-        let radius_m = tree.links[link]
-            .collision
-            .iter()
-            .find_map(|c| match c.geometry {
-                urdf_rs::Geometry::Cylinder { radius, .. } | urdf_rs::Geometry::Sphere { radius } => {
-                    Some(radius)
-                }
-                _ => None,
-            })
-            .ok_or_else(|| {
+        let radius_m = round_radius(tree.links[link]).ok_or_else(|| {
                 self.err(
                     format!("link '{link}'.collision"),
                     "a wheel needs a cylinder or sphere collision geometry (its radius is the rolling radius)",

@@ -1,0 +1,278 @@
+//! Every problem of a parsed URDF's elements in one pass, each with its element path
+//! (`link 'swivel'.collision[0].geometry.box.size`), so that one run names them all; and the
+//! repair of light links.
+//!
+//! **Light links are repaired, not refused.** A link lighter than [`LIGHT_LINK_FRACTION`] of the
+//! robot (a sensor frame, an antenna) moves nothing either side computes; an invalid inertia on
+//! it is replaced by a point mass at its stated centre of mass, and a collision with an invalid
+//! geometry is dropped, each stated as a substitution and warned about. A driven wheel's link is
+//! never repaired (its inertia is the wheel's): see `Converter::check_wheel_repairs`.
+
+use std::collections::BTreeSet;
+
+use nalgebra::Matrix3;
+
+use super::tree::finite_pose;
+use crate::error::FieldError;
+use crate::model::limits::MAX_LINK_MASS_KG;
+use crate::model::mass::check_inertia;
+
+/// A link lighter than this share of the whole robot's mass is repaired where its inertia or a
+/// collision geometry is invalid (PAL PMB2: a 1e-6 kg antenna on a 53 kg robot).
+pub(super) const LIGHT_LINK_FRACTION: f64 = 1e-3;
+
+/// One problem of one element, and whether it is on a link the repair rule may fix.
+struct Problem {
+    error: FieldError,
+    /// The link and the repair, when the problem is one a light link gets repaired.
+    repair: Option<(usize, Repair)>,
+}
+
+#[derive(Clone, Copy)]
+enum Repair {
+    /// Take the link as a point mass at its CoM.
+    PointMass,
+    /// Drop collision `k` of the link.
+    DropCollision(usize),
+}
+
+/// One repair of a light link: the link, the problem and the statement of what was done.
+#[derive(Debug)]
+pub(super) struct Repaired {
+    pub(super) link: String,
+    pub(super) problem: FieldError,
+    pub(super) note: String,
+}
+
+/// What the repair pass did, in the file's order.
+pub(super) type Repairs = Vec<Repaired>;
+
+fn sci(v: f64) -> String {
+    crate::trajectory::fmt_num(v)
+}
+
+/// A geometry's problems: every size finite and > 0 m, a mesh scale finite and non-zero.
+fn geometry_problems(field: &str, g: &urdf_rs::Geometry) -> Vec<FieldError> {
+    let positive = |what: &str, v: &[f64]| {
+        (!v.iter().all(|x| x.is_finite() && *x > 0.0)).then(|| {
+            let list = v.iter().map(|x| sci(*x)).collect::<Vec<_>>().join(", ");
+            FieldError::new(
+                format!("{field}.{what}"),
+                format!("must be > 0 m, got [{list}]"),
+            )
+        })
+    };
+    match g {
+        urdf_rs::Geometry::Sphere { radius } => positive("sphere.radius", &[*radius]),
+        urdf_rs::Geometry::Box { size } => positive("box.size", &size.0),
+        urdf_rs::Geometry::Cylinder { radius, length } => positive("cylinder.radius", &[*radius])
+            .or_else(|| positive("cylinder.length", &[*length])),
+        urdf_rs::Geometry::Capsule { radius, length } => positive("capsule.radius", &[*radius])
+            .or_else(|| positive("capsule.length", &[*length])),
+        urdf_rs::Geometry::Mesh { scale, .. } => scale
+            .filter(|s| !s.0.iter().all(|x| x.is_finite() && *x != 0.0))
+            .map(|s| {
+                FieldError::new(
+                    format!("{field}.mesh.scale"),
+                    format!("must be finite and non-zero, got {:?}", s.0),
+                )
+            }),
+    }
+    .into_iter()
+    .collect()
+}
+
+/// The problems of one link, in element order.
+fn link_problems(k: usize, l: &urdf_rs::Link) -> Vec<Problem> {
+    let mut out = Vec::new();
+    let field = format!("link '{}'", l.name);
+    let m = l.inertial.mass.value;
+    let fixed = |error: FieldError, repair| Problem {
+        error,
+        repair: Some((k, repair)),
+    };
+    if !m.is_finite() || m < 0.0 {
+        out.push(Problem {
+            error: FieldError::new(
+                format!("{field}.inertial.mass"),
+                format!("mass must be >= 0 kg, got {m}"),
+            ),
+            repair: None,
+        });
+    } else if m > MAX_LINK_MASS_KG {
+        out.push(Problem {
+            error: FieldError::new(
+                format!("{field}.inertial.mass"),
+                format!(
+                    "{} kg is above the {} kg bound",
+                    sci(m),
+                    sci(MAX_LINK_MASS_KG)
+                ),
+            ),
+            repair: None,
+        });
+    }
+    if !finite_pose(&l.inertial.origin) {
+        out.push(Problem {
+            error: FieldError::new(format!("{field}.inertial.origin"), "non-finite number"),
+            repair: None,
+        });
+    }
+    let i = &l.inertial.inertia;
+    let tensor = Matrix3::new(
+        i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz,
+    );
+    if m > 0.0
+        && let Err(e) = check_inertia(&tensor)
+    {
+        out.push(fixed(
+            FieldError::new(format!("{field}.inertial.inertia"), e),
+            Repair::PointMass,
+        ));
+    }
+    for (c, col) in l.collision.iter().enumerate() {
+        let at = format!("{field}.collision[{c}]");
+        if !finite_pose(&col.origin) {
+            out.push(fixed(
+                FieldError::new(format!("{at}.origin"), "non-finite number"),
+                Repair::DropCollision(c),
+            ));
+        }
+        for e in geometry_problems(&format!("{at}.geometry"), &col.geometry) {
+            out.push(fixed(e, Repair::DropCollision(c)));
+        }
+    }
+    out
+}
+
+/// The problems of the joints: unique names, links that exist, finite origins and axes, a
+/// direction for every moving joint's axis.
+fn joint_problems(urdf: &urdf_rs::Robot) -> Vec<FieldError> {
+    let links: BTreeSet<&str> = urdf.links.iter().map(|l| l.name.as_str()).collect();
+    let mut seen = BTreeSet::new();
+    let mut out = Vec::new();
+    for j in &urdf.joints {
+        let field = format!("joint '{}'", j.name);
+        if !seen.insert(j.name.as_str()) {
+            out.push(FieldError::new(
+                &field,
+                "appears twice: joint names must be unique",
+            ));
+        }
+        for l in [&j.parent.link, &j.child.link] {
+            if !links.contains(l.as_str()) {
+                out.push(FieldError::new(
+                    &field,
+                    format!("refers to link '{l}', which does not exist"),
+                ));
+            }
+        }
+        if !finite_pose(&j.origin) {
+            out.push(FieldError::new(
+                format!("{field}.origin"),
+                "non-finite number",
+            ));
+        }
+        let [x, y, z] = *j.axis.xyz;
+        let norm = (x * x + y * y + z * z).sqrt();
+        let moves = matches!(
+            j.joint_type,
+            urdf_rs::JointType::Continuous
+                | urdf_rs::JointType::Revolute
+                | urdf_rs::JointType::Prismatic
+        );
+        if !norm.is_finite() || (moves && norm <= 1e-9) {
+            out.push(FieldError::new(
+                format!("{field}.axis"),
+                format!(
+                    "xyz = [{x}, {y}, {z}] is not a direction: a moving joint needs a finite non-zero axis"
+                ),
+            ));
+        }
+    }
+    out
+}
+
+/// Checks every element of `urdf`; repairs the light links' problems (in place) by the rule in
+/// the module doc. Returns what was repaired, or every problem that is left.
+pub(super) fn check_and_repair(
+    urdf: &mut urdf_rs::Robot,
+) -> std::result::Result<Repairs, Vec<FieldError>> {
+    let total_kg: f64 = urdf
+        .links
+        .iter()
+        .map(|l| l.inertial.mass.value)
+        .filter(|m| m.is_finite() && *m > 0.0)
+        .sum();
+    let mut fatal = Vec::new();
+    let mut seen = BTreeSet::new();
+    for l in &urdf.links {
+        if !seen.insert(l.name.as_str()) {
+            fatal.push(FieldError::new(
+                format!("link '{}'", l.name),
+                "appears twice: link names must be unique",
+            ));
+        }
+    }
+    let mut repairs = Vec::new();
+    for (k, l) in urdf.links.iter().enumerate() {
+        let m = l.inertial.mass.value;
+        let light = m.is_finite() && m >= 0.0 && m < LIGHT_LINK_FRACTION * total_kg;
+        for p in link_problems(k, l) {
+            match p.repair {
+                Some(r) if light => repairs.push((r, p.error)),
+                _ => fatal.push(p.error),
+            }
+        }
+    }
+    fatal.extend(joint_problems(urdf));
+    if !fatal.is_empty() {
+        return Err(fatal);
+    }
+    let mut out = Repairs::new();
+    // Drop collisions from the last, so that the indices of the others hold.
+    repairs.sort_by_key(|((_, r), _)| match r {
+        Repair::PointMass => 0,
+        Repair::DropCollision(c) => usize::MAX - c,
+    });
+    let mut dropped: BTreeSet<(usize, usize)> = BTreeSet::new();
+    for ((k, r), e) in repairs {
+        let link = &mut urdf.links[k];
+        let m = link.inertial.mass.value;
+        let share = format!(
+            "{} kg, {} % of the robot's {:.2} kg",
+            sci(m),
+            sci(100.0 * m / total_kg),
+            total_kg
+        );
+        let rule = format!(
+            "a link lighter than {} % of the robot is repaired, not refused",
+            sci(100.0 * LIGHT_LINK_FRACTION)
+        );
+        let note = match r {
+            Repair::PointMass => {
+                link.inertial.inertia = urdf_rs::Inertia::default();
+                format!(
+                    "{}: {} ({share}): taken as a point mass at its CoM ({rule})",
+                    e.field, e.message
+                )
+            }
+            Repair::DropCollision(c) => {
+                if dropped.insert((k, c)) {
+                    link.collision.remove(c);
+                }
+                format!(
+                    "{}: {} ({share}): this collision is left out ({rule})",
+                    e.field, e.message
+                )
+            }
+        };
+        out.push(Repaired {
+            link: link.name.clone(),
+            problem: e,
+            note,
+        });
+    }
+    out.sort_by(|a, b| a.problem.field.cmp(&b.problem.field));
+    Ok(out)
+}

@@ -1,0 +1,545 @@
+//! Robots as published: the structures of real differential-drive descriptions (issue 19), each
+//! on a gallery robot written for the tests with the same structure, through the binary.
+//!
+//! - wheels behind passive joints (`wheel_drop`, `suspension`): found, the passive joints held
+//!   where the wheels and the chassis's supports rest on one plane, every continuous joint
+//!   listed with why it was taken or left;
+//! - supports off the plane (`back_caster_above`): a caster above it named with its height in
+//!   `inspect`, `summary.json` and `report.md`; one a few mm below brought to it;
+//! - not a differential drive (`four_wheels`): refused, unless the others are named casters;
+//! - already-expanded files with the xacro namespace (`expanded_caster`) load; urdf-rs's parse
+//!   errors name the element and line;
+//! - every problem of a file in one message; a light link with a bad inertia repaired.
+
+use std::path::PathBuf;
+use std::process::Output;
+
+use crate::common::*;
+
+fn gallery(name: &str) -> PathBuf {
+    root().join("urdf/gallery").join(name)
+}
+
+fn inspect(file: &std::path::Path, extra: &[&str]) -> Output {
+    let mut args = vec!["inspect", file.to_str().unwrap()];
+    args.extend(extra);
+    cosim(&args, &root())
+}
+
+#[track_caller]
+fn assert_ok(o: &Output) -> String {
+    assert!(
+        o.status.success(),
+        "exit {:?}\n{}\n{}",
+        o.status.code(),
+        stdout(o),
+        stderr(o)
+    );
+    stdout(o)
+}
+
+#[track_caller]
+fn assert_refused(o: &Output, needles: &[&str]) -> String {
+    let err = stderr(o);
+    assert_eq!(o.status.code(), Some(2), "exit code; stderr: {err}");
+    assert!(!err.contains("panicked"), "panic: {err}");
+    for n in needles {
+        assert!(err.contains(n), "stderr lacks {n:?}: {err}");
+    }
+    err
+}
+
+/// A copy of gallery robot `name` in `dir` with each `(from, to)` replaced once (each must be
+/// found).
+fn variant(dir: &std::path::Path, name: &str, file: &str, edits: &[(&str, &str)]) -> PathBuf {
+    let mut text = std::fs::read_to_string(gallery(name)).unwrap();
+    for (from, to) in edits {
+        assert!(text.contains(from), "{name} has no {from:?}");
+        text = text.replacen(from, to, 1);
+    }
+    let f = dir.join(file);
+    std::fs::write(&f, text).unwrap();
+    f
+}
+
+/// The one line of `text` that contains `needle`.
+#[track_caller]
+fn line_with<'a>(text: &'a str, needle: &str) -> &'a str {
+    text.lines()
+        .find(|l| l.contains(needle))
+        .unwrap_or_else(|| panic!("no line with {needle:?} in:\n{text}"))
+}
+
+#[test]
+fn wheels_behind_wheel_drops_are_found_and_held_where_they_meet_the_caster_plane() {
+    let out = assert_ok(&inspect(&gallery("wheel_drop.urdf"), &[]));
+    assert!(
+        out.contains("wheel joints            left 'left_wheel_joint', right 'right_wheel_joint'"),
+        "{out}"
+    );
+    // Every continuous joint considered, and why.
+    line_with(
+        &out,
+        "considered: continuous joint 'left_wheel_joint': taken: the left wheel",
+    );
+    line_with(
+        &out,
+        "considered: continuous joint 'right_wheel_joint': taken: the right wheel",
+    );
+    // The wheel drops are held at +2.25 mm (0 is retracted, the caster 2.25 mm below there).
+    for side in ["left", "right"] {
+        let l = line_with(
+            &out,
+            &format!("joint 'wheel_drop_{side}_joint' (Prismatic)"),
+        );
+        assert!(
+            l.contains("held at +2.25 mm (limits [+0.00 mm, +30.00 mm])"),
+            "{l}"
+        );
+        assert!(l.contains("link 'front_caster_link', 2.25 mm below"), "{l}");
+    }
+    // The caster then rests on the plane: no offset to take up.
+    assert!(!out.contains("off the wheels' ground plane"), "{out}");
+    line_with(
+        &out,
+        "caster 'front_caster_joint'  contact (0.1250, 0.0000) m",
+    );
+    let dir = scratch("published_wheel_drop");
+    // Without limits in the file: the range is one wheel radius either way.
+    let limit = "<limit lower=\"0\" upper=\"0.03\" effort=\"0\" velocity=\"0\"/>";
+    let no_limits = variant(
+        &dir,
+        "wheel_drop.urdf",
+        "no_limits.urdf",
+        &[(limit, ""), (limit, "")],
+    );
+    let out = assert_ok(&inspect(&no_limits, &[]));
+    let l = line_with(&out, "joint 'wheel_drop_left_joint' (Prismatic)");
+    assert!(
+        l.contains("held at +2.25 mm (no limits in the file: taken as [-36.00 mm, +36.00 mm])"),
+        "{l}"
+    );
+    // A revolute rocker 50 mm ahead of each wheel, about an axis across the robot: it turns
+    // until the wheel comes down 2.25 mm.
+    let mut edits: Vec<(String, String)> = Vec::new();
+    for (side, y) in [("left", "0.1165"), ("right", "-0.1165")] {
+        let head = format!(
+            "<joint name=\"wheel_drop_{side}_joint\" type=\"prismatic\">\n    <parent link=\"base_link\"/>\n    <child link=\"wheel_drop_{side}\"/>\n    <origin xyz=\"0 {y} 0.03825\" rpy=\"-1.5707963267948966 0 0\"/>\n    <axis xyz=\"0 1 0\"/>"
+        );
+        let pivot = head
+            .replace("prismatic", "revolute")
+            .replace("<axis xyz=\"0 1 0\"/>", "<axis xyz=\"0 0 1\"/>")
+            .replace("<origin xyz=\"0 ", "<origin xyz=\"0.05 ");
+        let arm = format!("<child link=\"{side}_wheel\"/>\n    <origin xyz=\"0 0 0\"");
+        let arm_to = arm.replace("xyz=\"0 0 0\"", "xyz=\"-0.05 0 0\"");
+        edits.extend([(head, pivot), (arm, arm_to)]);
+        edits.push((
+            limit.to_string(),
+            "<limit lower=\"-0.1\" upper=\"0.1\" effort=\"0\" velocity=\"0\"/>".into(),
+        ));
+    }
+    let edits: Vec<(&str, &str)> = edits
+        .iter()
+        .map(|(a, b)| (a.as_str(), b.as_str()))
+        .collect();
+    let rockers = variant(&dir, "wheel_drop.urdf", "rockers.urdf", &edits);
+    let out = assert_ok(&inspect(&rockers, &[]));
+    let l = line_with(&out, "joint 'wheel_drop_left_joint' (Revolute)");
+    assert!(l.contains("where the wheel comes down"), "{l}");
+    assert!(
+        l.contains("held at -2.58 deg (limits [-5.73 deg, +5.73 deg])"),
+        "{l}"
+    );
+    assert!(!out.contains("off the wheels' ground plane"), "{out}");
+}
+
+#[test]
+fn wheels_on_a_suspension_and_caster_wheels_on_swivels_are_told_apart() {
+    let out = assert_ok(&inspect(&gallery("suspension.urdf"), &[]));
+    line_with(
+        &out,
+        "considered: continuous joint 'wheel_left_joint': taken: the left wheel",
+    );
+    for c in ["front_right", "front_left", "back_right", "back_left"] {
+        let l = line_with(
+            &out,
+            &format!("considered: continuous joint 'caster_{c}_2_joint'"),
+        );
+        assert!(
+            l.contains(&format!("below the continuous joint 'caster_{c}_1_joint'")),
+            "{l}"
+        );
+        line_with(&out, &format!("caster 'caster_{c}_1_joint'"));
+    }
+    let l = line_with(&out, "joint 'suspension_left_joint' (Prismatic)");
+    assert!(
+        l.contains("held at zero (limits [-30.00 mm, +30.00 mm])"),
+        "{l}"
+    );
+    // The 1e-6 kg antenna with a bad inertia is repaired, with a warning, not refused.
+    let err = stderr(&inspect(&gallery("suspension.urdf"), &[]));
+    let w = line_with(&err, "warning:");
+    assert!(w.contains("link 'antenna_link'.inertial.inertia"), "{w}");
+    assert!(w.contains("taken as a point mass at its CoM"), "{w}");
+    line_with(&out, "substitution: link 'antenna_link'.inertial.inertia");
+}
+
+#[test]
+fn a_caster_above_the_plane_is_named_with_its_height_in_inspect_and_the_outputs() {
+    let urdf = gallery("back_caster_above.urdf");
+    let out = assert_ok(&inspect(&urdf, &[]));
+    let left_out = "link 'caster_back_link' (joint 'caster_back_joint'): its lowest point (cylinder r = 0.017 m, length 0.0176 m) is 2.20 mm above the wheels' ground plane: left out of the supports";
+    line_with(&out, left_out);
+    // The front one, 0.2 mm above, is on the plane (stated).
+    line_with(
+        &out,
+        "caster 'caster_front_joint': its lowest point is +0.20 mm off",
+    );
+    // The outputs of a run carry it too.
+    let dir = scratch("published_back_caster");
+    let scenario = dir.join("back.toml");
+    std::fs::write(
+        &scenario,
+        format!(
+            "name = \"back\"\n[robot]\nurdf = {:?}\n[friction]\nmu = 0.355\n[trajectory]\npoints_m = [[0.0, 0.0], [0.3, 0.0], [0.6, 0.0], [0.9, 0.0]]\ncruise_speed_mps = 0.2\naccel_limit_mps2 = 0.3\n",
+            urdf.to_str().unwrap()
+        ),
+    )
+    .unwrap();
+    let run_dir = dir.join("out");
+    let o = cosim(
+        &[
+            "run",
+            scenario.to_str().unwrap(),
+            "--out",
+            run_dir.to_str().unwrap(),
+        ],
+        &root(),
+    );
+    assert!(
+        o.status.code() == Some(0) || o.status.code() == Some(1),
+        "{}",
+        stderr(&o)
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(run_dir.join("summary.json")).unwrap())
+            .unwrap();
+    let subs = summary["robot"]["substitutions"].as_array().unwrap();
+    assert!(
+        subs.iter()
+            .any(|s| s.as_str().unwrap().starts_with(left_out)),
+        "{subs:?}"
+    );
+    let report = std::fs::read_to_string(run_dir.join("report.md")).unwrap();
+    assert!(report.contains(left_out), "{report}");
+}
+
+#[test]
+fn a_support_a_few_mm_below_the_plane_is_brought_to_it_and_further_is_refused() {
+    let dir = scratch("published_below");
+    // The back caster 2 mm below the wheels' plane: taken, on the plane, stated.
+    let low = variant(
+        &dir,
+        "back_caster_above.urdf",
+        "low.urdf",
+        &[(
+            "<origin xyz=\"-0.135 0 0.009\"",
+            "<origin xyz=\"-0.135 0 0.0048\"",
+        )],
+    );
+    let out = assert_ok(&inspect(&low, &[]));
+    let l = line_with(
+        &out,
+        "caster 'caster_back_joint': its lowest point is -2.00 mm off",
+    );
+    assert!(l.contains("its contact is taken on the plane"), "{l}");
+    line_with(&out, "caster 'caster_back_joint'  contact (-0.1350");
+    // 5 mm below: the robot would stand on it.
+    let lower = variant(
+        &dir,
+        "back_caster_above.urdf",
+        "lower.urdf",
+        &[(
+            "<origin xyz=\"-0.135 0 0.009\"",
+            "<origin xyz=\"-0.135 0 0.0018\"",
+        )],
+    );
+    assert_refused(
+        &inspect(&lower, &[]),
+        &[
+            "lower.urdf",
+            "link 'caster_back_link'.collision",
+            "5.00 mm below the wheels' ground plane, more than the 3 mm",
+        ],
+    );
+}
+
+#[test]
+fn four_driven_wheels_are_not_a_differential_drive_unless_two_are_named_casters() {
+    let urdf = gallery("four_wheels.urdf");
+    let not_ddmr = "not a differential drive (4 driven wheels: 'front_left_wheel_joint', 'front_right_wheel_joint', 'rear_left_wheel_joint', 'rear_right_wheel_joint')";
+    assert_refused(&inspect(&urdf, &[]), &["four_wheels.urdf", not_ddmr]);
+    // Naming one pair does not make the other frictionless casters.
+    let pair = [
+        "--left-wheel-joint",
+        "front_left_wheel_joint",
+        "--right-wheel-joint",
+        "front_right_wheel_joint",
+    ];
+    assert_refused(&inspect(&urdf, &pair), &[not_ddmr, "--caster-joint"]);
+    // Named as casters on purpose, they are.
+    let mut named = pair.to_vec();
+    named.extend([
+        "--caster-joint",
+        "rear_left_wheel_joint",
+        "--caster-joint",
+        "rear_right_wheel_joint",
+    ]);
+    let out = assert_ok(&inspect(&urdf, &named));
+    line_with(
+        &out,
+        "caster joints           'rear_left_wheel_joint', 'rear_right_wheel_joint'",
+    );
+    // One centre idler wheel on a continuous joint has no mirror partner: it is a caster.
+    let dir = scratch("published_idler");
+    let idler = variant(
+        &dir,
+        "back_caster_above.urdf",
+        "idler.urdf",
+        &[(
+            "<joint name=\"caster_front_joint\" type=\"fixed\">",
+            "<joint name=\"caster_front_joint\" type=\"continuous\"><axis xyz=\"0 0 1\"/>",
+        )],
+    );
+    let out = assert_ok(&inspect(&idler, &[]));
+    line_with(
+        &out,
+        "considered: continuous joint 'caster_front_joint': left out: a candidate, but not in the mirrored pair",
+    );
+    line_with(&out, "caster joints           'caster_front_joint'");
+}
+
+#[test]
+fn an_expanded_file_with_the_xacro_namespace_loads_and_parse_errors_name_their_element() {
+    let urdf = gallery("expanded_caster.urdf");
+    let text = std::fs::read_to_string(&urdf).unwrap();
+    assert!(text.contains("xmlns:xacro") && text.contains("<xacro:"));
+    let out = assert_ok(&inspect(&urdf, &[]));
+    line_with(&out, "caster joints           'swivel_joint'");
+    line_with(
+        &out,
+        "considered: continuous joint 'caster_wheel_joint': left out: below the continuous joint 'swivel_joint'",
+    );
+    let dir = scratch("published_parse");
+    let line_of = |needle: &str| 1 + text[..text.find(needle).unwrap()].matches('\n').count();
+    // A typo in an attribute name: urdf-rs says "missing field `xyz`"; cosim names the element.
+    let typo = variant(
+        &dir,
+        "expanded_caster.urdf",
+        "typo.urdf",
+        &[("<axis xyz=\"0 0 1\"/>", "<axis xzy=\"0 0 1\"/>")],
+    );
+    let line = line_of("<axis xyz=\"0 0 1\"/>");
+    assert_refused(
+        &inspect(&typo, &[]),
+        &[
+            "typo.urdf",
+            &format!("joint 'swivel_joint'.axis.xyz (line {line}): missing field `xyz`"),
+        ],
+    );
+    // An empty number.
+    let empty = variant(
+        &dir,
+        "expanded_caster.urdf",
+        "empty.urdf",
+        &[("<mass value=\"5.67\"/>", "<mass value=\"\"/>")],
+    );
+    let line = line_of("<mass value=\"5.67\"/>");
+    assert_refused(
+        &inspect(&empty, &[]),
+        &[&format!(
+            "link 'chassis'.inertial.mass.value (line {line}): cannot parse float from empty string"
+        )],
+    );
+    // A substitution outside comments does need xacro.
+    let needs = variant(
+        &dir,
+        "expanded_caster.urdf",
+        "needs.urdf.xacro",
+        &[(
+            "<mass value=\"5.67\"/>",
+            "<mass value=\"${chassis_mass}\"/>",
+        )],
+    );
+    assert_refused(
+        &inspect(&needs, &[]),
+        &[
+            "needs.urdf.xacro",
+            "this file needs xacro (line",
+            "xacro xacro",
+        ],
+    );
+    // An SDF model is not a URDF.
+    let sdf = dir.join("model.sdf");
+    std::fs::write(
+        &sdf,
+        "<?xml version=\"1.0\"?>\n<model name=\"m\">\n<link name=\"a\"/>\n</model>\n",
+    )
+    .unwrap();
+    assert_refused(
+        &inspect(&sdf, &[]),
+        &["model.sdf", "the root element is <model>, not <robot>"],
+    );
+}
+
+#[test]
+fn every_problem_of_a_file_is_in_one_message() {
+    let dir = scratch("published_problems");
+    // Five zero-size boxes: one run names all five.
+    let boxes = variant(
+        &dir,
+        "expanded_caster.urdf",
+        "boxes.urdf",
+        &[
+            (
+                "<box size=\"0.42 0.3 0.18\"/></geometry>\n    </collision>",
+                "<box size=\"0 0 0\"/></geometry>\n    </collision>",
+            ),
+            (
+                "<box size=\"0.45 0.38 0.01\"/></geometry>\n    </collision>",
+                "<box size=\"0 0 0\"/></geometry>\n    </collision>",
+            ),
+            (
+                "<box size=\"0.04 0.26 0.05\"/></geometry>\n    </collision>",
+                "<box size=\"0 0 0\"/></geometry>\n    </collision>",
+            ),
+            (
+                "<box size=\"0.04 0.26 0.05\"/></geometry>\n    </collision>",
+                "<box size=\"0 0 0\"/></geometry>\n    </collision>",
+            ),
+            (
+                "<box size=\"0.03 0.02 0.02\"/></geometry>\n    </collision>",
+                "<box size=\"0 0 0\"/></geometry>\n    </collision>",
+            ),
+        ],
+    );
+    let err = assert_refused(&inspect(&boxes, &[]), &["5 problems", "boxes.urdf"]);
+    for link in [
+        "chassis",
+        "top_plate",
+        "front_sonar",
+        "rear_sonar",
+        "swivel",
+    ] {
+        assert!(
+            err.contains(&format!(
+                "link '{link}'.collision[0].geometry.box.size: must be > 0 m, got [0, 0, 0]"
+            )),
+            "{link}: {err}"
+        );
+    }
+    // Two heavy links with an inertia that is not positive-definite, and a wheel axis along x.
+    let inertias = variant(
+        &dir,
+        "expanded_caster.urdf",
+        "inertias.urdf",
+        &[
+            (
+                "ixx=\"0.0012\" ixy=\"0\" ixz=\"0\" iyy=\"0.0012\"",
+                "ixx=\"-0.0012\" ixy=\"0\" ixz=\"0\" iyy=\"0.0012\"",
+            ),
+            (
+                "ixx=\"0.0012\" ixy=\"0\" ixz=\"0\" iyy=\"0.0012\"",
+                "ixx=\"-0.0012\" ixy=\"0\" ixz=\"0\" iyy=\"0.0012\"",
+            ),
+        ],
+    );
+    assert_refused(
+        &inspect(&inertias, &[]),
+        &[
+            "2 problems",
+            "link 'front_sonar'.inertial.inertia: inertia is not positive-definite",
+            "link 'rear_sonar'.inertial.inertia: inertia is not positive-definite",
+        ],
+    );
+}
+
+#[test]
+fn a_light_link_with_a_bad_collision_is_repaired_and_stated() {
+    let dir = scratch("published_light_collision");
+    let f = variant(
+        &dir,
+        "suspension.urdf",
+        "antenna_box.urdf",
+        &[(
+            "<link name=\"antenna_link\">",
+            "<link name=\"antenna_link\">\n    <collision><geometry><box size=\"0 0.01 0.01\"/></geometry></collision>",
+        )],
+    );
+    let out = assert_ok(&inspect(&f, &[]));
+    let l = line_with(
+        &out,
+        "substitution: link 'antenna_link'.collision[0].geometry.box.size: must be > 0 m, got [0, 0.01, 0.01]",
+    );
+    assert!(l.contains("this collision is left out"), "{l}");
+    line_with(&out, "substitution: link 'antenna_link'.inertial.inertia");
+}
+
+#[test]
+fn a_light_wheel_an_axis_along_the_robot_and_deep_nesting_are_refused_by_name() {
+    let dir = scratch("published_reliability");
+    // A 1e-12 kg wheel: the field, not an engine-health error.
+    let light = variant(
+        &dir,
+        "back_caster_above.urdf",
+        "light_wheel.urdf",
+        &[(
+            "<mass value=\"0.1\"/>\n      <inertia ixx=\"3.45e-5\"",
+            "<mass value=\"1e-12\"/>\n      <inertia ixx=\"3.45e-5\"",
+        )],
+    );
+    assert_refused(
+        &inspect(&light, &[]),
+        &[
+            "link 'wheel_left_link'.inertial.mass",
+            "a wheel must weigh at least",
+        ],
+    );
+    // Both wheel axes along x: detection says what it saw.
+    let along = variant(
+        &dir,
+        "expanded_caster.urdf",
+        "along.urdf",
+        &[
+            (
+                "<origin xyz=\"0 0.158 0.09\" rpy=\"0 0 0\"/>\n    <axis xyz=\"0 1 0\"/>",
+                "<origin xyz=\"0 0.158 0.09\" rpy=\"0 0 0\"/>\n    <axis xyz=\"1 0 0\"/>",
+            ),
+            (
+                "<origin xyz=\"0 -0.158 0.09\" rpy=\"0 0 0\"/>\n    <axis xyz=\"0 1 0\"/>",
+                "<origin xyz=\"0 -0.158 0.09\" rpy=\"0 0 0\"/>\n    <axis xyz=\"1 0 0\"/>",
+            ),
+        ],
+    );
+    assert_refused(
+        &inspect(&along, &[]),
+        &[
+            "continuous joint 'left_wheel_joint': left out: its axis runs along (1.000, 0.000, 0.000)",
+        ],
+    );
+    // 20 000 nested elements: refused by the bound, not a stack overflow.
+    let deep = dir.join("deep.urdf");
+    std::fs::write(
+        &deep,
+        format!(
+            "<robot name=\"d\">{}{}</robot>",
+            "<a>".repeat(20_000),
+            "</a>".repeat(20_000)
+        ),
+    )
+    .unwrap();
+    assert_refused(
+        &inspect(&deep, &[]),
+        &["deep.urdf", "nests deeper than 100 elements"],
+    );
+}
