@@ -9,6 +9,7 @@ mod lateral;
 mod model;
 mod outputs;
 mod properties;
+mod published;
 mod reliability;
 mod robot_physics;
 mod robots;

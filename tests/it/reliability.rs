@@ -366,10 +366,12 @@ fn a_path_with_more_waypoints_than_the_bound_is_refused_at_once() {
 #[test]
 fn inspect_refuses_a_robot_the_engine_lets_sink_into_the_floor() {
     let dir = scratch("rel_sink");
-    // A 9 t chassis on 0.27 kg wheels: the soft contacts cannot hold it (about 0.43 m deep).
+    // A 9 t chassis on 1.5 kg wheels (above the lightest wheel cosim accepts): the soft
+    // contacts do not hold it up (the wheels sink about 14 mm of their 47.5 mm).
     let text = std::fs::read_to_string(urdf())
         .unwrap()
-        .replace("<mass value=\"9.870\"/>", "<mass value=\"9000\"/>");
+        .replace("<mass value=\"9.870\"/>", "<mass value=\"9000\"/>")
+        .replace("<mass value=\"0.2650\"/>", "<mass value=\"1.5\"/>");
     let u = write(&dir, "heavy.urdf", &text);
     let o = cosim(&["inspect", s(&u)], &dir);
     refused(&o, &["engine health", "sank", "did not hold the robot up"]);

@@ -317,8 +317,8 @@ fn a_truncated_stl_or_a_nan_mesh_scale_says_which_file_and_what_is_wrong() {
         &o,
         &[
             "no caster",
-            "link 'caster_link'.collision.mesh.scale",
-            "got NaN 1 1",
+            "link 'caster_link'.collision[0].geometry.mesh.scale",
+            "got [NaN, 1.0, 1.0]",
         ],
     );
 }
