@@ -6,8 +6,8 @@ use serde::Serialize;
 
 use crate::compare::{CompareInputs, Comparison, compare};
 use crate::dynamics::{
-    CriticalSearch, Prediction, critical_payload_kg, critical_speed_mps, geometry_table,
-    normal_loads, predict,
+    CriticalSearch, LOWEST_SEARCHED_SPEED_MPS, PayloadLimit, Prediction, critical_payload_kg,
+    critical_speed_mps, geometry_table, normal_loads, predict,
 };
 use crate::engine::{DriveCommand, EngineRun, StartState, run};
 use crate::error::{Error, Result};
@@ -18,20 +18,84 @@ use crate::trajectory::{PathFeature, Reference, build_reference, find_features};
 /// Arc-length grid of the critical-speed search, m.
 const CRITICAL_GRID_M: f64 = 0.002;
 
-/// Critical no-slip parameters of a scenario (analytic).
-#[derive(Debug, Clone, Copy, Serialize)]
+/// Critical no-slip parameters of a scenario (analytic), from slip only.
+#[derive(Debug, Clone, Serialize)]
 pub struct Critical {
-    /// Largest cruise speed with max η ≤ 1, m/s (`None`: no slip up to
-    /// [`MAX_CRUISE_SPEED_MPS`](crate::trajectory::MAX_CRUISE_SPEED_MPS), or a spin).
+    /// Largest cruise speed with max η ≤ 1, m/s (`None`: no slip at any speed the profile
+    /// reaches, the acceleration ramps alone slip, or a spin; [`Critical::speed_words`] says
+    /// which).
     pub speed_mps: Option<f64>,
+    /// The largest speed the profile reaches on this path at any cruise speed up to
+    /// [`MAX_CRUISE_SPEED_MPS`](crate::trajectory::MAX_CRUISE_SPEED_MPS), m/s (`None`: a spin).
+    pub profile_cap_mps: Option<f64>,
+    /// max η at a vanishing cruise speed when above 1: the acceleration limit alone slips.
+    pub ramp_alone_eta: Option<f64>,
+    /// Which ramp that is: `start` or `braking`.
+    pub ramp_alone_on: Option<&'static str>,
     /// Smallest μ with max η ≤ 1 at the scenario's speed: the friction law's
     /// `critical_mu` of max η ([`FrictionLaw`](crate::friction::FrictionLaw)). The model's forces
     /// and loads do not depend on μ, so this is exact, except where the lateral split holds a
-    /// wheel at its limit (max η = 1 exactly): there it is μ itself, an upper bound.
-    pub mu: f64,
-    /// Largest payload (at the scenario's payload position) with max η ≤ 1, kg (`None`: none up
-    /// to 100 kg).
+    /// wheel at its limit (max η = 1 exactly): there it is μ itself, an upper bound. `None`
+    /// where the no-slip motion lifts a wheel: no μ holds it.
+    pub mu: Option<f64>,
+    /// Largest payload (at the scenario's payload position) with max η ≤ 1, kg (`None`: see
+    /// [`Critical::payload_limit`]).
     pub payload_kg: Option<f64>,
+    /// Where the payload search ended: slip, a payload the model refuses, or the search limit.
+    pub payload_limit: Option<PayloadLimit>,
+}
+
+impl Critical {
+    /// The critical-speed finding in words: `critical speed 1.190 m/s`, `the acceleration limit
+    /// alone slips (η 1.08 on the start ramp)`, `no slip: the profile never exceeds 1.66 m/s on
+    /// this path`.
+    pub fn speed_words(&self) -> String {
+        match (self.speed_mps, self.ramp_alone_eta, self.profile_cap_mps) {
+            (Some(v), _, _) => format!("critical speed {v:.3} m/s"),
+            (None, Some(eta), _) => format!(
+                "no critical speed: the acceleration limit alone slips (η {eta:.2} on the {} ramp)",
+                self.ramp_alone_on.unwrap_or("start")
+            ),
+            (None, None, Some(cap)) => format!(
+                "no critical speed: no slip at any cruise speed, and the profile never exceeds {cap:.2} m/s on this path"
+            ),
+            (None, None, None) => "no critical speed (a spin in place)".into(),
+        }
+    }
+
+    /// The critical-payload finding in words.
+    pub fn payload_words(&self) -> String {
+        self.payload_limit
+            .as_ref()
+            .map_or("not searched (a spin in place)".into(), PayloadLimit::words)
+    }
+}
+
+/// The speed the profile reaches, against the cruise speed the scenario asks for.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ProfileReach {
+    /// The requested cruise speed, m/s (rad/s for a spin).
+    pub requested: f64,
+    /// The largest speed of the reference, m/s (rad/s for a spin).
+    pub peak: f64,
+    /// When it is first reached, s.
+    pub peak_at_t_s: f64,
+    /// Where it is first reached along the path, m.
+    pub peak_at_s_m: f64,
+    /// Whether the peak is the requested speed (to 0.1 %).
+    pub reached: bool,
+}
+
+impl ProfileReach {
+    /// A warning when the profile never reaches the requested speed, else `None`.
+    pub fn warning(&self) -> Option<String> {
+        (!self.reached).then(|| {
+            format!(
+                "the profile never reaches the requested cruise speed {}: it peaks at {:.3} (t = {:.3} s, s = {:.2} m); the path is too short for the acceleration limit",
+                self.requested, self.peak, self.peak_at_t_s, self.peak_at_s_m
+            )
+        })
+    }
 }
 
 /// The analytic side of a scenario.
@@ -68,6 +132,39 @@ pub struct RunResult {
     pub total_wall_s: f64,
 }
 
+impl Analytic {
+    /// The speed the reference reaches against the requested one.
+    pub fn profile_reach(&self) -> ProfileReach {
+        let spin = self.reference.path.is_none();
+        let speed = |r: &crate::trajectory::Sample| {
+            if spin {
+                r.omega_radps.abs()
+            } else {
+                r.v_mps.abs()
+            }
+        };
+        let requested = if spin {
+            self.reference.spec.cruise_yaw_rate_radps
+        } else {
+            self.reference.spec.cruise_speed_mps
+        };
+        let mut best = self.reference.samples.first().copied();
+        for r in &self.reference.samples {
+            if best.is_some_and(|b| speed(r) > speed(&b)) {
+                best = Some(*r);
+            }
+        }
+        let peak = best.map_or(0.0, |b| speed(&b));
+        ProfileReach {
+            requested,
+            peak,
+            peak_at_t_s: best.map_or(0.0, |b| b.t_s),
+            peak_at_s_m: best.map_or(0.0, |b| b.s_m),
+            reached: peak >= requested * (1.0 - 1e-3),
+        }
+    }
+}
+
 /// The analytic side alone.
 pub fn analytic(s: &Scenario) -> Result<Analytic> {
     analytic_from(s, build_reference(&s.trajectory))
@@ -81,6 +178,7 @@ pub(crate) type BuiltReference = std::result::Result<Reference, crate::error::Fi
 pub(crate) fn analytic_from(s: &Scenario, built: BuiltReference) -> Result<Analytic> {
     let params = s.params();
     let reference = built.map_err(|e| e.in_file(&s.path, "trajectory"))?;
+    check_slip_duration(s, &reference)?;
     let features = find_features(&reference);
     let prediction = predict(
         &params,
@@ -100,35 +198,33 @@ pub(crate) fn analytic_from(s: &Scenario, built: BuiltReference) -> Result<Analy
     })
 }
 
-/// Refuses a prediction the model cannot make: a driving wheel whose normal load falls to zero
-/// or below (the robot would lift it, and η is undefined), or any non-finite number.
+/// Refuses a prediction that holds a non-finite number (the motion is outside what the model
+/// covers). A wheel the no-slip motion lifts is a result, not an error: its η is
+/// [`LIFTED_WHEEL_ETA`](crate::dynamics::LIFTED_WHEEL_ETA) and the path's verdict says so.
 fn check_prediction(s: &Scenario, p: &Prediction) -> Result<()> {
-    for d in &p.samples {
-        if let Some(w) = (0..2).find(|w| d.normal_n[*w] <= 0.0) {
-            // A spin's load transfer comes from its yaw acceleration, a path's from its speed.
-            let field = if s.trajectory.spin_angle_rad.is_some() {
-                "trajectory.yaw_accel_limit_radps2"
-            } else {
-                "trajectory.cruise_speed_mps"
-            };
-            return Err(Error::invalid(
-                &s.path,
-                field,
-                format!(
-                    "at t = {:.3} s the analytic normal load on the {} wheel is {} N: the robot would lift that wheel, where the model (and eta) is undefined; lower the speed or the acceleration, widen the bends, or move the payload",
-                    d.t_s,
-                    crate::model::WHEEL_NAMES[w],
-                    crate::trajectory::fmt_num(d.normal_n[w])
-                ),
-            ));
-        }
-    }
     if let Some((field, v)) = crate::report::first_non_finite("analytic", &p.samples) {
         return Err(Error::invalid(
             &s.path,
             "trajectory",
             format!(
                 "the analytic model gives {v} at {field}: the motion is outside what it covers"
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Refuses a `slip.min_duration_s` at least as long as the run: no slip could ever last that
+/// long, so every slip would be hidden.
+fn check_slip_duration(s: &Scenario, r: &Reference) -> Result<()> {
+    let duration_s = r.samples.last().map_or(0.0, |x| x.t_s);
+    if s.slip.min_duration_s >= duration_s {
+        return Err(Error::invalid(
+            &s.path,
+            "slip.min_duration_s",
+            format!(
+                "{} s is not shorter than the run ({duration_s:.3} s): no slip could last that long, so every slip would be hidden; use a duration well below the run's",
+                s.slip.min_duration_s
             ),
         ));
     }
@@ -153,40 +249,55 @@ pub(crate) fn critical_speed(s: &Scenario, a: &Analytic) -> Option<f64> {
     critical_speed_mps(&search(s, a, &table))
 }
 
-/// Critical speed, μ and payload of a scenario.
+/// Critical speed, μ and payload of a scenario, from slip only: a payload the model refuses
+/// ends the payload search with the reason ([`PayloadLimit::Refused`]), a crossing at a vanishing
+/// speed is the ramps' own slip ([`Critical::ramp_alone_eta`]).
 pub fn critical(s: &Scenario, a: &Analytic) -> Critical {
     let table = geometry_table(&a.reference, CRITICAL_GRID_M);
     let search = search(s, a, &table);
-    let speed_mps = critical_speed_mps(&search);
+    let found = critical_speed_mps(&search);
+    let ramp = found
+        .filter(|v| *v <= LOWEST_SEARCHED_SPEED_MPS)
+        .map(|v| search.tightest_at_speed(v));
     let max_eta_now = if table.is_empty() {
         a.prediction.max_eta
     } else {
         search.max_eta_at_speed(s.trajectory.cruise_speed_mps)
     };
-    let payload_kg = if table.is_empty() {
-        None
-    } else {
+    let lifts = a.prediction.samples.iter().any(|d| d.normal_n[0] <= 0.0 || d.normal_n[1] <= 0.0);
+    let payload_limit = (!table.is_empty()).then(|| {
         critical_payload_kg(
             |kg| match s.with_payload_kg(kg) {
                 Ok(sp) => {
                     let p = sp.params();
-                    CriticalSearch {
+                    Ok(CriticalSearch {
                         params: &p,
                         ..search
                     }
-                    .max_eta_at_speed(s.trajectory.cruise_speed_mps)
+                    .max_eta_at_speed(s.trajectory.cruise_speed_mps))
                 }
-                Err(_) => f64::INFINITY,
+                Err(e) => Err(e.to_string()),
             },
-            100.0,
+            MAX_PAYLOAD_SEARCH_KG,
         )
-    };
+    });
     Critical {
-        speed_mps,
-        mu: s.friction_law().critical_mu(max_eta_now),
-        payload_kg,
+        speed_mps: found.filter(|_| ramp.is_none()),
+        profile_cap_mps: search.profile_cap_mps(),
+        ramp_alone_eta: ramp.map(|(eta, _)| eta),
+        ramp_alone_on: ramp.map(|(_, accel)| if accel < 0.0 { "braking" } else { "start" }),
+        mu: (!lifts && max_eta_now.is_finite())
+            .then(|| s.friction_law().critical_mu(max_eta_now)),
+        payload_kg: match payload_limit {
+            Some(PayloadLimit::Slips { kg }) => Some(kg),
+            _ => None,
+        },
+        payload_limit,
     }
 }
+
+/// How far the payload search goes, kg (the payload's own bound).
+const MAX_PAYLOAD_SEARCH_KG: f64 = 100.0;
 
 /// The model's critical speed of a scenario ([`critical_speed`]), m/s.
 pub(crate) fn critical_speed_of(s: &Scenario) -> Result<Option<f64>> {
@@ -255,6 +366,8 @@ fn engine_and_compare(
         thresholds: &s.slip,
         tolerances: &s.tolerances,
         expect: &s.expect,
+        track_m: 2.0 * a.params.half_track_m,
+        dt_s: s.trajectory.dt_s,
     });
     Ok((engine, comparison))
 }

@@ -71,6 +71,8 @@ fn junit_cases<'a>(results: &'a [Checked<'a>]) -> Vec<JunitCase<'a>> {
         .map(|(path, r)| match r {
             Ok((s, res)) => JunitCase::Gates {
                 scenario: &s.name,
+                path: res.comparison.path.headline(None),
+                path_pass: res.comparison.path_pass(),
                 gates: &res.comparison.gates,
             },
             Err(e) => JunitCase::Error {
@@ -202,21 +204,62 @@ pub(crate) fn junit_xml(results: &[Checked<'_>]) -> String {
     junit(&junit_cases(results))
 }
 
+/// One scenario of `check.json`: the two verdicts first, then the result and the gates.
+#[derive(serde::Serialize)]
+struct CheckEntry<'a> {
+    scenario: &'a str,
+    path: String,
+    agreement: String,
+    file: String,
+    pass: bool,
+    gates: &'a [crate::compare::Gate],
+    wall_s: f64,
+}
+
+/// A scenario of `check.json` that ran, or one that could not.
+#[derive(serde::Serialize)]
+#[serde(untagged)]
+enum Entry<'a> {
+    Ran(CheckEntry<'a>),
+    Error(serde_json::Value),
+}
+
+/// `check.json`.
+#[derive(serde::Serialize)]
+struct CheckReport<'a> {
+    pass: bool,
+    wall_s: f64,
+    scenarios: Vec<Entry<'a>>,
+}
+
 /// `check.json` of a check's results: whether all held, the wall time and, per scenario, its
-/// gates (or its error).
+/// two verdicts (the path's first) and its gates (or its error).
 pub(crate) fn check_json(results: &[Checked<'_>], wall_s: f64) -> String {
-    let report: Vec<serde_json::Value> = results
+    let report: Vec<Entry> = results
         .iter()
         .map(|(path, r)| match r {
             Ok((s, res)) => {
                 let c = &res.comparison;
-                json!({ "scenario": s.name, "file": path.display().to_string(), "pass": c.pass, "gates": c.gates, "wall_s": res.total_wall_s })
+                Entry::Ran(CheckEntry {
+                    scenario: &s.name,
+                    path: c.path.headline(None),
+                    agreement: c.agreement_words(),
+                    file: path.display().to_string(),
+                    pass: c.pass,
+                    gates: &c.gates,
+                    wall_s: res.total_wall_s,
+                })
             }
-            Err(e) => json!({ "file": path.display().to_string(), "pass": false, "error": e }),
+            Err(e) => Entry::Error(
+                json!({ "file": path.display().to_string(), "pass": false, "error": e }),
+            ),
         })
         .collect();
-    let summary =
-        json!({ "pass": Tally::of(results).all_pass, "wall_s": wall_s, "scenarios": report });
+    let summary = CheckReport {
+        pass: Tally::of(results).all_pass,
+        wall_s,
+        scenarios: report,
+    };
     serde_json::to_string_pretty(&summary).expect("plain data") + "\n"
 }
 

@@ -15,6 +15,8 @@ pub(super) struct CheckCommand {
     /// Folder for `check.json` and `junit.xml`.
     #[arg(long, default_value = "out/check")]
     out: PathBuf,
+    #[command(flatten)]
+    allow: super::AllowSlip,
 }
 
 impl CheckCommand {
@@ -25,7 +27,10 @@ impl CheckCommand {
             self.scenarios.clone()
         };
         // Load every scenario first: a bad file is an input error (exit 2), not a divergence.
-        let scenarios = load_all(&expand_scenario_paths(&files)?)?;
+        let mut scenarios = load_all(&expand_scenario_paths(&files)?)?;
+        for s in &mut scenarios {
+            s.expect.slip_allowed = self.allow.allow_slip;
+        }
         let out = &self.out;
         check_out_folder(out)?;
         let clock = std::time::Instant::now();
@@ -63,15 +68,18 @@ fn print_results(results: &[Checked<'_>]) {
             Ok((s, res)) => {
                 let c = &res.comparison;
                 println!(
-                    "{:<28} {}  ({:.1} s)",
+                    "{:<28} {}  {}; {}  ({:.1} s)",
                     s.name,
-                    if c.pass { "PASS" } else { "DIVERGED" },
+                    if c.pass { "PASS" } else { "FAIL" },
+                    c.path.headline(None),
+                    c.agreement_words(),
                     res.total_wall_s
                 );
                 for g in &c.gates {
                     println!(
-                        "  {:<28} {:<6} {:<30} {:>12.6}  {}",
+                        "  {:<28} {:<9} {:<6} {:<30} {:>12.6}  {}",
                         s.name,
+                        g.question.word(),
                         if g.pass { "ok" } else { "FAIL" },
                         g.metric,
                         g.value,

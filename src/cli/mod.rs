@@ -24,6 +24,16 @@ struct PackagePaths {
     package_path: Vec<PathBuf>,
 }
 
+/// `--allow-slip`, for the commands that gate a run (`run`, `check`).
+#[derive(Debug, Clone, Default, clap::Args)]
+struct AllowSlip {
+    /// Report the path's verdict (slip, tipping) without failing on it: the undeclared-slip
+    /// gate and the default off-path and creep gates are left out; the agreement's gates and
+    /// the scenario's own `[tolerances]` and `[expect]` still apply.
+    #[arg(long)]
+    allow_slip: bool,
+}
+
 /// Sets up the process for the commands; call first thing in `main`, before any thread
 /// starts: the default SIGPIPE action (so `cosim … | head` ends quietly instead of panicking
 /// on the next print), and the signal thread that removes every temporary output on
@@ -62,7 +72,8 @@ enum Command {
     /// Write the sampled reference path and its marked points as CSV.
     Path(path::PathCommand),
     /// Run the analytic model and the engine on a scenario and compare them; exit 0 when every
-    /// gate holds, 1 when one diverged, 2 on bad input or an engine-health error.
+    /// gate holds, 1 when one diverged (an undeclared slip included), 2 on bad input or an
+    /// engine-health error.
     Run(run::RunCommand),
     /// Run a parameter grid in parallel (and the engine's critical speed by bisection).
     Sweep(sweep::SweepCommand),

@@ -1,4 +1,4 @@
-//! `cosim run SCENARIO [--out DIR] [--force] [--package-path DIR]...`.
+//! `cosim run SCENARIO [--out DIR] [--force] [--allow-slip] [--package-path DIR]...`.
 
 use std::path::{Path, PathBuf};
 
@@ -8,7 +8,6 @@ use super::{Outcome, PackagePaths};
 use crate::pipeline::{RunResult, run_scenario};
 use crate::report::{OutDir, check_and_write};
 use crate::scenario::Scenario;
-use crate::trajectory::MAX_CRUISE_SPEED_MPS;
 
 /// The default output folder of a scenario: `out/<name>`.
 fn default_out(s: &Scenario) -> PathBuf {
@@ -54,6 +53,8 @@ pub(super) struct RunCommand {
     #[arg(long)]
     force: bool,
     #[command(flatten)]
+    allow: super::AllowSlip,
+    #[command(flatten)]
     package_paths: PackagePaths,
 }
 
@@ -63,6 +64,7 @@ impl RunCommand {
             &self.scenario,
             self.out.clone(),
             self.force,
+            self.allow.allow_slip,
             &self.package_paths.package_path,
         )
     }
@@ -72,9 +74,11 @@ fn run(
     file: &Path,
     out: Option<PathBuf>,
     force: bool,
+    allow_slip: bool,
     package_paths: &[PathBuf],
 ) -> crate::Result<Outcome> {
-    let s = Scenario::load_with_package_paths(file, package_paths)?;
+    let mut s = Scenario::load_with_package_paths(file, package_paths)?;
+    s.expect.slip_allowed = allow_slip;
     let dir = out.unwrap_or_else(|| default_out(&s));
     // Before the computation: a refused output path costs nothing.
     check_out(&s, &dir, force)?;
@@ -91,24 +95,27 @@ fn run(
     })
 }
 
-/// The short verdict table at the end of a run.
+/// The short verdict table at the end of a run: the one-line headline (the path's verdict,
+/// then the agreement's), the check's result, then the numbers and gates.
 fn print_verdict(res: &RunResult) {
     let c = &res.comparison;
     let a = &res.analytic;
     println!(
-        "scenario {}: {}",
+        "{}: {}: {}",
         res.scenario.name,
-        if c.pass { "PASS" } else { "DIVERGED" }
+        if c.pass { "PASS" } else { "FAIL" },
+        crate::report::headline(res)
     );
+    if let Some(w) = a.profile_reach().warning() {
+        println!("  warning:  {w}");
+    }
     println!(
-        "  analytic: peak tau {:.4} / {:.4} N m, max eta {:.4}, critical speed {}",
+        "  analytic: peak tau {:.4} / {:.4} N m, max eta {:.4}, {}, critical payload {}",
         a.prediction.peak_tau_nm[0],
         a.prediction.peak_tau_nm[1],
         a.prediction.max_eta,
-        res.critical.speed_mps.map_or(
-            format!("none up to {MAX_CRUISE_SPEED_MPS} m/s"),
-            |v| format!("{v:.3} m/s")
-        )
+        res.critical.speed_words(),
+        res.critical.payload_words()
     );
     println!(
         "  engine:   {} steps in {:.2} s ({:.0} steps/s), final position error {:.4} m, max slip speed {:.4} / {:.4} m/s",
@@ -120,8 +127,13 @@ fn print_verdict(res: &RunResult) {
         c.slip[1].max_slip_speed_mps
     );
     println!(
-        "  slip:     predicted {}, engine {}",
-        c.predicted_slip, c.engine_slip
+        "  slip:     predicted {}, engine {}; creep below the threshold {:.2} / {:.2} mm/s mean ({:.4} / {:.4} m)",
+        c.predicted_slip,
+        c.engine_slip,
+        1e3 * c.slip[0].creep.mean_speed_mps,
+        1e3 * c.slip[1].creep.mean_speed_mps,
+        c.slip[0].creep.distance_m,
+        c.slip[1].creep.distance_m
     );
     for g in &c.gates {
         println!(

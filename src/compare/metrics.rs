@@ -3,6 +3,7 @@
 use serde::Serialize;
 
 use super::spec::{Expectations, SlipThresholds, Tolerances};
+use super::verdict::{Creep, PathOutcome, PathVerdict};
 use crate::dynamics::{DynSample, Prediction};
 use crate::engine::{EngineRun, EngineStep};
 use crate::series::{Interval, intervals, overlap_s, rms, total_s};
@@ -29,6 +30,8 @@ pub struct SlipComparison {
     pub max_slip_speed_mps: f64,
     /// Largest |slip ratio| in the engine.
     pub max_abs_slip_ratio: f64,
+    /// The contact point's drift outside the engine slip intervals.
+    pub creep: Creep,
 }
 
 /// One marked point of the path, with both sides' view of it.
@@ -47,9 +50,33 @@ pub struct FeatureRow {
     pub torque_difference_nm: f64,
 }
 
+/// Which of the two verdicts a gate belongs to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Question {
+    /// Does the robot hold the path: declared or undeclared slip, leaving the path, the default
+    /// off-path and creep bounds.
+    Path,
+    /// Do model and engine agree: the set tolerances, the slip agreement and timing.
+    #[default]
+    Agreement,
+}
+
+impl Question {
+    /// `path` or `agreement`.
+    pub fn word(self) -> &'static str {
+        match self {
+            Question::Path => "path",
+            Question::Agreement => "agreement",
+        }
+    }
+}
+
 /// One gate of a check.
 #[derive(Debug, Clone, Serialize)]
 pub struct Gate {
+    /// The verdict it belongs to.
+    pub question: Question,
     /// Metric name.
     pub metric: String,
     /// The measured value (for boolean gates 1 = true, 0 = false).
@@ -63,6 +90,10 @@ pub struct Gate {
 /// Everything the comparison measured.
 #[derive(Debug, Clone, Default, Serialize)]
 pub struct Comparison {
+    /// The path's verdict.
+    pub path: PathVerdict,
+    /// Every agreement gate holds (model and engine agree).
+    pub agree: bool,
     /// Per wheel.
     pub slip: [SlipComparison; 2],
     /// Whether the model predicts slip anywhere.
@@ -106,6 +137,39 @@ pub struct Comparison {
     pub pass: bool,
 }
 
+impl Comparison {
+    /// Every gate about the path's verdict holds.
+    pub fn path_pass(&self) -> bool {
+        self.gates
+            .iter()
+            .all(|g| g.question != Question::Path || g.pass)
+    }
+
+    /// The agreement's verdict in words: `model and engine AGREE (n gates hold)` or
+    /// `DISAGREE (metric, metric)`.
+    pub fn agreement_words(&self) -> String {
+        let of: Vec<&Gate> = self
+            .gates
+            .iter()
+            .filter(|g| g.question == Question::Agreement)
+            .collect();
+        let failed: Vec<&str> = of
+            .iter()
+            .filter(|g| !g.pass)
+            .map(|g| g.metric.as_str())
+            .collect();
+        if failed.is_empty() {
+            format!("model and engine AGREE ({} gates hold)", of.len())
+        } else {
+            format!("model and engine DISAGREE ({})", failed.join(", "))
+        }
+    }
+}
+
+/// The bound on the engine's mean contact-point creep speed below the slip threshold that is
+/// gated when `tolerances.max_creep_speed_mps` is not set, m/s.
+pub const DEFAULT_MAX_CREEP_SPEED_MPS: f64 = 0.002;
+
 /// An engine contact at or above this utilisation is at its friction limit (rapier's sliding
 /// friction reads μN to 1e-4).
 pub const ENGINE_AT_LIMIT_ETA: f64 = 0.999;
@@ -116,6 +180,7 @@ fn slip_for(
     prediction: &Prediction,
     steps: &[EngineStep],
     thresholds: &SlipThresholds,
+    dt_s: f64,
 ) -> SlipComparison {
     let t: Vec<f64> = steps.iter().map(|s| s.t_s).collect();
     let mask: Vec<bool> = steps
@@ -149,6 +214,7 @@ fn slip_for(
             .iter()
             .map(|s| s.slip_ratio[w].abs())
             .fold(0.0, f64::max),
+        creep: Creep::of(steps, w, &engine, dt_s),
         predicted,
         engine,
     }
@@ -174,6 +240,11 @@ pub struct CompareInputs<'a> {
     pub tolerances: &'a Tolerances,
     /// Declared slip.
     pub expect: &'a Expectations,
+    /// The robot's track (wheel centre to wheel centre), m: the default bound on how far off
+    /// the path it may end.
+    pub track_m: f64,
+    /// The time step, s.
+    pub dt_s: f64,
 }
 
 /// Compares the two sides and applies the gates.
@@ -184,7 +255,13 @@ pub fn compare(i: &CompareInputs<'_>) -> Comparison {
         .min(i.reference.len())
         .min(i.prediction.samples.len());
     let (reference, steps, dyns) = (&i.reference[..n], &steps[..n], &i.prediction.samples[..n]);
-    let slip = [0, 1].map(|w| slip_for(w, reference, i.prediction, steps, i.thresholds));
+    let slip =
+        [0, 1].map(|w| slip_for(w, reference, i.prediction, steps, i.thresholds, i.dt_s));
+    let path = PathVerdict::of(
+        reference,
+        i.prediction,
+        [&slip[0].engine, &slip[1].engine],
+    );
     let pos_err = position_errors_m(steps, reference);
     let head_err = heading_errors_rad(steps, reference);
     let c = &i.engine.consistency;
@@ -210,10 +287,16 @@ pub fn compare(i: &CompareInputs<'_>) -> Comparison {
         features: feature_rows(i.features, reference, steps, dyns),
         gates: Vec::new(),
         pass: true,
+        path,
+        agree: true,
         slip,
     };
-    cmp.gates = gates(&cmp, i.tolerances, i.expect);
+    cmp.gates = gates(&cmp, i.tolerances, i.expect, i.track_m);
     cmp.pass = cmp.gates.iter().all(|g| g.pass);
+    cmp.agree = cmp
+        .gates
+        .iter()
+        .all(|g| g.question != Question::Agreement || g.pass);
     cmp
 }
 
@@ -302,6 +385,7 @@ fn feature_rows(
 impl Gate {
     fn new(metric: &str, value: f64, limit: String, pass: bool) -> Gate {
         Gate {
+            question: Question::Agreement,
             metric: metric.into(),
             value,
             limit,
@@ -325,6 +409,18 @@ impl Gate {
         Gate::new(metric, v, format!("== {expected}"), value == expected)
     }
 
+    /// The same gate, about the path's verdict.
+    fn about_path(mut self) -> Gate {
+        self.question = Question::Path;
+        self
+    }
+
+    /// The same gate with `note` after its limit.
+    fn noted(mut self, note: &str) -> Gate {
+        self.limit = format!("{} ({note})", self.limit);
+        self
+    }
+
     /// `lo <= value <= hi`.
     fn within(metric: &str, value: f64, [lo, hi]: [f64; 2]) -> Gate {
         Gate::new(
@@ -341,11 +437,52 @@ fn worst(values: &[f64]) -> f64 {
     values.iter().copied().fold(0.0, f64::max)
 }
 
-/// The check's gates: the set tolerances, the slip timing, the declared expectations.
-fn gates(c: &Comparison, t: &Tolerances, e: &Expectations) -> Vec<Gate> {
-    let mut out = tolerance_gates(c, t);
+/// The check's gates: the path's (declared or undeclared slip, the default off-path and creep
+/// bounds), then the set tolerances, the slip timing and the agreement.
+fn gates(c: &Comparison, t: &Tolerances, e: &Expectations, track_m: f64) -> Vec<Gate> {
+    let mut out = expectation_gates(c, t, e);
+    out.extend(default_path_gates(c, t, e, track_m));
+    out.extend(tolerance_gates(c, t));
     out.extend(slip_timing_gates(c, t));
-    out.extend(expectation_gates(c, t, e));
+    out
+}
+
+/// Whether the defaults that catch a robot off its path apply: not when the scenario declares
+/// that the engine slips or leaves the path, nor under `--allow-slip`.
+fn off_path_defaults_apply(e: &Expectations) -> bool {
+    !(e.engine_slip == Some(true) || e.engine_leaves_path == Some(true) || e.slip_allowed)
+}
+
+/// The gates that catch a robot off its path when the scenario sets no bound of its own: the
+/// final position error and the path divergence each at most the robot's track, and the
+/// contacts' mean creep speed below the slip threshold at most
+/// [`DEFAULT_MAX_CREEP_SPEED_MPS`] (or `tolerances.max_creep_speed_mps`).
+fn default_path_gates(c: &Comparison, t: &Tolerances, e: &Expectations, track_m: f64) -> Vec<Gate> {
+    let mut out = Vec::new();
+    if !off_path_defaults_apply(e) {
+        return out;
+    }
+    if t.max_final_position_error_m.is_none() {
+        out.push(
+            Gate::at_most("final_position_error_m", c.final_position_error_m, track_m)
+                .noted("default: the track")
+                .about_path(),
+        );
+    }
+    if t.max_path_divergence_m.is_none() {
+        out.push(
+            Gate::at_most("max_path_divergence_m", c.max_path_divergence_m, track_m)
+                .noted("default: the track")
+                .about_path(),
+        );
+    }
+    let creep = worst(&c.slip.each_ref().map(|s| s.creep.mean_speed_mps));
+    let gate = match t.max_creep_speed_mps {
+        Some(limit) => Gate::at_most("creep_speed_mps", creep, limit),
+        None => Gate::at_most("creep_speed_mps", creep, DEFAULT_MAX_CREEP_SPEED_MPS)
+            .noted("default"),
+    };
+    out.push(gate.about_path());
     out
 }
 
@@ -430,18 +567,33 @@ fn slip_timing_gates(c: &Comparison, t: &Tolerances) -> Vec<Gate> {
 /// declared slip on each side, the two sides' agreement (by default when neither is declared)
 /// and the engine's slip onset window.
 fn expectation_gates(c: &Comparison, t: &Tolerances, e: &Expectations) -> Vec<Gate> {
-    let mut out = vec![Gate::equals(
-        "engine_left_path",
-        c.engine_stopped_at_s.is_some(),
-        e.engine_leaves_path.unwrap_or(false),
-    )];
+    let declared = e.engine_slip.is_some() || e.predicted_slip.is_some();
+    let mut out = Vec::new();
+    if !declared && !e.slip_allowed {
+        out.push(
+            Gate::equals(
+                "path_holds",
+                c.path.outcome == PathOutcome::Holds,
+                true,
+            )
+            .noted("no slip declared in [expect]")
+            .about_path(),
+        );
+    }
+    out.push(
+        Gate::equals(
+            "engine_left_path",
+            c.engine_stopped_at_s.is_some(),
+            e.engine_leaves_path.unwrap_or(false),
+        )
+        .about_path(),
+    );
     if let Some(x) = e.engine_slip {
-        out.push(Gate::equals("engine_slip", c.engine_slip, x));
+        out.push(Gate::equals("engine_slip", c.engine_slip, x).about_path());
     }
     if let Some(x) = e.predicted_slip {
-        out.push(Gate::equals("predicted_slip", c.predicted_slip, x));
+        out.push(Gate::equals("predicted_slip", c.predicted_slip, x).about_path());
     }
-    let declared = e.engine_slip.is_some() || e.predicted_slip.is_some();
     if t.require_slip_agreement.unwrap_or(!declared) {
         out.push(Gate::equals(
             "slip_agreement",
@@ -455,8 +607,14 @@ fn expectation_gates(c: &Comparison, t: &Tolerances, e: &Expectations) -> Vec<Ga
             .iter()
             .filter_map(|s| s.engine.first())
             .map(|i| i.start_s)
-            .fold(f64::INFINITY, f64::min);
-        out.push(Gate::within("engine_slip_onset_s", first, window));
+            .reduce(f64::min);
+        // No engine slip is a missed expectation (a diverged gate), written as −1 s.
+        let gate = match first {
+            Some(t) => Gate::within("engine_slip_onset_s", t, window),
+            None => Gate::within("engine_slip_onset_s", -1.0, window)
+                .noted("-1: the engine did not slip"),
+        };
+        out.push(gate.about_path());
     }
     out
 }

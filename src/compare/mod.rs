@@ -1,10 +1,13 @@
-//! Predicted vs simulated: slip intervals, divergence, loads, torques, and the verdicts of a
-//! check. Takes plain outputs of the other modules.
+//! Predicted vs simulated: slip intervals, creep, divergence, loads, torques; the path's
+//! verdict and the agreement's, and the gates of a check. Takes plain outputs of the other modules.
 
 mod metrics;
 mod spec;
+mod verdict;
 
 pub use metrics::{
-    CompareInputs, Comparison, ENGINE_AT_LIMIT_ETA, FeatureRow, Gate, SlipComparison, compare,
+    CompareInputs, Comparison, DEFAULT_MAX_CREEP_SPEED_MPS, ENGINE_AT_LIMIT_ETA, FeatureRow, Gate,
+    Question, SlipComparison, compare,
 };
+pub use verdict::{Creep, PathOutcome, PathPoint, PathVerdict};
 pub use spec::{Expectations, SlipThresholds, Tolerances};

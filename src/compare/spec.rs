@@ -91,12 +91,34 @@ pub struct Tolerances {
     pub min_slip_iou: Option<f64>,
     /// |first engine slip onset − first predicted onset|, s.
     pub max_slip_onset_error_s: Option<f64>,
+    /// The engine contacts' mean creep speed below the slip threshold (outside the slip
+    /// intervals), worst wheel, m/s (default
+    /// [`DEFAULT_MAX_CREEP_SPEED_MPS`](super::DEFAULT_MAX_CREEP_SPEED_MPS), gated unless the
+    /// scenario declares engine slip or leaving the path).
+    pub max_creep_speed_mps: Option<f64>,
     /// Whether predicted and engine must agree on whether a wheel slips at all (default: yes,
     /// unless `[expect]` declares `engine_slip` or `predicted_slip`, which then gate instead).
     pub require_slip_agreement: Option<bool>,
 }
 
 impl Tolerances {
+    /// Refuses a gate that cannot fail under the drive mode `drive`: the PI's residual torque
+    /// exists only with `feedforward_pi`.
+    pub fn validate_for(&self, drive: crate::engine::DriveMode) -> Result<(), FieldError> {
+        if self.max_torque_residual_rms_nm.is_some()
+            && drive != crate::engine::DriveMode::FeedforwardPi
+        {
+            return Err(FieldError::new(
+                "max_torque_residual_rms_nm",
+                format!(
+                    "gates the PI's torque, which only `engine.drive = \"feedforward_pi\"` has (this scenario drives {}): the gate could never fail; remove it or change the drive",
+                    serde_json::to_string(&drive).unwrap_or_default()
+                ),
+            ));
+        }
+        Ok(())
+    }
+
     /// Checks the section; the error is (field, message).
     pub fn validate(&self) -> Result<(), FieldError> {
         let all = [
@@ -119,6 +141,7 @@ impl Tolerances {
             ("max_eta_rms_difference", self.max_eta_rms_difference),
             ("min_slip_iou", self.min_slip_iou),
             ("max_slip_onset_error_s", self.max_slip_onset_error_s),
+            ("max_creep_speed_mps", self.max_creep_speed_mps),
         ];
         for (n, v) in all {
             if let Some(v) = v
@@ -154,4 +177,7 @@ pub struct Expectations {
     pub engine_leaves_path: Option<bool>,
     /// The first engine slip starts inside this time window `[from, to]`, s (0 ≤ from ≤ to).
     pub engine_slip_onset_window_s: Option<[f64; 2]>,
+    /// Slip (and tipping) is reported, not gated: set by `--allow-slip`, never by the file.
+    #[serde(skip)]
+    pub slip_allowed: bool,
 }

@@ -43,8 +43,15 @@ pub struct CriticalSearch<'a> {
 impl CriticalSearch<'_> {
     /// max η over the path driven at cruise speed `v_mps` with the reference's profile shape.
     pub fn max_eta_at_speed(&self, v_mps: f64) -> f64 {
+        self.tightest_at_speed(v_mps).0
+    }
+
+    /// max η over the path driven at cruise speed `v_mps` with the reference's profile shape,
+    /// and the profile's acceleration where it is reached, m/s² (positive: the start ramp,
+    /// negative: the braking ramp, zero: cruise).
+    pub fn tightest_at_speed(&self, v_mps: f64) -> (f64, f64) {
         let Some(&[length, _, _]) = self.table.last() else {
-            return 0.0;
+            return (0.0, 0.0);
         };
         let spec = &self.reference.spec;
         let profile = spec.path_profile(length, v_mps);
@@ -52,7 +59,7 @@ impl CriticalSearch<'_> {
             OmegaConvention::Kinematic => 1.0,
             OmegaConvention::Paper => 2.0,
         };
-        let mut max_eta = 0.0f64;
+        let (mut max_eta, mut accel_there) = (0.0f64, 0.0);
         for &[s, k, dk] in self.table {
             let (v, a) = profile.state_at_distance(s);
             let sample = Sample {
@@ -69,9 +76,24 @@ impl CriticalSearch<'_> {
                 omega_dot_radps2: factor * (a * k + v * v * dk),
             };
             let d = solve_sample(self.params, self.options, self.law, &sample);
-            max_eta = max_eta.max(d.eta[0]).max(d.eta[1]);
+            let eta = d.eta[0].max(d.eta[1]);
+            if eta > max_eta {
+                (max_eta, accel_there) = (eta, a);
+            }
         }
-        max_eta
+        (max_eta, accel_there)
+    }
+
+    /// The largest speed the reference's profile shape reaches on this path at any cruise
+    /// speed up to [`MAX_CRUISE_SPEED_MPS`], m/s (`None` for a spin).
+    pub fn profile_cap_mps(&self) -> Option<f64> {
+        let &[length, _, _] = self.table.last()?;
+        Some(
+            self.reference
+                .spec
+                .path_profile(length, MAX_CRUISE_SPEED_MPS)
+                .peak_speed,
+        )
     }
 }
 
@@ -112,18 +134,100 @@ pub fn critical_speed_mps(search: &CriticalSearch<'_>) -> Option<f64> {
     let start = search.reference.spec.cruise_speed_mps.max(0.01);
     crossing(
         |v| search.max_eta_at_speed(v),
-        1e-4,
+        LOWEST_SEARCHED_SPEED_MPS,
         start,
         MAX_CRUISE_SPEED_MPS,
         1e-3,
     )
 }
 
-/// The largest payload (kg, to 1 g) for which `max_eta_with_payload(kg)` stays below 1, searched
-/// up to `limit_kg`; `None` when no payload up to the limit makes it slip.
+/// The cruise speed below which [`critical_speed_mps`] does not search: a crossing there means
+/// the acceleration ramps alone slip, m/s.
+pub const LOWEST_SEARCHED_SPEED_MPS: f64 = 1e-4;
+
+/// Where a payload search ended.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum PayloadLimit {
+    /// The largest payload with max η ≤ 1, kg (to 1 g).
+    Slips {
+        /// kg.
+        kg: f64,
+    },
+    /// No slip up to the payload where the model refuses the robot (the reason), kg (to 1 g):
+    /// the search ends there and says why, rather than counting the refusal as slip.
+    Refused {
+        /// The last payload the model accepts, kg.
+        beyond_kg: f64,
+        /// Why the next one is refused.
+        reason: String,
+    },
+    /// No slip and no refusal up to the search's limit, kg.
+    NoneUpTo {
+        /// kg.
+        kg: f64,
+    },
+}
+
+impl PayloadLimit {
+    /// The finding in words.
+    pub fn words(&self) -> String {
+        match self {
+            PayloadLimit::Slips { kg } => format!("{kg:.3} kg"),
+            PayloadLimit::Refused { beyond_kg, reason } => {
+                format!("none by slip: beyond {beyond_kg:.3} kg the model refuses the robot ({reason})")
+            }
+            PayloadLimit::NoneUpTo { kg } => format!("none up to {kg} kg"),
+        }
+    }
+}
+
+/// The largest payload (kg, to 1 g) for which `max_eta_with_payload(kg)` stays at or below 1,
+/// searched up to `limit_kg`. A payload the model refuses (`Err(reason)`) ends the search: the
+/// boundary between accepted and refused is bisected, and a slip found on the way wins.
 pub fn critical_payload_kg(
-    max_eta_with_payload: impl Fn(f64) -> f64,
+    max_eta_with_payload: impl Fn(f64) -> Result<f64, String>,
     limit_kg: f64,
-) -> Option<f64> {
-    crossing(max_eta_with_payload, 0.0, 1.0, limit_kg, 1e-3)
+) -> PayloadLimit {
+    const TOL_KG: f64 = 1e-3;
+    let slips = |r: &Result<f64, String>| matches!(r, Ok(eta) if *eta > 1.0);
+    let first = max_eta_with_payload(0.0);
+    if slips(&first) {
+        return PayloadLimit::Slips { kg: 0.0 };
+    }
+    if let Err(reason) = first {
+        return PayloadLimit::Refused {
+            beyond_kg: 0.0,
+            reason,
+        };
+    }
+    // Grow the bracket until the payload slips or is refused.
+    let (mut a, mut b) = (0.0, 1.0f64.min(limit_kg));
+    let mut at_b = max_eta_with_payload(b);
+    while matches!(at_b, Ok(eta) if eta <= 1.0) {
+        if b >= limit_kg {
+            return PayloadLimit::NoneUpTo { kg: limit_kg };
+        }
+        a = b;
+        b = (2.0 * b).min(limit_kg);
+        at_b = max_eta_with_payload(b);
+    }
+    // a holds; b slips or is refused. Bisect, keeping the kind of b's failure up to date.
+    while b - a > TOL_KG {
+        let m = 0.5 * (a + b);
+        let at_m = max_eta_with_payload(m);
+        if matches!(at_m, Ok(eta) if eta <= 1.0) {
+            a = m;
+        } else {
+            b = m;
+            at_b = at_m;
+        }
+    }
+    match at_b {
+        Err(reason) => PayloadLimit::Refused {
+            beyond_kg: a,
+            reason,
+        },
+        Ok(_) => PayloadLimit::Slips { kg: a },
+    }
 }

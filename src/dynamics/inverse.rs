@@ -61,6 +61,12 @@ pub struct DynSample {
     pub eta: [f64; 2],
 }
 
+/// The η [`predict`] gives a driving wheel whose normal load is zero or below (the no-slip
+/// motion lifts it, and |F| / (μN) is undefined): ten times the limit, so it counts as slip
+/// and every output stays a finite number. A solved sample ([`solve_sample`]) keeps the
+/// friction law's ∞.
+pub const LIFTED_WHEEL_ETA: f64 = 10.0;
+
 /// The analytic prediction over a whole reference.
 #[derive(Debug, Clone)]
 pub struct Prediction {
@@ -169,7 +175,15 @@ pub fn predict(
     let law = law.into();
     let out: Vec<DynSample> = samples
         .iter()
-        .map(|s| solve_sample(p, opts, law, s))
+        .map(|s| {
+            let mut d = solve_sample(p, opts, law, s);
+            for w in 0..2 {
+                if d.normal_n[w] <= 0.0 {
+                    d.eta[w] = LIFTED_WHEEL_ETA;
+                }
+            }
+            d
+        })
         .collect();
     let t: Vec<f64> = out.iter().map(|s| s.t_s).collect();
     let slip_intervals = [0, 1].map(|w| {

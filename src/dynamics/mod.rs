@@ -9,7 +9,12 @@ mod inverse;
 mod options;
 mod stability;
 
-pub use critical::{CriticalSearch, critical_payload_kg, critical_speed_mps, geometry_table};
-pub use inverse::{DynSample, Prediction, WheelLoads, normal_loads, predict, solve_sample};
+pub use critical::{
+    CriticalSearch, LOWEST_SEARCHED_SPEED_MPS, PayloadLimit, critical_payload_kg,
+    critical_speed_mps, geometry_table,
+};
+pub use inverse::{
+    DynSample, LIFTED_WHEEL_ETA, Prediction, WheelLoads, normal_loads, predict, solve_sample,
+};
 pub use options::{FrictionReading, LateralSplit, ModelOptions};
 pub use stability::OpenLoopYaw;

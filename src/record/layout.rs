@@ -86,7 +86,7 @@ fn view_table(b: &mut BlueprintLog) -> RecordingStreamResult<String> {
     let p = EntityPaths::default();
     b.view(ViewSpec {
         class: "TextDocument",
-        name: "marked points: ρ, η, slip",
+        name: "verdicts; marked points: ρ, η, slip",
         origin: p.points_table,
         properties: Vec::new(),
     })

@@ -117,13 +117,17 @@ fn log_frames(
     Ok(())
 }
 
-/// The per-point table as a Markdown document, headed by the slip verdict.
+/// The per-point table as a Markdown document, headed by the path's verdict and the
+/// agreement's.
 fn log_table(rec: &RecordingStream, res: &RunResult, p: &EntityPaths) -> RecordingStreamResult<()> {
     let c = &res.comparison;
     let mut md = format!(
-        "# {}: marked points\n\nPredicted slip: **{}**, engine slip: **{}** (threshold and \
+        "# {}: path {}\n\n{}\n\n{}\n\n## Marked points\n\nPredicted slip: **{}**, engine slip: **{}** (threshold and \
          min. duration {:.3} s). η = 1 is the friction limit.\n\n",
         res.scenario.name,
+        c.path.outcome.word(),
+        c.path.headline(Some(&res.critical.speed_words())),
+        c.agreement_words(),
         if c.predicted_slip { "yes" } else { "no" },
         if c.engine_slip { "yes" } else { "no" },
         res.scenario.slip.min_duration_s

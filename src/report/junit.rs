@@ -4,10 +4,15 @@ use crate::compare::Gate;
 
 /// One scenario of a check, as JUnit sees it.
 pub(crate) enum JunitCase<'a> {
-    /// It ran: each gate is a test case of the suite named after the scenario.
+    /// It ran: the path's verdict is the first test case of the suite named after the scenario
+    /// (it fails when a path gate fails), then each gate is one.
     Gates {
         /// The scenario's name.
         scenario: &'a str,
+        /// The path's verdict in one line.
+        path: String,
+        /// Whether every path gate holds.
+        path_pass: bool,
         /// Its gates.
         gates: &'a [Gate],
     },
@@ -33,8 +38,25 @@ pub(crate) fn junit(cases: &[JunitCase<'_>]) -> String {
     let (mut tests, mut failures, mut errors) = (0, 0, 0);
     for case in cases {
         match case {
-            JunitCase::Gates { scenario, gates } => {
+            JunitCase::Gates {
+                scenario,
+                path,
+                path_pass,
+                gates,
+            } => {
                 let class = escape(scenario);
+                tests += 1;
+                let verdict = escape(path);
+                if *path_pass {
+                    body.push_str(&format!(
+                        "    <testcase classname=\"{class}\" name=\"path\"><system-out>{verdict}</system-out></testcase>\n"
+                    ));
+                } else {
+                    failures += 1;
+                    body.push_str(&format!(
+                        "    <testcase classname=\"{class}\" name=\"path\"><failure message=\"{verdict}\"/></testcase>\n"
+                    ));
+                }
                 for g in gates.iter() {
                     tests += 1;
                     let name = escape(&g.metric);
@@ -76,12 +98,14 @@ mod tests {
     fn gates_and_errors_are_counted_and_escaped() {
         let gates = [
             Gate {
+                question: Default::default(),
                 metric: "a".into(),
                 value: 1.0,
                 limit: "<= 2".into(),
                 pass: true,
             },
             Gate {
+                question: Default::default(),
                 metric: "b".into(),
                 value: 3.0,
                 limit: "<= 2".into(),
@@ -91,6 +115,8 @@ mod tests {
         let xml = junit(&[
             JunitCase::Gates {
                 scenario: "s&1",
+                path: "path SLIPS: <left>".into(),
+                path_pass: false,
                 gates: &gates,
             },
             JunitCase::Error {
@@ -99,11 +125,15 @@ mod tests {
             },
         ]);
         assert!(
-            xml.contains("tests=\"3\" failures=\"1\" errors=\"1\""),
+            xml.contains("tests=\"4\" failures=\"2\" errors=\"1\""),
             "{xml}"
         );
         assert!(xml.contains("classname=\"s&amp;1\""), "{xml}");
         assert!(xml.contains("b = 3 not &lt;= 2"), "{xml}");
         assert!(xml.contains("bad &quot;value&quot;"), "{xml}");
+        // The path's verdict leads the scenario's cases.
+        let path = xml.find("name=\"path\"").unwrap();
+        assert!(path < xml.find("name=\"a\"").unwrap(), "{xml}");
+        assert!(xml.contains("path SLIPS: &lt;left&gt;"), "{xml}");
     }
 }

@@ -39,22 +39,37 @@ pub(super) fn report(res: &RunResult) -> String {
     o
 }
 
-/// The title, the scenario's description and the verdict.
+/// The title, the two verdicts (the path's first), the profile's warning, the check's result
+/// and the scenario's description.
 fn title(o: &mut String, res: &RunResult) {
     let s = &res.scenario;
+    let c = &res.comparison;
     let _ = writeln!(o, "# cosim report: {}\n", s.name);
-    if !s.description.is_empty() {
-        let _ = writeln!(o, "{}\n", s.description.trim());
+    let _ = writeln!(
+        o,
+        "**Path: {}.** {}\n",
+        c.path.outcome.word(),
+        c.path.headline(Some(&res.critical.speed_words()))
+    );
+    let _ = writeln!(
+        o,
+        "**Agreement: {}.** {}\n",
+        if c.agree { "AGREE" } else { "DISAGREE" },
+        c.agreement_words()
+    );
+    if let Some(w) = res.analytic.profile_reach().warning() {
+        let _ = writeln!(o, "**Warning:** {w}.\n");
     }
     let _ = writeln!(
         o,
-        "Verdict: **{}**\n",
-        if res.comparison.pass {
-            "pass"
-        } else {
-            "diverged"
-        }
+        "Check: **{}** (path gates {}, agreement gates {}).\n",
+        if c.pass { "pass" } else { "diverged" },
+        if c.path_pass() { "hold" } else { "fail" },
+        if c.agree { "hold" } else { "fail" }
     );
+    if !s.description.is_empty() {
+        let _ = writeln!(o, "{}\n", s.description.trim());
+    }
 }
 
 /// The setup table: robot, mass, geometry, friction, trajectory, engine, substitutions.
@@ -149,16 +164,22 @@ fn prediction(o: &mut String, res: &RunResult) {
         at.y_m
     );
     let _ = writeln!(o, "| friction margin 1 − max η | {:.4} |", pred.margin());
+    let reach = a.profile_reach();
     let _ = writeln!(
         o,
-        "| critical speed | {} |",
-        opt(res.critical.speed_mps, 3, "m/s")
+        "| peak speed reached | {:.3} (requested {}) at t = {:.3} s, s = {:.2} m |",
+        reach.peak, reach.requested, reach.peak_at_t_s, reach.peak_at_s_m
     );
-    let _ = writeln!(o, "| critical μ at this speed | {:.4} |", res.critical.mu);
+    let _ = writeln!(o, "| critical speed | {} |", res.critical.speed_words());
+    let _ = writeln!(
+        o,
+        "| critical μ at this speed | {} |",
+        opt(res.critical.mu, 4, "").trim_end()
+    );
     let _ = writeln!(
         o,
         "| critical payload at this speed | {} |",
-        opt(res.critical.payload_kg, 3, "kg")
+        res.critical.payload_words()
     );
     let _ = writeln!(
         o,
@@ -176,7 +197,7 @@ fn slip(o: &mut String, res: &RunResult) {
     for sc in &res.comparison.slip {
         let _ = writeln!(
             o,
-            "| {} | {} | {} | {} | {} | {} | {} | {:.4} m/s |",
+            "| {} | {} | {} | {} | {} | {} | {} | {:.4} m/s | {:.4} m at {:.2} mm/s mean |",
             sc.wheel,
             intervals(&sc.predicted),
             intervals(&sc.engine),
@@ -184,7 +205,9 @@ fn slip(o: &mut String, res: &RunResult) {
             opt(sc.onset_error_s, 3, "s"),
             sc.missed,
             sc.false_alarms,
-            sc.max_slip_speed_mps
+            sc.max_slip_speed_mps,
+            sc.creep.distance_m,
+            1e3 * sc.creep.mean_speed_mps
         );
     }
 }
@@ -260,16 +283,17 @@ fn marked_points(o: &mut String, res: &RunResult) {
     }
 }
 
-/// The gates table: each gate's value, limit and result.
+/// The gates table: each gate's verdict, value, limit and result.
 fn gates(o: &mut String, res: &RunResult) {
     let _ = writeln!(
         o,
-        "\n## Gates\n\n| metric | value | limit | result |\n|---|---|---|---|"
+        "\n## Gates\n\n| verdict | metric | value | limit | result |\n|---|---|---|---|---|"
     );
     for g in &res.comparison.gates {
         let _ = writeln!(
             o,
-            "| {} | {:.6} | {} | {} |",
+            "| {} | {} | {:.6} | {} | {} |",
+            g.question.word(),
             g.metric,
             g.value,
             g.limit,

@@ -20,7 +20,8 @@ use rayon::prelude::*;
 
 pub(crate) use csv::{features_csv, reference_csv};
 pub(crate) use plots::xy_chart;
-use summary::summary_json;
+pub(crate) use summary::headline;
+use summary::summary_text;
 
 pub(crate) use finite::first_non_finite;
 pub(crate) use junit::{JunitCase, junit};
@@ -131,8 +132,7 @@ fn write_files(res: &RunResult, dir: &Path, t: &Path) -> Result<()> {
             MARKER,
             b"written by cosim; `cosim run --out` replaces only folders holding this file\n",
         )?;
-        let json = serde_json::to_string_pretty(&summary_json(res)).expect("plain data serialises");
-        file("summary.json", (json + "\n").as_bytes())
+        file("summary.json", summary_text(res).as_bytes())
     };
     let timeseries = || csv::write_timeseries(res, &t.join("timeseries.csv"));
     let report = || file("report.md", markdown::report(res).as_bytes());

@@ -1,12 +1,54 @@
-//! `summary.json`: every headline number, units in the key names.
+//! `summary.json`: the two verdicts first (the path's, then the agreement's), then every
+//! headline number, units in the key names.
 
+use serde::Serialize;
 use serde_json::{Value, json};
 
 use crate::dynamics::OpenLoopYaw;
 use crate::pipeline::RunResult;
 
-/// The summary of a run as JSON.
-pub(super) fn summary_json(res: &RunResult) -> Value {
+/// The one-line headline of a run: the path's verdict (with the critical-speed finding), then
+/// the agreement's.
+pub(crate) fn headline(res: &RunResult) -> String {
+    format!(
+        "{}; {}",
+        res.comparison
+            .path
+            .headline(Some(&res.critical.speed_words())),
+        res.comparison.agreement_words()
+    )
+}
+
+/// The leading keys of `summary.json`, in this order, before the rest (sorted).
+#[derive(Serialize)]
+struct Summary<'a> {
+    /// The one-line headline.
+    headline: String,
+    /// The path's verdict.
+    path: &'a crate::compare::PathVerdict,
+    /// `agree` or `disagree`.
+    agreement: &'static str,
+    /// Warnings about what the run really did (the profile's peak speed).
+    warnings: Vec<String>,
+    #[serde(flatten)]
+    rest: Value,
+}
+
+/// The summary of a run as JSON text (pretty, with a final newline).
+pub(super) fn summary_text(res: &RunResult) -> String {
+    let c = &res.comparison;
+    let summary = Summary {
+        headline: headline(res),
+        path: &c.path,
+        agreement: if c.agree { "agree" } else { "disagree" },
+        warnings: res.analytic.profile_reach().warning().into_iter().collect(),
+        rest: summary_json(res),
+    };
+    serde_json::to_string_pretty(&summary).expect("plain data serialises") + "\n"
+}
+
+/// The summary of a run as JSON (after the leading keys of [`summary_text`]).
+fn summary_json(res: &RunResult) -> Value {
     let s = &res.scenario;
     let a = &res.analytic;
     let p = &a.params;
@@ -47,6 +89,7 @@ pub(super) fn summary_json(res: &RunResult) -> Value {
             "omega_convention": s.trajectory.omega,
             "dt_s": s.trajectory.dt_s,
             "samples": a.reference.samples.len(),
+            "profile_reach": a.profile_reach(),
             "heading_drift_rad": a.reference.heading_drift_rad(),
         },
         "analytic": {
@@ -58,11 +101,8 @@ pub(super) fn summary_json(res: &RunResult) -> Value {
             "lift_intervals": pred.lift_intervals,
             "wall_s": res.analytic_wall_s,
         },
-        "critical": {
-            "speed_mps": res.critical.speed_mps,
-            "mu": res.critical.mu,
-            "payload_kg": res.critical.payload_kg,
-        },
+        "critical": res.critical,
+        "critical_words": { "speed": res.critical.speed_words(), "payload": res.critical.payload_words() },
         "engine": {
             "drive": s.engine.drive,
             "solver_iterations": s.engine.solver_iterations,
@@ -73,6 +113,7 @@ pub(super) fn summary_json(res: &RunResult) -> Value {
         },
         "comparison": res.comparison,
         "verdict": if res.comparison.pass { "pass" } else { "diverged" },
+        "path_gates_pass": res.comparison.path_pass(),
         "total_wall_s": res.total_wall_s,
     })
 }

@@ -245,6 +245,11 @@ impl ScenarioFile {
         self.check_contact_chatter(path)?;
         section(path, "slip", self.slip.validate())?;
         section(path, "tolerances", self.tolerances.validate())?;
+        section(
+            path,
+            "tolerances",
+            self.tolerances.validate_for(self.engine.drive),
+        )?;
         section(path, "expect", bounds::expect(&self.expect))
     }
 

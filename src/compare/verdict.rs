@@ -1,0 +1,224 @@
+//! The two verdicts of a run, the path's first: does the robot hold the path (`HOLDS`), slip on
+//! it (`SLIPS`: which wheel, from when, where; predicted and engine) or tip (`TIPS`: the
+//! model's demand lifts a wheel before any slip); and do model and engine agree within the
+//! gates.
+
+use serde::Serialize;
+
+use crate::dynamics::Prediction;
+use crate::engine::EngineStep;
+use crate::series::Interval;
+use crate::trajectory::Sample;
+
+/// What happens to the robot on the path.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Default)]
+#[serde(rename_all = "UPPERCASE")]
+pub enum PathOutcome {
+    /// Neither the model nor the engine slips, and no wheel lifts.
+    #[default]
+    Holds,
+    /// The model predicts slip or the engine's wheels slip.
+    Slips,
+    /// The model's demand lifts a driving wheel before (or without) any predicted slip.
+    Tips,
+}
+
+impl PathOutcome {
+    /// `HOLDS`, `SLIPS` or `TIPS`.
+    pub fn word(self) -> &'static str {
+        match self {
+            PathOutcome::Holds => "HOLDS",
+            PathOutcome::Slips => "SLIPS",
+            PathOutcome::Tips => "TIPS",
+        }
+    }
+}
+
+/// A point of the run: which wheel, when, and where on the path (the reference's arc length and
+/// position at that time).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
+pub struct PathPoint {
+    /// `left` or `right`.
+    pub wheel: &'static str,
+    /// Time, s.
+    pub t_s: f64,
+    /// Arc length along the path, m.
+    pub s_m: f64,
+    /// Position on the path, m.
+    pub x_m: f64,
+    /// Position on the path, m.
+    pub y_m: f64,
+}
+
+impl PathPoint {
+    fn at(wheel: usize, r: &Sample) -> PathPoint {
+        PathPoint {
+            wheel: crate::model::WHEEL_NAMES[wheel],
+            t_s: r.t_s,
+            s_m: r.s_m,
+            x_m: r.x_m,
+            y_m: r.y_m,
+        }
+    }
+
+    /// `left wheel at t = 2.290 s, s = 2.05 m, (0.95, 0.61) m`.
+    pub fn words(&self) -> String {
+        format!(
+            "{} wheel at t = {:.3} s, s = {:.2} m, ({:.2}, {:.2}) m",
+            self.wheel, self.t_s, self.s_m, self.x_m, self.y_m
+        )
+    }
+}
+
+/// The path's verdict.
+#[derive(Debug, Clone, Serialize, Default)]
+pub struct PathVerdict {
+    /// `HOLDS`, `SLIPS` or `TIPS`.
+    pub outcome: PathOutcome,
+    /// The model's friction margin 1 − max η (negative: slip predicted).
+    pub margin: f64,
+    /// The tightest point: where the model's η is largest.
+    pub tightest: PathPoint,
+    /// The model's η there.
+    pub tightest_eta: f64,
+    /// The first predicted slip onset (`None`: no slip predicted).
+    pub predicted_slip_from: Option<PathPoint>,
+    /// The first engine slip onset (`None`: the engine's wheels do not slip).
+    pub engine_slip_from: Option<PathPoint>,
+    /// Where the model's no-slip motion first lifts a driving wheel (normal load ≤ 0): before
+    /// any slip that is `TIPS`; after slip onset it is a remark (the no-slip motion is no
+    /// longer what happens, and the engine shows what does).
+    pub wheel_lifts_at: Option<PathPoint>,
+}
+
+/// The first onset over the two wheels' intervals, with its wheel.
+fn first_onset(intervals: [&[Interval]; 2]) -> Option<(usize, f64)> {
+    (0..2)
+        .filter_map(|w| intervals[w].first().map(|i| (w, i.start_s)))
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+}
+
+/// The reference sample at (or just after) time `t_s`.
+fn sample_at(reference: &[Sample], t_s: f64) -> &Sample {
+    let k = reference
+        .partition_point(|r| r.t_s < t_s)
+        .min(reference.len().saturating_sub(1));
+    &reference[k]
+}
+
+impl PathVerdict {
+    /// The verdict of a run from the prediction, the engine's slip intervals per wheel and the
+    /// reference (all over the compared samples).
+    pub(crate) fn of(
+        reference: &[Sample],
+        prediction: &Prediction,
+        engine_slip: [&[Interval]; 2],
+    ) -> PathVerdict {
+        if reference.is_empty() {
+            return PathVerdict::default();
+        }
+        let (k, w) = prediction.max_eta_at;
+        let k = k.min(reference.len() - 1);
+        let predicted = first_onset([
+            &prediction.slip_intervals[0],
+            &prediction.slip_intervals[1],
+        ]);
+        let engine = first_onset(engine_slip);
+        let lift = prediction
+            .samples
+            .iter()
+            .zip(reference)
+            .find_map(|(d, r)| (0..2).find(|&w| d.normal_n[w] <= 0.0).map(|w| (w, r)));
+        let outcome = match (lift, predicted) {
+            (Some((_, r)), p) if p.is_none_or(|(_, t)| r.t_s <= t) => PathOutcome::Tips,
+            _ if predicted.is_some() || engine.is_some() => PathOutcome::Slips,
+            _ => PathOutcome::Holds,
+        };
+        let point = |o: Option<(usize, f64)>| o.map(|(w, t)| PathPoint::at(w, sample_at(reference, t)));
+        PathVerdict {
+            outcome,
+            margin: prediction.margin(),
+            tightest: PathPoint::at(w, &reference[k]),
+            tightest_eta: prediction.max_eta,
+            predicted_slip_from: point(predicted),
+            engine_slip_from: point(engine),
+            wheel_lifts_at: lift.map(|(w, r)| PathPoint::at(w, r)),
+        }
+    }
+
+    /// The path's verdict in one line: `path HOLDS: margin …` / `path SLIPS: …` / `path TIPS: …`
+    /// (`critical` adds the critical-speed finding when the run made one).
+    pub fn headline(&self, critical: Option<&str>) -> String {
+        let mut o = format!("path {}: ", self.outcome.word());
+        match self.outcome {
+            PathOutcome::Holds => {
+                o += &format!(
+                    "margin {:.3} (max η {:.3}, tightest at the {})",
+                    self.margin,
+                    self.tightest_eta,
+                    self.tightest.words()
+                );
+            }
+            PathOutcome::Slips => {
+                let side = |p: &Option<PathPoint>| {
+                    p.as_ref()
+                        .map_or("none".to_string(), |p| format!("from the {}", p.words()))
+                };
+                o += &format!(
+                    "predicted {}; engine {}",
+                    side(&self.predicted_slip_from),
+                    side(&self.engine_slip_from)
+                );
+                if let Some(l) = &self.wheel_lifts_at {
+                    o += &format!(
+                        "; after the slip onset the no-slip motion would lift the {} (the engine still runs)",
+                        l.words()
+                    );
+                }
+            }
+            PathOutcome::Tips => {
+                let l = self.wheel_lifts_at.unwrap_or_default();
+                o += &format!("the model's demand lifts the {} before any slip", l.words());
+                if let Some(e) = &self.engine_slip_from {
+                    o += &format!("; engine slip from the {}", e.words());
+                }
+            }
+        }
+        if let Some(c) = critical {
+            o += &format!("; {c}");
+        }
+        o
+    }
+}
+
+/// The contact points' drift below the slip threshold, per wheel: what the engine's wheels
+/// slide while no slip interval is open.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
+pub struct Creep {
+    /// Distance the contact point slid outside the engine slip intervals, m.
+    pub distance_m: f64,
+    /// Its mean contact-point speed there, m/s.
+    pub mean_speed_mps: f64,
+}
+
+impl Creep {
+    /// The creep of wheel `w` over `steps` (step `dt_s`), outside the slip intervals `slip`.
+    pub(crate) fn of(steps: &[EngineStep], w: usize, slip: &[Interval], dt_s: f64) -> Creep {
+        let outside = steps
+            .iter()
+            .filter(|s| !slip.iter().any(|i| s.t_s >= i.start_s && s.t_s <= i.end_s));
+        let (mut distance_m, mut n) = (0.0, 0usize);
+        for s in outside {
+            distance_m += s.slip_speed_mps[w].abs() * dt_s;
+            n += 1;
+        }
+        Creep {
+            distance_m,
+            mean_speed_mps: if n > 0 {
+                distance_m / (n as f64 * dt_s)
+            } else {
+                0.0
+            },
+        }
+    }
+}
