@@ -1,7 +1,9 @@
 //! The findings document (`docs/findings.md`): the paper's claims next to what cosim measures.
 //! Every measured number in it comes from runs made while it is generated (the settings it
 //! names, such as §7's relaxation lengths and speeds, are the constants those runs use),
-//! except the independent engine's figures quoted in §7, which say so.
+//! except the independent engine's figures quoted in §7, which say so. Every qualitative
+//! sentence is chosen from the numbers it summarises ([`slip_words`], [`both_sides_words`], …)
+//! or asserted against them ([`claim`]: a premise that no longer holds stops the generation).
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -56,6 +58,55 @@ fn median_step(f: &[f64]) -> f64 {
     let mut d: Vec<f64> = f.windows(2).map(|w| (w[1] - w[0]).abs()).collect();
     d.sort_by(f64::total_cmp);
     d.get(d.len() / 2).copied().unwrap_or(0.0)
+}
+
+/// Who slips, in words, from the two sides' verdicts.
+fn slip_words(predicted: bool, engine: bool) -> &'static str {
+    match (predicted, engine) {
+        (false, false) => "**no slip on either side**",
+        (true, true) => "**slip on both sides**",
+        (true, false) => "**slip predicted, none in the engine**",
+        (false, true) => "**slip in the engine, none predicted**",
+    }
+}
+
+/// What the two sides' slip verdicts say together, for a run whose model reading is in doubt.
+fn both_sides_words(predicted: bool, engine: bool) -> &'static str {
+    match (predicted, engine) {
+        (false, true) => {
+            "predicts no slip, so the two sides disagree completely: this reading of the paper's model cannot produce its own trajectory"
+        }
+        (true, true) => "predicts slip too, so both sides agree that this reading slips",
+        (true, false) => {
+            "predicts slip while the engine's wheels hold, so the two sides disagree the other way round"
+        }
+        (false, false) => "predicts no slip either, so both sides agree that this reading holds",
+    }
+}
+
+/// Whether the engine's wheels slip, in words (`still reports no slip` / `slips`).
+fn engine_slip_words(engine: bool) -> &'static str {
+    if engine {
+        "does slip"
+    } else {
+        "still reports no slip"
+    }
+}
+
+/// A sentence whose premise `holds` is asserted: `sentence` when it holds, else an error that
+/// stops the generation and names the premise.
+fn claim<'a>(holds: bool, sentence: &'a str, premise: &str) -> Result<&'a str> {
+    if holds {
+        Ok(sentence)
+    } else {
+        Err(crate::Error::invalid(
+            Path::new("docs/findings.md"),
+            "findings",
+            format!(
+                "the sentence \"{sentence}\" no longer follows from the runs ({premise}): rewrite it"
+            ),
+        ))
+    }
 }
 
 /// The scenarios of `scenarios` and every file they read: what the findings must not
@@ -136,6 +187,8 @@ fn section_paper_slip(o: &mut String, scenarios: &Path, paper: &RunResult) -> Re
     let p = &paper.analytic;
     let (k, w) = p.prediction.max_eta_at;
     let at = p.reference.samples[k];
+    let residual =
+        paper.comparison.torque_residual_rms_nm[0].max(paper.comparison.torque_residual_rms_nm[1]);
     let _ = writeln!(
         o,
         "## 1. Does the robot slip on the paper's path at {:.1} m/s?\n",
@@ -143,7 +196,7 @@ fn section_paper_slip(o: &mut String, scenarios: &Path, paper: &RunResult) -> Re
     );
     let _ = writeln!(
         o,
-        "The paper concludes that at the inflexion points \"there is a slippage between the wheel and the road surface\". With the traction reading of friction (μ = {:.4} from Table 1), cosim predicts max η = {:.4} (margin {:.3}) on the {} wheel at t = {:.2} s, s = {:.2} m, during the {}. The engine's largest contact-point slip speed is {:.2e} m/s (left) and {:.2e} m/s (right), below the {:.0} mm/s threshold: **no slip on either side**. The PI's residual torque is {:.1e} N m RMS, so the feed-forward torques are what the contact model needs. Peak torques: τ1 = {:.4} N m, τ2 = {:.4} N m.\n",
+        "The paper concludes that at the inflexion points \"there is a slippage between the wheel and the road surface\". With the traction reading of friction (μ = {:.4} from Table 1), cosim predicts max η = {:.4} (margin {:.3}) on the {} wheel at t = {:.2} s, s = {:.2} m, during the {}. The engine's largest contact-point slip speed is {:.2e} m/s (left) and {:.2e} m/s (right), against the {:.0} mm/s threshold: {}. The PI's residual torque is {:.1e} N m RMS{}. Peak torques: τ1 = {:.4} N m, τ2 = {:.4} N m.\n",
         paper.scenario.mu,
         p.prediction.max_eta,
         p.prediction.margin(),
@@ -153,8 +206,13 @@ fn section_paper_slip(o: &mut String, scenarios: &Path, paper: &RunResult) -> Re
         phase(at.v_dot_mps2),
         paper.comparison.slip[0].max_slip_speed_mps,
         paper.comparison.slip[1].max_slip_speed_mps,
-        1e3 * paper.scenario.slip.speed_floor_mps,
-        paper.comparison.torque_residual_rms_nm[0].max(paper.comparison.torque_residual_rms_nm[1]),
+        1e3 * paper
+            .scenario
+            .slip
+            .threshold_mps(paper.scenario.trajectory.cruise_speed_mps),
+        slip_words(paper.comparison.predicted_slip, paper.comparison.engine_slip),
+        residual,
+        residual_words(residual, p.prediction.peak_tau_nm),
         p.prediction.peak_tau_nm[0],
         p.prediction.peak_tau_nm[1]
     );
@@ -177,6 +235,16 @@ fn section_paper_slip(o: &mut String, scenarios: &Path, paper: &RunResult) -> Re
                 .map_or(0.0, |p| p.length_m())
     );
     Ok(())
+}
+
+/// What the PI's residual torque says about the feed-forward torques: below 1 % of the peak
+/// torque they are what the contact model needs.
+fn residual_words(residual_nm: f64, peak_tau_nm: [f64; 2]) -> &'static str {
+    if residual_nm < 0.01 * peak_tau_nm[0].max(peak_tau_nm[1]) {
+        ", under 1 % of the peak torque, so the feed-forward torques are what the contact model needs"
+    } else {
+        ", 1 % of the peak torque or more: the feed-forward torques miss part of what the contact model needs"
+    }
 }
 
 /// The reference's yaw rate per sample, rad/s.
@@ -241,10 +309,17 @@ fn section_torque_jumps(o: &mut String, scenarios: &Path, paper: &RunResult) -> 
     let d2 = run(scenarios, "paper_degree2")?;
     let _ = writeln!(
         o,
-        "\nWith a cubic NURBS, κ is continuous: Ω passes through zero smoothly at a true inflexion (no jump), while dκ/ds, hence Ω̇ and τ2 − τ1, jumps by a finite amount at the knots. The paper's \"sudden jump from positive to negative\" of Ω is not a property of a C² curve. A degree-2 curve does jump: its largest one-step change of Ω is {:.2e} rad/s against {:.2e} rad/s for the cubic, yet at {:.1} m/s the engine still reports no slip (max slip speed {:.2e} m/s).\n",
+        "\nWith a cubic NURBS, κ is continuous: Ω passes through zero smoothly at a true inflexion (no jump), while dκ/ds, hence Ω̇ and τ2 − τ1, jumps by a finite amount at the knots. The paper's \"sudden jump from positive to negative\" of Ω is not a property of a C² curve. {}: its largest one-step change of Ω is {:.2e} rad/s against {:.2e} rad/s for the cubic, {} at {:.1} m/s the engine {} (max slip speed {:.2e} m/s).\n",
+        claim(
+            max_step(&omega_radps(&d2)) > 10.0 * max_step(&omega),
+            "A degree-2 curve does jump",
+            "its largest step of Ω is not ten times the cubic's"
+        )?,
         max_step(&omega_radps(&d2)),
         max_step(&omega),
+        if d2.comparison.engine_slip { "and" } else { "yet" },
         d2.scenario.trajectory.cruise_speed_mps,
+        engine_slip_words(d2.comparison.engine_slip),
         d2.comparison.slip[0]
             .max_slip_speed_mps
             .max(d2.comparison.slip[1].max_slip_speed_mps)
@@ -259,7 +334,7 @@ fn section_omega(o: &mut String, scenarios: &Path, paper: &RunResult) -> Result<
     let _ = writeln!(o, "## 3. The effect of Ω = 2V/ρ (Eq. 9 as printed)\n");
     let _ = writeln!(
         o,
-        "Kinematics gives Ω = V/ρ. Integrated over the path, Eq. 9's Ω = 2V/ρ turns the robot by {:.3} rad more than the path does (the path's own heading change from start to end is {:.3} rad; the kinematic convention's drift is {:.1e} rad). Driven with those wheel speeds, the engine's robot leaves the path by {} m at t = {} s.\n",
+        "Kinematics gives Ω = V/ρ. Integrated over the path, Eq. 9's Ω = 2V/ρ turns the robot by {:.3} rad more than the path does (the path's own heading change from start to end is {:.3} rad; the kinematic convention's drift is {:.1e} rad). Driven with those wheel speeds, the engine's robot {}.\n",
         om.analytic.reference.heading_drift_rad(),
         om.analytic
             .reference
@@ -268,8 +343,16 @@ fn section_omega(o: &mut String, scenarios: &Path, paper: &RunResult) -> Result<
             .map_or(0.0, |s| s.theta_rad)
             - om.analytic.reference.samples[0].theta_rad,
         paper.analytic.reference.heading_drift_rad(),
-        fmt_limit(om.scenario.engine.abort_divergence_m),
-        at_time(om.comparison.engine_stopped_at_s)
+        match om.comparison.engine_stopped_at_s {
+            Some(t) => format!(
+                "leaves the path by {} m at t = {t:.2} s",
+                fmt_limit(om.scenario.engine.abort_divergence_m)
+            ),
+            None => format!(
+                "stays on it (it ends {:.3} m off, worst {:.3} m)",
+                om.comparison.final_position_error_m, om.comparison.max_path_divergence_m
+            ),
+        }
     );
     Ok(())
 }
@@ -285,15 +368,27 @@ fn section_friction_drag(o: &mut String, scenarios: &Path, paper: &RunResult) ->
     );
     let _ = writeln!(
         o,
-        "Reading Fms,i = μ N_i as a torque loss adds r μ N_i to each wheel. With both of the paper's conventions (`paper_conventions`: this reading and Eq. 9's Ω) the peak torques become τ1 = {:.4} N m and τ2 = {:.4} N m (traction reading: {:.4} and {:.4} N m). A real contact has no such drag, so the extra torque is all traction: the engine's wheels start to slip at t = {} s and the robot is {} m off the path at t = {} s. The model itself predicts no slip (max η {:.3}), so the two sides disagree completely: this reading of the paper's model cannot produce its own trajectory.\n",
+        "Reading Fms,i = μ N_i as a torque loss adds r μ N_i to each wheel. With both of the paper's conventions (`paper_conventions`: this reading and Eq. 9's Ω) the peak torques become τ1 = {:.4} N m and τ2 = {:.4} N m (traction reading: {:.4} and {:.4} N m). A real contact has no such drag, so the extra torque is all traction: {}. The model itself (max η {:.3}) {}.\n",
         drag.analytic.prediction.peak_tau_nm[0],
         drag.analytic.prediction.peak_tau_nm[1],
         p.prediction.peak_tau_nm[0],
         p.prediction.peak_tau_nm[1],
-        at_time(first_engine_slip(&drag)),
-        fmt_limit(drag.scenario.engine.abort_divergence_m),
-        at_time(drag.comparison.engine_stopped_at_s),
-        drag.analytic.prediction.max_eta
+        match (first_engine_slip(&drag), drag.comparison.engine_stopped_at_s) {
+            (Some(t), Some(stop)) => format!(
+                "the engine's wheels start to slip at t = {t:.2} s and the robot is {} m off the path at t = {stop:.2} s",
+                fmt_limit(drag.scenario.engine.abort_divergence_m)
+            ),
+            (Some(t), None) => format!(
+                "the engine's wheels start to slip at t = {t:.2} s, and the robot ends {:.3} m off the path",
+                drag.comparison.final_position_error_m
+            ),
+            (None, _) => format!(
+                "yet the engine's wheels do not slip (the robot ends {:.3} m off the path)",
+                drag.comparison.final_position_error_m
+            ),
+        },
+        drag.analytic.prediction.max_eta,
+        both_sides_words(drag.comparison.predicted_slip, drag.comparison.engine_slip)
     );
     Ok(())
 }
@@ -367,10 +462,15 @@ fn section_critical_speed(o: &mut String, base: &Scenario, predicted: Option<f64
     );
     let _ = writeln!(
         o,
-        "The slip criterion moves the engine's critical speed (fraction of V set to 0, so the threshold is the floor alone; model {}). Rolling without sliding, at {:.3} m/s, the engine's contact points already move at up to {:.1} mm/s (the soft contact lets a wheel sink and roll on a slightly smaller radius), so a threshold below that fires without any sliding:\n",
+        "The slip criterion moves the engine's critical speed (fraction of V set to 0, so the threshold is the floor alone; model {}). Rolling without sliding, at {:.3} m/s, the engine's contact points already move at up to {:.1} mm/s (the soft contact lets a wheel sink and roll on a slightly smaller radius), {}:\n",
         mps(predicted),
         0.9 * hint,
-        1e3 * creep
+        1e3 * creep,
+        if creep > THRESHOLD_FLOORS_MPS[0] {
+            "so a threshold below that fires without any sliding"
+        } else {
+            "below every threshold of the table"
+        }
     );
     threshold_table(o, base, predicted);
     Ok(())
@@ -397,6 +497,9 @@ fn critical_with_threshold(
     .engine_mps
 }
 
+/// The slip-speed thresholds of §5's table, m/s (smallest first).
+const THRESHOLD_FLOORS_MPS: [f64; 5] = [0.001, 0.002, 0.005, 0.01, 0.02];
+
 /// §5's table: the engine's critical speed per slip-speed threshold (rows) and duration
 /// (columns).
 fn threshold_table(o: &mut String, base: &Scenario, predicted: Option<f64>) {
@@ -408,7 +511,7 @@ fn threshold_table(o: &mut String, base: &Scenario, predicted: Option<f64>) {
             .map(|d| format!("{:.0} ms", 1e3 * d))
             .join(" | ")
     );
-    for floor in [0.001, 0.002, 0.005, 0.01, 0.02] {
+    for floor in THRESHOLD_FLOORS_MPS {
         let cells = durations_s.map(|d| {
             let v = critical_with_threshold(base, predicted, floor, d);
             format!("{} ({})", mps(v), vs_model(predicted, v))
@@ -492,10 +595,15 @@ fn section_load_and_mu(o: &mut String, base: &Scenario, predicted: Option<f64>) 
             .map_or(0.0, |v| 100.0 * (v - v0) / v0);
         let _ = writeln!(
             o,
-            "\nAcross the paper's {} load cases μ spans {mu_spread:.1} % of μ_c and the critical speed {v_spread:.1} % of its μ_c value (on curves η ∝ V²/μ, so V_crit ∝ √μ would give {:.1} %). A {} kg payload moves the critical speed by {load_shift:+.2} %: friction and inertia scale together.\n",
+            "\nAcross the paper's {} load cases μ spans {mu_spread:.1} % of μ_c and the critical speed {v_spread:.1} % of its μ_c value (on curves η ∝ V²/μ, so V_crit ∝ √μ would give {:.1} %). A {} kg payload moves the critical speed by {load_shift:+.2} %{}.\n",
             count_word(est.cases.len()),
             mu_spread / 2.0,
-            PAYLOADS_KG[PAYLOADS_KG.len() - 1]
+            PAYLOADS_KG[PAYLOADS_KG.len() - 1],
+            if load_shift.abs() < 1.0 {
+                ": friction and inertia scale together"
+            } else {
+                ": more than friction and inertia scaling together would (the payload moves the CoM and its height)"
+            }
         );
     }
     Ok(())
@@ -563,6 +671,7 @@ fn section_lateral_split(o: &mut String, scenarios: &Path, near: &RunResult) -> 
         s.engine.friction_relaxation_length_m,
         SHORT_RELAXATION_M,
     ];
+    let mut rows = Vec::new();
     for l in lengths {
         let row = if l == s.engine.friction_relaxation_length_m {
             SplitRow::of(near)
@@ -588,7 +697,20 @@ fn section_lateral_split(o: &mut String, scenarios: &Path, near: &RunResult) -> 
             row.engine_max_eta,
             row.model_max_eta,
         );
+        rows.push(row);
     }
+    // rows: ∞, long, the scenario's, short.
+    let worst = |v: [f64; 2]| v[0].max(v[1]);
+    let equal_sentence = claim(
+        worst(rows[2].vs_equal_n) < worst(rows[2].vs_load_proportional_n),
+        "Once the preload is gone the engine shares the lateral force equally, not in proportion to the loads",
+        "at the scenario's relaxation length the engine is not closer to `equal` than to `load_proportional`",
+    )?;
+    let hundredths = claim(
+        worst(rows[2].vs_equal_n) < 0.05 && worst(rows[1].vs_equal_n) > worst(rows[2].vs_equal_n),
+        "the split is within a few hundredths of a newton of `equal`",
+        "the scenario's row is not within 0.05 N of `equal`, or the longer length's row is not farther",
+    )?;
     let lateral_rms = rms(near
         .analytic
         .prediction
@@ -605,7 +727,7 @@ fn section_lateral_split(o: &mut String, scenarios: &Path, near: &RunResult) -> 
     let [v_slow, v_fast] = OPEN_LOOP_SPEEDS_MPS;
     let _ = writeln!(
         o,
-        "\n(model lateral force RMS per wheel {lateral_rms:.3} N.) Once the preload is gone the engine shares the lateral force equally, not in proportion to the loads, as two rigid contacts of equal lateral compliance do; so `equal` is the model's default (with the saturation rule of §5). The relaxation length trades the preload against open-loop tracking: the shorter it is, the less of its last impulse a contact keeps and the more the robot creeps sideways in every bend. `paper_open_loop`, final position error at {v_slow:.1} / {v_fast:.1} m/s: {:.1} / {:.1} mm with rapier's own warm start, {:.1} / {:.1} mm at {l0} m, {:.1} / {:.1} mm at {SHORT_RELAXATION_M} m. At {l0} m the split is within a few hundredths of a newton of `equal` (at {LONG_RELAXATION_M} m it is not yet) while the open-loop error stays near an independent soft-contact engine's on a like robot and path (7 mm and 31 mm, measured outside cosim and not re-run here).\n",
+        "\n(model lateral force RMS per wheel {lateral_rms:.3} N.) {equal_sentence}, as two rigid contacts of equal lateral compliance do; so `equal` is the model's default (with the saturation rule of §5). The relaxation length trades the preload against open-loop tracking: the shorter it is, the less of its last impulse a contact keeps and the more the robot creeps sideways in every bend. `paper_open_loop`, final position error at {v_slow:.1} / {v_fast:.1} m/s: {:.1} / {:.1} mm with rapier's own warm start, {:.1} / {:.1} mm at {l0} m, {:.1} / {:.1} mm at {SHORT_RELAXATION_M} m. At {l0} m {hundredths} (at {LONG_RELAXATION_M} m it is not yet) while the open-loop error stays near an independent soft-contact engine's on a like robot and path (7 mm and 31 mm, measured outside cosim and not re-run here).\n",
         err_mm[0][0], err_mm[0][1], err_mm[1][0], err_mm[1][1], err_mm[2][0], err_mm[2][1],
     );
     Ok(())
@@ -630,4 +752,33 @@ fn open_loop_errors_mm(
         .into_iter()
         .map(|l| Ok([err_mm(l, speeds_mps[0])?, err_mm(l, speeds_mps[1])?]))
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_flipped_premise_changes_the_sentence_or_stops_the_generation() {
+        // §1: who slips.
+        assert_eq!(slip_words(false, false), "**no slip on either side**");
+        for flipped in [(true, false), (false, true), (true, true)] {
+            assert!(!slip_words(flipped.0, flipped.1).contains("no slip on either side"));
+        }
+        // §4: the two sides together.
+        assert!(both_sides_words(false, true).contains("disagree completely"));
+        for flipped in [(true, true), (false, false), (true, false)] {
+            assert!(!both_sides_words(flipped.0, flipped.1).contains("disagree completely"));
+        }
+        // §2: the degree-2 run.
+        assert_eq!(engine_slip_words(false), "still reports no slip");
+        assert!(!engine_slip_words(true).contains("no slip"));
+        // §1: the residual against the peak torque.
+        assert!(residual_words(3e-5, [0.1, 0.1]).contains("are what the contact model needs"));
+        assert!(residual_words(2e-3, [0.1, 0.1]).contains("miss part"));
+        // An asserted sentence stops the generation when its premise fails.
+        assert_eq!(claim(true, "A jumps", "p").unwrap(), "A jumps");
+        let e = claim(false, "A jumps", "it does not").unwrap_err().to_string();
+        assert!(e.contains("no longer follows") && e.contains("it does not"), "{e}");
+    }
 }

@@ -70,7 +70,7 @@ fn print_results(results: &[Checked<'_>]) {
                 println!(
                     "{:<28} {}  {}; {}  ({:.1} s)",
                     s.name,
-                    if c.pass { "PASS" } else { "FAIL" },
+                    if c.pass { "PASS" } else { "DIVERGED" },
                     c.path.headline(None),
                     c.agreement_words(),
                     res.total_wall_s

@@ -103,7 +103,7 @@ fn print_verdict(res: &RunResult) {
     println!(
         "{}: {}: {}",
         res.scenario.name,
-        if c.pass { "PASS" } else { "FAIL" },
+        if c.pass { "PASS" } else { "DIVERGED" },
         crate::report::headline(res)
     );
     if let Some(w) = a.profile_reach().warning() {

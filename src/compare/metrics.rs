@@ -627,26 +627,75 @@ mod tests {
         g.iter().map(|g| g.metric.as_str()).collect()
     }
 
+    const DEFAULTS: [&str; 3] = [
+        "final_position_error_m",
+        "max_path_divergence_m",
+        "creep_speed_mps",
+    ];
+
     #[test]
     fn unset_tolerances_make_no_gate_and_slip_agreement_is_the_undeclared_default() {
         let c = Comparison::default();
-        let none = gates(&c, &Tolerances::default(), &Expectations::default());
-        assert_eq!(names(&none), ["engine_left_path", "slip_agreement"]);
+        let none = gates(&c, &Tolerances::default(), &Expectations::default(), 0.3);
+        let mut want = vec!["path_holds", "engine_left_path"];
+        want.extend(DEFAULTS);
+        want.push("slip_agreement");
+        assert_eq!(names(&none), want);
         let declared = Expectations {
             engine_slip: Some(false),
             ..Expectations::default()
         };
-        let g = gates(&c, &Tolerances::default(), &declared);
-        assert_eq!(names(&g), ["engine_left_path", "engine_slip"]);
+        let g = gates(&c, &Tolerances::default(), &declared, 0.3);
+        let mut want = vec!["engine_left_path", "engine_slip"];
+        want.extend(DEFAULTS);
+        assert_eq!(names(&g), want);
         let both = Tolerances {
             require_slip_agreement: Some(true),
             ..Tolerances::default()
         };
-        let g = gates(&c, &both, &declared);
-        assert_eq!(
-            names(&g),
-            ["engine_left_path", "engine_slip", "slip_agreement"]
-        );
+        let g = gates(&c, &both, &declared, 0.3);
+        assert_eq!(names(&g).last(), Some(&"slip_agreement"));
+    }
+
+    #[test]
+    fn declared_slip_or_allow_slip_drops_the_path_defaults() {
+        let c = Comparison {
+            path: PathVerdict {
+                outcome: PathOutcome::Slips,
+                ..PathVerdict::default()
+            },
+            final_position_error_m: 2.0,
+            ..Comparison::default()
+        };
+        let g = gates(&c, &Tolerances::default(), &Expectations::default(), 0.3);
+        let failed: Vec<&str> = g.iter().filter(|g| !g.pass).map(|g| g.metric.as_str()).collect();
+        assert_eq!(failed, ["path_holds", "final_position_error_m"]);
+        assert!(g.iter().take(5).all(|g| g.question == Question::Path), "{g:?}");
+        for e in [
+            Expectations {
+                engine_slip: Some(true),
+                ..Expectations::default()
+            },
+            Expectations {
+                slip_allowed: true,
+                ..Expectations::default()
+            },
+        ] {
+            let g = gates(&c, &Tolerances::default(), &e, 0.3);
+            assert!(
+                !names(&g).iter().any(|n| *n == "path_holds" || DEFAULTS.contains(n)),
+                "{g:?}"
+            );
+        }
+        // A bound of the scenario's own replaces the default one.
+        let own = Tolerances {
+            max_final_position_error_m: Some(5.0),
+            ..Tolerances::default()
+        };
+        let g = gates(&c, &own, &Expectations::default(), 0.3);
+        let fpe: Vec<&Gate> = g.iter().filter(|g| g.metric == "final_position_error_m").collect();
+        assert_eq!(fpe.len(), 1);
+        assert!(fpe[0].pass && fpe[0].question == Question::Agreement);
     }
 
     #[test]
@@ -660,7 +709,7 @@ mod tests {
             ..Tolerances::default()
         };
         let gate = |limit| {
-            gates(&c, &t(limit), &Expectations::default())
+            gates(&c, &t(limit), &Expectations::default(), 0.3)
                 .into_iter()
                 .find(|g| g.metric == "eta_rms_difference")
                 .unwrap()

@@ -83,7 +83,8 @@ pub struct Tolerances {
     pub max_normal_load_rms_n: Option<f64>,
     /// Engine contact μ vs the scenario's μ, absolute.
     pub max_contact_mu_error: Option<f64>,
-    /// RMS of the PI's torque (the model residual), N m (feedforward_pi only).
+    /// RMS of the PI's torque (the model residual), N m (`feedforward_pi`; with `velocity` the
+    /// motors' torque minus the feed-forward; refused with `open_loop`, where it is zero).
     pub max_torque_residual_rms_nm: Option<f64>,
     /// RMS over the run of engine η minus predicted η, worst wheel (each η capped at 2).
     pub max_eta_rms_difference: Option<f64>,
@@ -102,18 +103,15 @@ pub struct Tolerances {
 }
 
 impl Tolerances {
-    /// Refuses a gate that cannot fail under the drive mode `drive`: the PI's residual torque
-    /// exists only with `feedforward_pi`.
+    /// Refuses a gate that cannot fail under the drive mode `drive`: the torque residual (the
+    /// PI's share, or the motors' torque minus the feed-forward) is zero by construction in
+    /// `open_loop`.
     pub fn validate_for(&self, drive: crate::engine::DriveMode) -> Result<(), FieldError> {
-        if self.max_torque_residual_rms_nm.is_some()
-            && drive != crate::engine::DriveMode::FeedforwardPi
+        if self.max_torque_residual_rms_nm.is_some() && drive == crate::engine::DriveMode::OpenLoop
         {
             return Err(FieldError::new(
                 "max_torque_residual_rms_nm",
-                format!(
-                    "gates the PI's torque, which only `engine.drive = \"feedforward_pi\"` has (this scenario drives {}): the gate could never fail; remove it or change the drive",
-                    serde_json::to_string(&drive).unwrap_or_default()
-                ),
+                "gates the torque residual, which is zero by construction with `engine.drive = \"open_loop\"` (the default): the gate could never fail; remove it or drive with `feedforward_pi` or `velocity`",
             ));
         }
         Ok(())

@@ -222,3 +222,93 @@ impl Creep {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dynamics::DynSample;
+
+    fn reference(n: usize) -> Vec<Sample> {
+        (0..n)
+            .map(|k| Sample {
+                t_s: k as f64 * 0.1,
+                s_m: k as f64 * 0.01,
+                x_m: k as f64 * 0.01,
+                y_m: 0.0,
+                theta_rad: 0.0,
+                kappa_1pm: 0.0,
+                dkappa_ds_1pm2: 0.0,
+                v_mps: 0.1,
+                v_dot_mps2: 0.0,
+                omega_radps: 0.0,
+                omega_dot_radps2: 0.0,
+            })
+            .collect()
+    }
+
+    /// A prediction with slip on the right wheel from `slip_at` and the left wheel's load at
+    /// zero from `lift_at` (sample indices).
+    fn prediction(n: usize, slip_at: Option<usize>, lift_at: Option<usize>) -> Prediction {
+        let r = reference(n);
+        let samples: Vec<DynSample> = r
+            .iter()
+            .enumerate()
+            .map(|(k, s)| DynSample {
+                t_s: s.t_s,
+                tau_nm: [0.0; 2],
+                wheel_speed_radps: [0.0; 2],
+                wheel_accel_radps2: [0.0; 2],
+                longitudinal_n: [0.0; 2],
+                lateral_n: [0.0; 2],
+                normal_n: if lift_at.is_some_and(|l| k >= l) {
+                    [0.0, 20.0, 5.0]
+                } else {
+                    [10.0, 10.0, 5.0]
+                },
+                eta: [0.5, if slip_at.is_some_and(|a| k >= a) { 1.5 } else { 0.5 }],
+            })
+            .collect();
+        let slip = slip_at.map_or(Vec::new(), |a| {
+            vec![Interval {
+                start_s: r[a].t_s,
+                end_s: r[n - 1].t_s,
+            }]
+        });
+        Prediction {
+            samples,
+            slip_intervals: [Vec::new(), slip],
+            lift_intervals: Vec::new(),
+            max_eta: if slip_at.is_some() { 1.5 } else { 0.5 },
+            max_eta_at: (slip_at.unwrap_or(3), 1),
+            peak_tau_nm: [0.0; 2],
+        }
+    }
+
+    #[test]
+    fn holds_slips_or_tips_by_what_comes_first() {
+        let r = reference(10);
+        let none: [&[Interval]; 2] = [&[], &[]];
+        let v = |slip, lift| PathVerdict::of(&r, &prediction(10, slip, lift), none);
+        assert_eq!(v(None, None).outcome, PathOutcome::Holds);
+        assert!(v(None, None).headline(None).starts_with("path HOLDS: margin 0.500"));
+        let slips = v(Some(4), None);
+        assert_eq!(slips.outcome, PathOutcome::Slips);
+        assert_eq!(slips.predicted_slip_from.unwrap().wheel, "right");
+        assert_eq!(slips.predicted_slip_from.unwrap().t_s, r[4].t_s);
+        // A lift after the slip onset is a remark on SLIPS; before it, the path TIPS.
+        let late = v(Some(4), Some(7));
+        assert_eq!(late.outcome, PathOutcome::Slips);
+        assert!(late.headline(None).contains("would lift the left wheel at t = 0.700 s"));
+        let tips = v(Some(7), Some(4));
+        assert_eq!(tips.outcome, PathOutcome::Tips);
+        assert_eq!(v(None, Some(4)).outcome, PathOutcome::Tips);
+        // Engine slip alone is SLIPS too.
+        let engine = [Interval {
+            start_s: 0.3,
+            end_s: 0.5,
+        }];
+        let e = PathVerdict::of(&r, &prediction(10, None, None), [&[], &engine]);
+        assert_eq!(e.outcome, PathOutcome::Slips);
+        assert!(e.headline(None).contains("predicted none; engine from the right wheel at t = 0.300 s"));
+    }
+}

@@ -231,3 +231,39 @@ pub fn critical_payload_kg(
         Ok(_) => PayloadLimit::Slips { kg: a },
     }
 }
+
+#[cfg(test)]
+mod payload_tests {
+    use super::*;
+
+    #[test]
+    fn a_refused_payload_ends_the_search_with_its_reason_and_is_never_slip() {
+        let refused_beyond = |limit: f64, eta_per_kg: f64| {
+            move |kg: f64| {
+                if kg > limit {
+                    Err(format!("{kg} kg is too much"))
+                } else {
+                    Ok(eta_per_kg * kg)
+                }
+            }
+        };
+        // Slip at 10 kg, refused beyond 2.5 kg: the refusal ends the search.
+        match critical_payload_kg(refused_beyond(2.5, 0.1), 100.0) {
+            PayloadLimit::Refused { beyond_kg, reason } => {
+                assert!((beyond_kg - 2.5).abs() <= 1e-3, "{beyond_kg}");
+                assert!(reason.contains("too much"), "{reason}");
+            }
+            other => panic!("{other:?}"),
+        }
+        // Slip at 2 kg before the refusal at 2.5 kg: slip wins.
+        match critical_payload_kg(refused_beyond(2.5, 0.5), 100.0) {
+            PayloadLimit::Slips { kg } => assert!((kg - 2.0).abs() <= 1e-3, "{kg}"),
+            other => panic!("{other:?}"),
+        }
+        // Neither up to the limit.
+        assert_eq!(
+            critical_payload_kg(refused_beyond(1e9, 1e-3), 100.0),
+            PayloadLimit::NoneUpTo { kg: 100.0 }
+        );
+    }
+}

@@ -9,8 +9,8 @@
 //! [model]       # friction_reading, rolling_resistance, lateral_split
 //! [engine]      # solver_iterations, drive, PI gains, contact stiffness, health limits
 //! [slip]        # engine slip thresholds
-//! [tolerances]  # the gates of `cosim check`
-//! [expect]      # declared slip
+//! [tolerances]  # the gates of `cosim check` (unset: the defaults of `compare`)
+//! [expect]      # declared slip (an undeclared one fails the path's gate)
 //! ```
 
 use std::path::{Path, PathBuf};

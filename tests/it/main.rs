@@ -11,3 +11,4 @@ mod outputs;
 mod properties;
 mod robots;
 mod trajectory;
+mod verdicts;
