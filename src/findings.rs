@@ -165,11 +165,6 @@ fn title(o: &mut String) {
     );
 }
 
-/// A time in s, or `(never)`.
-fn at_time(t_s: Option<f64>) -> String {
-    t_s.map_or("(never)".into(), |t| format!("{t:.2}"))
-}
-
 /// The motion phase of a sample with acceleration `v_dot_mps2`, in words.
 fn phase(v_dot_mps2: f64) -> &'static str {
     if v_dot_mps2 > 0.0 {

@@ -127,13 +127,15 @@ fn print_verdict(res: &RunResult) {
         c.slip[1].max_slip_speed_mps
     );
     println!(
-        "  slip:     predicted {}, engine {}; creep below the threshold {:.2} / {:.2} mm/s mean ({:.4} / {:.4} m)",
+        "  slip:     predicted {}, engine {}; creep below the threshold {:.2} / {:.2} mm/s mean, {:.4} / {:.4} m ({:.3} / {:.3} % of the distance rolled)",
         c.predicted_slip,
         c.engine_slip,
         1e3 * c.slip[0].creep.mean_speed_mps,
         1e3 * c.slip[1].creep.mean_speed_mps,
         c.slip[0].creep.distance_m,
-        c.slip[1].creep.distance_m
+        c.slip[1].creep.distance_m,
+        100.0 * c.slip[0].creep.fraction_of_rolled,
+        100.0 * c.slip[1].creep.fraction_of_rolled
     );
     for g in &c.gates {
         println!(

@@ -145,8 +145,8 @@ impl Comparison {
             .all(|g| g.question != Question::Path || g.pass)
     }
 
-    /// The agreement's verdict in words: `model and engine AGREE (n gates hold)` or
-    /// `DISAGREE (metric, metric)`.
+    /// The agreement's verdict in words: `model and engine AGREE (n gates hold)`,
+    /// `DISAGREE (metric, metric)`, or, with no agreement gate, each side's slip.
     pub fn agreement_words(&self) -> String {
         let of: Vec<&Gate> = self
             .gates
@@ -158,17 +158,31 @@ impl Comparison {
             .filter(|g| !g.pass)
             .map(|g| g.metric.as_str())
             .collect();
-        if failed.is_empty() {
-            format!("model and engine AGREE ({} gates hold)", of.len())
+        let yes_no = |b: bool| if b { "slip" } else { "no slip" };
+        if of.is_empty() {
+            format!(
+                "model and engine: no agreement gate set (predicted {}, engine {})",
+                yes_no(self.predicted_slip),
+                yes_no(self.engine_slip)
+            )
+        } else if failed.is_empty() {
+            format!(
+                "model and engine AGREE ({} gate{} hold{})",
+                of.len(),
+                if of.len() == 1 { "" } else { "s" },
+                if of.len() == 1 { "s" } else { "" }
+            )
         } else {
             format!("model and engine DISAGREE ({})", failed.join(", "))
         }
     }
 }
 
-/// The bound on the engine's mean contact-point creep speed below the slip threshold that is
-/// gated when `tolerances.max_creep_speed_mps` is not set, m/s.
-pub const DEFAULT_MAX_CREEP_SPEED_MPS: f64 = 0.002;
+/// The bound on the engine contacts' creep below the slip threshold, as a fraction of the
+/// distance the wheel rolled, gated when `tolerances.max_creep_fraction` is not set: 0.25 %.
+/// The shipped scenarios creep 0.03–0.14 % (the soft contact's own drift); a Kobuki-like
+/// robot on rapier's 60 Hz contact creeps 0.4 % (3.3 mm/s) and ends 2 cm off a 5.5 m path.
+pub const DEFAULT_MAX_CREEP_FRACTION: f64 = 0.0025;
 
 /// An engine contact at or above this utilisation is at its friction limit (rapier's sliding
 /// friction reads μN to 1e-4).
@@ -181,6 +195,7 @@ fn slip_for(
     steps: &[EngineStep],
     thresholds: &SlipThresholds,
     dt_s: f64,
+    half_track_m: f64,
 ) -> SlipComparison {
     let t: Vec<f64> = steps.iter().map(|s| s.t_s).collect();
     let mask: Vec<bool> = steps
@@ -214,7 +229,7 @@ fn slip_for(
             .iter()
             .map(|s| s.slip_ratio[w].abs())
             .fold(0.0, f64::max),
-        creep: Creep::of(steps, w, &engine, dt_s),
+        creep: Creep::of(steps, reference, w, &engine, dt_s, half_track_m),
         predicted,
         engine,
     }
@@ -256,7 +271,7 @@ pub fn compare(i: &CompareInputs<'_>) -> Comparison {
         .min(i.prediction.samples.len());
     let (reference, steps, dyns) = (&i.reference[..n], &steps[..n], &i.prediction.samples[..n]);
     let slip =
-        [0, 1].map(|w| slip_for(w, reference, i.prediction, steps, i.thresholds, i.dt_s));
+        [0, 1].map(|w| slip_for(w, reference, i.prediction, steps, i.thresholds, i.dt_s, 0.5 * i.track_m));
     let path = PathVerdict::of(
         reference,
         i.prediction,
@@ -456,7 +471,7 @@ fn off_path_defaults_apply(e: &Expectations) -> bool {
 /// The gates that catch a robot off its path when the scenario sets no bound of its own: the
 /// final position error and the path divergence each at most the robot's track, and the
 /// contacts' mean creep speed below the slip threshold at most
-/// [`DEFAULT_MAX_CREEP_SPEED_MPS`] (or `tolerances.max_creep_speed_mps`).
+/// [`DEFAULT_MAX_CREEP_FRACTION`] of the distance rolled (or `tolerances.max_creep_fraction`).
 fn default_path_gates(c: &Comparison, t: &Tolerances, e: &Expectations, track_m: f64) -> Vec<Gate> {
     let mut out = Vec::new();
     if !off_path_defaults_apply(e) {
@@ -476,11 +491,11 @@ fn default_path_gates(c: &Comparison, t: &Tolerances, e: &Expectations, track_m:
                 .about_path(),
         );
     }
-    let creep = worst(&c.slip.each_ref().map(|s| s.creep.mean_speed_mps));
-    let gate = match t.max_creep_speed_mps {
-        Some(limit) => Gate::at_most("creep_speed_mps", creep, limit),
-        None => Gate::at_most("creep_speed_mps", creep, DEFAULT_MAX_CREEP_SPEED_MPS)
-            .noted("default"),
+    let creep = worst(&c.slip.each_ref().map(|s| s.creep.fraction_of_rolled));
+    let gate = match t.max_creep_fraction {
+        Some(limit) => Gate::at_most("creep_fraction", creep, limit),
+        None => Gate::at_most("creep_fraction", creep, DEFAULT_MAX_CREEP_FRACTION)
+            .noted("default: 0.25 % of the distance rolled"),
     };
     out.push(gate.about_path());
     out
@@ -630,7 +645,7 @@ mod tests {
     const DEFAULTS: [&str; 3] = [
         "final_position_error_m",
         "max_path_divergence_m",
-        "creep_speed_mps",
+        "creep_fraction",
     ];
 
     #[test]

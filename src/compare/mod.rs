@@ -6,7 +6,7 @@ mod spec;
 mod verdict;
 
 pub use metrics::{
-    CompareInputs, Comparison, DEFAULT_MAX_CREEP_SPEED_MPS, ENGINE_AT_LIMIT_ETA, FeatureRow, Gate,
+    CompareInputs, Comparison, DEFAULT_MAX_CREEP_FRACTION, ENGINE_AT_LIMIT_ETA, FeatureRow, Gate,
     Question, SlipComparison, compare,
 };
 pub use verdict::{Creep, PathOutcome, PathPoint, PathVerdict};

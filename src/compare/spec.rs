@@ -92,11 +92,11 @@ pub struct Tolerances {
     pub min_slip_iou: Option<f64>,
     /// |first engine slip onset − first predicted onset|, s.
     pub max_slip_onset_error_s: Option<f64>,
-    /// The engine contacts' mean creep speed below the slip threshold (outside the slip
-    /// intervals), worst wheel, m/s (default
-    /// [`DEFAULT_MAX_CREEP_SPEED_MPS`](super::DEFAULT_MAX_CREEP_SPEED_MPS), gated unless the
+    /// The engine contacts' creep below the slip threshold (outside the slip intervals) as a
+    /// fraction of the distance the wheel rolled, worst wheel (default
+    /// [`DEFAULT_MAX_CREEP_FRACTION`](super::DEFAULT_MAX_CREEP_FRACTION), gated unless the
     /// scenario declares engine slip or leaving the path).
-    pub max_creep_speed_mps: Option<f64>,
+    pub max_creep_fraction: Option<f64>,
     /// Whether predicted and engine must agree on whether a wheel slips at all (default: yes,
     /// unless `[expect]` declares `engine_slip` or `predicted_slip`, which then gate instead).
     pub require_slip_agreement: Option<bool>,
@@ -139,7 +139,7 @@ impl Tolerances {
             ("max_eta_rms_difference", self.max_eta_rms_difference),
             ("min_slip_iou", self.min_slip_iou),
             ("max_slip_onset_error_s", self.max_slip_onset_error_s),
-            ("max_creep_speed_mps", self.max_creep_speed_mps),
+            ("max_creep_fraction", self.max_creep_fraction),
         ];
         for (n, v) in all {
             if let Some(v) = v

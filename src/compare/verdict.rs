@@ -199,17 +199,30 @@ pub struct Creep {
     pub distance_m: f64,
     /// Its mean contact-point speed there, m/s.
     pub mean_speed_mps: f64,
+    /// The distance over what the wheel rolled there (the reference's wheel ground speed
+    /// |V ∓ l Ω| integrated), 0 when it did not roll.
+    pub fraction_of_rolled: f64,
 }
 
 impl Creep {
-    /// The creep of wheel `w` over `steps` (step `dt_s`), outside the slip intervals `slip`.
-    pub(crate) fn of(steps: &[EngineStep], w: usize, slip: &[Interval], dt_s: f64) -> Creep {
-        let outside = steps
-            .iter()
-            .filter(|s| !slip.iter().any(|i| s.t_s >= i.start_s && s.t_s <= i.end_s));
-        let (mut distance_m, mut n) = (0.0, 0usize);
-        for s in outside {
+    /// The creep of wheel `w` over `steps` and their `reference` samples (step `dt_s`, half
+    /// track `half_track_m`), outside the slip intervals `slip`.
+    pub(crate) fn of(
+        steps: &[EngineStep],
+        reference: &[Sample],
+        w: usize,
+        slip: &[Interval],
+        dt_s: f64,
+        half_track_m: f64,
+    ) -> Creep {
+        let side = if w == 0 { -1.0 } else { 1.0 };
+        let (mut distance_m, mut rolled_m, mut n) = (0.0, 0.0, 0usize);
+        for (s, r) in steps.iter().zip(reference) {
+            if slip.iter().any(|i| s.t_s >= i.start_s && s.t_s <= i.end_s) {
+                continue;
+            }
             distance_m += s.slip_speed_mps[w].abs() * dt_s;
+            rolled_m += (r.v_mps + side * half_track_m * r.omega_radps).abs() * dt_s;
             n += 1;
         }
         Creep {
@@ -219,10 +232,14 @@ impl Creep {
             } else {
                 0.0
             },
+            fraction_of_rolled: if rolled_m > 0.0 {
+                distance_m / rolled_m
+            } else {
+                0.0
+            },
         }
     }
 }
-
 #[cfg(test)]
 mod tests {
     use super::*;

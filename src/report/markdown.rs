@@ -197,7 +197,7 @@ fn slip(o: &mut String, res: &RunResult) {
     for sc in &res.comparison.slip {
         let _ = writeln!(
             o,
-            "| {} | {} | {} | {} | {} | {} | {} | {:.4} m/s | {:.4} m at {:.2} mm/s mean |",
+            "| {} | {} | {} | {} | {} | {} | {} | {:.4} m/s | {:.4} m at {:.2} mm/s mean ({:.3} % of the distance rolled) |",
             sc.wheel,
             intervals(&sc.predicted),
             intervals(&sc.engine),
@@ -207,7 +207,8 @@ fn slip(o: &mut String, res: &RunResult) {
             sc.false_alarms,
             sc.max_slip_speed_mps,
             sc.creep.distance_m,
-            1e3 * sc.creep.mean_speed_mps
+            1e3 * sc.creep.mean_speed_mps,
+            100.0 * sc.creep.fraction_of_rolled
         );
     }
 }

@@ -346,8 +346,9 @@ fn nonsense_is_refused_with_the_field_named() {
         refused(&cosim(&["run", s(&f)], &dir), &[&name, field]);
         refused(&cosim(&["check", s(&f)], &dir), &[&name, field]);
     }
-    // The paper's path at a constant 20 m/s lifts a wheel in the model: eta would be infinite.
-    // (With the default acceleration limit the robot never gets above ~1.8 m/s on it.)
+    // The paper's path at a constant 20 m/s lifts a wheel in the model before any slip: a
+    // result (the path TIPS, exit 1), not bad input (issue 20). (With the default acceleration
+    // limit the robot never gets above ~1.8 m/s on it.)
     let paper = std::fs::read_to_string(root().join("scenarios/paper.toml"))
         .unwrap()
         .replace("\"../", &format!("\"{}/", root().display()))
@@ -356,10 +357,9 @@ fn nonsense_is_refused_with_the_field_named() {
             "cruise_speed_mps = 20\nprofile = \"paper_constant\"",
         );
     let f = write(&dir, "fast.toml", &paper);
-    refused(
-        &cosim(&["run", s(&f)], &dir),
-        &["fast.toml", "trajectory.cruise_speed_mps", "lift"],
-    );
+    let o = cosim(&["run", s(&f)], &dir);
+    assert_eq!(o.status.code(), Some(1), "{}{}", stdout(&o), stderr(&o));
+    assert!(stdout(&o).contains("path TIPS: the model's demand lifts the"), "{}", stdout(&o));
     // The CoM of the URDF below the floor.
     let good = std::fs::read_to_string(urdf()).unwrap();
     let from = "<origin xyz=\"0.05 0 0.03\" rpy=\"0 0 0\"/>";

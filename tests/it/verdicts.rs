@@ -12,7 +12,10 @@ use serde_json::Value;
 
 use crate::common::{cosim, root, scratch, stderr, stdout};
 
-/// The sharp S-bend of `s_bend_slip` (radii about 0.2 m).
+/// The paper's path (`scenarios/paper.toml`).
+const PAPER: &str = "[[0.0, 0.0], [0.8, 1.05], [1.6, 0.25], [2.2, -1.15], [3.2, -1.4], [4.0, 0.0], [4.6, 1.25], [5.6, 1.5], [6.6, 0.0], [7.8, -0.9]]";
+
+/// The S-bend of `s_bend_slip` (radii about 0.2 m).
 const S_BEND: &str = "[[0.0, 0.0], [0.5, 0.0], [0.8, 0.2], [0.9, 0.5], [1.0, 0.8], [1.3, 1.0], [1.8, 1.0]]";
 
 /// A scenario on the gallery robot `urdf` (a file name in `urdf/gallery`, or a path) with μ,
@@ -75,7 +78,7 @@ fn the_paper_run_leads_every_output_with_the_path_verdict() {
     let out = exit(&o, 0);
     let first = out.lines().next().unwrap();
     assert!(
-        first.starts_with("paper: PASS: path HOLDS: margin 0.9")
+        first.starts_with("paper: PASS: path HOLDS: margin 0.89")
             && first.contains("critical speed 1.1")
             && first.contains("model and engine AGREE"),
         "{first}"
@@ -156,7 +159,7 @@ fn a_pioneer_like_robot_ending_metres_off_the_path_fails() {
     let f = write(
         &dir,
         "pioneer.toml",
-        &scenario("pioneer", "verdict_pioneer_like.urdf", 0.5, S_BEND, 1.2, 1.0, ""),
+        &scenario("pioneer", "verdict_pioneer_like.urdf", 0.355, PAPER, 1.2, 1.0, ""),
     );
     let out = exit(&run(&dir, &f, &[]), 1);
     assert!(out.lines().next().unwrap().contains("path SLIPS"), "{out}");
@@ -172,11 +175,11 @@ fn a_pioneer_like_robot_ending_metres_off_the_path_fails() {
 #[test]
 fn demand_beyond_the_floor_is_a_result_not_an_input_error() {
     let dir = scratch("verdict_sharp");
-    let f = write(
-        &dir,
-        "sharp.toml",
-        &scenario("sharp_s_bend", "verdict_paper_like.urdf", 0.355, S_BEND, 1.5, 1.0, ""),
-    );
+    // The shipped scenario, without its [expect].
+    let shipped = std::fs::read_to_string(root().join("scenarios/sharp_s_bend.toml")).unwrap();
+    let text = shipped[..shipped.rfind("[expect]").unwrap()]
+        .replace("\"../", &format!("\"{}/", root().display()));
+    let f = write(&dir, "sharp.toml", &text);
     let out = exit(&run(&dir, &f, &[]), 1);
     let first = out.lines().next().unwrap();
     assert!(
@@ -191,8 +194,20 @@ fn demand_beyond_the_floor_is_a_result_not_an_input_error() {
     // The engine still ran the whole reference.
     assert_eq!(sum["engine"]["steps"], sum["trajectory"]["samples"]);
     assert!(p["engine_slip_from"]["t_s"].as_f64().is_some(), "{p}");
-    // The lifted wheel's η is the stated finite marker; no μ holds such a path.
-    assert_eq!(sum["analytic"]["max_eta"], 10.0);
+    // Every number is finite (the lifted wheel's η is written as 10); no μ holds such a path.
+    assert!(sum["analytic"]["max_eta"].as_f64().unwrap() >= 10.0);
+    let csv = std::fs::read_to_string(dir.join("o/timeseries.csv")).unwrap();
+    let head: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let col = |name: &str| head.iter().position(|h| *h == name).unwrap();
+    let (t, n1, eta1) = (col("t_s"), col("n1_pred_n"), col("eta1_pred"));
+    let lifted = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect::<Vec<&str>>())
+        .find(|r| r[t].parse::<f64>().unwrap() >= lift_s)
+        .unwrap();
+    assert!(lifted[n1].parse::<f64>().unwrap() <= 0.0, "{lifted:?}");
+    assert_eq!(lifted[eta1], "10", "{lifted:?}");
     assert!(sum["critical"]["mu"].is_null());
 }
 
@@ -236,8 +251,7 @@ fn the_profile_and_the_critical_speed_say_what_they_found() {
     let out = run(&dir, &ramp, &["--allow-slip"]);
     let text = stdout(&out);
     assert!(
-        text.contains("the acceleration limit alone slips (η 1.0")
-            && text.contains("start ramp")
+        text.contains("the acceleration limit alone slips (η 1.08 on the braking ramp)")
             && !text.contains("critical speed 0.000"),
         "{text}"
     );
@@ -281,27 +295,40 @@ fn creep_below_the_slip_threshold_is_reported_and_gated() {
             "",
         ),
     );
-    let out = exit(&run(&dir, &f, &[]), 1);
+    // With cosim's 200 Hz contact the creep is the soft contact's own drift, under the bound.
+    let out = exit(&run(&dir, &f, &[]), 0);
+    let g = gate(&summary(&dir), "creep_fraction").cloned().expect("the default creep gate");
+    assert!(g["value"].as_f64().unwrap() < 0.0025 && g["pass"] == true, "{out}");
+    // On rapier's own 60 Hz contact the wheels creep about 3 mm/s below the slip threshold.
+    let soft = write(
+        &dir,
+        "soft.toml",
+        &std::fs::read_to_string(&f)
+            .unwrap()
+            .replace("[engine]\n", "[engine]\ncontact_frequency_hz = 60\n"),
+    );
+    let out = exit(&run(&dir, &soft, &[]), 1);
     let sum = summary(&dir);
+    assert_eq!(sum["path"]["outcome"], "HOLDS", "no slip interval: {out}");
     let creep = &sum["comparison"]["slip"][0]["creep"];
     assert!(creep["mean_speed_mps"].as_f64().unwrap() > 0.002, "{creep}");
-    assert!(creep["distance_m"].as_f64().unwrap() > 0.0, "{creep}");
-    let g = gate(&sum, "creep_speed_mps").expect("the default creep gate");
-    assert_eq!(g["pass"], false, "{out}");
+    assert!(creep["distance_m"].as_f64().unwrap() > 0.01, "{creep}");
+    let g = gate(&sum, "creep_fraction").expect("the default creep gate");
+    assert_eq!((&g["pass"], &g["question"]), (&Value::Bool(false), &Value::from("path")), "{out}");
+    assert!(out.contains("mm/s mean"), "{out}");
     // A bound of the scenario's own replaces the default.
     let own = write(
         &dir,
         "own.toml",
-        &(std::fs::read_to_string(&f).unwrap() + "[tolerances]\nmax_creep_speed_mps = 0.01\n"),
+        &(std::fs::read_to_string(&soft).unwrap() + "[tolerances]\nmax_creep_fraction = 0.01\n"),
     );
-    let out = exit(&run(&dir, &own, &[]), 0);
-    assert!(out.contains("creep_speed_mps"), "{out}");
+    exit(&run(&dir, &own, &[]), 0);
 }
 
 #[test]
 fn verdict_rules_that_cannot_hold_are_refused_or_fail() {
     let dir = scratch("verdict_rules");
-    let straight = "[[0.0, 0.0], [0.5, 0.0], [1.0, 0.0]]";
+    let straight = "[[0.0, 0.0], [0.5, 0.0], [1.0, 0.0], [1.5, 0.0]]";
     let ddmr = root().join("urdf/ddmr.urdf").display().to_string();
     // Issue 23 item 9: a minimum slip duration no shorter than the run.
     let f = write(
