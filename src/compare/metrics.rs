@@ -455,11 +455,20 @@ fn worst(values: &[f64]) -> f64 {
 /// The check's gates: the path's (declared or undeclared slip, the default off-path and creep
 /// bounds), then the set tolerances, the slip timing and the agreement.
 fn gates(c: &Comparison, t: &Tolerances, e: &Expectations, track_m: f64) -> Vec<Gate> {
-    let mut out = expectation_gates(c, t, e);
+    let mut out = expectation_gates(c, e);
     out.extend(default_path_gates(c, t, e, track_m));
     out.extend(tolerance_gates(c, t));
     out.extend(slip_timing_gates(c, t));
+    out.extend(slip_agreement_gate(c, t, e));
     out
+}
+
+/// Whether both sides agree on slip at all: by default when the scenario declares neither.
+fn slip_agreement_gate(c: &Comparison, t: &Tolerances, e: &Expectations) -> Option<Gate> {
+    let declared = e.engine_slip.is_some() || e.predicted_slip.is_some();
+    t.require_slip_agreement
+        .unwrap_or(!declared)
+        .then(|| Gate::equals("slip_agreement", c.engine_slip == c.predicted_slip, true))
 }
 
 /// Whether the defaults that catch a robot off its path apply: not when the scenario declares
@@ -578,10 +587,10 @@ fn slip_timing_gates(c: &Comparison, t: &Tolerances) -> Vec<Gate> {
     out
 }
 
-/// The declared outcome: whether the engine leaves the path (always gated, default no), the
-/// declared slip on each side, the two sides' agreement (by default when neither is declared)
-/// and the engine's slip onset window.
-fn expectation_gates(c: &Comparison, t: &Tolerances, e: &Expectations) -> Vec<Gate> {
+/// The path's declared outcome: no slip when none is declared (`path_holds`, unless
+/// `--allow-slip`), whether the engine leaves the path (always gated, default no), the declared
+/// slip on each side and the engine's slip onset window.
+fn expectation_gates(c: &Comparison, e: &Expectations) -> Vec<Gate> {
     let declared = e.engine_slip.is_some() || e.predicted_slip.is_some();
     let mut out = Vec::new();
     if !declared && !e.slip_allowed {
@@ -608,13 +617,6 @@ fn expectation_gates(c: &Comparison, t: &Tolerances, e: &Expectations) -> Vec<Ga
     }
     if let Some(x) = e.predicted_slip {
         out.push(Gate::equals("predicted_slip", c.predicted_slip, x).about_path());
-    }
-    if t.require_slip_agreement.unwrap_or(!declared) {
-        out.push(Gate::equals(
-            "slip_agreement",
-            c.engine_slip == c.predicted_slip,
-            true,
-        ));
     }
     if let Some(window) = e.engine_slip_onset_window_s {
         let first = c
