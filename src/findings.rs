@@ -205,7 +205,10 @@ fn section_paper_slip(o: &mut String, scenarios: &Path, paper: &RunResult) -> Re
             .scenario
             .slip
             .threshold_mps(paper.scenario.trajectory.cruise_speed_mps),
-        slip_words(paper.comparison.predicted_slip, paper.comparison.engine_slip),
+        slip_words(
+            paper.comparison.predicted_slip,
+            paper.comparison.engine_slip
+        ),
         residual,
         residual_words(residual, p.prediction.peak_tau_nm),
         p.prediction.peak_tau_nm[0],
@@ -312,7 +315,11 @@ fn section_torque_jumps(o: &mut String, scenarios: &Path, paper: &RunResult) -> 
         )?,
         max_step(&omega_radps(&d2)),
         max_step(&omega),
-        if d2.comparison.engine_slip { "and" } else { "yet" },
+        if d2.comparison.engine_slip {
+            "and"
+        } else {
+            "yet"
+        },
         d2.scenario.trajectory.cruise_speed_mps,
         engine_slip_words(d2.comparison.engine_slip),
         d2.comparison.slip[0]
@@ -368,7 +375,10 @@ fn section_friction_drag(o: &mut String, scenarios: &Path, paper: &RunResult) ->
         drag.analytic.prediction.peak_tau_nm[1],
         p.prediction.peak_tau_nm[0],
         p.prediction.peak_tau_nm[1],
-        match (first_engine_slip(&drag), drag.comparison.engine_stopped_at_s) {
+        match (
+            first_engine_slip(&drag),
+            drag.comparison.engine_stopped_at_s
+        ) {
             (Some(t), Some(stop)) => format!(
                 "the engine's wheels start to slip at t = {t:.2} s and the robot is {} m off the path at t = {stop:.2} s",
                 fmt_limit(drag.scenario.engine.abort_divergence_m)
@@ -773,7 +783,12 @@ mod tests {
         assert!(residual_words(2e-3, [0.1, 0.1]).contains("miss part"));
         // An asserted sentence stops the generation when its premise fails.
         assert_eq!(claim(true, "A jumps", "p").unwrap(), "A jumps");
-        let e = claim(false, "A jumps", "it does not").unwrap_err().to_string();
-        assert!(e.contains("no longer follows") && e.contains("it does not"), "{e}");
+        let e = claim(false, "A jumps", "it does not")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("no longer follows") && e.contains("it does not"),
+            "{e}"
+        );
     }
 }

@@ -264,7 +264,11 @@ pub fn critical(s: &Scenario, a: &Analytic) -> Critical {
     } else {
         search.max_eta_at_speed(s.trajectory.cruise_speed_mps)
     };
-    let lifts = a.prediction.samples.iter().any(|d| d.normal_n[0] <= 0.0 || d.normal_n[1] <= 0.0);
+    let lifts = a
+        .prediction
+        .samples
+        .iter()
+        .any(|d| d.normal_n[0] <= 0.0 || d.normal_n[1] <= 0.0);
     let payload_limit = (!table.is_empty()).then(|| {
         critical_payload_kg(
             |kg| match s.with_payload_kg(kg) {
@@ -286,8 +290,7 @@ pub fn critical(s: &Scenario, a: &Analytic) -> Critical {
         profile_cap_mps: search.profile_cap_mps(),
         ramp_alone_eta: ramp.map(|(eta, _)| eta),
         ramp_alone_on: ramp.map(|(_, accel)| if accel < 0.0 { "braking" } else { "start" }),
-        mu: (!lifts && max_eta_now.is_finite())
-            .then(|| s.friction_law().critical_mu(max_eta_now)),
+        mu: (!lifts && max_eta_now.is_finite()).then(|| s.friction_law().critical_mu(max_eta_now)),
         payload_kg: match payload_limit {
             Some(PayloadLimit::Slips { kg }) => Some(kg),
             _ => None,

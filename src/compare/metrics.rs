@@ -270,13 +270,18 @@ pub fn compare(i: &CompareInputs<'_>) -> Comparison {
         .min(i.reference.len())
         .min(i.prediction.samples.len());
     let (reference, steps, dyns) = (&i.reference[..n], &steps[..n], &i.prediction.samples[..n]);
-    let slip =
-        [0, 1].map(|w| slip_for(w, reference, i.prediction, steps, i.thresholds, i.dt_s, 0.5 * i.track_m));
-    let path = PathVerdict::of(
-        reference,
-        i.prediction,
-        [&slip[0].engine, &slip[1].engine],
-    );
+    let slip = [0, 1].map(|w| {
+        slip_for(
+            w,
+            reference,
+            i.prediction,
+            steps,
+            i.thresholds,
+            i.dt_s,
+            0.5 * i.track_m,
+        )
+    });
+    let path = PathVerdict::of(reference, i.prediction, [&slip[0].engine, &slip[1].engine]);
     let pos_err = position_errors_m(steps, reference);
     let head_err = heading_errors_rad(steps, reference);
     let c = &i.engine.consistency;
@@ -595,13 +600,9 @@ fn expectation_gates(c: &Comparison, e: &Expectations) -> Vec<Gate> {
     let mut out = Vec::new();
     if !declared && !e.slip_allowed {
         out.push(
-            Gate::equals(
-                "path_holds",
-                c.path.outcome == PathOutcome::Holds,
-                true,
-            )
-            .noted("no slip declared in [expect]")
-            .about_path(),
+            Gate::equals("path_holds", c.path.outcome == PathOutcome::Holds, true)
+                .noted("no slip declared in [expect]")
+                .about_path(),
         );
     }
     out.push(
@@ -685,9 +686,16 @@ mod tests {
             ..Comparison::default()
         };
         let g = gates(&c, &Tolerances::default(), &Expectations::default(), 0.3);
-        let failed: Vec<&str> = g.iter().filter(|g| !g.pass).map(|g| g.metric.as_str()).collect();
+        let failed: Vec<&str> = g
+            .iter()
+            .filter(|g| !g.pass)
+            .map(|g| g.metric.as_str())
+            .collect();
         assert_eq!(failed, ["path_holds", "final_position_error_m"]);
-        assert!(g.iter().take(5).all(|g| g.question == Question::Path), "{g:?}");
+        assert!(
+            g.iter().take(5).all(|g| g.question == Question::Path),
+            "{g:?}"
+        );
         for e in [
             Expectations {
                 engine_slip: Some(true),
@@ -700,7 +708,9 @@ mod tests {
         ] {
             let g = gates(&c, &Tolerances::default(), &e, 0.3);
             assert!(
-                !names(&g).iter().any(|n| *n == "path_holds" || DEFAULTS.contains(n)),
+                !names(&g)
+                    .iter()
+                    .any(|n| *n == "path_holds" || DEFAULTS.contains(n)),
                 "{g:?}"
             );
         }
@@ -710,7 +720,10 @@ mod tests {
             ..Tolerances::default()
         };
         let g = gates(&c, &own, &Expectations::default(), 0.3);
-        let fpe: Vec<&Gate> = g.iter().filter(|g| g.metric == "final_position_error_m").collect();
+        let fpe: Vec<&Gate> = g
+            .iter()
+            .filter(|g| g.metric == "final_position_error_m")
+            .collect();
         assert_eq!(fpe.len(), 1);
         assert!(fpe[0].pass && fpe[0].question == Question::Agreement);
     }

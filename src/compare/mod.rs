@@ -9,5 +9,5 @@ pub use metrics::{
     CompareInputs, Comparison, DEFAULT_MAX_CREEP_FRACTION, ENGINE_AT_LIMIT_ETA, FeatureRow, Gate,
     Question, SlipComparison, compare,
 };
-pub use verdict::{Creep, PathOutcome, PathPoint, PathVerdict};
 pub use spec::{Expectations, SlipThresholds, Tolerances};
+pub use verdict::{Creep, PathOutcome, PathPoint, PathVerdict};

@@ -119,10 +119,7 @@ impl PathVerdict {
         }
         let (k, w) = prediction.max_eta_at;
         let k = k.min(reference.len() - 1);
-        let predicted = first_onset([
-            &prediction.slip_intervals[0],
-            &prediction.slip_intervals[1],
-        ]);
+        let predicted = first_onset([&prediction.slip_intervals[0], &prediction.slip_intervals[1]]);
         let engine = first_onset(engine_slip);
         let lift = prediction
             .samples
@@ -134,7 +131,8 @@ impl PathVerdict {
             _ if predicted.is_some() || engine.is_some() => PathOutcome::Slips,
             _ => PathOutcome::Holds,
         };
-        let point = |o: Option<(usize, f64)>| o.map(|(w, t)| PathPoint::at(w, sample_at(reference, t)));
+        let point =
+            |o: Option<(usize, f64)>| o.map(|(w, t)| PathPoint::at(w, sample_at(reference, t)));
         PathVerdict {
             outcome,
             margin: prediction.margin(),
@@ -282,7 +280,14 @@ mod tests {
                 } else {
                     [10.0, 10.0, 5.0]
                 },
-                eta: [0.5, if slip_at.is_some_and(|a| k >= a) { 1.5 } else { 0.5 }],
+                eta: [
+                    0.5,
+                    if slip_at.is_some_and(|a| k >= a) {
+                        1.5
+                    } else {
+                        0.5
+                    },
+                ],
             })
             .collect();
         let slip = slip_at.map_or(Vec::new(), |a| {
@@ -307,7 +312,11 @@ mod tests {
         let none: [&[Interval]; 2] = [&[], &[]];
         let v = |slip, lift| PathVerdict::of(&r, &prediction(10, slip, lift), none);
         assert_eq!(v(None, None).outcome, PathOutcome::Holds);
-        assert!(v(None, None).headline(None).starts_with("path HOLDS: margin 0.500"));
+        assert!(
+            v(None, None)
+                .headline(None)
+                .starts_with("path HOLDS: margin 0.500")
+        );
         let slips = v(Some(4), None);
         assert_eq!(slips.outcome, PathOutcome::Slips);
         assert_eq!(slips.predicted_slip_from.unwrap().wheel, "right");
@@ -315,7 +324,10 @@ mod tests {
         // A lift after the slip onset is a remark on SLIPS; before it, the path TIPS.
         let late = v(Some(4), Some(7));
         assert_eq!(late.outcome, PathOutcome::Slips);
-        assert!(late.headline(None).contains("would lift the left wheel at t = 0.700 s"));
+        assert!(
+            late.headline(None)
+                .contains("would lift the left wheel at t = 0.700 s")
+        );
         let tips = v(Some(7), Some(4));
         assert_eq!(tips.outcome, PathOutcome::Tips);
         assert_eq!(v(None, Some(4)).outcome, PathOutcome::Tips);
@@ -326,6 +338,9 @@ mod tests {
         }];
         let e = PathVerdict::of(&r, &prediction(10, None, None), [&[], &engine]);
         assert_eq!(e.outcome, PathOutcome::Slips);
-        assert!(e.headline(None).contains("predicted none; engine from the right wheel at t = 0.300 s"));
+        assert!(
+            e.headline(None)
+                .contains("predicted none; engine from the right wheel at t = 0.300 s")
+        );
     }
 }

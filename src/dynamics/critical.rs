@@ -175,7 +175,9 @@ impl PayloadLimit {
         match self {
             PayloadLimit::Slips { kg } => format!("{kg:.3} kg"),
             PayloadLimit::Refused { beyond_kg, reason } => {
-                format!("none by slip: beyond {beyond_kg:.3} kg the model refuses the robot ({reason})")
+                format!(
+                    "none by slip: beyond {beyond_kg:.3} kg the model refuses the robot ({reason})"
+                )
             }
             PayloadLimit::NoneUpTo { kg } => format!("none up to {kg} kg"),
         }

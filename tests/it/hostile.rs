@@ -359,7 +359,11 @@ fn nonsense_is_refused_with_the_field_named() {
     let f = write(&dir, "fast.toml", &paper);
     let o = cosim(&["run", s(&f)], &dir);
     assert_eq!(o.status.code(), Some(1), "{}{}", stdout(&o), stderr(&o));
-    assert!(stdout(&o).contains("path TIPS: the model's demand lifts the"), "{}", stdout(&o));
+    assert!(
+        stdout(&o).contains("path TIPS: the model's demand lifts the"),
+        "{}",
+        stdout(&o)
+    );
     // The CoM of the URDF below the floor.
     let good = std::fs::read_to_string(urdf()).unwrap();
     let from = "<origin xyz=\"0.05 0 0.03\" rpy=\"0 0 0\"/>";

@@ -16,7 +16,8 @@ use crate::common::{cosim, root, scratch, stderr, stdout};
 const PAPER: &str = "[[0.0, 0.0], [0.8, 1.05], [1.6, 0.25], [2.2, -1.15], [3.2, -1.4], [4.0, 0.0], [4.6, 1.25], [5.6, 1.5], [6.6, 0.0], [7.8, -0.9]]";
 
 /// The S-bend of `s_bend_slip` (radii about 0.2 m).
-const S_BEND: &str = "[[0.0, 0.0], [0.5, 0.0], [0.8, 0.2], [0.9, 0.5], [1.0, 0.8], [1.3, 1.0], [1.8, 1.0]]";
+const S_BEND: &str =
+    "[[0.0, 0.0], [0.5, 0.0], [0.8, 0.2], [0.9, 0.5], [1.0, 0.8], [1.3, 1.0], [1.8, 1.0]]";
 
 /// A scenario on the gallery robot `urdf` (a file name in `urdf/gallery`, or a path) with μ,
 /// the path `points`, the cruise speed and acceleration limit, and `tail` (more sections).
@@ -95,7 +96,9 @@ fn the_paper_run_leads_every_output_with_the_path_verdict() {
     assert_eq!(sum["agreement"], "agree");
     // report.md: the two verdicts before the setup.
     let md = std::fs::read_to_string(dir.join("o/report.md")).unwrap();
-    let path = md.find("**Path: HOLDS.**").expect("path verdict in report.md");
+    let path = md
+        .find("**Path: HOLDS.**")
+        .expect("path verdict in report.md");
     let agree = md.find("**Agreement: AGREE.**").unwrap();
     assert!(path < agree && agree < md.find("## Setup").unwrap(), "{md}");
     // check.json and JUnit.
@@ -103,11 +106,16 @@ fn the_paper_run_leads_every_output_with_the_path_verdict() {
     let o = cosim(&["check", s(&paper), "--out", s(&ck)], &dir);
     exit(&o, 0);
     let json = std::fs::read_to_string(ck.join("check.json")).unwrap();
-    let p = json.find("\"path\": \"path HOLDS").expect("path verdict in check.json");
+    let p = json
+        .find("\"path\": \"path HOLDS")
+        .expect("path verdict in check.json");
     assert!(p < json.find("\"gates\"").unwrap(), "{json}");
     let junit = std::fs::read_to_string(ck.join("junit.xml")).unwrap();
     let p = junit.find("name=\"path\"").unwrap();
-    assert!(p < junit.find("name=\"engine_left_path\"").unwrap(), "{junit}");
+    assert!(
+        p < junit.find("name=\"engine_left_path\"").unwrap(),
+        "{junit}"
+    );
     assert!(junit.contains("path HOLDS: margin"), "{junit}");
 }
 
@@ -117,7 +125,15 @@ fn an_undeclared_slip_fails_and_allow_slip_reports_it_without_failing() {
     let f = write(
         &dir,
         "s_bend.toml",
-        &scenario("s_bend", &root().join("urdf/ddmr.urdf").display().to_string(), 0.355, S_BEND, 1.0, 0.5, ""),
+        &scenario(
+            "s_bend",
+            &root().join("urdf/ddmr.urdf").display().to_string(),
+            0.355,
+            S_BEND,
+            1.0,
+            0.5,
+            "",
+        ),
     );
     let out = exit(&run(&dir, &f, &[]), 1);
     let first = out.lines().next().unwrap();
@@ -159,7 +175,15 @@ fn a_pioneer_like_robot_ending_metres_off_the_path_fails() {
     let f = write(
         &dir,
         "pioneer.toml",
-        &scenario("pioneer", "verdict_pioneer_like.urdf", 0.355, PAPER, 1.2, 1.0, ""),
+        &scenario(
+            "pioneer",
+            "verdict_pioneer_like.urdf",
+            0.355,
+            PAPER,
+            1.2,
+            1.0,
+            "",
+        ),
     );
     let out = exit(&run(&dir, &f, &[]), 1);
     assert!(out.lines().next().unwrap().contains("path SLIPS"), "{out}");
@@ -169,7 +193,10 @@ fn a_pioneer_like_robot_ending_metres_off_the_path_fails() {
     assert_eq!(g["question"], "path");
     assert!(g["value"].as_f64().unwrap() > track, "{g}");
     assert_eq!(g["pass"], false);
-    assert!(g["limit"].as_str().unwrap().contains("default: the track"), "{g}");
+    assert!(
+        g["limit"].as_str().unwrap().contains("default: the track"),
+        "{g}"
+    );
 }
 
 #[test]
@@ -241,12 +268,23 @@ fn the_profile_and_the_critical_speed_say_what_they_found() {
     let reach = &summary(&dir)["trajectory"]["profile_reach"];
     assert_eq!(reach["reached"], false);
     let md = std::fs::read_to_string(dir.join("o/report.md")).unwrap();
-    assert!(md.contains("**Warning:** the profile never reaches"), "{md}");
+    assert!(
+        md.contains("**Warning:** the profile never reaches"),
+        "{md}"
+    );
     // s_bend_slip's path with 2 m/s² ramps: the ramps alone slip.
     let ramp = write(
         &dir,
         "ramp.toml",
-        &scenario("ramp", &root().join("urdf/ddmr.urdf").display().to_string(), 0.355, S_BEND, 1.0, 2.0, ""),
+        &scenario(
+            "ramp",
+            &root().join("urdf/ddmr.urdf").display().to_string(),
+            0.355,
+            S_BEND,
+            1.0,
+            2.0,
+            "",
+        ),
     );
     let out = run(&dir, &ramp, &["--allow-slip"]);
     let text = stdout(&out);
@@ -256,7 +294,10 @@ fn the_profile_and_the_critical_speed_say_what_they_found() {
         "{text}"
     );
     let c = &summary(&dir)["critical"];
-    assert!(c["speed_mps"].is_null() && c["ramp_alone_eta"].as_f64().unwrap() > 1.0, "{c}");
+    assert!(
+        c["speed_mps"].is_null() && c["ramp_alone_eta"].as_f64().unwrap() > 1.0,
+        "{c}"
+    );
 }
 
 #[test]
@@ -267,7 +308,15 @@ fn the_critical_payload_comes_from_slip_only() {
     let f = write(
         &dir,
         "payload.toml",
-        &scenario("payload", "verdict_pioneer_like.urdf", 0.5, S_BEND, 0.2, 0.5, ""),
+        &scenario(
+            "payload",
+            "verdict_pioneer_like.urdf",
+            0.5,
+            S_BEND,
+            0.2,
+            0.5,
+            "",
+        ),
     );
     let out = exit(&run(&dir, &f, &[]), 0);
     assert!(
@@ -297,8 +346,13 @@ fn creep_below_the_slip_threshold_is_reported_and_gated() {
     );
     // With cosim's 200 Hz contact the creep is the soft contact's own drift, under the bound.
     let out = exit(&run(&dir, &f, &[]), 0);
-    let g = gate(&summary(&dir), "creep_fraction").cloned().expect("the default creep gate");
-    assert!(g["value"].as_f64().unwrap() < 0.0025 && g["pass"] == true, "{out}");
+    let g = gate(&summary(&dir), "creep_fraction")
+        .cloned()
+        .expect("the default creep gate");
+    assert!(
+        g["value"].as_f64().unwrap() < 0.0025 && g["pass"] == true,
+        "{out}"
+    );
     // On rapier's own 60 Hz contact the wheels creep about 3 mm/s below the slip threshold.
     let soft = write(
         &dir,
@@ -314,7 +368,11 @@ fn creep_below_the_slip_threshold_is_reported_and_gated() {
     assert!(creep["mean_speed_mps"].as_f64().unwrap() > 0.002, "{creep}");
     assert!(creep["distance_m"].as_f64().unwrap() > 0.01, "{creep}");
     let g = gate(&sum, "creep_fraction").expect("the default creep gate");
-    assert_eq!((&g["pass"], &g["question"]), (&Value::Bool(false), &Value::from("path")), "{out}");
+    assert_eq!(
+        (&g["pass"], &g["question"]),
+        (&Value::Bool(false), &Value::from("path")),
+        "{out}"
+    );
     assert!(out.contains("mm/s mean"), "{out}");
     // A bound of the scenario's own replaces the default.
     let own = write(
@@ -334,16 +392,35 @@ fn verdict_rules_that_cannot_hold_are_refused_or_fail() {
     let f = write(
         &dir,
         "long.toml",
-        &scenario("long", &ddmr, 0.355, straight, 0.3, 0.5, "[slip]\nmin_duration_s = 100\n"),
+        &scenario(
+            "long",
+            &ddmr,
+            0.355,
+            straight,
+            0.3,
+            0.5,
+            "[slip]\nmin_duration_s = 100\n",
+        ),
     );
     let err = exit(&run(&dir, &f, &[]), 2);
-    assert!(err.contains("long.toml") && err.contains("slip.min_duration_s"), "{err}");
+    assert!(
+        err.contains("long.toml") && err.contains("slip.min_duration_s"),
+        "{err}"
+    );
     // Item 11: a gate the drive mode cannot fail.
     let f = write(
         &dir,
         "open.toml",
-        &scenario("open", &ddmr, 0.355, straight, 0.3, 0.5, "[tolerances]\nmax_torque_residual_rms_nm = 0.01\n")
-            .replace("drive = \"feedforward_pi\"", "drive = \"open_loop\""),
+        &scenario(
+            "open",
+            &ddmr,
+            0.355,
+            straight,
+            0.3,
+            0.5,
+            "[tolerances]\nmax_torque_residual_rms_nm = 0.01\n",
+        )
+        .replace("drive = \"feedforward_pi\"", "drive = \"open_loop\""),
     );
     let err = exit(&run(&dir, &f, &[]), 2);
     assert!(
@@ -354,9 +431,23 @@ fn verdict_rules_that_cannot_hold_are_refused_or_fail() {
     let f = write(
         &dir,
         "window.toml",
-        &scenario("window", &ddmr, 0.355, straight, 0.3, 0.5, "[expect]\nengine_slip_onset_window_s = [0.0, 1.0]\n"),
+        &scenario(
+            "window",
+            &ddmr,
+            0.355,
+            straight,
+            0.3,
+            0.5,
+            "[expect]\nengine_slip_onset_window_s = [0.0, 1.0]\n",
+        ),
     );
     let out = exit(&run(&dir, &f, &[]), 1);
-    let g = gate(&summary(&dir), "engine_slip_onset_s").cloned().unwrap();
-    assert_eq!((g["value"].as_f64(), &g["pass"]), (Some(-1.0), &Value::Bool(false)), "{out}");
+    let g = gate(&summary(&dir), "engine_slip_onset_s")
+        .cloned()
+        .unwrap();
+    assert_eq!(
+        (g["value"].as_f64(), &g["pass"]),
+        (Some(-1.0), &Value::Bool(false)),
+        "{out}"
+    );
 }
