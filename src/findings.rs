@@ -191,7 +191,7 @@ fn section_paper_slip(o: &mut String, scenarios: &Path, paper: &RunResult) -> Re
     );
     let _ = writeln!(
         o,
-        "The paper concludes that at the inflexion points \"there is a slippage between the wheel and the road surface\". With the traction reading of friction (μ = {:.4} from Table 1), cosim predicts max η = {:.4} (margin {:.3}) on the {} wheel at t = {:.2} s, s = {:.2} m, during the {}. The engine's largest contact-point slip speed is {:.2e} m/s (left) and {:.2e} m/s (right), against the {:.0} mm/s threshold: {}. The PI's residual torque is {:.1e} N m RMS{}. Peak torques: τ1 = {:.4} N m, τ2 = {:.4} N m.\n",
+        "The paper concludes that at the inflexion points \"there is a slippage between the wheel and the road surface\". With the traction reading of friction (μ = {:.4} from Table 1), cosim predicts max η = {:.4} (margin {:.3}) on the {} wheel at t = {:.2} s, s = {:.2} m, during the {}. The engine's largest contact-point slip speed is {:.2e} m/s (left) and {:.2e} m/s (right), {} the {:.0} mm/s threshold: {}. The PI's residual torque is {:.1e} N m RMS{}. Peak torques: τ1 = {:.4} N m, τ2 = {:.4} N m.\n",
         paper.scenario.mu,
         p.prediction.max_eta,
         p.prediction.margin(),
@@ -201,6 +201,17 @@ fn section_paper_slip(o: &mut String, scenarios: &Path, paper: &RunResult) -> Re
         phase(at.v_dot_mps2),
         paper.comparison.slip[0].max_slip_speed_mps,
         paper.comparison.slip[1].max_slip_speed_mps,
+        if paper.comparison.slip.iter().all(|w| {
+            w.max_slip_speed_mps
+                < paper
+                    .scenario
+                    .slip
+                    .threshold_mps(paper.scenario.trajectory.cruise_speed_mps)
+        }) {
+            "below"
+        } else {
+            "against"
+        },
         1e3 * paper
             .scenario
             .slip

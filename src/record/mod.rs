@@ -117,9 +117,15 @@ fn log_frames(
     Ok(())
 }
 
-/// The per-point table as a Markdown document, headed by the path's verdict and the
-/// agreement's.
+/// The per-point table as a Markdown document ([`verdicts_markdown`]).
 fn log_table(rec: &RecordingStream, res: &RunResult, p: &EntityPaths) -> RecordingStreamResult<()> {
+    let md = verdicts_markdown(res);
+    rec.log_static(p.points_table, &rerun::TextDocument::from_markdown(md))
+}
+
+/// The recording's text view: the path's verdict (its title), the agreement's, then the engine
+/// slip intervals and the per-point table.
+fn verdicts_markdown(res: &RunResult) -> String {
     let c = &res.comparison;
     let mut md = format!(
         "# {}: path {}\n\n{}\n\n{}\n\n## Marked points\n\nPredicted slip: **{}**, engine slip: **{}** (threshold and \
@@ -145,5 +151,5 @@ fn log_table(rec: &RecordingStream, res: &RunResult, p: &EntityPaths) -> Recordi
     md += "\n";
     md += &points_table(&c.features, STORY_KINDS)
         .unwrap_or_else(|| "No inflexions, knots or curvature extrema on this path.\n".into());
-    rec.log_static(p.points_table, &rerun::TextDocument::from_markdown(md))
+    md
 }

@@ -64,6 +64,13 @@ fn the_paper_recording_holds_every_entity_and_a_blueprint_showing_each() {
         );
     }
     assert_blueprint_covers_everything(&rec);
+    // The text view leads with the path's verdict, then the agreement's.
+    let md = super::verdicts_markdown(&res);
+    assert!(
+        md.starts_with("# paper: path HOLDS\n\npath HOLDS: margin 0.89"),
+        "{md}"
+    );
+    assert!(md.contains("model and engine AGREE"), "{md}");
     let rows = rec
         .rows_per_entity
         .iter()
