@@ -202,7 +202,7 @@ pub(crate) fn analytic_from(s: &Scenario, built: BuiltReference) -> Result<Analy
 /// covers). A wheel the no-slip motion lifts is a result, not an error: its η is
 /// [`LIFTED_WHEEL_ETA`](crate::dynamics::LIFTED_WHEEL_ETA) and the path's verdict says so.
 fn check_prediction(s: &Scenario, p: &Prediction) -> Result<()> {
-    if let Some((field, v)) = crate::report::first_non_finite("analytic", &p.samples) {
+    if let Some((field, v)) = crate::finite::first_non_finite("analytic", &p.samples) {
         return Err(Error::invalid(
             &s.path,
             "trajectory",

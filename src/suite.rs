@@ -10,8 +10,9 @@ use rayon::prelude::*;
 use serde_json::json;
 
 use crate::error::{Error, Result};
+use crate::output::OutDir;
 use crate::pipeline::{BuiltReference, Verdict, verdict_with};
-use crate::report::{JunitCase, check_finite_verdict, junit, write_atomic};
+use crate::report::{JunitCase, check_finite_verdict, junit};
 use crate::scenario::Scenario;
 use crate::trajectory::TrajectorySpec;
 use crate::trajectory::build_reference;
@@ -193,10 +194,25 @@ impl Tally {
     }
 }
 
-/// Writes a check's `check.json` (with the wall time `wall_s`) and `junit.xml` into `out`.
-pub(crate) fn write_reports(out: &Path, results: &[Checked<'_>], wall_s: f64) -> Result<()> {
-    write_atomic(&out.join("check.json"), check_json(results, wall_s))?;
-    write_atomic(&out.join("junit.xml"), junit_xml(results))
+/// Writes a check's `check.json`, `junit.xml` and `timings.json` (the wall time `wall_s` and
+/// each scenario's: the only file that differs between two checks) into `out`.
+pub(crate) fn write_reports(out: &OutDir, results: &[Checked<'_>], wall_s: f64) -> Result<()> {
+    out.add(|t| {
+        t.write("check.json", check_json(results))?;
+        t.write("junit.xml", junit_xml(results))?;
+        t.write("timings.json", timings_json(results, wall_s))
+    })
+}
+
+/// `timings.json` of a check: its wall time and each scenario's.
+fn timings_json(results: &[Checked<'_>], wall_s: f64) -> String {
+    let scenarios: Vec<serde_json::Value> = results
+        .iter()
+        .filter_map(|(_, r)| r.as_ref().ok())
+        .map(|(s, res)| json!({ "scenario": s.name, "wall_s": res.total_wall_s }))
+        .collect();
+    let t = json!({ "wall_s": wall_s, "scenarios": scenarios });
+    serde_json::to_string_pretty(&t).expect("plain data") + "\n"
 }
 
 /// The JUnit XML of a check's results (one case per scenario, or its error).
@@ -213,7 +229,6 @@ struct CheckEntry<'a> {
     file: String,
     pass: bool,
     gates: &'a [crate::compare::Gate],
-    wall_s: f64,
 }
 
 /// A scenario of `check.json` that ran, or one that could not.
@@ -228,13 +243,12 @@ enum Entry<'a> {
 #[derive(serde::Serialize)]
 struct CheckReport<'a> {
     pass: bool,
-    wall_s: f64,
     scenarios: Vec<Entry<'a>>,
 }
 
-/// `check.json` of a check's results: whether all held, the wall time and, per scenario, its
-/// two verdicts (the path's first) and its gates (or its error).
-pub(crate) fn check_json(results: &[Checked<'_>], wall_s: f64) -> String {
+/// `check.json` of a check's results: whether all held and, per scenario, its two verdicts (the
+/// path's first) and its gates (or its error).
+pub(crate) fn check_json(results: &[Checked<'_>]) -> String {
     let report: Vec<Entry> = results
         .iter()
         .map(|(path, r)| match r {
@@ -247,7 +261,6 @@ pub(crate) fn check_json(results: &[Checked<'_>], wall_s: f64) -> String {
                     file: path.display().to_string(),
                     pass: c.pass,
                     gates: &c.gates,
-                    wall_s: res.total_wall_s,
                 })
             }
             Err(e) => Entry::Error(
@@ -257,7 +270,6 @@ pub(crate) fn check_json(results: &[Checked<'_>], wall_s: f64) -> String {
         .collect();
     let summary = CheckReport {
         pass: Tally::of(results).all_pass,
-        wall_s,
         scenarios: report,
     };
     serde_json::to_string_pretty(&summary).expect("plain data") + "\n"

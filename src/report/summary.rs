@@ -1,5 +1,6 @@
 //! `summary.json`: the two verdicts first (the path's, then the agreement's), then every
-//! headline number, units in the key names.
+//! headline number, units in the key names; and `timings.json`, the only file of a run that
+//! differs between two runs of one scenario (wall times, steps per second).
 
 use serde::Serialize;
 use serde_json::{Value, json};
@@ -47,7 +48,27 @@ pub(super) fn summary_text(res: &RunResult) -> String {
     serde_json::to_string_pretty(&summary).expect("plain data serialises") + "\n"
 }
 
-/// The summary of a run as JSON (after the leading keys of [`summary_text`]).
+/// How long the run took: wall times and the engine's rate, kept apart from the results so that
+/// every other file compares byte for byte between runs.
+pub(super) fn timings_json(res: &RunResult) -> Value {
+    let e = &res.engine;
+    let steps_per_s = if e.wall_s > 0.0 {
+        e.steps.len() as f64 / e.wall_s
+    } else {
+        0.0
+    };
+    json!({
+        "scenario": res.scenario.name,
+        "analytic_wall_s": res.analytic_wall_s,
+        "engine_wall_s": e.wall_s,
+        "engine_steps": e.steps.len(),
+        "engine_steps_per_s": steps_per_s,
+        "total_wall_s": res.total_wall_s,
+    })
+}
+
+/// The summary of a run as JSON (after the leading keys of [`summary_text`]; no timings: see
+/// [`timings_json`]).
 fn summary_json(res: &RunResult) -> Value {
     let s = &res.scenario;
     let a = &res.analytic;
@@ -56,11 +77,6 @@ fn summary_json(res: &RunResult) -> Value {
     let (k, w) = pred.max_eta_at;
     let at = a.reference.samples.get(k).copied();
     let e = &res.engine;
-    let steps_per_s = if e.wall_s > 0.0 {
-        e.steps.len() as f64 / e.wall_s
-    } else {
-        0.0
-    };
     let wheel = crate::model::WHEEL_NAMES[w];
     json!({
         "scenario": { "name": s.name, "file": s.path.display().to_string(), "description": s.description },
@@ -99,7 +115,6 @@ fn summary_json(res: &RunResult) -> Value {
             "max_eta_at": at.map(|r| json!({ "t_s": r.t_s, "s_m": r.s_m, "x_m": r.x_m, "y_m": r.y_m, "wheel": wheel })),
             "static_loads_n": a.static_loads_n,
             "lift_intervals": pred.lift_intervals,
-            "wall_s": res.analytic_wall_s,
         },
         "critical": res.critical,
         "critical_words": { "speed": res.critical.speed_words(), "payload": res.critical.payload_words() },
@@ -108,12 +123,9 @@ fn summary_json(res: &RunResult) -> Value {
             "solver_iterations": s.engine.solver_iterations,
             "consistency": e.consistency,
             "steps": e.steps.len(),
-            "wall_s": e.wall_s,
-            "steps_per_s": steps_per_s,
         },
         "comparison": res.comparison,
         "verdict": if res.comparison.pass { "pass" } else { "diverged" },
         "path_gates_pass": res.comparison.path_pass(),
-        "total_wall_s": res.total_wall_s,
     })
 }

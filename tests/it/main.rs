@@ -9,6 +9,8 @@ mod lateral;
 mod model;
 mod outputs;
 mod properties;
+mod reliability;
 mod robots;
 mod trajectory;
+mod user_files;
 mod verdicts;
