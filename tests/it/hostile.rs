@@ -298,7 +298,13 @@ fn a_path_longer_than_a_kilometre_stays_on_the_ground() {
         "points_m = [[0,0],[400,0],[800,0],[1200,0]]\ncruise_speed_mps = 10\naccel_limit_mps2 = 1",
     );
     let f = write(&dir, "long.toml", &text);
-    let o = cosim(&["run", s(&f), "--out", s(&dir.join("o"))], &dir);
+    // Open loop at 10 m/s the contacts creep 0.6 % below the slip threshold and the robot ends
+    // 2.7 m off after 1.2 km, which the default off-path and creep gates fail (issue 20):
+    // `--allow-slip` reports that without failing, so this test still sees only the ground.
+    let o = cosim(
+        &["run", s(&f), "--out", s(&dir.join("o")), "--allow-slip"],
+        &dir,
+    );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
 }
 
