@@ -180,7 +180,7 @@ impl Comparison {
 
 /// The bound on the engine contacts' creep below the slip threshold, as a fraction of the
 /// distance the wheel rolled, gated when `tolerances.max_creep_fraction` is not set: 0.25 %.
-/// The shipped scenarios creep 0.03–0.14 % (the soft contact's own drift); a Kobuki-like
+/// The shipped scenarios creep 0.02–0.12 % (cosim's 200 Hz contact); a Kobuki-like
 /// robot on rapier's 60 Hz contact creeps 0.4 % (3.3 mm/s) and ends 2 cm off a 5.5 m path.
 pub const DEFAULT_MAX_CREEP_FRACTION: f64 = 0.0025;
 
