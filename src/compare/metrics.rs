@@ -3,6 +3,7 @@
 use serde::Serialize;
 
 use super::spec::{Expectations, SlipThresholds, Tolerances};
+use super::verdict::{Creep, PathOutcome, PathVerdict};
 use crate::dynamics::{DynSample, Prediction};
 use crate::engine::{EngineRun, EngineStep};
 use crate::series::{Interval, intervals, overlap_s, rms, total_s};
@@ -29,6 +30,8 @@ pub struct SlipComparison {
     pub max_slip_speed_mps: f64,
     /// Largest |slip ratio| in the engine.
     pub max_abs_slip_ratio: f64,
+    /// The contact point's drift outside the engine slip intervals.
+    pub creep: Creep,
 }
 
 /// One marked point of the path, with both sides' view of it.
@@ -47,9 +50,33 @@ pub struct FeatureRow {
     pub torque_difference_nm: f64,
 }
 
+/// Which of the two verdicts a gate belongs to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Question {
+    /// Does the robot hold the path: declared or undeclared slip, leaving the path, the default
+    /// off-path and creep bounds.
+    Path,
+    /// Do model and engine agree: the set tolerances, the slip agreement and timing.
+    #[default]
+    Agreement,
+}
+
+impl Question {
+    /// `path` or `agreement`.
+    pub fn word(self) -> &'static str {
+        match self {
+            Question::Path => "path",
+            Question::Agreement => "agreement",
+        }
+    }
+}
+
 /// One gate of a check.
 #[derive(Debug, Clone, Serialize)]
 pub struct Gate {
+    /// The verdict it belongs to.
+    pub question: Question,
     /// Metric name.
     pub metric: String,
     /// The measured value (for boolean gates 1 = true, 0 = false).
@@ -63,6 +90,10 @@ pub struct Gate {
 /// Everything the comparison measured.
 #[derive(Debug, Clone, Default, Serialize)]
 pub struct Comparison {
+    /// The path's verdict.
+    pub path: PathVerdict,
+    /// Every agreement gate holds (model and engine agree).
+    pub agree: bool,
     /// Per wheel.
     pub slip: [SlipComparison; 2],
     /// Whether the model predicts slip anywhere.
@@ -106,6 +137,53 @@ pub struct Comparison {
     pub pass: bool,
 }
 
+impl Comparison {
+    /// Every gate about the path's verdict holds.
+    pub fn path_pass(&self) -> bool {
+        self.gates
+            .iter()
+            .all(|g| g.question != Question::Path || g.pass)
+    }
+
+    /// The agreement's verdict in words: `model and engine AGREE (n gates hold)`,
+    /// `DISAGREE (metric, metric)`, or, with no agreement gate, each side's slip.
+    pub fn agreement_words(&self) -> String {
+        let of: Vec<&Gate> = self
+            .gates
+            .iter()
+            .filter(|g| g.question == Question::Agreement)
+            .collect();
+        let failed: Vec<&str> = of
+            .iter()
+            .filter(|g| !g.pass)
+            .map(|g| g.metric.as_str())
+            .collect();
+        let yes_no = |b: bool| if b { "slip" } else { "no slip" };
+        if of.is_empty() {
+            format!(
+                "model and engine: no agreement gate set (predicted {}, engine {})",
+                yes_no(self.predicted_slip),
+                yes_no(self.engine_slip)
+            )
+        } else if failed.is_empty() {
+            format!(
+                "model and engine AGREE ({} gate{} hold{})",
+                of.len(),
+                if of.len() == 1 { "" } else { "s" },
+                if of.len() == 1 { "s" } else { "" }
+            )
+        } else {
+            format!("model and engine DISAGREE ({})", failed.join(", "))
+        }
+    }
+}
+
+/// The bound on the engine contacts' creep below the slip threshold, as a fraction of the
+/// distance the wheel rolled, gated when `tolerances.max_creep_fraction` is not set: 0.25 %.
+/// The shipped scenarios creep 0.02–0.12 % (cosim's 200 Hz contact); a Kobuki-like
+/// robot on rapier's 60 Hz contact creeps 0.4 % (3.3 mm/s) and ends 2 cm off a 5.5 m path.
+pub const DEFAULT_MAX_CREEP_FRACTION: f64 = 0.0025;
+
 /// An engine contact at or above this utilisation is at its friction limit (rapier's sliding
 /// friction reads μN to 1e-4).
 pub const ENGINE_AT_LIMIT_ETA: f64 = 0.999;
@@ -116,6 +194,8 @@ fn slip_for(
     prediction: &Prediction,
     steps: &[EngineStep],
     thresholds: &SlipThresholds,
+    dt_s: f64,
+    half_track_m: f64,
 ) -> SlipComparison {
     let t: Vec<f64> = steps.iter().map(|s| s.t_s).collect();
     let mask: Vec<bool> = steps
@@ -149,6 +229,7 @@ fn slip_for(
             .iter()
             .map(|s| s.slip_ratio[w].abs())
             .fold(0.0, f64::max),
+        creep: Creep::of(steps, reference, w, &engine, dt_s, half_track_m),
         predicted,
         engine,
     }
@@ -174,6 +255,11 @@ pub struct CompareInputs<'a> {
     pub tolerances: &'a Tolerances,
     /// Declared slip.
     pub expect: &'a Expectations,
+    /// The robot's track (wheel centre to wheel centre), m: the default bound on how far off
+    /// the path it may end.
+    pub track_m: f64,
+    /// The time step, s.
+    pub dt_s: f64,
 }
 
 /// Compares the two sides and applies the gates.
@@ -184,7 +270,18 @@ pub fn compare(i: &CompareInputs<'_>) -> Comparison {
         .min(i.reference.len())
         .min(i.prediction.samples.len());
     let (reference, steps, dyns) = (&i.reference[..n], &steps[..n], &i.prediction.samples[..n]);
-    let slip = [0, 1].map(|w| slip_for(w, reference, i.prediction, steps, i.thresholds));
+    let slip = [0, 1].map(|w| {
+        slip_for(
+            w,
+            reference,
+            i.prediction,
+            steps,
+            i.thresholds,
+            i.dt_s,
+            0.5 * i.track_m,
+        )
+    });
+    let path = PathVerdict::of(reference, i.prediction, [&slip[0].engine, &slip[1].engine]);
     let pos_err = position_errors_m(steps, reference);
     let head_err = heading_errors_rad(steps, reference);
     let c = &i.engine.consistency;
@@ -210,10 +307,16 @@ pub fn compare(i: &CompareInputs<'_>) -> Comparison {
         features: feature_rows(i.features, reference, steps, dyns),
         gates: Vec::new(),
         pass: true,
+        path,
+        agree: true,
         slip,
     };
-    cmp.gates = gates(&cmp, i.tolerances, i.expect);
+    cmp.gates = gates(&cmp, i.tolerances, i.expect, i.track_m);
     cmp.pass = cmp.gates.iter().all(|g| g.pass);
+    cmp.agree = cmp
+        .gates
+        .iter()
+        .all(|g| g.question != Question::Agreement || g.pass);
     cmp
 }
 
@@ -302,6 +405,7 @@ fn feature_rows(
 impl Gate {
     fn new(metric: &str, value: f64, limit: String, pass: bool) -> Gate {
         Gate {
+            question: Question::Agreement,
             metric: metric.into(),
             value,
             limit,
@@ -325,6 +429,18 @@ impl Gate {
         Gate::new(metric, v, format!("== {expected}"), value == expected)
     }
 
+    /// The same gate, about the path's verdict.
+    fn about_path(mut self) -> Gate {
+        self.question = Question::Path;
+        self
+    }
+
+    /// The same gate with `note` after its limit.
+    fn noted(mut self, note: &str) -> Gate {
+        self.limit = format!("{} ({note})", self.limit);
+        self
+    }
+
     /// `lo <= value <= hi`.
     fn within(metric: &str, value: f64, [lo, hi]: [f64; 2]) -> Gate {
         Gate::new(
@@ -341,11 +457,61 @@ fn worst(values: &[f64]) -> f64 {
     values.iter().copied().fold(0.0, f64::max)
 }
 
-/// The check's gates: the set tolerances, the slip timing, the declared expectations.
-fn gates(c: &Comparison, t: &Tolerances, e: &Expectations) -> Vec<Gate> {
-    let mut out = tolerance_gates(c, t);
+/// The check's gates: the path's (declared or undeclared slip, the default off-path and creep
+/// bounds), then the set tolerances, the slip timing and the agreement.
+fn gates(c: &Comparison, t: &Tolerances, e: &Expectations, track_m: f64) -> Vec<Gate> {
+    let mut out = expectation_gates(c, e);
+    out.extend(default_path_gates(c, t, e, track_m));
+    out.extend(tolerance_gates(c, t));
     out.extend(slip_timing_gates(c, t));
-    out.extend(expectation_gates(c, t, e));
+    out.extend(slip_agreement_gate(c, t, e));
+    out
+}
+
+/// Whether both sides agree on slip at all: by default when the scenario declares neither.
+fn slip_agreement_gate(c: &Comparison, t: &Tolerances, e: &Expectations) -> Option<Gate> {
+    let declared = e.engine_slip.is_some() || e.predicted_slip.is_some();
+    t.require_slip_agreement
+        .unwrap_or(!declared)
+        .then(|| Gate::equals("slip_agreement", c.engine_slip == c.predicted_slip, true))
+}
+
+/// Whether the defaults that catch a robot off its path apply: not when the scenario declares
+/// that the engine slips or leaves the path, nor under `--allow-slip`.
+fn off_path_defaults_apply(e: &Expectations) -> bool {
+    !(e.engine_slip == Some(true) || e.engine_leaves_path == Some(true) || e.slip_allowed)
+}
+
+/// The gates that catch a robot off its path when the scenario sets no bound of its own: the
+/// final position error and the path divergence each at most the robot's track, and the
+/// contacts' mean creep speed below the slip threshold at most
+/// [`DEFAULT_MAX_CREEP_FRACTION`] of the distance rolled (or `tolerances.max_creep_fraction`).
+fn default_path_gates(c: &Comparison, t: &Tolerances, e: &Expectations, track_m: f64) -> Vec<Gate> {
+    let mut out = Vec::new();
+    if !off_path_defaults_apply(e) {
+        return out;
+    }
+    if t.max_final_position_error_m.is_none() {
+        out.push(
+            Gate::at_most("final_position_error_m", c.final_position_error_m, track_m)
+                .noted("default: the track")
+                .about_path(),
+        );
+    }
+    if t.max_path_divergence_m.is_none() {
+        out.push(
+            Gate::at_most("max_path_divergence_m", c.max_path_divergence_m, track_m)
+                .noted("default: the track")
+                .about_path(),
+        );
+    }
+    let creep = worst(&c.slip.each_ref().map(|s| s.creep.fraction_of_rolled));
+    let gate = match t.max_creep_fraction {
+        Some(limit) => Gate::at_most("creep_fraction", creep, limit),
+        None => Gate::at_most("creep_fraction", creep, DEFAULT_MAX_CREEP_FRACTION)
+            .noted("default: 0.25 % of the distance rolled"),
+    };
+    out.push(gate.about_path());
     out
 }
 
@@ -426,28 +592,32 @@ fn slip_timing_gates(c: &Comparison, t: &Tolerances) -> Vec<Gate> {
     out
 }
 
-/// The declared outcome: whether the engine leaves the path (always gated, default no), the
-/// declared slip on each side, the two sides' agreement (by default when neither is declared)
-/// and the engine's slip onset window.
-fn expectation_gates(c: &Comparison, t: &Tolerances, e: &Expectations) -> Vec<Gate> {
-    let mut out = vec![Gate::equals(
-        "engine_left_path",
-        c.engine_stopped_at_s.is_some(),
-        e.engine_leaves_path.unwrap_or(false),
-    )];
+/// The path's declared outcome: no slip when none is declared (`path_holds`, unless
+/// `--allow-slip`), whether the engine leaves the path (always gated, default no), the declared
+/// slip on each side and the engine's slip onset window.
+fn expectation_gates(c: &Comparison, e: &Expectations) -> Vec<Gate> {
+    let declared = e.engine_slip.is_some() || e.predicted_slip.is_some();
+    let mut out = Vec::new();
+    if !declared && !e.slip_allowed {
+        out.push(
+            Gate::equals("path_holds", c.path.outcome == PathOutcome::Holds, true)
+                .noted("no slip declared in [expect]")
+                .about_path(),
+        );
+    }
+    out.push(
+        Gate::equals(
+            "engine_left_path",
+            c.engine_stopped_at_s.is_some(),
+            e.engine_leaves_path.unwrap_or(false),
+        )
+        .about_path(),
+    );
     if let Some(x) = e.engine_slip {
-        out.push(Gate::equals("engine_slip", c.engine_slip, x));
+        out.push(Gate::equals("engine_slip", c.engine_slip, x).about_path());
     }
     if let Some(x) = e.predicted_slip {
-        out.push(Gate::equals("predicted_slip", c.predicted_slip, x));
-    }
-    let declared = e.engine_slip.is_some() || e.predicted_slip.is_some();
-    if t.require_slip_agreement.unwrap_or(!declared) {
-        out.push(Gate::equals(
-            "slip_agreement",
-            c.engine_slip == c.predicted_slip,
-            true,
-        ));
+        out.push(Gate::equals("predicted_slip", c.predicted_slip, x).about_path());
     }
     if let Some(window) = e.engine_slip_onset_window_s {
         let first = c
@@ -455,8 +625,14 @@ fn expectation_gates(c: &Comparison, t: &Tolerances, e: &Expectations) -> Vec<Ga
             .iter()
             .filter_map(|s| s.engine.first())
             .map(|i| i.start_s)
-            .fold(f64::INFINITY, f64::min);
-        out.push(Gate::within("engine_slip_onset_s", first, window));
+            .reduce(f64::min);
+        // No engine slip is a missed expectation (a diverged gate), written as −1 s.
+        let gate = match first {
+            Some(t) => Gate::within("engine_slip_onset_s", t, window),
+            None => Gate::within("engine_slip_onset_s", -1.0, window)
+                .noted("-1: the engine did not slip"),
+        };
+        out.push(gate.about_path());
     }
     out
 }
@@ -469,26 +645,87 @@ mod tests {
         g.iter().map(|g| g.metric.as_str()).collect()
     }
 
+    const DEFAULTS: [&str; 3] = [
+        "final_position_error_m",
+        "max_path_divergence_m",
+        "creep_fraction",
+    ];
+
     #[test]
     fn unset_tolerances_make_no_gate_and_slip_agreement_is_the_undeclared_default() {
         let c = Comparison::default();
-        let none = gates(&c, &Tolerances::default(), &Expectations::default());
-        assert_eq!(names(&none), ["engine_left_path", "slip_agreement"]);
+        let none = gates(&c, &Tolerances::default(), &Expectations::default(), 0.3);
+        let mut want = vec!["path_holds", "engine_left_path"];
+        want.extend(DEFAULTS);
+        want.push("slip_agreement");
+        assert_eq!(names(&none), want);
         let declared = Expectations {
             engine_slip: Some(false),
             ..Expectations::default()
         };
-        let g = gates(&c, &Tolerances::default(), &declared);
-        assert_eq!(names(&g), ["engine_left_path", "engine_slip"]);
+        let g = gates(&c, &Tolerances::default(), &declared, 0.3);
+        let mut want = vec!["engine_left_path", "engine_slip"];
+        want.extend(DEFAULTS);
+        assert_eq!(names(&g), want);
         let both = Tolerances {
             require_slip_agreement: Some(true),
             ..Tolerances::default()
         };
-        let g = gates(&c, &both, &declared);
-        assert_eq!(
-            names(&g),
-            ["engine_left_path", "engine_slip", "slip_agreement"]
+        let g = gates(&c, &both, &declared, 0.3);
+        assert_eq!(names(&g).last(), Some(&"slip_agreement"));
+    }
+
+    #[test]
+    fn declared_slip_or_allow_slip_drops_the_path_defaults() {
+        let c = Comparison {
+            path: PathVerdict {
+                outcome: PathOutcome::Slips,
+                ..PathVerdict::default()
+            },
+            final_position_error_m: 2.0,
+            ..Comparison::default()
+        };
+        let g = gates(&c, &Tolerances::default(), &Expectations::default(), 0.3);
+        let failed: Vec<&str> = g
+            .iter()
+            .filter(|g| !g.pass)
+            .map(|g| g.metric.as_str())
+            .collect();
+        assert_eq!(failed, ["path_holds", "final_position_error_m"]);
+        assert!(
+            g.iter().take(5).all(|g| g.question == Question::Path),
+            "{g:?}"
         );
+        for e in [
+            Expectations {
+                engine_slip: Some(true),
+                ..Expectations::default()
+            },
+            Expectations {
+                slip_allowed: true,
+                ..Expectations::default()
+            },
+        ] {
+            let g = gates(&c, &Tolerances::default(), &e, 0.3);
+            assert!(
+                !names(&g)
+                    .iter()
+                    .any(|n| *n == "path_holds" || DEFAULTS.contains(n)),
+                "{g:?}"
+            );
+        }
+        // A bound of the scenario's own replaces the default one.
+        let own = Tolerances {
+            max_final_position_error_m: Some(5.0),
+            ..Tolerances::default()
+        };
+        let g = gates(&c, &own, &Expectations::default(), 0.3);
+        let fpe: Vec<&Gate> = g
+            .iter()
+            .filter(|g| g.metric == "final_position_error_m")
+            .collect();
+        assert_eq!(fpe.len(), 1);
+        assert!(fpe[0].pass && fpe[0].question == Question::Agreement);
     }
 
     #[test]
@@ -502,7 +739,7 @@ mod tests {
             ..Tolerances::default()
         };
         let gate = |limit| {
-            gates(&c, &t(limit), &Expectations::default())
+            gates(&c, &t(limit), &Expectations::default(), 0.3)
                 .into_iter()
                 .find(|g| g.metric == "eta_rms_difference")
                 .unwrap()

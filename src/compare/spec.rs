@@ -83,7 +83,8 @@ pub struct Tolerances {
     pub max_normal_load_rms_n: Option<f64>,
     /// Engine contact μ vs the scenario's μ, absolute.
     pub max_contact_mu_error: Option<f64>,
-    /// RMS of the PI's torque (the model residual), N m (feedforward_pi only).
+    /// RMS of the PI's torque (the model residual), N m (`feedforward_pi`; with `velocity` the
+    /// motors' torque minus the feed-forward; refused with `open_loop`, where it is zero).
     pub max_torque_residual_rms_nm: Option<f64>,
     /// RMS over the run of engine η minus predicted η, worst wheel (each η capped at 2).
     pub max_eta_rms_difference: Option<f64>,
@@ -91,12 +92,31 @@ pub struct Tolerances {
     pub min_slip_iou: Option<f64>,
     /// |first engine slip onset − first predicted onset|, s.
     pub max_slip_onset_error_s: Option<f64>,
+    /// The engine contacts' creep below the slip threshold (outside the slip intervals) as a
+    /// fraction of the distance the wheel rolled, worst wheel (default
+    /// [`DEFAULT_MAX_CREEP_FRACTION`](super::DEFAULT_MAX_CREEP_FRACTION), gated unless the
+    /// scenario declares engine slip or leaving the path).
+    pub max_creep_fraction: Option<f64>,
     /// Whether predicted and engine must agree on whether a wheel slips at all (default: yes,
     /// unless `[expect]` declares `engine_slip` or `predicted_slip`, which then gate instead).
     pub require_slip_agreement: Option<bool>,
 }
 
 impl Tolerances {
+    /// Refuses a gate that cannot fail under the drive mode `drive`: the torque residual (the
+    /// PI's share, or the motors' torque minus the feed-forward) is zero by construction in
+    /// `open_loop`.
+    pub fn validate_for(&self, drive: crate::engine::DriveMode) -> Result<(), FieldError> {
+        if self.max_torque_residual_rms_nm.is_some() && drive == crate::engine::DriveMode::OpenLoop
+        {
+            return Err(FieldError::new(
+                "max_torque_residual_rms_nm",
+                "gates the torque residual, which is zero by construction with `engine.drive = \"open_loop\"` (the default): the gate could never fail; remove it or drive with `feedforward_pi` or `velocity`",
+            ));
+        }
+        Ok(())
+    }
+
     /// Checks the section; the error is (field, message).
     pub fn validate(&self) -> Result<(), FieldError> {
         let all = [
@@ -119,6 +139,7 @@ impl Tolerances {
             ("max_eta_rms_difference", self.max_eta_rms_difference),
             ("min_slip_iou", self.min_slip_iou),
             ("max_slip_onset_error_s", self.max_slip_onset_error_s),
+            ("max_creep_fraction", self.max_creep_fraction),
         ];
         for (n, v) in all {
             if let Some(v) = v
@@ -155,4 +176,7 @@ pub struct Expectations {
     /// The first engine slip starts inside this time window `[from, to]`, s (0 ≤ from ≤ to).
     #[serde(default, deserialize_with = "crate::config::exact_opt")]
     pub engine_slip_onset_window_s: Option<[f64; 2]>,
+    /// Slip (and tipping) is reported, not gated: set by `--allow-slip`, never by the file.
+    #[serde(skip)]
+    pub slip_allowed: bool,
 }

@@ -142,14 +142,25 @@ fn log_frames(
     Ok(())
 }
 
-/// The per-point table as a Markdown document, headed by the slip verdict.
+/// The per-point table as a Markdown document ([`verdicts_markdown`]).
 #[cfg(feature = "record")]
 fn log_table(rec: &RecordingStream, res: &RunResult, p: &EntityPaths) -> RecordingStreamResult<()> {
+    let md = verdicts_markdown(res);
+    rec.log_static(p.points_table, &rerun::TextDocument::from_markdown(md))
+}
+
+/// The recording's text view: the path's verdict (its title), the agreement's, then the engine
+/// slip intervals and the per-point table.
+#[cfg(feature = "record")]
+fn verdicts_markdown(res: &RunResult) -> String {
     let c = &res.comparison;
     let mut md = format!(
-        "# {}: marked points\n\nPredicted slip: **{}**, engine slip: **{}** (threshold and \
+        "# {}: path {}\n\n{}\n\n{}\n\n## Marked points\n\nPredicted slip: **{}**, engine slip: **{}** (threshold and \
          min. duration {:.3} s). η = 1 is the friction limit.\n\n",
         res.scenario.name,
+        c.path.outcome.word(),
+        c.path.headline(Some(&res.critical.speed_words())),
+        c.agreement_words(),
         if c.predicted_slip { "yes" } else { "no" },
         if c.engine_slip { "yes" } else { "no" },
         res.scenario.slip.min_duration_s
@@ -167,5 +178,5 @@ fn log_table(rec: &RecordingStream, res: &RunResult, p: &EntityPaths) -> Recordi
     md += "\n";
     md += &points_table(&c.features, STORY_KINDS)
         .unwrap_or_else(|| "No inflexions, knots or curvature extrema on this path.\n".into());
-    rec.log_static(p.points_table, &rerun::TextDocument::from_markdown(md))
+    md
 }

@@ -9,8 +9,8 @@
 //! [model]       # friction_reading, rolling_resistance, lateral_split
 //! [engine]      # solver_iterations, drive, PI gains, contact stiffness, health limits
 //! [slip]        # engine slip thresholds
-//! [tolerances]  # the gates of `cosim check`
-//! [expect]      # declared slip
+//! [tolerances]  # the gates of `cosim check` (unset: the defaults of `compare`)
+//! [expect]      # declared slip (an undeclared one fails the path's gate)
 //! ```
 
 use std::path::{Path, PathBuf};
@@ -289,6 +289,11 @@ impl ScenarioFile {
         self.check_contact_chatter(path)?;
         section(path, "slip", self.slip.validate())?;
         section(path, "tolerances", self.tolerances.validate())?;
+        section(
+            path,
+            "tolerances",
+            self.tolerances.validate_for(self.engine.drive),
+        )?;
         section(path, "expect", bounds::expect(&self.expect))
     }
 

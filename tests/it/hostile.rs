@@ -298,7 +298,13 @@ fn a_path_longer_than_a_kilometre_stays_on_the_ground() {
         "points_m = [[0,0],[400,0],[800,0],[1200,0]]\ncruise_speed_mps = 10\naccel_limit_mps2 = 1",
     );
     let f = write(&dir, "long.toml", &text);
-    let o = cosim(&["run", s(&f), "--out", s(&dir.join("o"))], &dir);
+    // Open loop at 10 m/s the contacts creep 0.6 % below the slip threshold and the robot ends
+    // 2.7 m off after 1.2 km, which the default off-path and creep gates fail (issue 20):
+    // `--allow-slip` reports that without failing, so this test still sees only the ground.
+    let o = cosim(
+        &["run", s(&f), "--out", s(&dir.join("o")), "--allow-slip"],
+        &dir,
+    );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
 }
 
@@ -356,8 +362,9 @@ fn nonsense_is_refused_with_the_field_named() {
         refused(&cosim(&["run", s(&f)], &dir), &[&name, field]);
         refused(&cosim(&["check", s(&f)], &dir), &[&name, field]);
     }
-    // The paper's path at a constant 20 m/s lifts a wheel in the model: eta would be infinite.
-    // (With the default acceleration limit the robot never gets above ~1.8 m/s on it.)
+    // The paper's path at a constant 20 m/s lifts a wheel in the model before any slip: a
+    // result (the path TIPS, exit 1), not bad input (issue 20). (With the default acceleration
+    // limit the robot never gets above ~1.8 m/s on it.)
     let paper = std::fs::read_to_string(root().join("scenarios/paper.toml"))
         .unwrap()
         .replace("\"../", &format!("\"{}/", root().display()))
@@ -366,9 +373,12 @@ fn nonsense_is_refused_with_the_field_named() {
             "cruise_speed_mps = 20\nprofile = \"paper_constant\"",
         );
     let f = write(&dir, "fast.toml", &paper);
-    refused(
-        &cosim(&["run", s(&f)], &dir),
-        &["fast.toml", "trajectory.cruise_speed_mps", "lift"],
+    let o = cosim(&["run", s(&f)], &dir);
+    assert_eq!(o.status.code(), Some(1), "{}{}", stdout(&o), stderr(&o));
+    assert!(
+        stdout(&o).contains("path TIPS: the model's demand lifts the"),
+        "{}",
+        stdout(&o)
     );
     // The CoM of the URDF below the floor.
     let good = std::fs::read_to_string(urdf()).unwrap();

@@ -15,3 +15,4 @@ mod robot_physics;
 mod robots;
 mod trajectory;
 mod user_files;
+mod verdicts;
