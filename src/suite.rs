@@ -204,6 +204,54 @@ pub(crate) fn write_reports(out: &OutDir, results: &[Checked<'_>], wall_s: f64) 
     })
 }
 
+/// The Markdown table of a check's verdicts, one row per scenario (path verdict, agreement,
+/// result, and each failed gate with its value and limit, as JUnit says it), for a CI job
+/// summary or a merge-request comment.
+pub(crate) fn summary_md(results: &[Checked<'_>]) -> String {
+    let cell = |s: &str| s.replace('|', "\\|").replace('\n', " ");
+    let mut md = String::from(
+        "## cosim check\n\n| scenario | path | agreement | result | failed gates |\n|---|---|---|---|---|\n",
+    );
+    for (path, r) in results {
+        let row = match r {
+            Ok((s, res)) => {
+                let c = &res.comparison;
+                let failed: Vec<String> = c
+                    .gates
+                    .iter()
+                    .filter(|g| !g.pass)
+                    .map(|g| cell(&g.failure_words()))
+                    .collect();
+                format!(
+                    "| {} | {} | {} | {} | {} |",
+                    cell(&s.name),
+                    c.path.outcome.word(),
+                    if c.agree { "AGREE" } else { "DISAGREE" },
+                    if c.pass { "pass" } else { "**diverged**" },
+                    failed.join("; ")
+                )
+            }
+            Err(e) => format!(
+                "| {} | - | - | **error** | {} |",
+                cell(&path.display().to_string()),
+                cell(e)
+            ),
+        };
+        md.push_str(&row);
+        md.push('\n');
+    }
+    md.push_str(&format!(
+        "\n{} scenarios: {}\n",
+        results.len(),
+        if Tally::of(results).all_pass {
+            "all hold"
+        } else {
+            "not all hold"
+        }
+    ));
+    md
+}
+
 /// `timings.json` of a check: its wall time and each scenario's.
 fn timings_json(results: &[Checked<'_>], wall_s: f64) -> String {
     let scenarios: Vec<serde_json::Value> = results

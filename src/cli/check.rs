@@ -5,8 +5,10 @@ use std::path::{Path, PathBuf};
 
 use super::{Force, Outcome};
 use crate::error::Result;
-use crate::output::{Mode, OutDir};
-use crate::suite::{Checked, Tally, check_all, expand_scenario_paths, load_all, write_reports};
+use crate::output::{AppendFile, Mode, OutDir};
+use crate::suite::{
+    Checked, Tally, check_all, expand_scenario_paths, load_all, summary_md, write_reports,
+};
 
 #[derive(Debug, Clone, clap::Args)]
 pub(super) struct CheckCommand {
@@ -16,6 +18,10 @@ pub(super) struct CheckCommand {
     /// `.cosim-output` file) or it is new or empty.
     #[arg(long, default_value = "out/check")]
     out: PathBuf,
+    /// Also append a Markdown table of the verdicts (one row per scenario: path, agreement,
+    /// result, failed gates) to this file, e.g. "$GITHUB_STEP_SUMMARY".
+    #[arg(long)]
+    summary_md: Option<PathBuf>,
     #[command(flatten)]
     allow: super::AllowSlip,
     #[command(flatten)]
@@ -37,11 +43,19 @@ impl CheckCommand {
         let inputs: Vec<PathBuf> = scenarios.iter().flat_map(|s| s.input_files()).collect();
         let inputs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
         let out = &OutDir::check(&self.out, Mode::Add, self.force.force, &inputs)?;
+        let summary = self
+            .summary_md
+            .as_deref()
+            .map(|p| AppendFile::check(p, &inputs))
+            .transpose()?;
         let clock = std::time::Instant::now();
         let results = check_all(&scenarios);
         print_results(&results);
         let tally = Tally::of(&results);
         write_reports(out, &results, clock.elapsed().as_secs_f64())?;
+        if let Some(file) = &summary {
+            file.append(&summary_md(&results))?;
+        }
         println!(
             "{} scenarios, {} in {:.1} s; reports in {}",
             results.len(),

@@ -87,6 +87,14 @@ pub struct Gate {
     pub pass: bool,
 }
 
+impl Gate {
+    /// What a failed gate says, the same in JUnit and in `check --summary-md`:
+    /// `metric = value not limit`.
+    pub fn failure_words(&self) -> String {
+        format!("{} = {} not {}", self.metric, self.value, self.limit)
+    }
+}
+
 /// Everything the comparison measured.
 #[derive(Debug, Clone, Default, Serialize)]
 pub struct Comparison {

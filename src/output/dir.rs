@@ -406,6 +406,48 @@ impl OutFile {
     }
 }
 
+/// A Markdown file a command appends to (`check --summary-md`, for example a CI job summary):
+/// appending never takes a byte of what is there.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub(crate) struct AppendFile {
+    path: PathBuf,
+}
+
+impl AppendFile {
+    /// Checks that `path` may be appended to: a plain name, not one of `inputs`, and a regular
+    /// file (after links) if it exists, not a folder, FIFO or device.
+    pub(crate) fn check(path: &Path, inputs: &[&Path]) -> Result<AppendFile> {
+        let target = resolve(path)?;
+        protected(path, &target)?;
+        let out = canonical_inputs(&[&target]).remove(0);
+        if canonical_inputs(inputs).contains(&out) {
+            return Err(refuse(path, "it is an input of this command"));
+        }
+        match std::fs::metadata(&target) {
+            Ok(m) if !m.is_file() => Err(refuse(
+                path,
+                "it exists and is not a regular file (a folder, FIFO or device)",
+            )),
+            _ => Ok(AppendFile { path: target }),
+        }
+    }
+
+    /// Appends `body`, creating the file (and its folder) if missing.
+    pub(crate) fn append(&self, body: &str) -> Result<()> {
+        use std::io::Write;
+        let path = &self.path;
+        if let Some(parent) = path.parent() {
+            std::fs::create_dir_all(parent).map_err(|e| Error::write(parent, e))?;
+        }
+        std::fs::OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(path)
+            .and_then(|mut f| f.write_all(body.as_bytes()))
+            .map_err(|e| Error::write(path, e))
+    }
+}
+
 /// Whether the regular file at `path` begins with `header` (a link is not followed).
 fn begins_with(path: &Path, header: &str) -> bool {
     use std::io::Read;

@@ -8,6 +8,6 @@
 mod dir;
 mod temps;
 
-pub(crate) use dir::OutFile;
+pub(crate) use dir::{AppendFile, OutFile};
 pub use dir::{Mode, OutDir, Staging};
 pub(crate) use temps::install_signal_cleanup;

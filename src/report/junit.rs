@@ -67,9 +67,8 @@ pub(crate) fn junit(cases: &[JunitCase<'_>]) -> String {
                     } else {
                         failures += 1;
                         body.push_str(&format!(
-                            "    <testcase classname=\"{class}\" name=\"{name}\"><failure message=\"{name} = {} not {}\"/></testcase>\n",
-                            g.value,
-                            escape(&g.limit)
+                            "    <testcase classname=\"{class}\" name=\"{name}\"><failure message=\"{}\"/></testcase>\n",
+                            escape(&g.failure_words())
                         ));
                     }
                 }
