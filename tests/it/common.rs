@@ -60,3 +60,35 @@ pub fn sample(v: f64, vd: f64, w: f64, wd: f64) -> cosim::trajectory::Sample {
         omega_dot_radps2: wd,
     }
 }
+
+/// Writes `text` to `dir/name`.
+pub fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+/// A path as the `&str` a command line takes.
+pub fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// Exit 2, no panic, and `needles` all in stderr; no number longer than 30 digits in it.
+#[track_caller]
+pub fn refused(o: &Output, needles: &[&str]) {
+    let err = stderr(o);
+    assert_eq!(o.status.code(), Some(2), "exit code; stderr: {err}");
+    assert!(!err.contains("panicked"), "panic: {err}");
+    for n in needles {
+        assert!(err.contains(n), "message does not name {n:?}: {err}");
+    }
+    let longest_digits = err
+        .split(|c: char| !c.is_ascii_digit())
+        .map(str::len)
+        .max()
+        .unwrap_or(0);
+    assert!(
+        longest_digits < 30,
+        "a {longest_digits}-digit number: {err}"
+    );
+}

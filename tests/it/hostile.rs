@@ -2,8 +2,7 @@
 //! numbers never panic, nonsense is refused with exit 2 naming the file and the field, and the
 //! messages blame the right field.
 
-use std::path::{Path, PathBuf};
-use std::process::Output;
+use std::path::Path;
 
 use crate::common::*;
 
@@ -14,36 +13,6 @@ fn tiny(name: &str, extra: &str, tail: &str) -> String {
         "name = \"{name}\"\n[robot]\nurdf = {:?}\n[friction]\nmu = 0.355\n[trajectory]\npoints_m = [[0.0, 0.0], [0.2, 0.0], [0.4, 0.0], [0.6, 0.0]]\ncruise_speed_mps = 0.3\naccel_limit_mps2 = 0.5\n{extra}\n{tail}",
         urdf().to_str().unwrap()
     )
-}
-
-fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
-
-/// Exit 2, no panic, and `needles` all in stderr; no number longer than 30 digits in it.
-#[track_caller]
-fn refused(o: &Output, needles: &[&str]) {
-    let err = stderr(o);
-    assert_eq!(o.status.code(), Some(2), "exit code; stderr: {err}");
-    assert!(!err.contains("panicked"), "panic: {err}");
-    for n in needles {
-        assert!(err.contains(n), "message does not name {n:?}: {err}");
-    }
-    let longest_digits = err
-        .split(|c: char| !c.is_ascii_digit())
-        .map(str::len)
-        .max()
-        .unwrap_or(0);
-    assert!(
-        longest_digits < 30,
-        "a {longest_digits}-digit number: {err}"
-    );
 }
 
 /// Names in `dir` that look like cosim temporaries.

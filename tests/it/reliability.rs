@@ -2,7 +2,7 @@
 //! grid is accepted that cannot finish, nothing is silently truncated, and the sweep CSV is
 //! safe to open in a spreadsheet.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Output;
 
 use crate::common::*;
@@ -12,27 +12,6 @@ fn tiny_text(extra: &str) -> String {
         "name = \"t\"\n[robot]\nurdf = {:?}\n[friction]\nmu = 0.355\n[trajectory]\npoints_m = [[0.0, 0.0], [0.2, 0.0], [0.4, 0.0], [0.6, 0.0]]\ncruise_speed_mps = 0.3\naccel_limit_mps2 = 0.5\n{extra}",
         urdf().to_str().unwrap()
     )
-}
-
-fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
-
-/// Exit 2, no panic, and every needle in stderr.
-#[track_caller]
-fn refused(o: &Output, needles: &[&str]) {
-    let err = stderr(o);
-    assert_eq!(o.status.code(), Some(2), "exit code; stderr: {err}");
-    assert!(!err.contains("panicked"), "panic: {err}");
-    for n in needles {
-        assert!(err.contains(n), "message does not name {n:?}: {err}");
-    }
 }
 
 /// Runs cosim with a time limit (a hang fails the test instead of blocking it).
