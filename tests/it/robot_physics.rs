@@ -334,7 +334,10 @@ fn collada_visuals_are_drawn_and_an_undrawable_one_is_said_so_truthfully() {
     let f = scenario(&dir, "dae_visuals", &gallery("dae_visuals.urdf"), 0.001);
     let err = run_ok(&f, &dir.join("out"));
     assert!(!err.contains("warning"), "{err}");
-    assert!(dir.join("out/recording.rrd").is_file());
+    assert_eq!(
+        dir.join("out/recording.rrd").is_file(),
+        cfg!(feature = "record")
+    );
     // Broken COLLADA files: the body (a cylinder collision) is drawn as its collision; the bumper
     // (COLLADA visual and collision) is not drawn at all, and the warning says so.
     let copy = dir.join("broken");
