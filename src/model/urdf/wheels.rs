@@ -73,7 +73,37 @@ pub(super) fn round_radius(link: &urdf_rs::Link) -> Option<f64> {
     })
 }
 
+/// Most a wheel's cylinder axis may lean from its joint axis, as 1 − |cos| (about 8°).
+const MAX_CYLINDER_AXIS_LEAN: f64 = 0.01;
+
 impl Converter<'_> {
+    /// Refuses a wheel whose cylinder collision does not turn about the joint's axis: a URDF
+    /// cylinder's axis is its frame's z, so a wheel's `<origin rpy>` must turn z onto the joint
+    /// axis; without it the cylinder is a flat puck lying on the ground, not a wheel.
+    fn refuse_flat_cylinder(&self, joint: &urdf_rs::Joint, link: &urdf_rs::Link) -> Result<()> {
+        let along = Vector3::from(joint.axis.xyz.0);
+        if along.norm() == 0.0 {
+            return Ok(());
+        }
+        for (k, c) in link.collision.iter().enumerate() {
+            if !matches!(c.geometry, urdf_rs::Geometry::Cylinder { .. }) {
+                continue;
+            }
+            let axis = super::tree::iso(&c.origin).rotation * Vector3::z();
+            let cos = axis.dot(&along.normalize()).abs();
+            if 1.0 - cos > MAX_CYLINDER_AXIS_LEAN {
+                return Err(self.err(
+                    format!("link '{}'.collision[{k}].origin.rpy", link.name),
+                    format!(
+                        "the cylinder's axis runs along ({:.3}, {:.3}, {:.3}) in the link, not along joint '{}''s axis ({:.3}, {:.3}, {:.3}): a flat puck, not a wheel (a URDF cylinder's axis is its z; turn it onto the axle, e.g. rpy=\"1.5708 0 0\" for an axle along y)",
+                        axis.x, axis.y, axis.z, joint.name, along.x, along.y, along.z
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
     fn wheel_joint(&self, name: &str, field: &str) -> Result<&urdf_rs::Joint> {
         let joint = self.joint_named(name, field)?;
         if !matches!(joint.joint_type, urdf_rs::JointType::Continuous) {
@@ -379,6 +409,7 @@ impl Converter<'_> {
                 ),
             ));
         }
+        self.refuse_flat_cylinder(joint, tree.links[link])?;
         let round = round_radius(tree.links[link]);
         let mut mesh_cylinder = None;
         let radius_m = match round {
