@@ -411,3 +411,21 @@ fn a_cylinder_wheel_that_does_not_turn_about_its_joint_is_refused() {
         &["link 'left_wheel'.collision[0].origin.rpy", "flat puck"],
     );
 }
+
+#[test]
+fn a_urdf_with_more_links_than_the_bound_is_refused_at_once() {
+    let dir = scratch("rel_links");
+    let text = std::fs::read_to_string(urdf()).unwrap();
+    let extra: String = (0..10_001)
+        .map(|i| format!("<link name=\"x{i}\"/><joint name=\"jx{i}\" type=\"fixed\"><parent link=\"base_link\"/><child link=\"x{i}\"/></joint>\n"))
+        .collect();
+    let u = write(
+        &dir,
+        "many.urdf",
+        &text.replace("</robot>", &format!("{extra}</robot>")),
+    );
+    refused(
+        &cosim_within(&["inspect", s(&u)], &dir, 60),
+        &["many.urdf", "10004 links", "10000"],
+    );
+}
