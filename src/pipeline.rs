@@ -282,7 +282,7 @@ pub fn critical(s: &Scenario, a: &Analytic) -> Critical {
                 }
                 Err(e) => Err(e.to_string()),
             },
-            MAX_PAYLOAD_SEARCH_KG,
+            crate::scenario::MAX_PAYLOAD_KG,
         )
     });
     Critical {
@@ -298,9 +298,6 @@ pub fn critical(s: &Scenario, a: &Analytic) -> Critical {
         payload_limit,
     }
 }
-
-/// How far the payload search goes, kg (the payload's own bound).
-const MAX_PAYLOAD_SEARCH_KG: f64 = 100.0;
 
 /// The model's critical speed of a scenario ([`critical_speed`]), m/s.
 pub(crate) fn critical_speed_of(s: &Scenario) -> Result<Option<f64>> {

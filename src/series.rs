@@ -2,6 +2,15 @@
 
 use serde::Serialize;
 
+/// Most points a drawn line gets: a PNG plot's series, the recording's static lines.
+pub(crate) const MAX_DRAWN_POINTS: usize = 4000;
+
+/// The stride that takes a line of `len` points down to at most `most`: ⌈len / most⌉, at least
+/// 1 (the one rule for the plots, the recording's lines and its map).
+pub(crate) fn stride(len: usize, most: usize) -> usize {
+    len.div_ceil(most.max(1)).max(1)
+}
+
 /// A closed time interval, s.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Interval {

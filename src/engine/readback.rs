@@ -12,7 +12,7 @@ use crate::error::{Error, Result};
 
 impl Sim {
     /// The faster wheel's rolling speed: its centre's speed or its rim speed about the axle
-    /// (from the cached spins), m/s.
+    /// (the spin read from the wheel's body), m/s.
     pub(super) fn rolling_speed_mps(&self) -> f64 {
         self.h
             .wheels

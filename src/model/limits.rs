@@ -7,6 +7,7 @@ use std::path::Path;
 
 use super::Robot;
 use crate::error::{Error, Result};
+use crate::units::fmt_num;
 
 /// Largest mass of one link, kg.
 pub(super) const MAX_LINK_MASS_KG: f64 = 1.0e4;
@@ -16,10 +17,6 @@ pub(super) const MAX_COM_HEIGHT_M: f64 = 10.0;
 
 /// Wheel radii cosim accepts, m.
 pub(super) const WHEEL_RADIUS_RANGE_M: [f64; 2] = [0.005, 2.0];
-
-fn sci(v: f64) -> String {
-    crate::units::fmt_num(v)
-}
 
 /// Checks the robot derived from the URDF: wheel radii and CoM height within bounds.
 pub(super) fn check_robot(path: &Path, robot: &Robot) -> Result<()> {
@@ -31,7 +28,7 @@ pub(super) fn check_robot(path: &Path, robot: &Robot) -> Result<()> {
                 format!("link '{}'.collision", w.link),
                 format!(
                     "wheel radius {} m is outside [{lo}, {hi}] m",
-                    sci(w.radius_m)
+                    fmt_num(w.radius_m)
                 ),
             );
         }
@@ -49,12 +46,12 @@ pub(crate) fn check_com_height(robot: &Robot) -> std::result::Result<(), String>
     } else if h <= 0.0 {
         Err(format!(
             "the CoM is {} m below the ground: a robot standing on its wheels has its CoM above the floor",
-            sci(-h)
+            fmt_num(-h)
         ))
     } else {
         Err(format!(
             "the CoM is {} m above the ground, above the {MAX_COM_HEIGHT_M} m bound",
-            sci(h)
+            fmt_num(h)
         ))
     }
 }

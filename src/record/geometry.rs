@@ -72,14 +72,6 @@ impl Rect {
 }
 
 /// Where the run happens: the reference path and the engine's track, with the robot's reach.
-/// Most points a static line of the recording gets (the reference path, the engine track).
-pub(super) const MAX_LINE_POINTS: usize = 4000;
-
-/// The stride `len / most` (at least 1) that takes a line of `len` points down to about `most`
-/// (up to twice as many: the stride rounds down; `map::thin` rounds up instead).
-pub(super) fn line_stride(len: usize, most: usize) -> usize {
-    (len / most.max(1)).max(1)
-}
 
 pub(super) fn run_extent(res: &RunResult) -> Rect {
     let reach_m = footprint(&res.scenario.robot).size_m();

@@ -7,11 +7,10 @@
 
 use rerun::{RecordingStream, RecordingStreamResult};
 
-use super::geometry::{
-    MAX_LINE_POINTS, Rect, eta_rgb, footprint, footprint_outline, labels, line_stride,
-};
+use super::geometry::{Rect, eta_rgb, footprint, footprint_outline, labels};
 use super::paths::{EntityPaths, SLIP_RGB};
 use crate::pipeline::RunResult;
+use crate::series::{MAX_DRAWN_POINTS, stride};
 
 /// Map coordinates of a ground point (x, y), m.
 pub(super) fn to_map(x_m: f64, y_m: f64) -> [f32; 2] {
@@ -37,7 +36,7 @@ pub(super) fn log_map(
     slipping: &[[bool; 2]],
 ) -> RecordingStreamResult<()> {
     let reference = &res.analytic.reference.samples;
-    let every = line_stride(reference.len(), MAX_LINE_POINTS);
+    let every = stride(reference.len(), MAX_DRAWN_POINTS);
     let path: Vec<[f32; 2]> = reference
         .iter()
         .step_by(every)
@@ -76,7 +75,7 @@ pub(super) fn log_map(
 }
 
 fn thin<T: Copy>(v: &[T], most: usize) -> Vec<T> {
-    let every = v.len().div_ceil(most.max(1)).max(1);
+    let every = stride(v.len(), most);
     v.iter().step_by(every).copied().collect()
 }
 
@@ -86,7 +85,7 @@ fn log_track(rec: &RecordingStream, res: &RunResult, p: &EntityPaths) -> Recordi
     if steps.len() < 2 {
         return Ok(());
     }
-    let every = line_stride(steps.len(), TRACK_SEGMENTS);
+    let every = stride(steps.len(), TRACK_SEGMENTS);
     let picked: Vec<usize> = (0..steps.len())
         .step_by(every)
         .chain([steps.len() - 1])

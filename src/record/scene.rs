@@ -8,10 +8,11 @@ use std::path::Path;
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use rerun::{RecordingStream, RecordingStreamResult};
 
-use super::geometry::{MAX_LINE_POINTS, Rect, eta_rgb, labels, line_stride};
+use super::geometry::{Rect, eta_rgb, labels};
 use super::paths::{self, EntityPaths, SLIP_RGB};
 use crate::model::{Body, Shape, TriMesh};
 use crate::pipeline::RunResult;
+use crate::series::{MAX_DRAWN_POINTS, stride};
 
 /// Height of the path lines above the ground, m (so the ground does not hide them).
 const LINE_LIFT_M: f32 = 0.003;
@@ -105,7 +106,7 @@ pub(super) fn log_paths(
     p: &EntityPaths,
 ) -> RecordingStreamResult<()> {
     let reference = &res.analytic.reference.samples;
-    let every = line_stride(reference.len(), MAX_LINE_POINTS);
+    let every = stride(reference.len(), MAX_DRAWN_POINTS);
     let path_pts: Vec<[f32; 3]> = reference
         .iter()
         .step_by(every)
@@ -118,7 +119,7 @@ pub(super) fn log_paths(
             .with_radii([rerun::Radius::new_ui_points(2.5)]),
     )?;
     let steps = &res.engine.steps;
-    let every = line_stride(steps.len(), MAX_LINE_POINTS);
+    let every = stride(steps.len(), MAX_DRAWN_POINTS);
     let track: Vec<[f32; 3]> = steps
         .iter()
         .step_by(every)

@@ -1,5 +1,6 @@
 //! PNG plots (plotters, bitmap backend, an embedded DejaVu Sans font).
 
+use crate::series::{MAX_DRAWN_POINTS, stride};
 use std::path::Path;
 use std::sync::Once;
 
@@ -14,7 +15,6 @@ use crate::trajectory::PathFeatureKind;
 
 static FONT: Once = Once::new();
 const FONT_BYTES: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
-const MAX_POINTS: usize = 4000;
 
 fn register_font() {
     FONT.call_once(|| {
@@ -325,27 +325,28 @@ const GREEN: RGBColor = RGBColor(30, 150, 60);
 const PURPLE: RGBColor = RGBColor(140, 60, 170);
 
 /// The three time series of a run, aligned, with the stride that keeps a plotted series at
-/// most [`MAX_POINTS`] points.
-struct Data<'a> {
-    r: &'a [crate::trajectory::Sample],
-    d: &'a [crate::dynamics::DynSample],
-    e: &'a [crate::engine::EngineStep],
-    n: usize,
+/// most [`MAX_DRAWN_POINTS`] points.
+struct Samples<'a> {
+    reference: &'a [crate::trajectory::Sample],
+    model: &'a [crate::dynamics::DynSample],
+    engine: &'a [crate::engine::EngineStep],
+    /// How many samples all three have.
+    len: usize,
     stride: usize,
 }
 
-impl<'a> Data<'a> {
-    fn of(res: &'a RunResult) -> Data<'a> {
-        let r = &res.analytic.reference.samples;
-        let d = &res.analytic.prediction.samples;
-        let e = &res.engine.steps;
-        let n = e.len().min(r.len()).min(d.len());
-        Data {
-            r,
-            d,
-            e,
-            n,
-            stride: n.div_ceil(MAX_POINTS).max(1),
+impl<'a> Samples<'a> {
+    fn of(res: &'a RunResult) -> Samples<'a> {
+        let reference = &res.analytic.reference.samples;
+        let model = &res.analytic.prediction.samples;
+        let engine = &res.engine.steps;
+        let len = engine.len().min(reference.len()).min(model.len());
+        Samples {
+            reference,
+            model,
+            engine,
+            len,
+            stride: stride(len, MAX_DRAWN_POINTS),
         }
     }
 
@@ -353,7 +354,7 @@ impl<'a> Data<'a> {
     fn ser(&self, name: &str, color: RGBColor, f: impl Fn(usize) -> (f64, f64)) -> Series {
         Series {
             name: name.into(),
-            points: (0..self.n)
+            points: (0..self.len)
                 .step_by(self.stride)
                 .map(f)
                 .filter(|p| p.0.is_finite() && p.1.is_finite())
@@ -420,8 +421,8 @@ fn feature_crosses(res: &RunResult) -> Vec<Series> {
 
 /// Path (Fig. 4), with the marked points as short crosses.
 fn path_plot(res: &RunResult, dir: &Path) -> Result<()> {
-    let x = Data::of(res);
-    let (r, e) = (x.r, x.e);
+    let x = Samples::of(res);
+    let (r, e) = (x.reference, x.engine);
     let mut series = vec![
         x.ser("reference path", BLUE, |k| (r[k].x_m, r[k].y_m))
             .thick(),
@@ -442,8 +443,8 @@ fn path_plot(res: &RunResult, dir: &Path) -> Result<()> {
 }
 
 fn omega_plot(res: &RunResult, dir: &Path) -> Result<()> {
-    let x = Data::of(res);
-    let (r, e) = (x.r, x.e);
+    let x = Samples::of(res);
+    let (r, e) = (x.reference, x.engine);
     chart(
         &dir.join("omega.png"),
         "yaw rate and yaw acceleration (cf. paper Fig. 6)",
@@ -463,8 +464,8 @@ fn omega_plot(res: &RunResult, dir: &Path) -> Result<()> {
 }
 
 fn torque_plot(res: &RunResult, dir: &Path) -> Result<()> {
-    let x = Data::of(res);
-    let (d, e) = (x.d, x.e);
+    let x = Samples::of(res);
+    let (d, e) = (x.model, x.engine);
     chart(
         &dir.join("torque.png"),
         "wheel torques (cf. paper Fig. 7)",
@@ -499,8 +500,8 @@ fn predicted_slip(res: &RunResult) -> Vec<Interval> {
 }
 
 fn eta_plot(res: &RunResult, dir: &Path) -> Result<()> {
-    let x = Data::of(res);
-    let (d, e) = (x.d, x.e);
+    let x = Samples::of(res);
+    let (d, e) = (x.model, x.engine);
     chart(
         &dir.join("eta.png"),
         "friction utilisation: predicted thick, engine thin (predicted slip shaded)",
@@ -522,8 +523,8 @@ fn eta_plot(res: &RunResult, dir: &Path) -> Result<()> {
 }
 
 fn slip_plot(res: &RunResult, dir: &Path) -> Result<()> {
-    let x = Data::of(res);
-    let (r, e) = (x.r, x.e);
+    let x = Samples::of(res);
+    let (r, e) = (x.reference, x.engine);
     let slip = &res.scenario.slip;
     chart(
         &dir.join("slip.png"),

@@ -11,7 +11,7 @@ use crate::units::{fmt_num, within};
 pub(super) const MAX_NAME_BYTES: usize = 100;
 
 /// Largest payload, kg (the critical-payload search also stops there).
-pub(super) const MAX_PAYLOAD_KG: f64 = 100.0;
+pub(crate) const MAX_PAYLOAD_KG: f64 = 100.0;
 
 /// Largest |coordinate| of the payload position, m.
 pub(super) const MAX_PAYLOAD_OFFSET_M: f64 = 5.0;

@@ -29,7 +29,7 @@ use crate::trajectory::TrajectorySpec;
 
 mod bounds;
 
-pub(crate) use bounds::check_name;
+pub(crate) use bounds::{MAX_PAYLOAD_KG, check_name};
 
 /// Why an input file cannot be read, before it is opened: missing, a folder, a symbolic-link
 /// loop, or not a regular file.

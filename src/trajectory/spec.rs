@@ -115,6 +115,18 @@ pub(super) const MIN_POINT_SPACING_M: f64 = 0.01;
 /// Largest turn between consecutive chords of the waypoints, degrees.
 pub(super) const MAX_CHORD_TURN_DEG: f64 = 150.0;
 
+/// Largest spin in place, rad (100 turns).
+const MAX_SPIN_ANGLE_RAD: f64 = 200.0 * std::f64::consts::PI;
+
+/// Fastest cruise yaw rate of a spin, rad/s.
+const MAX_YAW_RATE_RADPS: f64 = 50.0;
+
+/// Largest yaw acceleration of a spin, rad/s².
+const MAX_YAW_ACCEL_RADPS2: f64 = 1000.0;
+
+/// Largest acceleration limit of a path's profile, m/s².
+const MAX_ACCEL_MPS2: f64 = 100.0;
+
 /// The fastest cruise speed a scenario may ask for, and the top of the critical-speed search,
 /// m/s.
 pub const MAX_CRUISE_SPEED_MPS: f64 = 50.0;
@@ -152,26 +164,25 @@ impl TrajectorySpec {
                     "give either points_m or spin_angle_rad, not both",
                 ));
             }
-            let turns_limit = 200.0 * std::f64::consts::PI;
             within(
                 "spin_angle_rad",
                 a.abs(),
                 1e-3,
-                turns_limit,
+                MAX_SPIN_ANGLE_RAD,
                 "rad (magnitude)",
             )?;
             within(
                 "cruise_yaw_rate_radps",
                 self.cruise_yaw_rate_radps,
                 1e-3,
-                50.0,
+                MAX_YAW_RATE_RADPS,
                 "rad/s",
             )?;
             within(
                 "yaw_accel_limit_radps2",
                 self.yaw_accel_limit_radps2,
                 1e-3,
-                1000.0,
+                MAX_YAW_ACCEL_RADPS2,
                 "rad/s^2",
             )?;
             return Ok(());
@@ -214,7 +225,7 @@ impl TrajectorySpec {
             "accel_limit_mps2",
             self.accel_limit_mps2,
             1e-3,
-            100.0,
+            MAX_ACCEL_MPS2,
             "m/s^2",
         )?;
         if let Some(j) = self.jerk_limit_mps3 {
