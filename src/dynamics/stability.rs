@@ -1,7 +1,7 @@
 //! Open-loop yaw stability of the robot the URDF describes.
 //!
 //! Driven by feed-forward torques alone, a yaw disturbance evolves with the term m d V Ω of the
-//! Ω equation (PHYSICS.md): with the CoM a distance d ahead of the axle it decays, behind it it
+//! Ω equation (docs/physics.md): with the CoM a distance d ahead of the axle it decays, behind it it
 //! grows, in both cases with the time constant I_eff / (m |d| V), I_eff = I_P + 2 l² Iw / r².
 
 use serde::Serialize;
