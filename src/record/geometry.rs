@@ -72,7 +72,6 @@ impl Rect {
 }
 
 /// Where the run happens: the reference path and the engine's track, with the robot's reach.
-
 pub(super) fn run_extent(res: &RunResult) -> Rect {
     let reach_m = footprint(&res.scenario.robot).size_m();
     let pts = res
