@@ -426,6 +426,6 @@ fn a_urdf_with_more_links_than_the_bound_is_refused_at_once() {
     );
     refused(
         &cosim_within(&["inspect", s(&u)], &dir, 60),
-        &["many.urdf", "10004 links", "10000"],
+        &["many.urdf", "10005 links", "10000"],
     );
 }
