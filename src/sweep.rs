@@ -394,15 +394,30 @@ pub(crate) fn run_point(index: usize, grid: &Grid, s: &Scenario) -> Row {
             final_position_error_m: r.comparison.final_position_error_m,
         })
         .map_err(|e| format!("{e:#}"));
-    Row {
-        index,
-        speed_mps: s.trajectory.cruise_speed_mps,
-        mu: s.mu,
-        payload_kg: s.payload.mass_kg,
-        outcome,
-        scenario: s.name.clone(),
-        grid_points: grid.len(),
-        grid: grid.id(),
+    let values = [s.trajectory.cruise_speed_mps, s.mu, s.payload.mass_kg];
+    Row::of(index, grid, &s.name, values, outcome)
+}
+
+impl Row {
+    /// The row of grid point `index` of `grid` (base scenario `scenario`), at (speed, μ,
+    /// payload) = `values`.
+    fn of(
+        index: usize,
+        grid: &Grid,
+        scenario: &str,
+        [speed_mps, mu, payload_kg]: [f64; 3],
+        outcome: std::result::Result<Measured, String>,
+    ) -> Row {
+        Row {
+            index,
+            speed_mps,
+            mu,
+            payload_kg,
+            outcome,
+            scenario: scenario.to_string(),
+            grid_points: grid.len(),
+            grid: grid.id(),
+        }
     }
 }
 
@@ -415,22 +430,16 @@ fn run_points(grid: &Grid, base: &Scenario, points: &[usize], done: impl Fn() + 
             let point = grid.point(k);
             let r = match apply(base, &point) {
                 Ok(s) => run_point(k, grid, &s),
-                Err(e) => Row {
-                    index: k,
-                    speed_mps: point
-                        .get(&Param::Speed)
-                        .copied()
-                        .unwrap_or(base.trajectory.cruise_speed_mps),
-                    mu: point.get(&Param::Mu).copied().unwrap_or(base.mu),
-                    payload_kg: point
-                        .get(&Param::Payload)
-                        .copied()
-                        .unwrap_or(base.payload.mass_kg),
-                    outcome: Err(format!("{e:#}")),
-                    scenario: base.name.clone(),
-                    grid_points: grid.len(),
-                    grid: grid.id(),
-                },
+                Err(e) => {
+                    let value =
+                        |p: Param, base_value: f64| point.get(&p).copied().unwrap_or(base_value);
+                    let values = [
+                        value(Param::Speed, base.trajectory.cruise_speed_mps),
+                        value(Param::Mu, base.mu),
+                        value(Param::Payload, base.payload.mass_kg),
+                    ];
+                    Row::of(k, grid, &base.name, values, Err(format!("{e:#}")))
+                }
             };
             done();
             r
