@@ -37,6 +37,7 @@ pub mod model;
 pub(crate) mod os;
 pub mod output;
 pub mod pipeline;
+pub(crate) mod profile;
 pub mod record;
 pub mod report;
 pub mod scenario;

@@ -6,17 +6,94 @@ use serde::Serialize;
 
 use crate::compare::{CompareInputs, Comparison, compare};
 use crate::dynamics::{
-    CriticalSearch, LOWEST_SEARCHED_SPEED_MPS, PayloadLimit, Prediction, critical_payload_kg,
-    critical_speed_mps, geometry_table, normal_loads, predict,
+    CriticalSearch, LOWEST_SEARCHED_SPEED_MPS, PayloadLimit, Prediction, ProfileLimits,
+    ProfilePoint, critical_payload_kg, critical_speed_mps, friction_limited_profile,
+    geometry_table, normal_loads, predict,
 };
 use crate::engine::{DriveCommand, EngineRun, StartState, run};
 use crate::error::{Error, Result};
 use crate::model::DdmrParams;
 use crate::scenario::Scenario;
-use crate::trajectory::{PathFeature, Reference, build_reference, find_features};
+use crate::trajectory::{
+    MAX_CRUISE_SPEED_MPS, OmegaConvention, PathFeature, ProfileKind, Reference, Timing,
+    TimingTable, build_reference, find_features, retimed,
+};
 
 /// Arc-length grid of the critical-speed search, m.
 const CRITICAL_GRID_M: f64 = 0.002;
+
+/// Arc-length grid of the friction-limited profile, m.
+pub const PROFILE_GRID_M: f64 = 0.005;
+
+/// The friction-limited profile of a scenario's path ([`friction_limited_profile`]).
+#[derive(Debug, Clone)]
+pub struct FastestProfile {
+    /// One point per [`PROFILE_GRID_M`] of arc length.
+    pub points: Vec<ProfilePoint>,
+    /// The profile's timing (before `profile_scale`).
+    pub timing: TimingTable,
+    /// The η bound it keeps, 1 − `eta_margin`.
+    pub eta_max: f64,
+}
+
+impl FastestProfile {
+    /// Duration from rest to rest, s.
+    pub fn duration_s(&self) -> f64 {
+        self.timing.duration_s()
+    }
+}
+
+/// The friction-limited profile of the path of `reference` for the robot `params` under the
+/// scenario's model, friction law and `[trajectory]` limits (`eta_margin`, `max_speed_mps`,
+/// `accel_limit_mps2`) and the URDF's wheel joint limits. `None` for a spin in place.
+pub fn fastest_profile(
+    s: &Scenario,
+    params: &DdmrParams,
+    reference: &Reference,
+) -> Result<Option<FastestProfile>> {
+    let table = geometry_table(reference, PROFILE_GRID_M);
+    if table.is_empty() {
+        return Ok(None);
+    }
+    let t = &s.trajectory;
+    let wheels = [&s.robot.left, &s.robot.right];
+    let limits = ProfileLimits {
+        eta_max: 1.0 - t.eta_margin,
+        speed_cap_mps: t.max_speed_mps.unwrap_or(MAX_CRUISE_SPEED_MPS),
+        accel_mps2: t.accel_limit_mps2,
+        effort_nm: wheels.map(|w| w.effort_limit_nm),
+        wheel_speed_radps: wheels.map(|w| w.velocity_limit_radps),
+        omega_factor: match t.omega {
+            OmegaConvention::Kinematic => 1.0,
+            OmegaConvention::Paper => 2.0,
+        },
+    };
+    let points = friction_limited_profile(params, &s.model, s.friction_law(), &table, &limits)
+        .map_err(|at| {
+            Error::invalid(
+                &s.path,
+                "trajectory.profile",
+                format!(
+                    "friction_limited: the robot cannot move at s = {at:.3} m within the limits (η ≤ {}, the motor limits): no speed keeps it there",
+                    limits.eta_max
+                ),
+            )
+        })?;
+    let s_m: Vec<f64> = points.iter().map(|p| p.s_m).collect();
+    let v: Vec<f64> = points.iter().map(|p| p.v_mps).collect();
+    let timing = TimingTable::from_speeds(&s_m, &v).map_err(|at| {
+        Error::invalid(
+            &s.path,
+            "trajectory.profile",
+            format!("friction_limited: the profile stops at s = {at:.3} m"),
+        )
+    })?;
+    Ok(Some(FastestProfile {
+        points,
+        timing,
+        eta_max: limits.eta_max,
+    }))
+}
 
 /// Critical no-slip parameters of a scenario (analytic), from slip only.
 #[derive(Debug, Clone, Serialize)]
@@ -111,6 +188,8 @@ pub struct Analytic {
     pub prediction: Prediction,
     /// Static normal loads (left, right, caster), N.
     pub static_loads_n: [f64; 3],
+    /// The friction-limited profile that times the reference (`profile = "friction_limited"`).
+    pub fastest: Option<FastestProfile>,
 }
 
 /// Everything a run produced.
@@ -177,7 +256,16 @@ pub(crate) type BuiltReference = std::result::Result<Reference, crate::error::Fi
 /// `[trajectory]` share one).
 pub(crate) fn analytic_from(s: &Scenario, built: BuiltReference) -> Result<Analytic> {
     let params = s.params();
-    let reference = built.map_err(|e| e.in_file(&s.path, "trajectory"))?;
+    let mut reference = built.map_err(|e| e.in_file(&s.path, "trajectory"))?;
+    let mut fastest = None;
+    if s.trajectory.profile == ProfileKind::FrictionLimited {
+        if let Some(f) = fastest_profile(s, &params, &reference)? {
+            let timing = Timing::Table(f.timing.scaled(s.trajectory.profile_scale));
+            reference =
+                retimed(&reference, timing).map_err(|e| e.in_file(&s.path, "trajectory"))?;
+            fastest = Some(f);
+        }
+    }
     check_slip_duration(s, &reference)?;
     let features = find_features(&reference);
     let prediction = predict(
@@ -195,6 +283,7 @@ pub(crate) fn analytic_from(s: &Scenario, built: BuiltReference) -> Result<Analy
         features,
         prediction,
         static_loads_n,
+        fastest,
     })
 }
 

@@ -7,6 +7,7 @@ mod findings;
 mod friction;
 mod inspect;
 mod path;
+mod profile;
 mod run;
 mod sweep;
 mod sweep_merge;
@@ -91,6 +92,8 @@ enum Command {
     Friction(friction::FrictionCommand),
     /// Write the sampled reference path and its marked points as CSV.
     Path(path::PathCommand),
+    /// The friction-limited speed profile of a scenario's path, checked by the engine.
+    Profile(profile::ProfileCommand),
     /// Run the analytic model and the engine on a scenario and compare them; exit 0 when every
     /// gate holds, 1 when one diverged (an undeclared slip included), 2 on bad input or an
     /// engine-health error.
@@ -115,6 +118,7 @@ impl Cli {
             Command::Inspect(c) => c.run(),
             Command::Friction(c) => c.run(),
             Command::Path(c) => c.run(),
+            Command::Profile(c) => c.run(),
             Command::Run(c) => c.run(),
             Command::Sweep(c) => c.run(),
             Command::Bench(c) => c.run(),

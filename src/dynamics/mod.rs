@@ -5,6 +5,7 @@
 //! Depends on the model's lumped parameters and the trajectory's samples only.
 
 mod critical;
+mod fastest;
 mod inverse;
 mod options;
 mod stability;
@@ -13,6 +14,7 @@ pub use critical::{
     CriticalSearch, LOWEST_SEARCHED_SPEED_MPS, PayloadLimit, critical_payload_kg,
     critical_speed_mps, geometry_table,
 };
+pub use fastest::{Binding, ProfileLimits, ProfilePoint, friction_limited_profile};
 pub use inverse::{
     DynSample, LIFTED_WHEEL_ETA, Prediction, WheelLoads, normal_loads, predict, solve_sample,
 };

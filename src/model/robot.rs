@@ -168,6 +168,11 @@ pub struct Wheel {
     pub axis_sign: f64,
     /// When the collision is a mesh: the cylinder taken from it, in words (a substitution).
     pub mesh_cylinder: Option<String>,
+    /// The joint's `<limit effort>`, N m (`None`: not given, or 0, urdf-rs's value for a
+    /// missing limit).
+    pub effort_limit_nm: Option<f64>,
+    /// The joint's `<limit velocity>`, rad/s (`None`: not given, or 0).
+    pub velocity_limit_radps: Option<f64>,
 }
 
 impl Wheel {

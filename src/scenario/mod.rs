@@ -25,7 +25,7 @@ use crate::engine::{EngineSettings, MAX_CONTACT_FREQUENCY_TIMES_DT};
 use crate::error::{Error, FieldError, Result, read_text};
 use crate::friction::{FrictionEstimate, FrictionLaw, LoadCellData};
 use crate::model::{DdmrParams, JointNames, MAX_CASTERS, Robot, check_com_height, load_robot_with};
-use crate::trajectory::TrajectorySpec;
+use crate::trajectory::{Plan, TrajectorySpec};
 
 mod bounds;
 
@@ -50,6 +50,40 @@ fn check_input_file(file: &Path) -> std::result::Result<(), String> {
         }
         Err(e) => Err(format!("cannot read {}: {e}", file.display())),
     }
+}
+
+/// Reads the plan a `[trajectory] file` names (relative to the scenario's folder) into the
+/// spec: a `.csv` of poses, or a ROS 2 bag (`.mcap`) with `topic`.
+fn read_plan(path: &Path, dir: &Path, mut t: TrajectorySpec) -> Result<TrajectorySpec> {
+    let Some(name) = &t.file else {
+        return Ok(t);
+    };
+    let file = dir.join(name);
+    check_input_file(&file).map_err(|m| Error::invalid(path, "trajectory.file", m))?;
+    let ext = file.extension().and_then(|e| e.to_str()).unwrap_or("");
+    let plan = match (ext.to_ascii_lowercase().as_str(), t.topic.as_deref()) {
+        ("csv", None) => Plan::from_csv(&file, &read_text(&file)?)?,
+        ("csv", Some(_)) => {
+            return Err(Error::invalid(
+                path,
+                "trajectory.topic",
+                "a topic is for a bag (.mcap); a CSV plan has none",
+            ));
+        }
+        // BAG: the bag source lands with the bag module.
+        _ => {
+            return Err(Error::invalid(
+                path,
+                "trajectory.file",
+                format!(
+                    "{}: a plan is a .csv of poses or a ROS 2 bag (.mcap)",
+                    file.display()
+                ),
+            ));
+        }
+    };
+    t.plan = Some(std::sync::Arc::new(plan));
+    Ok(t)
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -431,6 +465,7 @@ impl Scenario {
         let urdf_robot = file.robot.load(path, dir, &names, package_paths)?;
         let friction = file.friction.resolve(path, dir)?;
         file.validate_sections(path)?;
+        let trajectory = read_plan(path, dir, file.trajectory)?;
         let mut s = Scenario {
             name,
             path: path.to_path_buf(),
@@ -442,7 +477,7 @@ impl Scenario {
             mu_source: friction.mu_source,
             engine_mu: friction.engine_mu,
             friction: friction.estimate,
-            trajectory: file.trajectory,
+            trajectory,
             model: file.model,
             engine: file.engine,
             slip: file.slip,
@@ -478,6 +513,7 @@ impl Scenario {
     pub fn input_files(&self) -> Vec<PathBuf> {
         let mut v = vec![self.path.clone(), self.urdf_robot.source.clone()];
         v.extend(self.load_cell_path.clone());
+        v.extend(self.trajectory.plan.as_ref().map(|p| p.file.clone()));
         v.extend(self.urdf_robot.mesh_files.iter().cloned());
         v
     }

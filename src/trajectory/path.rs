@@ -1,5 +1,5 @@
-//! The NURBS path through the waypoints (the only user of `curvo`), its arc length and its
-//! differential geometry.
+//! The NURBS path through the waypoints, or fitted to a plan's poses (with [`super::fit`], the
+//! only users of `curvo`), its arc length and its differential geometry.
 
 use curvo::prelude::{Interpolation, NurbsCurve2D};
 use nalgebra::{Point2, Vector2};
@@ -55,6 +55,45 @@ impl NurbsPath {
         let pts: Vec<Point2<f64>> = points_m.iter().map(|p| Point2::new(p[0], p[1])).collect();
         let curve = NurbsCurve2D::<f64>::interpolate(&pts, degree)
             .map_err(|e| format!("NURBS interpolation failed: {e:#}"))?;
+        Ok(Self::from_curve(curve))
+    }
+
+    /// The least-squares B-spline of `degree` through `points_m` (a logged or planned path,
+    /// noisy and dense), one uniform knot span per `knot_spacing_m` of the points' chord length
+    /// (the rule of [`super::fit`]). Also gives each point's curve parameter (its normalised
+    /// chord length).
+    pub fn fit(
+        points_m: &[[f64; 2]],
+        degree: usize,
+        knot_spacing_m: f64,
+    ) -> Result<(Self, Vec<f64>), String> {
+        let mut chord = vec![0.0];
+        for w in points_m.windows(2) {
+            let last = *chord.last().expect("non-empty");
+            chord.push(last + (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]));
+        }
+        let total = *chord.last().expect("non-empty");
+        if !(total > 0.0 && total.is_finite()) {
+            return Err("the poses do not move".into());
+        }
+        let u: Vec<f64> = chord.iter().map(|c| c / total).collect();
+        let spans = ((total / knot_spacing_m).round() as usize).max(1);
+        let ctrl = super::fit::least_squares(&u, points_m, degree, spans)?;
+        let pts = ctrl
+            .iter()
+            .map(|c| nalgebra::Point3::new(c[0], c[1], 1.0))
+            .collect();
+        let curve = NurbsCurve2D::<f64>::try_new(
+            degree,
+            pts,
+            super::fit::clamped_uniform_knots(degree, spans),
+        )
+        .map_err(|e| format!("fitted curve: {e:#}"))?;
+        Ok((Self::from_curve(curve), u))
+    }
+
+    /// The arc-length table of a clamped curve on [0, 1].
+    fn from_curve(curve: NurbsCurve2D<f64>) -> Self {
         let mut table_u = Vec::new();
         let knots = Self::distinct_knots(&curve);
         for w in knots.windows(2) {
@@ -74,7 +113,7 @@ impl NurbsPath {
             table_s.push(last + path.length_between(w[0], w[1]));
         }
         path.table_s = table_s;
-        Ok(path)
+        path
     }
 
     fn distinct_knots(curve: &NurbsCurve2D<f64>) -> Vec<f64> {
@@ -229,6 +268,29 @@ impl NurbsPath {
             curvature_1pm: kappa,
             curvature_rate_1pm2: dkappa_du / speed,
         }
+    }
+
+    /// The parameter of the curve's point nearest `p` (Newton on (C(u) − p)·C'(u) from
+    /// `u_guess`, kept in [0, 1]) and the distance to it, m.
+    pub fn project(&self, p: [f64; 2], u_guess: f64) -> (f64, f64) {
+        let target = Vector2::new(p[0], p[1]);
+        let mut u = u_guess.clamp(0.0, 1.0);
+        for _ in 0..8 {
+            let [c, d1, d2, _] = self.derivatives(u);
+            let e = c - target;
+            let f = e.dot(&d1);
+            let df = d1.dot(&d1) + e.dot(&d2);
+            if !(df > 0.0) {
+                break;
+            }
+            let next = (u - f / df).clamp(0.0, 1.0);
+            if (next - u).abs() < 1e-14 {
+                u = next;
+                break;
+            }
+            u = next;
+        }
+        (u, (self.derivatives(u)[0] - target).norm())
     }
 
     /// Geometry at arc length `s`.

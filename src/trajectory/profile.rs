@@ -171,6 +171,152 @@ impl SpeedProfile {
     }
 }
 
+/// One node of a [`TimingTable`]: the state when the node's distance is reached, and the
+/// constant acceleration until the next node.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TimingNode {
+    /// Time, s.
+    pub t_s: f64,
+    /// Distance, m.
+    pub s_m: f64,
+    /// Speed, m/s.
+    pub v_mps: f64,
+    /// Acceleration until the next node, m/s² (0 at the last).
+    pub a_mps2: f64,
+}
+
+/// A motion given node by node with constant acceleration between nodes (V² linear in the
+/// distance over each segment): the friction-limited profile.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TimingTable {
+    /// Nodes in increasing time and distance, the first at t = 0.
+    pub nodes: Vec<TimingNode>,
+}
+
+impl TimingTable {
+    /// The table of speeds `v_mps` at distances `s_m` (increasing; V² linear in between): each
+    /// segment's acceleration (v₁² − v₀²) / (2 Δs) and duration 2 Δs / (v₀ + v₁). Fails (with
+    /// the distance) where two consecutive speeds are both zero: the motion would stop there.
+    pub fn from_speeds(s_m: &[f64], v_mps: &[f64]) -> Result<TimingTable, f64> {
+        let mut nodes = Vec::with_capacity(s_m.len());
+        let mut t = 0.0;
+        for i in 0..s_m.len() {
+            let a = if i + 1 < s_m.len() {
+                let ds = s_m[i + 1] - s_m[i];
+                let (v0, v1) = (v_mps[i], v_mps[i + 1]);
+                if !(v0 + v1 > 0.0) {
+                    return Err(s_m[i]);
+                }
+                (v1 * v1 - v0 * v0) / (2.0 * ds)
+            } else {
+                0.0
+            };
+            nodes.push(TimingNode {
+                t_s: t,
+                s_m: s_m[i],
+                v_mps: v_mps[i],
+                a_mps2: a,
+            });
+            if i + 1 < s_m.len() {
+                t += 2.0 * (s_m[i + 1] - s_m[i]) / (v_mps[i] + v_mps[i + 1]);
+            }
+        }
+        Ok(TimingTable { nodes })
+    }
+
+    /// The same motion with every speed multiplied by `k` (accelerations by k², times by 1/k).
+    pub fn scaled(&self, k: f64) -> TimingTable {
+        TimingTable {
+            nodes: self
+                .nodes
+                .iter()
+                .map(|n| TimingNode {
+                    t_s: n.t_s / k,
+                    s_m: n.s_m,
+                    v_mps: n.v_mps * k,
+                    a_mps2: n.a_mps2 * k * k,
+                })
+                .collect(),
+        }
+    }
+
+    /// Total duration, s.
+    pub fn duration_s(&self) -> f64 {
+        self.nodes.last().map_or(0.0, |n| n.t_s)
+    }
+
+    /// (distance, speed, acceleration) at time `t_s`, clamped to [0, duration].
+    pub fn at(&self, t_s: f64) -> (f64, f64, f64) {
+        let Some(last) = self.nodes.last() else {
+            return (0.0, 0.0, 0.0);
+        };
+        if t_s >= last.t_s {
+            return (last.s_m, last.v_mps, 0.0);
+        }
+        let i = self
+            .nodes
+            .partition_point(|n| n.t_s <= t_s)
+            .saturating_sub(1);
+        let n = self.nodes[i];
+        let tau = (t_s - n.t_s).max(0.0);
+        let s = n.s_m + n.v_mps * tau + 0.5 * n.a_mps2 * tau * tau;
+        let s_next = self.nodes.get(i + 1).map_or(last.s_m, |m| m.s_m);
+        (s.min(s_next), (n.v_mps + n.a_mps2 * tau).max(0.0), n.a_mps2)
+    }
+}
+
+/// A motion's distance against time: an analytic profile, a table (the friction-limited
+/// profile), or a fit to a plan's timed poses.
+#[derive(Debug, Clone)]
+pub enum Timing {
+    /// A rest-to-rest or constant-speed profile.
+    Profile(SpeedProfile),
+    /// Node by node, constant acceleration between nodes.
+    Table(TimingTable),
+    /// Arc length against time fitted to timed poses, on a path of the given length, m.
+    Fitted(super::fit::TimingFit, f64),
+}
+
+impl Timing {
+    /// Total duration, s.
+    pub fn duration_s(&self) -> f64 {
+        match self {
+            Timing::Profile(p) => p.duration_s(),
+            Timing::Table(t) => t.duration_s(),
+            Timing::Fitted(f, _) => f.duration_s,
+        }
+    }
+
+    /// (distance, speed, acceleration) at time `t_s`, the distance within the path.
+    pub fn at(&self, t_s: f64) -> (f64, f64, f64) {
+        match self {
+            Timing::Profile(p) => p.at(t_s),
+            Timing::Table(t) => t.at(t_s),
+            Timing::Fitted(f, length_m) => {
+                let (s, v, a) = f.at(t_s);
+                (s.clamp(0.0, *length_m), v, a)
+            }
+        }
+    }
+
+    /// The first time the distance `s` is reached, s.
+    pub fn time_at(&self, s: f64) -> f64 {
+        if let Timing::Profile(p) = self {
+            return p.time_at(s);
+        }
+        let (mut lo, mut hi) = (0.0, self.duration_s());
+        for _ in 0..100 {
+            let m = 0.5 * (lo + hi);
+            if self.at(m).0 < s {
+                lo = m;
+            } else {
+                hi = m;
+            }
+        }
+        0.5 * (lo + hi)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -183,5 +329,18 @@ mod tests {
             assert_eq!(p.at(t), (0.5 * t, 0.5, 0.0), "t = {t}");
         }
         assert_eq!(p.time_at(0.25), 0.5);
+    }
+
+    #[test]
+    fn a_table_of_speeds_moves_at_constant_acceleration_between_its_nodes() {
+        // 0 → 1 m/s over 0.5 m is 1 m/s² for 1 s; then 1 m/s for 1 m (1 s).
+        let t = TimingTable::from_speeds(&[0.0, 0.5, 1.5], &[0.0, 1.0, 1.0]).unwrap();
+        assert_eq!(t.duration_s(), 2.0);
+        assert_eq!(t.at(0.5), (0.125, 0.5, 1.0));
+        assert_eq!(t.at(1.5), (1.0, 1.0, 0.0));
+        let k = t.scaled(2.0);
+        assert_eq!(k.duration_s(), 1.0);
+        assert_eq!(k.at(0.25), (0.125, 1.0, 4.0));
+        assert_eq!(TimingTable::from_speeds(&[0.0, 1.0], &[0.0, 0.0]), Err(0.0));
     }
 }

@@ -2,8 +2,10 @@
 
 use serde::Serialize;
 
+use super::fit::TimingFit;
 use super::path::NurbsPath;
-use super::profile::SpeedProfile;
+use super::plan::Plan;
+use super::profile::{SpeedProfile, Timing};
 use super::spec::{MAX_SAMPLES, OmegaConvention, ProfileKind, TrajectorySpec};
 use crate::error::FieldError;
 use crate::units::fmt_num;
@@ -67,9 +69,11 @@ pub struct Reference {
     /// The interpolating curve (`None` for a spin in place).
     pub path: Option<NurbsPath>,
     /// The speed (or yaw-rate) profile.
-    pub profile: SpeedProfile,
+    pub profile: Timing,
     /// The spec it was built from.
     pub spec: TrajectorySpec,
+    /// How the path fits the plan's poses (`None`: waypoints or a spin).
+    pub fit: Option<PlanFit>,
 }
 
 impl Reference {
@@ -100,12 +104,51 @@ pub(crate) fn motion_duration_s(spec: &TrajectorySpec) -> Result<f64, FieldError
     Ok(motion(spec)?.1.duration_s())
 }
 
+/// How well the path fitted to a plan's poses follows them.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PlanFit {
+    /// Poses in the plan.
+    pub poses: usize,
+    /// Knot spans of the path fit.
+    pub path_spans: usize,
+    /// Distance from each pose to the fitted path: RMS and largest, m.
+    pub residual_rms_m: f64,
+    /// Largest distance from a pose to the fitted path, m.
+    pub residual_max_m: f64,
+    /// The fitted speed against the plan's own `v_mps` column at its times, RMS, m/s (`None`:
+    /// no such column, or untimed).
+    pub speed_residual_rms_mps: Option<f64>,
+    /// Whether the plan's own timing is kept (`false`: the scenario's profile times it).
+    pub timed_by_plan: bool,
+}
+
 /// Builds the reference from a validated spec: the motion (a path and its speed profile, or a
 /// spin's yaw profile), sampled every `dt_s`, checked for cusps, its end state at rest for a
 /// rest-to-rest profile and, under the paper's Ω convention, the paper's Ω and Ω̇. Fails with
-/// (field, message) when the curve cannot be built or the motion has too many samples.
+/// (field, message) when the curve cannot be built or the motion has too many samples. A
+/// `friction_limited` profile is timed here as the trapezoidal one; [`retimed`] gives it its
+/// own timing once the robot is known.
 pub fn build_reference(spec: &TrajectorySpec) -> Result<Reference, FieldError> {
-    let (path, profile) = motion(spec)?;
+    let (path, timing, fit) = motion(spec)?;
+    sample_reference(spec, path, timing, fit)
+}
+
+/// The reference's path with another timing (the friction-limited profile).
+pub fn retimed(reference: &Reference, timing: Timing) -> Result<Reference, FieldError> {
+    sample_reference(
+        &reference.spec,
+        reference.path.clone(),
+        timing,
+        reference.fit,
+    )
+}
+
+fn sample_reference(
+    spec: &TrajectorySpec,
+    path: Option<NurbsPath>,
+    profile: Timing,
+    fit: Option<PlanFit>,
+) -> Result<Reference, FieldError> {
     let n = sample_count(spec, path.as_ref(), &profile)?;
     let mut samples = match &path {
         Some(path) => {
@@ -121,7 +164,12 @@ pub fn build_reference(spec: &TrajectorySpec) -> Result<Reference, FieldError> {
         ),
     };
     // The last sample is the end state: at rest for a rest-to-rest profile.
-    if let (Some(last), ProfileKind::Trapezoidal) = (samples.last_mut(), spec.profile) {
+    let rest_to_rest = !matches!(profile, Timing::Fitted(..))
+        && matches!(
+            spec.profile,
+            ProfileKind::Trapezoidal | ProfileKind::FrictionLimited
+        );
+    if let (Some(last), true) = (samples.last_mut(), rest_to_rest) {
         last.v_dot_mps2 = 0.0;
         last.omega_dot_radps2 = 0.0;
     }
@@ -133,37 +181,98 @@ pub fn build_reference(spec: &TrajectorySpec) -> Result<Reference, FieldError> {
         path,
         profile,
         spec: spec.clone(),
+        fit,
     })
 }
 
 /// The motion of a spec: for a spin its yaw-angle profile and no path; otherwise the curve
-/// through the points and its speed profile. Fails on a curve that cannot be built or has no
-/// usable length.
-fn motion(spec: &TrajectorySpec) -> Result<(Option<NurbsPath>, SpeedProfile), FieldError> {
+/// through the points (or fitted to the plan's poses) and its timing. Fails on a curve that
+/// cannot be built or has no usable length.
+fn motion(
+    spec: &TrajectorySpec,
+) -> Result<(Option<NurbsPath>, Timing, Option<PlanFit>), FieldError> {
     if let Some(angle) = spec.spin_angle_rad {
         let p = match spec.profile {
-            ProfileKind::Trapezoidal => SpeedProfile::trapezoidal(
+            ProfileKind::PaperConstant => {
+                SpeedProfile::constant(angle.abs(), spec.cruise_yaw_rate_radps)
+            }
+            _ => SpeedProfile::trapezoidal(
                 angle.abs(),
                 spec.cruise_yaw_rate_radps,
                 spec.yaw_accel_limit_radps2,
             ),
-            ProfileKind::PaperConstant => {
-                SpeedProfile::constant(angle.abs(), spec.cruise_yaw_rate_radps)
-            }
         };
-        return Ok((None, p));
+        return Ok((None, Timing::Profile(p), None));
+    }
+    if let Some(plan) = &spec.plan {
+        return plan_motion(spec, plan);
     }
     let path = NurbsPath::interpolate(&spec.points_m, spec.degree)
         .map_err(|e| FieldError::new("points_m", e))?;
+    let length = usable_length(&path, "points_m")?;
+    let p = spec.path_profile(length, spec.cruise_speed_mps);
+    Ok((Some(path), Timing::Profile(p), None))
+}
+
+/// The path's length, refused when it is not a positive finite number.
+fn usable_length(path: &NurbsPath, field: &str) -> Result<f64, FieldError> {
     let length = path.length_m();
     if !(length.is_finite() && length > 0.0) {
         return Err(FieldError::new(
-            "points_m",
+            field,
             format!("the curve through the points has no usable length ({length})"),
         ));
     }
-    let p = spec.path_profile(length, spec.cruise_speed_mps);
-    Ok((Some(path), p))
+    Ok(length)
+}
+
+/// The path fitted to a plan's poses, and its timing: the plan's own (arc length against time,
+/// fitted) when it is timed and the profile is not `friction_limited`, else the profile.
+fn plan_motion(
+    spec: &TrajectorySpec,
+    plan: &Plan,
+) -> Result<(Option<NurbsPath>, Timing, Option<PlanFit>), FieldError> {
+    let pts = plan.points_m();
+    let (path, u) = NurbsPath::fit(&pts, spec.degree, spec.fit_knot_spacing_m)
+        .map_err(|e| FieldError::new("file", e))?;
+    let length = usable_length(&path, "file")?;
+    let mut s_m = Vec::with_capacity(pts.len());
+    let (mut sq, mut max) = (0.0f64, 0.0f64);
+    for (p, u) in pts.iter().zip(&u) {
+        let (u, d) = path.project(*p, *u);
+        sq += d * d;
+        max = max.max(d);
+        s_m.push(path.arc_length_at(u));
+    }
+    let own_timing = spec.profile != ProfileKind::FrictionLimited;
+    let (timing, speed_residual) = match (&plan.t_s, own_timing) {
+        (Some(t), true) => {
+            let fit = TimingFit::fit(t, &s_m, spec.degree.min(3), spec.fit_knot_spacing_s)
+                .map_err(|e| FieldError::new("file", e))?;
+            let residual = plan.v_mps.as_ref().map(|v| {
+                let sum: f64 = t
+                    .iter()
+                    .zip(v)
+                    .map(|(t, v)| (fit.at(*t).1 - v).powi(2))
+                    .sum();
+                (sum / t.len() as f64).sqrt()
+            });
+            (Timing::Fitted(fit, length), residual)
+        }
+        _ => (
+            Timing::Profile(spec.path_profile(length, spec.cruise_speed_mps)),
+            None,
+        ),
+    };
+    let fit = PlanFit {
+        poses: pts.len(),
+        path_spans: path.knots().len().saturating_sub(1),
+        residual_rms_m: (sq / pts.len() as f64).sqrt(),
+        residual_max_m: max,
+        speed_residual_rms_mps: speed_residual,
+        timed_by_plan: matches!(timing, Timing::Fitted(..)),
+    };
+    Ok((Some(path), timing, Some(fit)))
 }
 
 /// The number of sample intervals, ⌈duration / dt⌉; fails (blaming the cruise speed or yaw
@@ -171,7 +280,7 @@ fn motion(spec: &TrajectorySpec) -> Result<(Option<NurbsPath>, SpeedProfile), Fi
 fn sample_count(
     spec: &TrajectorySpec,
     path: Option<&NurbsPath>,
-    profile: &SpeedProfile,
+    profile: &Timing,
 ) -> Result<usize, FieldError> {
     let dt = spec.dt_s;
     let duration = profile.duration_s();
@@ -210,7 +319,7 @@ fn sample_count(
 
 /// Samples `0..=n` along a path at uniform times `k dt` (past the end the profile holds its end
 /// state): the parameter found from the previous one, the heading unwrapped onto the previous.
-fn path_samples(path: &NurbsPath, profile: &SpeedProfile, dt: f64, n: usize) -> Vec<Sample> {
+fn path_samples(path: &NurbsPath, profile: &Timing, dt: f64, n: usize) -> Vec<Sample> {
     let mut samples = Vec::with_capacity(n + 1);
     let mut theta_prev: Option<f64> = None;
     let mut last_u_s: Option<(f64, f64)> = None;
@@ -248,7 +357,7 @@ fn path_samples(path: &NurbsPath, profile: &SpeedProfile, dt: f64, n: usize) -> 
 
 /// Samples `0..=n` of a spin in place at uniform times `k dt`: the profile is the yaw angle,
 /// turned in the direction `sign`.
-fn spin_samples(sign: f64, profile: &SpeedProfile, dt: f64, n: usize) -> Vec<Sample> {
+fn spin_samples(sign: f64, profile: &Timing, dt: f64, n: usize) -> Vec<Sample> {
     (0..=n)
         .map(|k| {
             let t = k as f64 * dt;
@@ -293,7 +402,7 @@ mod tests {
 
     #[test]
     fn spin_samples_turn_by_the_sign() {
-        let profile = SpeedProfile::trapezoidal(1.0, 0.5, 1.0);
+        let profile = Timing::Profile(SpeedProfile::trapezoidal(1.0, 0.5, 1.0));
         let left = spin_samples(1.0, &profile, 0.5, 4);
         let right = spin_samples(-1.0, &profile, 0.5, 4);
         assert_eq!(left.len(), 5);
@@ -307,7 +416,7 @@ mod tests {
 
     #[test]
     fn paper_omega_is_twice_v_kappa_with_forward_differences() {
-        let profile = SpeedProfile::constant(1.0, 0.5);
+        let profile = Timing::Profile(SpeedProfile::constant(1.0, 0.5));
         let mut samples = spin_samples(1.0, &profile, 0.1, 2);
         for (k, s) in samples.iter_mut().enumerate() {
             s.v_mps = 1.0;

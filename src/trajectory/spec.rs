@@ -16,6 +16,11 @@ pub enum ProfileKind {
     Trapezoidal,
     /// The paper's assumption: the cruise speed from t = 0 to the end (the robot starts moving).
     PaperConstant,
+    /// The fastest profile from rest to rest that keeps both wheels at η ≤ 1 − `eta_margin`
+    /// under the model, the motor torques within the URDF's `<limit effort>`, the wheel speeds
+    /// within `<limit velocity>`, |V̇| ≤ `accel_limit_mps2` and V ≤ `cruise_speed_mps` (forward
+    /// and backward passes over the path's geometry, after TOPP-RA's reachability analysis).
+    FrictionLimited,
 }
 
 /// How Ω and Ω̇ are obtained from the path (paper's Eq. 9 or kinematics).
@@ -72,6 +77,52 @@ pub struct TrajectorySpec {
     /// (default 0.001). The whole motion may take at most [`MAX_SAMPLES`] samples.
     #[serde(default = "default_dt")]
     pub dt_s: f64,
+    /// Instead of `points_m`: a plan file, relative to the scenario. A `.csv` of poses (header
+    /// `t_s,x_m,y_m[,theta_rad][,v_mps][,omega_radps]`; without `t_s` the profile times it) or
+    /// a ROS 2 bag `.mcap` with `topic`. The path is fitted to the poses
+    /// (`fit_knot_spacing_m`), and timed poses keep their own timing (`fit_knot_spacing_s`)
+    /// unless `profile = "friction_limited"`.
+    #[serde(default)]
+    pub file: Option<std::path::PathBuf>,
+    /// The bag's topic: `nav_msgs/msg/Path` (poses) or `geometry_msgs/msg/Twist(Stamped)`
+    /// (commands, integrated from (0, 0, 0)).
+    #[serde(default)]
+    pub topic: Option<String>,
+    /// Knot spacing of the least-squares path fit to a plan's poses, m, in [0.01, 100]
+    /// (default 0.25): the fit smooths features shorter than about this.
+    #[serde(default = "default_knot_spacing_m")]
+    pub fit_knot_spacing_m: f64,
+    /// Knot spacing of the least-squares fit of arc length against time, s, in [0.01, 100]
+    /// (default 0.5).
+    #[serde(default = "default_knot_spacing_s")]
+    pub fit_knot_spacing_s: f64,
+    /// The friction-limited profile's margin: η ≤ 1 − margin on both wheels, in [0, 0.9]
+    /// (default 0.1).
+    #[serde(default = "default_eta_margin")]
+    pub eta_margin: f64,
+    /// The friction-limited profile's speed cap, m/s, in [1e-3, 50] (default: none, 50).
+    #[serde(default)]
+    pub max_speed_mps: Option<f64>,
+    /// The friction-limited profile's speeds multiplied by this factor (accelerations by its
+    /// square), in [0.1, 3] (default 1): above 1, a check that the limit is real.
+    #[serde(default = "default_profile_scale")]
+    pub profile_scale: f64,
+    /// The plan read from `file` (by the scenario loader).
+    #[serde(skip)]
+    pub plan: Option<std::sync::Arc<super::plan::Plan>>,
+}
+
+fn default_knot_spacing_m() -> f64 {
+    0.25
+}
+fn default_knot_spacing_s() -> f64 {
+    0.5
+}
+fn default_eta_margin() -> f64 {
+    0.1
+}
+fn default_profile_scale() -> f64 {
+    1.0
 }
 
 fn default_degree() -> usize {
@@ -140,10 +191,11 @@ impl TrajectorySpec {
     }
 
     /// The speed profile of a path of `length_m` driven at cruise speed `cruise_mps` with this
-    /// spec's profile kind and bounds.
+    /// spec's profile kind and bounds (the friction-limited kind's constant-cruise counterpart
+    /// is the trapezoidal profile).
     pub fn path_profile(&self, length_m: f64, cruise_mps: f64) -> SpeedProfile {
         match self.profile {
-            ProfileKind::Trapezoidal => SpeedProfile::rest_to_rest(
+            ProfileKind::Trapezoidal | ProfileKind::FrictionLimited => SpeedProfile::rest_to_rest(
                 length_m,
                 cruise_mps,
                 self.accel_limit_mps2,
@@ -153,15 +205,26 @@ impl TrajectorySpec {
         }
     }
 
+    /// Whether the reference's points come from a plan file.
+    pub fn from_file(&self) -> bool {
+        self.file.is_some()
+    }
+
     /// Checks the section against the bounds in the field docs; the error is (field, message)
     /// with the field relative to the section.
     pub fn validate(&self) -> Result<(), FieldError> {
         within("dt_s", self.dt_s, 1e-5, 0.05, "s")?;
         if let Some(a) = self.spin_angle_rad {
-            if !self.points_m.is_empty() {
+            if !self.points_m.is_empty() || self.file.is_some() {
                 return Err(FieldError::new(
                     "spin_angle_rad",
-                    "give either points_m or spin_angle_rad, not both",
+                    "give one of points_m, file or spin_angle_rad",
+                ));
+            }
+            if self.profile == ProfileKind::FrictionLimited {
+                return Err(FieldError::new(
+                    "profile",
+                    "friction_limited times a path, not a spin in place",
                 ));
             }
             within(
@@ -187,11 +250,42 @@ impl TrajectorySpec {
             )?;
             return Ok(());
         }
+        within(
+            "fit_knot_spacing_m",
+            self.fit_knot_spacing_m,
+            0.01,
+            100.0,
+            "m",
+        )?;
+        within(
+            "fit_knot_spacing_s",
+            self.fit_knot_spacing_s,
+            0.01,
+            100.0,
+            "s",
+        )?;
+        within("eta_margin", self.eta_margin, 0.0, 0.9, "")?;
+        within("profile_scale", self.profile_scale, 0.1, 3.0, "")?;
+        if let Some(v) = self.max_speed_mps {
+            within("max_speed_mps", v, 1e-3, MAX_CRUISE_SPEED_MPS, "m/s")?;
+        }
+        if self.file.is_some() && !self.points_m.is_empty() {
+            return Err(FieldError::new(
+                "file",
+                "give either points_m or file, not both",
+            ));
+        }
+        if self.topic.is_some() && self.file.is_none() {
+            return Err(FieldError::new("topic", "a topic needs a bag: set file"));
+        }
         if !(2..=5).contains(&self.degree) {
             return Err(FieldError::new(
                 "degree",
                 format!("must be 2..=5, got {}", self.degree),
             ));
+        }
+        if self.file.is_some() {
+            return self.validate_speeds();
         }
         if self.points_m.len() > MAX_WAYPOINTS {
             return Err(FieldError::new(
@@ -214,6 +308,11 @@ impl TrajectorySpec {
             ));
         }
         self.validate_points()?;
+        self.validate_speeds()
+    }
+
+    /// The cruise speed and the acceleration and jerk bounds of a path.
+    fn validate_speeds(&self) -> Result<(), FieldError> {
         within(
             "cruise_speed_mps",
             self.cruise_speed_mps,

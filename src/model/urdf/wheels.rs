@@ -442,6 +442,14 @@ impl Converter<'_> {
             part,
             axis_sign: axis.y.signum(),
             mesh_cylinder,
+            effort_limit_nm: positive(joint.limit.effort),
+            velocity_limit_radps: positive(joint.limit.velocity),
         })
     }
+}
+
+/// A joint limit's value when it is a positive finite number (urdf-rs reads a missing limit as
+/// 0).
+fn positive(v: f64) -> Option<f64> {
+    (v.is_finite() && v > 0.0).then_some(v)
 }

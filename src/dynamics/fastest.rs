@@ -1,0 +1,361 @@
+//! The friction-limited speed profile: the fastest motion along a fixed path, from rest to rest,
+//! that keeps both wheels at η ≤ 1 − margin under the model (load transfer and lateral split
+//! included), the motor torques within their effort limits, the wheel speeds within their
+//! velocity limits, |V̇| within the acceleration bound and V within the speed cap.
+//!
+//! The method is the reachability analysis of TOPP-RA (Pham & Pham, IEEE T-RO 2018) on a
+//! uniform arc-length grid, with x = V² as the state and u = V̇ as the control, u constant and x
+//! linear in s over each segment: at grid point i and state x, the admissible controls form an
+//! interval [u_min(x), u_max(x)] (η is convex in u at fixed x), found by bisection against the
+//! model itself ([`solve_sample`]). A backward pass from rest at the end gives the largest x at
+//! each point from which the robot can still stop within the limits (the controllable set); a
+//! forward pass from rest at the start takes the largest reachable x inside it. The speed at a
+//! point is at most the largest x admissible there with u = 0 (a slight under-estimate where a
+//! non-zero V̇ would offset the Ω̇ term of dκ/ds).
+
+use serde::Serialize;
+
+use super::inverse::solve_sample;
+use super::options::ModelOptions;
+use crate::friction::FrictionLaw;
+use crate::model::DdmrParams;
+use crate::trajectory::Sample;
+
+/// Bisection steps on a speed or an acceleration (2⁻⁴⁰ of the bracket).
+const BISECTIONS: usize = 40;
+
+/// The limits of the friction-limited profile.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ProfileLimits {
+    /// Largest η on either wheel (1 − margin).
+    pub eta_max: f64,
+    /// Speed cap, m/s.
+    pub speed_cap_mps: f64,
+    /// Bound on |V̇|, m/s².
+    pub accel_mps2: f64,
+    /// Each motor's torque limit (left, right), N m (`None`: unbounded).
+    pub effort_nm: [Option<f64>; 2],
+    /// Each wheel's speed limit (left, right), rad/s (`None`: unbounded).
+    pub wheel_speed_radps: [Option<f64>; 2],
+    /// The Ω convention's factor (1 kinematic, 2 the paper's Eq. 9).
+    pub omega_factor: f64,
+}
+
+/// Which limit holds the profile back over a segment.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Binding {
+    /// Friction: η reaches its bound on a wheel.
+    Friction,
+    /// A motor's torque limit.
+    Effort,
+    /// A wheel's speed limit.
+    WheelSpeed,
+    /// The acceleration bound.
+    Accel,
+    /// The speed cap.
+    SpeedCap,
+    /// Braking for a limit further on, or to stop at the end.
+    Braking,
+}
+
+impl Binding {
+    /// The name in outputs.
+    pub fn name(self) -> &'static str {
+        match self {
+            Binding::Friction => "friction",
+            Binding::Effort => "effort",
+            Binding::WheelSpeed => "wheel_speed",
+            Binding::Accel => "accel",
+            Binding::SpeedCap => "speed_cap",
+            Binding::Braking => "braking",
+        }
+    }
+}
+
+/// One grid point of the profile.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ProfilePoint {
+    /// Arc length, m.
+    pub s_m: f64,
+    /// Speed, m/s.
+    pub v_mps: f64,
+    /// Acceleration over the segment that starts here, m/s².
+    pub a_mps2: f64,
+    /// Yaw rate, rad/s.
+    pub omega_radps: f64,
+    /// η of each wheel (left, right) with this speed and acceleration.
+    pub eta: [f64; 2],
+    /// What holds the speed here.
+    pub binds: Binding,
+}
+
+/// The problem at one grid point: geometry, robot and limits.
+struct Point<'a> {
+    kappa_1pm: f64,
+    dkappa_1pm2: f64,
+    params: &'a DdmrParams,
+    options: &'a ModelOptions,
+    law: FrictionLaw,
+    limits: &'a ProfileLimits,
+}
+
+impl Point<'_> {
+    fn sample(&self, x: f64, u: f64) -> Sample {
+        let v = x.max(0.0).sqrt();
+        let f = self.limits.omega_factor;
+        Sample {
+            t_s: 0.0,
+            s_m: 0.0,
+            x_m: 0.0,
+            y_m: 0.0,
+            theta_rad: 0.0,
+            kappa_1pm: self.kappa_1pm,
+            dkappa_ds_1pm2: self.dkappa_1pm2,
+            v_mps: v,
+            v_dot_mps2: u,
+            omega_radps: f * v * self.kappa_1pm,
+            omega_dot_radps2: f * (u * self.kappa_1pm + x * self.dkappa_1pm2),
+        }
+    }
+
+    fn eta(&self, x: f64, u: f64) -> [f64; 2] {
+        solve_sample(self.params, self.options, self.law, &self.sample(x, u)).eta
+    }
+
+    /// The first limit that state x with control u breaks, if any.
+    fn violated(&self, x: f64, u: f64) -> Option<Binding> {
+        let l = self.limits;
+        if x.sqrt() > l.speed_cap_mps {
+            return Some(Binding::SpeedCap);
+        }
+        if u.abs() > l.accel_mps2 {
+            return Some(Binding::Accel);
+        }
+        let d = solve_sample(self.params, self.options, self.law, &self.sample(x, u));
+        if !(d.eta[0] <= l.eta_max && d.eta[1] <= l.eta_max) {
+            return Some(Binding::Friction);
+        }
+        for i in 0..2 {
+            if l.effort_nm[i].is_some_and(|e| d.tau_nm[i].abs() > e) {
+                return Some(Binding::Effort);
+            }
+            if l.wheel_speed_radps[i].is_some_and(|w| d.wheel_speed_radps[i].abs() > w) {
+                return Some(Binding::WheelSpeed);
+            }
+        }
+        None
+    }
+
+    /// The limit that holds state x with control u: the first that a slightly larger speed
+    /// or a slightly larger |u| would break ([`Binding::Braking`] when none is within 0.5 %:
+    /// the motion slows for a limit further on).
+    fn active(&self, x: f64, u: f64) -> Binding {
+        let grow = 1.0 + 5e-3;
+        self.violated(x * grow * grow, u)
+            .or_else(|| self.violated(x, u * grow + u.signum() * 1e-6))
+            .unwrap_or(Binding::Braking)
+    }
+
+    /// The largest x admissible with u = 0, and the limit just above it.
+    fn x_max(&self) -> (f64, Binding) {
+        let hi = self.limits.speed_cap_mps.powi(2);
+        if self.violated(hi, 0.0).is_none() {
+            return (hi, Binding::SpeedCap);
+        }
+        let (mut a, mut b) = (0.0, hi);
+        for _ in 0..BISECTIONS {
+            let m = 0.5 * (a + b);
+            if self.violated(m, 0.0).is_none() {
+                a = m;
+            } else {
+                b = m;
+            }
+        }
+        (a, self.violated(b, 0.0).unwrap_or(Binding::Friction))
+    }
+
+    /// The admissible control at state x furthest in the direction `sign` (+1: the largest u,
+    /// −1: the smallest), assuming u = 0 is admissible, and the limit beyond it.
+    fn u_bound(&self, x: f64, sign: f64) -> (f64, Binding) {
+        let end = sign * self.limits.accel_mps2;
+        if self.violated(x, end).is_none() {
+            return (end, Binding::Accel);
+        }
+        let (mut a, mut b) = (0.0, end);
+        for _ in 0..BISECTIONS {
+            let m = 0.5 * (a + b);
+            if self.violated(x, m).is_none() {
+                a = m;
+            } else {
+                b = m;
+            }
+        }
+        (a, self.violated(x, b).unwrap_or(Binding::Friction))
+    }
+}
+
+/// The friction-limited profile over the geometry `table` ((s, κ, dκ/ds) on a uniform grid, as
+/// [`super::geometry_table`] gives): one point per grid point, at rest at both ends. Fails
+/// (with the arc length) where the robot cannot move at all within the limits.
+pub fn friction_limited_profile(
+    params: &DdmrParams,
+    options: &ModelOptions,
+    law: FrictionLaw,
+    table: &[[f64; 3]],
+    limits: &ProfileLimits,
+) -> Result<Vec<ProfilePoint>, f64> {
+    let n = table.len();
+    let points: Vec<Point<'_>> = table
+        .iter()
+        .map(|&[_, k, dk]| Point {
+            kappa_1pm: k,
+            dkappa_1pm2: dk,
+            params,
+            options,
+            law,
+            limits,
+        })
+        .collect();
+    let x_max: Vec<(f64, Binding)> = points.iter().map(Point::x_max).collect();
+    for (i, (x, _)) in x_max.iter().enumerate() {
+        if !(*x > 0.0) && i > 0 && i + 1 < n {
+            return Err(table[i][0]);
+        }
+    }
+    // Backward: the controllable set K_i (largest x from which the robot can still stop).
+    let mut k = vec![0.0; n];
+    for i in (0..n.saturating_sub(1)).rev() {
+        let ds = table[i + 1][0] - table[i][0];
+        let stops = |x: f64| x + 2.0 * ds * points[i].u_bound(x, -1.0).0 <= k[i + 1];
+        let top = if i == 0 { 0.0 } else { x_max[i].0 };
+        k[i] = if stops(top) {
+            top
+        } else {
+            let (mut a, mut b) = (0.0, top);
+            for _ in 0..BISECTIONS {
+                let m = 0.5 * (a + b);
+                if stops(m) {
+                    a = m;
+                } else {
+                    b = m;
+                }
+            }
+            a
+        };
+    }
+    // Forward: the largest reachable x inside the controllable sets.
+    let mut x = vec![0.0; n];
+    for i in 0..n.saturating_sub(1) {
+        let ds = table[i + 1][0] - table[i][0];
+        let (u_max, _) = points[i].u_bound(x[i], 1.0);
+        x[i + 1] = (x[i] + 2.0 * ds * u_max).min(k[i + 1]);
+    }
+    Ok((0..n)
+        .map(|i| {
+            let a = if i + 1 < n {
+                (x[i + 1] - x[i]) / (2.0 * (table[i + 1][0] - table[i][0]))
+            } else {
+                0.0
+            };
+            let v = x[i].sqrt();
+            ProfilePoint {
+                s_m: table[i][0],
+                v_mps: v,
+                a_mps2: a,
+                omega_radps: limits.omega_factor * v * table[i][1],
+                eta: points[i].eta(x[i], a),
+                binds: points[i].active(x[i], a),
+            }
+        })
+        .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dynamics::normal_loads;
+
+    fn params() -> DdmrParams {
+        crate::model::load_robot(
+            std::path::Path::new("urdf/ddmr.urdf"),
+            &crate::model::JointNames::default(),
+        )
+        .unwrap()
+        .params()
+    }
+
+    fn limits() -> ProfileLimits {
+        ProfileLimits {
+            eta_max: 0.9,
+            speed_cap_mps: 50.0,
+            accel_mps2: 100.0,
+            effort_nm: [None, None],
+            wheel_speed_radps: [None, None],
+            omega_factor: 1.0,
+        }
+    }
+
+    #[test]
+    fn on_a_circle_the_cruise_speed_is_where_the_lateral_force_reaches_the_bound() {
+        // A 1 m-radius circle of 10 m: in the middle the profile cruises at the speed where
+        // η = 0.9 on the inner wheel. The bundled robot with its CoM moved over the axle
+        // midpoint and no products of inertia, so that the closed form below is exact.
+        let mut p = params();
+        p.com_m = [0.0, 0.0, p.com_m[2]];
+        p.product_xz_yz_kgm2 = [0.0, 0.0];
+        let opts = ModelOptions::default();
+        let mu = 0.355;
+        let table: Vec<[f64; 3]> = (0..=2000).map(|i| [i as f64 * 0.005, 1.0, 0.0]).collect();
+        let prof =
+            friction_limited_profile(&p, &opts, FrictionLaw::from(mu), &table, &limits()).unwrap();
+        let mid = prof[1000];
+        let eta = mid.eta[0].max(mid.eta[1]);
+        assert!((eta - 0.9).abs() < 2e-3, "η in the middle {eta}");
+        assert_eq!(mid.binds, Binding::Friction);
+        assert!(prof[0].v_mps == 0.0 && prof[2000].v_mps == 0.0);
+        for q in &prof {
+            let e = q.eta[0].max(q.eta[1]);
+            assert!(e <= 0.9 + 1e-6, "η {e} at s = {}", q.s_m);
+        }
+        // Closed form (the default equal lateral split, no longitudinal force at cruise): each wheel carries m a_y / 2 with a_y = V² / R; the inner (left)
+        // wheel's load drops by a_y (m h + 2 Iw / r) / (2 l) (load transfer and the wheels'
+        // gyroscopic moment), so η_left = 0.9 at
+        // V² / R = 0.9 μ N1₀ / (m / 2 + 0.9 μ (m h + 2 Iw / r) / (2 l)).
+        let n10 = normal_loads(&p, 0.0, 0.0, 0.0, 0.0).normal_n[0];
+        let (m, h, l) = (p.mass_kg, p.com_height_m, p.half_track_m);
+        let gyro = 2.0 * p.wheel_axial_inertia_kgm2 / p.wheel_radius_m;
+        let v = (0.9 * mu * n10 / (0.5 * m + 0.9 * mu * (m * h + gyro) / (2.0 * l))).sqrt();
+        assert!(
+            (mid.v_mps - v).abs() < 1e-3 * v,
+            "{} m/s vs closed form {v} m/s",
+            mid.v_mps
+        );
+    }
+
+    #[test]
+    fn a_wheel_speed_limit_caps_the_straight() {
+        let p = params();
+        let mut l = limits();
+        l.wheel_speed_radps = [Some(5.0), Some(5.0)];
+        let table: Vec<[f64; 3]> = (0..=2000).map(|i| [i as f64 * 0.005, 0.0, 0.0]).collect();
+        let prof = friction_limited_profile(
+            &p,
+            &ModelOptions::default(),
+            FrictionLaw::from(0.355),
+            &table,
+            &l,
+        )
+        .unwrap();
+        let v_cap = 5.0 * p.wheel_radius_m;
+        let mid = prof[1000];
+        assert!(
+            (mid.v_mps - v_cap).abs() < 1e-6 * v_cap,
+            "{} vs {v_cap}",
+            mid.v_mps
+        );
+        assert_eq!(mid.binds, Binding::WheelSpeed);
+        // On the straight the start is held by friction (traction) or the accel bound.
+        assert!(matches!(prof[1].binds, Binding::Friction | Binding::Accel));
+    }
+}

@@ -1,0 +1,210 @@
+//! Least-squares B-spline fits of a logged motion: the curve through noisy poses, and the arc
+//! length against time (with `curvo` for the curves and their derivatives, as in
+//! [`super::path`]).
+//!
+//! The rule (stated in `docs/physics.md` and the `[trajectory]` field docs): a clamped B-spline
+//! of the scenario's degree with uniformly spaced knots — one knot span per
+//! `fit_knot_spacing_m` of the poses' chord length for the curve, per `fit_knot_spacing_s` for
+//! the timing — fitted by least squares, with a second-difference penalty on the control points
+//! of weight [`PENALTY`] (relative to the data's) so that a span without data stays defined. The
+//! knot spacing is the filter: features shorter than about one span are smoothed away, noise
+//! averages over the poses of a span.
+
+use curvo::prelude::{KnotVector, NurbsCurve};
+use nalgebra::{Const, OPoint};
+
+/// Weight of the second-difference penalty, relative to the mean weight of the data on one
+/// control point.
+const PENALTY: f64 = 1e-6;
+
+/// A clamped knot vector on [0, 1] with `spans` uniform spans.
+pub(super) fn clamped_uniform_knots(degree: usize, spans: usize) -> Vec<f64> {
+    let mut k = vec![0.0; degree + 1];
+    k.extend((1..spans).map(|i| i as f64 / spans as f64));
+    k.extend(std::iter::repeat_n(1.0, degree + 1));
+    k
+}
+
+/// Control points of the least-squares B-spline of `degree` with `spans` uniform spans on
+/// [0, 1] through `values` at parameters `u` (each in [0, 1]). The normal equations are banded
+/// (bandwidth `degree`) and solved by a banded Cholesky factorisation: linear in the number of
+/// control points. Fails when the system is singular (fewer data than the curve needs).
+pub(super) fn least_squares<const D: usize>(
+    u: &[f64],
+    values: &[[f64; D]],
+    degree: usize,
+    spans: usize,
+) -> Result<Vec<[f64; D]>, String> {
+    let n = spans + degree;
+    let knots = KnotVector::new(clamped_uniform_knots(degree, spans));
+    let bw = degree + 1;
+    // Lower band of the normal matrix: a[i][j] = A[i][i - j].
+    let mut a = vec![vec![0.0; bw]; n];
+    let mut rhs = vec![[0.0; D]; n];
+    for (&ui, v) in u.iter().zip(values) {
+        let span = knots.find_knot_span_index(n - 1, degree, ui);
+        let basis = knots.basis_functions(span, ui, degree);
+        let first = span - degree;
+        for (p, bp) in basis.iter().enumerate() {
+            for (q, bq) in basis.iter().enumerate().take(p + 1) {
+                a[first + p][p - q] += bp * bq;
+            }
+            for d in 0..D {
+                rhs[first + p][d] += bp * v[d];
+            }
+        }
+    }
+    let mean_diag = a.iter().map(|r| r[0]).sum::<f64>() / n as f64;
+    let w = PENALTY * mean_diag.max(f64::MIN_POSITIVE);
+    // Second differences c[i] - 2 c[i+1] + c[i+2]: add w Dᵀ D.
+    for i in 0..n.saturating_sub(2) {
+        let row = [(i, 1.0), (i + 1, -2.0), (i + 2, 1.0)];
+        for &(p, cp) in &row {
+            for &(q, cq) in &row {
+                if q <= p && p - q < bw {
+                    a[p][p - q] += w * cp * cq;
+                }
+            }
+        }
+    }
+    banded_cholesky_solve(&mut a, &mut rhs)?;
+    Ok(rhs)
+}
+
+/// Solves A x = b in place (b becomes x) for a symmetric positive-definite band matrix given by
+/// its lower band `a[i][j] = A[i][i - j]`.
+fn banded_cholesky_solve<const D: usize>(
+    a: &mut [Vec<f64>],
+    b: &mut [[f64; D]],
+) -> Result<(), String> {
+    let n = a.len();
+    let bw = a.first().map_or(0, Vec::len);
+    for i in 0..n {
+        for j in i.saturating_sub(bw - 1)..=i {
+            let mut sum = a[i][i - j];
+            for k in i.saturating_sub(bw - 1).max(j.saturating_sub(bw - 1))..j {
+                sum -= a[i][i - k] * a[j][j - k];
+            }
+            if i == j {
+                if !(sum > 0.0 && sum.is_finite()) {
+                    return Err(format!(
+                        "the least-squares system is singular at control point {i} (too few poses for the knot spacing)"
+                    ));
+                }
+                a[i][0] = sum.sqrt();
+            } else {
+                a[i][i - j] = sum / a[j][0];
+            }
+        }
+    }
+    for i in 0..n {
+        for k in i.saturating_sub(bw - 1)..i {
+            let l = a[i][i - k];
+            for d in 0..D {
+                b[i][d] -= l * b[k][d];
+            }
+        }
+        for d in 0..D {
+            b[i][d] /= a[i][0];
+        }
+    }
+    for i in (0..n).rev() {
+        for k in i + 1..(i + bw).min(n) {
+            let l = a[k][k - i];
+            for d in 0..D {
+                b[i][d] -= l * b[k][d];
+            }
+        }
+        for d in 0..D {
+            b[i][d] /= a[i][0];
+        }
+    }
+    Ok(())
+}
+
+/// Arc length against time, fitted to timed poses: s(t) and its first two derivatives.
+#[derive(Debug, Clone)]
+pub struct TimingFit {
+    curve: NurbsCurve<f64, Const<2>>,
+    /// Duration of the fitted motion, s.
+    pub duration_s: f64,
+}
+
+impl TimingFit {
+    /// The least-squares fit of arc lengths `s_m` at times `t_s` (from 0, increasing), one knot
+    /// span per `spacing_s` (at least one).
+    pub fn fit(
+        t_s: &[f64],
+        s_m: &[f64],
+        degree: usize,
+        spacing_s: f64,
+    ) -> Result<TimingFit, String> {
+        let duration_s = *t_s.last().ok_or("no poses")?;
+        if !(duration_s > 0.0) {
+            return Err("the poses span no time".into());
+        }
+        let spans = ((duration_s / spacing_s).round() as usize).max(1);
+        let u: Vec<f64> = t_s.iter().map(|t| t / duration_s).collect();
+        let values: Vec<[f64; 1]> = s_m.iter().map(|s| [*s]).collect();
+        let ctrl = least_squares(&u, &values, degree, spans)?;
+        let points = ctrl.iter().map(|c| OPoint::from([c[0], 1.0])).collect();
+        let curve = NurbsCurve::try_new(degree, points, clamped_uniform_knots(degree, spans))
+            .map_err(|e| format!("timing curve: {e:#}"))?;
+        Ok(TimingFit { curve, duration_s })
+    }
+
+    /// (s, ds/dt, d²s/dt²) at time `t_s`, clamped to [0, duration].
+    pub fn at(&self, t_s: f64) -> (f64, f64, f64) {
+        let t = t_s.clamp(0.0, self.duration_s);
+        let d = self.curve.rational_derivatives(t / self.duration_s, 2);
+        let scale = 1.0 / self.duration_s;
+        (d[0].x, d[1].x * scale, d[2].x * scale * scale)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_polynomial_of_the_degree_is_reproduced_exactly() {
+        // s(t) = 1 + 2t + 3t² − t³ is a cubic: the cubic fit reproduces it and its derivatives.
+        let t: Vec<f64> = (0..=200).map(|i| i as f64 * 0.01).collect();
+        let f = |t: f64| 1.0 + 2.0 * t + 3.0 * t * t - t * t * t;
+        let s: Vec<f64> = t.iter().map(|t| f(*t)).collect();
+        let fit = TimingFit::fit(&t, &s, 3, 0.25).unwrap();
+        for t in [0.0, 0.37, 1.0, 1.99] {
+            let (s, v, a) = fit.at(t);
+            assert!((s - f(t)).abs() < 1e-5, "s at {t}: {s} vs {}", f(t));
+            assert!((v - (2.0 + 6.0 * t - 3.0 * t * t)).abs() < 1e-4, "v at {t}");
+            assert!((a - (6.0 - 6.0 * t)).abs() < 1e-3, "a at {t}");
+        }
+    }
+
+    #[test]
+    fn a_span_without_data_is_bridged_not_singular() {
+        // Data on [0, 0.3] and [0.7, 1] only; ten spans, so some have no data.
+        let u: Vec<f64> = (0..=30)
+            .map(|i| i as f64 * 0.01)
+            .chain((70..=100).map(|i| i as f64 * 0.01))
+            .collect();
+        let v: Vec<[f64; 1]> = u.iter().map(|u| [2.0 * u]).collect();
+        let c = least_squares(&u, &v, 3, 10).unwrap();
+        assert!(c.iter().all(|c| c[0].is_finite()));
+        // A straight line is in the space and has no second difference: it is recovered.
+        let fit_mid = c[6][0];
+        assert!(
+            (fit_mid - 2.0 * (6.0 - 1.0) / 10.0).abs() < 0.05,
+            "{fit_mid}"
+        );
+    }
+
+    #[test]
+    fn too_few_data_for_the_spans_is_an_error_or_a_finite_curve() {
+        let u = [0.0, 1.0];
+        let v = [[0.0], [1.0]];
+        // Two points, a cubic of 13 control points: the penalty makes it solvable (a line).
+        let c = least_squares(&u, &v, 3, 10).unwrap();
+        assert!(c.iter().all(|c| c[0].is_finite()));
+    }
+}

@@ -1,0 +1,295 @@
+//! A plan given as data instead of waypoints: timed (or untimed) poses from a CSV file, or poses
+//! integrated from velocity commands (a bag's `cmd_vel`, read by [`crate::bag`]). The reference
+//! is fitted to them ([`super::fit`]).
+
+use std::path::{Path, PathBuf};
+
+use crate::error::{Error, Result};
+use crate::units::fmt_num;
+
+/// Most poses a plan may hold (a 30-minute log at 1 kHz).
+pub const MAX_PLAN_POSES: usize = 2_000_000;
+
+/// Speeds below this are "not moving" when poses are integrated from commands, m/s (rad/s).
+const STILL: f64 = 1e-3;
+
+/// Poses of a plan, in the world frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plan {
+    /// The file it came from.
+    pub file: PathBuf,
+    /// Time of each pose from the first, s (`None`: untimed; the scenario's profile times it).
+    pub t_s: Option<Vec<f64>>,
+    /// Position of the axle midpoint, m.
+    pub x_m: Vec<f64>,
+    /// Position of the axle midpoint, m.
+    pub y_m: Vec<f64>,
+    /// Heading, rad, when given.
+    pub theta_rad: Option<Vec<f64>>,
+    /// Forward speed, m/s, when given (compared with the fitted speed, not used for the fit).
+    pub v_mps: Option<Vec<f64>>,
+}
+
+impl Plan {
+    /// The poses as points.
+    pub fn points_m(&self) -> Vec<[f64; 2]> {
+        self.x_m
+            .iter()
+            .zip(&self.y_m)
+            .map(|(x, y)| [*x, *y])
+            .collect()
+    }
+
+    /// A plan from a CSV file's text: a header naming the columns (`t_s`, `x_m`, `y_m`, and
+    /// optionally `theta_rad`, `v_mps`, `omega_radps`, in any order; `x_m` and `y_m`
+    /// required), then one pose a row. Errors name the file, the row and the column.
+    pub fn from_csv(file: &Path, text: &str) -> Result<Plan> {
+        const KNOWN: [&str; 6] = ["t_s", "x_m", "y_m", "theta_rad", "v_mps", "omega_radps"];
+        let bad = |field: String, m: String| Error::invalid(file, field, m);
+        let mut lines = text
+            .lines()
+            .enumerate()
+            .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
+        let (_, header) = lines
+            .next()
+            .ok_or_else(|| bad("header".into(), "the file is empty".into()))?;
+        let names: Vec<&str> = header.split(',').map(str::trim).collect();
+        for (i, n) in names.iter().enumerate() {
+            if !KNOWN.contains(n) {
+                return Err(bad(
+                    format!("header column {}", i + 1),
+                    format!(
+                        "unknown column '{n}': the columns are {} (units in the names)",
+                        KNOWN.join(", ")
+                    ),
+                ));
+            }
+            if names[..i].contains(n) {
+                return Err(bad(
+                    format!("header column {}", i + 1),
+                    format!("'{n}' appears twice"),
+                ));
+            }
+        }
+        let col = |n: &str| names.iter().position(|c| *c == n);
+        let (Some(ix), Some(iy)) = (col("x_m"), col("y_m")) else {
+            return Err(bad(
+                "header".into(),
+                format!("needs the columns x_m and y_m, got '{}'", header.trim()),
+            ));
+        };
+        let mut cols: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
+        for (line_no, line) in lines {
+            let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+            if cells.len() != names.len() {
+                return Err(bad(
+                    format!("line {}", line_no + 1),
+                    format!("{} cells, the header has {}", cells.len(), names.len()),
+                ));
+            }
+            for (c, cell) in cells.iter().enumerate() {
+                let v: f64 = cell.parse().map_err(|_| {
+                    bad(
+                        format!("line {}, column {}", line_no + 1, names[c]),
+                        format!("'{cell}' is not a number"),
+                    )
+                })?;
+                if !v.is_finite() {
+                    return Err(bad(
+                        format!("line {}, column {}", line_no + 1, names[c]),
+                        format!("{cell} is not finite"),
+                    ));
+                }
+                cols[c].push(v);
+            }
+            if cols[0].len() > MAX_PLAN_POSES {
+                return Err(bad(
+                    "rows".into(),
+                    format!("more than {MAX_PLAN_POSES} poses: thin the plan"),
+                ));
+            }
+        }
+        let take = |i: Option<usize>| i.map(|i| cols[i].clone());
+        let plan = Plan {
+            file: file.to_path_buf(),
+            t_s: take(col("t_s")),
+            x_m: cols[ix].clone(),
+            y_m: cols[iy].clone(),
+            theta_rad: take(col("theta_rad")),
+            v_mps: take(col("v_mps")),
+        };
+        plan.checked()
+    }
+
+    /// A plan from timed poses (a bag's `nav_msgs/Path`); `t_s` `None` when untimed.
+    pub fn from_poses(
+        file: &Path,
+        t_s: Option<Vec<f64>>,
+        x_m: Vec<f64>,
+        y_m: Vec<f64>,
+        theta_rad: Vec<f64>,
+    ) -> Result<Plan> {
+        Plan {
+            file: file.to_path_buf(),
+            t_s,
+            x_m,
+            y_m,
+            theta_rad: Some(theta_rad),
+            v_mps: None,
+        }
+        .checked()
+    }
+
+    /// Poses integrated from velocity commands held from each command's time to the next (a
+    /// robot's `cmd_vel`), from the pose (0, 0, 0): exact arcs. The last command ends the
+    /// motion. A turn in place before the first move or after the last leaves the position
+    /// where it is (the reference starts and ends on the path). Refuses a turn in place between
+    /// moves and a command that drives backwards (cosim follows a path driven forwards), naming
+    /// the command's index and time.
+    pub fn from_twists(
+        file: &Path,
+        t_s: &[f64],
+        v_mps: &[f64],
+        omega_radps: &[f64],
+    ) -> Result<Plan> {
+        let bad = |m: String| Error::invalid(file, "trajectory.topic", m);
+        let (mut x, mut y, mut th) = (0.0f64, 0.0f64, 0.0f64);
+        let (mut xs, mut ys, mut ths) = (vec![x], vec![y], vec![th]);
+        let moving = |i: usize| v_mps[i] > STILL;
+        let first = (0..v_mps.len()).find(|&i| moving(i)).unwrap_or(v_mps.len());
+        let last = (0..v_mps.len()).rev().find(|&i| moving(i)).unwrap_or(0);
+        for i in 0..t_s.len().saturating_sub(1) {
+            let (v, w) = (v_mps[i], omega_radps[i]);
+            if v < -STILL {
+                return Err(bad(format!(
+                    "command {i} (t = {} s) drives backwards at {} m/s: cosim follows a path driven forwards",
+                    fmt_num(t_s[i]),
+                    fmt_num(v)
+                )));
+            }
+            if (first..last).contains(&i) && !moving(i) && w.abs() > STILL {
+                return Err(bad(format!(
+                    "command {i} (t = {} s) turns in place ({} rad/s at {} m/s): cosim follows a path; split the plan at the turn",
+                    fmt_num(t_s[i]),
+                    fmt_num(w),
+                    fmt_num(v)
+                )));
+            }
+            let dt = t_s[i + 1] - t_s[i];
+            let dth = w * dt;
+            let (dx, dy) = if dth.abs() < 1e-9 {
+                (v * dt * th.cos(), v * dt * th.sin())
+            } else {
+                let r = v / w;
+                (
+                    r * ((th + dth).sin() - th.sin()),
+                    -r * ((th + dth).cos() - th.cos()),
+                )
+            };
+            x += dx;
+            y += dy;
+            th += dth;
+            xs.push(x);
+            ys.push(y);
+            ths.push(th);
+        }
+        Plan {
+            file: file.to_path_buf(),
+            t_s: Some(t_s.to_vec()),
+            x_m: xs,
+            y_m: ys,
+            theta_rad: Some(ths),
+            v_mps: Some(v_mps.to_vec()),
+        }
+        .checked()
+    }
+
+    /// Checks the counts, that the times start at 0 (shifted there) and increase strictly.
+    fn checked(mut self) -> Result<Plan> {
+        let bad = |field: &str, m: String| Error::invalid(&self.file, field, m);
+        if self.x_m.len() < 4 {
+            return Err(bad(
+                "rows",
+                format!("{} poses: a plan needs at least 4", self.x_m.len()),
+            ));
+        }
+        if self.x_m.len() > MAX_PLAN_POSES {
+            return Err(bad(
+                "rows",
+                format!(
+                    "{} poses, above {MAX_PLAN_POSES}: thin the plan",
+                    self.x_m.len()
+                ),
+            ));
+        }
+        if let Some(t) = &mut self.t_s {
+            for i in 1..t.len() {
+                if !(t[i] > t[i - 1]) {
+                    return Err(Error::invalid(
+                        &self.file,
+                        format!("pose {i} time"),
+                        format!(
+                            "t = {} s is not after the previous pose's {} s: time stamps must increase",
+                            fmt_num(t[i]),
+                            fmt_num(t[i - 1])
+                        ),
+                    ));
+                }
+            }
+            let t0 = t[0];
+            t.iter_mut().for_each(|v| *v -= t0);
+        }
+        Ok(self)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_csv_plan_reads_its_columns_by_name_in_any_order() {
+        let p = Plan::from_csv(
+            Path::new("p.csv"),
+            "y_m,t_s,x_m\n0,1,0\n0,2,1\n0.1,3,2\n0.2,4,3\n",
+        )
+        .unwrap();
+        assert_eq!(p.t_s, Some(vec![0.0, 1.0, 2.0, 3.0]));
+        assert_eq!(p.x_m, vec![0.0, 1.0, 2.0, 3.0]);
+        assert_eq!(p.y_m[3], 0.2);
+    }
+
+    #[test]
+    fn a_bad_csv_plan_names_the_line_and_column() {
+        let e = |text: &str| {
+            Plan::from_csv(Path::new("p.csv"), text)
+                .unwrap_err()
+                .to_string()
+        };
+        assert!(e("x_m,speed\n").contains("unknown column 'speed'"));
+        assert!(e("t_s,x_m\n").contains("x_m and y_m"));
+        assert!(e("x_m,y_m\n0,0\n1,x\n").contains("line 3, column y_m"));
+        let m = e("t_s,x_m,y_m\n0,0,0\n1,1,0\n0.5,2,0\n3,3,0\n");
+        assert!(
+            m.contains("pose 2 time") && m.contains("must increase"),
+            "{m}"
+        );
+    }
+
+    #[test]
+    fn commands_integrate_to_exact_arcs() {
+        // 1 m/s at 1 rad/s for π/2 s: a quarter circle of radius 1 from (0, 0) heading +x.
+        let n = 101;
+        let t: Vec<f64> = (0..n)
+            .map(|i| i as f64 * std::f64::consts::FRAC_PI_2 / 100.0)
+            .collect();
+        let p = Plan::from_twists(Path::new("b.mcap"), &t, &vec![1.0; n], &vec![1.0; n]).unwrap();
+        let (x, y) = (p.x_m[n - 1], p.y_m[n - 1]);
+        assert!(
+            (x - 1.0).abs() < 1e-12 && (y - 1.0).abs() < 1e-12,
+            "({x}, {y})"
+        );
+        let e = Plan::from_twists(Path::new("b.mcap"), &t, &vec![-1.0; n], &vec![0.0; n]);
+        assert!(e.unwrap_err().to_string().contains("backwards"));
+    }
+}
