@@ -175,7 +175,7 @@ pub(crate) fn profile_csv(f: &FastestProfile) -> String {
 }
 
 /// Period of the timed plan a planner takes, s.
-pub(crate) const PLAN_PERIOD_S: f64 = 0.05;
+pub(crate) const PLAN_PERIOD_S: f64 = 0.02;
 
 /// The friction-limited motion as a timed plan (`t_s,x_m,y_m,theta_rad,v_mps,omega_radps`,
 /// every [`PLAN_PERIOD_S`] and the last sample): the CSV plan cosim itself reads back.

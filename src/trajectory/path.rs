@@ -59,8 +59,8 @@ impl NurbsPath {
     }
 
     /// The least-squares B-spline of `degree` through `points_m` (a logged or planned path,
-    /// noisy and dense), one uniform knot span per `knot_spacing_m` of the points' chord length
-    /// (the rule of [`super::fit`]). Also gives each point's curve parameter (its normalised
+    /// noisy and dense), one knot span per `knot_spacing_m` of the points' chord length and at
+    /// most one per four points, the knots placed by the points (the rule of [`super::fit`]). Also gives each point's curve parameter (its normalised
     /// chord length).
     pub fn fit(
         points_m: &[[f64; 2]],
@@ -77,18 +77,15 @@ impl NurbsPath {
             return Err("the poses do not move".into());
         }
         let u: Vec<f64> = chord.iter().map(|c| c / total).collect();
-        let spans = ((total / knot_spacing_m).round() as usize).max(1);
-        let ctrl = super::fit::least_squares(&u, points_m, degree, spans)?;
+        let spans = super::fit::span_count(total, knot_spacing_m, u.len());
+        let knots = super::fit::clamped_knots(&u, degree, spans);
+        let ctrl = super::fit::least_squares(&u, points_m, degree, &knots)?;
         let pts = ctrl
             .iter()
             .map(|c| nalgebra::Point3::new(c[0], c[1], 1.0))
             .collect();
-        let curve = NurbsCurve2D::<f64>::try_new(
-            degree,
-            pts,
-            super::fit::clamped_uniform_knots(degree, spans),
-        )
-        .map_err(|e| format!("fitted curve: {e:#}"))?;
+        let curve = NurbsCurve2D::<f64>::try_new(degree, pts, knots)
+            .map_err(|e| format!("fitted curve: {e:#}"))?;
         Ok((Self::from_curve(curve), u))
     }
 

@@ -9,6 +9,8 @@ mod inputs;
 mod lateral;
 mod model;
 mod outputs;
+mod plans;
+mod profile;
 mod properties;
 mod published;
 mod reliability;

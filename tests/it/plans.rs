@@ -1,0 +1,230 @@
+//! The user's own plan as the reference: CSV plans (timed and untimed, noisy), the bag source,
+//! and what is refused.
+
+use std::path::{Path, PathBuf};
+
+use crate::common::{cosim, refused, root, s, scratch, stderr, stdout, write};
+
+/// The paper scenario with its `points_m` line replaced by `trajectory` lines, named `name`,
+/// written into `dir` (paths made absolute).
+pub fn paper_with(dir: &Path, name: &str, trajectory: &str) -> PathBuf {
+    let text = std::fs::read_to_string(root().join("scenarios/paper.toml")).unwrap();
+    let line = text
+        .lines()
+        .find(|l| l.starts_with("points_m = "))
+        .expect("paper.toml has points_m");
+    let replaced = text.replace(line, trajectory);
+    assert_ne!(replaced, text, "the points_m line was replaced");
+    let named = replaced.replace("name = \"paper\"", &format!("name = \"{name}\""));
+    assert_ne!(named, replaced, "the name was replaced");
+    let abs = named.replace("\"../", &format!("\"{}/", root().display()));
+    assert_ne!(abs, named, "the relative paths were made absolute");
+    write(dir, &format!("{name}.toml"), &abs)
+}
+
+/// (t, η left, η right) of the model in a run's `timeseries.csv`.
+fn predicted_eta(out: &Path) -> Vec<[f64; 3]> {
+    let text = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |n: &str| header.iter().position(|c| *c == n).unwrap();
+    let (t, l, r) = (col("t_s"), col("eta1_pred"), col("eta2_pred"));
+    lines
+        .map(|line| {
+            let c: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+            [c[t], c[l], c[r]]
+        })
+        .collect()
+}
+
+/// A deterministic standard normal sequence (xorshift64* and Box–Muller).
+struct Gauss(u64);
+
+impl Gauss {
+    fn uniform(&mut self) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        ((self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+    }
+    fn next(&mut self) -> f64 {
+        let (u, v) = (self.uniform(), self.uniform());
+        (-2.0 * u.ln()).sqrt() * (2.0 * std::f64::consts::PI * v).cos()
+    }
+}
+
+/// The paper's reference (`cosim path`) sampled every `every`-th sample as `t_s,x_m,y_m`, with
+/// Gaussian noise of `sigma_m` on each coordinate.
+fn sampled_paper_plan(dir: &Path, every: usize, sigma_m: f64, timed: bool) -> String {
+    let out = dir.join("path");
+    let o = cosim(&["path", "scenarios/paper.toml", "--out", s(&out)], &root());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(out.join("reference.csv")).unwrap();
+    let rows: Vec<Vec<f64>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    let mut g = Gauss(0x9e37_79b9_7f4a_7c15);
+    let mut csv = String::from(if timed { "t_s,x_m,y_m\n" } else { "x_m,y_m\n" });
+    for (k, r) in rows.iter().enumerate() {
+        if k % every == 0 || k + 1 == rows.len() {
+            let (x, y) = (r[2] + sigma_m * g.next(), r[3] + sigma_m * g.next());
+            if timed {
+                csv.push_str(&format!("{},{x},{y}\n", r[0]));
+            } else {
+                csv.push_str(&format!("{x},{y}\n"));
+            }
+        }
+    }
+    csv
+}
+
+#[test]
+fn the_paper_path_logged_at_20_hz_with_2_mm_noise_predicts_the_waypoint_scenarios_eta() {
+    // The stated rule: a cubic least-squares fit, knots every 0.25 m of path and every 0.5 s
+    // of time. Tolerances: η RMS difference ≤ 0.01 over the run, ≤ 0.03 away from the
+    // acceleration steps at the ends (2 s), max η within 0.04, and no slip predicted.
+    let dir = scratch("plan_noisy_paper");
+    let plan = write(&dir, "log.csv", &sampled_paper_plan(&dir, 50, 0.002, true));
+    let scenario = paper_with(&dir, "paper_log", &format!("file = \"{}\"", s(&plan)));
+    let (logged, waypoints) = (dir.join("logged"), dir.join("waypoints"));
+    let o = cosim(&["run", s(&scenario), "--out", s(&logged)], &root());
+    assert!(o.status.success(), "{}{}", stdout(&o), stderr(&o));
+    assert!(stdout(&o).contains("path HOLDS"), "{}", stdout(&o));
+    let o = cosim(
+        &["run", "scenarios/paper.toml", "--out", s(&waypoints)],
+        &root(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (a, b) = (predicted_eta(&waypoints), predicted_eta(&logged));
+    let n = a.len().min(b.len());
+    assert!(
+        (a.len() as f64 - b.len() as f64).abs() < 0.005 * a.len() as f64,
+        "durations: {} vs {} samples",
+        a.len(),
+        b.len()
+    );
+    let end = a[n - 1][0];
+    let (mut sq, mut interior_max) = (0.0f64, 0.0f64);
+    for k in 0..n {
+        let d = (a[k][1] - b[k][1]).abs().max((a[k][2] - b[k][2]).abs());
+        sq += d * d;
+        if a[k][0] > 2.0 && a[k][0] < end - 2.0 {
+            interior_max = interior_max.max(d);
+        }
+    }
+    let rms = (sq / n as f64).sqrt();
+    assert!(rms <= 0.01, "η RMS difference {rms}");
+    assert!(
+        interior_max <= 0.03,
+        "interior max η difference {interior_max}"
+    );
+    let max = |v: &[[f64; 3]]| v.iter().map(|r| r[1].max(r[2])).fold(0.0, f64::max);
+    assert!(
+        (max(&a) - max(&b)).abs() <= 0.04,
+        "max η {} vs {}",
+        max(&b),
+        max(&a)
+    );
+    let summary = std::fs::read_to_string(logged.join("summary.json")).unwrap();
+    assert!(summary.contains("\"predicted_slip\": false"), "{summary}");
+}
+
+#[test]
+fn an_untimed_csv_plan_is_timed_by_the_scenarios_profile() {
+    let dir = scratch("plan_untimed");
+    let plan = write(
+        &dir,
+        "poses.csv",
+        &sampled_paper_plan(&dir, 100, 0.0, false),
+    );
+    let scenario = paper_with(&dir, "paper_untimed", &format!("file = \"{}\"", s(&plan)));
+    let out = dir.join("path_out");
+    let o = cosim(&["path", s(&scenario), "--out", s(&out)], &root());
+    assert!(o.status.success(), "{}", stderr(&o));
+    // The waypoint path is 13.000 m at 0.2 m/s with 0.25 m/s² ramps: 65.8 s. The fitted
+    // path's length is within 0.1 % of it, so the profile's duration is too.
+    let said = stdout(&o);
+    let length: f64 = said
+        .split('(')
+        .nth(1)
+        .unwrap()
+        .split(" m")
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(
+        (length - 13.0).abs() < 0.013,
+        "fitted length {length} m: {said}"
+    );
+    let secs: f64 = said
+        .split(", ")
+        .nth(1)
+        .unwrap()
+        .split(" s")
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!((secs - 65.8).abs() < 0.1, "duration {secs} s: {said}");
+}
+
+#[test]
+fn a_csv_plan_that_is_not_a_plan_is_refused_naming_the_file_and_the_line() {
+    let dir = scratch("plan_refused");
+    let run = |name: &str, csv: &str, extra: &str| {
+        let plan = write(&dir, &format!("{name}.csv"), csv);
+        let sc = paper_with(&dir, name, &format!("file = \"{}\"{extra}", s(&plan)));
+        cosim(
+            &["path", s(&sc), "--out", s(&dir.join(format!("{name}_out")))],
+            &root(),
+        )
+    };
+    let back = "t_s,x_m,y_m\n0,0,0\n1,1,0\n0.5,2,0\n3,3,0\n4,4,0\n";
+    refused(
+        &run("back_in_time", back, ""),
+        &["back_in_time.csv", "pose 2 time", "must increase"],
+    );
+    refused(
+        &run("unknown_column", "t_s,x_m,y_m,speed\n", ""),
+        &["unknown_column.csv", "unknown column 'speed'"],
+    );
+    refused(
+        &run("nan_cell", "x_m,y_m\n0,0\n1,NaN\n2,0\n3,0\n", ""),
+        &["nan_cell.csv", "line 3, column y_m", "not finite"],
+    );
+    refused(
+        &run(
+            "with_topic",
+            "x_m,y_m\n0,0\n1,0\n2,0\n3,0\n",
+            "\ntopic = \"/plan\"",
+        ),
+        &["trajectory.topic", "a CSV plan has none"],
+    );
+    refused(
+        &run("too_few", "x_m,y_m\n0,0\n1,0\n", ""),
+        &["too_few.csv", "at least 4"],
+    );
+    let both = paper_with(
+        &dir,
+        "both",
+        "points_m = [[0.0, 0.0], [1.0, 0.0], [2.0, 0.5], [3.0, 0.5]]\nfile = \"x.csv\"",
+    );
+    refused(
+        &cosim(
+            &["path", s(&both), "--out", s(&dir.join("both_out"))],
+            &root(),
+        ),
+        &["trajectory.file", "either points_m or file"],
+    );
+    let missing = paper_with(&dir, "missing", "file = \"no_such_plan.csv\"");
+    refused(
+        &cosim(
+            &["path", s(&missing), "--out", s(&dir.join("missing_out"))],
+            &root(),
+        ),
+        &["trajectory.file", "no such file", "no_such_plan.csv"],
+    );
+}

@@ -1,0 +1,108 @@
+//! `cosim profile`: the friction-limited speed profile, its limits, and the engine's check.
+
+use crate::common::{cosim, root, s, scratch, stderr, stdout, write};
+
+fn json(path: &std::path::Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+#[test]
+fn the_paper_paths_fastest_profile_holds_in_the_engine_and_slips_above_it_where_friction_binds() {
+    let out = scratch("profile_paper").join("out");
+    let o = cosim(
+        &["profile", "scenarios/paper_fastest.toml", "--out", s(&out)],
+        &root(),
+    );
+    assert!(o.status.success(), "{}{}", stdout(&o), stderr(&o));
+    assert!(stdout(&o).contains("CONFIRMED"), "{}", stdout(&o));
+    let j = json(&out.join("profile.json"));
+    let checks = j["engine_checks"].as_array().unwrap();
+    assert_eq!(checks[0]["scale"], 1.0);
+    assert_eq!(checks[0]["engine_slips"], false, "{j}");
+    assert!(checks[1]["scale"].as_f64().unwrap() > 1.0);
+    assert_eq!(checks[1]["engine_slips"], true, "{j}");
+    assert!(
+        checks[1]["onset_from_binding_m"].as_f64().unwrap() <= 0.25,
+        "{j}"
+    );
+    // Faster than the constant cruise at the critical speed.
+    assert!(j["time_saved_vs_critical_s"].as_f64().unwrap() > 0.0, "{j}");
+    // The profile keeps η ≤ 1 − margin at its grid points, from rest to rest.
+    let csv = std::fs::read_to_string(out.join("profile.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    for r in &rows {
+        let eta = r[5].parse::<f64>().unwrap().max(r[6].parse().unwrap());
+        assert!(eta <= 0.9 + 1e-6, "η {eta} at s = {}", r[0]);
+    }
+    assert_eq!(rows[0][2], "0");
+    assert_eq!(rows.last().unwrap()[2], "0");
+    assert!(rows.iter().any(|r| r[7] == "friction"));
+    // The timed plan it writes is a plan cosim reads back, and it holds in the engine.
+    let plan = out.join("plan.csv");
+    let dir = out.parent().unwrap();
+    let sc = crate::plans::paper_with(dir, "from_profile", &format!("file = \"{}\"", s(&plan)));
+    let o = cosim(
+        &["run", s(&sc), "--out", s(&dir.join("from_profile"))],
+        &root(),
+    );
+    assert!(o.status.success(), "{}{}", stdout(&o), stderr(&o));
+    assert!(stdout(&o).contains("path HOLDS"), "{}", stdout(&o));
+}
+
+#[test]
+fn a_wheel_speed_limit_in_the_urdf_caps_the_profile() {
+    // `<limit effort="10" velocity="5">` on both wheel joints: every wheel's speed
+    // (V ± l Ω) / r stays at or below 5 rad/s, and the limit binds somewhere.
+    let dir = scratch("profile_limits");
+    let urdf = std::fs::read_to_string(root().join("urdf/ddmr.urdf")).unwrap();
+    let limited = urdf.replace(
+        "<axis xyz=\"0 1 0\"/>\n  </joint>",
+        "<axis xyz=\"0 1 0\"/>\n    <limit effort=\"10\" velocity=\"5\"/>\n  </joint>",
+    );
+    assert_eq!(
+        limited.matches("velocity=\"5\"").count(),
+        2,
+        "both wheel joints limited"
+    );
+    let urdf_path = write(&dir, "limited.urdf", &limited);
+    let text = std::fs::read_to_string(root().join("scenarios/paper_fastest.toml")).unwrap();
+    let sc_text = text
+        .replace("\"../urdf/ddmr.urdf\"", &format!("\"{}\"", s(&urdf_path)))
+        .replace("\"../", &format!("\"{}/", root().display()));
+    assert!(sc_text.contains("limited.urdf"));
+    let sc = write(&dir, "limited.toml", &sc_text);
+    let out = dir.join("out");
+    let o = cosim(&["profile", s(&sc), "--out", s(&out)], &root());
+    assert!(o.status.code() != Some(2), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(out.join("profile.csv")).unwrap();
+    let rows: Vec<Vec<f64>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').take(7).map(|x| x.parse().unwrap()).collect())
+        .collect();
+    assert!(
+        csv.contains(",wheel_speed\n"),
+        "the wheel speed limit binds somewhere"
+    );
+    let o = cosim(&["inspect", s(&urdf_path)], &root());
+    let radius: f64 = stdout(&o)
+        .lines()
+        .find(|l| l.trim_start().starts_with("wheel radius r"))
+        .and_then(|l| l.split_whitespace().nth(3))
+        .and_then(|x| x.parse().ok())
+        .expect("inspect prints the wheel radius");
+    let half_track = 0.15;
+    for r in &rows {
+        let (v, w) = (r[2], r[4]);
+        let wheel = (v.abs() + half_track * w.abs()) / radius;
+        assert!(
+            wheel <= 5.0 * (1.0 + 1e-6),
+            "wheel speed {wheel} rad/s at s = {}",
+            r[0]
+        );
+    }
+}
