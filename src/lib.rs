@@ -5,8 +5,9 @@
 //! compares where the model predicts slip with where the engine's wheels slip.
 //!
 //! Data flows one way: [`scenario`] loads [`model`] (the robot), [`friction`] (the wheel–ground
-//! law and its identification from load-cell pulls) and the specs of [`trajectory`],
-//! [`dynamics`] and [`engine`]; [`pipeline`] runs the two sides and [`compare`]s them;
+//! law and its identification from load-cell pulls) and the specs of [`trajectory`]
+//! (whose reference may come from a planner's ROS 2 bag, read by [`bag`], the only user of
+//! the MCAP and CDR crates), [`dynamics`] and [`engine`]; [`pipeline`] runs the two sides and [`compare`]s them;
 //! [`report`] and [`record`] write the results, through [`output`] (which paths a command may
 //! write, and writing them whole or not at all); [`cli`] sits on top. Below them all, `finite`
 //! finds a non-finite number in a result and [`error`] reads bounded input files.
@@ -22,6 +23,7 @@
 //! (`os`, the only libc user), the finiteness check (`finite`) and the small series helpers
 //! (`series`).
 
+pub mod bag;
 pub(crate) mod bench;
 pub mod cli;
 pub mod compare;
