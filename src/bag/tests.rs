@@ -880,3 +880,51 @@ fn the_writer_writes_ros2_schemas_and_cdr() {
         assert_eq!(message.unwrap().data[..4], [0x00, 0x01, 0x00, 0x00]);
     }
 }
+
+/// Writes a bag of a stamped path and stamped twists to `COSIM_BAG_OUT` for an outside check
+/// (`scripts/bag_crosscheck.py decode`); does nothing without it.
+#[test]
+fn write_a_bag_for_an_outside_decoder() {
+    let Some(out) = std::env::var_os("COSIM_BAG_OUT") else {
+        return;
+    };
+    write(
+        Path::new(&out),
+        &[
+            BagTopic::Path {
+                topic: "/plan",
+                frame_id: "map",
+                poses: &poses(true),
+            },
+            BagTopic::Twists {
+                topic: "/cmd_vel",
+                twists: &twists(),
+                stamped: true,
+            },
+            BagTopic::Twists {
+                topic: "/cmd_vel_raw",
+                twists: &twists(),
+                stamped: false,
+            },
+        ],
+    )
+    .unwrap();
+}
+
+/// A bag written by the Python `mcap-ros2-support` writer (`scripts/bag_crosscheck.py write`):
+/// another implementation's schemas, CDR and zstd chunks read as they were written.
+#[test]
+fn a_bag_written_by_mcap_ros2_python_reads() {
+    let f =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("src/bag/testdata/mcap_ros2_python.mcap");
+    let p = read_poses(&f, "/plan");
+    assert!(p.stamped);
+    assert_close(&p.t_s, &[0.0, 0.25, 0.5, 0.75], 1e-12, "t_s");
+    assert_close(&p.x_m, &[0.0, 0.5, 1.0, 1.5], 0.0, "x_m");
+    assert_close(&p.y_m, &[0.0, -0.25, -0.5, -0.75], 0.0, "y_m");
+    assert_close(&p.theta_rad, &[-0.5, -0.1, 0.3, 0.7], 1e-12, "theta_rad");
+    let t = read_twists(&f, "/cmd_vel");
+    assert_close(&t.t_s, &[0.0, 0.1, 0.2], 1e-12, "t_s");
+    assert_close(&t.v_mps, &[0.0, 0.1, 0.2], 1e-15, "v_mps");
+    assert_close(&t.omega_radps, &[0.0, -0.2, -0.4], 1e-15, "omega_radps");
+}
