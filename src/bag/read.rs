@@ -34,7 +34,6 @@ struct Channel {
 
 /// One message of the wanted topic.
 struct Raw {
-    channel_id: u16,
     log_time_ns: u64,
     data: Vec<u8>,
 }
@@ -125,7 +124,9 @@ pub fn read(file: &Path, topic: &str) -> Result<BagMotion> {
     }
     match kind {
         Kind::Path => path_poses(&scan.messages[0], topic).map(BagMotion::Poses),
-        Kind::Twist | Kind::TwistStamped => twists(&scan, topic).map(BagMotion::Twists),
+        Kind::Twist | Kind::TwistStamped => {
+            twists(&scan.messages, kind, topic).map(BagMotion::Twists)
+        }
     }
     .map_err(bad)
 }
@@ -243,9 +244,9 @@ fn scan(file: &Path, bytes: &[u8], topic: &str) -> Result<Scan> {
                     .schemas
                     .get(&channel.schema_id)
                     .is_some_and(|s| Kind::of(&s.name) == Some(Kind::Path));
-                if !(is_path && !scan.messages.is_empty()) {
+                // Of a Path topic, only the first message is read (and kept).
+                if !is_path || scan.messages.is_empty() {
                     scan.messages.push(Raw {
-                        channel_id: header.channel_id,
                         log_time_ns: header.log_time,
                         data: data.into_owned(),
                     });
@@ -384,9 +385,9 @@ fn path_poses(raw: &Raw, topic: &str) -> Result<BagPoses, String> {
     Ok(poses)
 }
 
-/// The twists of every message of `topic` (a Twist or TwistStamped topic).
-fn twists(scan: &Scan, topic: &str) -> Result<BagTwists, String> {
-    let n = scan.messages.len();
+/// The twists of the `messages` of `topic`, of `kind` Twist or TwistStamped.
+fn twists(messages: &[Raw], kind: Kind, topic: &str) -> Result<BagTwists, String> {
+    let n = messages.len();
     if n < 2 {
         return Err(format!(
             "topic {topic:?} holds 1 velocity command; a motion needs at least 2"
@@ -398,15 +399,13 @@ fn twists(scan: &Scan, topic: &str) -> Result<BagTwists, String> {
         omega_radps: Vec::with_capacity(n),
     };
     let mut ns = Vec::with_capacity(n);
-    let mut clock = "log time";
-    for (i, raw) in scan.messages.iter().enumerate() {
-        let kind = scan.channels[&raw.channel_id].schema_id;
-        let kind = Kind::of(&scan.schemas[&kind].name);
+    let stamped = kind == Kind::TwistStamped;
+    let clock = if stamped { "header stamp" } else { "log time" };
+    for (i, raw) in messages.iter().enumerate() {
         let which = format!("message {i} of topic {topic:?}");
         let cannot = |e: String| format!("{which} cannot be read: {e}");
-        let (twist, t) = if kind == Some(Kind::TwistStamped) {
+        let (twist, t) = if stamped {
             let m: msgs::TwistStamped = msgs::decode(&raw.data).map_err(cannot)?;
-            clock = "header stamp";
             (m.twist, i128::from(m.header.stamp.ns()))
         } else {
             let m: msgs::Twist = msgs::decode(&raw.data).map_err(cannot)?;
