@@ -5,12 +5,13 @@
 //! compares where the model predicts slip with where the engine's wheels slip.
 //!
 //! Data flows one way: [`scenario`] loads [`model`] (the robot), [`friction`] (the wheel–ground
-//! law and its identification from load-cell pulls) and the specs of [`trajectory`]
-//! (whose reference may come from a planner's ROS 2 bag, read by [`bag`], the only user of
-//! the MCAP and CDR crates), [`dynamics`] and [`engine`]; [`pipeline`] runs the two sides and [`compare`]s them;
-//! [`report`] and [`record`] write the results, through [`output`] (which paths a command may
-//! write, and writing them whole or not at all); [`cli`] sits on top. Below them all, `finite`
-//! finds a non-finite number in a result and [`error`] reads bounded input files.
+//! law and its identification from load-cell pulls) and the specs of [`trajectory`] (whose
+//! reference may be a planner's output, read from a ROS 2 bag by [`bag`], the only user of the
+//! MCAP and CDR crates), [`dynamics`] and [`engine`]; [`pipeline`] runs the two sides and
+//! [`compare`]s them; [`report`] and [`record`] write the results, through [`output`] (which
+//! paths a command may write, and writing them whole or not at all); [`cli`] sits on top. Below
+//! them all, `finite` finds a non-finite number in a result and [`error`] reads bounded input
+//! files.
 //!
 //! The library's surface is what a program using cosim needs: [`Scenario::load`],
 //! [`run_scenario`] and its [`RunResult`], the writers ([`report::check_and_write`] into an

@@ -17,8 +17,9 @@
 //!   being message 0; poses likewise from pose 0.
 //! - Times (`t_s`) are relative to the first pose or message (`t_s[0] = 0`), computed from the
 //!   integer nanoseconds, so a bag recorded on the wall clock (1.7e9 s) keeps its nanoseconds.
-//! - Yaw (`theta_rad`, in `[-π, π]`) comes from the whole quaternion, `atan2(2(wz + xy),
-//!   w² + x² − y² − z²)`, which needs no normalised quaternion; a zero quaternion is refused.
+//! - Yaw (`theta_rad`, in `[-π, π]`) comes from the whole quaternion,
+//!   `atan2(2(wz + xy), w² + x² − y² − z²)`, which needs no normalised quaternion; a quaternion
+//!   with no heading (zero, or pitched straight up or down) is refused.
 //! - A Path's times are its poses' header stamps. A topic may hold several Path messages (a
 //!   planner republishes its plan as it replans): cosim takes the **first** one, the plan the
 //!   robot started on, and ignores the rest. Its poses are untimed ([`BagPoses::stamped`] is
@@ -32,9 +33,11 @@
 //!   four components, which a differential-drive robot cannot follow, are ignored (but must be
 //!   finite, like every number read).
 //!
-//! Every problem is an [`Error::Invalid`](crate::Error::Invalid) naming the bag and the scenario field it concerns:
-//! `trajectory.topic` for a topic the bag does not hold, holds no message on, or holds in a
-//! type cosim does not read; `trajectory.file` for the file's content.
+//! Every problem is an [`Error::Invalid`](crate::Error::Invalid) naming the bag and the scenario
+//! field it concerns: [`TOPIC_FIELD`] (`trajectory.topic`) for a topic the bag does not hold,
+//! holds no message on, or holds in a type cosim does not read; [`FILE_FIELD`]
+//! (`trajectory.file`) for the file's content. A missing or unreadable file is an
+//! [`Error::Read`](crate::Error::Read).
 //!
 //! `mcap` and `cdr-encoding` (CDR, the serialisation of ROS 2 messages) are used only here
 //! (`cdr-encoding` only in `msgs`).

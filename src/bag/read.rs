@@ -264,7 +264,8 @@ fn not_mcap(bytes: &[u8]) -> String {
         "it is an SQLite database (a ROS 2 bag in the older db3 storage? `ros2 bag convert` \
          turns it into MCAP)"
     } else if bytes.starts_with(b"#ROSBAG") {
-        "it is a ROS 1 bag (convert it to a ROS 2 MCAP bag first, for example with `rosbags-convert`)"
+        "it is a ROS 1 bag (convert it to a ROS 2 MCAP bag first, for example with \
+         `rosbags-convert`)"
     } else if bytes.is_empty() {
         "it is empty"
     } else {
