@@ -65,7 +65,11 @@ pub fn read(file: &Path, topic: &str) -> Result<BagMotion> {
         return Err(Error::invalid(
             file,
             TOPIC_FIELD,
-            format!("the bag has no topic {topic:?}; {}", list_topics(&scan)),
+            format!(
+                "the bag has no topic {topic:?}{}; {}",
+                did_you_mean(&scan, topic),
+                list_topics(&scan)
+            ),
         ));
     }
     let type_of = |c: &Channel| scan.schemas.get(&c.schema_id);
@@ -158,6 +162,16 @@ fn read_file(file: &Path) -> Result<Vec<u8>> {
     crate::error::read_bytes(file)
 }
 
+/// ` (did you mean "/plan"?)` when `topic` lacks only the leading slash of a topic of the scan.
+fn did_you_mean(scan: &Scan, topic: &str) -> String {
+    let slashed = format!("/{topic}");
+    if !topic.starts_with('/') && scan.channels.values().any(|c| c.topic == slashed) {
+        format!(" (did you mean {slashed:?}?)")
+    } else {
+        String::new()
+    }
+}
+
 /// Every topic of the scan, with its type and message count, for an error message.
 fn list_topics(scan: &Scan) -> String {
     if scan.channels.is_empty() {
@@ -240,12 +254,18 @@ fn scan(file: &Path, bytes: &[u8], topic: &str) -> Result<Scan> {
                 if channel.topic != topic {
                     continue;
                 }
-                let is_path = scan
+                // Only messages of a type cosim reads are kept; of a Path topic, only the first
+                // (the only one read).
+                let kind = scan
                     .schemas
                     .get(&channel.schema_id)
-                    .is_some_and(|s| Kind::of(&s.name) == Some(Kind::Path));
-                // Of a Path topic, only the first message is read (and kept).
-                if !is_path || scan.messages.is_empty() {
+                    .and_then(|s| Kind::of(&s.name));
+                let keep = match kind {
+                    None => false,
+                    Some(Kind::Path) => scan.messages.is_empty(),
+                    Some(_) => true,
+                };
+                if keep {
                     scan.messages.push(Raw {
                         log_time_ns: header.log_time,
                         data: data.into_owned(),

@@ -400,6 +400,11 @@ fn an_unknown_topic_lists_every_topic_with_its_type_and_count() {
         "{m}"
     );
     assert!(m.contains("/imu (sensor_msgs/msg/Imu, 3 messages)"), "{m}");
+    let m = refusal(&f, "cmd_vel", TOPIC_FIELD);
+    assert!(
+        m.contains("no topic \"cmd_vel\" (did you mean \"/cmd_vel\"?)"),
+        "{m}"
+    );
     let f = raw_bag(&dir, "none.mcap", &[]);
     assert!(refusal(&f, "/plan", TOPIC_FIELD).contains("it holds no topics"));
 }
