@@ -7,11 +7,13 @@ use std::path::{Path, PathBuf};
 
 use indicatif::{ProgressBar, ProgressStyle};
 
+mod shard;
+
 use super::{Force, Outcome};
 use crate::error::{Error, Result};
 use crate::output::{Mode, OutDir};
 use crate::scenario::Scenario;
-use crate::sweep::{Axis, Grid, MAX_GRID_POINTS, MAX_SHARD_ENGINE_STEPS, Param, Shard, Sweep};
+use crate::sweep::{Axis, Grid, MAX_GRID_POINTS, MAX_SHARD_ENGINE_STEPS, Param, Sweep};
 use crate::units::fmt_num;
 
 #[derive(Debug, Clone, clap::Args)]
@@ -21,9 +23,15 @@ pub(super) struct SweepCommand {
     /// `speed=A:B:STEP`, `mu=A:B:STEP`, `payload=A:B:STEP` (or comma lists); repeatable.
     #[arg(long)]
     vary: Vec<String>,
-    /// Run one slice `I/N` of the grid (for batch schedulers); merge with `sweep-merge`.
+    /// Run one slice of the grid, merged afterwards with `sweep-merge`: `I/N` (every N-th
+    /// point from I), `slurm` (the task of a Slurm job array: `SLURM_ARRAY_TASK_ID` − `_MIN`
+    /// of `SLURM_ARRAY_TASK_COUNT`, a contiguous array) or `k8s` (the pod of a Kubernetes
+    /// Indexed Job: `JOB_COMPLETION_INDEX` of `--shard-count`); templates in `docs/schedulers/`.
     #[arg(long, allow_hyphen_values = true)]
     shard: Option<String>,
+    /// With `--shard k8s`: how many shards, the Indexed Job's `completions`.
+    #[arg(long, value_name = "N", allow_hyphen_values = true)]
+    shard_count: Option<String>,
     /// Output folder (default `out/<name>_sweep`): the CSV, plots and `critical.json` are
     /// added to it, if cosim wrote it (it holds a `.cosim-output` file) or it is new or empty.
     #[arg(long)]
@@ -45,13 +53,10 @@ impl SweepCommand {
         let base = Scenario::load(&self.scenario)?;
         let axes = parse_axes(&self.vary).map_err(flag_error)?;
         let x = axes[0].param;
-        let shard = self
-            .shard
-            .as_deref()
-            .map(parse_shard)
-            .transpose()
-            .map_err(flag_error)?
-            .unwrap_or(Shard::WHOLE);
+        let shard = shard::resolve(self.shard.as_deref(), self.shard_count.as_deref(), |k| {
+            std::env::var_os(k).map(|v| v.to_string_lossy().into_owned())
+        })
+        .map_err(flag_error)?;
         let grid = Grid::new(axes).map_err(flag_error)?;
         let sweep = Sweep::new(&base, grid, x, shard)?;
         let steps = sweep.estimated_steps()?;
@@ -171,23 +176,6 @@ fn parse_axes(vary: &[String]) -> std::result::Result<Vec<Axis>, String> {
     Ok(axes)
 }
 
-/// Parses `--shard I/N` (0 <= I < N).
-fn parse_shard(text: &str) -> std::result::Result<Shard, String> {
-    let (i, n) = text
-        .split_once('/')
-        .ok_or_else(|| format!("--shard {text}: expected I/N"))?;
-    let index: usize = i
-        .parse()
-        .map_err(|_| format!("--shard {text}: I is not a whole number"))?;
-    let count: usize = n
-        .parse()
-        .map_err(|_| format!("--shard {text}: N is not a whole number"))?;
-    if count == 0 || index >= count {
-        return Err(format!("--shard {text}: need 0 <= I < N"));
-    }
-    Ok(Shard { index, count })
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -237,13 +225,5 @@ mod tests {
             assert!(e.contains(needle), "{text}: {e}");
         }
         assert!(parse_axes(&[]).unwrap_err().contains("at least one --vary"));
-    }
-
-    #[test]
-    fn shards_parse() {
-        assert_eq!(parse_shard("1/3"), Ok(Shard { index: 1, count: 3 }));
-        for bad in ["3/3", "0/0", "1", "a/2", "1/b"] {
-            assert!(parse_shard(bad).is_err(), "{bad}");
-        }
     }
 }
