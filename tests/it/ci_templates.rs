@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use crate::common::*;
 
 /// A copy of the repository's inputs (scenarios and what they read) in a fresh folder.
-fn repository_copy(name: &str) -> PathBuf {
+pub fn repository_copy(name: &str) -> PathBuf {
     let dir = scratch(name);
     for sub in ["scenarios", "urdf", "data"] {
         let status = std::process::Command::new("cp")
@@ -31,7 +31,7 @@ fn bin_dir() -> PathBuf {
 }
 
 /// Runs `steps` with bash -e in `dir`, cosim on PATH, with `env`.
-fn run_steps(steps: &[String], dir: &Path, env: &[(&str, &str)]) -> std::process::Output {
+pub fn run_steps(steps: &[String], dir: &Path, env: &[(&str, &str)]) -> std::process::Output {
     let path = format!(
         "{}:{}",
         bin_dir().display(),

@@ -14,6 +14,7 @@ mod published;
 mod reliability;
 mod robot_physics;
 mod robots;
+mod sweep;
 mod trajectory;
 mod user_files;
 mod verdicts;
