@@ -92,3 +92,34 @@ pub fn refused(o: &Output, needles: &[&str]) {
         "a {longest_digits}-digit number: {err}"
     );
 }
+
+/// A short straight scenario named `t` (0.6 m at 0.3 m/s: a few seconds of simulation) with
+/// `extra` TOML lines after its `[trajectory]`.
+pub fn tiny_text(extra: &str) -> String {
+    format!(
+        "name = \"t\"\n[robot]\nurdf = {:?}\n[friction]\nmu = 0.355\n[trajectory]\npoints_m = [[0.0, 0.0], [0.2, 0.0], [0.4, 0.0], [0.6, 0.0]]\ncruise_speed_mps = 0.3\naccel_limit_mps2 = 0.5\n{extra}",
+        urdf().to_str().unwrap()
+    )
+}
+
+/// Runs cosim with a time limit (a hang fails the test instead of blocking it).
+pub fn cosim_within(args: &[&str], cwd: &Path, limit_s: u64) -> Output {
+    use std::time::{Duration, Instant};
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_cosim"))
+        .args(args)
+        .current_dir(cwd)
+        .stdin(std::process::Stdio::null())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let clock = Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if clock.elapsed() > Duration::from_secs(limit_s) {
+            let _ = child.kill();
+            panic!("cosim {args:?} did not finish within {limit_s} s");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    child.wait_with_output().unwrap()
+}

@@ -205,16 +205,6 @@ fn extreme_numbers_do_not_panic() {
             );
         }
     }
-    let st = root().join("scenarios/straight.toml");
-    refused(
-        &cosim(&["sweep", s(&st), "--vary", "speed=0.1:1:1e-300"], &dir),
-        &["--vary", "limit"],
-    );
-    let short = write(&dir, "short.csv", &format!("{}\n0,1\n", sweep_header()));
-    refused(
-        &cosim(&["sweep-merge", s(&dir.join("m")), s(&short)], &dir),
-        &["short.csv", "columns"],
-    );
 }
 
 #[test]
@@ -229,23 +219,6 @@ fn unbounded_work_is_refused_up_front() {
         &cosim(&["run", s(&f)], &dir),
         &["settle.toml", "engine.settle_s"],
     );
-    let st = root().join("scenarios/straight.toml");
-    let o = cosim(
-        &[
-            "sweep",
-            s(&st),
-            "--vary",
-            "speed=0.1:1.1:0.00001",
-            "--vary",
-            "mu=0.1:1.1:0.00001",
-            "--vary",
-            "payload=0:1:0.00001",
-            "--shard",
-            "0/1000000",
-        ],
-        &dir,
-    );
-    refused(&o, &["grid", "limit"]);
     // 1 km at 0.2 m/s: 5e6 samples, refused with the reason before any simulation.
     let text = tiny("t", "", "").replace(
         "points_m = [[0.0, 0.0], [0.2, 0.0], [0.4, 0.0], [0.6, 0.0]]\ncruise_speed_mps = 0.3",
@@ -396,88 +369,6 @@ fn friction_data_out_of_physical_range_is_refused() {
     }
 }
 
-/// The header of a sweep CSV, from a real (one-point) sweep.
-fn sweep_header() -> String {
-    "index,speed_mps,mu,payload_kg,max_eta_predicted,margin,predicted_slip,critical_speed_predicted_mps,engine_slip,max_slip_speed_mps,final_position_error_m,scenario,grid_points,grid,error".into()
-}
-
-fn sweep_row(k: usize, scenario: &str, n: usize, speed: &str) -> String {
-    grid_row(k, scenario, n, speed, "speed:0.2..0.4/2")
-}
-
-fn grid_row(k: usize, scenario: &str, n: usize, speed: &str, grid: &str) -> String {
-    format!("{k},{speed},0.3,0,0.1,0.9,false,2.0,false,0.001,0.002,{scenario},{n},{grid},")
-}
-
-#[test]
-fn sweep_merge_refuses_shards_that_do_not_make_one_sweep() {
-    let dir = scratch("hostile_merge");
-    let h = sweep_header();
-    let a = write(
-        &dir,
-        "a.csv",
-        &format!("{h}\n{}\n", sweep_row(0, "s1", 2, "0.2")),
-    );
-    let b = write(
-        &dir,
-        "b.csv",
-        &format!("{h}\n{}\n", sweep_row(1, "s1", 2, "0.4")),
-    );
-    let other = write(
-        &dir,
-        "other.csv",
-        &format!("{h}\n{}\n", sweep_row(1, "s2", 2, "0.4")),
-    );
-    let word = write(
-        &dir,
-        "word.csv",
-        &format!("{h}\n{}\n", sweep_row(1, "s1", 2, "abc")),
-    );
-    let nan = write(
-        &dir,
-        "nan.csv",
-        &format!("{h}\n{}\n", sweep_row(1, "s1", 2, "nan")),
-    );
-    let other_grid = write(
-        &dir,
-        "other_grid.csv",
-        &format!("{h}\n{}\n", grid_row(1, "s1", 2, "0.4", "mu:0.2..0.4/2")),
-    );
-    let huge = write(
-        &dir,
-        "huge.csv",
-        &format!(
-            "{h}\n{}\n",
-            sweep_row(1, "s1", 100_000_000_000_000_000, "0.4")
-        ),
-    );
-    let m = dir.join("m");
-    let merge = |files: &[&Path]| {
-        let mut args = vec!["sweep-merge", s(&m)];
-        args.extend(files.iter().map(|f| s(f)));
-        cosim(&args, &dir)
-    };
-    refused(&merge(&[&a, &other]), &["other.csv", "different sweeps"]);
-    refused(
-        &merge(&[&a, &other_grid]),
-        &["other_grid.csv", "different sweeps"],
-    );
-    refused(&merge(&[&a, &huge]), &["huge.csv", "grid_points"]);
-    refused(&merge(&[&a, &a]), &["a.csv", "twice"]);
-    refused(&merge(&[&a]), &["missing"]);
-    refused(&merge(&[&a, &word]), &["word.csv", "speed_mps"]);
-    refused(&merge(&[&a, &nan]), &["nan.csv", "speed_mps"]);
-    assert_eq!(merge(&[]).status.code(), Some(2), "no shard files");
-    let o = merge(&[&a, &b]);
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    let o = cosim(
-        &["sweep-merge", s(&m), s(&a), s(&b), "--by", "temperature"],
-        &dir,
-    );
-    refused(&o, &["--by", "temperature"]);
-    assert!(!stderr(&o).contains("--vary"), "{}", stderr(&o));
-}
-
 #[test]
 fn check_over_an_empty_folder_is_an_input_error() {
     let dir = scratch("hostile_check_empty");
@@ -570,20 +461,6 @@ fn messages_blame_the_right_field() {
         let u = write(&dir, name, &text);
         refused(&cosim(&["inspect", s(&u)], &dir), &[name, needle]);
     }
-    // --vary values are the command line's, not the scenario file's.
-    let st = root().join("scenarios/straight.toml");
-    let o = cosim(
-        &[
-            "sweep",
-            s(&st),
-            "--vary",
-            "mu=0,0.3",
-            "--no-engine-critical",
-        ],
-        &dir,
-    );
-    refused(&o, &["--vary mu=0", "<command line>"]);
-    assert!(!stderr(&o).contains("straight.toml"), "{}", stderr(&o));
 }
 
 /// A TOML float for any f64 (TOML spells the non-finite ones `nan`, `inf`, `-inf`).
@@ -597,20 +474,35 @@ fn toml_float(v: f64) -> String {
     }
 }
 
+/// `text` with `from` replaced by `to`, asserting that `from` is there: a template that stopped
+/// matching must fail the property test, not leave the scenario unchanged and pass.
+#[track_caller]
+fn replaced(text: &str, from: &str, to: &str) -> String {
+    assert!(
+        text.contains(from),
+        "{from:?} is not in the scenario:\n{text}"
+    );
+    text.replace(from, to)
+}
+
 /// One scenario value set to `v`: (section line placement, TOML text).
 fn mutated(field: usize, v: f64) -> String {
     let x = toml_float(v);
     let pts = "points_m = [[0.0, 0.0], [0.2, 0.0], [0.4, 0.0], [0.6, 0.0]]";
     match field {
-        0 => {
-            tiny("p", "", "").replace("cruise_speed_mps = 0.3", &format!("cruise_speed_mps = {x}"))
-        }
-        1 => {
-            tiny("p", "", "").replace("accel_limit_mps2 = 0.5", &format!("accel_limit_mps2 = {x}"))
-        }
+        0 => replaced(
+            &tiny("p", "", ""),
+            "cruise_speed_mps = 0.3",
+            &format!("cruise_speed_mps = {x}"),
+        ),
+        1 => replaced(
+            &tiny("p", "", ""),
+            "accel_limit_mps2 = 0.5",
+            &format!("accel_limit_mps2 = {x}"),
+        ),
         2 => tiny("p", &format!("jerk_limit_mps3 = {x}"), ""),
         3 => tiny("p", &format!("dt_s = {x}"), ""),
-        4 => tiny("p", "", "").replace("mu = 0.355", &format!("mu = {x}")),
+        4 => replaced(&tiny("p", "", ""), "mu = 0.355", &format!("mu = {x}")),
         5 => tiny("p", "", &format!("[payload]\nmass_kg = {x}\n")),
         6 => tiny(
             "p",
@@ -621,12 +513,18 @@ fn mutated(field: usize, v: f64) -> String {
         8 => tiny("p", "", &format!("[engine]\ncontact_frequency_hz = {x}\n")),
         9 => tiny("p", "", &format!("[engine]\nmax_airborne_s = {x}\n")),
         10 => tiny("p", "", &format!("[slip]\nspeed_floor_mps = {x}\n")),
-        11 => tiny("p", "", "").replace("mu = 0.355", &format!("mu = 0.355\nengine_mu = {x}")),
-        12 => tiny("p", "", "").replace(
+        11 => replaced(
+            &tiny("p", "", ""),
+            "mu = 0.355",
+            &format!("mu = 0.355\nengine_mu = {x}"),
+        ),
+        12 => replaced(
+            &tiny("p", "", ""),
             pts,
             &format!("points_m = [[0.0, 0.0], [{x}, 0.0], [0.4, 0.0], [0.6, 0.0]]"),
         ),
-        13 => tiny("p", "", "").replace(
+        13 => replaced(
+            &tiny("p", "", ""),
             pts,
             &format!("points_m = [[0.0, 0.0], [0.2, {x}], [0.4, 0.0], [0.6, 0.0]]"),
         ),
@@ -635,6 +533,18 @@ fn mutated(field: usize, v: f64) -> String {
             "",
             &format!("[tolerances]\nmax_final_position_error_m = {x}\n"),
         ),
+    }
+}
+
+#[test]
+fn every_mutation_sets_its_value_in_the_scenario() {
+    let base = tiny("p", "", "");
+    for field in 0..15 {
+        let text = mutated(field, 12345.0);
+        assert!(
+            text != base && text.contains("1.2345e4"),
+            "field {field}:\n{text}"
+        );
     }
 }
 

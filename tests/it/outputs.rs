@@ -112,68 +112,6 @@ fn check_fails_when_the_analytic_side_is_wrong() {
 }
 
 #[test]
-fn sharded_sweeps_merge_into_the_whole_grid() {
-    let dir = scratch("sweep");
-    for shard in ["0/2", "1/2"] {
-        let o = cosim(
-            &[
-                "sweep",
-                "scenarios/straight.toml",
-                "--vary",
-                "speed=0.2:0.6:0.2",
-                "--vary",
-                "mu=0.3,0.4",
-                "--shard",
-                shard,
-                "--no-engine-critical",
-                "--out",
-                dir.to_str().unwrap(),
-            ],
-            &root(),
-        );
-        assert!(o.status.success(), "{}", stderr(&o));
-    }
-    let shards: Vec<String> = ["sweep.shard-0-of-2.csv", "sweep.shard-1-of-2.csv"]
-        .iter()
-        .map(|f| dir.join(f).to_str().unwrap().to_string())
-        .collect();
-    let merged = dir.join("merged");
-    let o = cosim(
-        &[
-            "sweep-merge",
-            merged.to_str().unwrap(),
-            &shards[0],
-            &shards[1],
-        ],
-        &root(),
-    );
-    assert!(o.status.success(), "{}", stderr(&o));
-    let csv = std::fs::read_to_string(merged.join("sweep.csv")).unwrap();
-    let rows: Vec<&str> = csv.lines().skip(1).collect();
-    assert_eq!(rows.len(), 6, "3 speeds x 2 mu:\n{csv}");
-    let idx: Vec<usize> = rows
-        .iter()
-        .map(|r| r.split(',').next().unwrap().parse().unwrap())
-        .collect();
-    assert_eq!(idx, (0..6).collect::<Vec<_>>());
-    assert!(merged.join("sweep_eta.png").is_file() && merged.join("sweep_slip.png").is_file());
-    let o = cosim(
-        &[
-            "sweep",
-            "scenarios/straight.toml",
-            "--vary",
-            "speed=1:0:0.1",
-        ],
-        &root(),
-    );
-    assert_eq!(
-        o.status.code(),
-        Some(2),
-        "a backwards range is an input error"
-    );
-}
-
-#[test]
 fn path_writes_the_sampled_reference() {
     let dir = scratch("path");
     let out = dir.join("p");

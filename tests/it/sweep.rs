@@ -204,6 +204,9 @@ fn the_github_matrix_template_runs_its_jobs_and_merges_into_the_single_machine_s
     assert_eq!(merged, single_machine(&first, "github"));
 }
 
+/// A refused sweep: its `--shard` arguments, the scheduler variables set, what the message says.
+type Refusal = (Vec<&'static str>, Vec<(&'static str, &'static str)>, &'static str);
+
 /// `cosim sweep` of a one-point grid with `shard_args`, under exactly the scheduler variables
 /// `vars`.
 fn sweep_under(shard_args: &[&str], vars: &[(&str, &str)], dir: &Path) -> Output {
@@ -230,7 +233,7 @@ fn a_wrong_scheduler_environment_is_exit_2_naming_the_variable_and_its_value() {
             ("SLURM_ARRAY_TASK_COUNT", n),
         ]
     };
-    let cases: Vec<(Vec<&str>, Vec<(&str, &str)>, &str)> = vec![
+    let cases: Vec<Refusal> = vec![
         (
             vec!["--shard", "slurm"],
             vec![],
@@ -330,4 +333,339 @@ fn a_wrong_scheduler_environment_is_exit_2_naming_the_variable_and_its_value() {
     );
     ran(&o, "pod 2 of 3");
     assert!(dir.join("o/sweep.shard-2-of-3.csv").is_file());
+}
+
+/// The header of a sweep CSV.
+const HEADER: &str = "index,speed_mps,mu,payload_kg,max_eta_predicted,margin,predicted_slip,critical_speed_predicted_mps,engine_slip,max_slip_speed_mps,final_position_error_m,scenario,grid_points,grid,error";
+
+#[test]
+fn sharded_sweeps_merge_into_the_whole_grid() {
+    let dir = scratch("sweep");
+    for shard in ["0/2", "1/2"] {
+        let o = cosim(
+            &[
+                "sweep",
+                "scenarios/straight.toml",
+                "--vary",
+                "speed=0.2:0.6:0.2",
+                "--vary",
+                "mu=0.3,0.4",
+                "--shard",
+                shard,
+                "--no-engine-critical",
+                "--out",
+                dir.to_str().unwrap(),
+            ],
+            &root(),
+        );
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    let shards: Vec<String> = ["sweep.shard-0-of-2.csv", "sweep.shard-1-of-2.csv"]
+        .iter()
+        .map(|f| dir.join(f).to_str().unwrap().to_string())
+        .collect();
+    let merged = dir.join("merged");
+    let o = cosim(
+        &[
+            "sweep-merge",
+            merged.to_str().unwrap(),
+            &shards[0],
+            &shards[1],
+        ],
+        &root(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(merged.join("sweep.csv")).unwrap();
+    let rows: Vec<&str> = csv.lines().skip(1).collect();
+    assert_eq!(rows.len(), 6, "3 speeds x 2 mu:\n{csv}");
+    let idx: Vec<usize> = rows
+        .iter()
+        .map(|r| r.split(',').next().unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(idx, (0..6).collect::<Vec<_>>());
+    assert!(merged.join("sweep_eta.png").is_file() && merged.join("sweep_slip.png").is_file());
+    let o = cosim(
+        &[
+            "sweep",
+            "scenarios/straight.toml",
+            "--vary",
+            "speed=1:0:0.1",
+        ],
+        &root(),
+    );
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "a backwards range is an input error"
+    );
+}
+
+#[test]
+fn a_grid_that_cannot_finish_or_repeats_an_axis_is_refused_up_front() {
+    let dir = scratch("rel_grid");
+    let f = write(&dir, "t.toml", &tiny_text(""));
+    let o = cosim_within(
+        &[
+            "sweep",
+            s(&f),
+            "--vary",
+            "speed=0.1:1.099:0.001",
+            "--vary",
+            "mu=0.1:1.099:0.001",
+        ],
+        &dir,
+        60,
+    );
+    refused(&o, &["--vary", "engine steps", "--shard"]);
+    let o = cosim(
+        &[
+            "sweep",
+            s(&f),
+            "--vary",
+            "speed=0.2,0.3",
+            "--vary",
+            "speed=0.4",
+        ],
+        &dir,
+    );
+    refused(&o, &["--vary speed", "twice"]);
+}
+
+#[test]
+fn sweep_merge_keeps_grids_apart_and_spreadsheet_formulas_out() {
+    let dir = scratch("rel_merge");
+    let f = write(&dir, "t.toml", &tiny_text(""));
+    // Two real shards of two grids with the same ends and count.
+    let run = |vary: &str, shard: &str, out: &str| {
+        let o = cosim(
+            &[
+                "sweep",
+                s(&f),
+                "--vary",
+                vary,
+                "--shard",
+                shard,
+                "--no-engine-critical",
+                "--out",
+                out,
+            ],
+            &dir,
+        );
+        assert!(o.status.success(), "{}", stderr(&o));
+    };
+    run("speed=0.3,0.4,0.5", "0/2", "a");
+    run("speed=0.3,0.45,0.5", "1/2", "b");
+    let o = cosim(
+        &[
+            "sweep-merge",
+            "m",
+            "a/sweep.shard-0-of-2.csv",
+            "b/sweep.shard-1-of-2.csv",
+        ],
+        &dir,
+    );
+    refused(&o, &["shards of different sweeps"]);
+    // Hand-edited shards: a formula where the scenario's name or the grid belongs.
+    let row = |scenario: &str, grid: &str| {
+        format!("0,0.3,0.3,0,0.1,0.9,false,2,false,0.001,0.002,{scenario},1,{grid},")
+    };
+    for (k, (scenario, grid)) in [
+        ("=HYPERLINK(\"x\")", "speed:0.3..0.3/1"),
+        ("t", "=1+1"),
+        ("@SUM(A1)", "speed:0.3..0.3/1"),
+    ]
+    .iter()
+    .enumerate()
+    {
+        let p = write(
+            &dir,
+            &format!("f{k}.csv"),
+            &format!("{HEADER}\n{}\n", row(scenario, grid)),
+        );
+        refused(
+            &cosim(&["sweep-merge", "m", s(&p)], &dir),
+            &[&format!("f{k}.csv"), "row 2"],
+        );
+    }
+    // An error cell that would read as a formula is written with a leading quote.
+    let p = write(
+        &dir,
+        "err.csv",
+        &format!("{HEADER}\n0,0.3,0.3,0,,,,,,,,t,1,speed:0.3..0.3/1,\"=cmd|' /C calc'!A0\"\n"),
+    );
+    let o = cosim(&["sweep-merge", "m", s(&p)], &dir);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let merged = std::fs::read_to_string(dir.join("m/sweep.csv")).unwrap();
+    let cell = merged.lines().nth(1).unwrap().rsplit(",\"").next().unwrap();
+    assert!(cell.starts_with("'="), "{merged}");
+}
+
+#[test]
+fn a_sweep_whose_every_point_fails_is_an_error() {
+    let dir = scratch("rel_all_failed");
+    // Every point moves faster than the engine's health bound allows: an engine-health error.
+    let f = write(
+        &dir,
+        "t.toml",
+        &tiny_text("[engine]\nmax_speed_mps = 0.1\n"),
+    );
+    let o = cosim(
+        &[
+            "sweep",
+            s(&f),
+            "--vary",
+            "speed=0.3,0.4",
+            "--no-engine-critical",
+            "--out",
+            "o",
+        ],
+        &dir,
+    );
+    refused(
+        &o,
+        &[
+            "t.toml",
+            "every one of the 2 grid points failed",
+            "max_speed_mps",
+        ],
+    );
+    let text = std::fs::read_to_string(dir.join("o/sweep.csv")).unwrap();
+    assert_eq!(
+        text.lines().count(),
+        3,
+        "the CSV with each error is still written: {text}"
+    );
+}
+
+fn sweep_row(k: usize, scenario: &str, n: usize, speed: &str) -> String {
+    grid_row(k, scenario, n, speed, "speed:0.2..0.4/2")
+}
+
+fn grid_row(k: usize, scenario: &str, n: usize, speed: &str, grid: &str) -> String {
+    format!("{k},{speed},0.3,0,0.1,0.9,false,2.0,false,0.001,0.002,{scenario},{n},{grid},")
+}
+
+#[test]
+fn sweep_merge_refuses_shards_that_do_not_make_one_sweep() {
+    let dir = scratch("hostile_merge");
+    let h = HEADER;
+    let a = write(
+        &dir,
+        "a.csv",
+        &format!("{h}\n{}\n", sweep_row(0, "s1", 2, "0.2")),
+    );
+    let b = write(
+        &dir,
+        "b.csv",
+        &format!("{h}\n{}\n", sweep_row(1, "s1", 2, "0.4")),
+    );
+    let other = write(
+        &dir,
+        "other.csv",
+        &format!("{h}\n{}\n", sweep_row(1, "s2", 2, "0.4")),
+    );
+    let word = write(
+        &dir,
+        "word.csv",
+        &format!("{h}\n{}\n", sweep_row(1, "s1", 2, "abc")),
+    );
+    let nan = write(
+        &dir,
+        "nan.csv",
+        &format!("{h}\n{}\n", sweep_row(1, "s1", 2, "nan")),
+    );
+    let other_grid = write(
+        &dir,
+        "other_grid.csv",
+        &format!("{h}\n{}\n", grid_row(1, "s1", 2, "0.4", "mu:0.2..0.4/2")),
+    );
+    let huge = write(
+        &dir,
+        "huge.csv",
+        &format!(
+            "{h}\n{}\n",
+            sweep_row(1, "s1", 100_000_000_000_000_000, "0.4")
+        ),
+    );
+    let m = dir.join("m");
+    let merge = |files: &[&Path]| {
+        let mut args = vec!["sweep-merge", s(&m)];
+        args.extend(files.iter().map(|f| s(f)));
+        cosim(&args, &dir)
+    };
+    refused(&merge(&[&a, &other]), &["other.csv", "different sweeps"]);
+    refused(
+        &merge(&[&a, &other_grid]),
+        &["other_grid.csv", "different sweeps"],
+    );
+    refused(&merge(&[&a, &huge]), &["huge.csv", "grid_points"]);
+    refused(&merge(&[&a, &a]), &["a.csv", "twice"]);
+    refused(&merge(&[&a]), &["missing"]);
+    refused(&merge(&[&a, &word]), &["word.csv", "speed_mps"]);
+    refused(&merge(&[&a, &nan]), &["nan.csv", "speed_mps"]);
+    assert_eq!(merge(&[]).status.code(), Some(2), "no shard files");
+    let o = merge(&[&a, &b]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let o = cosim(
+        &["sweep-merge", s(&m), s(&a), s(&b), "--by", "temperature"],
+        &dir,
+    );
+    refused(&o, &["--by", "temperature"]);
+    assert!(!stderr(&o).contains("--vary"), "{}", stderr(&o));
+}
+
+#[test]
+fn a_tiny_step_or_a_short_row_is_refused_not_a_panic() {
+    let dir = scratch("sweep_extreme");
+    let st = root().join("scenarios/straight.toml");
+    refused(
+        &cosim(&["sweep", s(&st), "--vary", "speed=0.1:1:1e-300"], &dir),
+        &["--vary", "limit"],
+    );
+    let short = write(&dir, "short.csv", &format!("{HEADER}\n0,1\n"));
+    refused(
+        &cosim(&["sweep-merge", s(&dir.join("m")), s(&short)], &dir),
+        &["short.csv", "columns"],
+    );
+}
+
+#[test]
+fn a_grid_above_the_point_limit_is_refused_up_front_even_in_shards() {
+    let dir = scratch("sweep_unbounded");
+    let st = root().join("scenarios/straight.toml");
+    let o = cosim(
+        &[
+            "sweep",
+            s(&st),
+            "--vary",
+            "speed=0.1:1.1:0.00001",
+            "--vary",
+            "mu=0.1:1.1:0.00001",
+            "--vary",
+            "payload=0:1:0.00001",
+            "--shard",
+            "0/1000000",
+        ],
+        &dir,
+    );
+    refused(&o, &["grid", "limit"]);
+}
+
+#[test]
+fn a_vary_value_the_scenario_refuses_is_blamed_on_the_command_line() {
+    let dir = scratch("sweep_blame");
+    // --vary values are the command line's, not the scenario file's.
+    let st = root().join("scenarios/straight.toml");
+    let o = cosim(
+        &[
+            "sweep",
+            s(&st),
+            "--vary",
+            "mu=0,0.3",
+            "--no-engine-critical",
+        ],
+        &dir,
+    );
+    refused(&o, &["--vary mu=0", "<command line>"]);
+    assert!(!stderr(&o).contains("straight.toml"), "{}", stderr(&o));
 }
