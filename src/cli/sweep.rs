@@ -1,13 +1,14 @@
 //! `cosim sweep SCENARIO --vary NAME=A:B:STEP ...`: a parameter grid run in parallel, and the
 //! critical speed predicted vs found by the engine (bisection on engine runs), both by
-//! [`crate::sweep::Sweep`]; this parses and checks `--vary` and `--shard` (every error names
-//! `<command line>`), holds the shard to its work bound, prints the progress and the results.
+//! [`crate::sweep::Sweep`]; this parses and checks `--vary` and `--shard` (the scheduler's
+//! environment in [`shard`]; every error names `<command line>`), holds the shard to its work
+//! bound, prints the progress and the results.
+
+mod shard;
 
 use std::path::{Path, PathBuf};
 
 use indicatif::{ProgressBar, ProgressStyle};
-
-mod shard;
 
 use super::{Force, Outcome};
 use crate::error::{Error, Result};

@@ -163,163 +163,130 @@ struct Column {
     parse: fn(&mut Cells, &str) -> std::result::Result<(), String>,
 }
 
-/// The columns of a sweep CSV, in order.
+/// A [`Column`] whose cell is field `$field` of [`Cells`], written by `$format` (from a
+/// reference to the field) and read by `$parse` (into the field).
+macro_rules! column {
+    ($name:expr, $role:ident, $field:ident, $format:expr, $parse:expr) => {
+        Column {
+            name: $name,
+            role: Role::$role,
+            format: |c| $format(&c.$field),
+            parse: |c, v| {
+                c.$field = $parse(v)?;
+                Ok(())
+            },
+        }
+    };
+}
+
+/// The columns of a sweep CSV, in order: name, what it holds, its field, how it is written,
+/// how it is read.
 static COLUMNS: [Column; 15] = [
-    Column {
-        name: "index",
-        role: Role::Point,
-        format: |c| c.index.to_string(),
-        parse: |c, v| {
-            c.index = whole(v)?;
-            Ok(())
-        },
-    },
-    Column {
-        name: Param::Speed.column(),
-        role: Role::Point,
-        format: |c| c.speed_mps.to_string(),
-        parse: |c, v| {
-            c.speed_mps = number(v)?;
-            Ok(())
-        },
-    },
-    Column {
-        name: Param::Mu.column(),
-        role: Role::Point,
-        format: |c| c.mu.to_string(),
-        parse: |c, v| {
-            c.mu = number(v)?;
-            Ok(())
-        },
-    },
-    Column {
-        name: Param::Payload.column(),
-        role: Role::Point,
-        format: |c| c.payload_kg.to_string(),
-        parse: |c, v| {
-            c.payload_kg = number(v)?;
-            Ok(())
-        },
-    },
-    Column {
-        name: "max_eta_predicted",
-        role: Role::Result,
-        format: |c| optional(c.max_eta_predicted),
-        parse: |c, v| {
-            c.max_eta_predicted = optional_number(v)?;
-            Ok(())
-        },
-    },
-    Column {
-        name: "margin",
-        role: Role::Result,
-        format: |c| optional(c.margin),
-        parse: |c, v| {
-            c.margin = optional_number(v)?;
-            Ok(())
-        },
-    },
-    Column {
-        name: "predicted_slip",
-        role: Role::Result,
-        format: |c| optional(c.predicted_slip),
-        parse: |c, v| {
-            c.predicted_slip = optional_flag(v)?;
-            Ok(())
-        },
-    },
-    Column {
-        name: "critical_speed_predicted_mps",
-        role: Role::OptionalResult,
-        format: |c| optional(c.critical_speed_predicted_mps),
-        parse: |c, v| {
-            c.critical_speed_predicted_mps = optional_number(v)?;
-            Ok(())
-        },
-    },
-    Column {
-        name: "engine_slip",
-        role: Role::Result,
-        format: |c| optional(c.engine_slip),
-        parse: |c, v| {
-            c.engine_slip = optional_flag(v)?;
-            Ok(())
-        },
-    },
-    Column {
-        name: "max_slip_speed_mps",
-        role: Role::Result,
-        format: |c| optional(c.max_slip_speed_mps),
-        parse: |c, v| {
-            c.max_slip_speed_mps = optional_number(v)?;
-            Ok(())
-        },
-    },
-    Column {
-        name: "final_position_error_m",
-        role: Role::Result,
-        format: |c| optional(c.final_position_error_m),
-        parse: |c, v| {
-            c.final_position_error_m = optional_number(v)?;
-            Ok(())
-        },
-    },
-    Column {
-        name: "scenario",
-        role: Role::Point,
-        format: |c| text_cell(&c.scenario),
-        parse: |c, v| {
-            let name = untext_cell(v);
-            crate::scenario::check_name(name)
-                .map_err(|m| format!("is not a scenario name: {m}"))?;
-            c.scenario = name.to_string();
-            Ok(())
-        },
-    },
-    Column {
-        name: "grid_points",
-        role: Role::Point,
-        format: |c| c.grid_points.to_string(),
-        parse: |c, v| {
-            c.grid_points = whole(v)?;
-            if c.grid_points > MAX_GRID_POINTS {
-                return Err(format!(
-                    "is above the grid limit of {MAX_GRID_POINTS} points: not a cosim sweep"
-                ));
-            }
-            Ok(())
-        },
-    },
-    Column {
-        name: "grid",
-        role: Role::Point,
-        format: |c| c.grid.clone(),
-        parse: |c, v| {
-            if !is_grid_id(v) {
-                return Err(
-                    "is not a grid as cosim writes it (speed:0.2..1/5 mu=0.3;0.4 ...)".into(),
-                );
-            }
-            c.grid = v.to_string();
-            Ok(())
-        },
-    },
-    Column {
-        name: "error",
-        role: Role::Error,
-        format: |c| {
-            c.error.as_ref().map_or(String::new(), |e| {
-                format!("\"{}\"", text_cell(&e.replace('"', "'")))
-            })
-        },
-        parse: |c, v| {
-            let quoted = v.strip_prefix('"').unwrap_or(v);
-            let text = untext_cell(quoted.strip_suffix('"').unwrap_or(quoted));
-            c.error = (!v.is_empty()).then(|| text.to_string());
-            Ok(())
-        },
-    },
+    column!("index", Point, index, usize::to_string, whole),
+    column!(
+        Param::Speed.column(),
+        Point,
+        speed_mps,
+        f64::to_string,
+        number
+    ),
+    column!(Param::Mu.column(), Point, mu, f64::to_string, number),
+    column!(
+        Param::Payload.column(),
+        Point,
+        payload_kg,
+        f64::to_string,
+        number
+    ),
+    column!(
+        "max_eta_predicted",
+        Result,
+        max_eta_predicted,
+        optional,
+        optional_number
+    ),
+    column!("margin", Result, margin, optional, optional_number),
+    column!(
+        "predicted_slip",
+        Result,
+        predicted_slip,
+        optional,
+        optional_flag
+    ),
+    column!(
+        "critical_speed_predicted_mps",
+        OptionalResult,
+        critical_speed_predicted_mps,
+        optional,
+        optional_number
+    ),
+    column!("engine_slip", Result, engine_slip, optional, optional_flag),
+    column!(
+        "max_slip_speed_mps",
+        Result,
+        max_slip_speed_mps,
+        optional,
+        optional_number
+    ),
+    column!(
+        "final_position_error_m",
+        Result,
+        final_position_error_m,
+        optional,
+        optional_number
+    ),
+    column!("scenario", Point, scenario, text_cell, scenario_name),
+    column!(
+        "grid_points",
+        Point,
+        grid_points,
+        usize::to_string,
+        grid_points
+    ),
+    column!("grid", Point, grid, String::clone, grid_id),
+    column!("error", Error, error, error_cell, error_text),
 ];
+
+/// A scenario's name cell: [`text_cell`]'s quote removed, a name cosim accepts.
+fn scenario_name(v: &str) -> std::result::Result<String, String> {
+    let name = untext_cell(v);
+    crate::scenario::check_name(name).map_err(|m| format!("is not a scenario name: {m}"))?;
+    Ok(name.to_string())
+}
+
+/// The grid-size cell: a whole number within [`MAX_GRID_POINTS`].
+fn grid_points(v: &str) -> std::result::Result<usize, String> {
+    let n = whole(v)?;
+    if n > MAX_GRID_POINTS {
+        return Err(format!(
+            "is above the grid limit of {MAX_GRID_POINTS} points: not a cosim sweep"
+        ));
+    }
+    Ok(n)
+}
+
+/// The grid cell: an id as [`super::Grid::id`] writes it.
+fn grid_id(v: &str) -> std::result::Result<String, String> {
+    if !is_grid_id(v) {
+        return Err("is not a grid as cosim writes it (speed:0.2..1/5 mu=0.3;0.4 ...)".into());
+    }
+    Ok(v.to_string())
+}
+
+/// The error cell of `e`: in double quotes, its own double quotes turned into single ones,
+/// spreadsheet-safe; empty for no error.
+fn error_cell(e: &Option<String>) -> String {
+    e.as_ref().map_or(String::new(), |e| {
+        format!("\"{}\"", text_cell(&e.replace('"', "'")))
+    })
+}
+
+/// The error read back from its cell (`None`: empty).
+fn error_text(v: &str) -> std::result::Result<Option<String>, String> {
+    let quoted = v.strip_prefix('"').unwrap_or(v);
+    let text = untext_cell(quoted.strip_suffix('"').unwrap_or(quoted));
+    Ok((!v.is_empty()).then(|| text.to_string()))
+}
 
 /// A whole number cell.
 fn whole(v: &str) -> std::result::Result<usize, String> {
@@ -350,8 +317,8 @@ fn optional_flag(v: &str) -> std::result::Result<Option<bool>, String> {
 }
 
 /// An optional value's cell: empty for `None`.
-fn optional<T: ToString>(v: Option<T>) -> String {
-    v.map_or(String::new(), |v| v.to_string())
+fn optional<T: ToString>(v: &Option<T>) -> String {
+    v.as_ref().map_or(String::new(), T::to_string)
 }
 
 /// The CSV header of a sweep: the [`COLUMNS`]' names.

@@ -205,7 +205,11 @@ fn the_github_matrix_template_runs_its_jobs_and_merges_into_the_single_machine_s
 }
 
 /// A refused sweep: its `--shard` arguments, the scheduler variables set, what the message says.
-type Refusal = (Vec<&'static str>, Vec<(&'static str, &'static str)>, &'static str);
+type Refusal = (
+    Vec<&'static str>,
+    Vec<(&'static str, &'static str)>,
+    &'static str,
+);
 
 /// `cosim sweep` of a one-point grid with `shard_args`, under exactly the scheduler variables
 /// `vars`.
@@ -548,44 +552,19 @@ fn grid_row(k: usize, scenario: &str, n: usize, speed: &str, grid: &str) -> Stri
 #[test]
 fn sweep_merge_refuses_shards_that_do_not_make_one_sweep() {
     let dir = scratch("hostile_merge");
-    let h = HEADER;
-    let a = write(
-        &dir,
-        "a.csv",
-        &format!("{h}\n{}\n", sweep_row(0, "s1", 2, "0.2")),
-    );
-    let b = write(
-        &dir,
-        "b.csv",
-        &format!("{h}\n{}\n", sweep_row(1, "s1", 2, "0.4")),
-    );
-    let other = write(
-        &dir,
-        "other.csv",
-        &format!("{h}\n{}\n", sweep_row(1, "s2", 2, "0.4")),
-    );
-    let word = write(
-        &dir,
-        "word.csv",
-        &format!("{h}\n{}\n", sweep_row(1, "s1", 2, "abc")),
-    );
-    let nan = write(
-        &dir,
-        "nan.csv",
-        &format!("{h}\n{}\n", sweep_row(1, "s1", 2, "nan")),
-    );
-    let other_grid = write(
-        &dir,
+    let shard = |name: &str, row: String| write(&dir, name, &format!("{HEADER}\n{row}\n"));
+    let a = shard("a.csv", sweep_row(0, "s1", 2, "0.2"));
+    let b = shard("b.csv", sweep_row(1, "s1", 2, "0.4"));
+    let other = shard("other.csv", sweep_row(1, "s2", 2, "0.4"));
+    let word = shard("word.csv", sweep_row(1, "s1", 2, "abc"));
+    let nan = shard("nan.csv", sweep_row(1, "s1", 2, "nan"));
+    let other_grid = shard(
         "other_grid.csv",
-        &format!("{h}\n{}\n", grid_row(1, "s1", 2, "0.4", "mu:0.2..0.4/2")),
+        grid_row(1, "s1", 2, "0.4", "mu:0.2..0.4/2"),
     );
-    let huge = write(
-        &dir,
+    let huge = shard(
         "huge.csv",
-        &format!(
-            "{h}\n{}\n",
-            sweep_row(1, "s1", 100_000_000_000_000_000, "0.4")
-        ),
+        sweep_row(1, "s1", 100_000_000_000_000_000, "0.4"),
     );
     let m = dir.join("m");
     let merge = |files: &[&Path]| {
