@@ -181,70 +181,23 @@ macro_rules! column {
 
 /// The columns of a sweep CSV, in order: name, what it holds, its field, how it is written,
 /// how it is read.
+#[rustfmt::skip]
 static COLUMNS: [Column; 15] = [
-    column!("index", Point, index, usize::to_string, whole),
-    column!(
-        Param::Speed.column(),
-        Point,
-        speed_mps,
-        f64::to_string,
-        number
-    ),
-    column!(Param::Mu.column(), Point, mu, f64::to_string, number),
-    column!(
-        Param::Payload.column(),
-        Point,
-        payload_kg,
-        f64::to_string,
-        number
-    ),
-    column!(
-        "max_eta_predicted",
-        Result,
-        max_eta_predicted,
-        optional,
-        optional_number
-    ),
-    column!("margin", Result, margin, optional, optional_number),
-    column!(
-        "predicted_slip",
-        Result,
-        predicted_slip,
-        optional,
-        optional_flag
-    ),
-    column!(
-        "critical_speed_predicted_mps",
-        OptionalResult,
-        critical_speed_predicted_mps,
-        optional,
-        optional_number
-    ),
-    column!("engine_slip", Result, engine_slip, optional, optional_flag),
-    column!(
-        "max_slip_speed_mps",
-        Result,
-        max_slip_speed_mps,
-        optional,
-        optional_number
-    ),
-    column!(
-        "final_position_error_m",
-        Result,
-        final_position_error_m,
-        optional,
-        optional_number
-    ),
-    column!("scenario", Point, scenario, text_cell, scenario_name),
-    column!(
-        "grid_points",
-        Point,
-        grid_points,
-        usize::to_string,
-        grid_points
-    ),
-    column!("grid", Point, grid, String::clone, grid_id),
-    column!("error", Error, error, error_cell, error_text),
+    column!("index",                        Point,          index,                        usize::to_string, whole),
+    column!(Param::Speed.column(),          Point,          speed_mps,                    f64::to_string,   number),
+    column!(Param::Mu.column(),             Point,          mu,                           f64::to_string,   number),
+    column!(Param::Payload.column(),        Point,          payload_kg,                   f64::to_string,   number),
+    column!("max_eta_predicted",            Result,         max_eta_predicted,            optional,         optional_number),
+    column!("margin",                       Result,         margin,                       optional,         optional_number),
+    column!("predicted_slip",               Result,         predicted_slip,               optional,         optional_flag),
+    column!("critical_speed_predicted_mps", OptionalResult, critical_speed_predicted_mps, optional,         optional_number),
+    column!("engine_slip",                  Result,         engine_slip,                  optional,         optional_flag),
+    column!("max_slip_speed_mps",           Result,         max_slip_speed_mps,           optional,         optional_number),
+    column!("final_position_error_m",       Result,         final_position_error_m,       optional,         optional_number),
+    column!("scenario",                     Point,          scenario,                     text_cell,        scenario_name),
+    column!("grid_points",                  Point,          grid_points,                  usize::to_string, grid_points),
+    column!("grid",                         Point,          grid,                         String::clone,    grid_id),
+    column!("error",                        Error,          error,                        error_cell,       error_text),
 ];
 
 /// A scenario's name cell: [`text_cell`]'s quote removed, a name cosim accepts.
