@@ -177,20 +177,29 @@ pub(crate) fn profile_csv(f: &FastestProfile) -> String {
 /// Period of the timed plan a planner takes, s.
 pub(crate) const PLAN_PERIOD_S: f64 = 0.02;
 
-/// The friction-limited motion as a timed plan (`t_s,x_m,y_m,theta_rad,v_mps,omega_radps`,
-/// every [`PLAN_PERIOD_S`] and the last sample): the CSV plan cosim itself reads back.
-pub(crate) fn plan_csv(r: &Reference) -> String {
-    let mut text = String::from("t_s,x_m,y_m,theta_rad,v_mps,omega_radps\n");
+/// The friction-limited motion every [`PLAN_PERIOD_S`] (and its last sample): (t, x, y, θ,
+/// V, Ω).
+pub(crate) fn plan_rows(r: &Reference) -> Vec<[f64; 6]> {
     let stride = ((PLAN_PERIOD_S / r.dt_s()).round() as usize).max(1);
     let last = r.samples.len().saturating_sub(1);
-    for (k, x) in r.samples.iter().enumerate() {
-        if k % stride == 0 || k == last {
-            let _ = writeln!(
-                text,
-                "{},{},{},{},{},{}",
-                x.t_s, x.x_m, x.y_m, x.theta_rad, x.v_mps, x.omega_radps
-            );
-        }
+    r.samples
+        .iter()
+        .enumerate()
+        .filter(|(k, _)| k % stride == 0 || *k == last)
+        .map(|(_, x)| [x.t_s, x.x_m, x.y_m, x.theta_rad, x.v_mps, x.omega_radps])
+        .collect()
+}
+
+/// The friction-limited motion as a timed plan (`t_s,x_m,y_m,theta_rad,v_mps,omega_radps`,
+/// [`plan_rows`]): the CSV plan cosim itself reads back.
+pub(crate) fn plan_csv(r: &Reference) -> String {
+    let mut text = String::from("t_s,x_m,y_m,theta_rad,v_mps,omega_radps\n");
+    for x in plan_rows(r) {
+        let _ = writeln!(
+            text,
+            "{},{},{},{},{},{}",
+            x[0], x[1], x[2], x[3], x[4], x[5]
+        );
     }
     text
 }

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use super::{Force, Outcome};
 use crate::output::{Mode, OutDir};
-use crate::profile::{ABOVE_LIMIT_SCALE, plan_csv, profile, profile_csv, profile_json};
+use crate::profile::{ABOVE_LIMIT_SCALE, plan_csv, plan_rows, profile, profile_csv, profile_json};
 use crate::report::xy_chart;
 use crate::scenario::Scenario;
 
@@ -67,6 +67,7 @@ fn run(file: &Path, out: Option<PathBuf>, force: bool) -> crate::Result<Outcome>
     dir.add(|t| {
         t.write("profile.csv", profile_csv(f))?;
         t.write("plan.csv", plan_csv(&r.reference))?;
+        write_plan_bag(&t.join("plan.mcap"), &r.reference)?;
         t.write("profile.json", profile_json(&r))?;
         xy_chart(
             &t.join("profile.png"),
@@ -136,4 +137,40 @@ fn run(file: &Path, out: Option<PathBuf>, force: bool) -> crate::Result<Outcome>
     } else {
         Outcome::Diverged
     })
+}
+
+/// The friction-limited motion as a ROS 2 bag: `/plan` (one stamped `nav_msgs/msg/Path`) and
+/// `/cmd_vel` (`geometry_msgs/msg/TwistStamped`), every
+/// [`PLAN_PERIOD_S`](crate::profile::PLAN_PERIOD_S).
+fn write_plan_bag(file: &Path, r: &crate::trajectory::Reference) -> crate::Result<()> {
+    use crate::bag::{BagPoses, BagTopic, BagTwists, write};
+    let rows = plan_rows(r);
+    let col = |i: usize| rows.iter().map(|x| x[i]).collect::<Vec<f64>>();
+    let poses = BagPoses {
+        t_s: col(0),
+        x_m: col(1),
+        y_m: col(2),
+        theta_rad: col(3),
+        stamped: true,
+    };
+    let twists = BagTwists {
+        t_s: col(0),
+        v_mps: col(4),
+        omega_radps: col(5),
+    };
+    write(
+        file,
+        &[
+            BagTopic::Path {
+                topic: "/plan",
+                frame_id: "map",
+                poses: &poses,
+            },
+            BagTopic::Twists {
+                topic: "/cmd_vel",
+                twists: &twists,
+                stamped: true,
+            },
+        ],
+    )
 }

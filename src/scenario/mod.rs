@@ -18,6 +18,7 @@ use std::path::{Path, PathBuf};
 use nalgebra::Vector3;
 use serde::Deserialize;
 
+use crate::bag::BagMotion;
 use crate::compare::{Expectations, SlipThresholds, Tolerances};
 use crate::config::parse_toml;
 use crate::dynamics::ModelOptions;
@@ -70,7 +71,25 @@ fn read_plan(path: &Path, dir: &Path, mut t: TrajectorySpec) -> Result<Trajector
                 "a topic is for a bag (.mcap); a CSV plan has none",
             ));
         }
-        // BAG: the bag source lands with the bag module.
+        ("mcap", Some(topic)) => match crate::bag::read(&file, topic)? {
+            BagMotion::Poses(p) => {
+                Plan::from_poses(&file, p.stamped.then_some(p.t_s), p.x_m, p.y_m, p.theta_rad)?
+            }
+            BagMotion::Twists(w) => Plan::from_twists(&file, &w.t_s, &w.v_mps, &w.omega_radps)?,
+        },
+        ("mcap", None) => {
+            // The bag's own message for an unknown topic lists what the file holds.
+            let listing = match crate::bag::read(&file, "") {
+                Err(Error::Invalid { message, .. }) => message,
+                Err(e) => return Err(e),
+                Ok(_) => String::new(),
+            };
+            return Err(Error::invalid(
+                path,
+                "trajectory.topic",
+                format!("a bag needs the topic to read, e.g. topic = \"/plan\": {listing}"),
+            ));
+        }
         _ => {
             return Err(Error::invalid(
                 path,

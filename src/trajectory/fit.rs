@@ -28,22 +28,13 @@ pub(super) fn span_count(extent: f64, spacing: f64, data: usize) -> usize {
         .max(1)
 }
 
-/// A clamped knot vector on [0, 1] with `spans` spans whose interior knots follow the data
-/// parameters `u` (increasing, from 0 to 1): The NURBS Book's Eq. 9.68–9.69, so that every
-/// span holds data where the data are uneven.
-pub(super) fn clamped_knots(u: &[f64], degree: usize, spans: usize) -> Vec<f64> {
-    let m = u.len().saturating_sub(1);
-    let d = m as f64 / spans as f64;
+/// A clamped knot vector on [0, 1] with `spans` uniform spans. Uniform in the data's
+/// parameter (chord length, or time), not placed by the data: where a robot slows, its poses
+/// crowd, and knots that followed them would make spans short enough to turn the smallest
+/// approximation error into a large dκ/ds.
+pub(super) fn clamped_knots(degree: usize, spans: usize) -> Vec<f64> {
     let mut k = vec![0.0; degree + 1];
-    for j in 1..spans {
-        let i = (j as f64 * d).floor() as usize;
-        let alpha = j as f64 * d - i as f64;
-        let (a, b) = (u[i.saturating_sub(1).min(m)], u[i.min(m)]);
-        let knot = (1.0 - alpha) * a + alpha * b;
-        // Knots strictly inside (0, 1) and not below the previous one.
-        let prev = *k.last().expect("non-empty");
-        k.push(knot.clamp(prev, 1.0));
-    }
+    k.extend((1..spans).map(|i| i as f64 / spans as f64));
     k.extend(std::iter::repeat_n(1.0, degree + 1));
     k
 }
@@ -155,7 +146,7 @@ pub struct TimingFit {
 
 impl TimingFit {
     /// The least-squares fit of arc lengths `s_m` at times `t_s` (from 0, increasing), one knot
-    /// span per `spacing_s` ([`span_count`], [`clamped_knots`]).
+    /// span per `spacing_s` and at most one per [`MIN_DATA_PER_SPAN`] poses.
     pub fn fit(
         t_s: &[f64],
         s_m: &[f64],
@@ -168,7 +159,7 @@ impl TimingFit {
         }
         let spans = span_count(duration_s, spacing_s, t_s.len());
         let u: Vec<f64> = t_s.iter().map(|t| t / duration_s).collect();
-        let knots = clamped_knots(&u, degree, spans);
+        let knots = clamped_knots(degree, spans);
         let values: Vec<[f64; 1]> = s_m.iter().map(|s| [*s]).collect();
         let ctrl = least_squares(&u, &values, degree, &knots)?;
         let points = ctrl.iter().map(|c| OPoint::from([c[0], 1.0])).collect();
@@ -206,20 +197,10 @@ mod tests {
     }
 
     #[test]
-    fn the_knots_follow_the_data_so_that_every_span_holds_data() {
-        // Dense data on [0, 0.1], sparse after: uniform knots would leave spans nearly empty.
-        let u: Vec<f64> = (0..=90)
-            .map(|i| i as f64 / 900.0)
-            .chain((1..=9).map(|i| 0.1 + 0.1 * i as f64))
-            .collect();
-        let spans = span_count(10.0, 0.5, u.len());
-        assert_eq!(spans, 20.min(u.len() / MIN_DATA_PER_SPAN));
-        let k = clamped_knots(&u, 3, spans);
-        assert_eq!(k.len(), spans + 2 * 3 + 1);
-        for w in k[3..k.len() - 3].windows(2) {
-            let inside = u.iter().filter(|x| **x >= w[0] && **x <= w[1]).count();
-            assert!(inside >= 1, "span [{}, {}] holds no data", w[0], w[1]);
-        }
+    fn sparse_data_make_fewer_spans() {
+        assert_eq!(span_count(10.0, 0.5, 1000), 20);
+        assert_eq!(span_count(10.0, 0.5, 40), 10);
+        assert_eq!(span_count(10.0, 0.5, 2), 1);
     }
 
     #[test]
@@ -230,8 +211,7 @@ mod tests {
             .chain((70..=100).map(|i| i as f64 * 0.01))
             .collect();
         let v: Vec<[f64; 1]> = u.iter().map(|u| [2.0 * u]).collect();
-        let uniform: Vec<f64> = (0..=100).map(|i| i as f64 / 100.0).collect();
-        let c = least_squares(&u, &v, 3, &clamped_knots(&uniform, 3, 10)).unwrap();
+        let c = least_squares(&u, &v, 3, &clamped_knots(3, 10)).unwrap();
         assert!(c.iter().all(|c| c[0].is_finite()));
         // A straight line is in the space and has no second difference: it is recovered.
         let fit_mid = c[6][0];
@@ -246,8 +226,7 @@ mod tests {
         let u = [0.0, 1.0];
         let v = [[0.0], [1.0]];
         // Two points, a cubic of 13 control points: the penalty makes it solvable (a line).
-        let uniform: Vec<f64> = (0..=100).map(|i| i as f64 / 100.0).collect();
-        let c = least_squares(&u, &v, 3, &clamped_knots(&uniform, 3, 10)).unwrap();
+        let c = least_squares(&u, &v, 3, &clamped_knots(3, 10)).unwrap();
         assert!(c.iter().all(|c| c[0].is_finite()));
     }
 }

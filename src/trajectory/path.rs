@@ -60,7 +60,7 @@ impl NurbsPath {
 
     /// The least-squares B-spline of `degree` through `points_m` (a logged or planned path,
     /// noisy and dense), one knot span per `knot_spacing_m` of the points' chord length and at
-    /// most one per four points, the knots placed by the points (the rule of [`super::fit`]). Also gives each point's curve parameter (its normalised
+    /// most one per four points, uniformly spaced (the rule of [`super::fit`]). Also gives each point's curve parameter (its normalised
     /// chord length).
     pub fn fit(
         points_m: &[[f64; 2]],
@@ -78,7 +78,7 @@ impl NurbsPath {
         }
         let u: Vec<f64> = chord.iter().map(|c| c / total).collect();
         let spans = super::fit::span_count(total, knot_spacing_m, u.len());
-        let knots = super::fit::clamped_knots(&u, degree, spans);
+        let knots = super::fit::clamped_knots(degree, spans);
         let ctrl = super::fit::least_squares(&u, points_m, degree, &knots)?;
         let pts = ctrl
             .iter()

@@ -10,6 +10,10 @@ use super::spec::{MAX_SAMPLES, OmegaConvention, ProfileKind, TrajectorySpec};
 use crate::error::FieldError;
 use crate::units::fmt_num;
 
+/// Degree of the arc-length-against-time fit: quadratic, so that V̇ is continuous and piecewise
+/// linear (a cubic rings after a step in V̇ and overshoots it).
+const TIMING_DEGREE: usize = 2;
+
 /// Largest heading change between two samples beyond what the curvature accounts for, rad.
 const MAX_HEADING_JUMP_RAD: f64 = 0.5;
 
@@ -247,7 +251,7 @@ fn plan_motion(
     let own_timing = spec.profile != ProfileKind::FrictionLimited;
     let (timing, speed_residual) = match (&plan.t_s, own_timing) {
         (Some(t), true) => {
-            let fit = TimingFit::fit(t, &s_m, spec.degree.min(3), spec.fit_knot_spacing_s)
+            let fit = TimingFit::fit(t, &s_m, TIMING_DEGREE, spec.fit_knot_spacing_s)
                 .map_err(|e| FieldError::new("file", e))?;
             let residual = plan.v_mps.as_ref().map(|v| {
                 let sum: f64 = t

@@ -228,3 +228,218 @@ fn a_csv_plan_that_is_not_a_plan_is_refused_naming_the_file_and_the_line() {
         &["trajectory.file", "no such file", "no_such_plan.csv"],
     );
 }
+
+/// The paper's reference (`cosim path`) every `every`-th sample: (t, x, y, θ, V, Ω).
+fn paper_reference(dir: &Path, every: usize) -> Vec<[f64; 6]> {
+    let out = dir.join("path");
+    let o = cosim(&["path", "scenarios/paper.toml", "--out", s(&out)], &root());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(out.join("reference.csv")).unwrap();
+    let rows: Vec<Vec<f64>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    rows.iter()
+        .enumerate()
+        .filter(|(k, _)| k % every == 0 || k + 1 == rows.len())
+        .map(|(_, r)| [r[0], r[2], r[3], r[4], r[7], r[9]])
+        .collect()
+}
+
+/// A bag with the paper's plan on `/plan` (a stamped `nav_msgs/Path`) and its commands on
+/// `/cmd_vel` (`geometry_msgs/TwistStamped`), both every 50 ms.
+fn paper_bag(dir: &Path) -> PathBuf {
+    use cosim::bag::{BagPoses, BagTopic, BagTwists, write};
+    let r = paper_reference(dir, 50);
+    let col = |i: usize| r.iter().map(|x| x[i]).collect::<Vec<f64>>();
+    let poses = BagPoses {
+        t_s: col(0),
+        x_m: col(1),
+        y_m: col(2),
+        theta_rad: col(3),
+        stamped: true,
+    };
+    let twists = BagTwists {
+        t_s: col(0),
+        v_mps: col(4),
+        omega_radps: col(5),
+    };
+    let file = dir.join("run.mcap");
+    write(
+        &file,
+        &[
+            BagTopic::Path {
+                topic: "/plan",
+                frame_id: "map",
+                poses: &poses,
+            },
+            BagTopic::Twists {
+                topic: "/cmd_vel",
+                twists: &twists,
+                stamped: true,
+            },
+        ],
+    )
+    .unwrap();
+    file
+}
+
+#[test]
+fn a_bag_with_a_plan_and_its_commands_is_read_by_either_topic() {
+    let dir = scratch("plan_bag");
+    let bag = paper_bag(&dir);
+    // The plan: the paper path, timed by its stamps; it holds as the waypoint scenario does.
+    let sc = paper_with(
+        &dir,
+        "from_plan",
+        &format!("file = \"{}\"\ntopic = \"/plan\"", s(&bag)),
+    );
+    let o = cosim(&["run", s(&sc), "--out", s(&dir.join("plan_out"))], &root());
+    assert!(o.status.success(), "{}{}", stdout(&o), stderr(&o));
+    assert!(stdout(&o).contains("path HOLDS"), "{}", stdout(&o));
+    // The commands, integrated from (0, 0, 0) with each held for 50 ms: a path as long as the
+    // distance the commands drive (∑ V Δt = 13.0 m to the hold's error), timed by the bag.
+    let sc = paper_with(
+        &dir,
+        "from_commands",
+        &format!("file = \"{}\"\ntopic = \"/cmd_vel\"", s(&bag)),
+    );
+    let o = cosim(&["path", s(&sc), "--out", s(&dir.join("cmd_out"))], &root());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let said = stdout(&o);
+    let length: f64 = said
+        .split('(')
+        .nth(1)
+        .unwrap()
+        .split(" m")
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(
+        (length - 13.0).abs() < 0.03,
+        "integrated path {length} m: {said}"
+    );
+    let secs: f64 = said
+        .split(", ")
+        .nth(1)
+        .unwrap()
+        .split(" s")
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(
+        (secs - 65.8).abs() < 0.1,
+        "the bag's timing: {secs} s: {said}"
+    );
+}
+
+/// Writes an MCAP file of raw channels: (topic, schema name, messages as (log time ns, CDR)).
+fn raw_bag(file: &Path, channels: &[(&str, &str, Vec<(u64, Vec<u8>)>)]) {
+    let mut w = mcap::Writer::new(std::io::BufWriter::new(
+        std::fs::File::create(file).unwrap(),
+    ))
+    .unwrap();
+    for (topic, schema, messages) in channels {
+        let sid = w.add_schema(schema, "ros2msg", b"# test schema\n").unwrap();
+        let cid = w
+            .add_channel(sid, topic, "cdr", &std::collections::BTreeMap::new())
+            .unwrap();
+        for (seq, (t, data)) in messages.iter().enumerate() {
+            let header = mcap::records::MessageHeader {
+                channel_id: cid,
+                sequence: seq as u32,
+                log_time: *t,
+                publish_time: *t,
+            };
+            w.write_to_known_channel(&header, data).unwrap();
+        }
+    }
+    w.finish().unwrap();
+}
+
+/// A `geometry_msgs/msg/Twist` as little-endian CDR: V along x, Ω about z.
+fn twist_cdr(v: f64, omega: f64) -> Vec<u8> {
+    let mut b = vec![0, 1, 0, 0];
+    for x in [v, 0.0, 0.0, 0.0, 0.0, omega] {
+        b.extend_from_slice(&x.to_le_bytes());
+    }
+    b
+}
+
+#[test]
+fn a_bag_that_cannot_be_a_plan_is_refused_naming_the_topic_and_what_the_file_holds() {
+    let dir = scratch("plan_bag_refused");
+    let bag = paper_bag(&dir);
+    let path_of = |name: &str, file: &Path, topic: Option<&str>| {
+        let t = topic.map_or(String::new(), |t| format!("\ntopic = \"{t}\""));
+        let sc = paper_with(&dir, name, &format!("file = \"{}\"{t}", s(file)));
+        cosim(
+            &["path", s(&sc), "--out", s(&dir.join(format!("{name}_out")))],
+            &root(),
+        )
+    };
+    // Two topics and no topic key: the message lists both with their types.
+    refused(
+        &path_of("no_topic", &bag, None),
+        &[
+            "trajectory.topic",
+            "/plan (nav_msgs/msg/Path",
+            "/cmd_vel (geometry_msgs/msg/TwistStamped",
+        ],
+    );
+    refused(
+        &path_of("unknown_topic", &bag, Some("/odom")),
+        &[
+            "trajectory.topic",
+            "no topic \"/odom\"",
+            "/plan",
+            "/cmd_vel",
+        ],
+    );
+    let imu = dir.join("imu.mcap");
+    raw_bag(
+        &imu,
+        &[("/imu", "sensor_msgs/msg/Imu", vec![(1, vec![0, 1, 0, 0])])],
+    );
+    refused(
+        &path_of("wrong_type", &imu, Some("/imu")),
+        &[
+            "trajectory.topic",
+            "sensor_msgs/msg/Imu",
+            "nav_msgs/msg/Path",
+        ],
+    );
+    let empty = dir.join("empty.mcap");
+    raw_bag(&empty, &[("/cmd_vel", "geometry_msgs/msg/Twist", vec![])]);
+    refused(
+        &path_of("empty_topic", &empty, Some("/cmd_vel")),
+        &["trajectory.topic", "/cmd_vel", "no messages"],
+    );
+    let back = dir.join("back.mcap");
+    let s_ns = 1_000_000_000u64;
+    raw_bag(
+        &back,
+        &[(
+            "/cmd_vel",
+            "geometry_msgs/msg/Twist",
+            vec![
+                (10 * s_ns, twist_cdr(0.2, 0.0)),
+                (11 * s_ns, twist_cdr(0.2, 0.1)),
+                (10 * s_ns + 500_000_000, twist_cdr(0.2, 0.1)),
+                (12 * s_ns, twist_cdr(0.2, 0.0)),
+            ],
+        )],
+    );
+    refused(
+        &path_of("back_in_time", &back, Some("/cmd_vel")),
+        &["back.mcap", "message 2", "not later than"],
+    );
+    let not_mcap = write(&dir, "notes.mcap", "this is not a bag\n");
+    refused(
+        &path_of("not_mcap", &not_mcap, Some("/plan")),
+        &["notes.mcap", "not an MCAP file"],
+    );
+}

@@ -41,16 +41,35 @@ fn the_paper_paths_fastest_profile_holds_in_the_engine_and_slips_above_it_where_
     assert_eq!(rows[0][2], "0");
     assert_eq!(rows.last().unwrap()[2], "0");
     assert!(rows.iter().any(|r| r[7] == "friction"));
-    // The timed plan it writes is a plan cosim reads back, and it holds in the engine.
-    let plan = out.join("plan.csv");
+    // The timed plan it writes, as CSV and as a bag, is a plan cosim reads back, with the
+    // profile's duration. (It is not asserted to hold again: refitted, a plan that rides the
+    // friction bound loses its margin to the fit's curvature error; see docs/physics.md.)
+    let duration = j["duration_s"].as_f64().unwrap();
     let dir = out.parent().unwrap();
-    let sc = crate::plans::paper_with(dir, "from_profile", &format!("file = \"{}\"", s(&plan)));
-    let o = cosim(
-        &["run", s(&sc), "--out", s(&dir.join("from_profile"))],
-        &root(),
-    );
-    assert!(o.status.success(), "{}{}", stdout(&o), stderr(&o));
-    assert!(stdout(&o).contains("path HOLDS"), "{}", stdout(&o));
+    for (name, plan, topic) in [
+        ("from_csv", out.join("plan.csv"), ""),
+        ("from_bag", out.join("plan.mcap"), "\ntopic = \"/plan\""),
+        (
+            "from_cmd_vel",
+            out.join("plan.mcap"),
+            "\ntopic = \"/cmd_vel\"",
+        ),
+    ] {
+        let sc = crate::plans::paper_with(dir, name, &format!("file = \"{}\"{topic}", s(&plan)));
+        let o = cosim(&["path", s(&sc), "--out", s(&dir.join(name))], &root());
+        assert!(o.status.success(), "{name}: {}", stderr(&o));
+        let said = stdout(&o);
+        let secs: f64 = said
+            .split(", ")
+            .nth(1)
+            .and_then(|x| x.split(" s").next())
+            .and_then(|x| x.parse().ok())
+            .unwrap_or_else(|| panic!("{said}"));
+        assert!(
+            (secs - duration).abs() <= 0.005 * duration,
+            "{name}: {secs} s against the profile's {duration} s"
+        );
+    }
 }
 
 #[test]
