@@ -153,7 +153,77 @@ pub(crate) fn generate(scenarios: &Path) -> Result<String> {
     section_load_and_mu(&mut o, base, predicted)?;
     let near = run(scenarios, "paper_near_critical")?;
     section_lateral_split(&mut o, scenarios, &near)?;
+    section_fastest_profile(&mut o, scenarios)?;
     Ok(o)
+}
+
+/// §8: the friction-limited profile of the paper path (`paper_fastest`), its time against the
+/// constant cruise at the critical speed, and the engine's check of it.
+fn section_fastest_profile(o: &mut String, scenarios: &Path) -> Result<()> {
+    let s = load(scenarios, "paper_fastest")?;
+    let r = crate::profile::profile(&s)?;
+    let f = &r.fastest;
+    let _ = writeln!(
+        o,
+        "## 8. The fastest profile that holds on the paper path
+"
+    );
+    let peak = f.points.iter().map(|p| p.v_mps).fold(0.0, f64::max);
+    let share = |b: crate::dynamics::Binding| {
+        100.0 * f.points.iter().filter(|p| p.binds == b).count() as f64 / f.points.len() as f64
+    };
+    let _ = writeln!(
+        o,
+        "`cosim profile scenarios/paper_fastest.toml` times the paper path for the fastest motion from rest to rest that keeps both wheels at η ≤ {:.2} under the model (load transfer and lateral split included), with |V̇| ≤ {} m/s² (TOPP-RA's reachability passes on a {} mm arc-length grid): {:.3} s, peaking at {peak:.3} m/s. Friction holds the speed over {:.0} % of the path, the acceleration bound over {:.0} %, and braking for a bend ahead over {:.0} %.",
+        f.eta_max,
+        s.trajectory.accel_limit_mps2,
+        crate::pipeline::PROFILE_GRID_M * 1e3,
+        f.duration_s(),
+        share(crate::dynamics::Binding::Friction),
+        share(crate::dynamics::Binding::Accel),
+        share(crate::dynamics::Binding::Braking),
+    );
+    match (r.critical, r.saved_against(r.critical)) {
+        (Some((v, t)), Some(saved)) => {
+            let _ = writeln!(
+                o,
+                "The constant-cruise profile with the same acceleration bound holds up to its critical speed {v:.3} m/s and takes {t:.3} s there: the friction-limited profile is {saved:.3} s ({:.0} %) faster, by going faster on the straights and braking only for the bends.",
+                100.0 * saved / t
+            );
+        }
+        _ => {
+            let _ = writeln!(
+                o,
+                "No constant-cruise profile with this acceleration bound holds on this path (its ramps alone slip), so there is no critical speed to compare with."
+            );
+        }
+    }
+    let words = |c: &crate::profile::EngineCheck| {
+        if c.engine_slips {
+            format!(
+                "slips (from s = {:.2} m, {:.2} m from a stretch where friction binds; model max η {:.2})",
+                c.engine_slip_from_s_m.unwrap_or(f64::NAN),
+                c.onset_from_binding_m.unwrap_or(f64::NAN),
+                c.model_max_eta
+            )
+        } else {
+            format!(
+                "holds (model max η {:.3}, final position error {:.3} m)",
+                c.model_max_eta, c.final_position_error_m
+            )
+        }
+    };
+    if let [one, above] = r.checks.as_slice() {
+        let _ = writeln!(
+            o,
+            "\nThe engine, driven by the model's torques along this profile, {} at 1×; with every speed × {} (accelerations × {:.2}) it {}.\n",
+            words(one),
+            above.scale,
+            above.scale * above.scale,
+            words(above)
+        );
+    }
+    Ok(())
 }
 
 /// The document's title and where it comes from.

@@ -258,13 +258,12 @@ pub(crate) fn analytic_from(s: &Scenario, built: BuiltReference) -> Result<Analy
     let params = s.params();
     let mut reference = built.map_err(|e| e.in_file(&s.path, "trajectory"))?;
     let mut fastest = None;
-    if s.trajectory.profile == ProfileKind::FrictionLimited {
-        if let Some(f) = fastest_profile(s, &params, &reference)? {
-            let timing = Timing::Table(f.timing.scaled(s.trajectory.profile_scale));
-            reference =
-                retimed(&reference, timing).map_err(|e| e.in_file(&s.path, "trajectory"))?;
-            fastest = Some(f);
-        }
+    if s.trajectory.profile == ProfileKind::FrictionLimited
+        && let Some(f) = fastest_profile(s, &params, &reference)?
+    {
+        let timing = Timing::Table(f.timing.scaled(s.trajectory.profile_scale));
+        reference = retimed(&reference, timing).map_err(|e| e.in_file(&s.path, "trajectory"))?;
+        fastest = Some(f);
     }
     check_slip_duration(s, &reference)?;
     let features = find_features(&reference);

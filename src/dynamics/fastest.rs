@@ -219,7 +219,7 @@ pub fn friction_limited_profile(
         .collect();
     let x_max: Vec<(f64, Binding)> = points.iter().map(Point::x_max).collect();
     for (i, (x, _)) in x_max.iter().enumerate() {
-        if !(*x > 0.0) && i > 0 && i + 1 < n {
+        if x.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) && i > 0 && i + 1 < n {
             return Err(table[i][0]);
         }
     }

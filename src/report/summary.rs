@@ -107,6 +107,14 @@ fn summary_json(res: &RunResult) -> Value {
             "samples": a.reference.samples.len(),
             "profile_reach": a.profile_reach(),
             "heading_drift_rad": a.reference.heading_drift_rad(),
+            "plan_file": s.trajectory.plan.as_ref().map(|p| p.file.display().to_string()),
+            "plan_topic": s.trajectory.topic,
+            "plan_fit": a.reference.fit,
+            "friction_limited": a.fastest.as_ref().map(|f| json!({
+                "eta_max": f.eta_max,
+                "duration_s": f.duration_s(),
+                "profile_scale": s.trajectory.profile_scale,
+            })),
         },
         "analytic": {
             "peak_tau_nm": pred.peak_tau_nm,

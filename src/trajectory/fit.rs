@@ -113,25 +113,19 @@ fn banded_cholesky_solve<const D: usize>(
     }
     for i in 0..n {
         for k in i.saturating_sub(bw - 1)..i {
-            let l = a[i][i - k];
-            for d in 0..D {
-                b[i][d] -= l * b[k][d];
-            }
+            let (l, bk) = (a[i][i - k], b[k]);
+            b[i].iter_mut().zip(bk).for_each(|(x, y)| *x -= l * y);
         }
-        for d in 0..D {
-            b[i][d] /= a[i][0];
-        }
+        let diag = a[i][0];
+        b[i].iter_mut().for_each(|x| *x /= diag);
     }
     for i in (0..n).rev() {
         for k in i + 1..(i + bw).min(n) {
-            let l = a[k][k - i];
-            for d in 0..D {
-                b[i][d] -= l * b[k][d];
-            }
+            let (l, bk) = (a[k][k - i], b[k]);
+            b[i].iter_mut().zip(bk).for_each(|(x, y)| *x -= l * y);
         }
-        for d in 0..D {
-            b[i][d] /= a[i][0];
-        }
+        let diag = a[i][0];
+        b[i].iter_mut().for_each(|x| *x /= diag);
     }
     Ok(())
 }
@@ -154,7 +148,7 @@ impl TimingFit {
         spacing_s: f64,
     ) -> Result<TimingFit, String> {
         let duration_s = *t_s.last().ok_or("no poses")?;
-        if !(duration_s > 0.0) {
+        if duration_s.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
             return Err("the poses span no time".into());
         }
         let spans = span_count(duration_s, spacing_s, t_s.len());

@@ -277,7 +277,7 @@ impl NurbsPath {
             let e = c - target;
             let f = e.dot(&d1);
             let df = d1.dot(&d1) + e.dot(&d2);
-            if !(df > 0.0) {
+            if df.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
                 break;
             }
             let next = (u - f / df).clamp(0.0, 1.0);

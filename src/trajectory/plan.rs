@@ -224,7 +224,7 @@ impl Plan {
         }
         if let Some(t) = &mut self.t_s {
             for i in 1..t.len() {
-                if !(t[i] > t[i - 1]) {
+                if t[i].partial_cmp(&t[i - 1]) != Some(std::cmp::Ordering::Greater) {
                     return Err(Error::invalid(
                         &self.file,
                         format!("pose {i} time"),

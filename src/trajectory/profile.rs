@@ -204,7 +204,7 @@ impl TimingTable {
             let a = if i + 1 < s_m.len() {
                 let ds = s_m[i + 1] - s_m[i];
                 let (v0, v1) = (v_mps[i], v_mps[i + 1]);
-                if !(v0 + v1 > 0.0) {
+                if (v0 + v1).partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
                     return Err(s_m[i]);
                 }
                 (v1 * v1 - v0 * v0) / (2.0 * ds)

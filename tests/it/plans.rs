@@ -336,8 +336,11 @@ fn a_bag_with_a_plan_and_its_commands_is_read_by_either_topic() {
     );
 }
 
-/// Writes an MCAP file of raw channels: (topic, schema name, messages as (log time ns, CDR)).
-fn raw_bag(file: &Path, channels: &[(&str, &str, Vec<(u64, Vec<u8>)>)]) {
+/// A raw channel: topic, schema name, messages as (log time ns, CDR).
+type RawChannel<'a> = (&'a str, &'a str, Vec<(u64, Vec<u8>)>);
+
+/// Writes an MCAP file of raw channels.
+fn raw_bag(file: &Path, channels: &[RawChannel<'_>]) {
     let mut w = mcap::Writer::new(std::io::BufWriter::new(
         std::fs::File::create(file).unwrap(),
     ))
