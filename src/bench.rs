@@ -96,6 +96,49 @@ fn engine_rate(s: &Scenario) -> Result<(f64, usize)> {
     Ok((median(&mut rates), steps))
 }
 
+/// Engine speed of one formulation: steps per wall second and per CPU second.
+#[derive(Debug, Clone, Copy)]
+pub struct Rate {
+    /// Engine steps per wall-clock second (median of the rounds).
+    pub steps_per_wall_s: f64,
+    /// Engine steps per CPU second of this process (median of the rounds).
+    pub steps_per_cpu_s: f64,
+}
+
+/// The engine loop of `s` under each of `candidates` (its `[engine]` section replaced), run in
+/// turn `rounds` times (candidate 1, 2, …, then again), so that a change of the machine's load
+/// falls on every candidate alike; the median rate of each. Settling and building the world are
+/// inside the timing (as they are in every run); the analytic side is computed once, outside.
+pub fn formulation_rates(
+    s: &Scenario,
+    candidates: &[crate::engine::EngineSettings],
+    rounds: usize,
+) -> Result<Vec<Rate>> {
+    let a = analytic(s)?;
+    let mut walls = vec![Vec::new(); candidates.len()];
+    let mut cpus = vec![Vec::new(); candidates.len()];
+    for _ in 0..rounds.max(1) {
+        for (k, engine) in candidates.iter().enumerate() {
+            let sk = Scenario {
+                engine: *engine,
+                ..s.clone()
+            };
+            let (t, c) = (Instant::now(), crate::os::cpu_time_s());
+            let steps = engine_run(&sk, &a, |_, _| {})?.steps.len() as f64;
+            walls[k].push(steps / t.elapsed().as_secs_f64());
+            cpus[k].push(steps / (crate::os::cpu_time_s() - c));
+        }
+    }
+    Ok(walls
+        .iter_mut()
+        .zip(&mut cpus)
+        .map(|(w, c)| Rate {
+            steps_per_wall_s: median(w),
+            steps_per_cpu_s: median(c),
+        })
+        .collect())
+}
+
 /// What `cosim run` does after loading: both sides, the critical searches, the finiteness
 /// check and every output, into `dir`.
 fn whole_run(s: &Scenario, dir: &Path) -> Result<()> {

@@ -46,6 +46,8 @@ pub(crate) mod sweep;
 pub mod trajectory;
 pub(crate) mod units;
 
+#[doc(hidden)]
+pub use bench::{Rate, formulation_rates};
 pub use error::{Error, Result};
 pub use pipeline::{RunResult, run_scenario};
 pub use scenario::Scenario;

@@ -7,7 +7,9 @@ use rapier3d_f64::math::{Pose, Rotation, Vector};
 use rapier3d_f64::prelude::*;
 
 use super::convert::{mat, vec};
-use super::settings::{DriveMode, EngineSettings};
+use super::settings::{
+    CasterMount, DriveMode, EngineSettings, FrictionFormulation, JointFormulation,
+};
 use super::types::StartState;
 use crate::friction::FrictionLaw;
 use crate::model::{GRAVITY_MPS2, RigidPart, Robot};
@@ -19,15 +21,22 @@ pub(super) const GROUND_HALF_EXTENT_M: f64 = 1.0e3;
 const GROUND_HALF_THICKNESS_M: f64 = 0.5;
 
 /// An empty world with the physics of every cosim world: gravity along −z, the step `dt_s`,
-/// `settings.solver_iterations`, Coulomb friction and contact constraints at
-/// `settings.contact_frequency_hz`.
+/// `settings.solver_iterations` substeps of `settings.pgs_iterations` and
+/// `settings.stabilization_iterations` passes, the friction model and CCD of `settings`, and
+/// contact constraints at `settings.contact_frequency_hz`.
 pub(super) fn physics_world(settings: &EngineSettings, dt_s: f64) -> PhysicsWorld {
     let mut world = PhysicsWorld::new();
     world.gravity = Vector::new(0.0, 0.0, -GRAVITY_MPS2);
     let ip = &mut world.integration_parameters;
     ip.dt = dt_s;
     ip.num_solver_iterations = settings.solver_iterations;
-    ip.friction_model = FrictionModel::Coulomb;
+    ip.num_internal_pgs_iterations = settings.pgs_iterations;
+    ip.num_internal_stabilization_iterations = settings.stabilization_iterations;
+    ip.friction_model = match settings.friction_model {
+        FrictionFormulation::Coulomb => FrictionModel::Coulomb,
+        FrictionFormulation::Simplified => FrictionModel::Simplified,
+    };
+    ip.max_ccd_substeps = usize::from(settings.ccd);
     ip.static_contact_softness.natural_frequency = settings.contact_frequency_hz;
     // Body–body contacts (none on this robot: only wheels and casters touch, and only the
     // ground) at half the frequency, rapier's own ratio of the two defaults.
@@ -57,11 +66,43 @@ pub(super) fn ground(half_extent_m: f64, mu: f64) -> ColliderBuilder {
 pub(super) struct Handles {
     pub(super) chassis: RigidBodyHandle,
     pub(super) wheels: [RigidBodyHandle; 2],
-    pub(super) joints: [ImpulseJointHandle; 2],
+    pub(super) joints: [JointHandle; 2],
     pub(super) wheel_colliders: [ColliderHandle; 2],
     pub(super) casters: Vec<RigidBodyHandle>,
     pub(super) caster_colliders: Vec<ColliderHandle>,
     pub(super) ground: ColliderHandle,
+}
+
+/// A wheel's joint, in the formulation of `engine.joints`.
+#[derive(Debug, Clone, Copy)]
+pub(super) enum JointHandle {
+    Impulse(ImpulseJointHandle),
+    Multibody(MultibodyJointHandle),
+}
+
+/// Joins `body` to `parent` with `joint` in the formulation `kind`; a multibody joint's default
+/// angular damping (0.1 N m s on every free angular DOF of the articulation) is zeroed.
+fn insert_joint(
+    world: &mut PhysicsWorld,
+    kind: JointFormulation,
+    parent: RigidBodyHandle,
+    body: RigidBodyHandle,
+    joint: impl Into<GenericJoint>,
+) -> JointHandle {
+    match kind {
+        JointFormulation::Impulse => {
+            JointHandle::Impulse(world.insert_impulse_joint(parent, body, joint))
+        }
+        JointFormulation::Multibody => {
+            let h = world
+                .insert_multibody_joint(parent, body, joint)
+                .expect("a tree of joints (the chassis is the root of every one)");
+            if let Some((mb, _)) = world.multibody_joints.get_mut(h) {
+                mb.damping_mut().fill(0.0);
+            }
+            JointHandle::Multibody(h)
+        }
+    }
 }
 
 /// The rapier world of one robot on flat ground, and what the read-back needs to know of it.
@@ -116,7 +157,10 @@ impl Sim {
         let rot = yaw_rotation(start.theta_rad);
         let p_world = Vector::new(start.x_m, start.y_m, r - robot.left.center_m.z);
         let world_from_p = Pose::from_parts(p_world, rot);
-        let parts = robot.caster_stand_ins();
+        let parts = match settings.casters {
+            CasterMount::Body => robot.caster_stand_ins(),
+            CasterMount::Compound => Vec::new(),
+        };
         let c = robot.chassis.without(&parts);
         let chassis = world.insert_body(dynamic_body(
             world_from_p,
@@ -125,13 +169,13 @@ impl Sim {
             &c.inertia_kgm2,
         ));
         let (casters, caster_colliders) =
-            insert_casters(&mut world, robot, &parts, chassis, world_from_p);
+            insert_casters(&mut world, robot, settings, chassis, world_from_p);
         let (wheels, joints, wheel_colliders) =
             insert_wheels(&mut world, robot, mu, settings, chassis, world_from_p);
         let ground = world.insert_collider(ground(GROUND_HALF_EXTENT_M, mu), None);
         Sim {
             world,
-            caster_words: caster_words(robot, &parts),
+            caster_words: caster_words(robot, &robot.caster_stand_ins(), settings.casters),
             h: Handles {
                 chassis,
                 wheels,
@@ -161,19 +205,32 @@ impl Sim {
     }
 }
 
-/// Each caster as a frictionless ball on its own body (`parts`, the mass taken out of the
-/// chassis), fixed to the chassis at its place in the robot frame `world_from_p`; returns the
-/// bodies and their colliders.
+/// Each caster as a frictionless ball at its place in the robot frame `world_from_p`: with
+/// `engine.casters = "body"` on its own body (the stand-in part, its mass taken out of the
+/// chassis) fixed to the chassis in the formulation of `engine.joints`, with `"compound"` a
+/// collider of the chassis itself. Returns the caster bodies (none when compound) and the
+/// colliders.
 fn insert_casters(
     world: &mut PhysicsWorld,
     robot: &Robot,
-    parts: &[RigidPart],
+    settings: &EngineSettings,
     chassis: RigidBodyHandle,
     world_from_p: Pose,
 ) -> (Vec<RigidBodyHandle>, Vec<ColliderHandle>) {
     let mut casters = Vec::new();
     let mut caster_colliders = Vec::new();
-    for (caster, part) in robot.casters.iter().zip(parts) {
+    let ball = |radius_m: f64| {
+        ColliderBuilder::ball(radius_m)
+            .density(0.0)
+            .friction(0.0)
+            .friction_combine_rule(CoefficientCombineRule::Min)
+    };
+    for (caster, part) in robot.casters.iter().zip(robot.caster_stand_ins()) {
+        if settings.casters == CasterMount::Compound {
+            let collider = ball(caster.radius_m).translation(vec(&caster.center_m));
+            caster_colliders.push(world.insert_collider(collider, Some(chassis)));
+            continue;
+        }
         let pose = placed(world_from_p, &caster.center_m);
         let body = world.insert_body(dynamic_body(
             pose,
@@ -181,20 +238,12 @@ fn insert_casters(
             part.mass_kg,
             &part.inertia_kgm2,
         ));
-        caster_colliders.push(
-            world.insert_collider(
-                ColliderBuilder::ball(caster.radius_m)
-                    .density(0.0)
-                    .friction(0.0)
-                    .friction_combine_rule(CoefficientCombineRule::Min),
-                Some(body),
-            ),
-        );
+        caster_colliders.push(world.insert_collider(ball(caster.radius_m), Some(body)));
         let joint = FixedJointBuilder::new()
             .local_anchor1(vec(&caster.center_m))
             .local_anchor2(Vector::ZERO)
             .contacts_enabled(false);
-        world.insert_impulse_joint(chassis, body, joint);
+        insert_joint(world, settings.joints, chassis, body, joint);
         casters.push(body);
     }
     (casters, caster_colliders)
@@ -212,7 +261,7 @@ fn insert_wheels(
     world_from_p: Pose,
 ) -> (
     [RigidBodyHandle; 2],
-    [ImpulseJointHandle; 2],
+    [JointHandle; 2],
     [ColliderHandle; 2],
 ) {
     let inserted = [&robot.left, &robot.right].map(|w| {
@@ -236,7 +285,7 @@ fn insert_wheels(
                 .motor_model(MotorModel::ForceBased)
                 .motor_velocity(0.0, settings.motor_damping_nms_per_rad);
         }
-        let joint = world.insert_impulse_joint(chassis, body, joint);
+        let joint = insert_joint(world, settings.joints, chassis, body, joint);
         (body, joint, collider)
     });
     (
@@ -255,7 +304,20 @@ fn placed(world_from_p: Pose, center_m: &Vector3<f64>) -> Pose {
 }
 
 /// One substitution statement per caster, for the consistency report.
-fn caster_words(robot: &Robot, parts: &[RigidPart]) -> Vec<String> {
+fn caster_words(robot: &Robot, parts: &[RigidPart], mount: CasterMount) -> Vec<String> {
+    if mount == CasterMount::Compound {
+        return robot
+            .casters
+            .iter()
+            .map(|c| {
+                let p = c.contact_m();
+                format!(
+                    "caster '{}' ({}): a frictionless ball of radius {:.4} m touching the ground at its lowest point ({:.4}, {:.4}) m, a collider of the chassis body (engine.casters = \"compound\"; a free caster carries no lateral force)",
+                    c.joint, c.geometry, c.radius_m, p.x, p.y
+                )
+            })
+            .collect();
+    }
     let scale = robot.caster_stand_in_scale();
     let share = if scale >= 1.0 {
         "a wheel's mass, so that every support has the same contact stiffness".to_string()

@@ -4,8 +4,13 @@
 use rapier3d_f64::math::Vector;
 use rapier3d_f64::prelude::*;
 
-use super::build::Sim;
+use super::build::{JointHandle, Sim};
 use super::control::Actuation;
+use super::settings::{DriveMode, EngineSettings};
+use super::types::StartState;
+use crate::friction::PAPER_MU_C;
+use crate::model::{GRAVITY_MPS2, Robot};
+use crate::trajectory::DEFAULT_DT_S;
 
 /// How many steps of `dt_s` a settle of `settle_s` takes: at least one, so that the contacts
 /// exist to be read.
@@ -95,59 +100,76 @@ impl Sim {
     /// `damping` (N m per rad/s).
     pub(super) fn set_motor_targets(&mut self, speeds: [f64; 2], damping: f64) {
         for (h, v) in self.h.joints.iter().zip(speeds) {
-            if let Some(j) = self.world.impulse_joints.get_mut(*h, true) {
-                j.data.set_motor_velocity(JointAxis::AngX, v, damping);
+            let joint = match *h {
+                JointHandle::Impulse(h) => {
+                    self.world.impulse_joints.get_mut(h, true).map(|j| &mut j.data)
+                }
+                JointHandle::Multibody(h) => self
+                    .world
+                    .multibody_joints
+                    .get_mut(h)
+                    .and_then(|(mb, link)| mb.link_mut(link))
+                    .map(|l| &mut l.joint.data),
+            };
+            if let Some(j) = joint {
+                j.set_motor_velocity(JointAxis::AngX, v, damping);
             }
         }
     }
 }
 
+/// `robot` standing at the origin with the paper's μ and step.
+fn at_rest(robot: &Robot, settings: &EngineSettings) -> Sim {
+    Sim::new(
+        robot,
+        PAPER_MU_C.into(),
+        settings,
+        DEFAULT_DT_S,
+        &StartState::default(),
+    )
+}
+
+/// How far the chassis moves in 5 s on a slope of `slope_deg` whose downhill direction is along
+/// the axle (the robot parked across the slope), wheels held by their motors at zero speed
+/// (`settings` in velocity mode), after 0.5 s of settling; m. A calibration of stiction (the
+/// unit tests and the formulation table).
+#[doc(hidden)]
+pub fn slope_creep_m(robot: &Robot, settings: &EngineSettings, slope_deg: f64) -> f64 {
+    let settings = EngineSettings {
+        drive: DriveMode::Velocity,
+        ..*settings
+    };
+    let mut sim = at_rest(robot, &settings);
+    let a = slope_deg.to_radians();
+    sim.world.gravity = Vector::new(0.0, -a.sin(), -a.cos()) * GRAVITY_MPS2;
+    let mut start = Vector::ZERO;
+    for k in 0..5500 {
+        if k == 500 {
+            start = sim.world.bodies[sim.h.chassis].translation();
+        }
+        sim.set_motor_targets([0.0; 2], settings.motor_damping_nms_per_rad);
+        sim.apply_torques([0.0; 2]);
+        sim.step();
+    }
+    (sim.world.bodies[sim.h.chassis].translation() - start).length()
+}
+
 #[cfg(test)]
 mod tests {
-    use super::super::settings::{DriveMode, EngineSettings};
-    use super::super::types::StartState;
+    use super::super::settings::EngineSettings;
     use super::*;
-    use crate::friction::PAPER_MU_C;
-    use crate::model::{GRAVITY_MPS2, JointNames, Robot, load_robot};
-    use crate::trajectory::DEFAULT_DT_S;
+    use crate::model::{JointNames, load_robot};
 
-    /// `robot` standing at the origin with the paper's μ and step.
-    fn at_rest(robot: &Robot, settings: &EngineSettings) -> Sim {
-        Sim::new(
-            robot,
-            PAPER_MU_C.into(),
-            settings,
-            DEFAULT_DT_S,
-            &StartState::default(),
-        )
-    }
-
-    /// How far the chassis moves in 5 s on a slope of `slope_deg` whose downhill direction is
-    /// along the axle (the robot parked across the slope), wheels held by their motors at zero
-    /// speed, after 0.5 s of settling; m.
     fn creep_across_slope_m(slope_deg: f64, relaxation_length_m: f64) -> f64 {
         let urdf = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("urdf/ddmr.urdf");
         let robot = load_robot(&urdf, &JointNames::default())
             .unwrap()
             .with_isotropic_wheels();
         let settings = EngineSettings {
-            drive: DriveMode::Velocity,
             friction_relaxation_length_m: relaxation_length_m,
             ..EngineSettings::default()
         };
-        let mut sim = at_rest(&robot, &settings);
-        let a = slope_deg.to_radians();
-        sim.world.gravity = Vector::new(0.0, -a.sin(), -a.cos()) * GRAVITY_MPS2;
-        let mut start = Vector::ZERO;
-        for k in 0..5500 {
-            if k == 500 {
-                start = sim.world.bodies[sim.h.chassis].translation();
-            }
-            sim.set_motor_targets([0.0; 2], settings.motor_damping_nms_per_rad);
-            sim.apply_torques([0.0; 2]);
-            sim.step();
-        }
-        (sim.world.bodies[sim.h.chassis].translation() - start).length()
+        slope_creep_m(&robot, &settings, slope_deg)
     }
 
     #[test]

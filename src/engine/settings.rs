@@ -34,6 +34,44 @@ pub enum DriveMode {
     Velocity,
 }
 
+/// How the wheels' revolute joints and the casters' fixed joints are formulated in rapier.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum JointFormulation {
+    /// Impulse joints: constraints between free bodies, rebuilt and solved at every substep.
+    #[default]
+    Impulse,
+    /// Reduced-coordinate multibody joints (`MultibodyJointSet`): the chassis is the root of one
+    /// articulation, the joints are never violated and nothing is solved for them (their
+    /// default 0.1 N m s angular damping is zeroed).
+    Multibody,
+}
+
+/// rapier's friction model of the contacts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum FrictionFormulation {
+    /// One Coulomb cone per contact point (two tangent rows).
+    #[default]
+    Coulomb,
+    /// rapier's default: one friction constraint per manifold plus a twist constraint.
+    Simplified,
+}
+
+/// How a caster's ball is carried.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum CasterMount {
+    /// On its own body of a wheel's mass (taken out of the chassis), fixed to the chassis by a
+    /// joint: every support has the same contact stiffness, so the engine follows the model's
+    /// equal-stiffness load rule when four supports make the loads indeterminate.
+    #[default]
+    Body,
+    /// A second collider on the chassis body (a compound body, no joint); the chassis keeps the
+    /// URDF's mass. The caster contact is then as stiff as the chassis's mass makes it.
+    Compound,
+}
+
 /// Engine settings. The step is the reference's `trajectory.dt_s`. A field a scenario leaves
 /// out takes its value from [`EngineSettings::default`], the one place the defaults are written.
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
@@ -41,6 +79,21 @@ pub enum DriveMode {
 pub struct EngineSettings {
     /// Solver iterations per step (default 4; keep dt / iterations ≤ 0.25 ms).
     pub solver_iterations: usize,
+    /// Iterations of the biased (position-correcting) solver pass in each substep (rapier's
+    /// `num_internal_pgs_iterations`; default 1), 1..=100.
+    pub pgs_iterations: usize,
+    /// Unbiased stabilization passes after each substep's integration (rapier's
+    /// `num_internal_stabilization_iterations`; default 1), 0..=100.
+    pub stabilization_iterations: usize,
+    /// How the joints are formulated: `impulse` or `multibody` (default `impulse`).
+    pub joints: JointFormulation,
+    /// Contact friction model: `coulomb` or `simplified` (default `coulomb`).
+    pub friction_model: FrictionFormulation,
+    /// How each caster's ball is carried: `body` or `compound` (default `body`).
+    pub casters: CasterMount,
+    /// Continuous collision detection (rapier's `max_ccd_substeps` 1; false: 0, off). Default
+    /// true.
+    pub ccd: bool,
     /// Drive mode (default `open_loop`).
     pub drive: DriveMode,
     /// PI proportional gain on wheel speed, N m per rad/s (default 0.05).
@@ -78,6 +131,12 @@ impl Default for EngineSettings {
     fn default() -> Self {
         EngineSettings {
             solver_iterations: 4,
+            pgs_iterations: 1,
+            stabilization_iterations: 1,
+            joints: JointFormulation::Impulse,
+            friction_model: FrictionFormulation::Coulomb,
+            casters: CasterMount::Body,
+            ccd: true,
             drive: DriveMode::default(),
             pi_kp_nm_per_radps: 0.05,
             pi_ki_nm_per_rad: 0.5,
@@ -106,11 +165,17 @@ impl EngineSettings {
             MAX_CONTACT_FREQUENCY_HZ,
             "Hz",
         )?;
-        if !(1..=100).contains(&self.solver_iterations) {
-            return Err(FieldError::new(
-                "solver_iterations",
-                format!("must be 1..=100, got {}", self.solver_iterations),
-            ));
+        for (name, v, least) in [
+            ("solver_iterations", self.solver_iterations, 1),
+            ("pgs_iterations", self.pgs_iterations, 1),
+            ("stabilization_iterations", self.stabilization_iterations, 0),
+        ] {
+            if !(least..=100).contains(&v) {
+                return Err(FieldError::new(
+                    name,
+                    format!("must be {least}..=100, got {v}"),
+                ));
+            }
         }
         let checks = [
             ("pi_kp_nm_per_radps", self.pi_kp_nm_per_radps, true),

@@ -34,14 +34,28 @@ fn accel(tau: f64) -> f64 {
     2.0 * tau / (r * (p.mass_kg + 2.0 * p.wheel_axial_inertia_kgm2 / (r * r)))
 }
 
-#[test]
-fn straight_line_acceleration_matches_the_model() {
-    let s = EngineSettings::default();
+/// Tolerance of the straight-line acceleration, relative.
+pub const ACCELERATION_TOL: f64 = 0.005;
+
+/// Largest contact-point speed allowed while accelerating without slip, m/s.
+pub const ACCELERATION_SLIP_MPS: f64 = 0.005;
+
+/// Tolerance of the slip-onset torque against the analytic traction limit, relative.
+pub const TRACTION_LIMIT_TOL: f64 = 0.03;
+
+/// Tolerance of each static load against the closed form, relative.
+pub const STATIC_LOAD_TOL: f64 = 0.005;
+
+/// The engine's straight-line acceleration under constant torques 0.1 and 0.3 N m (measured
+/// from 0.5 to 1 s) against the model's: the worst relative error, and the largest
+/// contact-point speed at 1 s, m/s.
+pub fn acceleration_error(s: &EngineSettings) -> (f64, f64) {
+    let mut worst = (0.0f64, 0.0f64);
     for tau in [0.1, 0.3] {
         let out = run(
             &robot(),
             MU,
-            &s,
+            s,
             DT,
             &StartState::default(),
             &constant_torque(tau, 1.0),
@@ -51,23 +65,25 @@ fn straight_line_acceleration_matches_the_model() {
         let (a, b) = (&out.steps[499], &out.steps[999]);
         let measured = (b.v_mps - a.v_mps) / (b.t_s - a.t_s);
         let expected = accel(tau);
-        assert!(
-            (measured / expected - 1.0).abs() <= 0.005,
-            "tau {tau}: engine a = {measured}, analytic {expected}"
-        );
-        assert!(
-            b.slip_speed_mps.iter().all(|v| *v < 0.005),
-            "no slip expected: {:?}",
-            b.slip_speed_mps
-        );
+        eprintln!("tau {tau}: engine a = {measured}, analytic {expected}");
+        let slip = b.slip_speed_mps.iter().copied().fold(0.0, f64::max);
+        worst = (worst.0.max((measured / expected - 1.0).abs()), worst.1.max(slip));
     }
+    worst
 }
 
-fn engine_slips(tau: f64) -> bool {
+#[test]
+fn straight_line_acceleration_matches_the_model() {
+    let (err, slip) = acceleration_error(&EngineSettings::default());
+    assert!(err <= ACCELERATION_TOL, "acceleration error {err}");
+    assert!(slip < ACCELERATION_SLIP_MPS, "no slip expected: {slip} m/s");
+}
+
+fn engine_slips(s: &EngineSettings, tau: f64) -> bool {
     let out = run(
         &robot(),
         MU,
-        &EngineSettings::default(),
+        s,
         DT,
         &StartState::default(),
         &constant_torque(tau, 0.4),
@@ -82,8 +98,9 @@ fn engine_slips(tau: f64) -> bool {
         .any(|s| s.abs() > 0.05)
 }
 
-#[test]
-fn traction_limit_torque_matches_the_analytic_limit_with_load_transfer() {
+/// The engine's slip-onset torque against the analytic traction limit with load transfer:
+/// engine / analytic − 1.
+pub fn traction_limit_error(s: &EngineSettings) -> f64 {
     let p = robot().params();
     let eta = |tau: f64| {
         let s = sample(0.1, accel(tau), 0.0, 0.0);
@@ -98,25 +115,36 @@ fn traction_limit_torque_matches_the_analytic_limit_with_load_transfer() {
         0.5 * (lo + hi)
     };
     let analytic = bisect(&|t| eta(t) >= 1.0);
-    let engine = bisect(&engine_slips);
-    assert!(
-        (engine / analytic - 1.0).abs() <= 0.03,
-        "slip onset torque: engine {engine:.4} N m, analytic {analytic:.4} N m"
-    );
+    let engine = bisect(&|t| engine_slips(s, t));
+    eprintln!("slip onset torque: engine {engine:.4} N m, analytic {analytic:.4} N m");
+    engine / analytic - 1.0
+}
+
+#[test]
+fn traction_limit_torque_matches_the_analytic_limit_with_load_transfer() {
+    let err = traction_limit_error(&EngineSettings::default());
+    assert!(err.abs() <= TRACTION_LIMIT_TOL, "slip onset torque error {err}");
+}
+
+/// The engine's static loads after settling against the closed form: the worst relative error.
+pub fn static_load_error(s: &EngineSettings) -> f64 {
+    let r = robot();
+    let c = settle_report(&r, MU, s, DT);
+    let analytic = cosim::dynamics::normal_loads(&r.params(), 0.0, 0.0, 0.0, 0.0).normal_n;
+    c.static_normal_n
+        .iter()
+        .zip(analytic)
+        .map(|(engine, model)| (engine / model - 1.0).abs())
+        .fold(0.0, f64::max)
 }
 
 #[test]
 fn static_loads_and_inertia_match_the_model() {
     let r = robot();
     let p = r.params();
+    let err = static_load_error(&EngineSettings::default());
+    assert!(err <= STATIC_LOAD_TOL, "static load error {err}");
     let c = settle_report(&r, MU, &EngineSettings::default(), DT);
-    let analytic = cosim::dynamics::normal_loads(&p, 0.0, 0.0, 0.0, 0.0).normal_n;
-    for (k, (engine, model)) in c.static_normal_n.iter().zip(analytic).enumerate() {
-        assert!(
-            (engine / model - 1.0).abs() <= 0.005,
-            "support {k}: engine {engine} N, analytic {model} N"
-        );
-    }
     assert_close(c.mass_kg, p.mass_kg, 1e-9, "engine mass");
     assert_close(
         c.yaw_inertia_about_axle_kgm2,
@@ -168,31 +196,36 @@ fn velocity_mode_reads_back_the_feedforward_torque() {
     }
 }
 
-#[test]
-fn two_runs_are_bit_identical() {
-    let s = Scenario::load(&root().join("scenarios/circle_arc.toml")).unwrap();
-    let a = run_scenario(&s, |_, _| {}).unwrap();
-    let b = run_scenario(&s, |_, _| {}).unwrap();
-    // Debug prints every f64 to round trip (and the sign of zero): equal text is equal bits.
-    assert_eq!(a.engine.steps.len(), b.engine.steps.len());
+/// Whether two runs of `s` give the same engine steps, predictions and comparison, bit for bit
+/// (Debug prints every f64 to round trip, and the sign of zero: equal text is equal bits).
+pub fn runs_are_bit_identical(s: &Scenario) -> Result<(), String> {
+    let a = run_scenario(s, |_, _| {}).unwrap();
+    let b = run_scenario(s, |_, _| {}).unwrap();
+    if a.engine.steps.len() != b.engine.steps.len() {
+        return Err("step counts differ".into());
+    }
     for (x, y) in a.engine.steps.iter().zip(&b.engine.steps) {
-        assert_eq!(
-            format!("{x:?}"),
-            format!("{y:?}"),
-            "step at t = {} differs",
-            x.t_s
-        );
+        if format!("{x:?}") != format!("{y:?}") {
+            return Err(format!("step at t = {} differs", x.t_s));
+        }
     }
     let (pa, pb) = (
         &a.analytic.prediction.samples,
         &b.analytic.prediction.samples,
     );
-    assert_eq!(format!("{pa:?}"), format!("{pb:?}"), "predictions differ");
-    assert_eq!(
-        format!("{:?}", a.comparison),
-        format!("{:?}", b.comparison),
-        "comparisons differ"
-    );
+    if format!("{pa:?}") != format!("{pb:?}") {
+        return Err("predictions differ".into());
+    }
+    if format!("{:?}", a.comparison) != format!("{:?}", b.comparison) {
+        return Err("comparisons differ".into());
+    }
+    Ok(())
+}
+
+#[test]
+fn two_runs_are_bit_identical() {
+    let s = Scenario::load(&root().join("scenarios/circle_arc.toml")).unwrap();
+    runs_are_bit_identical(&s).unwrap();
 }
 
 #[test]

@@ -1,16 +1,38 @@
 //! The engine's per-wheel lateral forces against the model's split (issue: a warm-started
 //! antisymmetric lateral pair between the two rigid wheel contacts that never relaxed).
 
+use cosim::engine::EngineSettings;
 use cosim::pipeline::{RunResult, run_scenario};
 use cosim::scenario::Scenario;
 
 use crate::common::*;
 
-fn run(name: &str, relaxation_length_m: Option<f64>) -> RunResult {
+/// Tolerance of each wheel's lateral force on the steady circle against the model's share,
+/// relative.
+pub const CIRCLE_SPLIT_TOL: f64 = 0.02;
+
+/// Tolerance of the engine vs predicted η RMS on the paper path at 0.2 m/s.
+pub const PAPER_ETA_RMS_TOL: f64 = 0.01;
+
+/// Tolerance of the engine vs predicted η RMS on the paper path at 1 m/s.
+pub const NEAR_CRITICAL_ETA_RMS_TOL: f64 = 0.03;
+
+/// Largest lateral force left on a wheel at rest after the paper path at 1 m/s, N.
+pub const REST_LATERAL_N: f64 = 0.05;
+
+/// The shipped scenario `name` with `engine` applied to its `[engine]` section.
+pub fn scenario_with(name: &str, engine: impl FnOnce(&mut EngineSettings)) -> Scenario {
     let mut s = Scenario::load(&root().join(format!("scenarios/{name}.toml"))).unwrap();
-    if let Some(l) = relaxation_length_m {
-        s.engine.friction_relaxation_length_m = l;
-    }
+    engine(&mut s.engine);
+    s
+}
+
+fn run(name: &str, relaxation_length_m: Option<f64>) -> RunResult {
+    let s = scenario_with(name, |e| {
+        if let Some(l) = relaxation_length_m {
+            e.friction_relaxation_length_m = l;
+        }
+    });
     run_scenario(&s, |_, _| {}).unwrap()
 }
 
@@ -24,9 +46,9 @@ fn smooth(x: &[f64], half: usize) -> Vec<f64> {
         .collect()
 }
 
-#[test]
-fn on_a_steady_circle_each_wheel_carries_the_models_share_for_the_whole_arc() {
-    let res = run("circle_arc", None);
+/// Each wheel's lateral force over the cruise of `circle_arc` (21 ms averages) against the
+/// model's share: the worst relative error, with its wheel and time.
+pub fn circle_split_error(res: &RunResult) -> (f64, usize, f64) {
     let cruise = res.scenario.trajectory.cruise_speed_mps;
     let pred = &res.analytic.prediction.samples;
     let steps = &res.engine.steps;
@@ -46,6 +68,7 @@ fn on_a_steady_circle_each_wheel_carries_the_models_share_for_the_whole_arc() {
         .iter()
         .rposition(|s| (s.v_mps - cruise).abs() < 1e-12)
         .unwrap();
+    let mut worst = (0.0, 0, 0.0);
     for w in 0..2 {
         // 21 ms averages: the engine's lateral force blips for one step now and then when its
         // contact manifold is rebuilt.
@@ -59,16 +82,22 @@ fn on_a_steady_circle_each_wheel_carries_the_models_share_for_the_whole_arc() {
         let model = smooth(&pred.iter().map(|s| s.lateral_n[w]).collect::<Vec<_>>(), 10);
         for k in first..last {
             let rel = eng[k] / model[k] - 1.0;
-            assert!(
-                rel.abs() <= 0.02,
-                "wheel {w}, t = {:.3} s: engine {:.4} N, model {:.4} N ({:+.2} %)",
-                steps[k].t_s,
-                eng[k],
-                model[k],
-                100.0 * rel
-            );
+            if !(rel.abs() <= worst.0) {
+                worst = (rel.abs(), w, steps[k].t_s);
+            }
         }
     }
+    worst
+}
+
+#[test]
+fn on_a_steady_circle_each_wheel_carries_the_models_share_for_the_whole_arc() {
+    let (err, w, t) = circle_split_error(&run("circle_arc", None));
+    assert!(
+        err <= CIRCLE_SPLIT_TOL,
+        "wheel {w}, t = {t:.3} s: engine vs model lateral force {:+.2} %",
+        100.0 * err
+    );
 }
 
 #[test]
@@ -77,10 +106,13 @@ fn after_the_paper_path_at_1_mps_no_lateral_preload_is_left_and_eta_follows_the_
     let rest = res.engine.steps.last().unwrap();
     assert!(rest.v_mps.abs() < 1e-3, "not at rest: {} m/s", rest.v_mps);
     for f in rest.friction_lateral_n {
-        assert!(f.abs() <= 0.05, "lateral force at rest {f} N");
+        assert!(f.abs() <= REST_LATERAL_N, "lateral force at rest {f} N");
     }
     for d in res.comparison.eta_rms_difference {
-        assert!(d <= 0.03, "engine vs predicted eta RMS {d} at 1 m/s");
+        assert!(
+            d <= NEAR_CRITICAL_ETA_RMS_TOL,
+            "engine vs predicted eta RMS {d} at 1 m/s"
+        );
     }
     // rapier's own warm start (never forget) locks in the pair this test exists to catch.
     let locked = run("paper_near_critical", Some(f64::INFINITY));
@@ -96,6 +128,9 @@ fn after_the_paper_path_at_1_mps_no_lateral_preload_is_left_and_eta_follows_the_
 fn on_the_paper_path_at_0_2_mps_per_wheel_eta_follows_the_model() {
     let res = run("paper", None);
     for d in res.comparison.eta_rms_difference {
-        assert!(d <= 0.01, "engine vs predicted eta RMS {d} at 0.2 m/s");
+        assert!(
+            d <= PAPER_ETA_RMS_TOL,
+            "engine vs predicted eta RMS {d} at 0.2 m/s"
+        );
     }
 }

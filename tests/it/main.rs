@@ -4,6 +4,7 @@ mod ci_templates;
 mod common;
 mod dynamics;
 mod engine;
+mod formulations;
 mod hostile;
 mod inputs;
 mod lateral;

@@ -468,9 +468,18 @@ fn normal_load_rms_rel(s: &Scenario) -> [f64; 3] {
     rms
 }
 
-#[test]
-fn four_supports_follow_the_equal_stiffness_rule_in_motion() {
-    let s4 = Scenario::load(&root().join("scenarios/gallery_front_rear_casters.toml")).unwrap();
+/// Tolerance of the four-support robot's normal loads in motion, RMS relative to m g. Not as
+/// tight as three supports (measured 0.003 N RMS there): the engine's split drifts towards the
+/// sliding casters in proportion to speed and step while the wheels roll.
+pub const FOUR_SUPPORT_RMS_TOL: f64 = 0.003;
+
+/// Tolerance of the same robot's normal loads on three supports, RMS relative to m g.
+pub const THREE_SUPPORT_RMS_TOL: f64 = 0.0005;
+
+/// Normal-load RMS (engine vs model, relative to m g) of `gallery_front_rear_casters` on its
+/// four supports and on three (only the front caster named), with `engine` applied to both.
+pub fn four_and_three_support_rms(engine: impl Fn(&mut EngineSettings)) -> ([f64; 3], [f64; 3]) {
+    let mut s4 = Scenario::load(&root().join("scenarios/gallery_front_rear_casters.toml")).unwrap();
     assert_eq!(s4.robot.casters.len(), 2);
     // The same robot and path on three supports: only the front caster named.
     let text = std::fs::read_to_string(&s4.path).unwrap().replacen(
@@ -486,21 +495,25 @@ fn four_supports_follow_the_equal_stiffness_rule_in_motion() {
         text.replace("../urdf/", &format!("{}/urdf/", root().display())),
     )
     .unwrap();
-    let s3 = Scenario::load(&three).unwrap();
+    let mut s3 = Scenario::load(&three).unwrap();
     assert_eq!(s3.robot.casters.len(), 1);
-    let rms4 = normal_load_rms_rel(&s4);
-    let rms3 = normal_load_rms_rel(&s3);
-    // Not as tight as three supports (measured 0.003 N RMS there): the engine's split drifts
-    // towards the sliding casters in proportion to speed and step while the wheels roll.
+    engine(&mut s4.engine);
+    engine(&mut s3.engine);
+    (normal_load_rms_rel(&s4), normal_load_rms_rel(&s3))
+}
+
+#[test]
+fn four_supports_follow_the_equal_stiffness_rule_in_motion() {
+    let (rms4, rms3) = four_and_three_support_rms(|_| {});
     for k in 0..3 {
         assert!(
-            rms4[k] <= 0.003,
+            rms4[k] <= FOUR_SUPPORT_RMS_TOL,
             "support {k}: 4-point RMS {:.3} % of m g (3-point {:.3} %)",
             100.0 * rms4[k],
             100.0 * rms3[k]
         );
         assert!(
-            rms3[k] <= 0.0005,
+            rms3[k] <= THREE_SUPPORT_RMS_TOL,
             "support {k}: 3-point RMS {:.3} % of m g",
             100.0 * rms3[k]
         );
