@@ -120,7 +120,7 @@ fn settled_problem(i: &Inspected, c: &Consistency) -> Option<String> {
     None
 }
 
-/// Solver iterations for settling a bare URDF: the engine's default (4), and twice that on more
+/// Solver iterations for settling a bare URDF: the engine's default (2), and twice that on more
 /// than three supports.
 /// rapier's split of an indeterminate support converges to the equal-stiffness rule in
 /// proportion to the substep (measured worst static error 0.86 % at 1 ms x 4, 0.22 % at 1 ms x 8;
@@ -325,8 +325,9 @@ mod tests {
 
     #[test]
     fn more_than_three_supports_settle_with_more_solver_iterations() {
-        assert_eq!(bare_urdf_iterations(1), 4);
-        assert_eq!(bare_urdf_iterations(2), 8);
+        let default = EngineSettings::default().solver_iterations;
+        assert_eq!(bare_urdf_iterations(1), default);
+        assert_eq!(bare_urdf_iterations(2), 2 * default);
     }
 
     #[test]

@@ -157,9 +157,10 @@ impl Sim {
         let rot = yaw_rotation(start.theta_rad);
         let p_world = Vector::new(start.x_m, start.y_m, r - robot.left.center_m.z);
         let world_from_p = Pose::from_parts(p_world, rot);
-        let parts = match settings.casters {
+        let mount = settings.casters.for_casters(robot.casters.len());
+        let parts = match mount {
             CasterMount::Body => robot.caster_stand_ins(),
-            CasterMount::Compound => Vec::new(),
+            CasterMount::Compound | CasterMount::Auto => Vec::new(),
         };
         let c = robot.chassis.without(&parts);
         let chassis = world.insert_body(dynamic_body(
@@ -169,13 +170,13 @@ impl Sim {
             &c.inertia_kgm2,
         ));
         let (casters, caster_colliders) =
-            insert_casters(&mut world, robot, settings, chassis, world_from_p);
+            insert_casters(&mut world, robot, settings, mount, chassis, world_from_p);
         let (wheels, joints, wheel_colliders) =
             insert_wheels(&mut world, robot, mu, settings, chassis, world_from_p);
         let ground = world.insert_collider(ground(GROUND_HALF_EXTENT_M, mu), None);
         Sim {
             world,
-            caster_words: caster_words(robot, &robot.caster_stand_ins(), settings.casters),
+            caster_words: caster_words(robot, &robot.caster_stand_ins(), mount),
             h: Handles {
                 chassis,
                 wheels,
@@ -206,14 +207,14 @@ impl Sim {
 }
 
 /// Each caster as a frictionless ball at its place in the robot frame `world_from_p`: with
-/// `engine.casters = "body"` on its own body (the stand-in part, its mass taken out of the
-/// chassis) fixed to the chassis in the formulation of `engine.joints`, with `"compound"` a
-/// collider of the chassis itself. Returns the caster bodies (none when compound) and the
-/// colliders.
+/// `mount` `body` on its own body (the stand-in part, its mass taken out of the chassis) fixed
+/// to the chassis in the formulation of `engine.joints`, with `compound` a collider of the
+/// chassis itself. Returns the caster bodies (none when compound) and the colliders.
 fn insert_casters(
     world: &mut PhysicsWorld,
     robot: &Robot,
     settings: &EngineSettings,
+    mount: CasterMount,
     chassis: RigidBodyHandle,
     world_from_p: Pose,
 ) -> (Vec<RigidBodyHandle>, Vec<ColliderHandle>) {
@@ -226,7 +227,7 @@ fn insert_casters(
             .friction_combine_rule(CoefficientCombineRule::Min)
     };
     for (caster, part) in robot.casters.iter().zip(robot.caster_stand_ins()) {
-        if settings.casters == CasterMount::Compound {
+        if mount != CasterMount::Body {
             let collider = ball(caster.radius_m).translation(vec(&caster.center_m));
             caster_colliders.push(world.insert_collider(collider, Some(chassis)));
             continue;
@@ -305,7 +306,7 @@ fn placed(world_from_p: Pose, center_m: &Vector3<f64>) -> Pose {
 
 /// One substitution statement per caster, for the consistency report.
 fn caster_words(robot: &Robot, parts: &[RigidPart], mount: CasterMount) -> Vec<String> {
-    if mount == CasterMount::Compound {
+    if mount != CasterMount::Body {
         return robot
             .casters
             .iter()

@@ -38,12 +38,14 @@ pub enum DriveMode {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum JointFormulation {
-    /// Impulse joints: constraints between free bodies, rebuilt and solved at every substep.
+    /// Impulse joints: constraints between free bodies, rebuilt and solved at every substep
+    /// (the default).
     #[default]
     Impulse,
     /// Reduced-coordinate multibody joints (`MultibodyJointSet`): the chassis is the root of one
     /// articulation, the joints are never violated and nothing is solved for them (their
-    /// default 0.1 N m s angular damping is zeroed).
+    /// default 0.1 N m s angular damping is zeroed). Measured 2.4 times slower here, and
+    /// rapier's multibody contacts miss the lateral split by 8 times (docs/engine-formulation.md).
     Multibody,
 }
 
@@ -54,7 +56,8 @@ pub enum FrictionFormulation {
     /// One Coulomb cone per contact point (two tangent rows).
     #[default]
     Coulomb,
-    /// rapier's default: one friction constraint per manifold plus a twist constraint.
+    /// rapier's default: one friction constraint per manifold plus a twist constraint. It writes
+    /// no per-point tangent impulse, so the engine's friction forces read back as zero.
     Simplified,
 }
 
@@ -65,11 +68,27 @@ pub enum CasterMount {
     /// On its own body of a wheel's mass (taken out of the chassis), fixed to the chassis by a
     /// joint: every support has the same contact stiffness, so the engine follows the model's
     /// equal-stiffness load rule when four supports make the loads indeterminate.
-    #[default]
     Body,
     /// A second collider on the chassis body (a compound body, no joint); the chassis keeps the
-    /// URDF's mass. The caster contact is then as stiff as the chassis's mass makes it.
+    /// URDF's mass. The caster contact is then as stiff as the chassis's mass makes it, which
+    /// moves the loads of four supports off the equal-stiffness rule (not those of three, which
+    /// are determinate).
     Compound,
+    /// `compound` on a robot with one caster (three supports, determinate loads: one joint
+    /// less to solve), `body` on a robot with more (the default).
+    #[default]
+    Auto,
+}
+
+impl CasterMount {
+    /// The mount used for a robot with `casters` casters (`auto` resolved).
+    pub fn for_casters(self, casters: usize) -> CasterMount {
+        match self {
+            CasterMount::Auto if casters <= 1 => CasterMount::Compound,
+            CasterMount::Auto => CasterMount::Body,
+            m => m,
+        }
+    }
 }
 
 /// Engine settings. The step is the reference's `trajectory.dt_s`. A field a scenario leaves
@@ -77,22 +96,26 @@ pub enum CasterMount {
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct EngineSettings {
-    /// Solver iterations per step (default 4; keep dt / iterations ≤ 0.25 ms).
+    /// Solver substeps per step (rapier's `num_solver_iterations`; default 2, 1..=100). With
+    /// the default passes a substep of dt / 2 = 0.5 ms at 1 ms holds every fidelity test; one
+    /// pass per substep needs dt / iterations ≤ 0.25 ms (docs/engine-formulation.md).
     pub solver_iterations: usize,
     /// Iterations of the biased (position-correcting) solver pass in each substep (rapier's
-    /// `num_internal_pgs_iterations`; default 1), 1..=100.
+    /// `num_internal_pgs_iterations`; default 2), 1..=100.
     pub pgs_iterations: usize,
     /// Unbiased stabilization passes after each substep's integration (rapier's
-    /// `num_internal_stabilization_iterations`; default 1), 0..=100.
+    /// `num_internal_stabilization_iterations`; default 2), 0..=100. At 0 the static loads
+    /// read 79 % off.
     pub stabilization_iterations: usize,
     /// How the joints are formulated: `impulse` or `multibody` (default `impulse`).
     pub joints: JointFormulation,
     /// Contact friction model: `coulomb` or `simplified` (default `coulomb`).
     pub friction_model: FrictionFormulation,
-    /// How each caster's ball is carried: `body` or `compound` (default `body`).
+    /// How each caster's ball is carried: `body`, `compound` or `auto` (default `auto`).
     pub casters: CasterMount,
-    /// Continuous collision detection (rapier's `max_ccd_substeps` 1; false: 0, off). Default
-    /// true.
+    /// Continuous collision detection (true: rapier's `max_ccd_substeps` = 1; false: 0, off).
+    /// Default false: balls rolling on a 0.5 m slab at a few m/s never tunnel, and CCD cost 9 %
+    /// of the step.
     pub ccd: bool,
     /// Drive mode (default `open_loop`).
     pub drive: DriveMode,
@@ -130,13 +153,13 @@ pub struct EngineSettings {
 impl Default for EngineSettings {
     fn default() -> Self {
         EngineSettings {
-            solver_iterations: 4,
-            pgs_iterations: 1,
-            stabilization_iterations: 1,
+            solver_iterations: 2,
+            pgs_iterations: 2,
+            stabilization_iterations: 2,
             joints: JointFormulation::Impulse,
             friction_model: FrictionFormulation::Coulomb,
-            casters: CasterMount::Body,
-            ccd: true,
+            casters: CasterMount::Auto,
+            ccd: false,
             drive: DriveMode::default(),
             pi_kp_nm_per_radps: 0.05,
             pi_ki_nm_per_rad: 0.5,

@@ -6,7 +6,8 @@
 //! nice cargo test --test it formulation_table -- --ignored --nocapture
 //! ```
 //!
-//! prints the Markdown table of `docs/engine-formulation.md`.
+//! prints the Markdown table of `docs/engine-formulation.md` (`COSIM_FORMULATIONS=TEXT`: only
+//! the candidates whose name contains TEXT, beside the baseline).
 
 use cosim::engine::{CasterMount, EngineSettings, FrictionFormulation, JointFormulation};
 use cosim::pipeline::run_scenario;
@@ -138,7 +139,67 @@ const CANDIDATES: &[Candidate] = &[
             e.casters = CasterMount::Compound;
         },
     },
+    Candidate {
+        name: "casters auto, CCD off",
+        apply: |e| {
+            issue_22(e);
+            e.ccd = false;
+            e.casters = CasterMount::Auto;
+        },
+    },
+    Candidate {
+        name: "casters auto, CCD off, 3 substeps",
+        apply: |e| {
+            issue_22(e);
+            e.ccd = false;
+            e.casters = CasterMount::Auto;
+            e.solver_iterations = 3;
+        },
+    },
+    Candidate {
+        name: "casters auto, CCD off, 2 substeps × 2 PGS",
+        apply: |e| {
+            issue_22(e);
+            e.ccd = false;
+            e.casters = CasterMount::Auto;
+            e.solver_iterations = 2;
+            e.pgs_iterations = 2;
+        },
+    },
+    Candidate {
+        name: "casters auto, CCD off, 2 substeps × 2 PGS + 2 stabilization",
+        apply: |e| {
+            issue_22(e);
+            e.ccd = false;
+            e.casters = CasterMount::Auto;
+            e.solver_iterations = 2;
+            e.pgs_iterations = 2;
+            e.stabilization_iterations = 2;
+        },
+    },
+    Candidate {
+        name: "casters auto, CCD off, 2 substeps × 3 PGS",
+        apply: |e| {
+            issue_22(e);
+            e.ccd = false;
+            e.casters = CasterMount::Auto;
+            e.solver_iterations = 2;
+            e.pgs_iterations = 3;
+        },
+    },
 ];
+
+/// The candidates whose name contains `COSIM_FORMULATIONS` (all without it), and always the
+/// first (the issue's baseline, the unit of the speed ratios).
+fn chosen() -> Vec<&'static Candidate> {
+    let filter = std::env::var("COSIM_FORMULATIONS").unwrap_or_default();
+    CANDIDATES
+        .iter()
+        .enumerate()
+        .filter(|(k, c)| *k == 0 || c.name.contains(filter.as_str()))
+        .map(|(_, c)| c)
+        .collect()
+}
 
 /// A figure and whether it holds its tolerance, as a table cell.
 fn cell(text: String, holds: bool) -> String {
@@ -170,7 +231,8 @@ fn shipped_scenarios(apply: fn(&mut EngineSettings)) -> (usize, usize, Vec<Strin
 #[ignore = "a measurement (minutes): cargo test --test it formulation_table -- --ignored --nocapture"]
 fn formulation_table() {
     let paper = Scenario::load(&root().join("scenarios/paper.toml")).unwrap();
-    let settings: Vec<EngineSettings> = CANDIDATES
+    let candidates = chosen();
+    let settings: Vec<EngineSettings> = candidates
         .iter()
         .map(|c| {
             let mut e = paper.engine;
@@ -189,7 +251,7 @@ fn formulation_table() {
         "| candidate | steps / CPU s (× issue 22) | steps / wall s | static loads ≤ {STATIC_LOAD_TOL} | acceleration ≤ {ACCELERATION_TOL}, slip < {ACCELERATION_SLIP_MPS} m/s | traction limit ≤ {TRACTION_LIMIT_TOL} | circle split ≤ {CIRCLE_SPLIT_TOL} | 10° slope creep < {SLOPE_HELD_M} m | paper η RMS ≤ {PAPER_ETA_RMS_TOL} | 1 m/s η RMS ≤ {NEAR_CRITICAL_ETA_RMS_TOL}, rest lateral ≤ {REST_LATERAL_N} N | s_bend_slip onset error (gates) | four / three supports RMS ≤ {FOUR_SUPPORT_RMS_TOL} / {THREE_SUPPORT_RMS_TOL} m g | bit-identical | shipped scenarios hold |"
     );
     println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
-    for (c, rate) in CANDIDATES.iter().zip(&rates) {
+    for (c, rate) in candidates.iter().zip(&rates) {
         let e = robot_settings(c.apply);
         let stat = static_load_error(&e);
         let (acc, slip) = acceleration_error(&e);
