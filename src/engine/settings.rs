@@ -96,15 +96,15 @@ impl CasterMount {
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct EngineSettings {
-    /// Solver substeps per step (rapier's `num_solver_iterations`; default 2, 1..=100). With
-    /// the default passes a substep of dt / 2 = 0.5 ms at 1 ms holds every fidelity test; one
-    /// pass per substep needs dt / iterations ≤ 0.25 ms (docs/engine-formulation.md).
+    /// Solver substeps per step (rapier's `num_solver_iterations`; default 4, 1..=100; keep
+    /// dt / iterations ≤ 0.25 ms: 2 substeps of 2 passes hold the closed forms but let the
+    /// paper robot at 20 m/s lose a wheel, docs/engine-formulation.md).
     pub solver_iterations: usize,
     /// Iterations of the biased (position-correcting) solver pass in each substep (rapier's
-    /// `num_internal_pgs_iterations`; default 2), 1..=100.
+    /// `num_internal_pgs_iterations`; default 1), 1..=100.
     pub pgs_iterations: usize,
     /// Unbiased stabilization passes after each substep's integration (rapier's
-    /// `num_internal_stabilization_iterations`; default 2), 0..=100. At 0 the static loads
+    /// `num_internal_stabilization_iterations`; default 1), 0..=100. At 0 the static loads
     /// read 79 % off.
     pub stabilization_iterations: usize,
     /// How the joints are formulated: `impulse` or `multibody` (default `impulse`).
@@ -153,9 +153,9 @@ pub struct EngineSettings {
 impl Default for EngineSettings {
     fn default() -> Self {
         EngineSettings {
-            solver_iterations: 2,
-            pgs_iterations: 2,
-            stabilization_iterations: 2,
+            solver_iterations: 4,
+            pgs_iterations: 1,
+            stabilization_iterations: 1,
             joints: JointFormulation::Impulse,
             friction_model: FrictionFormulation::Coulomb,
             casters: CasterMount::Auto,

@@ -201,6 +201,25 @@ fn chosen() -> Vec<&'static Candidate> {
         .collect()
 }
 
+/// The paper's path at a constant 20 m/s (tests/it/hostile.rs): the model's demand lifts a
+/// wheel, a result; an engine that loses a wheel for longer than `max_airborne_s` turns it into
+/// an engine-health error. `Ok` when it stays a result, else the error.
+fn tipping_is_a_result(apply: fn(&mut EngineSettings)) -> Result<(), String> {
+    let paper = std::fs::read_to_string(root().join("scenarios/paper.toml"))
+        .unwrap()
+        .replace("\"../", &format!("\"{}/", root().display()))
+        .replace(
+            "cruise_speed_mps = 0.2",
+            "cruise_speed_mps = 20\nprofile = \"paper_constant\"",
+        );
+    let f = write(&scratch("formulations_tipping"), "fast.toml", &paper);
+    let mut s = Scenario::load(&f).unwrap();
+    apply(&mut s.engine);
+    run_scenario(&s, |_, _| {})
+        .map(|_| ())
+        .map_err(|e| e.to_string())
+}
+
 /// A figure and whether it holds its tolerance, as a table cell.
 fn cell(text: String, holds: bool) -> String {
     if holds { text } else { format!("**{text} FAIL**") }
@@ -248,9 +267,9 @@ fn formulation_table() {
         e
     };
     println!(
-        "| candidate | steps / CPU s (× issue 22) | steps / wall s | static loads ≤ {STATIC_LOAD_TOL} | acceleration ≤ {ACCELERATION_TOL}, slip < {ACCELERATION_SLIP_MPS} m/s | traction limit ≤ {TRACTION_LIMIT_TOL} | circle split ≤ {CIRCLE_SPLIT_TOL} | 10° slope creep < {SLOPE_HELD_M} m | paper η RMS ≤ {PAPER_ETA_RMS_TOL} | 1 m/s η RMS ≤ {NEAR_CRITICAL_ETA_RMS_TOL}, rest lateral ≤ {REST_LATERAL_N} N | s_bend_slip onset error (gates) | four / three supports RMS ≤ {FOUR_SUPPORT_RMS_TOL} / {THREE_SUPPORT_RMS_TOL} m g | bit-identical | shipped scenarios hold |"
+        "| candidate | steps / CPU s (× issue 22) | steps / wall s | static loads ≤ {STATIC_LOAD_TOL} | acceleration ≤ {ACCELERATION_TOL}, slip < {ACCELERATION_SLIP_MPS} m/s | traction limit ≤ {TRACTION_LIMIT_TOL} | circle split ≤ {CIRCLE_SPLIT_TOL} | 10° slope creep < {SLOPE_HELD_M} m | paper η RMS ≤ {PAPER_ETA_RMS_TOL} | 1 m/s η RMS ≤ {NEAR_CRITICAL_ETA_RMS_TOL}, rest lateral ≤ {REST_LATERAL_N} N | s_bend_slip onset error (gates) | four / three supports RMS ≤ {FOUR_SUPPORT_RMS_TOL} / {THREE_SUPPORT_RMS_TOL} m g | bit-identical | shipped scenarios hold | 20 m/s tipping a result |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for (c, rate) in candidates.iter().zip(&rates) {
         let e = robot_settings(c.apply);
         let stat = static_load_error(&e);
@@ -283,8 +302,9 @@ fn formulation_table() {
         );
         let same = runs_are_bit_identical(&scenario_with("circle_arc", c.apply));
         let (held, total, failed) = shipped_scenarios(c.apply);
+        let tipping = tipping_is_a_result(c.apply);
         println!(
-            "| {} | {:.0} ({:.2}×) | {:.0} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {:.0} ({:.2}×) | {:.0} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             c.name,
             rate.steps_per_cpu_s,
             rate.steps_per_cpu_s / base,
@@ -321,6 +341,13 @@ fn formulation_table() {
                     format!("{held} / {total} ({})", failed.join(", "))
                 },
                 failed.is_empty()
+            ),
+            cell(
+                match &tipping {
+                    Ok(()) => "yes".to_string(),
+                    Err(e) => e.clone(),
+                },
+                tipping.is_ok()
             ),
         );
     }

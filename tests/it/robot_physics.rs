@@ -116,18 +116,23 @@ fn heavy_wheels_load_with_a_stated_stand_in_share_and_static_loads_match_the_clo
         assert!(pct.abs() <= 0.5, "{line}");
     }
     eprintln!("heavy_wheels: share {share}\n{errors:#?}");
-    // The shipped gallery robots keep stand-ins of a full wheel's mass (equal stiffness).
-    for file in [
-        "front_rear_casters.urdf",
-        "two_rear_casters.urdf",
-        "ros_box_caster.urdf",
+    // The shipped gallery robots of four supports keep stand-ins of a full wheel's mass (equal
+    // stiffness); a robot of one caster carries it as a collider of the chassis
+    // (`engine.casters = "auto"`: three supports are determinate).
+    for (file, stated) in [
+        (
+            "front_rear_casters.urdf",
+            "(a wheel's mass, so that every support has the same contact stiffness",
+        ),
+        (
+            "two_rear_casters.urdf",
+            "(a wheel's mass, so that every support has the same contact stiffness",
+        ),
+        ("ros_box_caster.urdf", "a collider of the chassis body"),
     ] {
         let (out, _) = inspect_ok(&gallery(file));
         assert!(!out.contains("caster stand-ins:"), "{file}: {out}");
-        assert!(
-            out.contains("(a wheel's mass, so that every support has the same contact stiffness"),
-            "{file}: {out}"
-        );
+        assert!(out.contains(stated), "{file}: {out}");
     }
 }
 
