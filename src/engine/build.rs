@@ -260,11 +260,7 @@ fn insert_wheels(
     settings: &EngineSettings,
     chassis: RigidBodyHandle,
     world_from_p: Pose,
-) -> (
-    [RigidBodyHandle; 2],
-    [JointHandle; 2],
-    [ColliderHandle; 2],
-) {
+) -> ([RigidBodyHandle; 2], [JointHandle; 2], [ColliderHandle; 2]) {
     let inserted = [&robot.left, &robot.right].map(|w| {
         let local_com = w.part.com_m - w.center_m;
         let body = world.insert_body(dynamic_body(

@@ -101,9 +101,11 @@ impl Sim {
     pub(super) fn set_motor_targets(&mut self, speeds: [f64; 2], damping: f64) {
         for (h, v) in self.h.joints.iter().zip(speeds) {
             let joint = match *h {
-                JointHandle::Impulse(h) => {
-                    self.world.impulse_joints.get_mut(h, true).map(|j| &mut j.data)
-                }
+                JointHandle::Impulse(h) => self
+                    .world
+                    .impulse_joints
+                    .get_mut(h, true)
+                    .map(|j| &mut j.data),
                 JointHandle::Multibody(h) => self
                     .world
                     .multibody_joints

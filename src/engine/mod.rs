@@ -27,7 +27,5 @@ mod types;
 pub use drive::slope_creep_m;
 pub use run::{run, settle_report};
 pub(crate) use settings::MAX_CONTACT_FREQUENCY_TIMES_DT;
-pub use settings::{
-    CasterMount, DriveMode, EngineSettings, FrictionFormulation, JointFormulation,
-};
+pub use settings::{CasterMount, DriveMode, EngineSettings, FrictionFormulation, JointFormulation};
 pub use types::{Consistency, DriveCommand, EngineRun, EngineStep, StartState};

@@ -67,7 +67,10 @@ pub fn acceleration_error(s: &EngineSettings) -> (f64, f64) {
         let expected = accel(tau);
         eprintln!("tau {tau}: engine a = {measured}, analytic {expected}");
         let slip = b.slip_speed_mps.iter().copied().fold(0.0, f64::max);
-        worst = (worst.0.max((measured / expected - 1.0).abs()), worst.1.max(slip));
+        worst = (
+            worst.0.max((measured / expected - 1.0).abs()),
+            worst.1.max(slip),
+        );
     }
     worst
 }
@@ -123,7 +126,10 @@ pub fn traction_limit_error(s: &EngineSettings) -> f64 {
 #[test]
 fn traction_limit_torque_matches_the_analytic_limit_with_load_transfer() {
     let err = traction_limit_error(&EngineSettings::default());
-    assert!(err.abs() <= TRACTION_LIMIT_TOL, "slip onset torque error {err}");
+    assert!(
+        err.abs() <= TRACTION_LIMIT_TOL,
+        "slip onset torque error {err}"
+    );
 }
 
 /// The engine's static loads after settling against the closed form: the worst relative error.

@@ -222,7 +222,11 @@ fn tipping_is_a_result(apply: fn(&mut EngineSettings)) -> Result<(), String> {
 
 /// A figure and whether it holds its tolerance, as a table cell.
 fn cell(text: String, holds: bool) -> String {
-    if holds { text } else { format!("**{text} FAIL**") }
+    if holds {
+        text
+    } else {
+        format!("**{text} FAIL**")
+    }
 }
 
 /// Every shipped scenario run with `apply` on its `[engine]`: how many pass their gates, and
@@ -282,9 +286,17 @@ fn formulation_table() {
             .with_isotropic_wheels();
         let creep = cosim::engine::slope_creep_m(&urdf_robot, &e, 10.0);
         let paper_res = run_scenario(&scenario_with("paper", c.apply), |_, _| {}).unwrap();
-        let paper_eta = paper_res.comparison.eta_rms_difference.into_iter().fold(0.0, f64::max);
+        let paper_eta = paper_res
+            .comparison
+            .eta_rms_difference
+            .into_iter()
+            .fold(0.0, f64::max);
         let near = run_scenario(&scenario_with("paper_near_critical", c.apply), |_, _| {}).unwrap();
-        let near_eta = near.comparison.eta_rms_difference.into_iter().fold(0.0, f64::max);
+        let near_eta = near
+            .comparison
+            .eta_rms_difference
+            .into_iter()
+            .fold(0.0, f64::max);
         let rest = near.engine.steps.last().unwrap().friction_lateral_n;
         let rest_lat = rest.iter().map(|f| f.abs()).fold(0.0, f64::max);
         let sbend = run_scenario(&scenario_with("s_bend_slip", c.apply), |_, _| {}).unwrap();
@@ -314,7 +326,10 @@ fn formulation_table() {
                 format!("{:.3} %, {:.1e} m/s", 100.0 * acc, slip),
                 acc <= ACCELERATION_TOL && slip < ACCELERATION_SLIP_MPS
             ),
-            cell(format!("{:+.2} %", 100.0 * traction), traction.abs() <= TRACTION_LIMIT_TOL),
+            cell(
+                format!("{:+.2} %", 100.0 * traction),
+                traction.abs() <= TRACTION_LIMIT_TOL
+            ),
             cell(format!("{:.2} %", 100.0 * split), split <= CIRCLE_SPLIT_TOL),
             cell(format!("{creep:.1e} m"), creep < SLOPE_HELD_M),
             cell(format!("{paper_eta:.4}"), paper_eta <= PAPER_ETA_RMS_TOL),

@@ -82,7 +82,7 @@ pub fn circle_split_error(res: &RunResult) -> (f64, usize, f64) {
         let model = smooth(&pred.iter().map(|s| s.lateral_n[w]).collect::<Vec<_>>(), 10);
         for k in first..last {
             let rel = eng[k] / model[k] - 1.0;
-            if !(rel.abs() <= worst.0) {
+            if rel.is_nan() || rel.abs() > worst.0 {
                 worst = (rel.abs(), w, steps[k].t_s);
             }
         }
