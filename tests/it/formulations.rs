@@ -27,166 +27,124 @@ use crate::robots::{FOUR_SUPPORT_RMS_TOL, THREE_SUPPORT_RMS_TOL, four_and_three_
 /// Largest creep at 10° (the robot parked across the slope must hold), m in 5 s.
 const SLOPE_HELD_M: f64 = 1e-3;
 
-/// One candidate: its name and the formulation fields it sets (on top of each scenario's own).
+/// The formulation fields of `[engine]`: (substeps, PGS passes, stabilization passes, joints,
+/// friction model, casters, CCD).
+type Formulation = (
+    usize,
+    usize,
+    usize,
+    JointFormulation,
+    FrictionFormulation,
+    CasterMount,
+    bool,
+);
+
+/// One candidate: its name and the formulation it sets on each scenario's `[engine]` (`None`:
+/// `EngineSettings::default()`'s).
 struct Candidate {
     name: &'static str,
-    apply: fn(&mut EngineSettings),
+    formulation: Option<Formulation>,
 }
 
-/// The formulation fields of `EngineSettings::default()`, on `e`.
-fn today(e: &mut EngineSettings) {
-    let d = EngineSettings::default();
-    e.solver_iterations = d.solver_iterations;
-    e.pgs_iterations = d.pgs_iterations;
-    e.stabilization_iterations = d.stabilization_iterations;
-    e.joints = d.joints;
-    e.friction_model = d.friction_model;
-    e.casters = d.casters;
-    e.ccd = d.ccd;
+impl Candidate {
+    /// Sets the candidate's formulation fields on `e`, leaving the others.
+    fn apply(&self, e: &mut EngineSettings) {
+        let d = EngineSettings::default();
+        let (n, pgs, stab, joints, friction, casters, ccd) = self.formulation.unwrap_or((
+            d.solver_iterations,
+            d.pgs_iterations,
+            d.stabilization_iterations,
+            d.joints,
+            d.friction_model,
+            d.casters,
+            d.ccd,
+        ));
+        e.solver_iterations = n;
+        e.pgs_iterations = pgs;
+        e.stabilization_iterations = stab;
+        e.joints = joints;
+        e.friction_model = friction;
+        e.casters = casters;
+        e.ccd = ccd;
+    }
 }
 
-/// The baseline of issue 22 (impulse joints, 4 substeps × 1 PGS + 1 stabilization pass,
-/// Coulomb friction, CCD on, casters on their own bodies).
-fn issue_22(e: &mut EngineSettings) {
-    e.solver_iterations = 4;
-    e.pgs_iterations = 1;
-    e.stabilization_iterations = 1;
-    e.joints = JointFormulation::Impulse;
-    e.friction_model = FrictionFormulation::Coulomb;
-    e.casters = CasterMount::Body;
-    e.ccd = true;
-}
+use CasterMount::{Auto, Body, Compound};
+use FrictionFormulation::{Coulomb, Simplified};
+use JointFormulation::{Impulse, Multibody};
 
-const CANDIDATES: &[Candidate] = &[
+/// A candidate named `name` of `formulation`.
+const fn candidate(name: &'static str, formulation: Formulation) -> Candidate {
     Candidate {
-        name: "issue 22: impulse, 4 × (1 + 1), Coulomb, CCD, caster bodies",
-        apply: issue_22,
-    },
+        name,
+        formulation: Some(formulation),
+    }
+}
+
+/// The baseline first (issue 22: impulse joints, 4 substeps × 1 PGS + 1 stabilization pass,
+/// Coulomb friction, CCD on, casters on their own bodies), the unit of the speed ratios.
+const CANDIDATES: &[Candidate] = &[
+    candidate(
+        "issue 22: impulse, 4 × (1 + 1), Coulomb, CCD, caster bodies",
+        (4, 1, 1, Impulse, Coulomb, Body, true),
+    ),
     Candidate {
         name: "default now",
-        apply: today,
+        formulation: None,
     },
-    Candidate {
-        name: "CCD off",
-        apply: |e| {
-            issue_22(e);
-            e.ccd = false;
-        },
-    },
-    Candidate {
-        name: "Simplified friction",
-        apply: |e| {
-            issue_22(e);
-            e.friction_model = FrictionFormulation::Simplified;
-        },
-    },
-    Candidate {
-        name: "4 substeps, no stabilization, CCD off",
-        apply: |e| {
-            issue_22(e);
-            e.ccd = false;
-            e.stabilization_iterations = 0;
-        },
-    },
-    Candidate {
-        name: "2 substeps, CCD off",
-        apply: |e| {
-            issue_22(e);
-            e.ccd = false;
-            e.solver_iterations = 2;
-        },
-    },
-    Candidate {
-        name: "2 substeps × 2 PGS, CCD off",
-        apply: |e| {
-            issue_22(e);
-            e.ccd = false;
-            e.solver_iterations = 2;
-            e.pgs_iterations = 2;
-        },
-    },
-    Candidate {
-        name: "1 substep × 4 PGS, CCD off",
-        apply: |e| {
-            issue_22(e);
-            e.ccd = false;
-            e.solver_iterations = 1;
-            e.pgs_iterations = 4;
-        },
-    },
-    Candidate {
-        name: "compound casters, CCD off",
-        apply: |e| {
-            issue_22(e);
-            e.ccd = false;
-            e.casters = CasterMount::Compound;
-        },
-    },
-    Candidate {
-        name: "multibody joints, CCD off",
-        apply: |e| {
-            issue_22(e);
-            e.ccd = false;
-            e.joints = JointFormulation::Multibody;
-        },
-    },
-    Candidate {
-        name: "multibody, compound casters, CCD off",
-        apply: |e| {
-            issue_22(e);
-            e.ccd = false;
-            e.joints = JointFormulation::Multibody;
-            e.casters = CasterMount::Compound;
-        },
-    },
-    Candidate {
-        name: "casters auto, CCD off",
-        apply: |e| {
-            issue_22(e);
-            e.ccd = false;
-            e.casters = CasterMount::Auto;
-        },
-    },
-    Candidate {
-        name: "casters auto, CCD off, 3 substeps",
-        apply: |e| {
-            issue_22(e);
-            e.ccd = false;
-            e.casters = CasterMount::Auto;
-            e.solver_iterations = 3;
-        },
-    },
-    Candidate {
-        name: "casters auto, CCD off, 2 substeps × 2 PGS",
-        apply: |e| {
-            issue_22(e);
-            e.ccd = false;
-            e.casters = CasterMount::Auto;
-            e.solver_iterations = 2;
-            e.pgs_iterations = 2;
-        },
-    },
-    Candidate {
-        name: "casters auto, CCD off, 2 substeps × 2 PGS + 2 stabilization",
-        apply: |e| {
-            issue_22(e);
-            e.ccd = false;
-            e.casters = CasterMount::Auto;
-            e.solver_iterations = 2;
-            e.pgs_iterations = 2;
-            e.stabilization_iterations = 2;
-        },
-    },
-    Candidate {
-        name: "casters auto, CCD off, 2 substeps × 3 PGS",
-        apply: |e| {
-            issue_22(e);
-            e.ccd = false;
-            e.casters = CasterMount::Auto;
-            e.solver_iterations = 2;
-            e.pgs_iterations = 3;
-        },
-    },
+    candidate("CCD off", (4, 1, 1, Impulse, Coulomb, Body, false)),
+    candidate(
+        "Simplified friction",
+        (4, 1, 1, Impulse, Simplified, Body, true),
+    ),
+    candidate(
+        "4 substeps, no stabilization, CCD off",
+        (4, 1, 0, Impulse, Coulomb, Body, false),
+    ),
+    candidate(
+        "2 substeps, CCD off",
+        (2, 1, 1, Impulse, Coulomb, Body, false),
+    ),
+    candidate(
+        "2 substeps × 2 PGS, CCD off",
+        (2, 2, 1, Impulse, Coulomb, Body, false),
+    ),
+    candidate(
+        "1 substep × 4 PGS, CCD off",
+        (1, 4, 1, Impulse, Coulomb, Body, false),
+    ),
+    candidate(
+        "compound casters, CCD off",
+        (4, 1, 1, Impulse, Coulomb, Compound, false),
+    ),
+    candidate(
+        "multibody joints, CCD off",
+        (4, 1, 1, Multibody, Coulomb, Body, false),
+    ),
+    candidate(
+        "multibody, compound casters, CCD off",
+        (4, 1, 1, Multibody, Coulomb, Compound, false),
+    ),
+    candidate(
+        "casters auto, CCD off",
+        (4, 1, 1, Impulse, Coulomb, Auto, false),
+    ),
+    candidate(
+        "casters auto, CCD off, 3 substeps",
+        (3, 1, 1, Impulse, Coulomb, Auto, false),
+    ),
+    candidate(
+        "casters auto, CCD off, 2 substeps × 2 PGS",
+        (2, 2, 1, Impulse, Coulomb, Auto, false),
+    ),
+    candidate(
+        "casters auto, CCD off, 2 substeps × 2 PGS + 2 stabilization",
+        (2, 2, 2, Impulse, Coulomb, Auto, false),
+    ),
+    candidate(
+        "casters auto, CCD off, 2 substeps × 3 PGS",
+        (2, 3, 1, Impulse, Coulomb, Auto, false),
+    ),
 ];
 
 /// The candidates whose name contains `COSIM_FORMULATIONS` (all without it), and always the
@@ -204,15 +162,12 @@ fn chosen() -> Vec<&'static Candidate> {
 /// The paper's path at a constant 20 m/s (tests/it/hostile.rs): the model's demand lifts a
 /// wheel, a result; an engine that loses a wheel for longer than `max_airborne_s` turns it into
 /// an engine-health error. `Ok` when it stays a result, else the error.
-fn tipping_is_a_result(apply: fn(&mut EngineSettings)) -> Result<(), String> {
-    let paper = std::fs::read_to_string(root().join("scenarios/paper.toml"))
-        .unwrap()
-        .replace("\"../", &format!("\"{}/", root().display()))
-        .replace(
-            "cruise_speed_mps = 0.2",
-            "cruise_speed_mps = 20\nprofile = \"paper_constant\"",
-        );
-    let f = write(&scratch("formulations_tipping"), "fast.toml", &paper);
+fn tipping_is_a_result(apply: impl Fn(&mut EngineSettings)) -> Result<(), String> {
+    let f = write(
+        &scratch("formulations_tipping"),
+        "fast.toml",
+        &crate::hostile::paper_at_20_mps(),
+    );
     let mut s = Scenario::load(&f).unwrap();
     apply(&mut s.engine);
     run_scenario(&s, |_, _| {})
@@ -231,7 +186,7 @@ fn cell(text: String, holds: bool) -> String {
 
 /// Every shipped scenario run with `apply` on its `[engine]`: how many pass their gates, and
 /// the names of those that do not (or fail to run).
-fn shipped_scenarios(apply: fn(&mut EngineSettings)) -> (usize, usize, Vec<String>) {
+fn shipped_scenarios(apply: impl Fn(&mut EngineSettings)) -> (usize, usize, Vec<String>) {
     let mut files: Vec<_> = std::fs::read_dir(root().join("scenarios"))
         .unwrap()
         .map(|e| e.unwrap().path())
@@ -259,39 +214,37 @@ fn formulation_table() {
         .iter()
         .map(|c| {
             let mut e = paper.engine;
-            (c.apply)(&mut e);
+            c.apply(&mut e);
             e
         })
         .collect();
     let rates = cosim::formulation_rates(&paper, &settings, 3).unwrap();
     let base = rates[0].steps_per_cpu_s;
-    let robot_settings = |apply: fn(&mut EngineSettings)| {
-        let mut e = EngineSettings::default();
-        apply(&mut e);
-        e
-    };
+
     println!(
         "| candidate | steps / CPU s (× issue 22) | steps / wall s | static loads ≤ {STATIC_LOAD_TOL} | acceleration ≤ {ACCELERATION_TOL}, slip < {ACCELERATION_SLIP_MPS} m/s | traction limit ≤ {TRACTION_LIMIT_TOL} | circle split ≤ {CIRCLE_SPLIT_TOL} | 10° slope creep < {SLOPE_HELD_M} m | paper η RMS ≤ {PAPER_ETA_RMS_TOL} | 1 m/s η RMS ≤ {NEAR_CRITICAL_ETA_RMS_TOL}, rest lateral ≤ {REST_LATERAL_N} N | s_bend_slip onset error (gates) | four / three supports RMS ≤ {FOUR_SUPPORT_RMS_TOL} / {THREE_SUPPORT_RMS_TOL} m g | bit-identical | shipped scenarios hold | 20 m/s tipping a result |"
     );
     println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for (c, rate) in candidates.iter().zip(&rates) {
-        let e = robot_settings(c.apply);
+        let mut e = EngineSettings::default();
+        c.apply(&mut e);
+        let apply = |e: &mut EngineSettings| c.apply(e);
         let stat = static_load_error(&e);
         let (acc, slip) = acceleration_error(&e);
         let traction = traction_limit_error(&e);
-        let circle = run_scenario(&scenario_with("circle_arc", c.apply), |_, _| {}).unwrap();
+        let circle = run_scenario(&scenario_with("circle_arc", apply), |_, _| {}).unwrap();
         let (split, _, _) = circle_split_error(&circle);
         let urdf_robot = cosim::model::load_robot(&urdf(), &cosim::model::JointNames::default())
             .unwrap()
             .with_isotropic_wheels();
         let creep = cosim::engine::slope_creep_m(&urdf_robot, &e, 10.0);
-        let paper_res = run_scenario(&scenario_with("paper", c.apply), |_, _| {}).unwrap();
+        let paper_res = run_scenario(&scenario_with("paper", apply), |_, _| {}).unwrap();
         let paper_eta = paper_res
             .comparison
             .eta_rms_difference
             .into_iter()
             .fold(0.0, f64::max);
-        let near = run_scenario(&scenario_with("paper_near_critical", c.apply), |_, _| {}).unwrap();
+        let near = run_scenario(&scenario_with("paper_near_critical", apply), |_, _| {}).unwrap();
         let near_eta = near
             .comparison
             .eta_rms_difference
@@ -299,7 +252,7 @@ fn formulation_table() {
             .fold(0.0, f64::max);
         let rest = near.engine.steps.last().unwrap().friction_lateral_n;
         let rest_lat = rest.iter().map(|f| f.abs()).fold(0.0, f64::max);
-        let sbend = run_scenario(&scenario_with("s_bend_slip", c.apply), |_, _| {}).unwrap();
+        let sbend = run_scenario(&scenario_with("s_bend_slip", apply), |_, _| {}).unwrap();
         let onset = sbend
             .comparison
             .slip
@@ -307,14 +260,14 @@ fn formulation_table() {
             .filter_map(|w| w.onset_error_s)
             .map(f64::abs)
             .fold(f64::NAN, f64::max);
-        let (rms4, rms3) = four_and_three_support_rms(c.apply);
+        let (rms4, rms3) = four_and_three_support_rms(apply);
         let (r4, r3) = (
             rms4.into_iter().fold(0.0, f64::max),
             rms3.into_iter().fold(0.0, f64::max),
         );
-        let same = runs_are_bit_identical(&scenario_with("circle_arc", c.apply));
-        let (held, total, failed) = shipped_scenarios(c.apply);
-        let tipping = tipping_is_a_result(c.apply);
+        let same = runs_are_bit_identical(&scenario_with("circle_arc", apply));
+        let (held, total, failed) = shipped_scenarios(apply);
+        let tipping = tipping_is_a_result(apply);
         println!(
             "| {} | {:.0} ({:.2}×) | {:.0} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             c.name,

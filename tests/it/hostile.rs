@@ -334,14 +334,7 @@ fn nonsense_is_refused_with_the_field_named() {
     // The paper's path at a constant 20 m/s lifts a wheel in the model before any slip: a
     // result (the path TIPS, exit 1), not bad input (issue 20). (With the default acceleration
     // limit the robot never gets above ~1.8 m/s on it.)
-    let paper = std::fs::read_to_string(root().join("scenarios/paper.toml"))
-        .unwrap()
-        .replace("\"../", &format!("\"{}/", root().display()))
-        .replace(
-            "cruise_speed_mps = 0.2",
-            "cruise_speed_mps = 20\nprofile = \"paper_constant\"",
-        );
-    let f = write(&dir, "fast.toml", &paper);
+    let f = write(&dir, "fast.toml", &paper_at_20_mps());
     let o = cosim(&["run", s(&f)], &dir);
     assert_eq!(o.status.code(), Some(1), "{}{}", stdout(&o), stderr(&o));
     assert!(
@@ -778,4 +771,16 @@ fn check_exits_2_when_a_scenario_cannot_run() {
         dir.join("ck/check.json").is_file(),
         "the reports are still written"
     );
+}
+
+/// `scenarios/paper.toml` at a constant 20 m/s (its paths absolute): the model's demand lifts a
+/// wheel before any slip.
+pub fn paper_at_20_mps() -> String {
+    std::fs::read_to_string(root().join("scenarios/paper.toml"))
+        .unwrap()
+        .replace("\"../", &format!("\"{}/", root().display()))
+        .replace(
+            "cruise_speed_mps = 0.2",
+            "cruise_speed_mps = 20\nprofile = \"paper_constant\"",
+        )
 }
