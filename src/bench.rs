@@ -1,6 +1,6 @@
 //! Speed figures of one scenario, measured (never asserted), each the median of several
 //! repetitions: reference build and sampling, analytic samples per second, engine steps per
-//! second (with the per-step readout), a whole run (both sides, critical searches, all
+//! wall and CPU second (with the per-step readout, the settle and the build), a whole run (both sides, critical searches, all
 //! outputs), a 20-point speed sweep and a check of the scenario's folder, on all cores.
 //! `cosim bench` prints them and writes them as `bench.json`.
 
@@ -66,10 +66,9 @@ pub(crate) struct Figures {
     pub(crate) samples: usize,
     /// Analytic prediction rate, samples per second (median wall time).
     pub(crate) analytic_samples_per_s: f64,
-    /// Engine rate with the per-step readout, steps per second (median of [`REPEATS`] runs).
-    pub(crate) engine_steps_per_s: f64,
-    /// How many engine steps one run takes.
-    pub(crate) engine_steps: usize,
+    /// Engine rate with the per-step readout, steps per wall and per CPU second (median of
+    /// [`REPEATS`] runs).
+    pub(crate) engine: Rate,
     /// A whole run: both sides, the critical searches, every output.
     pub(crate) run: Timed,
     /// The 20-point speed sweep (verdicts only) on all cores.
@@ -82,20 +81,6 @@ pub(crate) struct Figures {
     pub(crate) check_scenarios: usize,
 }
 
-/// Engine steps per second on `s` (the stepping loop with its readout), median of [`REPEATS`],
-/// and the steps of one run.
-fn engine_rate(s: &Scenario) -> Result<(f64, usize)> {
-    let a = analytic(s)?;
-    let mut rates = Vec::new();
-    let mut steps = 0;
-    for _ in 0..REPEATS {
-        let e = engine_run(s, &a, |_, _| {})?;
-        steps = e.steps.len();
-        rates.push(steps as f64 / e.wall_s);
-    }
-    Ok((median(&mut rates), steps))
-}
-
 /// Engine speed of one formulation: steps per wall second and per CPU second.
 #[derive(Debug, Clone, Copy)]
 pub struct Rate {
@@ -103,6 +88,8 @@ pub struct Rate {
     pub steps_per_wall_s: f64,
     /// Engine steps per CPU second of this process (median of the rounds).
     pub steps_per_cpu_s: f64,
+    /// Engine steps of one run.
+    pub steps: usize,
 }
 
 /// The engine loop of `s` under each of `candidates` (its `[engine]` section replaced), run in
@@ -117,6 +104,7 @@ pub fn formulation_rates(
     let a = analytic(s)?;
     let mut walls = vec![Vec::new(); candidates.len()];
     let mut cpus = vec![Vec::new(); candidates.len()];
+    let mut steps = 0;
     for _ in 0..rounds.max(1) {
         for (k, engine) in candidates.iter().enumerate() {
             let sk = Scenario {
@@ -124,9 +112,9 @@ pub fn formulation_rates(
                 ..s.clone()
             };
             let (t, c) = (Instant::now(), crate::os::cpu_time_s());
-            let steps = engine_run(&sk, &a, |_, _| {})?.steps.len() as f64;
-            walls[k].push(steps / t.elapsed().as_secs_f64());
-            cpus[k].push(steps / (crate::os::cpu_time_s() - c));
+            steps = engine_run(&sk, &a, |_, _| {})?.steps.len();
+            walls[k].push(steps as f64 / t.elapsed().as_secs_f64());
+            cpus[k].push(steps as f64 / (crate::os::cpu_time_s() - c));
         }
     }
     Ok(walls
@@ -135,6 +123,7 @@ pub fn formulation_rates(
         .map(|(w, c)| Rate {
             steps_per_wall_s: median(w),
             steps_per_cpu_s: median(c),
+            steps,
         })
         .collect())
 }
@@ -162,7 +151,7 @@ pub(crate) fn measure(file: &Path, s: &Scenario, out: &Path) -> Result<Figures> 
     let (predict, _) = median_of(REPEATS, || {
         predict(&p, &s.model, s.friction_law(), &reference.samples, 0.0)
     });
-    let (engine_steps_per_s, engine_steps) = engine_rate(s)?;
+    let engine = formulation_rates(s, &[s.engine], REPEATS)?[0];
     let dir = out.join("bench_run");
     let (run, ran) = median_of(REPEATS, || whole_run(s, &dir));
     let _ = std::fs::remove_dir_all(&dir);
@@ -175,8 +164,7 @@ pub(crate) fn measure(file: &Path, s: &Scenario, out: &Path) -> Result<Figures> 
         build_s: build.wall_s,
         samples,
         analytic_samples_per_s: samples as f64 / predict.wall_s,
-        engine_steps_per_s,
-        engine_steps,
+        engine,
         run,
         sweep,
         sweep_slip_count,

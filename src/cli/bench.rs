@@ -35,8 +35,8 @@ fn print_figures(s: &Scenario, f: &Figures, cores: usize) {
         f.analytic_samples_per_s
     );
     println!(
-        "  engine steps per second (readout)    {:>10.0}   goal >= {GOAL_ENGINE_STEPS_PER_S}",
-        f.engine_steps_per_s
+        "  engine steps per second (readout)    {:>10.0} wall, {:.0} per CPU s; goal >= {GOAL_ENGINE_STEPS_PER_S}",
+        f.engine.steps_per_wall_s, f.engine.steps_per_cpu_s
     );
     let timed = |what: &str, t: Timed, goal: &str| {
         println!(
@@ -94,8 +94,9 @@ fn run_bench(file: &Path, out: &Path, force: bool) -> Result<Outcome> {
         "reference_build_and_sample_s": f.build_s,
         "reference_samples": f.samples,
         "analytic_samples_per_s": f.analytic_samples_per_s,
-        "engine_steps_per_s": f.engine_steps_per_s,
-        "engine_steps": f.engine_steps,
+        "engine_steps_per_s": f.engine.steps_per_wall_s,
+        "engine_steps_per_cpu_s": f.engine.steps_per_cpu_s,
+        "engine_steps": f.engine.steps,
         "run_wall_s": f.run.wall_s,
         "run_cpu_s": f.run.cpu_s,
         "sweep_20_speeds_wall_s": f.sweep.wall_s,
