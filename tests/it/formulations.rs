@@ -175,6 +175,11 @@ fn tipping_is_a_result(apply: impl Fn(&mut EngineSettings)) -> Result<(), String
         .map_err(|e| e.to_string())
 }
 
+/// The largest of `v` (the worst wheel or support).
+fn worst<const N: usize>(v: [f64; N]) -> f64 {
+    v.into_iter().fold(0.0, f64::max)
+}
+
 /// A figure and whether it holds its tolerance, as a table cell.
 fn cell(text: String, holds: bool) -> String {
     if holds {
@@ -239,17 +244,9 @@ fn formulation_table() {
             .with_isotropic_wheels();
         let creep = cosim::engine::slope_creep_m(&urdf_robot, &e, 10.0);
         let paper_res = run_scenario(&scenario_with("paper", apply), |_, _| {}).unwrap();
-        let paper_eta = paper_res
-            .comparison
-            .eta_rms_difference
-            .into_iter()
-            .fold(0.0, f64::max);
+        let paper_eta = worst(paper_res.comparison.eta_rms_difference);
         let near = run_scenario(&scenario_with("paper_near_critical", apply), |_, _| {}).unwrap();
-        let near_eta = near
-            .comparison
-            .eta_rms_difference
-            .into_iter()
-            .fold(0.0, f64::max);
+        let near_eta = worst(near.comparison.eta_rms_difference);
         let rest = near.engine.steps.last().unwrap().friction_lateral_n;
         let rest_lat = rest.iter().map(|f| f.abs()).fold(0.0, f64::max);
         let sbend = run_scenario(&scenario_with("s_bend_slip", apply), |_, _| {}).unwrap();
@@ -261,10 +258,7 @@ fn formulation_table() {
             .map(f64::abs)
             .fold(f64::NAN, f64::max);
         let (rms4, rms3) = four_and_three_support_rms(apply);
-        let (r4, r3) = (
-            rms4.into_iter().fold(0.0, f64::max),
-            rms3.into_iter().fold(0.0, f64::max),
-        );
+        let (r4, r3) = (worst(rms4), worst(rms3));
         let same = runs_are_bit_identical(&scenario_with("circle_arc", apply));
         let (held, total, failed) = shipped_scenarios(apply);
         let tipping = tipping_is_a_result(apply);
