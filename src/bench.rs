@@ -1,6 +1,6 @@
 //! Speed figures of one scenario, measured (never asserted), each the median of several
 //! repetitions: reference build and sampling, analytic samples per second, engine steps per
-//! second (with the per-step readout), a whole run (both sides, critical searches, all
+//! wall and CPU second (with the per-step readout, the settle and the build), a whole run (both sides, critical searches, all
 //! outputs), a 20-point speed sweep and a check of the scenario's folder, on all cores.
 //! `cosim bench` prints them and writes them as `bench.json`.
 
@@ -66,10 +66,9 @@ pub(crate) struct Figures {
     pub(crate) samples: usize,
     /// Analytic prediction rate, samples per second (median wall time).
     pub(crate) analytic_samples_per_s: f64,
-    /// Engine rate with the per-step readout, steps per second (median of [`REPEATS`] runs).
-    pub(crate) engine_steps_per_s: f64,
-    /// How many engine steps one run takes.
-    pub(crate) engine_steps: usize,
+    /// Engine rate with the per-step readout, steps per wall and per CPU second (median of
+    /// [`REPEATS`] runs).
+    pub(crate) engine: Rate,
     /// A whole run: both sides, the critical searches, every output.
     pub(crate) run: Timed,
     /// The 20-point speed sweep (verdicts only) on all cores.
@@ -82,18 +81,51 @@ pub(crate) struct Figures {
     pub(crate) check_scenarios: usize,
 }
 
-/// Engine steps per second on `s` (the stepping loop with its readout), median of [`REPEATS`],
-/// and the steps of one run.
-fn engine_rate(s: &Scenario) -> Result<(f64, usize)> {
+/// Engine speed of one formulation: steps per wall second and per CPU second.
+#[derive(Debug, Clone, Copy)]
+pub struct Rate {
+    /// Engine steps per wall-clock second (median of the rounds).
+    pub steps_per_wall_s: f64,
+    /// Engine steps per CPU second of this process (median of the rounds).
+    pub steps_per_cpu_s: f64,
+    /// Engine steps of one run.
+    pub steps: usize,
+}
+
+/// The engine loop of `s` under each of `candidates` (its `[engine]` section replaced), run in
+/// turn `rounds` times (candidate 1, 2, …, then again), so that a change of the machine's load
+/// falls on every candidate alike; the median rate of each. Settling and building the world are
+/// inside the timing (as they are in every run); the analytic side is computed once, outside.
+pub fn formulation_rates(
+    s: &Scenario,
+    candidates: &[crate::engine::EngineSettings],
+    rounds: usize,
+) -> Result<Vec<Rate>> {
     let a = analytic(s)?;
-    let mut rates = Vec::new();
+    let mut walls = vec![Vec::new(); candidates.len()];
+    let mut cpus = vec![Vec::new(); candidates.len()];
     let mut steps = 0;
-    for _ in 0..REPEATS {
-        let e = engine_run(s, &a, |_, _| {})?;
-        steps = e.steps.len();
-        rates.push(steps as f64 / e.wall_s);
+    for _ in 0..rounds.max(1) {
+        for (k, engine) in candidates.iter().enumerate() {
+            let sk = Scenario {
+                engine: *engine,
+                ..s.clone()
+            };
+            let (t, c) = (Instant::now(), crate::os::cpu_time_s());
+            steps = engine_run(&sk, &a, |_, _| {})?.steps.len();
+            walls[k].push(steps as f64 / t.elapsed().as_secs_f64());
+            cpus[k].push(steps as f64 / (crate::os::cpu_time_s() - c));
+        }
     }
-    Ok((median(&mut rates), steps))
+    Ok(walls
+        .iter_mut()
+        .zip(&mut cpus)
+        .map(|(w, c)| Rate {
+            steps_per_wall_s: median(w),
+            steps_per_cpu_s: median(c),
+            steps,
+        })
+        .collect())
 }
 
 /// What `cosim run` does after loading: both sides, the critical searches, the finiteness
@@ -119,7 +151,7 @@ pub(crate) fn measure(file: &Path, s: &Scenario, out: &Path) -> Result<Figures> 
     let (predict, _) = median_of(REPEATS, || {
         predict(&p, &s.model, s.friction_law(), &reference.samples, 0.0)
     });
-    let (engine_steps_per_s, engine_steps) = engine_rate(s)?;
+    let engine = formulation_rates(s, &[s.engine], REPEATS)?[0];
     let dir = out.join("bench_run");
     let (run, ran) = median_of(REPEATS, || whole_run(s, &dir));
     let _ = std::fs::remove_dir_all(&dir);
@@ -132,8 +164,7 @@ pub(crate) fn measure(file: &Path, s: &Scenario, out: &Path) -> Result<Figures> 
         build_s: build.wall_s,
         samples,
         analytic_samples_per_s: samples as f64 / predict.wall_s,
-        engine_steps_per_s,
-        engine_steps,
+        engine,
         run,
         sweep,
         sweep_slip_count,
