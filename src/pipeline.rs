@@ -201,6 +201,9 @@ pub struct RunResult {
     pub analytic: Analytic,
     /// Critical parameters.
     pub critical: Critical,
+    /// The friction-limited profile of the path (`None`: a spin, or the limits let the robot
+    /// stand only).
+    pub fastest: Option<FastestProfile>,
     /// The engine side.
     pub engine: EngineRun,
     /// The comparison.
@@ -465,8 +468,21 @@ fn engine_and_compare(
 pub fn run_scenario(s: &Scenario, progress: impl FnMut(usize, usize) + Send) -> Result<RunResult> {
     let clock = Instant::now();
     let analytic = analytic(s)?;
-    let ((critical, analytic_wall_s), sides) = rayon::join(
-        || (critical(s, &analytic), clock.elapsed().as_secs_f64()),
+    let ((critical, fastest, analytic_wall_s), sides) = rayon::join(
+        || {
+            // The friction-limited profile of the path, for the run's outputs (a motion the
+            // limits do not let move is simply not given one).
+            let fastest = analytic.fastest.clone().or_else(|| {
+                fastest_profile(s, &analytic.params, &analytic.reference)
+                    .ok()
+                    .flatten()
+            });
+            (
+                critical(s, &analytic),
+                fastest,
+                clock.elapsed().as_secs_f64(),
+            )
+        },
         || engine_and_compare(s, &analytic, progress),
     );
     let (engine, comparison) = sides?;
@@ -474,6 +490,7 @@ pub fn run_scenario(s: &Scenario, progress: impl FnMut(usize, usize) + Send) -> 
         scenario: s.clone(),
         analytic,
         critical,
+        fastest,
         engine,
         comparison,
         analytic_wall_s,

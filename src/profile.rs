@@ -154,26 +154,6 @@ pub(crate) fn profile(s: &Scenario) -> Result<ProfileReport> {
     })
 }
 
-/// The profile table: one row per grid point.
-pub(crate) fn profile_csv(f: &FastestProfile) -> String {
-    let mut text = String::from("s_m,t_s,v_mps,a_mps2,omega_radps,eta_left,eta_right,binds\n");
-    for (p, n) in f.points.iter().zip(&f.timing.nodes) {
-        let _ = writeln!(
-            text,
-            "{},{},{},{},{},{},{},{}",
-            p.s_m,
-            n.t_s,
-            p.v_mps,
-            p.a_mps2,
-            p.omega_radps,
-            p.eta[0],
-            p.eta[1],
-            p.binds.name()
-        );
-    }
-    text
-}
-
 /// Period of the timed plan a planner takes, s.
 pub(crate) const PLAN_PERIOD_S: f64 = 0.02;
 

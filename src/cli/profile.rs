@@ -6,8 +6,8 @@ use std::path::{Path, PathBuf};
 
 use super::{Force, Outcome};
 use crate::output::{Mode, OutDir};
-use crate::profile::{ABOVE_LIMIT_SCALE, plan_csv, plan_rows, profile, profile_csv, profile_json};
-use crate::report::xy_chart;
+use crate::profile::{ABOVE_LIMIT_SCALE, plan_csv, plan_rows, profile, profile_json};
+use crate::report::{profile_csv, xy_chart};
 use crate::scenario::Scenario;
 
 #[derive(Debug, Clone, clap::Args)]

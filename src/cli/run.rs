@@ -123,6 +123,14 @@ fn print_verdict(res: &RunResult) {
         res.critical.speed_words(),
         res.critical.payload_words()
     );
+    if let Some(f) = &res.fastest {
+        println!(
+            "  fastest:  the friction-limited profile (η ≤ {:.2}) drives the path in {:.3} s, peak {:.3} m/s (profile.csv; `cosim profile` checks it in the engine)",
+            f.eta_max,
+            f.duration_s(),
+            f.points.iter().map(|p| p.v_mps).fold(0.0, f64::max)
+        );
+    }
     println!(
         "  engine:   {} steps in {:.2} s ({:.0} steps/s), final position error {:.4} m, max slip speed {:.4} / {:.4} m/s",
         res.engine.steps.len(),

@@ -200,3 +200,23 @@ mod tests {
         assert!(first.starts_with("0,0,0,0,"), "{first}");
     }
 }
+
+/// The profile table: one row per grid point.
+pub(crate) fn profile_csv(f: &crate::pipeline::FastestProfile) -> String {
+    let mut text = String::from("s_m,t_s,v_mps,a_mps2,omega_radps,eta_left,eta_right,binds\n");
+    for (p, n) in f.points.iter().zip(&f.timing.nodes) {
+        let _ = writeln!(
+            text,
+            "{},{},{},{},{},{},{},{}",
+            p.s_m,
+            n.t_s,
+            p.v_mps,
+            p.a_mps2,
+            p.omega_radps,
+            p.eta[0],
+            p.eta[1],
+            p.binds.name()
+        );
+    }
+    text
+}

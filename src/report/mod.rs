@@ -12,7 +12,7 @@ mod summary;
 
 use rayon::prelude::*;
 
-pub(crate) use csv::{features_csv, reference_csv};
+pub(crate) use csv::{features_csv, profile_csv, reference_csv};
 pub(crate) use plots::xy_chart;
 pub(crate) use summary::headline;
 use summary::{summary_text, timings_json};
@@ -107,6 +107,9 @@ fn write_files(res: &RunResult, t: &Staging) -> Result<()> {
     let file = |name: &str, body: &[u8]| t.write(name, body);
     let summary = || {
         file("summary.json", summary_text(res).as_bytes())?;
+        if let Some(f) = &res.fastest {
+            file("profile.csv", csv::profile_csv(f).as_bytes())?;
+        }
         let json = serde_json::to_string_pretty(&timings_json(res)).expect("plain data serialises");
         file("timings.json", (json + "\n").as_bytes())
     };

@@ -110,6 +110,19 @@ fn summary_json(res: &RunResult) -> Value {
             "plan_file": s.trajectory.plan.as_ref().map(|p| p.file.display().to_string()),
             "plan_topic": s.trajectory.topic,
             "plan_fit": a.reference.fit,
+            "fastest_profile": res.fastest.as_ref().map(|f| {
+                let length = a.reference.path.as_ref().map_or(0.0, |p| p.length_m());
+                let at_critical = res
+                    .critical
+                    .speed_mps
+                    .map(|v| s.trajectory.path_profile(length, v).duration_s());
+                json!({
+                    "eta_max": f.eta_max,
+                    "duration_s": f.duration_s(),
+                    "constant_at_critical_duration_s": at_critical,
+                    "time_saved_vs_critical_s": at_critical.map(|c| c - f.duration_s()),
+                })
+            }),
             "friction_limited": a.fastest.as_ref().map(|f| json!({
                 "eta_max": f.eta_max,
                 "duration_s": f.duration_s(),
