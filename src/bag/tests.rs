@@ -836,9 +836,16 @@ fn the_writer_writes_ros2_schemas_and_cdr() {
     )
     .unwrap();
     let bytes = std::fs::read(&f).unwrap();
-    let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
+    // No summary section (its channel order would change from run to run, see `encode`): the
+    // channels come from the data section.
+    assert!(mcap::Summary::read(&bytes).unwrap().is_none());
+    let mut channels = std::collections::BTreeMap::new();
+    for m in mcap::MessageStream::new(&bytes).unwrap() {
+        let c = m.unwrap().channel;
+        channels.insert(c.topic.clone(), c);
+    }
     let mut seen = Vec::new();
-    for channel in summary.channels.values() {
+    for channel in channels.values() {
         let schema = channel.schema.as_ref().unwrap();
         assert_eq!(schema.encoding, "ros2msg");
         assert_eq!(channel.message_encoding, "cdr");

@@ -297,6 +297,12 @@ pub(super) fn encode(
         .library(format!("cosim {}", env!("CARGO_PKG_VERSION")))
         .compression(compression)
         .compression_threads(0)
+        // The writer repeats the schemas and channels in the summary in the order of a
+        // randomly seeded hash map, and a reader that finds a summary takes them from there
+        // only: without a summary section the file is the same bytes on every run, and
+        // readers scan it from the start (as a bag whose recorder did not close it).
+        .emit_summary_records(false)
+        .emit_summary_offsets(false)
         .create(Cursor::new(Vec::new()))
         .map_err(failed)?;
     let mut messages = Vec::new();

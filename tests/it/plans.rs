@@ -446,3 +446,38 @@ fn a_bag_that_cannot_be_a_plan_is_refused_naming_the_topic_and_what_the_file_hol
         &["notes.mcap", "not an MCAP file"],
     );
 }
+
+/// The shipped examples `scenarios/plans/paper_log.csv` (the paper path logged at 20 Hz with
+/// 2 mm noise) and `scenarios/plans/paper_run.mcap` (its `/plan` and `/cmd_vel`), which
+/// `scenarios/paper_from_log.toml` and `scenarios/paper_from_bag.toml` read (and `cosim check`
+/// runs), are what these tests write. `COSIM_WRITE_EXAMPLES=1` rewrites them.
+#[test]
+fn the_shipped_plan_examples_are_what_the_tests_write_and_read_back() {
+    let dir = scratch("plan_examples");
+    let shipped = root().join("scenarios/plans");
+    let csv = sampled_paper_plan(&dir, 50, 0.002, true);
+    let bag = std::fs::read(paper_bag(&dir)).unwrap();
+    if std::env::var_os("COSIM_WRITE_EXAMPLES").is_some() {
+        std::fs::create_dir_all(&shipped).unwrap();
+        std::fs::write(shipped.join("paper_log.csv"), &csv).unwrap();
+        std::fs::write(shipped.join("paper_run.mcap"), &bag).unwrap();
+    }
+    let stale = "stale: rerun with COSIM_WRITE_EXAMPLES=1";
+    assert!(
+        std::fs::read_to_string(shipped.join("paper_log.csv")).unwrap() == csv,
+        "scenarios/plans/paper_log.csv is {stale}"
+    );
+    assert!(
+        std::fs::read(shipped.join("paper_run.mcap")).unwrap() == bag,
+        "scenarios/plans/paper_run.mcap is {stale}"
+    );
+    for name in ["paper_from_log", "paper_from_bag"] {
+        let out = dir.join(name);
+        let sc = format!("scenarios/{name}.toml");
+        let o = cosim(&["run", &sc, "--out", s(&out)], &root());
+        assert!(o.status.success(), "{name}: {}{}", stdout(&o), stderr(&o));
+        assert!(stdout(&o).contains("path HOLDS"), "{}", stdout(&o));
+        let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
+        assert!(summary.contains("\"timed_by_plan\": true"), "{summary}");
+    }
+}
