@@ -49,7 +49,9 @@ mod tests;
 mod write;
 
 pub use read::read;
-pub use write::{BagTopic, WRITE_START_NS, write, write_path, write_twists};
+pub use write::{
+    BagTopic, WRITE_START_NS, write, write_path, write_plan_and_commands, write_twists,
+};
 
 /// The scenario field of the bag's topic, named by errors about the topic.
 pub const TOPIC_FIELD: &str = "trajectory.topic";

@@ -348,3 +348,37 @@ pub(super) fn encode(
     writer.finish().map_err(failed)?;
     Ok(writer.into_inner().into_inner())
 }
+
+/// Writes a timed motion, one row (t s, x m, y m, θ rad, V m/s, Ω rad/s) per sample, as a bag
+/// of two topics: `/plan`, one stamped `nav_msgs/msg/Path` in the frame `map`, and `/cmd_vel`,
+/// a `geometry_msgs/msg/TwistStamped` per row ([`write`]).
+pub fn write_plan_and_commands(file: &Path, rows: &[[f64; 6]]) -> Result<()> {
+    let col = |i: usize| rows.iter().map(|x| x[i]).collect::<Vec<f64>>();
+    let poses = BagPoses {
+        t_s: col(0),
+        x_m: col(1),
+        y_m: col(2),
+        theta_rad: col(3),
+        stamped: true,
+    };
+    let twists = BagTwists {
+        t_s: col(0),
+        v_mps: col(4),
+        omega_radps: col(5),
+    };
+    write(
+        file,
+        &[
+            BagTopic::Path {
+                topic: "/plan",
+                frame_id: "map",
+                poses: &poses,
+            },
+            BagTopic::Twists {
+                topic: "/cmd_vel",
+                twists: &twists,
+                stamped: true,
+            },
+        ],
+    )
+}

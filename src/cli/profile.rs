@@ -67,7 +67,8 @@ fn run(file: &Path, out: Option<PathBuf>, force: bool) -> crate::Result<Outcome>
     dir.add(|t| {
         t.write("profile.csv", profile_csv(f))?;
         t.write("plan.csv", plan_csv(&r.reference))?;
-        write_plan_bag(&t.join("plan.mcap"), &r.reference)?;
+        // `/plan` and `/cmd_vel`, every PLAN_PERIOD_S, as plan.csv.
+        crate::bag::write_plan_and_commands(&t.join("plan.mcap"), &plan_rows(&r.reference))?;
         t.write("profile.json", profile_json(&r))?;
         xy_chart(
             &t.join("profile.png"),
@@ -137,40 +138,4 @@ fn run(file: &Path, out: Option<PathBuf>, force: bool) -> crate::Result<Outcome>
     } else {
         Outcome::Diverged
     })
-}
-
-/// The friction-limited motion as a ROS 2 bag: `/plan` (one stamped `nav_msgs/msg/Path`) and
-/// `/cmd_vel` (`geometry_msgs/msg/TwistStamped`), every
-/// [`PLAN_PERIOD_S`](crate::profile::PLAN_PERIOD_S).
-fn write_plan_bag(file: &Path, r: &crate::trajectory::Reference) -> crate::Result<()> {
-    use crate::bag::{BagPoses, BagTopic, BagTwists, write};
-    let rows = plan_rows(r);
-    let col = |i: usize| rows.iter().map(|x| x[i]).collect::<Vec<f64>>();
-    let poses = BagPoses {
-        t_s: col(0),
-        x_m: col(1),
-        y_m: col(2),
-        theta_rad: col(3),
-        stamped: true,
-    };
-    let twists = BagTwists {
-        t_s: col(0),
-        v_mps: col(4),
-        omega_radps: col(5),
-    };
-    write(
-        file,
-        &[
-            BagTopic::Path {
-                topic: "/plan",
-                frame_id: "map",
-                poses: &poses,
-            },
-            BagTopic::Twists {
-                topic: "/cmd_vel",
-                twists: &twists,
-                stamped: true,
-            },
-        ],
-    )
 }

@@ -154,6 +154,26 @@ pub(crate) fn features_csv(features: &[PathFeature]) -> String {
     text
 }
 
+/// The profile table: one row per grid point.
+pub(crate) fn profile_csv(f: &crate::pipeline::FastestProfile) -> String {
+    let mut text = String::from("s_m,t_s,v_mps,a_mps2,omega_radps,eta_left,eta_right,binds\n");
+    for (p, n) in f.points.iter().zip(&f.timing.nodes) {
+        let _ = writeln!(
+            text,
+            "{},{},{},{},{},{},{},{}",
+            p.s_m,
+            n.t_s,
+            p.v_mps,
+            p.a_mps2,
+            p.omega_radps,
+            p.eta[0],
+            p.eta[1],
+            p.binds.name()
+        );
+    }
+    text
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -199,24 +219,4 @@ mod tests {
         let first = text.lines().nth(1).unwrap();
         assert!(first.starts_with("0,0,0,0,"), "{first}");
     }
-}
-
-/// The profile table: one row per grid point.
-pub(crate) fn profile_csv(f: &crate::pipeline::FastestProfile) -> String {
-    let mut text = String::from("s_m,t_s,v_mps,a_mps2,omega_radps,eta_left,eta_right,binds\n");
-    for (p, n) in f.points.iter().zip(&f.timing.nodes) {
-        let _ = writeln!(
-            text,
-            "{},{},{},{},{},{},{},{}",
-            p.s_m,
-            n.t_s,
-            p.v_mps,
-            p.a_mps2,
-            p.omega_radps,
-            p.eta[0],
-            p.eta[1],
-            p.binds.name()
-        );
-    }
-    text
 }

@@ -3,6 +3,21 @@
 //! The ramps are trapezoidal in acceleration (S-curve) when a jerk limit is given, and steps in
 //! acceleration (trapezoidal speed) when it is infinite.
 
+/// The first time in [0, `duration_s`] at which the non-decreasing distance `distance_at(t)`
+/// reaches `s` (bisection, 100 halvings).
+fn first_time_at(distance_at: impl Fn(f64) -> f64, duration_s: f64, s: f64) -> f64 {
+    let (mut lo, mut hi) = (0.0, duration_s);
+    for _ in 0..100 {
+        let m = 0.5 * (lo + hi);
+        if distance_at(m) < s {
+            lo = m;
+        } else {
+            hi = m;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
 /// A rest-to-rest profile over a distance, or a constant-speed one.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SpeedProfile {
@@ -144,17 +159,11 @@ impl SpeedProfile {
 
     /// Time at which the distance `s` is reached (the inverse of [`Self::at`]), s.
     pub fn time_at(&self, s: f64) -> f64 {
-        let s = s.clamp(0.0, self.distance);
-        let (mut lo, mut hi) = (0.0, self.duration_s());
-        for _ in 0..100 {
-            let m = 0.5 * (lo + hi);
-            if self.at(m).0 < s {
-                lo = m;
-            } else {
-                hi = m;
-            }
-        }
-        0.5 * (lo + hi)
+        first_time_at(
+            |t| self.at(t).0,
+            self.duration_s(),
+            s.clamp(0.0, self.distance),
+        )
     }
 
     /// (speed, acceleration) when the distance `s` has been covered.
@@ -304,16 +313,7 @@ impl Timing {
         if let Timing::Profile(p) = self {
             return p.time_at(s);
         }
-        let (mut lo, mut hi) = (0.0, self.duration_s());
-        for _ in 0..100 {
-            let m = 0.5 * (lo + hi);
-            if self.at(m).0 < s {
-                lo = m;
-            } else {
-                hi = m;
-            }
-        }
-        0.5 * (lo + hi)
+        first_time_at(|t| self.at(t).0, self.duration_s(), s)
     }
 }
 

@@ -56,25 +56,14 @@ impl Gauss {
 /// The paper's reference (`cosim path`) sampled every `every`-th sample as `t_s,x_m,y_m`, with
 /// Gaussian noise of `sigma_m` on each coordinate.
 fn sampled_paper_plan(dir: &Path, every: usize, sigma_m: f64, timed: bool) -> String {
-    let out = dir.join("path");
-    let o = cosim(&["path", "scenarios/paper.toml", "--out", s(&out)], &root());
-    assert!(o.status.success(), "{}", stderr(&o));
-    let text = std::fs::read_to_string(out.join("reference.csv")).unwrap();
-    let rows: Vec<Vec<f64>> = text
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
-        .collect();
     let mut g = Gauss(0x9e37_79b9_7f4a_7c15);
     let mut csv = String::from(if timed { "t_s,x_m,y_m\n" } else { "x_m,y_m\n" });
-    for (k, r) in rows.iter().enumerate() {
-        if k % every == 0 || k + 1 == rows.len() {
-            let (x, y) = (r[2] + sigma_m * g.next(), r[3] + sigma_m * g.next());
-            if timed {
-                csv.push_str(&format!("{},{x},{y}\n", r[0]));
-            } else {
-                csv.push_str(&format!("{x},{y}\n"));
-            }
+    for r in paper_reference(dir, every) {
+        let (x, y) = (r[1] + sigma_m * g.next(), r[2] + sigma_m * g.next());
+        if timed {
+            csv.push_str(&format!("{},{x},{y}\n", r[0]));
+        } else {
+            csv.push_str(&format!("{x},{y}\n"));
         }
     }
     csv
@@ -250,38 +239,8 @@ fn paper_reference(dir: &Path, every: usize) -> Vec<[f64; 6]> {
 /// A bag with the paper's plan on `/plan` (a stamped `nav_msgs/Path`) and its commands on
 /// `/cmd_vel` (`geometry_msgs/TwistStamped`), both every 50 ms.
 fn paper_bag(dir: &Path) -> PathBuf {
-    use cosim::bag::{BagPoses, BagTopic, BagTwists, write};
-    let r = paper_reference(dir, 50);
-    let col = |i: usize| r.iter().map(|x| x[i]).collect::<Vec<f64>>();
-    let poses = BagPoses {
-        t_s: col(0),
-        x_m: col(1),
-        y_m: col(2),
-        theta_rad: col(3),
-        stamped: true,
-    };
-    let twists = BagTwists {
-        t_s: col(0),
-        v_mps: col(4),
-        omega_radps: col(5),
-    };
     let file = dir.join("run.mcap");
-    write(
-        &file,
-        &[
-            BagTopic::Path {
-                topic: "/plan",
-                frame_id: "map",
-                poses: &poses,
-            },
-            BagTopic::Twists {
-                topic: "/cmd_vel",
-                twists: &twists,
-                stamped: true,
-            },
-        ],
-    )
-    .unwrap();
+    cosim::bag::write_plan_and_commands(&file, &paper_reference(dir, 50)).unwrap();
     file
 }
 
