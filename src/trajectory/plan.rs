@@ -4,6 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
+use super::spec::MAX_COORDINATE_M;
 use crate::error::{Error, Result};
 use crate::units::fmt_num;
 
@@ -46,6 +47,8 @@ impl Plan {
     pub fn from_csv(file: &Path, text: &str) -> Result<Plan> {
         const KNOWN: [&str; 6] = ["t_s", "x_m", "y_m", "theta_rad", "v_mps", "omega_radps"];
         let bad = |field: String, m: String| Error::invalid(file, field, m);
+        // A spreadsheet's byte-order mark is not part of the first column's name.
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let mut lines = text
             .lines()
             .enumerate()
@@ -222,6 +225,23 @@ impl Plan {
                 ),
             ));
         }
+        let far = self
+            .x_m
+            .iter()
+            .zip(&self.y_m)
+            .position(|(x, y)| x.abs() > MAX_COORDINATE_M || y.abs() > MAX_COORDINATE_M);
+        if let Some(i) = far {
+            return Err(Error::invalid(
+                &self.file,
+                format!("pose {i}"),
+                format!(
+                    "({}, {}) m is farther than {} m from the origin in x or y",
+                    fmt_num(self.x_m[i]),
+                    fmt_num(self.y_m[i]),
+                    fmt_num(MAX_COORDINATE_M)
+                ),
+            ));
+        }
         if let Some(t) = &mut self.t_s {
             for i in 1..t.len() {
                 if t[i].partial_cmp(&t[i - 1]) != Some(std::cmp::Ordering::Greater) {
@@ -257,6 +277,13 @@ mod tests {
         assert_eq!(p.t_s, Some(vec![0.0, 1.0, 2.0, 3.0]));
         assert_eq!(p.x_m, vec![0.0, 1.0, 2.0, 3.0]);
         assert_eq!(p.y_m[3], 0.2);
+    }
+
+    #[test]
+    fn a_spreadsheets_byte_order_mark_is_not_part_of_the_first_column() {
+        let text = "\u{feff}x_m,y_m\r\n0,0\r\n1,0\r\n2,0\r\n3,1\r\n";
+        let p = Plan::from_csv(Path::new("p.csv"), text).unwrap();
+        assert_eq!(p.x_m, vec![0.0, 1.0, 2.0, 3.0]);
     }
 
     #[test]

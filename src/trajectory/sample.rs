@@ -19,14 +19,14 @@ const MAX_HEADING_JUMP_RAD: f64 = 0.5;
 
 /// Refuses a cusp: a heading that jumps between two samples by more than the curvature turns
 /// it (Δθ ≈ κ Δs on a smooth curve; a curve whose tangent vanishes flips the heading by π).
-fn check_heading_continuity(samples: &[Sample]) -> Result<(), FieldError> {
+fn check_heading_continuity(samples: &[Sample], field: &str) -> Result<(), FieldError> {
     for w in samples.windows(2) {
         let turned = 0.5 * (w[0].kappa_1pm + w[1].kappa_1pm) * (w[1].s_m - w[0].s_m);
         let jump = w[1].theta_rad - w[0].theta_rad;
         if !(jump.is_finite() && turned.is_finite()) || (jump - turned).abs() > MAX_HEADING_JUMP_RAD
         {
             return Err(FieldError::new(
-                "points_m",
+                field,
                 format!(
                     "the curve has a cusp near ({:.3}, {:.3}) m at s = {:.3} m: its heading jumps by {:.3} rad in one sample; move the points so that the path does not double back",
                     w[0].x_m, w[0].y_m, w[0].s_m, jump
@@ -157,7 +157,12 @@ fn sample_reference(
     let mut samples = match &path {
         Some(path) => {
             let samples = path_samples(path, &profile, spec.dt_s, n);
-            check_heading_continuity(&samples)?;
+            let field = if spec.file.is_some() {
+                "file"
+            } else {
+                "points_m"
+            };
+            check_heading_continuity(&samples, field)?;
             samples
         }
         None => spin_samples(

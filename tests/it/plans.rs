@@ -196,6 +196,14 @@ fn a_csv_plan_that_is_not_a_plan_is_refused_naming_the_file_and_the_line() {
         &run("too_few", "x_m,y_m\n0,0\n1,0\n", ""),
         &["too_few.csv", "at least 4"],
     );
+    refused(
+        &run("far", "x_m,y_m\n0,0\n1e300,0\n2e300,0\n3e300,1\n", ""),
+        &["far.csv", "pose 1", "farther than 10000 m"],
+    );
+    refused(
+        &run("zigzag", "x_m,y_m\n0,0\n1,0\n0,0\n1,0\n0,0\n1,0\n", ""),
+        &["trajectory.file", "cusp"],
+    );
     let both = paper_with(
         &dir,
         "both",
