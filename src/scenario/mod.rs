@@ -5,7 +5,10 @@
 //! [robot]       # urdf; optional joint names (else detected), package_path
 //! [payload]     # mass_kg, position_m
 //! [friction]    # mu = 0.355, or load_cell_data = "../data/load_cell_table1.toml"
-//! [trajectory]  # points_m, degree, cruise_speed_mps, accel_limit_mps2, profile, omega, dt_s
+//! [trajectory]  # points_m (or file = "plan.csv" | "run.mcap" with topic, or spin_angle_rad),
+//!               # degree, cruise_speed_mps, accel_limit_mps2, profile (trapezoidal,
+//!               # paper_constant, friction_limited with eta_margin, max_speed_mps,
+//!               # profile_scale), omega, dt_s, fit_knot_spacing_m/_s
 //! [model]       # friction_reading, rolling_resistance, lateral_split
 //! [engine]      # solver_iterations, drive, PI gains, contact stiffness, health limits
 //! [slip]        # engine slip thresholds
