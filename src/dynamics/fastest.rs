@@ -157,42 +157,38 @@ impl Point<'_> {
             .unwrap_or(Binding::Braking)
     }
 
-    /// The largest x admissible with u = 0, and the limit just above it.
-    fn x_max(&self) -> (f64, Binding) {
-        let hi = self.limits.speed_cap_mps.powi(2);
-        if self.violated(hi, 0.0).is_none() {
-            return (hi, Binding::SpeedCap);
-        }
-        let (mut a, mut b) = (0.0, hi);
-        for _ in 0..BISECTIONS {
-            let m = 0.5 * (a + b);
-            if self.violated(m, 0.0).is_none() {
-                a = m;
-            } else {
-                b = m;
-            }
-        }
-        (a, self.violated(b, 0.0).unwrap_or(Binding::Friction))
+    /// The largest x admissible with u = 0.
+    fn x_max(&self) -> f64 {
+        furthest(self.limits.speed_cap_mps.powi(2), |x| {
+            self.violated(x, 0.0).is_none()
+        })
     }
 
     /// The admissible control at state x furthest in the direction `sign` (+1: the largest u,
-    /// −1: the smallest), assuming u = 0 is admissible, and the limit beyond it.
-    fn u_bound(&self, x: f64, sign: f64) -> (f64, Binding) {
-        let end = sign * self.limits.accel_mps2;
-        if self.violated(x, end).is_none() {
-            return (end, Binding::Accel);
-        }
-        let (mut a, mut b) = (0.0, end);
-        for _ in 0..BISECTIONS {
-            let m = 0.5 * (a + b);
-            if self.violated(x, m).is_none() {
-                a = m;
-            } else {
-                b = m;
-            }
-        }
-        (a, self.violated(x, b).unwrap_or(Binding::Friction))
+    /// −1: the smallest), assuming u = 0 is admissible.
+    fn u_bound(&self, x: f64, sign: f64) -> f64 {
+        furthest(sign * self.limits.accel_mps2, |u| {
+            self.violated(x, u).is_none()
+        })
     }
+}
+
+/// The value furthest from 0 towards `end` for which `ok` holds, `ok(0)` assumed: `end` itself
+/// when it holds, else by [`BISECTIONS`] halvings of [0, `end`].
+fn furthest(end: f64, ok: impl Fn(f64) -> bool) -> f64 {
+    if ok(end) {
+        return end;
+    }
+    let (mut a, mut b) = (0.0, end);
+    for _ in 0..BISECTIONS {
+        let m = 0.5 * (a + b);
+        if ok(m) {
+            a = m;
+        } else {
+            b = m;
+        }
+    }
+    a
 }
 
 /// The friction-limited profile over the geometry `table` ((s, κ, dκ/ds) on a uniform grid, as
@@ -217,8 +213,8 @@ pub fn friction_limited_profile(
             limits,
         })
         .collect();
-    let x_max: Vec<(f64, Binding)> = points.iter().map(Point::x_max).collect();
-    for (i, (x, _)) in x_max.iter().enumerate() {
+    let x_max: Vec<f64> = points.iter().map(Point::x_max).collect();
+    for (i, x) in x_max.iter().enumerate() {
         if x.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) && i > 0 && i + 1 < n {
             return Err(table[i][0]);
         }
@@ -227,28 +223,14 @@ pub fn friction_limited_profile(
     let mut k = vec![0.0; n];
     for i in (0..n.saturating_sub(1)).rev() {
         let ds = table[i + 1][0] - table[i][0];
-        let stops = |x: f64| x + 2.0 * ds * points[i].u_bound(x, -1.0).0 <= k[i + 1];
-        let top = if i == 0 { 0.0 } else { x_max[i].0 };
-        k[i] = if stops(top) {
-            top
-        } else {
-            let (mut a, mut b) = (0.0, top);
-            for _ in 0..BISECTIONS {
-                let m = 0.5 * (a + b);
-                if stops(m) {
-                    a = m;
-                } else {
-                    b = m;
-                }
-            }
-            a
-        };
+        let stops = |x: f64| x + 2.0 * ds * points[i].u_bound(x, -1.0) <= k[i + 1];
+        k[i] = furthest(if i == 0 { 0.0 } else { x_max[i] }, stops);
     }
     // Forward: the largest reachable x inside the controllable sets.
     let mut x = vec![0.0; n];
     for i in 0..n.saturating_sub(1) {
         let ds = table[i + 1][0] - table[i][0];
-        let (u_max, _) = points[i].u_bound(x[i], 1.0);
+        let u_max = points[i].u_bound(x[i], 1.0);
         x[i + 1] = (x[i] + 2.0 * ds * u_max).min(k[i + 1]);
     }
     Ok((0..n)

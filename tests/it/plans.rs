@@ -22,6 +22,25 @@ pub fn paper_with(dir: &Path, name: &str, trajectory: &str) -> PathBuf {
     write(dir, &format!("{name}.toml"), &abs)
 }
 
+/// The path's length, m, and the motion's duration, s, from what `cosim path` prints
+/// (`N samples (L m, T s), …`).
+pub fn path_length_and_duration(said: &str) -> (f64, f64) {
+    let inside = said
+        .split('(')
+        .nth(1)
+        .and_then(|x| x.split(')').next())
+        .unwrap_or_else(|| panic!("cosim path said: {said}"));
+    let mut parts = inside.split(", ");
+    let mut number = |unit: &str| -> f64 {
+        parts
+            .next()
+            .and_then(|x| x.strip_suffix(unit))
+            .and_then(|x| x.parse().ok())
+            .unwrap_or_else(|| panic!("cosim path said: {said}"))
+    };
+    (number(" m"), number(" s"))
+}
+
 /// (t, η left, η right) of the model in a run's `timeseries.csv`.
 fn predicted_eta(out: &Path) -> Vec<[f64; 3]> {
     let text = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
@@ -135,28 +154,11 @@ fn an_untimed_csv_plan_is_timed_by_the_scenarios_profile() {
     // The waypoint path is 13.000 m at 0.2 m/s with 0.25 m/s² ramps: 65.8 s. The fitted
     // path's length is within 0.1 % of it, so the profile's duration is too.
     let said = stdout(&o);
-    let length: f64 = said
-        .split('(')
-        .nth(1)
-        .unwrap()
-        .split(" m")
-        .next()
-        .unwrap()
-        .parse()
-        .unwrap();
+    let (length, secs) = path_length_and_duration(&said);
     assert!(
         (length - 13.0).abs() < 0.013,
         "fitted length {length} m: {said}"
     );
-    let secs: f64 = said
-        .split(", ")
-        .nth(1)
-        .unwrap()
-        .split(" s")
-        .next()
-        .unwrap()
-        .parse()
-        .unwrap();
     assert!((secs - 65.8).abs() < 0.1, "duration {secs} s: {said}");
 }
 
@@ -275,28 +277,11 @@ fn a_bag_with_a_plan_and_its_commands_is_read_by_either_topic() {
     let o = cosim(&["path", s(&sc), "--out", s(&dir.join("cmd_out"))], &root());
     assert!(o.status.success(), "{}", stderr(&o));
     let said = stdout(&o);
-    let length: f64 = said
-        .split('(')
-        .nth(1)
-        .unwrap()
-        .split(" m")
-        .next()
-        .unwrap()
-        .parse()
-        .unwrap();
+    let (length, secs) = path_length_and_duration(&said);
     assert!(
         (length - 13.0).abs() < 0.03,
         "integrated path {length} m: {said}"
     );
-    let secs: f64 = said
-        .split(", ")
-        .nth(1)
-        .unwrap()
-        .split(" s")
-        .next()
-        .unwrap()
-        .parse()
-        .unwrap();
     assert!(
         (secs - 65.8).abs() < 0.1,
         "the bag's timing: {secs} s: {said}"

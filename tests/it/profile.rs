@@ -59,12 +59,7 @@ fn the_paper_paths_fastest_profile_holds_in_the_engine_and_slips_above_it_where_
         let o = cosim(&["path", s(&sc), "--out", s(&dir.join(name))], &root());
         assert!(o.status.success(), "{name}: {}", stderr(&o));
         let said = stdout(&o);
-        let secs: f64 = said
-            .split(", ")
-            .nth(1)
-            .and_then(|x| x.split(" s").next())
-            .and_then(|x| x.parse().ok())
-            .unwrap_or_else(|| panic!("{said}"));
+        let (_, secs) = crate::plans::path_length_and_duration(&said);
         assert!(
             (secs - duration).abs() <= 0.005 * duration,
             "{name}: {secs} s against the profile's {duration} s"
