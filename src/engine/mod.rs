@@ -8,7 +8,8 @@
 //! drive law: PI, velocity-mode targets, the motor torque read-back; no rapier, so another
 //! backend can reuse it), `build` (the physics every world shares, and the robot's world),
 //! `drive` (actuation and stepping), `relax` (the contacts' warm-start relaxation), `readback`
-//! (contacts, state, consistency, health), `run` (the run loop), `calibrate` (calibration worlds
+//! (contacts, state, consistency, health), `physics` (the seam a backend implements: what the
+//! run loop needs of a world), `run` (the run loop), `calibrate` (calibration worlds
 //! on the same physics).
 
 mod build;
@@ -17,6 +18,7 @@ mod calibrate;
 mod control;
 mod convert;
 mod drive;
+mod physics;
 mod readback;
 mod relax;
 mod run;

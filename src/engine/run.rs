@@ -3,6 +3,7 @@
 
 use super::build::Sim;
 use super::control::{Actuation, Controller, motor_torque_nm};
+use super::physics::Physics;
 use super::settings::EngineSettings;
 use super::types::{Consistency, DriveCommand, EngineRun, EngineStep, StartState};
 use crate::error::{Error, Result};
@@ -34,9 +35,23 @@ pub fn run(
     dt_s: f64,
     start: &StartState,
     commands: &[DriveCommand],
+    progress: impl FnMut(usize, usize),
+) -> Result<EngineRun> {
+    let sim = Sim::new(robot, law.into(), settings, dt_s, start);
+    run_on(sim, robot, settings, dt_s, start, commands, progress)
+}
+
+/// [`run`] on the physics world `sim` (the robot standing at `start`, built from `robot` with
+/// `settings`).
+pub(super) fn run_on(
+    mut sim: impl Physics,
+    robot: &Robot,
+    settings: &EngineSettings,
+    dt_s: f64,
+    start: &StartState,
+    commands: &[DriveCommand],
     mut progress: impl FnMut(usize, usize),
 ) -> Result<EngineRun> {
-    let mut sim = Sim::new(robot, law.into(), settings, dt_s, start);
     sim.fit_ground(reach_m(start, commands) + 100.0);
     sim.settle(settings.settle_s);
     let consistency = sim.consistency();
@@ -116,7 +131,7 @@ impl Stepper {
     }
 
     /// Drives the wheels for `cmd`, steps, checks the health and reads the step back.
-    fn step(&mut self, sim: &mut Sim, cmd: &DriveCommand) -> Result<EngineStep> {
+    fn step(&mut self, sim: &mut impl Physics, cmd: &DriveCommand) -> Result<EngineStep> {
         let last_speeds = self.wheel_speeds_radps;
         let actuation = self
             .controller
@@ -135,7 +150,7 @@ impl Stepper {
                     self.wheel_iw_kgm2,
                     spin_change,
                     step.friction_longitudinal_n,
-                    sim.wheel_radius_m,
+                    sim.wheel_radius_m(),
                     self.dt_s,
                 );
                 (tau, [tau[0] - cmd.tau_ff_nm[0], tau[1] - cmd.tau_ff_nm[1]])
