@@ -7,7 +7,7 @@
 use std::path::Path;
 use std::time::Instant;
 
-use crate::dynamics::predict;
+use crate::dynamics::predict_stream;
 use crate::error::Result;
 use crate::output::{Mode, OutDir};
 use crate::pipeline::{analytic, engine_run, run_scenario};
@@ -112,7 +112,7 @@ pub fn formulation_rates(
                 ..s.clone()
             };
             let (t, c) = (Instant::now(), crate::os::cpu_time_s());
-            steps = engine_run(&sk, &a, |_, _| {})?.steps.len();
+            steps = engine_run(&sk, &a, |_, _| {})?.step_count;
             walls[k].push(steps as f64 / t.elapsed().as_secs_f64());
             cpus[k].push(steps as f64 / (crate::os::cpu_time_s() - c));
         }
@@ -146,10 +146,17 @@ fn sweep(s: &Scenario) -> usize {
 pub(crate) fn measure(file: &Path, s: &Scenario, out: &Path) -> Result<Figures> {
     let (build, reference) = median_of(REPEATS, || build_reference(&s.trajectory));
     let reference = reference.map_err(|e| e.in_file(file, "trajectory"))?;
-    let samples = reference.samples.len();
+    let samples = reference.count;
     let p = s.params();
     let (predict, _) = median_of(REPEATS, || {
-        predict(&p, &s.model, s.friction_law(), &reference.samples, 0.0)
+        predict_stream(
+            &p,
+            &s.model,
+            s.friction_law(),
+            reference.stream(),
+            0.0,
+            [reference.count, reference.stride],
+        )
     });
     let engine = formulation_rates(s, &[s.engine], REPEATS)?[0];
     let dir = out.join("bench_run");

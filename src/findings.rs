@@ -253,8 +253,8 @@ fn phase(v_dot_mps2: f64) -> &'static str {
 /// how far the engine's robot ends from the path open loop (`paper_open_loop`) and with the PI.
 fn section_paper_slip(o: &mut String, scenarios: &Path, paper: &RunResult) -> Result<()> {
     let p = &paper.analytic;
-    let (k, w) = p.prediction.max_eta_at;
-    let at = p.reference.samples[k];
+    let w = p.prediction.max_eta_at.1;
+    let at = p.prediction.tightest.unwrap_or(p.reference.samples[0]);
     let residual =
         paper.comparison.torque_residual_rms_nm[0].max(paper.comparison.torque_residual_rms_nm[1]);
     let _ = writeln!(

@@ -4,18 +4,18 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use crate::compare::{CompareInputs, Comparison, compare};
+use crate::compare::{CompareInputs, Comparer, Comparison};
 use crate::dynamics::{
-    CriticalSearch, LOWEST_SEARCHED_SPEED_MPS, PayloadLimit, Prediction, ProfileLimits,
-    ProfilePoint, critical_payload_kg, critical_speed_mps, friction_limited_profile,
-    geometry_table, normal_loads, predict,
+    CriticalSearch, DynSample, LOWEST_SEARCHED_SPEED_MPS, PayloadLimit, Prediction, Predictor,
+    ProfileLimits, ProfilePoint, critical_payload_kg, critical_speed_mps, friction_limited_profile,
+    geometry_table, normal_loads, predict_stream,
 };
-use crate::engine::{DriveCommand, EngineRun, StartState, run};
+use crate::engine::{DriveCommand, EngineRun, EngineStep, Session, StartState};
 use crate::error::{Error, Result};
 use crate::model::DdmrParams;
 use crate::scenario::Scenario;
 use crate::trajectory::{
-    MAX_CRUISE_SPEED_MPS, OmegaConvention, PathFeature, ProfileKind, Reference, Timing,
+    MAX_CRUISE_SPEED_MPS, OmegaConvention, PathFeature, ProfileKind, Reference, Sample, Timing,
     TimingTable, build_reference, find_features, retimed,
 };
 
@@ -270,12 +270,13 @@ pub(crate) fn analytic_from(s: &Scenario, built: BuiltReference) -> Result<Analy
     }
     check_slip_duration(s, &reference)?;
     let features = find_features(&reference);
-    let prediction = predict(
+    let prediction = predict_stream(
         &params,
         &s.model,
         s.friction_law(),
-        &reference.samples,
+        reference.stream(),
         s.slip.min_duration_s,
+        [reference.count, reference.stride],
     );
     check_prediction(s, &prediction)?;
     let static_loads_n = normal_loads(&params, 0.0, 0.0, 0.0, 0.0).normal_n;
@@ -289,11 +290,12 @@ pub(crate) fn analytic_from(s: &Scenario, built: BuiltReference) -> Result<Analy
     })
 }
 
-/// Refuses a prediction that holds a non-finite number (the motion is outside what the model
-/// covers). A wheel the no-slip motion lifts is a result, not an error: its η is
-/// [`LIFTED_WHEEL_ETA`](crate::dynamics::LIFTED_WHEEL_ETA) and the path's verdict says so.
+/// Refuses a prediction that holds a non-finite number at any sample, kept or not (the motion
+/// is outside what the model covers). A wheel the no-slip motion lifts is a result, not an
+/// error: its η is [`LIFTED_WHEEL_ETA`](crate::dynamics::LIFTED_WHEEL_ETA) and the path's
+/// verdict says so.
 fn check_prediction(s: &Scenario, p: &Prediction) -> Result<()> {
-    if let Some((field, v)) = crate::finite::first_non_finite("analytic", &p.samples) {
+    if let Some((field, v)) = &p.first_non_finite {
         return Err(Error::invalid(
             &s.path,
             "trajectory",
@@ -395,21 +397,6 @@ pub(crate) fn critical_speed_of(s: &Scenario) -> Result<Option<f64>> {
     Ok(critical_speed(s, &analytic(s)?))
 }
 
-/// Feed-forward commands for the engine, one per reference sample.
-pub(crate) fn commands(a: &Analytic) -> Vec<DriveCommand> {
-    a.prediction
-        .samples
-        .iter()
-        .zip(&a.reference.samples)
-        .map(|(d, r)| DriveCommand {
-            t_s: d.t_s,
-            tau_ff_nm: d.tau_nm,
-            wheel_speed_ref_radps: d.wheel_speed_radps,
-            reference_position_m: [r.x_m, r.y_m],
-        })
-        .collect()
-}
-
 /// The engine's start: the reference's first pose and twist.
 pub(crate) fn start_state(a: &Analytic) -> StartState {
     let first = a.reference.samples[0];
@@ -422,35 +409,71 @@ pub(crate) fn start_state(a: &Analytic) -> StartState {
     }
 }
 
-/// The engine driven by a scenario's analytic side (its commands, from its start state).
-/// `progress` gets (engine step, total steps).
+/// The feed-forward command for the reference sample `x` and its prediction `d`.
+fn command(x: &Sample, d: &DynSample) -> DriveCommand {
+    DriveCommand {
+        t_s: d.t_s,
+        tau_ff_nm: d.tau_nm,
+        wheel_speed_ref_radps: d.wheel_speed_radps,
+        reference_position_m: [x.x_m, x.y_m],
+    }
+}
+
+/// The model of a scenario's analytic side, one sample at a time.
+fn predictor<'a>(s: &'a Scenario, a: &'a Analytic) -> Predictor<'a> {
+    Predictor::new(&a.params, &s.model, s.friction_law(), s.slip.min_duration_s)
+}
+
+/// The engine alone, driven by every command of a scenario's analytic side, computed up front
+/// (the bench's engine loop; a run streams them instead). `progress` gets (step, total steps).
 pub(crate) fn engine_run(
     s: &Scenario,
     a: &Analytic,
     progress: impl FnMut(usize, usize),
 ) -> Result<EngineRun> {
-    run(
+    let model = predictor(s, a);
+    let commands: Vec<DriveCommand> = a
+        .reference
+        .stream()
+        .map(|x| command(&x, &model.sample(&x)))
+        .collect();
+    crate::engine::run(
         &s.robot,
         s.engine_friction_law(),
         &s.engine,
         s.trajectory.dt_s,
         &start_state(a),
-        &commands(a),
+        &commands,
         progress,
     )
 }
 
-/// The engine run of a scenario's analytic side, compared with it.
+/// Every compared sample as the run goes: the reference, its prediction and the engine's step
+/// (the full-rate time series is written from here; an error stops the run).
+pub type Observer<'a> = dyn FnMut(&Sample, &DynSample, &EngineStep) -> Result<()> + Send + 'a;
+
+/// The engine driven by a scenario's analytic side, compared with it as it runs: each reference
+/// sample is streamed again ([`Reference::stream`](crate::trajectory::Reference::stream)), its
+/// prediction solved again (the same numbers), and the command, the engine's step and the
+/// comparison's sums made from them one sample at a time; only the kept steps are held.
+/// `progress` gets (engine step, total steps).
 fn engine_and_compare(
     s: &Scenario,
     a: &Analytic,
-    progress: impl FnMut(usize, usize),
+    mut progress: impl FnMut(usize, usize),
+    observe: &mut Observer<'_>,
 ) -> Result<(EngineRun, Comparison)> {
-    let engine = engine_run(s, a, progress)?;
-    let comparison = compare(&CompareInputs {
-        reference: &a.reference.samples,
+    let r = &a.reference;
+    let mut session = Session::rapier(
+        &s.robot,
+        s.engine_friction_law(),
+        &s.engine,
+        s.trajectory.dt_s,
+        &start_state(a),
+        r.reach_m,
+    );
+    let mut comparer = Comparer::new(CompareInputs {
         prediction: &a.prediction,
-        engine: &engine,
         features: &a.features,
         static_loads_n: a.static_loads_n,
         mu: s.mu,
@@ -460,14 +483,53 @@ fn engine_and_compare(
         track_m: 2.0 * a.params.half_track_m,
         dt_s: s.trajectory.dt_s,
     });
+    let model = predictor(s, a);
+    let mut kept = Vec::with_capacity(r.samples.len());
+    for (k, x) in r.stream().enumerate() {
+        let d = model.sample(&x);
+        let e = session.step(&command(&x, &d))?;
+        comparer.push(&x, &d, &e);
+        observe(&x, &d, &e)?;
+        if crate::series::kept(k, r.count, r.stride) {
+            kept.push(e);
+        }
+        if k % 1000 == 0 {
+            progress(k, r.count);
+        }
+        if session.stopped_at_s().is_some() {
+            break;
+        }
+    }
+    let engine = session.finish(kept);
+    let comparison = comparer.finish(&engine);
     Ok((engine, comparison))
 }
 
 /// Runs both sides of a scenario and compares them; the critical searches run on one core
 /// while the engine runs on the other. `progress` gets (engine step, total steps).
 pub fn run_scenario(s: &Scenario, progress: impl FnMut(usize, usize) + Send) -> Result<RunResult> {
+    run_scenario_observed(s, progress, &mut |_, _, _| Ok(()))
+}
+
+/// [`run_scenario`], with every compared sample given to `observe` as the engine runs.
+pub fn run_scenario_observed(
+    s: &Scenario,
+    progress: impl FnMut(usize, usize) + Send,
+    observe: &mut Observer<'_>,
+) -> Result<RunResult> {
     let clock = Instant::now();
-    let analytic = analytic(s)?;
+    run_analysed(s, analytic(s)?, clock, progress, observe)
+}
+
+/// [`run_scenario_observed`] from the scenario's analytic side, already computed (from the
+/// `clock` that times the run): its inputs are known good before anything is written.
+pub fn run_analysed(
+    s: &Scenario,
+    analytic: Analytic,
+    clock: Instant,
+    progress: impl FnMut(usize, usize) + Send,
+    observe: &mut Observer<'_>,
+) -> Result<RunResult> {
     let ((critical, fastest, analytic_wall_s), sides) = rayon::join(
         || {
             // The friction-limited profile of the path, for the run's outputs (a motion the
@@ -483,7 +545,7 @@ pub fn run_scenario(s: &Scenario, progress: impl FnMut(usize, usize) + Send) -> 
                 clock.elapsed().as_secs_f64(),
             )
         },
-        || engine_and_compare(s, &analytic, progress),
+        || engine_and_compare(s, &analytic, progress, observe),
     );
     let (engine, comparison) = sides?;
     Ok(RunResult {
@@ -521,7 +583,7 @@ pub fn verdict(s: &Scenario) -> Result<Verdict> {
 pub(crate) fn verdict_with(s: &Scenario, reference: BuiltReference) -> Result<Verdict> {
     let clock = Instant::now();
     let analytic = analytic_from(s, reference)?;
-    let (engine, comparison) = engine_and_compare(s, &analytic, |_, _| {})?;
+    let (engine, comparison) = engine_and_compare(s, &analytic, |_, _| {}, &mut |_, _, _| Ok(()))?;
     Ok(Verdict {
         analytic,
         engine,

@@ -161,9 +161,8 @@ pub(crate) const PLAN_PERIOD_S: f64 = 0.02;
 /// V, Ω).
 pub(crate) fn plan_rows(r: &Reference) -> Vec<[f64; 6]> {
     let stride = ((PLAN_PERIOD_S / r.dt_s()).round() as usize).max(1);
-    let last = r.samples.len().saturating_sub(1);
-    r.samples
-        .iter()
+    let last = r.count.saturating_sub(1);
+    r.stream()
         .enumerate()
         .filter(|(k, _)| k % stride == 0 || *k == last)
         .map(|(_, x)| [x.t_s, x.x_m, x.y_m, x.theta_rad, x.v_mps, x.omega_radps])

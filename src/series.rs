@@ -28,7 +28,8 @@ impl Interval {
 }
 
 /// The maximal runs of `true` in `mask` sampled at times `t_s`, as intervals, keeping those of
-/// at least `min_duration_s`.
+/// at least `min_duration_s` (stored series: what [`IntervalTracker`] must match).
+#[cfg(test)]
 pub(crate) fn intervals(t_s: &[f64], mask: &[bool], min_duration_s: f64) -> Vec<Interval> {
     let mut out = Vec::new();
     let mut start: Option<usize> = None;
@@ -50,6 +51,118 @@ pub(crate) fn intervals(t_s: &[f64], mask: &[bool], min_duration_s: f64) -> Vec<
         }
     }
     out
+}
+
+/// Most samples of a run kept in memory per series (the reference, the prediction, the engine's
+/// steps): a longer run keeps every [`keep_stride`]-th sample (and the last) for the plots, the
+/// recording and the reports, while its time series, metrics and verdicts are computed from
+/// every sample as the run goes. 2¹⁷ samples: 131 s at 1 ms, longer than every shipped scenario.
+pub const MAX_KEPT_SAMPLES: usize = 1 << 17;
+
+/// The stride at which a run of `count` samples is kept: 1 up to [`MAX_KEPT_SAMPLES`].
+pub(crate) fn keep_stride(count: usize) -> usize {
+    stride(count, MAX_KEPT_SAMPLES)
+}
+
+/// Whether sample `k` of `count` is kept at `stride`: every `stride`-th one and the last.
+pub(crate) fn kept(k: usize, count: usize, stride: usize) -> bool {
+    k % stride == 0 || k + 1 == count
+}
+
+/// [`intervals`] one sample at a time: the same runs, closed as they end, with `P` (what the
+/// caller wants to remember of a run's first sample) kept beside each.
+#[derive(Debug, Clone)]
+pub(crate) struct IntervalTracker<P> {
+    min_duration_s: f64,
+    /// The open run: its first sample's time and payload, and its last sample's time.
+    open: Option<(f64, P, f64)>,
+    /// The closed runs of at least `min_duration_s`, with their first sample's payload.
+    kept: Vec<(Interval, P)>,
+}
+
+/// What [`IntervalTracker::push`] did with a sample.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum RunState {
+    /// Outside any run.
+    Off,
+    /// Inside a run not yet known to last `min_duration_s`.
+    Pending,
+    /// Inside a run that lasts at least `min_duration_s` (it will be kept).
+    Kept,
+    /// The sample ends a run that was too short (the sample itself is outside any run).
+    ClosedShort,
+}
+
+impl<P: Copy> IntervalTracker<P> {
+    /// No runs yet; runs shorter than `min_duration_s` are dropped.
+    pub(crate) fn new(min_duration_s: f64) -> Self {
+        IntervalTracker {
+            min_duration_s,
+            open: None,
+            kept: Vec::new(),
+        }
+    }
+
+    /// The next sample, at `t_s`, in a run (`on`) or not.
+    pub(crate) fn push(&mut self, t_s: f64, on: bool, payload: impl FnOnce() -> P) -> RunState {
+        match (on, self.open) {
+            (true, None) => {
+                self.open = Some((t_s, payload(), t_s));
+                self.open_state()
+            }
+            (true, Some((start, p, _))) => {
+                self.open = Some((start, p, t_s));
+                self.open_state()
+            }
+            (false, Some(_)) => {
+                if self.close() {
+                    RunState::Off
+                } else {
+                    RunState::ClosedShort
+                }
+            }
+            (false, None) => RunState::Off,
+        }
+    }
+
+    fn open_state(&self) -> RunState {
+        match self.open {
+            Some((start, _, end)) if end - start >= self.min_duration_s => RunState::Kept,
+            Some(_) => RunState::Pending,
+            None => RunState::Off,
+        }
+    }
+
+    /// Closes the open run; whether it was kept.
+    fn close(&mut self) -> bool {
+        let Some((start_s, p, end_s)) = self.open.take() else {
+            return false;
+        };
+        let iv = Interval { start_s, end_s };
+        let keep = iv.duration_s() >= self.min_duration_s;
+        if keep {
+            self.kept.push((iv, p));
+        }
+        keep
+    }
+
+    /// The first kept run so far (an open run counts once it is long enough).
+    pub(crate) fn first(&self) -> Option<(Interval, P)> {
+        self.kept.first().copied().or_else(|| match self.open {
+            Some((start_s, p, end_s)) if end_s - start_s >= self.min_duration_s => {
+                Some((Interval { start_s, end_s }, p))
+            }
+            _ => None,
+        })
+    }
+
+    /// Ends the series: the open run closes at its last sample. Gives the kept runs, and
+    /// whether the open run (if any) was dropped as too short.
+    pub(crate) fn finish(mut self) -> (Vec<(Interval, P)>, bool) {
+        let had_open = self.open.is_some();
+        let kept = self.close();
+        (self.kept, had_open && !kept)
+    }
 }
 
 /// Total length of the intersection of two sorted interval lists, s.
@@ -128,5 +241,55 @@ mod tests {
     fn rms_of_nothing_is_zero_and_of_a_constant_its_magnitude() {
         assert_eq!(rms(std::iter::empty()), 0.0);
         assert!((rms([-2.0, 2.0, -2.0].into_iter()) - 2.0).abs() < 1e-15);
+    }
+
+    /// Deterministic pseudo-random masks (runs of every length, the series ending inside a run
+    /// or not).
+    fn masks() -> Vec<Vec<bool>> {
+        let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
+        (0..200)
+            .map(|m| {
+                (0..(m % 37 + 1))
+                    .map(|_| {
+                        x ^= x << 13;
+                        x ^= x >> 7;
+                        x ^= x << 17;
+                        x % 3 != 0
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_interval_tracker_gives_the_stored_series_intervals() {
+        for mask in masks() {
+            let t: Vec<f64> = (0..mask.len()).map(|k| k as f64 * 0.01).collect();
+            for min_s in [0.0, 0.005, 0.02, 0.05] {
+                let mut tracker = IntervalTracker::new(min_s);
+                for (k, on) in mask.iter().enumerate() {
+                    tracker.push(t[k], *on, || k);
+                }
+                let first = tracker.first();
+                let (runs, _) = tracker.finish();
+                let want = intervals(&t, &mask, min_s);
+                let got: Vec<Interval> = runs.iter().map(|(iv, _)| *iv).collect();
+                assert_eq!(got, want, "{mask:?} {min_s}");
+                // Each run remembers its first sample.
+                for (iv, k) in &runs {
+                    assert_eq!(t[*k], iv.start_s);
+                }
+                assert_eq!(first.map(|(iv, _)| iv), want.first().copied());
+            }
+        }
+    }
+
+    #[test]
+    fn a_long_run_keeps_every_strideth_sample_and_the_last() {
+        assert_eq!(keep_stride(MAX_KEPT_SAMPLES), 1);
+        assert_eq!(keep_stride(MAX_KEPT_SAMPLES + 1), 2);
+        let count = 10;
+        let kept: Vec<usize> = (0..count).filter(|k| kept(*k, count, 4)).collect();
+        assert_eq!(kept, vec![0, 4, 8, 9]);
     }
 }

@@ -41,7 +41,7 @@ fn run(file: &Path, out: Option<PathBuf>, force: bool) -> crate::Result<Outcome>
     })?;
     println!(
         "{} samples ({:.3} m, {:.3} s), {} marked points -> {}/{{reference,features}}.csv",
-        a.reference.samples.len(),
+        a.reference.count,
         a.reference.path.as_ref().map_or(0.0, |p| p.length_m()),
         a.reference.profile.duration_s(),
         a.features.len(),

@@ -6,8 +6,8 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 use super::{Outcome, PackagePaths};
 use crate::output::{Mode, OutDir};
-use crate::pipeline::{RunResult, run_scenario};
-use crate::report::check_and_write;
+use crate::pipeline::RunResult;
+use crate::report::run_and_write;
 use crate::scenario::Scenario;
 
 /// The default output folder of a scenario: `out/<name>`.
@@ -16,7 +16,13 @@ fn default_out(s: &Scenario) -> PathBuf {
 }
 
 /// Runs one scenario with a progress bar on stderr (hidden when stderr is not a terminal).
-fn run_with_progress(s: &Scenario) -> crate::Result<RunResult> {
+fn run_with_progress(
+    s: &Scenario,
+    dir: &OutDir,
+    recheck: impl FnOnce() -> crate::Result<()>,
+) -> crate::Result<RunResult> {
+    let clock = std::time::Instant::now();
+    let analytic = crate::pipeline::analytic(s)?;
     let bar = ProgressBar::new(0);
     bar.set_style(
         ProgressStyle::with_template(
@@ -26,7 +32,7 @@ fn run_with_progress(s: &Scenario) -> crate::Result<RunResult> {
         .progress_chars("=> "),
     );
     bar.set_prefix(s.name.clone());
-    let res = run_scenario(s, |k, total| {
+    let res = run_and_write(s, analytic, clock, dir, recheck, |k, total| {
         bar.set_length(total as u64);
         bar.set_position(k as u64);
     });
@@ -81,12 +87,11 @@ fn run(
     let mut s = Scenario::load_with_package_paths(file, package_paths)?;
     s.expect.slip_allowed = allow_slip;
     let dir = out.unwrap_or_else(|| default_out(&s));
-    // Before the computation: a refused output path costs nothing.
-    check_out(&s, &dir, force)?;
-    let res = run_with_progress(&s)?;
-    // Again at write time: the folder may have changed during the run. The finiteness check
-    // runs beside the writers; nothing is moved into place unless it holds.
-    check_and_write(&res, &check_out(&s, &dir, force)?)?;
+    // Before the computation (a refused output path costs nothing), and again before the
+    // outputs move into place: the folder may have changed during the run. The finiteness
+    // check runs beside the writers; nothing is moved into place unless it holds.
+    let out_dir = check_out(&s, &dir, force)?;
+    let res = run_with_progress(&s, &out_dir, || check_out(&s, &dir, force).map(drop))?;
     print_verdict(&res);
     println!("outputs in {}", dir.display());
     if !crate::record::ENABLED {
@@ -133,9 +138,9 @@ fn print_verdict(res: &RunResult) {
     }
     println!(
         "  engine:   {} steps in {:.2} s ({:.0} steps/s), final position error {:.4} m, max slip speed {:.4} / {:.4} m/s",
-        res.engine.steps.len(),
+        res.engine.step_count,
         res.engine.wall_s,
-        res.engine.steps.len() as f64 / res.engine.wall_s.max(1e-9),
+        res.engine.step_count as f64 / res.engine.wall_s.max(1e-9),
         c.final_position_error_m,
         c.slip[0].max_slip_speed_mps,
         c.slip[1].max_slip_speed_mps

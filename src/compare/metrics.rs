@@ -3,10 +3,10 @@
 use serde::Serialize;
 
 use super::spec::{Expectations, SlipThresholds, Tolerances};
-use super::verdict::{Creep, PathOutcome, PathVerdict};
+use super::verdict::{Creep, CreepSum, PathOutcome, PathVerdict, VerdictPoints, first_onset};
 use crate::dynamics::{DynSample, Prediction};
 use crate::engine::{EngineRun, EngineStep};
-use crate::series::{Interval, intervals, overlap_s, rms, total_s};
+use crate::series::{Interval, IntervalTracker, overlap_s, total_s};
 use crate::trajectory::{PathFeature, Sample};
 
 /// Predicted vs engine slip for one wheel.
@@ -196,61 +196,10 @@ pub const DEFAULT_MAX_CREEP_FRACTION: f64 = 0.0025;
 /// friction reads μN to 1e-4).
 pub const ENGINE_AT_LIMIT_ETA: f64 = 0.999;
 
-fn slip_for(
-    w: usize,
-    reference: &[Sample],
-    prediction: &Prediction,
-    steps: &[EngineStep],
-    thresholds: &SlipThresholds,
-    dt_s: f64,
-    half_track_m: f64,
-) -> SlipComparison {
-    let t: Vec<f64> = steps.iter().map(|s| s.t_s).collect();
-    let mask: Vec<bool> = steps
-        .iter()
-        .zip(reference)
-        .map(|(s, r)| s.slip_speed_mps[w] > thresholds.threshold_mps(r.v_mps))
-        .collect();
-    let engine = intervals(&t, &mask, thresholds.min_duration_s);
-    let predicted = prediction.slip_intervals[w].clone();
-    let ov = overlap_s(&predicted, &engine);
-    let union = total_s(&predicted) + total_s(&engine) - ov;
-    let touches = |a: &Interval, list: &[Interval]| {
-        list.iter()
-            .any(|b| a.start_s <= b.end_s && b.start_s <= a.end_s)
-    };
-    SlipComparison {
-        wheel: crate::model::WHEEL_NAMES[w],
-        iou: (!predicted.is_empty() || !engine.is_empty())
-            .then(|| if union > 0.0 { ov / union } else { 1.0 }),
-        onset_error_s: match (predicted.first(), engine.first()) {
-            (Some(p), Some(e)) => Some(e.start_s - p.start_s),
-            _ => None,
-        },
-        missed: predicted.iter().filter(|p| !touches(p, &engine)).count(),
-        false_alarms: engine.iter().filter(|e| !touches(e, &predicted)).count(),
-        max_slip_speed_mps: steps
-            .iter()
-            .map(|s| s.slip_speed_mps[w])
-            .fold(0.0, f64::max),
-        max_abs_slip_ratio: steps
-            .iter()
-            .map(|s| s.slip_ratio[w].abs())
-            .fold(0.0, f64::max),
-        creep: Creep::of(steps, reference, w, &engine, dt_s, half_track_m),
-        predicted,
-        engine,
-    }
-}
-
-/// Inputs of [`compare`].
+/// Inputs of a [`Comparer`]: everything but the samples, which it is fed one at a time.
 pub struct CompareInputs<'a> {
-    /// Reference samples.
-    pub reference: &'a [Sample],
-    /// Analytic prediction (one per sample).
+    /// Analytic prediction (its aggregates and slip intervals cover every sample).
     pub prediction: &'a Prediction,
-    /// Engine run (one step per sample).
-    pub engine: &'a EngineRun,
     /// The path's marked points.
     pub features: &'a [PathFeature],
     /// Analytic static loads, N.
@@ -270,80 +219,275 @@ pub struct CompareInputs<'a> {
     pub dt_s: f64,
 }
 
-/// Compares the two sides and applies the gates.
-pub fn compare(i: &CompareInputs<'_>) -> Comparison {
-    let steps = &i.engine.steps;
-    let n = steps
-        .len()
-        .min(i.reference.len())
-        .min(i.prediction.samples.len());
-    let (reference, steps, dyns) = (&i.reference[..n], &steps[..n], &i.prediction.samples[..n]);
-    let slip = [0, 1].map(|w| {
-        slip_for(
-            w,
-            reference,
-            i.prediction,
-            steps,
-            i.thresholds,
-            i.dt_s,
-            0.5 * i.track_m,
-        )
-    });
-    let path = PathVerdict::of(reference, i.prediction, [&slip[0].engine, &slip[1].engine]);
-    let pos_err = position_errors_m(steps, reference);
-    let head_err = heading_errors_rad(steps, reference);
-    let c = &i.engine.consistency;
-    let mut cmp = Comparison {
-        predicted_slip: slip.iter().any(|s| !s.predicted.is_empty()),
-        engine_slip: slip.iter().any(|s| !s.engine.is_empty()),
-        final_position_error_m: pos_err.last().copied().unwrap_or(0.0),
-        max_path_divergence_m: pos_err.iter().copied().fold(0.0, f64::max),
-        max_heading_divergence_rad: head_err.iter().map(|e| e.abs()).fold(0.0, f64::max),
-        final_heading_error_rad: head_err.last().copied().unwrap_or(0.0),
-        static_load_error_rel: static_load_error_rel(&c.static_normal_n, &i.static_loads_n),
-        normal_load_rms_n: [0, 1, 2]
-            .map(|k| rms_difference(steps, dyns, |s, d| s.normal_n[k] - d.normal_n[k])),
-        contact_mu_error: contact_mu_error(&c.contact_mu, i.mu),
-        torque_residual_rms_nm: [0, 1].map(|w| rms(steps.iter().map(|s| s.tau_pi_nm[w]))),
-        eta_rms_difference: [0, 1]
-            .map(|w| rms_difference(steps, dyns, |s, d| s.eta[w].min(2.0) - d.eta[w].min(2.0))),
-        applied_vs_feedforward_rms_nm: [0, 1]
-            .map(|w| rms_difference(steps, dyns, |s, d| s.tau_applied_nm[w] - d.tau_nm[w])),
-        predicted_friction_limit_at_s: predicted_friction_limit_at_s(dyns),
-        engine_friction_limit_at_s: engine_friction_limit_at_s(steps),
-        engine_stopped_at_s: i.engine.stopped_at_s,
-        features: feature_rows(i.features, reference, steps, dyns),
-        gates: Vec::new(),
-        pass: true,
-        path,
-        agree: true,
-        slip,
+/// Root-mean-square accumulator, summed in the order of the values.
+#[derive(Debug, Clone, Copy, Default)]
+struct Rms {
+    sum: f64,
+    n: usize,
+}
+
+impl Rms {
+    fn push(&mut self, x: f64) {
+        self.sum += x * x;
+        self.n += 1;
+    }
+
+    fn value(self) -> f64 {
+        if self.n == 0 {
+            0.0
+        } else {
+            (self.sum / self.n as f64).sqrt()
+        }
+    }
+}
+
+/// One wheel's engine slip, accumulated step by step.
+struct WheelSum {
+    slip: IntervalTracker<Sample>,
+    creep: CreepSum,
+    max_slip_speed_mps: f64,
+    max_abs_slip_ratio: f64,
+    torque_residual: Rms,
+    eta_difference: Rms,
+    applied_vs_feedforward: Rms,
+}
+
+/// The comparison, computed as the run goes: fed each reference sample with its prediction and
+/// the engine's step ([`Comparer::push`]), it holds no series, only sums, extremes, the slip
+/// intervals and the samples the verdict points at; [`Comparer::finish`] applies the gates.
+pub struct Comparer<'a> {
+    i: CompareInputs<'a>,
+    wheels: [WheelSum; 2],
+    normal_load: [Rms; 3],
+    /// Samples compared.
+    n: usize,
+    last: Option<(Sample, DynSample, EngineStep)>,
+    final_position_error_m: f64,
+    max_path_divergence_m: f64,
+    max_heading_divergence_rad: f64,
+    final_heading_error_rad: f64,
+    predicted_friction_limit_at_s: Option<f64>,
+    engine_friction_limit_at_s: Option<f64>,
+    /// Feature indices by time, the next one to reach, and each one's row once reached.
+    feature_order: Vec<usize>,
+    next_feature: usize,
+    feature_rows: Vec<Option<FeatureRow>>,
+    /// The predicted first slip (wheel, start time).
+    predicted_onset_at: Option<(usize, f64)>,
+    points: VerdictPoints,
+}
+
+impl<'a> Comparer<'a> {
+    /// Nothing compared yet.
+    pub fn new(i: CompareInputs<'a>) -> Self {
+        let half_track_m = 0.5 * i.track_m;
+        let wheel = |w: usize| WheelSum {
+            slip: IntervalTracker::new(i.thresholds.min_duration_s),
+            creep: CreepSum::new(w, half_track_m, i.dt_s),
+            max_slip_speed_mps: 0.0,
+            max_abs_slip_ratio: 0.0,
+            torque_residual: Rms::default(),
+            eta_difference: Rms::default(),
+            applied_vs_feedforward: Rms::default(),
+        };
+        let mut feature_order: Vec<usize> = (0..i.features.len()).collect();
+        feature_order.sort_by(|a, b| i.features[*a].t_s.total_cmp(&i.features[*b].t_s));
+        let p = i.prediction;
+        Comparer {
+            wheels: [wheel(0), wheel(1)],
+            normal_load: [Rms::default(); 3],
+            n: 0,
+            last: None,
+            final_position_error_m: 0.0,
+            max_path_divergence_m: 0.0,
+            max_heading_divergence_rad: 0.0,
+            final_heading_error_rad: 0.0,
+            predicted_friction_limit_at_s: None,
+            engine_friction_limit_at_s: None,
+            feature_rows: vec![None; i.features.len()],
+            feature_order,
+            next_feature: 0,
+            predicted_onset_at: first_onset([&p.slip_intervals[0], &p.slip_intervals[1]]),
+            points: VerdictPoints::default(),
+            i,
+        }
+    }
+
+    /// The next compared sample: the reference `r`, its prediction `d` and the engine's step `e`.
+    pub fn push(&mut self, r: &Sample, d: &DynSample, e: &EngineStep) {
+        let k = self.n;
+        self.n += 1;
+        for (w, sum) in self.wheels.iter_mut().enumerate() {
+            let on = e.slip_speed_mps[w] > self.i.thresholds.threshold_mps(r.v_mps);
+            let state = sum.slip.push(e.t_s, on, || *r);
+            sum.creep.push(e.slip_speed_mps[w], r, state);
+            sum.max_slip_speed_mps = sum.max_slip_speed_mps.max(e.slip_speed_mps[w]);
+            sum.max_abs_slip_ratio = sum.max_abs_slip_ratio.max(e.slip_ratio[w].abs());
+            sum.torque_residual.push(e.tau_pi_nm[w]);
+            sum.eta_difference
+                .push(e.eta[w].min(2.0) - d.eta[w].min(2.0));
+            sum.applied_vs_feedforward
+                .push(e.tau_applied_nm[w] - d.tau_nm[w]);
+        }
+        for (c, acc) in self.normal_load.iter_mut().enumerate() {
+            acc.push(e.normal_n[c] - d.normal_n[c]);
+        }
+        let pos_err = (e.position_m[0] - r.x_m).hypot(e.position_m[1] - r.y_m);
+        self.final_position_error_m = pos_err;
+        self.max_path_divergence_m = self.max_path_divergence_m.max(pos_err);
+        let head_err = e.theta_rad - r.theta_rad;
+        self.final_heading_error_rad = head_err;
+        self.max_heading_divergence_rad = self.max_heading_divergence_rad.max(head_err.abs());
+        if self.predicted_friction_limit_at_s.is_none() && d.eta[0].max(d.eta[1]) > 1.0 {
+            self.predicted_friction_limit_at_s = Some(d.t_s);
+        }
+        if self.engine_friction_limit_at_s.is_none()
+            && e.eta[0].min(e.eta[1]) >= ENGINE_AT_LIMIT_ETA
+        {
+            self.engine_friction_limit_at_s = Some(e.t_s);
+        }
+        while let Some(&f) = self.feature_order.get(self.next_feature) {
+            if r.t_s < self.i.features[f].t_s {
+                break;
+            }
+            self.feature_rows[f] = Some(feature_row(&self.i.features[f], d, e));
+            self.next_feature += 1;
+        }
+        let p = &mut self.points;
+        if k == self.i.prediction.max_eta_at.0 {
+            p.tightest = Some(*r);
+        }
+        if p.predicted_onset.is_none()
+            && let Some((w, t)) = self.predicted_onset_at
+            && r.t_s >= t
+        {
+            p.predicted_onset = Some((w, *r));
+        }
+        if p.lift.is_none()
+            && let Some(w) = (0..2).find(|&w| d.normal_n[w] <= 0.0)
+        {
+            p.lift = Some((w, *r));
+        }
+        self.last = Some((*r, *d, *e));
+    }
+
+    /// The comparison of the samples pushed, with the engine's consistency report and when
+    /// the engine run stopped; the gates applied.
+    pub fn finish(self, engine: &EngineRun) -> Comparison {
+        let i = &self.i;
+        let prediction = i.prediction;
+        let mut points = self.points;
+        if let Some((r, _, _)) = &self.last {
+            points.tightest.get_or_insert(*r);
+            if points.predicted_onset.is_none()
+                && let Some((w, _)) = self.predicted_onset_at
+            {
+                points.predicted_onset = Some((w, *r));
+            }
+        }
+        let features = i
+            .features
+            .iter()
+            .zip(self.feature_rows)
+            .filter_map(|(f, row)| {
+                row.or_else(|| self.last.as_ref().map(|(_, d, e)| feature_row(f, d, e)))
+            })
+            .collect();
+        let [left, right] = self.wheels;
+        let sums = [left, right];
+        let mut engine_onset: Option<(usize, Sample)> = None;
+        let mut slip: Vec<SlipComparison> = Vec::with_capacity(2);
+        let mut torque_residual_rms_nm = [0.0; 2];
+        let mut eta_rms_difference = [0.0; 2];
+        let mut applied_vs_feedforward_rms_nm = [0.0; 2];
+        for (w, sum) in sums.into_iter().enumerate() {
+            if let Some((iv, r)) = sum.slip.first()
+                && engine_onset.is_none_or(|(_, o)| iv.start_s < o.t_s)
+            {
+                engine_onset = Some((w, r));
+            }
+            torque_residual_rms_nm[w] = sum.torque_residual.value();
+            eta_rms_difference[w] = sum.eta_difference.value();
+            applied_vs_feedforward_rms_nm[w] = sum.applied_vs_feedforward.value();
+            let (runs, open_dropped) = sum.slip.finish();
+            let engine: Vec<Interval> = runs.into_iter().map(|(iv, _)| iv).collect();
+            slip.push(slip_comparison(
+                w,
+                &prediction.slip_intervals[w],
+                engine,
+                sum.max_slip_speed_mps,
+                sum.max_abs_slip_ratio,
+                sum.creep.finish(open_dropped),
+            ));
+        }
+        points.engine_onset = engine_onset;
+        let slip: [SlipComparison; 2] = slip.try_into().expect("two wheels");
+        let path = PathVerdict::from_points(prediction, (self.n > 0).then_some(points));
+        let c = &engine.consistency;
+        let mut cmp = Comparison {
+            predicted_slip: slip.iter().any(|s| !s.predicted.is_empty()),
+            engine_slip: slip.iter().any(|s| !s.engine.is_empty()),
+            final_position_error_m: self.final_position_error_m,
+            max_path_divergence_m: self.max_path_divergence_m,
+            max_heading_divergence_rad: self.max_heading_divergence_rad,
+            final_heading_error_rad: self.final_heading_error_rad,
+            static_load_error_rel: static_load_error_rel(&c.static_normal_n, &i.static_loads_n),
+            normal_load_rms_n: self.normal_load.map(Rms::value),
+            contact_mu_error: contact_mu_error(&c.contact_mu, i.mu),
+            torque_residual_rms_nm,
+            eta_rms_difference,
+            applied_vs_feedforward_rms_nm,
+            predicted_friction_limit_at_s: self.predicted_friction_limit_at_s,
+            engine_friction_limit_at_s: self.engine_friction_limit_at_s,
+            engine_stopped_at_s: engine.stopped_at_s,
+            features,
+            gates: Vec::new(),
+            pass: true,
+            path,
+            agree: true,
+            slip,
+        };
+        cmp.gates = gates(&cmp, i.tolerances, i.expect, i.track_m);
+        cmp.pass = cmp.gates.iter().all(|g| g.pass);
+        cmp.agree = cmp
+            .gates
+            .iter()
+            .all(|g| g.question != Question::Agreement || g.pass);
+        cmp
+    }
+}
+
+/// Wheel `w`'s predicted slip intervals against the engine's.
+fn slip_comparison(
+    w: usize,
+    predicted: &[Interval],
+    engine: Vec<Interval>,
+    max_slip_speed_mps: f64,
+    max_abs_slip_ratio: f64,
+    creep: Creep,
+) -> SlipComparison {
+    let ov = overlap_s(predicted, &engine);
+    let union = total_s(predicted) + total_s(&engine) - ov;
+    let touches = |a: &Interval, list: &[Interval]| {
+        list.iter()
+            .any(|b| a.start_s <= b.end_s && b.start_s <= a.end_s)
     };
-    cmp.gates = gates(&cmp, i.tolerances, i.expect, i.track_m);
-    cmp.pass = cmp.gates.iter().all(|g| g.pass);
-    cmp.agree = cmp
-        .gates
-        .iter()
-        .all(|g| g.question != Question::Agreement || g.pass);
-    cmp
-}
-
-/// Per step, the distance between the engine's and the reference's axle midpoint, m.
-fn position_errors_m(steps: &[EngineStep], reference: &[Sample]) -> Vec<f64> {
-    steps
-        .iter()
-        .zip(reference)
-        .map(|(s, r)| (s.position_m[0] - r.x_m).hypot(s.position_m[1] - r.y_m))
-        .collect()
-}
-
-/// Per step, the engine's heading minus the reference's, rad.
-fn heading_errors_rad(steps: &[EngineStep], reference: &[Sample]) -> Vec<f64> {
-    steps
-        .iter()
-        .zip(reference)
-        .map(|(s, r)| s.theta_rad - r.theta_rad)
-        .collect()
+    SlipComparison {
+        wheel: crate::model::WHEEL_NAMES[w],
+        iou: (!predicted.is_empty() || !engine.is_empty())
+            .then(|| if union > 0.0 { ov / union } else { 1.0 }),
+        onset_error_s: match (predicted.first(), engine.first()) {
+            (Some(p), Some(e)) => Some(e.start_s - p.start_s),
+            _ => None,
+        },
+        missed: predicted.iter().filter(|p| !touches(p, &engine)).count(),
+        false_alarms: engine.iter().filter(|e| !touches(e, predicted)).count(),
+        max_slip_speed_mps,
+        max_abs_slip_ratio,
+        creep,
+        predicted: predicted.to_vec(),
+        engine,
+    }
 }
 
 /// Worst |engine − analytic| / analytic static load over the three contacts.
@@ -361,53 +505,15 @@ fn contact_mu_error(contact_mu: &[f64], mu: f64) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// RMS over the run of `diff` between each engine step and its predicted sample.
-fn rms_difference(
-    steps: &[EngineStep],
-    dyns: &[DynSample],
-    diff: impl Fn(&EngineStep, &DynSample) -> f64,
-) -> f64 {
-    rms(steps.iter().zip(dyns).map(|(s, d)| diff(s, d)))
-}
-
-/// First time the model's max η exceeds 1, s.
-fn predicted_friction_limit_at_s(dyns: &[DynSample]) -> Option<f64> {
-    dyns.iter()
-        .find(|d| d.eta[0].max(d.eta[1]) > 1.0)
-        .map(|d| d.t_s)
-}
-
-/// First step at which both engine contacts are at [`ENGINE_AT_LIMIT_ETA`], s.
-fn engine_friction_limit_at_s(steps: &[EngineStep]) -> Option<f64> {
-    steps
-        .iter()
-        .find(|s| s.eta[0].min(s.eta[1]) >= ENGINE_AT_LIMIT_ETA)
-        .map(|s| s.t_s)
-}
-
-/// Both sides at each marked point: the first sample at or after it (the last one if none).
-fn feature_rows(
-    features: &[PathFeature],
-    reference: &[Sample],
-    steps: &[EngineStep],
-    dyns: &[DynSample],
-) -> Vec<FeatureRow> {
-    let n = reference.len();
-    features
-        .iter()
-        .map(|f| {
-            let k = reference
-                .partition_point(|r| r.t_s < f.t_s)
-                .min(n.saturating_sub(1));
-            FeatureRow {
-                feature: f.clone(),
-                predicted_eta: dyns[k].eta[0].max(dyns[k].eta[1]),
-                engine_eta: steps[k].eta[0].max(steps[k].eta[1]),
-                engine_slip_speed_mps: steps[k].slip_speed_mps[0].max(steps[k].slip_speed_mps[1]),
-                torque_difference_nm: dyns[k].tau_nm[1] - dyns[k].tau_nm[0],
-            }
-        })
-        .collect()
+/// Both sides at a marked point `f`, from the first sample at or after it (`d`, `e`).
+fn feature_row(f: &PathFeature, d: &DynSample, e: &EngineStep) -> FeatureRow {
+    FeatureRow {
+        feature: f.clone(),
+        predicted_eta: d.eta[0].max(d.eta[1]),
+        engine_eta: e.eta[0].max(e.eta[1]),
+        engine_slip_speed_mps: e.slip_speed_mps[0].max(e.slip_speed_mps[1]),
+        torque_difference_nm: d.tau_nm[1] - d.tau_nm[0],
+    }
 }
 
 impl Gate {

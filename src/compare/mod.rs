@@ -6,8 +6,8 @@ mod spec;
 mod verdict;
 
 pub use metrics::{
-    CompareInputs, Comparison, DEFAULT_MAX_CREEP_FRACTION, ENGINE_AT_LIMIT_ETA, FeatureRow, Gate,
-    Question, SlipComparison, compare,
+    CompareInputs, Comparer, Comparison, DEFAULT_MAX_CREEP_FRACTION, ENGINE_AT_LIMIT_ETA,
+    FeatureRow, Gate, Question, SlipComparison,
 };
 pub use spec::{Expectations, SlipThresholds, Tolerances};
 pub use verdict::{Creep, PathOutcome, PathPoint, PathVerdict};

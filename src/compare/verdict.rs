@@ -6,8 +6,7 @@
 use serde::Serialize;
 
 use crate::dynamics::Prediction;
-use crate::engine::EngineStep;
-use crate::series::Interval;
+use crate::series::{Interval, RunState};
 use crate::trajectory::Sample;
 
 /// What happens to the robot on the path.
@@ -92,13 +91,14 @@ pub struct PathVerdict {
 }
 
 /// The first onset over the two wheels' intervals, with its wheel.
-fn first_onset(intervals: [&[Interval]; 2]) -> Option<(usize, f64)> {
+pub(crate) fn first_onset(intervals: [&[Interval]; 2]) -> Option<(usize, f64)> {
     (0..2)
         .filter_map(|w| intervals[w].first().map(|i| (w, i.start_s)))
         .min_by(|a, b| a.1.total_cmp(&b.1))
 }
 
 /// The reference sample at (or just after) time `t_s`.
+#[cfg(test)]
 fn sample_at(reference: &[Sample], t_s: f64) -> &Sample {
     let k = reference
         .partition_point(|r| r.t_s < t_s)
@@ -106,9 +106,48 @@ fn sample_at(reference: &[Sample], t_s: f64) -> &Sample {
     &reference[k]
 }
 
+/// The reference samples a path verdict points at, found as the compared samples go by.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct VerdictPoints {
+    /// Where η is largest (the prediction's `max_eta_at`, or the last compared sample when the
+    /// run stopped before it).
+    pub(crate) tightest: Option<Sample>,
+    /// The first predicted slip: its wheel and the sample at (or just after) its start.
+    pub(crate) predicted_onset: Option<(usize, Sample)>,
+    /// The first engine slip: its wheel and the sample at its start.
+    pub(crate) engine_onset: Option<(usize, Sample)>,
+    /// The first sample where the model lifts a wheel, and the wheel.
+    pub(crate) lift: Option<(usize, Sample)>,
+}
+
 impl PathVerdict {
-    /// The verdict of a run from the prediction, the engine's slip intervals per wheel and the
-    /// reference (all over the compared samples).
+    /// The verdict of a run from the prediction and the samples it points at (`None` for a run
+    /// that compared no sample).
+    pub(crate) fn from_points(prediction: &Prediction, p: Option<VerdictPoints>) -> PathVerdict {
+        let Some(p) = p else {
+            return PathVerdict::default();
+        };
+        let (_, w) = prediction.max_eta_at;
+        let outcome = match (p.lift, p.predicted_onset) {
+            (Some((_, r)), pred) if pred.is_none_or(|(_, x)| r.t_s <= x.t_s) => PathOutcome::Tips,
+            _ if p.predicted_onset.is_some() || p.engine_onset.is_some() => PathOutcome::Slips,
+            _ => PathOutcome::Holds,
+        };
+        let point = |o: Option<(usize, Sample)>| o.map(|(w, r)| PathPoint::at(w, &r));
+        PathVerdict {
+            outcome,
+            margin: prediction.margin(),
+            tightest: p.tightest.map(|r| PathPoint::at(w, &r)).unwrap_or_default(),
+            tightest_eta: prediction.max_eta,
+            predicted_slip_from: point(p.predicted_onset),
+            engine_slip_from: point(p.engine_onset),
+            wheel_lifts_at: point(p.lift),
+        }
+    }
+
+    /// [`PathVerdict::from_points`] over stored samples: the prediction, the engine's slip
+    /// intervals per wheel and the reference (all over the compared samples).
+    #[cfg(test)]
     pub(crate) fn of(
         reference: &[Sample],
         prediction: &Prediction,
@@ -117,31 +156,23 @@ impl PathVerdict {
         if reference.is_empty() {
             return PathVerdict::default();
         }
-        let (k, w) = prediction.max_eta_at;
-        let k = k.min(reference.len() - 1);
-        let predicted = first_onset([&prediction.slip_intervals[0], &prediction.slip_intervals[1]]);
-        let engine = first_onset(engine_slip);
+        let k = prediction.max_eta_at.0.min(reference.len() - 1);
+        let at = |o: Option<(usize, f64)>| o.map(|(w, t)| (w, *sample_at(reference, t)));
         let lift = prediction
             .samples
             .iter()
             .zip(reference)
-            .find_map(|(d, r)| (0..2).find(|&w| d.normal_n[w] <= 0.0).map(|w| (w, r)));
-        let outcome = match (lift, predicted) {
-            (Some((_, r)), p) if p.is_none_or(|(_, t)| r.t_s <= t) => PathOutcome::Tips,
-            _ if predicted.is_some() || engine.is_some() => PathOutcome::Slips,
-            _ => PathOutcome::Holds,
+            .find_map(|(d, r)| (0..2).find(|&w| d.normal_n[w] <= 0.0).map(|w| (w, *r)));
+        let points = VerdictPoints {
+            tightest: Some(reference[k]),
+            predicted_onset: at(first_onset([
+                &prediction.slip_intervals[0],
+                &prediction.slip_intervals[1],
+            ])),
+            engine_onset: at(first_onset(engine_slip)),
+            lift,
         };
-        let point =
-            |o: Option<(usize, f64)>| o.map(|(w, t)| PathPoint::at(w, sample_at(reference, t)));
-        PathVerdict {
-            outcome,
-            margin: prediction.margin(),
-            tightest: PathPoint::at(w, &reference[k]),
-            tightest_eta: prediction.max_eta,
-            predicted_slip_from: point(predicted),
-            engine_slip_from: point(engine),
-            wheel_lifts_at: lift.map(|(w, r)| PathPoint::at(w, r)),
-        }
+        PathVerdict::from_points(prediction, Some(points))
     }
 
     /// The path's verdict in one line: `path HOLDS: margin …` / `path SLIPS: …` / `path TIPS: …`
@@ -202,27 +233,67 @@ pub struct Creep {
     pub fraction_of_rolled: f64,
 }
 
-impl Creep {
-    /// The creep of wheel `w` over `steps` and their `reference` samples (step `dt_s`, half
-    /// track `half_track_m`), outside the slip intervals `slip`.
-    pub(crate) fn of(
-        steps: &[EngineStep],
-        reference: &[Sample],
-        w: usize,
-        slip: &[Interval],
-        dt_s: f64,
-        half_track_m: f64,
-    ) -> Creep {
-        let side = if w == 0 { -1.0 } else { 1.0 };
-        let (mut distance_m, mut rolled_m, mut n) = (0.0, 0.0, 0usize);
-        for (s, r) in steps.iter().zip(reference) {
-            if slip.iter().any(|i| s.t_s >= i.start_s && s.t_s <= i.end_s) {
-                continue;
-            }
-            distance_m += s.slip_speed_mps[w].abs() * dt_s;
-            rolled_m += (r.v_mps + side * half_track_m * r.omega_radps).abs() * dt_s;
-            n += 1;
+/// [`Creep`] of one wheel, accumulated as the steps go by: a step inside an engine slip
+/// interval does not count, and whether a slip run becomes an interval is known only once it
+/// lasts `min_duration_s`, so the steps of a run still too short wait in `pending` (at most
+/// `min_duration_s` of them) and count, in order, if it ends short.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct CreepSum {
+    side: f64,
+    half_track_m: f64,
+    dt_s: f64,
+    distance_m: f64,
+    rolled_m: f64,
+    n: usize,
+    /// (slid, rolled) of the steps of the open, still short, slip run, m.
+    pending: Vec<(f64, f64)>,
+}
+
+impl CreepSum {
+    /// Wheel `w` (0 = left), half track `half_track_m`, step `dt_s`.
+    pub(crate) fn new(w: usize, half_track_m: f64, dt_s: f64) -> Self {
+        CreepSum {
+            side: if w == 0 { -1.0 } else { 1.0 },
+            half_track_m,
+            dt_s,
+            ..CreepSum::default()
         }
+    }
+
+    /// The step's contact-point slip speed `slip_speed_mps`, the reference sample `r`, and what
+    /// the slip tracker made of the step.
+    pub(crate) fn push(&mut self, slip_speed_mps: f64, r: &Sample, state: RunState) {
+        let slid = slip_speed_mps.abs() * self.dt_s;
+        let rolled = (r.v_mps + self.side * self.half_track_m * r.omega_radps).abs() * self.dt_s;
+        match state {
+            RunState::Off => self.add(slid, rolled),
+            RunState::ClosedShort => {
+                self.flush();
+                self.add(slid, rolled);
+            }
+            RunState::Pending => self.pending.push((slid, rolled)),
+            RunState::Kept => self.pending.clear(),
+        }
+    }
+
+    fn add(&mut self, slid: f64, rolled: f64) {
+        self.distance_m += slid;
+        self.rolled_m += rolled;
+        self.n += 1;
+    }
+
+    fn flush(&mut self) {
+        for (slid, rolled) in std::mem::take(&mut self.pending) {
+            self.add(slid, rolled);
+        }
+    }
+
+    /// The creep; `open_run_dropped`: the series ended inside a slip run too short to count.
+    pub(crate) fn finish(mut self, open_run_dropped: bool) -> Creep {
+        if open_run_dropped {
+            self.flush();
+        }
+        let (distance_m, rolled_m, n, dt_s) = (self.distance_m, self.rolled_m, self.n, self.dt_s);
         Creep {
             distance_m,
             mean_speed_mps: if n > 0 {
@@ -238,6 +309,7 @@ impl Creep {
         }
     }
 }
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -302,7 +374,9 @@ mod tests {
             lift_intervals: Vec::new(),
             max_eta: if slip_at.is_some() { 1.5 } else { 0.5 },
             max_eta_at: (slip_at.unwrap_or(3), 1),
+            tightest: None,
             peak_tau_nm: [0.0; 2],
+            first_non_finite: None,
         }
     }
 
@@ -342,5 +416,76 @@ mod tests {
             e.headline(None)
                 .contains("predicted none; engine from the right wheel at t = 0.300 s")
         );
+    }
+
+    /// The creep of stored series, as the comparison computed it before it streamed: every step
+    /// outside the engine's slip intervals counts.
+    fn stored_creep(
+        slip_mps: &[f64],
+        reference: &[Sample],
+        slip: &[Interval],
+        dt_s: f64,
+        half_track_m: f64,
+    ) -> Creep {
+        let (mut distance_m, mut rolled_m, mut n) = (0.0, 0.0, 0usize);
+        for (s, r) in slip_mps.iter().zip(reference) {
+            if slip.iter().any(|i| r.t_s >= i.start_s && r.t_s <= i.end_s) {
+                continue;
+            }
+            distance_m += s.abs() * dt_s;
+            rolled_m += (r.v_mps + half_track_m * r.omega_radps).abs() * dt_s;
+            n += 1;
+        }
+        Creep {
+            distance_m,
+            mean_speed_mps: if n > 0 {
+                distance_m / (n as f64 * dt_s)
+            } else {
+                0.0
+            },
+            fraction_of_rolled: if rolled_m > 0.0 {
+                distance_m / rolled_m
+            } else {
+                0.0
+            },
+        }
+    }
+
+    #[test]
+    fn the_streamed_creep_is_the_stored_series_creep_to_the_bit() {
+        let dt = 0.01;
+        let mut r = reference(60);
+        for (k, x) in r.iter_mut().enumerate() {
+            x.t_s = k as f64 * dt;
+            x.omega_radps = 0.1 * (k as f64).sin();
+        }
+        let mut x: u64 = 0x2545_F491_4F6C_DD1D;
+        for case in 0..100 {
+            let slip: Vec<f64> = (0..r.len())
+                .map(|_| {
+                    x ^= x << 13;
+                    x ^= x >> 7;
+                    x ^= x << 17;
+                    if x % 4 == 0 {
+                        0.2 + (x % 7) as f64 * 0.01
+                    } else {
+                        (x % 5) as f64 * 1e-4
+                    }
+                })
+                .collect();
+            let threshold = 0.1;
+            let min_s = [0.0, 0.02, 0.05][case % 3];
+            let mut tracker = crate::series::IntervalTracker::new(min_s);
+            let mut sum = CreepSum::new(1, 0.2, dt);
+            for (s, x) in slip.iter().zip(&r) {
+                let state = tracker.push(x.t_s, *s > threshold, || ());
+                sum.push(*s, x, state);
+            }
+            let (runs, dropped) = tracker.finish();
+            let got = sum.finish(dropped);
+            let ivs: Vec<Interval> = runs.into_iter().map(|(iv, ())| iv).collect();
+            let want = stored_creep(&slip, &r, &ivs, dt, 0.2);
+            assert_eq!(got, want, "case {case}");
+        }
     }
 }

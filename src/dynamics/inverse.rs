@@ -26,7 +26,7 @@ use serde::Serialize;
 use super::options::ModelOptions;
 use crate::friction::FrictionLaw;
 use crate::model::{DdmrParams, MAX_CASTERS};
-use crate::series::{Interval, intervals};
+use crate::series::{Interval, IntervalTracker};
 use crate::trajectory::Sample;
 
 /// Normal loads, N.
@@ -70,7 +70,7 @@ pub const LIFTED_WHEEL_ETA: f64 = 10.0;
 /// The analytic prediction over a whole reference.
 #[derive(Debug, Clone)]
 pub struct Prediction {
-    /// One per reference sample.
+    /// One per kept reference sample ([`Reference::samples`](crate::trajectory::Reference)).
     pub samples: Vec<DynSample>,
     /// Predicted slip (η > 1) intervals per wheel.
     pub slip_intervals: [Vec<Interval>; 2],
@@ -78,10 +78,16 @@ pub struct Prediction {
     pub lift_intervals: Vec<Interval>,
     /// max over samples and wheels of η.
     pub max_eta: f64,
-    /// Index of the sample where η is largest, and the wheel (0 = left).
+    /// Index of the sample where η is largest (among every sample, kept or not), and the wheel
+    /// (0 = left).
     pub max_eta_at: (usize, usize),
+    /// The reference sample where η is largest (`None`: no samples).
+    pub tightest: Option<Sample>,
     /// Peak |τ| per wheel, N m.
     pub peak_tau_nm: [f64; 2],
+    /// The first non-finite number of any sample, kept or not, with its path
+    /// (`analytic[k].tau_nm[0]`).
+    pub first_non_finite: Option<(String, f64)>,
 }
 
 impl Prediction {
@@ -163,8 +169,8 @@ pub fn solve_sample(
     }
 }
 
-/// Runs the analytic model over a reference sample stream under the friction law `law` (a bare
-/// μ is the Coulomb law).
+/// Runs the analytic model over reference samples under the friction law `law` (a bare μ is the
+/// Coulomb law), keeping every one; slip intervals shorter than `min_slip_s` are dropped.
 pub fn predict(
     p: &DdmrParams,
     opts: &ModelOptions,
@@ -172,46 +178,122 @@ pub fn predict(
     samples: &[Sample],
     min_slip_s: f64,
 ) -> Prediction {
-    let law = law.into();
-    let out: Vec<DynSample> = samples
-        .iter()
-        .map(|s| {
-            let mut d = solve_sample(p, opts, law, s);
-            for w in 0..2 {
-                if d.normal_n[w] <= 0.0 {
-                    d.eta[w] = LIFTED_WHEEL_ETA;
-                }
-            }
-            d
-        })
-        .collect();
-    let t: Vec<f64> = out.iter().map(|s| s.t_s).collect();
-    let slip_intervals = [0, 1].map(|w| {
-        let mask: Vec<bool> = out.iter().map(|s| s.eta[w] > 1.0).collect();
-        intervals(&t, &mask, min_slip_s)
-    });
-    let lift_mask: Vec<bool> = out
-        .iter()
-        .map(|s| s.normal_n.iter().any(|n| *n <= 0.0))
-        .collect();
-    let mut max_eta = 0.0;
-    let mut max_eta_at = (0, 0);
-    let mut peak = [0.0f64; 2];
-    for (k, s) in out.iter().enumerate() {
-        for (w, peak_w) in peak.iter_mut().enumerate() {
-            if s.eta[w] > max_eta {
-                max_eta = s.eta[w];
-                max_eta_at = (k, w);
-            }
-            *peak_w = peak_w.max(s.tau_nm[w].abs());
+    let n = samples.len();
+    predict_stream(p, opts, law, samples.iter().copied(), min_slip_s, [n, 1])
+}
+
+/// [`predict`] over a reference sample stream of `count` samples
+/// ([`Reference::stream`](crate::trajectory::Reference::stream)), keeping those at `stride`
+/// (see [`kept`](crate::series::kept)).
+pub fn predict_stream(
+    p: &DdmrParams,
+    opts: &ModelOptions,
+    law: impl Into<FrictionLaw>,
+    samples: impl IntoIterator<Item = Sample>,
+    min_slip_s: f64,
+    [count, stride]: [usize; 2],
+) -> Prediction {
+    let mut predictor = Predictor::new(p, opts, law.into(), min_slip_s);
+    for (k, s) in samples.into_iter().enumerate() {
+        let d = predictor.sample(&s);
+        predictor.push(k, &s, d, crate::series::kept(k, count, stride));
+    }
+    predictor.finish()
+}
+
+/// The analytic model one reference sample at a time ([`predict`]), with the run's aggregates.
+pub(crate) struct Predictor<'a> {
+    p: &'a DdmrParams,
+    opts: &'a ModelOptions,
+    law: FrictionLaw,
+    kept: Vec<DynSample>,
+    slip: [IntervalTracker<()>; 2],
+    lift: IntervalTracker<()>,
+    max_eta: f64,
+    max_eta_at: (usize, usize),
+    tightest: Option<Sample>,
+    peak: [f64; 2],
+    first_non_finite: Option<(String, f64)>,
+}
+
+impl<'a> Predictor<'a> {
+    /// No samples yet.
+    pub(crate) fn new(
+        p: &'a DdmrParams,
+        opts: &'a ModelOptions,
+        law: FrictionLaw,
+        min_slip_s: f64,
+    ) -> Self {
+        Predictor {
+            p,
+            opts,
+            law,
+            kept: Vec::new(),
+            slip: [
+                IntervalTracker::new(min_slip_s),
+                IntervalTracker::new(min_slip_s),
+            ],
+            lift: IntervalTracker::new(0.0),
+            max_eta: 0.0,
+            max_eta_at: (0, 0),
+            tightest: None,
+            peak: [0.0; 2],
+            first_non_finite: None,
         }
     }
-    Prediction {
-        slip_intervals,
-        lift_intervals: intervals(&t, &lift_mask, 0.0),
-        samples: out,
-        max_eta,
-        max_eta_at,
-        peak_tau_nm: peak,
+
+    /// The model at the reference sample `s` (a lifted wheel's η is [`LIFTED_WHEEL_ETA`]).
+    pub(crate) fn sample(&self, s: &Sample) -> DynSample {
+        let mut d = solve_sample(self.p, self.opts, self.law, s);
+        for w in 0..2 {
+            if d.normal_n[w] <= 0.0 {
+                d.eta[w] = LIFTED_WHEEL_ETA;
+            }
+        }
+        d
+    }
+
+    /// Adds sample `k` (`s`, its model `d`) to the aggregates, and to the kept samples if `keep`.
+    pub(crate) fn push(&mut self, k: usize, s: &Sample, d: DynSample, keep: bool) {
+        for w in 0..2 {
+            self.slip[w].push(d.t_s, d.eta[w] > 1.0, || ());
+        }
+        self.lift
+            .push(d.t_s, d.normal_n.iter().any(|n| *n <= 0.0), || ());
+        if self.tightest.is_none() {
+            self.tightest = Some(*s);
+        }
+        for w in 0..2 {
+            if d.eta[w] > self.max_eta {
+                self.max_eta = d.eta[w];
+                self.max_eta_at = (k, w);
+                self.tightest = Some(*s);
+            }
+            self.peak[w] = self.peak[w].max(d.tau_nm[w].abs());
+        }
+        if self.first_non_finite.is_none() && crate::finite::first_non_finite("", &d).is_some() {
+            self.first_non_finite = crate::finite::first_non_finite(&format!("analytic[{k}]"), &d);
+        }
+        if keep {
+            self.kept.push(d);
+        }
+    }
+
+    /// The prediction.
+    pub(crate) fn finish(self) -> Prediction {
+        let list = |t: IntervalTracker<()>| -> Vec<Interval> {
+            t.finish().0.into_iter().map(|(iv, ())| iv).collect()
+        };
+        let [l, r] = self.slip;
+        Prediction {
+            slip_intervals: [list(l), list(r)],
+            lift_intervals: list(self.lift),
+            samples: self.kept,
+            max_eta: self.max_eta,
+            max_eta_at: self.max_eta_at,
+            tightest: self.tightest,
+            peak_tau_nm: self.peak,
+            first_non_finite: self.first_non_finite,
+        }
     }
 }

@@ -15,8 +15,10 @@ pub use critical::{
     critical_speed_mps, geometry_table,
 };
 pub use fastest::{Binding, ProfileLimits, ProfilePoint, friction_limited_profile};
+pub(crate) use inverse::Predictor;
 pub use inverse::{
-    DynSample, LIFTED_WHEEL_ETA, Prediction, WheelLoads, normal_loads, predict, solve_sample,
+    DynSample, LIFTED_WHEEL_ETA, Prediction, WheelLoads, normal_loads, predict, predict_stream,
+    solve_sample,
 };
 pub use options::{FrictionReading, LateralSplit, ModelOptions};
 pub use stability::OpenLoopYaw;

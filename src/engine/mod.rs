@@ -27,7 +27,7 @@ mod types;
 
 #[doc(hidden)]
 pub use drive::slope_creep_m;
-pub use run::{run, settle_report};
+pub use run::{Session, run, settle_report};
 pub(crate) use settings::MAX_CONTACT_FREQUENCY_TIMES_DT;
 pub use settings::{CasterMount, DriveMode, EngineSettings, FrictionFormulation, JointFormulation};
 pub use types::{Consistency, DriveCommand, EngineRun, EngineStep, StartState};

@@ -24,7 +24,7 @@ pub fn settle_report(
 }
 
 /// Settles the robot at `start`, gives it the start twist, then steps once per command;
-/// `progress(step, total)` is called every 1000 steps.
+/// `progress(step, total)` is called every 1000 steps. Every step is kept.
 ///
 /// Fails with [`Error::EngineHealth`] on a NaN, a runaway velocity, or a wheel out of contact
 /// for longer than `settings.max_airborne_s`.
@@ -35,56 +35,119 @@ pub fn run(
     dt_s: f64,
     start: &StartState,
     commands: &[DriveCommand],
-    progress: impl FnMut(usize, usize),
-) -> Result<EngineRun> {
-    let sim = Sim::new(robot, law.into(), settings, dt_s, start);
-    run_on(sim, robot, settings, dt_s, start, commands, progress)
-}
-
-/// [`run`] on the physics world `sim` (the robot standing at `start`, built from `robot` with
-/// `settings`).
-pub(super) fn run_on(
-    mut sim: impl Physics,
-    robot: &Robot,
-    settings: &EngineSettings,
-    dt_s: f64,
-    start: &StartState,
-    commands: &[DriveCommand],
     mut progress: impl FnMut(usize, usize),
 ) -> Result<EngineRun> {
-    sim.fit_ground(reach_m(start, commands) + 100.0);
-    sim.settle(settings.settle_s);
-    let consistency = sim.consistency();
-    if start.v_mps != 0.0 || start.omega_radps != 0.0 {
-        sim.set_twist(start.v_mps, start.omega_radps);
-    }
-    let clock = std::time::Instant::now();
-    let mut stepper = Stepper::new(robot, settings, dt_s, start);
+    let sim = Sim::new(robot, law.into(), settings, dt_s, start);
+    let mut session = Session::new(
+        Box::new(sim),
+        robot,
+        settings,
+        dt_s,
+        start,
+        reach_m(start, commands),
+    );
     let mut steps = Vec::with_capacity(commands.len());
-    let mut stopped_at_s = None;
     for (k, cmd) in commands.iter().enumerate() {
-        let step = stepper.step(&mut sim, cmd)?;
+        steps.push(session.step(cmd)?);
+        if k % 1000 == 0 {
+            progress(k, commands.len());
+        }
+        if session.stopped_at_s().is_some() {
+            break;
+        }
+    }
+    Ok(session.finish(steps))
+}
+
+/// An engine run one command at a time: the world built, settled and launched, then stepped by
+/// [`Session::step`] as the caller's commands come (a run's commands and read-back need not be
+/// held in memory), and closed by [`Session::finish`].
+pub struct Session {
+    sim: Box<dyn Physics>,
+    stepper: Stepper,
+    consistency: Consistency,
+    abort_divergence_m: Option<f64>,
+    step_count: usize,
+    stopped_at_s: Option<f64>,
+    /// Time spent in the steps, s.
+    wall_s: f64,
+}
+
+impl Session {
+    /// The rapier world of `robot` standing at `start` (see [`Session::new`]).
+    pub fn rapier(
+        robot: &Robot,
+        law: impl Into<FrictionLaw>,
+        settings: &EngineSettings,
+        dt_s: f64,
+        start: &StartState,
+        reach_m: f64,
+    ) -> Session {
+        let sim = Sim::new(robot, law.into(), settings, dt_s, start);
+        Session::new(Box::new(sim), robot, settings, dt_s, start, reach_m)
+    }
+
+    /// Grows the floor of `sim` (the robot standing at `start`, built from `robot` with
+    /// `settings`) past `reach_m` (the farthest |x| or |y| the run goes), settles it, reads the
+    /// consistency report and gives the robot the start twist.
+    pub(crate) fn new(
+        mut sim: Box<dyn Physics>,
+        robot: &Robot,
+        settings: &EngineSettings,
+        dt_s: f64,
+        start: &StartState,
+        reach_m: f64,
+    ) -> Session {
+        sim.fit_ground(reach_m + 100.0);
+        sim.settle(settings.settle_s);
+        let consistency = sim.consistency();
+        if start.v_mps != 0.0 || start.omega_radps != 0.0 {
+            sim.set_twist(start.v_mps, start.omega_radps);
+        }
+        Session {
+            sim,
+            stepper: Stepper::new(robot, settings, dt_s, start),
+            consistency,
+            abort_divergence_m: settings.abort_divergence_m,
+            step_count: 0,
+            stopped_at_s: None,
+            wall_s: 0.0,
+        }
+    }
+
+    /// One step driven by `cmd`, read back. Once the robot has left the path by more than
+    /// `engine.abort_divergence_m`, [`Session::stopped_at_s`] says when: the caller stops there.
+    pub fn step(&mut self, cmd: &DriveCommand) -> Result<EngineStep> {
+        let clock = std::time::Instant::now();
+        let step = self.stepper.step(self.sim.as_mut(), cmd)?;
+        self.wall_s += clock.elapsed().as_secs_f64();
+        self.step_count += 1;
         let off_path = |limit_m: f64| {
             (step.position_m[0] - cmd.reference_position_m[0])
                 .hypot(step.position_m[1] - cmd.reference_position_m[1])
                 > limit_m
         };
-        let left_path = settings.abort_divergence_m.is_some_and(off_path);
-        steps.push(step);
-        if k % 1000 == 0 {
-            progress(k, commands.len());
+        if self.abort_divergence_m.is_some_and(off_path) {
+            self.stopped_at_s = Some(cmd.t_s);
         }
-        if left_path {
-            stopped_at_s = Some(cmd.t_s);
-            break;
+        Ok(step)
+    }
+
+    /// When the run was stopped for leaving the path, s (`None`: it goes on).
+    pub fn stopped_at_s(&self) -> Option<f64> {
+        self.stopped_at_s
+    }
+
+    /// The run, with the steps the caller kept.
+    pub fn finish(self, kept_steps: Vec<EngineStep>) -> EngineRun {
+        EngineRun {
+            steps: kept_steps,
+            step_count: self.step_count,
+            consistency: self.consistency,
+            wall_s: self.wall_s,
+            stopped_at_s: self.stopped_at_s,
         }
     }
-    Ok(EngineRun {
-        steps,
-        consistency,
-        wall_s: clock.elapsed().as_secs_f64(),
-        stopped_at_s,
-    })
 }
 
 /// The farthest |x| or |y| the run reaches: the start and every reference position, m.
@@ -131,7 +194,7 @@ impl Stepper {
     }
 
     /// Drives the wheels for `cmd`, steps, checks the health and reads the step back.
-    fn step(&mut self, sim: &mut impl Physics, cmd: &DriveCommand) -> Result<EngineStep> {
+    fn step(&mut self, sim: &mut dyn Physics, cmd: &DriveCommand) -> Result<EngineStep> {
         let last_speeds = self.wheel_speeds_radps;
         let actuation = self
             .controller

@@ -102,11 +102,15 @@ pub struct Consistency {
 /// A whole engine run.
 #[derive(Debug, Clone)]
 pub struct EngineRun {
-    /// One per command.
+    /// The kept steps: one per command up to
+    /// [`MAX_KEPT_SAMPLES`](crate::series::MAX_KEPT_SAMPLES), else the reference's kept ones
+    /// ([`Reference::samples`](crate::trajectory::Reference)).
     pub steps: Vec<EngineStep>,
+    /// How many steps the run took, kept or not.
+    pub step_count: usize,
     /// The engine's robot, read after settling.
     pub consistency: Consistency,
-    /// Wall time of the stepping loop, s.
+    /// Wall time of the steps (the engine's own work), s.
     pub wall_s: f64,
     /// Time at which the run was stopped because the robot left the path by more than
     /// `engine.abort_divergence_m`, s (`None`: it ran to the end).

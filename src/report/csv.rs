@@ -5,45 +5,105 @@ use std::fmt::Write as _;
 use std::io::Write;
 use std::path::Path;
 
-use rayon::prelude::*;
-
+use crate::dynamics::DynSample;
+use crate::engine::EngineStep;
 use crate::error::{Error, Result};
-use crate::pipeline::RunResult;
-use crate::trajectory::{PathFeature, Reference};
+use crate::pipeline::{Observer, RunResult};
+use crate::trajectory::{PathFeature, Reference, Sample};
 
 const HEADER: &str = "t_s,ref_x_m,ref_y_m,ref_theta_rad,eng_x_m,eng_y_m,eng_theta_rad,ref_v_mps,eng_v_mps,ref_omega_radps,eng_omega_radps,ref_omega_dot_radps2,tau1_ff_nm,tau2_ff_nm,tau1_eng_nm,tau2_eng_nm,n1_pred_n,n2_pred_n,nc_pred_n,n1_eng_n,n2_eng_n,nc_eng_n,eta1_pred,eta2_pred,eta1_eng,eta2_eng,slip1_mps,slip2_mps,slip_ratio1,slip_ratio2,long1_pred_n,long2_pred_n,long1_eng_n,long2_eng_n,lat1_pred_n,lat2_pred_n,lat1_eng_n,lat2_eng_n";
 
-/// Rows formatted per chunk, one chunk per task (both cores share them).
+/// Rows per chunk sent to the writer.
 const ROWS_PER_CHUNK: usize = 4096;
 
-/// Writes the time series: the rows are formatted in chunks on all cores and written in order
-/// (the bytes do not depend on the number of cores).
+/// Writes the time series of the kept samples of `res` (every sample of a run up to
+/// [`MAX_KEPT_SAMPLES`](crate::series::MAX_KEPT_SAMPLES); a run streams its own with
+/// [`stream_timeseries`]).
 pub(super) fn write_timeseries(res: &RunResult, path: &Path) -> Result<()> {
+    let e = &res.engine.steps;
+    let a = &res.analytic;
+    let rows = a
+        .reference
+        .samples
+        .iter()
+        .zip(&a.prediction.samples)
+        .zip(e)
+        .map(|((r, d), e)| row(r, d, e));
+    let (tx, rx) = std::sync::mpsc::sync_channel(CHUNKS_IN_FLIGHT);
+    let mut chunk = Vec::with_capacity(ROWS_PER_CHUNK);
+    std::thread::scope(|scope| {
+        let writer = scope.spawn(move || write_rows(path, rx));
+        for r in rows {
+            chunk.push(r);
+            if chunk.len() == ROWS_PER_CHUNK && tx.send(std::mem::take(&mut chunk)).is_err() {
+                break;
+            }
+        }
+        let _ = tx.send(chunk);
+        drop(tx);
+        writer
+            .join()
+            .expect("the time-series writer does not panic")
+    })
+}
+
+/// Chunks of rows on their way to the writer at most: the memory of a streamed time series.
+const CHUNKS_IN_FLIGHT: usize = 4;
+
+/// Runs `run` with an observer that streams every sample it is given to `path` as the time
+/// series, formatted and written by a second thread while the run goes on (at most
+/// [`CHUNKS_IN_FLIGHT`] chunks of [`ROWS_PER_CHUNK`] rows held); the run's error comes first,
+/// then the writer's.
+pub(crate) fn stream_timeseries<T>(
+    path: &Path,
+    run: impl FnOnce(&mut Observer<'_>) -> Result<T>,
+) -> Result<T> {
+    let (tx, rx) = std::sync::mpsc::sync_channel::<Vec<[f64; COLUMNS]>>(CHUNKS_IN_FLIGHT);
+    std::thread::scope(|scope| {
+        let writer = scope.spawn(move || write_rows(path, rx));
+        let mut chunk = Vec::with_capacity(ROWS_PER_CHUNK);
+        let ran = run(&mut |r, d, e| {
+            chunk.push(row(r, d, e));
+            if chunk.len() == ROWS_PER_CHUNK {
+                let full = std::mem::replace(&mut chunk, Vec::with_capacity(ROWS_PER_CHUNK));
+                // A closed channel: the writer failed, and says why below.
+                tx.send(full)
+                    .map_err(|_| Error::write(path, "the time-series writer stopped"))?;
+            }
+            Ok(())
+        });
+        if ran.is_ok() {
+            let _ = tx.send(chunk);
+        }
+        drop(tx);
+        let written = writer
+            .join()
+            .expect("the time-series writer does not panic");
+        match (ran, written) {
+            (Ok(v), Ok(())) => Ok(v),
+            (Err(e), _) | (Ok(_), Err(e)) => Err(e),
+        }
+    })
+}
+
+/// The writer's side: the header, then each chunk of rows as it comes.
+fn write_rows(path: &Path, rows: std::sync::mpsc::Receiver<Vec<[f64; COLUMNS]>>) -> Result<()> {
     let f = std::fs::File::create(path).map_err(|e| Error::write(path, e))?;
     let mut w = std::io::BufWriter::new(f);
     let io = |e: std::io::Error| Error::write(path, e);
     writeln!(w, "{HEADER}").map_err(io)?;
-    let e = &res.engine.steps;
-    let n = e
-        .len()
-        .min(res.analytic.reference.samples.len())
-        .min(res.analytic.prediction.samples.len());
-    let starts: Vec<usize> = (0..n).step_by(ROWS_PER_CHUNK).collect();
-    let chunks: Vec<String> = starts
-        .par_iter()
-        .map(|&k0| format_rows(res, k0..(k0 + ROWS_PER_CHUNK).min(n)))
-        .collect();
-    for c in &chunks {
-        w.write_all(c.as_bytes()).map_err(io)?;
+    let mut text = String::new();
+    for chunk in rows {
+        text.clear();
+        format_rows(&chunk, &mut text);
+        w.write_all(text.as_bytes()).map_err(io)?;
     }
     w.flush().map_err(io)
 }
 
-/// The rows `ks`, each ending in a newline.
-fn format_rows(res: &RunResult, ks: std::ops::Range<usize>) -> String {
-    let mut out = String::with_capacity(ks.len() * 38 * 20);
-    for k in ks {
-        let row = row(res, k);
+/// Rows of the time series in CSV, each ending in a newline, appended to `out`.
+fn format_rows(rows: &[[f64; COLUMNS]], out: &mut String) {
+    for row in rows {
         for (i, v) in row.iter().enumerate() {
             if i > 0 {
                 out.push(',');
@@ -52,14 +112,14 @@ fn format_rows(res: &RunResult, ks: std::ops::Range<usize>) -> String {
         }
         out.push('\n');
     }
-    out
 }
 
-/// The values of row `k`, in [`HEADER`]'s order.
-fn row(res: &RunResult, k: usize) -> [f64; 38] {
-    let r = &res.analytic.reference.samples[k];
-    let d = &res.analytic.prediction.samples[k];
-    let e = &res.engine.steps[k];
+/// Columns of the time series.
+const COLUMNS: usize = 38;
+
+/// The values of one row, in [`HEADER`]'s order: the reference sample `r`, its prediction `d`
+/// and the engine's step `e`.
+fn row(r: &Sample, d: &DynSample, e: &EngineStep) -> [f64; COLUMNS] {
     [
         r.t_s,
         r.x_m,
@@ -105,10 +165,11 @@ fn row(res: &RunResult, k: usize) -> [f64; 38] {
 /// The header of [`reference_csv`].
 const REFERENCE_HEADER: &str = "t_s,s_m,x_m,y_m,theta_rad,kappa_1pm,dkappa_ds_1pm2,v_mps,v_dot_mps2,omega_radps,omega_dot_radps2";
 
-/// The sampled reference as CSV: a header and one row per sample, every line ending in a newline.
+/// The sampled reference as CSV: a header and one row per sample (every one, kept or not), every
+/// line ending in a newline.
 pub(crate) fn reference_csv(reference: &Reference) -> String {
     let mut text = format!("{REFERENCE_HEADER}\n");
-    for r in &reference.samples {
+    for r in reference.stream() {
         let _ = writeln!(
             text,
             "{},{},{},{},{},{},{},{},{},{},{}",

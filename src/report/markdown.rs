@@ -78,6 +78,16 @@ fn setup(o: &mut String, res: &RunResult) {
     let s = &res.scenario;
     let a = &res.analytic;
     let p = &a.params;
+    let r = &a.reference;
+    if r.stride > 1 {
+        let _ = writeln!(
+            o,
+            "The run has {} samples: its metrics, verdicts and `timeseries.csv` use every one; the plots, the recording and this report's points use every {}th (and the last), {} in all.\n",
+            r.count,
+            r.stride,
+            r.samples.len()
+        );
+    }
     let _ = writeln!(o, "## Setup\n\n| quantity | value |\n|---|---|");
     let _ = writeln!(
         o,
@@ -143,8 +153,8 @@ fn setup(o: &mut String, res: &RunResult) {
 fn prediction(o: &mut String, res: &RunResult) {
     let a = &res.analytic;
     let pred = &a.prediction;
-    let (k, w) = pred.max_eta_at;
-    let at = a.reference.samples[k];
+    let w = pred.max_eta_at.1;
+    let at = pred.tightest.unwrap_or(a.reference.samples[0]);
     let _ = writeln!(
         o,
         "\n## Analytic prediction\n\n| quantity | value |\n|---|---|"

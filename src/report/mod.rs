@@ -103,7 +103,7 @@ fn refuse_non_finite(s: &Scenario, found: Option<(String, f64)>) -> Result<()> {
 /// Writes the files of `res` into the temporary folder `t`, one writer per task on all cores
 /// (the summary, the time series, the report, the plots, the recording); the first error in
 /// that order is the one reported.
-fn write_files(res: &RunResult, t: &Staging) -> Result<()> {
+fn write_files(res: &RunResult, t: &Staging, timeseries_written: bool) -> Result<()> {
     let file = |name: &str, body: &[u8]| t.write(name, body);
     let summary = || {
         file("summary.json", summary_text(res).as_bytes())?;
@@ -113,7 +113,12 @@ fn write_files(res: &RunResult, t: &Staging) -> Result<()> {
         let json = serde_json::to_string_pretty(&timings_json(res)).expect("plain data serialises");
         file("timings.json", (json + "\n").as_bytes())
     };
-    let timeseries = || csv::write_timeseries(res, &t.join("timeseries.csv"));
+    let timeseries = || {
+        if timeseries_written {
+            return Ok(());
+        }
+        csv::write_timeseries(res, &t.join("timeseries.csv"))
+    };
     let report = || file("report.md", markdown::report(res).as_bytes());
     let plots = || plots::write_plots(res, t.path());
     #[cfg(feature = "record")]
@@ -145,8 +150,36 @@ fn write_outputs_if(
     check: impl FnOnce() -> Result<()> + Send,
 ) -> Result<()> {
     dir.replace(|t| {
-        let (held, written) = rayon::join(check, || write_files(res, t));
+        let (held, written) = rayon::join(check, || write_files(res, t, false));
         held?;
         written
     })
+}
+
+/// Runs the scenario `s` from its analytic side `analytic` (timed from `clock`) and writes
+/// every output into `dir` atomically: the time series is streamed to its file as the engine
+/// runs (so no run holds it in memory), the rest is written from the result, and nothing is
+/// moved into place unless the run succeeds, [`check_finite`] holds and `recheck` (the output
+/// folder's rule, again) holds. `progress` gets (engine step, total steps).
+pub fn run_and_write(
+    s: &Scenario,
+    analytic: Analytic,
+    clock: std::time::Instant,
+    dir: &OutDir,
+    recheck: impl FnOnce() -> Result<()>,
+    progress: impl FnMut(usize, usize) + Send,
+) -> Result<RunResult> {
+    let mut out = None;
+    dir.replace(|t| {
+        let res = csv::stream_timeseries(&t.join("timeseries.csv"), |observe| {
+            crate::pipeline::run_analysed(s, analytic, clock, progress, observe)
+        })?;
+        let (held, written) = rayon::join(|| check_finite(&res), || write_files(&res, t, true));
+        held?;
+        written?;
+        recheck()?;
+        out = Some(res);
+        Ok(())
+    })?;
+    Ok(out.expect("a replace that succeeded ran its fill"))
 }

@@ -53,7 +53,7 @@ pub(super) fn summary_text(res: &RunResult) -> String {
 pub(super) fn timings_json(res: &RunResult) -> Value {
     let e = &res.engine;
     let steps_per_s = if e.wall_s > 0.0 {
-        e.steps.len() as f64 / e.wall_s
+        e.step_count as f64 / e.wall_s
     } else {
         0.0
     };
@@ -61,7 +61,7 @@ pub(super) fn timings_json(res: &RunResult) -> Value {
         "scenario": res.scenario.name,
         "analytic_wall_s": res.analytic_wall_s,
         "engine_wall_s": e.wall_s,
-        "engine_steps": e.steps.len(),
+        "engine_steps": e.step_count,
         "engine_steps_per_s": steps_per_s,
         "total_wall_s": res.total_wall_s,
     })
@@ -74,8 +74,8 @@ fn summary_json(res: &RunResult) -> Value {
     let a = &res.analytic;
     let p = &a.params;
     let pred = &a.prediction;
-    let (k, w) = pred.max_eta_at;
-    let at = a.reference.samples.get(k).copied();
+    let w = pred.max_eta_at.1;
+    let at = pred.tightest;
     let e = &res.engine;
     let wheel = crate::model::WHEEL_NAMES[w];
     json!({
@@ -104,7 +104,7 @@ fn summary_json(res: &RunResult) -> Value {
             "profile": s.trajectory.profile,
             "omega_convention": s.trajectory.omega,
             "dt_s": s.trajectory.dt_s,
-            "samples": a.reference.samples.len(),
+            "samples": a.reference.count,
             "profile_reach": a.profile_reach(),
             "heading_drift_rad": a.reference.heading_drift_rad(),
             "plan_file": s.trajectory.plan.as_ref().map(|p| p.file.display().to_string()),
@@ -143,7 +143,7 @@ fn summary_json(res: &RunResult) -> Value {
             "drive": s.engine.drive,
             "solver_iterations": s.engine.solver_iterations,
             "consistency": e.consistency,
-            "steps": e.steps.len(),
+            "steps": e.step_count,
         },
         "comparison": res.comparison,
         "verdict": if res.comparison.pass { "pass" } else { "diverged" },

@@ -19,20 +19,17 @@ const MAX_HEADING_JUMP_RAD: f64 = 0.5;
 
 /// Refuses a cusp: a heading that jumps between two samples by more than the curvature turns
 /// it (Δθ ≈ κ Δs on a smooth curve; a curve whose tangent vanishes flips the heading by π).
-fn check_heading_continuity(samples: &[Sample], field: &str) -> Result<(), FieldError> {
-    for w in samples.windows(2) {
-        let turned = 0.5 * (w[0].kappa_1pm + w[1].kappa_1pm) * (w[1].s_m - w[0].s_m);
-        let jump = w[1].theta_rad - w[0].theta_rad;
-        if !(jump.is_finite() && turned.is_finite()) || (jump - turned).abs() > MAX_HEADING_JUMP_RAD
-        {
-            return Err(FieldError::new(
-                field,
-                format!(
-                    "the curve has a cusp near ({:.3}, {:.3}) m at s = {:.3} m: its heading jumps by {:.3} rad in one sample; move the points so that the path does not double back",
-                    w[0].x_m, w[0].y_m, w[0].s_m, jump
-                ),
-            ));
-        }
+fn check_heading_continuity(a: &Sample, b: &Sample, field: &str) -> Result<(), FieldError> {
+    let turned = 0.5 * (a.kappa_1pm + b.kappa_1pm) * (b.s_m - a.s_m);
+    let jump = b.theta_rad - a.theta_rad;
+    if !(jump.is_finite() && turned.is_finite()) || (jump - turned).abs() > MAX_HEADING_JUMP_RAD {
+        return Err(FieldError::new(
+            field,
+            format!(
+                "the curve has a cusp near ({:.3}, {:.3}) m at s = {:.3} m: its heading jumps by {:.3} rad in one sample; move the points so that the path does not double back",
+                a.x_m, a.y_m, a.s_m, jump
+            ),
+        ));
     }
     Ok(())
 }
@@ -68,8 +65,19 @@ pub struct Sample {
 /// The sampled reference motion.
 #[derive(Debug, Clone)]
 pub struct Reference {
-    /// One sample every `spec.dt_s`, from t = 0 to the end of the profile.
+    /// The kept samples: every one (every `spec.dt_s` from t = 0 to the end of the profile) up
+    /// to [`MAX_KEPT_SAMPLES`](crate::series::MAX_KEPT_SAMPLES), else every `stride`-th and the
+    /// last. [`Reference::stream`] gives every sample.
     pub samples: Vec<Sample>,
+    /// How many samples the motion has, kept or not.
+    pub count: usize,
+    /// The keep stride ([`keep_stride`](crate::series::keep_stride) of `count`).
+    pub stride: usize,
+    /// ∫Ω dt over every sample (trapezoid rule) minus the geometric heading change, rad (see
+    /// [`Reference::heading_drift_rad`]).
+    heading_drift_rad: f64,
+    /// The farthest |x| or |y| any sample reaches, m.
+    pub reach_m: f64,
     /// The interpolating curve (`None` for a spin in place).
     pub path: Option<NurbsPath>,
     /// The speed (or yaw-rate) profile.
@@ -90,15 +98,27 @@ impl Reference {
     /// the integration error) for the kinematic convention; the paper's Ω = 2V/ρ builds up a
     /// heading error equal to the whole heading change.
     pub fn heading_drift_rad(&self) -> f64 {
-        let dt = self.dt_s();
-        let integral: f64 = self
-            .samples
-            .windows(2)
-            .map(|w| 0.5 * (w[0].omega_radps + w[1].omega_radps) * dt)
-            .sum();
-        let first = self.samples.first().map_or(0.0, |s| s.theta_rad);
-        let last = self.samples.last().map_or(0.0, |s| s.theta_rad);
-        integral - (last - first)
+        self.heading_drift_rad
+    }
+
+    /// Every sample of the motion, in order, computed as it is read (the same numbers as the
+    /// kept ones).
+    pub fn stream(&self) -> SampleStream<'_> {
+        SampleStream::new(
+            self.path.as_ref(),
+            &self.profile,
+            &self.spec,
+            self.count - 1,
+        )
+    }
+
+    /// Index into [`Reference::samples`] of the full-rate sample `k`, if it is kept.
+    pub fn kept_index(&self, k: usize) -> Option<usize> {
+        if k + 1 == self.count {
+            Some(self.samples.len() - 1)
+        } else {
+            (k % self.stride == 0).then_some(k / self.stride)
+        }
     }
 }
 
@@ -154,44 +174,183 @@ fn sample_reference(
     fit: Option<PlanFit>,
 ) -> Result<Reference, FieldError> {
     let n = sample_count(spec, path.as_ref(), &profile)?;
-    let mut samples = match &path {
-        Some(path) => {
-            let samples = path_samples(path, &profile, spec.dt_s, n);
-            let field = if spec.file.is_some() {
-                "file"
-            } else {
-                "points_m"
-            };
-            check_heading_continuity(&samples, field)?;
-            samples
-        }
-        None => spin_samples(
-            spec.spin_angle_rad.unwrap_or(1.0).signum(),
-            &profile,
-            spec.dt_s,
-            n,
-        ),
+    let count = n + 1;
+    let stride = crate::series::keep_stride(count);
+    let field = if spec.file.is_some() {
+        "file"
+    } else {
+        "points_m"
     };
-    // The last sample is the end state: at rest for a rest-to-rest profile.
-    let rest_to_rest = !matches!(profile, Timing::Fitted(..))
-        && matches!(
-            spec.profile,
-            ProfileKind::Trapezoidal | ProfileKind::FrictionLimited
-        );
-    if let (Some(last), true) = (samples.last_mut(), rest_to_rest) {
-        last.v_dot_mps2 = 0.0;
-        last.omega_dot_radps2 = 0.0;
+    let mut samples = Vec::with_capacity(count.div_ceil(stride) + 1);
+    let mut integral: f64 = std::iter::empty::<f64>().sum();
+    let mut reach_m = 0.0f64;
+    let mut prev: Option<Sample> = None;
+    for (k, x) in SampleStream::new(path.as_ref(), &profile, spec, n).enumerate() {
+        if let Some(p) = prev {
+            if path.is_some() {
+                check_heading_continuity(&p, &x, field)?;
+            }
+            integral += 0.5 * (p.omega_radps + x.omega_radps) * spec.dt_s;
+        }
+        reach_m = reach_m.max(x.x_m.abs()).max(x.y_m.abs());
+        if crate::series::kept(k, count, stride) {
+            samples.push(x);
+        }
+        prev = Some(x);
     }
-    if spec.omega == OmegaConvention::Paper && path.is_some() {
-        apply_paper_omega(&mut samples, spec.dt_s);
-    }
+    let first = samples.first().map_or(0.0, |s| s.theta_rad);
+    let last = samples.last().map_or(0.0, |s| s.theta_rad);
     Ok(Reference {
         samples,
+        count,
+        stride,
+        heading_drift_rad: integral - (last - first),
+        reach_m,
         path,
         profile,
         spec: spec.clone(),
         fit,
     })
+}
+
+/// Every sample `0..=n` of a motion at uniform times `k dt`, computed as it is read: along a
+/// path, the parameter found from the previous one and the heading unwrapped onto the previous
+/// (past the end the profile holds its end state); for a spin, the profile is the yaw angle. The
+/// last sample is the end state (at rest for a rest-to-rest profile) and, under the paper's Ω
+/// convention, Ω = 2 V κ with Ω̇ its forward difference (the last sample repeats the last
+/// difference; a single sample has Ω̇ = 0).
+pub struct SampleStream<'a> {
+    path: Option<&'a NurbsPath>,
+    profile: &'a Timing,
+    dt: f64,
+    n: usize,
+    /// The next raw sample's index.
+    k: usize,
+    spin_sign: f64,
+    rest_to_rest: bool,
+    paper: bool,
+    theta_prev: Option<f64>,
+    last_u_s: Option<(f64, f64)>,
+    /// The raw sample after the one to give (the paper's Ω̇ looks one ahead).
+    ahead: Option<Sample>,
+    /// The last given sample's Ω (the paper's last Ω̇ looks one back).
+    omega_prev: f64,
+}
+
+impl<'a> SampleStream<'a> {
+    fn new(
+        path: Option<&'a NurbsPath>,
+        profile: &'a Timing,
+        spec: &TrajectorySpec,
+        n: usize,
+    ) -> Self {
+        let rest_to_rest = !matches!(profile, Timing::Fitted(..))
+            && matches!(
+                spec.profile,
+                ProfileKind::Trapezoidal | ProfileKind::FrictionLimited
+            );
+        SampleStream {
+            path,
+            profile,
+            dt: spec.dt_s,
+            n,
+            k: 0,
+            spin_sign: spec.spin_angle_rad.unwrap_or(1.0).signum(),
+            rest_to_rest,
+            paper: spec.omega == OmegaConvention::Paper && path.is_some(),
+            theta_prev: None,
+            last_u_s: None,
+            ahead: None,
+            omega_prev: 0.0,
+        }
+    }
+
+    /// The next raw sample (before the paper's Ω), `None` past `n`.
+    fn raw(&mut self) -> Option<Sample> {
+        if self.k > self.n {
+            return None;
+        }
+        let k = self.k;
+        self.k += 1;
+        let t = k as f64 * self.dt;
+        let (s, v, a) = self.profile.at(t);
+        let mut x = match self.path {
+            Some(path) => {
+                let u = match self.last_u_s {
+                    Some((u0, s0)) => path.parameter_from(s, u0, s0),
+                    None => path.parameter_at(s),
+                };
+                self.last_u_s = Some((u, s));
+                let g = path.point_at_parameter(u);
+                let mut theta = g.heading_rad;
+                if let Some(prev) = self.theta_prev {
+                    theta = crate::series::unwrap_near(prev, theta);
+                }
+                self.theta_prev = Some(theta);
+                let (k1, k2) = (g.curvature_1pm, g.curvature_rate_1pm2);
+                Sample {
+                    t_s: t,
+                    s_m: s,
+                    x_m: g.position_m[0],
+                    y_m: g.position_m[1],
+                    theta_rad: theta,
+                    kappa_1pm: k1,
+                    dkappa_ds_1pm2: k2,
+                    v_mps: v,
+                    v_dot_mps2: a,
+                    omega_radps: v * k1,
+                    omega_dot_radps2: a * k1 + v * v * k2,
+                }
+            }
+            None => {
+                let sign = self.spin_sign;
+                Sample {
+                    t_s: t,
+                    s_m: s,
+                    x_m: 0.0,
+                    y_m: 0.0,
+                    theta_rad: sign * s,
+                    kappa_1pm: 0.0,
+                    dkappa_ds_1pm2: 0.0,
+                    v_mps: 0.0,
+                    v_dot_mps2: 0.0,
+                    omega_radps: sign * v,
+                    omega_dot_radps2: sign * a,
+                }
+            }
+        };
+        if k == self.n && self.rest_to_rest {
+            x.v_dot_mps2 = 0.0;
+            x.omega_dot_radps2 = 0.0;
+        }
+        if self.paper {
+            x.omega_radps = 2.0 * x.v_mps * x.kappa_1pm;
+        }
+        Some(x)
+    }
+}
+
+impl Iterator for SampleStream<'_> {
+    type Item = Sample;
+
+    fn next(&mut self) -> Option<Sample> {
+        if !self.paper {
+            return self.raw();
+        }
+        let mut x = match self.ahead.take() {
+            Some(x) => x,
+            None if self.k == 0 => self.raw()?,
+            None => return None,
+        };
+        self.ahead = self.raw();
+        x.omega_dot_radps2 = match self.ahead {
+            Some(next) => (next.omega_radps - x.omega_radps) / self.dt,
+            None if self.n > 0 => (x.omega_radps - self.omega_prev) / self.dt,
+            None => 0.0,
+        };
+        self.omega_prev = x.omega_radps;
+        Some(x)
+    }
 }
 
 /// The motion of a spec: for a spin its yaw-angle profile and no path; otherwise the curve
@@ -318,7 +477,7 @@ fn sample_count(
     Err(FieldError::new(
         field,
         format!(
-            "the motion ({what}) lasts {} s: {} samples at dt_s = {} s is above the limit of {MAX_SAMPLES} (a run keeps every step in memory); drive faster, raise dt_s or shorten the path",
+            "the motion ({what}) lasts {} s: {} samples at dt_s = {} s is above the limit of {MAX_SAMPLES}; drive faster, raise dt_s or shorten the path",
             fmt_num(duration),
             fmt_num(n_f),
             fmt_num(dt)
@@ -326,119 +485,74 @@ fn sample_count(
     ))
 }
 
-/// Samples `0..=n` along a path at uniform times `k dt` (past the end the profile holds its end
-/// state): the parameter found from the previous one, the heading unwrapped onto the previous.
-fn path_samples(path: &NurbsPath, profile: &Timing, dt: f64, n: usize) -> Vec<Sample> {
-    let mut samples = Vec::with_capacity(n + 1);
-    let mut theta_prev: Option<f64> = None;
-    let mut last_u_s: Option<(f64, f64)> = None;
-    for k in 0..=n {
-        let t = k as f64 * dt;
-        let (s, v, a) = profile.at(t);
-        let u = match last_u_s {
-            Some((u0, s0)) => path.parameter_from(s, u0, s0),
-            None => path.parameter_at(s),
-        };
-        last_u_s = Some((u, s));
-        let g = path.point_at_parameter(u);
-        let mut theta = g.heading_rad;
-        if let Some(prev) = theta_prev {
-            theta = crate::series::unwrap_near(prev, theta);
-        }
-        theta_prev = Some(theta);
-        let (k1, k2) = (g.curvature_1pm, g.curvature_rate_1pm2);
-        samples.push(Sample {
-            t_s: t,
-            s_m: s,
-            x_m: g.position_m[0],
-            y_m: g.position_m[1],
-            theta_rad: theta,
-            kappa_1pm: k1,
-            dkappa_ds_1pm2: k2,
-            v_mps: v,
-            v_dot_mps2: a,
-            omega_radps: v * k1,
-            omega_dot_radps2: a * k1 + v * v * k2,
-        });
-    }
-    samples
-}
-
-/// Samples `0..=n` of a spin in place at uniform times `k dt`: the profile is the yaw angle,
-/// turned in the direction `sign`.
-fn spin_samples(sign: f64, profile: &Timing, dt: f64, n: usize) -> Vec<Sample> {
-    (0..=n)
-        .map(|k| {
-            let t = k as f64 * dt;
-            let (s, v, a) = profile.at(t);
-            Sample {
-                t_s: t,
-                s_m: s,
-                x_m: 0.0,
-                y_m: 0.0,
-                theta_rad: sign * s,
-                kappa_1pm: 0.0,
-                dkappa_ds_1pm2: 0.0,
-                v_mps: 0.0,
-                v_dot_mps2: 0.0,
-                omega_radps: sign * v,
-                omega_dot_radps2: sign * a,
-            }
-        })
-        .collect()
-}
-
-/// The paper's Ω convention: Ω = 2 V κ, and Ω̇ its forward difference (the last sample
-/// repeats the last difference; a single sample has Ω̇ = 0).
-fn apply_paper_omega(samples: &mut [Sample], dt: f64) {
-    for s in samples.iter_mut() {
-        s.omega_radps = 2.0 * s.v_mps * s.kappa_1pm;
-    }
-    let omegas: Vec<f64> = samples.iter().map(|s| s.omega_radps).collect();
-    for (k, s) in samples.iter_mut().enumerate() {
-        let j = k.min(omegas.len().saturating_sub(2));
-        s.omega_dot_radps2 = if omegas.len() > 1 {
-            (omegas[j + 1] - omegas[j]) / dt
-        } else {
-            0.0
-        };
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    fn spec(text: &str) -> TrajectorySpec {
+        let s = TrajectorySpec::parse(std::path::Path::new("test.toml"), text).unwrap();
+        s.validate().unwrap();
+        s
+    }
+
     #[test]
-    fn spin_samples_turn_by_the_sign() {
-        let profile = Timing::Profile(SpeedProfile::trapezoidal(1.0, 0.5, 1.0));
-        let left = spin_samples(1.0, &profile, 0.5, 4);
-        let right = spin_samples(-1.0, &profile, 0.5, 4);
-        assert_eq!(left.len(), 5);
-        for (l, r) in left.iter().zip(&right) {
+    fn a_spin_turns_by_the_sign_of_its_angle() {
+        let left = build_reference(&spec("spin_angle_rad = 1.0\ndt_s = 0.01")).unwrap();
+        let right = build_reference(&spec("spin_angle_rad = -1.0\ndt_s = 0.01")).unwrap();
+        assert_eq!(left.count, right.count);
+        assert!(left.count > 10);
+        for (l, r) in left.samples.iter().zip(&right.samples) {
             assert_eq!(l.theta_rad, -r.theta_rad);
             assert_eq!(l.omega_radps, -r.omega_radps);
             assert_eq!((l.x_m, l.y_m, l.v_mps), (0.0, 0.0, 0.0));
         }
-        assert!(left[4].theta_rad > left[1].theta_rad);
+        assert!(left.samples[10].theta_rad > left.samples[1].theta_rad);
     }
 
     #[test]
-    fn paper_omega_is_twice_v_kappa_with_forward_differences() {
-        let profile = Timing::Profile(SpeedProfile::constant(1.0, 0.5));
-        let mut samples = spin_samples(1.0, &profile, 0.1, 2);
-        for (k, s) in samples.iter_mut().enumerate() {
-            s.v_mps = 1.0;
-            s.kappa_1pm = k as f64;
+    fn paper_omega_is_twice_v_kappa_with_forward_differences_and_the_last_repeated() {
+        let text = "points_m = [[0.0, 0.0], [1.0, 0.5], [2.0, 0.0], [3.0, 0.5]]\ndt_s = 0.01";
+        let kinematic = build_reference(&spec(text)).unwrap();
+        let paper = build_reference(&spec(&format!("{text}\nomega = \"paper\""))).unwrap();
+        let (k, p) = (&kinematic.samples, &paper.samples);
+        assert_eq!(k.len(), p.len());
+        for (a, b) in k.iter().zip(p) {
+            assert_eq!(b.omega_radps, 2.0 * a.v_mps * a.kappa_1pm);
+            assert_eq!(
+                (a.x_m, a.theta_rad, a.v_dot_mps2),
+                (b.x_m, b.theta_rad, b.v_dot_mps2)
+            );
         }
-        apply_paper_omega(&mut samples, 0.1);
-        let omega: Vec<f64> = samples.iter().map(|s| s.omega_radps).collect();
-        assert_eq!(omega, vec![0.0, 2.0, 4.0]);
-        for s in &samples {
-            assert!((s.omega_dot_radps2 - 20.0).abs() < 1e-9);
+        let n = p.len();
+        for j in 0..n - 1 {
+            assert_eq!(
+                p[j].omega_dot_radps2,
+                (p[j + 1].omega_radps - p[j].omega_radps) / 0.01
+            );
         }
-        let mut one = spin_samples(1.0, &profile, 0.1, 0);
-        apply_paper_omega(&mut one, 0.1);
-        assert_eq!(one[0].omega_dot_radps2, 0.0);
+        assert_eq!(p[n - 1].omega_dot_radps2, p[n - 2].omega_dot_radps2);
+    }
+
+    #[test]
+    fn a_long_motion_keeps_every_strideth_sample_and_streams_them_all() {
+        // 300 s at 1 ms: 300 001 samples, kept at stride 3.
+        let r = build_reference(&spec(
+            "points_m = [[0.0, 0.0], [100.0, 0.0], [200.0, 5.0], [300.0, 0.0]]\ncruise_speed_mps = 1.0\naccel_limit_mps2 = 1.0",
+        ))
+        .unwrap();
+        assert!(r.count > crate::series::MAX_KEPT_SAMPLES, "{}", r.count);
+        assert_eq!(r.stride, r.count.div_ceil(crate::series::MAX_KEPT_SAMPLES));
+        let all: Vec<Sample> = r.stream().collect();
+        assert_eq!(all.len(), r.count);
+        let kept: Vec<Sample> = all
+            .iter()
+            .enumerate()
+            .filter(|(k, _)| crate::series::kept(*k, r.count, r.stride))
+            .map(|(_, s)| *s)
+            .collect();
+        assert_eq!(kept, r.samples);
+        assert_eq!(r.kept_index(r.count - 1), Some(r.samples.len() - 1));
+        assert_eq!(r.kept_index(r.stride), Some(1));
+        assert_eq!(r.kept_index(1), None);
     }
 }

@@ -147,9 +147,10 @@ fn default_dt() -> f64 {
     DEFAULT_DT_S
 }
 
-/// Most samples a motion may take: a run keeps every step of both sides in memory (measured:
-/// about 1 kB a sample with its outputs, so about 1 GB at the limit; 1000 s at dt = 1 ms).
-pub const MAX_SAMPLES: usize = 1_000_000;
+/// Most samples a motion may take: 10⁸, 27.8 h at dt = 1 ms. A run keeps at most
+/// [`MAX_KEPT_SAMPLES`](crate::series::MAX_KEPT_SAMPLES) of them in memory, so the bound is on
+/// time (about half an hour of engine stepping at the limit), not memory.
+pub const MAX_SAMPLES: usize = 100_000_000;
 
 /// Largest |coordinate| of a waypoint, m.
 pub(super) const MAX_COORDINATE_M: f64 = 1.0e4;
