@@ -453,9 +453,10 @@ pub(crate) fn engine_run(
 pub type Observer<'a> = dyn FnMut(&Sample, &DynSample, &EngineStep) -> Result<()> + Send + 'a;
 
 /// The engine driven by a scenario's analytic side, compared with it as it runs: each reference
-/// sample is streamed again ([`Reference::stream`](crate::trajectory::Reference::stream)), its
-/// prediction solved again (the same numbers), and the command, the engine's step and the
-/// comparison's sums made from them one sample at a time; only the kept steps are held.
+/// sample with its prediction (the kept ones when every sample is kept; else streamed again,
+/// [`Reference::stream`](crate::trajectory::Reference::stream), and solved again: the same
+/// numbers), and the command, the engine's step and the comparison's sums made from them one
+/// sample at a time; only the kept steps are held.
 /// `progress` gets (engine step, total steps).
 fn engine_and_compare(
     s: &Scenario,
@@ -484,9 +485,19 @@ fn engine_and_compare(
         dt_s: s.trajectory.dt_s,
     });
     let model = predictor(s, a);
+    // A run that keeps every sample has them at hand; a longer one computes them again.
+    let samples: Box<dyn Iterator<Item = (Sample, DynSample)>> = if r.stride == 1 {
+        Box::new(
+            r.samples
+                .iter()
+                .copied()
+                .zip(a.prediction.samples.iter().copied()),
+        )
+    } else {
+        Box::new(r.stream().map(|x| (x, model.sample(&x))))
+    };
     let mut kept = Vec::with_capacity(r.samples.len());
-    for (k, x) in r.stream().enumerate() {
-        let d = model.sample(&x);
+    for (k, (x, d)) in samples.enumerate() {
         let e = session.step(&command(&x, &d))?;
         comparer.push(&x, &d, &e);
         observe(&x, &d, &e)?;

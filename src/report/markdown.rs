@@ -82,7 +82,7 @@ fn setup(o: &mut String, res: &RunResult) {
     if r.stride > 1 {
         let _ = writeln!(
             o,
-            "The run has {} samples: its metrics, verdicts and `timeseries.csv` use every one; the plots, the recording and this report's points use every {}th (and the last), {} in all.\n",
+            "The run has {} samples: its metrics, verdicts and `timeseries.csv` use every one; the plots, the recording and this report's points use one in {} (and the last), {} in all.\n",
             r.count,
             r.stride,
             r.samples.len()

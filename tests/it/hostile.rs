@@ -219,10 +219,11 @@ fn unbounded_work_is_refused_up_front() {
         &cosim(&["run", s(&f)], &dir),
         &["settle.toml", "engine.settle_s"],
     );
-    // 1 km at 0.2 m/s: 5e6 samples, refused with the reason before any simulation.
+    // 10 km at 0.2 m/s with dt = 0.1 ms: 5e8 samples (above 1e8), refused with the reason
+    // before any simulation.
     let text = tiny("t", "", "").replace(
         "points_m = [[0.0, 0.0], [0.2, 0.0], [0.4, 0.0], [0.6, 0.0]]\ncruise_speed_mps = 0.3",
-        "points_m = [[0,0],[300,0],[600,10],[1000,0]]\ncruise_speed_mps = 0.2",
+        "points_m = [[0,0],[3000,0],[6000,10],[10000,0]]\ncruise_speed_mps = 0.2\ndt_s = 0.0001",
     );
     let f = write(&dir, "long.toml", &text);
     refused(

@@ -148,3 +148,74 @@ fn version_names_the_enabled_features() {
     };
     assert!(v.contains(expected), "{v}");
 }
+
+/// A run longer than the samples a series keeps in memory (2¹⁷): its time series, verdicts and
+/// metrics still cover every sample, and what the plots and the report keep is stated.
+#[test]
+fn a_run_longer_than_the_kept_samples_streams_every_sample_to_its_outputs() {
+    let dir = scratch("long_run");
+    // 150 m at 1 m/s: 152 001 samples at 1 ms, kept one in 2.
+    let scenario = write(
+        &dir,
+        "line150.toml",
+        &format!(
+            "name = \"line150\"\n[robot]\nurdf = \"{}\"\n[friction]\nmu = 0.355\n[trajectory]\npoints_m = [[0.0, 0.0], [50.0, 0.0], [100.0, 0.0], [150.0, 0.0]]\ncruise_speed_mps = 1.0\naccel_limit_mps2 = 0.5\n",
+            s(&urdf())
+        ),
+    );
+    let out = dir.join("out");
+    let o = cosim(&["run", s(&scenario), "--out", s(&out)], &root());
+    // A long open path may end past the default off-path bound (exit 1); it must not fail.
+    assert!(
+        matches!(o.status.code(), Some(0 | 1)),
+        "{}{}",
+        stdout(&o),
+        stderr(&o)
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let samples = summary["trajectory"]["samples"].as_u64().unwrap() as usize;
+    assert_eq!(samples, 152_001);
+    let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    let rows: Vec<Vec<f64>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), samples, "one row per sample, none dropped");
+    for (k, r) in rows.iter().enumerate() {
+        assert_eq!(r[0], k as f64 * 0.001, "row {k}: t_s");
+    }
+    // The online metrics are those of the streamed rows, to the bit.
+    let last = rows.last().unwrap();
+    let c = &summary["comparison"];
+    assert_eq!(
+        c["final_position_error_m"].as_f64().unwrap(),
+        (last[4] - last[1]).hypot(last[5] - last[2])
+    );
+    let max_col = |j: usize| rows.iter().map(|r| r[j]).fold(0.0, f64::max);
+    assert_eq!(
+        c["slip"][0]["max_slip_speed_mps"].as_f64().unwrap(),
+        max_col(26)
+    );
+    assert_eq!(
+        c["slip"][1]["max_slip_speed_mps"].as_f64().unwrap(),
+        max_col(27)
+    );
+    let divergence = rows
+        .iter()
+        .map(|r| (r[4] - r[1]).hypot(r[5] - r[2]))
+        .fold(0.0, f64::max);
+    assert_eq!(c["max_path_divergence_m"].as_f64().unwrap(), divergence);
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(
+        report.contains("The run has 152001 samples")
+            && report.contains("use one in 2 (and the last), 76001 in all"),
+        "{report}"
+    );
+    assert!(
+        stdout(&o).contains("engine:   152001 steps"),
+        "{}",
+        stdout(&o)
+    );
+}
