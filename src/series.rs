@@ -66,7 +66,7 @@ pub(crate) fn keep_stride(count: usize) -> usize {
 
 /// Whether sample `k` of `count` is kept at `stride`: every `stride`-th one and the last.
 pub(crate) fn kept(k: usize, count: usize, stride: usize) -> bool {
-    k % stride == 0 || k + 1 == count
+    k.is_multiple_of(stride) || k + 1 == count
 }
 
 /// [`intervals`] one sample at a time: the same runs, closed as they end, with `P` (what the
@@ -148,12 +148,15 @@ impl<P: Copy> IntervalTracker<P> {
 
     /// The first kept run so far (an open run counts once it is long enough).
     pub(crate) fn first(&self) -> Option<(Interval, P)> {
-        self.kept.first().copied().or_else(|| match self.open {
+        if let Some(first) = self.kept.first() {
+            return Some(*first);
+        }
+        match self.open {
             Some((start_s, p, end_s)) if end_s - start_s >= self.min_duration_s => {
                 Some((Interval { start_s, end_s }, p))
             }
             _ => None,
-        })
+        }
     }
 
     /// Ends the series: the open run closes at its last sample. Gives the kept runs, and
@@ -254,7 +257,7 @@ mod tests {
                         x ^= x << 13;
                         x ^= x >> 7;
                         x ^= x << 17;
-                        x % 3 != 0
+                        !x.is_multiple_of(3)
                     })
                     .collect()
             })

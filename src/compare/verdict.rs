@@ -466,7 +466,7 @@ mod tests {
                     x ^= x << 13;
                     x ^= x >> 7;
                     x ^= x << 17;
-                    if x % 4 == 0 {
+                    if x.is_multiple_of(4) {
                         0.2 + (x % 7) as f64 * 0.01
                     } else {
                         (x % 5) as f64 * 1e-4

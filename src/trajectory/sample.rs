@@ -117,7 +117,7 @@ impl Reference {
         if k + 1 == self.count {
             Some(self.samples.len() - 1)
         } else {
-            (k % self.stride == 0).then_some(k / self.stride)
+            k.is_multiple_of(self.stride).then_some(k / self.stride)
         }
     }
 }
