@@ -8,7 +8,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use crate::compare::ENGINE_AT_LIMIT_ETA;
+use crate::compare::{ENGINE_AT_LIMIT_ETA, both_contacts_at_limit};
 use crate::dynamics::LateralSplit;
 use crate::engine::EngineStep;
 use crate::error::Result;
@@ -39,22 +39,14 @@ fn fmt_limit(limit_m: Option<f64>) -> String {
     limit_m.map_or("(no limit)".into(), |m| format!("{m}"))
 }
 
-fn first_engine_slip(r: &RunResult) -> Option<f64> {
-    r.comparison
-        .slip
-        .iter()
-        .filter_map(|s| s.engine.first())
-        .map(|i| i.start_s)
-        .reduce(f64::min)
-}
-
-/// Size of the step in `f` across time `t` (the change over the two samples around it) and the
-/// median step size over the run, to tell a jump from smooth change.
+/// Size of the step in `f` across time `t`: the change over the two samples around it (to be
+/// set against [`median_step`], to tell a jump from smooth change).
 fn jump_at(t_s: &[f64], f: &[f64], t: f64) -> f64 {
     let k = t_s.partition_point(|x| *x < t).clamp(1, f.len() - 1);
     (f[k] - f[k - 1]).abs()
 }
 
+/// The median step size of `f` over the run.
 fn median_step(f: &[f64]) -> f64 {
     let mut d: Vec<f64> = f.windows(2).map(|w| (w[1] - w[0]).abs()).collect();
     d.sort_by(f64::total_cmp);
@@ -460,7 +452,7 @@ fn section_friction_drag(o: &mut String, scenarios: &Path, paper: &RunResult) ->
         p.prediction.peak_tau_nm[0],
         p.prediction.peak_tau_nm[1],
         match (
-            first_engine_slip(&drag),
+            drag.comparison.first_engine_slip_s(),
             drag.comparison.engine_stopped_at_s
         ) {
             (Some(t), Some(stop)) => format!(
@@ -504,11 +496,7 @@ fn max_contact_slip_speed_mps(steps: &[EngineStep]) -> f64 {
 
 /// How long the engine's two contacts are at the friction limit together, s.
 fn time_at_friction_limit_s(steps: &[EngineStep], dt_s: f64) -> f64 {
-    steps
-        .iter()
-        .filter(|s| s.eta[0].min(s.eta[1]) >= ENGINE_AT_LIMIT_ETA)
-        .count() as f64
-        * dt_s
+    steps.iter().filter(|s| both_contacts_at_limit(s)).count() as f64 * dt_s
 }
 
 /// §5: the model's critical speed against the engine's, by the friction limit and by the slip
@@ -733,15 +721,16 @@ impl SplitRow {
     }
 }
 
-/// §7: the engine's per-wheel lateral force against the two split rules, and what the warm
-/// start's relaxation length does to it.
 /// The relaxation lengths §7 runs besides rapier's own (∞) and the scenario's: one long enough
-/// to keep some preload, one shorter than the default, m.
+/// to keep some preload, m.
 const LONG_RELAXATION_M: f64 = 0.05;
+/// ... and one shorter than the default, m.
 const SHORT_RELAXATION_M: f64 = 0.002;
 /// The cruise speeds of §7's open-loop runs, m/s.
 const OPEN_LOOP_SPEEDS_MPS: [f64; 2] = [0.2, 1.0];
 
+/// §7: the engine's per-wheel lateral force against the two split rules, and what the warm
+/// start's relaxation length does to it.
 fn section_lateral_split(o: &mut String, scenarios: &Path, near: &RunResult) -> Result<()> {
     let s = &near.scenario;
     let _ = writeln!(o, "## 7. How the lateral force splits between the wheels\n");

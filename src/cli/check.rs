@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use super::{Force, Outcome};
+use super::{Force, Outcome, gate_columns};
 use crate::error::Result;
 use crate::output::{AppendFile, Mode, OutDir};
 use crate::suite::{
@@ -95,13 +95,10 @@ fn print_results(results: &[Checked<'_>]) {
                 );
                 for g in &c.gates {
                     println!(
-                        "  {:<28} {:<9} {:<6} {:<30} {:>12.6}  {}",
+                        "  {:<28} {:<9} {}",
                         s.name,
                         g.question.word(),
-                        if g.pass { "ok" } else { "FAIL" },
-                        g.metric,
-                        g.value,
-                        g.limit
+                        gate_columns(g, 30)
                     );
                 }
             }

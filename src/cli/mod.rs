@@ -128,3 +128,15 @@ impl Cli {
         }
     }
 }
+
+/// One gate's columns, as `run` and `check` print them: `ok`/`FAIL`, the metric (padded to
+/// `metric_width`), the value and the limit.
+fn gate_columns(g: &crate::compare::Gate, metric_width: usize) -> String {
+    format!(
+        "{:<6} {:<metric_width$} {:>12.6}  {}",
+        if g.pass { "ok" } else { "FAIL" },
+        g.metric,
+        g.value,
+        g.limit
+    )
+}

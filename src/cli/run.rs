@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 
 use indicatif::{ProgressBar, ProgressStyle};
 
-use super::{Outcome, PackagePaths};
+use super::{Outcome, PackagePaths, gate_columns};
 use crate::output::{Mode, OutDir};
 use crate::pipeline::{RunResult, run_scenario};
 use crate::report::check_and_write;
@@ -152,12 +152,6 @@ fn print_verdict(res: &RunResult) {
         100.0 * c.slip[1].creep.fraction_of_rolled
     );
     for g in &c.gates {
-        println!(
-            "  {:<6} {:<28} {:>12.6}  {}",
-            if g.pass { "ok" } else { "FAIL" },
-            g.metric,
-            g.value,
-            g.limit
-        );
+        println!("  {}", gate_columns(g, 28));
     }
 }

@@ -153,6 +153,16 @@ impl Comparison {
             .all(|g| g.question != Question::Path || g.pass)
     }
 
+    /// The first engine slip onset over both wheels, s (`None`: the engine's wheels do not
+    /// slip).
+    pub fn first_engine_slip_s(&self) -> Option<f64> {
+        self.slip
+            .iter()
+            .filter_map(|s| s.engine.first())
+            .map(|i| i.start_s)
+            .reduce(f64::min)
+    }
+
     /// The agreement's verdict in words: `model and engine AGREE (n gates hold)`,
     /// `DISAGREE (metric, metric)`, or, with no agreement gate, each side's slip.
     pub fn agreement_words(&self) -> String {
@@ -195,6 +205,12 @@ pub const DEFAULT_MAX_CREEP_FRACTION: f64 = 0.0025;
 /// An engine contact at or above this utilisation is at its friction limit (rapier's sliding
 /// friction reads μN to 1e-4).
 pub const ENGINE_AT_LIMIT_ETA: f64 = 0.999;
+
+/// Whether both of the engine's wheel contacts are at the friction limit at this step (η ≥
+/// [`ENGINE_AT_LIMIT_ETA`] on both: the robot slides as a whole).
+pub fn both_contacts_at_limit(step: &EngineStep) -> bool {
+    step.eta[0].min(step.eta[1]) >= ENGINE_AT_LIMIT_ETA
+}
 
 fn slip_for(
     w: usize,
@@ -255,7 +271,9 @@ pub struct CompareInputs<'a> {
     pub features: &'a [PathFeature],
     /// Analytic static loads, N.
     pub static_loads_n: [f64; 3],
-    /// μ both sides were meant to use.
+    /// The model's μ (the scenario's `friction.mu`): the engine's contact μ is checked against
+    /// it (`contact_mu_error`, a consistency figure like the mass and the loads), so a
+    /// deliberate `friction.engine_mu` shows there as the difference it is.
     pub mu: f64,
     /// Slip thresholds.
     pub thresholds: &'a SlipThresholds,
@@ -381,7 +399,7 @@ fn predicted_friction_limit_at_s(dyns: &[DynSample]) -> Option<f64> {
 fn engine_friction_limit_at_s(steps: &[EngineStep]) -> Option<f64> {
     steps
         .iter()
-        .find(|s| s.eta[0].min(s.eta[1]) >= ENGINE_AT_LIMIT_ETA)
+        .find(|s| both_contacts_at_limit(s))
         .map(|s| s.t_s)
 }
 
@@ -628,12 +646,7 @@ fn expectation_gates(c: &Comparison, e: &Expectations) -> Vec<Gate> {
         out.push(Gate::equals("predicted_slip", c.predicted_slip, x).about_path());
     }
     if let Some(window) = e.engine_slip_onset_window_s {
-        let first = c
-            .slip
-            .iter()
-            .filter_map(|s| s.engine.first())
-            .map(|i| i.start_s)
-            .reduce(f64::min);
+        let first = c.first_engine_slip_s();
         // No engine slip is a missed expectation (a diverged gate), written as −1 s.
         let gate = match first {
             Some(t) => Gate::within("engine_slip_onset_s", t, window),

@@ -7,7 +7,7 @@ mod verdict;
 
 pub use metrics::{
     CompareInputs, Comparison, DEFAULT_MAX_CREEP_FRACTION, ENGINE_AT_LIMIT_ETA, FeatureRow, Gate,
-    Question, SlipComparison, compare,
+    Question, SlipComparison, both_contacts_at_limit, compare,
 };
 pub use spec::{Expectations, SlipThresholds, Tolerances};
 pub use verdict::{Creep, PathOutcome, PathPoint, PathVerdict};

@@ -9,7 +9,7 @@ use super::options::ModelOptions;
 use crate::friction::FrictionLaw;
 use crate::model::DdmrParams;
 use crate::trajectory::MAX_CRUISE_SPEED_MPS;
-use crate::trajectory::{OmegaConvention, Reference, Sample};
+use crate::trajectory::{Reference, Sample};
 
 /// Path geometry on a uniform arc-length grid: (s, κ, dκ/ds).
 pub fn geometry_table(reference: &Reference, ds_m: f64) -> Vec<[f64; 3]> {
@@ -55,13 +55,10 @@ impl CriticalSearch<'_> {
         };
         let spec = &self.reference.spec;
         let profile = spec.path_profile(length, v_mps);
-        let factor = match spec.omega {
-            OmegaConvention::Kinematic => 1.0,
-            OmegaConvention::Paper => 2.0,
-        };
         let (mut max_eta, mut accel_there) = (0.0f64, 0.0);
         for &[s, k, dk] in self.table {
             let (v, a) = profile.state_at_distance(s);
+            let (omega_radps, omega_dot_radps2) = spec.omega.yaw_rate(v, a, k, dk);
             let sample = Sample {
                 t_s: 0.0,
                 s_m: s,
@@ -72,8 +69,8 @@ impl CriticalSearch<'_> {
                 dkappa_ds_1pm2: dk,
                 v_mps: v,
                 v_dot_mps2: a,
-                omega_radps: factor * v * k,
-                omega_dot_radps2: factor * (a * k + v * v * dk),
+                omega_radps,
+                omega_dot_radps2,
             };
             let d = solve_sample(self.params, self.options, self.law, &sample);
             let eta = d.eta[0].max(d.eta[1]);

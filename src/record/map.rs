@@ -8,7 +8,7 @@
 use rerun::{RecordingStream, RecordingStreamResult};
 
 use super::geometry::{Rect, eta_rgb, footprint, footprint_outline, labels};
-use super::paths::{EntityPaths, SLIP_RGB};
+use super::paths::{EntityPaths, MARKED_POINTS, REFERENCE_PATH_RGB, SLIP_RGB, rgb};
 use crate::pipeline::RunResult;
 use crate::series::{MAX_DRAWN_POINTS, stride};
 
@@ -45,7 +45,7 @@ pub(super) fn log_map(
     rec.log_static(
         p.map_reference_path,
         &rerun::LineStrips2D::new([path])
-            .with_colors([rerun::Color::from_rgb(80, 140, 255)])
+            .with_colors([rgb(REFERENCE_PATH_RGB)])
             .with_radii([rerun::Radius::new_ui_points(1.5)])
             .with_draw_order(1.0),
     )?;
@@ -62,11 +62,7 @@ pub(super) fn log_map(
         rec.log_static(
             p.map_slip_markers,
             &rerun::Points2D::new(thin(&slip_points, TRACK_SEGMENTS))
-                .with_colors([rerun::Color::from_rgb(
-                    SLIP_RGB[0],
-                    SLIP_RGB[1],
-                    SLIP_RGB[2],
-                )])
+                .with_colors([rgb(SLIP_RGB)])
                 .with_radii([rerun::Radius::new_ui_points(5.0)])
                 .with_draw_order(3.0),
         )?;
@@ -126,7 +122,7 @@ fn log_features(
     rec.log_static(
         p.map_features,
         &rerun::Points2D::new(feats.iter().map(|f| to_map(f.x_m, f.y_m)))
-            .with_colors([rerun::Color::from_rgb(200, 200, 255)])
+            .with_colors([rgb(MARKED_POINTS.dot_rgb)])
             .with_radii([rerun::Radius::new_ui_points(3.0)])
             .with_draw_order(4.0),
     )?;
@@ -138,7 +134,7 @@ fn log_features(
         p.map_feature_labels,
         &rerun::Points2D::new(labels.iter().map(|l| to_map(l.xy_m[0], l.xy_m[1])))
             .with_labels(labels.iter().map(|l| l.text.clone()))
-            .with_colors([rerun::Color::from_rgb(255, 255, 255)])
+            .with_colors([rgb(MARKED_POINTS.label_rgb)])
             .with_radii([rerun::Radius::new_ui_points(4.0)])
             .with_draw_order(5.0),
     )

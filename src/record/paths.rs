@@ -137,6 +137,28 @@ impl Default for EntityPaths {
 /// Colour of the slip markers (magenta, apart from the green→red η scale).
 pub(super) const SLIP_RGB: [u8; 3] = [255, 40, 255];
 
+/// Colour of the reference path, in the 3D view and on the map.
+pub(super) const REFERENCE_PATH_RGB: [u8; 3] = [80, 140, 255];
+
+/// How the marked points are drawn, in the 3D view and on the map alike.
+pub(super) struct MarkedPointColours {
+    /// The dot at every marked point.
+    pub dot_rgb: [u8; 3],
+    /// The labels of inflexions and curvature extrema ([`super::geometry::labels`]).
+    pub label_rgb: [u8; 3],
+}
+
+/// The marked points' colours: pale blue dots, white labels.
+pub(super) const MARKED_POINTS: MarkedPointColours = MarkedPointColours {
+    dot_rgb: [200, 200, 255],
+    label_rgb: [255, 255, 255],
+};
+
+/// A recording colour from sRGB.
+pub(super) fn rgb(c: [u8; 3]) -> rerun::Color {
+    rerun::Color::from_rgb(c[0], c[1], c[2])
+}
+
 /// How a series is drawn: colour and line width (UI points).
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Style {

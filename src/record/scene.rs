@@ -9,7 +9,7 @@ use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use rerun::{RecordingStream, RecordingStreamResult};
 
 use super::geometry::{Rect, eta_rgb, labels};
-use super::paths::{self, EntityPaths, SLIP_RGB};
+use super::paths::{self, EntityPaths, MARKED_POINTS, REFERENCE_PATH_RGB, SLIP_RGB, rgb};
 use crate::model::{Body, Shape, TriMesh};
 use crate::pipeline::RunResult;
 use crate::series::{MAX_DRAWN_POINTS, stride};
@@ -19,10 +19,6 @@ const LINE_LIFT_M: f32 = 0.003;
 /// Height of the engine's track, m: clearly above the reference path, or far from the eye the
 /// two coincide in depth and the path hides the track.
 const TRACK_LIFT_M: f32 = 0.03;
-
-fn rgb(c: [u8; 3]) -> rerun::Color {
-    rerun::Color::from_rgb(c[0], c[1], c[2])
-}
 
 fn rgba(c: [f32; 4]) -> rerun::Color {
     rerun::Color::from_unmultiplied_rgba(
@@ -115,7 +111,7 @@ pub(super) fn log_paths(
     rec.log_static(
         p.reference_path,
         &rerun::LineStrips3D::new([path_pts])
-            .with_colors([rerun::Color::from_rgb(80, 140, 255)])
+            .with_colors([rgb(REFERENCE_PATH_RGB)])
             .with_radii([rerun::Radius::new_ui_points(2.5)]),
     )?;
     let steps = &res.engine.steps;
@@ -138,7 +134,7 @@ pub(super) fn log_paths(
     rec.log_static(
         p.features,
         &rerun::Points3D::new(feats.iter().map(|f| [f.x_m as f32, f.y_m as f32, 0.01]))
-            .with_colors([rerun::Color::from_rgb(200, 200, 255)])
+            .with_colors([rgb(MARKED_POINTS.dot_rgb)])
             .with_radii([rerun::Radius::new_ui_points(3.0)]),
     )?;
     let labels = labels(feats);
@@ -153,10 +149,13 @@ pub(super) fn log_paths(
                 .map(|l| [l.xy_m[0] as f32, l.xy_m[1] as f32, 0.01]),
         )
         .with_labels(labels.iter().map(|l| l.text.clone()))
-        .with_colors([rerun::Color::from_rgb(255, 255, 255)])
+        .with_colors([rgb(MARKED_POINTS.label_rgb)])
         .with_radii([rerun::Radius::new_ui_points(5.0)]),
     )
 }
+
+/// Most steps whose slip points the 3D view shows (thinned by [`stride`], the one rule).
+const MAX_SLIP_STEPS: usize = 20_000;
 
 /// Every slip point of the run, at the slipping wheel's contact (static, so they show at any
 /// time).
@@ -168,7 +167,7 @@ pub(super) fn log_slip(
 ) -> RecordingStreamResult<()> {
     let robot = &res.scenario.robot;
     let mut points: Vec<[f32; 3]> = Vec::new();
-    let every = (slipping.len() / 20_000).max(1);
+    let every = stride(slipping.len(), MAX_SLIP_STEPS);
     for (k, m) in slipping.iter().enumerate().step_by(every) {
         for (w, wheel) in [&robot.left, &robot.right].into_iter().enumerate() {
             if m[w] {
@@ -183,11 +182,7 @@ pub(super) fn log_slip(
     rec.log_static(
         p.slip_markers,
         &rerun::Points3D::new(points)
-            .with_colors([rerun::Color::from_rgb(
-                SLIP_RGB[0],
-                SLIP_RGB[1],
-                SLIP_RGB[2],
-            )])
+            .with_colors([rgb(SLIP_RGB)])
             .with_radii([rerun::Radius::new_ui_points(4.0)]),
     )
 }

@@ -4,6 +4,7 @@
 //! ([`OutDir::replace`]), so a failed run never leaves half a result (and never clobbers the
 //! previous one). Which existing paths a run may replace is [`OutDir::check`]'s rule.
 
+mod chart;
 mod csv;
 mod junit;
 mod markdown;
@@ -12,8 +13,8 @@ mod summary;
 
 use rayon::prelude::*;
 
+pub(crate) use chart::xy_chart;
 pub(crate) use csv::{features_csv, profile_csv, reference_csv};
-pub(crate) use plots::xy_chart;
 pub(crate) use summary::headline;
 use summary::{summary_text, timings_json};
 

@@ -1,328 +1,16 @@
-//! PNG plots (plotters, bitmap backend, an embedded DejaVu Sans font).
+//! The run's PNG plots: the path (Fig. 4), the yaw rate, the torques, η and the slip speeds,
+//! drawn by the chart engine ([`super::chart`]).
 
-use crate::series::{MAX_DRAWN_POINTS, stride};
 use std::path::Path;
-use std::sync::Once;
 
-use plotters::prelude::*;
 use rayon::prelude::*;
 
-use crate::error::{Error, Result};
+use super::chart::{BLACK, BLUE, Colour, GREEN, ORANGE, PURPLE, Series, chart};
+use crate::error::Result;
 use crate::model::WHEEL_NAMES;
 use crate::pipeline::RunResult;
-use crate::series::Interval;
+use crate::series::{Interval, MAX_DRAWN_POINTS, stride};
 use crate::trajectory::PathFeatureKind;
-
-static FONT: Once = Once::new();
-const FONT_BYTES: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
-
-fn register_font() {
-    FONT.call_once(|| {
-        // The bytes are a valid TTF shipped with the crate; failure here is a build defect.
-        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT_BYTES);
-    });
-}
-
-struct Series {
-    name: String,
-    points: Vec<(f64, f64)>,
-    color: RGBColor,
-    width_px: u32,
-}
-
-impl Series {
-    /// Drawn wide, under the thin series drawn after it: the model's curve stays visible where
-    /// the engine's lies on it.
-    fn thick(mut self) -> Self {
-        self.width_px = 5;
-        self
-    }
-}
-
-fn bounds(series: &[Series]) -> ((f64, f64), (f64, f64)) {
-    let mut x = (f64::INFINITY, f64::NEG_INFINITY);
-    let mut y = (f64::INFINITY, f64::NEG_INFINITY);
-    for s in series {
-        for &(a, b) in &s.points {
-            x = (x.0.min(a), x.1.max(a));
-            y = (y.0.min(b), y.1.max(b));
-        }
-    }
-    if !x.0.is_finite() {
-        x = (0.0, 1.0);
-    }
-    if !y.0.is_finite() {
-        y = (0.0, 1.0);
-    }
-    let pad = |(lo, hi): (f64, f64)| {
-        let d = (hi - lo).abs().max(1e-9) * 0.05;
-        (lo - d, hi + d)
-    };
-    (pad(x), pad(y))
-}
-
-/// The x and y ranges of a chart: the series' padded bounds, widened on one axis when `equal`
-/// so that a metre is as long on both axes of the 1100 × 650 px image.
-fn axes(series: &[Series], equal: bool) -> ((f64, f64), (f64, f64)) {
-    let ((mut x0, mut x1), (mut y0, mut y1)) = bounds(series);
-    if equal {
-        let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
-        let half = 0.5 * (x1 - x0).max((y1 - y0) * 1100.0 / 650.0);
-        (x0, x1) = (cx - half, cx + half);
-        let half_y = half * 650.0 / 1100.0;
-        (y0, y1) = (cy - half_y, cy + half_y);
-    }
-    ((x0, x1), (y0, y1))
-}
-
-/// Where the legend may go, most preferred first.
-const LEGEND_PLACES: [SeriesLabelPosition; 9] = [
-    SeriesLabelPosition::UpperRight,
-    SeriesLabelPosition::UpperLeft,
-    SeriesLabelPosition::LowerRight,
-    SeriesLabelPosition::LowerLeft,
-    SeriesLabelPosition::UpperMiddle,
-    SeriesLabelPosition::LowerMiddle,
-    SeriesLabelPosition::MiddleRight,
-    SeriesLabelPosition::MiddleLeft,
-    SeriesLabelPosition::MiddleMiddle,
-];
-
-/// A pixel rectangle `[x0, y0, x1, y1]`.
-type PixelBox = [i32; 4];
-
-/// The legend box at `place` in a plotting area of `area_px` = (width, height), in the area's
-/// pixels, laid out as plotters lays out series labels (5 px from the edges).
-fn legend_box(place: &SeriesLabelPosition, size_px: (i32, i32), area_px: (i32, i32)) -> PixelBox {
-    use SeriesLabelPosition::*;
-    let (w, h) = size_px;
-    let x = match place {
-        UpperLeft | MiddleLeft | LowerLeft => 5,
-        UpperMiddle | MiddleMiddle | LowerMiddle => (area_px.0 - w) / 2,
-        UpperRight | MiddleRight | LowerRight => area_px.0 - w - 5,
-        Coordinate(x, _) => *x,
-    };
-    let y = match place {
-        UpperLeft | UpperMiddle | UpperRight => 5,
-        MiddleLeft | MiddleMiddle | MiddleRight => (area_px.1 - h) / 2,
-        LowerLeft | LowerMiddle | LowerRight => area_px.1 - h - 5,
-        Coordinate(_, y) => *y,
-    };
-    [x, y, x + w, y + h]
-}
-
-/// Whether the segment from `a` to `b` (pixels) touches the box: checked at sub-pixel steps.
-fn segment_hits(a: (i32, i32), b: (i32, i32), r: &PixelBox) -> bool {
-    let inside = |x: f64, y: f64| {
-        x >= f64::from(r[0]) && x <= f64::from(r[2]) && y >= f64::from(r[1]) && y <= f64::from(r[3])
-    };
-    let (dx, dy) = (f64::from(b.0 - a.0), f64::from(b.1 - a.1));
-    let steps = (dx.abs().max(dy.abs()) * 2.0).ceil().max(1.0);
-    (0..=steps as u32).any(|k| {
-        let t = f64::from(k) / steps;
-        inside(f64::from(a.0) + t * dx, f64::from(a.1) + t * dy)
-    })
-}
-
-/// The first of [`LEGEND_PLACES`] where a legend of `size_px` covers the fewest segments of
-/// the lines (pixels in the plotting area of `area_px`).
-fn legend_place(
-    lines_px: &[Vec<(i32, i32)>],
-    size_px: (i32, i32),
-    area_px: (i32, i32),
-) -> SeriesLabelPosition {
-    let covered = |place: &SeriesLabelPosition| {
-        let r = legend_box(place, size_px, area_px);
-        lines_px
-            .iter()
-            .map(|line| match line.len() {
-                0 => 0,
-                1 => usize::from(segment_hits(line[0], line[0], &r)),
-                _ => line
-                    .windows(2)
-                    .filter(|w| segment_hits(w[0], w[1], &r))
-                    .count(),
-            })
-            .sum::<usize>()
-    };
-    LEGEND_PLACES
-        .iter()
-        .min_by_key(|place| covered(place))
-        .cloned()
-        .unwrap_or(SeriesLabelPosition::UpperRight)
-}
-
-/// The size in pixels of the legend of these labels, as plotters sizes it: the text block plus
-/// a 30 px line sample and a 10 px margin all round.
-fn legend_size_px(labels: &[&str], font: &TextStyle) -> (i32, i32) {
-    let mut text = MultiLineText::<_, &str>::new((0, 0), font);
-    for l in labels {
-        text.push_line(*l);
-    }
-    let (w, h) = text
-        .estimate_dimension()
-        .unwrap_or((200, 20 * labels.len() as i32));
-    (w + 30 + 2 * 10, h + 2 * 10)
-}
-
-/// Index ranges of the polyline `px` (pixels) with no turn sharper than 120° inside them;
-/// consecutive runs share their corner point. Plotters joins the segments of a wide stroke with
-/// miters, w / (2 cos(turn / 2)) long: at most the width up to 120°, but at a reversal (the
-/// curve turning back within a pixel or two, as at a jump) far past the data, across the chart
-/// and its labels. Drawn run by run, such a corner gets square ends instead.
-fn smooth_runs(px: &[(i32, i32)]) -> Vec<std::ops::Range<usize>> {
-    let mut runs = Vec::new();
-    let mut start = 0;
-    let mut last: Option<(i32, i32)> = None;
-    for i in 1..px.len() {
-        let d = (px[i].0 - px[i - 1].0, px[i].1 - px[i - 1].1);
-        if d == (0, 0) {
-            continue;
-        }
-        if let Some(a) = last {
-            let dot = f64::from(a.0 * d.0 + a.1 * d.1);
-            let norms =
-                f64::from(a.0 * a.0 + a.1 * a.1).sqrt() * f64::from(d.0 * d.0 + d.1 * d.1).sqrt();
-            if dot < -0.5 * norms {
-                runs.push(start..i);
-                start = i - 1;
-            }
-        }
-        last = Some(d);
-    }
-    runs.push(start..px.len().max(start));
-    runs
-}
-
-/// A chart of `chart`: f64 axes on the bitmap backend.
-type Chart<'a> = ChartContext<
-    'a,
-    BitMapBackend<'a>,
-    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
->;
-
-/// Each series' points in the plotting area's pixels.
-fn pixel_lines(c: &Chart<'_>, series: &[Series]) -> Vec<Vec<(i32, i32)>> {
-    let base = c.plotting_area().get_base_pixel();
-    series
-        .iter()
-        .map(|s| {
-            s.points
-                .iter()
-                .map(|p| {
-                    let (x, y) = c.backend_coord(p);
-                    (x - base.0, y - base.1)
-                })
-                .collect()
-        })
-        .collect()
-}
-
-/// Draws the series (their pixel polylines `lines_px`) in order, each named one with its
-/// legend entry. Unnamed series get no legend entry; empty named ones add only a legend entry.
-/// A wide series is drawn run by run, split at its sharp turns (see [`smooth_runs`]).
-fn draw_lines(
-    c: &mut Chart<'_>,
-    series: Vec<Series>,
-    lines_px: &[Vec<(i32, i32)>],
-    path: &Path,
-) -> Result<()> {
-    let io = |e: &dyn std::fmt::Display| Error::write(path, format!("plot: {e}"));
-    for (s, px) in series.into_iter().zip(lines_px) {
-        let (color, width) = (s.color, s.width_px);
-        // A one-pixel line has no joins to miter: it is drawn whole.
-        let whole = 0..s.points.len();
-        let runs = if width > 1 {
-            smooth_runs(px)
-        } else {
-            vec![whole]
-        };
-        for run in &runs[1..] {
-            c.draw_series(LineSeries::new(
-                s.points[run.clone()].iter().copied(),
-                color.stroke_width(width),
-            ))
-            .map_err(|e| io(&e))?;
-        }
-        let drawn = c
-            .draw_series(LineSeries::new(
-                s.points[runs[0].clone()].iter().copied(),
-                color.stroke_width(width),
-            ))
-            .map_err(|e| io(&e))?;
-        if !s.name.is_empty() {
-            drawn.label(s.name).legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(width))
-            });
-        }
-    }
-    Ok(())
-}
-
-fn chart(
-    path: &Path,
-    title: &str,
-    xl: &str,
-    yl: &str,
-    series: Vec<Series>,
-    shade: &[Interval],
-    equal: bool,
-) -> Result<()> {
-    register_font();
-    let io = |e: &dyn std::fmt::Display| Error::write(path, format!("plot: {e}"));
-    let root = BitMapBackend::new(path, (1100, 650)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| io(&e))?;
-    let ((x0, x1), (y0, y1)) = axes(&series, equal);
-    let mut c = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 24))
-        .margin(12)
-        .x_label_area_size(40)
-        .y_label_area_size(70)
-        .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(|e| io(&e))?;
-    c.configure_mesh()
-        .x_desc(xl)
-        .y_desc(yl)
-        .label_style(("sans-serif", 14))
-        .draw()
-        .map_err(|e| io(&e))?;
-    for iv in shade {
-        c.draw_series(std::iter::once(Rectangle::new(
-            [(iv.start_s, y0), (iv.end_s, y1)],
-            RGBColor(255, 200, 200).mix(0.5).filled(),
-        )))
-        .map_err(|e| io(&e))?;
-    }
-    // The legend goes where it covers the fewest drawn segments, so it hides no data it can avoid.
-    let lines_px = pixel_lines(&c, &series);
-    let font: TextStyle = ("sans-serif", 14).into_font().into();
-    let labels: Vec<&str> = series
-        .iter()
-        .filter(|s| !s.name.is_empty())
-        .map(|s| s.name.as_str())
-        .collect();
-    let (area_w, area_h) = c.plotting_area().dim_in_pixel();
-    let place = legend_place(
-        &lines_px,
-        legend_size_px(&labels, &font),
-        (area_w as i32, area_h as i32),
-    );
-    draw_lines(&mut c, series, &lines_px, path)?;
-    c.configure_series_labels()
-        .position(place)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(font)
-        .draw()
-        .map_err(|e| io(&e))?;
-    root.present().map_err(|e| io(&e))?;
-    Ok(())
-}
-
-const BLUE: RGBColor = RGBColor(40, 90, 220);
-const ORANGE: RGBColor = RGBColor(240, 130, 20);
-const GREEN: RGBColor = RGBColor(30, 150, 60);
-const PURPLE: RGBColor = RGBColor(140, 60, 170);
 
 /// The three time series of a run, aligned, with the stride that keeps a plotted series at
 /// most [`MAX_DRAWN_POINTS`] points.
@@ -351,7 +39,7 @@ impl<'a> Samples<'a> {
     }
 
     /// A series of every `stride`-th sample (only those are read), finite points only.
-    fn ser(&self, name: &str, color: RGBColor, f: impl Fn(usize) -> (f64, f64)) -> Series {
+    fn series(&self, name: &str, color: Colour, f: impl Fn(usize) -> (f64, f64)) -> Series {
         Series {
             name: name.into(),
             points: (0..self.len)
@@ -421,13 +109,15 @@ fn feature_crosses(res: &RunResult) -> Vec<Series> {
 
 /// Path (Fig. 4), with the marked points as short crosses.
 fn path_plot(res: &RunResult, dir: &Path) -> Result<()> {
-    let x = Samples::of(res);
-    let (r, e) = (x.reference, x.engine);
+    let run = Samples::of(res);
+    let (reference, engine) = (run.reference, run.engine);
     let mut series = vec![
-        x.ser("reference path", BLUE, |k| (r[k].x_m, r[k].y_m))
-            .thick(),
-        x.ser("engine track", ORANGE, |k| {
-            (e[k].position_m[0], e[k].position_m[1])
+        run.series("reference path", BLUE, |k| {
+            (reference[k].x_m, reference[k].y_m)
+        })
+        .thick(),
+        run.series("engine track", ORANGE, |k| {
+            (engine[k].position_m[0], engine[k].position_m[1])
         }),
     ];
     series.extend(feature_crosses(res));
@@ -443,19 +133,23 @@ fn path_plot(res: &RunResult, dir: &Path) -> Result<()> {
 }
 
 fn omega_plot(res: &RunResult, dir: &Path) -> Result<()> {
-    let x = Samples::of(res);
-    let (r, e) = (x.reference, x.engine);
+    let run = Samples::of(res);
+    let (reference, engine) = (run.reference, run.engine);
     chart(
         &dir.join("omega.png"),
         "yaw rate and yaw acceleration (cf. paper Fig. 6)",
         "t (s)",
         "rad/s, rad/s^2",
         vec![
-            x.ser("Omega reference", BLUE, |k| (r[k].t_s, r[k].omega_radps))
-                .thick(),
-            x.ser("Omega engine", ORANGE, |k| (e[k].t_s, e[k].omega_radps)),
-            x.ser("Omega dot reference", GREEN, |k| {
-                (r[k].t_s, r[k].omega_dot_radps2)
+            run.series("Omega reference", BLUE, |k| {
+                (reference[k].t_s, reference[k].omega_radps)
+            })
+            .thick(),
+            run.series("Omega engine", ORANGE, |k| {
+                (engine[k].t_s, engine[k].omega_radps)
+            }),
+            run.series("Omega dot reference", GREEN, |k| {
+                (reference[k].t_s, reference[k].omega_dot_radps2)
             }),
         ],
         &[],
@@ -464,23 +158,27 @@ fn omega_plot(res: &RunResult, dir: &Path) -> Result<()> {
 }
 
 fn torque_plot(res: &RunResult, dir: &Path) -> Result<()> {
-    let x = Samples::of(res);
-    let (d, e) = (x.model, x.engine);
+    let run = Samples::of(res);
+    let (model, engine) = (run.model, run.engine);
     chart(
         &dir.join("torque.png"),
         "wheel torques (cf. paper Fig. 7)",
         "t (s)",
         "N m",
         vec![
-            x.ser("tau1 analytic", BLUE, |k| (d[k].t_s, d[k].tau_nm[0]))
-                .thick(),
-            x.ser("tau2 analytic", GREEN, |k| (d[k].t_s, d[k].tau_nm[1]))
-                .thick(),
-            x.ser("tau1 engine", ORANGE, |k| {
-                (e[k].t_s, e[k].tau_applied_nm[0])
+            run.series("tau1 analytic", BLUE, |k| {
+                (model[k].t_s, model[k].tau_nm[0])
+            })
+            .thick(),
+            run.series("tau2 analytic", GREEN, |k| {
+                (model[k].t_s, model[k].tau_nm[1])
+            })
+            .thick(),
+            run.series("tau1 engine", ORANGE, |k| {
+                (engine[k].t_s, engine[k].tau_applied_nm[0])
             }),
-            x.ser("tau2 engine", PURPLE, |k| {
-                (e[k].t_s, e[k].tau_applied_nm[1])
+            run.series("tau2 engine", PURPLE, |k| {
+                (engine[k].t_s, engine[k].tau_applied_nm[1])
             }),
         ],
         &[],
@@ -500,22 +198,28 @@ fn predicted_slip(res: &RunResult) -> Vec<Interval> {
 }
 
 fn eta_plot(res: &RunResult, dir: &Path) -> Result<()> {
-    let x = Samples::of(res);
-    let (d, e) = (x.model, x.engine);
+    let run = Samples::of(res);
+    let (model, engine) = (run.model, run.engine);
     chart(
         &dir.join("eta.png"),
         "friction utilisation: predicted thick, engine thin (predicted slip shaded)",
         "t (s)",
         "eta = |F| / (mu N)",
         vec![
-            x.ser("eta1 predicted", BLUE, |k| (d[k].t_s, d[k].eta[0].min(5.0)))
-                .thick(),
-            x.ser("eta2 predicted", GREEN, |k| {
-                (d[k].t_s, d[k].eta[1].min(5.0))
+            run.series("eta1 predicted", BLUE, |k| {
+                (model[k].t_s, model[k].eta[0].min(5.0))
             })
             .thick(),
-            x.ser("eta1 engine", ORANGE, |k| (e[k].t_s, e[k].eta[0].min(5.0))),
-            x.ser("eta2 engine", PURPLE, |k| (e[k].t_s, e[k].eta[1].min(5.0))),
+            run.series("eta2 predicted", GREEN, |k| {
+                (model[k].t_s, model[k].eta[1].min(5.0))
+            })
+            .thick(),
+            run.series("eta1 engine", ORANGE, |k| {
+                (engine[k].t_s, engine[k].eta[0].min(5.0))
+            }),
+            run.series("eta2 engine", PURPLE, |k| {
+                (engine[k].t_s, engine[k].eta[1].min(5.0))
+            }),
         ],
         &predicted_slip(res),
         false,
@@ -523,8 +227,8 @@ fn eta_plot(res: &RunResult, dir: &Path) -> Result<()> {
 }
 
 fn slip_plot(res: &RunResult, dir: &Path) -> Result<()> {
-    let x = Samples::of(res);
-    let (r, e) = (x.reference, x.engine);
+    let run = Samples::of(res);
+    let (reference, engine) = (run.reference, run.engine);
     let slip = &res.scenario.slip;
     chart(
         &dir.join("slip.png"),
@@ -532,100 +236,17 @@ fn slip_plot(res: &RunResult, dir: &Path) -> Result<()> {
         "t (s)",
         "m/s",
         vec![
-            x.ser(WHEEL_NAMES[0], BLUE, |k| (e[k].t_s, e[k].slip_speed_mps[0])),
-            x.ser(WHEEL_NAMES[1], GREEN, |k| {
-                (e[k].t_s, e[k].slip_speed_mps[1])
+            run.series(WHEEL_NAMES[0], BLUE, |k| {
+                (engine[k].t_s, engine[k].slip_speed_mps[0])
             }),
-            x.ser("threshold", BLACK, |k| {
-                (e[k].t_s, slip.threshold_mps(r[k].v_mps))
+            run.series(WHEEL_NAMES[1], GREEN, |k| {
+                (engine[k].t_s, engine[k].slip_speed_mps[1])
+            }),
+            run.series("threshold", BLACK, |k| {
+                (engine[k].t_s, slip.threshold_mps(reference[k].v_mps))
             }),
         ],
         &predicted_slip(res),
         false,
     )
-}
-
-const PALETTE: [RGBColor; 6] = [
-    BLUE,
-    ORANGE,
-    GREEN,
-    PURPLE,
-    RGBColor(200, 40, 40),
-    RGBColor(90, 90, 90),
-];
-
-/// A line chart of named (x, y) series, for sweeps.
-pub(crate) fn xy_chart(
-    path: &Path,
-    title: &str,
-    x_label: &str,
-    y_label: &str,
-    series: Vec<(String, Vec<(f64, f64)>)>,
-) -> Result<()> {
-    let series = series
-        .into_iter()
-        .enumerate()
-        .map(|(k, (name, points))| Series {
-            name,
-            points,
-            color: PALETTE[k % PALETTE.len()],
-            width_px: 2,
-        })
-        .collect();
-    chart(path, title, x_label, y_label, series, &[], false)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_wide_line_is_split_at_its_sharp_turns_only() {
-        // A gentle bend, a 100° turn, a reversal (a jump up and back), a right angle after a
-        // repeated pixel, and a reversal after another repeated pixel.
-        let px = [
-            (0, 0),
-            (10, 1),
-            (20, 3),
-            (21, -40),
-            (22, 4),
-            (22, 4),
-            (30, 5),
-            (30, 20),
-            (30, 20),
-            (31, 0),
-        ];
-        assert_eq!(smooth_runs(&px), vec![0..4, 3..9, 8..10]);
-        assert_eq!(smooth_runs(&[]), vec![0..0]);
-        assert_eq!(smooth_runs(&[(1, 1)]), vec![0..1]);
-    }
-
-    #[test]
-    fn legend_avoids_the_corner_with_data() {
-        let area = (1000, 600);
-        let size = (200, 100);
-        // A line across the top right: the legend goes elsewhere (upper left is next).
-        let top_right = vec![vec![(700, 20), (990, 20)]];
-        assert_eq!(
-            legend_place(&top_right, size, area),
-            SeriesLabelPosition::UpperLeft
-        );
-        // A segment crossing the upper-right box without a point in it still counts.
-        let through = vec![vec![(900, 0), (900, 599)]];
-        assert_ne!(
-            legend_place(&through, size, area),
-            SeriesLabelPosition::UpperRight
-        );
-        // Nothing drawn: the first preference.
-        assert_eq!(
-            legend_place(&[], size, area),
-            SeriesLabelPosition::UpperRight
-        );
-    }
-
-    #[test]
-    fn legend_box_matches_plotters_layout() {
-        let b = legend_box(&SeriesLabelPosition::LowerRight, (200, 100), (1000, 600));
-        assert_eq!(b, [795, 495, 995, 595]);
-    }
 }

@@ -347,6 +347,7 @@ fn path_samples(path: &NurbsPath, profile: &Timing, dt: f64, n: usize) -> Vec<Sa
         }
         theta_prev = Some(theta);
         let (k1, k2) = (g.curvature_1pm, g.curvature_rate_1pm2);
+        let (omega_radps, omega_dot_radps2) = OmegaConvention::Kinematic.yaw_rate(v, a, k1, k2);
         samples.push(Sample {
             t_s: t,
             s_m: s,
@@ -357,8 +358,8 @@ fn path_samples(path: &NurbsPath, profile: &Timing, dt: f64, n: usize) -> Vec<Sa
             dkappa_ds_1pm2: k2,
             v_mps: v,
             v_dot_mps2: a,
-            omega_radps: v * k1,
-            omega_dot_radps2: a * k1 + v * v * k2,
+            omega_radps,
+            omega_dot_radps2,
         });
     }
     samples
@@ -388,11 +389,12 @@ fn spin_samples(sign: f64, profile: &Timing, dt: f64, n: usize) -> Vec<Sample> {
         .collect()
 }
 
-/// The paper's Ω convention: Ω = 2 V κ, and Ω̇ its forward difference (the last sample
+/// The paper's Ω convention: Ω = 2 V κ ([`OmegaConvention::yaw_rate_factor`]), and Ω̇ its
+/// forward difference (the last sample
 /// repeats the last difference; a single sample has Ω̇ = 0).
 fn apply_paper_omega(samples: &mut [Sample], dt: f64) {
     for s in samples.iter_mut() {
-        s.omega_radps = 2.0 * s.v_mps * s.kappa_1pm;
+        s.omega_radps = OmegaConvention::Paper.yaw_rate_factor() * s.v_mps * s.kappa_1pm;
     }
     let omegas: Vec<f64> = samples.iter().map(|s| s.omega_radps).collect();
     for (k, s) in samples.iter_mut().enumerate() {

@@ -34,6 +34,36 @@ pub enum OmegaConvention {
     Paper,
 }
 
+impl OmegaConvention {
+    /// Ω / (V κ): 1 (kinematics), or 2 (the paper's Eq. 9 as printed). The one statement of
+    /// the paper's factor.
+    pub fn yaw_rate_factor(self) -> f64 {
+        match self {
+            OmegaConvention::Kinematic => 1.0,
+            OmegaConvention::Paper => 2.0,
+        }
+    }
+
+    /// (Ω, Ω̇) at speed `v_mps`, acceleration `a_mps2`, curvature `kappa_1pm` and its rate
+    /// `dkappa_ds_1pm2`, analytically: Ω = f V κ and Ω̇ = f (V̇ κ + V² dκ/ds), f the
+    /// [`yaw_rate_factor`](Self::yaw_rate_factor). For the paper's convention this Ω̇ is the
+    /// limit (dt → 0) of the forward difference the sampled reference takes; the critical
+    /// search, which has no time step, uses it.
+    pub fn yaw_rate(
+        self,
+        v_mps: f64,
+        a_mps2: f64,
+        kappa_1pm: f64,
+        dkappa_ds_1pm2: f64,
+    ) -> (f64, f64) {
+        let f = self.yaw_rate_factor();
+        (
+            f * v_mps * kappa_1pm,
+            f * (a_mps2 * kappa_1pm + v_mps * v_mps * dkappa_ds_1pm2),
+        )
+    }
+}
+
 /// The reference motion of a scenario.
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]

@@ -16,6 +16,7 @@ use super::tree::finite_pose;
 use crate::error::FieldError;
 use crate::model::limits::MAX_LINK_MASS_KG;
 use crate::model::mass::check_inertia;
+use crate::units::fmt_num;
 
 /// A link lighter than this share of the whole robot's mass is repaired where its inertia or a
 /// collision geometry is invalid (PAL PMB2: a 1e-6 kg antenna on a 53 kg robot).
@@ -47,15 +48,11 @@ pub(super) struct Repaired {
 /// What the repair pass did, in the file's order.
 pub(super) type Repairs = Vec<Repaired>;
 
-fn sci(v: f64) -> String {
-    crate::units::fmt_num(v)
-}
-
 /// A geometry's problems: every size finite and > 0 m, a mesh scale finite and non-zero.
 fn geometry_problems(field: &str, g: &urdf_rs::Geometry) -> Vec<FieldError> {
     let positive = |what: &str, v: &[f64]| {
         (!v.iter().all(|x| x.is_finite() && *x > 0.0)).then(|| {
-            let list = v.iter().map(|x| sci(*x)).collect::<Vec<_>>().join(", ");
+            let list = v.iter().map(|x| fmt_num(*x)).collect::<Vec<_>>().join(", ");
             FieldError::new(
                 format!("{field}.{what}"),
                 format!("must be > 0 m, got [{list}]"),
@@ -105,8 +102,8 @@ fn link_problems(k: usize, l: &urdf_rs::Link) -> Vec<Problem> {
                 format!("{field}.inertial.mass"),
                 format!(
                     "{} kg is above the {} kg bound",
-                    sci(m),
-                    sci(MAX_LINK_MASS_KG)
+                    fmt_num(m),
+                    fmt_num(MAX_LINK_MASS_KG)
                 ),
             ),
             repair: None,
@@ -241,13 +238,13 @@ pub(super) fn check_and_repair(
         let m = link.inertial.mass.value;
         let share = format!(
             "{} kg, {} % of the robot's {:.2} kg",
-            sci(m),
-            sci(100.0 * m / total_kg),
+            fmt_num(m),
+            fmt_num(100.0 * m / total_kg),
             total_kg
         );
         let rule = format!(
             "a link lighter than {} % of the robot is repaired, not refused",
-            sci(100.0 * LIGHT_LINK_FRACTION)
+            fmt_num(100.0 * LIGHT_LINK_FRACTION)
         );
         let note = match r {
             Repair::PointMass => {
