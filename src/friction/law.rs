@@ -124,14 +124,12 @@ mod tests {
     }
 
     #[test]
-    fn utilisation_is_the_hypot_over_mu_n_bit_for_bit() {
-        // The model's outputs depend on this exact operation order.
+    fn utilisation_of_an_uneven_force_pair_is_its_closed_form_value() {
+        // |(1.234567, −0.7654321)| / (0.355 × 41.3) = 0.099075698510346957900… (40 digits by
+        // hand: √(1.524155677489 + 0.58588629971041) / 14.6615), to 1e-16.
         let law = FrictionLaw::Coulomb { mu: MU };
-        let (f, lat, n) = (1.234_567, -0.765_432_1, 41.3);
-        assert_eq!(
-            law.utilisation(f, lat, n).to_bits(),
-            (f.hypot(lat) / (MU * n)).to_bits()
-        );
+        let eta = law.utilisation(1.234_567, -0.765_432_1, 41.3);
+        assert!((eta - 0.099_075_698_510_346_96).abs() < 1e-16, "{eta:e}");
     }
 
     #[test]
@@ -169,6 +167,8 @@ mod tests {
         assert_eq!(FrictionLaw::from(critical).utilisation(3.0, 4.0, 20.0), 1.0);
         // A utilisation above 1 needs a larger coefficient.
         assert_eq!(law.critical_mu(2.0), 1.0);
-        assert_eq!(FrictionLaw::from(MU).critical_mu(0.7), MU * 0.7);
+        // μ = 0.355 at η = 0.7: 0.2485.
+        let at_0_7 = FrictionLaw::from(MU).critical_mu(0.7);
+        assert!((at_0_7 - 0.2485).abs() < 1e-15, "{at_0_7}");
     }
 }

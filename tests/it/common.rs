@@ -123,3 +123,62 @@ pub fn cosim_within(args: &[&str], cwd: &Path, limit_s: u64) -> Output {
     }
     child.wait_with_output().unwrap()
 }
+
+/// A short straight scenario (0.6 m at 0.3 m/s: a few seconds of simulation) with `extra`
+/// TOML lines appended to `[trajectory]` and `tail` after it.
+pub fn tiny_scenario(name: &str, extra: &str, tail: &str) -> String {
+    format!(
+        "name = \"{name}\"\n[robot]\nurdf = {:?}\n[friction]\nmu = 0.355\n[trajectory]\npoints_m = [[0.0, 0.0], [0.2, 0.0], [0.4, 0.0], [0.6, 0.0]]\ncruise_speed_mps = 0.3\naccel_limit_mps2 = 0.5\n{extra}\n{tail}",
+        urdf().to_str().unwrap()
+    )
+}
+
+/// Names in `dir` that look like cosim temporaries.
+pub fn temporaries(dir: &Path) -> Vec<String> {
+    std::fs::read_dir(dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.contains("partial") || n.contains(".cosim-old"))
+        .collect()
+}
+
+/// `scenarios/paper.toml` at a constant 20 m/s (its paths absolute): the model's demand lifts a
+/// wheel before any slip.
+pub fn paper_at_20_mps() -> String {
+    std::fs::read_to_string(root().join("scenarios/paper.toml"))
+        .unwrap()
+        .replace("\"../", &format!("\"{}/", root().display()))
+        .replace(
+            "cruise_speed_mps = 0.2",
+            "cruise_speed_mps = 20\nprofile = \"paper_constant\"",
+        )
+}
+
+pub fn gallery(name: &str) -> PathBuf {
+    root().join("urdf/gallery").join(name)
+}
+
+pub fn load_gallery(name: &str) -> cosim::model::Robot {
+    cosim::model::load_robot(&gallery(name), &cosim::model::JointNames::default()).unwrap_or_else(|e| panic!("{name}: {e:#}"))
+}
+
+/// `cosim` with `ROS_PACKAGE_PATH` set to `ros_package_path` (or removed).
+pub fn cosim_env(args: &[&str], ros_package_path: Option<&Path>) -> Output {
+    let mut cmd = std::process::Command::new(env!("CARGO_BIN_EXE_cosim"));
+    cmd.args(args).current_dir(root());
+    match ros_package_path {
+        Some(p) => cmd.env("ROS_PACKAGE_PATH", p),
+        None => cmd.env_remove("ROS_PACKAGE_PATH"),
+    };
+    cmd.output().expect("the cosim binary runs")
+}
+
+#[track_caller]
+pub fn assert_input_error_naming(o: &Output, file: &str, element: &str) {
+    let err = stderr(o);
+    assert_eq!(o.status.code(), Some(2), "exit code; stderr: {err}");
+    assert!(!err.contains("panicked"), "panic: {err}");
+    assert!(err.contains(file), "does not name the file {file}: {err}");
+    assert!(err.contains(element), "does not name {element:?}: {err}");
+}

@@ -22,7 +22,7 @@ use crate::lateral::{
     CIRCLE_SPLIT_TOL, NEAR_CRITICAL_ETA_RMS_TOL, PAPER_ETA_RMS_TOL, REST_LATERAL_N,
     circle_split_error, scenario_with,
 };
-use crate::robots::{FOUR_SUPPORT_RMS_TOL, THREE_SUPPORT_RMS_TOL, four_and_three_support_rms};
+use crate::robot_physics::{FOUR_SUPPORT_RMS_TOL, THREE_SUPPORT_RMS_TOL, four_and_three_support_rms};
 
 /// Largest creep at 10° (the robot parked across the slope must hold), m in 5 s.
 const SLOPE_HELD_M: f64 = 1e-3;
@@ -166,7 +166,7 @@ fn tipping_is_a_result(apply: impl Fn(&mut EngineSettings)) -> Result<(), String
     let f = write(
         &scratch("formulations_tipping"),
         "fast.toml",
-        &crate::hostile::paper_at_20_mps(),
+        &crate::common::paper_at_20_mps(),
     );
     let mut s = Scenario::load(&f).unwrap();
     apply(&mut s.engine);

@@ -126,9 +126,32 @@ fn rust_files(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
     }
 }
 
+/// The crate root's re-exports (`pub use error::{Error, Result};` in `lib.rs`): item → the
+/// module it comes from, so that `crate::Result` counts as a use of `error`.
+fn root_reexports(src: &Path) -> BTreeMap<String, String> {
+    let lib = std::fs::read_to_string(src.join("lib.rs")).expect("src/lib.rs is readable");
+    let mut out = BTreeMap::new();
+    for line in code_only(&lib).lines() {
+        let Some(rest) = line.trim().strip_prefix("pub use ") else {
+            continue;
+        };
+        let Some((module, items)) = rest.trim_end_matches(';').split_once("::") else {
+            continue;
+        };
+        for item in items.trim_matches(|c| c == '{' || c == '}').split(',') {
+            let item = item.trim();
+            if !item.is_empty() {
+                out.insert(item.to_string(), module.to_string());
+            }
+        }
+    }
+    out
+}
+
 /// Module → the other top-level modules it references.
 fn import_graph() -> BTreeMap<String, BTreeSet<String>> {
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let reexports = root_reexports(&src);
     let mut files = Vec::new();
     rust_files(&src, &mut files);
     let mut graph: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
@@ -149,6 +172,7 @@ fn import_graph() -> BTreeMap<String, BTreeSet<String>> {
         uses.extend(
             crate_references(&code_only(&text))
                 .into_iter()
+                .map(|m| reexports.get(&m).cloned().unwrap_or(m))
                 .filter(|m| *m != module),
         );
     }

@@ -148,3 +148,20 @@ fn version_names_the_enabled_features() {
     };
     assert!(v.contains(expected), "{v}");
 }
+
+#[test]
+fn run_exits_1_when_a_gate_diverges() {
+    let dir = scratch("hostile_diverged");
+    let f = write(
+        &dir,
+        "t.toml",
+        &tiny_scenario("t", "", "[tolerances]\nmax_final_position_error_m = 0.0\n"),
+    );
+    let o = cosim(&["run", s(&f), "--out", s(&dir.join("o"))], &dir);
+    assert_eq!(o.status.code(), Some(1), "{}{}", stdout(&o), stderr(&o));
+    assert!(stdout(&o).contains("DIVERGED"));
+    assert!(
+        dir.join("o/summary.json").is_file(),
+        "a divergence still writes outputs"
+    );
+}

@@ -14,11 +14,10 @@
 use std::path::PathBuf;
 use std::process::Output;
 
+use cosim::model::{JointNames, Shape, load_robot, load_robot_with};
+use cosim::pipeline::run_scenario;
+use cosim::scenario::Scenario;
 use crate::common::*;
-
-fn gallery(name: &str) -> PathBuf {
-    root().join("urdf/gallery").join(name)
-}
 
 fn inspect(file: &std::path::Path, extra: &[&str]) -> Output {
     let mut args = vec!["inspect", file.to_str().unwrap()];
@@ -542,4 +541,366 @@ fn a_light_wheel_an_axis_along_the_robot_and_deep_nesting_are_refused_by_name() 
         &inspect(&deep, &[]),
         &["deep.urdf", "nests deeper than 100 elements"],
     );
+}
+
+#[test]
+fn wheels_and_casters_are_detected_whatever_their_names() {
+    for (file, left, right, casters) in [
+        (
+            "ros_box_caster.urdf",
+            "wheel_left_joint",
+            "wheel_right_joint",
+            vec!["caster_back_joint"],
+        ),
+        (
+            "two_rear_casters.urdf",
+            "wheel_left_joint",
+            "wheel_right_joint",
+            vec!["caster_back_right_joint", "caster_back_left_joint"],
+        ),
+        (
+            "front_rear_casters.urdf",
+            "left_drive",
+            "right_drive",
+            vec!["front_caster_swivel_joint", "rear_caster_joint"],
+        ),
+        (
+            "stl_visual.urdf",
+            "left_wheel_joint",
+            "right_wheel_joint",
+            vec!["caster_joint"],
+        ),
+    ] {
+        let r = load_gallery(file);
+        assert_eq!(
+            (r.left.joint.as_str(), r.right.joint.as_str()),
+            (left, right)
+        );
+        let found: Vec<&str> = r.casters.iter().map(|c| c.joint.as_str()).collect();
+        assert_eq!(found, casters, "{file}");
+        assert_eq!(r.detected.len(), 2, "{file}: {:?}", r.detected);
+    }
+    // The ROS-style tree: a massless root without <inertial>, a fixed chain (imu, scan) folded
+    // into the chassis; the wheel frames are rotated by rpy = -1.57 0 0 with axis 0 0 1.
+    let ros = load_gallery("ros_box_caster.urdf");
+    let p = ros.params();
+    assert_close(
+        p.mass_kg,
+        0.8257 + 2.0 * 0.0285 + 0.005 + 0.114,
+        1e-12,
+        "mass",
+    );
+    assert_close(p.wheel_radius_m, 0.033, 1e-15, "wheel radius");
+    assert_close(p.half_track_m, 0.08, 1e-12, "half track");
+    assert_close(
+        p.wheel_axial_inertia_kgm2,
+        1.552e-5,
+        1e-10,
+        "Iw about the rotated axle",
+    );
+    // Materials defined at the top level and used by name keep their colour (here on the
+    // collision box the missing base mesh falls back to).
+    let base = ros.visuals.iter().find(|v| v.link == "base_link").unwrap();
+    assert_eq!(base.rgba, [0.4, 0.4, 0.4, 1.0]);
+}
+
+#[test]
+fn inspect_detects_and_takes_overrides_through_the_binary() {
+    let ros = gallery("ros_box_caster.urdf");
+    let ros = ros.to_str().unwrap();
+    let o = cosim_env(&["inspect", ros], None);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    for needle in [
+        "left 'wheel_left_joint', right 'wheel_right_joint'",
+        "detected: wheels",
+        "detected: casters: 'caster_back_joint'",
+        "box 0.03 x 0.009 x 0.02 m",
+        "substitution: caster 'caster_back_joint'",
+        "static load caster",
+    ] {
+        assert!(out.contains(needle), "inspect lacks {needle:?}:\n{out}");
+    }
+    // Named joints are used as given and not reported as detected.
+    let o = cosim_env(
+        &[
+            "inspect",
+            ros,
+            "--left-wheel-joint",
+            "wheel_left_joint",
+            "--right-wheel-joint",
+            "wheel_right_joint",
+            "--caster-joint",
+            "caster_back_joint",
+        ],
+        None,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!stdout(&o).contains("detected:"), "{}", stdout(&o));
+    // A name that is not in the URDF names the field and the joint.
+    let o = cosim_env(&["inspect", ros, "--caster-joint", "no_such_joint"], None);
+    assert_input_error_naming(&o, "ros_box_caster.urdf", "robot.caster_joint");
+    assert!(stderr(&o).contains("no_such_joint"));
+    // The URDF's own wheel joint renamed: detection finds it, a stale name fails with the field.
+    let dir = scratch("robots_overrides");
+    let good = std::fs::read_to_string(urdf()).unwrap();
+    let renamed = dir.join("missing_joint.urdf");
+    std::fs::write(
+        &renamed,
+        good.replacen("name=\"left_wheel_joint\"", "name=\"lw\"", 1),
+    )
+    .unwrap();
+    let renamed = renamed.to_str().unwrap();
+    let o = cosim_env(&["inspect", renamed], None);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("left 'lw'"), "{}", stdout(&o));
+    let o = cosim_env(
+        &["inspect", renamed, "--left-wheel-joint", "left_wheel_joint"],
+        None,
+    );
+    assert_input_error_naming(&o, "missing_joint.urdf", "robot.left_wheel_joint");
+    // Two mirrored pairs of wheel joints on the ground (a second axle) are not a differential
+    // drive, named or not, until the second pair is named as casters.
+    let second_axle = good.replacen(
+        "</robot>",
+        r#"<link name="l2"><inertial><mass value="0.1"/><inertia ixx="1e-4" ixy="0" ixz="0" iyy="1e-4" iyz="0" izz="1e-4"/></inertial><collision><geometry><sphere radius="0.0475"/></geometry></collision></link>
+<link name="r2"><inertial><mass value="0.1"/><inertia ixx="1e-4" ixy="0" ixz="0" iyy="1e-4" iyz="0" izz="1e-4"/></inertial><collision><geometry><sphere radius="0.0475"/></geometry></collision></link>
+<joint name="l2_joint" type="continuous"><origin xyz="-0.3 0.15 0"/><parent link="base_link"/><child link="l2"/><axis xyz="0 1 0"/></joint>
+<joint name="r2_joint" type="continuous"><origin xyz="-0.3 -0.15 0"/><parent link="base_link"/><child link="r2"/><axis xyz="0 1 0"/></joint>
+</robot>"#,
+        1,
+    );
+    let two_axles = dir.join("two_axles.urdf");
+    std::fs::write(&two_axles, second_axle).unwrap();
+    let two_axles = two_axles.to_str().unwrap();
+    let o = cosim_env(&["inspect", two_axles], None);
+    assert_input_error_naming(&o, "two_axles.urdf", "robot (wheel joints)");
+    assert!(
+        stderr(&o).contains("not a differential drive (4 driven wheels"),
+        "{}",
+        stderr(&o)
+    );
+    let named = [
+        "inspect",
+        two_axles,
+        "--left-wheel-joint",
+        "left_wheel_joint",
+        "--right-wheel-joint",
+        "right_wheel_joint",
+        "--caster-joint",
+        "caster_joint",
+    ];
+    let o = cosim_env(&named, None);
+    assert_input_error_naming(&o, "two_axles.urdf", "not a differential drive");
+    let mut with_casters = named.to_vec();
+    with_casters.extend(["--caster-joint", "l2_joint", "--caster-joint", "r2_joint"]);
+    let o = cosim_env(&with_casters, None);
+    assert!(o.status.success(), "{}", stderr(&o));
+}
+
+#[test]
+fn package_uris_resolve_from_the_option_or_ros_package_path_and_never_fail() {
+    let stl = gallery("stl_visual.urdf");
+    let stl = stl.to_str().unwrap();
+    let urdf_dir = root().join("urdf");
+    // Not found: drawn as the collision primitive, with exactly one warning naming the URI.
+    let o = cosim_env(&["inspect", stl], None);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert_eq!(err.matches("warning:").count(), 1, "{err}");
+    assert!(err.contains("package://gallery/meshes/deck.stl"), "{err}");
+    let r = load_robot(&gallery("stl_visual.urdf"), &JointNames::default()).unwrap();
+    assert!(
+        r.visuals
+            .iter()
+            .any(|v| v.link == "base_link" && matches!(v.shape, Shape::Box { .. })),
+        "the deck falls back to its collision box"
+    );
+    // The relative mesh of the caster resolves against the URDF's folder and is drawn as is.
+    let is_mesh = |v: &cosim::model::VisualShape, file: &str| matches!(&v.shape, Shape::Mesh { path, .. } if path.ends_with(file));
+    assert!(r.visuals.iter().any(|v| is_mesh(v, "caster_cone.stl")));
+    // --package-path, and ROS_PACKAGE_PATH: found, no warning.
+    let dir = urdf_dir.to_str().unwrap();
+    for o in [
+        cosim_env(&["inspect", stl, "--package-path", dir], None),
+        cosim_env(&["inspect", stl], Some(&urdf_dir)),
+    ] {
+        assert!(o.status.success(), "{}", stderr(&o));
+        assert!(!stderr(&o).contains("warning"), "{}", stderr(&o));
+    }
+    let r = load_robot_with(
+        &gallery("stl_visual.urdf"),
+        &JointNames::default(),
+        &[urdf_dir],
+    )
+    .unwrap();
+    assert!(r.warnings.is_empty(), "{:?}", r.warnings);
+    assert!(r.visuals.iter().any(|v| is_mesh(v, "deck.stl")));
+}
+
+#[test]
+fn inspect_of_a_scenario_takes_package_paths_but_not_joint_names() {
+    let dir = scratch("robots_inspect_scenario_package_path");
+    let f = dir.join("stl.toml");
+    let urdf = gallery("stl_visual.urdf");
+    std::fs::write(
+        &f,
+        format!(
+            "[robot]\nurdf = {:?}\n\n[friction]\nmu = 0.355\n\n[trajectory]\npoints_m = [[0.0, 0.0], [0.3, 0.0], [0.6, 0.0], [0.9, 0.0]]\ncruise_speed_mps = 0.1\n",
+            urdf.to_str().unwrap()
+        ),
+    )
+    .unwrap();
+    let f = f.to_str().unwrap();
+    let unresolved = cosim_env(&["inspect", f], None);
+    assert!(unresolved.status.success(), "{}", stderr(&unresolved));
+    assert!(stderr(&unresolved).contains("package://gallery/meshes/deck.stl"));
+    let urdf_dir = root().join("urdf");
+    let resolved = cosim_env(
+        &["inspect", f, "--package-path", urdf_dir.to_str().unwrap()],
+        None,
+    );
+    assert!(resolved.status.success(), "{}", stderr(&resolved));
+    assert!(
+        !stderr(&resolved).contains("warning"),
+        "{}",
+        stderr(&resolved)
+    );
+    let named = cosim_env(&["inspect", f, "--left-wheel-joint", "x"], None);
+    assert_input_error_naming(&named, "stl.toml", "[robot]");
+}
+
+#[test]
+fn a_xacro_file_is_refused_with_the_advice_to_run_xacro() {
+    let dir = scratch("robots_xacro");
+    let f = dir.join("robot.urdf.xacro");
+    std::fs::write(
+        &f,
+        "<?xml version=\"1.0\"?>\n<robot name=\"r\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\">\n<xacro:property name=\"r\" value=\"0.03\"/>\n<link name=\"base_link\"/>\n</robot>\n",
+    )
+    .unwrap();
+    let o = cosim_env(&["inspect", f.to_str().unwrap()], None);
+    assert_input_error_naming(&o, "robot.urdf.xacro", "xacro");
+    assert!(stderr(&o).contains("run xacro") || stderr(&o).contains("xacro xacro"));
+}
+
+#[test]
+fn a_scenario_names_one_caster_or_several_but_not_both_ways() {
+    let dir = scratch("robots_scenario_names");
+    let base = |robot_lines: &str| {
+        format!(
+            "name = \"t\"\n[robot]\nurdf = {:?}\n{robot_lines}\n[friction]\nmu = 0.355\n[trajectory]\npoints_m = [[0.0, 0.0], [1.0, 0.0], [2.0, 0.0], [3.0, 0.0]]\n",
+            gallery("two_rear_casters.urdf").to_str().unwrap()
+        )
+    };
+    let write = |name: &str, text: String| {
+        let f = dir.join(name);
+        std::fs::write(&f, text).unwrap();
+        f
+    };
+    // The single `caster_joint` still works (three supports).
+    let one = write(
+        "one.toml",
+        base("caster_joint = \"caster_back_left_joint\""),
+    );
+    let s = Scenario::load(&one).unwrap();
+    assert_eq!(s.robot.casters.len(), 1);
+    assert_eq!(s.robot.casters[0].joint, "caster_back_left_joint");
+    // `caster_joints`, and nothing named (detected): both rear casters.
+    let list = "caster_joints = [\"caster_back_left_joint\", \"caster_back_right_joint\"]";
+    for f in [write("two.toml", base(list)), write("none.toml", base(""))] {
+        assert_eq!(Scenario::load(&f).unwrap().robot.casters.len(), 2);
+    }
+    let both = write(
+        "both.toml",
+        base(&format!(
+            "caster_joint = \"caster_back_left_joint\"\n{list}"
+        )),
+    );
+    let o = cosim_env(&["inspect", both.to_str().unwrap()], None);
+    assert_input_error_naming(&o, "both.toml", "robot.caster_joints");
+    let five = write(
+        "five.toml",
+        base("caster_joints = [\"a\", \"b\", \"c\", \"d\", \"e\"]"),
+    );
+    let o = cosim_env(&["inspect", five.to_str().unwrap()], None);
+    assert_input_error_naming(&o, "five.toml", "robot.caster_joints");
+    let twice = write(
+        "twice.toml",
+        base("caster_joints = [\"caster_back_left_joint\", \"caster_back_left_joint\"]"),
+    );
+    let o = cosim_env(&["inspect", twice.to_str().unwrap()], None);
+    assert_input_error_naming(&o, "twice.toml", "robot.caster_joints[1]");
+}
+
+#[test]
+fn gallery_scenarios_run_and_pass_their_gates() {
+    for name in ["gallery_ros_box_caster", "gallery_front_rear_casters"] {
+        let s = Scenario::load(&root().join(format!("scenarios/{name}.toml"))).unwrap();
+        let res = run_scenario(&s, |_, _| {}).unwrap();
+        assert!(
+            res.comparison.pass,
+            "{name}: gates {:?}",
+            res.comparison.gates
+        );
+        assert!(
+            res.comparison.static_load_error_rel <= 0.005,
+            "{name}: static load error {}",
+            res.comparison.static_load_error_rel
+        );
+    }
+}
+
+#[test]
+fn every_gallery_robot_inspects_runs_and_holds_its_gates_through_the_binary() {
+    let dir = scratch("robots_gallery_check");
+    for file in [
+        "ros_box_caster.urdf",
+        "two_rear_casters.urdf",
+        "front_rear_casters.urdf",
+        "stl_visual.urdf",
+    ] {
+        let urdf = gallery(file);
+        let o = cosim_env(&["inspect", urdf.to_str().unwrap()], None);
+        assert!(o.status.success(), "{file}: {}", stderr(&o));
+        let out = stdout(&o);
+        let line = out.lines().find(|l| l.contains("static loads ")).unwrap();
+        let sum = line.split("sum ").nth(1).unwrap();
+        let (a, b) = sum.split_once(" N = m g ").unwrap();
+        assert_eq!(
+            a,
+            b.trim_end_matches(" N"),
+            "{file}: loads sum to m g: {line}"
+        );
+        // A gentle S-bend with the wheel-speed PI (two of these robots have the CoM behind the
+        // axle), on the substep four supports need.
+        let four = load_gallery(file).casters.len() > 1;
+        let scenario = format!(
+            "name = {:?}\n[robot]\nurdf = {:?}\n[friction]\nmu = 0.355\n[trajectory]\npoints_m = [[0.0, 0.0], [0.4, 0.1], [0.8, 0.0], [1.2, -0.1], [1.6, 0.0]]\ncruise_speed_mps = 0.2\naccel_limit_mps2 = 0.3\ndt_s = {}\n[engine]\ndrive = \"feedforward_pi\"\npi_kp_nm_per_radps = 0.005\npi_ki_nm_per_rad = 0.05\n[tolerances]\nmax_static_load_error_rel = 0.005\nmax_path_divergence_m = 0.02\nmax_normal_load_rms_n = {}\n",
+            file.trim_end_matches(".urdf"),
+            urdf.to_str().unwrap(),
+            if four { 0.0005 } else { 0.001 },
+            0.003 * load_gallery(file).params().mass_kg * 9.81,
+        );
+        let f = dir.join(file.replace(".urdf", ".toml"));
+        std::fs::write(&f, scenario).unwrap();
+        let o = cosim_env(
+            &[
+                "check",
+                f.to_str().unwrap(),
+                "--out",
+                dir.join("out").to_str().unwrap(),
+            ],
+            Some(&root().join("urdf")),
+        );
+        assert!(o.status.success(), "{file}: {}\n{}", stdout(&o), stderr(&o));
+        eprintln!(
+            "{}",
+            stdout(&o)
+                .lines()
+                .filter(|l| l.contains("normal_load") || l.contains("static_load"))
+                .collect::<Vec<_>>()
+                .join("\n")
+        );
+    }
 }

@@ -259,3 +259,67 @@ fn a_urdf_with_more_links_than_the_bound_is_refused_at_once() {
         &["many.urdf", "10005 links", "10000"],
     );
 }
+
+#[test]
+fn extreme_numbers_do_not_panic() {
+    let dir = scratch("hostile_panics");
+    for pts in [
+        "[[0,0],[1e200,0],[2e200,0],[3e200,0]]",
+        "[[-1e308,0],[0,1e308],[1e308,0],[0,-1e308]]",
+    ] {
+        let text = tiny_scenario("t", "", "").replace(
+            "points_m = [[0.0, 0.0], [0.2, 0.0], [0.4, 0.0], [0.6, 0.0]]",
+            &format!("points_m = {pts}"),
+        );
+        let f = write(&dir, "huge.toml", &text);
+        for cmd in ["run", "path"] {
+            refused(
+                &cosim(&[cmd, s(&f)], &dir),
+                &["huge.toml", "trajectory.points_m"],
+            );
+        }
+    }
+}
+
+#[test]
+fn unbounded_work_is_refused_up_front() {
+    let dir = scratch("hostile_hangs");
+    let f = write(
+        &dir,
+        "settle.toml",
+        &tiny_scenario("t", "", "[engine]\nsettle_s = 1e9\n"),
+    );
+    refused(
+        &cosim(&["run", s(&f)], &dir),
+        &["settle.toml", "engine.settle_s"],
+    );
+    // 1 km at 0.2 m/s: 5e6 samples, refused with the reason before any simulation.
+    let text = tiny_scenario("t", "", "").replace(
+        "points_m = [[0.0, 0.0], [0.2, 0.0], [0.4, 0.0], [0.6, 0.0]]\ncruise_speed_mps = 0.3",
+        "points_m = [[0,0],[300,0],[600,10],[1000,0]]\ncruise_speed_mps = 0.2",
+    );
+    let f = write(&dir, "long.toml", &text);
+    refused(
+        &cosim(&["run", s(&f)], &dir),
+        &["long.toml", "trajectory.cruise_speed_mps", "samples"],
+    );
+}
+
+#[test]
+fn a_path_longer_than_a_kilometre_stays_on_the_ground() {
+    // The ground used to end at ±1 km: a wheel "left the ground" at the end of a 1 km path.
+    let dir = scratch("hostile_long");
+    let text = tiny_scenario("long", "", "").replace(
+        "points_m = [[0.0, 0.0], [0.2, 0.0], [0.4, 0.0], [0.6, 0.0]]\ncruise_speed_mps = 0.3\naccel_limit_mps2 = 0.5",
+        "points_m = [[0,0],[400,0],[800,0],[1200,0]]\ncruise_speed_mps = 10\naccel_limit_mps2 = 1",
+    );
+    let f = write(&dir, "long.toml", &text);
+    // Open loop at 10 m/s the contacts creep 0.6 % below the slip threshold and the robot ends
+    // 2.7 m off after 1.2 km, which the default off-path and creep gates fail (issue 20):
+    // `--allow-slip` reports that without failing, so this test still sees only the ground.
+    let o = cosim(
+        &["run", s(&f), "--out", s(&dir.join("o")), "--allow-slip"],
+        &dir,
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+}

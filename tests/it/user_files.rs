@@ -6,6 +6,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Output;
 
+
 use crate::common::*;
 
 /// A short straight scenario (0.6 m at 0.3 m/s).
@@ -278,4 +279,201 @@ fn a_killed_runs_temporaries_are_cleared_by_the_next_run() {
         .filter(|n| n.starts_with(".cosim-old"))
         .collect();
     assert!(left.is_empty(), "{left:?}");
+}
+
+#[test]
+fn an_output_folder_holding_a_users_file_is_left_intact() {
+    let dir = scratch("hostile_out_user");
+    let f = write(&dir, "t.toml", &tiny_scenario("t", "", ""));
+    let out = dir.join("mine");
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::write(out.join("notes.txt"), "precious").unwrap();
+    let o = cosim(&["run", s(&f), "--out", s(&out)], &dir);
+    refused(&o, &["mine", "--force"]);
+    assert_eq!(
+        std::fs::read_to_string(out.join("notes.txt")).unwrap(),
+        "precious"
+    );
+    // A regular file at --out is not turned into a folder either.
+    let file = write(&dir, "results", "a user's file");
+    refused(
+        &cosim(&["run", s(&f), "--out", s(&file)], &dir),
+        &["results"],
+    );
+    // Nor by a sweep or a check (refused before their computation).
+    let sweep = [
+        "sweep",
+        s(&f),
+        "--vary",
+        "speed=0.2",
+        "--no-engine-critical",
+    ];
+    refused(
+        &cosim(&[&sweep[..], &["--out", s(&file)]].concat(), &dir),
+        &["results"],
+    );
+    refused(
+        &cosim(&["check", s(&f), "--out", s(&file)], &dir),
+        &["results"],
+    );
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "a user's file");
+    // Never the working folder, an ancestor of it or of an input, or '/', even with --force.
+    for bad in [".", "/", "..", "sub/.", s(&dir)] {
+        let o = cosim(&["run", s(&f), "--out", bad, "--force"], &dir);
+        refused(&o, &["refusing"]);
+    }
+    let inputs = dir.join("inputs");
+    std::fs::create_dir_all(&inputs).unwrap();
+    let g = write(&inputs, "g.toml", &tiny_scenario("g", "", ""));
+    refused(
+        &cosim(&["run", s(&g), "--out", s(&inputs), "--force"], &dir),
+        &["input file"],
+    );
+    assert!(g.is_file());
+    assert!(temporaries(&dir).is_empty(), "{:?}", temporaries(&dir));
+}
+
+#[test]
+fn cosim_replaces_its_own_output_folder_and_force_replaces_others() {
+    let dir = scratch("hostile_out_own");
+    let f = write(&dir, "t.toml", &tiny_scenario("t", "", ""));
+    let out = dir.join("o");
+    let o = cosim(&["run", s(&f), "--out", s(&out)], &dir);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(out.join(".cosim-output").is_file());
+    let o = cosim(&["run", s(&f), "--out", s(&out)], &dir);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    // --force replaces a foreign folder; a 250-byte output name works (short temporaries).
+    let long = dir.join("x".repeat(250));
+    std::fs::create_dir_all(&long).unwrap();
+    std::fs::write(long.join("other.txt"), "x").unwrap();
+    let o = cosim(&["run", s(&f), "--out", s(&long), "--force"], &dir);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(long.join("summary.json").is_file() && !long.join("other.txt").exists());
+    // A name above 255 bytes is refused before the computation.
+    let o = cosim(&["run", s(&f), "--out", &"y".repeat(300)], &dir);
+    refused(&o, &["255"]);
+    assert!(temporaries(&dir).is_empty(), "{:?}", temporaries(&dir));
+}
+
+#[test]
+fn path_into_a_users_folder_is_refused_without_a_partial() {
+    let dir = scratch("hostile_path_dir");
+    let f = write(&dir, "t.toml", &tiny_scenario("t", "", ""));
+    let target = dir.join("existing");
+    std::fs::create_dir_all(&target).unwrap();
+    std::fs::write(target.join("features.csv"), "mine\n").unwrap();
+    refused(
+        &cosim(&["path", s(&f), "--out", s(&target)], &dir),
+        &["existing", "not written by cosim"],
+    );
+    assert_eq!(
+        std::fs::read_to_string(target.join("features.csv")).unwrap(),
+        "mine\n"
+    );
+    assert!(temporaries(&dir).is_empty(), "{:?}", temporaries(&dir));
+    assert!(
+        temporaries(&target).is_empty(),
+        "{:?}",
+        temporaries(&target)
+    );
+}
+
+#[test]
+fn sigterm_or_sighup_in_the_write_phase_leaves_no_temporary() {
+    signal_in_the_write_phase(libc::SIGTERM, "hostile_sigterm");
+    signal_in_the_write_phase(libc::SIGHUP, "hostile_sighup");
+}
+
+fn signal_in_the_write_phase(sig: libc::c_int, scratch_name: &str) {
+    use std::time::{Duration, Instant};
+    let dir = scratch(scratch_name);
+    let f = write(&dir, "t.toml", &tiny_scenario("t", "", ""));
+    let out = dir.join("o");
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_cosim"))
+        .args(["run", s(&f), "--out", s(&out)])
+        .current_dir(&dir)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let clock = Instant::now();
+    let mut seen = false;
+    while clock.elapsed() < Duration::from_secs(120) {
+        if !temporaries(&dir).is_empty() {
+            seen = true;
+            // SAFETY: sending a signal to our own child process by its id.
+            unsafe {
+                libc::kill(child.id() as libc::pid_t, sig);
+            }
+            break;
+        }
+        if child.try_wait().unwrap().is_some() {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(1));
+    }
+    let status = child.wait().unwrap();
+    assert!(seen, "the write phase was never seen (status {status:?})");
+    assert_eq!(
+        status.code(),
+        Some(128 + sig),
+        "exit code after signal {sig}"
+    );
+    assert!(temporaries(&dir).is_empty(), "{:?}", temporaries(&dir));
+    assert!(!out.exists(), "half an output was installed");
+}
+
+#[test]
+fn a_single_output_file_is_never_one_of_the_commands_inputs() {
+    let dir = scratch("hostile_out_is_input");
+    let f = write(&dir, "t.toml", &tiny_scenario("t", "", ""));
+    let before = std::fs::read(&f).unwrap();
+    refused(
+        &cosim(&["path", s(&f), "--out", s(&f), "--force"], &dir),
+        &["t.toml", "input of this command"],
+    );
+    assert_eq!(
+        std::fs::read(&f).unwrap(),
+        before,
+        "the scenario was overwritten"
+    );
+    // findings checks its output against every scenario and what they read, before computing.
+    let scenarios = dir.join("scenarios");
+    std::fs::create_dir_all(&scenarios).unwrap();
+    let g = write(&scenarios, "t.toml", &tiny_scenario("t", "", ""));
+    let before = std::fs::read(&g).unwrap();
+    let o = cosim(
+        &["findings", "--scenarios", s(&scenarios), "--out", s(&g)],
+        &dir,
+    );
+    refused(&o, &["t.toml", "input of this command"]);
+    assert_eq!(
+        std::fs::read(&g).unwrap(),
+        before,
+        "the scenario was overwritten"
+    );
+}
+
+#[test]
+fn force_never_replaces_a_folder_holding_a_mesh_the_urdf_reads() {
+    let dir = scratch("hostile_force_meshes");
+    let gallery = root().join("urdf/gallery");
+    std::fs::create_dir_all(dir.join("meshes")).unwrap();
+    let robot = dir.join("stl_visual.urdf");
+    std::fs::copy(gallery.join("stl_visual.urdf"), &robot).unwrap();
+    for m in ["caster_cone.stl", "deck.stl"] {
+        std::fs::copy(gallery.join("meshes").join(m), dir.join("meshes").join(m)).unwrap();
+    }
+    let text = tiny_scenario("t", "", "").replace(urdf().to_str().unwrap(), robot.to_str().unwrap());
+    let f = write(&dir, "t.toml", &text);
+    let meshes = dir.join("meshes");
+    refused(
+        &cosim(&["run", s(&f), "--out", s(&meshes), "--force"], &dir),
+        &["meshes"],
+    );
+    assert!(
+        meshes.join("caster_cone.stl").is_file(),
+        "the caster mesh was deleted"
+    );
 }
