@@ -235,11 +235,6 @@ impl TrajectorySpec {
         }
     }
 
-    /// Whether the reference's points come from a plan file.
-    pub fn from_file(&self) -> bool {
-        self.file.is_some()
-    }
-
     /// Checks the section against the bounds in the field docs; the error is (field, message)
     /// with the field relative to the section.
     pub fn validate(&self) -> Result<(), FieldError> {

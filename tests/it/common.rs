@@ -160,7 +160,8 @@ pub fn gallery(name: &str) -> PathBuf {
 }
 
 pub fn load_gallery(name: &str) -> cosim::model::Robot {
-    cosim::model::load_robot(&gallery(name), &cosim::model::JointNames::default()).unwrap_or_else(|e| panic!("{name}: {e:#}"))
+    cosim::model::load_robot(&gallery(name), &cosim::model::JointNames::default())
+        .unwrap_or_else(|e| panic!("{name}: {e:#}"))
 }
 
 /// `cosim` with `ROS_PACKAGE_PATH` set to `ros_package_path` (or removed).

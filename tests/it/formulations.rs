@@ -22,7 +22,9 @@ use crate::lateral::{
     CIRCLE_SPLIT_TOL, NEAR_CRITICAL_ETA_RMS_TOL, PAPER_ETA_RMS_TOL, REST_LATERAL_N,
     circle_split_error, scenario_with,
 };
-use crate::robot_physics::{FOUR_SUPPORT_RMS_TOL, THREE_SUPPORT_RMS_TOL, four_and_three_support_rms};
+use crate::robot_physics::{
+    FOUR_SUPPORT_RMS_TOL, THREE_SUPPORT_RMS_TOL, four_and_three_support_rms,
+};
 
 /// Largest creep at 10° (the robot parked across the slope must hold), m in 5 s.
 const SLOPE_HELD_M: f64 = 1e-3;
@@ -159,7 +161,7 @@ fn chosen() -> Vec<&'static Candidate> {
         .collect()
 }
 
-/// The paper's path at a constant 20 m/s (tests/it/hostile.rs): the model's demand lifts a
+/// The paper's path at a constant 20 m/s (tests/it/common.rs): the model's demand lifts a
 /// wheel, a result; an engine that loses a wheel for longer than `max_airborne_s` turns it into
 /// an engine-health error. `Ok` when it stays a result, else the error.
 fn tipping_is_a_result(apply: impl Fn(&mut EngineSettings)) -> Result<(), String> {

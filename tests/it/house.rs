@@ -11,7 +11,9 @@ const FLOORS: &[&[&str]] = &[
     // Foundations: errors and bounded reads, units and number formatting, the OS calls, series
     // helpers, the TOML reader, the finiteness check, and output safety (which paths a command
     // may write, writing them whole or not at all).
-    &["error", "units", "os", "series", "config", "finite", "output"],
+    &[
+        "error", "units", "os", "series", "config", "finite", "output",
+    ],
     // File formats read as input: ROS 2 bags (their writer uses `output`).
     &["bag"],
     &["model"],

@@ -34,7 +34,7 @@ fn write_named(dir: &Path, name: &str, text: &str) -> String {
 fn bad_urdfs_are_rejected_with_the_element_named() {
     let dir = scratch("bad_urdf");
     let good = std::fs::read_to_string(urdf()).unwrap();
-    // A named joint that is missing: tests/it/robots.rs (joints are detected unless named).
+    // A named joint that is missing: tests/it/published.rs (joints are detected unless named).
     let cases: [(&str, &str, &str, &str); 7] = [
         (
             "fixed_wheel.urdf",
@@ -257,7 +257,8 @@ fn nonsense_is_refused_with_the_field_named() {
             "trajectory.cruise_speed_mps",
         ),
         (
-            tiny_scenario("t", "", "").replace("accel_limit_mps2 = 0.5", "accel_limit_mps2 = 1e-300"),
+            tiny_scenario("t", "", "")
+                .replace("accel_limit_mps2 = 0.5", "accel_limit_mps2 = 1e-300"),
             "trajectory.accel_limit_mps2",
         ),
         (spin("spin_angle_rad = 1e-300"), "trajectory.spin_angle_rad"),
@@ -429,7 +430,11 @@ fn a_robot_balancing_on_its_wheels_is_refused_with_the_support_named() {
     // The paper robot with 5 kg on the chassis: at x = -0.09 m the caster keeps 1.4 % of the
     // weight (under the 2 % bound), at x = -0.08 m 3 %.
     let at = |x: f64| format!("[payload]\nmass_kg = 5.0\nposition_m = [{x}, 0.0, 0.05]\n");
-    let tipping = write(&dir, "tipping.toml", &tiny_scenario("tipping", "", &at(-0.09)));
+    let tipping = write(
+        &dir,
+        "tipping.toml",
+        &tiny_scenario("tipping", "", &at(-0.09)),
+    );
     refused(
         &cosim(&["run", s(&tipping)], &dir),
         &[

@@ -128,7 +128,11 @@ fn mutated(field: usize, v: f64) -> String {
         ),
         2 => tiny_scenario("p", &format!("jerk_limit_mps3 = {x}"), ""),
         3 => tiny_scenario("p", &format!("dt_s = {x}"), ""),
-        4 => replaced(&tiny_scenario("p", "", ""), "mu = 0.355", &format!("mu = {x}")),
+        4 => replaced(
+            &tiny_scenario("p", "", ""),
+            "mu = 0.355",
+            &format!("mu = {x}"),
+        ),
         5 => tiny_scenario("p", "", &format!("[payload]\nmass_kg = {x}\n")),
         6 => tiny_scenario(
             "p",

@@ -9,15 +9,18 @@
 //! - not a differential drive (`four_wheels`): refused, unless the others are named casters;
 //! - already-expanded files with the xacro namespace (`expanded_caster`) load; urdf-rs's parse
 //!   errors name the element and line;
-//! - every problem of a file in one message; a light link with a bad inertia repaired.
+//! - every problem of a file in one message; a light link with a bad inertia repaired;
+//! - real ROS-style trees (the gallery in `urdf/gallery`): wheels and casters detected whatever
+//!   their names, overrides and package URIs through `inspect`, xacro files refused, the gallery
+//!   scenarios run and hold their gates.
 
 use std::path::PathBuf;
 use std::process::Output;
 
+use crate::common::*;
 use cosim::model::{JointNames, Shape, load_robot, load_robot_with};
 use cosim::pipeline::run_scenario;
 use cosim::scenario::Scenario;
-use crate::common::*;
 
 fn inspect(file: &std::path::Path, extra: &[&str]) -> Output {
     let mut args = vec!["inspect", file.to_str().unwrap()];

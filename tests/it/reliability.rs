@@ -1,6 +1,7 @@
 //! Hostile inputs of the second sweep (issue 23): no input hangs or is read without bound and
 //! nothing is silently truncated (the grid that cannot finish and the spreadsheet-safe sweep
-//! CSV are tested in `sweep.rs`).
+//! CSV are tested in `sweep.rs`); and those of the first (issue 14): extreme numbers never
+//! panic, unbounded work is refused up front.
 
 use std::path::Path;
 

@@ -1,17 +1,19 @@
 //! Robots as published (issue 19, items 3, 7, 8, 9), through the binary on gallery robots
 //! written for the tests: heavy wheels on a light chassis (the caster stand-ins' share), wheels
 //! that collide as meshes, COLLADA visuals in the recording, and the plausibility report on
-//! placeholder inertias.
+//! placeholder inertias; and one to four casters of any shape: where they touch, static loads
+//! and acceleration against closed forms, the equal-stiffness rule of four supports, meshes in
+//! the recording.
 
 use std::path::{Path, PathBuf};
 use std::process::Output;
 
+use crate::common::*;
 use cosim::dynamics::normal_loads;
 use cosim::engine::{DriveCommand, EngineSettings, StartState, run, settle_report};
 use cosim::model::Robot;
 use cosim::pipeline::run_scenario;
 use cosim::scenario::Scenario;
-use crate::common::*;
 
 /// `cosim` run from the repository root without `ROS_PACKAGE_PATH`.
 fn cosim_clean(args: &[&str]) -> Output {

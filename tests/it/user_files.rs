@@ -1,11 +1,13 @@
 //! Every command that writes keeps a user's files (issue 23, data): one rule for `run`, `path`,
 //! `sweep`, `sweep-merge`, `check`, `bench` and `findings` — cosim writes only into folders it
 //! wrote (a `.cosim-output` marker that is a regular file) or new or empty ones, unless
-//! `--force`; a killed run's temporaries are cleared by the next run beside them.
+//! `--force`; a killed run's temporaries are cleared by the next run beside them. And the
+//! output folder's own rules (issue 14): a user's file in it is left intact, a path into a
+//! user's folder is refused without a partial, a signal in the write phase leaves no
+//! temporary, `--force` never replaces one of the command's inputs.
 
 use std::path::{Path, PathBuf};
 use std::process::Output;
-
 
 use crate::common::*;
 
@@ -465,7 +467,8 @@ fn force_never_replaces_a_folder_holding_a_mesh_the_urdf_reads() {
     for m in ["caster_cone.stl", "deck.stl"] {
         std::fs::copy(gallery.join("meshes").join(m), dir.join("meshes").join(m)).unwrap();
     }
-    let text = tiny_scenario("t", "", "").replace(urdf().to_str().unwrap(), robot.to_str().unwrap());
+    let text =
+        tiny_scenario("t", "", "").replace(urdf().to_str().unwrap(), robot.to_str().unwrap());
     let f = write(&dir, "t.toml", &text);
     let meshes = dir.join("meshes");
     refused(
