@@ -160,7 +160,7 @@ pub(crate) const PLAN_PERIOD_S: f64 = 0.02;
 /// The friction-limited motion every [`PLAN_PERIOD_S`] (and its last sample): (t, x, y, θ,
 /// V, Ω).
 pub(crate) fn plan_rows(r: &Reference) -> Vec<[f64; 6]> {
-    let stride = ((PLAN_PERIOD_S / r.dt_s()).round() as usize).max(1);
+    let stride = crate::series::samples_per_period(PLAN_PERIOD_S, r.dt_s());
     let last = r.samples.len().saturating_sub(1);
     r.samples
         .iter()

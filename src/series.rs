@@ -11,6 +11,13 @@ pub(crate) fn stride(len: usize, most: usize) -> usize {
     len.div_ceil(most.max(1)).max(1)
 }
 
+/// The stride of a series sampled every `dt_s` that shows it about every `period_s`: the
+/// nearest whole number of samples, at least 1 (the one rule for the recording's time series
+/// and frames and the plan's rows).
+pub(crate) fn samples_per_period(period_s: f64, dt_s: f64) -> usize {
+    ((period_s / dt_s).round() as usize).max(1)
+}
+
 /// A closed time interval, s.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Interval {

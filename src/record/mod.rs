@@ -125,7 +125,7 @@ fn log_frames(
         .min(res.analytic.reference.samples.len())
         .min(res.analytic.prediction.samples.len());
     let dt = res.scenario.trajectory.dt_s;
-    let frame_every = ((FRAME_PERIOD_S / dt).round() as usize).max(1);
+    let frame_every = crate::series::samples_per_period(FRAME_PERIOD_S, dt);
     let mut wheel_angle_rad = [0.0f64; 2];
     for k in 0..n {
         let s = &res.engine.steps[k];

@@ -54,7 +54,7 @@ pub(super) fn log_series(
     let steps = &res.engine.steps;
     let dyns = &res.analytic.prediction.samples;
     let n = steps.len().min(reference.len()).min(dyns.len());
-    let every = ((SERIES_PERIOD_S / res.scenario.trajectory.dt_s).round() as usize).max(1);
+    let every = crate::series::samples_per_period(SERIES_PERIOD_S, res.scenario.trajectory.dt_s);
     let idx: Vec<usize> = (0..n).step_by(every).collect();
     let times: Vec<f64> = idx.iter().map(|&k| steps[k].t_s).collect();
     let mut groups: BTreeMap<String, GroupValues> = BTreeMap::new();
