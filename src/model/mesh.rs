@@ -71,7 +71,7 @@ fn extension(path: &Path) -> Option<String> {
 }
 
 /// The vertices of an STL, OBJ or COLLADA (`.dae`) file, in its own frame (a COLLADA file's
-/// `<unit>` and up axis applied, see [`triangles`]). Errors name the file and what is wrong.
+/// `<unit>` and up axis applied, see [`collada`]). Errors name the file and what is wrong.
 pub(super) fn vertices(path: &Path) -> Result<Vec<Vector3<f64>>, String> {
     let bytes = crate::error::read_bytes(path).map_err(|e| e.to_string())?;
     let in_file = |e: String| format!("{}: {e}", path.display());
