@@ -11,7 +11,8 @@
 //! [`compare`]s them; [`report`] and [`record`] write the results, through [`output`] (which
 //! paths a command may write, and writing them whole or not at all); [`cli`] sits on top. Below
 //! them all, `finite` finds a non-finite number in a result and [`error`] reads bounded input
-//! files.
+//! files. The floors are drawn in `docs/house.md` and checked by `tests/it/house.rs`: no module
+//! uses one above it, and the imports have no cycle.
 //!
 //! The library's surface is what a program using cosim needs: [`Scenario::load`],
 //! [`run_scenario`] and its [`RunResult`], the writers ([`report::check_and_write`] into an
