@@ -156,11 +156,7 @@ impl Comparison {
     /// The first engine slip onset over both wheels, s (`None`: the engine's wheels do not
     /// slip).
     pub fn first_engine_slip_s(&self) -> Option<f64> {
-        self.slip
-            .iter()
-            .filter_map(|s| s.engine.first())
-            .map(|i| i.start_s)
-            .reduce(f64::min)
+        super::verdict::first_onset([&self.slip[0].engine, &self.slip[1].engine]).map(|(_, t)| t)
     }
 
     /// The agreement's verdict in words: `model and engine AGREE (n gates hold)`,

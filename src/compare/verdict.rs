@@ -91,8 +91,9 @@ pub struct PathVerdict {
     pub wheel_lifts_at: Option<PathPoint>,
 }
 
-/// The first onset over the two wheels' intervals, with its wheel.
-fn first_onset(intervals: [&[Interval]; 2]) -> Option<(usize, f64)> {
+/// The first onset over the two wheels' intervals, with its wheel (the one rule, also behind
+/// [`super::Comparison::first_engine_slip_s`]).
+pub(super) fn first_onset(intervals: [&[Interval]; 2]) -> Option<(usize, f64)> {
     (0..2)
         .filter_map(|w| intervals[w].first().map(|i| (w, i.start_s)))
         .min_by(|a, b| a.1.total_cmp(&b.1))
