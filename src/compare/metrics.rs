@@ -153,6 +153,12 @@ impl Comparison {
             .all(|g| g.question != Question::Path || g.pass)
     }
 
+    /// The first engine slip onset over both wheels, s (`None`: the engine's wheels do not
+    /// slip).
+    pub fn first_engine_slip_s(&self) -> Option<f64> {
+        super::verdict::first_onset([&self.slip[0].engine, &self.slip[1].engine]).map(|(_, t)| t)
+    }
+
     /// The agreement's verdict in words: `model and engine AGREE (n gates hold)`,
     /// `DISAGREE (metric, metric)`, or, with no agreement gate, each side's slip.
     pub fn agreement_words(&self) -> String {
@@ -196,6 +202,12 @@ pub const DEFAULT_MAX_CREEP_FRACTION: f64 = 0.0025;
 /// friction reads μN to 1e-4).
 pub const ENGINE_AT_LIMIT_ETA: f64 = 0.999;
 
+/// Whether both of the engine's wheel contacts are at the friction limit at this step (η ≥
+/// [`ENGINE_AT_LIMIT_ETA`] on both: the robot slides as a whole).
+pub fn both_contacts_at_limit(step: &EngineStep) -> bool {
+    step.eta[0].min(step.eta[1]) >= ENGINE_AT_LIMIT_ETA
+}
+
 /// Inputs of a [`Comparer`]: everything but the samples, which it is fed one at a time.
 pub struct CompareInputs<'a> {
     /// Analytic prediction (its aggregates and slip intervals cover every sample).
@@ -204,7 +216,9 @@ pub struct CompareInputs<'a> {
     pub features: &'a [PathFeature],
     /// Analytic static loads, N.
     pub static_loads_n: [f64; 3],
-    /// μ both sides were meant to use.
+    /// The model's μ (the scenario's `friction.mu`): the engine's contact μ is checked against
+    /// it (`contact_mu_error`, a consistency figure like the mass and the loads), so a
+    /// deliberate `friction.engine_mu` shows there as the difference it is.
     pub mu: f64,
     /// Slip thresholds.
     pub thresholds: &'a SlipThresholds,
@@ -341,9 +355,7 @@ impl<'a> Comparer<'a> {
         if self.predicted_friction_limit_at_s.is_none() && d.eta[0].max(d.eta[1]) > 1.0 {
             self.predicted_friction_limit_at_s = Some(d.t_s);
         }
-        if self.engine_friction_limit_at_s.is_none()
-            && e.eta[0].min(e.eta[1]) >= ENGINE_AT_LIMIT_ETA
-        {
+        if self.engine_friction_limit_at_s.is_none() && both_contacts_at_limit(e) {
             self.engine_friction_limit_at_s = Some(e.t_s);
         }
         while let Some(&f) = self.feature_order.get(self.next_feature) {
@@ -734,12 +746,7 @@ fn expectation_gates(c: &Comparison, e: &Expectations) -> Vec<Gate> {
         out.push(Gate::equals("predicted_slip", c.predicted_slip, x).about_path());
     }
     if let Some(window) = e.engine_slip_onset_window_s {
-        let first = c
-            .slip
-            .iter()
-            .filter_map(|s| s.engine.first())
-            .map(|i| i.start_s)
-            .reduce(f64::min);
+        let first = c.first_engine_slip_s();
         // No engine slip is a missed expectation (a diverged gate), written as −1 s.
         let gate = match first {
             Some(t) => Gate::within("engine_slip_onset_s", t, window),

@@ -288,6 +288,8 @@ impl<'a> SampleStream<'a> {
                 }
                 self.theta_prev = Some(theta);
                 let (k1, k2) = (g.curvature_1pm, g.curvature_rate_1pm2);
+                let (omega_radps, omega_dot_radps2) =
+                    OmegaConvention::Kinematic.yaw_rate(v, a, k1, k2);
                 Sample {
                     t_s: t,
                     s_m: s,
@@ -298,8 +300,8 @@ impl<'a> SampleStream<'a> {
                     dkappa_ds_1pm2: k2,
                     v_mps: v,
                     v_dot_mps2: a,
-                    omega_radps: v * k1,
-                    omega_dot_radps2: a * k1 + v * v * k2,
+                    omega_radps,
+                    omega_dot_radps2,
                 }
             }
             None => {
@@ -324,7 +326,7 @@ impl<'a> SampleStream<'a> {
             x.omega_dot_radps2 = 0.0;
         }
         if self.paper {
-            x.omega_radps = 2.0 * x.v_mps * x.kappa_1pm;
+            x.omega_radps = OmegaConvention::Paper.yaw_rate_factor() * x.v_mps * x.kappa_1pm;
         }
         Some(x)
     }

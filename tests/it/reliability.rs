@@ -1,6 +1,7 @@
 //! Hostile inputs of the second sweep (issue 23): no input hangs or is read without bound and
 //! nothing is silently truncated (the grid that cannot finish and the spreadsheet-safe sweep
-//! CSV are tested in `sweep.rs`).
+//! CSV are tested in `sweep.rs`); and those of the first (issue 14): extreme numbers never
+//! panic, unbounded work is refused up front.
 
 use std::path::Path;
 
@@ -258,4 +259,69 @@ fn a_urdf_with_more_links_than_the_bound_is_refused_at_once() {
         &cosim_within(&["inspect", s(&u)], &dir, 60),
         &["many.urdf", "10005 links", "10000"],
     );
+}
+
+#[test]
+fn extreme_numbers_do_not_panic() {
+    let dir = scratch("hostile_panics");
+    for pts in [
+        "[[0,0],[1e200,0],[2e200,0],[3e200,0]]",
+        "[[-1e308,0],[0,1e308],[1e308,0],[0,-1e308]]",
+    ] {
+        let text = tiny_scenario("t", "", "").replace(
+            "points_m = [[0.0, 0.0], [0.2, 0.0], [0.4, 0.0], [0.6, 0.0]]",
+            &format!("points_m = {pts}"),
+        );
+        let f = write(&dir, "huge.toml", &text);
+        for cmd in ["run", "path"] {
+            refused(
+                &cosim(&[cmd, s(&f)], &dir),
+                &["huge.toml", "trajectory.points_m"],
+            );
+        }
+    }
+}
+
+#[test]
+fn unbounded_work_is_refused_up_front() {
+    let dir = scratch("hostile_hangs");
+    let f = write(
+        &dir,
+        "settle.toml",
+        &tiny_scenario("t", "", "[engine]\nsettle_s = 1e9\n"),
+    );
+    refused(
+        &cosim(&["run", s(&f)], &dir),
+        &["settle.toml", "engine.settle_s"],
+    );
+    // 10 km at 0.2 m/s with dt = 0.1 ms: 5e8 samples (above 1e8), refused with the reason
+    // before any simulation.
+    let text = tiny_scenario("t", "", "").replace(
+        "points_m = [[0.0, 0.0], [0.2, 0.0], [0.4, 0.0], [0.6, 0.0]]\ncruise_speed_mps = 0.3",
+        "points_m = [[0,0],[3000,0],[6000,10],[10000,0]]\ncruise_speed_mps = 0.2\ndt_s = 0.0001",
+    );
+    let f = write(&dir, "long.toml", &text);
+    refused(
+        &cosim(&["run", s(&f)], &dir),
+        &["long.toml", "trajectory.cruise_speed_mps", "samples"],
+    );
+}
+
+#[test]
+fn a_path_longer_than_a_kilometre_stays_on_the_ground() {
+    // The ground used to end at ±1 km: a wheel "left the ground" at the end of a 1 km path.
+    let dir = scratch("hostile_long");
+    let text = tiny_scenario("long", "", "").replace(
+        "points_m = [[0.0, 0.0], [0.2, 0.0], [0.4, 0.0], [0.6, 0.0]]\ncruise_speed_mps = 0.3\naccel_limit_mps2 = 0.5",
+        "points_m = [[0,0],[400,0],[800,0],[1200,0]]\ncruise_speed_mps = 10\naccel_limit_mps2 = 1",
+    );
+    let f = write(&dir, "long.toml", &text);
+    // Open loop at 10 m/s the contacts creep 0.6 % below the slip threshold and the robot ends
+    // 2.7 m off after 1.2 km, which the default off-path and creep gates fail (issue 20):
+    // `--allow-slip` reports that without failing, so this test still sees only the ground.
+    let o = cosim(
+        &["run", s(&f), "--out", s(&dir.join("o")), "--allow-slip"],
+        &dir,
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
 }
