@@ -294,7 +294,13 @@ impl CreepSum {
         if open_run_dropped {
             self.flush();
         }
-        let (distance_m, rolled_m, n, dt_s) = (self.distance_m, self.rolled_m, self.n, self.dt_s);
+        Creep::of_sums(self.distance_m, self.rolled_m, self.n, self.dt_s)
+    }
+}
+
+impl Creep {
+    /// The creep of `n` counted steps of `dt_s` that slid `distance_m` while rolling `rolled_m`.
+    fn of_sums(distance_m: f64, rolled_m: f64, n: usize, dt_s: f64) -> Creep {
         Creep {
             distance_m,
             mean_speed_mps: if n > 0 {
@@ -437,19 +443,7 @@ mod tests {
             rolled_m += (r.v_mps + half_track_m * r.omega_radps).abs() * dt_s;
             n += 1;
         }
-        Creep {
-            distance_m,
-            mean_speed_mps: if n > 0 {
-                distance_m / (n as f64 * dt_s)
-            } else {
-                0.0
-            },
-            fraction_of_rolled: if rolled_m > 0.0 {
-                distance_m / rolled_m
-            } else {
-                0.0
-            },
-        }
+        Creep::of_sums(distance_m, rolled_m, n, dt_s)
     }
 
     #[test]
