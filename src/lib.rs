@@ -24,6 +24,7 @@
 //! (`os`, the only libc user), the finiteness check (`finite`) and the small series helpers
 //! (`series`).
 
+pub(crate) mod backend;
 pub mod bag;
 pub(crate) mod bench;
 pub mod cli;
@@ -37,6 +38,8 @@ pub(crate) mod finite;
 pub mod friction;
 pub(crate) mod inspect;
 pub mod model;
+#[cfg(feature = "mujoco")]
+pub mod mujoco;
 pub(crate) mod os;
 pub mod output;
 pub mod pipeline;

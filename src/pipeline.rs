@@ -10,7 +10,7 @@ use crate::dynamics::{
     ProfilePoint, critical_payload_kg, critical_speed_mps, friction_limited_profile,
     geometry_table, normal_loads, predict,
 };
-use crate::engine::{DriveCommand, EngineRun, StartState, run};
+use crate::engine::{DriveCommand, EngineRun, StartState};
 use crate::error::{Error, Result};
 use crate::model::DdmrParams;
 use crate::scenario::Scenario;
@@ -429,7 +429,7 @@ pub(crate) fn engine_run(
     a: &Analytic,
     progress: impl FnMut(usize, usize),
 ) -> Result<EngineRun> {
-    run(
+    crate::backend::run(
         &s.robot,
         s.engine_friction_law(),
         &s.engine,

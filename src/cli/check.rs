@@ -26,6 +26,8 @@ pub(super) struct CheckCommand {
     allow: super::AllowSlip,
     #[command(flatten)]
     force: Force,
+    #[command(flatten)]
+    confirm: super::confirm::ConfirmFlag,
 }
 
 impl CheckCommand {
@@ -35,6 +37,9 @@ impl CheckCommand {
         } else {
             self.scenarios.clone()
         };
+        if self.confirm.confirm {
+            super::confirm::check_available(&files[0])?;
+        }
         // Load every scenario first: a bad file is an input error (exit 2), not a divergence.
         let mut scenarios = load_all(&expand_scenario_paths(&files)?)?;
         for s in &mut scenarios {
@@ -52,6 +57,7 @@ impl CheckCommand {
         let results = check_all(&scenarios);
         print_results(&results);
         let tally = Tally::of(&results);
+        let engines_agree = !self.confirm.confirm || super::confirm::confirm_all(out, &results)?;
         write_reports(out, &results, clock.elapsed().as_secs_f64())?;
         if let Some(file) = &summary {
             file.append(&summary_md(&results))?;
@@ -71,7 +77,7 @@ impl CheckCommand {
         );
         Ok(if tally.errored > 0 {
             Outcome::Errored
-        } else if tally.all_pass {
+        } else if tally.all_pass && engines_agree {
             Outcome::Ok
         } else {
             Outcome::Diverged

@@ -3,6 +3,7 @@
 
 mod bench;
 mod check;
+mod confirm;
 mod findings;
 mod friction;
 mod inspect;

@@ -57,6 +57,8 @@ pub(super) struct RunCommand {
     allow: super::AllowSlip,
     #[command(flatten)]
     package_paths: PackagePaths,
+    #[command(flatten)]
+    confirm: super::confirm::ConfirmFlag,
 }
 
 impl RunCommand {
@@ -67,6 +69,7 @@ impl RunCommand {
             self.force,
             self.allow.allow_slip,
             &self.package_paths.package_path,
+            self.confirm.confirm,
         )
     }
 }
@@ -77,24 +80,36 @@ fn run(
     force: bool,
     allow_slip: bool,
     package_paths: &[PathBuf],
+    confirm: bool,
 ) -> crate::Result<Outcome> {
+    if confirm {
+        super::confirm::check_available(file)?;
+    }
     let mut s = Scenario::load_with_package_paths(file, package_paths)?;
     s.expect.slip_allowed = allow_slip;
     let dir = out.unwrap_or_else(|| default_out(&s));
     // Before the computation: a refused output path costs nothing.
     check_out(&s, &dir, force)?;
     let res = run_with_progress(&s)?;
+    let confirmation = confirm
+        .then(|| super::confirm::confirm_run(&s, &res.analytic, &res.engine, &res.comparison))
+        .transpose()?;
     // Again at write time: the folder may have changed during the run. The finiteness check
     // runs beside the writers; nothing is moved into place unless it holds.
     check_and_write(&res, &check_out(&s, &dir, force)?)?;
     print_verdict(&res);
+    if let Some(c) = &confirmation {
+        super::confirm::add_to_summary(&dir, c)?;
+        super::confirm::print(&res.scenario.name, c);
+    }
     println!("outputs in {}", dir.display());
     if !crate::record::ENABLED {
         println!(
             "  no recording.rrd: this cosim was built without the `record` feature (cargo install --path . with the default features writes one)"
         );
     }
-    Ok(if res.comparison.pass {
+    let engines_agree = confirmation.as_ref().is_none_or(|c| c.agree);
+    Ok(if res.comparison.pass && engines_agree {
         Outcome::Ok
     } else {
         Outcome::Diverged

@@ -1,6 +1,7 @@
 //! Predicted vs simulated: slip intervals, creep, divergence, loads, torques; the path's
 //! verdict and the agreement's, and the gates of a check. Takes plain outputs of the other modules.
 
+pub mod confirm;
 mod metrics;
 mod spec;
 mod verdict;

@@ -25,9 +25,17 @@ mod run;
 mod settings;
 mod types;
 
+#[cfg(feature = "mujoco")]
+pub(crate) use control::Actuation;
 #[doc(hidden)]
 pub use drive::slope_creep_m;
+#[cfg(feature = "mujoco")]
+pub(crate) use physics::Physics;
+#[cfg(feature = "mujoco")]
+pub(crate) use run::run_on;
 pub use run::{run, settle_report};
 pub(crate) use settings::MAX_CONTACT_FREQUENCY_TIMES_DT;
-pub use settings::{CasterMount, DriveMode, EngineSettings, FrictionFormulation, JointFormulation};
+pub use settings::{
+    Backend, CasterMount, DriveMode, EngineSettings, FrictionFormulation, JointFormulation,
+};
 pub use types::{Consistency, DriveCommand, EngineRun, EngineStep, StartState};

@@ -43,7 +43,7 @@ pub fn run(
 
 /// [`run`] on the physics world `sim` (the robot standing at `start`, built from `robot` with
 /// `settings`).
-pub(super) fn run_on(
+pub(crate) fn run_on(
     mut sim: impl Physics,
     robot: &Robot,
     settings: &EngineSettings,

@@ -17,6 +17,18 @@ const MIN_CONTACT_FREQUENCY_HZ: f64 = 10.0;
 /// Stiffest contact accepted, Hz.
 const MAX_CONTACT_FREQUENCY_HZ: f64 = 1.0e4;
 
+/// Which physics engine steps the robot's world.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Backend {
+    /// rapier3d (f64), this module (the default).
+    #[default]
+    Rapier,
+    /// MuJoCo (`src/mujoco`, behind the `mujoco` cargo feature; a build without it refuses the
+    /// scenario).
+    Mujoco,
+}
+
 /// How the analytic torques drive the engine's wheels.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, Default)]
 #[serde(rename_all = "snake_case")]
@@ -96,6 +108,9 @@ impl CasterMount {
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct EngineSettings {
+    /// The physics engine: `rapier` or `mujoco` (default `rapier`; `mujoco` needs a build with
+    /// `--features mujoco`, docs/mujoco.md). The rapier-only keys below are ignored by MuJoCo.
+    pub backend: Backend,
     /// Solver substeps per step (rapier's `num_solver_iterations`; default 4, 1..=100; keep
     /// dt / iterations ≤ 0.25 ms: 2 substeps of 2 passes hold the closed forms but let the
     /// paper robot at 20 m/s lose a wheel, docs/engine-formulation.md).
@@ -153,6 +168,7 @@ pub struct EngineSettings {
 impl Default for EngineSettings {
     fn default() -> Self {
         EngineSettings {
+            backend: Backend::Rapier,
             solver_iterations: 4,
             pgs_iterations: 1,
             stabilization_iterations: 1,
@@ -180,6 +196,12 @@ impl EngineSettings {
     /// checked; the time step's bound `MAX_CONTACT_FREQUENCY_TIMES_DT` needs the trajectory and
     /// is checked with it); the error is (field, message).
     pub fn validate(&self) -> Result<(), FieldError> {
+        if self.backend == Backend::Mujoco && !cfg!(feature = "mujoco") {
+            return Err(FieldError::new(
+                "backend",
+                "\"mujoco\" needs a cosim built with the MuJoCo backend: build with `--features mujoco` (after `eval \"$(scripts/install-mujoco.sh)\"`), or set backend = \"rapier\"",
+            ));
+        }
         crate::units::within("settle_s", self.settle_s, 0.0, MAX_SETTLE_S, "s")?;
         crate::units::within(
             "contact_frequency_hz",

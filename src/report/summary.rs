@@ -140,6 +140,7 @@ fn summary_json(res: &RunResult) -> Value {
         "critical": res.critical,
         "critical_words": { "speed": res.critical.speed_words(), "payload": res.critical.payload_words() },
         "engine": {
+            "backend": s.engine.backend,
             "drive": s.engine.drive,
             "solver_iterations": s.engine.solver_iterations,
             "consistency": e.consistency,

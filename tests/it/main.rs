@@ -9,6 +9,7 @@ mod hostile;
 mod inputs;
 mod lateral;
 mod model;
+mod mujoco;
 mod outputs;
 mod plans;
 mod profile;

@@ -1,0 +1,243 @@
+//! Engine against engine: the third verdict of `--confirm`. The same scenario (the same robot,
+//! commands and start) run on two backends; do the two contact models agree on slip (whether,
+//! when it starts, which intervals), on the loads (normal and lateral force per wheel) and on the
+//! path (final position)? Each tolerance is stated here, with what it was set against
+//! (docs/mujoco.md has the measured figures on every shipped scenario).
+
+use serde::Serialize;
+
+use crate::engine::{Backend, EngineRun};
+use crate::series::{Interval, overlap_s, total_s};
+
+use super::Comparison;
+
+/// Largest difference of the two engines' first slip onsets, s (when both slip). A slip onset
+/// is a threshold crossing of the slip speed: the engines' contact softness differs (MuJoCo's
+/// soft contact creeps inside the cone), which shifts a crossing by a few steps of a rising
+/// slip, not by a tenth of a second.
+pub const MAX_ONSET_DIFFERENCE_S: f64 = 0.1;
+
+/// Least intersection-over-union of the two engines' slip time per wheel (when either slips).
+pub const MIN_SLIP_IOU: f64 = 0.7;
+
+/// Largest RMS difference of a support's normal force over the run, as a fraction of the
+/// robot's weight.
+pub const MAX_NORMAL_RMS_FRACTION_OF_WEIGHT: f64 = 0.02;
+
+/// Largest RMS difference of a wheel's lateral friction force, as a fraction of the weight.
+pub const MAX_LATERAL_RMS_FRACTION_OF_WEIGHT: f64 = 0.02;
+
+/// Largest distance between the two engines' final positions: this fraction of the distance
+/// driven, at least [`MIN_FINAL_POSITION_DIFFERENCE_M`].
+pub const MAX_FINAL_POSITION_DIFFERENCE_FRACTION: f64 = 0.01;
+
+/// The floor of the final-position tolerance, m (a short path's rounding).
+pub const MIN_FINAL_POSITION_DIFFERENCE_M: f64 = 0.01;
+
+/// One engine-against-engine gate.
+#[derive(Debug, Clone, Serialize)]
+pub struct ConfirmGate {
+    /// Metric name.
+    pub metric: String,
+    /// The measured value (boolean gates: 1 = true).
+    pub value: f64,
+    /// The limit, in words.
+    pub limit: String,
+    /// Whether it holds.
+    pub pass: bool,
+}
+
+/// One wheel's slip, engine against engine.
+#[derive(Debug, Clone, Serialize)]
+pub struct WheelConfirm {
+    /// `left` or `right`.
+    pub wheel: &'static str,
+    /// The first engine's slip intervals.
+    pub first: Vec<Interval>,
+    /// The second engine's slip intervals.
+    pub second: Vec<Interval>,
+    /// Intersection over union of their slip time (`None` when neither slips).
+    pub iou: Option<f64>,
+    /// Second engine's first onset minus the first engine's, s (`None` unless both slip).
+    pub onset_difference_s: Option<f64>,
+    /// RMS over the common steps of the difference of the normal force, N.
+    pub normal_rms_difference_n: f64,
+    /// RMS of the difference of the lateral friction force, N.
+    pub lateral_rms_difference_n: f64,
+    /// RMS of the difference of the longitudinal friction force, N.
+    pub longitudinal_rms_difference_n: f64,
+    /// RMS of the difference of η.
+    pub eta_rms_difference: f64,
+}
+
+/// The third verdict: do the two engines agree?
+#[derive(Debug, Clone, Serialize)]
+pub struct Confirmation {
+    /// The two backends (the scenario's own first).
+    pub engines: [Backend; 2],
+    /// Whether each engine slipped.
+    pub engine_slip: [bool; 2],
+    /// Per wheel.
+    pub wheels: [WheelConfirm; 2],
+    /// RMS difference of the casters' summed normal force, N.
+    pub caster_normal_rms_difference_n: f64,
+    /// Distance between the two engines' final positions, m.
+    pub final_position_difference_m: f64,
+    /// Largest distance between the two engines' positions at the same step, m.
+    pub max_position_difference_m: f64,
+    /// Each engine's final position error against the reference, m.
+    pub final_position_error_m: [f64; 2],
+    /// Each engine's stepping rate, steps per second of wall time.
+    pub steps_per_s: [f64; 2],
+    /// The gates.
+    pub gates: Vec<ConfirmGate>,
+    /// Every gate holds.
+    pub agree: bool,
+}
+
+impl Confirmation {
+    /// One line: `engines AGREE (n gates hold)` or the failing gates.
+    pub fn words(&self) -> String {
+        let name = |b: Backend| match b {
+            Backend::Rapier => "rapier",
+            Backend::Mujoco => "MuJoCo",
+        };
+        let pair = format!("{} and {}", name(self.engines[0]), name(self.engines[1]));
+        if self.agree {
+            format!("{pair} AGREE ({} gates hold)", self.gates.len())
+        } else {
+            let failed: Vec<String> = self
+                .gates
+                .iter()
+                .filter(|g| !g.pass)
+                .map(|g| format!("{} = {:.4} not {}", g.metric, g.value, g.limit))
+                .collect();
+            format!("{pair} DISAGREE: {}", failed.join("; "))
+        }
+    }
+}
+
+/// The two runs of one scenario compared: `first` on `engines[0]`, `second` on `engines[1]`,
+/// each with its comparison against the analytic side; `weight_n` the robot's weight and
+/// `length_m` the distance driven (the path's length; a spin's 0).
+pub fn confirm(
+    engines: [Backend; 2],
+    first: (&EngineRun, &Comparison),
+    second: (&EngineRun, &Comparison),
+    weight_n: f64,
+    length_m: f64,
+) -> Confirmation {
+    let (ea, ca) = first;
+    let (eb, cb) = second;
+    let n = ea.steps.len().min(eb.steps.len());
+    let diff_rms = |get: &dyn Fn(&crate::engine::EngineStep) -> f64| -> f64 {
+        if n == 0 {
+            return 0.0;
+        }
+        let s: f64 = (0..n)
+            .map(|k| (get(&ea.steps[k]) - get(&eb.steps[k])).powi(2))
+            .sum();
+        (s / n as f64).sqrt()
+    };
+    let wheels = [0, 1].map(|i| {
+        let a = &ca.slip[i];
+        let b = &cb.slip[i];
+        let union = total_s(&a.engine) + total_s(&b.engine) - overlap_s(&a.engine, &b.engine);
+        let iou = (!a.engine.is_empty() || !b.engine.is_empty())
+            .then(|| overlap_s(&a.engine, &b.engine) / union.max(f64::MIN_POSITIVE));
+        let onset = match (a.engine.first(), b.engine.first()) {
+            (Some(x), Some(y)) => Some(y.start_s - x.start_s),
+            _ => None,
+        };
+        WheelConfirm {
+            wheel: a.wheel,
+            first: a.engine.clone(),
+            second: b.engine.clone(),
+            iou,
+            onset_difference_s: onset,
+            normal_rms_difference_n: diff_rms(&|s| s.normal_n[i]),
+            lateral_rms_difference_n: diff_rms(&|s| s.friction_lateral_n[i]),
+            longitudinal_rms_difference_n: diff_rms(&|s| s.friction_longitudinal_n[i]),
+            eta_rms_difference: diff_rms(&|s| s.eta[i]),
+        }
+    });
+    let caster = diff_rms(&|s| s.normal_n[2]);
+    let dist = |k: usize| {
+        let (p, q) = (ea.steps[k].position_m, eb.steps[k].position_m);
+        (p[0] - q[0]).hypot(p[1] - q[1])
+    };
+    let final_diff = match (ea.steps.last(), eb.steps.last()) {
+        (Some(p), Some(q)) => {
+            (p.position_m[0] - q.position_m[0]).hypot(p.position_m[1] - q.position_m[1])
+        }
+        _ => 0.0,
+    };
+    let max_diff = (0..n).map(dist).fold(0.0, f64::max);
+    let rate = |e: &EngineRun| e.steps.len() as f64 / e.wall_s.max(f64::MIN_POSITIVE);
+
+    let mut gates = vec![ConfirmGate {
+        metric: "engine_slip_same".into(),
+        value: f64::from(u8::from(ca.engine_slip == cb.engine_slip)),
+        limit: "== true".into(),
+        pass: ca.engine_slip == cb.engine_slip,
+    }];
+    for w in &wheels {
+        if let Some(d) = w.onset_difference_s {
+            gates.push(at_most(
+                format!("slip_onset_difference_s_{}", w.wheel),
+                d.abs(),
+                MAX_ONSET_DIFFERENCE_S,
+            ));
+        }
+        if let Some(iou) = w.iou {
+            gates.push(ConfirmGate {
+                metric: format!("slip_iou_{}", w.wheel),
+                value: iou,
+                limit: format!(">= {MIN_SLIP_IOU}"),
+                pass: iou >= MIN_SLIP_IOU,
+            });
+        }
+        gates.push(at_most(
+            format!("normal_rms_difference_n_{}", w.wheel),
+            w.normal_rms_difference_n,
+            MAX_NORMAL_RMS_FRACTION_OF_WEIGHT * weight_n,
+        ));
+        gates.push(at_most(
+            format!("lateral_rms_difference_n_{}", w.wheel),
+            w.lateral_rms_difference_n,
+            MAX_LATERAL_RMS_FRACTION_OF_WEIGHT * weight_n,
+        ));
+    }
+    gates.push(at_most(
+        "normal_rms_difference_n_casters".into(),
+        caster,
+        MAX_NORMAL_RMS_FRACTION_OF_WEIGHT * weight_n,
+    ));
+    gates.push(at_most(
+        "final_position_difference_m".into(),
+        final_diff,
+        (MAX_FINAL_POSITION_DIFFERENCE_FRACTION * length_m).max(MIN_FINAL_POSITION_DIFFERENCE_M),
+    ));
+    let agree = gates.iter().all(|g| g.pass);
+    Confirmation {
+        engines,
+        engine_slip: [ca.engine_slip, cb.engine_slip],
+        wheels,
+        caster_normal_rms_difference_n: caster,
+        final_position_difference_m: final_diff,
+        max_position_difference_m: max_diff,
+        final_position_error_m: [ca.final_position_error_m, cb.final_position_error_m],
+        steps_per_s: [rate(ea), rate(eb)],
+        gates,
+        agree,
+    }
+}
+
+fn at_most(metric: String, value: f64, limit: f64) -> ConfirmGate {
+    ConfirmGate {
+        metric,
+        value,
+        limit: format!("<= {limit:.4}"),
+        pass: value <= limit,
+    }
+}

@@ -1,0 +1,175 @@
+//! The MuJoCo backend through the binary: the backend switch (`[engine] backend`), refused
+//! naming the file and the field in a build without the `mujoco` feature; in a build with it,
+//! the same robot on MuJoCo against the closed form and against rapier.
+
+use crate::common::*;
+
+/// `scenarios/NAME.toml` with its URDF made absolute and `[engine]` lines `engine` added (a
+/// scenario without an `[engine]` section gets one), written into `dir`.
+fn scenario_with_engine(dir: &std::path::Path, name: &str, engine: &str) -> std::path::PathBuf {
+    let text = std::fs::read_to_string(root().join(format!("scenarios/{name}.toml")))
+        .unwrap()
+        .replace(
+            "urdf = \"../urdf/ddmr.urdf\"",
+            &format!("urdf = {:?}", urdf().to_str().unwrap()),
+        );
+    let text = if text.contains("\n[engine]\n") {
+        text.replace("\n[engine]\n", &format!("\n[engine]\n{engine}\n"))
+    } else {
+        format!("{text}\n[engine]\n{engine}\n")
+    };
+    write(dir, &format!("{name}.toml"), &text)
+}
+
+#[cfg(not(feature = "mujoco"))]
+#[test]
+fn a_mujoco_backend_without_the_feature_is_refused_naming_the_file_the_field_and_the_feature() {
+    let dir = scratch("mujoco_refused");
+    let f = scenario_with_engine(&dir, "straight", "backend = \"mujoco\"");
+    let o = cosim(&["run", s(&f), "--out", s(&dir.join("out"))], &root());
+    refused(&o, &[s(&f), "engine.backend", "--features mujoco"]);
+    assert!(!dir.join("out").exists(), "nothing is written");
+    // An unknown backend is refused by the parser, naming the field too.
+    let f = scenario_with_engine(&dir, "straight", "backend = \"bullet\"");
+    let o = cosim(&["run", s(&f), "--out", s(&dir.join("out"))], &root());
+    refused(&o, &[s(&f), "backend"]);
+}
+
+#[cfg(feature = "mujoco")]
+mod with_library {
+    use super::*;
+
+    fn summary(out: &std::path::Path) -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap()
+    }
+
+    fn f(v: &serde_json::Value, ptr: &str) -> f64 {
+        v.pointer(ptr)
+            .and_then(serde_json::Value::as_f64)
+            .unwrap_or_else(|| panic!("{ptr} is not a number in summary.json"))
+    }
+
+    /// Runs `scenarios/NAME.toml` with `[engine] backend = BACKEND` (plus `extra` lines), and
+    /// returns (exit code, stdout, summary).
+    fn run(name: &str, backend: &str, extra: &str) -> (Option<i32>, String, serde_json::Value) {
+        let dir = scratch(&format!("mujoco_{name}_{backend}"));
+        let f = scenario_with_engine(&dir, name, &format!("backend = \"{backend}\"\n{extra}"));
+        let out = dir.join("out");
+        let o = cosim(&["run", s(&f), "--out", s(&out)], &root());
+        assert!(
+            matches!(o.status.code(), Some(0 | 1)),
+            "{name} on {backend}: {}{}",
+            stdout(&o),
+            stderr(&o)
+        );
+        (o.status.code(), stdout(&o), summary(&out))
+    }
+
+    #[test]
+    fn the_mujoco_robot_weighs_what_the_urdf_says_and_stands_on_the_analytic_static_loads() {
+        let (_, _, sum) = run("straight", "mujoco", "");
+        let c = &sum["engine"]["consistency"];
+        let params = &sum["robot"]["params"];
+        // Mass: MuJoCo's bodies carry exactly the URDF's masses (the stand-ins are taken out of
+        // the chassis): to rounding.
+        assert_close(
+            f(c, "/mass_kg"),
+            f(params, "/mass_kg"),
+            1e-9 * f(params, "/mass_kg"),
+            "total mass, kg",
+        );
+        // Yaw inertia about the axle: the same rigid robot, to rounding of MuJoCo's
+        // diagonalisation of each body's inertia.
+        assert_close(
+            f(c, "/yaw_inertia_about_axle_kgm2"),
+            f(params, "/yaw_inertia_about_axle_kgm2"),
+            1e-6 * f(params, "/yaw_inertia_about_axle_kgm2"),
+            "yaw inertia about the axle, kg m^2",
+        );
+        // Static loads (three supports: determinate): the analytic split within 0.1 % of the
+        // weight (the soft contact settles to rest; what is left is its damping of the last
+        // millimetre per second).
+        let weight = f(params, "/mass_kg") * f(params, "/gravity_mps2");
+        for i in 0..3 {
+            assert_close(
+                f(c, &format!("/static_normal_n/{i}")),
+                f(&sum["analytic"], &format!("/static_loads_n/{i}")),
+                1e-3 * weight,
+                &format!("static load {i}, N"),
+            );
+        }
+        // The contacts carry the friction law's μ; the caster none (condim 1).
+        for i in 0..2 {
+            assert_close(f(c, &format!("/contact_mu/{i}")), 0.355, 1e-12, "wheel μ");
+        }
+        assert_eq!(
+            f(c, "/caster_contact_mu"),
+            0.0,
+            "the caster is frictionless"
+        );
+        // Sinkage: the axle (at the wheel centres' height on this robot) stands within 0.1 mm
+        // of r.
+        assert_close(
+            f(c, "/axle_height_m"),
+            f(c, "/wheel_radius_m"),
+            1e-4,
+            "axle height, m",
+        );
+        assert_eq!(sum["engine"]["backend"], "mujoco");
+        let words = c["substitutions"].to_string();
+        assert!(words.contains("MuJoCo 3.17.0"), "{words}");
+    }
+
+    #[test]
+    fn a_straight_line_on_mujoco_agrees_with_the_closed_form_and_with_rapier() {
+        let (code, out, mj) = run("straight", "mujoco", "");
+        // The shipped gates (final position within 1 cm, η RMS within 0.01, static loads within
+        // 0.5 %, heading within 0.01 rad) hold on MuJoCo as on rapier.
+        assert_eq!(code, Some(0), "{out}");
+        let (_, _, ra) = run("straight", "rapier", "");
+        let cm = &mj["comparison"];
+        let cr = &ra["comparison"];
+        // Against rapier: final positions within 2 mm of each other (each is within 1 cm of the
+        // reference), η RMS differences within 0.002 of each other.
+        let fm = f(cm, "/final_position_error_m");
+        let fr = f(cr, "/final_position_error_m");
+        assert!(fm < 0.01, "MuJoCo's final position error {fm} m");
+        assert_close(fm, fr, 2e-3, "final position error, MuJoCo vs rapier, m");
+        assert_close(
+            f(cm, "/eta_rms_difference"),
+            f(cr, "/eta_rms_difference"),
+            2e-3,
+            "η RMS difference, MuJoCo vs rapier",
+        );
+        for i in 0..3 {
+            let p = format!("/engine/consistency/static_normal_n/{i}");
+            assert_close(f(&mj, &p), f(&ra, &p), 0.05, &format!("static load {i}, N"));
+        }
+        assert_eq!(cm["engine_slip"], false);
+    }
+
+    #[test]
+    fn the_paper_scenario_runs_on_mujoco() {
+        let (code, out, sum) = run("paper", "mujoco", "");
+        assert!(matches!(code, Some(0 | 1)), "{out}");
+        assert!(sum["comparison"]["final_position_error_m"].is_number());
+        assert!(
+            sum["engine"]["consistency"]["substitutions"]
+                .to_string()
+                .contains("MuJoCo"),
+            "{sum}"
+        );
+    }
+
+    #[test]
+    fn the_same_mujoco_scenario_gives_bit_identical_numbers() {
+        let (_, _, a) = run("straight", "mujoco", "");
+        let dir = scratch("mujoco_straight_again");
+        let f = scenario_with_engine(&dir, "straight", "backend = \"mujoco\"");
+        let out = dir.join("out");
+        cosim(&["run", s(&f), "--out", s(&out)], &root());
+        let b = summary(&out);
+        assert_eq!(a["comparison"], b["comparison"]);
+        assert_eq!(a["engine"]["consistency"], b["engine"]["consistency"]);
+    }
+}
