@@ -57,13 +57,17 @@ pub fn prepare_process() {
 }
 
 /// `cosim --version`: the version and the enabled cargo features.
-const VERSION: &str = if crate::record::ENABLED {
-    concat!(env!("CARGO_PKG_VERSION"), " (features: record)")
-} else {
-    concat!(
+const VERSION: &str = match (crate::record::ENABLED, cfg!(feature = "mujoco")) {
+    (true, false) => concat!(env!("CARGO_PKG_VERSION"), " (features: record)"),
+    (true, true) => concat!(env!("CARGO_PKG_VERSION"), " (features: record, mujoco)"),
+    (false, true) => concat!(
+        env!("CARGO_PKG_VERSION"),
+        " (features: mujoco; no recording: build with the default features for one)"
+    ),
+    (false, false) => concat!(
         env!("CARGO_PKG_VERSION"),
         " (features: none; no recording: build with the default features for one)"
-    )
+    ),
 };
 
 /// What a command ended with.

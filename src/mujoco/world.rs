@@ -453,3 +453,59 @@ fn caster_words(robot: &Robot, mount: CasterMount) -> Vec<String> {
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{JointNames, load_robot};
+
+    fn robot() -> Robot {
+        let urdf = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("urdf/ddmr.urdf");
+        load_robot(&urdf, &JointNames::default())
+            .unwrap()
+            .with_isotropic_wheels()
+    }
+
+    #[test]
+    fn mujoco_velocity_actuators_apply_kv_times_the_speed_error_and_reach_the_target_in_a_few_steps()
+     {
+        // The literal law torque = kv (target − speed), integrated implicitly: from rest toward
+        // 1 rad/s the first step's torque is kv × 1 rad/s = 50 N m (rapier's force-based motor of
+        // the same damping applies about 1/25 of that: docs/mujoco.md), and the wheel reaches the
+        // target without overshoot.
+        let settings = EngineSettings {
+            drive: crate::engine::DriveMode::Velocity,
+            ..EngineSettings::default()
+        };
+        let law = FrictionLaw::Coulomb { mu: 0.355 };
+        let mut w = World::new(&robot(), law, &settings, 0.001, &StartState::default()).unwrap();
+        w.settle(0.2);
+        let kv = settings.motor_damping_nms_per_rad;
+        for k in 0..5 {
+            let before = w.wheel_speeds();
+            w.actuate(&Actuation::MotorSpeed {
+                speed_radps: [1.0, 1.0],
+                damping_nms_per_rad: kv,
+            });
+            w.step();
+            let force = w.data.actuator_force();
+            for i in 0..2 {
+                // MuJoCo evaluates the force at the step's start; the implicit integration
+                // damps it, not the reported force.
+                let expected = kv * (1.0 - before[i]);
+                assert!(
+                    (force[i] - expected).abs() <= 1e-6 * kv,
+                    "step {k}: force {} N m, kv × error {expected} N m",
+                    force[i]
+                );
+                assert!(w.wheel_speeds()[i] <= 1.0 + 1e-6, "overshoot at step {k}");
+            }
+        }
+        for s in w.wheel_speeds() {
+            assert!(
+                (s - 1.0).abs() < 1e-6,
+                "wheel speed {s} rad/s after 5 steps"
+            );
+        }
+    }
+}
