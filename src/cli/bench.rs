@@ -87,7 +87,7 @@ fn run_bench(file: &Path, out: &Path, force: bool) -> Result<Outcome> {
     let out = OutDir::check(out, Mode::Add, force, &inputs)?;
     let f = measure(file, &s, out.path())?;
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let figures = json!({
+    let mut figures = json!({
         "scenario": s.name,
         "machine": { "cores": cores, "profile": if cfg!(debug_assertions) { "dev" } else { "release" } },
         "repeats": REPEATS,
@@ -113,6 +113,9 @@ fn run_bench(file: &Path, out: &Path, force: bool) -> Result<Outcome> {
         },
     });
     print_figures(&s, &f, cores);
+    if cfg!(feature = "mujoco") {
+        figures["backend_steps_per_s"] = backend_rates(&s)?;
+    }
     let path = out.path().join("bench.json");
     out.add(|t| {
         t.write(
@@ -122,4 +125,25 @@ fn run_bench(file: &Path, out: &Path, force: bool) -> Result<Outcome> {
     })?;
     println!("figures in {}", path.display());
     Ok(Outcome::Ok)
+}
+
+/// rapier and MuJoCo side by side on the same scenario: the engine loop of each, interleaved
+/// over [`REPEATS`] rounds (so a change of the machine's load falls on both), median steps per
+/// wall and CPU second; printed and returned for `bench.json`.
+fn backend_rates(s: &Scenario) -> Result<serde_json::Value> {
+    use crate::engine::{Backend, EngineSettings};
+    let on = |backend| EngineSettings {
+        backend,
+        ..s.engine
+    };
+    let r =
+        crate::bench::formulation_rates(s, &[on(Backend::Rapier), on(Backend::Mujoco)], REPEATS)?;
+    println!(
+        "  engine steps per second, rapier / MuJoCo (interleaved) {:>8.0} / {:.0} wall, {:.0} / {:.0} per CPU s",
+        r[0].steps_per_wall_s, r[1].steps_per_wall_s, r[0].steps_per_cpu_s, r[1].steps_per_cpu_s
+    );
+    Ok(json!({
+        "rapier": { "wall": r[0].steps_per_wall_s, "cpu": r[0].steps_per_cpu_s },
+        "mujoco": { "wall": r[1].steps_per_wall_s, "cpu": r[1].steps_per_cpu_s },
+    }))
 }

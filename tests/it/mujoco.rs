@@ -32,6 +32,39 @@ fn a_mujoco_backend_without_the_feature_is_refused_naming_the_file_the_field_and
     refused(&o, &[s(&f), "backend"]);
 }
 
+#[cfg(not(feature = "mujoco"))]
+#[test]
+fn confirm_without_the_mujoco_feature_is_refused_before_anything_runs() {
+    let dir = scratch("mujoco_confirm_refused");
+    let out = dir.join("out");
+    let o = cosim(
+        &[
+            "run",
+            "--confirm",
+            "scenarios/straight.toml",
+            "--out",
+            s(&out),
+        ],
+        &root(),
+    );
+    refused(
+        &o,
+        &["scenarios/straight.toml", "--confirm", "--features mujoco"],
+    );
+    assert!(!out.exists(), "nothing is written");
+    let o = cosim(
+        &[
+            "check",
+            "--confirm",
+            "scenarios/straight.toml",
+            "--out",
+            s(&out),
+        ],
+        &root(),
+    );
+    refused(&o, &["--confirm", "--features mujoco"]);
+}
+
 #[cfg(feature = "mujoco")]
 mod with_library {
     use super::*;
@@ -190,5 +223,59 @@ mod with_library {
         let b = summary(&out);
         assert_eq!(a["comparison"], b["comparison"]);
         assert_eq!(a["engine"]["consistency"], b["engine"]["consistency"]);
+    }
+
+    #[test]
+    fn run_confirm_adds_the_engines_verdict_to_summary_json_and_a_disagreement_exits_1() {
+        let dir = scratch("mujoco_confirm");
+        let out = dir.join("straight");
+        let o = cosim(
+            &[
+                "run",
+                "--confirm",
+                "scenarios/straight.toml",
+                "--out",
+                s(&out),
+            ],
+            &root(),
+        );
+        assert_eq!(o.status.code(), Some(0), "{}{}", stdout(&o), stderr(&o));
+        assert!(
+            stdout(&o).contains("confirm:  straight: rapier and MuJoCo AGREE"),
+            "{}",
+            stdout(&o)
+        );
+        let c = &summary(&out)["confirm"];
+        assert_eq!(c["agree"], true);
+        assert_eq!(c["engines"], serde_json::json!(["rapier", "mujoco"]));
+        // Measured disagreement (docs/mujoco.md): MuJoCo's velocity actuator is the literal
+        // kv (target − speed) and slips the wheels at the ramp's start; rapier's motor does not.
+        let out = dir.join("velocity");
+        let o = cosim(
+            &[
+                "run",
+                "--confirm",
+                "scenarios/straight_velocity.toml",
+                "--out",
+                s(&out),
+            ],
+            &root(),
+        );
+        assert_eq!(o.status.code(), Some(1), "{}{}", stdout(&o), stderr(&o));
+        let c = &summary(&out)["confirm"];
+        assert_eq!(c["agree"], false);
+        let failed: Vec<&str> = c["gates"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|g| g["pass"] == false)
+            .map(|g| g["metric"].as_str().unwrap())
+            .collect();
+        assert!(failed.contains(&"engine_slip_same"), "{failed:?}");
+        assert!(
+            stdout(&o).contains("DISAGREE: engine_slip_same"),
+            "{}",
+            stdout(&o)
+        );
     }
 }
