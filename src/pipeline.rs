@@ -4,13 +4,14 @@ use std::time::Instant;
 
 use serde::Serialize;
 
+use crate::compare::confirm::Confirmation;
 use crate::compare::{CompareInputs, Comparer, Comparison};
 use crate::dynamics::{
     CriticalSearch, DynSample, LOWEST_SEARCHED_SPEED_MPS, PayloadLimit, Prediction, Predictor,
     ProfileLimits, ProfilePoint, critical_payload_kg, critical_speed_mps, friction_limited_profile,
     geometry_table, normal_loads, predict_stream,
 };
-use crate::engine::{DriveCommand, EngineRun, EngineStep, Session, StartState};
+use crate::engine::{DriveCommand, EngineRun, EngineStep, StartState};
 use crate::error::{Error, Result};
 use crate::model::DdmrParams;
 use crate::scenario::Scenario;
@@ -212,6 +213,8 @@ pub struct RunResult {
     pub analytic_wall_s: f64,
     /// Wall time of the whole run, s.
     pub total_wall_s: f64,
+    /// The other engine's run held against this one (`--confirm`; `None`: not asked).
+    pub confirmation: Option<Confirmation>,
 }
 
 impl Analytic {
@@ -437,7 +440,7 @@ pub(crate) fn engine_run(
         .stream()
         .map(|x| command(&x, &model.sample(&x)))
         .collect();
-    crate::engine::run(
+    crate::backend::run(
         &s.robot,
         s.engine_friction_law(),
         &s.engine,
@@ -465,14 +468,14 @@ fn engine_and_compare(
     observe: &mut Observer<'_>,
 ) -> Result<(EngineRun, Comparison)> {
     let r = &a.reference;
-    let mut session = Session::rapier(
+    let mut session = crate::backend::session(
         &s.robot,
         s.engine_friction_law(),
         &s.engine,
         s.trajectory.dt_s,
         &start_state(a),
         r.reach_m,
-    );
+    )?;
     let mut comparer = Comparer::new(CompareInputs {
         prediction: &a.prediction,
         features: &a.features,
@@ -568,6 +571,7 @@ pub fn run_analysed(
         comparison,
         analytic_wall_s,
         total_wall_s: clock.elapsed().as_secs_f64(),
+        confirmation: None,
     })
 }
 

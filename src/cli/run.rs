@@ -20,6 +20,7 @@ fn run_with_progress(
     s: &Scenario,
     dir: &OutDir,
     recheck: impl FnOnce() -> crate::Result<()>,
+    confirm: impl FnOnce(&RunResult) -> crate::Result<Option<crate::compare::confirm::Confirmation>>,
 ) -> crate::Result<RunResult> {
     let clock = std::time::Instant::now();
     let analytic = crate::pipeline::analytic(s)?;
@@ -32,7 +33,7 @@ fn run_with_progress(
         .progress_chars("=> "),
     );
     bar.set_prefix(s.name.clone());
-    let res = run_and_write(s, analytic, clock, dir, recheck, |k, total| {
+    let res = run_and_write(s, analytic, clock, dir, recheck, confirm, |k, total| {
         bar.set_length(total as u64);
         bar.set_position(k as u64);
     });
@@ -63,6 +64,8 @@ pub(super) struct RunCommand {
     allow: super::AllowSlip,
     #[command(flatten)]
     package_paths: PackagePaths,
+    #[command(flatten)]
+    confirm: super::confirm::ConfirmFlag,
 }
 
 impl RunCommand {
@@ -73,6 +76,7 @@ impl RunCommand {
             self.force,
             self.allow.allow_slip,
             &self.package_paths.package_path,
+            self.confirm.confirm,
         )
     }
 }
@@ -83,23 +87,41 @@ fn run(
     force: bool,
     allow_slip: bool,
     package_paths: &[PathBuf],
+    confirm: bool,
 ) -> crate::Result<Outcome> {
+    if confirm {
+        super::confirm::check_available(file)?;
+    }
     let mut s = Scenario::load_with_package_paths(file, package_paths)?;
     s.expect.slip_allowed = allow_slip;
     let dir = out.unwrap_or_else(|| default_out(&s));
     // Before the computation (a refused output path costs nothing), and again before the
     // outputs move into place: the folder may have changed during the run. The finiteness
-    // check runs beside the writers; nothing is moved into place unless it holds.
+    // check runs beside the writers; nothing is moved into place unless it holds. The other
+    // engine's run (`--confirm`) comes before the writers, so its verdict is written with
+    // the rest.
     let out_dir = check_out(&s, &dir, force)?;
-    let res = run_with_progress(&s, &out_dir, || check_out(&s, &dir, force).map(drop))?;
+    let recheck = || check_out(&s, &dir, force).map(drop);
+    let confirm_with = |res: &RunResult| {
+        if !confirm {
+            return Ok(None);
+        }
+        super::confirm::confirm_run(&s, &res.analytic, &res.engine, &res.comparison).map(Some)
+    };
+    let res = run_with_progress(&s, &out_dir, recheck, confirm_with)?;
+    let confirmation = &res.confirmation;
     print_verdict(&res);
+    if let Some(c) = confirmation {
+        super::confirm::print(&res.scenario.name, c);
+    }
     println!("outputs in {}", dir.display());
     if !crate::record::ENABLED {
         println!(
             "  no recording.rrd: this cosim was built without the `record` feature (cargo install --path . with the default features writes one)"
         );
     }
-    Ok(if res.comparison.pass {
+    let engines_agree = confirmation.as_ref().is_none_or(|c| c.agree);
+    Ok(if res.comparison.pass && engines_agree {
         Outcome::Ok
     } else {
         Outcome::Diverged

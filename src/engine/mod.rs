@@ -25,9 +25,16 @@ mod run;
 mod settings;
 mod types;
 
+#[cfg(feature = "mujoco")]
+pub(crate) use control::Actuation;
 #[doc(hidden)]
 pub use drive::slope_creep_m;
-pub use run::{Session, run, settle_report};
+#[cfg(feature = "mujoco")]
+pub(crate) use physics::Physics;
+pub(crate) use run::reach_m;
+pub use run::{Session, run, run_session, settle_report};
 pub(crate) use settings::MAX_CONTACT_FREQUENCY_TIMES_DT;
-pub use settings::{CasterMount, DriveMode, EngineSettings, FrictionFormulation, JointFormulation};
+pub use settings::{
+    Backend, CasterMount, DriveMode, EngineSettings, FrictionFormulation, JointFormulation,
+};
 pub use types::{Consistency, DriveCommand, EngineRun, EngineStep, StartState};

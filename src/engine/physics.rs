@@ -1,4 +1,4 @@
-//! The seam between the run loop and a physics engine: what [`run_on`](super::run::run_on)
+//! The seam between the run loop and a physics engine: what a [`Session`](super::Session)
 //! needs of a world holding one robot on a flat floor. rapier's [`Sim`](super::build::Sim)
 //! implements it here; another backend (behind its cargo feature) implements the same, so the
 //! drive law, the health checks, the read-back's units and the run loop are shared.

@@ -35,17 +35,19 @@ pub fn run(
     dt_s: f64,
     start: &StartState,
     commands: &[DriveCommand],
+    progress: impl FnMut(usize, usize),
+) -> Result<EngineRun> {
+    let session = Session::rapier(robot, law, settings, dt_s, start, reach_m(start, commands));
+    run_session(session, commands, progress)
+}
+
+/// The run loop of [`run`] on a session already started (any backend's world): one step per
+/// command, every step kept.
+pub fn run_session(
+    mut session: Session,
+    commands: &[DriveCommand],
     mut progress: impl FnMut(usize, usize),
 ) -> Result<EngineRun> {
-    let sim = Sim::new(robot, law.into(), settings, dt_s, start);
-    let mut session = Session::new(
-        Box::new(sim),
-        robot,
-        settings,
-        dt_s,
-        start,
-        reach_m(start, commands),
-    );
     let mut steps = Vec::with_capacity(commands.len());
     for (k, cmd) in commands.iter().enumerate() {
         steps.push(session.step(cmd)?);
@@ -151,7 +153,7 @@ impl Session {
 }
 
 /// The farthest |x| or |y| the run reaches: the start and every reference position, m.
-fn reach_m(start: &StartState, commands: &[DriveCommand]) -> f64 {
+pub(crate) fn reach_m(start: &StartState, commands: &[DriveCommand]) -> f64 {
     commands
         .iter()
         .flat_map(|c| c.reference_position_m)

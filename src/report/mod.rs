@@ -161,20 +161,24 @@ fn write_outputs_if(
 /// every output into `dir` atomically: the time series is streamed to its file as the engine
 /// runs (so no run holds it in memory), the rest is written from the result, and nothing is
 /// moved into place unless the run succeeds, [`check_finite`] holds and `recheck` (the output
-/// folder's rule, again) holds. `progress` gets (engine step, total steps).
+/// folder's rule, again) holds. `confirm` runs after the run and before the writers: the other
+/// engine's confirmation it gives is written with the rest (`summary.json` → `confirm`).
+/// `progress` gets (engine step, total steps).
 pub fn run_and_write(
     s: &Scenario,
     analytic: Analytic,
     clock: std::time::Instant,
     dir: &OutDir,
     recheck: impl FnOnce() -> Result<()>,
+    confirm: impl FnOnce(&RunResult) -> Result<Option<crate::compare::confirm::Confirmation>>,
     progress: impl FnMut(usize, usize) + Send,
 ) -> Result<RunResult> {
     let mut out = None;
     dir.replace(|t| {
-        let res = csv::stream_timeseries(&t.join("timeseries.csv"), |observe| {
+        let mut res = csv::stream_timeseries(&t.join("timeseries.csv"), |observe| {
             crate::pipeline::run_analysed(s, analytic, clock, progress, observe)
         })?;
+        res.confirmation = confirm(&res)?;
         let (held, written) = rayon::join(|| check_finite(&res), || write_files(&res, t, true));
         held?;
         written?;

@@ -43,9 +43,21 @@ pub(super) fn summary_text(res: &RunResult) -> String {
         path: &c.path,
         agreement: if c.agree { "agree" } else { "disagree" },
         warnings: res.analytic.profile_reach().warning().into_iter().collect(),
-        rest: summary_json(res),
+        rest: with_confirmation(summary_json(res), res),
     };
     serde_json::to_string_pretty(&summary).expect("plain data serialises") + "\n"
+}
+
+/// `summary` with the other engine's confirmation (`--confirm`) under `confirm`, when there is
+/// one.
+fn with_confirmation(mut summary: Value, res: &RunResult) -> Value {
+    if let (Some(c), Some(map)) = (&res.confirmation, summary.as_object_mut()) {
+        map.insert(
+            "confirm".into(),
+            serde_json::to_value(c).expect("plain data serialises"),
+        );
+    }
+    summary
 }
 
 /// How long the run took: wall times and the engine's rate, kept apart from the results so that
@@ -140,6 +152,7 @@ fn summary_json(res: &RunResult) -> Value {
         "critical": res.critical,
         "critical_words": { "speed": res.critical.speed_words(), "payload": res.critical.payload_words() },
         "engine": {
+            "backend": s.engine.backend,
             "drive": s.engine.drive,
             "solver_iterations": s.engine.solver_iterations,
             "consistency": e.consistency,

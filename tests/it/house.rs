@@ -20,7 +20,8 @@ const FLOORS: &[&[&str]] = &[
     &["friction"],
     &["trajectory"],
     &["dynamics"],
-    &["engine"],
+    // The engines: rapier3d's world, MuJoCo's (behind its feature) and the one dispatch point.
+    &["engine", "mujoco", "backend"],
     &["compare"],
     &["scenario"],
     &["pipeline"],
