@@ -37,4 +37,6 @@ pub(crate) use settings::MAX_CONTACT_FREQUENCY_TIMES_DT;
 pub use settings::{
     Backend, CasterMount, DriveMode, EngineSettings, FrictionFormulation, JointFormulation,
 };
+#[cfg(feature = "mujoco")]
+pub(crate) use types::{ChassisReading, WheelReading};
 pub use types::{Consistency, DriveCommand, EngineRun, EngineStep, StartState};

@@ -7,7 +7,7 @@ use rapier3d_f64::prelude::*;
 
 use super::build::Sim;
 use super::convert::{from_mat, to_na};
-use super::types::{Consistency, EngineStep};
+use super::types::{ChassisReading, Consistency, EngineStep, WheelReading};
 use crate::error::{Error, Result};
 
 impl Sim {
@@ -84,33 +84,20 @@ impl Sim {
         let lateral = Vector::new(-yaw.sin(), yaw.cos(), 0.0);
         let vp = ch.velocity_at_point(p);
         let wheel_speed = self.wheel_speeds();
-        let mut normal = [0.0; 3];
-        let mut f_long = [0.0; 2];
-        let mut f_lat = [0.0; 2];
-        let mut s_long = [0.0; 2];
-        let mut s_lat = [0.0; 2];
-        let mut s_speed = [0.0; 2];
-        let mut s_ratio = [0.0; 2];
-        let mut eta = [0.0; 2];
-        for i in 0..2 {
+        let wheels = [0, 1].map(|i| {
             let (n, f, _) = self.contact(self.h.wheel_colliders[i]);
-            normal[i] = n;
-            f_long[i] = f.dot(heading);
-            f_lat[i] = f.dot(lateral);
-            eta[i] = self.law.measured_utilisation(f_long[i], f_lat[i], n);
             let w = &self.world.bodies[self.h.wheels[i]];
-            let c = w.translation();
-            let contact = c - Vector::Z * self.wheel_radius_m;
+            let contact = w.translation() - Vector::Z * self.wheel_radius_m;
             let vc = w.velocity_at_point(contact);
-            s_long[i] = vc.dot(heading);
-            s_lat[i] = vc.dot(lateral);
-            s_speed[i] = s_long[i].hypot(s_lat[i]);
-            let vx = w.linvel().dot(heading);
-            let rw = self.wheel_radius_m * wheel_speed[i];
-            s_ratio[i] = (rw - vx) / rw.abs().max(vx.abs()).max(1e-3);
-        }
-        normal[2] = self.caster_load_sum_n();
-        EngineStep {
+            WheelReading {
+                normal_n: n,
+                friction_n: [f.dot(heading), f.dot(lateral)],
+                contact_velocity_mps: [vc.dot(heading), vc.dot(lateral)],
+                center_forward_mps: w.linvel().dot(heading),
+                wheel_speed_radps: wheel_speed[i],
+            }
+        });
+        let chassis = ChassisReading {
             t_s,
             position_m: [p.x, p.y],
             axle_height_m: p.z,
@@ -119,18 +106,14 @@ impl Sim {
             v_mps: vp.dot(heading),
             v_lateral_mps: vp.dot(lateral),
             omega_radps: ch.angvel().z,
-            wheel_speed_radps: wheel_speed,
-            tau_applied_nm: [0.0; 2],
-            tau_pi_nm: [0.0; 2],
-            normal_n: normal,
-            friction_longitudinal_n: f_long,
-            friction_lateral_n: f_lat,
-            slip_longitudinal_mps: s_long,
-            slip_lateral_mps: s_lat,
-            slip_speed_mps: s_speed,
-            slip_ratio: s_ratio,
-            eta,
-        }
+        };
+        EngineStep::from_readings(
+            chassis,
+            wheels,
+            self.caster_load_sum_n(),
+            &self.law,
+            self.wheel_radius_m,
+        )
     }
 
     /// The engine's robot as built and settled: mass, CoM, yaw inertia, contact radius, static

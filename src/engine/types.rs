@@ -74,6 +74,71 @@ pub struct EngineStep {
     pub eta: [f64; 2],
 }
 
+/// What a backend reads of one wheel after a step, along the robot's heading and axle: the
+/// contact's normal force and friction force on the wheel, N, the contact point's velocity, m/s,
+/// the wheel centre's forward speed, m/s, and the wheel's speed relative to the chassis, rad/s.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct WheelReading {
+    pub(crate) normal_n: f64,
+    pub(crate) friction_n: [f64; 2],
+    pub(crate) contact_velocity_mps: [f64; 2],
+    pub(crate) center_forward_mps: f64,
+    pub(crate) wheel_speed_radps: f64,
+}
+
+/// What a backend reads of the chassis after a step (see the fields of [`EngineStep`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct ChassisReading {
+    pub(crate) t_s: f64,
+    pub(crate) position_m: [f64; 2],
+    pub(crate) axle_height_m: f64,
+    pub(crate) theta_rad: f64,
+    pub(crate) roll_pitch_rad: [f64; 2],
+    pub(crate) v_mps: f64,
+    pub(crate) v_lateral_mps: f64,
+    pub(crate) omega_radps: f64,
+}
+
+impl EngineStep {
+    /// The step every backend reads back, from its chassis and wheel readings and the casters'
+    /// summed load `caster_load_n`: the slip speed, the slip ratio
+    /// (r φ̇ − v_x) / max(|r φ̇|, |v_x|, 1 mm/s) and the utilisation under `law` computed once
+    /// for all backends. The torques are left at zero for the run loop.
+    pub(crate) fn from_readings(
+        c: ChassisReading,
+        wheels: [WheelReading; 2],
+        caster_load_n: f64,
+        law: &crate::friction::FrictionLaw,
+        wheel_radius_m: f64,
+    ) -> EngineStep {
+        let each = |f: &dyn Fn(&WheelReading) -> f64| [f(&wheels[0]), f(&wheels[1])];
+        EngineStep {
+            t_s: c.t_s,
+            position_m: c.position_m,
+            axle_height_m: c.axle_height_m,
+            theta_rad: c.theta_rad,
+            roll_pitch_rad: c.roll_pitch_rad,
+            v_mps: c.v_mps,
+            v_lateral_mps: c.v_lateral_mps,
+            omega_radps: c.omega_radps,
+            wheel_speed_radps: each(&|w| w.wheel_speed_radps),
+            tau_applied_nm: [0.0; 2],
+            tau_pi_nm: [0.0; 2],
+            normal_n: [wheels[0].normal_n, wheels[1].normal_n, caster_load_n],
+            friction_longitudinal_n: each(&|w| w.friction_n[0]),
+            friction_lateral_n: each(&|w| w.friction_n[1]),
+            slip_longitudinal_mps: each(&|w| w.contact_velocity_mps[0]),
+            slip_lateral_mps: each(&|w| w.contact_velocity_mps[1]),
+            slip_speed_mps: each(&|w| w.contact_velocity_mps[0].hypot(w.contact_velocity_mps[1])),
+            slip_ratio: each(&|w| {
+                let (rw, vx) = (wheel_radius_m * w.wheel_speed_radps, w.center_forward_mps);
+                (rw - vx) / rw.abs().max(vx.abs()).max(1e-3)
+            }),
+            eta: each(&|w| law.measured_utilisation(w.friction_n[0], w.friction_n[1], w.normal_n)),
+        }
+    }
+}
+
 /// The engine's robot against the analytic model.
 #[derive(Debug, Clone, Serialize)]
 pub struct Consistency {

@@ -7,7 +7,8 @@ use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 
 use super::mjcf::{self, FLOOR, WHEELS};
 use crate::engine::{
-    Actuation, CasterMount, Consistency, EngineSettings, EngineStep, Physics, StartState,
+    Actuation, CasterMount, ChassisReading, Consistency, EngineSettings, EngineStep, Physics,
+    StartState, WheelReading,
 };
 use crate::error::{Error, Result};
 use crate::friction::FrictionLaw;
@@ -368,35 +369,21 @@ impl Physics for World {
         let (vp, ang) = self.chassis_twist();
         let axle = self.axle();
         let wheel_speed = self.wheel_speeds();
-        let mut normal = [0.0; 3];
-        let mut f_long = [0.0; 2];
-        let mut f_lat = [0.0; 2];
-        let mut s_long = [0.0; 2];
-        let mut s_lat = [0.0; 2];
-        let mut s_speed = [0.0; 2];
-        let mut s_ratio = [0.0; 2];
-        let mut eta = [0.0; 2];
-        for i in 0..2 {
+        let wheels = [0, 1].map(|i| {
             let c = self.contact(self.wheel_geoms[i]);
-            normal[i] = c.normal_n;
-            f_long[i] = c.friction_n.dot(&heading);
-            f_lat[i] = c.friction_n.dot(&lateral);
-            eta[i] = self
-                .law
-                .measured_utilisation(f_long[i], f_lat[i], c.normal_n);
             let center = self.wheel_center(i);
             let v_center = vp + ang.cross(&(center - p));
             let w_wheel = ang + axle * wheel_speed[i];
             let vc = v_center + w_wheel.cross(&(-Vector3::z() * self.wheel_radius_m));
-            s_long[i] = vc.dot(&heading);
-            s_lat[i] = vc.dot(&lateral);
-            s_speed[i] = s_long[i].hypot(s_lat[i]);
-            let vx = v_center.dot(&heading);
-            let rw = self.wheel_radius_m * wheel_speed[i];
-            s_ratio[i] = (rw - vx) / rw.abs().max(vx.abs()).max(1e-3);
-        }
-        normal[2] = self.caster_loads().iter().sum();
-        EngineStep {
+            WheelReading {
+                normal_n: c.normal_n,
+                friction_n: [c.friction_n.dot(&heading), c.friction_n.dot(&lateral)],
+                contact_velocity_mps: [vc.dot(&heading), vc.dot(&lateral)],
+                center_forward_mps: v_center.dot(&heading),
+                wheel_speed_radps: wheel_speed[i],
+            }
+        });
+        let chassis = ChassisReading {
             t_s,
             position_m: [p.x, p.y],
             axle_height_m: p.z,
@@ -405,18 +392,14 @@ impl Physics for World {
             v_mps: vp.dot(&heading),
             v_lateral_mps: vp.dot(&lateral),
             omega_radps: ang.z,
-            wheel_speed_radps: wheel_speed,
-            tau_applied_nm: [0.0; 2],
-            tau_pi_nm: [0.0; 2],
-            normal_n: normal,
-            friction_longitudinal_n: f_long,
-            friction_lateral_n: f_lat,
-            slip_longitudinal_mps: s_long,
-            slip_lateral_mps: s_lat,
-            slip_speed_mps: s_speed,
-            slip_ratio: s_ratio,
-            eta,
-        }
+        };
+        EngineStep::from_readings(
+            chassis,
+            wheels,
+            self.caster_loads().iter().sum(),
+            &self.law,
+            self.wheel_radius_m,
+        )
     }
 
     fn wheel_radius_m(&self) -> f64 {
