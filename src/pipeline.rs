@@ -522,21 +522,13 @@ fn engine_and_compare(
 /// Runs both sides of a scenario and compares them; the critical searches run on one core
 /// while the engine runs on the other. `progress` gets (engine step, total steps).
 pub fn run_scenario(s: &Scenario, progress: impl FnMut(usize, usize) + Send) -> Result<RunResult> {
-    run_scenario_observed(s, progress, &mut |_, _, _| Ok(()))
-}
-
-/// [`run_scenario`], with every compared sample given to `observe` as the engine runs.
-pub fn run_scenario_observed(
-    s: &Scenario,
-    progress: impl FnMut(usize, usize) + Send,
-    observe: &mut Observer<'_>,
-) -> Result<RunResult> {
     let clock = Instant::now();
-    run_analysed(s, analytic(s)?, clock, progress, observe)
+    run_analysed(s, analytic(s)?, clock, progress, &mut |_, _, _| Ok(()))
 }
 
-/// [`run_scenario_observed`] from the scenario's analytic side, already computed (from the
-/// `clock` that times the run): its inputs are known good before anything is written.
+/// [`run_scenario`] from the scenario's analytic side, already computed (from the `clock` that
+/// times the run), with every compared sample given to `observe` as the engine runs: its inputs
+/// are known good before anything is written.
 pub fn run_analysed(
     s: &Scenario,
     analytic: Analytic,

@@ -153,19 +153,6 @@ impl<P: Copy> IntervalTracker<P> {
         keep
     }
 
-    /// The first kept run so far (an open run counts once it is long enough).
-    pub(crate) fn first(&self) -> Option<(Interval, P)> {
-        if let Some(first) = self.kept.first() {
-            return Some(*first);
-        }
-        match self.open {
-            Some((start_s, p, end_s)) if end_s - start_s >= self.min_duration_s => {
-                Some((Interval { start_s, end_s }, p))
-            }
-            _ => None,
-        }
-    }
-
     /// Ends the series: the open run closes at its last sample. Gives the kept runs, and
     /// whether the open run (if any) was dropped as too short.
     pub(crate) fn finish(mut self) -> (Vec<(Interval, P)>, bool) {
@@ -280,7 +267,6 @@ mod tests {
                 for (k, on) in mask.iter().enumerate() {
                     tracker.push(t[k], *on, || k);
                 }
-                let first = tracker.first();
                 let (runs, _) = tracker.finish();
                 let want = intervals(&t, &mask, min_s);
                 let got: Vec<Interval> = runs.iter().map(|(iv, _)| *iv).collect();
@@ -289,7 +275,6 @@ mod tests {
                 for (iv, k) in &runs {
                     assert_eq!(t[*k], iv.start_s);
                 }
-                assert_eq!(first.map(|(iv, _)| iv), want.first().copied());
             }
         }
     }

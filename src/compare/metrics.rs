@@ -407,21 +407,17 @@ impl<'a> Comparer<'a> {
             .collect();
         let [left, right] = self.wheels;
         let sums = [left, right];
-        let mut engine_onset: Option<(usize, Sample)> = None;
+        let mut first_samples: [Option<Sample>; 2] = [None; 2];
         let mut slip: Vec<SlipComparison> = Vec::with_capacity(2);
         let mut torque_residual_rms_nm = [0.0; 2];
         let mut eta_rms_difference = [0.0; 2];
         let mut applied_vs_feedforward_rms_nm = [0.0; 2];
         for (w, sum) in sums.into_iter().enumerate() {
-            if let Some((iv, r)) = sum.slip.first()
-                && engine_onset.is_none_or(|(_, o)| iv.start_s < o.t_s)
-            {
-                engine_onset = Some((w, r));
-            }
             torque_residual_rms_nm[w] = sum.torque_residual.value();
             eta_rms_difference[w] = sum.eta_difference.value();
             applied_vs_feedforward_rms_nm[w] = sum.applied_vs_feedforward.value();
             let (runs, open_dropped) = sum.slip.finish();
+            first_samples[w] = runs.first().map(|(_, r)| *r);
             let engine: Vec<Interval> = runs.into_iter().map(|(iv, _)| iv).collect();
             slip.push(slip_comparison(
                 w,
@@ -432,8 +428,10 @@ impl<'a> Comparer<'a> {
                 sum.creep.finish(open_dropped),
             ));
         }
-        points.engine_onset = engine_onset;
         let slip: [SlipComparison; 2] = slip.try_into().expect("two wheels");
+        // The one onset rule (`first_onset`), with the sample its run began at.
+        points.engine_onset = first_onset([&slip[0].engine, &slip[1].engine])
+            .and_then(|(w, _)| first_samples[w].map(|r| (w, r)));
         let path = PathVerdict::from_points(prediction, (self.n > 0).then_some(points));
         let c = &engine.consistency;
         let mut cmp = Comparison {

@@ -29,22 +29,8 @@ pub(super) fn write_timeseries(res: &RunResult, path: &Path) -> Result<()> {
         .zip(&a.prediction.samples)
         .zip(e)
         .map(|((r, d), e)| row(r, d, e));
-    let (tx, rx) = std::sync::mpsc::sync_channel(CHUNKS_IN_FLIGHT);
-    let mut chunk = Vec::with_capacity(ROWS_PER_CHUNK);
-    std::thread::scope(|scope| {
-        let writer = scope.spawn(move || write_rows(path, rx));
-        for r in rows {
-            chunk.push(r);
-            if chunk.len() == ROWS_PER_CHUNK && tx.send(std::mem::take(&mut chunk)).is_err() {
-                break;
-            }
-        }
-        let _ = tx.send(chunk);
-        drop(tx);
-        writer
-            .join()
-            .expect("the time-series writer does not panic")
-    })
+    let rows: Vec<[f64; COLUMNS]> = rows.collect();
+    write_rows(path, rows.chunks(ROWS_PER_CHUNK))
 }
 
 /// Chunks of rows on their way to the writer at most: the memory of a streamed time series.
@@ -86,8 +72,11 @@ pub(crate) fn stream_timeseries<T>(
     })
 }
 
-/// The writer's side: the header, then each chunk of rows as it comes.
-fn write_rows(path: &Path, rows: std::sync::mpsc::Receiver<Vec<[f64; COLUMNS]>>) -> Result<()> {
+/// The header, then each chunk of rows as it comes (from the run's channel, or stored).
+fn write_rows<C: AsRef<[[f64; COLUMNS]]>>(
+    path: &Path,
+    rows: impl IntoIterator<Item = C>,
+) -> Result<()> {
     let f = std::fs::File::create(path).map_err(|e| Error::write(path, e))?;
     let mut w = std::io::BufWriter::new(f);
     let io = |e: std::io::Error| Error::write(path, e);
@@ -95,7 +84,7 @@ fn write_rows(path: &Path, rows: std::sync::mpsc::Receiver<Vec<[f64; COLUMNS]>>)
     let mut text = String::new();
     for chunk in rows {
         text.clear();
-        format_rows(&chunk, &mut text);
+        format_rows(chunk.as_ref(), &mut text);
         w.write_all(text.as_bytes()).map_err(io)?;
     }
     w.flush().map_err(io)

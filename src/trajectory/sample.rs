@@ -111,15 +111,6 @@ impl Reference {
             self.count - 1,
         )
     }
-
-    /// Index into [`Reference::samples`] of the full-rate sample `k`, if it is kept.
-    pub fn kept_index(&self, k: usize) -> Option<usize> {
-        if k + 1 == self.count {
-            Some(self.samples.len() - 1)
-        } else {
-            k.is_multiple_of(self.stride).then_some(k / self.stride)
-        }
-    }
 }
 
 /// How long the motion of a validated spec lasts, s: its profile's duration, without sampling
@@ -553,8 +544,5 @@ mod tests {
             .map(|(_, s)| *s)
             .collect();
         assert_eq!(kept, r.samples);
-        assert_eq!(r.kept_index(r.count - 1), Some(r.samples.len() - 1));
-        assert_eq!(r.kept_index(r.stride), Some(1));
-        assert_eq!(r.kept_index(1), None);
     }
 }
