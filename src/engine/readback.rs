@@ -4,6 +4,7 @@
 use nalgebra::Vector3;
 use rapier3d_f64::math::Vector;
 use rapier3d_f64::prelude::*;
+use rapier3d_f64::utils::OrthonormalBasis;
 
 use super::build::Sim;
 use super::convert::{from_mat, to_na};
@@ -29,30 +30,18 @@ impl Sim {
     /// over the last step.
     ///
     /// rapier keeps, per contact point, the step's total impulses (`impulse`, `tangent_impulse`,
-    /// summed over the solver's substeps, in the constraint's tangent basis) and the last
-    /// substep's friction impulse as a world vector (`warmstart_tangent_world`). The friction
-    /// force is the world direction of the last substep scaled to the step's total magnitude.
+    /// summed over the solver's substeps). The tangent part is in the constraint's basis, which
+    /// rapier derives from the manifold normal alone (`tangent_basis`), so the world friction
+    /// vector is rebuilt from it exactly. The last substep's world vector
+    /// (`warmstart_tangent_world`) is not a substitute: on a fast-spinning wheel the contact's
+    /// body-fixed anchor turns off the floor within the step, the last substeps carry no impulse,
+    /// and a direction read from them reads zero friction while the friction still acts
+    /// (docs/findings.md, "the friction read-back above 4.6 m/s").
     fn contact(&self, a: ColliderHandle) -> (f64, Vector, f64) {
-        let Some(pair) = self.world.contact_pair(a, self.h.ground) else {
-            return (0.0, Vector::ZERO, f64::NAN);
-        };
-        // Impulses are stored as applied to the pair's first collider.
-        let sign = if pair.collider1 == a { 1.0 } else { -1.0 };
-        let mut normal = 0.0;
-        let mut friction = Vector::ZERO;
-        let mut mu = f64::NAN;
-        for m in pair.solver_manifolds() {
-            mu = m.data.friction;
-            for p in &m.points {
-                normal += p.data.impulse;
-                let last = p.data.warmstart_tangent_impulse.norm();
-                if last > 0.0 {
-                    friction +=
-                        p.data.warmstart_tangent_world * (p.data.tangent_impulse.norm() / last);
-                }
-            }
+        match self.world.contact_pair(a, self.h.ground) {
+            Some(pair) => pair_forces(pair, a, self.dt_s),
+            None => (0.0, Vector::ZERO, f64::NAN),
         }
-        (normal / self.dt_s, friction * (sign / self.dt_s), mu)
     }
 
     /// Absolute angular velocity of each wheel about the axle, rad/s.
@@ -222,5 +211,106 @@ impl Sim {
             }
         }
         Ok(())
+    }
+}
+
+/// The friction basis rapier's contact solver uses for a manifold of world normal `normal`
+/// (`contact_constraint::compute_tangent_contact_directions`): the force direction is `-normal`,
+/// its first tangent `OrthonormalBasis::orthonormal_vector`, the second their cross product.
+fn tangent_basis(normal: Vector) -> [Vector; 2] {
+    let dir = -normal;
+    let t1 = dir.orthonormal_vector();
+    [t1, dir.cross(t1)]
+}
+
+/// [`Sim::contact`]'s reading of one contact pair: (normal force, friction force vector on the
+/// collider `a`'s body, μ) averaged over a step of `dt_s`.
+fn pair_forces(pair: &ContactPair, a: ColliderHandle, dt_s: f64) -> (f64, Vector, f64) {
+    // Impulses are stored as applied to the pair's first collider.
+    let sign = if pair.collider1 == a { 1.0 } else { -1.0 };
+    let mut normal = 0.0;
+    let mut friction = Vector::ZERO;
+    let mut mu = f64::NAN;
+    for m in pair.solver_manifolds() {
+        mu = m.data.friction;
+        let [t1, t2] = tangent_basis(m.data.normal);
+        for p in &m.points {
+            normal += p.data.impulse;
+            friction += t1 * p.data.tangent_impulse.x + t2 * p.data.tangent_impulse.y;
+        }
+    }
+    (normal / dt_s, friction * (sign / dt_s), mu)
+}
+
+#[cfg(test)]
+mod tests {
+    use rapier3d_f64::math::Vector;
+    use rapier3d_f64::prelude::*;
+
+    use super::{pair_forces, tangent_basis};
+    use crate::engine::build::{GROUND_HALF_EXTENT_M, gripping, ground, physics_world};
+    use crate::engine::settings::EngineSettings;
+    use crate::friction::PAPER_MU_C as MU;
+    use crate::model::GRAVITY_MPS2;
+    use crate::trajectory::DEFAULT_DT_S as DT;
+
+    /// A 5 kg ball (rotation locked, so it cannot roll) stands on the ground and is pushed at
+    /// half its friction limit in a direction off both axes. Statics: the friction read back is
+    /// the push reversed and the normal the weight; and the tangent basis rebuilt from the
+    /// manifold normal is the one the solver used (it maps each point's last-substep impulse onto
+    /// rapier's own world vector of it).
+    #[test]
+    fn the_friction_read_back_is_the_push_reversed_in_the_solvers_own_basis() {
+        let (m, dir) = (5.0, Vector::new(0.6, 0.8, 0.0));
+        let push = dir * (0.5 * MU * m * GRAVITY_MPS2);
+        let mut world = physics_world(&EngineSettings::default(), DT);
+        let body = world.insert_body(
+            RigidBodyBuilder::dynamic()
+                .translation(Vector::new(0.0, 0.0, 0.05))
+                .lock_rotations()
+                .can_sleep(false)
+                .additional_mass(m),
+        );
+        let ball = world.insert_collider(
+            gripping(ColliderBuilder::ball(0.05).density(0.0), MU),
+            Some(body),
+        );
+        let floor = world.insert_collider(ground(GROUND_HALF_EXTENT_M, MU), None);
+        for _ in 0..400 {
+            let b = &mut world.bodies[body];
+            b.reset_forces(true);
+            b.add_force(push, true);
+            world.step();
+        }
+        let pair = world
+            .contact_pair(ball, floor)
+            .expect("the ball touches the floor");
+        let (normal_n, friction_n, mu) = pair_forces(pair, ball, DT);
+        assert_eq!(mu, MU);
+        assert!(
+            (normal_n / (m * GRAVITY_MPS2) - 1.0).abs() < 1e-3,
+            "normal {normal_n} N"
+        );
+        let residual = (friction_n + push).length();
+        assert!(
+            residual < 1e-3 * push.length(),
+            "friction {friction_n:?} N against push {push:?} N"
+        );
+        let mut checked = 0;
+        for mf in pair.solver_manifolds() {
+            let [t1, t2] = tangent_basis(mf.data.normal);
+            for p in &mf.points {
+                let w = p.data.warmstart_tangent_impulse;
+                let rebuilt = t1 * w.x + t2 * w.y;
+                let stored = p.data.warmstart_tangent_world;
+                assert!(stored.length() > 0.0, "the last substep carried friction");
+                assert!(
+                    (rebuilt - stored).length() < 1e-12 * stored.length(),
+                    "{rebuilt:?} vs {stored:?}"
+                );
+                checked += 1;
+            }
+        }
+        assert!(checked > 0);
     }
 }
