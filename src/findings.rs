@@ -73,7 +73,9 @@ fn both_sides_words(predicted: bool, engine: bool) -> &'static str {
         (true, false) => {
             "predicts slip while the engine's wheels hold, so the two sides disagree the other way round"
         }
-        (false, false) => "predicts no slip either, so both sides agree that this reading holds",
+        (false, false) => {
+            "predicts no slip either: the two sides agree that this reading does not make the wheels slip, but neither follows the trajectory the torques were computed for"
+        }
     }
 }
 
@@ -421,7 +423,7 @@ fn section_omega(o: &mut String, scenarios: &Path, paper: &RunResult) -> Result<
             .map_or(0.0, |s| s.theta_rad)
             - om.analytic.reference.samples[0].theta_rad,
         paper.analytic.reference.heading_drift_rad(),
-        match om.comparison.engine_stopped_at_s {
+        match om.comparison.engine_left_path_at_s() {
             Some(t) => format!(
                 "leaves the path by {} m at t = {t:.2} s",
                 fmt_limit(om.scenario.engine.abort_divergence_m)
@@ -453,7 +455,7 @@ fn section_friction_drag(o: &mut String, scenarios: &Path, paper: &RunResult) ->
         p.prediction.peak_tau_nm[1],
         match (
             drag.comparison.first_engine_slip_s(),
-            drag.comparison.engine_stopped_at_s
+            drag.comparison.engine_left_path_at_s()
         ) {
             (Some(t), Some(stop)) => format!(
                 "the engine's wheels start to slip at t = {t:.2} s and the robot is {} m off the path at t = {stop:.2} s",
@@ -463,8 +465,14 @@ fn section_friction_drag(o: &mut String, scenarios: &Path, paper: &RunResult) ->
                 "the engine's wheels start to slip at t = {t:.2} s, and the robot ends {:.3} m off the path",
                 drag.comparison.final_position_error_m
             ),
-            (None, _) => format!(
-                "yet the engine's wheels do not slip (the robot ends {:.3} m off the path)",
+            (None, Some(stop)) => format!(
+                "the engine's wheels grip (friction use up to {:.2}, under the limit) and the extra torque accelerates the robot, which is {} m off the path at t = {stop:.2} s",
+                max_engine_eta(&drag.engine.steps),
+                fmt_limit(drag.scenario.engine.abort_divergence_m)
+            ),
+            (None, None) => format!(
+                "yet the engine's wheels do not slip (friction use up to {:.2}; the robot ends {:.3} m off the path)",
+                max_engine_eta(&drag.engine.steps),
                 drag.comparison.final_position_error_m
             ),
         },
@@ -484,6 +492,15 @@ const BISECTION_TOLERANCE_MPS: f64 = 0.005;
 fn vs_model(predicted: Option<f64>, engine_mps: Option<f64>) -> String {
     speed_ratio(predicted, engine_mps)
         .map_or("-".into(), |r| format!("{:+.1} %", 100.0 * (r - 1.0)))
+}
+
+/// The larger friction use η of the two wheels, worst over the steps.
+fn max_engine_eta(steps: &[EngineStep]) -> f64 {
+    steps
+        .iter()
+        .flat_map(|s| s.eta)
+        .filter(|e| e.is_finite())
+        .fold(0.0, f64::max)
 }
 
 /// The larger contact-point slip speed of the two wheels, worst over the steps, m/s.

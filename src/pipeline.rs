@@ -500,7 +500,8 @@ fn engine_and_compare(
         Box::new(r.stream().map(|x| (x, model.sample(&x))))
     };
     let mut kept = Vec::with_capacity(r.samples.len());
-    for (k, (x, d)) in samples.enumerate() {
+    let mut samples = samples.enumerate();
+    for (k, (x, d)) in samples.by_ref() {
         let e = session.step(&command(&x, &d))?;
         comparer.push(&x, &d, &e);
         observe(&x, &d, &e)?;
@@ -513,6 +514,10 @@ fn engine_and_compare(
         if session.stopped_at_s().is_some() {
             break;
         }
+    }
+    // The model's side of the path verdict goes on to the path's end.
+    for (_, (x, d)) in samples {
+        comparer.push_model(&x, &d);
     }
     let engine = session.finish(kept);
     let comparison = comparer.finish(&engine);

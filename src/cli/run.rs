@@ -167,6 +167,9 @@ fn print_verdict(res: &RunResult) {
         c.slip[0].max_slip_speed_mps,
         c.slip[1].max_slip_speed_mps
     );
+    if let Some(stop) = &c.engine_stop {
+        println!("  stopped:  {}", stop.describe());
+    }
     println!(
         "  slip:     predicted {}, engine {}; creep below the threshold {:.2} / {:.2} mm/s mean, {:.4} / {:.4} m ({:.3} / {:.3} % of the distance rolled)",
         c.predicted_slip,

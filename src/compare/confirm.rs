@@ -79,6 +79,10 @@ pub struct Confirmation {
     pub engine_slip: [bool; 2],
     /// Per wheel.
     pub wheels: [WheelConfirm; 2],
+    /// The end of the span both runs cover, s: the earlier stop when one engine stopped before
+    /// the other (`engine.abort_divergence_m`, or a wheel spinning past what one engine
+    /// resolves); every figure here is over `[0, common_end_s]`.
+    pub common_end_s: f64,
     /// RMS difference of the casters' summed normal force, N.
     pub caster_normal_rms_difference_n: f64,
     /// Distance between the two engines' final positions, m.
@@ -132,6 +136,26 @@ pub fn confirm(
     let (ea, ca) = first;
     let (eb, cb) = second;
     let n = ea.steps.len().min(eb.steps.len());
+    let common_end_s = n.checked_sub(1).map_or(0.0, |k| ea.steps[k].t_s);
+    let cut = ea.steps.len() != eb.steps.len();
+    let within = |xs: &[Interval]| -> Vec<Interval> {
+        xs.iter()
+            .filter(|x| x.start_s <= common_end_s)
+            .map(|x| Interval {
+                start_s: x.start_s,
+                end_s: x.end_s.min(common_end_s),
+            })
+            .collect()
+    };
+    // A run cut short slips over the common span if any of its slip intervals starts in it.
+    let slips = |c: &Comparison| {
+        if cut {
+            c.slip.iter().any(|w| !within(&w.engine).is_empty())
+        } else {
+            c.engine_slip
+        }
+    };
+    let engine_slip = [slips(ca), slips(cb)];
     let diff_rms = |get: &dyn Fn(&crate::engine::EngineStep) -> f64| -> f64 {
         if n == 0 {
             return 0.0;
@@ -142,19 +166,18 @@ pub fn confirm(
         (s / n as f64).sqrt()
     };
     let wheels = [0, 1].map(|i| {
-        let a = &ca.slip[i];
-        let b = &cb.slip[i];
-        let union = total_s(&a.engine) + total_s(&b.engine) - overlap_s(&a.engine, &b.engine);
-        let iou = (!a.engine.is_empty() || !b.engine.is_empty())
-            .then(|| overlap_s(&a.engine, &b.engine) / union.max(f64::MIN_POSITIVE));
-        let onset = match (a.engine.first(), b.engine.first()) {
+        let (a, b) = (within(&ca.slip[i].engine), within(&cb.slip[i].engine));
+        let union = total_s(&a) + total_s(&b) - overlap_s(&a, &b);
+        let iou = (!a.is_empty() || !b.is_empty())
+            .then(|| overlap_s(&a, &b) / union.max(f64::MIN_POSITIVE));
+        let onset = match (a.first(), b.first()) {
             (Some(x), Some(y)) => Some(y.start_s - x.start_s),
             _ => None,
         };
         WheelConfirm {
-            wheel: a.wheel,
-            first: a.engine.clone(),
-            second: b.engine.clone(),
+            wheel: ca.slip[i].wheel,
+            first: a,
+            second: b,
             iou,
             onset_difference_s: onset,
             normal_rms_difference_n: diff_rms(&|s| s.normal_n[i]),
@@ -168,20 +191,15 @@ pub fn confirm(
         let (p, q) = (ea.steps[k].position_m, eb.steps[k].position_m);
         (p[0] - q[0]).hypot(p[1] - q[1])
     };
-    let final_diff = match (ea.steps.last(), eb.steps.last()) {
-        (Some(p), Some(q)) => {
-            (p.position_m[0] - q.position_m[0]).hypot(p.position_m[1] - q.position_m[1])
-        }
-        _ => 0.0,
-    };
+    let final_diff = n.checked_sub(1).map_or(0.0, dist);
     let max_diff = (0..n).map(dist).fold(0.0, f64::max);
     let rate = |e: &EngineRun| e.step_count as f64 / e.wall_s.max(f64::MIN_POSITIVE);
 
     let mut gates = vec![ConfirmGate {
         metric: "engine_slip_same".into(),
-        value: f64::from(u8::from(ca.engine_slip == cb.engine_slip)),
+        value: f64::from(u8::from(engine_slip[0] == engine_slip[1])),
         limit: "== true".into(),
-        pass: ca.engine_slip == cb.engine_slip,
+        pass: engine_slip[0] == engine_slip[1],
     }];
     for w in &wheels {
         if let Some(d) = w.onset_difference_s {
@@ -223,8 +241,9 @@ pub fn confirm(
     let agree = gates.iter().all(|g| g.pass);
     Confirmation {
         engines,
-        engine_slip: [ca.engine_slip, cb.engine_slip],
+        engine_slip,
         wheels,
+        common_end_s,
         caster_normal_rms_difference_n: caster,
         final_position_difference_m: final_diff,
         max_position_difference_m: max_diff,

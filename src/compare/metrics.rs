@@ -5,7 +5,7 @@ use serde::Serialize;
 use super::spec::{Expectations, SlipThresholds, Tolerances};
 use super::verdict::{Creep, CreepSum, PathOutcome, PathVerdict, VerdictPoints, first_onset};
 use crate::dynamics::{DynSample, Prediction};
-use crate::engine::{EngineRun, EngineStep};
+use crate::engine::{EngineRun, EngineStep, EngineStop};
 use crate::series::{Interval, IntervalTracker, overlap_s, total_s};
 use crate::trajectory::{PathFeature, Sample};
 
@@ -135,8 +135,8 @@ pub struct Comparison {
     /// together (η ≥ [`ENGINE_AT_LIMIT_ETA`]: the robot slides as a whole), s. Unlike the slip
     /// intervals this needs no slip-speed threshold.
     pub engine_friction_limit_at_s: Option<f64>,
-    /// When the engine run was stopped for leaving the path, s.
-    pub engine_stopped_at_s: Option<f64>,
+    /// Why and when the engine run stopped before the reference ended.
+    pub engine_stop: Option<EngineStop>,
     /// Marked points.
     pub features: Vec<FeatureRow>,
     /// The gates.
@@ -146,6 +146,14 @@ pub struct Comparison {
 }
 
 impl Comparison {
+    /// When the engine run was stopped for leaving the path (`engine.abort_divergence_m`), s.
+    pub fn engine_left_path_at_s(&self) -> Option<f64> {
+        match self.engine_stop {
+            Some(EngineStop::LeftPath { t_s, .. }) => Some(t_s),
+            _ => None,
+        }
+    }
+
     /// Every gate about the path's verdict holds.
     pub fn path_pass(&self) -> bool {
         self.gates
@@ -329,8 +337,6 @@ impl<'a> Comparer<'a> {
 
     /// The next compared sample: the reference `r`, its prediction `d` and the engine's step `e`.
     pub fn push(&mut self, r: &Sample, d: &DynSample, e: &EngineStep) {
-        let k = self.n;
-        self.n += 1;
         for (w, sum) in self.wheels.iter_mut().enumerate() {
             let on = e.slip_speed_mps[w] > self.i.thresholds.threshold_mps(r.v_mps);
             let state = sum.slip.push(e.t_s, on, || *r);
@@ -352,9 +358,6 @@ impl<'a> Comparer<'a> {
         let head_err = e.theta_rad - r.theta_rad;
         self.final_heading_error_rad = head_err;
         self.max_heading_divergence_rad = self.max_heading_divergence_rad.max(head_err.abs());
-        if self.predicted_friction_limit_at_s.is_none() && d.eta[0].max(d.eta[1]) > 1.0 {
-            self.predicted_friction_limit_at_s = Some(d.t_s);
-        }
         if self.engine_friction_limit_at_s.is_none() && both_contacts_at_limit(e) {
             self.engine_friction_limit_at_s = Some(e.t_s);
         }
@@ -364,6 +367,19 @@ impl<'a> Comparer<'a> {
             }
             self.feature_rows[f] = Some(feature_row(&self.i.features[f], d, e));
             self.next_feature += 1;
+        }
+        self.push_model(r, d);
+        self.last = Some((*r, *d, *e));
+    }
+
+    /// One reference sample and the model's answer there, with no engine step: the samples after
+    /// the engine run stopped, so that the path verdict (the model's tightest point, its slip
+    /// onset, a lifted wheel) covers the whole path.
+    pub fn push_model(&mut self, r: &Sample, d: &DynSample) {
+        let k = self.n;
+        self.n += 1;
+        if self.predicted_friction_limit_at_s.is_none() && d.eta[0].max(d.eta[1]) > 1.0 {
+            self.predicted_friction_limit_at_s = Some(d.t_s);
         }
         let p = &mut self.points;
         if k == self.i.prediction.max_eta_at.0 {
@@ -380,7 +396,6 @@ impl<'a> Comparer<'a> {
         {
             p.lift = Some((w, *r));
         }
-        self.last = Some((*r, *d, *e));
     }
 
     /// The comparison of the samples pushed, with the engine's consistency report and when
@@ -449,7 +464,7 @@ impl<'a> Comparer<'a> {
             applied_vs_feedforward_rms_nm,
             predicted_friction_limit_at_s: self.predicted_friction_limit_at_s,
             engine_friction_limit_at_s: self.engine_friction_limit_at_s,
-            engine_stopped_at_s: engine.stopped_at_s,
+            engine_stop: engine.stop,
             features,
             gates: Vec::new(),
             pass: true,
@@ -732,7 +747,7 @@ fn expectation_gates(c: &Comparison, e: &Expectations) -> Vec<Gate> {
     out.push(
         Gate::equals(
             "engine_left_path",
-            c.engine_stopped_at_s.is_some(),
+            c.engine_left_path_at_s().is_some(),
             e.engine_leaves_path.unwrap_or(false),
         )
         .about_path(),

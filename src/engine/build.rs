@@ -116,6 +116,9 @@ pub(super) struct Sim {
     pub(super) wheel_radius_m: f64,
     pub(super) dt_s: f64,
     pub(super) relaxation_length_m: f64,
+    /// [`resolved_wheel_spin_radps`](super::settings::resolved_wheel_spin_radps) of the world's
+    /// step and contacts, rad/s.
+    pub(super) resolved_spin_radps: f64,
 }
 
 fn yaw_rotation(theta: f64) -> Rotation {
@@ -190,6 +193,10 @@ impl Sim {
             wheel_radius_m: r,
             dt_s,
             relaxation_length_m: settings.friction_relaxation_length_m,
+            resolved_spin_radps: super::settings::resolved_wheel_spin_radps(
+                dt_s,
+                settings.contact_frequency_hz,
+            ),
         }
     }
 

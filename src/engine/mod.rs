@@ -39,4 +39,4 @@ pub use settings::{
 };
 #[cfg(feature = "mujoco")]
 pub(crate) use types::{ChassisReading, WheelReading};
-pub use types::{Consistency, DriveCommand, EngineRun, EngineStep, StartState};
+pub use types::{Consistency, DriveCommand, EngineRun, EngineStep, EngineStop, StartState};

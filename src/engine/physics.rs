@@ -35,6 +35,11 @@ pub(crate) trait Physics {
     fn read(&self, t_s: f64, theta_prev_rad: f64) -> EngineStep;
     /// The wheels' rolling radius, m.
     fn wheel_radius_m(&self) -> f64;
+    /// The fastest wheel spin relative to the chassis that the engine's contact resolves, rad/s
+    /// (a run stops once a wheel exceeds it). Unbounded unless the backend has measured one.
+    fn resolved_wheel_spin_radps(&self) -> f64 {
+        f64::INFINITY
+    }
 }
 
 impl Physics for super::build::Sim {
@@ -70,5 +75,8 @@ impl Physics for super::build::Sim {
     }
     fn wheel_radius_m(&self) -> f64 {
         self.wheel_radius_m
+    }
+    fn resolved_wheel_spin_radps(&self) -> f64 {
+        self.resolved_spin_radps
     }
 }

@@ -313,4 +313,50 @@ mod tests {
         }
         assert!(checked > 0);
     }
+
+    /// Newton along the path, past the wheel spin rapier resolves (where a run stops, so this
+    /// drives the world itself): 0.66 N m on each wheel for 1.9 s at dt = 1 ms takes the robot to
+    /// about 5 m/s, the wheels to about 100 rad/s. The wheels' friction read back, integrated
+    /// over each 0.1 s, is the robot's momentum change (the casters are frictionless) to 1 %
+    /// all the way, also above 4.6 m/s, where the last substep carries no impulse and the
+    /// read-back built on its direction read zero.
+    #[test]
+    fn the_friction_read_back_is_the_momentum_change_at_any_wheel_spin() {
+        use crate::engine::StartState;
+        use crate::engine::build::Sim;
+        use crate::engine::control::Actuation;
+        let robot = crate::model::load_robot(
+            std::path::Path::new("urdf/ddmr.urdf"),
+            &crate::model::JointNames::default(),
+        )
+        .unwrap()
+        .with_isotropic_wheels();
+        let mass_kg = robot.params().mass_kg;
+        let settings = EngineSettings::default();
+        let mut sim = Sim::new(&robot, MU.into(), &settings, DT, &StartState::default());
+        sim.settle(settings.settle_s);
+        let window = (0.1 / DT).round() as usize;
+        let (mut v0, mut impulse, mut top_mps) = (0.0, 0.0, 0.0);
+        for k in 1..=(1.9 / DT).round() as usize {
+            sim.actuate(&Actuation::Torque {
+                tau_nm: [0.66; 2],
+                tau_pi_nm: [0.0; 2],
+            });
+            sim.step();
+            let step = sim.read(k as f64 * DT, 0.0);
+            impulse += (step.friction_longitudinal_n[0] + step.friction_longitudinal_n[1]) * DT;
+            if k % window == 0 {
+                let momentum = mass_kg * (step.v_mps - v0);
+                if k > window {
+                    assert!(
+                        (impulse / momentum - 1.0).abs() < 0.01,
+                        "at {:.2} m/s: friction impulse {impulse} N s, momentum change {momentum} N s",
+                        step.v_mps
+                    );
+                }
+                (v0, impulse, top_mps) = (step.v_mps, 0.0, step.v_mps);
+            }
+        }
+        assert!(top_mps > 4.8, "top speed {top_mps} m/s");
+    }
 }

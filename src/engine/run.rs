@@ -5,7 +5,7 @@ use super::build::Sim;
 use super::control::{Actuation, Controller, motor_torque_nm};
 use super::physics::Physics;
 use super::settings::EngineSettings;
-use super::types::{Consistency, DriveCommand, EngineRun, EngineStep, StartState};
+use super::types::{Consistency, DriveCommand, EngineRun, EngineStep, EngineStop, StartState};
 use crate::error::{Error, Result};
 use crate::friction::FrictionLaw;
 use crate::model::Robot;
@@ -69,8 +69,10 @@ pub struct Session {
     stepper: Stepper,
     consistency: Consistency,
     abort_divergence_m: Option<f64>,
+    /// The backend's [`Physics::resolved_wheel_spin_radps`], rad/s.
+    resolved_spin_radps: f64,
     step_count: usize,
-    stopped_at_s: Option<f64>,
+    stop: Option<EngineStop>,
     /// Time spent in the steps, s.
     wall_s: f64,
 }
@@ -107,37 +109,48 @@ impl Session {
             sim.set_twist(start.v_mps, start.omega_radps);
         }
         Session {
+            resolved_spin_radps: sim.resolved_wheel_spin_radps(),
             sim,
             stepper: Stepper::new(robot, settings, dt_s, start),
             consistency,
             abort_divergence_m: settings.abort_divergence_m,
             step_count: 0,
-            stopped_at_s: None,
+            stop: None,
             wall_s: 0.0,
         }
     }
 
     /// One step driven by `cmd`, read back. Once the robot has left the path by more than
-    /// `engine.abort_divergence_m`, [`Session::stopped_at_s`] says when: the caller stops there.
+    /// `engine.abort_divergence_m`, or a wheel spins faster than the engine resolves,
+    /// [`Session::stopped_at_s`] says when: the caller stops there (the step is the last one).
     pub fn step(&mut self, cmd: &DriveCommand) -> Result<EngineStep> {
         let clock = std::time::Instant::now();
         let step = self.stepper.step(self.sim.as_mut(), cmd)?;
         self.wall_s += clock.elapsed().as_secs_f64();
         self.step_count += 1;
-        let off_path = |limit_m: f64| {
-            (step.position_m[0] - cmd.reference_position_m[0])
-                .hypot(step.position_m[1] - cmd.reference_position_m[1])
-                > limit_m
-        };
-        if self.abort_divergence_m.is_some_and(off_path) {
-            self.stopped_at_s = Some(cmd.t_s);
+        let off_path_m = (step.position_m[0] - cmd.reference_position_m[0])
+            .hypot(step.position_m[1] - cmd.reference_position_m[1]);
+        let spin_radps = step.wheel_speed_radps[0]
+            .abs()
+            .max(step.wheel_speed_radps[1].abs());
+        if let Some(limit_m) = self.abort_divergence_m.filter(|l| off_path_m > *l) {
+            self.stop = Some(EngineStop::LeftPath {
+                t_s: cmd.t_s,
+                limit_m,
+            });
+        } else if spin_radps > self.resolved_spin_radps {
+            self.stop = Some(EngineStop::UnresolvedSpin {
+                t_s: cmd.t_s,
+                wheel_spin_radps: spin_radps,
+                bound_radps: self.resolved_spin_radps,
+            });
         }
         Ok(step)
     }
 
-    /// When the run was stopped for leaving the path, s (`None`: it goes on).
+    /// When the run was stopped, s (`None`: it goes on).
     pub fn stopped_at_s(&self) -> Option<f64> {
-        self.stopped_at_s
+        self.stop.map(|s| s.t_s())
     }
 
     /// The run, with the steps the caller kept.
@@ -147,7 +160,7 @@ impl Session {
             step_count: self.step_count,
             consistency: self.consistency,
             wall_s: self.wall_s,
-            stopped_at_s: self.stopped_at_s,
+            stop: self.stop,
         }
     }
 }

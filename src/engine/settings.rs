@@ -7,6 +7,28 @@ use serde::{Deserialize, Serialize};
 /// 300 Hz at 1 ms (0.3) chattered and read 56 N of a 102 N weight.
 pub(crate) const MAX_CONTACT_FREQUENCY_TIMES_DT: f64 = 0.2;
 
+/// rapier resolves a ball wheel's contact up to this many radians of wheel turn per step. The
+/// contact is built once per step and recycled through the solver's substeps with its anchor fixed
+/// on the spinning ball; past a spin of about 0.08 rad per step the anchor has turned off the
+/// floor before the step ends, and the rim slides at a friction use (η 0.86) at which the closed
+/// form and MuJoCo hold it. Measured (`straight_paper_drag`, 200 Hz): the rim's slip speed jumps
+/// from 0.15 % to 1 % of the speed at 0.074–0.084 rad per step, at dt = 0.25, 0.5 and 1 ms alike.
+const RESOLVED_SPIN_PER_STEP_RAD: f64 = 0.06;
+
+/// ... and up to this wheel spin per squared hertz of `contact_frequency_hz`, rad/s per Hz²: below
+/// the default frequency the same slide starts at a spin that falls with the square of the
+/// frequency (as the contact's sinkage grows), whatever the step: 33 rad/s at 60 Hz (dt = 0.5 and
+/// 1 ms), 87–92 rad/s at 100 Hz (0.25, 0.5, 1 ms), about 0.009 rad/s per Hz².
+const RESOLVED_SPIN_RADPS_PER_HZ2: f64 = 0.006;
+
+/// The fastest wheel spin, relative to the chassis, that rapier's contact resolves at the step
+/// `dt_s` and the contact frequency `contact_frequency_hz`, rad/s: both measured onsets with a
+/// margin (docs/findings.md, "the wheel spin rapier resolves"). A run stops there.
+pub(crate) fn resolved_wheel_spin_radps(dt_s: f64, contact_frequency_hz: f64) -> f64 {
+    (RESOLVED_SPIN_PER_STEP_RAD / dt_s)
+        .min(RESOLVED_SPIN_RADPS_PER_HZ2 * contact_frequency_hz * contact_frequency_hz)
+}
+
 /// Longest settling time, s.
 const MAX_SETTLE_S: f64 = 60.0;
 
@@ -261,5 +283,39 @@ impl EngineSettings {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::resolved_wheel_spin_radps;
+
+    #[test]
+    fn the_resolved_wheel_spin_keeps_its_margin_under_both_measured_onsets() {
+        // 200 Hz: per step, 0.06 rad against onsets at 0.074–0.084 rad per step.
+        assert_eq!(resolved_wheel_spin_radps(1e-3, 200.0), 60.0);
+        assert_eq!(resolved_wheel_spin_radps(0.5e-3, 200.0), 120.0);
+        // 100 Hz: 60 rad/s against onsets at 87–94 rad/s, at every step; 60 Hz: 21.6 rad/s.
+        assert!((resolved_wheel_spin_radps(0.25e-3, 100.0) - 60.0).abs() < 1e-9);
+        assert!((resolved_wheel_spin_radps(1e-3, 60.0) - 21.6).abs() < 1e-9);
+        // Measured onsets (dt s, Hz, rad/s) stay above the bound.
+        for (dt, hz, onset) in [
+            (1e-3, 200.0, 84.3),
+            (0.5e-3, 200.0, 163.8),
+            (0.25e-3, 200.0, 297.9),
+            (1e-3, 100.0, 86.7),
+            (0.5e-3, 100.0, 92.1),
+            (0.25e-3, 100.0, 93.8),
+            (1e-3, 60.0, 33.1),
+            (0.5e-3, 60.0, 33.2),
+            (1e-3, 150.0, 105.9),
+            (0.5e-3, 150.0, 175.7),
+        ] {
+            let bound = resolved_wheel_spin_radps(dt, hz);
+            assert!(
+                onset > 1.2 * bound,
+                "{dt} s, {hz} Hz: onset {onset} vs bound {bound}"
+            );
+        }
     }
 }

@@ -177,7 +177,54 @@ pub struct EngineRun {
     pub consistency: Consistency,
     /// Wall time of the steps (the engine's own work), s.
     pub wall_s: f64,
-    /// Time at which the run was stopped because the robot left the path by more than
-    /// `engine.abort_divergence_m`, s (`None`: it ran to the end).
-    pub stopped_at_s: Option<f64>,
+    /// Why and when the run stopped before its last command (`None`: it ran to the end).
+    pub stop: Option<EngineStop>,
+}
+
+/// Why an engine run ended before its commands did.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(tag = "reason", rename_all = "snake_case")]
+pub enum EngineStop {
+    /// The robot was farther than `limit_m` from the reference (`engine.abort_divergence_m`).
+    LeftPath {
+        /// When, s.
+        t_s: f64,
+        /// The limit, m.
+        limit_m: f64,
+    },
+    /// A wheel spun faster than the engine's contact resolves: what the engine would read after
+    /// it is its own artefact, not the robot's.
+    UnresolvedSpin {
+        /// When, s.
+        t_s: f64,
+        /// The faster wheel's spin relative to the chassis, rad/s.
+        wheel_spin_radps: f64,
+        /// The engine's bound, rad/s.
+        bound_radps: f64,
+    },
+}
+
+impl EngineStop {
+    /// When the run stopped, s.
+    pub fn t_s(&self) -> f64 {
+        match *self {
+            EngineStop::LeftPath { t_s, .. } | EngineStop::UnresolvedSpin { t_s, .. } => t_s,
+        }
+    }
+
+    /// The stop in words, for the reports.
+    pub fn describe(&self) -> String {
+        match *self {
+            EngineStop::LeftPath { t_s, limit_m } => format!(
+                "the engine run stopped at t = {t_s:.3} s: the robot is more than {limit_m} m off the path (engine.abort_divergence_m)"
+            ),
+            EngineStop::UnresolvedSpin {
+                t_s,
+                wheel_spin_radps,
+                bound_radps,
+            } => format!(
+                "the engine run stopped at t = {t_s:.3} s: a wheel spins at {wheel_spin_radps:.2} rad/s, faster than the engine's contact resolves at this time step and contact frequency ({bound_radps:.2} rad/s; a smaller trajectory.dt_s raises it)"
+            ),
+        }
+    }
 }

@@ -294,9 +294,11 @@ pub(super) fn chart(
         .label_style(("sans-serif", 14))
         .draw()
         .map_err(|e| io(&e))?;
-    for iv in shade {
+    // Shading clipped to the drawn range: an interval past it (the model's slip after an engine
+    // run that stopped early) maps to pixels beyond i32 and overflows plotters.
+    for iv in shade.iter().filter(|iv| iv.end_s > x0 && iv.start_s < x1) {
         c.draw_series(std::iter::once(Rectangle::new(
-            [(iv.start_s, y0), (iv.end_s, y1)],
+            [(iv.start_s.max(x0), y0), (iv.end_s.min(x1), y1)],
             RGBColor(255, 200, 200).mix(0.5).filled(),
         )))
         .map_err(|e| io(&e))?;

@@ -232,6 +232,9 @@ fn divergence(o: &mut String, res: &RunResult) {
         o,
         "\n## Divergence, loads, torques\n\n| metric | value |\n|---|---|"
     );
+    if let Some(stop) = &c.engine_stop {
+        let _ = writeln!(o, "| engine run stopped | {} |", stop.describe());
+    }
     let _ = writeln!(
         o,
         "| final position error | {:.4} m |",

@@ -1,7 +1,7 @@
 //! The rapier side against closed forms and the analytic model.
 
 use cosim::dynamics::{ModelOptions, solve_sample};
-use cosim::engine::{DriveCommand, EngineSettings, StartState, run, settle_report};
+use cosim::engine::{DriveCommand, EngineSettings, EngineStop, StartState, run, settle_report};
 use cosim::model::{JointNames, Robot, load_robot};
 use cosim::pipeline::run_scenario;
 use cosim::scenario::Scenario;
@@ -247,15 +247,68 @@ fn paper_path_at_0_2_mps_does_not_slip_in_the_engine() {
     assert!(res.comparison.pass, "gates: {:?}", res.comparison.gates);
 }
 
+/// 5 N m on each wheel (seven times the traction limit) spins the wheels on the floor: the run stops at the first step a wheel
+/// turns faster than rapier's contact resolves (0.06 rad per step at dt = 1 ms, 200 Hz: 60 rad/s),
+/// and says so; everything before the stop is kept.
 #[test]
-fn a_runaway_is_a_health_error_with_its_time() {
-    let err = run(
+fn a_wheel_spinning_past_the_engines_resolution_stops_the_run() {
+    let out = run(
         &robot(),
         MU,
         &EngineSettings::default(),
         DT,
         &StartState::default(),
-        &constant_torque(50.0, 5.0),
+        &constant_torque(5.0, 5.0),
+        |_, _| {},
+    )
+    .expect("a stop is not an error");
+    let Some(EngineStop::UnresolvedSpin {
+        t_s,
+        wheel_spin_radps,
+        bound_radps,
+    }) = out.stop
+    else {
+        panic!("expected the unresolved-spin stop, got {:?}", out.stop);
+    };
+    assert_close(
+        bound_radps,
+        0.06 / DT,
+        1e-9,
+        "the bound at 1 ms and 200 Hz, rad/s",
+    );
+    assert!(wheel_spin_radps > bound_radps);
+    assert!(t_s > 0.0 && t_s < 0.5, "stopped at {t_s} s");
+    assert_eq!(out.steps.len(), out.step_count);
+    assert_close(
+        out.steps.last().unwrap().t_s,
+        t_s,
+        1e-12,
+        "the last kept step",
+    );
+    let before = &out.steps[out.steps.len() - 2];
+    assert!(
+        before
+            .wheel_speed_radps
+            .iter()
+            .all(|w| w.abs() <= bound_radps),
+        "the step before the stop is within the bound: {:?}",
+        before.wheel_speed_radps
+    );
+}
+
+#[test]
+fn a_runaway_is_a_health_error_with_its_time() {
+    let settings = EngineSettings {
+        max_speed_mps: 0.5,
+        ..EngineSettings::default()
+    };
+    let err = run(
+        &robot(),
+        MU,
+        &settings,
+        DT,
+        &StartState::default(),
+        &constant_torque(0.3, 5.0),
         |_, _| {},
     )
     .unwrap_err();
@@ -265,13 +318,61 @@ fn a_runaway_is_a_health_error_with_its_time() {
             ref message,
         } => {
             assert!(time_s > 0.0 && time_s < 5.0, "detected at {time_s} s");
-            assert!(
-                message.contains("m/s")
-                    || message.contains("off the ground")
-                    || message.contains("NaN"),
-                "{message}"
-            );
+            assert!(message.contains("engine.max_speed_mps = 0.5"), "{message}");
         }
         other => panic!("expected an engine health error, got {other:#}"),
     }
+}
+
+/// The paper's drag torques on a straight line with no divergence limit: the robot accelerates
+/// until its wheels spin faster than rapier resolves at 1 ms (60 rad/s, about 2.85 m/s); the run
+/// stops there and says why in the summary line, `summary.json` and `report.md`, and the
+/// verdicts cover the run up to the stop (no slip: friction use 0.86–0.95; the path left).
+#[test]
+fn a_run_past_the_engines_resolution_stops_and_says_why() {
+    let dir = scratch("unresolved_spin");
+    let text = std::fs::read_to_string(root().join("scenarios/straight_paper_drag.toml"))
+        .unwrap()
+        .replace("../urdf/ddmr.urdf", &urdf().display().to_string())
+        .replace("abort_divergence_m = 1.0", "")
+        .replace("engine_leaves_path = true", "");
+    std::fs::write(dir.join("fast.toml"), text).unwrap();
+    let o = cosim(&["run", "fast.toml", "--out", "out"], &dir);
+    // The robot is 1.3 m ahead of the reference when it stops: the default divergence gate fails.
+    assert_eq!(o.status.code(), Some(1), "{}{}", stdout(&o), stderr(&o));
+    assert!(
+        stdout(&o).contains("FAIL   max_path_divergence_m"),
+        "{}",
+        stdout(&o)
+    );
+    let line = stdout(&o)
+        .lines()
+        .find(|l| l.trim_start().starts_with("stopped:"))
+        .map(str::to_owned)
+        .unwrap_or_else(|| panic!("no stop line in {}", stdout(&o)));
+    assert!(
+        line.contains("faster than the engine's contact resolves") && line.contains("60.00 rad/s"),
+        "{line}"
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("out/summary.json")).unwrap())
+            .unwrap();
+    let stop = summary
+        .pointer("/comparison/engine_stop")
+        .unwrap_or_else(|| panic!("no engine_stop in {summary}"));
+    assert_eq!(stop["reason"], "unresolved_spin");
+    let t = stop["t_s"].as_f64().unwrap();
+    assert!((0.9..1.2).contains(&t), "stopped at {t} s");
+    assert_eq!(stop["bound_radps"].as_f64(), Some(60.0));
+    assert_eq!(
+        summary
+            .pointer("/comparison/engine_slip")
+            .and_then(|v| v.as_bool()),
+        Some(false)
+    );
+    let report = std::fs::read_to_string(dir.join("out/report.md")).unwrap();
+    assert!(
+        report.contains("| engine run stopped | the engine run stopped at t = "),
+        "{report}"
+    );
 }

@@ -204,8 +204,14 @@ fn demand_beyond_the_floor_is_a_result_not_an_input_error() {
     let dir = scratch("verdict_sharp");
     // The shipped scenario, without its [expect].
     let shipped = std::fs::read_to_string(root().join("scenarios/sharp_s_bend.toml")).unwrap();
+    // At 0.5 ms steps: at the shipped 1 ms the sliding wheels spin past what rapier resolves
+    // (60 rad/s) and the run stops at 2.13 s, before the model's lift at 2.17 s.
     let text = shipped[..shipped.rfind("[expect]").unwrap()]
-        .replace("\"../", &format!("\"{}/", root().display()));
+        .replace("\"../", &format!("\"{}/", root().display()))
+        .replace(
+            "accel_limit_mps2 = 1.0",
+            "accel_limit_mps2 = 1.0\ndt_s = 0.0005",
+        );
     let f = write(&dir, "sharp.toml", &text);
     let out = exit(&run(&dir, &f, &[]), 1);
     let first = out.lines().next().unwrap();
@@ -339,7 +345,7 @@ fn creep_below_the_slip_threshold_is_reported_and_gated() {
             "verdict_kobuki_like.urdf",
             0.5,
             "[[0.0, 0.0], [1.5, 0.3], [3.0, 0.6], [4.2, 0.4], [5.3, 0.0]]",
-            5.0,
+            0.6,
             0.5,
             "",
         ),
@@ -353,7 +359,8 @@ fn creep_below_the_slip_threshold_is_reported_and_gated() {
         g["value"].as_f64().unwrap() < 0.0025 && g["pass"] == true,
         "{out}"
     );
-    // On rapier's own 60 Hz contact the wheels creep about 3 mm/s below the slip threshold.
+    // On rapier's own 60 Hz contact the wheels creep about 3 mm/s below the slip threshold (at
+    // 0.6 m/s, under the 21.6 rad/s that contact resolves: 17 rad/s on a 35 mm wheel).
     let soft = write(
         &dir,
         "soft.toml",
