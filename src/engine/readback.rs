@@ -36,7 +36,7 @@ impl Sim {
     /// (`warmstart_tangent_world`) is not a substitute: on a fast-spinning wheel the contact's
     /// body-fixed anchor turns off the floor within the step, the last substeps carry no impulse,
     /// and a direction read from them reads zero friction while the friction still acts
-    /// (docs/findings.md, "the friction read-back above 4.6 m/s").
+    /// (docs/engine-formulation.md, "The friction read-back").
     fn contact(&self, a: ColliderHandle) -> (f64, Vector, f64) {
         match self.world.contact_pair(a, self.h.ground) {
             Some(pair) => pair_forces(pair, a, self.dt_s),

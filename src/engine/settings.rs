@@ -23,7 +23,7 @@ const RESOLVED_SPIN_RADPS_PER_HZ2: f64 = 0.006;
 
 /// The fastest wheel spin, relative to the chassis, that rapier's contact resolves at the step
 /// `dt_s` and the contact frequency `contact_frequency_hz`, rad/s: both measured onsets with a
-/// margin (docs/findings.md, "the wheel spin rapier resolves"). A run stops there.
+/// margin (docs/engine-formulation.md, "The wheel spin rapier resolves"). A run stops there.
 pub(crate) fn resolved_wheel_spin_radps(dt_s: f64, contact_frequency_hz: f64) -> f64 {
     (RESOLVED_SPIN_PER_STEP_RAD / dt_s)
         .min(RESOLVED_SPIN_RADPS_PER_HZ2 * contact_frequency_hz * contact_frequency_hz)
