@@ -138,7 +138,16 @@ pub struct EngineSettings {
     pub pi_kp_nm_per_radps: f64,
     /// PI integral gain on wheel angle, N m per rad (default 0.5).
     pub pi_ki_nm_per_rad: f64,
-    /// Damping of the velocity-mode joint motors, N m per rad/s (default 50).
+    /// Damping of the velocity-mode joint motors, N m per rad/s (default 50): the law
+    /// torque = c (target − speed), backward Euler (the speed at the step's end). MuJoCo applies
+    /// it exactly (its `discrete` integrator). rapier's force-based motor reaches it only with a
+    /// lag: each substep h = dt / `solver_iterations` moves the motor's impulse by about the
+    /// wheel's inertia Iw times the speed error (its one solver pass sees the wheel on its joint,
+    /// not the robot behind the contact), so the torque follows the law with a time constant of
+    /// about h² c / Iw: 10 ms at 4 substeps of the paper robot at dt = 1 ms (first-step torque
+    /// on `straight_velocity` 0.021 N m against the law's 0.10 to 0.13 N m, whatever c), 0.16 ms
+    /// at 32. A velocity-mode scenario keeps h² c / Iw below dt / 4 (`solver_iterations` ≥
+    /// √(4 dt c / Iw), 26 for the paper robot).
     pub motor_damping_nms_per_rad: f64,
     /// Natural frequency of the contact constraints, Hz (default 200; rapier's 60 lets the
     /// wheels sink about 0.1 mm more and reads the static loads 0.1 % off). Measured here: the

@@ -17,6 +17,21 @@ pub(super) const CONTACT_SOLIMP: [f64; 5] = [0.95, 0.99, 0.001, 0.5, 2.0];
 /// MuJoCo's `impratio`: friction this much harder than the normal (elliptic cones).
 pub(super) const IMPRATIO: f64 = 10.0;
 
+/// MuJoCo's integrator for the drive mode `drive`. Velocity mode: `discrete`, whose constraint
+/// solve works in the metric M + h D, so the contacts answer the velocity actuators' damping as
+/// the wheels do: the backward-Euler law kv (target − speed at the step's end). `implicitfast`
+/// integrates the damping implicitly only after its constraint solve, which sees the explicit
+/// kv (target − speed at the step's start): at kv = 50 N m s/rad on `straight_velocity` that is
+/// 0.51 N m on each wheel at the first step, 4 times the torque the ramp needs, and the wheels
+/// slip from the start and hop. The torque modes have no velocity-dependent applied force, so
+/// there `implicitfast` is semi-implicit Euler, MuJoCo's default path.
+pub(super) fn integrator(drive: DriveMode) -> &'static str {
+    match drive {
+        DriveMode::Velocity => "discrete",
+        DriveMode::OpenLoop | DriveMode::FeedforwardPi => "implicitfast",
+    }
+}
+
 /// Names of the model's geoms and joints (the world looks them up by name).
 pub(super) const FLOOR: &str = "floor";
 pub(super) const CHASSIS: &str = "chassis";
@@ -32,15 +47,36 @@ pub(super) fn timeconst_s(dt_s: f64) -> f64 {
     CONTACT_TIMECONST_S.max(2.0 * dt_s)
 }
 
+/// Each contact pair's time constant (the wheels', then each caster's), s, for pairs whose
+/// robot bodies have the mean inverse masses `invweight_per_kg` (MuJoCo's `body_invweight0`,
+/// translational; the floor's is 0), so that every support has the same force stiffness, as the
+/// model's load split assumes. MuJoCo's soft contact in equilibrium carries
+/// f = k imp² / ((1 − imp) A) × penetration, with k = 1 / (dmax² tc²) (critical damping) and A
+/// the pair's `invweight0`, not the body's mass: at one `tc` a support of larger A is the softer
+/// (on `gallery_front_rear_casters` the wheels' 0.454, the front caster's 0.487 and the rear
+/// caster's 0.608 per kg left the rear caster 8 % of the weight short). So k ∝ A:
+/// tc = tc0 √(A_max / A), the most mobile pair at `timeconst_s(dt_s)` (at least 2 dt). These
+/// are the normal's; the wheels' friction rows all keep `timeconst_s(dt_s)` (`solreffriction`).
+pub(super) fn equal_stiffness_timeconsts_s(dt_s: f64, invweight_per_kg: &[f64]) -> Vec<f64> {
+    let most = invweight_per_kg.iter().copied().fold(0.0, f64::max);
+    invweight_per_kg
+        .iter()
+        .map(|&a| timeconst_s(dt_s) * (most / a).sqrt())
+        .collect()
+}
+
 /// The robot standing at `start` (at rest; its wheels' lowest points on z = 0), wheels gripping
 /// the floor with Coulomb `mu`, stepped at `dt_s`, in the drive mode of `settings` (velocity
-/// mode: a velocity actuator of gain `motor_damping_nms_per_rad` on each wheel hinge).
+/// mode: a velocity actuator of gain `motor_damping_nms_per_rad` on each wheel hinge), each
+/// contact pair (the wheels', then each caster's) with its time constant in `timeconsts_s`
+/// (default: `timeconst_s(dt_s)`, see [`equal_stiffness_timeconsts_s`]).
 pub(super) fn mjcf(
     robot: &Robot,
     mu: f64,
     settings: &EngineSettings,
     dt_s: f64,
     start: &StartState,
+    timeconsts_s: Option<&[f64]>,
 ) -> String {
     let mount = settings.casters.for_casters(robot.casters.len());
     let parts = match mount {
@@ -50,7 +86,14 @@ pub(super) fn mjcf(
     let chassis = robot.chassis.without(&parts);
     let z = robot.left.radius_m - robot.left.center_m.z;
     let half = 0.5 * start.theta_rad;
-    let solref = format!("{} {}", timeconst_s(dt_s), CONTACT_DAMPRATIO);
+    // The friction rows keep one time constant: two wheels on one rigid axle cannot creep
+    // sideways at two speeds, so friction rows damped at two rates squeeze the axle between
+    // them (a 0.4 % difference put 0.14 N RMS of antisymmetric lateral force on `circle_arc`).
+    let friction_solref = format!("{} {CONTACT_DAMPRATIO}", timeconst_s(dt_s));
+    let solref = |pair: usize| {
+        let tc = timeconsts_s.map_or(timeconst_s(dt_s), |t| t[pair]);
+        format!("{tc} {CONTACT_DAMPRATIO}")
+    };
     let solimp = CONTACT_SOLIMP.map(|v| v.to_string()).join(" ");
     let mut x = String::new();
     let w = &mut x;
@@ -62,8 +105,9 @@ pub(super) fn mjcf(
     );
     let _ = writeln!(
         w,
-        r#"  <option timestep="{dt_s}" gravity="0 0 {}" integrator="implicitfast" cone="elliptic" impratio="{IMPRATIO}" solver="Newton" iterations="100" tolerance="1e-8"/>"#,
-        -GRAVITY_MPS2
+        r#"  <option timestep="{dt_s}" gravity="0 0 {}" integrator="{}" cone="elliptic" impratio="{IMPRATIO}" solver="Newton" iterations="100" tolerance="1e-8"/>"#,
+        -GRAVITY_MPS2,
+        integrator(settings.drive)
     );
     let _ = writeln!(w, "  <worldbody>");
     let _ = writeln!(
@@ -124,17 +168,20 @@ pub(super) fn mjcf(
     let _ = writeln!(w, "    </body>");
     let _ = writeln!(w, "  </worldbody>");
     let _ = writeln!(w, "  <contact>");
-    for name in WHEELS {
+    for (pair, name) in WHEELS.into_iter().enumerate() {
         let _ = writeln!(
             w,
-            r#"    <pair geom1="{FLOOR}" geom2="{name}" condim="3" friction="{mu} {mu} 0.005 0.0001 0.0001" solref="{solref}" solimp="{solimp}"/>"#
+            r#"    <pair geom1="{FLOOR}" geom2="{name}" condim="3" friction="{mu} {mu} 0.005 0.0001 0.0001" solref="{}" solreffriction="{}" solimp="{solimp}"/>"#,
+            solref(pair),
+            friction_solref
         );
     }
     for i in 0..robot.casters.len() {
         let _ = writeln!(
             w,
-            r#"    <pair geom1="{FLOOR}" geom2="{}" condim="1" friction="0 0 0 0 0" solref="{solref}" solimp="{solimp}"/>"#,
-            caster_name(i)
+            r#"    <pair geom1="{FLOOR}" geom2="{}" condim="1" friction="0 0 0 0 0" solref="{}" solimp="{solimp}"/>"#,
+            caster_name(i),
+            solref(2 + i)
         );
     }
     let _ = writeln!(w, "  </contact>");

@@ -32,8 +32,12 @@
 //! - **solimp = (0.95, 0.99, 0.001, 0.5, 2)**: impedance 0.95 rising to 0.99 within 1 mm of
 //!   penetration (the default 0.9 → 0.95): less constraint softness, so less creep inside the cone
 //!   and less sinkage.
-//! - **integrator = implicitfast**: the velocity actuators of velocity mode (damping `kv`) are
-//!   integrated implicitly, as rapier's joint motors are solved; MuJoCo's recommended default.
+//! - **integrator = implicitfast** in the torque modes (no velocity-dependent applied force, so
+//!   semi-implicit Euler); **discrete** in velocity mode, whose constraint solve works in the
+//!   metric M + h kv, so the contacts answer the velocity actuators' backward-Euler torque
+//!   kv (target − speed at the step's end), as the wheels do (see `mjcf::integrator`: under
+//!   implicitfast the contacts saw the start-of-step torque, 4 times the ramp's on
+//!   `straight_velocity`, and the wheels slipped from the first step).
 //!   Solver: Newton (the default), 100 iterations, tolerance 1e-8.
 //! - **timestep = `trajectory.dt_s`**, gravity (0, 0, −g) with cosim's g.
 //!

@@ -67,6 +67,10 @@ pub(super) struct World {
     wheel_dof: [usize; 2],
     /// Velocity mode: the wheels carry velocity actuators.
     velocity_actuators: bool,
+    /// MuJoCo's integrator ([`mjcf::integrator`]).
+    integrator: &'static str,
+    /// Each contact pair's time constant (wheels, then casters), s.
+    timeconsts_s: Vec<f64>,
     caster_words: Vec<String>,
 }
 
@@ -79,12 +83,29 @@ impl World {
         dt_s: f64,
         start: &StartState,
     ) -> Result<World> {
-        let xml = mjcf::mjcf(robot, law.coulomb_mu(), settings, dt_s, start);
-        let model = MjModel::from_xml_string(&xml).map_err(|e| Error::EngineHealth {
-            message: format!("MuJoCo refused the robot's model: {e}"),
-            time_s: 0.0,
-        })?;
-        let model = Box::new(model);
+        let compile = |timeconsts_s: Option<&[f64]>| {
+            let xml = mjcf::mjcf(robot, law.coulomb_mu(), settings, dt_s, start, timeconsts_s);
+            MjModel::from_xml_string(&xml).map_err(|e| Error::EngineHealth {
+                message: format!("MuJoCo refused the robot's model: {e}"),
+                time_s: 0.0,
+            })
+        };
+        // The model at one time constant gives each pair's inverse mass; the model run gives
+        // every support the same force stiffness (`mjcf::equal_stiffness_timeconsts_s`).
+        let uniform = compile(None)?;
+        let invweight_per_kg: Vec<f64> = WHEELS
+            .map(String::from)
+            .into_iter()
+            .chain((0..robot.casters.len()).map(mjcf::caster_name))
+            .map(|n| {
+                let g = uniform
+                    .name_to_id(MjtObjBase::mjOBJ_GEOM, &n)
+                    .expect("the supports are in the model");
+                uniform.body_invweight0()[uniform.geom_bodyid()[g] as usize][0]
+            })
+            .collect();
+        let timeconsts_s = mjcf::equal_stiffness_timeconsts_s(dt_s, &invweight_per_kg);
+        let model = Box::new(compile(Some(&timeconsts_s))?);
         let geom = |name: &str| model.name_to_id(MjtObjBase::mjOBJ_GEOM, name);
         let floor = geom(FLOOR).expect("the floor is in the model");
         let wheel_geoms = WHEELS.map(|n| geom(n).expect("the wheels are in the model"));
@@ -110,6 +131,8 @@ impl World {
             caster_geoms,
             wheel_dof,
             velocity_actuators: settings.drive == crate::engine::DriveMode::Velocity,
+            integrator: mjcf::integrator(settings.drive),
+            timeconsts_s,
             caster_words: caster_words(robot, mount),
         })
     }
@@ -260,12 +283,18 @@ impl Physics for World {
             axle_height_m: p.z,
             substitutions: [
                 format!(
-                    "engine: MuJoCo {} (elliptic cones, impratio {}, solref ({}, {}), solimp {:?}, implicitfast, Newton)",
+                    "engine: MuJoCo {} (elliptic cones, impratio {}, solref (normal time constant {} s for the wheels and the casters: one force stiffness for every support; friction {} s; damping ratio {}), solimp {:?}, {}, Newton)",
                     mujoco_version(),
                     mjcf::IMPRATIO,
+                    self.timeconsts_s
+                        .iter()
+                        .map(|t| format!("{t:.5}"))
+                        .collect::<Vec<_>>()
+                        .join(" / "),
                     mjcf::timeconst_s(self.dt_s),
                     mjcf::CONTACT_DAMPRATIO,
-                    mjcf::CONTACT_SOLIMP
+                    mjcf::CONTACT_SOLIMP,
+                    self.integrator
                 ),
                 format!(
                     "wheel collision: a sphere of radius {:.4} m (one contact point, condim 3: sliding friction, no torsional or rolling friction) instead of the URDF's cylinder",
@@ -453,45 +482,53 @@ mod tests {
     }
 
     #[test]
-    fn mujoco_velocity_actuators_apply_kv_times_the_speed_error_and_reach_the_target_in_a_few_steps()
-     {
-        // The literal law torque = kv (target − speed), integrated implicitly: from rest toward
-        // 1 rad/s the first step's torque is kv × 1 rad/s = 50 N m (rapier's force-based motor of
-        // the same damping applies about 1/25 of that: docs/mujoco.md), and the wheel reaches the
-        // target without overshoot.
+    fn mujoco_velocity_actuators_apply_kv_times_the_speed_error_at_the_steps_end_contacts_included()
+    {
+        // The stated law torque = kv (target − speed), backward Euler: the torque of the step is
+        // kv times the error left at its end, and the contacts answer that torque (the
+        // `discrete` integrator, `mjcf::integrator`). From rest toward 1 rad/s on the ground:
+        // MuJoCo reports kv × the error at the step's start (its `actuator_force`), while the
+        // torque the wheel's balance shows (Iw dω/dt + r F_x, as the run loop reads it) is kv ×
+        // the error at the end. Under `implicitfast` the contacts answered the start-of-step
+        // torque instead: on `straight_velocity` 0.51 N m at the first step, 4 times the ramp's.
         let settings = EngineSettings {
             drive: crate::engine::DriveMode::Velocity,
             ..EngineSettings::default()
         };
         let law = FrictionLaw::Coulomb { mu: 0.355 };
-        let mut w = World::new(&robot(), law, &settings, 0.001, &StartState::default()).unwrap();
+        let robot = robot();
+        let iw = robot.left.part.inertia_kgm2[(1, 1)];
+        let dt = 0.001;
+        let mut w = World::new(&robot, law, &settings, dt, &StartState::default()).unwrap();
         w.settle(0.2);
         let kv = settings.motor_damping_nms_per_rad;
         for k in 0..5 {
             let before = w.wheel_speeds();
+            let spins_before = w.wheel_spins();
             w.actuate(&Actuation::MotorSpeed {
                 speed_radps: [1.0, 1.0],
                 damping_nms_per_rad: kv,
             });
             w.step();
-            let force = w.data.actuator_force();
+            let reported = w.data.actuator_force();
+            let step = w.read(0.0, 0.0);
+            let (after, spins) = (w.wheel_speeds(), w.wheel_spins());
             for i in 0..2 {
-                // MuJoCo evaluates the force at the step's start; the implicit integration
-                // damps it, not the reported force.
-                let expected = kv * (1.0 - before[i]);
+                let at_start = kv * (1.0 - before[i]);
                 assert!(
-                    (force[i] - expected).abs() <= 1e-6 * kv,
-                    "step {k}: force {} N m, kv × error {expected} N m",
-                    force[i]
+                    (reported[i] - at_start).abs() <= 1e-6 * kv,
+                    "step {k}: reported {} N m, kv × the error at the start {at_start} N m",
+                    reported[i]
                 );
-                assert!(w.wheel_speeds()[i] <= 1.0 + 1e-6, "overshoot at step {k}");
+                let balance = iw * (spins[i] - spins_before[i]) / dt
+                    + w.wheel_radius_m * step.friction_longitudinal_n[i];
+                let at_end = kv * (1.0 - after[i]);
+                assert!(
+                    (balance - at_end).abs() <= 1e-3 * at_end.abs().max(0.01),
+                    "step {k}: the wheel's balance {balance} N m, kv × the error at the end {at_end} N m"
+                );
+                assert!(after[i] <= 1.0 + 1e-9, "overshoot at step {k}");
             }
-        }
-        for s in w.wheel_speeds() {
-            assert!(
-                (s - 1.0).abs() < 1e-6,
-                "wheel speed {s} rad/s after 5 steps"
-            );
         }
     }
 }

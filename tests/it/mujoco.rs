@@ -150,6 +150,26 @@ mod with_library {
     }
 
     #[test]
+    fn four_supports_on_mujoco_stand_on_the_models_equal_stiffness_split() {
+        // Indeterminate loads follow the supports' force stiffness; every MuJoCo pair gets the
+        // same one (`mjcf::equal_stiffness_timeconsts_s`). Measured: within 0.0003 N of the
+        // analytic split; at one time constant for every pair the rear caster carried 0.93 N
+        // (2 % of the weight) less.
+        let (_, _, sum) = run("gallery_front_rear_casters", "mujoco", "");
+        let c = &sum["engine"]["consistency"];
+        let weight =
+            f(&sum["robot"]["params"], "/mass_kg") * f(&sum["robot"]["params"], "/gravity_mps2");
+        for i in 0..3 {
+            assert_close(
+                f(c, &format!("/static_normal_n/{i}")),
+                f(&sum["analytic"], &format!("/static_loads_n/{i}")),
+                1e-4 * weight,
+                &format!("static load {i}, N"),
+            );
+        }
+    }
+
+    #[test]
     fn a_straight_line_on_mujoco_agrees_with_the_closed_form_and_with_rapier() {
         let (code, out, mj) = run("straight", "mujoco", "");
         // The shipped gates (final position within 1 cm, η RMS within 0.01, static loads within
@@ -248,14 +268,28 @@ mod with_library {
         let c = &summary(&out)["confirm"];
         assert_eq!(c["agree"], true);
         assert_eq!(c["engines"], serde_json::json!(["rapier", "mujoco"]));
-        // Measured disagreement (docs/mujoco.md): MuJoCo's velocity actuator is the literal
-        // kv (target − speed) and slips the wheels at the ramp's start; rapier's motor does not.
+        // Velocity mode: both engines apply the motors' law c (target − speed) (docs/mujoco.md).
         let out = dir.join("velocity");
         let o = cosim(
             &[
                 "run",
                 "--confirm",
                 "scenarios/straight_velocity.toml",
+                "--out",
+                s(&out),
+            ],
+            &root(),
+        );
+        assert_eq!(o.status.code(), Some(0), "{}{}", stdout(&o), stderr(&o));
+        assert_eq!(summary(&out)["confirm"]["agree"], true);
+        // Measured disagreement (docs/mujoco.md): rapier's contact slides at rolling speeds of
+        // 80+ rad/s under the paper's drag reading, MuJoCo's does not.
+        let out = dir.join("drag");
+        let o = cosim(
+            &[
+                "run",
+                "--confirm",
+                "scenarios/straight_paper_drag.toml",
                 "--out",
                 s(&out),
             ],
