@@ -28,7 +28,11 @@
 //!   is involved.
 //! - **solref = (max(5 ms, 2 dt), 1)**: a critically damped contact with a 5 ms time constant,
 //!   as stiff as MuJoCo allows at the step (its rule: time constant ≥ 2 dt); the default 20 ms
-//!   lets the wheels sink about 16 times deeper.
+//!   lets the wheels sink about 16 times deeper. That is the time constant of the most mobile
+//!   support (largest `body_invweight0`); the others' normal time constants are longer by
+//!   √(invweight_max / invweight), so that every support has the same force stiffness (the
+//!   model's rule for indeterminate loads; `mjcf::equal_stiffness_timeconsts_s`); the wheels'
+//!   friction rows all keep the 5 ms (`solreffriction`).
 //! - **solimp = (0.95, 0.99, 0.001, 0.5, 2)**: impedance 0.95 rising to 0.99 within 1 mm of
 //!   penetration (the default 0.9 → 0.95): less constraint softness, so less creep inside the cone
 //!   and less sinkage.
