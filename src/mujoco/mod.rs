@@ -28,12 +28,20 @@
 //!   is involved.
 //! - **solref = (max(5 ms, 2 dt), 1)**: a critically damped contact with a 5 ms time constant,
 //!   as stiff as MuJoCo allows at the step (its rule: time constant ≥ 2 dt); the default 20 ms
-//!   lets the wheels sink about 16 times deeper.
+//!   lets the wheels sink about 16 times deeper. That is the time constant of the most mobile
+//!   support (largest `body_invweight0`); the others' normal time constants are longer by
+//!   √(invweight_max / invweight), so that every support has the same force stiffness (the
+//!   model's rule for indeterminate loads; `mjcf::equal_stiffness_timeconsts_s`); the wheels'
+//!   friction rows all keep the 5 ms (`solreffriction`).
 //! - **solimp = (0.95, 0.99, 0.001, 0.5, 2)**: impedance 0.95 rising to 0.99 within 1 mm of
 //!   penetration (the default 0.9 → 0.95): less constraint softness, so less creep inside the cone
 //!   and less sinkage.
-//! - **integrator = implicitfast**: the velocity actuators of velocity mode (damping `kv`) are
-//!   integrated implicitly, as rapier's joint motors are solved; MuJoCo's recommended default.
+//! - **integrator = implicitfast** in the torque modes (no velocity-dependent applied force, so
+//!   semi-implicit Euler); **discrete** in velocity mode, whose constraint solve works in the
+//!   metric M + h kv, so the contacts answer the velocity actuators' backward-Euler torque
+//!   kv (target − speed at the step's end), as the wheels do (see `mjcf::integrator`: under
+//!   implicitfast the contacts saw the start-of-step torque, 4 times the ramp's on
+//!   `straight_velocity`, and the wheels slipped from the first step).
 //!   Solver: Newton (the default), 100 iterations, tolerance 1e-8.
 //! - **timestep = `trajectory.dt_s`**, gravity (0, 0, −g) with cosim's g.
 //!
