@@ -141,10 +141,11 @@ fn version_names_the_enabled_features() {
         v.starts_with(&format!("cosim {}", env!("CARGO_PKG_VERSION"))),
         "{v}"
     );
-    let expected = if cfg!(feature = "record") {
-        "(features: record)"
-    } else {
-        "(features: none;"
+    let expected = match (cfg!(feature = "record"), cfg!(feature = "mujoco")) {
+        (true, false) => "(features: record)",
+        (true, true) => "(features: record, mujoco)",
+        (false, true) => "(features: mujoco;",
+        (false, false) => "(features: none;",
     };
     assert!(v.contains(expected), "{v}");
 }
