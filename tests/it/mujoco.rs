@@ -282,14 +282,15 @@ mod with_library {
         );
         assert_eq!(o.status.code(), Some(0), "{}{}", stdout(&o), stderr(&o));
         assert_eq!(summary(&out)["confirm"]["agree"], true);
-        // Measured disagreement (docs/mujoco.md): rapier's contact slides at rolling speeds of
-        // 80+ rad/s under the paper's drag reading, MuJoCo's does not.
-        let out = dir.join("drag");
+        // Measured disagreement (docs/mujoco.md): both engines slip on s_bend_slip at the same
+        // onsets, but MuJoCo's sliding contacts hop, so the loads after the onset differ by more
+        // than 2 % of the weight.
+        let out = dir.join("slip");
         let o = cosim(
             &[
                 "run",
                 "--confirm",
-                "scenarios/straight_paper_drag.toml",
+                "scenarios/s_bend_slip.toml",
                 "--out",
                 s(&out),
             ],
@@ -298,6 +299,7 @@ mod with_library {
         assert_eq!(o.status.code(), Some(1), "{}{}", stdout(&o), stderr(&o));
         let c = &summary(&out)["confirm"];
         assert_eq!(c["agree"], false);
+        assert_eq!(c["engine_slip"], serde_json::json!([true, true]));
         let failed: Vec<&str> = c["gates"]
             .as_array()
             .unwrap()
@@ -305,9 +307,10 @@ mod with_library {
             .filter(|g| g["pass"] == false)
             .map(|g| g["metric"].as_str().unwrap())
             .collect();
-        assert!(failed.contains(&"engine_slip_same"), "{failed:?}");
+        assert!(failed.contains(&"normal_rms_difference_n_left"), "{failed:?}");
+        assert!(!failed.contains(&"engine_slip_same"), "{failed:?}");
         assert!(
-            stdout(&o).contains("DISAGREE: engine_slip_same"),
+            stdout(&o).contains("DISAGREE: normal_rms_difference_n_left"),
             "{}",
             stdout(&o)
         );
