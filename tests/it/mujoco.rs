@@ -79,6 +79,22 @@ mod with_library {
             .unwrap_or_else(|| panic!("{ptr} is not a number in summary.json"))
     }
 
+    /// The engine's three static loads (left, right, casters) against the analytic split, N.
+    fn static_loads_within(
+        consistency: &serde_json::Value,
+        summary: &serde_json::Value,
+        tol_n: f64,
+    ) {
+        for i in 0..3 {
+            assert_close(
+                f(consistency, &format!("/static_normal_n/{i}")),
+                f(&summary["analytic"], &format!("/static_loads_n/{i}")),
+                tol_n,
+                &format!("static load {i}, N"),
+            );
+        }
+    }
+
     /// Runs `scenarios/NAME.toml` with `[engine] backend = BACKEND` (plus `extra` lines), and
     /// returns (exit code, stdout, summary).
     fn run(name: &str, backend: &str, extra: &str) -> (Option<i32>, String, serde_json::Value) {
@@ -119,14 +135,7 @@ mod with_library {
         // Static loads (three supports: determinate): the analytic split within 0.01 % of the
         // weight (measured: 0.0008 N of 102 N; the soft contact settles to rest in 0.5 s).
         let weight = f(params, "/mass_kg") * f(params, "/gravity_mps2");
-        for i in 0..3 {
-            assert_close(
-                f(c, &format!("/static_normal_n/{i}")),
-                f(&sum["analytic"], &format!("/static_loads_n/{i}")),
-                1e-4 * weight,
-                &format!("static load {i}, N"),
-            );
-        }
+        static_loads_within(c, &sum, 1e-4 * weight);
         // The contacts carry the friction law's μ; the caster none (condim 1).
         for i in 0..2 {
             assert_close(f(c, &format!("/contact_mu/{i}")), 0.355, 1e-12, "wheel μ");
@@ -159,14 +168,7 @@ mod with_library {
         let c = &sum["engine"]["consistency"];
         let weight =
             f(&sum["robot"]["params"], "/mass_kg") * f(&sum["robot"]["params"], "/gravity_mps2");
-        for i in 0..3 {
-            assert_close(
-                f(c, &format!("/static_normal_n/{i}")),
-                f(&sum["analytic"], &format!("/static_loads_n/{i}")),
-                1e-4 * weight,
-                &format!("static load {i}, N"),
-            );
-        }
+        static_loads_within(c, &sum, 1e-4 * weight);
     }
 
     #[test]
@@ -307,7 +309,10 @@ mod with_library {
             .filter(|g| g["pass"] == false)
             .map(|g| g["metric"].as_str().unwrap())
             .collect();
-        assert!(failed.contains(&"normal_rms_difference_n_left"), "{failed:?}");
+        assert!(
+            failed.contains(&"normal_rms_difference_n_left"),
+            "{failed:?}"
+        );
         assert!(!failed.contains(&"engine_slip_same"), "{failed:?}");
         assert!(
             stdout(&o).contains("DISAGREE: normal_rms_difference_n_left"),
