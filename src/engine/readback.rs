@@ -359,4 +359,66 @@ mod tests {
         }
         assert!(top_mps > 4.8, "top speed {top_mps} m/s");
     }
+
+    /// Newton at every step, in both horizontal directions: the robot pulled into a turn by
+    /// unequal torques that swap sides every 0.2 s (each swap turns the friction within a step).
+    /// The robot's momentum change over a step (every body's mass times its centre's velocity)
+    /// is the wheels' friction impulse read back (the casters are frictionless), to 1e-9 of the
+    /// weight's impulse per step (measured: 7e-14). The old read-back (the last substep's
+    /// direction) missed it by 9e-3 of the weight, at the swaps.
+    #[test]
+    fn the_friction_read_back_is_each_steps_momentum_change() {
+        use crate::engine::StartState;
+        use crate::engine::build::Sim;
+        use crate::engine::control::Actuation;
+        let robot = crate::model::load_robot(
+            std::path::Path::new("urdf/ddmr.urdf"),
+            &crate::model::JointNames::default(),
+        )
+        .unwrap()
+        .with_isotropic_wheels();
+        let weight_impulse_ns = robot.params().mass_kg * GRAVITY_MPS2 * DT;
+        let settings = EngineSettings::default();
+        let mut sim = Sim::new(&robot, MU.into(), &settings, DT, &StartState::default());
+        sim.settle(settings.settle_s);
+        let momentum = |sim: &Sim| {
+            sim.world
+                .bodies
+                .iter()
+                .map(|(_, b)| b.linvel() * b.mass())
+                .fold(Vector::ZERO, |a, b| a + b)
+        };
+        let mut worst = 0.0f64;
+        for k in 1..=(1.0 / DT).round() as usize {
+            let swap = (k / 200) % 2 == 1;
+            let tau_nm = if swap { [0.1, 0.4] } else { [0.4, 0.1] };
+            let before = momentum(&sim);
+            sim.actuate(&Actuation::Torque {
+                tau_nm,
+                tau_pi_nm: [0.0; 2],
+            });
+            sim.step();
+            let step = sim.read(k as f64 * DT, 0.0);
+            let yaw = step.theta_rad;
+            let (heading, lateral) = (
+                Vector::new(yaw.cos(), yaw.sin(), 0.0),
+                Vector::new(-yaw.sin(), yaw.cos(), 0.0),
+            );
+            let impulse = (0..2)
+                .map(|w| {
+                    (heading * step.friction_longitudinal_n[w]
+                        + lateral * step.friction_lateral_n[w])
+                        * DT
+                })
+                .fold(Vector::ZERO, |a, b| a + b);
+            let change = momentum(&sim) - before;
+            let miss = ((change - impulse) * Vector::new(1.0, 1.0, 0.0)).length();
+            worst = worst.max(miss / weight_impulse_ns);
+        }
+        eprintln!("worst momentum miss per step: {worst:e} of the weight's impulse");
+        assert!(
+            worst < 1e-9,
+            "worst momentum miss {worst:e} of the weight's impulse per step"
+        );
+    }
 }
