@@ -3,7 +3,9 @@
 use serde::Serialize;
 
 use super::spec::{Expectations, SlipThresholds, Tolerances};
-use super::verdict::{Creep, CreepSum, PathOutcome, PathVerdict, VerdictPoints, first_onset};
+use super::verdict::{
+    Creep, CreepSum, PathOutcome, PathVerdict, VerdictPoints, first_onset, lifted,
+};
 use crate::dynamics::{DynSample, Prediction};
 use crate::engine::{EngineRun, EngineStep, EngineStop};
 use crate::series::{Interval, IntervalTracker, overlap_s, total_s};
@@ -392,7 +394,7 @@ impl<'a> Comparer<'a> {
             p.predicted_onset = Some((w, *r));
         }
         if p.lift.is_none()
-            && let Some(w) = (0..2).find(|&w| d.normal_n[w] <= 0.0)
+            && let Some(w) = (0..3).find(|&w| lifted(d, w, self.i.static_loads_n[2]))
         {
             p.lift = Some((w, *r));
         }

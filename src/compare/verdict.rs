@@ -18,7 +18,8 @@ pub enum PathOutcome {
     Holds,
     /// The model predicts slip or the engine's wheels slip.
     Slips,
-    /// The model's demand lifts a driving wheel before (or without) any predicted slip.
+    /// The model's demand lifts a driving wheel, or every caster, before (or without) any
+    /// predicted slip.
     Tips,
 }
 
@@ -33,11 +34,15 @@ impl PathOutcome {
     }
 }
 
+/// The supports a path point names: the two wheels, and the casters together.
+const SUPPORT_NAMES: [&str; 3] = ["left", "right", "casters"];
+
 /// A point of the run: which wheel, when, and where on the path (the reference's arc length and
 /// position at that time).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
 pub struct PathPoint {
-    /// `left` or `right`.
+    /// `left` or `right`; for a lift, also `casters` (every caster off the ground: the robot
+    /// pitches onto its wheels).
     pub wheel: &'static str,
     /// Time, s.
     pub t_s: f64,
@@ -50,9 +55,10 @@ pub struct PathPoint {
 }
 
 impl PathPoint {
+    /// The point of the support `wheel` (0 left, 1 right, 2 the casters together) at `r`.
     fn at(wheel: usize, r: &Sample) -> PathPoint {
         PathPoint {
-            wheel: crate::model::WHEEL_NAMES[wheel],
+            wheel: SUPPORT_NAMES[wheel.min(2)],
             t_s: r.t_s,
             s_m: r.s_m,
             x_m: r.x_m,
@@ -60,11 +66,16 @@ impl PathPoint {
         }
     }
 
-    /// `left wheel at t = 2.290 s, s = 2.05 m, (0.95, 0.61) m`.
+    /// `left wheel at t = 2.290 s, s = 2.05 m, (0.95, 0.61) m` (`casters at …`).
     pub fn words(&self) -> String {
+        let what = if self.wheel == SUPPORT_NAMES[2] {
+            self.wheel.to_string()
+        } else {
+            format!("{} wheel", self.wheel)
+        };
         format!(
-            "{} wheel at t = {:.3} s, s = {:.2} m, ({:.2}, {:.2}) m",
-            self.wheel, self.t_s, self.s_m, self.x_m, self.y_m
+            "{what} at t = {:.3} s, s = {:.2} m, ({:.2}, {:.2}) m",
+            self.t_s, self.s_m, self.x_m, self.y_m
         )
     }
 }
@@ -84,7 +95,8 @@ pub struct PathVerdict {
     pub predicted_slip_from: Option<PathPoint>,
     /// The first engine slip onset (`None`: the engine's wheels do not slip).
     pub engine_slip_from: Option<PathPoint>,
-    /// Where the model's no-slip motion first lifts a driving wheel (normal load ≤ 0): before
+    /// Where the model's no-slip motion first lifts a driving wheel, or every caster (the robot
+    /// pitches onto its wheels; normal load ≤ 0): before
     /// any slip that is `TIPS`; after slip onset it is a remark (the no-slip motion is no
     /// longer what happens, and the engine shows what does).
     pub wheel_lifts_at: Option<PathPoint>,
@@ -117,7 +129,8 @@ pub(crate) struct VerdictPoints {
     pub(crate) predicted_onset: Option<(usize, Sample)>,
     /// The first engine slip: its wheel and the sample at its start.
     pub(crate) engine_onset: Option<(usize, Sample)>,
-    /// The first sample where the model lifts a wheel, and the wheel.
+    /// The first sample where the model lifts a wheel or every caster, and which (0, 1; 2 the
+    /// casters).
     pub(crate) lift: Option<(usize, Sample)>,
 }
 
@@ -159,11 +172,11 @@ impl PathVerdict {
         }
         let k = prediction.max_eta_at.0.min(reference.len() - 1);
         let at = |o: Option<(usize, f64)>| o.map(|(w, t)| (w, *sample_at(reference, t)));
-        let lift = prediction
-            .samples
-            .iter()
-            .zip(reference)
-            .find_map(|(d, r)| (0..2).find(|&w| d.normal_n[w] <= 0.0).map(|w| (w, *r)));
+        let lift = prediction.samples.iter().zip(reference).find_map(|(d, r)| {
+            (0..3)
+                .find(|&w| lifted(d, w, prediction.samples[0].normal_n[2]))
+                .map(|w| (w, *r))
+        });
         let points = VerdictPoints {
             tightest: Some(reference[k]),
             predicted_onset: at(first_onset([
@@ -219,6 +232,13 @@ impl PathVerdict {
         }
         o
     }
+}
+
+/// Whether the model's sample `d` lifts the support `w` (0, 1 the wheels; 2 the casters
+/// together, which count only on a robot whose casters carry load at rest,
+/// `static_caster_load_n` > 0: a robot without casters balances on its wheels by design).
+pub(crate) fn lifted(d: &crate::dynamics::DynSample, w: usize, static_caster_load_n: f64) -> bool {
+    d.normal_n[w] <= 0.0 && (w < 2 || static_caster_load_n > 0.0)
 }
 
 /// The contact points' drift below the slip threshold, per wheel: what the engine's wheels
@@ -412,6 +432,29 @@ mod tests {
         let tips = v(Some(7), Some(4));
         assert_eq!(tips.outcome, PathOutcome::Tips);
         assert_eq!(v(None, Some(4)).outcome, PathOutcome::Tips);
+        // Every caster off the ground (the robot pitching onto its wheels: a TurtleBot3 Burger
+        // braking on its friction-limited profile) tips the path too; a robot with no load on
+        // casters at rest balances on its wheels by design and does not.
+        let mut pitched = prediction(10, None, None);
+        for d in &mut pitched.samples[5..] {
+            d.normal_n = [12.5, 12.5, 0.0];
+        }
+        let onto_wheels = PathVerdict::of(&r, &pitched, none);
+        assert_eq!(onto_wheels.outcome, PathOutcome::Tips);
+        assert!(
+            onto_wheels
+                .headline(None)
+                .contains("lifts the casters at t = 0.500 s"),
+            "{}",
+            onto_wheels.headline(None)
+        );
+        for d in &mut pitched.samples {
+            d.normal_n[2] = 0.0;
+        }
+        assert_eq!(
+            PathVerdict::of(&r, &pitched, none).outcome,
+            PathOutcome::Holds
+        );
         // Engine slip alone is SLIPS too.
         let engine = [Interval {
             start_s: 0.3,
