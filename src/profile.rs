@@ -188,6 +188,7 @@ pub(crate) fn profile_json(r: &ProfileReport) -> String {
     let count = |b: Binding| r.fastest.points.iter().filter(|p| p.binds == b).count();
     let share: serde_json::Map<String, serde_json::Value> = [
         Binding::Friction,
+        Binding::Tip,
         Binding::Effort,
         Binding::WheelSpeed,
         Binding::Accel,

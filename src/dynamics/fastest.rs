@@ -1,6 +1,8 @@
 //! The friction-limited speed profile: the fastest motion along a fixed path, from rest to rest,
 //! that keeps both wheels at η ≤ 1 − margin under the model (load transfer and lateral split
-//! included), the motor torques within their effort limits, the wheel speeds within their
+//! included), the casters on the ground with the same margin of their static load (a robot whose
+//! CoM sits near its axle pitches onto its wheels when it brakes or accelerates hard), the motor
+//! torques within their effort limits, the wheel speeds within their
 //! velocity limits, |V̇| within the acceleration bound and V within the speed cap.
 //!
 //! The method is the reachability analysis of TOPP-RA (Pham & Pham, IEEE T-RO 2018) on a
@@ -47,6 +49,8 @@ pub struct ProfileLimits {
 pub enum Binding {
     /// Friction: η reaches its bound on a wheel.
     Friction,
+    /// Tipping: the casters' load falls to its floor (the robot would pitch onto its wheels).
+    Tip,
     /// A motor's torque limit.
     Effort,
     /// A wheel's speed limit.
@@ -64,6 +68,7 @@ impl Binding {
     pub fn name(self) -> &'static str {
         match self {
             Binding::Friction => "friction",
+            Binding::Tip => "tip",
             Binding::Effort => "effort",
             Binding::WheelSpeed => "wheel_speed",
             Binding::Accel => "accel",
@@ -98,6 +103,9 @@ struct Point<'a> {
     options: &'a ModelOptions,
     law: FrictionLaw,
     limits: &'a ProfileLimits,
+    /// The least load the casters together may carry, N: (1 − η_max) of their static load
+    /// (0 for a robot whose casters carry none at rest).
+    caster_floor_n: f64,
 }
 
 impl Point<'_> {
@@ -135,6 +143,10 @@ impl Point<'_> {
         let d = solve_sample(self.params, self.options, self.law, &self.sample(x, u));
         if !(d.eta[0] <= l.eta_max && d.eta[1] <= l.eta_max) {
             return Some(Binding::Friction);
+        }
+        let caster_n = d.normal_n[2];
+        if self.caster_floor_n > 0.0 && (caster_n < self.caster_floor_n || caster_n.is_nan()) {
+            return Some(Binding::Tip);
         }
         for i in 0..2 {
             if l.effort_nm[i].is_some_and(|e| d.tau_nm[i].abs() > e) {
@@ -202,6 +214,13 @@ pub fn friction_limited_profile(
     limits: &ProfileLimits,
 ) -> Result<Vec<ProfilePoint>, f64> {
     let n = table.len();
+    // A robot whose casters carry (next to) nothing at rest balances on its wheels by design.
+    let caster_static_n = super::normal_loads(params, 0.0, 0.0, 0.0, 0.0).normal_n[2];
+    let caster_floor_n = if caster_static_n > 1e-6 * params.mass_kg * params.gravity_mps2 {
+        (1.0 - limits.eta_max).max(0.0) * caster_static_n
+    } else {
+        0.0
+    };
     let points: Vec<Point<'_>> = table
         .iter()
         .map(|&[_, k, dk]| Point {
@@ -211,6 +230,7 @@ pub fn friction_limited_profile(
             options,
             law,
             limits,
+            caster_floor_n,
         })
         .collect();
     let x_max: Vec<f64> = points.iter().map(Point::x_max).collect();
@@ -313,6 +333,69 @@ mod tests {
             "{} m/s vs closed form {v} m/s",
             mid.v_mps
         );
+    }
+
+    /// The bundled robot with its CoM moved to 1 cm from the axle towards its caster (a
+    /// TurtleBot3 Burger's is 4 mm, its caster carrying 5 % of the weight) on a 10 m straight,
+    /// with friction and the acceleration bound out of the way: the acceleration that moves the
+    /// load off the caster is bounded exactly where the casters keep (1 − η_max) of their
+    /// static load (closed form from the moment balance: `normal_loads` with the wheels' spin),
+    /// and the profile says the tip limit holds it there.
+    #[test]
+    fn the_caster_load_bounds_the_acceleration_that_would_pitch_the_robot_onto_its_wheels() {
+        let mut p = params();
+        let d0 = p.com_m[0];
+        p.com_m = [0.01 * d0.signum(), 0.0, p.com_m[2]];
+        p.product_xz_yz_kgm2 = [0.0, 0.0];
+        let mut l = limits();
+        l.speed_cap_mps = 1.0;
+        let table: Vec<[f64; 3]> = (0..=2000).map(|i| [i as f64 * 0.005, 0.0, 0.0]).collect();
+        let prof = friction_limited_profile(
+            &p,
+            &ModelOptions::default(),
+            FrictionLaw::from(5.0),
+            &table,
+            &l,
+        )
+        .unwrap();
+        let caster_at = |a: f64| {
+            let spin = 2.0 * p.wheel_axial_inertia_kgm2 * a / p.wheel_radius_m;
+            normal_loads(&p, a, 0.0, 0.0, spin).normal_n[2]
+        };
+        let floor = 0.1 * caster_at(0.0);
+        assert!(floor > 0.0);
+        // The direction of acceleration that unloads the caster, and its limit.
+        let sign = if caster_at(1.0) < caster_at(0.0) {
+            1.0
+        } else {
+            -1.0
+        };
+        let (mut inside, mut outside) = (0.0, 100.0 * sign);
+        for _ in 0..80 {
+            let mid = 0.5 * (inside + outside);
+            if caster_at(mid) < floor {
+                outside = mid;
+            } else {
+                inside = mid;
+            }
+        }
+        let hardest = prof
+            .iter()
+            .map(|q| q.a_mps2 * sign)
+            .fold(f64::NEG_INFINITY, f64::max)
+            * sign;
+        assert!(
+            (hardest / inside - 1.0).abs() < 0.01,
+            "hardest {hardest} m/s², tip limit {inside} m/s²"
+        );
+        assert!(prof.iter().any(|q| q.binds == Binding::Tip));
+        for q in &prof {
+            assert!(
+                caster_at(q.a_mps2) >= floor * (1.0 - 1e-6),
+                "caster below its floor at s = {}",
+                q.s_m
+            );
+        }
     }
 
     #[test]
