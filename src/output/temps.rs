@@ -133,8 +133,17 @@ pub(crate) fn install_signal_cleanup() {
         loop {
             if let Some(sig) = signals.wait() {
                 let reg = registry();
-                for p in reg.iter() {
-                    remove_any(p);
+                // The other threads may still be writing into a temporary folder while it is
+                // removed (a file created after `remove_dir_all` listed the folder leaves it
+                // non-empty, and so in place): remove until every temporary stays gone.
+                for _ in 0..1000 {
+                    for p in reg.iter() {
+                        remove_any(p);
+                    }
+                    if reg.iter().all(|p| std::fs::symlink_metadata(p).is_err()) {
+                        break;
+                    }
+                    std::thread::sleep(std::time::Duration::from_millis(1));
                 }
                 // Exit holding the lock: no rename into place can start after the removal.
                 std::process::exit(128 + sig);

@@ -212,9 +212,19 @@ proptest::proptest! {
         if code != Some(2) {
             let json: serde_json::Value =
                 serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
-            for key in ["/analytic/max_eta", "/analytic/peak_tau_nm/0", "/analytic/peak_tau_nm/1",
-                        "/critical/mu", "/comparison/final_position_error_m",
-                        "/comparison/max_path_divergence_m", "/trajectory/duration_s"] {
+            // No critical μ is the documented answer where the model's demand lifts a wheel
+            // (no μ holds such a path; `verdicts::demand_beyond_the_floor_…`).
+            let lifted = json.pointer("/path/wheel_lifts_at").is_some_and(|x| !x.is_null());
+            let mut keys = vec!["/analytic/max_eta", "/analytic/peak_tau_nm/0", "/analytic/peak_tau_nm/1",
+                        "/comparison/final_position_error_m",
+                        "/comparison/max_path_divergence_m", "/trajectory/duration_s"];
+            if !lifted {
+                keys.push("/critical/mu");
+            } else {
+                proptest::prop_assert!(json.pointer("/critical/mu").is_some_and(|x| x.is_null() || x.as_f64().is_some_and(f64::is_finite)),
+                    "field {} = {}: /critical/mu is {:?}", field, v, json.pointer("/critical/mu"));
+            }
+            for key in keys {
                 proptest::prop_assert!(json.pointer(key).is_some_and(|x| x.as_f64().is_some_and(f64::is_finite)),
                     "field {} = {}: {} is {:?}", field, v, key, json.pointer(key));
             }
