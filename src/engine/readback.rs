@@ -248,7 +248,10 @@ mod tests {
     use rapier3d_f64::prelude::*;
 
     use super::{pair_forces, tangent_basis};
+    use crate::engine::StartState;
+    use crate::engine::build::Sim;
     use crate::engine::build::{GROUND_HALF_EXTENT_M, gripping, ground, physics_world};
+    use crate::engine::control::Actuation;
     use crate::engine::settings::EngineSettings;
     use crate::friction::PAPER_MU_C as MU;
     use crate::model::GRAVITY_MPS2;
@@ -314,6 +317,20 @@ mod tests {
         assert!(checked > 0);
     }
 
+    /// The bundled robot's world at rest after settling, and the robot's mass, kg.
+    fn settled_bundled_robot() -> (Sim, f64) {
+        let robot = crate::model::load_robot(
+            std::path::Path::new("urdf/ddmr.urdf"),
+            &crate::model::JointNames::default(),
+        )
+        .unwrap()
+        .with_isotropic_wheels();
+        let settings = EngineSettings::default();
+        let mut sim = Sim::new(&robot, MU.into(), &settings, DT, &StartState::default());
+        sim.settle(settings.settle_s);
+        (sim, robot.params().mass_kg)
+    }
+
     /// Newton along the path, past the wheel spin rapier resolves (where a run stops, so this
     /// drives the world itself): 0.66 N m on each wheel for 1.9 s at dt = 1 ms takes the robot to
     /// about 5 m/s, the wheels to about 100 rad/s. The wheels' friction read back, integrated
@@ -322,19 +339,7 @@ mod tests {
     /// read-back built on its direction read zero.
     #[test]
     fn the_friction_read_back_is_the_momentum_change_at_any_wheel_spin() {
-        use crate::engine::StartState;
-        use crate::engine::build::Sim;
-        use crate::engine::control::Actuation;
-        let robot = crate::model::load_robot(
-            std::path::Path::new("urdf/ddmr.urdf"),
-            &crate::model::JointNames::default(),
-        )
-        .unwrap()
-        .with_isotropic_wheels();
-        let mass_kg = robot.params().mass_kg;
-        let settings = EngineSettings::default();
-        let mut sim = Sim::new(&robot, MU.into(), &settings, DT, &StartState::default());
-        sim.settle(settings.settle_s);
+        let (mut sim, mass_kg) = settled_bundled_robot();
         let window = (0.1 / DT).round() as usize;
         let (mut v0, mut impulse, mut top_mps) = (0.0, 0.0, 0.0);
         for k in 1..=(1.9 / DT).round() as usize {
@@ -368,19 +373,8 @@ mod tests {
     /// direction) missed it by 9e-3 of the weight, at the swaps.
     #[test]
     fn the_friction_read_back_is_each_steps_momentum_change() {
-        use crate::engine::StartState;
-        use crate::engine::build::Sim;
-        use crate::engine::control::Actuation;
-        let robot = crate::model::load_robot(
-            std::path::Path::new("urdf/ddmr.urdf"),
-            &crate::model::JointNames::default(),
-        )
-        .unwrap()
-        .with_isotropic_wheels();
-        let weight_impulse_ns = robot.params().mass_kg * GRAVITY_MPS2 * DT;
-        let settings = EngineSettings::default();
-        let mut sim = Sim::new(&robot, MU.into(), &settings, DT, &StartState::default());
-        sim.settle(settings.settle_s);
+        let (mut sim, mass_kg) = settled_bundled_robot();
+        let weight_impulse_ns = mass_kg * GRAVITY_MPS2 * DT;
         let momentum = |sim: &Sim| {
             sim.world
                 .bodies
