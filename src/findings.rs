@@ -304,22 +304,20 @@ fn section_paper_slip(o: &mut String, scenarios: &Path, paper: &RunResult) -> Re
         p.prediction.peak_tau_nm[1]
     );
     let open = run(scenarios, "paper_open_loop")?;
-    let sink_m = paper.analytic.params.wheel_radius_m - paper.engine.consistency.axle_height_m;
+    let sink_m = paper.engine.consistency.wheel_radius_m - paper.engine.consistency.axle_height_m;
+    let creep = paper.comparison.slip[0]
+        .creep
+        .fraction_of_rolled
+        .max(paper.comparison.slip[1].creep.fraction_of_rolled);
     let _ = writeln!(
         o,
-        "Driven open loop by the analytic torques alone (`paper_open_loop`), the engine's robot ends {:.4} m from the end of the path (worst on the way {:.4} m). With the wheel-speed PI (`paper`) it ends {:.4} m off: the PI pulls the wheels toward V/r with the nominal r, while in the engine they roll on r minus a {:.3} mm contact sinkage, {:.2} % less distance per turn, up to {:.3} m over the path.\n",
+        "Driven open loop by the analytic torques alone (`paper_open_loop`), the engine's robot ends {:.4} m from the end of the path (worst on the way {:.4} m). With the wheel-speed PI (`paper`) it ends {:.4} m off. The engine's wheels sink {:.3} mm into the contact; a ball of the URDF's radius would roll on r minus half of it ({:.2} % less distance per turn) and the PI, pulling the wheels toward V/r, would leave the robot behind by as much. The engine grows each ball by half its settled sinkage (`engine.settled_rolling_radius`), and the contact points now creep {:.3} % of the distance rolled.\n",
         open.comparison.final_position_error_m,
         open.comparison.max_path_divergence_m,
         paper.comparison.final_position_error_m,
         1e3 * sink_m,
-        100.0 * sink_m / paper.analytic.params.wheel_radius_m,
-        sink_m / paper.analytic.params.wheel_radius_m
-            * paper
-                .analytic
-                .reference
-                .path
-                .as_ref()
-                .map_or(0.0, |p| p.length_m())
+        50.0 * sink_m / paper.analytic.params.wheel_radius_m,
+        100.0 * creep
     );
     Ok(())
 }

@@ -100,7 +100,7 @@ fn settled_problem(i: &Inspected, c: &Consistency) -> Option<String> {
     if numbers.into_iter().any(|v| !v.is_finite()) {
         return Some("the settled robot holds a non-finite number (a load, μ or the pose): the engine did not hold it up".into());
     }
-    let sink_m = p.wheel_radius_m - c.axle_height_m;
+    let sink_m = c.wheel_radius_m - c.axle_height_m;
     if sink_m > MAX_SETTLED_SINK_FRACTION * p.wheel_radius_m {
         return Some(format!(
             "the wheels sank {:.1} mm into the ground while settling (wheel radius {:.1} mm; at most {} of it): the engine did not hold the robot up",

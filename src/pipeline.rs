@@ -486,6 +486,7 @@ fn engine_and_compare(
         expect: &s.expect,
         track_m: 2.0 * a.params.half_track_m,
         dt_s: s.trajectory.dt_s,
+        lift_min_s: s.engine.max_airborne_s,
     });
     let model = predictor(s, a);
     // A run that keeps every sample has them at hand; a longer one computes them again.

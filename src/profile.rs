@@ -6,6 +6,7 @@ use std::fmt::Write as _;
 
 use serde::Serialize;
 
+use crate::compare::PathOutcome;
 use crate::dynamics::Binding;
 use crate::error::{Error, Result};
 use crate::pipeline::{FastestProfile, analytic, critical_speed, fastest_profile, verdict};
@@ -35,6 +36,32 @@ pub(crate) struct EngineCheck {
     pub(crate) model_max_eta: f64,
     /// Final position error, m.
     pub(crate) final_position_error_m: f64,
+    /// The path's verdict of the run: `HOLDS`, `SLIPS` or `TIPS` (the engine's robot or the
+    /// model lifting a support before any slip), or `ENGINE ERROR` (an engine-health error,
+    /// `health_error`).
+    pub(crate) outcome: String,
+    /// Where the engine's robot lifted a support (a wheel, or every caster), if it did.
+    pub(crate) engine_lifts_at: Option<crate::compare::PathPoint>,
+    /// The engine-health error that ended this check, if one did (the other check's result is
+    /// kept).
+    pub(crate) health_error: Option<String>,
+}
+
+impl EngineCheck {
+    /// The check of a run that ended in the engine-health error `e` at speed factor `scale`.
+    fn failed(scale: f64, e: &Error) -> EngineCheck {
+        EngineCheck {
+            scale,
+            engine_slips: false,
+            engine_slip_from_s_m: None,
+            onset_from_binding_m: None,
+            model_max_eta: f64::NAN,
+            final_position_error_m: f64::NAN,
+            outcome: "ENGINE ERROR".into(),
+            engine_lifts_at: None,
+            health_error: Some(format!("{e:#}")),
+        }
+    }
 }
 
 /// Everything `cosim profile` finds.
@@ -72,7 +99,10 @@ impl ProfileReport {
     /// Whether the engine confirms the profile: it holds at 1× and slips above, near a
     /// friction-bound stretch.
     pub(crate) fn confirmed(&self) -> bool {
-        let at_one = self.checks.first().is_some_and(|c| !c.engine_slips);
+        let at_one = self
+            .checks
+            .first()
+            .is_some_and(|c| !c.engine_slips && c.outcome == PathOutcome::Holds.word());
         let above = self.checks.get(1).is_some_and(|c| {
             c.engine_slips
                 && c.onset_from_binding_m
@@ -132,7 +162,15 @@ pub(crate) fn profile(s: &Scenario) -> Result<ProfileReport> {
     let checks = [1.0, ABOVE_LIMIT_SCALE]
         .iter()
         .map(|&k| {
-            let v = verdict(&friction_limited(s, k))?;
+            let v = match verdict(&friction_limited(s, k)) {
+                Ok(v) => v,
+                // The check above the limit may drive the robot past what the engine holds: that
+                // is its result; the 1× result is kept.
+                Err(e @ Error::EngineHealth { .. }) if k != 1.0 => {
+                    return Ok(EngineCheck::failed(k, &e));
+                }
+                Err(e) => return Err(e),
+            };
             let from = v.comparison.path.engine_slip_from.as_ref().map(|p| p.s_m);
             Ok(EngineCheck {
                 scale: k,
@@ -141,6 +179,9 @@ pub(crate) fn profile(s: &Scenario) -> Result<ProfileReport> {
                 onset_from_binding_m: from.and_then(|s_m| distance_to_binding(&fastest, s_m)),
                 model_max_eta: v.analytic.prediction.max_eta,
                 final_position_error_m: v.comparison.final_position_error_m,
+                outcome: v.comparison.path.outcome.word().into(),
+                engine_lifts_at: v.comparison.path.engine_lifts_at,
+                health_error: None,
             })
         })
         .collect::<Result<Vec<_>>>()?;

@@ -103,10 +103,20 @@ fn run(file: &Path, out: Option<PathBuf>, force: bool) -> crate::Result<Outcome>
         }
     }
     for c in &r.checks {
+        if let Some(e) = &c.health_error {
+            println!("  engine at {:.2}x: an engine-health error: {e}", c.scale);
+            continue;
+        }
+        let tips = c
+            .engine_lifts_at
+            .filter(|_| c.outcome == "TIPS")
+            .map(|p| format!("; the engine's robot lifts the {}", p.words()))
+            .unwrap_or_default();
         println!(
-            "  engine at {:.2}x: {} (model max η {:.3}, final error {:.4} m){}",
+            "  engine at {:.2}x: {} (path {}, model max η {:.3}, final error {:.4} m){}{tips}",
             c.scale,
             if c.engine_slips { "slips" } else { "holds" },
+            c.outcome,
             c.model_max_eta,
             c.final_position_error_m,
             match (c.engine_slip_from_s_m, c.onset_from_binding_m) {

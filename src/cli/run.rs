@@ -170,6 +170,9 @@ fn print_verdict(res: &RunResult) {
     if let Some(stop) = &c.engine_stop {
         println!("  stopped:  {}", stop.describe());
     }
+    if let Some(slide) = &c.engine_slide {
+        println!("  slide:    {}", slide.words());
+    }
     println!(
         "  slip:     predicted {}, engine {}; creep below the threshold {:.2} / {:.2} mm/s mean, {:.4} / {:.4} m ({:.3} / {:.3} % of the distance rolled)",
         c.predicted_slip,

@@ -4,7 +4,8 @@ use serde::Serialize;
 
 use super::spec::{Expectations, SlipThresholds, Tolerances};
 use super::verdict::{
-    Creep, CreepSum, PathOutcome, PathVerdict, VerdictPoints, first_onset, lifted,
+    Creep, CreepSum, PathOutcome, PathVerdict, TIP_ONSET_WINDOW_S, VerdictPoints, first_onset,
+    lifted,
 };
 use crate::dynamics::{DynSample, Prediction};
 use crate::engine::{EngineRun, EngineStep, EngineStop};
@@ -139,6 +140,8 @@ pub struct Comparison {
     pub engine_friction_limit_at_s: Option<f64>,
     /// Why and when the engine run stopped before the reference ended.
     pub engine_stop: Option<EngineStop>,
+    /// The engine's slide, from its first slip onset (`None`: its wheels do not slip).
+    pub engine_slide: Option<EngineSlide>,
     /// Marked points.
     pub features: Vec<FeatureRow>,
     /// The gates.
@@ -241,6 +244,9 @@ pub struct CompareInputs<'a> {
     pub track_m: f64,
     /// The time step, s.
     pub dt_s: f64,
+    /// A wheel, or every caster, off the engine's ground for at least this long has lifted
+    /// (`engine.max_airborne_s`), s.
+    pub lift_min_s: f64,
 }
 
 /// Root-mean-square accumulator, summed in the order of the values.
@@ -299,6 +305,12 @@ pub struct Comparer<'a> {
     /// The predicted first slip (wheel, start time).
     predicted_onset_at: Option<(usize, f64)>,
     points: VerdictPoints,
+    /// Each engine support's (left, right, the casters together) current time off the ground,
+    /// s, and the sample where it left.
+    airborne: [(f64, Option<Sample>); 3],
+    /// The last engine step at which a wheel's contact slid faster than the slip threshold:
+    /// its time, s, and the robot's position then, m.
+    last_sliding: Option<(f64, [f64; 2])>,
 }
 
 impl<'a> Comparer<'a> {
@@ -333,14 +345,20 @@ impl<'a> Comparer<'a> {
             next_feature: 0,
             predicted_onset_at: first_onset([&p.slip_intervals[0], &p.slip_intervals[1]]),
             points: VerdictPoints::default(),
+            airborne: [(0.0, None); 3],
+            last_sliding: None,
             i,
         }
     }
 
     /// The next compared sample: the reference `r`, its prediction `d` and the engine's step `e`.
     pub fn push(&mut self, r: &Sample, d: &DynSample, e: &EngineStep) {
+        self.push_lift(r, e);
         for (w, sum) in self.wheels.iter_mut().enumerate() {
             let on = e.slip_speed_mps[w] > self.i.thresholds.threshold_mps(r.v_mps);
+            if on {
+                self.last_sliding = Some((e.t_s, e.position_m));
+            }
             let state = sum.slip.push(e.t_s, on, || *r);
             sum.creep.push(e.slip_speed_mps[w], r, state);
             sum.max_slip_speed_mps = sum.max_slip_speed_mps.max(e.slip_speed_mps[w]);
@@ -372,6 +390,24 @@ impl<'a> Comparer<'a> {
         }
         self.push_model(r, d);
         self.last = Some((*r, *d, *e));
+    }
+
+    /// Tracks each engine support's time off the ground; the first to stay off for
+    /// `lift_min_s` is the engine's lift, dated from when it left (the casters count only on a
+    /// robot whose casters carry load at rest, as in the model's [`lifted`]).
+    fn push_lift(&mut self, r: &Sample, e: &EngineStep) {
+        for (c, (air_s, left_at)) in self.airborne.iter_mut().enumerate() {
+            if e.normal_n[c] > 0.0 || (c == 2 && self.i.static_loads_n[2] <= 0.0) {
+                *air_s = 0.0;
+                *left_at = None;
+                continue;
+            }
+            let start = *left_at.get_or_insert(*r);
+            *air_s += self.i.dt_s;
+            if self.points.engine_lift.is_none() && *air_s >= self.i.lift_min_s - 1e-12 {
+                self.points.engine_lift = Some((c, start));
+            }
+        }
     }
 
     /// One reference sample and the model's answer there, with no engine step: the samples after
@@ -450,6 +486,12 @@ impl<'a> Comparer<'a> {
         points.engine_onset = first_onset([&slip[0].engine, &slip[1].engine])
             .and_then(|(w, _)| first_samples[w].map(|r| (w, r)));
         let path = PathVerdict::from_points(prediction, (self.n > 0).then_some(points));
+        let engine_slide = engine_slide(
+            &slip,
+            self.last_sliding,
+            self.last.as_ref().map(|(_, _, e)| e.t_s),
+            [self.final_position_error_m, self.final_heading_error_rad],
+        );
         let c = &engine.consistency;
         let mut cmp = Comparison {
             predicted_slip: slip.iter().any(|s| !s.predicted.is_empty()),
@@ -467,6 +509,7 @@ impl<'a> Comparer<'a> {
             predicted_friction_limit_at_s: self.predicted_friction_limit_at_s,
             engine_friction_limit_at_s: self.engine_friction_limit_at_s,
             engine_stop: engine.stop,
+            engine_slide,
             features,
             gates: Vec::new(),
             pass: true,
@@ -482,6 +525,74 @@ impl<'a> Comparer<'a> {
             .all(|g| g.question != Question::Agreement || g.pass);
         cmp
     }
+}
+
+/// What the engine's robot did once its wheels slipped: from the first engine slip onset to the
+/// last step a wheel's contact slid faster than the slip threshold.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct EngineSlide {
+    /// The first engine slip onset, s.
+    pub from_s: f64,
+    /// The last step a wheel slid, s.
+    pub to_s: f64,
+    /// `to_s − from_s`, s.
+    pub duration_s: f64,
+    /// Whether both wheels grip again before the engine run ends (`false`: still sliding at its
+    /// end).
+    pub grips_again: bool,
+    /// Where the robot was when the wheels gripped again (or at the run's end), m.
+    pub grip_position_m: [f64; 2],
+    /// The largest contact-point slip speed of either wheel, m/s.
+    pub max_slip_speed_mps: f64,
+    /// Where the robot ends against the reference's end: distance, m, and heading, rad.
+    pub final_position_error_m: f64,
+    /// ... and heading error (engine − reference), rad.
+    pub final_heading_error_rad: f64,
+}
+
+impl EngineSlide {
+    /// `the slide lasts 0.950 s (from t = 2.027 s), the wheels grip again at (2.61, 0.49) m;
+    /// slip speed up to 3.21 m/s; the robot ends 1.33 m and 0.81 rad off the path's end`.
+    pub fn words(&self) -> String {
+        let grip = if self.grips_again {
+            format!(
+                "the wheels grip again at t = {:.3} s at ({:.2}, {:.2}) m",
+                self.to_s, self.grip_position_m[0], self.grip_position_m[1]
+            )
+        } else {
+            "the wheels still slide at the run's end".to_string()
+        };
+        format!(
+            "the slide lasts {:.3} s (from t = {:.3} s), {grip}; slip speed up to {:.2} m/s; the robot ends {:.3} m and {:.3} rad off the path's end",
+            self.duration_s,
+            self.from_s,
+            self.max_slip_speed_mps,
+            self.final_position_error_m,
+            self.final_heading_error_rad
+        )
+    }
+}
+
+/// The engine's slide of a run whose wheels slipped (`slip`), whose last sliding step was
+/// `last_sliding` (time, position) and last step `last_t_s`, ending `final_error` (m, rad) off.
+fn engine_slide(
+    slip: &[SlipComparison; 2],
+    last_sliding: Option<(f64, [f64; 2])>,
+    last_t_s: Option<f64>,
+    final_error: [f64; 2],
+) -> Option<EngineSlide> {
+    let (_, from_s) = first_onset([&slip[0].engine, &slip[1].engine])?;
+    let (to_s, grip_position_m) = last_sliding?;
+    Some(EngineSlide {
+        from_s,
+        to_s,
+        duration_s: to_s - from_s,
+        grips_again: last_t_s.is_some_and(|t| t > to_s),
+        grip_position_m,
+        max_slip_speed_mps: slip[0].max_slip_speed_mps.max(slip[1].max_slip_speed_mps),
+        final_position_error_m: final_error[0],
+        final_heading_error_rad: final_error[1],
+    })
 }
 
 /// Wheel `w`'s predicted slip intervals against the engine's.
@@ -606,6 +717,30 @@ fn gates(c: &Comparison, t: &Tolerances, e: &Expectations, track_m: f64) -> Vec<
     out.extend(tolerance_gates(c, t));
     out.extend(slip_timing_gates(c, t));
     out.extend(slip_agreement_gate(c, t, e));
+    out.extend(tip_gates(c));
+    out
+}
+
+/// When either side tips (a support lifted before its own slip): both must
+/// (`tip_agreement`), and when both do, the engine's lift within [`TIP_ONSET_WINDOW_S`] of the
+/// model's (`tip_onset_error_s`).
+fn tip_gates(c: &Comparison) -> Vec<Gate> {
+    let (model, engine) = (c.path.model_tips(), c.path.engine_tips());
+    let mut out = Vec::new();
+    if model || engine {
+        out.push(Gate::equals("tip_agreement", model == engine, true));
+    }
+    if let (true, true, Some(m), Some(e)) = (
+        model,
+        engine,
+        c.path.wheel_lifts_at,
+        c.path.engine_lifts_at,
+    ) {
+        out.push(
+            Gate::at_most("tip_onset_error_s", (e.t_s - m.t_s).abs(), TIP_ONSET_WINDOW_S)
+                .noted("the engine's lift against the model's"),
+        );
+    }
     out
 }
 

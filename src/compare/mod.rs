@@ -7,6 +7,7 @@ mod spec;
 mod verdict;
 
 pub use metrics::{
+    EngineSlide,
     CompareInputs, Comparer, Comparison, DEFAULT_MAX_CREEP_FRACTION, ENGINE_AT_LIMIT_ETA,
     FeatureRow, Gate, Question, SlipComparison, both_contacts_at_limit,
 };

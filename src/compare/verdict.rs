@@ -100,6 +100,31 @@ pub struct PathVerdict {
     /// any slip that is `TIPS`; after slip onset it is a remark (the no-slip motion is no
     /// longer what happens, and the engine shows what does).
     pub wheel_lifts_at: Option<PathPoint>,
+    /// Where the engine's robot first lifts a wheel, or every caster, off its ground for
+    /// `engine.max_airborne_s` (dated from when it left): before any engine slip that is `TIPS`,
+    /// after it a remark.
+    pub engine_lifts_at: Option<PathPoint>,
+}
+
+/// The largest |engine − model| tipping onset at which the two agree, s: a lift is a transient
+/// of the contact stiffness and the suspension of the load, so the engine's support leaves the
+/// ground up to a few tens of milliseconds from where the model's normal load crosses zero.
+pub const TIP_ONSET_WINDOW_S: f64 = 0.2;
+
+impl PathVerdict {
+    /// Whether the model tips: its demand lifts a support before any predicted slip.
+    pub fn model_tips(&self) -> bool {
+        self.wheel_lifts_at.is_some_and(|l| {
+            self.predicted_slip_from
+                .is_none_or(|p| l.t_s <= p.t_s)
+        })
+    }
+
+    /// Whether the engine's robot tips: it lifts a support before any engine slip.
+    pub fn engine_tips(&self) -> bool {
+        self.engine_lifts_at
+            .is_some_and(|l| self.engine_slip_from.is_none_or(|p| l.t_s <= p.t_s))
+    }
 }
 
 /// The first onset over the two wheels' intervals, with its wheel (the one rule, also behind
@@ -132,6 +157,9 @@ pub(crate) struct VerdictPoints {
     /// The first sample where the model lifts a wheel or every caster, and which (0, 1; 2 the
     /// casters).
     pub(crate) lift: Option<(usize, Sample)>,
+    /// The sample where the engine's first lift began (a support off the ground for
+    /// `engine.max_airborne_s`), and which support.
+    pub(crate) engine_lift: Option<(usize, Sample)>,
 }
 
 impl PathVerdict {
@@ -142,21 +170,25 @@ impl PathVerdict {
             return PathVerdict::default();
         };
         let (_, w) = prediction.max_eta_at;
-        let outcome = match (p.lift, p.predicted_onset) {
-            (Some((_, r)), pred) if pred.is_none_or(|(_, x)| r.t_s <= x.t_s) => PathOutcome::Tips,
-            _ if p.predicted_onset.is_some() || p.engine_onset.is_some() => PathOutcome::Slips,
-            _ => PathOutcome::Holds,
-        };
         let point = |o: Option<(usize, Sample)>| o.map(|(w, r)| PathPoint::at(w, &r));
-        PathVerdict {
-            outcome,
+        let mut v = PathVerdict {
+            outcome: PathOutcome::Holds,
             margin: prediction.margin(),
             tightest: p.tightest.map(|r| PathPoint::at(w, &r)).unwrap_or_default(),
             tightest_eta: prediction.max_eta,
             predicted_slip_from: point(p.predicted_onset),
             engine_slip_from: point(p.engine_onset),
             wheel_lifts_at: point(p.lift),
-        }
+            engine_lifts_at: point(p.engine_lift),
+        };
+        v.outcome = if v.model_tips() || v.engine_tips() {
+            PathOutcome::Tips
+        } else if p.predicted_onset.is_some() || p.engine_onset.is_some() {
+            PathOutcome::Slips
+        } else {
+            PathOutcome::Holds
+        };
+        v
     }
 
     /// [`PathVerdict::from_points`] over stored samples: the prediction, the engine's slip
@@ -185,6 +217,7 @@ impl PathVerdict {
             ])),
             engine_onset: at(first_onset(engine_slip)),
             lift,
+            engine_lift: None,
         };
         PathVerdict::from_points(prediction, Some(points))
     }
@@ -218,10 +251,28 @@ impl PathVerdict {
                         l.words()
                     );
                 }
+                if let Some(e) = &self.engine_lifts_at {
+                    o += &format!("; after its slip the engine's robot lifts the {}", e.words());
+                }
             }
             PathOutcome::Tips => {
-                let l = self.wheel_lifts_at.unwrap_or_default();
-                o += &format!("the model's demand lifts the {} before any slip", l.words());
+                o += &match self.wheel_lifts_at.filter(|_| self.model_tips()) {
+                    Some(l) => format!("the model's demand lifts the {} before any slip", l.words()),
+                    None => "the model's demand lifts no support before its slip".to_string(),
+                };
+                match self.engine_lifts_at {
+                    Some(e) if self.engine_tips() => {
+                        o += &format!("; the engine's robot lifts the {}", e.words());
+                        if let Some(m) = self.wheel_lifts_at.filter(|_| self.model_tips()) {
+                            o += &format!(" ({:+.3} s from the model's)", e.t_s - m.t_s);
+                        }
+                    }
+                    Some(e) => o += &format!(
+                        "; the engine's robot slips first and lifts the {} after",
+                        e.words()
+                    ),
+                    None => o += "; the engine's robot lifts no support",
+                }
                 if let Some(e) = &self.engine_slip_from {
                     o += &format!("; engine slip from the {}", e.words());
                 }

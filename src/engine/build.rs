@@ -17,6 +17,10 @@ use crate::model::{GRAVITY_MPS2, RigidPart, Robot};
 /// Half extent of the ground in x and y, m (grown to fit a longer path).
 pub(super) const GROUND_HALF_EXTENT_M: f64 = 1.0e3;
 
+/// How long the first build of a robot settles to measure its wheels' sinkage, s (the 200 Hz
+/// contact settles within about 30 ms).
+const SINKAGE_SETTLE_S: f64 = 0.3;
+
 /// Half thickness of the ground slab, m (its top face is z = 0).
 const GROUND_HALF_THICKNESS_M: f64 = 0.5;
 
@@ -119,6 +123,17 @@ pub(super) struct Sim {
     /// [`resolved_wheel_spin_radps`](super::settings::resolved_wheel_spin_radps) of the world's
     /// step and contacts, rad/s.
     pub(super) resolved_spin_radps: f64,
+    /// The largest wheel turn per rapier step, rad (`engine.spin_turn_per_step_rad`): a step in
+    /// which a wheel would turn more is split into rapier steps that each turn it less.
+    pub(super) turn_per_step_rad: f64,
+    /// The last step's contact forces when it was split (see [`Sim::step`]): for each wheel
+    /// collider, then each caster collider, (normal force, friction force on the wheel or caster,
+    /// contact μ) averaged over the split steps. `None` after a step taken whole.
+    pub(super) split_contacts: Option<Vec<(f64, Vector, f64)>>,
+    /// rapier steps taken so far (the split steps counted one by one).
+    pub(super) rapier_steps: u64,
+    /// Each wheel's settled sinkage into the ground on a first build of the robot, m.
+    pub(super) sinkage_m: [f64; 2],
 }
 
 fn yaw_rotation(theta: f64) -> Rotation {
@@ -147,12 +162,61 @@ fn dynamic_body(
 impl Sim {
     /// The robot standing at `start` (at rest) on the ground, wheels and ground gripping with
     /// the Coulomb coefficient of `law`.
+    ///
+    /// With `engine.settled_rolling_radius` (the default) each wheel's ball is grown by half the
+    /// sinkage δ it settles to under its static load (measured on a first build of the same
+    /// robot): rapier's friction acts between the ball's surface point and the ground's, δ apart,
+    /// so a ball of radius r rolls on r − δ/2 and its contact point creeps δ / 2r of the distance
+    /// rolled (0.10 % on the bundled robot, 1 m behind after 1 km). The grown ball rolls on the
+    /// URDF's r.
     pub(super) fn new(
         robot: &Robot,
         law: FrictionLaw,
         settings: &EngineSettings,
         dt_s: f64,
         start: &StartState,
+    ) -> Sim {
+        let mut probe = Sim::build(robot, law, settings, dt_s, &StartState::default(), [0.0; 2]);
+        probe.settle(SINKAGE_SETTLE_S);
+        let sinkage_m = probe.wheel_sinkage_m().map(|d| d.max(0.0));
+        let growth_m = if settings.settled_rolling_radius {
+            sinkage_m.map(|d| 0.5 * d)
+        } else {
+            [0.0; 2]
+        };
+        let turn_rad = settings.spin_turn_per_step_rad.unwrap_or_else(|| {
+            let each = [0, 1].map(|i| {
+                let r = [&robot.left, &robot.right][i].radius_m;
+                super::settings::default_turn_per_step_rad(sinkage_m[i], r)
+            });
+            each[0].min(each[1])
+        });
+        let mut sim = Sim::build(robot, law, settings, dt_s, start, growth_m);
+        sim.turn_per_step_rad = turn_rad;
+        sim.resolved_spin_radps = super::settings::resolved_wheel_spin_radps(dt_s, turn_rad);
+        sim.sinkage_m = sinkage_m;
+        sim
+    }
+
+    /// How far each wheel's centre is below its ball's radius, m (the contact's sinkage).
+    pub(super) fn wheel_sinkage_m(&self) -> [f64; 2] {
+        [0, 1].map(|i| {
+            let radius = self.world.colliders[self.h.wheel_colliders[i]]
+                .shape()
+                .as_ball()
+                .map_or(f64::NAN, |b| b.radius);
+            radius - self.world.bodies[self.h.wheels[i]].translation().z
+        })
+    }
+
+    /// [`Sim::new`] with each wheel's ball `growth_m` larger than its radius (left, right).
+    fn build(
+        robot: &Robot,
+        law: FrictionLaw,
+        settings: &EngineSettings,
+        dt_s: f64,
+        start: &StartState,
+        growth_m: [f64; 2],
     ) -> Sim {
         let mu = law.coulomb_mu();
         let mut world = physics_world(settings, dt_s);
@@ -175,7 +239,7 @@ impl Sim {
         let (casters, caster_colliders) =
             insert_casters(&mut world, robot, settings, mount, chassis, world_from_p);
         let (wheels, joints, wheel_colliders) =
-            insert_wheels(&mut world, robot, mu, settings, chassis, world_from_p);
+            insert_wheels(&mut world, robot, mu, settings, chassis, world_from_p, growth_m);
         let ground = world.insert_collider(ground(GROUND_HALF_EXTENT_M, mu), None);
         Sim {
             world,
@@ -193,10 +257,11 @@ impl Sim {
             wheel_radius_m: r,
             dt_s,
             relaxation_length_m: settings.friction_relaxation_length_m,
-            resolved_spin_radps: super::settings::resolved_wheel_spin_radps(
-                dt_s,
-                settings.contact_frequency_hz,
-            ),
+            resolved_spin_radps: f64::INFINITY,
+            turn_per_step_rad: super::settings::RESOLVED_SPIN_PER_STEP_RAD,
+            sinkage_m: [0.0; 2],
+            split_contacts: None,
+            rapier_steps: 0,
         }
     }
 
@@ -267,8 +332,9 @@ fn insert_wheels(
     settings: &EngineSettings,
     chassis: RigidBodyHandle,
     world_from_p: Pose,
+    growth_m: [f64; 2],
 ) -> ([RigidBodyHandle; 2], [JointHandle; 2], [ColliderHandle; 2]) {
-    let inserted = [&robot.left, &robot.right].map(|w| {
+    let inserted = [(&robot.left, growth_m[0]), (&robot.right, growth_m[1])].map(|(w, grow)| {
         let local_com = w.part.com_m - w.center_m;
         let body = world.insert_body(dynamic_body(
             placed(world_from_p, &w.center_m),
@@ -277,7 +343,7 @@ fn insert_wheels(
             &w.part.inertia_kgm2,
         ));
         let collider = world.insert_collider(
-            gripping(ColliderBuilder::ball(w.radius_m).density(0.0), mu),
+            gripping(ColliderBuilder::ball(w.radius_m + grow).density(0.0), mu),
             Some(body),
         );
         let mut joint = RevoluteJointBuilder::new(Vector::Y)

@@ -27,16 +27,56 @@ impl Sim {
         }
     }
 
-    /// One step, with the warm start relaxed over the distance the wheels roll in it.
+    /// One step of `dt_s`, with the warm start relaxed over the distance the wheels roll in it.
+    ///
+    /// rapier builds a wheel's contact once per rapier step, its anchor fixed on the ball; a wheel
+    /// that turns more than about 0.08 rad in one step has turned the anchor off the floor before
+    /// the step ends, and its rim slides where the closed form holds it
+    /// (docs/engine-formulation.md, "The wheel spin rapier resolves"). So a step in which the
+    /// faster wheel would turn more than `turn_per_step_rad` is taken as `k` rapier steps of
+    /// `dt_s / k`, each rebuilding the contacts, with the same torques or motor targets; the
+    /// step's contact forces are then the average over them ([`Sim::split_contacts`]). A
+    /// wheel rolling slowly costs nothing more.
     pub(super) fn step(&mut self) {
+        let spin_radps = self.wheel_spins().iter().fold(0.0f64, |m, w| m.max(w.abs()));
+        let k = super::settings::split_steps(spin_radps, self.dt_s, self.turn_per_step_rad);
+        let h_s = self.dt_s / k as f64;
+        if k == 1 {
+            self.split_contacts = None;
+            self.rapier_step(h_s);
+            return;
+        }
+        self.world.integration_parameters.dt = h_s;
+        let colliders: Vec<ColliderHandle> = self
+            .h
+            .wheel_colliders
+            .iter()
+            .chain(&self.h.caster_colliders)
+            .copied()
+            .collect();
+        let mut sums = vec![(0.0, Vector::ZERO, f64::NAN); colliders.len()];
+        for _ in 0..k {
+            self.rapier_step(h_s);
+            for (sum, c) in sums.iter_mut().zip(&colliders) {
+                let (n, f, mu) = self.contact_over(*c, h_s);
+                *sum = (sum.0 + n / k as f64, sum.1 + f / k as f64, mu);
+            }
+        }
+        self.world.integration_parameters.dt = self.dt_s;
+        self.split_contacts = Some(sums);
+    }
+
+    /// One rapier step of `h_s` (the world's `dt` already set to it).
+    fn rapier_step(&mut self, h_s: f64) {
         let c = super::relax::warmstart_coefficient(
             self.rolling_speed_mps(),
-            self.dt_s,
+            h_s,
             self.world.integration_parameters.num_solver_iterations,
             self.relaxation_length_m,
         );
         self.world.integration_parameters.warmstart_coefficient = c;
         self.world.step();
+        self.rapier_steps += 1;
     }
 
     /// Gives the whole robot the forward speed `v` (m/s) along its heading and the yaw rate
@@ -154,6 +194,87 @@ pub fn slope_creep_m(robot: &Robot, settings: &EngineSettings, slope_deg: f64) -
         sim.step();
     }
     (sim.world.bodies[sim.h.chassis].translation() - start).length()
+}
+
+/// How rapier's contact holds a wheel spinning at `spin_radps` (a calibration of
+/// [`Sim::step`]'s split: the unit tests and the onset table of docs/engine-formulation.md).
+#[doc(hidden)]
+#[derive(Debug, Clone, Copy)]
+pub struct SpinProbe {
+    /// Rolling: the robot coasting (no torque) at the speed at which its wheels roll at the spin;
+    /// the larger wheel's contact-point speed over the speed, averaged over 10 steps after 10.
+    pub rolling_slip_fraction: f64,
+    /// Sliding: the wheels spun up to the spin under the robot at rest (no torque); the smaller
+    /// wheel's friction use |F| / (μ N) over steps 2 to 10 (1 when the contact holds the slide).
+    pub sliding_eta: f64,
+    /// ... and the normal loads over the same steps against the settled ones (1: no hop).
+    pub sliding_normal_ratio: f64,
+    /// rapier steps per step over both runs.
+    pub rapier_steps_per_step: f64,
+    /// The smaller wheel's settled sinkage, m.
+    pub sinkage_m: f64,
+    /// The turn per rapier step the run splits at, rad.
+    pub turn_per_step_rad: f64,
+}
+
+/// [`SpinProbe`] of `robot` at `spin_radps` with `settings` and the step `dt_s`.
+#[doc(hidden)]
+pub fn spin_probe(
+    robot: &Robot,
+    settings: &EngineSettings,
+    dt_s: f64,
+    spin_radps: f64,
+) -> SpinProbe {
+    let settled = |settings: &EngineSettings| {
+        let mut sim = Sim::new(
+            robot,
+            PAPER_MU_C.into(),
+            settings,
+            dt_s,
+            &StartState::default(),
+        );
+        sim.settle(0.2);
+        let loads = sim.consistency().static_normal_n;
+        (sim, loads)
+    };
+    let (mut sim, _) = settled(settings);
+    sim.set_twist(spin_radps * sim.wheel_radius_m, 0.0);
+    let before = sim.rapier_steps;
+    let mut rolling = 0.0;
+    for k in 0..20 {
+        sim.apply_torques([0.0; 2]);
+        sim.step();
+        let step = sim.read(k as f64 * dt_s, 0.0);
+        if k >= 10 {
+            let v = step.v_mps.abs().max(1e-9);
+            rolling += step.slip_speed_mps[0].max(step.slip_speed_mps[1]) / v / 10.0;
+        }
+    }
+    let rolled = sim.rapier_steps - before;
+    let (mut sim, loads) = settled(settings);
+    let axle = *sim.world.bodies[sim.h.chassis].rotation() * Vector::Y;
+    for h in sim.h.wheels {
+        sim.world.bodies[h].set_angvel(axle * spin_radps, true);
+    }
+    let before = sim.rapier_steps;
+    let (mut eta, mut normal) = (0.0, 0.0);
+    for k in 0..10 {
+        sim.apply_torques([0.0; 2]);
+        sim.step();
+        let step = sim.read(k as f64 * dt_s, 0.0);
+        if k >= 2 {
+            eta += step.eta[0].min(step.eta[1]) / 8.0;
+            normal += (step.normal_n[0] / loads[0]).min(step.normal_n[1] / loads[1]) / 8.0;
+        }
+    }
+    SpinProbe {
+        rolling_slip_fraction: rolling,
+        sliding_eta: eta,
+        sliding_normal_ratio: normal,
+        rapier_steps_per_step: (rolled + sim.rapier_steps - before) as f64 / 30.0,
+        sinkage_m: sim.sinkage_m[0].min(sim.sinkage_m[1]),
+        turn_per_step_rad: sim.turn_per_step_rad,
+    }
 }
 
 #[cfg(test)]

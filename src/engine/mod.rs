@@ -28,7 +28,7 @@ mod types;
 #[cfg(feature = "mujoco")]
 pub(crate) use control::Actuation;
 #[doc(hidden)]
-pub use drive::slope_creep_m;
+pub use drive::{SpinProbe, slope_creep_m, spin_probe};
 #[cfg(feature = "mujoco")]
 pub(crate) use physics::Physics;
 pub(crate) use run::reach_m;

@@ -37,9 +37,28 @@ impl Sim {
     /// body-fixed anchor turns off the floor within the step, the last substeps carry no impulse,
     /// and a direction read from them reads zero friction while the friction still acts
     /// (docs/engine-formulation.md, "The friction read-back").
+    ///
+    /// A step split into several rapier steps ([`Sim::step`]) reads the average over them.
     fn contact(&self, a: ColliderHandle) -> (f64, Vector, f64) {
+        if let Some(split) = &self.split_contacts {
+            let at = self
+                .h
+                .wheel_colliders
+                .iter()
+                .chain(&self.h.caster_colliders)
+                .position(|c| *c == a);
+            if let Some(reading) = at.and_then(|i| split.get(i)) {
+                return *reading;
+            }
+        }
+        self.contact_over(a, self.dt_s)
+    }
+
+    /// The last rapier step's contact forces on the collider `a` (see [`Sim::contact`]), that
+    /// step being `h_s` long.
+    pub(super) fn contact_over(&self, a: ColliderHandle, h_s: f64) -> (f64, Vector, f64) {
         match self.world.contact_pair(a, self.h.ground) {
-            Some(pair) => pair_forces(pair, a, self.dt_s),
+            Some(pair) => pair_forces(pair, a, h_s),
             None => (0.0, Vector::ZERO, f64::NAN),
         }
     }
@@ -156,10 +175,25 @@ impl Sim {
             caster_contact_mu: mu_c,
             axle_height_m: ch.translation().z,
             substitutions: vec![
-                format!(
-                    "wheel collision: a ball of radius {:.4} m (one contact point, like the analytic point contact) instead of the URDF's cylinder",
-                    self.wheel_radius_m
-                ),
+                {
+                    let ball_m = self.world.colliders[self.h.wheel_colliders[0]]
+                        .shape()
+                        .as_ball()
+                        .map_or(f64::NAN, |b| b.radius);
+                    let grown_m = ball_m - self.wheel_radius_m;
+                    if grown_m > 0.0 {
+                        format!(
+                            "wheel collision: a ball (one contact point, like the analytic point contact) instead of the URDF's cylinder, of radius {ball_m:.6} m: the URDF's {:.4} m plus {:.4} mm, half the sinkage of its settled contact, so that it rolls on the URDF's radius (engine.settled_rolling_radius)",
+                            self.wheel_radius_m,
+                            1e3 * grown_m
+                        )
+                    } else {
+                        format!(
+                            "wheel collision: a ball of radius {:.4} m (one contact point, like the analytic point contact) instead of the URDF's cylinder",
+                            self.wheel_radius_m
+                        )
+                    }
+                },
                 "chassis: no collider (only the wheels and the casters touch the ground)".into(),
                 format!(
                     "contact memory: the solver's warm-start impulses decay as exp(-s / {} m) with the distance s the wheels roll (rapier keeps them in full, which locks an antisymmetric lateral pair between the wheels after a bend)",

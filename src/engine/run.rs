@@ -138,6 +138,13 @@ impl Session {
                 t_s: cmd.t_s,
                 limit_m,
             });
+        } else if let Some(tilt_rad) = Some(step.roll_pitch_rad[0].abs().max(step.roll_pitch_rad[1].abs()))
+            .filter(|t| *t > super::types::OVERTURN_RAD)
+        {
+            self.stop = Some(EngineStop::Overturned {
+                t_s: cmd.t_s,
+                tilt_rad,
+            });
         } else if spin_radps > self.resolved_spin_radps {
             self.stop = Some(EngineStop::UnresolvedSpin {
                 t_s: cmd.t_s,
@@ -182,8 +189,8 @@ struct Stepper {
     max_airborne_s: f64,
     /// Axial inertia of each wheel, kg m² (for the velocity-mode torque read-back).
     wheel_iw_kgm2: [f64; 2],
-    /// Each wheel's time off the ground so far, s.
-    airborne_s: [f64; 2],
+    /// The robot's time off the ground so far (no support touching it), s.
+    airborne_s: f64,
     /// The last step's heading, rad (the start's before the first step).
     theta_prev_rad: f64,
     /// The last step's wheel speeds, rad/s: the state the next step starts from, already read
@@ -202,7 +209,7 @@ impl Stepper {
                 robot.left.axial_inertia_kgm2(),
                 robot.right.axial_inertia_kgm2(),
             ],
-            airborne_s: [0.0; 2],
+            airborne_s: 0.0,
             theta_prev_rad: start.theta_rad,
             wheel_speeds_radps: None,
         }
@@ -241,32 +248,23 @@ impl Stepper {
     }
 }
 
-/// Advances each wheel's time off the ground; an error once one exceeds `max_airborne_s`.
-fn count_airborne(
-    airborne_s: &mut [f64; 2],
-    step: &EngineStep,
-    dt_s: f64,
-    max_airborne_s: f64,
-) -> Result<()> {
-    for (i, (air_s, name)) in airborne_s
-        .iter_mut()
-        .zip(crate::model::WHEEL_NAMES)
-        .enumerate()
-    {
-        *air_s = if step.normal_n[i] > 0.0 {
-            0.0
-        } else {
-            *air_s + dt_s
-        };
-        if *air_s > max_airborne_s {
-            return Err(Error::EngineHealth {
-                message: format!(
-                    "the {name} wheel has been off the ground for {:.3} s (engine.max_airborne_s = {max_airborne_s})",
-                    *air_s,
-                ),
-                time_s: step.t_s,
-            });
-        }
+/// Advances the robot's time off the ground (every support at once: both wheels and, on a
+/// robot with casters, every caster); an error once it exceeds `max_airborne_s`. One wheel, or
+/// every caster, off the ground is no error: the robot tips, a result the comparison reports.
+fn count_airborne(airborne_s: &mut f64, step: &EngineStep, dt_s: f64, max_airborne_s: f64) -> Result<()> {
+    *airborne_s = if step.normal_n.iter().any(|n| *n > 0.0) {
+        0.0
+    } else {
+        *airborne_s + dt_s
+    };
+    if *airborne_s > max_airborne_s {
+        return Err(Error::EngineHealth {
+            message: format!(
+                "the robot has been off the ground (no wheel or caster touching it) for {:.3} s (engine.max_airborne_s = {max_airborne_s})",
+                *airborne_s,
+            ),
+            time_s: step.t_s,
+        });
     }
     Ok(())
 }

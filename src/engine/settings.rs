@@ -13,20 +13,50 @@ pub(crate) const MAX_CONTACT_FREQUENCY_TIMES_DT: f64 = 0.2;
 /// floor before the step ends, and the rim slides at a friction use (η 0.86) at which the closed
 /// form and MuJoCo hold it. Measured (`straight_paper_drag`, 200 Hz): the rim's slip speed jumps
 /// from 0.15 % to 1 % of the speed at 0.074–0.084 rad per step, at dt = 0.25, 0.5 and 1 ms alike.
-const RESOLVED_SPIN_PER_STEP_RAD: f64 = 0.06;
+pub(crate) const RESOLVED_SPIN_PER_STEP_RAD: f64 = 0.06;
 
-/// ... and up to this wheel spin per squared hertz of `contact_frequency_hz`, rad/s per Hz²: below
-/// the default frequency the same slide starts at a spin that falls with the square of the
-/// frequency (as the contact's sinkage grows), whatever the step: 33 rad/s at 60 Hz (dt = 0.5 and
-/// 1 ms), 87–92 rad/s at 100 Hz (0.25, 0.5, 1 ms), about 0.009 rad/s per Hz².
-const RESOLVED_SPIN_RADPS_PER_HZ2: f64 = 0.006;
+/// The share of the contact's arc that a wheel may turn in one rapier step, by default. A ball
+/// of radius r sunk δ into the ground touches it over the arc ±√(2δ/r); the contact's anchor,
+/// fixed on the ball for the step, leaves the floor once the ball turns more than that. Measured:
+/// the bundled robot's rim slides from 0.074–0.084 rad per step, its √(2δ/r) is 0.063 rad; a
+/// Kobuki-like robot at 200 Hz (δ smaller on its 35 mm wheels) from below 0.05 rad per step.
+pub(crate) const SPIN_TURN_SHARE_OF_CONTACT_ARC: f64 = 0.5;
+
+/// The largest turn of a wheel in one rapier step when `engine.spin_turn_per_step_rad` is not
+/// set: [`SPIN_TURN_SHARE_OF_CONTACT_ARC`] of the contact's arc √(2δ/r) for the settled sinkage
+/// `sinkage_m` of a wheel of radius `radius_m`, rad (at most [`RESOLVED_SPIN_PER_STEP_RAD`]).
+pub(crate) fn default_turn_per_step_rad(sinkage_m: f64, radius_m: f64) -> f64 {
+    let arc = (2.0 * sinkage_m.max(0.0) / radius_m).sqrt();
+    if arc.is_finite() && arc > 0.0 {
+        (SPIN_TURN_SHARE_OF_CONTACT_ARC * arc).min(RESOLVED_SPIN_PER_STEP_RAD)
+    } else {
+        RESOLVED_SPIN_PER_STEP_RAD
+    }
+}
+
+/// The most rapier steps one step is split into.
+pub(crate) const MAX_SPLIT_STEPS: usize = 128;
+
+/// How many rapier steps of `dt_s / k` a step of `dt_s` takes when the faster wheel spins at
+/// `spin_radps`, so that it turns at most `turn_per_step_rad` in each: 1 up to
+/// `turn_per_step_rad / dt_s`, at most [`MAX_SPLIT_STEPS`].
+pub(crate) fn split_steps(spin_radps: f64, dt_s: f64, turn_per_step_rad: f64) -> usize {
+    let k = (spin_radps.abs() * dt_s / turn_per_step_rad).ceil();
+    if k.is_finite() && k > 1.0 {
+        (k as usize).min(MAX_SPLIT_STEPS)
+    } else {
+        1
+    }
+}
 
 /// The fastest wheel spin, relative to the chassis, that rapier's contact resolves at the step
-/// `dt_s` and the contact frequency `contact_frequency_hz`, rad/s: both measured onsets with a
-/// margin (docs/engine-formulation.md, "The wheel spin rapier resolves"). A run stops there.
-pub(crate) fn resolved_wheel_spin_radps(dt_s: f64, contact_frequency_hz: f64) -> f64 {
-    (RESOLVED_SPIN_PER_STEP_RAD / dt_s)
-        .min(RESOLVED_SPIN_RADPS_PER_HZ2 * contact_frequency_hz * contact_frequency_hz)
+/// `dt_s` with steps split to turn a wheel at most `turn_per_step_rad`, rad/s: the finest split
+/// ([`MAX_SPLIT_STEPS`]). Measured (docs/engine-formulation.md, "The wheel spin rapier
+/// resolves"): split at half the contact's arc, a sliding wheel is held at μN with its load to
+/// 1000 rad/s on three wheel radii at 100 and 200 Hz. A run stops past it (a health guard far
+/// beyond any spin a run reaches: 4000 rad/s on the bundled robot at 1 ms).
+pub(crate) fn resolved_wheel_spin_radps(dt_s: f64, turn_per_step_rad: f64) -> f64 {
+    turn_per_step_rad * MAX_SPLIT_STEPS as f64 / dt_s
 }
 
 /// Longest settling time, s.
@@ -187,13 +217,26 @@ pub struct EngineSettings {
     /// Use Im := Iw for the wheels on both sides (default true; rapier's friction direction
     /// under combined slip is off by 5–14° with an anisotropic wheel).
     pub isotropic_wheel_inertia: bool,
-    /// A wheel out of contact for longer than this is a health error, s (default 0.05).
+    /// A wheel, or every caster, off the ground for at least this long has lifted: the path TIPS
+    /// (a result); the whole robot off the ground (no wheel or caster touching it) for longer is
+    /// a health error, s (default 0.05).
     pub max_airborne_s: f64,
     /// A body faster than this is a health error, m/s (default 50).
     pub max_speed_mps: f64,
     /// Stop the run (a result, not an error) once the axle midpoint is farther than this from
     /// the reference, m (default: never).
     pub abort_divergence_m: Option<f64>,
+    /// The largest turn of a wheel in one rapier step, rad, in [1e-4, 0.06]: a step in which a
+    /// wheel would turn more is split into up to 128 rapier steps, each rebuilding the contacts
+    /// (rapier's contact anchor turns off the floor past about √(2δ/r) per step, δ the settled
+    /// sinkage; docs/engine-formulation.md). Default: half of √(2δ/r) of the settled robot
+    /// (0.031 rad on the bundled robot). MuJoCo ignores it.
+    pub spin_turn_per_step_rad: Option<f64>,
+    /// Grow each wheel's ball by half the sinkage it settles to, so that it rolls on the URDF's
+    /// radius (default true; false: the ball has the URDF's radius and rolls on r − δ/2, its
+    /// contact point creeping δ / 2r of the distance rolled, 0.10 % on the bundled robot).
+    /// MuJoCo ignores it.
+    pub settled_rolling_radius: bool,
 }
 
 impl Default for EngineSettings {
@@ -218,6 +261,8 @@ impl Default for EngineSettings {
             max_airborne_s: 0.05,
             max_speed_mps: 50.0,
             abort_divergence_m: None,
+            spin_turn_per_step_rad: None,
+            settled_rolling_radius: true,
         }
     }
 }
@@ -274,6 +319,9 @@ impl EngineSettings {
                 format!("must be a finite number > 0, got {v}"),
             ));
         }
+        if let Some(v) = self.spin_turn_per_step_rad {
+            crate::units::within("spin_turn_per_step_rad", v, 1e-4, RESOLVED_SPIN_PER_STEP_RAD, "rad")?;
+        }
         let l = self.friction_relaxation_length_m;
         if l.is_nan() || l <= 0.0 {
             return Err(FieldError::new(
@@ -297,34 +345,15 @@ impl EngineSettings {
 
 #[cfg(test)]
 mod tests {
-    use super::resolved_wheel_spin_radps;
+    use super::{MAX_SPLIT_STEPS, split_steps};
 
     #[test]
-    fn the_resolved_wheel_spin_keeps_its_margin_under_both_measured_onsets() {
-        // 200 Hz: per step, 0.06 rad against onsets at 0.074–0.084 rad per step.
-        assert_eq!(resolved_wheel_spin_radps(1e-3, 200.0), 60.0);
-        assert_eq!(resolved_wheel_spin_radps(0.5e-3, 200.0), 120.0);
-        // 100 Hz: 60 rad/s against onsets at 87–94 rad/s, at every step; 60 Hz: 21.6 rad/s.
-        assert!((resolved_wheel_spin_radps(0.25e-3, 100.0) - 60.0).abs() < 1e-9);
-        assert!((resolved_wheel_spin_radps(1e-3, 60.0) - 21.6).abs() < 1e-9);
-        // Measured onsets (dt s, Hz, rad/s) stay above the bound.
-        for (dt, hz, onset) in [
-            (1e-3, 200.0, 84.3),
-            (0.5e-3, 200.0, 163.8),
-            (0.25e-3, 200.0, 297.9),
-            (1e-3, 100.0, 86.7),
-            (0.5e-3, 100.0, 92.1),
-            (0.25e-3, 100.0, 93.8),
-            (1e-3, 60.0, 33.1),
-            (0.5e-3, 60.0, 33.2),
-            (1e-3, 150.0, 105.9),
-            (0.5e-3, 150.0, 175.7),
-        ] {
-            let bound = resolved_wheel_spin_radps(dt, hz);
-            assert!(
-                onset > 1.2 * bound,
-                "{dt} s, {hz} Hz: onset {onset} vs bound {bound}"
-            );
-        }
+    fn a_step_is_split_only_while_a_wheel_turns_more_than_the_bound_in_it() {
+        assert_eq!(split_steps(0.0, 1e-3, 0.04), 1);
+        assert_eq!(split_steps(40.0, 1e-3, 0.04), 1);
+        assert_eq!(split_steps(40.1, 1e-3, 0.04), 2);
+        assert_eq!(split_steps(-900.0, 1e-3, 0.04), 23);
+        assert_eq!(split_steps(1e7, 1e-3, 0.04), MAX_SPLIT_STEPS);
+        assert_eq!(split_steps(f64::NAN, 1e-3, 0.04), 1);
     }
 }

@@ -202,13 +202,26 @@ pub enum EngineStop {
         /// The engine's bound, rad/s.
         bound_radps: f64,
     },
+    /// The chassis rolled or pitched past [`OVERTURN_RAD`]: the robot has fallen over (its
+    /// chassis has no collider, so the engine cannot follow it further).
+    Overturned {
+        /// When, s.
+        t_s: f64,
+        /// The larger of |roll| and |pitch| then, rad.
+        tilt_rad: f64,
+    },
 }
+
+/// A chassis tilted (rolled or pitched) further than this has fallen over, rad (45°).
+pub const OVERTURN_RAD: f64 = std::f64::consts::FRAC_PI_4;
 
 impl EngineStop {
     /// When the run stopped, s.
     pub fn t_s(&self) -> f64 {
         match *self {
-            EngineStop::LeftPath { t_s, .. } | EngineStop::UnresolvedSpin { t_s, .. } => t_s,
+            EngineStop::LeftPath { t_s, .. }
+            | EngineStop::UnresolvedSpin { t_s, .. }
+            | EngineStop::Overturned { t_s, .. } => t_s,
         }
     }
 
@@ -224,6 +237,10 @@ impl EngineStop {
                 bound_radps,
             } => format!(
                 "the engine run stopped at t = {t_s:.3} s: a wheel spins at {wheel_spin_radps:.2} rad/s, faster than the engine's contact resolves at this time step and contact frequency ({bound_radps:.2} rad/s; a smaller trajectory.dt_s raises it)"
+            ),
+            EngineStop::Overturned { t_s, tilt_rad } => format!(
+                "the engine run stopped at t = {t_s:.3} s: the robot fell over (its chassis tilted {:.1} deg)",
+                tilt_rad.to_degrees()
             ),
         }
     }

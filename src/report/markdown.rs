@@ -235,6 +235,9 @@ fn divergence(o: &mut String, res: &RunResult) {
     if let Some(stop) = &c.engine_stop {
         let _ = writeln!(o, "| engine run stopped | {} |", stop.describe());
     }
+    if let Some(slide) = &c.engine_slide {
+        let _ = writeln!(o, "| engine slide | {} |", slide.words());
+    }
     let _ = writeln!(
         o,
         "| final position error | {:.4} m |",

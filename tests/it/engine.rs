@@ -376,3 +376,61 @@ fn a_run_past_the_engines_resolution_stops_and_says_why() {
         "{report}"
     );
 }
+
+/// The robots of the spin tables: three wheel radii (47.5, 35 and 97.5 mm).
+fn spin_robots() -> Vec<(&'static str, Robot)> {
+    vec![
+        ("bundled (r 47.5 mm)", robot()),
+        (
+            "kobuki-like (r 35 mm)",
+            load_gallery("verdict_kobuki_like.urdf").with_isotropic_wheels(),
+        ),
+        (
+            "pioneer-like (r 97.5 mm)",
+            load_gallery("verdict_pioneer_like.urdf").with_isotropic_wheels(),
+        ),
+    ]
+}
+
+/// The onset table of docs/engine-formulation.md ("The wheel spin rapier resolves"): rolling
+/// slip and sliding friction use against the wheel spin, with the step taken whole and split.
+#[test]
+#[ignore = "a measurement: cargo test --test it spin_onset_table -- --ignored --nocapture"]
+fn spin_onset_table() {
+    let spins = [50.0, 100.0, 200.0, 300.0, 500.0, 700.0, 1000.0];
+    for (name, robot) in spin_robots() {
+        for (how, turn, hz) in [
+            ("whole, 200 Hz", Some(1e9), 200.0),
+            ("split at ½√(2δ/r) (default), 200 Hz", None, 200.0),
+            ("split 0.02 rad, 200 Hz", Some(0.02), 200.0),
+            ("whole, 100 Hz", Some(1e9), 100.0),
+            ("split at ½√(2δ/r), 100 Hz", None, 100.0),
+        ] {
+            let s = EngineSettings {
+                spin_turn_per_step_rad: turn,
+                contact_frequency_hz: hz,
+                ..EngineSettings::default()
+            };
+            let row: Vec<String> = spins
+                .iter()
+                .map(|w| {
+                    let p = cosim::engine::spin_probe(&robot, &s, DT, *w);
+                    format!(
+                        "{:.4} / {:.3} / {:.3} ({:.0})",
+                        p.rolling_slip_fraction,
+                        p.sliding_eta,
+                        p.sliding_normal_ratio,
+                        p.rapier_steps_per_step
+                    )
+                })
+                .collect();
+            let p = cosim::engine::spin_probe(&robot, &s, DT, 0.0);
+            println!(
+                "| {name}, δ {:.4} mm | {how}, {:.4} rad | {} |",
+                1e3 * p.sinkage_m,
+                p.turn_per_step_rad,
+                row.join(" | ")
+            );
+        }
+    }
+}
