@@ -281,12 +281,17 @@ fn engine_text(i: &Inspected, c: &Consistency) -> String {
             both.yaw_inertia_about_axle_kgm2
         )
     );
-    let _ = writeln!(o, "  wheel radius            {:>10.4} m", c.wheel_radius_m);
+    let _ = writeln!(o, "  wheel radius            {:>10.4} m", both.wheel_radius_m);
     let _ = writeln!(
         o,
-        "  axle height             {:>10.5} m (sinkage {:.2} mm)",
+        "  wheel ball radius       {:>10.6} m (grown by half its sinkage, so that it rolls on the wheel radius)",
+        c.wheel_radius_m
+    );
+    let _ = writeln!(
+        o,
+        "  axle height             {:>10.5} m (sinkage {:.3} mm)",
         c.axle_height_m,
-        1e3 * (both.wheel_radius_m - c.axle_height_m)
+        1e3 * (c.wheel_radius_m - c.axle_height_m)
     );
     let model_casters = normal_loads(&both, 0.0, 0.0, 0.0, 0.0).caster_n;
     if robot.casters.len() > 1 {

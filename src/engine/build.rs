@@ -66,6 +66,12 @@ pub(super) fn ground(half_extent_m: f64, mu: f64) -> ColliderBuilder {
     )
 }
 
+/// How much larger than its URDF radius each support's ball is built, m.
+struct Growth {
+    wheels_m: [f64; 2],
+    casters_m: Vec<f64>,
+}
+
 /// The handles of the robot's bodies, joints and colliders, and of the ground.
 pub(super) struct Handles {
     pub(super) chassis: RigidBodyHandle,
@@ -134,6 +140,12 @@ pub(super) struct Sim {
     pub(super) rapier_steps: u64,
     /// Each wheel's settled sinkage into the ground on a first build of the robot, m.
     pub(super) sinkage_m: [f64; 2],
+    /// The last rapier step's length, s (0 before the first).
+    pub(super) last_rapier_step_s: f64,
+    /// How many rapier steps the last step took.
+    pub(super) split: usize,
+    /// The solver substeps of a whole step (`engine.solver_iterations`).
+    pub(super) solver_iterations: usize,
 }
 
 fn yaw_rotation(theta: f64) -> Rotation {
@@ -168,7 +180,10 @@ impl Sim {
     /// robot): rapier's friction acts between the ball's surface point and the ground's, δ apart,
     /// so a ball of radius r rolls on r − δ/2 and its contact point creeps δ / 2r of the distance
     /// rolled (0.10 % on the bundled robot, 1 m behind after 1 km). The grown ball rolls on the
-    /// URDF's r.
+    /// URDF's r. Each caster's ball is grown by half its own sinkage too: the settled sinkages of
+    /// a rigid chassis's supports lie on a plane, so growing every support by half of its own
+    /// shifts that plane and leaves the split of four supports (the equal-stiffness rule) as it
+    /// was.
     pub(super) fn new(
         robot: &Robot,
         law: FrictionLaw,
@@ -176,13 +191,25 @@ impl Sim {
         dt_s: f64,
         start: &StartState,
     ) -> Sim {
-        let mut probe = Sim::build(robot, law, settings, dt_s, &StartState::default(), [0.0; 2]);
+        let none = Growth {
+            wheels_m: [0.0; 2],
+            casters_m: vec![0.0; robot.casters.len()],
+        };
+        let mut probe = Sim::build(robot, law, settings, dt_s, &StartState::default(), &none);
         probe.settle(SINKAGE_SETTLE_S);
         let sinkage_m = probe.wheel_sinkage_m().map(|d| d.max(0.0));
-        let growth_m = if settings.settled_rolling_radius {
-            sinkage_m.map(|d| 0.5 * d)
+        let growth = if settings.settled_rolling_radius {
+            Growth {
+                wheels_m: sinkage_m.map(|d| 0.5 * d),
+                casters_m: probe
+                    .h
+                    .caster_colliders
+                    .iter()
+                    .map(|c| 0.5 * probe.sinkage_of_m(*c).max(0.0))
+                    .collect(),
+            }
         } else {
-            [0.0; 2]
+            none
         };
         let turn_rad = settings.spin_turn_per_step_rad.unwrap_or_else(|| {
             let each = [0, 1].map(|i| {
@@ -191,7 +218,7 @@ impl Sim {
             });
             each[0].min(each[1])
         });
-        let mut sim = Sim::build(robot, law, settings, dt_s, start, growth_m);
+        let mut sim = Sim::build(robot, law, settings, dt_s, start, &growth);
         sim.turn_per_step_rad = turn_rad;
         sim.resolved_spin_radps = super::settings::resolved_wheel_spin_radps(dt_s, turn_rad);
         sim.sinkage_m = sinkage_m;
@@ -200,23 +227,24 @@ impl Sim {
 
     /// How far each wheel's centre is below its ball's radius, m (the contact's sinkage).
     pub(super) fn wheel_sinkage_m(&self) -> [f64; 2] {
-        [0, 1].map(|i| {
-            let radius = self.world.colliders[self.h.wheel_colliders[i]]
-                .shape()
-                .as_ball()
-                .map_or(f64::NAN, |b| b.radius);
-            radius - self.world.bodies[self.h.wheels[i]].translation().z
-        })
+        self.h.wheel_colliders.map(|c| self.sinkage_of_m(c))
     }
 
-    /// [`Sim::new`] with each wheel's ball `growth_m` larger than its radius (left, right).
+    /// How far the ball collider `c`'s centre is below its radius, m.
+    fn sinkage_of_m(&self, c: ColliderHandle) -> f64 {
+        let collider = &self.world.colliders[c];
+        let radius = collider.shape().as_ball().map_or(f64::NAN, |b| b.radius);
+        radius - collider.position().translation.z
+    }
+
+    /// [`Sim::new`] with each support's ball grown by `growth`.
     fn build(
         robot: &Robot,
         law: FrictionLaw,
         settings: &EngineSettings,
         dt_s: f64,
         start: &StartState,
-        growth_m: [f64; 2],
+        growth: &Growth,
     ) -> Sim {
         let mu = law.coulomb_mu();
         let mut world = physics_world(settings, dt_s);
@@ -236,10 +264,17 @@ impl Sim {
             c.mass_kg,
             &c.inertia_kgm2,
         ));
-        let (casters, caster_colliders) =
-            insert_casters(&mut world, robot, settings, mount, chassis, world_from_p);
+        let (casters, caster_colliders) = insert_casters(
+            &mut world,
+            robot,
+            settings,
+            mount,
+            chassis,
+            world_from_p,
+            &growth.casters_m,
+        );
         let (wheels, joints, wheel_colliders) =
-            insert_wheels(&mut world, robot, mu, settings, chassis, world_from_p, growth_m);
+            insert_wheels(&mut world, robot, mu, settings, chassis, world_from_p, growth.wheels_m);
         let ground = world.insert_collider(ground(GROUND_HALF_EXTENT_M, mu), None);
         Sim {
             world,
@@ -260,6 +295,9 @@ impl Sim {
             resolved_spin_radps: f64::INFINITY,
             turn_per_step_rad: super::settings::RESOLVED_SPIN_PER_STEP_RAD,
             sinkage_m: [0.0; 2],
+            last_rapier_step_s: 0.0,
+            split: 1,
+            solver_iterations: settings.solver_iterations,
             split_contacts: None,
             rapier_steps: 0,
         }
@@ -289,6 +327,7 @@ fn insert_casters(
     mount: CasterMount,
     chassis: RigidBodyHandle,
     world_from_p: Pose,
+    growth_m: &[f64],
 ) -> (Vec<RigidBodyHandle>, Vec<ColliderHandle>) {
     let mut casters = Vec::new();
     let mut caster_colliders = Vec::new();
@@ -298,9 +337,15 @@ fn insert_casters(
             .friction(0.0)
             .friction_combine_rule(CoefficientCombineRule::Min)
     };
-    for (caster, part) in robot.casters.iter().zip(robot.caster_stand_ins()) {
+    for ((caster, part), grow) in robot
+        .casters
+        .iter()
+        .zip(robot.caster_stand_ins())
+        .zip(growth_m.iter().chain(std::iter::repeat(&0.0)))
+    {
+        let radius_m = caster.radius_m + grow;
         if mount != CasterMount::Body {
-            let collider = ball(caster.radius_m).translation(vec(&caster.center_m));
+            let collider = ball(radius_m).translation(vec(&caster.center_m));
             caster_colliders.push(world.insert_collider(collider, Some(chassis)));
             continue;
         }
@@ -311,7 +356,7 @@ fn insert_casters(
             part.mass_kg,
             &part.inertia_kgm2,
         ));
-        caster_colliders.push(world.insert_collider(ball(caster.radius_m), Some(body)));
+        caster_colliders.push(world.insert_collider(ball(radius_m), Some(body)));
         let joint = FixedJointBuilder::new()
             .local_anchor1(vec(&caster.center_m))
             .local_anchor2(Vector::ZERO)

@@ -39,7 +39,15 @@ impl Sim {
     /// wheel rolling slowly costs nothing more.
     pub(super) fn step(&mut self) {
         let spin_radps = self.wheel_spins().iter().fold(0.0f64, |m, w| m.max(w.abs()));
-        let k = super::settings::split_steps(spin_radps, self.dt_s, self.turn_per_step_rad);
+        let k = super::settings::split_with_hysteresis(
+            spin_radps,
+            self.dt_s,
+            self.turn_per_step_rad,
+            self.split,
+        );
+        self.split = k;
+        let (k, substeps) = super::settings::split_plan(k, self.solver_iterations);
+        self.world.integration_parameters.num_solver_iterations = substeps;
         let h_s = self.dt_s / k as f64;
         if k == 1 {
             self.split_contacts = None;
@@ -63,6 +71,7 @@ impl Sim {
             }
         }
         self.world.integration_parameters.dt = self.dt_s;
+        self.world.integration_parameters.num_solver_iterations = self.solver_iterations;
         self.split_contacts = Some(sums);
     }
 
@@ -76,6 +85,7 @@ impl Sim {
         );
         self.world.integration_parameters.warmstart_coefficient = c;
         self.world.step();
+        self.last_rapier_step_s = h_s;
         self.rapier_steps += 1;
     }
 
@@ -209,6 +219,10 @@ pub struct SpinProbe {
     pub sliding_eta: f64,
     /// ... and the normal loads over the same steps against the settled ones (1: no hop).
     pub sliding_normal_ratio: f64,
+    /// ... the two wheels' mean normal load over the same steps, N.
+    pub sliding_wheel_normal_n: f64,
+    /// ... and the robot's forward acceleration over them, m/s².
+    pub sliding_accel_mps2: f64,
     /// rapier steps per step over both runs.
     pub rapier_steps_per_step: f64,
     /// The smaller wheel's settled sinkage, m.
@@ -257,20 +271,28 @@ pub fn spin_probe(
         sim.world.bodies[h].set_angvel(axle * spin_radps, true);
     }
     let before = sim.rapier_steps;
-    let (mut eta, mut normal) = (0.0, 0.0);
+    let (mut eta, mut normal, mut wheel_n) = (0.0, 0.0, 0.0);
+    let mut v_mps = [0.0; 2];
     for k in 0..10 {
         sim.apply_torques([0.0; 2]);
         sim.step();
         let step = sim.read(k as f64 * dt_s, 0.0);
+        if k == 1 {
+            v_mps[0] = step.v_mps;
+        }
         if k >= 2 {
             eta += step.eta[0].min(step.eta[1]) / 8.0;
             normal += (step.normal_n[0] / loads[0]).min(step.normal_n[1] / loads[1]) / 8.0;
+            wheel_n += 0.5 * (step.normal_n[0] + step.normal_n[1]) / 8.0;
         }
+        v_mps[1] = step.v_mps;
     }
     SpinProbe {
         rolling_slip_fraction: rolling,
         sliding_eta: eta,
         sliding_normal_ratio: normal,
+        sliding_wheel_normal_n: wheel_n,
+        sliding_accel_mps2: (v_mps[1] - v_mps[0]) / (8.0 * dt_s),
         rapier_steps_per_step: (rolled + sim.rapier_steps - before) as f64 / 30.0,
         sinkage_m: sim.sinkage_m[0].min(sim.sinkage_m[1]),
         turn_per_step_rad: sim.turn_per_step_rad,

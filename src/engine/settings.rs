@@ -49,6 +49,44 @@ pub(crate) fn split_steps(spin_radps: f64, dt_s: f64, turn_per_step_rad: f64) ->
     }
 }
 
+/// The share of `turn_per_step_rad` a wheel must turn less than, per rapier step of the next
+/// coarser split, before a split step goes back to it: a step's length changing between rapier
+/// steps costs the contact a transient (rapier's warm start carries the last step's impulses,
+/// which scale with its length), so the split does not chatter about its threshold.
+const SPLIT_HYSTERESIS: f64 = 0.8;
+
+/// [`split_steps`] of the step after one split `current` times: more at once, fewer only once
+/// the wheel turns less than [`SPLIT_HYSTERESIS`] of the bound in each of the fewer.
+pub(crate) fn split_with_hysteresis(
+    spin_radps: f64,
+    dt_s: f64,
+    turn_per_step_rad: f64,
+    current: usize,
+) -> usize {
+    let needed = split_steps(spin_radps, dt_s, turn_per_step_rad);
+    if needed >= current {
+        needed
+    } else {
+        split_steps(spin_radps, dt_s, SPLIT_HYSTERESIS * turn_per_step_rad).min(current)
+    }
+}
+
+/// How a step split `k` times is taken with `substeps` solver substeps to a whole step: (rapier
+/// steps, substeps in each). Up to `substeps` rapier steps keep the substep's length (the
+/// substeps are shared out, `k` rounded up to a divisor of `substeps`), so that rapier's warm
+/// start, which carries the last substep's impulses, sees the same length; beyond, one substep
+/// each.
+pub(crate) fn split_plan(k: usize, substeps: usize) -> (usize, usize) {
+    if k <= 1 {
+        (1, substeps)
+    } else if k < substeps {
+        let steps = (k..=substeps).find(|d| substeps % d == 0).unwrap_or(substeps);
+        (steps, substeps / steps)
+    } else {
+        (k, 1)
+    }
+}
+
 /// The fastest wheel spin, relative to the chassis, that rapier's contact resolves at the step
 /// `dt_s` with steps split to turn a wheel at most `turn_per_step_rad`, rad/s: the finest split
 /// ([`MAX_SPLIT_STEPS`]). Measured (docs/engine-formulation.md, "The wheel spin rapier

@@ -247,53 +247,44 @@ fn paper_path_at_0_2_mps_does_not_slip_in_the_engine() {
     assert!(res.comparison.pass, "gates: {:?}", res.comparison.gates);
 }
 
-/// 5 N m on each wheel (seven times the traction limit) spins the wheels on the floor: the run stops at the first step a wheel
-/// turns faster than rapier's contact resolves (0.06 rad per step at dt = 1 ms, 200 Hz: 60 rad/s),
-/// and says so; everything before the stop is kept.
+/// 5 N m on each wheel (seven times the traction limit): the wheels slide at μN (η = 1 at every
+/// step) while they spin up past 2000 rad/s, the engine splitting its steps to resolve them, and
+/// the reaction of 10 N m pitches the chassis up onto its wheels (its front caster off the ground
+/// from the first step) until it has fallen over: the run stops there, a result with its reason,
+/// everything before it kept.
 #[test]
-fn a_wheel_spinning_past_the_engines_resolution_stops_the_run() {
+fn a_wheel_spinning_past_2000_rad_per_s_slides_at_mu_n_until_the_robot_falls_over() {
     let out = run(
         &robot(),
         MU,
         &EngineSettings::default(),
         DT,
         &StartState::default(),
-        &constant_torque(5.0, 5.0),
+        &constant_torque(5.0, 0.5),
         |_, _| {},
     )
-    .expect("a stop is not an error");
-    let Some(EngineStop::UnresolvedSpin {
-        t_s,
-        wheel_spin_radps,
-        bound_radps,
-    }) = out.stop
-    else {
-        panic!("expected the unresolved-spin stop, got {:?}", out.stop);
+    .expect("falling over is not an error");
+    let Some(EngineStop::Overturned { t_s, tilt_rad }) = out.stop else {
+        panic!("expected the overturned stop, got {:?}", out.stop);
     };
-    assert_close(
-        bound_radps,
-        0.06 / DT,
-        1e-9,
-        "the bound at 1 ms and 200 Hz, rad/s",
-    );
-    assert!(wheel_spin_radps > bound_radps);
-    assert!(t_s > 0.0 && t_s < 0.5, "stopped at {t_s} s");
+    assert!(tilt_rad > std::f64::consts::FRAC_PI_4, "{tilt_rad}");
+    assert!(t_s > 0.05 && t_s < 0.5, "stopped at {t_s} s");
     assert_eq!(out.steps.len(), out.step_count);
-    assert_close(
-        out.steps.last().unwrap().t_s,
-        t_s,
-        1e-12,
-        "the last kept step",
-    );
-    let before = &out.steps[out.steps.len() - 2];
-    assert!(
-        before
-            .wheel_speed_radps
-            .iter()
-            .all(|w| w.abs() <= bound_radps),
-        "the step before the stop is within the bound: {:?}",
-        before.wheel_speed_radps
-    );
+    let fastest = out
+        .steps
+        .iter()
+        .map(|s| s.wheel_speed_radps[0].abs())
+        .fold(0.0, f64::max);
+    assert!(fastest > 2000.0, "the wheels reached {fastest} rad/s");
+    for s in &out.steps[5..] {
+        assert!(
+            s.eta[0].min(s.eta[1]) > 0.999 && s.normal_n[2] == 0.0,
+            "at {} s: η {:?}, caster load {} N",
+            s.t_s,
+            s.eta,
+            s.normal_n[2]
+        );
+    }
 }
 
 #[test]
@@ -325,11 +316,11 @@ fn a_runaway_is_a_health_error_with_its_time() {
 }
 
 /// The paper's drag torques on a straight line with no divergence limit: the robot accelerates
-/// until its wheels spin faster than rapier resolves at 1 ms (60 rad/s, about 2.85 m/s); the run
-/// stops there and says why in the summary line, `summary.json` and `report.md`, and the
-/// verdicts cover the run up to the stop (no slip: friction use 0.86–0.95; the path left).
+/// away from the reference, its wheels gripping (friction use 0.86–0.95) up to about 25 m/s (500
+/// rad/s, past the old 60 rad/s stop), and the run goes to the path's end: no stop line, the
+/// final position error the path end's, the default divergence gate failed (exit 1).
 #[test]
-fn a_run_past_the_engines_resolution_stops_and_says_why() {
+fn a_run_past_the_old_spin_bound_runs_to_the_paths_end() {
     let dir = scratch("unresolved_spin");
     let text = std::fs::read_to_string(root().join("scenarios/straight_paper_drag.toml"))
         .unwrap()
@@ -338,43 +329,33 @@ fn a_run_past_the_engines_resolution_stops_and_says_why() {
         .replace("engine_leaves_path = true", "");
     std::fs::write(dir.join("fast.toml"), text).unwrap();
     let o = cosim(&["run", "fast.toml", "--out", "out"], &dir);
-    // The robot is 1.3 m ahead of the reference when it stops: the default divergence gate fails.
     assert_eq!(o.status.code(), Some(1), "{}{}", stdout(&o), stderr(&o));
     assert!(
         stdout(&o).contains("FAIL   max_path_divergence_m"),
         "{}",
         stdout(&o)
     );
-    let line = stdout(&o)
-        .lines()
-        .find(|l| l.trim_start().starts_with("stopped:"))
-        .map(str::to_owned)
-        .unwrap_or_else(|| panic!("no stop line in {}", stdout(&o)));
     assert!(
-        line.contains("faster than the engine's contact resolves") && line.contains("60.00 rad/s"),
-        "{line}"
+        !stdout(&o).contains("stopped:"),
+        "{}",
+        stdout(&o)
     );
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("out/summary.json")).unwrap())
             .unwrap();
-    let stop = summary
-        .pointer("/comparison/engine_stop")
-        .unwrap_or_else(|| panic!("no engine_stop in {summary}"));
-    assert_eq!(stop["reason"], "unresolved_spin");
-    let t = stop["t_s"].as_f64().unwrap();
-    assert!((0.9..1.2).contains(&t), "stopped at {t} s");
-    assert_eq!(stop["bound_radps"].as_f64(), Some(60.0));
+    assert_eq!(summary.pointer("/comparison/engine_stop"), Some(&serde_json::Value::Null));
     assert_eq!(
         summary
             .pointer("/comparison/engine_slip")
             .and_then(|v| v.as_bool()),
         Some(false)
     );
-    let report = std::fs::read_to_string(dir.join("out/report.md")).unwrap();
-    assert!(
-        report.contains("| engine run stopped | the engine run stopped at t = "),
-        "{report}"
-    );
+    // 1.5 m of path in 8.3 s; the robot, accelerating at about 3 m/s², ends tens of metres on.
+    let end = summary
+        .pointer("/comparison/final_position_error_m")
+        .and_then(|v| v.as_f64())
+        .unwrap();
+    assert!(end > 50.0, "final position error {end} m");
 }
 
 /// The robots of the spin tables: three wheel radii (47.5, 35 and 97.5 mm).
@@ -433,4 +414,55 @@ fn spin_onset_table() {
             );
         }
     }
+}
+
+/// Tolerance of a sliding wheel's normal load against its closed form, relative.
+pub const SLIDING_LOAD_TOL: f64 = 0.02;
+
+/// Wheels spun up under a robot at rest, then left to the floor (no torque), slide: friction
+/// μN on each, forward. Closed form (one caster at x_k ahead of the axle, the CoM at x_g ahead
+/// of it and z above it; moments about the ground under the axle, with the wheels' spin-down
+/// I_w φ̈ = −r F/2 each): m a (z) = m g x_g − x_k N_c and m a = μ (m g − N_c), so
+/// N_c = m g (x_g − μ z) / (x_k − μ z), each wheel (m g − N_c) / 2, a = μ (m g − N_c) / m. At 200
+/// and 1000 rad/s on three wheel radii, the engine (its steps split to turn a wheel less than
+/// half its contact's arc) holds the slide at μN and the load and acceleration to 2 %.
+#[test]
+fn a_sliding_wheel_is_held_at_mu_n_with_its_closed_form_load_at_any_spin() {
+    let mut radii = Vec::new();
+    for (name, robot) in spin_robots() {
+        // The closed form is that of three supports.
+        if robot.casters.len() != 1 {
+            continue;
+        }
+        let p = robot.params();
+        radii.push(p.wheel_radius_m);
+        let caster = robot.casters[0].contact_m();
+        let (m, g) = (p.mass_kg, p.gravity_mps2);
+        let (x_g, z) = (p.com_m[0], p.com_m[2]);
+        let n_c = m * g * (x_g - MU * z) / (caster.x - MU * z);
+        let wheel_n = 0.5 * (m * g - n_c);
+        let a = MU * (m * g - n_c) / m;
+        for spin in [200.0, 1000.0] {
+            let probe = cosim::engine::spin_probe(&robot, &EngineSettings::default(), DT, spin);
+            eprintln!(
+                "{name} at {spin} rad/s: eta {:.4}, wheel load {:.3} N (closed form {wheel_n:.3}), a {:.4} m/s² ({a:.4})",
+                probe.sliding_eta, probe.sliding_wheel_normal_n, probe.sliding_accel_mps2
+            );
+            assert!(probe.sliding_eta > 0.999, "{name} at {spin}: η {}", probe.sliding_eta);
+            assert_close(
+                probe.sliding_wheel_normal_n / wheel_n,
+                1.0,
+                SLIDING_LOAD_TOL,
+                &format!("{name} at {spin} rad/s: wheel load"),
+            );
+            assert_close(
+                probe.sliding_accel_mps2 / a,
+                1.0,
+                SLIDING_LOAD_TOL,
+                &format!("{name} at {spin} rad/s: acceleration"),
+            );
+            assert!(probe.rolling_slip_fraction < 1e-3, "{name}: rolling slip {}", probe.rolling_slip_fraction);
+        }
+    }
+    assert!(radii.len() >= 2, "two wheel radii at least: {radii:?}");
 }

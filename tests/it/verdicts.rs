@@ -359,14 +359,23 @@ fn creep_below_the_slip_threshold_is_reported_and_gated() {
         g["value"].as_f64().unwrap() < 0.0025 && g["pass"] == true,
         "{out}"
     );
-    // On rapier's own 60 Hz contact the wheels creep about 3 mm/s below the slip threshold (at
-    // 0.6 m/s, under the 21.6 rad/s that contact resolves: 17 rad/s on a 35 mm wheel).
+    // On rapier's own 60 Hz contact the wheels sink 4 times deeper; grown by half their sinkage
+    // they still roll on their radius and the creep stays under the bound.
+    let soft_text = std::fs::read_to_string(&f)
+        .unwrap()
+        .replace("[engine]\n", "[engine]\ncontact_frequency_hz = 60\n");
+    let grown = write(&dir, "grown.toml", &soft_text);
+    let out = exit(&run(&dir, &grown, &[]), 0);
+    let g = gate(&summary(&dir), "creep_fraction")
+        .cloned()
+        .expect("the default creep gate");
+    assert!(g["value"].as_f64().unwrap() < 0.0025, "{out}");
+    // Balls of the URDF's radius roll on r − δ/2: the wheels creep about 3 mm/s below the slip
+    // threshold (at 0.6 m/s), and the gate fails.
     let soft = write(
         &dir,
         "soft.toml",
-        &std::fs::read_to_string(&f)
-            .unwrap()
-            .replace("[engine]\n", "[engine]\ncontact_frequency_hz = 60\n"),
+        &soft_text.replace("[engine]\n", "[engine]\nsettled_rolling_radius = false\n"),
     );
     let out = exit(&run(&dir, &soft, &[]), 1);
     let sum = summary(&dir);
