@@ -8,7 +8,8 @@ use rapier3d_f64::prelude::*;
 
 use super::convert::{mat, vec};
 use super::settings::{
-    CasterMount, DriveMode, EngineSettings, FrictionFormulation, JointFormulation,
+    CasterMount, DRIFT_TURN_PER_STEP_RAD, DriveMode, EngineSettings, FrictionFormulation,
+    JointFormulation, SplitRule,
 };
 use super::types::StartState;
 use crate::friction::FrictionLaw;
@@ -129,9 +130,8 @@ pub(super) struct Sim {
     /// [`resolved_wheel_spin_radps`](super::settings::resolved_wheel_spin_radps) of the world's
     /// step and contacts, rad/s.
     pub(super) resolved_spin_radps: f64,
-    /// The largest wheel turn per rapier step, rad (`engine.spin_turn_per_step_rad`): a step in
-    /// which a wheel would turn more is split into rapier steps that each turn it less.
-    pub(super) turn_per_step_rad: f64,
+    /// When a step is split into rapier steps (`engine.spin_turn_per_step_rad`).
+    pub(super) split_rule: SplitRule,
     /// The last step's contact forces when it was split (see [`Sim::step`]): for each wheel
     /// collider, then each caster collider, (normal force, friction force on the wheel or caster,
     /// contact μ) averaged over the split steps. `None` after a step taken whole.
@@ -211,15 +211,25 @@ impl Sim {
         } else {
             none
         };
-        let turn_rad = settings.spin_turn_per_step_rad.unwrap_or_else(|| {
-            let each = [0, 1].map(|i| {
-                let r = [&robot.left, &robot.right][i].radius_m;
-                super::settings::default_turn_per_step_rad(sinkage_m[i], r)
-            });
-            each[0].min(each[1])
-        });
+        let rule = match settings.spin_turn_per_step_rad {
+            Some(rad) => SplitRule {
+                resolve_rad: rad,
+                drift: None,
+            },
+            None => {
+                let each = [0, 1].map(|i| {
+                    let r = [&robot.left, &robot.right][i].radius_m;
+                    super::settings::default_turn_per_step_rad(sinkage_m[i], r)
+                });
+                SplitRule {
+                    resolve_rad: each[0].min(each[1]),
+                    drift: Some((DRIFT_TURN_PER_STEP_RAD, settings.solver_iterations)),
+                }
+            }
+        };
+        let turn_rad = rule.resolve_rad;
         let mut sim = Sim::build(robot, law, settings, dt_s, start, &growth);
-        sim.turn_per_step_rad = turn_rad;
+        sim.split_rule = rule;
         sim.resolved_spin_radps = super::settings::resolved_wheel_spin_radps(dt_s, turn_rad);
         sim.sinkage_m = sinkage_m;
         sim
@@ -293,7 +303,10 @@ impl Sim {
             dt_s,
             relaxation_length_m: settings.friction_relaxation_length_m,
             resolved_spin_radps: f64::INFINITY,
-            turn_per_step_rad: super::settings::RESOLVED_SPIN_PER_STEP_RAD,
+            split_rule: SplitRule {
+                resolve_rad: super::settings::RESOLVED_SPIN_PER_STEP_RAD,
+                drift: None,
+            },
             sinkage_m: [0.0; 2],
             last_rapier_step_s: 0.0,
             split: 1,

@@ -33,7 +33,9 @@ impl Sim {
     /// that turns more than about 0.08 rad in one step has turned the anchor off the floor before
     /// the step ends, and its rim slides where the closed form holds it
     /// (docs/engine-formulation.md, "The wheel spin rapier resolves"). So a step in which the
-    /// faster wheel would turn more than `turn_per_step_rad` is taken as `k` rapier steps of
+    /// faster wheel would turn more than the split rule allows ([`SplitRule`](super::settings::SplitRule):
+    /// half its contact's arc, and 0.01 rad while the split costs no substep more) is taken as
+    /// `k` rapier steps of
     /// `dt_s / k`, each rebuilding the contacts, with the same torques or motor targets; the
     /// step's contact forces are then the average over them ([`Sim::split_contacts`]). A
     /// wheel rolling slowly costs nothing more.
@@ -42,7 +44,7 @@ impl Sim {
         let k = super::settings::split_with_hysteresis(
             spin_radps,
             self.dt_s,
-            self.turn_per_step_rad,
+            &self.split_rule,
             self.split,
         );
         self.split = k;
@@ -295,7 +297,7 @@ pub fn spin_probe(
         sliding_accel_mps2: (v_mps[1] - v_mps[0]) / (8.0 * dt_s),
         rapier_steps_per_step: (rolled + sim.rapier_steps - before) as f64 / 30.0,
         sinkage_m: sim.sinkage_m[0].min(sim.sinkage_m[1]),
-        turn_per_step_rad: sim.turn_per_step_rad,
+        turn_per_step_rad: sim.split_rule.resolve_rad,
     }
 }
 

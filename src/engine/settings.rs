@@ -22,15 +22,46 @@ pub(crate) const RESOLVED_SPIN_PER_STEP_RAD: f64 = 0.06;
 /// Kobuki-like robot at 200 Hz (δ smaller on its 35 mm wheels) from below 0.05 rad per step.
 pub(crate) const SPIN_TURN_SHARE_OF_CONTACT_ARC: f64 = 0.5;
 
-/// The largest turn of a wheel in one rapier step when `engine.spin_turn_per_step_rad` is not
-/// set: [`SPIN_TURN_SHARE_OF_CONTACT_ARC`] of the contact's arc √(2δ/r) for the settled sinkage
-/// `sinkage_m` of a wheel of radius `radius_m`, rad (at most [`RESOLVED_SPIN_PER_STEP_RAD`]).
+/// The largest turn of a wheel in one rapier step by default at a split that costs no solver
+/// substep more (at most `engine.solver_iterations` rapier steps sharing the substeps), rad.
+/// rapier recycles a contact between narrow-phase updates with its lever arms frozen, and a
+/// wheel that turns in the meantime picks up a heading drift in proportion to its turn per step:
+/// measured on the bundled robot (feed-forward and PI, 200 m straight, 1 ms): heading off by
+/// 4e-5, 7e-5 and 1.5e-4 rad at 0.3, 0.5 and 1 m/s taken whole (0.006–0.021 rad per step), 15 mm
+/// off sideways at 1 m/s and 0.35 m after 1 km; split to at most 0.01 rad, 5e-6 rad and 0.4 mm,
+/// 25 mm after 1 km.
+pub(crate) const DRIFT_TURN_PER_STEP_RAD: f64 = 0.01;
+
+/// The largest turn of a wheel in one rapier step that its contact resolves, when
+/// `engine.spin_turn_per_step_rad` is not set: [`SPIN_TURN_SHARE_OF_CONTACT_ARC`] of the
+/// contact's arc √(2δ/r) for the settled sinkage `sinkage_m` of a wheel of radius `radius_m`,
+/// at most [`RESOLVED_SPIN_PER_STEP_RAD`], rad.
 pub(crate) fn default_turn_per_step_rad(sinkage_m: f64, radius_m: f64) -> f64 {
     let arc = (2.0 * sinkage_m.max(0.0) / radius_m).sqrt();
     if arc.is_finite() && arc > 0.0 {
         (SPIN_TURN_SHARE_OF_CONTACT_ARC * arc).min(RESOLVED_SPIN_PER_STEP_RAD)
     } else {
         RESOLVED_SPIN_PER_STEP_RAD
+    }
+}
+
+/// When a step is split: at a wheel turn of `resolve_rad` per rapier step at most (the contact's
+/// resolution), and, when `drift` is `(rad, substeps)`, also at `rad` per rapier step up to
+/// `substeps` rapier steps (the split that shares the substeps out and costs none more).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct SplitRule {
+    pub(crate) resolve_rad: f64,
+    pub(crate) drift: Option<(f64, usize)>,
+}
+
+impl SplitRule {
+    /// The rapier steps a step of `dt_s` needs with the faster wheel spinning at `spin_radps`.
+    pub(crate) fn needed(&self, spin_radps: f64, dt_s: f64) -> usize {
+        let k = split_steps(spin_radps, dt_s, self.resolve_rad);
+        match self.drift {
+            Some((rad, cap)) => k.max(split_steps(spin_radps, dt_s, rad).min(cap)),
+            None => k,
+        }
     }
 }
 
@@ -55,19 +86,19 @@ pub(crate) fn split_steps(spin_radps: f64, dt_s: f64, turn_per_step_rad: f64) ->
 /// which scale with its length), so the split does not chatter about its threshold.
 const SPLIT_HYSTERESIS: f64 = 0.8;
 
-/// [`split_steps`] of the step after one split `current` times: more at once, fewer only once
-/// the wheel turns less than [`SPLIT_HYSTERESIS`] of the bound in each of the fewer.
+/// [`SplitRule::needed`] of the step after one split `current` times: more at once, fewer only
+/// once the wheel turns less than [`SPLIT_HYSTERESIS`] of the bound in each of the fewer.
 pub(crate) fn split_with_hysteresis(
     spin_radps: f64,
     dt_s: f64,
-    turn_per_step_rad: f64,
+    rule: &SplitRule,
     current: usize,
 ) -> usize {
-    let needed = split_steps(spin_radps, dt_s, turn_per_step_rad);
+    let needed = rule.needed(spin_radps, dt_s);
     if needed >= current {
         needed
     } else {
-        split_steps(spin_radps, dt_s, SPLIT_HYSTERESIS * turn_per_step_rad).min(current)
+        rule.needed(spin_radps / SPLIT_HYSTERESIS, dt_s).min(current)
     }
 }
 
@@ -267,8 +298,10 @@ pub struct EngineSettings {
     /// The largest turn of a wheel in one rapier step, rad, in [1e-4, 0.06]: a step in which a
     /// wheel would turn more is split into up to 128 rapier steps, each rebuilding the contacts
     /// (rapier's contact anchor turns off the floor past about √(2δ/r) per step, δ the settled
-    /// sinkage; docs/engine-formulation.md). Default: half of √(2δ/r) of the settled robot
-    /// (0.031 rad on the bundled robot). MuJoCo ignores it.
+    /// sinkage; docs/engine-formulation.md). Default: half of √(2δ/r) of the settled robot (0.031
+    /// rad on the bundled robot), and 0.01 rad up to `solver_iterations` rapier steps, which
+    /// share the substeps out and cost none more (a recycled contact drifts the heading in
+    /// proportion to the turn per step). MuJoCo ignores it.
     pub spin_turn_per_step_rad: Option<f64>,
     /// Grow each wheel's ball by half the sinkage it settles to, so that it rolls on the URDF's
     /// radius (default true; false: the ball has the URDF's radius and rolls on r − δ/2, its
@@ -383,7 +416,7 @@ impl EngineSettings {
 
 #[cfg(test)]
 mod tests {
-    use super::{MAX_SPLIT_STEPS, split_steps};
+    use super::{MAX_SPLIT_STEPS, SplitRule, split_plan, split_steps, split_with_hysteresis};
 
     #[test]
     fn a_step_is_split_only_while_a_wheel_turns_more_than_the_bound_in_it() {
@@ -393,5 +426,29 @@ mod tests {
         assert_eq!(split_steps(-900.0, 1e-3, 0.04), 23);
         assert_eq!(split_steps(1e7, 1e-3, 0.04), MAX_SPLIT_STEPS);
         assert_eq!(split_steps(f64::NAN, 1e-3, 0.04), 1);
+    }
+
+    #[test]
+    fn the_drift_split_shares_the_substeps_and_the_contact_split_goes_beyond() {
+        let rule = SplitRule {
+            resolve_rad: 0.03,
+            drift: Some((0.01, 4)),
+        };
+        // 5 rad/s turns 0.005 rad a step: whole; 21 rad/s: 3 for the drift; 100 rad/s: 4 (the
+        // drift's cap), then the contact's 0.03 rad: 1000 rad/s, 34.
+        assert_eq!(rule.needed(5.0, 1e-3), 1);
+        assert_eq!(rule.needed(21.0, 1e-3), 3);
+        assert_eq!(rule.needed(100.0, 1e-3), 4);
+        assert_eq!(rule.needed(1000.0, 1e-3), 34);
+        // Up to the substep count the substeps are shared out (k rounded up to a divisor).
+        assert_eq!(split_plan(1, 4), (1, 4));
+        assert_eq!(split_plan(2, 4), (2, 2));
+        assert_eq!(split_plan(3, 4), (4, 1));
+        assert_eq!(split_plan(34, 4), (34, 1));
+        // Hysteresis: down only once the fewer steps turn less than 0.8 of the bound.
+        assert_eq!(split_with_hysteresis(9.5, 1e-3, &rule, 1), 1);
+        assert_eq!(split_with_hysteresis(10.5, 1e-3, &rule, 1), 2);
+        assert_eq!(split_with_hysteresis(9.5, 1e-3, &rule, 2), 2);
+        assert_eq!(split_with_hysteresis(7.9, 1e-3, &rule, 2), 1);
     }
 }

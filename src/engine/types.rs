@@ -203,7 +203,7 @@ pub enum EngineStop {
         bound_radps: f64,
     },
     /// The chassis rolled or pitched past [`OVERTURN_RAD`]: the robot has fallen over (its
-    /// chassis has no collider, so the engine cannot follow it further).
+    /// chassis has no collider, so the engine cannot follow it onto the floor).
     Overturned {
         /// When, s.
         t_s: f64,
@@ -239,7 +239,7 @@ impl EngineStop {
                 "the engine run stopped at t = {t_s:.3} s: a wheel spins at {wheel_spin_radps:.2} rad/s, faster than the engine's contact resolves at this time step and contact frequency ({bound_radps:.2} rad/s; a smaller trajectory.dt_s raises it)"
             ),
             EngineStop::Overturned { t_s, tilt_rad } => format!(
-                "the engine run stopped at t = {t_s:.3} s: the robot fell over (its chassis tilted {:.1} deg)",
+                "the engine run stopped at t = {t_s:.3} s: the chassis tilted {:.1} deg, past 45 deg: the robot has fallen over (the engine's chassis has no collider, so it follows no body onto the floor)",
                 tilt_rad.to_degrees()
             ),
         }

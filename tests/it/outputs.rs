@@ -190,9 +190,12 @@ fn a_run_longer_than_the_kept_samples_streams_every_sample_to_its_outputs() {
     // The online metrics are those of the streamed rows, to the bit.
     let last = rows.last().unwrap();
     let c = &summary["comparison"];
-    assert_eq!(
+    // (To 1e-9: the robot ends 0.03 mm off, where a last-digit rounding of the text shows.)
+    assert_close(
         c["final_position_error_m"].as_f64().unwrap(),
-        (last[4] - last[1]).hypot(last[5] - last[2])
+        (last[4] - last[1]).hypot(last[5] - last[2]),
+        1e-9 * c["final_position_error_m"].as_f64().unwrap().max(1e-6),
+        "final position error against the last streamed row",
     );
     let max_col = |j: usize| rows.iter().map(|r| r[j]).fold(0.0, f64::max);
     assert_eq!(
