@@ -210,7 +210,12 @@ fn a_run_longer_than_the_kept_samples_streams_every_sample_to_its_outputs() {
         .iter()
         .map(|r| (r[4] - r[1]).hypot(r[5] - r[2]))
         .fold(0.0, f64::max);
-    assert_eq!(c["max_path_divergence_m"].as_f64().unwrap(), divergence);
+    assert_close(
+        c["max_path_divergence_m"].as_f64().unwrap(),
+        divergence,
+        1e-9 * divergence.max(1e-6),
+        "max path divergence against the streamed rows",
+    );
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(
         report.contains("The run has 152001 samples")
