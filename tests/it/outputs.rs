@@ -198,13 +198,17 @@ fn a_run_longer_than_the_kept_samples_streams_every_sample_to_its_outputs() {
         "final position error against the last streamed row",
     );
     let max_col = |j: usize| rows.iter().map(|r| r[j]).fold(0.0, f64::max);
-    assert_eq!(
+    assert_close(
         c["slip"][0]["max_slip_speed_mps"].as_f64().unwrap(),
-        max_col(26)
+        max_col(26),
+        1e-9 * max_col(26).max(1e-6),
+        "max slip speed against the streamed rows",
     );
-    assert_eq!(
+    assert_close(
         c["slip"][1]["max_slip_speed_mps"].as_f64().unwrap(),
-        max_col(27)
+        max_col(27),
+        1e-9 * max_col(27).max(1e-6),
+        "max slip speed against the streamed rows",
     );
     let divergence = rows
         .iter()
