@@ -281,7 +281,11 @@ fn engine_text(i: &Inspected, c: &Consistency) -> String {
             both.yaw_inertia_about_axle_kgm2
         )
     );
-    let _ = writeln!(o, "  wheel radius            {:>10.4} m", both.wheel_radius_m);
+    let _ = writeln!(
+        o,
+        "  wheel radius            {:>10.4} m",
+        both.wheel_radius_m
+    );
     let _ = writeln!(
         o,
         "  wheel ball radius       {:>10.6} m (grown by half its sinkage, so that it rolls on the wheel radius)",

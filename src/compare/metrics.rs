@@ -730,15 +730,16 @@ fn tip_gates(c: &Comparison) -> Vec<Gate> {
     if model || engine {
         out.push(Gate::equals("tip_agreement", model == engine, true));
     }
-    if let (true, true, Some(m), Some(e)) = (
-        model,
-        engine,
-        c.path.wheel_lifts_at,
-        c.path.engine_lifts_at,
-    ) {
+    if let (true, true, Some(m), Some(e)) =
+        (model, engine, c.path.wheel_lifts_at, c.path.engine_lifts_at)
+    {
         out.push(
-            Gate::at_most("tip_onset_error_s", (e.t_s - m.t_s).abs(), TIP_ONSET_WINDOW_S)
-                .noted("the engine's lift against the model's"),
+            Gate::at_most(
+                "tip_onset_error_s",
+                (e.t_s - m.t_s).abs(),
+                TIP_ONSET_WINDOW_S,
+            )
+            .noted("the engine's lift against the model's"),
         );
     }
     out

@@ -7,9 +7,8 @@ mod spec;
 mod verdict;
 
 pub use metrics::{
-    EngineSlide,
     CompareInputs, Comparer, Comparison, DEFAULT_MAX_CREEP_FRACTION, ENGINE_AT_LIMIT_ETA,
-    FeatureRow, Gate, Question, SlipComparison, both_contacts_at_limit,
+    EngineSlide, FeatureRow, Gate, Question, SlipComparison, both_contacts_at_limit,
 };
 pub use spec::{Expectations, SlipThresholds, Tolerances};
 pub use verdict::{Creep, PathOutcome, PathPoint, PathVerdict};

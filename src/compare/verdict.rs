@@ -114,10 +114,8 @@ pub const TIP_ONSET_WINDOW_S: f64 = 0.2;
 impl PathVerdict {
     /// Whether the model tips: its demand lifts a support before any predicted slip.
     pub fn model_tips(&self) -> bool {
-        self.wheel_lifts_at.is_some_and(|l| {
-            self.predicted_slip_from
-                .is_none_or(|p| l.t_s <= p.t_s)
-        })
+        self.wheel_lifts_at
+            .is_some_and(|l| self.predicted_slip_from.is_none_or(|p| l.t_s <= p.t_s))
     }
 
     /// Whether the engine's robot tips: it lifts a support before any engine slip.
@@ -252,12 +250,17 @@ impl PathVerdict {
                     );
                 }
                 if let Some(e) = &self.engine_lifts_at {
-                    o += &format!("; after its slip the engine's robot lifts the {}", e.words());
+                    o += &format!(
+                        "; after its slip the engine's robot lifts the {}",
+                        e.words()
+                    );
                 }
             }
             PathOutcome::Tips => {
                 o += &match self.wheel_lifts_at.filter(|_| self.model_tips()) {
-                    Some(l) => format!("the model's demand lifts the {} before any slip", l.words()),
+                    Some(l) => {
+                        format!("the model's demand lifts the {} before any slip", l.words())
+                    }
                     None => "the model's demand lifts no support before its slip".to_string(),
                 };
                 match self.engine_lifts_at {
@@ -267,10 +270,12 @@ impl PathVerdict {
                             o += &format!(" ({:+.3} s from the model's)", e.t_s - m.t_s);
                         }
                     }
-                    Some(e) => o += &format!(
-                        "; the engine's robot slips first and lifts the {} after",
-                        e.words()
-                    ),
+                    Some(e) => {
+                        o += &format!(
+                            "; the engine's robot slips first and lifts the {} after",
+                            e.words()
+                        )
+                    }
                     None => o += "; the engine's robot lifts no support",
                 }
                 if let Some(e) = &self.engine_slip_from {

@@ -283,8 +283,15 @@ impl Sim {
             world_from_p,
             &growth.casters_m,
         );
-        let (wheels, joints, wheel_colliders) =
-            insert_wheels(&mut world, robot, mu, settings, chassis, world_from_p, growth.wheels_m);
+        let (wheels, joints, wheel_colliders) = insert_wheels(
+            &mut world,
+            robot,
+            mu,
+            settings,
+            chassis,
+            world_from_p,
+            growth.wheels_m,
+        );
         let ground = world.insert_collider(ground(GROUND_HALF_EXTENT_M, mu), None);
         Sim {
             world,

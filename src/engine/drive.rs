@@ -40,7 +40,10 @@ impl Sim {
     /// step's contact forces are then the average over them ([`Sim::split_contacts`]). A
     /// wheel rolling slowly costs nothing more.
     pub(super) fn step(&mut self) {
-        let spin_radps = self.wheel_spins().iter().fold(0.0f64, |m, w| m.max(w.abs()));
+        let spin_radps = self
+            .wheel_spins()
+            .iter()
+            .fold(0.0f64, |m, w| m.max(w.abs()));
         let k = super::settings::split_with_hysteresis(
             spin_radps,
             self.dt_s,

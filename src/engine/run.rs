@@ -138,8 +138,12 @@ impl Session {
                 t_s: cmd.t_s,
                 limit_m,
             });
-        } else if let Some(tilt_rad) = Some(step.roll_pitch_rad[0].abs().max(step.roll_pitch_rad[1].abs()))
-            .filter(|t| *t > super::types::OVERTURN_RAD)
+        } else if let Some(tilt_rad) = Some(
+            step.roll_pitch_rad[0]
+                .abs()
+                .max(step.roll_pitch_rad[1].abs()),
+        )
+        .filter(|t| *t > super::types::OVERTURN_RAD)
         {
             self.stop = Some(EngineStop::Overturned {
                 t_s: cmd.t_s,
@@ -251,7 +255,12 @@ impl Stepper {
 /// Advances the robot's time off the ground (every support at once: both wheels and, on a
 /// robot with casters, every caster); an error once it exceeds `max_airborne_s`. One wheel, or
 /// every caster, off the ground is no error: the robot tips, a result the comparison reports.
-fn count_airborne(airborne_s: &mut f64, step: &EngineStep, dt_s: f64, max_airborne_s: f64) -> Result<()> {
+fn count_airborne(
+    airborne_s: &mut f64,
+    step: &EngineStep,
+    dt_s: f64,
+    max_airborne_s: f64,
+) -> Result<()> {
     *airborne_s = if step.normal_n.iter().any(|n| *n > 0.0) {
         0.0
     } else {

@@ -98,7 +98,8 @@ pub(crate) fn split_with_hysteresis(
     if needed >= current {
         needed
     } else {
-        rule.needed(spin_radps / SPLIT_HYSTERESIS, dt_s).min(current)
+        rule.needed(spin_radps / SPLIT_HYSTERESIS, dt_s)
+            .min(current)
     }
 }
 
@@ -111,7 +112,9 @@ pub(crate) fn split_plan(k: usize, substeps: usize) -> (usize, usize) {
     if k <= 1 {
         (1, substeps)
     } else if k < substeps {
-        let steps = (k..=substeps).find(|d| substeps % d == 0).unwrap_or(substeps);
+        let steps = (k..=substeps)
+            .find(|d| substeps % d == 0)
+            .unwrap_or(substeps);
         (steps, substeps / steps)
     } else {
         (k, 1)
@@ -391,7 +394,13 @@ impl EngineSettings {
             ));
         }
         if let Some(v) = self.spin_turn_per_step_rad {
-            crate::units::within("spin_turn_per_step_rad", v, 1e-4, RESOLVED_SPIN_PER_STEP_RAD, "rad")?;
+            crate::units::within(
+                "spin_turn_per_step_rad",
+                v,
+                1e-4,
+                RESOLVED_SPIN_PER_STEP_RAD,
+                "rad",
+            )?;
         }
         let l = self.friction_relaxation_length_m;
         if l.is_nan() || l <= 0.0 {

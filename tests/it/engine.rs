@@ -335,15 +335,14 @@ fn a_run_past_the_old_spin_bound_runs_to_the_paths_end() {
         "{}",
         stdout(&o)
     );
-    assert!(
-        !stdout(&o).contains("stopped:"),
-        "{}",
-        stdout(&o)
-    );
+    assert!(!stdout(&o).contains("stopped:"), "{}", stdout(&o));
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("out/summary.json")).unwrap())
             .unwrap();
-    assert_eq!(summary.pointer("/comparison/engine_stop"), Some(&serde_json::Value::Null));
+    assert_eq!(
+        summary.pointer("/comparison/engine_stop"),
+        Some(&serde_json::Value::Null)
+    );
     assert_eq!(
         summary
             .pointer("/comparison/engine_slip")
@@ -448,7 +447,11 @@ fn a_sliding_wheel_is_held_at_mu_n_with_its_closed_form_load_at_any_spin() {
                 "{name} at {spin} rad/s: eta {:.4}, wheel load {:.3} N (closed form {wheel_n:.3}), a {:.4} m/s² ({a:.4})",
                 probe.sliding_eta, probe.sliding_wheel_normal_n, probe.sliding_accel_mps2
             );
-            assert!(probe.sliding_eta > 0.999, "{name} at {spin}: η {}", probe.sliding_eta);
+            assert!(
+                probe.sliding_eta > 0.999,
+                "{name} at {spin}: η {}",
+                probe.sliding_eta
+            );
             assert_close(
                 probe.sliding_wheel_normal_n / wheel_n,
                 1.0,
@@ -461,8 +464,118 @@ fn a_sliding_wheel_is_held_at_mu_n_with_its_closed_form_load_at_any_spin() {
                 SLIDING_LOAD_TOL,
                 &format!("{name} at {spin} rad/s: acceleration"),
             );
-            assert!(probe.rolling_slip_fraction < 1e-3, "{name}: rolling slip {}", probe.rolling_slip_fraction);
+            assert!(
+                probe.rolling_slip_fraction < 1e-3,
+                "{name}: rolling slip {}",
+                probe.rolling_slip_fraction
+            );
         }
     }
     assert!(radii.len() >= 2, "two wheel radii at least: {radii:?}");
+}
+
+/// Issue 32: `sharp_s_bend` slides to the path's end: the engine no longer stops after the
+/// onset, the slide is described (its span, where the wheels grip again, the largest slip
+/// speed), and the final position error is the path end's, as the last streamed row says.
+#[test]
+fn sharp_s_bend_slides_to_the_paths_end() {
+    let dir = scratch("sharp_slide");
+    let o = cosim(
+        &[
+            "run",
+            s(&root().join("scenarios/sharp_s_bend.toml")),
+            "--out",
+            s(&dir.join("out")),
+        ],
+        &dir,
+    );
+    assert_eq!(o.status.code(), Some(0), "{}{}", stdout(&o), stderr(&o));
+    let text = stdout(&o);
+    assert!(!text.contains("stopped:"), "{text}");
+    let line = text
+        .lines()
+        .find(|l| l.trim_start().starts_with("slide:"))
+        .unwrap_or_else(|| panic!("no slide line: {text}"));
+    assert!(
+        line.contains("the wheels grip again at t = ") && line.contains("off the path's end"),
+        "{line}"
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("out/summary.json")).unwrap())
+            .unwrap();
+    let c = &summary["comparison"];
+    assert!(c["engine_stop"].is_null(), "{c}");
+    let slide = &c["engine_slide"];
+    let (from, to) = (
+        slide["from_s"].as_f64().unwrap(),
+        slide["to_s"].as_f64().unwrap(),
+    );
+    assert!(from > 1.9 && from < 2.2 && to > from + 0.3, "{slide}");
+    assert_eq!(slide["grips_again"], true);
+    // The robot slid off the bend and ends about a metre from the path's end: the error of the
+    // path's last sample.
+    let end = c["final_position_error_m"].as_f64().unwrap();
+    assert_eq!(slide["final_position_error_m"].as_f64().unwrap(), end);
+    assert!(end > 0.5 && end < 3.0, "{end}");
+    let csv = std::fs::read_to_string(dir.join("out/timeseries.csv")).unwrap();
+    let last: Vec<f64> = csv
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    let samples = summary["trajectory"]["samples"].as_u64().unwrap() as usize;
+    assert_eq!(
+        csv.lines().count() - 1,
+        samples,
+        "the engine ran every sample"
+    );
+    assert_close(
+        (last[4] - last[1]).hypot(last[5] - last[2]),
+        end,
+        1e-9,
+        "the last row's error",
+    );
+}
+
+/// Issue 32: a 1000 m straight at 1 m/s (1 000 001 steps) holds the default gates: the wheels,
+/// grown by half their sinkage, roll on their radius, and the split that shares the substeps
+/// keeps the heading: the robot ends 25 mm off (0.35 m without the split, 0.96 m behind without
+/// the growth).
+#[test]
+fn a_1000_m_straight_passes_the_default_gates() {
+    let dir = scratch("straight_1km");
+    let f = write(
+        &dir,
+        "km.toml",
+        &format!(
+            "name = \"straight_1km\"\n[robot]\nurdf = \"{}\"\n[friction]\nmu = 0.355\n[trajectory]\npoints_m = [[0.0, 0.0], [250.0, 0.0], [500.0, 0.0], [750.0, 0.0], [1000.0, 0.0]]\ncruise_speed_mps = 1.0\naccel_limit_mps2 = 0.5\n[engine]\ndrive = \"feedforward_pi\"\n",
+            s(&urdf())
+        ),
+    );
+    let o = cosim(&["check", s(&f), "--out", s(&dir.join("out"))], &dir);
+    assert_eq!(o.status.code(), Some(0), "{}{}", stdout(&o), stderr(&o));
+    let check: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("out/check.json")).unwrap())
+            .unwrap();
+    let text = check.to_string();
+    let gates = check
+        .pointer("/scenarios/0/gates")
+        .and_then(|g| g.as_array())
+        .unwrap_or_else(|| panic!("no gates in {text}"));
+    let value = |m: &str| {
+        gates
+            .iter()
+            .find(|g| g["metric"] == m)
+            .and_then(|g| g["value"].as_f64())
+            .unwrap_or_else(|| panic!("no {m} in {text}"))
+    };
+    let end = value("final_position_error_m");
+    eprintln!(
+        "1 km: final error {end} m, creep {}",
+        value("creep_fraction")
+    );
+    assert!(end < 0.1, "{end} m");
+    assert!(value("creep_fraction") < 1e-4);
 }

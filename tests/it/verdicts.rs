@@ -467,3 +467,65 @@ fn verdict_rules_that_cannot_hold_are_refused_or_fail() {
         "{out}"
     );
 }
+
+/// Issue 32: a TurtleBot 4-like robot (Create 3 base, CoM 3.8 mm ahead of the axle, 1.6 N on its
+/// front caster of 53 N) launched at 1 m/s²: its caster lifts where the model says (a > g d / h
+/// = 0.42 m/s²) and the engine's robot pitches back onto its wheels. The path TIPS on both
+/// sides, their onsets compared (`tip_onset_error_s` within 0.2 s), exit 1 with every output;
+/// the engine's robot, its chassis without a collider, goes on pitching until it has fallen
+/// over, and the run says so.
+#[test]
+fn a_turtlebot4_like_launch_tips_on_both_sides_with_every_output() {
+    let dir = scratch("verdict_tb4_launch");
+    let f = write(
+        &dir,
+        "tb4.toml",
+        &scenario(
+            "tb4_launch",
+            "turtlebot4_like.urdf",
+            0.355,
+            "[[0.0, 0.0], [0.5, 0.0], [1.0, 0.0], [1.5, 0.0], [2.0, 0.0]]",
+            0.5,
+            1.0,
+            "",
+        ),
+    );
+    let out = exit(&run(&dir, &f, &[]), 1);
+    let first = out.lines().next().unwrap();
+    assert!(
+        first.contains("path TIPS: the model's demand lifts the casters at t = 0.000 s")
+            && first.contains("the engine's robot lifts the casters at t = 0.00"),
+        "{out}"
+    );
+    assert!(out.contains("the robot has fallen over"), "{out}");
+    for file in [
+        "summary.json",
+        "report.md",
+        "timeseries.csv",
+        "path.png",
+        "eta.png",
+        "timings.json",
+    ] {
+        assert!(dir.join("o").join(file).is_file(), "{file} missing: {out}");
+    }
+    let sum = summary(&dir);
+    assert_eq!(sum["path"]["outcome"], "TIPS");
+    assert_eq!(sum["path"]["engine_lifts_at"]["wheel"], "casters");
+    let model_t = sum["path"]["wheel_lifts_at"]["t_s"].as_f64().unwrap();
+    let engine_t = sum["path"]["engine_lifts_at"]["t_s"].as_f64().unwrap();
+    assert!((engine_t - model_t).abs() <= 0.2, "{model_t} vs {engine_t}");
+    for metric in ["tip_agreement", "tip_onset_error_s"] {
+        assert_eq!(gate(&sum, metric).unwrap()["pass"], true, "{metric}: {out}");
+    }
+    assert_eq!(gate(&sum, "path_holds").unwrap()["pass"], false);
+    // The same robot launched at 0.25 m/s² holds: the caster stays down.
+    let gentle = write(
+        &dir,
+        "gentle.toml",
+        &std::fs::read_to_string(&f)
+            .unwrap()
+            .replace("accel_limit_mps2 = 1", "accel_limit_mps2 = 0.25"),
+    );
+    let out = exit(&run(&dir, &gentle, &[]), 0);
+    assert!(out.starts_with("tb4_launch: PASS: path HOLDS"), "{out}");
+}
