@@ -159,8 +159,9 @@ fn print_verdict(res: &RunResult) {
         );
     }
     println!(
-        "  engine:   {} steps in {:.2} s ({:.0} steps/s), final position error {:.4} m, max slip speed {:.4} / {:.4} m/s",
+        "  engine:   {} steps ({} of the physics engine) in {:.2} s ({:.0} steps/s), final position error {:.4} m, max slip speed {:.4} / {:.4} m/s",
         res.engine.step_count,
+        res.engine.physics_steps,
         res.engine.wall_s,
         res.engine.step_count as f64 / res.engine.wall_s.max(1e-9),
         c.final_position_error_m,

@@ -207,8 +207,9 @@ impl Comparison {
 
 /// The bound on the engine contacts' creep below the slip threshold, as a fraction of the
 /// distance the wheel rolled, gated when `tolerances.max_creep_fraction` is not set: 0.25 %.
-/// The shipped scenarios creep 0.02–0.12 % (cosim's 200 Hz contact); a Kobuki-like
-/// robot on rapier's 60 Hz contact creeps 0.4 % (3.3 mm/s) and ends 2 cm off a 5.5 m path.
+/// The shipped scenarios creep 0.0003–0.011 % (cosim's 200 Hz contact, the wheels grown by half
+/// their sinkage); a Kobuki-like robot on rapier's 60 Hz contact creeps 0.1 % (0.4 % with balls
+/// of the URDF's radius, 3.3 mm/s, 2 cm off a 5.5 m path).
 pub const DEFAULT_MAX_CREEP_FRACTION: f64 = 0.0025;
 
 /// An engine contact at or above this utilisation is at its friction limit (rapier's sliding

@@ -40,6 +40,11 @@ pub(crate) trait Physics {
     fn resolved_wheel_spin_radps(&self) -> f64 {
         f64::INFINITY
     }
+    /// How many steps the engine has taken so far (a backend that never splits a step: none
+    /// counted, the run counts one per command).
+    fn physics_steps(&self) -> u64 {
+        0
+    }
 }
 
 impl Physics for super::build::Sim {
@@ -78,5 +83,8 @@ impl Physics for super::build::Sim {
     }
     fn resolved_wheel_spin_radps(&self) -> f64 {
         self.resolved_spin_radps
+    }
+    fn physics_steps(&self) -> u64 {
+        self.rapier_steps
     }
 }

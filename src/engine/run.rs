@@ -75,6 +75,8 @@ pub struct Session {
     stop: Option<EngineStop>,
     /// Time spent in the steps, s.
     wall_s: f64,
+    /// The physics engine's steps before the first command (the settle's).
+    physics_steps_at_start: u64,
 }
 
 impl Session {
@@ -110,6 +112,7 @@ impl Session {
         }
         Session {
             resolved_spin_radps: sim.resolved_wheel_spin_radps(),
+            physics_steps_at_start: sim.physics_steps(),
             sim,
             stepper: Stepper::new(robot, settings, dt_s, start),
             consistency,
@@ -167,6 +170,10 @@ impl Session {
     /// The run, with the steps the caller kept.
     pub fn finish(self, kept_steps: Vec<EngineStep>) -> EngineRun {
         EngineRun {
+            physics_steps: match self.sim.physics_steps() - self.physics_steps_at_start {
+                0 => self.step_count as u64,
+                n => n,
+            },
             steps: kept_steps,
             step_count: self.step_count,
             consistency: self.consistency,

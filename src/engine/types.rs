@@ -173,6 +173,9 @@ pub struct EngineRun {
     pub steps: Vec<EngineStep>,
     /// How many steps the run took, kept or not.
     pub step_count: usize,
+    /// How many steps the physics engine took for them (rapier splits a step in which a wheel
+    /// turns fast; MuJoCo takes one a step): the cost of the spin resolution.
+    pub physics_steps: u64,
     /// The engine's robot, read after settling.
     pub consistency: Consistency,
     /// Wall time of the steps (the engine's own work), s.

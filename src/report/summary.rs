@@ -74,6 +74,7 @@ pub(super) fn timings_json(res: &RunResult) -> Value {
         "analytic_wall_s": res.analytic_wall_s,
         "engine_wall_s": e.wall_s,
         "engine_steps": e.step_count,
+        "engine_physics_steps": e.physics_steps,
         "engine_steps_per_s": steps_per_s,
         "total_wall_s": res.total_wall_s,
     })
@@ -157,6 +158,7 @@ fn summary_json(res: &RunResult) -> Value {
             "solver_iterations": s.engine.solver_iterations,
             "consistency": e.consistency,
             "steps": e.step_count,
+            "physics_steps": e.physics_steps,
         },
         "comparison": res.comparison,
         "verdict": if res.comparison.pass { "pass" } else { "diverged" },
