@@ -434,7 +434,7 @@ fn section_omega(o: &mut String, scenarios: &Path, paper: &RunResult) -> Result<
             .map_or(0.0, |s| s.theta_rad)
             - om.analytic.reference.samples[0].theta_rad,
         paper.analytic.reference.heading_drift_rad(),
-        match om.comparison.engine_left_path_at_s() {
+        match om.comparison.engine_stopped_off_path_at_s() {
             Some(t) => format!(
                 "leaves the path by {} m at t = {t:.2} s",
                 fmt_limit(om.scenario.engine.abort_divergence_m)
@@ -466,7 +466,7 @@ fn section_friction_drag(o: &mut String, scenarios: &Path, paper: &RunResult) ->
         p.prediction.peak_tau_nm[1],
         match (
             drag.comparison.first_engine_slip_s(),
-            drag.comparison.engine_left_path_at_s()
+            drag.comparison.engine_stopped_off_path_at_s()
         ) {
             (Some(t), Some(stop)) => format!(
                 "the engine's wheels start to slip at t = {t:.2} s and the robot is {} m off the path at t = {stop:.2} s",

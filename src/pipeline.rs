@@ -62,8 +62,7 @@ pub fn fastest_profile(
         eta_max: 1.0 - t.eta_margin,
         speed_cap_mps: t.max_speed_mps.unwrap_or(MAX_CRUISE_SPEED_MPS),
         accel_mps2: t.accel_limit_mps2,
-        effort_nm: wheels.map(|w| w.effort_limit_nm),
-        wheel_speed_radps: wheels.map(|w| w.velocity_limit_radps),
+        motors: wheels.map(|w| w.motor),
         omega_factor: match t.omega {
             OmegaConvention::Kinematic => 1.0,
             OmegaConvention::Paper => 2.0,
@@ -486,6 +485,7 @@ fn engine_and_compare(
         expect: &s.expect,
         track_m: 2.0 * a.params.half_track_m,
         dt_s: s.trajectory.dt_s,
+        motors: [s.robot.left.motor, s.robot.right.motor],
     });
     let model = predictor(s, a);
     // A run that keeps every sample has them at hand; a longer one computes them again.

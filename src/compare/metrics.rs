@@ -8,6 +8,7 @@ use super::verdict::{
 };
 use crate::dynamics::{DynSample, Prediction};
 use crate::engine::{EngineRun, EngineStep, EngineStop};
+use crate::model::Motor;
 use crate::series::{Interval, IntervalTracker, overlap_s, total_s};
 use crate::trajectory::{PathFeature, Sample};
 
@@ -149,11 +150,18 @@ pub struct Comparison {
 
 impl Comparison {
     /// When the engine run was stopped for leaving the path (`engine.abort_divergence_m`), s.
-    pub fn engine_left_path_at_s(&self) -> Option<f64> {
+    pub fn engine_stopped_off_path_at_s(&self) -> Option<f64> {
         match self.engine_stop {
             Some(EngineStop::LeftPath { t_s, .. }) => Some(t_s),
             _ => None,
         }
+    }
+
+    /// When the engine's robot left the path: first farther from the reference than the track
+    /// 2l, or stopped at `engine.abort_divergence_m`, whichever came first
+    /// (`path.engine_left_path_at`), s.
+    pub fn engine_left_path_at_s(&self) -> Option<f64> {
+        self.path.engine_left_path_at.map(|p| p.t_s)
     }
 
     /// Every gate about the path's verdict holds.
@@ -241,6 +249,8 @@ pub struct CompareInputs<'a> {
     pub track_m: f64,
     /// The time step, s.
     pub dt_s: f64,
+    /// Each wheel's motor (`None`: unbounded): the model's demand is checked against it.
+    pub motors: [Option<Motor>; 2],
 }
 
 /// Root-mean-square accumulator, summed in the order of the values.
@@ -355,6 +365,9 @@ impl<'a> Comparer<'a> {
             acc.push(e.normal_n[c] - d.normal_n[c]);
         }
         let pos_err = (e.position_m[0] - r.x_m).hypot(e.position_m[1] - r.y_m);
+        if self.points.left_path.is_none() && pos_err > self.i.track_m {
+            self.points.left_path = Some((*r, self.i.track_m));
+        }
         self.final_position_error_m = pos_err;
         self.max_path_divergence_m = self.max_path_divergence_m.max(pos_err);
         let head_err = e.theta_rad - r.theta_rad;
@@ -398,6 +411,18 @@ impl<'a> Comparer<'a> {
         {
             p.lift = Some((w, *r));
         }
+        for (w, m) in self.i.motors.iter().enumerate() {
+            let Some(e) = m.and_then(|m| m.excess(d.tau_nm[w], d.wheel_speed_radps[w])) else {
+                continue;
+            };
+            p.motor_first.get_or_insert((w, *r, e));
+            if p
+                .motor_worst
+                .is_none_or(|(_, _, x)| e.torque_beyond_nm() > x.torque_beyond_nm())
+            {
+                p.motor_worst = Some((w, *r, e));
+            }
+        }
     }
 
     /// The comparison of the samples pushed, with the engine's consistency report and when
@@ -408,6 +433,12 @@ impl<'a> Comparer<'a> {
         let mut points = self.points;
         if let Some((r, _, _)) = &self.last {
             points.tightest.get_or_insert(*r);
+            if let Some(EngineStop::LeftPath { limit_m, .. }) = engine.stop
+                && points.left_path.is_none()
+            {
+                // The run stopped at the last compared engine step, off by `limit_m`.
+                points.left_path = Some((*r, limit_m));
+            }
             if points.predicted_onset.is_none()
                 && let Some((w, _)) = self.predicted_onset_at
             {
@@ -733,6 +764,28 @@ fn slip_timing_gates(c: &Comparison, t: &Tolerances) -> Vec<Gate> {
     out
 }
 
+/// Whether the engine's robot left the path (farther from the reference than the track 2l, or
+/// stopped at `engine.abort_divergence_m`): `== engine_leaves_path` (default false). A scenario
+/// that declares engine slip (or runs under `--allow-slip`) without declaring
+/// `engine_leaves_path` counts only a departure before the engine's slip onset (after it the
+/// slip took the robot off; before it, its drive did).
+fn engine_left_path_gate(c: &Comparison, e: &Expectations) -> Gate {
+    let left = c.engine_left_path_at_s();
+    let gate = match e.engine_leaves_path {
+        None if e.engine_slip == Some(true) || e.slip_allowed => {
+            let first_slip = c.first_engine_slip_s();
+            Gate::equals(
+                "engine_left_path",
+                left.is_some_and(|t| first_slip.is_none_or(|s| t < s)),
+                false,
+            )
+            .noted("before the engine slip onset")
+        }
+        declared => Gate::equals("engine_left_path", left.is_some(), declared.unwrap_or(false)),
+    };
+    gate.about_path()
+}
+
 /// The path's declared outcome: no slip when none is declared (`path_holds`, unless
 /// `--allow-slip`), whether the engine leaves the path (always gated, default no), the declared
 /// slip on each side and the engine's slip onset window.
@@ -746,14 +799,7 @@ fn expectation_gates(c: &Comparison, e: &Expectations) -> Vec<Gate> {
                 .about_path(),
         );
     }
-    out.push(
-        Gate::equals(
-            "engine_left_path",
-            c.engine_left_path_at_s().is_some(),
-            e.engine_leaves_path.unwrap_or(false),
-        )
-        .about_path(),
-    );
+    out.push(engine_left_path_gate(c, e));
     if let Some(x) = e.engine_slip {
         out.push(Gate::equals("engine_slip", c.engine_slip, x).about_path());
     }

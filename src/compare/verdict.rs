@@ -1,11 +1,14 @@
 //! The two verdicts of a run, the path's first: does the robot hold the path (`HOLDS`), slip on
 //! it (`SLIPS`: which wheel, from when, where; predicted and engine) or tip (`TIPS`: the
-//! model's demand lifts a wheel before any slip); and do model and engine agree within the
-//! gates.
+//! model's demand lifts a wheel before any slip) or is lost (`LOST`: the engine's robot leaves
+//! the path before any slip, so its drive lost it, not the floor) or asks more than its motors
+//! give (`MOTOR-LIMITED`: which motor, when, where, by how much); and do model and engine agree
+//! within the gates.
 
 use serde::Serialize;
 
 use crate::dynamics::Prediction;
+use crate::model::MotorExcess;
 use crate::series::{Interval, RunState};
 use crate::trajectory::Sample;
 
@@ -21,6 +24,14 @@ pub enum PathOutcome {
     /// The model's demand lifts a driving wheel, or every caster, before (or without) any
     /// predicted slip.
     Tips,
+    /// The engine's robot leaves the path (its axle midpoint farther from the reference than
+    /// the stated bound, [`PathVerdict::lost_path_bound_m`]) before any slip onset, predicted or
+    /// engine: its drive (the controller, the motors) lost the path, not the floor.
+    Lost,
+    /// The model's demand on a wheel exceeds its motor's torque–speed line (or its no-load
+    /// speed) before any slip onset or departure from the path.
+    #[serde(rename = "MOTOR_LIMITED")]
+    MotorLimited,
 }
 
 impl PathOutcome {
@@ -30,6 +41,8 @@ impl PathOutcome {
             PathOutcome::Holds => "HOLDS",
             PathOutcome::Slips => "SLIPS",
             PathOutcome::Tips => "TIPS",
+            PathOutcome::Lost => "LOST",
+            PathOutcome::MotorLimited => "MOTOR-LIMITED",
         }
     }
 }
@@ -73,8 +86,13 @@ impl PathPoint {
         } else {
             format!("{} wheel", self.wheel)
         };
+        format!("{what} at {}", self.place_words())
+    }
+
+    /// `t = 2.290 s, s = 2.05 m, (0.95, 0.61) m`.
+    pub fn place_words(&self) -> String {
         format!(
-            "{what} at t = {:.3} s, s = {:.2} m, ({:.2}, {:.2}) m",
+            "t = {:.3} s, s = {:.2} m, ({:.2}, {:.2}) m",
             self.t_s, self.s_m, self.x_m, self.y_m
         )
     }
@@ -100,6 +118,20 @@ pub struct PathVerdict {
     /// any slip that is `TIPS`; after slip onset it is a remark (the no-slip motion is no
     /// longer what happens, and the engine shows what does).
     pub wheel_lifts_at: Option<PathPoint>,
+    /// Where the engine's robot first was farther from the reference than
+    /// [`PathVerdict::lost_path_bound_m`] (the reference's point at that time; `wheel` is
+    /// `robot`): before any slip onset that is `LOST`.
+    pub engine_left_path_at: Option<PathPoint>,
+    /// The bound on the engine's distance from the reference that counts as leaving the path, m:
+    /// the robot's track 2l (the default path-divergence bound), or less when the run was
+    /// stopped at `engine.abort_divergence_m`.
+    pub lost_path_bound_m: f64,
+    /// Where the model's demand first exceeds a wheel's motor (`None`: never, or no motors).
+    pub motor_limit_at: Option<PathPoint>,
+    /// What it asked there and what the motor gives.
+    pub motor_excess_first: Option<MotorExcess>,
+    /// The largest excess over the path (torque beyond the line), where it is.
+    pub motor_excess_worst: Option<(PathPoint, MotorExcess)>,
 }
 
 /// The first onset over the two wheels' intervals, with its wheel (the one rule, also behind
@@ -132,6 +164,12 @@ pub(crate) struct VerdictPoints {
     /// The first sample where the model lifts a wheel or every caster, and which (0, 1; 2 the
     /// casters).
     pub(crate) lift: Option<(usize, Sample)>,
+    /// The first sample where the engine's robot is off the path by more than the bound, and
+    /// the bound, m.
+    pub(crate) left_path: Option<(Sample, f64)>,
+    /// The first and the largest motor excess of the model's demand: wheel, sample, excess.
+    pub(crate) motor_first: Option<(usize, Sample, MotorExcess)>,
+    pub(crate) motor_worst: Option<(usize, Sample, MotorExcess)>,
 }
 
 impl PathVerdict {
@@ -142,8 +180,20 @@ impl PathVerdict {
             return PathVerdict::default();
         };
         let (_, w) = prediction.max_eta_at;
+        let before = |t_s: f64, o: Option<(usize, Sample)>| o.is_none_or(|(_, x)| t_s < x.t_s);
+        let lost = p.left_path.is_some_and(|(r, _)| {
+            before(r.t_s, p.predicted_onset) && before(r.t_s, p.engine_onset)
+        });
+        let motor_first = p.motor_first.is_some_and(|(_, r, _)| {
+            let not_after = |o: Option<(usize, Sample)>| o.is_none_or(|(_, x)| r.t_s <= x.t_s);
+            not_after(p.predicted_onset)
+                && not_after(p.engine_onset)
+                && p.left_path.is_none_or(|(x, _)| r.t_s <= x.t_s)
+        });
         let outcome = match (p.lift, p.predicted_onset) {
             (Some((_, r)), pred) if pred.is_none_or(|(_, x)| r.t_s <= x.t_s) => PathOutcome::Tips,
+            _ if motor_first => PathOutcome::MotorLimited,
+            _ if lost => PathOutcome::Lost,
             _ if p.predicted_onset.is_some() || p.engine_onset.is_some() => PathOutcome::Slips,
             _ => PathOutcome::Holds,
         };
@@ -156,6 +206,14 @@ impl PathVerdict {
             predicted_slip_from: point(p.predicted_onset),
             engine_slip_from: point(p.engine_onset),
             wheel_lifts_at: point(p.lift),
+            engine_left_path_at: p.left_path.map(|(r, _)| PathPoint {
+                wheel: "robot",
+                ..PathPoint::at(0, &r)
+            }),
+            lost_path_bound_m: p.left_path.map_or(0.0, |(_, b)| b),
+            motor_limit_at: p.motor_first.map(|(w, r, _)| PathPoint::at(w, &r)),
+            motor_excess_first: p.motor_first.map(|(_, _, e)| e),
+            motor_excess_worst: p.motor_worst.map(|(w, r, e)| (PathPoint::at(w, &r), e)),
         }
     }
 
@@ -185,6 +243,9 @@ impl PathVerdict {
             ])),
             engine_onset: at(first_onset(engine_slip)),
             lift,
+            left_path: None,
+            motor_first: None,
+            motor_worst: None,
         };
         PathVerdict::from_points(prediction, Some(points))
     }
@@ -219,6 +280,29 @@ impl PathVerdict {
                     );
                 }
             }
+            PathOutcome::MotorLimited => {
+                o += &self.motor_words();
+                o += &format!(
+                    " (model margin {:.3}, max η {:.3})",
+                    self.margin, self.tightest_eta
+                );
+                if let Some(e) = &self.engine_slip_from {
+                    o += &format!("; engine slip from the {}", e.words());
+                }
+            }
+            PathOutcome::Lost => {
+                let at = self.engine_left_path_at.unwrap_or_default();
+                o += &format!(
+                    "the engine's robot left the path (farther than {:.3} m from the reference) at {}, before any slip: its drive lost it, not the floor (model margin {:.3}, max η {:.3})",
+                    self.lost_path_bound_m,
+                    at.place_words(),
+                    self.margin,
+                    self.tightest_eta
+                );
+                if let Some(e) = &self.engine_slip_from {
+                    o += &format!("; engine slip afterwards, from the {}", e.words());
+                }
+            }
             PathOutcome::Tips => {
                 let l = self.wheel_lifts_at.unwrap_or_default();
                 o += &format!("the model's demand lifts the {} before any slip", l.words());
@@ -227,8 +311,34 @@ impl PathVerdict {
                 }
             }
         }
+        if self.outcome != PathOutcome::MotorLimited && self.motor_limit_at.is_some() {
+            o += &format!("; later {}", self.motor_words());
+        }
         if let Some(c) = critical {
             o += &format!("; {c}");
+        }
+        o
+    }
+
+    /// `the demand exceeds the right motor at t = …: asks … N m at … rad/s where it gives …;
+    /// worst … N m beyond at t = …` (empty without a motor excess).
+    pub fn motor_words(&self) -> String {
+        let (Some(at), Some(first)) = (self.motor_limit_at, self.motor_excess_first) else {
+            return String::new();
+        };
+        let mut o = format!(
+            "the demand exceeds the {} motor at {}: it {}",
+            at.wheel,
+            at.place_words(),
+            first.words()
+        );
+        if let Some((w, e)) = &self.motor_excess_worst {
+            o += &format!(
+                "; worst {:.3} N m beyond, the {} motor at {}",
+                e.torque_beyond_nm(),
+                w.wheel,
+                w.place_words()
+            );
         }
         o
     }

@@ -2,8 +2,8 @@
 //! that keeps both wheels at η ≤ 1 − margin under the model (load transfer and lateral split
 //! included), the casters on the ground with the same margin of their static load (a robot whose
 //! CoM sits near its axle pitches onto its wheels when it brakes or accelerates hard), the motor
-//! torques within their effort limits, the wheel speeds within their
-//! velocity limits, |V̇| within the acceleration bound and V within the speed cap.
+//! torques within their motors' torque–speed lines (the engine's, `model::Motor`), |V̇| within
+//! the acceleration bound and V within the speed cap.
 //!
 //! The method is the reachability analysis of TOPP-RA (Pham & Pham, IEEE T-RO 2018) on a
 //! uniform arc-length grid, with x = V² as the state and u = V̇ as the control, u constant and x
@@ -20,7 +20,7 @@ use serde::Serialize;
 use super::inverse::solve_sample;
 use super::options::ModelOptions;
 use crate::friction::FrictionLaw;
-use crate::model::DdmrParams;
+use crate::model::{DdmrParams, Motor};
 use crate::trajectory::Sample;
 
 /// Bisection steps on a speed or an acceleration (2⁻⁴⁰ of the bracket).
@@ -35,10 +35,8 @@ pub struct ProfileLimits {
     pub speed_cap_mps: f64,
     /// Bound on |V̇|, m/s².
     pub accel_mps2: f64,
-    /// Each motor's torque limit (left, right), N m (`None`: unbounded).
-    pub effort_nm: [Option<f64>; 2],
-    /// Each wheel's speed limit (left, right), rad/s (`None`: unbounded).
-    pub wheel_speed_radps: [Option<f64>; 2],
+    /// Each wheel's motor (left, right; `None`: unbounded).
+    pub motors: [Option<Motor>; 2],
     /// The Ω convention's factor (1 kinematic, 2 the paper's Eq. 9).
     pub omega_factor: f64,
 }
@@ -51,9 +49,10 @@ pub enum Binding {
     Friction,
     /// Tipping: the casters' load falls to its floor (the robot would pitch onto its wheels).
     Tip,
-    /// A motor's torque limit.
+    /// A motor's torque bound (its stall or continuous torque).
     Effort,
-    /// A wheel's speed limit.
+    /// A wheel's speed: its motor's torque–speed line below the torque bound (back-EMF), or
+    /// its no-load speed.
     WheelSpeed,
     /// The acceleration bound.
     Accel,
@@ -148,12 +147,16 @@ impl Point<'_> {
         if self.caster_floor_n > 0.0 && (caster_n < self.caster_floor_n || caster_n.is_nan()) {
             return Some(Binding::Tip);
         }
-        for i in 0..2 {
-            if l.effort_nm[i].is_some_and(|e| d.tau_nm[i].abs() > e) {
-                return Some(Binding::Effort);
-            }
-            if l.wheel_speed_radps[i].is_some_and(|w| d.wheel_speed_radps[i].abs() > w) {
-                return Some(Binding::WheelSpeed);
+        for (m, (tau, w)) in l.motors.iter().zip(d.tau_nm.into_iter().zip(d.wheel_speed_radps)) {
+            if let Some(m) = m
+                && m.excess(tau, w).is_some()
+            {
+                let bound = m.continuous_torque_nm.unwrap_or(m.stall_torque_nm);
+                return Some(if tau.abs() > bound {
+                    Binding::Effort
+                } else {
+                    Binding::WheelSpeed
+                });
             }
         }
         None
@@ -292,8 +295,7 @@ mod tests {
             eta_max: 0.9,
             speed_cap_mps: 50.0,
             accel_mps2: 100.0,
-            effort_nm: [None, None],
-            wheel_speed_radps: [None, None],
+            motors: [None, None],
             omega_factor: 1.0,
         }
     }
@@ -402,7 +404,7 @@ mod tests {
     fn a_wheel_speed_limit_caps_the_straight() {
         let p = params();
         let mut l = limits();
-        l.wheel_speed_radps = [Some(5.0), Some(5.0)];
+        l.motors = [Motor::from_urdf_limits(None, Some(5.0)); 2];
         let table: Vec<[f64; 3]> = (0..=2000).map(|i| [i as f64 * 0.005, 0.0, 0.0]).collect();
         let prof = friction_limited_profile(
             &p,

@@ -73,10 +73,12 @@ impl Sim {
             Actuation::MotorSpeed {
                 speed_radps,
                 damping_nms_per_rad,
+                max_torque_nm,
             } => {
                 // No torque: none was ever applied in this mode, and rapier keeps a body's
                 // torques until they are reset.
                 self.set_motor_targets(speed_radps, damping_nms_per_rad);
+                self.set_motor_max_torques(max_torque_nm);
             }
         }
     }
@@ -94,6 +96,32 @@ impl Sim {
             reaction -= axle * tau[i];
         }
         self.world.bodies[self.h.chassis].add_torque(reaction, true);
+    }
+
+    /// Bounds each wheel joint's motor torque by `max_torque_nm` (N m; an infinite bound leaves
+    /// the motor as it is).
+    fn set_motor_max_torques(&mut self, max_torque_nm: [f64; 2]) {
+        for (h, max) in self.h.joints.iter().zip(max_torque_nm) {
+            if max.is_infinite() {
+                continue;
+            }
+            let joint = match *h {
+                JointHandle::Impulse(h) => self
+                    .world
+                    .impulse_joints
+                    .get_mut(h, true)
+                    .map(|j| &mut j.data),
+                JointHandle::Multibody(h) => self
+                    .world
+                    .multibody_joints
+                    .get_mut(h)
+                    .and_then(|(mb, link)| mb.link_mut(link))
+                    .map(|l| &mut l.joint.data),
+            };
+            if let Some(j) = joint {
+                j.set_motor_max_force(JointAxis::AngX, max);
+            }
+        }
     }
 
     /// Sets the wheel joints' motors to track `speeds` (rad/s, relative to the chassis) with

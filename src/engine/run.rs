@@ -194,7 +194,7 @@ struct Stepper {
 impl Stepper {
     fn new(robot: &Robot, settings: &EngineSettings, dt_s: f64, start: &StartState) -> Self {
         Stepper {
-            controller: Controller::new(settings, dt_s),
+            controller: Controller::for_robot(settings, robot, dt_s),
             dt_s,
             max_speed_mps: settings.max_speed_mps,
             max_airborne_s: settings.max_airborne_s,

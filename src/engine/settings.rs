@@ -29,6 +29,9 @@ pub(crate) fn resolved_wheel_spin_radps(dt_s: f64, contact_frequency_hz: f64) ->
         .min(RESOLVED_SPIN_RADPS_PER_HZ2 * contact_frequency_hz * contact_frequency_hz)
 }
 
+/// Largest bandwidth of the wheel-speed PI's derived gains, Hz.
+const MAX_PI_BANDWIDTH_HZ: f64 = 50.0;
+
 /// Longest settling time, s.
 const MAX_SETTLE_S: f64 = 60.0;
 
@@ -156,10 +159,21 @@ pub struct EngineSettings {
     pub ccd: bool,
     /// Drive mode (default `open_loop`).
     pub drive: DriveMode,
-    /// PI proportional gain on wheel speed, N m per rad/s (default 0.05).
-    pub pi_kp_nm_per_radps: f64,
-    /// PI integral gain on wheel angle, N m per rad (default 0.5).
-    pub pi_ki_nm_per_rad: f64,
+    /// PI proportional gain on wheel speed, N m per rad/s, the same for both wheels and modes
+    /// (default: unset, derived from `pi_bandwidth_hz` and `pi_damping_ratio` for each mode of
+    /// the wheels' speeds as kp = 2 ζ ω_b J, ω_b = 2π `pi_bandwidth_hz`, with J the inertia the
+    /// mode sees at one wheel: J_v = m r² / 2 + Iw forward, J_ω = I_z r² / (2 l²) + Iw in yaw,
+    /// I_z about the axle midpoint; held at Iw / dt). Finite, ≥ 0. The bundled 10 kg robot
+    /// gets kp 0.107 / 0.065 (was 0.05), a 108 kg one 1.8 / 1.3.
+    pub pi_kp_nm_per_radps: Option<f64>,
+    /// PI integral gain on wheel angle, N m per rad, the same for both wheels and modes
+    /// (default: unset, ki = ω_b² J per mode as for `pi_kp_nm_per_radps`; the bundled robot
+    /// gets 0.47 / 0.29, was 0.5). Finite, ≥ 0.
+    pub pi_ki_nm_per_rad: Option<f64>,
+    /// Bandwidth of the wheel-speed PI's derived gains, Hz (default 1; in (0, 50]).
+    pub pi_bandwidth_hz: f64,
+    /// Damping ratio of the wheel-speed PI's derived gains (default 0.7; in (0, 10]).
+    pub pi_damping_ratio: f64,
     /// Damping of the velocity-mode joint motors, N m per rad/s (default 50): the law
     /// torque = c (target − speed), backward Euler (the speed at the step's end). MuJoCo applies
     /// it exactly (its `discrete` integrator). rapier's force-based motor reaches it only with a
@@ -208,8 +222,10 @@ impl Default for EngineSettings {
             casters: CasterMount::Auto,
             ccd: false,
             drive: DriveMode::default(),
-            pi_kp_nm_per_radps: 0.05,
-            pi_ki_nm_per_rad: 0.5,
+            pi_kp_nm_per_radps: None,
+            pi_ki_nm_per_rad: None,
+            pi_bandwidth_hz: 1.0,
+            pi_damping_ratio: 0.7,
             motor_damping_nms_per_rad: 50.0,
             contact_frequency_hz: 200.0,
             friction_relaxation_length_m: 0.01,
@@ -253,9 +269,19 @@ impl EngineSettings {
                 ));
             }
         }
+        crate::units::within(
+            "pi_bandwidth_hz",
+            self.pi_bandwidth_hz,
+            0.0,
+            MAX_PI_BANDWIDTH_HZ,
+            "Hz",
+        )?;
+        crate::units::within("pi_damping_ratio", self.pi_damping_ratio, 0.0, 10.0, "")?;
         let checks = [
-            ("pi_kp_nm_per_radps", self.pi_kp_nm_per_radps, true),
-            ("pi_ki_nm_per_rad", self.pi_ki_nm_per_rad, true),
+            ("pi_kp_nm_per_radps", self.pi_kp_nm_per_radps.unwrap_or(0.0), true),
+            ("pi_ki_nm_per_rad", self.pi_ki_nm_per_rad.unwrap_or(0.0), true),
+            ("pi_bandwidth_hz", self.pi_bandwidth_hz, false),
+            ("pi_damping_ratio", self.pi_damping_ratio, false),
             (
                 "motor_damping_nms_per_rad",
                 self.motor_damping_nms_per_rad,

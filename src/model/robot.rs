@@ -173,6 +173,9 @@ pub struct Wheel {
     pub effort_limit_nm: Option<f64>,
     /// The joint's `<limit velocity>`, rad/s (`None`: not given, or 0).
     pub velocity_limit_radps: Option<f64>,
+    /// Its motor at the wheel: from the URDF's `<limit effort velocity>`, or the scenario's
+    /// `[drive]` (`None`: unbounded).
+    pub motor: Option<super::Motor>,
 }
 
 impl Wheel {

@@ -508,6 +508,7 @@ mod tests {
             w.actuate(&Actuation::MotorSpeed {
                 speed_radps: [1.0, 1.0],
                 damping_nms_per_rad: kv,
+                max_torque_nm: [f64::INFINITY; 2],
             });
             w.step();
             let reported = w.data.actuator_force();

@@ -10,6 +10,8 @@
 //!               # paper_constant, friction_limited with eta_margin, max_speed_mps,
 //!               # profile_scale), omega, dt_s, fit_knot_spacing_m/_s
 //! [model]       # friction_reading, rolling_resistance, lateral_split
+//! [drive]       # the wheels' motors: stall_torque_nm, no_load_speed_radps, gear_ratio,
+//!               # rotor_inertia_kgm2, continuous_torque_nm (else the URDF's <limit>)
 //! [engine]      # solver_iterations, drive, PI gains, contact stiffness, health limits
 //! [slip]        # engine slip thresholds
 //! [tolerances]  # the gates of `cosim check` (unset: the defaults of `compare`)
@@ -32,8 +34,10 @@ use crate::model::{DdmrParams, JointNames, MAX_CASTERS, Robot, check_com_height,
 use crate::trajectory::{Plan, TrajectorySpec};
 
 mod bounds;
+mod drive;
 
 pub(crate) use bounds::{MAX_PAYLOAD_KG, check_name};
+pub use drive::DriveSection;
 
 /// Why an input file cannot be read, before it is opened: missing, a folder, a symbolic-link
 /// loop, or not a regular file.
@@ -122,6 +126,8 @@ struct ScenarioFile {
     trajectory: TrajectorySpec,
     #[serde(default)]
     model: ModelOptions,
+    #[serde(default)]
+    drive: DriveSection,
     #[serde(default)]
     engine: EngineSettings,
     #[serde(default)]
@@ -293,6 +299,8 @@ pub struct Scenario {
     pub trajectory: TrajectorySpec,
     /// Analytic-model options.
     pub model: ModelOptions,
+    /// The wheels' motors (`[drive]`), applied to [`Scenario::robot`].
+    pub drive: DriveSection,
     /// Engine settings.
     pub engine: EngineSettings,
     /// Engine slip thresholds.
@@ -341,6 +349,7 @@ impl ScenarioFile {
     fn validate_sections(&self, path: &Path) -> Result<()> {
         section(path, "trajectory", self.trajectory.validate())?;
         section(path, "model", self.model.validate())?;
+        section(path, "drive", self.drive.validate())?;
         section(path, "engine", self.engine.validate())?;
         self.check_contact_chatter(path)?;
         section(path, "slip", self.slip.validate())?;
@@ -501,6 +510,7 @@ impl Scenario {
             friction: friction.estimate,
             trajectory,
             model: file.model,
+            drive: file.drive,
             engine: file.engine,
             slip: file.slip,
             tolerances: file.tolerances,
@@ -516,9 +526,11 @@ impl Scenario {
         let p = self.payload;
         let r = self.urdf_robot.params().wheel_radius_m;
         bounds::payload(&p, r).map_err(|e| e.in_file(&self.path, ""))?;
-        let mut robot = self
-            .urdf_robot
-            .with_payload(p.mass_kg, Vector3::from(p.position_m));
+        let mut robot = self.drive.apply(
+            &self
+                .urdf_robot
+                .with_payload(p.mass_kg, Vector3::from(p.position_m)),
+        );
         if self.engine.isotropic_wheel_inertia {
             robot = robot.with_isotropic_wheels();
         }

@@ -444,6 +444,10 @@ impl Converter<'_> {
             mesh_cylinder,
             effort_limit_nm: positive(joint.limit.effort),
             velocity_limit_radps: positive(joint.limit.velocity),
+            motor: crate::model::Motor::from_urdf_limits(
+                positive(joint.limit.effort),
+                positive(joint.limit.velocity),
+            ),
         })
     }
 }
