@@ -416,10 +416,7 @@ impl<'a> Comparer<'a> {
                 continue;
             };
             p.motor_first.get_or_insert((w, *r, e));
-            if p
-                .motor_worst
-                .is_none_or(|(_, _, x)| e.torque_beyond_nm() > x.torque_beyond_nm())
-            {
+            if p.motor_worst.is_none_or(|(_, _, x)| e.worse_than(&x)) {
                 p.motor_worst = Some((w, *r, e));
             }
         }
@@ -781,7 +778,11 @@ fn engine_left_path_gate(c: &Comparison, e: &Expectations) -> Gate {
             )
             .noted("before the engine slip onset")
         }
-        declared => Gate::equals("engine_left_path", left.is_some(), declared.unwrap_or(false)),
+        declared => Gate::equals(
+            "engine_left_path",
+            left.is_some(),
+            declared.unwrap_or(false),
+        ),
     };
     gate.about_path()
 }

@@ -293,7 +293,7 @@ impl PathVerdict {
             PathOutcome::Lost => {
                 let at = self.engine_left_path_at.unwrap_or_default();
                 o += &format!(
-                    "the engine's robot left the path (farther than {:.3} m from the reference) at {}, before any slip: its drive lost it, not the floor (model margin {:.3}, max η {:.3})",
+                    "the engine's robot left the path (farther than {:.3} m from the reference) at {}, before any slip: the drive lost it (its controller, its motors or the torques it was given), not the floor (model margin {:.3}, max η {:.3})",
                     self.lost_path_bound_m,
                     at.place_words(),
                     self.margin,
@@ -334,8 +334,9 @@ impl PathVerdict {
         );
         if let Some((w, e)) = &self.motor_excess_worst {
             o += &format!(
-                "; worst {:.3} N m beyond, the {} motor at {}",
-                e.torque_beyond_nm(),
+                "; worst {:.3} N m beyond its line and {:.2} rad/s past its no-load speed, the {} motor at {}",
+                e.torque_beyond_nm,
+                e.speed_beyond_radps,
                 w.wheel,
                 w.place_words()
             );

@@ -147,7 +147,11 @@ impl Point<'_> {
         if self.caster_floor_n > 0.0 && (caster_n < self.caster_floor_n || caster_n.is_nan()) {
             return Some(Binding::Tip);
         }
-        for (m, (tau, w)) in l.motors.iter().zip(d.tau_nm.into_iter().zip(d.wheel_speed_radps)) {
+        for (m, (tau, w)) in l
+            .motors
+            .iter()
+            .zip(d.tau_nm.into_iter().zip(d.wheel_speed_radps))
+        {
             if let Some(m) = m
                 && m.excess(tau, w).is_some()
             {

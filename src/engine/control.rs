@@ -34,11 +34,7 @@ pub(crate) enum Actuation {
 /// Ω = r φ̇ / l) turns the robot's yaw inertia about the axle midpoint, J_ω = I_z r² / (2 l²) +
 /// Iw (from (m + 2 Iw / r²) V̇ = (τ₁ + τ₂) / r and (I_z + 2 l² Iw / r²) Ω̇ = (l / r)(τ₂ − τ₁)).
 pub(crate) fn mode_inertia_kgm2(p: &DdmrParams) -> [f64; 2] {
-    let (r, l, iw) = (
-        p.wheel_radius_m,
-        p.half_track_m,
-        p.wheel_axial_inertia_kgm2,
-    );
+    let (r, l, iw) = (p.wheel_radius_m, p.half_track_m, p.wheel_axial_inertia_kgm2);
     [
         p.mass_kg * r * r / 2.0 + iw,
         p.yaw_inertia_about_axle_kgm2 * r * r / (2.0 * l * l) + iw,
@@ -67,9 +63,10 @@ impl PiGains {
         let w = 2.0 * std::f64::consts::PI * settings.pi_bandwidth_hz;
         let cap = p.wheel_axial_inertia_kgm2 / dt_s;
         PiGains {
-            kp_nm_per_radps: settings
-                .pi_kp_nm_per_radps
-                .map_or_else(|| j.map(|j| (2.0 * settings.pi_damping_ratio * w * j).min(cap)), |kp| [kp; 2]),
+            kp_nm_per_radps: settings.pi_kp_nm_per_radps.map_or_else(
+                || j.map(|j| (2.0 * settings.pi_damping_ratio * w * j).min(cap)),
+                |kp| [kp; 2],
+            ),
             ki_nm_per_rad: settings
                 .pi_ki_nm_per_rad
                 .map_or_else(|| j.map(|j| w * w * j), |ki| [ki; 2]),
@@ -177,9 +174,7 @@ impl Controller {
             }
         };
         Actuation::Torque {
-            tau_nm: [0, 1].map(|i| {
-                self.clamped_nm(cmd.tau_ff_nm[i] + tau_pi_nm[i], speeds[i], i)
-            }),
+            tau_nm: [0, 1].map(|i| self.clamped_nm(cmd.tau_ff_nm[i] + tau_pi_nm[i], speeds[i], i)),
             tau_pi_nm,
         }
     }
@@ -199,9 +194,8 @@ impl Controller {
         let (kp_own, kp_other) = wheel_matrix(self.gains.kp_nm_per_radps);
         let (ki_own, ki_other) = wheel_matrix(self.gains.ki_nm_per_rad);
         let q = self.integral_rad;
-        [(0, 1), (1, 0)].map(|(i, o)| {
-            kp_own * err[i] + ki_own * q[i] + (kp_other * err[o] + ki_other * q[o])
-        })
+        [(0, 1), (1, 0)]
+            .map(|(i, o)| kp_own * err[i] + ki_own * q[i] + (kp_other * err[o] + ki_other * q[o]))
     }
 }
 
@@ -310,13 +304,16 @@ mod tests {
         let s = EngineSettings::default();
         let g = PiGains::of(&s, &p, 1e-3);
         let w = 2.0 * std::f64::consts::PI;
-        for k in 0..2 {
-            assert!((g.kp_nm_per_radps[k] - 2.0 * 0.7 * w * j[k]).abs() < 1e-12);
-            assert!((g.ki_nm_per_rad[k] - w * w * j[k]).abs() < 1e-12);
+        for (k, jk) in j.iter().enumerate() {
+            assert!((g.kp_nm_per_radps[k] - 2.0 * 0.7 * w * jk).abs() < 1e-12);
+            assert!((g.ki_nm_per_rad[k] - w * w * jk).abs() < 1e-12);
         }
         // The bundled robot keeps gains near the old fixed ones (kp 0.05, ki 0.5).
         eprintln!("paper robot: J {j:?} kg m², gains {g:?}");
-        assert!(g.ki_nm_per_rad[0] > 0.4 && g.ki_nm_per_rad[0] < 0.5, "{g:?}");
+        assert!(
+            g.ki_nm_per_rad[0] > 0.4 && g.ki_nm_per_rad[0] < 0.5,
+            "{g:?}"
+        );
         // A user's gains override both modes.
         let own = EngineSettings {
             pi_kp_nm_per_radps: Some(0.05),
@@ -363,18 +360,21 @@ mod tests {
             source: "test",
         };
         let cmd = command([5.0, -5.0], [8.0, -8.0]);
-        let mut open = controller(DriveMode::OpenLoop, 0.0, 0.0, 0.001).with_motors([Some(motor); 2]);
+        let mut open =
+            controller(DriveMode::OpenLoop, 0.0, 0.0, 0.001).with_motors([Some(motor); 2]);
         // At 5 rad/s the line gives at most 0.5 N m forward; at -5 rad/s at least -0.5 N m.
         let Actuation::Torque { tau_nm, .. } = open.actuation(&cmd, || [5.0, -5.0]) else {
             panic!()
         };
         assert_eq!(tau_nm, [0.5, -0.5]);
-        let mut pi = controller(DriveMode::FeedforwardPi, 0.1, 1.0, 0.5).with_motors([Some(motor); 2]);
+        let mut pi =
+            controller(DriveMode::FeedforwardPi, 0.1, 1.0, 0.5).with_motors([Some(motor); 2]);
         for _ in 0..3 {
             pi.actuation(&cmd, || [5.0, -5.0]);
         }
         assert_eq!(pi.integral_rad, [0.0; 2], "no wind-up at the line");
-        let mut velocity = controller(DriveMode::Velocity, 0.0, 0.0, 0.001).with_motors([Some(motor); 2]);
+        let mut velocity =
+            controller(DriveMode::Velocity, 0.0, 0.0, 0.001).with_motors([Some(motor); 2]);
         let Actuation::MotorSpeed { max_torque_nm, .. } = velocity.actuation(&cmd, || [5.0, -5.0])
         else {
             panic!()

@@ -278,8 +278,16 @@ impl EngineSettings {
         )?;
         crate::units::within("pi_damping_ratio", self.pi_damping_ratio, 0.0, 10.0, "")?;
         let checks = [
-            ("pi_kp_nm_per_radps", self.pi_kp_nm_per_radps.unwrap_or(0.0), true),
-            ("pi_ki_nm_per_rad", self.pi_ki_nm_per_rad.unwrap_or(0.0), true),
+            (
+                "pi_kp_nm_per_radps",
+                self.pi_kp_nm_per_radps.unwrap_or(0.0),
+                true,
+            ),
+            (
+                "pi_ki_nm_per_rad",
+                self.pi_ki_nm_per_rad.unwrap_or(0.0),
+                true,
+            ),
             ("pi_bandwidth_hz", self.pi_bandwidth_hz, false),
             ("pi_damping_ratio", self.pi_damping_ratio, false),
             (

@@ -60,13 +60,19 @@ impl Motor {
     pub fn excess(&self, tau_nm: f64, speed_radps: f64) -> Option<MotorExcess> {
         let [least, most] = self.torque_range_nm(speed_radps);
         let beyond_speed = speed_radps.abs() > self.no_load_speed_radps;
-        let available_nm = if tau_nm >= 0.0 { most } else { least };
+        let available_nm = tau_nm.max(least).min(most);
         let out = tau_nm > most || tau_nm < least;
         (out || beyond_speed).then_some(MotorExcess {
             demand_nm: tau_nm,
             available_nm,
             speed_radps,
             no_load_speed_radps: self.no_load_speed_radps,
+            torque_beyond_nm: if out {
+                (tau_nm - available_nm).abs()
+            } else {
+                0.0
+            },
+            speed_beyond_radps: (speed_radps.abs() - self.no_load_speed_radps).max(0.0),
         })
     }
 }
@@ -76,18 +82,25 @@ impl Motor {
 pub struct MotorExcess {
     /// The torque asked, N m.
     pub demand_nm: f64,
-    /// The most the motor gives in that direction at that speed, N m.
+    /// The torque the motor gives nearest to the demand at that speed, N m.
     pub available_nm: f64,
     /// The wheel's speed, rad/s.
     pub speed_radps: f64,
     /// The motor's no-load speed, rad/s.
     pub no_load_speed_radps: f64,
+    /// How far the demand lies beyond the line at that speed, N m (0: the torque is within it,
+    /// the speed is not).
+    pub torque_beyond_nm: f64,
+    /// How far the speed lies past the no-load speed, rad/s (0: below it).
+    pub speed_beyond_radps: f64,
 }
 
 impl MotorExcess {
-    /// By how much the demand exceeds: the torque beyond what is available, N m.
-    pub fn torque_beyond_nm(&self) -> f64 {
-        (self.demand_nm - self.available_nm).abs()
+    /// Whether this excess is worse than `other`: more torque beyond the line, or as much and
+    /// more speed past the no-load speed.
+    pub fn worse_than(&self, other: &MotorExcess) -> bool {
+        (self.torque_beyond_nm, self.speed_beyond_radps)
+            > (other.torque_beyond_nm, other.speed_beyond_radps)
     }
 
     /// `asks 3.200 N m at 25.6 rad/s where it gives 0.000 N m (no-load speed 20.0 rad/s)`.
@@ -97,8 +110,16 @@ impl MotorExcess {
         } else {
             String::new()
         };
+        let past = if self.speed_beyond_radps > 0.0 {
+            format!(
+                ", {:.2} rad/s past its no-load speed",
+                self.speed_beyond_radps
+            )
+        } else {
+            String::new()
+        };
         format!(
-            "asks {:.3} N m at {:.2} rad/s where it gives {:.3} N m{speed}",
+            "asks {:.3} N m at {:.2} rad/s where it gives {:.3} N m{speed}{past}",
             self.demand_nm, self.speed_radps, self.available_nm
         )
     }
@@ -128,10 +149,12 @@ mod tests {
         assert_eq!(m.torque_range_nm(12.5), [-2.0, -0.5]);
         assert_eq!(m.clamp_nm(1.5, 5.0), 1.0);
         let e = m.excess(1.5, 5.0).unwrap();
-        assert_eq!((e.available_nm, e.torque_beyond_nm()), (1.0, 0.5));
+        assert_eq!((e.available_nm, e.torque_beyond_nm), (1.0, 0.5));
         assert!(m.excess(0.9, 5.0).is_none());
         // A speed above the no-load speed is an excess whatever the torque.
-        assert!(m.excess(-0.1, 10.5).is_some());
+        let past = m.excess(-0.5, 10.5).unwrap();
+        assert_eq!((past.torque_beyond_nm, past.speed_beyond_radps), (0.0, 0.5));
+        assert!(e.worse_than(&past) && !past.worse_than(&e));
         let capped = Motor {
             continuous_torque_nm: Some(0.5),
             ..m

@@ -2,6 +2,7 @@
 
 mod ci_templates;
 mod common;
+mod drive;
 mod dynamics;
 mod engine;
 mod formulations;

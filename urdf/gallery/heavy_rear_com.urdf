@@ -6,8 +6,10 @@
   length, four swivel casters at the corners, the wheel joints limited to effort 250 N m and
   velocity 20 rad/s). Numbers chosen here:
     - base_link at the axle midpoint, at axle height (ground at z = -0.0625);
-    - chassis 107 kg, a solid box 0.80 x 0.58 x 0.25 m (inertia m (b^2 + c^2) / 12 ...), its CoM
-      5 cm behind the axle and 10 cm above it (the battery sits behind the axle);
+    - chassis 107 kg, its CoM 5 cm behind the axle and 10 cm above it (the battery sits behind
+      the axle); the mass is taken as concentrated in a 0.45 x 0.35 x 0.20 m block of batteries
+      and drives (inertia m (b^2 + c^2) / 12 ...: 1.449, 2.162, 2.898 kg m^2), the shell
+      0.80 x 0.58 x 0.25 m drawn only;
     - drive wheels 1 kg each, r = 0.0625 m, 0.04 m wide, solid cylinders: axial
       m r^2 / 2 = 1.953e-3, radial m (3 r^2 + w^2) / 12 = 1.110e-3 kg m^2; joints limited to
       effort 250 N m, velocity 20 rad/s (1.25 m/s);
@@ -20,7 +22,7 @@
     <inertial>
       <origin xyz="-0.05 0 0.10" rpy="0 0 0"/>
       <mass value="107.0"/>
-      <inertia ixx="3.557" ixy="0" ixz="0" iyy="6.264" iyz="0" izz="8.706"/>
+      <inertia ixx="1.449" ixy="0" ixz="0" iyy="2.162" iyz="0" izz="2.898"/>
     </inertial>
     <visual>
       <origin xyz="0 0 0.10" rpy="0 0 0"/>
