@@ -912,6 +912,59 @@ mod tests {
     }
 
     #[test]
+    fn engine_left_path_reads_a_robot_off_the_path_whether_or_not_the_run_stopped() {
+        use super::super::verdict::PathPoint;
+        let off = |t_s: f64, slip_s: Option<f64>| Comparison {
+            path: PathVerdict {
+                engine_left_path_at: Some(PathPoint {
+                    t_s,
+                    ..PathPoint::default()
+                }),
+                ..PathVerdict::default()
+            },
+            slip: [
+                SlipComparison {
+                    engine: slip_s
+                        .map(|s| {
+                            vec![Interval {
+                                start_s: s,
+                                end_s: s + 1.0,
+                            }]
+                        })
+                        .unwrap_or_default(),
+                    ..SlipComparison::default()
+                },
+                SlipComparison::default(),
+            ],
+            ..Comparison::default()
+        };
+        let gate = |c: &Comparison, e: &Expectations| {
+            gates(c, &Tolerances::default(), e, 0.3)
+                .into_iter()
+                .find(|g| g.metric == "engine_left_path")
+                .unwrap()
+        };
+        // No stop, but metres off: the gate reads it and fails.
+        let g = gate(&off(13.0, None), &Expectations::default());
+        assert_eq!((g.value, g.pass), (1.0, false));
+        assert!(gate(&Comparison::default(), &Expectations::default()).pass);
+        // Declared slip: leaving the path after the engine's slip onset is the slip's.
+        let slips = Expectations {
+            engine_slip: Some(true),
+            ..Expectations::default()
+        };
+        assert!(gate(&off(13.0, Some(12.0)), &slips).pass);
+        assert!(!gate(&off(11.0, Some(12.0)), &slips).pass);
+        // Declared leaving: as declared.
+        let leaves = Expectations {
+            engine_leaves_path: Some(true),
+            ..Expectations::default()
+        };
+        assert!(gate(&off(13.0, None), &leaves).pass);
+        assert!(!gate(&Comparison::default(), &leaves).pass);
+    }
+
+    #[test]
     fn a_set_tolerance_gates_its_metric_at_the_limit() {
         let c = Comparison {
             eta_rms_difference: [0.004, 0.012],

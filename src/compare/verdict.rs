@@ -519,6 +519,59 @@ mod tests {
     }
 
     #[test]
+    fn a_robot_off_the_path_before_any_slip_is_lost_and_a_motor_excess_before_it_names_the_motor() {
+        let r = reference(10);
+        let points = |slip_at: Option<usize>, off_at: usize, motor_at: Option<usize>| {
+            let p = prediction(10, slip_at, None);
+            let excess = MotorExcess {
+                demand_nm: 2.0,
+                available_nm: 1.5,
+                speed_radps: 9.0,
+                no_load_speed_radps: 10.0,
+                torque_beyond_nm: 0.5,
+                speed_beyond_radps: 0.0,
+            };
+            let v = VerdictPoints {
+                tightest: Some(r[3]),
+                predicted_onset: slip_at.map(|k| (1, r[k])),
+                left_path: Some((r[off_at], 0.3)),
+                motor_first: motor_at.map(|k| (0, r[k], excess)),
+                motor_worst: motor_at.map(|k| (0, r[k], excess)),
+                ..VerdictPoints::default()
+            };
+            PathVerdict::from_points(&p, Some(v))
+        };
+        let lost = points(None, 5, None);
+        assert_eq!(lost.outcome, PathOutcome::Lost);
+        let words = lost.headline(None);
+        assert!(
+            words.starts_with("path LOST: the engine's robot left the path (farther than 0.300 m")
+                && words.contains("t = 0.500 s"),
+            "{words}"
+        );
+        // Off the path after the slip onset: the floor lost it.
+        assert_eq!(points(Some(4), 5, None).outcome, PathOutcome::Slips);
+        assert_eq!(points(Some(6), 5, None).outcome, PathOutcome::Lost);
+        // A motor excess before both: MOTOR-LIMITED, naming the motor, when and by how much.
+        let motor = points(Some(6), 5, Some(2));
+        assert_eq!(motor.outcome, PathOutcome::MotorLimited);
+        let words = motor.headline(None);
+        assert!(
+            words.starts_with(
+                "path MOTOR-LIMITED: the demand exceeds the left motor at t = 0.200 s"
+            ) && words.contains("asks 2.000 N m at 9.00 rad/s where it gives 1.500 N m"),
+            "{words}"
+        );
+        // After the slip onset it is a remark.
+        let late = points(Some(1), 5, Some(2));
+        assert_eq!(late.outcome, PathOutcome::Slips);
+        assert!(
+            late.headline(None)
+                .contains("; later the demand exceeds the left motor")
+        );
+    }
+
+    #[test]
     fn holds_slips_or_tips_by_what_comes_first() {
         let r = reference(10);
         let none: [&[Interval]; 2] = [&[], &[]];

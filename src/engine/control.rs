@@ -48,17 +48,17 @@ pub(crate) fn mode_inertia_kgm2(p: &DdmrParams) -> [f64; 2] {
 /// loop J s² + kp s + ki on the inertia alone has its poles at ω_b with damping ζ). A derived
 /// kp is held at Iw / dt, so that a wheel sliding free (its own inertia Iw alone) is not
 /// overcorrected within one step.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct PiGains {
-    /// Proportional gain per mode, N m per rad/s.
-    pub(crate) kp_nm_per_radps: [f64; 2],
-    /// Integral gain per mode, N m per rad.
-    pub(crate) ki_nm_per_rad: [f64; 2],
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct PiGains {
+    /// Proportional gain per mode `[common, differential]`, N m per rad/s.
+    pub kp_nm_per_radps: [f64; 2],
+    /// Integral gain per mode `[common, differential]`, N m per rad.
+    pub ki_nm_per_rad: [f64; 2],
 }
 
 impl PiGains {
     /// The gains of `settings` for the robot `p` at the step `dt_s`.
-    pub(crate) fn of(settings: &EngineSettings, p: &DdmrParams, dt_s: f64) -> PiGains {
+    pub fn of(settings: &EngineSettings, p: &DdmrParams, dt_s: f64) -> PiGains {
         let j = mode_inertia_kgm2(p);
         let w = 2.0 * std::f64::consts::PI * settings.pi_bandwidth_hz;
         let cap = p.wheel_axial_inertia_kgm2 / dt_s;

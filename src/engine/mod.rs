@@ -27,6 +27,7 @@ mod types;
 
 #[cfg(feature = "mujoco")]
 pub(crate) use control::Actuation;
+pub use control::PiGains;
 #[doc(hidden)]
 pub use drive::slope_creep_m;
 #[cfg(feature = "mujoco")]

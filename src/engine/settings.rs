@@ -164,11 +164,13 @@ pub struct EngineSettings {
     /// the wheels' speeds as kp = 2 ζ ω_b J, ω_b = 2π `pi_bandwidth_hz`, with J the inertia the
     /// mode sees at one wheel: J_v = m r² / 2 + Iw forward, J_ω = I_z r² / (2 l²) + Iw in yaw,
     /// I_z about the axle midpoint; held at Iw / dt). Finite, ≥ 0. The bundled 10 kg robot
-    /// gets kp 0.107 / 0.065 (was 0.05), a 108 kg one 1.8 / 1.3.
+    /// gets kp 0.106 / 0.077 (common / differential; was 0.05), the 111 kg
+    /// `urdf/gallery/heavy_rear_com.urdf` 1.92 / 1.22. `summary.json`'s `engine.pi_gains`
+    /// gives the gains a run used.
     pub pi_kp_nm_per_radps: Option<f64>,
     /// PI integral gain on wheel angle, N m per rad, the same for both wheels and modes
     /// (default: unset, ki = ω_b² J per mode as for `pi_kp_nm_per_radps`; the bundled robot
-    /// gets 0.47 / 0.29, was 0.5). Finite, ≥ 0.
+    /// gets 0.47 / 0.34, was 0.5; the heavy gallery robot 8.6 / 5.5). Finite, ≥ 0.
     pub pi_ki_nm_per_rad: Option<f64>,
     /// Bandwidth of the wheel-speed PI's derived gains, Hz (default 1; in (0, 50]).
     pub pi_bandwidth_hz: f64,

@@ -154,6 +154,11 @@ fn summary_json(res: &RunResult) -> Value {
         "engine": {
             "backend": s.engine.backend,
             "drive": s.engine.drive,
+            // The wheel-speed PI's gains per mode [common, differential] (feedforward_pi).
+            "pi_gains": (s.engine.drive == crate::engine::DriveMode::FeedforwardPi)
+                .then(|| crate::engine::PiGains::of(&s.engine, &a.params, s.trajectory.dt_s)),
+            // Each wheel's motor line (null: unbounded).
+            "motors": [s.robot.left.motor, s.robot.right.motor],
             "solver_iterations": s.engine.solver_iterations,
             "consistency": e.consistency,
             "steps": e.step_count,
