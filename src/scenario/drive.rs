@@ -136,3 +136,37 @@ impl DriveSection {
         out
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{JointNames, load_robot};
+
+    #[test]
+    fn the_gearbox_scales_the_line_and_reflects_the_rotor_onto_the_wheel() {
+        let urdf = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("urdf/ddmr.urdf");
+        let robot = load_robot(&urdf, &JointNames::default()).unwrap();
+        let d = DriveSection {
+            stall_torque_nm: Some(0.1),
+            no_load_speed_radps: Some(60.0),
+            gear_ratio: 3.0,
+            rotor_inertia_kgm2: 1e-5,
+            continuous_torque_nm: Some(0.05),
+        };
+        assert!(d.validate().is_ok());
+        let geared = d.apply(&robot);
+        let m = geared.left.motor.unwrap();
+        assert!((m.stall_torque_nm - 0.3).abs() < 1e-15);
+        assert!((m.no_load_speed_radps - 20.0).abs() < 1e-12);
+        assert!((m.continuous_torque_nm.unwrap() - 0.15).abs() < 1e-15);
+        // 3² × 1e-5 kg m² more about each axle.
+        let added = geared.right.axial_inertia_kgm2() - robot.right.axial_inertia_kgm2();
+        assert!((added - 9e-5).abs() < 1e-15, "{added}");
+        // Without a line of its own the section keeps the URDF's (none here).
+        let rotor_only = DriveSection {
+            rotor_inertia_kgm2: 1e-5,
+            ..DriveSection::default()
+        };
+        assert_eq!(rotor_only.apply(&robot).left.motor, None);
+    }
+}
