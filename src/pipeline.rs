@@ -61,6 +61,7 @@ pub fn fastest_profile(
     let limits = ProfileLimits {
         eta_max: 1.0 - t.eta_margin,
         speed_cap_mps: t.max_speed_mps.unwrap_or(MAX_CRUISE_SPEED_MPS),
+        yaw_rate_cap_radps: t.max_yaw_rate_radps.unwrap_or(f64::INFINITY),
         accel_mps2: t.accel_limit_mps2,
         motors: wheels.map(|w| w.motor),
         omega_factor: match t.omega {

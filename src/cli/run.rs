@@ -142,6 +142,9 @@ fn print_verdict(res: &RunResult) {
     if let Some(w) = a.profile_reach().warning() {
         println!("  warning:  {w}");
     }
+    for note in &res.scenario.drive_notes {
+        println!("  drive:    {note}");
+    }
     println!(
         "  analytic: peak tau {:.4} / {:.4} N m, max eta {:.4}, {}, critical payload {}",
         a.prediction.peak_tau_nm[0],

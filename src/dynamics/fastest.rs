@@ -33,6 +33,8 @@ pub struct ProfileLimits {
     pub eta_max: f64,
     /// Speed cap, m/s.
     pub speed_cap_mps: f64,
+    /// Yaw-rate cap |Ω|, rad/s (infinite: none).
+    pub yaw_rate_cap_radps: f64,
     /// Bound on |V̇|, m/s².
     pub accel_mps2: f64,
     /// Each wheel's motor (left, right; `None`: unbounded).
@@ -133,7 +135,9 @@ impl Point<'_> {
     /// The first limit that state x with control u breaks, if any.
     fn violated(&self, x: f64, u: f64) -> Option<Binding> {
         let l = self.limits;
-        if x.sqrt() > l.speed_cap_mps {
+        if x.sqrt() > l.speed_cap_mps
+            || (l.omega_factor * x.sqrt() * self.kappa_1pm).abs() > l.yaw_rate_cap_radps
+        {
             return Some(Binding::SpeedCap);
         }
         if u.abs() > l.accel_mps2 {
@@ -298,6 +302,7 @@ mod tests {
         ProfileLimits {
             eta_max: 0.9,
             speed_cap_mps: 50.0,
+            yaw_rate_cap_radps: f64::INFINITY,
             accel_mps2: 100.0,
             motors: [None, None],
             omega_factor: 1.0,

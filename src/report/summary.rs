@@ -42,7 +42,13 @@ pub(super) fn summary_text(res: &RunResult) -> String {
         headline: headline(res),
         path: &c.path,
         agreement: if c.agree { "agree" } else { "disagree" },
-        warnings: res.analytic.profile_reach().warning().into_iter().collect(),
+        warnings: res
+            .analytic
+            .profile_reach()
+            .warning()
+            .into_iter()
+            .chain(res.scenario.drive_notes.iter().cloned())
+            .collect(),
         rest: with_confirmation(summary_json(res), res),
     };
     serde_json::to_string_pretty(&summary).expect("plain data serialises") + "\n"

@@ -15,9 +15,16 @@ const MAX_ROTOR_INERTIA_KGM2: f64 = 1.0;
 /// `[drive]`: one motor and gearbox for both wheels. Without `stall_torque_nm` and
 /// `no_load_speed_radps` each wheel keeps the line of its URDF joint's `<limit effort
 /// velocity>` (stall torque = effort, no-load speed = velocity), or none.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct DriveSection {
+    /// A ros2_control `diff_drive_controller` parameter file (YAML), relative to the scenario:
+    /// its `linear.x` velocity, acceleration and jerk limits bound the profile
+    /// (`cruise_speed_mps`, `accel_limit_mps2`, `jerk_limit_mps3`; for `friction_limited`
+    /// `max_speed_mps`, and `angular.z.max_velocity` its yaw rate), and its wheel separation and
+    /// radius (with their multipliers) are checked against the URDF; each bound applied and
+    /// each mismatch is stated in the run's warnings.
+    pub controller: Option<std::path::PathBuf>,
     /// The motor's stall torque at its shaft, N m (finite, > 0; with `no_load_speed_radps`).
     /// The wheel gets `gear_ratio` times it.
     pub stall_torque_nm: Option<f64>,
@@ -37,6 +44,7 @@ pub struct DriveSection {
 impl Default for DriveSection {
     fn default() -> Self {
         DriveSection {
+            controller: None,
             stall_torque_nm: None,
             no_load_speed_radps: None,
             gear_ratio: 1.0,
@@ -147,6 +155,7 @@ mod tests {
         let urdf = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("urdf/ddmr.urdf");
         let robot = load_robot(&urdf, &JointNames::default()).unwrap();
         let d = DriveSection {
+            controller: None,
             stall_torque_nm: Some(0.1),
             no_load_speed_radps: Some(60.0),
             gear_ratio: 3.0,

@@ -35,9 +35,11 @@ use crate::trajectory::{Plan, TrajectorySpec};
 
 mod bounds;
 mod drive;
+mod ros_controller;
 
 pub(crate) use bounds::{MAX_PAYLOAD_KG, check_name};
 pub use drive::DriveSection;
+pub use ros_controller::DiffDriveParams;
 
 /// Why an input file cannot be read, before it is opened: missing, a folder, a symbolic-link
 /// loop, or not a regular file.
@@ -301,6 +303,10 @@ pub struct Scenario {
     pub model: ModelOptions,
     /// The wheels' motors (`[drive]`), applied to [`Scenario::robot`].
     pub drive: DriveSection,
+    /// The `[drive] controller` file's parameters, when there is one.
+    pub controller: Option<DiffDriveParams>,
+    /// What the controller file bounded and where it disagrees with the URDF, in words.
+    pub drive_notes: Vec<String>,
     /// Engine settings.
     pub engine: EngineSettings,
     /// Engine slip thresholds.
@@ -423,6 +429,95 @@ impl RobotSection {
     }
 }
 
+/// The `diff_drive_controller` parameters of `file` (the `[drive] controller` of `path`).
+fn read_controller(path: &Path, file: &Path) -> Result<DiffDriveParams> {
+    check_input_file(file).map_err(|m| Error::invalid(path, "drive.controller", m))?;
+    let text = read_text(file)?;
+    DiffDriveParams::parse(&text)
+        .map_err(|m| Error::invalid(path, "drive.controller", format!("{}: {m}", file.display())))
+}
+
+/// Bounds `t` by the controller's limits `c` (read from `file`); what changed, in words.
+fn bound_by_controller(c: &DiffDriveParams, file: &Path, t: &mut TrajectorySpec) -> Vec<String> {
+    use crate::trajectory::ProfileKind;
+    let name = file.display();
+    let mut notes = Vec::new();
+    let mut lower = |what: &str, field: &str, value: &mut f64, limit: Option<f64>, unit: &str| {
+        if let Some(l) = limit
+            && *value > l
+        {
+            notes.push(format!(
+                "{name}: {what} {l} {unit} bounds trajectory.{field} ({} -> {l})",
+                *value
+            ));
+            *value = l;
+        }
+    };
+    lower(
+        "linear.x.max_acceleration",
+        "accel_limit_mps2",
+        &mut t.accel_limit_mps2,
+        c.max_acceleration_mps2,
+        "m/s²",
+    );
+    if t.profile == ProfileKind::FrictionLimited {
+        let mut cap = t.max_speed_mps.unwrap_or(f64::INFINITY);
+        lower(
+            "linear.x.max_velocity",
+            "max_speed_mps",
+            &mut cap,
+            c.max_velocity_mps,
+            "m/s",
+        );
+        t.max_speed_mps = cap.is_finite().then_some(cap);
+        let mut yaw = t.max_yaw_rate_radps.unwrap_or(f64::INFINITY);
+        lower(
+            "angular.z.max_velocity",
+            "max_yaw_rate_radps",
+            &mut yaw,
+            c.max_yaw_rate_radps,
+            "rad/s",
+        );
+        t.max_yaw_rate_radps = yaw.is_finite().then_some(yaw);
+    } else {
+        lower(
+            "linear.x.max_velocity",
+            "cruise_speed_mps",
+            &mut t.cruise_speed_mps,
+            c.max_velocity_mps,
+            "m/s",
+        );
+        if let Some(j) = c.max_jerk_mps3 {
+            let mut jerk = t.jerk_limit_mps3.unwrap_or(f64::INFINITY);
+            lower(
+                "linear.x.max_jerk",
+                "jerk_limit_mps3",
+                &mut jerk,
+                Some(j),
+                "m/s³",
+            );
+            t.jerk_limit_mps3 = jerk.is_finite().then_some(jerk);
+        }
+        if c.max_yaw_rate_radps.is_some() {
+            notes.push(format!(
+                "{name}: angular.z.max_velocity bounds only a friction_limited profile (this one is {:?})",
+                t.profile
+            ));
+        }
+    }
+    if t.profile == ProfileKind::FrictionLimited && c.max_jerk_mps3.is_some() {
+        notes.push(format!(
+            "{name}: linear.x.max_jerk is not applied to a friction_limited profile"
+        ));
+    }
+    if c.max_yaw_accel_radps2.is_some() {
+        notes.push(format!(
+            "{name}: angular.z.max_acceleration is read but not applied"
+        ));
+    }
+    notes
+}
+
 /// `[friction]` resolved: μ on both sides, where it came from and, when identified, the
 /// estimate and its data file.
 struct ResolvedFriction {
@@ -496,7 +591,11 @@ impl Scenario {
         let urdf_robot = file.robot.load(path, dir, &names, package_paths)?;
         let friction = file.friction.resolve(path, dir)?;
         file.validate_sections(path)?;
-        let trajectory = read_plan(path, dir, file.trajectory)?;
+        let mut trajectory = read_plan(path, dir, file.trajectory)?;
+        let controller = match &file.drive.controller {
+            Some(name) => Some(read_controller(path, &dir.join(name))?),
+            None => None,
+        };
         let mut s = Scenario {
             name,
             path: path.to_path_buf(),
@@ -511,6 +610,8 @@ impl Scenario {
             trajectory,
             model: file.model,
             drive: file.drive,
+            controller: None,
+            drive_notes: Vec::new(),
             engine: file.engine,
             slip: file.slip,
             tolerances: file.tolerances,
@@ -518,6 +619,20 @@ impl Scenario {
             load_cell_path: friction.load_cell_path,
         };
         s.rebuild_robot()?;
+        if let (Some(c), Some(name)) = (controller, s.drive.controller.clone()) {
+            let file = dir.join(name);
+            trajectory = s.trajectory.clone();
+            s.drive_notes = bound_by_controller(&c, &file, &mut trajectory);
+            let p = s.urdf_robot.params();
+            s.drive_notes.extend(c.mismatches(
+                &file,
+                2.0 * p.half_track_m,
+                [s.urdf_robot.left.radius_m, s.urdf_robot.right.radius_m],
+            ));
+            section(path, "trajectory", trajectory.validate())?;
+            s.trajectory = trajectory;
+            s.controller = Some(c);
+        }
         Ok(s)
     }
 

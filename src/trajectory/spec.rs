@@ -133,6 +133,10 @@ pub struct TrajectorySpec {
     /// The friction-limited profile's speed cap, m/s, in [1e-3, 50] (default: none, 50).
     #[serde(default)]
     pub max_speed_mps: Option<f64>,
+    /// The friction-limited profile's yaw-rate cap |Ω| = V |κ|, rad/s, in [1e-3, 50] (default:
+    /// none; `[drive] controller` sets it from `angular.z.max_velocity`).
+    #[serde(default)]
+    pub max_yaw_rate_radps: Option<f64>,
     /// The friction-limited profile's speeds multiplied by this factor (accelerations by its
     /// square), in [0.1, 3] (default 1): above 1, a check that the limit is real.
     #[serde(default = "default_profile_scale")]
@@ -292,6 +296,9 @@ impl TrajectorySpec {
         )?;
         within("eta_margin", self.eta_margin, 0.0, 0.9, "")?;
         within("profile_scale", self.profile_scale, 0.1, 3.0, "")?;
+        if let Some(w) = self.max_yaw_rate_radps {
+            within("max_yaw_rate_radps", w, 1e-3, 50.0, "rad/s")?;
+        }
         if let Some(v) = self.max_speed_mps {
             within("max_speed_mps", v, 1e-3, MAX_CRUISE_SPEED_MPS, "m/s")?;
         }

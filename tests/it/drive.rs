@@ -333,3 +333,144 @@ fn bad_drive_and_gain_inputs_are_refused_with_the_file_and_the_field() {
         );
     }
 }
+
+#[test]
+fn the_example_controller_file_bounds_a_profile_and_names_a_wheel_mismatch() {
+    // `scenarios/controllers/heavy_diff_drive.yaml`: linear.x.max_velocity 0.6 m/s,
+    // max_acceleration 0.4 m/s², angular.z.max_velocity 0.8 rad/s. The heavy robot's
+    // friction-limited profile on the paper path without it reaches 1.25 m/s; with it, no
+    // point is faster than 0.6 m/s, turns faster than 0.8 rad/s or accelerates beyond 0.4.
+    let dir = scratch("drive_controller");
+    let yaml = root().join("scenarios/controllers/heavy_diff_drive.yaml");
+    let base = scenario(
+        &gallery("heavy_rear_com.urdf"),
+        HEAVY_MU,
+        PAPER,
+        2.0,
+        2.0,
+        "",
+    )
+    .replace(
+        "accel_limit_mps2 = 2",
+        "accel_limit_mps2 = 2\nprofile = \"friction_limited\"",
+    );
+    let profile = |name: &str, text: &str| -> Vec<Vec<f64>> {
+        let f = write(&dir, name, text);
+        let out = dir.join(name.replace(".toml", ""));
+        let o = cosim(&["profile", s(&f), "--out", s(&out), "--force"], &dir);
+        assert_ne!(o.status.code(), Some(2), "{}", stderr(&o));
+        std::fs::read_to_string(out.join("profile.csv"))
+            .unwrap()
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').take(5).map(|x| x.parse().unwrap()).collect())
+            .collect()
+    };
+    let peak =
+        |rows: &[Vec<f64>], col: usize| rows.iter().map(|r| r[col].abs()).fold(0.0, f64::max);
+    let free = profile("free.toml", &base);
+    let with = format!("{base}[drive]\ncontroller = {:?}\n", s(&yaml));
+    let bounded = profile("bounded.toml", &with);
+    eprintln!(
+        "without the file: {:.3} m/s, {:.3} rad/s, {:.3} m/s²; with it: {:.3} m/s, {:.3} rad/s, {:.3} m/s²",
+        peak(&free, 2),
+        peak(&free, 4),
+        peak(&free, 3),
+        peak(&bounded, 2),
+        peak(&bounded, 4),
+        peak(&bounded, 3)
+    );
+    assert!(
+        peak(&free, 2) > 0.9 && peak(&free, 4) > 1.0,
+        "the file must bind"
+    );
+    assert!(
+        peak(&bounded, 2) <= 0.6 * (1.0 + 1e-9),
+        "{}",
+        peak(&bounded, 2)
+    );
+    assert!(
+        peak(&bounded, 4) <= 0.8 * (1.0 + 1e-6),
+        "{}",
+        peak(&bounded, 4)
+    );
+    assert!(
+        peak(&bounded, 3) <= 0.4 * (1.0 + 1e-9),
+        "{}",
+        peak(&bounded, 3)
+    );
+    assert!(
+        peak(&bounded, 2) > 0.55,
+        "the cap is reached: {}",
+        peak(&bounded, 2)
+    );
+    // A trapezoidal run says what the file bounded; a file whose separation is not the URDF's
+    // is named with both numbers.
+    let wrong = write(
+        &dir,
+        "wrong.yaml",
+        &std::fs::read_to_string(&yaml)
+            .unwrap()
+            .replace("wheel_separation: 0.4452", "wheel_separation: 0.50"),
+    );
+    let text = scenario(
+        &gallery("heavy_rear_com.urdf"),
+        HEAVY_MU,
+        STRAIGHT,
+        1.0,
+        1.0,
+        "",
+    ) + &format!("[drive]\ncontroller = {:?}\n", s(&wrong));
+    let (_, _, sum) = run_cli(&dir, &text);
+    let warnings: Vec<&str> = sum["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|w| w.as_str().unwrap())
+        .collect();
+    assert!(
+        warnings.iter().any(|w| w.contains(
+            "linear.x.max_velocity 0.6 m/s bounds trajectory.cruise_speed_mps (1 -> 0.6)"
+        )),
+        "{warnings:?}"
+    );
+    assert!(
+        warnings.iter().any(|w| w.contains(
+            "wheel_separation × multiplier = 0.5000 m, but the URDF's wheels are 0.4452 m apart"
+        )),
+        "{warnings:?}"
+    );
+    assert_eq!(
+        sum["trajectory"]["cruise_speed_mps"].as_f64(),
+        Some(0.6),
+        "{}",
+        sum["trajectory"]
+    );
+    // A broken file is exit 2 naming the scenario's field and the file's line.
+    let broken = write(
+        &dir,
+        "broken.yaml",
+        "diff_drive_controller:\n  - wheel_radius\n",
+    );
+    let f = write(
+        &dir,
+        "broken.toml",
+        &(scenario(
+            &gallery("heavy_rear_com.urdf"),
+            HEAVY_MU,
+            STRAIGHT,
+            1.0,
+            1.0,
+            "",
+        ) + &format!("[drive]\ncontroller = {:?}\n", s(&broken))),
+    );
+    let o = cosim(&["run", s(&f), "--out", s(&dir.join("b")), "--force"], &dir);
+    assert_eq!(o.status.code(), Some(2));
+    let said = stderr(&o);
+    assert!(
+        said.contains("drive.controller")
+            && said.contains("broken.yaml")
+            && said.contains("line 2"),
+        "{said}"
+    );
+}
