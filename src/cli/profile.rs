@@ -85,6 +85,9 @@ fn run(file: &Path, out: Option<PathBuf>, force: bool) -> crate::Result<Outcome>
         f.eta_max,
         f.points.iter().map(|p| p.v_mps).fold(0.0, f64::max)
     );
+    for note in &s.drive_notes {
+        println!("  drive:    {note}");
+    }
     for (what, c) in [
         ("the critical speed (max η 1)", r.critical),
         (

@@ -446,9 +446,13 @@ fn bound_by_controller(c: &DiffDriveParams, file: &Path, t: &mut TrajectorySpec)
         if let Some(l) = limit
             && *value > l
         {
+            let was = if value.is_finite() {
+                value.to_string()
+            } else {
+                "none".to_string()
+            };
             notes.push(format!(
-                "{name}: {what} {l} {unit} bounds trajectory.{field} ({} -> {l})",
-                *value
+                "{name}: {what} {l} {unit} bounds trajectory.{field} ({was} -> {l})"
             ));
             *value = l;
         }
@@ -504,6 +508,12 @@ fn bound_by_controller(c: &DiffDriveParams, file: &Path, t: &mut TrajectorySpec)
                 t.profile
             ));
         }
+    }
+    if t.profile != ProfileKind::FrictionLimited && t.plan.as_ref().is_some_and(|p| p.t_s.is_some())
+    {
+        notes.push(format!(
+            "{name}: the plan keeps its own timing, which these limits do not change (profile = \"friction_limited\" times it within them)"
+        ));
     }
     if t.profile == ProfileKind::FrictionLimited && c.max_jerk_mps3.is_some() {
         notes.push(format!(
