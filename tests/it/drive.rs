@@ -162,21 +162,34 @@ fn a_robot_whose_urdf_caps_its_wheel_speed_asked_faster_gets_the_motor_verdict()
         0.05,
         "the wheel's speed there",
     );
-    // The engine's motors hold the robot below the no-load speed all along.
-    let csv = std::fs::read_to_string(dir.join("o/timeseries.csv")).unwrap();
-    let head: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
-    let col = head.iter().position(|h| *h == "eng_v_mps").unwrap();
-    let fastest = csv
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').nth(col).unwrap().parse::<f64>().unwrap())
-        .fold(0.0, f64::max);
-    eprintln!(
-        "engine top speed {fastest:.4} m/s against r ω₀ = {:.4}",
-        20.0 * r
+    // The engine's motors hold the robot below the no-load speed all along, torque-driven and
+    // in velocity mode (rapier's joint motors, their force bounded by the line).
+    let top_speed = || {
+        let csv = std::fs::read_to_string(dir.join("o/timeseries.csv")).unwrap();
+        let head: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+        let col = head.iter().position(|h| *h == "eng_v_mps").unwrap();
+        csv.lines()
+            .skip(1)
+            .map(|l| l.split(',').nth(col).unwrap().parse::<f64>().unwrap())
+            .fold(0.0, f64::max)
+    };
+    let pi_top = top_speed();
+    let velocity = scenario(&urdf, HEAVY_MU, LONG_STRAIGHT, 1.6, 0.3, "").replace(
+        "drive = \"feedforward_pi\"",
+        "drive = \"velocity\"\nsolver_iterations = 12",
     );
-    assert!(fastest <= 20.0 * r * 1.002, "{fastest}");
-    assert!(fastest >= 20.0 * r * 0.98, "{fastest}");
+    let (code, first, _) = run_cli(&dir, &velocity);
+    assert_eq!(code, Some(1), "{first}");
+    assert!(first.contains("path MOTOR-LIMITED"), "{first}");
+    let velocity_top = top_speed();
+    for (mode, fastest) in [("feedforward_pi", pi_top), ("velocity", velocity_top)] {
+        eprintln!(
+            "{mode}: engine top speed {fastest:.4} m/s against r ω₀ = {:.4}",
+            20.0 * r
+        );
+        assert!(fastest <= 20.0 * r * 1.002, "{mode}: {fastest}");
+        assert!(fastest >= 20.0 * r * 0.98, "{mode}: {fastest}");
+    }
 }
 
 #[test]
