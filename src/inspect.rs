@@ -201,6 +201,16 @@ fn model_text(p: &DdmrParams, robot: &Robot) -> String {
         "  open-loop yaw           {}",
         OpenLoopYaw::of(p, 1.0).describe()
     );
+    for (name, w) in [("left", &robot.left), ("right", &robot.right)] {
+        let line = match w.motor {
+            Some(m) => format!(
+                "stall {} N m, no-load {} rad/s ({})",
+                m.stall_torque_nm, m.no_load_speed_radps, m.source
+            ),
+            None => "unbounded (no <limit effort velocity>, no [drive])".to_string(),
+        };
+        let _ = writeln!(o, "  motor ({name:<5})           {line}");
+    }
     o.push_str(&plausibility_text(robot));
     o
 }
