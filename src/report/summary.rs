@@ -42,7 +42,13 @@ pub(super) fn summary_text(res: &RunResult) -> String {
         headline: headline(res),
         path: &c.path,
         agreement: if c.agree { "agree" } else { "disagree" },
-        warnings: res.analytic.profile_reach().warning().into_iter().collect(),
+        warnings: res
+            .analytic
+            .profile_reach()
+            .warning()
+            .into_iter()
+            .chain(res.scenario.drive_notes.iter().cloned())
+            .collect(),
         rest: with_confirmation(summary_json(res), res),
     };
     serde_json::to_string_pretty(&summary).expect("plain data serialises") + "\n"
@@ -155,6 +161,11 @@ fn summary_json(res: &RunResult) -> Value {
         "engine": {
             "backend": s.engine.backend,
             "drive": s.engine.drive,
+            // The wheel-speed PI's gains per mode [common, differential] (feedforward_pi).
+            "pi_gains": (s.engine.drive == crate::engine::DriveMode::FeedforwardPi)
+                .then(|| crate::engine::PiGains::of(&s.engine, &a.params, s.trajectory.dt_s)),
+            // Each wheel's motor line (null: unbounded).
+            "motors": [s.robot.left.motor, s.robot.right.motor],
             "solver_iterations": s.engine.solver_iterations,
             "consistency": e.consistency,
             "steps": e.step_count,

@@ -10,6 +10,8 @@
 //!               # paper_constant, friction_limited with eta_margin, max_speed_mps,
 //!               # profile_scale), omega, dt_s, fit_knot_spacing_m/_s
 //! [model]       # friction_reading, rolling_resistance, lateral_split
+//! [drive]       # the wheels' motors: stall_torque_nm, no_load_speed_radps, gear_ratio,
+//!               # rotor_inertia_kgm2, continuous_torque_nm (else the URDF's <limit>)
 //! [engine]      # solver_iterations, drive, PI gains, contact stiffness, health limits
 //! [slip]        # engine slip thresholds
 //! [tolerances]  # the gates of `cosim check` (unset: the defaults of `compare`)
@@ -32,8 +34,12 @@ use crate::model::{DdmrParams, JointNames, MAX_CASTERS, Robot, check_com_height,
 use crate::trajectory::{Plan, TrajectorySpec};
 
 mod bounds;
+mod drive;
+mod ros_controller;
 
 pub(crate) use bounds::{MAX_PAYLOAD_KG, check_name};
+pub use drive::DriveSection;
+pub use ros_controller::DiffDriveParams;
 
 /// Why an input file cannot be read, before it is opened: missing, a folder, a symbolic-link
 /// loop, or not a regular file.
@@ -122,6 +128,8 @@ struct ScenarioFile {
     trajectory: TrajectorySpec,
     #[serde(default)]
     model: ModelOptions,
+    #[serde(default)]
+    drive: DriveSection,
     #[serde(default)]
     engine: EngineSettings,
     #[serde(default)]
@@ -293,6 +301,12 @@ pub struct Scenario {
     pub trajectory: TrajectorySpec,
     /// Analytic-model options.
     pub model: ModelOptions,
+    /// The wheels' motors (`[drive]`), applied to [`Scenario::robot`].
+    pub drive: DriveSection,
+    /// The `[drive] controller` file's parameters, when there is one.
+    pub controller: Option<DiffDriveParams>,
+    /// What the controller file bounded and where it disagrees with the URDF, in words.
+    pub drive_notes: Vec<String>,
     /// Engine settings.
     pub engine: EngineSettings,
     /// Engine slip thresholds.
@@ -341,6 +355,7 @@ impl ScenarioFile {
     fn validate_sections(&self, path: &Path) -> Result<()> {
         section(path, "trajectory", self.trajectory.validate())?;
         section(path, "model", self.model.validate())?;
+        section(path, "drive", self.drive.validate())?;
         section(path, "engine", self.engine.validate())?;
         self.check_contact_chatter(path)?;
         section(path, "slip", self.slip.validate())?;
@@ -412,6 +427,105 @@ impl RobotSection {
             other => other.to_string(),
         }
     }
+}
+
+/// The `diff_drive_controller` parameters of `file` (the `[drive] controller` of `path`).
+fn read_controller(path: &Path, file: &Path) -> Result<DiffDriveParams> {
+    check_input_file(file).map_err(|m| Error::invalid(path, "drive.controller", m))?;
+    let text = read_text(file)?;
+    DiffDriveParams::parse(&text)
+        .map_err(|m| Error::invalid(path, "drive.controller", format!("{}: {m}", file.display())))
+}
+
+/// Bounds `t` by the controller's limits `c` (read from `file`); what changed, in words.
+fn bound_by_controller(c: &DiffDriveParams, file: &Path, t: &mut TrajectorySpec) -> Vec<String> {
+    use crate::trajectory::ProfileKind;
+    let name = file.display();
+    let mut notes = Vec::new();
+    let mut lower = |what: &str, field: &str, value: &mut f64, limit: Option<f64>, unit: &str| {
+        if let Some(l) = limit
+            && *value > l
+        {
+            let was = if value.is_finite() {
+                value.to_string()
+            } else {
+                "none".to_string()
+            };
+            notes.push(format!(
+                "{name}: {what} {l} {unit} bounds trajectory.{field} ({was} -> {l})"
+            ));
+            *value = l;
+        }
+    };
+    lower(
+        "linear.x.max_acceleration",
+        "accel_limit_mps2",
+        &mut t.accel_limit_mps2,
+        c.max_acceleration_mps2,
+        "m/s²",
+    );
+    if t.profile == ProfileKind::FrictionLimited {
+        let mut cap = t.max_speed_mps.unwrap_or(f64::INFINITY);
+        lower(
+            "linear.x.max_velocity",
+            "max_speed_mps",
+            &mut cap,
+            c.max_velocity_mps,
+            "m/s",
+        );
+        t.max_speed_mps = cap.is_finite().then_some(cap);
+        let mut yaw = t.max_yaw_rate_radps.unwrap_or(f64::INFINITY);
+        lower(
+            "angular.z.max_velocity",
+            "max_yaw_rate_radps",
+            &mut yaw,
+            c.max_yaw_rate_radps,
+            "rad/s",
+        );
+        t.max_yaw_rate_radps = yaw.is_finite().then_some(yaw);
+    } else {
+        lower(
+            "linear.x.max_velocity",
+            "cruise_speed_mps",
+            &mut t.cruise_speed_mps,
+            c.max_velocity_mps,
+            "m/s",
+        );
+        if let Some(j) = c.max_jerk_mps3 {
+            let mut jerk = t.jerk_limit_mps3.unwrap_or(f64::INFINITY);
+            lower(
+                "linear.x.max_jerk",
+                "jerk_limit_mps3",
+                &mut jerk,
+                Some(j),
+                "m/s³",
+            );
+            t.jerk_limit_mps3 = jerk.is_finite().then_some(jerk);
+        }
+        if c.max_yaw_rate_radps.is_some() {
+            notes.push(format!(
+                "{name}: angular.z.max_velocity bounds only a friction_limited profile (this one is {:?})",
+                t.profile
+            ));
+        }
+    }
+    if t.profile != ProfileKind::FrictionLimited && t.plan.as_ref().is_some_and(|p| p.t_s.is_some())
+    {
+        notes.push(format!(
+            "{name}: the plan keeps its own timing, which these limits do not change (profile = \"friction_limited\" times it within them)"
+        ));
+    }
+    if t.profile == ProfileKind::FrictionLimited && c.max_jerk_mps3.is_some() {
+        notes.push(format!(
+            "{name}: linear.x.max_jerk is not applied to a friction_limited profile"
+        ));
+    }
+    if c.max_yaw_accel_radps2.is_some() {
+        notes.push(format!(
+            "{name}: angular.z.max_acceleration is read but not applied"
+        ));
+    }
+    notes
 }
 
 /// `[friction]` resolved: μ on both sides, where it came from and, when identified, the
@@ -487,7 +601,11 @@ impl Scenario {
         let urdf_robot = file.robot.load(path, dir, &names, package_paths)?;
         let friction = file.friction.resolve(path, dir)?;
         file.validate_sections(path)?;
-        let trajectory = read_plan(path, dir, file.trajectory)?;
+        let mut trajectory = read_plan(path, dir, file.trajectory)?;
+        let controller = match &file.drive.controller {
+            Some(name) => Some(read_controller(path, &dir.join(name))?),
+            None => None,
+        };
         let mut s = Scenario {
             name,
             path: path.to_path_buf(),
@@ -501,6 +619,9 @@ impl Scenario {
             friction: friction.estimate,
             trajectory,
             model: file.model,
+            drive: file.drive,
+            controller: None,
+            drive_notes: Vec::new(),
             engine: file.engine,
             slip: file.slip,
             tolerances: file.tolerances,
@@ -508,6 +629,20 @@ impl Scenario {
             load_cell_path: friction.load_cell_path,
         };
         s.rebuild_robot()?;
+        if let (Some(c), Some(name)) = (controller, s.drive.controller.clone()) {
+            let file = dir.join(name);
+            trajectory = s.trajectory.clone();
+            s.drive_notes = bound_by_controller(&c, &file, &mut trajectory);
+            let p = s.urdf_robot.params();
+            s.drive_notes.extend(c.mismatches(
+                &file,
+                2.0 * p.half_track_m,
+                [s.urdf_robot.left.radius_m, s.urdf_robot.right.radius_m],
+            ));
+            section(path, "trajectory", trajectory.validate())?;
+            s.trajectory = trajectory;
+            s.controller = Some(c);
+        }
         Ok(s)
     }
 
@@ -516,9 +651,11 @@ impl Scenario {
         let p = self.payload;
         let r = self.urdf_robot.params().wheel_radius_m;
         bounds::payload(&p, r).map_err(|e| e.in_file(&self.path, ""))?;
-        let mut robot = self
-            .urdf_robot
-            .with_payload(p.mass_kg, Vector3::from(p.position_m));
+        let mut robot = self.drive.apply(
+            &self
+                .urdf_robot
+                .with_payload(p.mass_kg, Vector3::from(p.position_m)),
+        );
         if self.engine.isotropic_wheel_inertia {
             robot = robot.with_isotropic_wheels();
         }
