@@ -68,7 +68,7 @@ const HEAVY_MU: f64 = 0.65;
 const HEAVY_SPEED_MPS: f64 = 0.767;
 
 #[test]
-fn a_heavy_robot_with_its_com_behind_the_axle_holds_at_85_percent_of_critical_and_the_old_gains_lose_it()
+fn a_heavy_robot_with_its_com_behind_the_axle_holds_at_85_percent_of_critical_and_weak_gains_lose_it()
  {
     let dir = scratch("drive_heavy");
     let urdf = gallery("heavy_rear_com.urdf");
@@ -90,12 +90,29 @@ fn a_heavy_robot_with_its_com_behind_the_axle_holds_at_85_percent_of_critical_an
     let held = sum["comparison"]["max_path_divergence_m"].as_f64().unwrap();
     eprintln!("default gains: {held:.4} m off at worst, critical {critical:.3} m/s");
     assert!(held < 0.05, "{held}");
-    // The old fixed gains (kp 0.05, ki 0.5: the 10 kg robot's) weave off before any slip: a
-    // tracking verdict naming when the error passed the track, never SLIPS.
+    // The old fixed gains (kp 0.05, ki 0.5: the 10 kg robot's) let the robot weave: 0.21 m off
+    // at worst, 17 times the default's, which the scenario's 0.05 m bound catches as a
+    // disagreement, never as slip. (Before the engine's wheels rolled on their radius, issue 32,
+    // the same gains lost the path: 0.56 m.)
     let old = "pi_kp_nm_per_radps = 0.05\npi_ki_nm_per_rad = 0.5\n[tolerances]\nmax_path_divergence_m = 0.05\n";
     let (code, first, sum) = run_cli(
         &dir,
         &scenario(&urdf, HEAVY_MU, PAPER, HEAVY_SPEED_MPS, 0.3, old),
+    );
+    assert_eq!(code, Some(1), "{first}");
+    assert!(
+        first.contains("DISAGREE (max_path_divergence_m)") && !first.contains("SLIPS"),
+        "{first}"
+    );
+    let weave = sum["comparison"]["max_path_divergence_m"].as_f64().unwrap();
+    eprintln!("old gains: {weave:.3} m off at worst");
+    assert!(weave > 10.0 * held && weave > 0.1, "{weave} against {held}");
+    // Gains of 0.4 times those (kp 0.02, ki 0.2) lose it before any slip: a tracking verdict
+    // naming when the error passed the track, never SLIPS.
+    let weak = "pi_kp_nm_per_radps = 0.02\npi_ki_nm_per_rad = 0.2\n[tolerances]\nmax_path_divergence_m = 0.05\n";
+    let (code, first, sum) = run_cli(
+        &dir,
+        &scenario(&urdf, HEAVY_MU, PAPER, HEAVY_SPEED_MPS, 0.3, weak),
     );
     assert_eq!(code, Some(1), "{first}");
     assert!(
@@ -108,7 +125,7 @@ fn a_heavy_robot_with_its_com_behind_the_axle_holds_at_85_percent_of_critical_an
     let lost_s = path["engine_left_path_at"]["t_s"].as_f64().unwrap();
     assert!(first.contains(&format!("t = {lost_s:.3} s")), "{first}");
     let worst = sum["comparison"]["max_path_divergence_m"].as_f64().unwrap();
-    eprintln!("old gains: left the path (> {track} m) at {lost_s:.3} s, worst {worst:.3} m");
+    eprintln!("weak gains: left the path (> {track} m) at {lost_s:.3} s, worst {worst:.3} m");
     assert!(worst > track, "{worst}");
     // `engine_left_path` reads what happened, and fails.
     let g = gate(&sum, "engine_left_path");
