@@ -565,7 +565,7 @@ fn section_critical_speed(o: &mut String, base: &Scenario, predicted: Option<f64
     );
     let _ = writeln!(
         o,
-        "The slip criterion moves the engine's critical speed (fraction of V set to 0, so the threshold is the floor alone; model {}). Rolling without sliding, at {:.3} m/s, the engine's contact points already move at up to {:.1} mm/s (the soft contact lets a wheel sink and roll on a slightly smaller radius), {}:\n",
+        "The slip criterion moves the engine's critical speed (fraction of V set to 0, so the threshold is the floor alone; model {}). Rolling without sliding, at {:.3} m/s, the engine's contact points already move at up to {:.1} mm/s (the soft contact's creep under the moving load: a wheel's sinkage, which its grown ball makes up for at rest, changes with the load transfer), {}:\n",
         mps(predicted),
         0.9 * hint,
         1e3 * creep,
