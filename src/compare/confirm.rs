@@ -17,6 +17,11 @@ use super::Comparison;
 /// slip, not by a tenth of a second.
 pub const MAX_ONSET_DIFFERENCE_S: f64 = 0.1;
 
+/// Largest difference of the two engines' slide ends (the last step a wheel slid faster than
+/// the slip threshold, when both slide and both grip again), s: like the onset, the end is a
+/// threshold crossing of a slip speed, here a falling one.
+pub const MAX_SLIDE_END_DIFFERENCE_S: f64 = MAX_ONSET_DIFFERENCE_S;
+
 /// Least intersection-over-union of the two engines' slip time per wheel (when either slips).
 pub const MIN_SLIP_IOU: f64 = 0.7;
 
@@ -91,6 +96,8 @@ pub struct Confirmation {
     pub max_position_difference_m: f64,
     /// Each engine's final position error against the reference, m.
     pub final_position_error_m: [f64; 2],
+    /// Each engine's slide end (`comparison.engine_slide.to_s`), s, when it slid.
+    pub slide_end_s: [Option<f64>; 2],
     /// Each engine's stepping rate, steps per second of wall time.
     pub steps_per_s: [f64; 2],
     /// The gates.
@@ -238,8 +245,21 @@ pub fn confirm(
         final_diff,
         (MAX_FINAL_POSITION_DIFFERENCE_FRACTION * length_m).max(MIN_FINAL_POSITION_DIFFERENCE_M),
     ));
+    let slide_end_s = [ca, cb].map(|c| {
+        c.engine_slide
+            .filter(|sl| sl.grips_again && sl.to_s <= common_end_s)
+            .map(|sl| sl.to_s)
+    });
+    if let [Some(a), Some(b)] = slide_end_s {
+        gates.push(at_most(
+            "slide_end_difference_s".into(),
+            (b - a).abs(),
+            MAX_SLIDE_END_DIFFERENCE_S,
+        ));
+    }
     let agree = gates.iter().all(|g| g.pass);
     Confirmation {
+        slide_end_s,
         engines,
         engine_slip,
         wheels,

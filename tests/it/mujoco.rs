@@ -182,20 +182,21 @@ mod with_library {
         let cr = &ra["comparison"];
         // The closed form (no slip on a straight line at η ≤ 0.2) puts the robot on the
         // reference: what is left is creep, the contact point's drift inside the friction cone.
-        // Measured: rapier creeps 0.10 % of the distance rolled (3.0 mm of its 3.4 mm final
-        // error), MuJoCo 0.012 % (0.4 mm of 0.9 mm, impratio 10). So MuJoCo is the nearer to the
-        // closed form, and the two final errors differ by no more than the two creeps and 1 mm
-        // of start-up (the settle and the first steps of the ramp).
+        // Measured: MuJoCo creeps 0.012 % of the distance rolled (impratio 10); rapier, its balls
+        // grown by half their sinkage so that they roll on the URDF's radius (issue 32), less
+        // still (it crept 0.10 % on balls of the URDF's radius). Both end within 1 cm, and the
+        // two final errors differ by no more than the two creeps and 1 mm of start-up (the
+        // settle and the first steps of the ramp).
         let fm = f(cm, "/final_position_error_m");
         let fr = f(cr, "/final_position_error_m");
         let creep = |c: &serde_json::Value| f(c, "/slip/0/creep/distance_m");
-        assert!(fm < 0.01, "MuJoCo's final position error {fm} m");
-        assert!(fm <= fr, "MuJoCo {fm} m, rapier {fr} m");
+        let rolled = |c: &serde_json::Value| f(c, "/slip/0/creep/fraction_of_rolled");
+        assert!(fm < 0.01 && fr < 0.01, "final position errors: MuJoCo {fm} m, rapier {fr} m");
         assert!(
-            creep(cm) < 0.5 * creep(cr),
-            "MuJoCo creeps {} m, rapier {} m",
-            creep(cm),
-            creep(cr)
+            rolled(cm) < 2e-4 && rolled(cr) < 2e-4,
+            "creep: MuJoCo {}, rapier {} of the distance rolled",
+            rolled(cm),
+            rolled(cr)
         );
         assert_close(
             fm,
@@ -245,6 +246,52 @@ mod with_library {
         let b = summary(&out);
         assert_eq!(a["comparison"], b["comparison"]);
         assert_eq!(a["engine"]["consistency"], b["engine"]["consistency"]);
+    }
+
+    /// Issue 32: `sharp_s_bend` slides to the path's end on both engines (MuJoCo's sliding hop
+    /// is a wheel's flight after the slip onset, a remark, never an error): the span compared is
+    /// the whole run, the slides start within 10 ms and end within `MAX_SLIDE_END_DIFFERENCE_S`
+    /// (measured: rapier grips again at 2.755 s, MuJoCo at 2.661 s), and each robot ends about a
+    /// metre off the path's end (1.07 and 1.11 m). The loads while sliding and the final
+    /// positions (0.078 m apart, against 1 % of the 3.6 m path) still disagree: MuJoCo's hop
+    /// (docs/mujoco.md).
+    #[test]
+    fn sharp_s_bend_slides_to_the_end_on_both_engines() {
+        let dir = scratch("mujoco_sharp_slide");
+        let out = dir.join("o");
+        let o = cosim(
+            &["run", "--confirm", "scenarios/sharp_s_bend.toml", "--out", s(&out)],
+            &root(),
+        );
+        assert_eq!(o.status.code(), Some(1), "{}{}", stdout(&o), stderr(&o));
+        let sum = summary(&out);
+        let c = &sum["confirm"];
+        let samples = sum["trajectory"]["samples"].as_u64().unwrap() as f64;
+        let end = c["common_end_s"].as_f64().unwrap();
+        assert!(end > 0.001 * (samples - 2.0), "compared up to {end} s of {samples} samples");
+        let gate = |m: &str| {
+            c["gates"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .find(|g| g["metric"] == m)
+                .unwrap_or_else(|| panic!("no {m}: {c}"))
+                .clone()
+        };
+        for m in [
+            "engine_slip_same",
+            "slip_onset_difference_s_left",
+            "slip_onset_difference_s_right",
+            "slide_end_difference_s",
+        ] {
+            assert_eq!(gate(m)["pass"], true, "{m}: {c}");
+        }
+        let ends = c["final_position_error_m"].as_array().unwrap();
+        for e in ends {
+            let e = e.as_f64().unwrap();
+            assert!(e > 0.5 && e < 3.0, "{ends:?}");
+        }
+        assert_eq!(gate("normal_rms_difference_n_left")["pass"], false);
     }
 
     #[test]
@@ -315,7 +362,7 @@ mod with_library {
         );
         assert!(!failed.contains(&"engine_slip_same"), "{failed:?}");
         assert!(
-            stdout(&o).contains("DISAGREE: normal_rms_difference_n_left"),
+            stdout(&o).contains("DISAGREE: ") && stdout(&o).contains("normal_rms_difference_n_left = "),
             "{}",
             stdout(&o)
         );
