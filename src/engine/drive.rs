@@ -153,26 +153,32 @@ impl Sim {
         self.world.bodies[self.h.chassis].add_torque(reaction, true);
     }
 
+    /// The joint data of the wheel joint `h`, in either formulation.
+    fn joint_data_mut(&mut self, h: JointHandle) -> Option<&mut GenericJoint> {
+        match h {
+            JointHandle::Impulse(h) => self
+                .world
+                .impulse_joints
+                .get_mut(h, true)
+                .map(|j| &mut j.data),
+            JointHandle::Multibody(h) => self
+                .world
+                .multibody_joints
+                .get_mut(h)
+                .and_then(|(mb, link)| mb.link_mut(link))
+                .map(|l| &mut l.joint.data),
+        }
+    }
+
     /// Bounds each wheel joint's motor torque by `max_torque_nm` (N m; an infinite bound leaves
     /// the motor as it is).
     fn set_motor_max_torques(&mut self, max_torque_nm: [f64; 2]) {
-        for (h, max) in self.h.joints.iter().zip(max_torque_nm) {
+        let joints = self.h.joints;
+        for (h, max) in joints.into_iter().zip(max_torque_nm) {
             if max.is_infinite() {
                 continue;
             }
-            let joint = match *h {
-                JointHandle::Impulse(h) => self
-                    .world
-                    .impulse_joints
-                    .get_mut(h, true)
-                    .map(|j| &mut j.data),
-                JointHandle::Multibody(h) => self
-                    .world
-                    .multibody_joints
-                    .get_mut(h)
-                    .and_then(|(mb, link)| mb.link_mut(link))
-                    .map(|l| &mut l.joint.data),
-            };
+            let joint = self.joint_data_mut(h);
             if let Some(j) = joint {
                 j.set_motor_max_force(JointAxis::AngX, max);
             }
@@ -182,20 +188,9 @@ impl Sim {
     /// Sets the wheel joints' motors to track `speeds` (rad/s, relative to the chassis) with
     /// `damping` (N m per rad/s).
     pub(super) fn set_motor_targets(&mut self, speeds: [f64; 2], damping: f64) {
-        for (h, v) in self.h.joints.iter().zip(speeds) {
-            let joint = match *h {
-                JointHandle::Impulse(h) => self
-                    .world
-                    .impulse_joints
-                    .get_mut(h, true)
-                    .map(|j| &mut j.data),
-                JointHandle::Multibody(h) => self
-                    .world
-                    .multibody_joints
-                    .get_mut(h)
-                    .and_then(|(mb, link)| mb.link_mut(link))
-                    .map(|l| &mut l.joint.data),
-            };
+        let joints = self.h.joints;
+        for (h, v) in joints.into_iter().zip(speeds) {
+            let joint = self.joint_data_mut(h);
             if let Some(j) = joint {
                 j.set_motor_velocity(JointAxis::AngX, v, damping);
             }
