@@ -118,7 +118,13 @@ fn run(file: &Path, out: Option<PathBuf>, force: bool) -> crate::Result<Outcome>
         println!(
             "  engine at {:.2}x: {} (path {}, model max η {:.3}, final error {:.4} m){}{tips}",
             c.scale,
-            if c.engine_slips { "slips" } else { "holds" },
+            if c.outcome == "TIPS" {
+                "tips"
+            } else if c.engine_slips {
+                "slips"
+            } else {
+                "holds"
+            },
             c.outcome,
             c.model_max_eta,
             c.final_position_error_m,

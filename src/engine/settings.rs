@@ -113,7 +113,7 @@ pub(crate) fn split_plan(k: usize, substeps: usize) -> (usize, usize) {
         (1, substeps)
     } else if k < substeps {
         let steps = (k..=substeps)
-            .find(|d| substeps % d == 0)
+            .find(|d| substeps.is_multiple_of(*d))
             .unwrap_or(substeps);
         (steps, substeps / steps)
     } else {

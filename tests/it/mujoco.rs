@@ -191,7 +191,10 @@ mod with_library {
         let fr = f(cr, "/final_position_error_m");
         let creep = |c: &serde_json::Value| f(c, "/slip/0/creep/distance_m");
         let rolled = |c: &serde_json::Value| f(c, "/slip/0/creep/fraction_of_rolled");
-        assert!(fm < 0.01 && fr < 0.01, "final position errors: MuJoCo {fm} m, rapier {fr} m");
+        assert!(
+            fm < 0.01 && fr < 0.01,
+            "final position errors: MuJoCo {fm} m, rapier {fr} m"
+        );
         assert!(
             rolled(cm) < 2e-4 && rolled(cr) < 2e-4,
             "creep: MuJoCo {}, rapier {} of the distance rolled",
@@ -260,7 +263,13 @@ mod with_library {
         let dir = scratch("mujoco_sharp_slide");
         let out = dir.join("o");
         let o = cosim(
-            &["run", "--confirm", "scenarios/sharp_s_bend.toml", "--out", s(&out)],
+            &[
+                "run",
+                "--confirm",
+                "scenarios/sharp_s_bend.toml",
+                "--out",
+                s(&out),
+            ],
             &root(),
         );
         assert_eq!(o.status.code(), Some(1), "{}{}", stdout(&o), stderr(&o));
@@ -268,7 +277,10 @@ mod with_library {
         let c = &sum["confirm"];
         let samples = sum["trajectory"]["samples"].as_u64().unwrap() as f64;
         let end = c["common_end_s"].as_f64().unwrap();
-        assert!(end > 0.001 * (samples - 2.0), "compared up to {end} s of {samples} samples");
+        assert!(
+            end > 0.001 * (samples - 2.0),
+            "compared up to {end} s of {samples} samples"
+        );
         let gate = |m: &str| {
             c["gates"]
                 .as_array()
@@ -362,7 +374,8 @@ mod with_library {
         );
         assert!(!failed.contains(&"engine_slip_same"), "{failed:?}");
         assert!(
-            stdout(&o).contains("DISAGREE: ") && stdout(&o).contains("normal_rms_difference_n_left = "),
+            stdout(&o).contains("DISAGREE: ")
+                && stdout(&o).contains("normal_rms_difference_n_left = "),
             "{}",
             stdout(&o)
         );

@@ -1,6 +1,6 @@
 //! `cosim profile`: the friction-limited speed profile, its limits, and the engine's check.
 
-use crate::common::{cosim, root, s, scratch, stderr, stdout, write};
+use crate::common::{cosim, gallery, root, s, scratch, stderr, stdout, write};
 
 fn json(path: &std::path::Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
@@ -119,4 +119,38 @@ fn a_wheel_speed_limit_in_the_urdf_caps_the_profile() {
             r[0]
         );
     }
+}
+
+/// Issue 32: a check that tips is that check's result, and the other is kept. A TurtleBot
+/// 4-like robot's friction-limited profile (its casters kept loaded) holds at 1×; at 1.15× its
+/// ramps (1.32 times the acceleration) lift the front caster and the engine's robot pitches
+/// onto its wheels: `tips`, with where, and the command still answers (exit 0: friction never
+/// binds on this straight, so there is nothing for the engine to confirm).
+#[test]
+fn a_profile_check_that_tips_is_its_result_and_the_other_is_kept() {
+    let dir = scratch("profile_tips");
+    let f = write(
+        &dir,
+        "tb4.toml",
+        &format!(
+            "name = \"tb4\"\n[robot]\nurdf = \"{}\"\n[friction]\nmu = 0.355\n[trajectory]\npoints_m = [[0.0, 0.0], [0.5, 0.0], [1.0, 0.0], [1.5, 0.0], [2.0, 0.0]]\ncruise_speed_mps = 0.5\naccel_limit_mps2 = 1.0\n[engine]\ndrive = \"feedforward_pi\"\n",
+            s(&gallery("turtlebot4_like.urdf"))
+        ),
+    );
+    let o = cosim(&["profile", s(&f), "--out", s(&dir.join("out"))], &dir);
+    let text = format!("{}{}", stdout(&o), stderr(&o));
+    assert_eq!(o.status.code(), Some(0), "{text}");
+    assert!(
+        text.contains("engine at 1.00x: holds (path HOLDS"),
+        "{text}"
+    );
+    assert!(
+        text.contains("engine at 1.15x: tips (path TIPS")
+            && text.contains("the engine's robot lifts the casters at t = "),
+        "{text}"
+    );
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("out/profile.json")).unwrap())
+            .unwrap();
+    assert_eq!(json["engine_checks"][1]["outcome"], "TIPS", "{json}");
 }
