@@ -60,6 +60,45 @@ pub(super) fn resolve(uri: &str, urdf_dir: &Path, roots: &[PathBuf]) -> Option<P
     path.is_file().then_some(path)
 }
 
+thread_local! {
+    /// Whether this thread is inside [`guarded`] (its panics are the file's error, not news).
+    static IN_GUARD: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// Runs the mesh parser `parse` of the file `path` (format `format`) so that a panic inside it,
+/// ours or a dependency's (mesh-loader's COLLADA reader indexes its sources unchecked), becomes
+/// the file's error instead of the process's end; the panic's message is kept, and the default
+/// panic report is not printed for it. Every call into a mesh parser goes through here.
+fn guarded<T>(
+    path: &Path,
+    format: &str,
+    parse: impl FnOnce() -> Result<T, String>,
+) -> Result<T, String> {
+    static QUIET_HOOK: std::sync::Once = std::sync::Once::new();
+    QUIET_HOOK.call_once(|| {
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if !IN_GUARD.with(|g| g.get()) {
+                previous(info);
+            }
+        }));
+    });
+    IN_GUARD.with(|g| g.set(true));
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(parse));
+    IN_GUARD.with(|g| g.set(false));
+    result.unwrap_or_else(|panic| {
+        let why = panic
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| panic.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "no message".into());
+        Err(format!(
+            "the {format} parser failed on {} ({why})",
+            path.display()
+        ))
+    })
+}
+
 /// The mesh formats cosim can draw (rerun's `Asset3D`).
 pub(super) fn drawable(path: &Path) -> bool {
     extension(path).is_some_and(|e| matches!(e.as_str(), "stl" | "obj" | "gltf" | "glb"))
@@ -76,8 +115,11 @@ pub(super) fn vertices(path: &Path) -> Result<Vec<Vector3<f64>>, String> {
     let bytes = crate::error::read_bytes(path).map_err(|e| e.to_string())?;
     let in_file = |e: String| format!("{}: {e}", path.display());
     let out = match extension(path).as_deref() {
-        Some("stl") => stl_vertices(&bytes).map_err(in_file)?,
-        Some("obj") => obj_vertices(&String::from_utf8_lossy(&bytes)).map_err(in_file)?,
+        Some("stl") => guarded(path, "STL", || stl_vertices(&bytes)).map_err(in_file)?,
+        Some("obj") => guarded(path, "OBJ", || {
+            obj_vertices(&String::from_utf8_lossy(&bytes))
+        })
+        .map_err(in_file)?,
         Some("dae") => collada(path, &bytes)?
             .0
             .into_iter()
@@ -165,10 +207,13 @@ pub(super) type Triangles = (Vec<[f32; 3]>, Vec<[u32; 3]>);
 /// The triangles of a COLLADA file: vertices (its `<unit>` applied by `mesh-loader`, a `Y_UP` or
 /// `X_UP` file turned to z up as ROS viewers do), triangles. An error names the file.
 pub(super) fn collada(path: &Path, bytes: &[u8]) -> Result<Triangles, String> {
-    let scene = mesh_loader::Loader::default()
-        .merge_meshes(true)
-        .load_collada_from_slice(bytes, path)
-        .map_err(|e| format!("{}: not a readable COLLADA file: {e}", path.display()))?;
+    let scene = guarded(path, "COLLADA", || {
+        mesh_loader::Loader::default()
+            .merge_meshes(true)
+            .load_collada_from_slice(bytes, path)
+            .map_err(|e| e.to_string())
+    })
+    .map_err(|e| format!("{}: not a readable COLLADA file: {e}", path.display()))?;
     let mut vertices = Vec::new();
     let mut triangles = Vec::new();
     for m in scene.meshes {

@@ -325,3 +325,57 @@ fn a_path_longer_than_a_kilometre_stays_on_the_ground() {
     );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
 }
+
+/// Issue 36 item 3: a COLLADA `<p>` index past its source (999999999) made mesh-loader panic.
+/// Every mesh parser runs guarded: the panic becomes the file's error. As a visual (and the
+/// bumper's collision) it is a warning naming the file and the parser's failure, exit 0; as a
+/// wheel's collision it is exit 2 naming the field and the file; never a panic.
+#[test]
+fn a_mesh_parsers_panic_is_the_files_error() {
+    let dir = scratch("reliability_dae_index");
+    std::fs::create_dir_all(dir.join("meshes")).unwrap();
+    let gallery_dir = root().join("urdf/gallery");
+    let urdf = std::fs::read_to_string(gallery_dir.join("dae_visuals.urdf")).unwrap();
+    std::fs::copy(
+        gallery_dir.join("meshes/body.dae"),
+        dir.join("meshes/body.dae"),
+    )
+    .unwrap();
+    let bumper = std::fs::read_to_string(gallery_dir.join("meshes/bumper.dae")).unwrap();
+    assert!(bumper.contains("<p>2 6 7"), "the gallery bumper changed");
+    std::fs::write(
+        dir.join("meshes/bumper.dae"),
+        bumper.replacen("<p>2 6 7", "<p>999999999 6 7", 1),
+    )
+    .unwrap();
+    std::fs::write(dir.join("visual.urdf"), &urdf).unwrap();
+    let o = cosim(&["inspect", "visual.urdf"], &dir);
+    let text = format!("{}{}", stdout(&o), stderr(&o));
+    assert_eq!(o.status.code(), Some(0), "{text}");
+    assert!(
+        text.contains("bumper.dae: not a readable COLLADA file: the COLLADA parser failed on")
+            && !text.contains("panicked"),
+        "{text}"
+    );
+    let start = urdf.find("<link name=\"left_wheel\">").unwrap();
+    let end = start + urdf[start..].find("</link>").unwrap();
+    let wheel = urdf[start..end].replace(
+        "<collision>\n      <origin rpy=\"1.5707963267948966 0 0\"/>\n      <geometry><cylinder radius=\"0.036\" length=\"0.02\"/></geometry>\n    </collision>",
+        "<collision>\n      <geometry><mesh filename=\"meshes/bumper.dae\"/></geometry>\n    </collision>",
+    );
+    assert!(wheel.contains("bumper.dae"), "the gallery wheel changed");
+    std::fs::write(
+        dir.join("wheel.urdf"),
+        format!("{}{}{}", &urdf[..start], wheel, &urdf[end..]),
+    )
+    .unwrap();
+    let o = cosim(&["inspect", "wheel.urdf"], &dir);
+    refused(
+        &o,
+        &[
+            "'left_wheel'.collision[0].geometry.mesh",
+            "bumper.dae",
+            "the COLLADA parser failed",
+        ],
+    );
+}
