@@ -194,3 +194,46 @@ fn read_bounded(path: &Path, max: u64) -> Result<Vec<u8>> {
     }
     Ok(bytes)
 }
+
+thread_local! {
+    /// Whether this thread is inside [`parse_guarded`] (its panics are a file's error, not news).
+    static IN_GUARD: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// How a guarded parse failed: with the parser's own error, or by a panic inside it (its
+/// message).
+pub(crate) enum Guarded<E> {
+    Failed(E),
+    Panicked(String),
+}
+
+/// Runs a parser of untrusted input so that a panic inside it, ours or a dependency's, becomes
+/// an error of the input ([`Guarded::Panicked`] with the panic's message) instead of the
+/// process's end; the default panic report is not printed for it (a panic hook installed once
+/// stays quiet on a thread inside a guard and reports every other panic as before).
+pub(crate) fn parse_guarded<T, E>(
+    parse: impl FnOnce() -> std::result::Result<T, E>,
+) -> std::result::Result<T, Guarded<E>> {
+    static QUIET_HOOK: std::sync::Once = std::sync::Once::new();
+    QUIET_HOOK.call_once(|| {
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if !IN_GUARD.with(|g| g.get()) {
+                previous(info);
+            }
+        }));
+    });
+    let was = IN_GUARD.with(|g| g.replace(true));
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(parse));
+    IN_GUARD.with(|g| g.set(was));
+    match result {
+        Ok(r) => r.map_err(Guarded::Failed),
+        Err(panic) => Err(Guarded::Panicked(
+            panic
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| panic.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "no message".into()),
+        )),
+    }
+}

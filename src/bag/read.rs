@@ -54,7 +54,16 @@ struct Scan {
 /// `geometry_msgs/msg/TwistStamped` gives [`BagMotion::Twists`], one sample per message.
 pub fn read(file: &Path, topic: &str) -> Result<BagMotion> {
     let bytes = read_file(file)?;
-    let scan = scan(file, &bytes, topic)?;
+    let bad = |message: String| Error::invalid(file, FILE_FIELD, message);
+    chunks_within_bound(&bytes).map_err(bad)?;
+    // The MCAP reader trusts what a chunk declares (a chunk that expands past its declared size
+    // made it panic): a panic inside it is this file's error.
+    let scan = crate::error::parse_guarded(|| scan(file, &bytes, topic)).map_err(|e| match e {
+        crate::error::Guarded::Failed(e) => e,
+        crate::error::Guarded::Panicked(why) => bad(format!(
+            "the MCAP file is corrupt: its reader failed on it ({why}); a chunk expands past the size it declares?"
+        )),
+    })?;
     let bad = |message: String| Error::invalid(file, FILE_FIELD, message);
     let wanted: Vec<(&u16, &Channel)> = scan
         .channels
@@ -197,6 +206,52 @@ fn list_topics(scan: &Scan) -> String {
         })
         .collect();
     format!("it holds {}", items.join(", "))
+}
+
+/// MCAP's chunk record opcode.
+const CHUNK_OPCODE: u8 = 0x06;
+
+/// MCAP's footer record opcode (the last record).
+const FOOTER_OPCODE: u8 = 0x02;
+
+/// Checks, before the MCAP reader sees them, that no top-level chunk of `bytes` declares more
+/// uncompressed bytes than cosim's input bound: the reader sizes its work by what a chunk
+/// declares, and one declaring 4 GiB, or 2⁴⁰ bytes, kept it spinning. The error names the chunk
+/// (its byte offset) and its declared size. A file whose records cannot be walked is left to
+/// the reader, which names what is wrong.
+fn chunks_within_bound(bytes: &[u8]) -> std::result::Result<(), String> {
+    let u64_at = |at: usize| -> Option<u64> {
+        bytes
+            .get(at..at.checked_add(8)?)
+            .map(|b| u64::from_le_bytes(b.try_into().expect("8 bytes")))
+    };
+    let mut at = mcap::MAGIC.len();
+    let mut chunk = 0usize;
+    while let (Some(&opcode), Some(len)) = (bytes.get(at), u64_at(at + 1)) {
+        let content = at + 9;
+        if opcode == CHUNK_OPCODE {
+            // message_start_time, message_end_time, then uncompressed_size.
+            if let Some(declared) = u64_at(content + 16)
+                && declared > MAX_BINARY_INPUT_BYTES
+            {
+                return Err(format!(
+                    "chunk {chunk} (at byte {at}) declares {declared} bytes uncompressed, above cosim's bound of {MAX_BINARY_INPUT_BYTES} bytes for an input"
+                ));
+            }
+            chunk += 1;
+        }
+        if opcode == FOOTER_OPCODE {
+            break;
+        }
+        match usize::try_from(len)
+            .ok()
+            .and_then(|l| content.checked_add(l))
+        {
+            Some(next) if next <= bytes.len() => at = next,
+            _ => break,
+        }
+    }
+    Ok(())
 }
 
 /// Scans the whole MCAP `bytes`, keeping every schema and channel, counting every channel's

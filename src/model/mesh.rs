@@ -60,42 +60,20 @@ pub(super) fn resolve(uri: &str, urdf_dir: &Path, roots: &[PathBuf]) -> Option<P
     path.is_file().then_some(path)
 }
 
-thread_local! {
-    /// Whether this thread is inside [`guarded`] (its panics are the file's error, not news).
-    static IN_GUARD: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
-}
-
-/// Runs the mesh parser `parse` of the file `path` (format `format`) so that a panic inside it,
-/// ours or a dependency's (mesh-loader's COLLADA reader indexes its sources unchecked), becomes
-/// the file's error instead of the process's end; the panic's message is kept, and the default
-/// panic report is not printed for it. Every call into a mesh parser goes through here.
+/// Runs the mesh parser `parse` of the file `path` (format `format`) through
+/// [`crate::error::parse_guarded`]: a panic inside it, ours or a dependency's (mesh-loader's
+/// COLLADA reader indexes its sources unchecked), is the file's error. Every call into a mesh
+/// parser goes through here.
 fn guarded<T>(
     path: &Path,
     format: &str,
     parse: impl FnOnce() -> Result<T, String>,
 ) -> Result<T, String> {
-    static QUIET_HOOK: std::sync::Once = std::sync::Once::new();
-    QUIET_HOOK.call_once(|| {
-        let previous = std::panic::take_hook();
-        std::panic::set_hook(Box::new(move |info| {
-            if !IN_GUARD.with(|g| g.get()) {
-                previous(info);
-            }
-        }));
-    });
-    IN_GUARD.with(|g| g.set(true));
-    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(parse));
-    IN_GUARD.with(|g| g.set(false));
-    result.unwrap_or_else(|panic| {
-        let why = panic
-            .downcast_ref::<&str>()
-            .map(|s| s.to_string())
-            .or_else(|| panic.downcast_ref::<String>().cloned())
-            .unwrap_or_else(|| "no message".into());
-        Err(format!(
-            "the {format} parser failed on {} ({why})",
-            path.display()
-        ))
+    crate::error::parse_guarded(parse).map_err(|e| match e {
+        crate::error::Guarded::Failed(e) => e,
+        crate::error::Guarded::Panicked(why) => {
+            format!("the {format} parser failed on {} ({why})", path.display())
+        }
     })
 }
 

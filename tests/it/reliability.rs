@@ -379,3 +379,89 @@ fn a_mesh_parsers_panic_is_the_files_error() {
         ],
     );
 }
+
+/// An MCAP file of one chunk (`uncompressed_size` declared, `compression`, `records` its bytes),
+/// as a hostile writer makes it: the magic, a header, the chunk, a footer, the magic.
+fn one_chunk_mcap(uncompressed_size: u64, compression: &str, records: &[u8]) -> Vec<u8> {
+    fn record(op: u8, content: &[u8]) -> Vec<u8> {
+        let mut r = vec![op];
+        r.extend((content.len() as u64).to_le_bytes());
+        r.extend(content);
+        r
+    }
+    fn string(s: &str) -> Vec<u8> {
+        let mut r = (s.len() as u32).to_le_bytes().to_vec();
+        r.extend(s.as_bytes());
+        r
+    }
+    let magic = b"\x89MCAP0\r\n";
+    let mut chunk = Vec::new();
+    chunk.extend(0u64.to_le_bytes());
+    chunk.extend(0u64.to_le_bytes());
+    chunk.extend(uncompressed_size.to_le_bytes());
+    chunk.extend(0u32.to_le_bytes());
+    chunk.extend(string(compression));
+    chunk.extend((records.len() as u64).to_le_bytes());
+    chunk.extend(records);
+    let mut footer = vec![0u8; 20];
+    footer.truncate(20);
+    let mut out = magic.to_vec();
+    out.extend(record(0x01, &[string(""), string("hostile")].concat()));
+    out.extend(record(0x06, &chunk));
+    out.extend(record(0x02, &footer));
+    out.extend(magic);
+    out
+}
+
+/// A zstd frame of `blocks` RLE blocks of 128 KiB of zeros each (no content size declared):
+/// 8192 of them expand 32 KiB into 1 GiB.
+fn zstd_zeros(blocks: usize) -> Vec<u8> {
+    let mut f = vec![0x28, 0xB5, 0x2F, 0xFD, 0x00, 0x38];
+    for k in 0..blocks {
+        let last = u32::from(k + 1 == blocks);
+        let header = last | (1 << 1) | ((128 * 1024) << 3);
+        f.extend(&header.to_le_bytes()[..3]);
+        f.push(0);
+    }
+    f
+}
+
+/// Issue 36 items 1 and 2: a bag chunk that declares 2⁴⁰ (or 4 GiB) uncompressed bytes kept
+/// the MCAP reader spinning, and a zstd chunk that declares 1 KiB and expands to 1 GiB made it
+/// panic. cosim walks the chunks first and refuses one that declares more than its input bound
+/// (exit 2 naming the file and the chunk), and a panic inside the reader is the file's error:
+/// exit 2, at once, never a panic.
+#[test]
+fn a_bag_chunk_that_lies_about_its_size_is_refused_at_once() {
+    let dir = scratch("reliability_mcap_chunks");
+    for (name, bytes, needles) in [
+        (
+            "huge.mcap",
+            one_chunk_mcap(1 << 40, "", &[]),
+            vec![
+                "huge.mcap",
+                "chunk 0",
+                "declares 1099511627776 bytes uncompressed",
+            ],
+        ),
+        (
+            "four_gib.mcap",
+            one_chunk_mcap(4 << 30, "zstd", &zstd_zeros(1)),
+            vec!["four_gib.mcap", "declares 4294967296 bytes uncompressed"],
+        ),
+        (
+            "bomb.mcap",
+            one_chunk_mcap(1024, "zstd", &zstd_zeros(8192)),
+            vec!["bomb.mcap", "trajectory.file", "its reader failed on it"],
+        ),
+    ] {
+        std::fs::write(dir.join(name), bytes).unwrap();
+        let text = format!(
+            "name = \"bag\"\n[robot]\nurdf = {:?}\n[friction]\nmu = 0.355\n[trajectory]\nfile = \"{name}\"\ntopic = \"/cmd_vel\"\n",
+            urdf().to_str().unwrap()
+        );
+        let f = write(&dir, &format!("{name}.toml"), &text);
+        let o = cosim_within(&["run", s(&f), "--out", s(&dir.join("out"))], &dir, 60);
+        refused(&o, &needles);
+    }
+}
