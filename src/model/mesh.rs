@@ -33,6 +33,37 @@ pub(super) fn leaves_package(uri: &str) -> bool {
     pkg.is_empty() || !plain(Path::new(pkg)) || !plain(Path::new(inner))
 }
 
+/// Whether `file` is still inside the folder `package` once every link on the way is resolved:
+/// a `package://` mesh that is a link to a file outside its package (which would put any file
+/// the process can read into a recording) does not resolve.
+fn stays_inside(file: &Path, package: &Path) -> bool {
+    match (file.canonicalize(), package.canonicalize()) {
+        (Ok(f), Ok(p)) => f.starts_with(p),
+        _ => false,
+    }
+}
+
+/// Why a `package://` URI that [`resolve`] does not resolve was not opened, if it names a file
+/// that is there but outside its package: `..` or a root in it, or a link out of the package.
+/// `None`: the file is just not there.
+pub(super) fn refused_why(uri: &str, roots: &[PathBuf]) -> Option<String> {
+    if leaves_package(uri) {
+        return Some(format!(
+            "'{uri}' leaves its package's folder ('..' or a root inside a package:// URI): cosim opens no file outside a package"
+        ));
+    }
+    let (pkg, inner) = uri.strip_prefix("package://")?.split_once('/')?;
+    let link = roots.iter().find_map(|root| {
+        [root.join(pkg).join(inner), root.join(inner)]
+            .into_iter()
+            .find(|p| p.is_file())
+    })?;
+    Some(format!(
+        "'{uri}' ({}) is a link to a file outside its package: cosim opens no file outside a package",
+        link.display()
+    ))
+}
+
 /// The file a mesh URI names, if it exists. `package://PKG/REST` is looked up as `ROOT/PKG/REST`
 /// and, for a root that is itself the package folder, `ROOT/REST` (never outside the package:
 /// see [`leaves_package`]); `file://` is an absolute path; anything else is relative to the
@@ -44,13 +75,14 @@ pub(super) fn resolve(uri: &str, urdf_dir: &Path, roots: &[PathBuf]) -> Option<P
     if let Some(rest) = uri.strip_prefix("package://") {
         let (pkg, inner) = rest.split_once('/')?;
         return roots.iter().find_map(|root| {
-            let nested = root.join(pkg).join(inner);
+            let package = root.join(pkg);
+            let nested = package.join(inner);
             if nested.is_file() {
-                return Some(nested);
+                return stays_inside(&nested, &package).then_some(nested);
             }
             let own = root.file_name().is_some_and(|n| n == pkg);
             let direct = root.join(inner);
-            (own && direct.is_file()).then_some(direct)
+            (own && direct.is_file() && stays_inside(&direct, root)).then_some(direct)
         });
     }
     let path = match uri.strip_prefix("file://") {

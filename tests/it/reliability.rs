@@ -465,3 +465,43 @@ fn a_bag_chunk_that_lies_about_its_size_is_refused_at_once() {
         refused(&o, &needles);
     }
 }
+
+/// Issue 36 item 4: a `package://` visual that is a link to a file outside its package was read
+/// and its bytes copied into the recording. A package-relative path must stay inside its
+/// package once links are resolved: the visual is not opened, and the warning says why.
+#[test]
+fn a_package_mesh_that_links_out_of_its_package_is_not_read() {
+    let dir = scratch("rel_package_link");
+    let meshes = dir.join("pkgs/gallery_description/meshes");
+    std::fs::create_dir_all(&meshes).unwrap();
+    std::fs::create_dir_all(dir.join("secret")).unwrap();
+    std::fs::copy(
+        root().join("urdf/gallery/meshes/deck.stl"),
+        dir.join("secret/base.stl"),
+    )
+    .unwrap();
+    std::os::unix::fs::symlink(dir.join("secret/base.stl"), meshes.join("base.stl")).unwrap();
+    // A link that stays inside the package is read as before.
+    std::fs::copy(
+        root().join("urdf/gallery/meshes/deck.stl"),
+        meshes.join("lds_real.stl"),
+    )
+    .unwrap();
+    std::os::unix::fs::symlink(meshes.join("lds_real.stl"), meshes.join("lds.stl")).unwrap();
+    let urdf = root().join("urdf/gallery/ros_box_caster.urdf");
+    let o = cosim(
+        &["inspect", s(&urdf), "--package-path", s(&dir.join("pkgs"))],
+        &dir,
+    );
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(0), "{err}");
+    assert!(
+        err.contains("'package://gallery_description/meshes/base.stl'")
+            && err.contains("is a link to a file outside its package"),
+        "{err}"
+    );
+    assert!(
+        !err.contains("meshes/lds.stl"),
+        "the link inside the package is read: {err}"
+    );
+}

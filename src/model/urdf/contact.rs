@@ -179,11 +179,8 @@ impl Converter<'_> {
         scale: Vector3<f64>,
     ) -> Result<Option<Lowest>> {
         let Some(file) = mesh::resolve(filename, self.urdf_dir(), &self.roots) else {
-            if mesh::leaves_package(filename) {
-                return Err(self.err(
-                    format!("{field}.mesh"),
-                    format!("'{filename}' leaves its package's folder ('..' or a root inside a package:// URI): cosim opens no file outside a package"),
-                ));
+            if let Some(why) = mesh::refused_why(filename, &self.roots) {
+                return Err(self.err(format!("{field}.mesh"), why));
             }
             return Err(self.err(
                 format!("{field}.mesh"),

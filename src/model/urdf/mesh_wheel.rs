@@ -50,6 +50,9 @@ impl Converter<'_> {
         let field = format!("link '{link}'.collision[{k}].geometry.mesh");
         let scale = check_scale(scale).map_err(|e| self.err(format!("{field}.scale"), e))?;
         let Some(file) = mesh::resolve(filename, self.urdf_dir(), &self.roots) else {
+            if let Some(why) = mesh::refused_why(filename, &self.roots) {
+                return Err(self.err(format!("{field}.filename"), why));
+            }
             return Err(self.err(
                 format!("{field}.filename"),
                 format!(

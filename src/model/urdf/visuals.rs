@@ -169,7 +169,10 @@ impl Converter<'_> {
             urdf_rs::Geometry::Mesh { filename, scale } => {
                 let scale_xyz = scale.map_or([1.0; 3], |s| s.0);
                 match mesh::resolve(filename, self.urdf_dir(), &self.roots) {
-                    None => return Err(format!("'{filename}' not found")),
+                    None => {
+                        return Err(mesh::refused_why(filename, &self.roots)
+                            .unwrap_or_else(|| format!("'{filename}' not found")));
+                    }
                     Some(path) if mesh::drawable(&path) => Shape::Mesh {
                         path,
                         scale: scale_xyz,
