@@ -443,8 +443,28 @@ impl AppendFile {
             .create(true)
             .append(true)
             .open(path)
-            .and_then(|mut f| f.write_all(body.as_bytes()))
+            .and_then(|mut f| {
+                // A file whose last line has no newline would glue the first appended line
+                // onto it.
+                if !ends_with_newline_or_empty(path) {
+                    f.write_all(b"\n")?;
+                }
+                f.write_all(body.as_bytes())
+            })
             .map_err(|e| Error::write(path, e))
+    }
+}
+
+/// Whether the file at `path` is empty (or absent) or its last byte is a newline.
+fn ends_with_newline_or_empty(path: &Path) -> bool {
+    use std::io::{Read, Seek, SeekFrom};
+    let Ok(mut f) = std::fs::File::open(path) else {
+        return true;
+    };
+    let mut last = [0u8; 1];
+    match f.seek(SeekFrom::End(-1)) {
+        Ok(_) => f.read_exact(&mut last).map_or(true, |()| last[0] == b'\n'),
+        Err(_) => true,
     }
 }
 

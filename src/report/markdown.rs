@@ -203,7 +203,7 @@ fn prediction(o: &mut String, res: &RunResult) {
 fn slip(o: &mut String, res: &RunResult) {
     let _ = writeln!(
         o,
-        "\n## Slip: predicted vs engine\n\n| wheel | predicted | engine | IoU | onset error | missed | false | max slip speed |\n|---|---|---|---|---|---|---|---|"
+        "\n## Slip: predicted vs engine\n\n| wheel | predicted | engine | IoU | onset error | missed | false | max slip speed | creep below the threshold |\n|---|---|---|---|---|---|---|---|---|"
     );
     for sc in &res.comparison.slip {
         let _ = writeln!(

@@ -505,3 +505,47 @@ fn a_package_mesh_that_links_out_of_its_package_is_not_read() {
         "the link inside the package is read: {err}"
     );
 }
+
+/// Issue 36 items 8 and 9: `report.md`'s slip table has as many cells in its header as in its
+/// rows, and `check --summary-md F` on a file F whose last line has no newline starts its table
+/// on a line of its own.
+#[test]
+fn the_slip_table_and_an_appended_summary_keep_their_rows() {
+    let dir = scratch("rel_tables");
+    let f = write(&dir, "t.toml", &tiny_text(""));
+    let o = cosim(&["run", s(&f), "--out", s(&dir.join("out"))], &dir);
+    assert_eq!(o.status.code(), Some(0), "{}{}", stdout(&o), stderr(&o));
+    let report = std::fs::read_to_string(dir.join("out/report.md")).unwrap();
+    let table: Vec<&str> = report
+        .lines()
+        .skip_while(|l| !l.starts_with("## Slip: predicted vs engine"))
+        .skip(2)
+        .take_while(|l| l.starts_with('|'))
+        .collect();
+    assert!(table.len() >= 4, "{report}");
+    let cells = |l: &str| l.matches('|').count();
+    for row in &table {
+        assert_eq!(cells(row), cells(table[0]), "{row} against {}", table[0]);
+    }
+    let md = dir.join("summary.md");
+    std::fs::write(&md, "# my CI summary\nno newline at the end").unwrap();
+    let o = cosim(
+        &[
+            "check",
+            s(&f),
+            "--out",
+            s(&dir.join("check")),
+            "--summary-md",
+            s(&md),
+        ],
+        &dir,
+    );
+    assert_eq!(o.status.code(), Some(0), "{}{}", stdout(&o), stderr(&o));
+    let text = std::fs::read_to_string(&md).unwrap();
+    // The user's last line stays whole, and the table follows it.
+    assert!(text.lines().any(|l| l == "no newline at the end"), "{text}");
+    assert!(
+        text.len() > "# my CI summary\nno newline at the end\n".len() + 20,
+        "{text}"
+    );
+}
