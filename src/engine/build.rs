@@ -140,8 +140,6 @@ pub(super) struct Sim {
     pub(super) rapier_steps: u64,
     /// Each wheel's settled sinkage into the ground on a first build of the robot, m.
     pub(super) sinkage_m: [f64; 2],
-    /// The last rapier step's length, s (0 before the first).
-    pub(super) last_rapier_step_s: f64,
     /// How many rapier steps the last step took.
     pub(super) split: usize,
     /// The solver substeps of a whole step (`engine.solver_iterations`).
@@ -235,6 +233,16 @@ impl Sim {
         sim
     }
 
+    /// The colliders that touch the ground: each wheel's, then each caster's (the order of
+    /// [`Sim::split_contacts`]).
+    pub(super) fn support_colliders(&self) -> impl Iterator<Item = ColliderHandle> + '_ {
+        self.h
+            .wheel_colliders
+            .iter()
+            .chain(&self.h.caster_colliders)
+            .copied()
+    }
+
     /// How far each wheel's centre is below its ball's radius, m (the contact's sinkage).
     pub(super) fn wheel_sinkage_m(&self) -> [f64; 2] {
         self.h.wheel_colliders.map(|c| self.sinkage_of_m(c))
@@ -315,7 +323,6 @@ impl Sim {
                 drift: None,
             },
             sinkage_m: [0.0; 2],
-            last_rapier_step_s: 0.0,
             split: 1,
             solver_iterations: settings.solver_iterations,
             split_contacts: None,

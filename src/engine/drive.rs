@@ -60,18 +60,11 @@ impl Sim {
             return;
         }
         self.world.integration_parameters.dt = h_s;
-        let colliders: Vec<ColliderHandle> = self
-            .h
-            .wheel_colliders
-            .iter()
-            .chain(&self.h.caster_colliders)
-            .copied()
-            .collect();
-        let mut sums = vec![(0.0, Vector::ZERO, f64::NAN); colliders.len()];
+        let mut sums = vec![(0.0, Vector::ZERO, f64::NAN); self.support_colliders().count()];
         for _ in 0..k {
             self.rapier_step(h_s);
-            for (sum, c) in sums.iter_mut().zip(&colliders) {
-                let (n, f, mu) = self.contact_over(*c, h_s);
+            for (sum, c) in sums.iter_mut().zip(self.support_colliders()) {
+                let (n, f, mu) = self.contact_over(c, h_s);
                 *sum = (sum.0 + n / k as f64, sum.1 + f / k as f64, mu);
             }
         }
@@ -90,7 +83,6 @@ impl Sim {
         );
         self.world.integration_parameters.warmstart_coefficient = c;
         self.world.step();
-        self.last_rapier_step_s = h_s;
         self.rapier_steps += 1;
     }
 

@@ -41,12 +41,7 @@ impl Sim {
     /// A step split into several rapier steps ([`Sim::step`]) reads the average over them.
     fn contact(&self, a: ColliderHandle) -> (f64, Vector, f64) {
         if let Some(split) = &self.split_contacts {
-            let at = self
-                .h
-                .wheel_colliders
-                .iter()
-                .chain(&self.h.caster_colliders)
-                .position(|c| *c == a);
+            let at = self.support_colliders().position(|c| c == a);
             if let Some(reading) = at.and_then(|i| split.get(i)) {
                 return *reading;
             }
