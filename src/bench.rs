@@ -154,7 +154,7 @@ pub(crate) fn measure(file: &Path, s: &Scenario, out: &Path) -> Result<Figures> 
             &s.model,
             s.friction_law(),
             reference.stream(),
-            0.0,
+            s.slip_rule(),
             [reference.count, reference.stride],
         )
     });

@@ -188,35 +188,49 @@ fn section_fastest_profile(o: &mut String, scenarios: &Path) -> Result<()> {
         share(crate::dynamics::Binding::Accel),
         share(crate::dynamics::Binding::Braking),
     );
-    match (r.critical, r.saved_against(r.critical)) {
-        (Some((v, t)), Some(saved)) => {
+    match (r.margin_cruise, r.saved()) {
+        (Some((v, a, t)), Some(saved)) => {
             let _ = writeln!(
                 o,
-                "The constant-cruise profile with the same acceleration bound holds up to its critical speed {v:.3} m/s and takes {t:.3} s there: the friction-limited profile is {saved:.3} s ({:.0} %) faster, by going faster on the straights and braking only for the bends.",
+                "The fastest constant-cruise profile within the same limits (η ≤ {:.2} under the same model and saturation rule, ramps at {a:.3} m/s², the best of a ladder down from the bound) cruises at {v:.3} m/s and takes {t:.3} s: the friction-limited profile is {saved:.3} s ({:.0} %) faster, by going faster on the straights and braking only for the bends.",
+                f.eta_max,
                 100.0 * saved / t
             );
         }
         _ => {
             let _ = writeln!(
                 o,
-                "No constant-cruise profile with this acceleration bound holds on this path (its ramps alone slip), so there is no critical speed to compare with."
+                "No constant-cruise profile keeps the profile's limits on this path, so there is no constant cruise to compare with."
             );
         }
     }
     let words = |c: &crate::profile::EngineCheck| {
-        if c.engine_slips {
+        let model = if c.model_slips {
             format!(
-                "slips (from s = {:.2} m, {:.2} m from a stretch where friction binds; model max η {:.2})",
-                c.engine_slip_from_s_m.unwrap_or(f64::NAN),
-                c.onset_from_binding_m.unwrap_or(f64::NAN),
+                "the model predicts slip from s = {:.2} m (max η {:.2})",
+                c.model_slip_from_s_m.unwrap_or(f64::NAN),
                 c.model_max_eta
             )
         } else {
+            format!("the model predicts none (max η {:.3})", c.model_max_eta)
+        };
+        let engine = if c.engine_slips {
             format!(
-                "holds (model max η {:.3}, final position error {:.3} m)",
-                c.model_max_eta, c.final_position_error_m
+                "slips from s = {:.2} m",
+                c.engine_slip_from_s_m.unwrap_or(f64::NAN)
             )
-        }
+        } else {
+            format!(
+                "holds (final position error {:.3} m)",
+                c.final_position_error_m
+            )
+        };
+        format!(
+            "{engine}; {model}: {}",
+            c.disagreement
+                .as_deref()
+                .map_or("they agree".to_string(), |d| format!("they part ({d})"))
+        )
     };
     if let [one, above] = r.checks.as_slice() {
         let _ = writeln!(

@@ -8,16 +8,18 @@ use crate::compare::confirm::Confirmation;
 use crate::compare::{CompareInputs, Comparer, Comparison};
 use crate::dynamics::{
     CriticalSearch, DynSample, LOWEST_SEARCHED_SPEED_MPS, PayloadLimit, Prediction, Predictor,
-    ProfileLimits, ProfilePoint, critical_payload_kg, critical_speed_mps, friction_limited_profile,
-    geometry_table, normal_loads, predict_stream,
+    ProfileLimits, ProfilePoint, critical_payload_kg, critical_speed_mps,
+    cruise_speed_at_bound_mps, friction_limited_profile, geometry_table, keeps_limits,
+    normal_loads, predict_stream,
 };
 use crate::engine::{DriveCommand, EngineRun, EngineStep, StartState};
 use crate::error::{Error, Result};
+use crate::friction::FrictionLaw;
 use crate::model::DdmrParams;
 use crate::scenario::Scenario;
 use crate::trajectory::{
-    MAX_CRUISE_SPEED_MPS, OmegaConvention, PathFeature, ProfileKind, Reference, Sample, Timing,
-    TimingTable, build_reference, find_features, retimed,
+    MAX_CRUISE_SPEED_MPS, PathFeature, ProfileKind, Reference, Sample, Timing, TimingTable,
+    build_reference, find_features, retimed,
 };
 
 /// Arc-length grid of the critical-speed search, m.
@@ -56,19 +58,7 @@ pub fn fastest_profile(
     if table.is_empty() {
         return Ok(None);
     }
-    let t = &s.trajectory;
-    let wheels = [&s.robot.left, &s.robot.right];
-    let limits = ProfileLimits {
-        eta_max: 1.0 - t.eta_margin,
-        speed_cap_mps: t.max_speed_mps.unwrap_or(MAX_CRUISE_SPEED_MPS),
-        yaw_rate_cap_radps: t.max_yaw_rate_radps.unwrap_or(f64::INFINITY),
-        accel_mps2: t.accel_limit_mps2,
-        motors: wheels.map(|w| w.motor),
-        omega_factor: match t.omega {
-            OmegaConvention::Kinematic => 1.0,
-            OmegaConvention::Paper => 2.0,
-        },
-    };
+    let limits = profile_limits(s);
     let points = friction_limited_profile(params, &s.model, s.friction_law(), &table, &limits)
         .map_err(|at| {
             Error::invalid(
@@ -96,6 +86,73 @@ pub fn fastest_profile(
     }))
 }
 
+/// The limits of a scenario's friction-limited profile: `[trajectory]`'s `eta_margin`,
+/// `max_speed_mps`, `max_yaw_rate_radps`, `accel_limit_mps2` and Ω convention, and the wheels'
+/// motors.
+pub(crate) fn profile_limits(s: &Scenario) -> ProfileLimits {
+    let t = &s.trajectory;
+    let wheels = [&s.robot.left, &s.robot.right];
+    ProfileLimits {
+        eta_max: 1.0 - t.eta_margin,
+        speed_cap_mps: t.max_speed_mps.unwrap_or(MAX_CRUISE_SPEED_MPS),
+        yaw_rate_cap_radps: t.max_yaw_rate_radps.unwrap_or(f64::INFINITY),
+        accel_mps2: t.accel_limit_mps2,
+        motors: wheels.map(|w| w.motor),
+        omega_factor: t.omega.yaw_rate_factor(),
+    }
+}
+
+/// The fastest constant-cruise profile (the scenario's profile shape: ramps at a constant
+/// acceleration, a cruise) that keeps every limit of the friction-limited profile, point by
+/// point on the same grid ([`keeps_limits`]): over ramp accelerations from the bound down to
+/// 1/64 of it (a ×0.8 ladder), the largest cruise speed that keeps them (to 1 mm/s). Returns
+/// (cruise speed m/s, ramp acceleration m/s², duration s); `None` for a spin or when no
+/// cruise keeps the limits. The like-for-like baseline of `cosim profile`'s saving.
+pub(crate) fn best_constant_cruise(s: &Scenario, a: &Analytic) -> Option<(f64, f64, f64)> {
+    let table = geometry_table(&a.reference, PROFILE_GRID_M);
+    let &[length, _, _] = table.last()?;
+    let limits = profile_limits(s);
+    let cap = limits.speed_cap_mps.min(MAX_CRUISE_SPEED_MPS);
+    let mut best: Option<(f64, f64, f64)> = None;
+    let mut accel = s.trajectory.accel_limit_mps2;
+    while accel >= s.trajectory.accel_limit_mps2 / 64.0 {
+        let mut spec = s.trajectory.clone();
+        spec.accel_limit_mps2 = accel;
+        let keeps = |v: f64| {
+            let profile = spec.path_profile(length, v);
+            keeps_limits(
+                &a.params,
+                &s.model,
+                s.friction_law(),
+                &table,
+                &limits,
+                |x| profile.state_at_distance(x),
+            )
+        };
+        let (mut lo, mut hi) = (0.0, cap);
+        if keeps(hi) {
+            lo = hi;
+        } else {
+            while hi - lo > 1e-3 {
+                let m = 0.5 * (lo + hi);
+                if keeps(m) {
+                    lo = m;
+                } else {
+                    hi = m;
+                }
+            }
+        }
+        if lo > 1e-3 {
+            let t = spec.path_profile(length, lo).duration_s();
+            if best.is_none_or(|(_, _, tb)| t < tb) {
+                best = Some((lo, accel, t));
+            }
+        }
+        accel *= 0.8;
+    }
+    best
+}
+
 /// Critical no-slip parameters of a scenario (analytic), from slip only.
 #[derive(Debug, Clone, Serialize)]
 pub struct Critical {
@@ -111,10 +168,11 @@ pub struct Critical {
     /// Which ramp that is: `start` or `braking`.
     pub ramp_alone_on: Option<&'static str>,
     /// Smallest μ with max η ≤ 1 at the scenario's speed: the friction law's
-    /// `critical_mu` of max η ([`FrictionLaw`](crate::friction::FrictionLaw)). The model's forces
-    /// and loads do not depend on μ, so this is exact, except where the lateral split holds a
-    /// wheel at its limit (max η = 1 exactly): there it is μ itself, an upper bound. `None`
-    /// where the no-slip motion lifts a wheel: no μ holds it.
+    /// smallest Coulomb μ with max η ≤ 1 on the critical searches' grid, searched
+    /// ([`critical_mu`](crate::dynamics::critical_mu)): where the lateral split holds a wheel at
+    /// its limit the utilisations are not ∝ 1/μ. For a spin, the friction law's `critical_mu`
+    /// of max η (no lateral force to share). `None` where the no-slip motion lifts a wheel: no
+    /// μ holds it.
     pub mu: Option<f64>,
     /// Largest payload (at the scenario's payload position) with max η ≤ 1, kg (`None`: see
     /// [`Critical::payload_limit`]).
@@ -278,7 +336,7 @@ pub(crate) fn analytic_from(s: &Scenario, built: BuiltReference) -> Result<Analy
         &s.model,
         s.friction_law(),
         reference.stream(),
-        s.slip.min_duration_s,
+        s.slip_rule(),
         [reference.count, reference.stride],
     );
     check_prediction(s, &prediction)?;
@@ -341,8 +399,14 @@ fn search<'a>(s: &'a Scenario, a: &'a Analytic, table: &'a [[f64; 3]]) -> Critic
 /// The model's critical speed of a scenario's analytic side alone (the first of
 /// [`critical`]'s searches), m/s.
 pub(crate) fn critical_speed(s: &Scenario, a: &Analytic) -> Option<f64> {
+    cruise_speed_at_bound(s, a, 1.0)
+}
+
+/// The largest cruise speed of a scenario's analytic side with max η ≤ `eta_bound` (the
+/// critical speed at 1), m/s: the same search, model and saturation rule at another bound.
+pub(crate) fn cruise_speed_at_bound(s: &Scenario, a: &Analytic, eta_bound: f64) -> Option<f64> {
     let table = geometry_table(&a.reference, CRITICAL_GRID_M);
-    critical_speed_mps(&search(s, a, &table))
+    cruise_speed_at_bound_mps(&search(s, a, &table), eta_bound)
 }
 
 /// Critical speed, μ and payload of a scenario, from slip only: a payload the model refuses
@@ -386,7 +450,22 @@ pub fn critical(s: &Scenario, a: &Analytic) -> Critical {
         profile_cap_mps: search.profile_cap_mps(),
         ramp_alone_eta: ramp.map(|(eta, _)| eta),
         ramp_alone_on: ramp.map(|(_, accel)| if accel < 0.0 { "braking" } else { "start" }),
-        mu: (!lifts && max_eta_now.is_finite()).then(|| s.friction_law().critical_mu(max_eta_now)),
+        mu: if lifts || !max_eta_now.is_finite() {
+            None
+        } else if table.is_empty() {
+            Some(s.friction_law().critical_mu(max_eta_now))
+        } else {
+            crate::dynamics::critical_mu(
+                |mu| {
+                    CriticalSearch {
+                        law: FrictionLaw::from(mu),
+                        ..search
+                    }
+                    .max_eta_at_speed(s.trajectory.cruise_speed_mps)
+                },
+                s.friction_law().coulomb_mu(),
+            )
+        },
         payload_kg: match payload_limit {
             Some(PayloadLimit::Slips { kg }) => Some(kg),
             _ => None,
@@ -424,7 +503,7 @@ fn command(x: &Sample, d: &DynSample) -> DriveCommand {
 
 /// The model of a scenario's analytic side, one sample at a time.
 fn predictor<'a>(s: &'a Scenario, a: &'a Analytic) -> Predictor<'a> {
-    Predictor::new(&a.params, &s.model, s.friction_law(), s.slip.min_duration_s)
+    Predictor::new(&a.params, &s.model, s.friction_law(), s.slip_rule())
 }
 
 /// The engine alone, driven by every command of a scenario's analytic side, computed up front

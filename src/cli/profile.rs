@@ -47,12 +47,19 @@ fn run(file: &Path, out: Option<PathBuf>, force: bool) -> crate::Result<Outcome>
         fastest,
     )];
     let length = f.points.last().map_or(0.0, |p| p.s_m);
-    for (what, c) in [
-        ("the critical speed", r.critical),
-        ("the same margin", r.margin_cruise),
-    ] {
-        if let Some((v, t)) = c {
-            let constant = s.trajectory.path_profile(length, v);
+    let cruises = [
+        (
+            "the critical speed",
+            r.critical
+                .map(|(v, t)| (v, s.trajectory.accel_limit_mps2, t)),
+        ),
+        ("the same limits", r.margin_cruise),
+    ];
+    for (what, c) in cruises {
+        if let Some((v, a, t)) = c {
+            let mut spec = s.trajectory.clone();
+            spec.accel_limit_mps2 = a;
+            let constant = spec.path_profile(length, v);
             let pts = f
                 .points
                 .iter()
@@ -88,52 +95,53 @@ fn run(file: &Path, out: Option<PathBuf>, force: bool) -> crate::Result<Outcome>
     for note in &s.drive_notes {
         println!("  drive:    {note}");
     }
-    for (what, c) in [
-        ("the critical speed (max η 1)", r.critical),
-        (
-            &*format!("the same margin (max η {:.2})", f.eta_max),
-            r.margin_cruise,
+    match r.critical {
+        Some((v, t)) => println!(
+            "  constant cruise at the critical speed (max η 1, ramps {} m/s²): {v:.3} m/s, {t:.3} s",
+            s.trajectory.accel_limit_mps2
         ),
-    ] {
-        match (c, r.saved_against(c)) {
-            (Some((v, t)), Some(saved)) => println!(
-                "  constant cruise at {what}: {v:.3} m/s, {t:.3} s; the profile saves {saved:.3} s ({:.1} %)",
-                100.0 * saved / t
-            ),
-            _ => println!(
-                "  constant cruise at {what}: none (with this acceleration bound its ramps alone slip, or it never slips)"
-            ),
-        }
+        None => println!(
+            "  constant cruise at the critical speed: none (with this acceleration bound its ramps alone slip, or it never slips)"
+        ),
+    }
+    match (r.margin_cruise, r.saved()) {
+        (Some((v, a, t)), Some(saved)) => println!(
+            "  fastest constant cruise within the same limits (η ≤ {:.2}): {v:.3} m/s, ramps {a:.3} m/s², {t:.3} s; the profile saves {saved:.3} s ({:.1} %)",
+            f.eta_max,
+            100.0 * saved / t
+        ),
+        _ => println!(
+            "  fastest constant cruise within the same limits: none keeps them (every ramp down to 1/64 of the bound breaks one)"
+        ),
     }
     for c in &r.checks {
         if let Some(e) = &c.health_error {
             println!("  engine at {:.2}x: an engine-health error: {e}", c.scale);
             continue;
         }
-        let tips = c
-            .engine_lifts_at
-            .filter(|_| c.outcome == "TIPS")
-            .map(|p| format!("; the engine's robot lifts the {}", p.words()))
-            .unwrap_or_default();
+        let model = if c.model_tips {
+            "tips".to_string()
+        } else if c.model_slips {
+            format!(
+                "slips from s = {:.2} m",
+                c.model_slip_from_s_m.unwrap_or(f64::NAN)
+            )
+        } else {
+            "holds".to_string()
+        };
+        let engine = match (c.engine_words(), c.engine_slip_from_s_m) {
+            ("slips", Some(from)) if !c.engine_tips => format!("slips from s = {from:.2} m"),
+            (w, _) => w.to_string(),
+        };
         println!(
-            "  engine at {:.2}x: {} (path {}, model max η {:.3}, final error {:.4} m){}{tips}",
+            "  engine at {:.2}x: {engine}; model {model} (max η {:.3}); path {}, final error {:.4} m; {}",
             c.scale,
-            if c.outcome == "TIPS" {
-                "tips"
-            } else if c.engine_slips {
-                "slips"
-            } else {
-                "holds"
-            },
-            c.outcome,
             c.model_max_eta,
+            c.outcome,
             c.final_position_error_m,
-            match (c.engine_slip_from_s_m, c.onset_from_binding_m) {
-                (Some(s), Some(d)) =>
-                    format!("; slip from s = {s:.2} m, {d:.2} m from where friction binds"),
-                (Some(s), None) => format!("; slip from s = {s:.2} m"),
-                _ => String::new(),
-            }
+            c.disagreement
+                .as_deref()
+                .map_or("AGREE".to_string(), |d| format!("DISAGREE: {d}"))
         );
     }
     if !r.friction_binds() {
@@ -143,15 +151,13 @@ fn run(file: &Path, out: Option<PathBuf>, force: bool) -> crate::Result<Outcome>
         );
         return Ok(Outcome::Ok);
     }
-    println!(
-        "  {}: the profile holds at 1x and slips at {ABOVE_LIMIT_SCALE}x where friction binds -> {}",
-        if r.confirmed() {
-            "CONFIRMED"
-        } else {
-            "NOT CONFIRMED"
-        },
-        dir.path().display()
-    );
+    match r.failed_part() {
+        None => println!(
+            "  CONFIRMED: the engine does what the model predicts at 1x and at {ABOVE_LIMIT_SCALE}x -> {}",
+            dir.path().display()
+        ),
+        Some(part) => println!("  NOT CONFIRMED: {part} -> {}", dir.path().display()),
+    }
     Ok(if r.confirmed() {
         Outcome::Ok
     } else {

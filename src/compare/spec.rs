@@ -59,6 +59,17 @@ impl SlipThresholds {
         Ok(())
     }
 
+    /// The same rule for the model's predicted slide ([`crate::dynamics::SlipRule`]), for an
+    /// engine drive that holds each wheel's speed or not (`speed_held`).
+    pub fn rule(&self, speed_held: bool) -> crate::dynamics::SlipRule {
+        crate::dynamics::SlipRule {
+            speed_floor_mps: self.speed_floor_mps,
+            fraction_of_speed: self.fraction_of_speed,
+            min_duration_s: self.min_duration_s,
+            speed_held,
+        }
+    }
+
     /// The slip-speed threshold at reference speed `v_ref_mps`, m/s.
     pub fn threshold_mps(&self, v_ref_mps: f64) -> f64 {
         self.speed_floor_mps

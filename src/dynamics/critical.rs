@@ -125,17 +125,47 @@ fn crossing(f: impl Fn(f64) -> f64, lo: f64, start: f64, hi_limit: f64, tol: f64
 /// reference's profile shape; `None` when the path does not slip up to
 /// [`MAX_CRUISE_SPEED_MPS`] or is a spin.
 pub fn critical_speed_mps(search: &CriticalSearch<'_>) -> Option<f64> {
+    cruise_speed_at_bound_mps(search, 1.0)
+}
+
+/// The largest cruise speed (m/s, to 1 mm/s) at which max η ≤ `eta_bound` along the path, with
+/// the reference's profile shape (the same model and saturation rule as the slip search at
+/// `eta_bound` = 1: a constant cruise at a profile's own bound); `None` as for
+/// [`critical_speed_mps`].
+pub fn cruise_speed_at_bound_mps(search: &CriticalSearch<'_>, eta_bound: f64) -> Option<f64> {
     if search.table.is_empty() {
         return None;
     }
     let start = search.reference.spec.cruise_speed_mps.max(0.01);
     crossing(
-        |v| search.max_eta_at_speed(v),
+        |v| search.max_eta_at_speed(v) / eta_bound,
         LOWEST_SEARCHED_SPEED_MPS,
         start,
         MAX_CRUISE_SPEED_MPS,
         1e-3,
     )
+}
+
+/// The smallest μ (to 1e-6 of `mu`) at which `max_eta_with_mu(μ)` ≤ 1 (`None` when max η at
+/// `mu` is not finite: a lifted wheel, which no μ holds). With a wheel held at its limit by the other (the saturation
+/// rule of [`LateralSplit::share`](super::LateralSplit::share)) the utilisations are not
+/// ∝ 1/μ, so the critical μ is searched, not scaled. `mu · max η` is an upper bound: the split at
+/// `mu` fits within the limits at that μ.
+pub fn critical_mu(max_eta_with_mu: impl Fn(f64) -> f64, mu: f64) -> Option<f64> {
+    let at_mu = max_eta_with_mu(mu);
+    if !at_mu.is_finite() {
+        return None;
+    }
+    let (mut a, mut b) = (0.0, mu * at_mu);
+    while b - a > 1e-6 * mu {
+        let m = 0.5 * (a + b);
+        if max_eta_with_mu(m) <= 1.0 {
+            b = m;
+        } else {
+            a = m;
+        }
+    }
+    Some(b)
 }
 
 /// The cruise speed below which [`critical_speed_mps`] does not search: a crossing there means
@@ -146,6 +176,8 @@ pub const LOWEST_SEARCHED_SPEED_MPS: f64 = 1e-4;
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum PayloadLimit {
+    /// The path slips with no payload at all: no payload holds.
+    SlipsUnloaded,
     /// The largest payload with max η ≤ 1, kg (to 1 g).
     Slips {
         /// kg.
@@ -170,6 +202,7 @@ impl PayloadLimit {
     /// The finding in words.
     pub fn words(&self) -> String {
         match self {
+            PayloadLimit::SlipsUnloaded => "none: slips without payload".into(),
             PayloadLimit::Slips { kg } => format!("{kg:.3} kg"),
             PayloadLimit::Refused { beyond_kg, reason } => {
                 format!(
@@ -192,7 +225,7 @@ pub fn critical_payload_kg(
     let slips = |r: &Result<f64, String>| matches!(r, Ok(eta) if *eta > 1.0);
     let first = max_eta_with_payload(0.0);
     if slips(&first) {
-        return PayloadLimit::Slips { kg: 0.0 };
+        return PayloadLimit::SlipsUnloaded;
     }
     if let Err(reason) = first {
         return PayloadLimit::Refused {

@@ -214,6 +214,55 @@ fn furthest(end: f64, ok: impl Fn(f64) -> bool) -> f64 {
     a
 }
 
+/// The profile's problem at each grid point of `table`.
+fn grid_points<'a>(
+    params: &'a DdmrParams,
+    options: &'a ModelOptions,
+    law: FrictionLaw,
+    table: &[[f64; 3]],
+    limits: &'a ProfileLimits,
+) -> Vec<Point<'a>> {
+    // A robot whose casters carry (next to) nothing at rest balances on its wheels by design.
+    let caster_static_n = super::normal_loads(params, 0.0, 0.0, 0.0, 0.0).normal_n[2];
+    let caster_floor_n = if caster_static_n > 1e-6 * params.mass_kg * params.gravity_mps2 {
+        (1.0 - limits.eta_max).max(0.0) * caster_static_n
+    } else {
+        0.0
+    };
+    table
+        .iter()
+        .map(|&[_, k, dk]| Point {
+            kappa_1pm: k,
+            dkappa_1pm2: dk,
+            params,
+            options,
+            law,
+            limits,
+            caster_floor_n,
+        })
+        .collect()
+}
+
+/// Whether a motion along the geometry `table`, with speed and acceleration `state(s)` (m/s,
+/// m/s²) at each grid point's arc length, keeps every limit of the friction-limited profile
+/// (the same test, point by point): how a constant-cruise profile is held to the same rules.
+pub fn keeps_limits(
+    params: &DdmrParams,
+    options: &ModelOptions,
+    law: FrictionLaw,
+    table: &[[f64; 3]],
+    limits: &ProfileLimits,
+    state: impl Fn(f64) -> (f64, f64),
+) -> bool {
+    grid_points(params, options, law, table, limits)
+        .iter()
+        .zip(table)
+        .all(|(p, row)| {
+            let (v, a) = state(row[0]);
+            p.violated(v * v, a).is_none()
+        })
+}
+
 /// The friction-limited profile over the geometry `table` ((s, κ, dκ/ds) on a uniform grid, as
 /// [`super::geometry_table`] gives): one point per grid point, at rest at both ends. Fails
 /// (with the arc length) where the robot cannot move at all within the limits.
@@ -225,25 +274,7 @@ pub fn friction_limited_profile(
     limits: &ProfileLimits,
 ) -> Result<Vec<ProfilePoint>, f64> {
     let n = table.len();
-    // A robot whose casters carry (next to) nothing at rest balances on its wheels by design.
-    let caster_static_n = super::normal_loads(params, 0.0, 0.0, 0.0, 0.0).normal_n[2];
-    let caster_floor_n = if caster_static_n > 1e-6 * params.mass_kg * params.gravity_mps2 {
-        (1.0 - limits.eta_max).max(0.0) * caster_static_n
-    } else {
-        0.0
-    };
-    let points: Vec<Point<'_>> = table
-        .iter()
-        .map(|&[_, k, dk]| Point {
-            kappa_1pm: k,
-            dkappa_1pm2: dk,
-            params,
-            options,
-            law,
-            limits,
-            caster_floor_n,
-        })
-        .collect();
+    let points = grid_points(params, options, law, table, limits);
     let x_max: Vec<f64> = points.iter().map(Point::x_max).collect();
     for (i, x) in x_max.iter().enumerate() {
         if x.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) && i > 0 && i + 1 < n {

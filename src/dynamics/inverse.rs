@@ -67,15 +67,62 @@ pub struct DynSample {
 /// friction law's ∞.
 pub const LIFTED_WHEEL_ETA: f64 = 10.0;
 
+/// When the model calls a wheel's over-demand slip: the same rule as the engine's slip detector
+/// (`[slip]` of a scenario), applied to the slide the over-demand predicts.
+///
+/// Where a wheel's demand exceeds its friction limit (η > 1), the contact supplies only the
+/// limit: the excess E = (η − 1) μN, along the demanded force, accelerates the slide. Along the
+/// wheel, the rim spins up against the ground at E_x (r²/I_w + 1/m) under torque drive (the
+/// wheel's own inertia, and the body that lags), or at E_x / m when a wheel-speed controller
+/// holds the wheel's speed (`speed_held`: only the body lags); across, the axle slides at E_y / m summed over the wheels (one
+/// rigid axle: both wheels slide together). The slide is zero again once η ≤ 1. The wheel
+/// slips once its predicted slide speed passes the threshold max(`speed_floor_mps`,
+/// `fraction_of_speed` × V), for at least `min_duration_s`; a wheel the no-slip motion lifts
+/// slips at once. An over-demand too small or too short to reach the threshold is the
+/// contact at its friction limit, which the engine's detector does not call slip either.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SlipRule {
+    /// Floor of the slide-speed threshold, m/s.
+    pub speed_floor_mps: f64,
+    /// The threshold's fraction of the reference speed.
+    pub fraction_of_speed: f64,
+    /// Shorter slips are dropped, s.
+    pub min_duration_s: f64,
+    /// Whether a wheel-speed controller holds each wheel's speed (the engine's `feedforward_pi`
+    /// and `velocity` drives): a longitudinal over-demand then slides the body, not the rim.
+    pub speed_held: bool,
+}
+
+impl SlipRule {
+    /// Slip as soon as η exceeds 1 (no threshold, no duration): the friction limit itself.
+    pub const AT_THE_LIMIT: SlipRule = SlipRule {
+        speed_floor_mps: 0.0,
+        fraction_of_speed: 0.0,
+        min_duration_s: 0.0,
+        speed_held: false,
+    };
+
+    /// The slide-speed threshold at reference speed `v_mps`, m/s.
+    pub fn threshold_mps(&self, v_mps: f64) -> f64 {
+        self.speed_floor_mps
+            .max(self.fraction_of_speed * v_mps.abs())
+    }
+}
+
 /// The analytic prediction over a whole reference.
 #[derive(Debug, Clone)]
 pub struct Prediction {
     /// One per kept reference sample ([`Reference::samples`](crate::trajectory::Reference)).
     pub samples: Vec<DynSample>,
-    /// Predicted slip (η > 1) intervals per wheel.
+    /// Predicted slip intervals per wheel ([`SlipRule`]).
     pub slip_intervals: [Vec<Interval>; 2],
     /// Intervals where a support load goes non-positive (lift-off), any support.
     pub lift_intervals: Vec<Interval>,
+    /// The first time a wheel's η exceeds 1 (the friction limit), s, even if the slide it
+    /// predicts never reaches the slip threshold.
+    pub friction_limit_at_s: Option<f64>,
+    /// The fastest predicted slide of each wheel ([`SlipRule`]), m/s.
+    pub max_slide_mps: [f64; 2],
     /// max over samples and wheels of η.
     pub max_eta: f64,
     /// Index of the sample where η is largest (among every sample, kept or not), and the wheel
@@ -170,16 +217,16 @@ pub fn solve_sample(
 }
 
 /// Runs the analytic model over reference samples under the friction law `law` (a bare μ is the
-/// Coulomb law), keeping every one; slip intervals shorter than `min_slip_s` are dropped.
+/// Coulomb law), keeping every one; slip by `rule`.
 pub fn predict(
     p: &DdmrParams,
     opts: &ModelOptions,
     law: impl Into<FrictionLaw>,
     samples: &[Sample],
-    min_slip_s: f64,
+    rule: SlipRule,
 ) -> Prediction {
     let n = samples.len();
-    predict_stream(p, opts, law, samples.iter().copied(), min_slip_s, [n, 1])
+    predict_stream(p, opts, law, samples.iter().copied(), rule, [n, 1])
 }
 
 /// [`predict`] over a reference sample stream of `count` samples
@@ -190,10 +237,10 @@ pub fn predict_stream(
     opts: &ModelOptions,
     law: impl Into<FrictionLaw>,
     samples: impl IntoIterator<Item = Sample>,
-    min_slip_s: f64,
+    rule: SlipRule,
     [count, stride]: [usize; 2],
 ) -> Prediction {
-    let mut predictor = Predictor::new(p, opts, law.into(), min_slip_s);
+    let mut predictor = Predictor::new(p, opts, law.into(), rule);
     for (k, s) in samples.into_iter().enumerate() {
         let d = predictor.sample(&s);
         predictor.push(k, &s, d, crate::series::kept(k, count, stride));
@@ -206,8 +253,14 @@ pub(crate) struct Predictor<'a> {
     p: &'a DdmrParams,
     opts: &'a ModelOptions,
     law: FrictionLaw,
+    rule: SlipRule,
     kept: Vec<DynSample>,
     slip: [IntervalTracker<()>; 2],
+    /// Each wheel's predicted slide speed, m/s, and the last sample's time, s.
+    slide_mps: [f64; 2],
+    last_t_s: Option<f64>,
+    max_slide_mps: [f64; 2],
+    friction_limit_at_s: Option<f64>,
     lift: IntervalTracker<()>,
     max_eta: f64,
     max_eta_at: (usize, usize),
@@ -222,17 +275,22 @@ impl<'a> Predictor<'a> {
         p: &'a DdmrParams,
         opts: &'a ModelOptions,
         law: FrictionLaw,
-        min_slip_s: f64,
+        rule: SlipRule,
     ) -> Self {
         Predictor {
             p,
             opts,
             law,
+            rule,
             kept: Vec::new(),
             slip: [
-                IntervalTracker::new(min_slip_s),
-                IntervalTracker::new(min_slip_s),
+                IntervalTracker::new(rule.min_duration_s),
+                IntervalTracker::new(rule.min_duration_s),
             ],
+            slide_mps: [0.0; 2],
+            last_t_s: None,
+            max_slide_mps: [0.0; 2],
+            friction_limit_at_s: None,
             lift: IntervalTracker::new(0.0),
             max_eta: 0.0,
             max_eta_at: (0, 0),
@@ -255,8 +313,25 @@ impl<'a> Predictor<'a> {
 
     /// Adds sample `k` (`s`, its model `d`) to the aggregates, and to the kept samples if `keep`.
     pub(crate) fn push(&mut self, k: usize, s: &Sample, d: DynSample, keep: bool) {
+        let dt = self.last_t_s.map_or(0.0, |t| d.t_s - t);
+        self.last_t_s = Some(d.t_s);
+        let rate = self.slide_rates(&d);
         for w in 0..2 {
-            self.slip[w].push(d.t_s, d.eta[w] > 1.0, || ());
+            let over = d.eta[w] > 1.0;
+            if over {
+                self.friction_limit_at_s.get_or_insert(d.t_s);
+                if dt > 0.0 {
+                    self.slide_mps[w] += dt * rate[w];
+                }
+            } else {
+                self.slide_mps[w] = 0.0;
+            }
+            self.max_slide_mps[w] = self.max_slide_mps[w].max(self.slide_mps[w]);
+            let slips = over
+                && (d.normal_n[w] <= 0.0
+                    || self.slide_mps[w] > self.rule.threshold_mps(s.v_mps)
+                    || (dt > 0.0 && self.rule.threshold_mps(s.v_mps) == 0.0));
+            self.slip[w].push(d.t_s, slips, || ());
         }
         self.lift
             .push(d.t_s, d.normal_n.iter().any(|n| *n <= 0.0), || ());
@@ -279,6 +354,48 @@ impl<'a> Predictor<'a> {
         }
     }
 
+    /// Each wheel's slide acceleration at `d`, m/s² ([`SlipRule`]): 0 within its limit.
+    fn slide_rates(&self, d: &DynSample) -> [f64; 2] {
+        let (m, r, iw) = (
+            self.p.mass_kg,
+            self.p.wheel_radius_m,
+            self.p.wheel_axial_inertia_kgm2,
+        );
+        let mut along = [0.0; 2];
+        let mut across_n = 0.0;
+        for w in 0..2 {
+            if !(d.eta[w] > 1.0 && d.normal_n[w] > 0.0) {
+                continue;
+            }
+            let limit = self.law.limit_n(d.normal_n[w]);
+            let force = d.longitudinal_n[w].hypot(d.lateral_n[w]);
+            if !(force > 0.0) {
+                continue;
+            }
+            let excess = force - limit;
+            let along_n = (excess * d.longitudinal_n[w] / force).abs();
+            if along_n > 0.0 {
+                let spin = if self.rule.speed_held {
+                    0.0
+                } else if iw > 0.0 {
+                    r * r / iw
+                } else {
+                    f64::INFINITY
+                };
+                along[w] = along_n * (spin + 1.0 / m);
+            }
+            across_n += excess * d.lateral_n[w] / force;
+        }
+        let across = across_n.abs() / m;
+        [0, 1].map(|w| {
+            if d.eta[w] > 1.0 {
+                along[w].hypot(across)
+            } else {
+                0.0
+            }
+        })
+    }
+
     /// The prediction.
     pub(crate) fn finish(self) -> Prediction {
         let list = |t: IntervalTracker<()>| -> Vec<Interval> {
@@ -289,6 +406,8 @@ impl<'a> Predictor<'a> {
             slip_intervals: [list(l), list(r)],
             lift_intervals: list(self.lift),
             samples: self.kept,
+            friction_limit_at_s: self.friction_limit_at_s,
+            max_slide_mps: self.max_slide_mps,
             max_eta: self.max_eta,
             max_eta_at: self.max_eta_at,
             tightest: self.tightest,

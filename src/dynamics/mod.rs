@@ -11,14 +11,14 @@ mod options;
 mod stability;
 
 pub use critical::{
-    CriticalSearch, LOWEST_SEARCHED_SPEED_MPS, PayloadLimit, critical_payload_kg,
-    critical_speed_mps, geometry_table,
+    CriticalSearch, LOWEST_SEARCHED_SPEED_MPS, PayloadLimit, critical_mu, critical_payload_kg,
+    critical_speed_mps, cruise_speed_at_bound_mps, geometry_table,
 };
-pub use fastest::{Binding, ProfileLimits, ProfilePoint, friction_limited_profile};
+pub use fastest::{Binding, ProfileLimits, ProfilePoint, friction_limited_profile, keeps_limits};
 pub(crate) use inverse::Predictor;
 pub use inverse::{
-    DynSample, LIFTED_WHEEL_ETA, Prediction, WheelLoads, normal_loads, predict, predict_stream,
-    solve_sample,
+    DynSample, LIFTED_WHEEL_ETA, Prediction, SlipRule, WheelLoads, normal_loads, predict,
+    predict_stream, solve_sample,
 };
 pub use options::{FrictionReading, LateralSplit, ModelOptions};
 pub use stability::OpenLoopYaw;

@@ -46,14 +46,23 @@ impl LateralSplit {
         }
     }
 
-    /// The lateral force on each wheel, N, and whether it is held at its friction limit.
+    /// The lateral force on each wheel, N, and whether it is held at its friction limit: the
+    /// one saturation rule of the model (the critical searches, the profile, the runs and the
+    /// comparisons all ask it, through `solve_sample`).
     ///
-    /// The two wheels sit on one rigid axle, so neither can slide sideways alone: when the
-    /// rule's share would take one wheel past its lateral room (`law`'s `lateral_room_n`:
-    /// √(L² − Fx²), L = μN for Coulomb) while the other has room, the
-    /// saturated wheel holds at its limit (η = 1) and the other takes the rest. Only a total
-    /// beyond both limits (or a longitudinal force beyond L) is slip; with a load of zero or
-    /// less on either wheel the rule's share stands and nothing is held.
+    /// The two wheels sit on one rigid axle, so neither can slide sideways alone. Each wheel's
+    /// lateral room is `law`'s `lateral_room_n`: √(L² − Fx²), L = μN for Coulomb.
+    /// - Within both rooms, the rule's share stands.
+    /// - When the rule's share would take one wheel past its room while the other has room, the
+    ///   saturated wheel holds at its limit (η = 1) and the other takes the rest.
+    /// - Beyond both rooms together the axle slides: the wheels share the force in proportion to
+    ///   their rooms, so both are over their limit by the same factor (continuous with the rule
+    ///   above at the pair's capacity, where each wheel is exactly at its limit).
+    ///
+    /// A wheel whose longitudinal force alone reaches its limit has no lateral room: it spins
+    /// or locks, its friction lies along its slide, and the other wheel takes the lateral force
+    /// (the engine shows this split: docs/findings.md). With a load of zero or less on either
+    /// wheel, or no room on both, the rule's share stands and nothing is held.
     pub fn share(
         self,
         fy_n: f64,
@@ -63,13 +72,13 @@ impl LateralSplit {
     ) -> ([f64; 2], [bool; 2]) {
         let mut fy = self.split(fy_n, normal_n);
         let mut held = [false; 2];
-        let beyond = (0..2).any(|i| longitudinal_n[i].abs() >= law.limit_n(normal_n[i]));
-        if normal_n.iter().any(|n| *n <= 0.0) || beyond {
+        let cap = [0, 1].map(|i| law.lateral_room_n(longitudinal_n[i], normal_n[i]));
+        let capacity = cap[0] + cap[1];
+        if normal_n.iter().any(|n| *n <= 0.0) || !(capacity > 0.0) {
             return (fy, held);
         }
-        let cap = [0, 1].map(|i| law.lateral_room_n(longitudinal_n[i], normal_n[i]));
-        if fy_n.abs() > cap[0] + cap[1] {
-            return (fy, held);
+        if fy_n.abs() > capacity {
+            return (cap.map(|c| fy_n * c / capacity), held);
         }
         for i in 0..2 {
             if fy[i].abs() > cap[i] {
@@ -143,9 +152,18 @@ mod tests {
         let (fy, held) = LateralSplit::Equal.share(16.0, [0.0, 0.0], [10.0, 30.0], &law);
         assert_eq!(fy, [5.0, 11.0]);
         assert_eq!(held, [true, false]);
-        // Beyond both limits together: the rule's share stands and nothing is held (slip).
+        // Beyond both limits together (20 N): the axle slides, each wheel over its limit by
+        // the same factor 21/20, nothing held.
         let (fy, held) = LateralSplit::Equal.share(21.0, [0.0, 0.0], [10.0, 30.0], &law);
-        assert_eq!((fy, held), ([10.5, 10.5], [false, false]));
+        assert_eq!((fy, held), ([5.25, 15.75], [false, false]));
+        // Continuous at the pair's capacity: both at their limits from either side.
+        let below = LateralSplit::Equal
+            .share(20.0 - 1e-9, [0.0, 0.0], [10.0, 30.0], &law)
+            .0;
+        let above = LateralSplit::Equal
+            .share(20.0 + 1e-9, [0.0, 0.0], [10.0, 30.0], &law)
+            .0;
+        assert!((below[1] - above[1]).abs() < 1e-8 && (below[0] - above[0]).abs() < 1e-8);
         // A larger μ leaves room on both wheels.
         let (fy, held) = LateralSplit::Equal.share(16.0, [0.0, 0.0], [10.0, 30.0], &1.0.into());
         assert_eq!((fy, held), ([8.0, 8.0], [false, false]));

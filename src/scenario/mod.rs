@@ -582,6 +582,13 @@ impl FrictionSection {
 }
 
 impl Scenario {
+    /// How the model calls slip for this scenario's engine drive: the `[slip]` thresholds on
+    /// the predicted slide ([`crate::dynamics::SlipRule`]).
+    pub fn slip_rule(&self) -> crate::dynamics::SlipRule {
+        let held = self.engine.drive != crate::engine::DriveMode::OpenLoop;
+        self.slip.rule(held)
+    }
+
     /// Reads and checks a scenario file (and the URDF and data files it names): parse, joint
     /// names, name, robot, friction, the other sections, then the robot with its payload.
     pub fn load(path: &Path) -> Result<Scenario> {

@@ -1,7 +1,7 @@
 //! Inverse dynamics, loads and utilisation against closed forms.
 
 use cosim::dynamics::{
-    CriticalSearch, FrictionReading, LateralSplit, ModelOptions, critical_speed_mps,
+    CriticalSearch, FrictionReading, LateralSplit, ModelOptions, SlipRule, critical_speed_mps,
     geometry_table, predict, solve_sample,
 };
 use cosim::model::{DdmrParams, JointNames, load_robot};
@@ -157,7 +157,13 @@ fn loads_sum_to_weight_with_payload_and_mirror_paths_mirror_torques() {
     let p = s.params();
     assert_close(p.mass_kg, 12.4, 1e-12, "mass with payload");
     let reference = build_reference(&s.trajectory).unwrap();
-    let pred = predict(&p, &s.model, s.mu, &reference.samples, 0.0);
+    let pred = predict(
+        &p,
+        &s.model,
+        s.mu,
+        &reference.samples,
+        SlipRule::AT_THE_LIMIT,
+    );
     let weight = p.mass_kg * p.gravity_mps2;
     for d in &pred.samples {
         assert_close(
@@ -171,7 +177,7 @@ fn loads_sum_to_weight_with_payload_and_mirror_paths_mirror_torques() {
     let mut mirrored = s.trajectory.clone();
     mirrored.points_m.iter_mut().for_each(|q| q[1] = -q[1]);
     let mref = build_reference(&mirrored).unwrap();
-    let mpred = predict(&p, &s.model, s.mu, &mref.samples, 0.0);
+    let mpred = predict(&p, &s.model, s.mu, &mref.samples, SlipRule::AT_THE_LIMIT);
     for (a, b) in pred.samples.iter().zip(&mpred.samples) {
         assert_close(a.tau_nm[0], b.tau_nm[1], 1e-9, "mirror tau1 -> tau2");
         assert_close(a.tau_nm[1], b.tau_nm[0], 1e-9, "mirror tau2 -> tau1");

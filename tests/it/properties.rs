@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use cosim::dynamics::{ModelOptions, predict};
+use cosim::dynamics::{ModelOptions, SlipRule, predict};
 use cosim::model::{JointNames, load_robot};
 use cosim::scenario::Scenario;
 use cosim::trajectory::{NurbsPath, TrajectorySpec, build_reference};
@@ -56,7 +56,7 @@ proptest! {
             prop_assert!((q[0] - p[0]).hypot(q[1] - p[1]) < 1e-8, "waypoint {i} missed");
         }
         let params = load_robot(&urdf(), &JointNames::default()).unwrap().params();
-        let pred = predict(&params, &ModelOptions::default(), mu, &reference.samples, 0.0);
+        let pred = predict(&params, &ModelOptions::default(), mu, &reference.samples, SlipRule::AT_THE_LIMIT);
         let weight = params.mass_kg * params.gravity_mps2;
         for d in &pred.samples {
             prop_assert!((d.normal_n.iter().sum::<f64>() - weight).abs() < 1e-9 * weight);
