@@ -534,9 +534,16 @@ fn max_contact_slip_speed_mps(steps: &[EngineStep]) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// How long the engine's two contacts are at the friction limit together, s.
+/// How long the engine's two contacts are at the friction limit together, s: each kept step
+/// stands for the time to the next kept one (a long run keeps every few steps), the last for
+/// `dt_s`.
 fn time_at_friction_limit_s(steps: &[EngineStep], dt_s: f64) -> f64 {
-    steps.iter().filter(|s| both_contacts_at_limit(s)).count() as f64 * dt_s
+    steps
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| both_contacts_at_limit(s))
+        .map(|(k, s)| steps.get(k + 1).map_or(dt_s, |next| next.t_s - s.t_s))
+        .sum()
 }
 
 /// §5: the model's critical speed against the engine's, by the friction limit and by the slip

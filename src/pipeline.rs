@@ -10,7 +10,7 @@ use crate::dynamics::{
     CriticalSearch, DynSample, LOWEST_SEARCHED_SPEED_MPS, PayloadLimit, Prediction, Predictor,
     ProfileLimits, ProfilePoint, critical_payload_kg, critical_speed_mps,
     cruise_speed_at_bound_mps, friction_limited_profile, geometry_table, keeps_limits,
-    normal_loads, predict_stream,
+    normal_loads, predict_stream, profile_table,
 };
 use crate::engine::{DriveCommand, EngineRun, EngineStep, StartState};
 use crate::error::{Error, Result};
@@ -54,7 +54,7 @@ pub fn fastest_profile(
     params: &DdmrParams,
     reference: &Reference,
 ) -> Result<Option<FastestProfile>> {
-    let table = geometry_table(reference, PROFILE_GRID_M);
+    let table = profile_table(reference, PROFILE_GRID_M);
     if table.is_empty() {
         return Ok(None);
     }
@@ -109,7 +109,7 @@ pub(crate) fn profile_limits(s: &Scenario) -> ProfileLimits {
 /// (cruise speed m/s, ramp acceleration m/s², duration s); `None` for a spin or when no
 /// cruise keeps the limits. The like-for-like baseline of `cosim profile`'s saving.
 pub(crate) fn best_constant_cruise(s: &Scenario, a: &Analytic) -> Option<(f64, f64, f64)> {
-    let table = geometry_table(&a.reference, PROFILE_GRID_M);
+    let table = profile_table(&a.reference, PROFILE_GRID_M);
     let &[length, _, _] = table.last()?;
     let limits = profile_limits(s);
     let cap = limits.speed_cap_mps.min(MAX_CRUISE_SPEED_MPS);

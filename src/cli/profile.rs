@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-use super::{Force, Outcome};
+use super::{Force, Outcome, PackagePaths};
 use crate::output::{Mode, OutDir};
 use crate::profile::{ABOVE_LIMIT_SCALE, plan_csv, plan_rows, profile, profile_json};
 use crate::report::{profile_csv, xy_chart};
@@ -21,16 +21,28 @@ pub(super) struct ProfileCommand {
     out: Option<PathBuf>,
     #[command(flatten)]
     force: Force,
+    #[command(flatten)]
+    package_paths: PackagePaths,
 }
 
 impl ProfileCommand {
     pub(super) fn run(&self) -> crate::Result<Outcome> {
-        run(&self.scenario, self.out.clone(), self.force.force)
+        run(
+            &self.scenario,
+            self.out.clone(),
+            self.force.force,
+            &self.package_paths.package_path,
+        )
     }
 }
 
-fn run(file: &Path, out: Option<PathBuf>, force: bool) -> crate::Result<Outcome> {
-    let s = Scenario::load(file)?;
+fn run(
+    file: &Path,
+    out: Option<PathBuf>,
+    force: bool,
+    package_paths: &[PathBuf],
+) -> crate::Result<Outcome> {
+    let s = Scenario::load_with_package_paths(file, package_paths)?;
     let out = out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}_profile", s.name)));
     let inputs = s.input_files();
     let inputs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
@@ -104,7 +116,14 @@ fn run(file: &Path, out: Option<PathBuf>, force: bool) -> crate::Result<Outcome>
             "  constant cruise at the critical speed: none (with this acceleration bound its ramps alone slip, or it never slips)"
         ),
     }
+    let cap = s
+        .trajectory
+        .max_speed_mps
+        .unwrap_or(crate::trajectory::MAX_CRUISE_SPEED_MPS);
     match (r.margin_cruise, r.saved()) {
+        (Some((v, a, t)), Some(_)) if v >= cap - 1e-9 => println!(
+            "  fastest constant cruise within the same limits: its ramps at {a:.3} m/s² meet before any limit binds, {t:.3} s, the profile's own time"
+        ),
         (Some((v, a, t)), Some(saved)) => println!(
             "  fastest constant cruise within the same limits (η ≤ {:.2}): {v:.3} m/s, ramps {a:.3} m/s², {t:.3} s; the profile saves {saved:.3} s ({:.1} %)",
             f.eta_max,

@@ -11,19 +11,51 @@ use crate::model::DdmrParams;
 use crate::trajectory::MAX_CRUISE_SPEED_MPS;
 use crate::trajectory::{Reference, Sample};
 
-/// Path geometry on a uniform arc-length grid: (s, κ, dκ/ds).
+/// Path geometry on a uniform arc-length grid: (s, κ, dκ/ds), at most `ds_m` apart, the last
+/// point at the path's end.
 pub fn geometry_table(reference: &Reference, ds_m: f64) -> Vec<[f64; 3]> {
     let Some(path) = &reference.path else {
         return Vec::new();
     };
-    let n = (path.length_m() / ds_m).ceil().max(1.0) as usize;
+    let length = path.length_m();
+    // The path's length is rarely a whole number of cells: a count rounded up past a float's
+    // last bit would put two points at the end.
+    let n = (length / ds_m - 1e-9).ceil().max(1.0) as usize;
     (0..=n)
         .map(|k| {
-            let s = (k as f64 * ds_m).min(path.length_m());
+            let s = if k == n {
+                length
+            } else {
+                k as f64 * length / n as f64
+            };
             let g = path.point_at(s);
             [s, g.curvature_1pm, g.curvature_rate_1pm2]
         })
         .collect()
+}
+
+/// How far either side of a knot the profile's grid holds the one-sided dκ/ds, m.
+const KNOT_SIDE_M: f64 = 1e-6;
+
+/// [`geometry_table`] with a pair of points [`KNOT_SIDE_M`] either side of each interior knot
+/// of the spline, where dκ/ds jumps: the friction-limited profile's grid.
+pub fn profile_table(reference: &Reference, ds_m: f64) -> Vec<[f64; 3]> {
+    let mut table = geometry_table(reference, ds_m);
+    let Some(path) = &reference.path else {
+        return table;
+    };
+    let knots = path.knots();
+    for u in knots.iter().skip(1).take(knots.len().saturating_sub(2)) {
+        let s_k = path.arc_length_at(*u);
+        for s in [s_k - KNOT_SIDE_M, s_k + KNOT_SIDE_M] {
+            if s > 0.0 && s < path.length_m() && table.iter().all(|r| (r[0] - s).abs() > 1e-9) {
+                let g = path.point_at(s);
+                table.push([s, g.curvature_1pm, g.curvature_rate_1pm2]);
+            }
+        }
+    }
+    table.sort_by(|a, b| a[0].total_cmp(&b[0]));
+    table
 }
 
 /// A critical-speed search over one path.

@@ -62,8 +62,9 @@ pub struct DynSample {
 }
 
 /// The η [`predict`] gives a driving wheel whose normal load is zero or below (the no-slip
-/// motion lifts it, and |F| / (μN) is undefined): ten times the limit, so it counts as slip
-/// and every output stays a finite number. A solved sample ([`solve_sample`]) keeps the
+/// motion lifts it, and |F| / (μN) is undefined), or whose load is so small that its η would
+/// pass this value (a wheel about to lift): ten times the limit, so it counts as slip and
+/// every output stays a finite number. A solved sample ([`solve_sample`]) keeps the
 /// friction law's ∞.
 pub const LIFTED_WHEEL_ETA: f64 = 10.0;
 
@@ -304,7 +305,9 @@ impl<'a> Predictor<'a> {
     pub(crate) fn sample(&self, s: &Sample) -> DynSample {
         let mut d = solve_sample(self.p, self.opts, self.law, s);
         for w in 0..2 {
-            if d.normal_n[w] <= 0.0 {
+            // A load falling to zero before the wheel lifts sends |F| / (μN) to any size
+            // (6349 on a tipping launch): past the lifted value it is written as lifted.
+            if d.normal_n[w] <= 0.0 || !(d.eta[w] <= LIFTED_WHEEL_ETA) {
                 d.eta[w] = LIFTED_WHEEL_ETA;
             }
         }

@@ -73,7 +73,11 @@ fn at(pose: &Isometry3<f64>, p: Vector3<f64>) -> Vector3<f64> {
 /// The lowest point of a sphere of radius `r` at `pose`.
 fn sphere_lowest(pose: &Isometry3<f64>, r: f64) -> Option<Lowest> {
     let center = pose.translation.vector;
-    Lowest::of_points(&[center - Vector3::z() * r], r, format!("sphere r = {r} m"))
+    Lowest::of_points(
+        &[center - Vector3::z() * r],
+        r,
+        format!("sphere r = {} m", um(r)),
+    )
 }
 
 /// The lowest corner(s) of a box of edge lengths `size` (m) at `pose`.
@@ -86,7 +90,11 @@ fn box_lowest(pose: &Isometry3<f64>, size: [f64; 3]) -> Option<Lowest> {
         })
         .collect();
     let [a, b, d] = size;
-    Lowest::of_points(&corners, h.min(), format!("box {a} x {b} x {d} m"))
+    Lowest::of_points(
+        &corners,
+        h.min(),
+        format!("box {} x {} x {} m", um(a), um(b), um(d)),
+    )
 }
 
 /// The lowest point(s) of a cylinder of radius `r` and length `len` (along its z) at `pose`.
@@ -109,7 +117,11 @@ fn cylinder_lowest(pose: &Isometry3<f64>, r: f64, len: f64) -> Option<Lowest> {
             Vector3::new(xy.x, xy.y, end.z - dz)
         })
         .collect();
-    Lowest::of_points(&lows, r, format!("cylinder r = {r} m, length {len} m"))
+    Lowest::of_points(
+        &lows,
+        r,
+        format!("cylinder r = {} m, length {} m", um(r), um(len)),
+    )
 }
 
 /// The lowest point(s) of a capsule of radius `r` and length `len` (along its z) at `pose`.
@@ -120,7 +132,11 @@ fn capsule_lowest(pose: &Isometry3<f64>, r: f64, len: f64) -> Option<Lowest> {
         .iter()
         .map(|s| center + axis * (s * len) - Vector3::z() * r)
         .collect();
-    Lowest::of_points(&ends, r, format!("capsule r = {r} m, length {len} m"))
+    Lowest::of_points(
+        &ends,
+        r,
+        format!("capsule r = {} m, length {} m", um(r), um(len)),
+    )
 }
 
 impl Converter<'_> {
@@ -235,4 +251,10 @@ impl Converter<'_> {
         }
         Ok(out)
     }
+}
+
+/// A length in metres for a message, rounded to the micrometre (a URDF's 0.06 read through a
+/// scale prints as 0.06, not 0.060000000000000026).
+fn um(x_m: f64) -> f64 {
+    (x_m * 1e6).round() / 1e6
 }
