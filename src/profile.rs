@@ -40,7 +40,9 @@ pub(crate) struct EngineCheck {
     pub(crate) engine_slips: bool,
     /// Where the engine's first slip began, m of arc length.
     pub(crate) engine_slip_from_s_m: Option<f64>,
-    /// |engine onset − model onset| along the path, m, when both slip.
+    /// How far along the path the engine's first slip onset lies from the nearest onset of a
+    /// slip the model predicts, m, when both slip (the model may predict a slip earlier, which
+    /// the engine rides at its friction limit below the detection threshold).
     pub(crate) onset_difference_m: Option<f64>,
     /// Whether the model and the engine each lift a support (the robot pitches or tips).
     pub(crate) model_tips: bool,
@@ -91,13 +93,19 @@ impl EngineCheck {
         let path = &v.comparison.path;
         let model_from = path.predicted_slip_from.as_ref().map(|p| p.s_m);
         let engine_from = path.engine_slip_from.as_ref().map(|p| p.s_m);
+        let model_onsets_m = predicted_onsets_m(v);
         let mut c = EngineCheck {
             scale,
             model_slips: v.comparison.predicted_slip,
             model_slip_from_s_m: model_from,
             engine_slips: v.comparison.engine_slip,
             engine_slip_from_s_m: engine_from,
-            onset_difference_m: model_from.zip(engine_from).map(|(m, e)| (e - m).abs()),
+            onset_difference_m: engine_from.and_then(|e| {
+                model_onsets_m
+                    .iter()
+                    .map(|m| (e - m).abs())
+                    .min_by(f64::total_cmp)
+            }),
             model_tips: path.model_tips(),
             engine_tips: path.engine_tips(),
             model_max_eta: v.analytic.prediction.max_eta,
@@ -137,9 +145,9 @@ impl EngineCheck {
             (true, true) => match self.onset_difference_m {
                 Some(d) if d <= ONSET_WINDOW_M => None,
                 Some(d) => Some(format!(
-                    "both slip, but the onsets lie {d:.2} m apart (model{}, engine{}; window {ONSET_WINDOW_M} m)",
-                    at(self.model_slip_from_s_m),
-                    at(self.engine_slip_from_s_m)
+                    "both slip, but the engine's onset{} lies {d:.2} m from the nearest the model predicts (its first{}; window {ONSET_WINDOW_M} m)",
+                    at(self.engine_slip_from_s_m),
+                    at(self.model_slip_from_s_m)
                 )),
                 None => Some("both slip, but an onset is missing".into()),
             },
@@ -156,6 +164,31 @@ impl EngineCheck {
             "holds"
         }
     }
+}
+
+/// The arc length at the start of each slip the model predicts in the run `v`, m.
+fn predicted_onsets_m(v: &Verdict) -> Vec<f64> {
+    let mut starts: Vec<f64> = v
+        .analytic
+        .prediction
+        .slip_intervals
+        .iter()
+        .flatten()
+        .map(|iv| iv.start_s)
+        .collect();
+    starts.sort_by(f64::total_cmp);
+    let mut at = Vec::with_capacity(starts.len());
+    let mut next = starts.iter().peekable();
+    for x in v.analytic.reference.stream() {
+        while next.peek().is_some_and(|t| x.t_s >= **t - 1e-12) {
+            next.next();
+            at.push(x.s_m);
+        }
+        if next.peek().is_none() {
+            break;
+        }
+    }
+    at
 }
 
 /// Everything `cosim profile` finds.

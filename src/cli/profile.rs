@@ -148,9 +148,10 @@ fn run(
         } else {
             "holds".to_string()
         };
-        let engine = match (c.engine_words(), c.engine_slip_from_s_m) {
-            ("slips", Some(from)) if !c.engine_tips => format!("slips from s = {from:.2} m"),
-            (w, _) => w.to_string(),
+        let engine = match (c.engine_words(), c.engine_slip_from_s_m, c.engine_lifts_at) {
+            ("tips", _, Some(p)) => format!("tips (the engine's robot lifts the {})", p.words()),
+            ("slips", Some(from), _) => format!("slips from s = {from:.2} m"),
+            (w, _, _) => w.to_string(),
         };
         println!(
             "  engine at {:.2}x: {engine}; model {model} (max η {:.3}); path {}, final error {:.4} m; {}",

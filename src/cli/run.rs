@@ -178,8 +178,10 @@ fn print_verdict(res: &RunResult) {
         println!("  slide:    {}", slide.words());
     }
     println!(
-        "  slip:     predicted {}, engine {}; creep below the threshold {:.2} / {:.2} mm/s mean, {:.4} / {:.4} m ({:.3} / {:.3} % of the distance rolled)",
+        "  slip:     predicted {} (slide up to {:.1} / {:.1} mm/s), engine {}; creep below the threshold {:.2} / {:.2} mm/s mean, {:.4} / {:.4} m ({:.3} / {:.3} % of the distance rolled)",
         c.predicted_slip,
+        1e3 * a.prediction.max_slide_mps[0],
+        1e3 * a.prediction.max_slide_mps[1],
         c.engine_slip,
         1e3 * c.slip[0].creep.mean_speed_mps,
         1e3 * c.slip[1].creep.mean_speed_mps,

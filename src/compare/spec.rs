@@ -60,13 +60,14 @@ impl SlipThresholds {
     }
 
     /// The same rule for the model's predicted slide ([`crate::dynamics::SlipRule`]), for an
-    /// engine drive that holds each wheel's speed or not (`speed_held`).
-    pub fn rule(&self, speed_held: bool) -> crate::dynamics::SlipRule {
+    /// engine drive whose wheel-speed controller has the proportional gain
+    /// `wheel_speed_gain_nms_per_rad` (`None`: torque drive).
+    pub fn rule(&self, wheel_speed_gain_nms_per_rad: Option<f64>) -> crate::dynamics::SlipRule {
         crate::dynamics::SlipRule {
             speed_floor_mps: self.speed_floor_mps,
             fraction_of_speed: self.fraction_of_speed,
             min_duration_s: self.min_duration_s,
-            speed_held,
+            wheel_speed_gain_nms_per_rad,
         }
     }
 

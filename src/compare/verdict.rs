@@ -288,6 +288,13 @@ impl PathVerdict {
     pub fn headline(&self, critical: Option<&str>) -> String {
         let mut o = format!("path {}: ", self.outcome.word());
         match self.outcome {
+            PathOutcome::Holds if self.margin < 0.0 => {
+                o += &format!(
+                    "at the friction limit, not past it: max η {:.3} at the {}, but the slide that over-demand predicts stays below the slip threshold",
+                    self.tightest_eta,
+                    self.tightest.words()
+                );
+            }
             PathOutcome::Holds => {
                 o += &format!(
                     "margin {:.3} (max η {:.3}, tightest at the {})",
@@ -568,6 +575,8 @@ mod tests {
             samples,
             slip_intervals: [Vec::new(), slip],
             lift_intervals: Vec::new(),
+            friction_limit_at_s: slip_at.map(|a| r[a].t_s),
+            max_slide_mps: [0.0; 2],
             max_eta: if slip_at.is_some() { 1.5 } else { 0.5 },
             max_eta_at: (slip_at.unwrap_or(3), 1),
             tightest: None,

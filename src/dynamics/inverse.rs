@@ -72,15 +72,20 @@ pub const LIFTED_WHEEL_ETA: f64 = 10.0;
 /// (`[slip]` of a scenario), applied to the slide the over-demand predicts.
 ///
 /// Where a wheel's demand exceeds its friction limit (η > 1), the contact supplies only the
-/// limit: the excess E = (η − 1) μN, along the demanded force, accelerates the slide. Along the
-/// wheel, the rim spins up against the ground at E_x (r²/I_w + 1/m) under torque drive (the
-/// wheel's own inertia, and the body that lags), or at E_x / m when a wheel-speed controller
-/// holds the wheel's speed (`speed_held`: only the body lags); across, the axle slides at E_y / m summed over the wheels (one
-/// rigid axle: both wheels slide together). The slide is zero again once η ≤ 1. The wheel
-/// slips once its predicted slide speed passes the threshold max(`speed_floor_mps`,
-/// `fraction_of_speed` × V), for at least `min_duration_s`; a wheel the no-slip motion lifts
-/// slips at once. An over-demand too small or too short to reach the threshold is the
-/// contact at its friction limit, which the engine's detector does not call slip either.
+/// limit: the excess E = (η − 1) μN, along the demanded force, drives the slide.
+/// - Across, the axle slides at ∫ ΣE_y dt / m (one rigid axle: both wheels slide together).
+/// - Along the wheel, under torque drive the rim spins up against the ground at
+///   ∫ E_x (r²/I_w + 1/m) dt (the wheel's own inertia, and the body that lags). Under a
+///   wheel-speed controller of proportional gain k (the engine's `feedforward_pi` per wheel,
+///   or the `velocity` motors' damping), the rim slips by E_x r²/k at once (the controller's
+///   torque balances the excess) and the body lags by ∫ E_x dt / m.
+///
+/// The slide is zero again once η ≤ 1. The wheel slips once its predicted slide speed passes
+/// the threshold max(`speed_floor_mps`, `fraction_of_speed` × V), for at least
+/// `min_duration_s`; a wheel the no-slip motion lifts slips at once. An over-demand too small
+/// or too short to reach the threshold is the contact at its friction limit, which the
+/// engine's detector does not call slip either. (The controller's integral action, left out,
+/// only shrinks a longitudinal slip over time: the rule predicts it no later than the engine.)
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SlipRule {
     /// Floor of the slide-speed threshold, m/s.
@@ -89,9 +94,9 @@ pub struct SlipRule {
     pub fraction_of_speed: f64,
     /// Shorter slips are dropped, s.
     pub min_duration_s: f64,
-    /// Whether a wheel-speed controller holds each wheel's speed (the engine's `feedforward_pi`
-    /// and `velocity` drives): a longitudinal over-demand then slides the body, not the rim.
-    pub speed_held: bool,
+    /// The proportional gain of the controller that holds each wheel's speed, N m per rad/s
+    /// (`None`: torque drive, the rim free to spin up).
+    pub wheel_speed_gain_nms_per_rad: Option<f64>,
 }
 
 impl SlipRule {
@@ -100,7 +105,7 @@ impl SlipRule {
         speed_floor_mps: 0.0,
         fraction_of_speed: 0.0,
         min_duration_s: 0.0,
-        speed_held: false,
+        wheel_speed_gain_nms_per_rad: None,
     };
 
     /// The slide-speed threshold at reference speed `v_mps`, m/s.
@@ -257,8 +262,9 @@ pub(crate) struct Predictor<'a> {
     rule: SlipRule,
     kept: Vec<DynSample>,
     slip: [IntervalTracker<()>; 2],
-    /// Each wheel's predicted slide speed, m/s, and the last sample's time, s.
-    slide_mps: [f64; 2],
+    /// Each wheel's predicted slide speed built up so far (along, across), m/s, and the last
+    /// sample's time, s.
+    slide_mps: [[f64; 2]; 2],
     last_t_s: Option<f64>,
     max_slide_mps: [f64; 2],
     friction_limit_at_s: Option<f64>,
@@ -288,7 +294,7 @@ impl<'a> Predictor<'a> {
                 IntervalTracker::new(rule.min_duration_s),
                 IntervalTracker::new(rule.min_duration_s),
             ],
-            slide_mps: [0.0; 2],
+            slide_mps: [[0.0; 2]; 2],
             last_t_s: None,
             max_slide_mps: [0.0; 2],
             friction_limit_at_s: None,
@@ -318,22 +324,25 @@ impl<'a> Predictor<'a> {
     pub(crate) fn push(&mut self, k: usize, s: &Sample, d: DynSample, keep: bool) {
         let dt = self.last_t_s.map_or(0.0, |t| d.t_s - t);
         self.last_t_s = Some(d.t_s);
-        let rate = self.slide_rates(&d);
+        let (rate, instant) = self.slide_rates(&d);
         for w in 0..2 {
             let over = d.eta[w] > 1.0;
             if over {
                 self.friction_limit_at_s.get_or_insert(d.t_s);
                 if dt > 0.0 {
-                    self.slide_mps[w] += dt * rate[w];
+                    for (x, r) in self.slide_mps[w].iter_mut().zip(rate[w]) {
+                        *x += dt * r;
+                    }
                 }
             } else {
-                self.slide_mps[w] = 0.0;
+                self.slide_mps[w] = [0.0; 2];
             }
-            self.max_slide_mps[w] = self.max_slide_mps[w].max(self.slide_mps[w]);
+            let [along, across] = self.slide_mps[w];
+            let slide = (along + instant[w]).hypot(across);
+            self.max_slide_mps[w] = self.max_slide_mps[w].max(slide);
+            let threshold = self.rule.threshold_mps(s.v_mps);
             let slips = over
-                && (d.normal_n[w] <= 0.0
-                    || self.slide_mps[w] > self.rule.threshold_mps(s.v_mps)
-                    || (dt > 0.0 && self.rule.threshold_mps(s.v_mps) == 0.0));
+                && (d.normal_n[w] <= 0.0 || slide > threshold || (dt > 0.0 && threshold == 0.0));
             self.slip[w].push(d.t_s, slips, || ());
         }
         self.lift
@@ -357,14 +366,16 @@ impl<'a> Predictor<'a> {
         }
     }
 
-    /// Each wheel's slide acceleration at `d`, m/s² ([`SlipRule`]): 0 within its limit.
-    fn slide_rates(&self, d: &DynSample) -> [f64; 2] {
+    /// Each wheel's slide acceleration (along, across) at `d`, m/s², and the slip a wheel-speed
+    /// controller's proportional action gives at once, m/s ([`SlipRule`]): 0 within its limit.
+    fn slide_rates(&self, d: &DynSample) -> ([[f64; 2]; 2], [f64; 2]) {
         let (m, r, iw) = (
             self.p.mass_kg,
             self.p.wheel_radius_m,
             self.p.wheel_axial_inertia_kgm2,
         );
-        let mut along = [0.0; 2];
+        let mut rate = [[0.0; 2]; 2];
+        let mut instant = [0.0; 2];
         let mut across_n = 0.0;
         for w in 0..2 {
             if !(d.eta[w] > 1.0 && d.normal_n[w] > 0.0) {
@@ -378,25 +389,25 @@ impl<'a> Predictor<'a> {
             let excess = force - limit;
             let along_n = (excess * d.longitudinal_n[w] / force).abs();
             if along_n > 0.0 {
-                let spin = if self.rule.speed_held {
-                    0.0
-                } else if iw > 0.0 {
-                    r * r / iw
-                } else {
-                    f64::INFINITY
-                };
-                along[w] = along_n * (spin + 1.0 / m);
+                match self.rule.wheel_speed_gain_nms_per_rad {
+                    Some(k) if k > 0.0 => {
+                        instant[w] = along_n * r * r / k;
+                        rate[w][0] = along_n / m;
+                    }
+                    _ => {
+                        let spin = if iw > 0.0 { r * r / iw } else { f64::INFINITY };
+                        rate[w][0] = along_n * (spin + 1.0 / m);
+                    }
+                }
             }
             across_n += excess * d.lateral_n[w] / force;
         }
-        let across = across_n.abs() / m;
-        [0, 1].map(|w| {
+        for (w, row) in rate.iter_mut().enumerate() {
             if d.eta[w] > 1.0 {
-                along[w].hypot(across)
-            } else {
-                0.0
+                row[1] = across_n.abs() / m;
             }
-        })
+        }
+        (rate, instant)
     }
 
     /// The prediction.

@@ -84,7 +84,9 @@ impl LateralSplit {
             if fy[i].abs() > cap[i] {
                 fy[i] = cap[i].copysign(fy_n);
                 fy[1 - i] = fy_n - fy[i];
-                held[i] = true;
+                // A wheel with no room left (its longitudinal force alone at or past its
+                // limit) is not held at η = 1: its η is that force's.
+                held[i] = cap[i] > 0.0;
             }
         }
         (fy, held)

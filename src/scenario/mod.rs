@@ -585,8 +585,18 @@ impl Scenario {
     /// How the model calls slip for this scenario's engine drive: the `[slip]` thresholds on
     /// the predicted slide ([`crate::dynamics::SlipRule`]).
     pub fn slip_rule(&self) -> crate::dynamics::SlipRule {
-        let held = self.engine.drive != crate::engine::DriveMode::OpenLoop;
-        self.slip.rule(held)
+        use crate::engine::DriveMode;
+        let gain = match self.engine.drive {
+            DriveMode::OpenLoop => None,
+            // Each wheel's own gain: the mean of the two modes' (`PiGains`).
+            DriveMode::FeedforwardPi => {
+                let g =
+                    crate::engine::PiGains::of(&self.engine, &self.params(), self.trajectory.dt_s);
+                Some(0.5 * (g.kp_nm_per_radps[0] + g.kp_nm_per_radps[1]))
+            }
+            DriveMode::Velocity => Some(self.engine.motor_damping_nms_per_rad),
+        };
+        self.slip.rule(gain)
     }
 
     /// Reads and checks a scenario file (and the URDF and data files it names): parse, joint

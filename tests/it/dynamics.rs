@@ -205,3 +205,111 @@ fn equal_lateral_split_halves_the_demand_and_loads_the_inner_wheel_harder() {
     // A left turn moves load to the right (outer) wheel, so the inner (left) wheel works harder.
     assert!(d.normal_n[1] > d.normal_n[0] && d.eta[0] > d.eta[1]);
 }
+
+/// The bundled robot with its CoM over the axle midpoint and no products of inertia: the wheels
+/// carry the whole weight (N1 + N2 = m g, the caster none) and, at constant speed on a circle,
+/// no longitudinal force.
+fn centred() -> DdmrParams {
+    let mut p = params();
+    p.com_m = [0.0, 0.0, p.com_m[2]];
+    p.product_xz_yz_kgm2 = [0.0, 0.0];
+    p
+}
+
+/// Issue 34: one saturation rule. At constant speed on a circle the lateral demand m V²/R past
+/// the pair's capacity μ m g is shared in proportion to the wheels' rooms, so both wheels are
+/// over their limit by the same factor (V²/R) / (μ g) whatever the load transfer; just below
+/// it, the lighter wheel holds at exactly η = 1 and the other carries the rest.
+#[test]
+fn past_the_pairs_capacity_both_wheels_are_over_by_the_same_factor() {
+    let p = centred();
+    let o = ModelOptions::default();
+    let g = p.gravity_mps2;
+    let v: f64 = 1.0;
+    for over in [1.02, 1.2, 1.5] {
+        let r = v * v / (over * MU * g);
+        let d = solve_sample(&p, &o, MU, &sample(v, 0.0, v / r, 0.0));
+        assert!((d.normal_n[0] - d.normal_n[1]).abs() > 1.0, "load transfer");
+        for w in 0..2 {
+            assert_close(d.eta[w], over, 1e-9, "η past the capacity");
+        }
+    }
+    // Just inside the capacity: held at 1 on the lighter (inner) wheel.
+    let r = v * v / (0.999 * MU * g);
+    let d = solve_sample(&p, &o, MU, &sample(v, 0.0, v / r, 0.0));
+    let light = if d.normal_n[0] < d.normal_n[1] { 0 } else { 1 };
+    assert_eq!(d.eta[light], 1.0);
+    assert!(d.eta[1 - light] < 1.0, "{:?}", d.eta);
+}
+
+/// Issue 34: the model calls slip where the slide its over-demand predicts passes the engine's
+/// own threshold. On that circle at constant speed (no longitudinal force), the axle slides at
+/// V²/R − μ g (the lateral excess over the mass), so a slip with a threshold floor f (no speed
+/// fraction) begins f / (V²/R − μ g) after the demand first exceeds the capacity; a lateral
+/// excess too short to build f is no slip, though η > 1.
+#[test]
+fn the_predicted_slip_begins_when_the_slide_passes_the_threshold() {
+    let p = centred();
+    let o = ModelOptions::default();
+    let g = p.gravity_mps2;
+    let (v, dt) = (1.0, 1e-3);
+    let r = v * v / (1.2 * MU * g);
+    let rate = v * v / r - MU * g;
+    let floor = 0.01;
+    let rule = SlipRule {
+        speed_floor_mps: floor,
+        fraction_of_speed: 0.0,
+        min_duration_s: 0.0,
+        wheel_speed_gain_nms_per_rad: None,
+    };
+    let on_circle = |n: usize| -> Vec<cosim::trajectory::Sample> {
+        (0..n)
+            .map(|k| {
+                let mut x = sample(v, 0.0, v / r, 0.0);
+                x.t_s = k as f64 * dt;
+                x
+            })
+            .collect()
+    };
+    let pred = predict(&p, &o, MU, &on_circle(200), rule);
+    let onset = pred.slip_intervals[0][0].start_s;
+    let expected = floor / rate;
+    assert!(
+        (onset - expected).abs() <= dt + 1e-12,
+        "onset {onset} s, closed form {expected} s"
+    );
+    assert_eq!(pred.friction_limit_at_s, Some(0.0));
+    // Over the limit for less than the slide needs: no slip, the limit still reported.
+    let short = (expected / dt) as usize - 2;
+    let pred = predict(&p, &o, MU, &on_circle(short), rule);
+    assert!(pred.slip_intervals.iter().all(Vec::is_empty));
+    assert!(pred.max_eta > 1.0 && pred.max_slide_mps[0] < floor);
+    // With no threshold the rule is the friction limit itself.
+    let pred = predict(&p, &o, MU, &on_circle(10), SlipRule::AT_THE_LIMIT);
+    assert_eq!(pred.slip_intervals[0][0].start_s, dt);
+}
+
+/// Issue 34: a wheel whose load falls towards zero before it lifts has an η of any size
+/// (6349 was printed); past [`LIFTED_WHEEL_ETA`] it is written as lifted.
+#[test]
+fn a_wheel_about_to_lift_is_written_as_lifted() {
+    let p = params();
+    let o = ModelOptions::default();
+    // Bisect the yaw rate at V = 1 m/s at which the inner wheel's load reaches zero.
+    let load = |w: f64| solve_sample(&p, &o, MU, &sample(1.0, 0.0, w, 0.0)).normal_n[0];
+    let (mut a, mut b) = (0.0, 100.0);
+    assert!(load(b) < 0.0);
+    for _ in 0..200 {
+        let m = 0.5 * (a + b);
+        if load(m) > 0.0 {
+            a = m;
+        } else {
+            b = m;
+        }
+    }
+    let x = sample(1.0, 0.0, a, 0.0);
+    let raw = solve_sample(&p, &o, MU, &x);
+    assert!(raw.normal_n[0] > 0.0 && raw.eta[0] > 100.0, "{:?}", raw.eta);
+    let pred = predict(&p, &o, MU, &[x], SlipRule::AT_THE_LIMIT);
+    assert_eq!(pred.max_eta, cosim::dynamics::LIFTED_WHEEL_ETA);
+}

@@ -21,12 +21,19 @@ fn the_paper_paths_fastest_profile_holds_in_the_engine_and_slips_above_it_where_
     assert_eq!(checks[0]["engine_slips"], false, "{j}");
     assert!(checks[1]["scale"].as_f64().unwrap() > 1.0);
     assert_eq!(checks[1]["engine_slips"], true, "{j}");
+    // The engine's first slip begins where the model predicts one (within the window), and
+    // the model predicts slip at 1.15x too: agreement, not just slip.
+    assert_eq!(checks[1]["model_slips"], true, "{j}");
     assert!(
-        checks[1]["onset_from_binding_m"].as_f64().unwrap() <= 0.25,
+        checks[1]["onset_difference_m"].as_f64().unwrap() <= 0.25,
         "{j}"
     );
-    // Faster than the constant cruise at the critical speed.
-    assert!(j["time_saved_vs_critical_s"].as_f64().unwrap() > 0.0, "{j}");
+    assert!(checks[1]["disagreement"].is_null(), "{j}");
+    // Faster than the fastest constant cruise within the same limits (like for like).
+    assert!(
+        j["time_saved_vs_margin_cruise_s"].as_f64().unwrap() > 0.0,
+        "{j}"
+    );
     // The profile keeps η ≤ 1 − margin at its grid points, from rest to rest.
     let csv = std::fs::read_to_string(out.join("profile.csv")).unwrap();
     let rows: Vec<Vec<&str>> = csv
@@ -141,16 +148,66 @@ fn a_profile_check_that_tips_is_its_result_and_the_other_is_kept() {
     let text = format!("{}{}", stdout(&o), stderr(&o));
     assert_eq!(o.status.code(), Some(0), "{text}");
     assert!(
-        text.contains("engine at 1.00x: holds (path HOLDS"),
+        text.contains("engine at 1.00x: holds; model holds") && text.contains("path HOLDS"),
         "{text}"
     );
     assert!(
-        text.contains("engine at 1.15x: tips (path TIPS")
-            && text.contains("the engine's robot lifts the casters at t = "),
+        text.contains("engine at 1.15x: tips (the engine's robot lifts the casters at t = ")
+            && text.contains("model tips")
+            && text.contains("path TIPS"),
         "{text}"
     );
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("out/profile.json")).unwrap())
             .unwrap();
     assert_eq!(json["engine_checks"][1]["outcome"], "TIPS", "{json}");
+}
+
+/// Issue 34: `profile` on a short path (a 1.05 m straight at 0.5 m/s, whose length is not a
+/// whole number of grid cells) answers, with `--package-path` as `run` takes it, and its
+/// constant cruise within the same limits never beats the profile.
+#[test]
+fn a_short_straight_has_a_profile_and_profile_takes_package_paths() {
+    let dir = scratch("profile_short");
+    let f = write(
+        &dir,
+        "short.toml",
+        &format!(
+            "name = \"short\"\n[robot]\nurdf = \"{}\"\n[friction]\nmu = 0.355\n[trajectory]\npoints_m = [[0.0, 0.0], [0.35, 0.0], [0.7, 0.0], [1.05, 0.0]]\ncruise_speed_mps = 0.5\naccel_limit_mps2 = 0.5\n",
+            s(&root().join("urdf/ddmr.urdf"))
+        ),
+    );
+    let o = cosim(
+        &[
+            "profile",
+            s(&f),
+            "--out",
+            s(&dir.join("out")),
+            "--package-path",
+            s(&dir),
+        ],
+        &dir,
+    );
+    let text = format!("{}{}", stdout(&o), stderr(&o));
+    assert_eq!(o.status.code(), Some(0), "{text}");
+    assert!(!text.contains("stops at"), "{text}");
+    let j = json(&dir.join("out/profile.json"));
+    // 2 √(L / a) from rest to rest on a triangle: the accel bound binds the whole way.
+    let closed = 2.0 * (1.05f64 / 0.5).sqrt();
+    let t = j["duration_s"].as_f64().unwrap();
+    assert!((t - closed).abs() < 1e-3 * closed, "{t} s vs {closed} s");
+    for sc in ["paper", "s_bend_slip", "paper_fastest"] {
+        let out = dir.join(sc);
+        let o = cosim(
+            &["profile", &format!("scenarios/{sc}.toml"), "--out", s(&out)],
+            &root(),
+        );
+        assert_eq!(o.status.code(), Some(0), "{sc}: {}", stdout(&o));
+        let j = json(&out.join("profile.json"));
+        assert!(
+            j["time_saved_vs_margin_cruise_s"].as_f64().unwrap() >= 0.0,
+            "{sc}: {j}"
+        );
+        assert!(stdout(&o).contains("CONFIRMED: the engine does what the model predicts"));
+    }
 }
