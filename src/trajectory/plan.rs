@@ -14,6 +14,10 @@ pub const MAX_PLAN_POSES: usize = 2_000_000;
 /// Speeds below this are "not moving" when poses are integrated from commands, m/s (rad/s).
 const STILL: f64 = 1e-3;
 
+/// How far a plan must move for its direction of motion to count against its heading, m:
+/// well above a logged pose's noise (millimetres).
+const REVERSAL_BASE_M: f64 = 0.05;
+
 /// Poses of a plan, in the world frame.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Plan {
@@ -259,7 +263,55 @@ impl Plan {
             let t0 = t[0];
             t.iter_mut().for_each(|v| *v -= t0);
         }
+        if let Some((i, why)) = self.reversing_at() {
+            return Err(Error::invalid(
+                &self.file,
+                format!("pose {i}"),
+                format!(
+                    "the plan drives backwards here ({why}): cosim's reference drives its path forwards only; split the plan at its reversals, or give the poses of a forward motion"
+                ),
+            ));
+        }
         Ok(self)
+    }
+
+    /// The first pose where the plan drives backwards, and the evidence: a negative `v_mps`,
+    /// or a heading that points against the motion (more than 120° between them) to the next
+    /// pose at least [`REVERSAL_BASE_M`] away, so that a logged robot standing still in its
+    /// own noise is not called reversing (a pose's heading is only evidence where it is given).
+    fn reversing_at(&self) -> Option<(usize, String)> {
+        if let Some(v) = &self.v_mps
+            && let Some(i) = v.iter().position(|v| *v < -STILL)
+        {
+            return Some((i, format!("v_mps = {}", fmt_num(v[i]))));
+        }
+        let th = self.theta_rad.as_ref()?;
+        let n = self.x_m.len();
+        let mut j = 0;
+        for i in 0..n {
+            j = j.max(i + 1);
+            // The next pose far enough away to give the motion's direction.
+            while j < n
+                && (self.x_m[j] - self.x_m[i]).hypot(self.y_m[j] - self.y_m[i]) < REVERSAL_BASE_M
+            {
+                j += 1;
+            }
+            if j >= n {
+                break;
+            }
+            let motion = (self.y_m[j] - self.y_m[i]).atan2(self.x_m[j] - self.x_m[i]);
+            if (th[i] - motion).cos() < -0.5 {
+                return Some((
+                    i,
+                    format!(
+                        "heading θ = {} rad, motion towards {} rad",
+                        fmt_num(th[i]),
+                        fmt_num(motion)
+                    ),
+                ));
+            }
+        }
+        None
     }
 }
 

@@ -230,8 +230,13 @@ fn a_csv_plan_that_is_not_a_plan_is_refused_naming_the_file_and_the_line() {
 
 /// The paper's reference (`cosim path`) every `every`-th sample: (t, x, y, θ, V, Ω).
 fn paper_reference(dir: &Path, every: usize) -> Vec<[f64; 6]> {
+    reference_of(dir, &root().join("scenarios/paper.toml"), every)
+}
+
+/// A scenario's reference (`cosim path`) every `every`-th sample: (t, x, y, θ, V, Ω).
+fn reference_of(dir: &Path, scenario: &Path, every: usize) -> Vec<[f64; 6]> {
     let out = dir.join("path");
-    let o = cosim(&["path", "scenarios/paper.toml", "--out", s(&out)], &root());
+    let o = cosim(&["path", s(scenario), "--out", s(&out), "--force"], &root());
     assert!(o.status.success(), "{}", stderr(&o));
     let text = std::fs::read_to_string(out.join("reference.csv")).unwrap();
     let rows: Vec<Vec<f64>> = text
@@ -432,4 +437,59 @@ fn the_shipped_plan_examples_are_what_the_tests_write_and_read_back() {
         let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
         assert!(summary.contains("\"timed_by_plan\": true"), "{summary}");
     }
+}
+
+/// A tight S-bend: two quarter circles of radius 0.5 m, turning left then right, between
+/// straights, as waypoints 0.2 m apart on the arcs, driven at 0.6 m/s.
+fn tight_s_bend(dir: &Path, name: &str, trajectory: &str) -> PathBuf {
+    let mut pts = vec![[0.0, 0.0], [0.5, 0.0]];
+    let q = std::f64::consts::FRAC_PI_2 / 4.0;
+    pts.extend((1..=4).map(|k| {
+        let a = -std::f64::consts::FRAC_PI_2 + k as f64 * q;
+        [0.5 + 0.5 * a.cos(), 0.5 + 0.5 * a.sin()]
+    }));
+    pts.extend((1..=4).map(|k| {
+        let a = std::f64::consts::PI - k as f64 * q;
+        [1.5 + 0.5 * a.cos(), 0.5 + 0.5 * a.sin()]
+    }));
+    pts.extend([[2.0, 1.0], [2.5, 1.0]]);
+    let points: Vec<String> = pts
+        .iter()
+        .map(|p| format!("[{}, {}]", p[0], p[1]))
+        .collect();
+    let trajectory = if trajectory.is_empty() {
+        format!("points_m = [{}]\ncruise_speed_mps = 0.6", points.join(", "))
+    } else {
+        trajectory.to_string()
+    };
+    write(
+        dir,
+        &format!("{name}.toml"),
+        &format!(
+            "name = \"{name}\"\n[robot]\nurdf = \"{}\"\n[friction]\nmu = 0.355\n[trajectory]\n{trajectory}\naccel_limit_mps2 = 1.0\n",
+            s(&root().join("urdf/ddmr.urdf"))
+        ),
+    )
+}
+
+/// Issue 34 (and issue 36 item 12): a CSV plan that drives backwards along −x with θ = 0 is
+/// refused as input, naming the file and the pose, instead of being fitted as a forward motion.
+#[test]
+fn a_plan_that_drives_backwards_is_refused_naming_the_pose() {
+    let dir = scratch("plan_reversing");
+    let mut csv = String::from("t_s,x_m,y_m,theta_rad\n");
+    for k in 0..40 {
+        csv.push_str(&format!("{},{},0,0\n", 0.05 * k as f64, -0.02 * k as f64));
+    }
+    let plan = write(&dir, "reverse.csv", &csv);
+    let sc = tight_s_bend(&dir, "reverse", &format!("file = \"{}\"", s(&plan)));
+    let o = cosim(&["run", s(&sc), "--out", s(&dir.join("o"))], &root());
+    let text = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{text}");
+    assert!(
+        text.contains("reverse.csv")
+            && text.contains("pose 0")
+            && text.contains("drives backwards"),
+        "{text}"
+    );
 }
