@@ -12,8 +12,10 @@
 //! model itself ([`solve_sample`]). A backward pass from rest at the end gives the largest x at
 //! each point from which the robot can still stop within the limits (the controllable set); a
 //! forward pass from rest at the start takes the largest reachable x inside it. The speed at a
-//! point is at most the largest x admissible there with u = 0 (a slight under-estimate where a
-//! non-zero V̇ would offset the Ω̇ term of dκ/ds).
+//! point is at most the largest x at which some control is admissible there (TOPP-RA's rule:
+//! where dκ/ds ≠ 0, a non-zero V̇ offsets part of the Ω̇ term). The grid carries a pair of
+//! points 1 µm either side of each knot of the spline, where dκ/ds jumps, so that both
+//! one-sided values are held.
 
 use serde::Serialize;
 
@@ -107,6 +109,9 @@ struct Point<'a> {
     /// The least load the casters together may carry, N: (1 − η_max) of their static load
     /// (0 for a robot whose casters carry none at rest).
     caster_floor_n: f64,
+    /// The last admissible control the golden-section search found here (the next state
+    /// asked is usually near the last: tried first).
+    last_u: std::cell::Cell<Option<f64>>,
 }
 
 impl Point<'_> {
@@ -132,19 +137,49 @@ impl Point<'_> {
         solve_sample(self.params, self.options, self.law, &self.sample(x, u)).eta
     }
 
+    /// The problem halfway to the next grid point `next` (κ and dκ/ds interpolated).
+    fn halfway_to(&self, next: &Self) -> Self {
+        Point {
+            kappa_1pm: 0.5 * (self.kappa_1pm + next.kappa_1pm),
+            dkappa_1pm2: 0.5 * (self.dkappa_1pm2 + next.dkappa_1pm2),
+            last_u: std::cell::Cell::new(None),
+            ..*self
+        }
+    }
+
     /// The first limit that state x with control u breaks, if any.
     fn violated(&self, x: f64, u: f64) -> Option<Binding> {
+        self.violated_within(x, u, 0.0)
+    }
+
+    /// [`Self::violated`] with η allowed `eta_slack` above its bound (the segment-end check).
+    fn violated_within(&self, x: f64, u: f64, eta_slack: f64) -> Option<Binding> {
+        self.judged(x, u, eta_slack).1
+    }
+
+    /// max η / η_max with state x and control u (∞ where the caps or the acceleration bound
+    /// are broken), and the first limit broken (η allowed `eta_slack` above its bound): one
+    /// solve of the model.
+    fn judged(&self, x: f64, u: f64, eta_slack: f64) -> (f64, Option<Binding>) {
         let l = self.limits;
         if x.sqrt() > l.speed_cap_mps
             || (l.omega_factor * x.sqrt() * self.kappa_1pm).abs() > l.yaw_rate_cap_radps
         {
-            return Some(Binding::SpeedCap);
+            return (f64::INFINITY, Some(Binding::SpeedCap));
         }
         if u.abs() > l.accel_mps2 {
-            return Some(Binding::Accel);
+            return (f64::INFINITY, Some(Binding::Accel));
         }
         let d = solve_sample(self.params, self.options, self.law, &self.sample(x, u));
-        if !(d.eta[0] <= l.eta_max && d.eta[1] <= l.eta_max) {
+        let use_ = d.eta[0].max(d.eta[1]) / l.eta_max;
+        (use_, self.broken(&d, eta_slack))
+    }
+
+    /// The first limit the model's answer `d` breaks (η allowed `eta_slack` above its bound).
+    fn broken(&self, d: &crate::dynamics::DynSample, eta_slack: f64) -> Option<Binding> {
+        let l = self.limits;
+        let bound = l.eta_max + eta_slack;
+        if !(d.eta[0] <= bound && d.eta[1] <= bound) {
             return Some(Binding::Friction);
         }
         let caster_n = d.normal_n[2];
@@ -180,29 +215,120 @@ impl Point<'_> {
             .unwrap_or(Binding::Braking)
     }
 
-    /// The largest x admissible with u = 0.
+    /// An admissible control at state x, if one exists: u = 0 when it is, else the best of a
+    /// golden-section search for the control that least uses friction (η is quasi-convex in u
+    /// at fixed x), returned as soon as one of its trials is admissible.
+    fn admissible_u(&self, x: f64) -> Option<f64> {
+        if self.violated(x, 0.0).is_none() {
+            return Some(0.0);
+        }
+        if let Some(u) = self.last_u.get()
+            && self.violated(x, u).is_none()
+        {
+            return Some(u);
+        }
+        let found = self.golden_admissible_u(x);
+        if found.is_some() {
+            self.last_u.set(found);
+        }
+        found
+    }
+
+    /// The golden-section search of [`Self::admissible_u`].
+    fn golden_admissible_u(&self, x: f64) -> Option<f64> {
+        let inv_phi = 0.5 * (5f64.sqrt() - 1.0);
+        let (mut a, mut b) = (-self.limits.accel_mps2, self.limits.accel_mps2);
+        let mut c = b - inv_phi * (b - a);
+        let mut d = a + inv_phi * (b - a);
+        let (fc, ok_c) = self.judged(x, c, 0.0);
+        let (fd, ok_d) = self.judged(x, d, 0.0);
+        if ok_c.is_none() {
+            return Some(c);
+        }
+        if ok_d.is_none() {
+            return Some(d);
+        }
+        let (mut fc, mut fd) = (fc, fd);
+        // Each step replaces one trial: its one solve also says whether it is admissible.
+        for _ in 0..GOLDEN_STEPS {
+            if fc < fd {
+                (b, d, fd) = (d, c, fc);
+                c = b - inv_phi * (b - a);
+                let (f, ok) = self.judged(x, c, 0.0);
+                if ok.is_none() {
+                    return Some(c);
+                }
+                fc = f;
+            } else {
+                (a, c, fc) = (c, d, fd);
+                d = a + inv_phi * (b - a);
+                let (f, ok) = self.judged(x, d, 0.0);
+                if ok.is_none() {
+                    return Some(d);
+                }
+                fd = f;
+            }
+        }
+        None
+    }
+
+    /// The largest x at which some control is admissible (TOPP-RA's rule for the speed cap:
+    /// where dκ/ds ≠ 0 a non-zero V̇ can offset part of the Ω̇ term, so the cap is not the
+    /// zero-acceleration one).
     fn x_max(&self) -> f64 {
-        furthest(self.limits.speed_cap_mps.powi(2), |x| {
+        let x0 = furthest(self.limits.speed_cap_mps.powi(2), |x| {
             self.violated(x, 0.0).is_none()
-        })
+        });
+        let top = self.limits.speed_cap_mps.powi(2);
+        if !(x0 > 0.0) || x0 >= top || self.admissible_u(x0 * (1.0 + 1e-6)).is_none() {
+            return x0;
+        }
+        // A non-zero V̇ buys a few per cent at most: the search looks up to 20 % above x0.
+        let (mut a, mut b) = (x0, top.min(1.2 * x0));
+        if self.admissible_u(b).is_some() {
+            return b;
+        }
+        for _ in 0..BISECTIONS {
+            let m = 0.5 * (a + b);
+            if self.admissible_u(m).is_some() {
+                a = m;
+            } else {
+                b = m;
+            }
+        }
+        a
     }
 
     /// The admissible control at state x furthest in the direction `sign` (+1: the largest u,
-    /// −1: the smallest), assuming u = 0 is admissible.
-    fn u_bound(&self, x: f64, sign: f64) -> f64 {
-        furthest(sign * self.limits.accel_mps2, |u| {
+    /// −1: the smallest), from an admissible one (`None`: none is admissible at x).
+    fn u_bound(&self, x: f64, sign: f64) -> Option<f64> {
+        let start = self.admissible_u(x)?;
+        Some(furthest_from(start, sign * self.limits.accel_mps2, |u| {
             self.violated(x, u).is_none()
-        })
+        }))
     }
 }
 
-/// The value furthest from 0 towards `end` for which `ok` holds, `ok(0)` assumed: `end` itself
-/// when it holds, else by [`BISECTIONS`] halvings of [0, `end`].
+/// Golden-section steps of the search for an admissible control (0.618³⁰ ≈ 5e-7 of the bound).
+const GOLDEN_STEPS: usize = 30;
+
+/// How far above its bound η may be at a segment's end, with the segment's control (the grid
+/// point ahead holds the bound exactly with its own control): the profile's stated tolerance
+/// between grid points.
+pub const SEGMENT_END_SLACK: f64 = 5e-4;
+
+/// The value furthest from 0 towards `end` for which `ok` holds, `ok(0)` assumed.
 fn furthest(end: f64, ok: impl Fn(f64) -> bool) -> f64 {
+    furthest_from(0.0, end, ok)
+}
+
+/// The value furthest from `start` towards `end` for which `ok` holds, `ok(start)` assumed:
+/// `end` itself when it holds, else by [`BISECTIONS`] halvings of [`start`, `end`].
+fn furthest_from(start: f64, end: f64, ok: impl Fn(f64) -> bool) -> f64 {
     if ok(end) {
         return end;
     }
-    let (mut a, mut b) = (0.0, end);
+    let (mut a, mut b) = (start, end);
     for _ in 0..BISECTIONS {
         let m = 0.5 * (a + b);
         if ok(m) {
@@ -239,6 +365,7 @@ fn grid_points<'a>(
             law,
             limits,
             caster_floor_n,
+            last_u: std::cell::Cell::new(None),
         })
         .collect()
 }
@@ -281,19 +408,81 @@ pub fn friction_limited_profile(
             return Err(table[i][0]);
         }
     }
-    // Backward: the controllable set K_i (largest x from which the robot can still stop).
+    // Each segment's control also holds halfway and at its end, with the state it reaches
+    // there (x linear in s, u constant over the segment; the geometry halfway interpolated):
+    // the motion between grid points keeps the bound where a control jumps.
+    let ends_ok = |i: usize, x_end: f64, u: f64| {
+        let ds = table[i + 1][0] - table[i][0];
+        points[i + 1]
+            .violated_within(x_end, u, SEGMENT_END_SLACK)
+            .is_none()
+            && points[i]
+                .halfway_to(&points[i + 1])
+                .violated_within((x_end - ds * u).max(0.0), u, SEGMENT_END_SLACK)
+                .is_none()
+    };
+    // Backward: the controllable set K_i (largest x from which the robot can still stop),
+    // by the control that lands exactly on K_{i+1}, else the hardest braking.
     let mut k = vec![0.0; n];
     for i in (0..n.saturating_sub(1)).rev() {
         let ds = table[i + 1][0] - table[i][0];
-        let stops = |x: f64| x + 2.0 * ds * points[i].u_bound(x, -1.0) <= k[i + 1];
+        let stops = |x: f64| {
+            let Some(u_min) = points[i].u_bound(x, -1.0) else {
+                return false;
+            };
+            if x + 2.0 * ds * u_min > k[i + 1] {
+                return false;
+            }
+            let onto = if ds > 0.0 {
+                (k[i + 1] - x) / (2.0 * ds)
+            } else {
+                0.0
+            };
+            let landing = |u: f64| {
+                points[i].violated(x, u).is_none()
+                    && ends_ok(i, (x + 2.0 * ds * u).min(k[i + 1]), u)
+            };
+            // The landing controls tried: onto K_{i+1}, the hardest braking, and three between.
+            let top = onto.min(points[i].limits.accel_mps2).max(u_min);
+            [0.0, 1.0, 0.5, 0.25, 0.75]
+                .iter()
+                .any(|f| landing(top + f * (u_min - top)))
+        };
         k[i] = furthest(if i == 0 { 0.0 } else { x_max[i] }, stops);
     }
-    // Forward: the largest reachable x inside the controllable sets.
+    // Forward: the largest reachable x inside the controllable sets, with a control that
+    // holds at the segment's end.
     let mut x = vec![0.0; n];
     for i in 0..n.saturating_sub(1) {
         let ds = table[i + 1][0] - table[i][0];
-        let u_max = points[i].u_bound(x[i], 1.0);
-        x[i + 1] = (x[i] + 2.0 * ds * u_max).min(k[i + 1]);
+        let u_max = points[i].u_bound(x[i], 1.0).unwrap_or(0.0);
+        let mut u = if ds > 0.0 {
+            u_max.min((k[i + 1] - x[i]) / (2.0 * ds))
+        } else {
+            u_max
+        };
+        if !ends_ok(i, x[i] + 2.0 * ds * u, u)
+            && let Some(u_min) = points[i].u_bound(x[i], -1.0)
+            && u_min < u
+        {
+            // The largest control down to the hardest braking that holds at the segment's
+            // end: the first of eight steps down that does, refined against the one above.
+            let lands = |c: f64| ends_ok(i, (x[i] + 2.0 * ds * c).max(0.0), c);
+            let step = (u - u_min) / 8.0;
+            if let Some(j) = (1..=8).find(|j| lands(u - *j as f64 * step)) {
+                let (mut lo, mut hi) = (u - j as f64 * step, u - (j - 1) as f64 * step);
+                for _ in 0..BISECTIONS {
+                    let m = 0.5 * (lo + hi);
+                    if lands(m) {
+                        lo = m;
+                    } else {
+                        hi = m;
+                    }
+                }
+                u = lo;
+            }
+        }
+        x[i + 1] = (x[i] + 2.0 * ds * u).max(0.0).min(k[i + 1]);
     }
     Ok((0..n)
         .map(|i| {
@@ -464,5 +653,98 @@ mod tests {
         assert_eq!(mid.binds, Binding::WheelSpeed);
         // On the straight the start is held by friction (traction) or the accel bound.
         assert!(matches!(prof[1].binds, Binding::Friction | Binding::Accel));
+    }
+
+    /// Duration of a profile from rest to rest, s (x linear in s over each segment).
+    fn duration_s(prof: &[ProfilePoint]) -> f64 {
+        prof.windows(2)
+            .map(|w| {
+                let v = w[0].v_mps + w[1].v_mps;
+                if v > 0.0 {
+                    2.0 * (w[1].s_m - w[0].s_m) / v
+                } else {
+                    0.0
+                }
+            })
+            .sum()
+    }
+
+    /// Issue 34: on a straight with the acceleration bound binding (friction out of the way),
+    /// the time-optimal profile is the trapezoid: L / V + V / a.
+    #[test]
+    fn on_a_straight_the_profile_is_the_trapezoid() {
+        let p = params();
+        let mut l = limits();
+        (l.speed_cap_mps, l.accel_mps2) = (1.0, 0.5);
+        let table: Vec<[f64; 3]> = (0..=2000).map(|i| [i as f64 * 0.005, 0.0, 0.0]).collect();
+        let prof =
+            friction_limited_profile(&p, &ModelOptions::default(), 5.0.into(), &table, &l).unwrap();
+        let t = duration_s(&prof);
+        let optimum = 10.0 / 1.0 + 1.0 / 0.5;
+        assert!((t / optimum - 1.0).abs() < 1e-3, "{t} s vs {optimum} s");
+    }
+
+    /// Issue 34: a straight into a circle and out along a straight (a 5 m straight, 3 m of a
+    /// 1 m-radius circle, 5 m straight), the bundled robot centred: the time-optimal profile
+    /// accelerates at the bound, brakes at it to reach the circle at its cruise cap V_c (the
+    /// braking point s_b = (V_c² + 2 a L₁) / (4 a)), cruises the circle at V_c, then accelerates
+    /// and brakes at the bound to rest. Its time in closed form, against the profile's, within
+    /// 0.1 %; η within the bound plus the segment-end slack everywhere.
+    #[test]
+    fn a_straight_into_a_circle_brakes_where_the_closed_form_says() {
+        let mut p = params();
+        p.com_m = [0.0, 0.0, p.com_m[2]];
+        p.product_xz_yz_kgm2 = [0.0, 0.0];
+        let mu = 0.355;
+        let mut l = limits();
+        l.accel_mps2 = 0.5;
+        let ds = 0.005;
+        let table: Vec<[f64; 3]> = (0..=2600)
+            .map(|i| {
+                let s = i as f64 * ds;
+                [s, if (5.0..8.0).contains(&s) { 1.0 } else { 0.0 }, 0.0]
+            })
+            .collect();
+        let prof = friction_limited_profile(
+            &p,
+            &ModelOptions::default(),
+            FrictionLaw::from(mu),
+            &table,
+            &l,
+        )
+        .unwrap();
+        // The circle's cruise cap, closed form (as in the circle test above).
+        let n10 = normal_loads(&p, 0.0, 0.0, 0.0, 0.0).normal_n[0];
+        let (m, h, hl) = (p.mass_kg, p.com_height_m, p.half_track_m);
+        let gyro = 2.0 * p.wheel_axial_inertia_kgm2 / p.wheel_radius_m;
+        let vc2 = 0.9 * mu * n10 / (0.5 * m + 0.9 * mu * (m * h + gyro) / (2.0 * hl));
+        let a: f64 = 0.5;
+        // A straight of length L from speed v0 to v1 at ±a with a peak between.
+        let leg = |len: f64, v0: f64, v1: f64| {
+            let peak = ((2.0 * a * len + v0 * v0 + v1 * v1) / 2.0).sqrt();
+            (peak - v0) / a + (peak - v1) / a
+        };
+        let optimum = leg(5.0, 0.0, vc2.sqrt()) + 3.0 / vc2.sqrt() + leg(5.0, vc2.sqrt(), 0.0);
+        let t = duration_s(&prof);
+        assert!((t / optimum - 1.0).abs() < 1e-3, "{t} s vs {optimum} s");
+        let braking_point = (vc2 + 2.0 * a * 5.0) / (4.0 * a);
+        let peak = prof
+            .iter()
+            .filter(|q| q.s_m < 5.0)
+            .max_by(|x, y| x.v_mps.total_cmp(&y.v_mps))
+            .unwrap();
+        assert!(
+            (peak.s_m - braking_point).abs() < 0.02,
+            "braking from s = {} m, closed form {braking_point} m",
+            peak.s_m
+        );
+        for q in &prof {
+            let e = q.eta[0].max(q.eta[1]);
+            assert!(
+                e <= 0.9 + SEGMENT_END_SLACK + 1e-9,
+                "η {e} at s = {}",
+                q.s_m
+            );
+        }
     }
 }
