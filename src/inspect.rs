@@ -2,12 +2,12 @@
 //! engine's view of the same robot after settling, as text.
 
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use crate::dynamics::{OpenLoopYaw, normal_loads};
 use crate::engine::{Consistency, EngineSettings, settle_report};
 use crate::error::Result;
-use crate::model::{DdmrParams, JointNames, Robot, load_robot_with};
+use crate::model::{DdmrParams, JointNames, Robot, Sources, load_robot_from};
 use crate::scenario::Scenario;
 
 /// A robot as both sides see it, with the engine settings and μ it settles under.
@@ -39,12 +39,8 @@ impl Inspected {
 
     /// A bare URDF's own numbers, settled in the engine with the default settings (and
     /// [`bare_urdf_iterations`]) on the paper's μ at the default step.
-    pub(crate) fn of_urdf(
-        file: &Path,
-        names: &JointNames,
-        package_paths: &[PathBuf],
-    ) -> Result<Inspected> {
-        let robot = load_robot_with(file, names, package_paths)?;
+    pub(crate) fn of_urdf(file: &Path, names: &JointNames, sources: &Sources) -> Result<Inspected> {
+        let robot = load_robot_from(file, names, sources)?;
         let settings = EngineSettings {
             solver_iterations: bare_urdf_iterations(robot.casters.len()),
             ..EngineSettings::default()

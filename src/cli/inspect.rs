@@ -62,12 +62,12 @@ impl InspectCommand {
             ));
         }
         let inspected = if is_toml {
-            Inspected::of_scenario(&Scenario::load_with_package_paths(
+            Inspected::of_scenario(&Scenario::load_with_sources(
                 file,
-                &args.package_paths.package_path,
+                &args.package_paths.sources(),
             )?)
         } else {
-            Inspected::of_urdf(file, &args.names(), &args.package_paths.package_path)?
+            Inspected::of_urdf(file, &args.names(), &args.package_paths.sources())?
         };
         // The model's numbers first: the engine's need a settling run.
         print!("{}", inspected.model_text());

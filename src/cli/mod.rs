@@ -17,13 +17,46 @@ use std::path::PathBuf;
 
 use clap::{Parser, Subcommand};
 
-/// `--package-path DIR`, for the commands that load a robot (`inspect`, `run`).
+/// `--package-path DIR` and `--xacro-arg NAME:=VALUE`, for the commands that load a robot
+/// (`inspect`, `run`, `profile`).
 #[derive(Debug, Clone, Default, clap::Args)]
 struct PackagePaths {
-    /// A folder searched for `package://` mesh URIs (repeatable): before a scenario's
-    /// `[robot] package_path`, then `ROS_PACKAGE_PATH`.
+    /// A folder searched for packages, `package://` mesh URIs and xacro's `$(find PKG)`
+    /// (repeatable): before a scenario's `[robot] package_path`, then `ROS_PACKAGE_PATH`, then
+    /// `AMENT_PREFIX_PATH`.
     #[arg(long)]
     package_path: Vec<PathBuf>,
+    /// An argument for a robot file that needs xacro, `NAME:=VALUE` (repeatable): after a
+    /// scenario's `[robot] xacro_args`, the last of a name wins.
+    #[arg(long, value_name = "NAME:=VALUE", value_parser = xacro_arg)]
+    xacro_arg: Vec<(String, String)>,
+}
+
+impl PackagePaths {
+    /// The folders and xacro arguments as the robot loader takes them.
+    fn sources(&self) -> crate::model::Sources {
+        crate::model::Sources {
+            package_paths: self.package_path.clone(),
+            xacro_args: self.xacro_arg.clone(),
+        }
+    }
+}
+
+/// `NAME:=VALUE` (xacro's own form) as a pair; a plain name is required.
+fn xacro_arg(s: &str) -> Result<(String, String), String> {
+    let (name, value) = s
+        .split_once(":=")
+        .ok_or_else(|| format!("'{s}' is not NAME:=VALUE (xacro's form, e.g. use_sim:=false)"))?;
+    let plain = !name.is_empty()
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
+    if !plain {
+        return Err(format!(
+            "'{name}' is not an argument name (letters, digits, '_' or '-')"
+        ));
+    }
+    Ok((name.to_string(), value.to_string()))
 }
 
 /// `--allow-slip`, for the commands that gate a run (`run`, `check`).

@@ -21,16 +21,28 @@ pub(super) struct ProfileCommand {
     out: Option<PathBuf>,
     #[command(flatten)]
     force: Force,
+    #[command(flatten)]
+    package_paths: super::PackagePaths,
 }
 
 impl ProfileCommand {
     pub(super) fn run(&self) -> crate::Result<Outcome> {
-        run(&self.scenario, self.out.clone(), self.force.force)
+        run(
+            &self.scenario,
+            self.out.clone(),
+            self.force.force,
+            &self.package_paths.sources(),
+        )
     }
 }
 
-fn run(file: &Path, out: Option<PathBuf>, force: bool) -> crate::Result<Outcome> {
-    let s = Scenario::load(file)?;
+fn run(
+    file: &Path,
+    out: Option<PathBuf>,
+    force: bool,
+    sources: &crate::model::Sources,
+) -> crate::Result<Outcome> {
+    let s = Scenario::load_with_sources(file, sources)?;
     let out = out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}_profile", s.name)));
     let inputs = s.input_files();
     let inputs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
@@ -65,6 +77,9 @@ fn run(file: &Path, out: Option<PathBuf>, force: bool) -> crate::Result<Outcome>
         }
     }
     dir.add(|t| {
+        if let Some(urdf) = &s.urdf_robot.expanded_urdf {
+            t.write(crate::report::EXPANDED_URDF, urdf)?;
+        }
         t.write("profile.csv", profile_csv(f))?;
         t.write("plan.csv", plan_csv(&r.reference))?;
         // `/plan` and `/cmd_vel`, every PLAN_PERIOD_S, as plan.csv.

@@ -75,7 +75,7 @@ impl RunCommand {
             self.out.clone(),
             self.force,
             self.allow.allow_slip,
-            &self.package_paths.package_path,
+            &self.package_paths.sources(),
             self.confirm.confirm,
         )
     }
@@ -86,13 +86,13 @@ fn run(
     out: Option<PathBuf>,
     force: bool,
     allow_slip: bool,
-    package_paths: &[PathBuf],
+    sources: &crate::model::Sources,
     confirm: bool,
 ) -> crate::Result<Outcome> {
     if confirm {
         super::confirm::check_available(file)?;
     }
-    let mut s = Scenario::load_with_package_paths(file, package_paths)?;
+    let mut s = Scenario::load_with_sources(file, sources)?;
     s.expect.slip_allowed = allow_slip;
     let dir = out.unwrap_or_else(|| default_out(&s));
     // Before the computation (a refused output path costs nothing), and again before the

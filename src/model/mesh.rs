@@ -9,13 +9,26 @@ use nalgebra::Vector3;
 /// The environment variable of ROS 1 package roots (colon-separated folders).
 pub(super) const ROS_PACKAGE_PATH: &str = "ROS_PACKAGE_PATH";
 
-/// Where to look for `package://` URIs: the given folders first, then `ROS_PACKAGE_PATH`.
+/// The environment variable of ROS 2 install prefixes (colon-separated): each prefix's `share`
+/// folder holds its packages.
+pub(super) const AMENT_PREFIX_PATH: &str = "AMENT_PREFIX_PATH";
+
+/// Where to look for packages (`package://` URIs, xacro's `$(find PKG)`): the given folders
+/// first, then `ROS_PACKAGE_PATH`'s folders, then `AMENT_PREFIX_PATH`'s prefixes' `share`
+/// folders.
 pub(super) fn package_roots(given: &[PathBuf]) -> Vec<PathBuf> {
-    let env = std::env::var_os(ROS_PACKAGE_PATH).unwrap_or_default();
+    let env = |name: &str| -> Vec<PathBuf> {
+        let value = std::env::var_os(name).unwrap_or_default();
+        std::env::split_paths(&value)
+            .filter(|p| !p.as_os_str().is_empty())
+            .collect()
+    };
+    let ament = env(AMENT_PREFIX_PATH).into_iter().map(|p| p.join("share"));
     given
         .iter()
         .cloned()
-        .chain(std::env::split_paths(&env).filter(|p| !p.as_os_str().is_empty()))
+        .chain(env(ROS_PACKAGE_PATH))
+        .chain(ament)
         .collect()
 }
 

@@ -248,6 +248,9 @@ pub struct Robot {
     pub substitutions: Vec<String>,
     /// How plausible the URDF's mass numbers are against its geometry.
     pub plausibility: super::plausibility::Plausibility,
+    /// The URDF text xacro expanded `source` into, when `source` needed xacro (written into a
+    /// run's output folder as `robot.urdf`, so the run can be repeated without xacro).
+    pub expanded_urdf: Option<String>,
 }
 
 /// The lumped parameters of the reduced DDMR model, derived from a [`Robot`].

@@ -2,7 +2,7 @@
 //!
 //! ```toml
 //! name = "paper"
-//! [robot]       # urdf; optional joint names (else detected), package_path
+//! [robot]       # urdf; optional joint names (else detected), package_path, xacro_args
 //! [payload]     # mass_kg, position_m
 //! [friction]    # mu = 0.355, or load_cell_data = "../data/load_cell_table1.toml"
 //! [trajectory]  # points_m (or file = "plan.csv" | "run.mcap" with topic, or spin_angle_rad),
@@ -18,6 +18,7 @@
 //! [expect]      # declared slip (an undeclared one fails the path's gate)
 //! ```
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use nalgebra::Vector3;
@@ -30,7 +31,9 @@ use crate::dynamics::ModelOptions;
 use crate::engine::{EngineSettings, MAX_CONTACT_FREQUENCY_TIMES_DT};
 use crate::error::{Error, FieldError, Result, read_text};
 use crate::friction::{FrictionEstimate, FrictionLaw, LoadCellData};
-use crate::model::{DdmrParams, JointNames, MAX_CASTERS, Robot, check_com_height, load_robot_with};
+use crate::model::{
+    DdmrParams, JointNames, MAX_CASTERS, Robot, Sources, check_com_height, load_robot_from,
+};
 use crate::trajectory::{Plan, TrajectorySpec};
 
 mod bounds;
@@ -155,6 +158,10 @@ struct RobotSection {
     /// `ROS_PACKAGE_PATH`.
     #[serde(default)]
     package_path: Vec<PathBuf>,
+    /// xacro's arguments for a robot file that needs xacro (`{ name = "value" }`); the command
+    /// line's `--xacro-arg` come after them (the last of a name wins).
+    #[serde(default)]
+    xacro_args: BTreeMap<String, String>,
 }
 
 impl RobotSection {
@@ -388,23 +395,28 @@ impl ScenarioFile {
 
 impl RobotSection {
     /// The robot of the URDF (relative to `dir`, the scenario's folder), with the joints
-    /// `names`; `package://` meshes are looked up in `first_paths`, then in the folders of
-    /// `package_path`.
-    fn load(
-        &self,
-        path: &Path,
-        dir: &Path,
-        names: &JointNames,
-        first_paths: &[PathBuf],
-    ) -> Result<Robot> {
-        let package_paths: Vec<PathBuf> = first_paths
+    /// `names`; packages are looked up in `first`'s folders, then in the folders of
+    /// `package_path`; xacro gets `xacro_args`, then `first`'s.
+    fn load(&self, path: &Path, dir: &Path, names: &JointNames, first: &Sources) -> Result<Robot> {
+        let package_paths: Vec<PathBuf> = first
+            .package_paths
             .iter()
             .cloned()
             .chain(self.package_path.iter().map(|p| dir.join(p)))
             .collect();
+        let xacro_args = self
+            .xacro_args
+            .iter()
+            .map(|(k, v)| (k.clone(), v.clone()))
+            .chain(first.xacro_args.iter().cloned())
+            .collect();
+        let sources = Sources {
+            package_paths,
+            xacro_args,
+        };
         let urdf_path = dir.join(&self.urdf);
         check_input_file(&urdf_path).map_err(|m| Error::invalid(path, "robot.urdf", m))?;
-        load_robot_with(&urdf_path, names, &package_paths).map_err(|e| match e {
+        load_robot_from(&urdf_path, names, &sources).map_err(|e| match e {
             // A joint this scenario named is the scenario's field, checked against the URDF.
             Error::Invalid {
                 field,
@@ -585,20 +597,18 @@ impl Scenario {
     /// Reads and checks a scenario file (and the URDF and data files it names): parse, joint
     /// names, name, robot, friction, the other sections, then the robot with its payload.
     pub fn load(path: &Path) -> Result<Scenario> {
-        Self::load_with_package_paths(path, &[])
+        Self::load_with_sources(path, &Sources::default())
     }
 
-    /// [`Scenario::load`], with `package_paths` searched for `package://` mesh URIs before the
-    /// scenario's `[robot] package_path` (and `ROS_PACKAGE_PATH`).
-    pub(crate) fn load_with_package_paths(
-        path: &Path,
-        package_paths: &[PathBuf],
-    ) -> Result<Scenario> {
+    /// [`Scenario::load`], with `sources`' folders searched for packages before the scenario's
+    /// `[robot] package_path` (and `ROS_PACKAGE_PATH`, `AMENT_PREFIX_PATH`), and its xacro
+    /// arguments after the scenario's `[robot] xacro_args`.
+    pub(crate) fn load_with_sources(path: &Path, sources: &Sources) -> Result<Scenario> {
         let file = ScenarioFile::read(path)?;
         let dir = path.parent().unwrap_or(Path::new("."));
         let names = file.robot.names(path)?;
         let name = file.scenario_name(path)?;
-        let urdf_robot = file.robot.load(path, dir, &names, package_paths)?;
+        let urdf_robot = file.robot.load(path, dir, &names, sources)?;
         let friction = file.friction.resolve(path, dir)?;
         file.validate_sections(path)?;
         let mut trajectory = read_plan(path, dir, file.trajectory)?;

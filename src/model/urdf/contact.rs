@@ -185,7 +185,7 @@ impl Converter<'_> {
             return Err(self.err(
                 format!("{field}.mesh"),
                 format!(
-                    "'{filename}' not found: its lowest point is needed for the contact (give --package-path DIR, [robot] package_path, or set ROS_PACKAGE_PATH)"
+                    "'{filename}' not found: its lowest point is needed for the contact (give --package-path DIR, [robot] package_path, or set ROS_PACKAGE_PATH / AMENT_PREFIX_PATH)"
                 ),
             ));
         };

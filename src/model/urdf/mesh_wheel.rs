@@ -56,7 +56,7 @@ impl Converter<'_> {
             return Err(self.err(
                 format!("{field}.filename"),
                 format!(
-                    "'{filename}' not found: the wheel's rolling radius comes from this mesh (give --package-path DIR, [robot] package_path, or set ROS_PACKAGE_PATH)"
+                    "'{filename}' not found: the wheel's rolling radius comes from this mesh (give --package-path DIR, [robot] package_path, or set ROS_PACKAGE_PATH / AMENT_PREFIX_PATH)"
                 ),
             ));
         };

@@ -23,8 +23,9 @@
 //!   saying which;
 //! - the caster stand-ins' share of a wheel's mass and the plausibility report (radii of
 //!   gyration against the geometry, mass without geometry) are worked out here too;
-//! - a file that needs xacro (a `xacro:` element, a `${...}` or `$(...)` outside comments) is
-//!   refused with the advice to run xacro first; a `xmlns:xacro` declaration needs nothing.
+//! - a file that needs xacro (a `.xacro` name, a `xacro:` element, a `${...}` or `$(...)` outside
+//!   comments) is expanded by xacro first (`xacro`, with `$(find PKG)` in the package roots); a
+//!   `xmlns:xacro` declaration needs nothing.
 //!
 //! The files below it, one job each: `xml` (the light scan before urdf-rs), `problems` (every
 //! element's problems, light-link repairs), `tree` (the link tree and joint lookup), `wheels`,
@@ -41,6 +42,7 @@ mod problems;
 mod tree;
 mod visuals;
 mod wheels;
+mod xacro;
 mod xml;
 
 use std::collections::BTreeMap;
@@ -72,6 +74,16 @@ pub fn load_robot(path: &Path, names: &JointNames) -> Result<Robot> {
 /// hundred at most.
 const MAX_LINKS: usize = 10_000;
 
+/// Where a robot file's references resolve and what xacro is given.
+#[derive(Debug, Clone, Default)]
+pub struct Sources {
+    /// Folders searched for packages (`package://PKG`, `$(find PKG)`) before `ROS_PACKAGE_PATH`
+    /// and `AMENT_PREFIX_PATH`.
+    pub package_paths: Vec<PathBuf>,
+    /// xacro's arguments (`name:=value`), in order: the last of a name wins.
+    pub xacro_args: Vec<(String, String)>,
+}
+
 /// [`load_robot`], with `package_paths` searched for `package://` URIs before
 /// `ROS_PACKAGE_PATH`; a file of more than [`MAX_LINKS`] links is refused.
 pub fn load_robot_with(
@@ -79,7 +91,48 @@ pub fn load_robot_with(
     names: &JointNames,
     package_paths: &[PathBuf],
 ) -> Result<Robot> {
+    let sources = Sources {
+        package_paths: package_paths.to_vec(),
+        xacro_args: Vec::new(),
+    };
+    load_robot_from(path, names, &sources)
+}
+
+/// [`load_robot_with`] for any robot file: one that needs xacro (see [`xacro`]) is expanded
+/// first, with `sources`' packages and arguments, and its expansion kept in
+/// [`Robot::expanded_urdf`].
+pub fn load_robot_from(path: &Path, names: &JointNames, sources: &Sources) -> Result<Robot> {
     let text = read_text(path)?;
+    let roots = mesh::package_roots(&sources.package_paths);
+    let mut xacro_warnings = Vec::new();
+    let mut xacro_note = None;
+    let why = if xacro::named_xacro(path) {
+        Some("its name ends in .xacro".to_string())
+    } else {
+        xml::scan(&text).ok().and_then(|s| s.needs_xacro())
+    };
+    let (text, expanded) = match why {
+        Some(why) => {
+            let (t, w) = xacro::expand(path, &why, &roots, &sources.xacro_args)?;
+            xacro_warnings = w;
+            let args: Vec<String> = sources
+                .xacro_args
+                .iter()
+                .map(|(k, v)| format!("{k}:={v}"))
+                .collect();
+            xacro_note = Some(format!(
+                "xacro: expanded ({why}) with {}; the expansion is written into a run's output folder as {}",
+                if args.is_empty() {
+                    "the file's default arguments".to_string()
+                } else {
+                    args.join(" ")
+                },
+                crate::report::EXPANDED_URDF
+            ));
+            (t.clone(), Some(t))
+        }
+        None => (text, None),
+    };
     let mut urdf = parse(path, &text)?;
     if urdf.links.len() > MAX_LINKS {
         return Err(Error::invalid(
@@ -95,10 +148,13 @@ pub fn load_robot_with(
     let converter = Converter {
         path,
         urdf: &urdf,
-        roots: mesh::package_roots(package_paths),
+        roots,
         repairs,
     };
-    let robot = converter.robot(names)?;
+    let mut robot = converter.robot(names)?;
+    robot.expanded_urdf = expanded;
+    robot.detected.splice(0..0, xacro_note);
+    robot.warnings.splice(0..0, xacro_warnings);
     for w in robot.warnings.iter().chain(&robot.plausibility.warnings) {
         eprintln!("warning: {}: {w}", path.display());
     }
@@ -139,7 +195,7 @@ fn parse(path: &Path, text: &str) -> Result<urdf_rs::Robot> {
                 path,
                 "robot",
                 format!(
-                    "this file needs xacro ({at}): expand it first (ROS 2: `ros2 run xacro xacro FILE.urdf.xacro > FILE.urdf`, ROS 1: `rosrun xacro xacro ...`) and give cosim the .urdf"
+                    "this file still needs xacro after its expansion ({at}): a substitution xacro left in place"
                 ),
             ));
         }
@@ -262,6 +318,7 @@ impl Converter<'_> {
             substitutions,
             mesh_files: self.mesh_files(),
             plausibility: Plausibility::default(),
+            expanded_urdf: None,
         };
         let mesh_wheels = [&robot.left, &robot.right].map(|w| w.mesh_cylinder.clone());
         robot

@@ -136,7 +136,7 @@ impl Converter<'_> {
             .collect::<Vec<_>>()
             .join(", ");
         Some(format!(
-            "{} mesh visual(s) not found or not drawable (STL, OBJ, glTF, GLB, COLLADA): {} (package roots searched: [{roots}] from --package-path, [robot] package_path and ROS_PACKAGE_PATH)",
+            "{} mesh visual(s) not found or not drawable (STL, OBJ, glTF, GLB, COLLADA): {} (package roots searched: [{roots}] from --package-path, [robot] package_path, ROS_PACKAGE_PATH and AMENT_PREFIX_PATH)",
             unresolved.len(),
             unresolved.join("; ")
         ))
