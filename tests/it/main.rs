@@ -22,3 +22,4 @@ mod sweep;
 mod trajectory;
 mod user_files;
 mod verdicts;
+mod xacro;

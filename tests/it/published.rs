@@ -11,7 +11,7 @@
 //!   errors name the element and line;
 //! - every problem of a file in one message; a light link with a bad inertia repaired;
 //! - real ROS-style trees (the gallery in `urdf/gallery`): wheels and casters detected whatever
-//!   their names, overrides and package URIs through `inspect`, xacro files refused, the gallery
+//!   their names, overrides and package URIs through `inspect`, the gallery
 //!   scenarios run and hold their gates.
 
 use std::path::PathBuf;
@@ -363,7 +363,8 @@ fn an_expanded_file_with_the_xacro_namespace_loads_and_parse_errors_name_their_e
             "link 'chassis'.inertial.mass.value (line {line}): cannot parse float from empty string"
         )],
     );
-    // A substitution outside comments does need xacro.
+    // A substitution outside comments does need xacro: expanded by it, whose message (an
+    // undefined property) is the file's error.
     let needs = variant(
         &dir,
         "expanded_caster.urdf",
@@ -375,11 +376,7 @@ fn an_expanded_file_with_the_xacro_namespace_loads_and_parse_errors_name_their_e
     );
     assert_refused(
         &inspect(&needs, &[]),
-        &[
-            "needs.urdf.xacro",
-            "this file needs xacro (line",
-            "xacro xacro",
-        ],
+        &["needs.urdf.xacro", "xacro", "failed", "chassis_mass"],
     );
     // An SDF model is not a URDF.
     let sdf = dir.join("model.sdf");
@@ -390,8 +387,14 @@ fn an_expanded_file_with_the_xacro_namespace_loads_and_parse_errors_name_their_e
     .unwrap();
     assert_refused(
         &inspect(&sdf, &[]),
-        &["model.sdf", "the root element is <model>, not <robot>"],
+        &[
+            "model.sdf",
+            "the root element is <model>, not <robot>",
+            "no converter to URDF ships with Gazebo",
+            "URDF or xacro source",
+        ],
     );
+    assert!(!stderr(&inspect(&sdf, &[])).contains("converted with `gz sdf`"));
 }
 
 #[test]
@@ -771,20 +774,6 @@ fn inspect_of_a_scenario_takes_package_paths_but_not_joint_names() {
     );
     let named = cosim_env(&["inspect", f, "--left-wheel-joint", "x"], None);
     assert_input_error_naming(&named, "stl.toml", "[robot]");
-}
-
-#[test]
-fn a_xacro_file_is_refused_with_the_advice_to_run_xacro() {
-    let dir = scratch("robots_xacro");
-    let f = dir.join("robot.urdf.xacro");
-    std::fs::write(
-        &f,
-        "<?xml version=\"1.0\"?>\n<robot name=\"r\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\">\n<xacro:property name=\"r\" value=\"0.03\"/>\n<link name=\"base_link\"/>\n</robot>\n",
-    )
-    .unwrap();
-    let o = cosim_env(&["inspect", f.to_str().unwrap()], None);
-    assert_input_error_naming(&o, "robot.urdf.xacro", "xacro");
-    assert!(stderr(&o).contains("run xacro") || stderr(&o).contains("xacro xacro"));
 }
 
 #[test]

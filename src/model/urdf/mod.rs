@@ -185,7 +185,7 @@ fn parse(path: &Path, text: &str) -> Result<urdf_rs::Robot> {
                 path,
                 "robot (line 1)",
                 format!(
-                    "the root element is <{}>, not <robot>: this is not a URDF (an SDF <model> or <sdf> is converted with `gz sdf` or written as URDF)",
+                    "the root element is <{}>, not <robot>: this is not a URDF. For an SDF <model> or <sdf>, no converter to URDF ships with Gazebo (`gz sdf -p` converts URDF to SDF, not back; ROS 2's `sdformat_urdf` reads SDFormat only as a parser plugin inside ROS): give cosim the robot's URDF or xacro source",
                     scan.root_name()
                 ),
             ));
