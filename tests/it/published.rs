@@ -400,7 +400,8 @@ fn an_expanded_file_with_the_xacro_namespace_loads_and_parse_errors_name_their_e
 #[test]
 fn every_problem_of_a_file_is_in_one_message() {
     let dir = scratch("published_problems");
-    // Five zero-size boxes: one run names all five.
+    // Five boxes of a negative size: one run names all five (a zero-size box is left out
+    // instead: `xacro_robots::zero_size_collisions_are_left_out_with_a_warning`).
     let boxes = variant(
         &dir,
         "expanded_caster.urdf",
@@ -408,23 +409,23 @@ fn every_problem_of_a_file_is_in_one_message() {
         &[
             (
                 "<box size=\"0.42 0.3 0.18\"/></geometry>\n    </collision>",
-                "<box size=\"0 0 0\"/></geometry>\n    </collision>",
+                "<box size=\"-1 0 0\"/></geometry>\n    </collision>",
             ),
             (
                 "<box size=\"0.45 0.38 0.01\"/></geometry>\n    </collision>",
-                "<box size=\"0 0 0\"/></geometry>\n    </collision>",
+                "<box size=\"-1 0 0\"/></geometry>\n    </collision>",
             ),
             (
                 "<box size=\"0.04 0.26 0.05\"/></geometry>\n    </collision>",
-                "<box size=\"0 0 0\"/></geometry>\n    </collision>",
+                "<box size=\"-1 0 0\"/></geometry>\n    </collision>",
             ),
             (
                 "<box size=\"0.04 0.26 0.05\"/></geometry>\n    </collision>",
-                "<box size=\"0 0 0\"/></geometry>\n    </collision>",
+                "<box size=\"-1 0 0\"/></geometry>\n    </collision>",
             ),
             (
                 "<box size=\"0.03 0.02 0.02\"/></geometry>\n    </collision>",
-                "<box size=\"0 0 0\"/></geometry>\n    </collision>",
+                "<box size=\"-1 0 0\"/></geometry>\n    </collision>",
             ),
         ],
     );
@@ -438,12 +439,13 @@ fn every_problem_of_a_file_is_in_one_message() {
     ] {
         assert!(
             err.contains(&format!(
-                "link '{link}'.collision[0].geometry.box.size: must be > 0 m, got [0, 0, 0]"
+                "link '{link}'.collision[0].geometry.box.size: must be > 0 m, got [-1, 0, 0]"
             )),
             "{link}: {err}"
         );
     }
-    // Two heavy links with an inertia that is not positive-definite, and a wheel axis along x.
+    // Two heavy links fixed to the chassis with an inertia that is not positive-definite: each
+    // judged after folding; folded, the chassis is still invalid (a large negative moment).
     let inertias = variant(
         &dir,
         "expanded_caster.urdf",
@@ -451,11 +453,11 @@ fn every_problem_of_a_file_is_in_one_message() {
         &[
             (
                 "ixx=\"0.0012\" ixy=\"0\" ixz=\"0\" iyy=\"0.0012\"",
-                "ixx=\"-0.0012\" ixy=\"0\" ixz=\"0\" iyy=\"0.0012\"",
+                "ixx=\"-12\" ixy=\"0\" ixz=\"0\" iyy=\"0.0012\"",
             ),
             (
                 "ixx=\"0.0012\" ixy=\"0\" ixz=\"0\" iyy=\"0.0012\"",
-                "ixx=\"-0.0012\" ixy=\"0\" ixz=\"0\" iyy=\"0.0012\"",
+                "ixx=\"-12\" ixy=\"0\" ixz=\"0\" iyy=\"0.0012\"",
             ),
         ],
     );
@@ -465,6 +467,8 @@ fn every_problem_of_a_file_is_in_one_message() {
             "2 problems",
             "link 'front_sonar'.inertial.inertia: inertia is not positive-definite",
             "link 'rear_sonar'.inertial.inertia: inertia is not positive-definite",
+            "folded into the chassis",
+            "the body is still invalid",
         ],
     );
 }
@@ -478,13 +482,13 @@ fn a_light_link_with_a_bad_collision_is_repaired_and_stated() {
         "antenna_box.urdf",
         &[(
             "<link name=\"antenna_link\">",
-            "<link name=\"antenna_link\">\n    <collision><geometry><box size=\"0 0.01 0.01\"/></geometry></collision>",
+            "<link name=\"antenna_link\">\n    <collision><geometry><box size=\"-0.01 0.01 0.01\"/></geometry></collision>",
         )],
     );
     let out = assert_ok(&inspect(&f, &[]));
     let l = line_with(
         &out,
-        "substitution: link 'antenna_link'.collision[0].geometry.box.size: must be > 0 m, got [0, 0.01, 0.01]",
+        "substitution: link 'antenna_link'.collision[0].geometry.box.size: must be > 0 m, got [-0.01, 0.01, 0.01]",
     );
     assert!(l.contains("this collision is left out"), "{l}");
     line_with(&out, "substitution: link 'antenna_link'.inertial.inertia");

@@ -14,7 +14,7 @@ use nalgebra::Vector3;
 
 use super::Converter;
 use super::tree::{Tree, is_fixed};
-use crate::error::Result;
+use crate::error::{Error, FieldError, Result};
 use crate::model::robot::{Body, Caster, JointNames};
 use crate::model::support::MAX_CASTERS;
 
@@ -64,6 +64,7 @@ impl Converter<'_> {
     ) -> Result<Vec<(&'t urdf_rs::Joint, Vec<&'t str>)>> {
         let mut units: Vec<(&urdf_rs::Joint, Vec<&str>)> = Vec::new();
         let mut seen = BTreeSet::new();
+        let mut below = Vec::new();
         for j in &self.urdf.joints {
             let link = j.child.link.as_str();
             if body_of[link] != Body::Chassis {
@@ -74,14 +75,17 @@ impl Converter<'_> {
             };
             let z = low.z_m - origin_z;
             if z < ground_z - GROUND_SNAP_M {
-                return Err(self.err(
+                // Every such link in one message.
+                below.push(FieldError::new(
                     format!("link '{link}'.collision"),
                     format!(
-                        "reaches {:.2} mm below the wheels' ground plane, more than the {} mm cosim takes up: the robot would rest on it and not on its wheels; lower the wheels or raise it",
+                        "reaches {:.2} mm below the wheels' ground plane, more than the {} mm cosim takes up: the robot would rest on it and not on its wheels; lower the wheels or raise it (its lowest point: {})",
                         1e3 * (ground_z - z),
-                        1e3 * GROUND_SNAP_M
+                        1e3 * GROUND_SNAP_M,
+                        low.words
                     ),
                 ));
+                continue;
             }
             let path = tree.path_to(link);
             let unit_joint = path.iter().find(|p| !is_fixed(p)).copied().unwrap_or(j);
@@ -97,6 +101,9 @@ impl Converter<'_> {
                     tree.subtree(unit_joint.child.link.as_str(), &self.urdf.joints),
                 ));
             }
+        }
+        if !below.is_empty() {
+            return Err(Error::problems(self.path, below));
         }
         Ok(units)
     }

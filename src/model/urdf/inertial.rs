@@ -55,8 +55,10 @@ impl Converter<'_> {
             i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz,
         );
         // A zero tensor is a light link repaired to a point mass (`problems`), which already
-        // refused every other invalid inertia.
-        if m > 0.0 && tensor != Matrix3::zeros() {
+        // refused every other invalid inertia but those of links fixed to another, judged
+        // with the body they fold into (`Converter::check_folded`).
+        let folded = self.folded.iter().any(|f| f.link == name);
+        if m > 0.0 && tensor != Matrix3::zeros() && !folded {
             check_inertia(&tensor).map_err(|e| self.err(format!("{field}.inertia"), e))?;
         }
         let frame = root_from * iso(&inertial.origin);

@@ -55,7 +55,7 @@ use super::mesh;
 use super::plausibility::Plausibility;
 use super::robot::{Body, Caster, JointNames, Robot, Wheel};
 use crate::error::{Error, FieldError, Result, read_text};
-use problems::Repairs;
+use problems::{Folded, Repairs};
 use tree::{Tree, is_fixed};
 
 /// Reads and checks the URDF at `path`; `names` say which joints are the wheels and the casters
@@ -144,12 +144,14 @@ pub fn load_robot_from(path: &Path, names: &JointNames, sources: &Sources) -> Re
             ),
         ));
     }
-    let repairs = problems::check_and_repair(&mut urdf).map_err(|p| Error::problems(path, p))?;
+    let checked = problems::check_and_repair(&mut urdf).map_err(|p| Error::problems(path, p))?;
     let converter = Converter {
         path,
         urdf: &urdf,
         roots,
-        repairs,
+        repairs: checked.repairs,
+        folded: checked.folded,
+        empty_collisions: checked.empty_collisions,
     };
     let mut robot = converter.robot(names)?;
     robot.expanded_urdf = expanded;
@@ -216,6 +218,10 @@ struct Converter<'a> {
     roots: Vec<PathBuf>,
     /// The light links repaired before (see `problems`).
     repairs: Repairs,
+    /// The links whose own inertia is invalid, judged with the body they fold into.
+    folded: Vec<Folded>,
+    /// The zero-size collisions left out, in words.
+    empty_collisions: Vec<String>,
 }
 
 impl Converter<'_> {
@@ -257,6 +263,7 @@ impl Converter<'_> {
         let at_zero = self.tree()?;
         let (left_joint, right_joint) =
             self.pick_wheels(names, &at_zero, &mut detected, &mut considered)?;
+        self.check_mimics([left_joint, right_joint])?;
         let (positions, passive_notes) = self.hold_passive(&at_zero, [left_joint, right_joint]);
         let tree = self.tree_at(&positions)?;
         let body_of = self.bodies(&tree, [left_joint, right_joint]);
@@ -271,7 +278,9 @@ impl Converter<'_> {
         let (visuals, mut warnings) =
             self.visuals(&tree, &body_of, origin, [left_center, right_center]);
         warnings.extend(self.repairs.iter().map(|r| r.note.clone()));
+        warnings.extend(self.empty_collisions.iter().cloned());
         let part = |b: Body| RigidPart::combine(parts.get(&b).into_iter().flatten());
+        let folded_notes = self.check_folded(&body_of, &part)?;
         let chassis = self.chassis(tree.root, part(Body::Chassis))?;
         let robot_mass_kg = RigidPart::combine(parts.values().flatten()).mass_kg;
         let wheel = |joint, center_m: Vector3<f64>, body| {
@@ -304,6 +313,8 @@ impl Converter<'_> {
         ));
         substitutions.extend(left_out);
         substitutions.extend(self.repairs.iter().map(|r| r.note.clone()));
+        substitutions.extend(self.empty_collisions.iter().cloned());
+        substitutions.extend(folded_notes);
         let mut robot = Robot {
             name: self.urdf.name.clone(),
             source: self.path.to_path_buf(),
@@ -329,6 +340,97 @@ impl Converter<'_> {
         let without_geometry = self.mass_without_geometry(&tree, &body_of, &parts);
         robot.plausibility = Plausibility::assess(&robot, &without_geometry, heaviest);
         self.check_robot(tree.root, heaviest, robot)
+    }
+
+    /// Judges each link whose own inertia is invalid (see `problems::Folded`) by the body it
+    /// folds into: the body's combined mass, CoM and inertia (`part`). A valid body gives one
+    /// substitution per link; every invalid one is refused, all in one message, naming the link,
+    /// its own problem and the body's.
+    fn check_folded(
+        &self,
+        body_of: &BTreeMap<&str, Body>,
+        part: &dyn Fn(Body) -> RigidPart,
+    ) -> Result<Vec<String>> {
+        let mut notes = Vec::new();
+        let mut bad = Vec::new();
+        for f in &self.folded {
+            let Some(&body) = body_of.get(f.link.as_str()) else {
+                continue;
+            };
+            let whole = part(body);
+            let name = match body {
+                Body::Chassis => "the chassis",
+                Body::LeftWheel => "the left wheel",
+                Body::RightWheel => "the right wheel",
+            };
+            let i = whole.inertia_kgm2;
+            let principal = i.symmetric_eigenvalues();
+            let mut p: Vec<f64> = principal.iter().copied().collect();
+            p.sort_by(f64::total_cmp);
+            let figures = format!(
+                "{} kg, CoM ({:.4}, {:.4}, {:.4}) m, principal moments [{:.4e}, {:.4e}, {:.4e}] kg m^2",
+                crate::units::fmt_num(whole.mass_kg),
+                whole.com_m.x,
+                whole.com_m.y,
+                whole.com_m.z,
+                p[0],
+                p[1],
+                p[2]
+            );
+            match check_inertia(&i) {
+                Ok(()) => notes.push(format!(
+                    "{}: {} on its own; it is fixed to another link, so no result depends on its own tensor: judged folded into {name} ({figures}), which is valid",
+                    f.problem.field, f.problem.message
+                )),
+                Err(e) => bad.push(FieldError::new(
+                    &f.problem.field,
+                    format!(
+                        "{}; folded into {name} ({figures}) the body is still invalid: {e}",
+                        f.problem.message
+                    ),
+                )),
+            }
+        }
+        if bad.is_empty() {
+            Ok(notes)
+        } else {
+            Err(Error::problems(self.path, bad))
+        }
+    }
+
+    /// Refuses a `<mimic>` that couples a drive wheel: a differential drive turns its two wheels
+    /// independently, and cosim drives each on its own, so a wheel that follows another joint,
+    /// or a joint that follows a wheel, is not modelled.
+    fn check_mimics(&self, wheels: [&urdf_rs::Joint; 2]) -> Result<()> {
+        let is_wheel = |name: &str| wheels.iter().any(|w| w.name == name);
+        let bad: Vec<FieldError> = self
+            .urdf
+            .joints
+            .iter()
+            .filter_map(|j| j.mimic.as_ref().map(|m| (j, m)))
+            .filter(|(j, m)| is_wheel(&j.name) || is_wheel(&m.joint))
+            .map(|(j, m)| {
+                let why = if is_wheel(&j.name) && is_wheel(&m.joint) {
+                    "ties the two drive wheels together: a differential drive steers by turning them differently"
+                } else if is_wheel(&j.name) {
+                    "makes a drive wheel follow another joint: cosim drives each wheel by its own command"
+                } else {
+                    "makes a joint follow a drive wheel: cosim holds every joint other than the wheels and the passive ones fixed, so a joint turning with a wheel is not modelled"
+                };
+                FieldError::new(
+                    format!("joint '{}'.mimic", j.name),
+                    format!(
+                        "mimics '{}': this {why}; remove the <mimic> (or the joint, if it only drives a visual)",
+                        m.joint
+                    ),
+                )
+            })
+            .collect();
+        if bad.is_empty() {
+            Ok(())
+        } else {
+            Err(Error::problems(self.path, bad))
+        }
     }
 
     /// Refuses a repaired link (see `problems`) that belongs to a driven wheel: the wheel's
@@ -563,6 +665,8 @@ mod tests {
             urdf: &urdf,
             roots: Vec::new(),
             repairs: Repairs::new(),
+            folded: Vec::new(),
+            empty_collisions: Vec::new(),
         };
         converter.robot(names)
     }

@@ -27,6 +27,8 @@ struct Problem {
     error: FieldError,
     /// The link and the repair, when the problem is one a light link gets repaired.
     repair: Option<(usize, Repair)>,
+    /// An invalid inertia: on a link fixed to another, judged with the body it folds into.
+    inertia: bool,
 }
 
 #[derive(Clone, Copy)]
@@ -47,6 +49,69 @@ pub(super) struct Repaired {
 
 /// What the repair pass did, in the file's order.
 pub(super) type Repairs = Vec<Repaired>;
+
+/// A link whose own inertia is invalid, fixed to another link: no result depends on its own
+/// tensor, only on the body it folds into (the chassis, a wheel), which is judged instead
+/// (`Converter::check_folded`).
+#[derive(Debug)]
+pub(super) struct Folded {
+    pub(super) link: String,
+    pub(super) problem: FieldError,
+}
+
+/// What the check left to the converter: the light links repaired, the links judged after
+/// folding, and the zero-size collisions left out (in words).
+#[derive(Debug, Default)]
+pub(super) struct Checked {
+    pub(super) repairs: Repairs,
+    pub(super) folded: Vec<Folded>,
+    pub(super) empty_collisions: Vec<String>,
+}
+
+/// A collision geometry of zero size (`<box size="0 0 0"/>`, a zero radius or length) with no
+/// negative or non-finite number, in words (`box.size [0, 0, 0]`): it collides with nothing.
+fn zero_size(g: &urdf_rs::Geometry) -> Option<String> {
+    let words = |what: &str, v: &[f64]| {
+        let list = v.iter().map(|x| fmt_num(*x)).collect::<Vec<_>>().join(", ");
+        format!("{what} [{list}]")
+    };
+    let (what, v): (&str, Vec<f64>) = match g {
+        urdf_rs::Geometry::Sphere { radius } => ("sphere.radius", vec![*radius]),
+        urdf_rs::Geometry::Box { size } => ("box.size", size.0.to_vec()),
+        urdf_rs::Geometry::Cylinder { radius, length } => {
+            ("cylinder (radius, length)", vec![*radius, *length])
+        }
+        urdf_rs::Geometry::Capsule { radius, length } => {
+            ("capsule (radius, length)", vec![*radius, *length])
+        }
+        urdf_rs::Geometry::Mesh { .. } => return None,
+    };
+    let sane = v.iter().all(|x| x.is_finite() && *x >= 0.0);
+    (sane && v.contains(&0.0)).then(|| words(what, &v))
+}
+
+/// Leaves out every zero-size collision (see [`zero_size`]) of every link, with a note each.
+fn drop_zero_size(urdf: &mut urdf_rs::Robot) -> Vec<String> {
+    let mut notes = Vec::new();
+    for l in &mut urdf.links {
+        let mut k = 0;
+        l.collision.retain(|c| {
+            let at = k;
+            k += 1;
+            match zero_size(&c.geometry) {
+                None => true,
+                Some(words) => {
+                    notes.push(format!(
+                        "link '{}'.collision[{at}].geometry: zero size ({words}): a zero-size collision collides with nothing; left out",
+                        l.name
+                    ));
+                    false
+                }
+            }
+        });
+    }
+    notes
+}
 
 /// A geometry's problems: every size finite and > 0 m, a mesh scale finite and non-zero.
 fn geometry_problems(field: &str, g: &urdf_rs::Geometry) -> Vec<FieldError> {
@@ -87,6 +152,7 @@ fn link_problems(k: usize, l: &urdf_rs::Link) -> Vec<Problem> {
     let fixed = |error: FieldError, repair| Problem {
         error,
         repair: Some((k, repair)),
+        inertia: false,
     };
     if !m.is_finite() || m < 0.0 {
         out.push(Problem {
@@ -95,6 +161,7 @@ fn link_problems(k: usize, l: &urdf_rs::Link) -> Vec<Problem> {
                 format!("mass must be >= 0 kg, got {m}"),
             ),
             repair: None,
+            inertia: false,
         });
     } else if m > MAX_LINK_MASS_KG {
         out.push(Problem {
@@ -107,12 +174,14 @@ fn link_problems(k: usize, l: &urdf_rs::Link) -> Vec<Problem> {
                 ),
             ),
             repair: None,
+            inertia: false,
         });
     }
     if !finite_pose(&l.inertial.origin) {
         out.push(Problem {
             error: FieldError::new(format!("{field}.inertial.origin"), "non-finite number"),
             repair: None,
+            inertia: false,
         });
     }
     let i = &l.inertial.inertia;
@@ -122,10 +191,13 @@ fn link_problems(k: usize, l: &urdf_rs::Link) -> Vec<Problem> {
     if m > 0.0
         && let Err(e) = check_inertia(&tensor)
     {
-        out.push(fixed(
-            FieldError::new(format!("{field}.inertial.inertia"), e),
-            Repair::PointMass,
-        ));
+        out.push(Problem {
+            inertia: true,
+            ..fixed(
+                FieldError::new(format!("{field}.inertial.inertia"), e),
+                Repair::PointMass,
+            )
+        });
     }
     for (c, col) in l.collision.iter().enumerate() {
         let at = format!("{field}.collision[{c}]");
@@ -142,10 +214,71 @@ fn link_problems(k: usize, l: &urdf_rs::Link) -> Vec<Problem> {
     out
 }
 
+/// The problems of a joint's `<limit>` and `<mimic>`: no NaN, no inverted range on a revolute
+/// or prismatic joint (a continuous joint has none), a mimic of a joint that exists.
+fn limit_and_mimic_problems(
+    j: &urdf_rs::Joint,
+    field: &str,
+    joints: &BTreeSet<&str>,
+) -> Vec<FieldError> {
+    let mut out = Vec::new();
+    let l = &j.limit;
+    for (what, v) in [
+        ("lower", l.lower),
+        ("upper", l.upper),
+        ("effort", l.effort),
+        ("velocity", l.velocity),
+    ] {
+        if v.is_nan() {
+            out.push(FieldError::new(
+                format!("{field}.limit.{what}"),
+                "is NaN: a limit must be a number",
+            ));
+        }
+    }
+    let ranged = matches!(
+        j.joint_type,
+        urdf_rs::JointType::Revolute | urdf_rs::JointType::Prismatic
+    );
+    if ranged && l.lower > l.upper {
+        out.push(FieldError::new(
+            format!("{field}.limit"),
+            format!(
+                "lower = {} > upper = {}: the range is inverted (swap them)",
+                fmt_num(l.lower),
+                fmt_num(l.upper)
+            ),
+        ));
+    }
+    if let Some(m) = &j.mimic {
+        if !joints.contains(m.joint.as_str()) {
+            out.push(FieldError::new(
+                format!("{field}.mimic.joint"),
+                format!("mimics joint '{}', which does not exist", m.joint),
+            ));
+        } else if m.joint == j.name {
+            out.push(FieldError::new(
+                format!("{field}.mimic.joint"),
+                "a joint cannot mimic itself",
+            ));
+        }
+        for (what, v) in [("multiplier", m.multiplier), ("offset", m.offset)] {
+            if v.is_some_and(|x| !x.is_finite()) {
+                out.push(FieldError::new(
+                    format!("{field}.mimic.{what}"),
+                    "must be a finite number",
+                ));
+            }
+        }
+    }
+    out
+}
+
 /// The problems of the joints: unique names, links that exist, finite origins and axes, a
-/// direction for every moving joint's axis.
+/// direction for every moving joint's axis, limits and mimics ([`limit_and_mimic_problems`]).
 fn joint_problems(urdf: &urdf_rs::Robot) -> Vec<FieldError> {
     let links: BTreeSet<&str> = urdf.links.iter().map(|l| l.name.as_str()).collect();
+    let joints: BTreeSet<&str> = urdf.joints.iter().map(|j| j.name.as_str()).collect();
     let mut seen = BTreeSet::new();
     let mut out = Vec::new();
     for j in &urdf.joints {
@@ -186,15 +319,25 @@ fn joint_problems(urdf: &urdf_rs::Robot) -> Vec<FieldError> {
                 ),
             ));
         }
+        out.extend(limit_and_mimic_problems(j, &field, &joints));
     }
     out
 }
 
-/// Checks every element of `urdf`; repairs the light links' problems (in place) by the rule in
-/// the module doc. Returns what was repaired, or every problem that is left.
+/// Checks every element of `urdf`; leaves out its zero-size collisions; repairs the light links'
+/// problems (in place) by the rule in the module doc; leaves an invalid inertia on a link fixed
+/// to another to the body it folds into. Returns what was done, or every problem that is left.
 pub(super) fn check_and_repair(
     urdf: &mut urdf_rs::Robot,
-) -> std::result::Result<Repairs, Vec<FieldError>> {
+) -> std::result::Result<Checked, Vec<FieldError>> {
+    let empty_collisions = drop_zero_size(urdf);
+    let fixed_to_another: BTreeSet<String> = urdf
+        .joints
+        .iter()
+        .filter(|j| matches!(j.joint_type, urdf_rs::JointType::Fixed))
+        .flat_map(|j| [j.parent.link.clone(), j.child.link.clone()])
+        .collect();
+    let mut folded = Vec::new();
     let total_kg: f64 = urdf
         .links
         .iter()
@@ -218,6 +361,10 @@ pub(super) fn check_and_repair(
         for p in link_problems(k, l) {
             match p.repair {
                 Some(r) if light => repairs.push((r, p.error)),
+                _ if p.inertia && fixed_to_another.contains(&l.name) => folded.push(Folded {
+                    link: l.name.clone(),
+                    problem: p.error,
+                }),
                 _ => fatal.push(p.error),
             }
         }
@@ -271,5 +418,9 @@ pub(super) fn check_and_repair(
         });
     }
     out.sort_by(|a, b| a.problem.field.cmp(&b.problem.field));
-    Ok(out)
+    Ok(Checked {
+        repairs: out,
+        folded,
+        empty_collisions,
+    })
 }
