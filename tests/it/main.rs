@@ -18,6 +18,7 @@ mod properties;
 mod published;
 mod reliability;
 mod robot_physics;
+mod robot_sources;
 mod sweep;
 mod trajectory;
 mod user_files;
