@@ -248,6 +248,9 @@ pub struct Robot {
     pub substitutions: Vec<String>,
     /// How plausible the URDF's mass numbers are against its geometry.
     pub plausibility: super::plausibility::Plausibility,
+    /// The links folded into the chassis that have mass, with their masses (kg), in the file's
+    /// order: what a message about the chassis's mass folds.
+    pub chassis_masses_kg: Vec<(String, f64)>,
     /// The URDF text xacro expanded `source` into, when `source` needed xacro (written into a
     /// run's output folder as `robot.urdf`, so the run can be repeated without xacro).
     pub expanded_urdf: Option<String>,
@@ -297,6 +300,7 @@ impl Robot {
         if mass_kg > 0.0 {
             out.chassis =
                 RigidPart::combine([&self.chassis, &RigidPart::point(mass_kg, position_m)]);
+            out.chassis_masses_kg.push(("payload".to_string(), mass_kg));
         }
         out
     }
@@ -386,22 +390,12 @@ impl Robot {
         let scale = self.caster_stand_in_scale();
         let wheel_kg = 0.5 * (self.left.part.mass_kg + self.right.part.mass_kg);
         let n = self.casters.len() as f64;
-        if scale < 1.0 && self.split_depends_on_stiffness() {
-            return Err((
-                format!("link '{heaviest_link}'.inertial.mass"),
-                format!(
-                    "{} supports share the weight by their contact stiffness, and the engine gives every support the same stiffness by carrying each caster on a body of a wheel's mass ({wheel_kg:.4} kg) taken out of the chassis; this {:.4} kg chassis can give only {scale:.4} of that per caster (keeping a quarter of its mass and a tenth of its smallest second moment), and softer casters would take another share than the model's (measured: a rear caster unloaded). Name a determinate set of casters instead (--caster-joint J, or [robot] caster_joints: one caster, or two mirrored across the x-z plane)",
-                    self.casters.len() + 2,
-                    self.chassis.mass_kg
-                ),
-            ));
-        }
         if scale >= MIN_STAND_IN_SCALE {
             return Ok(());
         }
         let head = format!(
-            "the engine carries each caster on a body of its own, taken out of the chassis, of a share of a wheel's mass that keeps the chassis at least a quarter of its mass and a tenth of its smallest second moment; this {:.4} kg chassis can give only {scale:.4} of a wheel's {wheel_kg:.4} kg per caster, below the {MIN_STAND_IN_SCALE} that keeps a caster's contact stiff enough (rapier's soft contacts are stiff in proportion to the mass behind them)",
-            self.chassis.mass_kg
+            "the engine carries each caster on a body of its own, taken out of the chassis, of a share of a wheel's mass that keeps the chassis at least a quarter of its mass and a tenth of its smallest second moment; this {} can give only {scale:.4} of a wheel's {wheel_kg:.4} kg per caster, below the {MIN_STAND_IN_SCALE} that keeps a caster's contact stiff enough (rapier's soft contacts are stiff in proportion to the mass behind them)",
+            self.chassis_words()
         );
         let by_mass = (1.0 - STAND_IN_KEEP_MASS) * self.chassis.mass_kg / (n * wheel_kg);
         if by_mass < MIN_STAND_IN_SCALE {
@@ -421,6 +415,17 @@ impl Robot {
                 axis.x, axis.y, axis.z
             ),
         ))
+    }
+
+    /// Each caster contact's stiffness relative to a wheel's, as the engine builds them: the
+    /// stand-ins' share of a wheel's mass where the split depends on stiffness
+    /// ([`Robot::split_depends_on_stiffness`]), else 1 (the share then moves no load).
+    pub fn caster_stiffness_ratio(&self) -> f64 {
+        if self.split_depends_on_stiffness() {
+            self.caster_stand_in_scale()
+        } else {
+            1.0
+        }
     }
 
     /// Whether the static split between the supports depends on their contact stiffness: more
@@ -446,12 +451,47 @@ impl Robot {
         let scale = self.caster_stand_in_scale();
         (scale < 1.0).then(|| {
             let m = 0.5 * (self.left.part.mass_kg + self.right.part.mass_kg);
+            let loads = if self.split_depends_on_stiffness() {
+                format!(
+                    "the split between these {} supports depends on their stiffness, so both sides split the load by these stiffnesses (the equal-stiffness rule with each caster's contact {scale:.3} times as stiff: loads = stiffness x a deflection linear in the position); a chassis of at least {:.4} kg would give every caster a wheel's mass and equal stiffness",
+                    self.casters.len() + 2,
+                    self.chassis_mass_for_full_stand_ins()
+                )
+            } else {
+                "which leaves the loads as they are: the supports are determinate (one caster, or two mirrored across the x-z plane under a CoM on it)".to_string()
+            };
             format!(
-                "caster stand-ins: {:.4} kg each, {scale:.3} of a wheel's {m:.4} kg (the most the {:.4} kg chassis gives up keeping a quarter of its mass and a tenth of its smallest second moment); their contacts are {scale:.3} times as stiff as the wheels' (rapier's soft contacts are stiff in proportion to the mass behind them), which leaves the loads as they are: the supports are determinate (one caster, or two mirrored across the x-z plane under a CoM on it; any other set with such casters is refused)",
+                "caster stand-ins: {:.4} kg each, {scale:.3} of a wheel's {m:.4} kg (the most the {} gives up keeping a quarter of its mass and a tenth of its smallest second moment); their contacts are {scale:.3} times as stiff as the wheels' (rapier's soft contacts are stiff in proportion to the mass behind them), {loads}",
                 scale * m,
-                self.chassis.mass_kg
+                self.chassis_words()
             )
         })
+    }
+
+    /// The chassis's mass that would give every caster stand-in a wheel's mass by the mass
+    /// bound alone (a quarter of the chassis kept), kg.
+    fn chassis_mass_for_full_stand_ins(&self) -> f64 {
+        let wheel_kg = 0.5 * (self.left.part.mass_kg + self.right.part.mass_kg);
+        self.casters.len() as f64 * wheel_kg / (1.0 - STAND_IN_KEEP_MASS)
+    }
+
+    /// The chassis in words with the masses it folds: `0.5000 kg chassis (base_link 0.3000 kg,
+    /// caster_front 0.1000 kg, caster_rear 0.1000 kg)`.
+    pub fn chassis_words(&self) -> String {
+        let parts: Vec<String> = self
+            .chassis_masses_kg
+            .iter()
+            .map(|(l, m)| format!("{l} {m:.4} kg"))
+            .collect();
+        if parts.len() <= 1 {
+            format!("{:.4} kg chassis", self.chassis.mass_kg)
+        } else {
+            format!(
+                "{:.4} kg chassis ({})",
+                self.chassis.mass_kg,
+                parts.join(", ")
+            )
+        }
     }
 
     /// The lumped model parameters.
@@ -482,7 +522,8 @@ impl Robot {
             yaw_inertia_about_axle_kgm2: about_p[(2, 2)],
             yaw_inertia_about_com_kgm2: whole.inertia_kgm2[(2, 2)],
             product_xz_yz_kgm2: [whole.inertia_kgm2[(0, 2)], whole.inertia_kgm2[(1, 2)]],
-            caster_contacts_m: CasterContacts::new(&contacts),
+            caster_contacts_m: CasterContacts::new(&contacts)
+                .with_stiffness_ratio(self.caster_stiffness_ratio()),
             gravity_mps2: GRAVITY_MPS2,
         }
     }
@@ -525,7 +566,20 @@ impl Robot {
             p.com_m[0],
             p.com_m[1],
             100.0 * MIN_SUPPORT_LOAD_FRACTION
-        ))
+        ) + &self.softer_casters_words(p.caster_contacts_m.stiffness_ratio()))
+    }
+
+    /// Why the loads of a support that depends on stiffness are as they are when the caster
+    /// stand-ins are lighter than a wheel (`ratio` < 1), and the ways on; empty otherwise.
+    fn softer_casters_words(&self, ratio: f64) -> String {
+        if ratio >= 1.0 {
+            return String::new();
+        }
+        format!(
+            ". These loads split the weight by the contacts' stiffness, with each caster's contact {ratio:.3} times as stiff as a wheel's: the engine carries each caster on a stand-in body of {ratio:.3} of a wheel's mass, the most the {} can give; a chassis of at least {:.4} kg would give them a wheel's mass and equal stiffness. Ways on: name a determinate set of casters (--caster-joint J, or [robot] caster_joints: one caster, or two mirrored across the x-z plane), or give the chassis link its real mass",
+            self.chassis_words(),
+            self.chassis_mass_for_full_stand_ins()
+        )
     }
 }
 
@@ -550,6 +604,10 @@ impl DdmrParams {
             .into_iter()
             .chain(self.caster_contacts_m.as_slice().iter().copied())
             .collect();
-        split_loads(&points, force_n, moment_x_n_m, moment_y_n_m)
+        let s = self.caster_contacts_m.stiffness_ratio();
+        let stiffness: Vec<f64> = (0..points.len())
+            .map(|k| if k < 2 { 1.0 } else { s })
+            .collect();
+        split_loads(&points, &stiffness, force_n, moment_x_n_m, moment_y_n_m)
     }
 }

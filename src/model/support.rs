@@ -25,6 +25,8 @@ pub const MAX_SUPPORTS: usize = 2 + MAX_CASTERS;
 pub struct CasterContacts {
     count: usize,
     xy_m: [[f64; 2]; MAX_CASTERS],
+    /// Each caster contact's stiffness relative to a wheel's (1: equal stiffness).
+    stiffness_ratio: f64,
 }
 
 impl CasterContacts {
@@ -34,7 +36,25 @@ impl CasterContacts {
         let mut xy_m = [[0.0; 2]; MAX_CASTERS];
         let count = points.len().min(MAX_CASTERS);
         xy_m[..count].copy_from_slice(&points[..count]);
-        CasterContacts { count, xy_m }
+        CasterContacts {
+            count,
+            xy_m,
+            stiffness_ratio: 1.0,
+        }
+    }
+
+    /// The same contacts, each `ratio` times as stiff as a wheel's (the engine's caster
+    /// stand-ins when the chassis gives less than a wheel's mass to each).
+    pub fn with_stiffness_ratio(self, ratio: f64) -> Self {
+        CasterContacts {
+            stiffness_ratio: ratio,
+            ..self
+        }
+    }
+
+    /// Each caster contact's stiffness relative to a wheel's.
+    pub fn stiffness_ratio(&self) -> f64 {
+        self.stiffness_ratio
     }
 
     /// The used entries.
@@ -59,20 +79,27 @@ impl serde::Serialize for CasterContacts {
     }
 }
 
-/// Normal loads of the supports at `points_m` (x, y in the robot frame, m) under the equal
-/// stiffness rule, for a total vertical load `force_n` and the moments `moment_x_n_m = Σ x_k N_k`
-/// and `moment_y_n_m = Σ y_k N_k` that equilibrium requires. Entries past `points_m.len()` are 0;
-/// all entries are NaN when the points are collinear (no plane through them is fixed).
+/// Normal loads of the supports at `points_m` (x, y in the robot frame, m) of relative contact
+/// stiffness `stiffness` (one per point; all 1: the equal stiffness rule), for a total vertical
+/// load `force_n` and the moments `moment_x_n_m = Σ x_k N_k` and `moment_y_n_m = Σ y_k N_k`
+/// that equilibrium requires: the deflections are linear in the position and each load is its
+/// stiffness times its deflection, `N_k = s_k (a + b x_k + c y_k)`. Entries past
+/// `points_m.len()` are 0; all entries are NaN when the points are collinear (no plane through
+/// them is fixed). For three supports the stiffnesses do not matter (the exact static solution).
 pub fn split_loads(
     points_m: &[[f64; 2]],
+    stiffness: &[f64],
     force_n: f64,
     moment_x_n_m: f64,
     moment_y_n_m: f64,
 ) -> [f64; MAX_SUPPORTS] {
     let basis = |p: &[f64; 2]| Vector3::new(1.0, p[0], p[1]);
-    let gram = points_m.iter().fold(Matrix3::zeros(), |acc, p| {
-        acc + basis(p) * basis(p).transpose()
-    });
+    let gram = points_m
+        .iter()
+        .zip(stiffness)
+        .fold(Matrix3::zeros(), |acc, (p, s)| {
+            acc + basis(p) * basis(p).transpose() * *s
+        });
     let rhs = Vector3::new(force_n, moment_x_n_m, moment_y_n_m);
     let mut out = [0.0; MAX_SUPPORTS];
     // Collinear points make the Gram matrix singular (relative to its scale).
@@ -81,8 +108,13 @@ pub fn split_loads(
         .try_inverse()
         .filter(|_| gram.determinant().abs() > 1e-12 * scale.powi(3))
         .map(|inv| inv * rhs);
-    for (k, p) in points_m.iter().take(MAX_SUPPORTS).enumerate() {
-        out[k] = coeffs.map_or(f64::NAN, |c| basis(p).dot(&c));
+    for (k, (p, s)) in points_m
+        .iter()
+        .zip(stiffness)
+        .take(MAX_SUPPORTS)
+        .enumerate()
+    {
+        out[k] = coeffs.map_or(f64::NAN, |c| basis(p).dot(&c) * s);
     }
     out
 }

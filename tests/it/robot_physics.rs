@@ -143,7 +143,9 @@ fn heavy_wheels_load_with_a_stated_stand_in_share_and_static_loads_match_the_clo
 fn heavy_wheels_on_an_indeterminate_support_are_refused_with_a_way_on() {
     // The same robot with one caster in front and one behind: four supports in a line, whose
     // split depends on the contact stiffness. Measured with stand-ins of 0.185 of a wheel's mass
-    // (softer casters): the engine left the rear caster unloaded (0 N against the rule's 23.7 N).
+    // (softer casters): the engine left the rear caster unloaded (0 N against the equal-stiffness
+    // rule's 23.7 N); split by the stiffnesses the engine has, the model unloads it too, and the
+    // robot is refused on that support with the reason and the ways on.
     let dir = scratch("robot_physics_heavy_front_rear");
     let f = dir.join("heavy_front_rear.urdf");
     let text = std::fs::read_to_string(gallery("heavy_wheels.urdf")).unwrap();
@@ -163,9 +165,10 @@ fn heavy_wheels_on_an_indeterminate_support_are_refused_with_a_way_on() {
         &o,
         &[
             "heavy_front_rear.urdf",
-            "link 'base_link'.inertial.mass",
-            "can give only 0.18",
-            "Name a determinate set of casters",
+            "inertial.origin (CoM)",
+            "less than 2 % of the weight",
+            "each caster's contact 0.18",
+            "name a determinate set of casters",
         ],
     );
     // The way on: name the front caster alone (three supports, determinate).
@@ -912,13 +915,19 @@ fn the_equal_stiffness_rule_is_equilibrium_plus_loads_linear_in_position() {
     use cosim::model::split_loads;
     // Three supports: the statically determinate answer (caster at x = 0.2, CoM at d = 0.05).
     let (w, l) = (100.0, 0.15);
-    let three = split_loads(&[[0.0, l], [0.0, -l], [0.2, 0.0]], w, w * 0.05, 0.0);
+    let three = split_loads(
+        &[[0.0, l], [0.0, -l], [0.2, 0.0]],
+        &[1.0; 3],
+        w,
+        w * 0.05,
+        0.0,
+    );
     assert_close(three[2], w * 0.05 / 0.2, 1e-12, "caster load");
     assert_close(three[0], 0.5 * (w - three[2]), 1e-12, "wheel load");
     // A diamond (front and rear caster): equilibrium, and loads affine in x (equal slopes).
     let pts = [[0.0, l], [0.0, -l], [0.185, 0.0], [-0.18, 0.0]];
     let (d, e) = (0.021, 0.01);
-    let n = split_loads(&pts, w, w * d, w * e);
+    let n = split_loads(&pts, &[1.0; 6], w, w * d, w * e);
     let sum: f64 = n.iter().sum();
     let mx: f64 = pts.iter().zip(n).map(|(p, n)| p[0] * n).sum();
     let my: f64 = pts.iter().zip(n).map(|(p, n)| p[1] * n).sum();
@@ -934,7 +943,7 @@ fn the_equal_stiffness_rule_is_equilibrium_plus_loads_linear_in_position() {
     );
     assert!(n[4] == 0.0 && n[5] == 0.0, "unused entries");
     // Collinear supports fix no plane.
-    assert!(split_loads(&[[0.0, l], [0.0, -l], [0.0, 0.0]], w, 0.0, 0.0)[0].is_nan());
+    assert!(split_loads(&[[0.0, l], [0.0, -l], [0.0, 0.0]], &[1.0; 3], w, 0.0, 0.0)[0].is_nan());
 }
 
 /// A measurement, not a gate (`cargo test measure_rolling_drift -- --ignored --nocapture`): on four

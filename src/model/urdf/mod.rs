@@ -329,6 +329,7 @@ impl Converter<'_> {
             substitutions,
             mesh_files: self.mesh_files(),
             plausibility: Plausibility::default(),
+            chassis_masses_kg: self.chassis_masses(&body_of),
             expanded_urdf: None,
         };
         let mesh_wheels = [&robot.left, &robot.right].map(|w| w.mesh_cylinder.clone());
@@ -340,6 +341,17 @@ impl Converter<'_> {
         let without_geometry = self.mass_without_geometry(&tree, &body_of, &parts);
         robot.plausibility = Plausibility::assess(&robot, &without_geometry, heaviest);
         self.check_robot(tree.root, heaviest, robot)
+    }
+
+    /// The chassis's links with mass and their masses, kg, in the file's order.
+    fn chassis_masses(&self, body_of: &BTreeMap<&str, Body>) -> Vec<(String, f64)> {
+        self.urdf
+            .links
+            .iter()
+            .filter(|l| body_of.get(l.name.as_str()) == Some(&Body::Chassis))
+            .filter(|l| l.inertial.mass.value > 0.0)
+            .map(|l| (l.name.clone(), l.inertial.mass.value))
+            .collect()
     }
 
     /// Judges each link whose own inertia is invalid (see `problems::Folded`) by the body it
