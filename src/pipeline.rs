@@ -488,6 +488,7 @@ fn engine_and_compare(
         dt_s: s.trajectory.dt_s,
         lift_min_s: s.engine.max_airborne_s,
         motors: [s.robot.left.motor, s.robot.right.motor],
+        placeholder_wheels: s.urdf_robot.plausibility.placeholder_wheels(),
     });
     let model = predictor(s, a);
     // A run that keeps every sample has them at hand; a longer one computes them again.

@@ -258,6 +258,9 @@ pub struct CompareInputs<'a> {
     pub lift_min_s: f64,
     /// Each wheel's motor (`None`: unbounded): the model's demand is checked against it.
     pub motors: [Option<Motor>; 2],
+    /// The wheels whose URDF mass looks like a placeholder (the robot's plausibility report), in
+    /// words: a failing creep gate names them as the likely cause.
+    pub placeholder_wheels: Option<String>,
 }
 
 /// Root-mean-square accumulator, summed in the order of the values.
@@ -547,6 +550,15 @@ impl<'a> Comparer<'a> {
             slip,
         };
         cmp.gates = gates(&cmp, i.tolerances, i.expect, i.track_m);
+        if let Some(words) = &i.placeholder_wheels {
+            for g in cmp.gates.iter_mut() {
+                if g.metric == "creep_fraction" && !g.pass {
+                    *g = g.clone().noted(&format!(
+                        "the wheels' masses look like placeholders, {words}: a light wheel's contact in the engine is soft and can creep; give the wheels their real masses to tell"
+                    ));
+                }
+            }
+        }
         cmp.pass = cmp.gates.iter().all(|g| g.pass);
         cmp.agree = cmp
             .gates

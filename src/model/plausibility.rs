@@ -11,7 +11,13 @@
 //!   to the farthest point of the robot's drawn geometry seen from above (visuals, wheels,
 //!   caster contacts); below [`MIN_CHASSIS_GYRATION_RATIO`] of it, a placeholder;
 //! - a link heavier than [`MASSIVE_LINK_FRACTION`] of the robot with neither a visual nor a
-//!   collision is named with how far it moves the CoM.
+//!   collision is named with how far it moves the CoM;
+//! - a wheel lighter than [`MIN_WHEEL_MASS_OF_DISC`] of a solid disc of its radius and width
+//!   (its collision cylinder) at [`WHEEL_DENSITY_KG_PER_M3`] is a placeholder mass (a hub, a
+//!   tyre and a motor's rotor weigh more);
+//! - a whole-robot CoM lower than [`MIN_COM_HEIGHT_OVER_RADIUS`] of the wheel radius above the
+//!   floor is a placeholder CoM (a chassis rides above its wheels' contact: such a CoM is
+//!   usually a link's origin given as its CoM).
 
 use nalgebra::{Point3, Vector3};
 
@@ -25,6 +31,14 @@ pub const MIN_WHEEL_GYRATION_RATIO: f64 = 0.2;
 pub const MIN_CHASSIS_GYRATION_RATIO: f64 = 0.1;
 /// A link without geometry heavier than this share of the robot's mass is named.
 pub const MASSIVE_LINK_FRACTION: f64 = 0.01;
+/// The density of the solid disc a wheel's mass is compared with, kg/m³: the plastics of hubs and
+/// the lighter foams of tyres (rubber is 1100 to 1500).
+pub const WHEEL_DENSITY_KG_PER_M3: f64 = 1000.0;
+/// Below this share of a solid disc of its size at [`WHEEL_DENSITY_KG_PER_M3`], a wheel's mass is
+/// a placeholder (measured on published robots: TurtleBot 3 0.46, a 0.01 kg Create 2 wheel 0.1).
+pub const MIN_WHEEL_MASS_OF_DISC: f64 = 0.15;
+/// Below this share of the wheel radius above the floor, the whole robot's CoM is a placeholder.
+pub const MIN_COM_HEIGHT_OVER_RADIUS: f64 = 0.5;
 
 /// One wheel's numbers against its geometry.
 #[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
@@ -83,6 +97,9 @@ pub struct Plausibility {
     pub mass_without_geometry: Vec<MassWithoutGeometry>,
     /// Numbers that look like placeholders: the number, the rule it breaks, what it moves.
     pub warnings: Vec<String>,
+    /// The wheels lighter than [`MIN_WHEEL_MASS_OF_DISC`] of a solid disc of their size: link,
+    /// mass (kg), share of the disc.
+    pub light_wheels: Vec<(String, f64, f64)>,
 }
 
 impl Plausibility {
@@ -137,6 +154,13 @@ impl Plausibility {
                 ));
             }
         }
+        let light_wheels = light_wheels(robot);
+        warnings.extend(light_wheels.iter().map(|w| w.3.clone()));
+        let light_wheels: Vec<(String, f64, f64)> = light_wheels
+            .into_iter()
+            .map(|(l, kg, share, _)| (l, kg, share))
+            .collect();
+        warnings.extend(low_com_warning(robot, chassis_link));
         let chassis = chassis_gyration(robot);
         if chassis.gyration_over_reach > 1.0
             || chassis.gyration_over_reach < MIN_CHASSIS_GYRATION_RATIO
@@ -187,7 +211,26 @@ impl Plausibility {
             chassis,
             mass_without_geometry,
             warnings,
+            light_wheels,
         }
+    }
+
+    /// The wheels whose mass is below [`MIN_WHEEL_MASS_OF_DISC`] of a solid disc of their size,
+    /// in words (`'left_wheel' 0.0100 kg, 0.10 of a solid disc of its size`), if any.
+    pub fn placeholder_wheels(&self) -> Option<String> {
+        let light: Vec<String> = self
+            .light_wheels
+            .iter()
+            .map(|(link, kg, share)| {
+                format!("'{link}' {kg:.4} kg, {share:.2} of a solid disc of its size")
+            })
+            .collect();
+        (!light.is_empty()).then(|| {
+            format!(
+                "{} (plausibility: below {MIN_WHEEL_MASS_OF_DISC} of a solid disc at {WHEEL_DENSITY_KG_PER_M3} kg/m^3)",
+                light.join(", ")
+            )
+        })
     }
 
     /// The report as indented lines for `cosim inspect` and the reports.
@@ -213,6 +256,45 @@ impl Plausibility {
         o.extend(self.warnings.iter().map(|w| format!("warning: {w}")));
         o
     }
+}
+
+/// A wheel's mass against a solid disc of its radius and width (where its collision is a
+/// cylinder): each wheel below [`MIN_WHEEL_MASS_OF_DISC`] of it, with its link, mass (kg), share
+/// and warning.
+fn light_wheels(robot: &Robot) -> Vec<(String, f64, f64, String)> {
+    [&robot.left, &robot.right]
+        .into_iter()
+        .filter_map(|w| {
+            let width = w.width_m.filter(|x| x.is_finite() && *x > 0.0)?;
+            let disc_kg =
+                WHEEL_DENSITY_KG_PER_M3 * std::f64::consts::PI * w.radius_m * w.radius_m * width;
+            let share = w.part.mass_kg / disc_kg;
+            (share < MIN_WHEEL_MASS_OF_DISC).then(|| {
+                let words = format!(
+                    "link '{}'.inertial.mass: the wheel weighs {:.4} kg, {share:.2} of a solid disc of its size (r = {:.4} m, width {:.4} m) at {WHEEL_DENSITY_KG_PER_M3} kg/m^3 ({disc_kg:.4} kg; rule: >= {MIN_WHEEL_MASS_OF_DISC}); it looks like a placeholder. The wheel's mass is the mass behind its contact in the engine (rapier's soft contacts are stiff in proportion to it: a light wheel's contact is soft, and can creep) and part of the effective mass m + 2 Iw / r^2",
+                    w.link,
+                    w.part.mass_kg,
+                    w.radius_m,
+                    width
+                );
+                (w.link.clone(), w.part.mass_kg, share, words)
+            })
+        })
+        .collect()
+}
+
+/// The whole robot's CoM height against the wheel radius: a warning below
+/// [`MIN_COM_HEIGHT_OVER_RADIUS`] of it.
+fn low_com_warning(robot: &Robot, chassis_link: &str) -> Option<String> {
+    let p = robot.params();
+    let ratio = p.com_height_m / p.wheel_radius_m;
+    (ratio < MIN_COM_HEIGHT_OVER_RADIUS).then(|| {
+        format!(
+            "link '{chassis_link}'.inertial.origin (the heaviest chassis link): the robot's CoM is {:.1} mm above the floor, {ratio:.2} of the wheel radius {:.4} m (rule: >= {MIN_COM_HEIGHT_OVER_RADIUS}); a chassis rides above its wheels' contact, so this looks like a placeholder (a link's origin given as its CoM?). The CoM height sets the load transfer in acceleration and bends, hence the wheel loads, eta, the critical speed and tipping",
+            1e3 * p.com_height_m,
+            p.wheel_radius_m
+        )
+    })
 }
 
 /// The chassis's yaw radius of gyration against the farthest point of the robot's geometry.

@@ -155,6 +155,8 @@ pub struct VisualShape {
 pub struct Wheel {
     /// Its continuous joint.
     pub joint: String,
+    /// Its width along the axle, m, where its collision is a cylinder (its length).
+    pub width_m: Option<f64>,
     /// Its link.
     pub link: String,
     /// Wheel centre in `P`, m.

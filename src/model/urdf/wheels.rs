@@ -434,8 +434,18 @@ impl Converter<'_> {
                 format!("the wheel radius must be > 0 m, got {radius_m}"),
             ));
         }
+        let width_m = tree.links[link]
+            .collision
+            .iter()
+            .find_map(|c| match c.geometry {
+                urdf_rs::Geometry::Cylinder { length, radius } if radius == radius_m => {
+                    Some(length)
+                }
+                _ => None,
+            });
         Ok(Wheel {
             joint: joint.name.clone(),
+            width_m,
             link: link.to_string(),
             center_m,
             radius_m,
