@@ -246,13 +246,7 @@ pub(super) fn collada(path: &Path, bytes: &[u8]) -> Result<Triangles, String> {
     }
     let up = up_axis(&String::from_utf8_lossy(bytes));
     for v in &mut vertices {
-        *v = match up {
-            // The root turns assimp (hence RViz) applies: Y up (x, y, z) -> (x, -z, y), X up
-            // (x, y, z) -> (-y, x, z).
-            'Y' => [v[0], -v[2], v[1]],
-            'X' => [-v[1], v[0], v[2]],
-            _ => *v,
-        };
+        *v = turn_up(*v, up);
     }
     if vertices.is_empty() || triangles.is_empty() {
         return Err(format!(
@@ -277,6 +271,43 @@ pub(super) fn collada(path: &Path, bytes: &[u8]) -> Result<Triangles, String> {
         ));
     }
     Ok((vertices, triangles))
+}
+
+/// A vertex of a COLLADA file declaring `up` ('X', 'Y' or 'Z') in a Z-up frame: the root turns
+/// assimp (hence RViz) applies: Y up (x, y, z) -> (x, -z, y), X up (x, y, z) -> (-y, x, z).
+fn turn_up<T: Copy + std::ops::Neg<Output = T>>(v: [T; 3], up: char) -> [T; 3] {
+    match up {
+        'Y' => [v[0], -v[2], v[1]],
+        'X' => [-v[1], v[0], v[2]],
+        _ => v,
+    }
+}
+
+/// The turn back: a vertex read with the declared up axis applied, as the file wrote it.
+fn unturn_up(v: Vector3<f64>, up: char) -> Vector3<f64> {
+    match up {
+        'Y' => Vector3::new(v.x, v.z, -v.y),
+        'X' => Vector3::new(v.y, -v.x, v.z),
+        _ => v,
+    }
+}
+
+/// For a COLLADA file that declares an up axis other than Z: the axis and its vertices as
+/// written (without the turn [`vertices`] applies); `None` for any other file.
+pub(super) fn dae_as_written(path: &Path) -> Result<Option<(char, Vec<Vector3<f64>>)>, String> {
+    if extension(path).as_deref() != Some("dae") {
+        return Ok(None);
+    }
+    let bytes = crate::error::read_bytes(path).map_err(|e| e.to_string())?;
+    let up = up_axis(&String::from_utf8_lossy(&bytes));
+    if up == 'Z' {
+        return Ok(None);
+    }
+    let turned = vertices(path)?;
+    Ok(Some((
+        up,
+        turned.into_iter().map(|v| unturn_up(v, up)).collect(),
+    )))
 }
 
 /// The up axis a COLLADA file's `<asset>` declares: 'X', 'Y' or 'Z' (the default).

@@ -103,7 +103,10 @@ fn zero_size_collisions_are_left_out_with_a_warning() {
             "link '{link}'.collision[0].geometry: zero size (box.size [0, 0, 0]): a zero-size collision collides with nothing; left out"
         );
         assert!(
-            stderr(&o).contains(&format!("warning: ")) && stderr(&o).contains(&note),
+            stderr(&o).contains(&format!(
+                "warning: {}",
+                s(&gallery("zero_size_collisions.urdf"))
+            )) && stderr(&o).contains(&note),
             "{link}: {}",
             stderr(&o)
         );
@@ -359,5 +362,54 @@ fn a_placeholder_wheel_mass_and_a_com_near_the_floor_are_flagged_and_named_by_th
     assert!(
         line.contains("the wheels' masses look like placeholders, 'wheel_left_link' 0.0100 kg, 0.10 of a solid disc of its size, 'wheel_right_link' 0.0100 kg, 0.10 of a solid disc of its size"),
         "{line}"
+    );
+}
+
+#[test]
+fn a_dae_whose_declared_up_axis_contradicts_its_links_other_mesh_is_read_as_written_and_reported() {
+    // Each cover's collision DAE declares Y_UP while its vertices, as written, are its STL
+    // visual's: read with the declared axis it would reach 44 mm below the ground plane.
+    let o = inspect(&gallery("dae_up_axis.urdf"));
+    let out = ok(&o);
+    for cover in ["front_cover_link", "rear_cover_link"] {
+        let needle = format!(
+            "warning: link '{cover}': collision mesh {} declares Y_UP, but its vertices as written match the link's other mesh {} (bounding boxes 0.00 mm apart; turned by the declared axis, 90.00 mm apart): read as written, lowest point z = 0.0460 m in the root frame (declared reading: -0.0440 m). Rule: a COLLADA file whose declared up axis turns it away from its link's other mesh while its vertices as written match that mesh is read as written",
+            s(&gallery("meshes/cover_y_up.dae")),
+            s(&gallery("meshes/cover.stl"))
+        );
+        assert!(out.contains(&needle), "{needle:?} not in {out}");
+    }
+    // Without the STL to compare with, the declared axis holds (as assimp and RViz read it), and
+    // the cover reaches below the ground: both covers in one message.
+    let dir = scratch("sources_dae_up");
+    std::fs::create_dir_all(dir.join("meshes")).unwrap();
+    std::fs::copy(
+        gallery("meshes/cover_y_up.dae"),
+        dir.join("meshes/cover_y_up.dae"),
+    )
+    .unwrap();
+    let f = variant(
+        &dir,
+        "dae_up_axis.urdf",
+        "no_visual.urdf",
+        &[
+            (
+                "<visual><geometry><mesh filename=\"meshes/cover.stl\"/></geometry></visual>",
+                "",
+            ),
+            (
+                "<visual><geometry><mesh filename=\"meshes/cover.stl\"/></geometry></visual>",
+                "",
+            ),
+        ],
+    );
+    refused(
+        &inspect(&f),
+        &[
+            "no_visual.urdf",
+            "2 problems",
+            "link 'front_cover_link'.collision: reaches 44.00 mm below the wheels' ground plane",
+            "link 'rear_cover_link'.collision: reaches 44.00 mm below the wheels' ground plane",
+        ],
     );
 }

@@ -73,6 +73,11 @@ impl Converter<'_> {
             let Some(low) = self.detectable_lowest(link, tree, warnings)? else {
                 continue;
             };
+            if let Some(note) = &low.note
+                && !warnings.contains(note)
+            {
+                warnings.push(note.clone());
+            }
             let z = low.z_m - origin_z;
             if z < ground_z - GROUND_SNAP_M {
                 // Every such link in one message.

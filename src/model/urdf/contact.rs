@@ -24,6 +24,8 @@ pub(super) struct Lowest {
     pub(super) ball_radius_m: f64,
     /// What the geometry is, in words.
     pub(super) words: String,
+    /// What was decided in reading it (a COLLADA file's up axis), in words, if anything.
+    pub(super) note: Option<String>,
 }
 
 impl Lowest {
@@ -46,6 +48,7 @@ impl Lowest {
             point_m: Vector3::new(mean.x, mean.y, z_m),
             ball_radius_m,
             words,
+            note: None,
         })
     }
 
@@ -58,11 +61,34 @@ impl Lowest {
                 point_m: 0.5 * (a.point_m + b.point_m),
                 ball_radius_m: a.ball_radius_m.min(b.ball_radius_m),
                 words: format!("{} + {}", a.words, b.words),
+                note: a.note.or(b.note),
             },
-            Some(a) if a.z_m < b.z_m => a,
-            Some(_) => b,
+            Some(a) if a.z_m < b.z_m => Lowest {
+                note: a.note.clone().or(b.note),
+                ..a
+            },
+            Some(a) => Lowest {
+                note: b.note.clone().or(a.note),
+                ..b
+            },
         }
     }
+}
+
+/// The axis-aligned bounding box (min, max) of `points`.
+fn bounds(points: &[Vector3<f64>]) -> (Vector3<f64>, Vector3<f64>) {
+    let lo = points
+        .iter()
+        .fold(Vector3::repeat(f64::INFINITY), |a, p| a.inf(p));
+    let hi = points
+        .iter()
+        .fold(Vector3::repeat(f64::NEG_INFINITY), |a, p| a.sup(p));
+    (lo, hi)
+}
+
+/// The largest difference between the corners of two bounding boxes, m.
+fn bounds_distance(a: &(Vector3<f64>, Vector3<f64>), b: &(Vector3<f64>, Vector3<f64>)) -> f64 {
+    (a.0 - b.0).amax().max((a.1 - b.1).amax())
 }
 
 /// A point given in the collision frame, in the root frame.
@@ -163,7 +189,7 @@ impl Converter<'_> {
             urdf_rs::Geometry::Mesh { filename, scale } => {
                 let scale = super::mesh_wheel::check_scale(scale.map_or([1.0; 3], |s| s.0))
                     .map_err(|e| self.err(format!("{field}.mesh.scale"), e))?;
-                self.mesh_lowest(&pose, &field, filename, scale)?
+                self.mesh_lowest(&pose, &field, filename, scale, (link, root_from_link))?
             }
         };
         Ok(lowest)
@@ -177,6 +203,7 @@ impl Converter<'_> {
         field: &str,
         filename: &str,
         scale: Vector3<f64>,
+        (link, root_from_link): (&str, &Isometry3<f64>),
     ) -> Result<Option<Lowest>> {
         let Some(file) = mesh::resolve(filename, self.urdf_dir(), &self.roots) else {
             if let Some(why) = mesh::refused_why(filename, &self.roots) {
@@ -189,16 +216,97 @@ impl Converter<'_> {
                 ),
             ));
         };
-        let points: Vec<Vector3<f64>> = mesh::vertices(&file)
-            .map_err(|e| self.err(format!("{field}.mesh"), e))?
-            .into_iter()
-            .map(|v| at(pose, v.component_mul(&scale)))
-            .collect();
+        let place = |vs: Vec<Vector3<f64>>| -> Vec<Vector3<f64>> {
+            vs.into_iter()
+                .map(|v| at(pose, v.component_mul(&scale)))
+                .collect()
+        };
+        let points =
+            place(mesh::vertices(&file).map_err(|e| self.err(format!("{field}.mesh"), e))?);
+        let written =
+            mesh::dae_as_written(&file).map_err(|e| self.err(format!("{field}.mesh"), e))?;
+        let Some((up, written)) = written else {
+            return Ok(Lowest::of_points(
+                &points,
+                MESH_CASTER_BALL_M,
+                format!("mesh {}", file.display()),
+            ));
+        };
+        let written = place(written);
+        let (points, note) =
+            self.pick_dae_reading(link, root_from_link, &file, up, points, written);
         Ok(Lowest::of_points(
             &points,
             MESH_CASTER_BALL_M,
             format!("mesh {}", file.display()),
-        ))
+        )
+        .map(|l| Lowest { note, ..l }))
+    }
+
+    /// The reading of a COLLADA collision mesh `file` that declares the up axis `up` (not Z):
+    /// `declared` (turned as assimp and RViz do) or `written` (its vertices as they are), both in
+    /// the root frame. The rule: where the link has another mesh (a visual or a collision) and
+    /// the vertices as written match its bounding box while the declared reading does not, the
+    /// declared axis contradicts the file's own vertices and is dropped (read as written);
+    /// otherwise the declared axis holds. A contradiction is reported with both readings.
+    fn pick_dae_reading(
+        &self,
+        link: &str,
+        root_from_link: &Isometry3<f64>,
+        file: &std::path::Path,
+        up: char,
+        declared: Vec<Vector3<f64>>,
+        written: Vec<Vector3<f64>>,
+    ) -> (Vec<Vector3<f64>>, Option<String>) {
+        let Some(l) = self.urdf.links.iter().find(|l| l.name == link) else {
+            return (declared, None);
+        };
+        let others = l
+            .visual
+            .iter()
+            .map(|v| (&v.geometry, &v.origin))
+            .chain(l.collision.iter().map(|c| (&c.geometry, &c.origin)));
+        for (g, origin) in others {
+            let urdf_rs::Geometry::Mesh { filename, scale } = g else {
+                continue;
+            };
+            let Some(other) = mesh::resolve(filename, self.urdf_dir(), &self.roots) else {
+                continue;
+            };
+            if other == file {
+                continue;
+            }
+            let Ok(vs) = mesh::vertices(&other) else {
+                continue;
+            };
+            let s = Vector3::from(scale.map_or([1.0; 3], |s| s.0));
+            let pose = root_from_link * iso(origin);
+            let other_pts: Vec<Vector3<f64>> = vs
+                .into_iter()
+                .map(|v| at(&pose, v.component_mul(&s)))
+                .collect();
+            let target = bounds(&other_pts);
+            let (d_declared, d_written) = (
+                bounds_distance(&bounds(&declared), &target),
+                bounds_distance(&bounds(&written), &target),
+            );
+            let extent = (target.1 - target.0).amax();
+            let tol = (0.02 * extent).max(1e-3);
+            if d_written <= tol && d_declared > tol {
+                let low = |p: &[Vector3<f64>]| p.iter().map(|v| v.z).fold(f64::INFINITY, f64::min);
+                let note = format!(
+                    "link '{link}': collision mesh {} declares {up}_UP, but its vertices as written match the link's other mesh {} (bounding boxes {:.2} mm apart; turned by the declared axis, {:.2} mm apart): read as written, lowest point z = {:.4} m in the root frame (declared reading: {:.4} m). Rule: a COLLADA file whose declared up axis turns it away from its link's other mesh while its vertices as written match that mesh is read as written",
+                    file.display(),
+                    other.display(),
+                    1e3 * d_written,
+                    1e3 * d_declared,
+                    low(&written),
+                    low(&declared)
+                );
+                return (written, Some(note));
+            }
+        }
+        (declared, None)
     }
 
     /// The lowest point of the collision geometry of `links`, in the root frame.
