@@ -78,7 +78,7 @@ fn run(
     }
     dir.add(|t| {
         if let Some(urdf) = &s.urdf_robot.expanded_urdf {
-            t.write(crate::report::EXPANDED_URDF, urdf)?;
+            t.write(crate::model::EXPANDED_URDF, urdf)?;
         }
         t.write("profile.csv", profile_csv(f))?;
         t.write("plan.csv", plan_csv(&r.reference))?;

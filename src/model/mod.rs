@@ -25,4 +25,4 @@ pub use robot::{
     MIN_SUPPORT_LOAD_FRACTION, Robot, Shape, TriMesh, VisualShape, WHEEL_NAMES, Wheel,
 };
 pub use support::{CasterContacts, MAX_CASTERS, MAX_SUPPORTS, split_loads};
-pub use urdf::{Sources, load_robot, load_robot_from, load_robot_with};
+pub use urdf::{EXPANDED_URDF, Sources, load_robot, load_robot_from, load_robot_with};

@@ -101,10 +101,6 @@ fn refuse_non_finite(s: &Scenario, found: Option<(String, f64)>) -> Result<()> {
     }
 }
 
-/// The file a run's output folder holds the robot's URDF in when xacro expanded it (so the run
-/// can be repeated without xacro).
-pub const EXPANDED_URDF: &str = "robot.urdf";
-
 /// Writes the files of `res` into the temporary folder `t`, one writer per task on all cores
 /// (the summary, the time series, the report, the plots, the recording); the first error in
 /// that order is the one reported.
@@ -113,7 +109,7 @@ fn write_files(res: &RunResult, t: &Staging, timeseries_written: bool) -> Result
     let summary = || {
         file("summary.json", summary_text(res).as_bytes())?;
         if let Some(urdf) = &res.scenario.urdf_robot.expanded_urdf {
-            file(EXPANDED_URDF, urdf.as_bytes())?;
+            file(crate::model::EXPANDED_URDF, urdf.as_bytes())?;
         }
         if let Some(f) = &res.fastest {
             file("profile.csv", csv::profile_csv(f).as_bytes())?;

@@ -74,6 +74,10 @@ pub fn load_robot(path: &Path, names: &JointNames) -> Result<Robot> {
 /// hundred at most.
 const MAX_LINKS: usize = 10_000;
 
+/// The file a run's output folder holds the robot's URDF in when xacro expanded it (so the run
+/// can be repeated without xacro).
+pub const EXPANDED_URDF: &str = "robot.urdf";
+
 /// Where a robot file's references resolve and what xacro is given.
 #[derive(Debug, Clone, Default)]
 pub struct Sources {
@@ -127,7 +131,7 @@ pub fn load_robot_from(path: &Path, names: &JointNames, sources: &Sources) -> Re
                 } else {
                     args.join(" ")
                 },
-                crate::report::EXPANDED_URDF
+                EXPANDED_URDF
             ));
             (t.clone(), Some(t))
         }
