@@ -292,9 +292,12 @@ fn unturn_up(v: Vector3<f64>, up: char) -> Vector3<f64> {
     }
 }
 
+/// A COLLADA file's declared up axis and its vertices as written.
+pub(super) type AsWritten = (char, Vec<Vector3<f64>>);
+
 /// For a COLLADA file that declares an up axis other than Z: the axis and its vertices as
 /// written (without the turn [`vertices`] applies); `None` for any other file.
-pub(super) fn dae_as_written(path: &Path) -> Result<Option<(char, Vec<Vector3<f64>>)>, String> {
+pub(super) fn dae_as_written(path: &Path) -> Result<Option<AsWritten>, String> {
     if extension(path).as_deref() != Some("dae") {
         return Ok(None);
     }
