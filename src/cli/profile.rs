@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-use super::{Force, Outcome, PackagePaths};
+use super::{Force, Outcome};
 use crate::output::{Mode, OutDir};
 use crate::profile::{ABOVE_LIMIT_SCALE, plan_csv, plan_rows, profile, profile_json};
 use crate::report::{profile_csv, xy_chart};
@@ -22,7 +22,7 @@ pub(super) struct ProfileCommand {
     #[command(flatten)]
     force: Force,
     #[command(flatten)]
-    package_paths: PackagePaths,
+    package_paths: super::PackagePaths,
 }
 
 impl ProfileCommand {
@@ -31,7 +31,7 @@ impl ProfileCommand {
             &self.scenario,
             self.out.clone(),
             self.force.force,
-            &self.package_paths.package_path,
+            &self.package_paths.sources(),
         )
     }
 }
@@ -40,9 +40,9 @@ fn run(
     file: &Path,
     out: Option<PathBuf>,
     force: bool,
-    package_paths: &[PathBuf],
+    sources: &crate::model::Sources,
 ) -> crate::Result<Outcome> {
-    let s = Scenario::load_with_package_paths(file, package_paths)?;
+    let s = Scenario::load_with_sources(file, sources)?;
     let out = out.unwrap_or_else(|| PathBuf::from("out").join(format!("{}_profile", s.name)));
     let inputs = s.input_files();
     let inputs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
@@ -84,6 +84,9 @@ fn run(
         }
     }
     dir.add(|t| {
+        if let Some(urdf) = &s.urdf_robot.expanded_urdf {
+            t.write(crate::model::EXPANDED_URDF, urdf)?;
+        }
         t.write("profile.csv", profile_csv(f))?;
         t.write("plan.csv", plan_csv(&r.reference))?;
         // `/plan` and `/cmd_vel`, every PLAN_PERIOD_S, as plan.csv.

@@ -108,6 +108,9 @@ fn write_files(res: &RunResult, t: &Staging, timeseries_written: bool) -> Result
     let file = |name: &str, body: &[u8]| t.write(name, body);
     let summary = || {
         file("summary.json", summary_text(res).as_bytes())?;
+        if let Some(urdf) = &res.scenario.urdf_robot.expanded_urdf {
+            file(crate::model::EXPANDED_URDF, urdf.as_bytes())?;
+        }
         if let Some(f) = &res.fastest {
             file("profile.csv", csv::profile_csv(f).as_bytes())?;
         }

@@ -11,7 +11,7 @@
 //!   errors name the element and line;
 //! - every problem of a file in one message; a light link with a bad inertia repaired;
 //! - real ROS-style trees (the gallery in `urdf/gallery`): wheels and casters detected whatever
-//!   their names, overrides and package URIs through `inspect`, xacro files refused, the gallery
+//!   their names, overrides and package URIs through `inspect`, the gallery
 //!   scenarios run and hold their gates.
 
 use std::path::PathBuf;
@@ -363,7 +363,8 @@ fn an_expanded_file_with_the_xacro_namespace_loads_and_parse_errors_name_their_e
             "link 'chassis'.inertial.mass.value (line {line}): cannot parse float from empty string"
         )],
     );
-    // A substitution outside comments does need xacro.
+    // A substitution outside comments does need xacro: expanded by it, whose message (an
+    // undefined property) is the file's error.
     let needs = variant(
         &dir,
         "expanded_caster.urdf",
@@ -375,11 +376,7 @@ fn an_expanded_file_with_the_xacro_namespace_loads_and_parse_errors_name_their_e
     );
     assert_refused(
         &inspect(&needs, &[]),
-        &[
-            "needs.urdf.xacro",
-            "this file needs xacro (line",
-            "xacro xacro",
-        ],
+        &["needs.urdf.xacro", "xacro", "failed", "chassis_mass"],
     );
     // An SDF model is not a URDF.
     let sdf = dir.join("model.sdf");
@@ -390,14 +387,21 @@ fn an_expanded_file_with_the_xacro_namespace_loads_and_parse_errors_name_their_e
     .unwrap();
     assert_refused(
         &inspect(&sdf, &[]),
-        &["model.sdf", "the root element is <model>, not <robot>"],
+        &[
+            "model.sdf",
+            "the root element is <model>, not <robot>",
+            "no converter to URDF ships with Gazebo",
+            "URDF or xacro source",
+        ],
     );
+    assert!(!stderr(&inspect(&sdf, &[])).contains("converted with `gz sdf`"));
 }
 
 #[test]
 fn every_problem_of_a_file_is_in_one_message() {
     let dir = scratch("published_problems");
-    // Five zero-size boxes: one run names all five.
+    // Five boxes of a negative size: one run names all five (a zero-size box is left out
+    // instead: `xacro_robots::zero_size_collisions_are_left_out_with_a_warning`).
     let boxes = variant(
         &dir,
         "expanded_caster.urdf",
@@ -405,23 +409,23 @@ fn every_problem_of_a_file_is_in_one_message() {
         &[
             (
                 "<box size=\"0.42 0.3 0.18\"/></geometry>\n    </collision>",
-                "<box size=\"0 0 0\"/></geometry>\n    </collision>",
+                "<box size=\"-1 0 0\"/></geometry>\n    </collision>",
             ),
             (
                 "<box size=\"0.45 0.38 0.01\"/></geometry>\n    </collision>",
-                "<box size=\"0 0 0\"/></geometry>\n    </collision>",
+                "<box size=\"-1 0 0\"/></geometry>\n    </collision>",
             ),
             (
                 "<box size=\"0.04 0.26 0.05\"/></geometry>\n    </collision>",
-                "<box size=\"0 0 0\"/></geometry>\n    </collision>",
+                "<box size=\"-1 0 0\"/></geometry>\n    </collision>",
             ),
             (
                 "<box size=\"0.04 0.26 0.05\"/></geometry>\n    </collision>",
-                "<box size=\"0 0 0\"/></geometry>\n    </collision>",
+                "<box size=\"-1 0 0\"/></geometry>\n    </collision>",
             ),
             (
                 "<box size=\"0.03 0.02 0.02\"/></geometry>\n    </collision>",
-                "<box size=\"0 0 0\"/></geometry>\n    </collision>",
+                "<box size=\"-1 0 0\"/></geometry>\n    </collision>",
             ),
         ],
     );
@@ -435,12 +439,13 @@ fn every_problem_of_a_file_is_in_one_message() {
     ] {
         assert!(
             err.contains(&format!(
-                "link '{link}'.collision[0].geometry.box.size: must be > 0 m, got [0, 0, 0]"
+                "link '{link}'.collision[0].geometry.box.size: must be > 0 m, got [-1, 0, 0]"
             )),
             "{link}: {err}"
         );
     }
-    // Two heavy links with an inertia that is not positive-definite, and a wheel axis along x.
+    // Two heavy links fixed to the chassis with an inertia that is not positive-definite: each
+    // judged after folding; folded, the chassis is still invalid (a large negative moment).
     let inertias = variant(
         &dir,
         "expanded_caster.urdf",
@@ -448,11 +453,11 @@ fn every_problem_of_a_file_is_in_one_message() {
         &[
             (
                 "ixx=\"0.0012\" ixy=\"0\" ixz=\"0\" iyy=\"0.0012\"",
-                "ixx=\"-0.0012\" ixy=\"0\" ixz=\"0\" iyy=\"0.0012\"",
+                "ixx=\"-12\" ixy=\"0\" ixz=\"0\" iyy=\"0.0012\"",
             ),
             (
                 "ixx=\"0.0012\" ixy=\"0\" ixz=\"0\" iyy=\"0.0012\"",
-                "ixx=\"-0.0012\" ixy=\"0\" ixz=\"0\" iyy=\"0.0012\"",
+                "ixx=\"-12\" ixy=\"0\" ixz=\"0\" iyy=\"0.0012\"",
             ),
         ],
     );
@@ -462,6 +467,8 @@ fn every_problem_of_a_file_is_in_one_message() {
             "2 problems",
             "link 'front_sonar'.inertial.inertia: inertia is not positive-definite",
             "link 'rear_sonar'.inertial.inertia: inertia is not positive-definite",
+            "folded into the chassis",
+            "the body is still invalid",
         ],
     );
 }
@@ -475,13 +482,13 @@ fn a_light_link_with_a_bad_collision_is_repaired_and_stated() {
         "antenna_box.urdf",
         &[(
             "<link name=\"antenna_link\">",
-            "<link name=\"antenna_link\">\n    <collision><geometry><box size=\"0 0.01 0.01\"/></geometry></collision>",
+            "<link name=\"antenna_link\">\n    <collision><geometry><box size=\"-0.01 0.01 0.01\"/></geometry></collision>",
         )],
     );
     let out = assert_ok(&inspect(&f, &[]));
     let l = line_with(
         &out,
-        "substitution: link 'antenna_link'.collision[0].geometry.box.size: must be > 0 m, got [0, 0.01, 0.01]",
+        "substitution: link 'antenna_link'.collision[0].geometry.box.size: must be > 0 m, got [-0.01, 0.01, 0.01]",
     );
     assert!(l.contains("this collision is left out"), "{l}");
     line_with(&out, "substitution: link 'antenna_link'.inertial.inertia");
@@ -771,20 +778,6 @@ fn inspect_of_a_scenario_takes_package_paths_but_not_joint_names() {
     );
     let named = cosim_env(&["inspect", f, "--left-wheel-joint", "x"], None);
     assert_input_error_naming(&named, "stl.toml", "[robot]");
-}
-
-#[test]
-fn a_xacro_file_is_refused_with_the_advice_to_run_xacro() {
-    let dir = scratch("robots_xacro");
-    let f = dir.join("robot.urdf.xacro");
-    std::fs::write(
-        &f,
-        "<?xml version=\"1.0\"?>\n<robot name=\"r\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\">\n<xacro:property name=\"r\" value=\"0.03\"/>\n<link name=\"base_link\"/>\n</robot>\n",
-    )
-    .unwrap();
-    let o = cosim_env(&["inspect", f.to_str().unwrap()], None);
-    assert_input_error_naming(&o, "robot.urdf.xacro", "xacro");
-    assert!(stderr(&o).contains("run xacro") || stderr(&o).contains("xacro xacro"));
 }
 
 #[test]

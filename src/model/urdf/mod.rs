@@ -23,8 +23,9 @@
 //!   saying which;
 //! - the caster stand-ins' share of a wheel's mass and the plausibility report (radii of
 //!   gyration against the geometry, mass without geometry) are worked out here too;
-//! - a file that needs xacro (a `xacro:` element, a `${...}` or `$(...)` outside comments) is
-//!   refused with the advice to run xacro first; a `xmlns:xacro` declaration needs nothing.
+//! - a file that needs xacro (a `.xacro` name, a `xacro:` element, a `${...}` or `$(...)` outside
+//!   comments) is expanded by xacro first (`xacro`, with `$(find PKG)` in the package roots); a
+//!   `xmlns:xacro` declaration needs nothing.
 //!
 //! The files below it, one job each: `xml` (the light scan before urdf-rs), `problems` (every
 //! element's problems, light-link repairs), `tree` (the link tree and joint lookup), `wheels`,
@@ -41,6 +42,7 @@ mod problems;
 mod tree;
 mod visuals;
 mod wheels;
+mod xacro;
 mod xml;
 
 use std::collections::BTreeMap;
@@ -53,7 +55,7 @@ use super::mesh;
 use super::plausibility::Plausibility;
 use super::robot::{Body, Caster, JointNames, Robot, Wheel};
 use crate::error::{Error, FieldError, Result, read_text};
-use problems::Repairs;
+use problems::{Folded, Repairs};
 use tree::{Tree, is_fixed};
 
 /// Reads and checks the URDF at `path`; `names` say which joints are the wheels and the casters
@@ -72,6 +74,20 @@ pub fn load_robot(path: &Path, names: &JointNames) -> Result<Robot> {
 /// hundred at most.
 const MAX_LINKS: usize = 10_000;
 
+/// The file a run's output folder holds the robot's URDF in when xacro expanded it (so the run
+/// can be repeated without xacro).
+pub const EXPANDED_URDF: &str = "robot.urdf";
+
+/// Where a robot file's references resolve and what xacro is given.
+#[derive(Debug, Clone, Default)]
+pub struct Sources {
+    /// Folders searched for packages (`package://PKG`, `$(find PKG)`) before `ROS_PACKAGE_PATH`
+    /// and `AMENT_PREFIX_PATH`.
+    pub package_paths: Vec<PathBuf>,
+    /// xacro's arguments (`name:=value`), in order: the last of a name wins.
+    pub xacro_args: Vec<(String, String)>,
+}
+
 /// [`load_robot`], with `package_paths` searched for `package://` URIs before
 /// `ROS_PACKAGE_PATH`; a file of more than [`MAX_LINKS`] links is refused.
 pub fn load_robot_with(
@@ -79,7 +95,48 @@ pub fn load_robot_with(
     names: &JointNames,
     package_paths: &[PathBuf],
 ) -> Result<Robot> {
+    let sources = Sources {
+        package_paths: package_paths.to_vec(),
+        xacro_args: Vec::new(),
+    };
+    load_robot_from(path, names, &sources)
+}
+
+/// [`load_robot_with`] for any robot file: one that needs xacro (see [`xacro`]) is expanded
+/// first, with `sources`' packages and arguments, and its expansion kept in
+/// [`Robot::expanded_urdf`].
+pub fn load_robot_from(path: &Path, names: &JointNames, sources: &Sources) -> Result<Robot> {
     let text = read_text(path)?;
+    let roots = mesh::package_roots(&sources.package_paths);
+    let mut xacro_warnings = Vec::new();
+    let mut xacro_note = None;
+    let why = if xacro::named_xacro(path) {
+        Some("its name ends in .xacro".to_string())
+    } else {
+        xml::scan(&text).ok().and_then(|s| s.needs_xacro())
+    };
+    let (text, expanded) = match why {
+        Some(why) => {
+            let (t, w) = xacro::expand(path, &why, &roots, &sources.xacro_args)?;
+            xacro_warnings = w;
+            let args: Vec<String> = sources
+                .xacro_args
+                .iter()
+                .map(|(k, v)| format!("{k}:={v}"))
+                .collect();
+            xacro_note = Some(format!(
+                "xacro: expanded ({why}) with {}; the expansion is written into a run's output folder as {}",
+                if args.is_empty() {
+                    "the file's default arguments".to_string()
+                } else {
+                    args.join(" ")
+                },
+                EXPANDED_URDF
+            ));
+            (t.clone(), Some(t))
+        }
+        None => (text, None),
+    };
     let mut urdf = parse(path, &text)?;
     if urdf.links.len() > MAX_LINKS {
         return Err(Error::invalid(
@@ -91,14 +148,19 @@ pub fn load_robot_with(
             ),
         ));
     }
-    let repairs = problems::check_and_repair(&mut urdf).map_err(|p| Error::problems(path, p))?;
+    let checked = problems::check_and_repair(&mut urdf).map_err(|p| Error::problems(path, p))?;
     let converter = Converter {
         path,
         urdf: &urdf,
-        roots: mesh::package_roots(package_paths),
-        repairs,
+        roots,
+        repairs: checked.repairs,
+        folded: checked.folded,
+        empty_collisions: checked.empty_collisions,
     };
-    let robot = converter.robot(names)?;
+    let mut robot = converter.robot(names)?;
+    robot.expanded_urdf = expanded;
+    robot.detected.splice(0..0, xacro_note);
+    robot.warnings.splice(0..0, xacro_warnings);
     for w in robot.warnings.iter().chain(&robot.plausibility.warnings) {
         eprintln!("warning: {}: {w}", path.display());
     }
@@ -129,7 +191,7 @@ fn parse(path: &Path, text: &str) -> Result<urdf_rs::Robot> {
                 path,
                 "robot (line 1)",
                 format!(
-                    "the root element is <{}>, not <robot>: this is not a URDF (an SDF <model> or <sdf> is converted with `gz sdf` or written as URDF)",
+                    "the root element is <{}>, not <robot>: this is not a URDF. For an SDF <model> or <sdf>, no converter to URDF ships with Gazebo (`gz sdf -p` converts URDF to SDF, not back; ROS 2's `sdformat_urdf` reads SDFormat only as a parser plugin inside ROS): give cosim the robot's URDF or xacro source",
                     scan.root_name()
                 ),
             ));
@@ -139,7 +201,7 @@ fn parse(path: &Path, text: &str) -> Result<urdf_rs::Robot> {
                 path,
                 "robot",
                 format!(
-                    "this file needs xacro ({at}): expand it first (ROS 2: `ros2 run xacro xacro FILE.urdf.xacro > FILE.urdf`, ROS 1: `rosrun xacro xacro ...`) and give cosim the .urdf"
+                    "this file still needs xacro after its expansion ({at}): a substitution xacro left in place"
                 ),
             ));
         }
@@ -160,6 +222,10 @@ struct Converter<'a> {
     roots: Vec<PathBuf>,
     /// The light links repaired before (see `problems`).
     repairs: Repairs,
+    /// The links whose own inertia is invalid, judged with the body they fold into.
+    folded: Vec<Folded>,
+    /// The zero-size collisions left out, in words.
+    empty_collisions: Vec<String>,
 }
 
 impl Converter<'_> {
@@ -201,6 +267,7 @@ impl Converter<'_> {
         let at_zero = self.tree()?;
         let (left_joint, right_joint) =
             self.pick_wheels(names, &at_zero, &mut detected, &mut considered)?;
+        self.check_mimics([left_joint, right_joint])?;
         let (positions, passive_notes) = self.hold_passive(&at_zero, [left_joint, right_joint]);
         let tree = self.tree_at(&positions)?;
         let body_of = self.bodies(&tree, [left_joint, right_joint]);
@@ -215,7 +282,9 @@ impl Converter<'_> {
         let (visuals, mut warnings) =
             self.visuals(&tree, &body_of, origin, [left_center, right_center]);
         warnings.extend(self.repairs.iter().map(|r| r.note.clone()));
+        warnings.extend(self.empty_collisions.iter().cloned());
         let part = |b: Body| RigidPart::combine(parts.get(&b).into_iter().flatten());
+        let folded_notes = self.check_folded(&body_of, &part)?;
         let chassis = self.chassis(tree.root, part(Body::Chassis))?;
         let robot_mass_kg = RigidPart::combine(parts.values().flatten()).mass_kg;
         let wheel = |joint, center_m: Vector3<f64>, body| {
@@ -248,6 +317,8 @@ impl Converter<'_> {
         ));
         substitutions.extend(left_out);
         substitutions.extend(self.repairs.iter().map(|r| r.note.clone()));
+        substitutions.extend(self.empty_collisions.iter().cloned());
+        substitutions.extend(folded_notes);
         let mut robot = Robot {
             name: self.urdf.name.clone(),
             source: self.path.to_path_buf(),
@@ -262,6 +333,8 @@ impl Converter<'_> {
             substitutions,
             mesh_files: self.mesh_files(),
             plausibility: Plausibility::default(),
+            chassis_masses_kg: self.chassis_masses(&body_of),
+            expanded_urdf: None,
         };
         let mesh_wheels = [&robot.left, &robot.right].map(|w| w.mesh_cylinder.clone());
         robot
@@ -272,6 +345,108 @@ impl Converter<'_> {
         let without_geometry = self.mass_without_geometry(&tree, &body_of, &parts);
         robot.plausibility = Plausibility::assess(&robot, &without_geometry, heaviest);
         self.check_robot(tree.root, heaviest, robot)
+    }
+
+    /// The chassis's links with mass and their masses, kg, in the file's order.
+    fn chassis_masses(&self, body_of: &BTreeMap<&str, Body>) -> Vec<(String, f64)> {
+        self.urdf
+            .links
+            .iter()
+            .filter(|l| body_of.get(l.name.as_str()) == Some(&Body::Chassis))
+            .filter(|l| l.inertial.mass.value > 0.0)
+            .map(|l| (l.name.clone(), l.inertial.mass.value))
+            .collect()
+    }
+
+    /// Judges each link whose own inertia is invalid (see `problems::Folded`) by the body it
+    /// folds into: the body's combined mass, CoM and inertia (`part`). A valid body gives one
+    /// substitution per link; every invalid one is refused, all in one message, naming the link,
+    /// its own problem and the body's.
+    fn check_folded(
+        &self,
+        body_of: &BTreeMap<&str, Body>,
+        part: &dyn Fn(Body) -> RigidPart,
+    ) -> Result<Vec<String>> {
+        let mut notes = Vec::new();
+        let mut bad = Vec::new();
+        for f in &self.folded {
+            let Some(&body) = body_of.get(f.link.as_str()) else {
+                continue;
+            };
+            let whole = part(body);
+            let name = match body {
+                Body::Chassis => "the chassis",
+                Body::LeftWheel => "the left wheel",
+                Body::RightWheel => "the right wheel",
+            };
+            let i = whole.inertia_kgm2;
+            let principal = i.symmetric_eigenvalues();
+            let mut p: Vec<f64> = principal.iter().copied().collect();
+            p.sort_by(f64::total_cmp);
+            let figures = format!(
+                "{} kg, CoM ({:.4}, {:.4}, {:.4}) m, principal moments [{:.4e}, {:.4e}, {:.4e}] kg m^2",
+                crate::units::fmt_num(whole.mass_kg),
+                whole.com_m.x,
+                whole.com_m.y,
+                whole.com_m.z,
+                p[0],
+                p[1],
+                p[2]
+            );
+            match check_inertia(&i) {
+                Ok(()) => notes.push(format!(
+                    "{}: {} on its own; it is fixed to another link, so no result depends on its own tensor: judged folded into {name} ({figures}), which is valid",
+                    f.problem.field, f.problem.message
+                )),
+                Err(e) => bad.push(FieldError::new(
+                    &f.problem.field,
+                    format!(
+                        "{}; folded into {name} ({figures}) the body is still invalid: {e}",
+                        f.problem.message
+                    ),
+                )),
+            }
+        }
+        if bad.is_empty() {
+            Ok(notes)
+        } else {
+            Err(Error::problems(self.path, bad))
+        }
+    }
+
+    /// Refuses a `<mimic>` that couples a drive wheel: a differential drive turns its two wheels
+    /// independently, and cosim drives each on its own, so a wheel that follows another joint,
+    /// or a joint that follows a wheel, is not modelled.
+    fn check_mimics(&self, wheels: [&urdf_rs::Joint; 2]) -> Result<()> {
+        let is_wheel = |name: &str| wheels.iter().any(|w| w.name == name);
+        let bad: Vec<FieldError> = self
+            .urdf
+            .joints
+            .iter()
+            .filter_map(|j| j.mimic.as_ref().map(|m| (j, m)))
+            .filter(|(j, m)| is_wheel(&j.name) || is_wheel(&m.joint))
+            .map(|(j, m)| {
+                let why = if is_wheel(&j.name) && is_wheel(&m.joint) {
+                    "ties the two drive wheels together: a differential drive steers by turning them differently"
+                } else if is_wheel(&j.name) {
+                    "makes a drive wheel follow another joint: cosim drives each wheel by its own command"
+                } else {
+                    "makes a joint follow a drive wheel: cosim holds every joint other than the wheels and the passive ones fixed, so a joint turning with a wheel is not modelled"
+                };
+                FieldError::new(
+                    format!("joint '{}'.mimic", j.name),
+                    format!(
+                        "mimics '{}': this {why}; remove the <mimic> (or the joint, if it only drives a visual)",
+                        m.joint
+                    ),
+                )
+            })
+            .collect();
+        if bad.is_empty() {
+            Ok(())
+        } else {
+            Err(Error::problems(self.path, bad))
+        }
     }
 
     /// Refuses a repaired link (see `problems`) that belongs to a driven wheel: the wheel's
@@ -506,6 +681,8 @@ mod tests {
             urdf: &urdf,
             roots: Vec::new(),
             repairs: Repairs::new(),
+            folded: Vec::new(),
+            empty_collisions: Vec::new(),
         };
         converter.robot(names)
     }
