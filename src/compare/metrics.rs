@@ -1152,7 +1152,7 @@ mod tests {
         let w = Gate::within("m", 2.0, [1.0, 2.0]);
         assert_eq!((w.limit.as_str(), w.pass), ("in [1, 2]", true));
         assert!(!Gate::within("m", 2.5, [1.0, 2.0]).pass);
-        // No engine slip onset (infinite) is outside any window.
+        // A value outside every finite number (∞) is outside any window.
         assert!(!Gate::within("m", f64::INFINITY, [1.0, 2.0]).pass);
     }
 

@@ -9,8 +9,8 @@
 //! backend can reuse it), `build` (the physics every world shares, and the robot's world),
 //! `drive` (actuation and stepping), `relax` (the contacts' warm-start relaxation), `readback`
 //! (contacts, state, consistency, health), `physics` (the seam a backend implements: what the
-//! run loop needs of a world), `run` (the run loop), `calibrate` (calibration worlds
-//! on the same physics).
+//! run loop needs of a world) and `run` (the run loop); with the tests only, `calibrate`
+//! (calibration worlds on the same physics).
 
 mod build;
 #[cfg(test)]
