@@ -2,13 +2,18 @@
 //! length against time (with `curvo` for the curves and their derivatives, as in
 //! [`super::path`]).
 //!
-//! The rule (stated in `docs/physics.md` and the `[trajectory]` field docs): a clamped B-spline
-//! of the scenario's degree with uniformly spaced knots — one knot span per
-//! `fit_knot_spacing_m` of the poses' chord length for the curve, per `fit_knot_spacing_s` for
-//! the timing — fitted by least squares, with a second-difference penalty on the control points
-//! of weight [`PENALTY`] (relative to the data's) so that a span without data stays defined. The
-//! knot spacing is the filter: features shorter than about one span are smoothed away, noise
-//! averages over the poses of a span.
+//! The rules (stated in `docs/physics.md` and the `[trajectory]` field docs):
+//! - The path of a clean log, by default ([`fit_clean_log`]: its noise, estimated from its third
+//!   differences by [`noise_sigma_m`], below [`CLEAN_NOISE_PER_SPACING`] of its pose spacing): a
+//!   penalised B-spline (P-spline, Eilers & Marx 1996) of the scenario's degree with a knot span
+//!   per two poses, its second-difference penalty the largest whose RMS residual stays within
+//!   that noise. Tight bends keep their curvature.
+//! - Any other path (a noisier log, or `fit_knot_spacing_m` set), and the timing: a clamped
+//!   B-spline with uniformly spaced knots (one span per `fit_knot_spacing_m`, default 0.25 m, of
+//!   chord length; per `fit_knot_spacing_s` of time), fitted by least squares with a
+//!   second-difference penalty of weight [`PENALTY`] (relative to the data's) so that a span
+//!   without data stays defined. The knot spacing is the filter: features shorter than about
+//!   one span are smoothed away.
 
 use curvo::prelude::{KnotVector, NurbsCurve};
 use nalgebra::{Const, OPoint};
@@ -49,6 +54,18 @@ pub(super) fn least_squares<const D: usize>(
     degree: usize,
     knots: &[f64],
 ) -> Result<Vec<[f64; D]>, String> {
+    penalised_least_squares(u, values, degree, knots, PENALTY)
+}
+
+/// [`least_squares`] with the second-difference penalty's weight `penalty` (relative to the
+/// mean weight of the data on one control point).
+fn penalised_least_squares<const D: usize>(
+    u: &[f64],
+    values: &[[f64; D]],
+    degree: usize,
+    knots: &[f64],
+    penalty: f64,
+) -> Result<Vec<[f64; D]>, String> {
     let n = knots.len() - degree - 1;
     let knots = KnotVector::new(knots.to_vec());
     let bw = degree + 1;
@@ -69,7 +86,7 @@ pub(super) fn least_squares<const D: usize>(
         }
     }
     let mean_diag = a.iter().map(|r| r[0]).sum::<f64>() / n as f64;
-    let w = PENALTY * mean_diag.max(f64::MIN_POSITIVE);
+    let w = penalty * mean_diag.max(f64::MIN_POSITIVE);
     // Second differences c[i] - 2 c[i+1] + c[i+2]: add w Dᵀ D.
     for i in 0..n.saturating_sub(2) {
         let row = [(i, 1.0), (i + 1, -2.0), (i + 2, 1.0)];
@@ -83,6 +100,112 @@ pub(super) fn least_squares<const D: usize>(
     }
     banded_cholesky_solve(&mut a, &mut rhs)?;
     Ok(rhs)
+}
+
+/// RMS over the data of the distance between each value and the spline (`ctrl` on `knots`) at
+/// its parameter, in the values' unit.
+fn rms_residual<const D: usize>(
+    u: &[f64],
+    values: &[[f64; D]],
+    degree: usize,
+    knots: &[f64],
+    ctrl: &[[f64; D]],
+) -> f64 {
+    let n = knots.len() - degree - 1;
+    let knots = KnotVector::new(knots.to_vec());
+    let mut sum = 0.0;
+    for (&ui, v) in u.iter().zip(values) {
+        let span = knots.find_knot_span_index(n - 1, degree, ui);
+        let basis = knots.basis_functions(span, ui, degree);
+        let first = span - degree;
+        for d in 0..D {
+            let fit: f64 = basis
+                .iter()
+                .enumerate()
+                .map(|(p, b)| b * ctrl[first + p][d])
+                .sum();
+            sum += (fit - v[d]).powi(2);
+        }
+    }
+    (sum / u.len().max(1) as f64).sqrt()
+}
+
+/// The noise σ of a sequence of points (each coordinate), m: the median absolute third
+/// difference over 0.6745 √20 (a third difference of independent noise has variance 20 σ²;
+/// the median keeps the few large third differences of a real feature out). A smooth curve
+/// sampled every h adds about h³ |d³p/ds³| to a third difference: 0.1 mm at 3 cm on a 0.5 m
+/// S-bend.
+pub(super) fn noise_sigma_m(points: &[[f64; 2]]) -> f64 {
+    let mut d3: Vec<f64> = points
+        .windows(4)
+        .flat_map(|w| [0, 1].map(|c| (w[3][c] - 3.0 * w[2][c] + 3.0 * w[1][c] - w[0][c]).abs()))
+        .collect();
+    if d3.is_empty() {
+        return 0.0;
+    }
+    let mid = d3.len() / 2;
+    let (_, median, _) = d3.select_nth_unstable_by(mid, f64::total_cmp);
+    *median / (0.6745 * 20f64.sqrt())
+}
+
+/// Poses per knot span of the default path fit.
+const POSES_PER_SPAN: usize = 2;
+
+/// The path fit's penalty range, relative to the data's weight: from near interpolation to a
+/// near straight line.
+const PENALTY_RANGE: [f64; 2] = [1e-8, 1e10];
+
+/// A log counts as clean when its noise σ is below this fraction of its mean pose spacing.
+pub(super) const CLEAN_NOISE_PER_SPACING: f64 = 0.02;
+
+/// The default path fit ([`super::path::NurbsPath::fit`] without a knot spacing) of a clean
+/// log: knots and control points of the P-spline of `degree` through `points` at parameters
+/// `u` (normalised chord length over `length_m`), one knot span per [`POSES_PER_SPAN`] poses,
+/// with the largest penalty (the smoothest curve) whose RMS residual per coordinate stays
+/// within the poses' own noise σ ([`noise_sigma_m`]; the discrepancy principle, bisected in log
+/// of the penalty, 40 steps). `None` when the log is not clean (σ at or above
+/// [`CLEAN_NOISE_PER_SPACING`] of the mean pose spacing): a position fit that follows noise
+/// that close would put it into the curvature, a second derivative, and the uniform-knot rule
+/// is the filter then.
+pub(super) fn fit_clean_log(
+    u: &[f64],
+    points: &[[f64; 2]],
+    degree: usize,
+    length_m: f64,
+) -> Result<Option<(Vec<f64>, Vec<[f64; 2]>)>, String> {
+    let sigma = noise_sigma_m(points);
+    let spacing_m = length_m / points.len().saturating_sub(1).max(1) as f64;
+    if !(sigma < CLEAN_NOISE_PER_SPACING * spacing_m) {
+        return Ok(None);
+    }
+    let spans = (points.len() / POSES_PER_SPAN).max(1);
+    let knots = clamped_knots(degree, spans);
+    let at = |log_w: f64| -> Result<(f64, Vec<[f64; 2]>), String> {
+        let ctrl = penalised_least_squares(u, points, degree, &knots, 10f64.powf(log_w))?;
+        Ok((rms_residual(u, points, degree, &knots, &ctrl), ctrl))
+    };
+    let [lo, hi] = PENALTY_RANGE.map(f64::log10);
+    let (r_hi, c_hi) = at(hi)?;
+    if r_hi <= sigma {
+        return Ok(Some((knots, c_hi)));
+    }
+    let (r_lo, c_lo) = at(lo)?;
+    if r_lo >= sigma {
+        return Ok(Some((knots, c_lo)));
+    }
+    let (mut a, mut b) = (lo, hi);
+    let mut best = c_lo;
+    for _ in 0..40 {
+        let m = 0.5 * (a + b);
+        let (r, c) = at(m)?;
+        if r <= sigma {
+            a = m;
+            best = c;
+        } else {
+            b = m;
+        }
+    }
+    Ok(Some((knots, best)))
 }
 
 /// Solves A x = b in place (b becomes x) for a symmetric positive-definite band matrix given by

@@ -20,6 +20,9 @@ const GL_W: [f64; 5] = [
     0.066_671_344_308_688_1,
 ];
 
+/// Knot spacing of the uniform-knot path fit when a scenario sets none, m.
+pub const DEFAULT_KNOT_SPACING_M: f64 = 0.25;
+
 /// Sub-intervals per knot span of the arc-length table.
 const SUBDIVISIONS: usize = 16;
 
@@ -58,14 +61,16 @@ impl NurbsPath {
         Ok(Self::from_curve(curve))
     }
 
-    /// The least-squares B-spline of `degree` through `points_m` (a logged or planned path,
-    /// noisy and dense), one knot span per `knot_spacing_m` of the points' chord length and at
-    /// most one per four points, uniformly spaced (the rule of [`super::fit`]). Also gives each point's curve parameter (its normalised
-    /// chord length).
+    /// The B-spline of `degree` fitted to `points_m` (a logged or planned path, noisy and
+    /// dense): without `knot_spacing_m`, a clean log's penalised fit matched to its own noise;
+    /// otherwise (or for a noisier log) the least-squares fit with one knot span per
+    /// `knot_spacing_m` (default [`DEFAULT_KNOT_SPACING_M`]) of the points' chord length and at
+    /// most one per four points, uniformly spaced (the rules of [`super::fit`]). Also gives each
+    /// point's curve parameter (its normalised chord length).
     pub fn fit(
         points_m: &[[f64; 2]],
         degree: usize,
-        knot_spacing_m: f64,
+        knot_spacing_m: Option<f64>,
     ) -> Result<(Self, Vec<f64>), String> {
         let mut chord = vec![0.0];
         for w in points_m.windows(2) {
@@ -77,9 +82,20 @@ impl NurbsPath {
             return Err("the poses do not move".into());
         }
         let u: Vec<f64> = chord.iter().map(|c| c / total).collect();
-        let spans = super::fit::span_count(total, knot_spacing_m, u.len());
-        let knots = super::fit::clamped_knots(degree, spans);
-        let ctrl = super::fit::least_squares(&u, points_m, degree, &knots)?;
+        let clean = match knot_spacing_m {
+            Some(_) => None,
+            None => super::fit::fit_clean_log(&u, points_m, degree, total)?,
+        };
+        let (knots, ctrl) = match clean {
+            Some(fit) => fit,
+            None => {
+                let spacing = knot_spacing_m.unwrap_or(DEFAULT_KNOT_SPACING_M);
+                let spans = super::fit::span_count(total, spacing, u.len());
+                let knots = super::fit::clamped_knots(degree, spans);
+                let ctrl = super::fit::least_squares(&u, points_m, degree, &knots)?;
+                (knots, ctrl)
+            }
+        };
         let pts = ctrl
             .iter()
             .map(|c| nalgebra::Point3::new(c[0], c[1], 1.0))

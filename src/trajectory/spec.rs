@@ -118,10 +118,13 @@ pub struct TrajectorySpec {
     /// (commands, integrated from (0, 0, 0)).
     #[serde(default)]
     pub topic: Option<String>,
-    /// Knot spacing of the least-squares path fit to a plan's poses, m, in [0.01, 100]
-    /// (default 0.25): the fit smooths features shorter than about this.
-    #[serde(default = "default_knot_spacing_m")]
-    pub fit_knot_spacing_m: f64,
+    /// Knot spacing of the least-squares path fit to a plan's poses, m, in [0.01, 100]: the fit
+    /// smooths features shorter than about this. Default: unset, which fits a clean log (its
+    /// noise, estimated from its third differences, below 2 % of its pose spacing) with the
+    /// penalised spline whose residual matches that noise, so that tight bends keep their
+    /// curvature, and any other plan with knots every 0.25 m.
+    #[serde(default)]
+    pub fit_knot_spacing_m: Option<f64>,
     /// Knot spacing of the least-squares fit of arc length against time, s, in [0.01, 100]
     /// (default 0.5).
     #[serde(default = "default_knot_spacing_s")]
@@ -146,9 +149,6 @@ pub struct TrajectorySpec {
     pub plan: Option<std::sync::Arc<super::plan::Plan>>,
 }
 
-fn default_knot_spacing_m() -> f64 {
-    0.25
-}
 fn default_knot_spacing_s() -> f64 {
     0.5
 }
@@ -280,13 +280,9 @@ impl TrajectorySpec {
             )?;
             return Ok(());
         }
-        within(
-            "fit_knot_spacing_m",
-            self.fit_knot_spacing_m,
-            0.01,
-            100.0,
-            "m",
-        )?;
+        if let Some(spacing) = self.fit_knot_spacing_m {
+            within("fit_knot_spacing_m", spacing, 0.01, 100.0, "m")?;
+        }
         within(
             "fit_knot_spacing_s",
             self.fit_knot_spacing_s,

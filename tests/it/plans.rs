@@ -472,6 +472,67 @@ fn tight_s_bend(dir: &Path, name: &str, trajectory: &str) -> PathBuf {
     )
 }
 
+/// max η of a scenario's run (`summary.json`'s analytic max η).
+fn run_max_eta(dir: &Path, scenario: &Path) -> f64 {
+    let out = dir.join(format!(
+        "{}_out",
+        scenario.file_stem().unwrap().to_str().unwrap()
+    ));
+    let o = cosim(&["run", s(scenario), "--out", s(&out), "--force"], &root());
+    assert!(o.status.success(), "{}{}", stdout(&o), stderr(&o));
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    j["analytic"]["max_eta"].as_f64().unwrap()
+}
+
+/// Issue 34: the plan fit is faithful to tight bends. A clean 20 Hz log of the tight S-bend
+/// (3 cm between poses), as a CSV and as a bag's `/plan`, gives the waypoint path's max η within
+/// 2 % (the clean-log rule: the penalised spline whose residual matches the log's own noise);
+/// the same motion's `/cmd_vel` within 3 % (its poses are integrated from the 20 Hz commands:
+/// −2.8 % measured, −10.6 % with uniform knots). With the uniform 0.25 m knots of a noisy log
+/// the CSV would be 10 % low.
+#[test]
+fn a_clean_tight_bend_log_keeps_the_waypoint_paths_max_eta() {
+    let dir = scratch("plan_tight_bend");
+    let source = tight_s_bend(&dir, "waypoints", "");
+    let truth = run_max_eta(&dir, &source);
+    let rows = reference_of(&dir, &source, 50);
+    let mut csv = String::from("t_s,x_m,y_m,theta_rad\n");
+    for r in &rows {
+        csv.push_str(&format!("{},{},{},{}\n", r[0], r[1], r[2], r[3]));
+    }
+    let plan = write(&dir, "clean.csv", &csv);
+    let bag = dir.join("run.mcap");
+    cosim::bag::write_plan_and_commands(&bag, &rows).unwrap();
+    for (name, file) in [
+        ("csv", format!("file = \"{}\"", s(&plan))),
+        ("plan", format!("file = \"{}\"\ntopic = \"/plan\"", s(&bag))),
+        (
+            "cmd_vel",
+            format!("file = \"{}\"\ntopic = \"/cmd_vel\"", s(&bag)),
+        ),
+        (
+            "uniform",
+            format!("file = \"{}\"\nfit_knot_spacing_m = 0.25", s(&plan)),
+        ),
+    ] {
+        let eta = run_max_eta(&dir, &tight_s_bend(&dir, name, &file));
+        let off = eta / truth - 1.0;
+        if name == "uniform" {
+            assert!(
+                off < -0.05,
+                "the uniform rule smooths the bend: {eta} vs {truth}"
+            );
+        } else {
+            let within = if name == "cmd_vel" { 0.03 } else { 0.02 };
+            assert!(
+                off.abs() <= within,
+                "{name}: max η {eta} against the waypoints' {truth}"
+            );
+        }
+    }
+}
+
 /// Issue 34 (and issue 36 item 12): a CSV plan that drives backwards along −x with θ = 0 is
 /// refused as input, naming the file and the pose, instead of being fitted as a forward motion.
 #[test]
