@@ -301,3 +301,166 @@ fn parse_xyz(s: &str) -> Result<Vector3<f64>, String> {
         _ => Err(format!("bad vertex {s:?}: expected three numbers")),
     }
 }
+
+/// The bytes of a mesh file the recording draws as it is (STL, OBJ, glTF, GLB), read once and
+/// checked to parse: an error names the file and what is wrong. Only bytes that passed here
+/// are logged to a recording (a file that is not a mesh, whatever its name, never reaches it).
+pub(crate) fn drawable_bytes(path: &Path) -> Result<Vec<u8>, String> {
+    let bytes = crate::error::read_bytes(path).map_err(|e| e.to_string())?;
+    let in_file = |e: String| format!("{}: {e}", path.display());
+    match extension(path).as_deref() {
+        Some("stl") => {
+            let vs = guarded(path, "STL", || stl_vertices(&bytes)).map_err(in_file)?;
+            triangles_finite(&vs).map_err(in_file)?;
+        }
+        Some("obj") => {
+            guarded(path, "OBJ", || obj_faces(&String::from_utf8_lossy(&bytes))).map_err(in_file)?
+        }
+        Some("gltf") => guarded(path, "glTF", || {
+            gltf_json(&bytes, false).map_err(|e| format!("not a drawable glTF file: {e}"))
+        })
+        .map_err(in_file)?,
+        Some("glb") => guarded(path, "GLB", || {
+            glb(&bytes).map_err(|e| format!("not a drawable GLB file: {e}"))
+        })
+        .map_err(in_file)?,
+        _ => return Err(in_file("not a format cosim draws".into())),
+    }
+    Ok(bytes)
+}
+
+/// At least one triangle, every vertex finite.
+fn triangles_finite(vs: &[Vector3<f64>]) -> Result<(), String> {
+    if vs.is_empty() {
+        return Err("the mesh has no triangles".into());
+    }
+    if vs.iter().any(|v| !v.iter().all(|c| c.is_finite())) {
+        return Err("a vertex is not a finite number".into());
+    }
+    Ok(())
+}
+
+/// An OBJ file's vertices checked, and at least one face whose indices name vertices.
+fn obj_faces(text: &str) -> Result<(), String> {
+    let vs = obj_vertices(text)?;
+    if vs.is_empty() {
+        return Err("not an OBJ mesh: no `v x y z` vertex line".into());
+    }
+    triangles_finite(&vs)?;
+    let n = vs.len() as i64;
+    let mut faces = 0usize;
+    for l in text.lines() {
+        let Some(rest) = l.trim().strip_prefix("f ") else {
+            continue;
+        };
+        let idx: Vec<&str> = rest.split_whitespace().collect();
+        let ok = idx.len() >= 3
+            && idx.iter().all(|t| {
+                t.split('/')
+                    .next()
+                    .and_then(|i| i.parse::<i64>().ok())
+                    .is_some_and(|i| (1..=n).contains(&i) || (-n..=-1).contains(&i))
+            });
+        if !ok {
+            return Err(format!(
+                "bad face {:?}: three or more indices of its {n} vertices expected",
+                rest.trim()
+            ));
+        }
+        faces += 1;
+    }
+    if faces == 0 {
+        return Err("not an OBJ mesh: no `f` face line".into());
+    }
+    Ok(())
+}
+
+/// A glTF document's JSON checked for what a viewer needs to draw it: an `asset` with its
+/// `version`, a mesh, and buffers and images inside the file (a `data:` URI, or a GLB's binary
+/// chunk when `has_bin`): the recording carries the file alone.
+fn gltf_json(json: &[u8], has_bin: bool) -> Result<(), String> {
+    let doc: serde_json::Value =
+        serde_json::from_slice(json).map_err(|e| format!("its JSON does not parse ({e})"))?;
+    if !doc
+        .get("asset")
+        .and_then(|a| a.get("version"))
+        .is_some_and(|v| v.is_string())
+    {
+        return Err("no `asset.version`".into());
+    }
+    if !doc
+        .get("meshes")
+        .and_then(|m| m.as_array())
+        .is_some_and(|m| !m.is_empty())
+    {
+        return Err("no mesh in `meshes`".into());
+    }
+    for kind in ["buffers", "images"] {
+        for (k, b) in doc
+            .get(kind)
+            .and_then(|b| b.as_array())
+            .into_iter()
+            .flatten()
+            .enumerate()
+        {
+            match b.get("uri").and_then(|u| u.as_str()) {
+                Some(u) if u.starts_with("data:") => {}
+                Some(u) => {
+                    return Err(format!(
+                        "{kind}[{k}] is the separate file {u:?} (the recording carries the file alone: embed it, or use GLB)"
+                    ));
+                }
+                None if kind == "buffers" && !has_bin => {
+                    return Err(format!(
+                        "{kind}[{k}] has no `uri` and there is no binary chunk"
+                    ));
+                }
+                None => {}
+            }
+        }
+    }
+    Ok(())
+}
+
+/// A binary glTF (GLB 2): its 12-byte header, whose length is the file's, then a JSON chunk
+/// checked by [`gltf_json`], then an optional binary chunk.
+fn glb(bytes: &[u8]) -> Result<(), String> {
+    let u32_at = |o: usize| {
+        bytes
+            .get(o..o + 4)
+            .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as usize)
+    };
+    if bytes.get(..4) != Some(b"glTF") {
+        return Err("it does not start with the `glTF` magic".into());
+    }
+    if u32_at(4) != Some(2) {
+        return Err("not version 2".into());
+    }
+    if u32_at(8) != Some(bytes.len()) {
+        return Err(format!(
+            "its header declares {} bytes, the file has {} (truncated?)",
+            u32_at(8).unwrap_or(0),
+            bytes.len()
+        ));
+    }
+    const JSON: usize = 0x4E4F_534A;
+    const BIN: usize = 0x004E_4942;
+    let json_len = u32_at(12).ok_or("no JSON chunk")?;
+    if u32_at(16) != Some(JSON) {
+        return Err("its first chunk is not JSON".into());
+    }
+    let json = bytes
+        .get(20..20usize.saturating_add(json_len))
+        .ok_or("its JSON chunk runs past the end (truncated?)")?;
+    let next = 20 + json_len;
+    let has_bin = match (u32_at(next), u32_at(next + 4)) {
+        (Some(len), Some(BIN)) => {
+            if bytes.len() - (next + 8) < len {
+                return Err("its binary chunk runs past the end (truncated?)".into());
+            }
+            true
+        }
+        _ => false,
+    };
+    gltf_json(json, has_bin)
+}

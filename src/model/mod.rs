@@ -15,6 +15,7 @@ mod urdf;
 
 pub(crate) use limits::check_com_height;
 pub use mass::RigidPart;
+pub(crate) use mesh::drawable_bytes;
 pub use motor::{Motor, MotorExcess};
 pub use plausibility::{
     ChassisGyration, MASSIVE_LINK_FRACTION, MIN_CHASSIS_GYRATION_RATIO, MIN_WHEEL_GYRATION_RATIO,

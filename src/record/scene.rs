@@ -236,8 +236,8 @@ pub(super) fn log_shapes(
     Ok(())
 }
 
-/// A mesh file (STL, OBJ, glTF, GLB) drawn as it is, scaled; a file that cannot be read now (it
-/// resolved when the URDF was loaded) is left out.
+/// A mesh file (STL, OBJ, glTF, GLB) drawn as it is, scaled; a file that cannot be read or
+/// parsed now (it did when the URDF was loaded) is left out.
 fn log_mesh(
     rec: &RecordingStream,
     path: &str,
@@ -245,9 +245,14 @@ fn log_mesh(
     scale: [f64; 3],
     color: [f32; 4],
 ) -> RecordingStreamResult<()> {
-    let Ok(asset) = rerun::Asset3D::from_file_path(file) else {
+    // Only bytes that parse as the mesh their name says are logged (never a file's raw bytes).
+    let Ok(bytes) = crate::model::drawable_bytes(file) else {
         return Ok(());
     };
+    let asset = rerun::Asset3D::from_file_contents(
+        bytes,
+        rerun::components::MediaType::guess_from_path(file),
+    );
     let child = paths::mesh(path);
     rec.log_static(
         child.clone(),

@@ -549,3 +549,99 @@ fn the_slip_table_and_an_appended_summary_keep_their_rows() {
         "{text}"
     );
 }
+
+/// `urdf/gallery/stl_visual.urdf` copied into `dir` with its caster's mesh, the deck's visual
+/// mesh `deck_mesh` (a path relative to `dir`) with the attributes `attrs` after its filename.
+fn deck_visual_robot(dir: &Path, deck_mesh: &str, attrs: &str) -> std::path::PathBuf {
+    std::fs::create_dir_all(dir.join("meshes")).unwrap();
+    std::fs::copy(
+        gallery("meshes/caster_cone.stl"),
+        dir.join("meshes/caster_cone.stl"),
+    )
+    .unwrap();
+    let text = std::fs::read_to_string(gallery("stl_visual.urdf")).unwrap();
+    let deck = "<mesh filename=\"package://gallery/meshes/deck.stl\"/>";
+    assert!(text.contains(deck), "the gallery deck changed");
+    write(
+        dir,
+        "robot.urdf",
+        &text.replace(deck, &format!("<mesh filename=\"{deck_mesh}\"{attrs}/>")),
+    )
+}
+
+/// Issue 36 items 16 and 4 (second part): an undrawable visual (a truncated or garbage STL, a
+/// garbage OBJ, glTF or GLB) gave exit 0 and no word, and its bytes went into the recording as
+/// they were. Each is named in a warning with what was drawn instead (the link's collision
+/// box), and a file that does not parse is not logged: its bytes are not in `recording.rrd`.
+#[test]
+fn an_undrawable_visual_is_named_with_what_is_drawn_instead() {
+    let dir = scratch("rel_undrawable");
+    let secret = "SECRET-36-not-a-mesh ";
+    let garbage = secret.repeat(8);
+    let mut truncated_stl = format!("{secret:<80}").into_bytes();
+    truncated_stl.extend(12u32.to_le_bytes());
+    truncated_stl.extend([0u8; 150]);
+    let mut garbage_glb = b"glTF".to_vec();
+    garbage_glb.extend(2u32.to_le_bytes());
+    garbage_glb.extend(((12 + garbage.len()) as u32).to_le_bytes());
+    garbage_glb.extend(garbage.as_bytes());
+    for (name, bytes) in [
+        ("cut.stl", truncated_stl),
+        ("garbage.stl", garbage.clone().into_bytes()),
+        ("garbage.obj", garbage.clone().into_bytes()),
+        ("garbage.gltf", garbage.clone().into_bytes()),
+        ("garbage.glb", garbage_glb),
+    ] {
+        let case = dir.join(name.replace('.', "_"));
+        let u = deck_visual_robot(&case, &format!("meshes/{name}"), "");
+        std::fs::write(case.join("meshes").join(name), bytes).unwrap();
+        let o = cosim(&["inspect", s(&u)], &case);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(0), "{name}: {err}");
+        assert!(
+            err.contains(&format!("meshes/{name}"))
+                && err.contains("link 'base_link'")
+                && err.contains("drawn as its 1 collision shape(s) instead"),
+            "{name}: {err}"
+        );
+        if cfg!(feature = "record") && name == "garbage.stl" {
+            let f = write(&case, "t.toml", &tiny_text("").replace(s(&urdf()), s(&u)));
+            let o = cosim(&["run", s(&f), "--out", "out"], &case);
+            assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+            let rrd = std::fs::read(case.join("out/recording.rrd")).unwrap();
+            let has = |n: &str| rrd.windows(n.len()).any(|w| w == n.as_bytes());
+            assert!(!has(secret.trim()), "the garbage file is in the recording");
+        }
+    }
+    // A drawable OBJ is drawn without a word.
+    let case = dir.join("good_obj");
+    let u = deck_visual_robot(&case, "meshes/good.obj", "");
+    std::fs::write(
+        case.join("meshes/good.obj"),
+        "v 0 0 0\nv 0.1 0 0\nv 0 0.1 0\nf 1 2 3\n",
+    )
+    .unwrap();
+    let o = cosim(&["inspect", s(&u)], &case);
+    assert!(!stderr(&o).contains("warning"), "{}", stderr(&o));
+}
+
+/// Issue 36 item 10 (the visual part): a visual mesh scale of NaN or 0 was accepted without a
+/// word. The docs say a scale must be finite and non-zero: the visual is named in a warning
+/// with its scale, and drawn as its link's collision instead.
+#[test]
+fn a_visual_mesh_scale_of_nan_or_zero_is_named() {
+    let dir = scratch("rel_visual_scale");
+    for (k, scale) in ["nan nan nan", "1 0 1"].iter().enumerate() {
+        let case = dir.join(format!("s{k}"));
+        let u = deck_visual_robot(&case, "meshes/deck.stl", &format!(" scale=\"{scale}\""));
+        std::fs::copy(gallery("meshes/deck.stl"), case.join("meshes/deck.stl")).unwrap();
+        let o = cosim(&["inspect", s(&u)], &case);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(0), "{err}");
+        assert!(
+            err.contains("'meshes/deck.stl': its mesh.scale must be finite and non-zero")
+                && err.contains("drawn as its 1 collision shape(s) instead"),
+            "{scale}: {err}"
+        );
+    }
+}

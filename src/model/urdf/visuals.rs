@@ -168,15 +168,26 @@ impl Converter<'_> {
             urdf_rs::Geometry::Sphere { radius } => Shape::Sphere { radius_m: *radius },
             urdf_rs::Geometry::Mesh { filename, scale } => {
                 let scale_xyz = scale.map_or([1.0; 3], |s| s.0);
+                if !scale_xyz.iter().all(|v| v.is_finite() && *v != 0.0) {
+                    return Err(format!(
+                        "'{filename}': its mesh.scale must be finite and non-zero, got [{}]",
+                        scale_xyz.map(crate::units::fmt_num).join(", ")
+                    ));
+                }
                 match mesh::resolve(filename, self.urdf_dir(), &self.roots) {
                     None => {
                         return Err(mesh::refused_why(filename, &self.roots)
                             .unwrap_or_else(|| format!("'{filename}' not found")));
                     }
-                    Some(path) if mesh::drawable(&path) => Shape::Mesh {
-                        path,
-                        scale: scale_xyz,
-                    },
+                    Some(path) if mesh::drawable(&path) => {
+                        // Read now to be named if it does not parse; the recording reads it
+                        // again through the same check.
+                        mesh::drawable_bytes(&path)?;
+                        Shape::Mesh {
+                            path,
+                            scale: scale_xyz,
+                        }
+                    }
                     Some(path) if mesh::is_collada(&path) => {
                         let bytes = crate::error::read_bytes(&path).map_err(|e| e.to_string())?;
                         let (vertices, triangles) = mesh::collada(&path, &bytes)?;
