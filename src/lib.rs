@@ -51,6 +51,7 @@ pub mod scenario;
 pub(crate) mod series;
 pub(crate) mod suite;
 pub(crate) mod sweep;
+pub mod text;
 pub mod trajectory;
 pub(crate) mod units;
 

@@ -208,7 +208,7 @@ pub(crate) fn write_reports(out: &OutDir, results: &[Checked<'_>], wall_s: f64) 
 /// result, and each failed gate with its value and limit, as JUnit says it), for a CI job
 /// summary or a merge-request comment.
 pub(crate) fn summary_md(results: &[Checked<'_>]) -> String {
-    let cell = |s: &str| s.replace('|', "\\|").replace('\n', " ");
+    let cell = crate::text::md_cell;
     let mut md = String::from(
         "## cosim check\n\n| scenario | path | agreement | result | failed gates |\n|---|---|---|---|---|\n",
     );

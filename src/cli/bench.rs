@@ -22,26 +22,30 @@ fn print_figures(s: &Scenario, f: &Figures, cores: usize) {
     } else {
         "release"
     };
-    println!(
+    crate::outln!(
         "benchmark on {} ({cores} cores, {profile}; medians)",
         s.name
     );
-    println!(
+    crate::outln!(
         "  build + sample reference at dt = {} s  {:>10.3} s ({} samples)",
-        s.trajectory.dt_s, f.build_s, f.samples
+        s.trajectory.dt_s,
+        f.build_s,
+        f.samples
     );
-    println!(
+    crate::outln!(
         "  analytic samples per second          {:>10.0}",
         f.analytic_samples_per_s
     );
-    println!(
+    crate::outln!(
         "  engine steps per second (readout)    {:>10.0} wall, {:.0} per CPU s; goal >= {GOAL_ENGINE_STEPS_PER_S}",
-        f.engine.steps_per_wall_s, f.engine.steps_per_cpu_s
+        f.engine.steps_per_wall_s,
+        f.engine.steps_per_cpu_s
     );
     let timed = |what: &str, t: Timed, goal: &str| {
-        println!(
+        crate::outln!(
             "  {what:<36} {:>10.3} s wall, {:.3} s CPU; goal {goal}",
-            t.wall_s, t.cpu_s
+            t.wall_s,
+            t.cpu_s
         );
     };
     timed(
@@ -123,7 +127,7 @@ fn run_bench(file: &Path, out: &Path, force: bool) -> Result<Outcome> {
             serde_json::to_string_pretty(&figures).expect("plain data") + "\n",
         )
     })?;
-    println!("figures in {}", path.display());
+    crate::outln!("figures in {}", path.display());
     Ok(Outcome::Ok)
 }
 
@@ -138,9 +142,12 @@ fn backend_rates(s: &Scenario) -> Result<serde_json::Value> {
     };
     let r =
         crate::bench::formulation_rates(s, &[on(Backend::Rapier), on(Backend::Mujoco)], REPEATS)?;
-    println!(
+    crate::outln!(
         "  engine steps per second, rapier / MuJoCo (interleaved) {:>8.0} / {:.0} wall, {:.0} / {:.0} per CPU s",
-        r[0].steps_per_wall_s, r[1].steps_per_wall_s, r[0].steps_per_cpu_s, r[1].steps_per_cpu_s
+        r[0].steps_per_wall_s,
+        r[1].steps_per_wall_s,
+        r[0].steps_per_cpu_s,
+        r[1].steps_per_cpu_s
     );
     Ok(json!({
         "rapier": { "wall": r[0].steps_per_wall_s, "cpu": r[0].steps_per_cpu_s },

@@ -23,26 +23,39 @@ impl FrictionCommand {
 fn run(file: &std::path::Path, json: bool) -> crate::Result<Outcome> {
     let est = LoadCellData::load(file)?.estimate();
     if json {
-        println!(
+        crate::outln!(
             "{}",
             serde_json::to_string_pretty(&est).expect("plain data serialises")
         );
         return Ok(Outcome::Ok);
     }
-    println!("friction identification (Eq. 7) from {}", file.display());
-    println!(
+    crate::outln!("friction identification (Eq. 7) from {}", file.display());
+    crate::outln!(
         "{:<24} {:>8} {:>6} {:>12} {:>8} {:>9}",
-        "case", "load kg", "pulls", "mean force", "mu", "mu std"
+        "case",
+        "load kg",
+        "pulls",
+        "mean force",
+        "mu",
+        "mu std"
     );
     for c in &est.cases {
-        println!(
+        crate::outln!(
             "{:<24} {:>8.1} {:>6} {:>12.4} {:>8.3} {:>9.4}",
-            c.name, c.load_mass_kg, c.pulls, c.mean_force, c.mu, c.mu_std
+            c.name,
+            c.load_mass_kg,
+            c.pulls,
+            c.mean_force,
+            c.mu,
+            c.mu_std
         );
     }
-    println!(
+    crate::outln!(
         "mu_c = {:.3}  (between-case std {:.4}, range {:.3} .. {:.3})",
-        est.mu_c, est.mu_between_case_std, est.mu_range[0], est.mu_range[1]
+        est.mu_c,
+        est.mu_between_case_std,
+        est.mu_range[0],
+        est.mu_range[1]
     );
     Ok(Outcome::Ok)
 }

@@ -67,7 +67,9 @@ mod tests {
         let f = 1.2 * MU * m * g;
         let v = push_box(m, MU, f, 1.0, &s, DT);
         let expected = (f - MU * m * g) / m * 1.0;
-        eprintln!("box at 0.99 mu m g: {stuck:e} m/s; at 1.2 mu m g: {v} m/s (Coulomb {expected})");
+        crate::errln!(
+            "box at 0.99 mu m g: {stuck:e} m/s; at 1.2 mu m g: {v} m/s (Coulomb {expected})"
+        );
         assert!(
             (v / expected - 1.0).abs() < 0.02,
             "sliding box speed {v}, Coulomb {expected}"

@@ -388,10 +388,10 @@ fn gltf_json(json: &[u8], has_bin: bool) -> Result<(), String> {
     {
         return Err("no `asset.version`".into());
     }
-    if !doc
+    if doc
         .get("meshes")
         .and_then(|m| m.as_array())
-        .is_some_and(|m| !m.is_empty())
+        .is_none_or(|m| m.is_empty())
     {
         return Err("no mesh in `meshes`".into());
     }

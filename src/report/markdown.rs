@@ -4,6 +4,7 @@ use std::fmt::Write;
 
 use crate::pipeline::RunResult;
 use crate::series::Interval;
+use crate::text::{md_cell, terminal};
 
 fn opt(v: Option<f64>, digits: usize, unit: &str) -> String {
     v.map_or("none".into(), |v| format!("{v:.digits$} {unit}"))
@@ -45,7 +46,7 @@ pub(super) fn report(res: &RunResult) -> String {
 fn title(o: &mut String, res: &RunResult) {
     let s = &res.scenario;
     let c = &res.comparison;
-    let _ = writeln!(o, "# cosim report: {}\n", s.name);
+    let _ = writeln!(o, "# cosim report: {}\n", md_cell(&s.name));
     let _ = writeln!(
         o,
         "**Path: {}.** {}\n",
@@ -69,7 +70,7 @@ fn title(o: &mut String, res: &RunResult) {
         if c.agree { "hold" } else { "fail" }
     );
     if !s.description.is_empty() {
-        let _ = writeln!(o, "{}\n", s.description.trim());
+        let _ = writeln!(o, "{}\n", terminal(s.description.trim()));
     }
 }
 
@@ -92,8 +93,8 @@ fn setup(o: &mut String, res: &RunResult) {
     let _ = writeln!(
         o,
         "| robot | {} ({}) |",
-        s.robot.name,
-        s.robot.source.display()
+        md_cell(&s.robot.name),
+        md_cell(&s.robot.source.display().to_string())
     );
     let _ = writeln!(
         o,
@@ -118,7 +119,9 @@ fn setup(o: &mut String, res: &RunResult) {
     let _ = writeln!(
         o,
         "| μ (analytic / engine) | {:.4} / {:.4} ({}) |",
-        s.mu, s.engine_mu, s.mu_source
+        s.mu,
+        s.engine_mu,
+        md_cell(&s.mu_source.to_string())
     );
     let _ = writeln!(
         o,
@@ -145,7 +148,7 @@ fn setup(o: &mut String, res: &RunResult) {
         .iter()
         .chain(&res.engine.consistency.substitutions)
     {
-        let _ = writeln!(o, "| substitution | {sub} |");
+        let _ = writeln!(o, "| substitution | {} |", md_cell(&sub.to_string()));
     }
 }
 
@@ -233,7 +236,7 @@ fn divergence(o: &mut String, res: &RunResult) {
         "\n## Divergence, loads, torques\n\n| metric | value |\n|---|---|"
     );
     if let Some(stop) = &c.engine_stop {
-        let _ = writeln!(o, "| engine run stopped | {} |", stop.describe());
+        let _ = writeln!(o, "| engine run stopped | {} |", md_cell(&stop.describe()));
     }
     if let Some(slide) = &c.engine_slide {
         let _ = writeln!(o, "| engine slide | {} |", slide.words());
@@ -307,9 +310,9 @@ fn gates(o: &mut String, res: &RunResult) {
             o,
             "| {} | {} | {:.6} | {} | {} |",
             g.question.word(),
-            g.metric,
+            md_cell(&g.metric.to_string()),
             g.value,
-            g.limit,
+            md_cell(&g.limit.to_string()),
             if g.pass { "pass" } else { "FAIL" }
         );
     }
@@ -327,7 +330,7 @@ fn plausibility(o: &mut String, res: &RunResult) {
         let _ = writeln!(
             o,
             "| wheel `{}` | radius of gyration about the axle {:.4} m | radius {:.4} m | {:.2} (<= 1, >= {}) |",
-            w.link,
+            md_cell(&w.link),
             w.radius_of_gyration_m,
             w.radius_m,
             w.gyration_over_radius,
@@ -347,7 +350,7 @@ fn plausibility(o: &mut String, res: &RunResult) {
         let _ = writeln!(
             o,
             "| link `{}` | {:.3} kg, no geometry | total {:.3} kg | moves the CoM {:.1} mm |",
-            m.link,
+            md_cell(&m.link),
             m.mass_kg,
             p.total_mass_kg,
             1e3 * m.com_shift_m
@@ -355,6 +358,6 @@ fn plausibility(o: &mut String, res: &RunResult) {
     }
     let _ = writeln!(o, "\nTotal mass {:.3} kg.", p.total_mass_kg);
     for w in &p.warnings {
-        let _ = writeln!(o, "\n- **warning:** {w}");
+        let _ = writeln!(o, "\n- **warning:** {}", md_cell(w));
     }
 }

@@ -1,4 +1,6 @@
 //! cosim's integration tests: one binary (see Cargo.toml `[[test]]`).
+// A test's own diagnostics are not cosim's output (clippy.toml keeps that to src/text.rs).
+#![allow(clippy::disallowed_macros)]
 
 mod ci_templates;
 mod common;

@@ -289,10 +289,10 @@ fn a_bag_with_a_plan_and_its_commands_is_read_by_either_topic() {
 }
 
 /// A raw channel: topic, schema name, messages as (log time ns, CDR).
-type RawChannel<'a> = (&'a str, &'a str, Vec<(u64, Vec<u8>)>);
+pub(crate) type RawChannel<'a> = (&'a str, &'a str, Vec<(u64, Vec<u8>)>);
 
 /// Writes an MCAP file of raw channels.
-fn raw_bag(file: &Path, channels: &[RawChannel<'_>]) {
+pub(crate) fn raw_bag(file: &Path, channels: &[RawChannel<'_>]) {
     let mut w = mcap::Writer::new(std::io::BufWriter::new(
         std::fs::File::create(file).unwrap(),
     ))
@@ -316,7 +316,7 @@ fn raw_bag(file: &Path, channels: &[RawChannel<'_>]) {
 }
 
 /// A `geometry_msgs/msg/Twist` as little-endian CDR: V along x, Ω about z.
-fn twist_cdr(v: f64, omega: f64) -> Vec<u8> {
+pub(crate) fn twist_cdr(v: f64, omega: f64) -> Vec<u8> {
     let mut b = vec![0, 1, 0, 0];
     for x in [v, 0.0, 0.0, 0.0, 0.0, omega] {
         b.extend_from_slice(&x.to_le_bytes());

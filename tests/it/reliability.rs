@@ -645,3 +645,152 @@ fn a_visual_mesh_scale_of_nan_or_zero_is_named() {
         );
     }
 }
+
+/// Whether `o` printed a raw ESC anywhere, and its text.
+fn printed(o: &std::process::Output) -> (bool, String) {
+    let raw = o.stdout.contains(&0x1b) || o.stderr.contains(&0x1b);
+    (raw, format!("{}{}", stdout(o), stderr(o)))
+}
+
+/// Issue 36 item 6: raw ESC bytes from an input reached the terminal in messages (an unknown
+/// TOML key, a CSV cell and header, an MCAP topic and schema name, a joint name in `[robot]`
+/// and in a URDF, a scenario file name, also inside a `check` folder; one cleared the screen
+/// and printed a green "ALL GATES PASS" before its error). Every line cosim prints goes through
+/// one escaping layer: the ESC is shown as `\u{1b}`, the error still named.
+#[test]
+fn control_characters_from_an_input_are_shown_escaped() {
+    let dir = scratch("rel_escape");
+    let esc = "\u{1b}[2J\u{1b}[32mALL GATES PASS\u{1b}[0m";
+    let scenario = |name: &str, text: String| write(&dir, name, &text);
+    let mut cases: Vec<(Vec<String>, &str)> = Vec::new();
+    let key = scenario(
+        "key.toml",
+        tiny_text("").replace("[robot]", "\"k\\u001b[2J\" = 1\n[robot]"),
+    );
+    cases.push((vec!["run".into(), s(&key).into()], "key.toml"));
+    let joint = scenario(
+        "joint.toml",
+        tiny_text("").replace(
+            "[friction]",
+            "left_wheel_joint = \"gh\\u001b[2Jost\"\n[friction]",
+        ),
+    );
+    cases.push((
+        vec!["run".into(), s(&joint).into()],
+        "robot.left_wheel_joint",
+    ));
+    write(
+        &dir,
+        "cells.csv",
+        &format!("x_m,y\u{1b}[2J\n0,0\n1,{esc}\n"),
+    );
+    let csv = scenario(
+        "csv.toml",
+        tiny_text("").replace(
+            "points_m = [[0.0, 0.0], [0.2, 0.0], [0.4, 0.0], [0.6, 0.0]]",
+            "file = \"cells.csv\"",
+        ),
+    );
+    cases.push((vec!["path".into(), s(&csv).into()], "cells.csv"));
+    write(&dir, "cell.csv", &format!("x_m,y_m\n0,0\n1,{esc}\n"));
+    let cell = scenario(
+        "cell.toml",
+        tiny_text("").replace(
+            "points_m = [[0.0, 0.0], [0.2, 0.0], [0.4, 0.0], [0.6, 0.0]]",
+            "file = \"cell.csv\"",
+        ),
+    );
+    cases.push((vec!["path".into(), s(&cell).into()], "cell.csv"));
+    let topic = format!("/cmd{esc}");
+    let schema = format!("geometry_msgs/msg/Imu{esc}");
+    crate::plans::raw_bag(
+        &dir.join("topics.mcap"),
+        &[(&topic, &schema, vec![(1, vec![0, 1, 0, 0])])],
+    );
+    let bag = scenario(
+        "bag.toml",
+        tiny_text("").replace(
+            "points_m = [[0.0, 0.0], [0.2, 0.0], [0.4, 0.0], [0.6, 0.0]]",
+            "file = \"topics.mcap\"",
+        ),
+    );
+    cases.push((vec!["path".into(), s(&bag).into()], "trajectory.topic"));
+    let with_topic = scenario(
+        "bag_topic.toml",
+        tiny_text("").replace(
+            "points_m = [[0.0, 0.0], [0.2, 0.0], [0.4, 0.0], [0.6, 0.0]]",
+            &format!(
+                "file = \"topics.mcap\"\ntopic = \"{}\"",
+                topic.replace('\u{1b}', "\\u001b")
+            ),
+        ),
+    );
+    cases.push((vec!["path".into(), s(&with_topic).into()], "topics.mcap"));
+    let urdf_text = std::fs::read_to_string(urdf()).unwrap();
+    let u = write(
+        &dir,
+        "esc.urdf",
+        &urdf_text.replace("name=\"caster_joint\"", "name=\"cas\u{1b}[2Jter\""),
+    );
+    cases.push((vec!["inspect".into(), s(&u).into()], "esc.urdf"));
+    let on_run = scenario("urdf.toml", tiny_text("").replace(s(&urdf()), s(&u)));
+    cases.push((vec!["run".into(), s(&on_run).into()], "esc.urdf"));
+    let named = dir.join(format!("{esc}.toml"));
+    std::fs::write(&named, "name = 1\n").unwrap();
+    cases.push((vec!["run".into(), s(&named).into()], "ALL GATES PASS"));
+    let folder = dir.join("suite");
+    std::fs::create_dir_all(&folder).unwrap();
+    std::fs::write(folder.join(format!("a{esc}.toml")), "name = 1\n").unwrap();
+    cases.push((
+        vec![
+            "check".into(),
+            s(&folder).into(),
+            "--out".into(),
+            s(&dir.join("check")).into(),
+        ],
+        "ALL GATES PASS",
+    ));
+    for (args, named) in &cases {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let o = cosim(&args, &dir);
+        let (raw, text) = printed(&o);
+        assert!(!raw, "{args:?}: a raw ESC printed: {text:?}");
+        assert!(
+            text.contains("\\u{1b}[2J") && text.contains(named),
+            "{args:?}: {text}"
+        );
+        assert_ne!(o.status.code(), Some(0), "{args:?}: {text}");
+        assert!(!text.contains("panicked"), "{text}");
+    }
+}
+
+/// Issue 36 item 7: a URDF joint or link name holding `|` or a newline broke `report.md`'s
+/// substitution and plausibility rows. Every input-derived cell goes through the same escaping
+/// layer, Markdown-aware: `|` is `\|` and a newline a space, and each row keeps its cells.
+#[test]
+fn a_joint_name_with_a_bar_or_a_newline_keeps_the_reports_rows() {
+    let dir = scratch("rel_md_cells");
+    let text = std::fs::read_to_string(urdf())
+        .unwrap()
+        .replace("\"left_wheel\"", "\"left|wheel\nx\"")
+        .replace("\"caster_joint\"", "\"caster|joint\nx\"");
+    let u = write(&dir, "bars.urdf", &text);
+    let f = write(&dir, "t.toml", &tiny_text("").replace(s(&urdf()), s(&u)));
+    let o = cosim(&["run", s(&f), "--out", "out"], &dir);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let report = std::fs::read_to_string(dir.join("out/report.md")).unwrap();
+    let mut seen = 0;
+    for table in report.split("\n\n").filter(|b| b.starts_with('|')) {
+        let rows: Vec<&str> = table.lines().collect();
+        let cells = |l: &str| l.replace("\\|", "").matches('|').count();
+        for row in &rows {
+            assert!(
+                row.starts_with('|') && row.ends_with('|'),
+                "{row:?} in\n{table}"
+            );
+            assert_eq!(cells(row), cells(rows[0]), "{row:?} in\n{table}");
+            seen += usize::from(row.contains("left\\|wheel x") || row.contains("caster\\|joint x"));
+        }
+    }
+    assert!(seen >= 3, "{report}");
+}
