@@ -3,17 +3,26 @@
 use crate::error::FieldError;
 use serde::{Deserialize, Serialize};
 
+/// Highest slip-speed floor, m/s.
+const MAX_SLIP_SPEED_FLOOR_MPS: f64 = 1.0;
+/// Highest slip-speed fraction of the reference speed.
+const MAX_SLIP_FRACTION: f64 = 0.5;
+/// Longest slip run that may be ignored, s.
+const MAX_SLIP_MIN_DURATION_S: f64 = 10.0;
+
 /// When the engine's wheel counts as slipping.
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct SlipThresholds {
-    /// Absolute floor on the contact-point slip speed, m/s (default 0.005).
+    /// Absolute floor on the contact-point slip speed, m/s (default 0.005; in [0, 1]: a
+    /// higher floor switches slip detection off).
     #[serde(default = "d_floor")]
     pub speed_floor_mps: f64,
-    /// Slip speed above this fraction of the reference speed counts too (default 0.02).
+    /// Slip speed above this fraction of the reference speed counts too (default 0.02; in
+    /// [0, 0.5]).
     #[serde(default = "d_frac")]
     pub fraction_of_speed: f64,
-    /// Shorter slip runs are ignored, s (default 0.02).
+    /// Shorter slip runs are ignored, s (default 0.02; in [0, 10]).
     #[serde(default = "d_min")]
     pub min_duration_s: f64,
 }
@@ -38,15 +47,37 @@ impl Default for SlipThresholds {
 impl SlipThresholds {
     /// Checks the section; the error is (field, message).
     pub fn validate(&self) -> Result<(), FieldError> {
-        for (n, v) in [
-            ("speed_floor_mps", self.speed_floor_mps),
-            ("fraction_of_speed", self.fraction_of_speed),
-            ("min_duration_s", self.min_duration_s),
+        for (n, v, hi) in [
+            (
+                "speed_floor_mps",
+                self.speed_floor_mps,
+                MAX_SLIP_SPEED_FLOOR_MPS,
+            ),
+            (
+                "fraction_of_speed",
+                self.fraction_of_speed,
+                MAX_SLIP_FRACTION,
+            ),
+            (
+                "min_duration_s",
+                self.min_duration_s,
+                MAX_SLIP_MIN_DURATION_S,
+            ),
         ] {
             if !(v.is_finite() && v >= 0.0) {
                 return Err(FieldError::new(
                     n,
                     format!("must be a finite number >= 0, got {v}"),
+                ));
+            }
+            if v > hi {
+                return Err(FieldError::new(
+                    n,
+                    format!(
+                        "must be at most {} (a larger one switches slip detection off), got {}",
+                        crate::units::fmt_num(hi),
+                        crate::units::fmt_num(v)
+                    ),
                 ));
             }
         }

@@ -144,6 +144,29 @@ const MIN_CONTACT_FREQUENCY_HZ: f64 = 10.0;
 /// Stiffest contact accepted, Hz.
 const MAX_CONTACT_FREQUENCY_HZ: f64 = 1.0e4;
 
+/// Largest PI gain, N m per rad/s (`pi_kp_nm_per_radps`) and N m per rad (`pi_ki_nm_per_rad`):
+/// 500 times the derived gains of the 111 kg gallery robot; a larger one drives a wheel off
+/// the ground in one step.
+const MAX_PI_GAIN: f64 = 1.0e3;
+
+/// Largest velocity-motor damping, N m per rad/s: 200 times the default.
+const MAX_MOTOR_DAMPING_NMS_PER_RAD: f64 = 1.0e4;
+
+/// Longest friction relaxation length, m: a kilometre, farther than any path cosim's
+/// trajectory bounds allow to be rolled between two bends.
+const MAX_FRICTION_RELAXATION_LENGTH_M: f64 = 1.0e3;
+
+/// Longest time off the ground before the path tips (a wheel) or the run stops (the robot), s.
+const MAX_AIRBORNE_S: f64 = 10.0;
+
+/// Largest body speed before the engine-health stop, m/s (the trajectory's speed bound is
+/// 50 m/s, the default).
+const MAX_HEALTH_SPEED_MPS: f64 = 1.0e3;
+
+/// Largest distance off the reference before the run is stopped, m (the bound on a path's
+/// coordinates).
+const MAX_ABORT_DIVERGENCE_M: f64 = 1.0e4;
+
 /// Which physics engine steps the robot's world.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, Default)]
 #[serde(rename_all = "snake_case")]
@@ -265,14 +288,14 @@ pub struct EngineSettings {
     /// (default: unset, derived from `pi_bandwidth_hz` and `pi_damping_ratio` for each mode of
     /// the wheels' speeds as kp = 2 ζ ω_b J, ω_b = 2π `pi_bandwidth_hz`, with J the inertia the
     /// mode sees at one wheel: J_v = m r² / 2 + Iw forward, J_ω = I_z r² / (2 l²) + Iw in yaw,
-    /// I_z about the axle midpoint; held at Iw / dt). Finite, ≥ 0. The bundled 10 kg robot
+    /// I_z about the axle midpoint; held at Iw / dt). Finite, in [0, 1000]. The bundled 10 kg robot
     /// gets kp 0.106 / 0.077 (common / differential; was 0.05), the 111 kg
     /// `urdf/gallery/heavy_rear_com.urdf` 1.92 / 1.22. `summary.json`'s `engine.pi_gains`
     /// gives the gains a run used.
     pub pi_kp_nm_per_radps: Option<f64>,
     /// PI integral gain on wheel angle, N m per rad, the same for both wheels and modes
     /// (default: unset, ki = ω_b² J per mode as for `pi_kp_nm_per_radps`; the bundled robot
-    /// gets 0.47 / 0.34, was 0.5; the heavy gallery robot 8.6 / 5.5). Finite, ≥ 0.
+    /// gets 0.47 / 0.34, was 0.5; the heavy gallery robot 8.6 / 5.5). Finite, in [0, 1000].
     pub pi_ki_nm_per_rad: Option<f64>,
     /// Bandwidth of the wheel-speed PI's derived gains, Hz (default 1; in (0, 50]).
     pub pi_bandwidth_hz: f64,
@@ -287,7 +310,7 @@ pub struct EngineSettings {
     /// about h² c / Iw: 10 ms at 4 substeps of the paper robot at dt = 1 ms (first-step torque
     /// on `straight_velocity` 0.021 N m against the law's 0.10 to 0.13 N m, whatever c), 0.16 ms
     /// at 32. A velocity-mode scenario keeps h² c / Iw below dt / 4 (`solver_iterations` ≥
-    /// √(4 dt c / Iw), 26 for the paper robot).
+    /// √(4 dt c / Iw), 26 for the paper robot). In (0, 10000].
     pub motor_damping_nms_per_rad: f64,
     /// Natural frequency of the contact constraints, Hz (default 200; rapier's 60 lets the
     /// wheels sink about 0.1 mm more and reads the static loads 0.1 % off). Measured here: the
@@ -298,7 +321,7 @@ pub struct EngineSettings {
     /// Rolling distance over which a wheel contact forgets the friction impulse it carried, m
     /// (default 0.01). rapier's warm start otherwise keeps an antisymmetric lateral pair between
     /// the two wheels for ever after a bend; see `engine/relax.rs`. At rest nothing is forgotten,
-    /// so stiction is unchanged.
+    /// so stiction is unchanged. In (0, 1000] m (1 km forgets nothing on any path cosim runs).
     pub friction_relaxation_length_m: f64,
     /// Time the robot stands still on the ground before t = 0, s, at most 60 (default 0.5).
     pub settle_s: f64,
@@ -307,12 +330,12 @@ pub struct EngineSettings {
     pub isotropic_wheel_inertia: bool,
     /// A wheel, or every caster, off the ground for at least this long has lifted: the path TIPS
     /// (a result); the whole robot off the ground (no wheel or caster touching it) for longer is
-    /// a health error, s (default 0.05).
+    /// a health error, s (default 0.05; in (0, 10]).
     pub max_airborne_s: f64,
-    /// A body faster than this is a health error, m/s (default 50).
+    /// A body faster than this is a health error, m/s (default 50; in (0, 1000]).
     pub max_speed_mps: f64,
     /// Stop the run (a result, not an error) once the axle midpoint is farther than this from
-    /// the reference, m (default: never).
+    /// the reference, m (default: never; in (0, 10000]).
     pub abort_divergence_m: Option<f64>,
     /// The largest turn of a wheel in one rapier step, rad, in [1e-4, 0.06]: a step in which a
     /// wheel would turn more is split into up to 128 rapier steps, each rebuilding the contacts
@@ -442,8 +465,60 @@ impl EngineSettings {
         if l.is_nan() || l <= 0.0 {
             return Err(FieldError::new(
                 "friction_relaxation_length_m",
-                format!("must be > 0 (inf: never forget, rapier's own warm start), got {l}"),
+                format!("must be > 0, got {l}"),
             ));
+        }
+        // The upper bounds their docs state (the lower ones below): a number past one switches
+        // its check off or drives the engine out of what it resolves.
+        for (name, v, hi, unit) in [
+            (
+                "pi_kp_nm_per_radps",
+                self.pi_kp_nm_per_radps.unwrap_or(0.0),
+                MAX_PI_GAIN,
+                "N m per rad/s",
+            ),
+            (
+                "pi_ki_nm_per_rad",
+                self.pi_ki_nm_per_rad.unwrap_or(0.0),
+                MAX_PI_GAIN,
+                "N m per rad",
+            ),
+            (
+                "motor_damping_nms_per_rad",
+                self.motor_damping_nms_per_rad,
+                MAX_MOTOR_DAMPING_NMS_PER_RAD,
+                "N m per rad/s",
+            ),
+            (
+                "friction_relaxation_length_m",
+                l,
+                MAX_FRICTION_RELAXATION_LENGTH_M,
+                "m",
+            ),
+            ("max_airborne_s", self.max_airborne_s, MAX_AIRBORNE_S, "s"),
+            (
+                "max_speed_mps",
+                self.max_speed_mps,
+                MAX_HEALTH_SPEED_MPS,
+                "m/s",
+            ),
+            (
+                "abort_divergence_m",
+                self.abort_divergence_m.unwrap_or(0.0),
+                MAX_ABORT_DIVERGENCE_M,
+                "m",
+            ),
+        ] {
+            if v > hi {
+                return Err(FieldError::new(
+                    name,
+                    format!(
+                        "must be at most {} {unit}, got {}",
+                        crate::units::fmt_num(hi),
+                        crate::units::fmt_num(v)
+                    ),
+                ));
+            }
         }
         for (name, v, zero_ok) in checks {
             let ok = v.is_finite() && (v > 0.0 || (zero_ok && v == 0.0));

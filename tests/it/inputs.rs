@@ -458,7 +458,9 @@ fn check_exits_2_when_a_scenario_cannot_run() {
         &tiny_scenario(
             "kp",
             "",
-            "[engine]\ndrive = \"feedforward_pi\"\npi_kp_nm_per_radps = 1e300\n",
+            // A body faster than 0.1 m/s is an engine-health error (a PI gain of 1e300 was, until
+            // the gains got their upper bound: issue 36 item 11).
+            "[engine]\nmax_speed_mps = 0.1\n",
         ),
     );
     let o = cosim(&["check", s(&f), "--out", s(&dir.join("ck"))], &dir);

@@ -794,3 +794,42 @@ fn a_joint_name_with_a_bar_or_a_newline_keeps_the_reports_rows() {
     }
     assert!(seen >= 3, "{report}");
 }
+
+/// Issue 36 item 11: 1e308 was accepted for `slip.speed_floor_mps` and
+/// `slip.fraction_of_speed` (either switches slip detection off), `engine.max_speed_mps`,
+/// `max_airborne_s`, `abort_divergence_m`, `motor_damping_nms_per_rad` and
+/// `friction_relaxation_length_m`, and `inf` for the last. Each field has an upper bound its doc
+/// states, checked like the lower one: exit 2 naming the file and the field.
+#[test]
+fn a_number_past_a_fields_upper_bound_is_refused() {
+    let dir = scratch("rel_upper_bounds");
+    for (k, (section, field, v)) in [
+        ("slip", "speed_floor_mps", "1e308"),
+        ("slip", "fraction_of_speed", "1e308"),
+        ("slip", "min_duration_s", "1e308"),
+        ("engine", "max_speed_mps", "1e308"),
+        ("engine", "max_airborne_s", "1e308"),
+        ("engine", "abort_divergence_m", "1e308"),
+        ("engine", "motor_damping_nms_per_rad", "1e308"),
+        ("engine", "friction_relaxation_length_m", "1e308"),
+        ("engine", "friction_relaxation_length_m", "inf"),
+        ("engine", "pi_kp_nm_per_radps", "1e308"),
+        ("engine", "pi_ki_nm_per_rad", "1e308"),
+    ]
+    .iter()
+    .enumerate()
+    {
+        let name = format!("b{k}.toml");
+        let f = write(
+            &dir,
+            &name,
+            &tiny_text(&format!("[{section}]\n{field} = {v}\n")),
+        );
+        let o = cosim(&["run", s(&f), "--out", s(&dir.join("out"))], &dir);
+        refused(
+            &o,
+            &[&name, &format!("{section}.{field}"), "must be at most"],
+        );
+        assert!(!dir.join("out").exists(), "{name}: an output was written");
+    }
+}
