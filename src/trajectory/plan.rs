@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-use super::spec::MAX_COORDINATE_M;
+use super::spec::{MAX_COORDINATE_M, MAX_CRUISE_SPEED_MPS, MAX_YAW_RATE_RADPS};
 use crate::error::{Error, Result};
 use crate::units::fmt_num;
 
@@ -163,6 +163,16 @@ impl Plan {
         let last = (0..v_mps.len()).rev().find(|&i| moving(i)).unwrap_or(0);
         for i in 0..t_s.len().saturating_sub(1) {
             let (v, w) = (v_mps[i], omega_radps[i]);
+            if v.abs() > MAX_CRUISE_SPEED_MPS || w.abs() > MAX_YAW_RATE_RADPS {
+                return Err(bad(format!(
+                    "command {i} (t = {} s) drives at {} m/s and turns at {} rad/s: a plan keeps to the bounds of a waypoint scenario, at most {} m/s (trajectory.cruise_speed_mps) and {} rad/s (trajectory.cruise_yaw_rate_radps)",
+                    fmt_num(t_s[i]),
+                    fmt_num(v),
+                    fmt_num(w),
+                    fmt_num(MAX_CRUISE_SPEED_MPS),
+                    fmt_num(MAX_YAW_RATE_RADPS)
+                )));
+            }
             if v < -STILL {
                 return Err(bad(format!(
                     "command {i} (t = {} s) drives backwards at {} m/s: cosim follows a path driven forwards",
@@ -256,8 +266,42 @@ impl Plan {
                     ));
                 }
             }
+            // A plan keeps to the speed bound of a waypoint scenario.
+            for i in 1..t.len() {
+                let (dx, dy) = (self.x_m[i] - self.x_m[i - 1], self.y_m[i] - self.y_m[i - 1]);
+                let dt = t[i] - t[i - 1];
+                let v = dx.hypot(dy) / dt;
+                if v > MAX_CRUISE_SPEED_MPS {
+                    return Err(Error::invalid(
+                        &self.file,
+                        format!("pose {i}"),
+                        format!(
+                            "{} m from the previous pose in {} s is {} m/s, above the {} m/s a scenario may drive (trajectory.cruise_speed_mps)",
+                            fmt_num(dx.hypot(dy)),
+                            fmt_num(dt),
+                            fmt_num(v),
+                            fmt_num(MAX_CRUISE_SPEED_MPS)
+                        ),
+                    ));
+                }
+            }
             let t0 = t[0];
             t.iter_mut().for_each(|v| *v -= t0);
+        }
+        if let Some(i) = self
+            .v_mps
+            .as_ref()
+            .and_then(|v| v.iter().position(|v| v.abs() > MAX_CRUISE_SPEED_MPS))
+        {
+            return Err(Error::invalid(
+                &self.file,
+                format!("pose {i} v_mps"),
+                format!(
+                    "{} m/s is above the {} m/s a scenario may drive (trajectory.cruise_speed_mps)",
+                    fmt_num(self.v_mps.as_ref().map_or(0.0, |v| v[i])),
+                    fmt_num(MAX_CRUISE_SPEED_MPS)
+                ),
+            ));
         }
         Ok(self)
     }

@@ -449,6 +449,18 @@ fn sample_count(
     if n_f.is_finite() && n_f <= MAX_SAMPLES as f64 {
         return Ok(n_f as usize);
     }
+    if let (Timing::Fitted(..), Some(file)) = (profile, &spec.file) {
+        return Err(FieldError::new(
+            "file",
+            format!(
+                "the plan {} is timed by its own stamps and lasts {} s: {} samples at dt_s = {} s is above the limit of {MAX_SAMPLES}; cut the plan or raise dt_s",
+                file.display(),
+                fmt_num(duration),
+                fmt_num(n_f),
+                fmt_num(dt)
+            ),
+        ));
+    }
     let (field, what) = match path {
         Some(p) => (
             "cruise_speed_mps",

@@ -205,7 +205,7 @@ pub(super) const MAX_CHORD_TURN_DEG: f64 = 150.0;
 const MAX_SPIN_ANGLE_RAD: f64 = 200.0 * std::f64::consts::PI;
 
 /// Fastest cruise yaw rate of a spin, rad/s.
-const MAX_YAW_RATE_RADPS: f64 = 50.0;
+pub(super) const MAX_YAW_RATE_RADPS: f64 = 50.0;
 
 /// Largest yaw acceleration of a spin, rad/s².
 const MAX_YAW_ACCEL_RADPS2: f64 = 1000.0;

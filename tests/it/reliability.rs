@@ -833,3 +833,74 @@ fn a_number_past_a_fields_upper_bound_is_refused() {
         assert!(!dir.join("out").exists(), "{name}: an output was written");
     }
 }
+
+/// `tiny_text` with its waypoints replaced by `trajectory` lines.
+fn plan_scenario(dir: &Path, name: &str, trajectory: &str) -> std::path::PathBuf {
+    write(
+        dir,
+        name,
+        &tiny_text("").replace(
+            "points_m = [[0.0, 0.0], [0.2, 0.0], [0.4, 0.0], [0.6, 0.0]]",
+            trajectory,
+        ),
+    )
+}
+
+/// Issue 36 item 14: plans faster than the 50 m/s bound (a CSV, a `nav_msgs/Path` or Twist
+/// commands at 100 m/s) ended as "engine health: a body moves at 100 m/s", and Twist
+/// ω = 1e6 rad/s as "critical.ramp_alone_eta: the run produced inf". A plan is checked against
+/// the bounds of a waypoint scenario, and the message names the file and the sample.
+#[test]
+fn a_plan_past_a_waypoint_scenarios_bounds_is_refused_naming_its_sample() {
+    let dir = scratch("rel_plan_bounds");
+    let csv: String = (0..6)
+        .map(|i| format!("{},{},0\n", 0.1 * i as f64, 10.0 * i as f64))
+        .collect();
+    write(&dir, "fast.csv", &format!("t_s,x_m,y_m\n{csv}"));
+    let rows: Vec<[f64; 6]> = (0..40)
+        .map(|i| {
+            let t = 0.05 * i as f64;
+            [t, 100.0 * t, 0.0, 0.0, 100.0, 0.0]
+        })
+        .collect();
+    cosim::bag::write_plan_and_commands(&dir.join("fast.mcap"), &rows).unwrap();
+    let s_ns = 1_000_000_000u64;
+    crate::plans::raw_bag(
+        &dir.join("spin.mcap"),
+        &[(
+            "/cmd_vel",
+            "geometry_msgs/msg/Twist",
+            (0..6)
+                .map(|i| (i * s_ns / 10, crate::plans::twist_cdr(0.2, 1e6)))
+                .collect(),
+        )],
+    );
+    for (k, (trajectory, needles)) in [
+        (
+            "file = \"fast.csv\"",
+            vec!["fast.csv", "pose 1", "100 m/s", "50 m/s"],
+        ),
+        (
+            "file = \"fast.mcap\"\ntopic = \"/plan\"",
+            vec!["fast.mcap", "pose 1", "100 m/s", "50 m/s"],
+        ),
+        (
+            "file = \"fast.mcap\"\ntopic = \"/cmd_vel\"",
+            vec!["fast.mcap", "command 0", "100 m/s", "50 m/s"],
+        ),
+        (
+            "file = \"spin.mcap\"\ntopic = \"/cmd_vel\"",
+            vec!["spin.mcap", "command 0", "1.000e6 rad/s", "50 rad/s"],
+        ),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let f = plan_scenario(&dir, &format!("p{k}.toml"), trajectory);
+        for cmd in ["run", "path"] {
+            let o = cosim(&[cmd, s(&f), "--out", s(&dir.join("out"))], &dir);
+            refused(&o, &needles);
+            assert!(!stderr(&o).contains("engine health"), "{}", stderr(&o));
+        }
+    }
+}
