@@ -119,6 +119,10 @@ fn extension(path: &Path) -> Option<String> {
         .map(|e| e.to_string_lossy().to_ascii_lowercase())
 }
 
+/// Largest |coordinate| of a collision mesh's vertex, in the file's units (before the URDF's
+/// scale): a kilometre in millimetres.
+const MAX_VERTEX_COORDINATE: f64 = 1.0e6;
+
 /// The vertices of an STL, OBJ or COLLADA (`.dae`) file, in its own frame (a COLLADA file's
 /// `<unit>` and up axis applied, see [`collada`]). Errors name the file and what is wrong.
 pub(super) fn vertices(path: &Path) -> Result<Vec<Vector3<f64>>, String> {
@@ -149,6 +153,16 @@ pub(super) fn vertices(path: &Path) -> Result<Vec<Vector3<f64>>, String> {
         return Err(format!(
             "{}: a vertex is not a finite number",
             path.display()
+        ));
+    }
+    if let Some(v) = out.iter().find(|v| v.amax() > MAX_VERTEX_COORDINATE) {
+        return Err(format!(
+            "{}: the vertex ({}, {}, {}) is farther than {} from the mesh's origin (in the file's units, a kilometre in millimetres)",
+            path.display(),
+            crate::units::fmt_num(v.x),
+            crate::units::fmt_num(v.y),
+            crate::units::fmt_num(v.z),
+            crate::units::fmt_num(MAX_VERTEX_COORDINATE)
         ));
     }
     Ok(out)
@@ -217,6 +231,15 @@ pub(super) type Triangles = (Vec<[f32; 3]>, Vec<[u32; 3]>);
 /// The triangles of a COLLADA file: vertices (its `<unit>` applied by `mesh-loader`, a `Y_UP` or
 /// `X_UP` file turned to z up as ROS viewers do), triangles. An error names the file.
 pub(super) fn collada(path: &Path, bytes: &[u8]) -> Result<Triangles, String> {
+    if let Some(meter) = unit_meter(&String::from_utf8_lossy(bytes))
+        && !(meter.is_finite() && meter > 0.0)
+    {
+        return Err(format!(
+            "{}: its <unit meter=\"{}\"> must be a finite length > 0 m (the size of one of its units)",
+            path.display(),
+            crate::units::fmt_num(meter)
+        ));
+    }
     let scene = guarded(path, "COLLADA", || {
         mesh_loader::Loader::default()
             .merge_meshes(true)
@@ -264,6 +287,18 @@ pub(super) fn collada(path: &Path, bytes: &[u8]) -> Result<Triangles, String> {
         ));
     }
     Ok((vertices, triangles))
+}
+
+/// The `meter` of a COLLADA file's `<unit>`, when it declares one (`NaN` when it is not a
+/// number).
+fn unit_meter(text: &str) -> Option<f64> {
+    let (_, rest) = text.split_once("<unit")?;
+    let tag = &rest[..rest.find('>')?];
+    let (_, value) = tag.split_once("meter=")?;
+    let quote = value.chars().next().filter(|c| *c == '"' || *c == '\'')?;
+    let value = &value[1..];
+    let end = value.find(quote)?;
+    Some(value[..end].trim().parse().unwrap_or(f64::NAN))
 }
 
 /// The up axis a COLLADA file's `<asset>` declares: 'X', 'Y' or 'Z' (the default).

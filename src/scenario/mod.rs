@@ -214,6 +214,17 @@ impl RobotSection {
                 ));
             }
         }
+        if let (Some(l), Some(r)) = (&self.left_wheel_joint, &self.right_wheel_joint)
+            && l == r
+        {
+            return Err(Error::invalid(
+                path,
+                "robot.right_wheel_joint",
+                format!(
+                    "joint '{r}' is named twice: it is robot.left_wheel_joint too (each wheel has its own joint)"
+                ),
+            ));
+        }
         for (k, c) in casters.iter().enumerate() {
             if wheels.iter().any(|(_, w)| w.as_ref() == Some(c)) {
                 return Err(Error::invalid(

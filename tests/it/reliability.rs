@@ -904,3 +904,98 @@ fn a_plan_past_a_waypoint_scenarios_bounds_is_refused_naming_its_sample() {
         }
     }
 }
+
+/// Issue 36 item 15: messages that blamed the wrong thing. A timed CSV lasting 5.9e8 s was
+/// blamed on `cruise_speed_mps` and one covering 1.18 m in 59 ns on `slip.min_duration_s`
+/// (`pi_kp`/`pi_ki` = 1e308, a wheel off the ground, are refused as numbers: see
+/// `a_number_past_a_fields_upper_bound_is_refused`); one joint named for both wheels gave
+/// "+y side"; a wheel mesh vertex at 1e38 was blamed on "no caster"; a DAE `<unit meter="0">`
+/// became a zero radius without the mesh's name. Each now names its file and what is wrong.
+/// (A bag over the bound: bags are bounded as meshes are, 512 MiB, as the README now says.)
+#[test]
+fn each_wrong_blame_names_what_is_wrong() {
+    let dir = scratch("rel_blame");
+    let times = |ts: [&str; 5]| {
+        let xs = ["0", "0.3", "0.6", "0.9", "1.18"];
+        let rows: String = ts
+            .iter()
+            .zip(xs)
+            .map(|(t, x)| format!("{t},{x},0\n"))
+            .collect();
+        format!("t_s,x_m,y_m\n{rows}")
+    };
+    write(
+        &dir,
+        "long.csv",
+        &times(["0", "1.5e8", "3e8", "4.5e8", "5.9e8"]),
+    );
+    write(
+        &dir,
+        "short.csv",
+        &times(["0", "1.5e-8", "3e-8", "4.5e-8", "5.9e-8"]),
+    );
+    let long = plan_scenario(&dir, "long.toml", "file = \"long.csv\"");
+    refused(
+        &cosim(&["path", s(&long)], &dir),
+        &["trajectory.file", "long.csv", "lasts 5.900e8 s"],
+    );
+    assert!(!stderr(&cosim(&["path", s(&long)], &dir)).contains("cruise_speed_mps ="));
+    let short = plan_scenario(&dir, "short.toml", "file = \"short.csv\"");
+    let o = cosim(&["run", s(&short)], &dir);
+    refused(&o, &["short.csv", "pose 1", "2.000e7 m/s"]);
+    assert!(!stderr(&o).contains("min_duration_s"), "{}", stderr(&o));
+    let twice = write(
+        &dir,
+        "twice.toml",
+        &tiny_text("").replace(
+            "[friction]",
+            "left_wheel_joint = \"left_wheel_joint\"\nright_wheel_joint = \"left_wheel_joint\"\n[friction]",
+        ),
+    );
+    let o = cosim(&["run", s(&twice)], &dir);
+    refused(
+        &o,
+        &["twice.toml", "robot.right_wheel_joint", "named twice"],
+    );
+    assert!(!stderr(&o).contains("+y side"), "{}", stderr(&o));
+    // A wheel's collision mesh with a vertex at 1e38.
+    let wheels = dir.join("wheels");
+    std::fs::create_dir_all(wheels.join("meshes")).unwrap();
+    std::fs::copy(gallery("mesh_wheels.urdf"), wheels.join("robot.urdf")).unwrap();
+    let mut tyre = std::fs::read(gallery("meshes/tyre.stl")).unwrap();
+    tyre[96..100].copy_from_slice(&1e38f32.to_le_bytes());
+    std::fs::write(wheels.join("meshes/tyre.stl"), tyre).unwrap();
+    let o = cosim(&["inspect", "robot.urdf"], &wheels);
+    refused(&o, &["collision[0].geometry.mesh", "tyre.stl", "1.000e38"]);
+    assert!(!stderr(&o).contains("no caster"), "{}", stderr(&o));
+    // A wheel whose collision is a COLLADA mesh of `<unit meter="0">`.
+    let dae = dir.join("dae");
+    std::fs::create_dir_all(dae.join("meshes")).unwrap();
+    let bumper = std::fs::read_to_string(gallery("meshes/bumper.dae")).unwrap();
+    assert!(bumper.contains("meter=\"1\""), "the gallery bumper changed");
+    std::fs::write(
+        dae.join("meshes/zero.dae"),
+        bumper.replace("meter=\"1\"", "meter=\"0\""),
+    )
+    .unwrap();
+    let text = std::fs::read_to_string(gallery("mesh_wheels.urdf")).unwrap();
+    std::fs::write(
+        dae.join("robot.urdf"),
+        text.replace("meshes/tyre.stl", "meshes/zero.dae"),
+    )
+    .unwrap();
+    let o = cosim(&["inspect", "robot.urdf"], &dae);
+    refused(&o, &["geometry.mesh", "zero.dae", "<unit meter=\"0\">"]);
+    assert!(!stderr(&o).contains("radius 0"), "{}", stderr(&o));
+    // A bag one past its bound (a sparse file: no disk) is refused before it is read.
+    let big = dir.join("big.mcap");
+    std::fs::File::create(&big)
+        .unwrap()
+        .set_len((512 << 20) + 10)
+        .unwrap();
+    let bag = plan_scenario(&dir, "big.toml", "file = \"big.mcap\"\ntopic = \"/plan\"");
+    refused(
+        &cosim(&["path", s(&bag)], &dir),
+        &["big.mcap", "larger than the 512 MiB"],
+    );
+}
