@@ -230,9 +230,25 @@ impl OutDir {
     /// beside it (with the [`MARKER`]): if `fill` fails, or a signal comes, the previous folder
     /// is untouched and no temporary is left.
     pub fn replace(&self, fill: impl FnOnce(&Staging) -> Result<()>) -> Result<()> {
-        let dir = &self.path;
-        let parent = dir.parent().unwrap_or(Path::new("."));
+        let parent = self.path.parent().unwrap_or(Path::new("."));
+        let created = first_missing(parent);
         std::fs::create_dir_all(parent).map_err(|e| Error::write(parent, e))?;
+        let result = self.replace_under(parent, fill);
+        if result.is_err()
+            && let Some(top) = created
+        {
+            remove_created(parent, &top);
+        }
+        result
+    }
+
+    /// [`Self::replace`] once `parent` exists.
+    fn replace_under(
+        &self,
+        parent: &Path,
+        fill: impl FnOnce(&Staging) -> Result<()>,
+    ) -> Result<()> {
+        let dir = &self.path;
         let tmp = Temp::new_in(parent, "partial");
         let t = tmp.path();
         std::fs::create_dir(t).map_err(|e| Error::write(t, e))?;
@@ -259,9 +275,24 @@ impl OutDir {
     /// Adds what `fill` writes into a fresh temporary folder to the folder (created with the
     /// [`MARKER`] if missing), each file renamed onto its namesake; a file that is one of the
     /// command's inputs is refused before anything moves.
+    /// A folder this call created is removed again when it fails (with the folders above it it
+    /// created): a failed command leaves no empty folder behind.
     pub fn add(&self, fill: impl FnOnce(&Staging) -> Result<()>) -> Result<()> {
         let dir = &self.path;
+        let created = first_missing(dir);
         std::fs::create_dir_all(dir).map_err(|e| Error::write(dir, e))?;
+        let result = self.add_into(fill);
+        if result.is_err()
+            && let Some(top) = created
+        {
+            remove_created(dir, &top);
+        }
+        result
+    }
+
+    /// [`Self::add`] once the folder exists.
+    fn add_into(&self, fill: impl FnOnce(&Staging) -> Result<()>) -> Result<()> {
+        let dir = &self.path;
         let tmp = Temp::new_in(dir, "partial");
         let t = tmp.path();
         std::fs::create_dir(t).map_err(|e| Error::write(t, e))?;
@@ -294,6 +325,40 @@ impl OutDir {
             let _ = std::fs::remove_dir(t);
             Ok(())
         })
+    }
+}
+
+/// The topmost of `dir` and its ancestors that does not exist yet (the first folder
+/// `create_dir_all(dir)` would create), if any.
+fn first_missing(dir: &Path) -> Option<PathBuf> {
+    let mut missing = None;
+    let mut at = Some(dir);
+    while let Some(d) = at {
+        if d.as_os_str().is_empty() || std::fs::symlink_metadata(d).is_ok() {
+            break;
+        }
+        missing = Some(d.to_path_buf());
+        at = d.parent();
+    }
+    missing
+}
+
+/// Removes the folders a failed command created, `dir` and its ancestors up to `top`, each only
+/// if it is empty (or holds nothing but the [`MARKER`] this command wrote).
+fn remove_created(dir: &Path, top: &Path) {
+    let only_marker = std::fs::read_dir(dir).is_ok_and(|entries| {
+        let names: Vec<_> = entries.flatten().map(|e| e.file_name()).collect();
+        names.len() == 1 && names[0] == MARKER
+    });
+    if only_marker {
+        let _ = std::fs::remove_file(dir.join(MARKER));
+    }
+    let mut at = Some(dir);
+    while let Some(d) = at {
+        if std::fs::remove_dir(d).is_err() || d == top {
+            break;
+        }
+        at = d.parent();
     }
 }
 

@@ -999,3 +999,45 @@ fn each_wrong_blame_names_what_is_wrong() {
         &["big.mcap", "larger than the 512 MiB"],
     );
 }
+
+/// Runs cosim with writes limited to `blocks` blocks a file (`ulimit -f`) and SIGXFSZ ignored:
+/// a write past the limit fails as on a full disk ("File too large").
+fn cosim_on_a_full_disk(args: &[&str], cwd: &Path, blocks: u32) -> std::process::Output {
+    std::process::Command::new("bash")
+        .arg("-c")
+        .arg(format!(
+            "ulimit -f {blocks}; trap '' XFSZ; exec \"$0\" \"$@\""
+        ))
+        .arg(env!("CARGO_BIN_EXE_cosim"))
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .expect("bash runs")
+}
+
+/// Issue 36 item 5: on a full disk, `path` or `check` that failed with exit 2 left its new
+/// `--out` folder behind, empty and without the marker. A command that created a folder (and
+/// the folders above it) and failed removes them; a folder that was there stays.
+#[test]
+fn a_command_that_fails_removes_the_folder_it_created() {
+    let dir = scratch("rel_full_disk");
+    let f = write(&dir, "t.toml", &tiny_text(""));
+    for (cmd, out) in [
+        ("path", "p/deep/out"),
+        ("check", "c/out"),
+        ("run", "r/deep/out"),
+        ("profile", "f/out"),
+    ] {
+        let o = cosim_on_a_full_disk(&[cmd, s(&f), "--out", out], &dir, 1);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{cmd}: {err}");
+        assert!(err.contains("File too large"), "{cmd}: {err}");
+        let top = out.split('/').next().unwrap();
+        assert!(!dir.join(top).exists(), "{cmd}: {top} is left behind");
+    }
+    // A folder that was there before stays, and so does what it held.
+    std::fs::create_dir_all(dir.join("kept")).unwrap();
+    let o = cosim_on_a_full_disk(&["path", s(&f), "--out", "kept/out"], &dir, 1);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(dir.join("kept").is_dir() && !dir.join("kept/out").exists());
+}
