@@ -102,31 +102,34 @@ impl SlipThresholds {
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize, Default)]
 #[serde(deny_unknown_fields)]
 pub struct Tolerances {
-    /// Engine vs reference position of the axle midpoint at the end, m.
+    /// Engine vs reference position of the axle midpoint at the end, m (in [0, 10000]).
     pub max_final_position_error_m: Option<f64>,
-    /// Engine vs reference position, worst over the run, m.
+    /// Engine vs reference position, worst over the run, m (in [0, 10000]).
     pub max_path_divergence_m: Option<f64>,
-    /// Engine vs reference heading, worst over the run, rad.
+    /// Engine vs reference heading, worst over the run, rad (in [0, 1000]).
     pub max_heading_divergence_rad: Option<f64>,
-    /// Engine vs analytic static loads after settling, relative.
+    /// Engine vs analytic static loads after settling, relative (in [0, 10]).
     pub max_static_load_error_rel: Option<f64>,
-    /// Engine vs analytic normal loads over the run, RMS, N.
+    /// Engine vs analytic normal loads over the run, RMS, N (in [0, 100000]).
     pub max_normal_load_rms_n: Option<f64>,
-    /// Engine contact μ vs the scenario's μ, absolute.
+    /// Engine contact μ vs the scenario's μ, absolute (in [0, 10]).
     pub max_contact_mu_error: Option<f64>,
     /// RMS of the PI's torque (the model residual), N m (`feedforward_pi`; with `velocity` the
-    /// motors' torque minus the feed-forward; refused with `open_loop`, where it is zero).
+    /// motors' torque minus the feed-forward; refused with `open_loop`, where it is zero; in
+    /// [0, 10000]).
     pub max_torque_residual_rms_nm: Option<f64>,
-    /// RMS over the run of engine η minus predicted η, worst wheel (each η capped at 2).
+    /// RMS over the run of engine η minus predicted η, worst wheel (each η capped at 2; in
+    /// [0, 2]).
     pub max_eta_rms_difference: Option<f64>,
-    /// Intersection over union of predicted and engine slip time, when either has slip.
+    /// Intersection over union of predicted and engine slip time, when either has slip (in
+    /// [0, 1]).
     pub min_slip_iou: Option<f64>,
-    /// |first engine slip onset − first predicted onset|, s.
+    /// |first engine slip onset − first predicted onset|, s (in [0, 100000]).
     pub max_slip_onset_error_s: Option<f64>,
     /// The engine contacts' creep below the slip threshold (outside the slip intervals) as a
     /// fraction of the distance the wheel rolled, worst wheel (default
     /// [`DEFAULT_MAX_CREEP_FRACTION`](super::DEFAULT_MAX_CREEP_FRACTION), gated unless the
-    /// scenario declares engine slip or leaving the path).
+    /// scenario declares engine slip or leaving the path; in [0, 1]).
     pub max_creep_fraction: Option<f64>,
     /// Whether predicted and engine must agree on whether a wheel slips at all (default: yes,
     /// unless `[expect]` declares `engine_slip` or `predicted_slip`, which then gate instead).
@@ -150,35 +153,56 @@ impl Tolerances {
 
     /// Checks the section; the error is (field, message).
     pub fn validate(&self) -> Result<(), FieldError> {
+        // Each with the upper bound its doc states (a larger one is a gate that cannot fail).
         let all = [
             (
                 "max_final_position_error_m",
                 self.max_final_position_error_m,
+                1e4,
             ),
-            ("max_path_divergence_m", self.max_path_divergence_m),
+            ("max_path_divergence_m", self.max_path_divergence_m, 1e4),
             (
                 "max_heading_divergence_rad",
                 self.max_heading_divergence_rad,
+                1e3,
             ),
-            ("max_static_load_error_rel", self.max_static_load_error_rel),
-            ("max_normal_load_rms_n", self.max_normal_load_rms_n),
-            ("max_contact_mu_error", self.max_contact_mu_error),
+            (
+                "max_static_load_error_rel",
+                self.max_static_load_error_rel,
+                10.0,
+            ),
+            ("max_normal_load_rms_n", self.max_normal_load_rms_n, 1e5),
+            ("max_contact_mu_error", self.max_contact_mu_error, 10.0),
             (
                 "max_torque_residual_rms_nm",
                 self.max_torque_residual_rms_nm,
+                1e4,
             ),
-            ("max_eta_rms_difference", self.max_eta_rms_difference),
-            ("min_slip_iou", self.min_slip_iou),
-            ("max_slip_onset_error_s", self.max_slip_onset_error_s),
-            ("max_creep_fraction", self.max_creep_fraction),
+            ("max_eta_rms_difference", self.max_eta_rms_difference, 2.0),
+            ("min_slip_iou", self.min_slip_iou, 1.0),
+            ("max_slip_onset_error_s", self.max_slip_onset_error_s, 1e5),
+            ("max_creep_fraction", self.max_creep_fraction, 1.0),
         ];
-        for (n, v) in all {
+        for (n, v, hi) in all {
             if let Some(v) = v
                 && !(v.is_finite() && v >= 0.0)
             {
                 return Err(FieldError::new(
                     n,
                     format!("must be a finite number >= 0, got {v}"),
+                ));
+            }
+            if let Some(v) = v
+                && v > hi
+                && n != "min_slip_iou"
+            {
+                return Err(FieldError::new(
+                    n,
+                    format!(
+                        "must be at most {} (a larger one is a gate that cannot fail), got {}",
+                        crate::units::fmt_num(hi),
+                        crate::units::fmt_num(v)
+                    ),
                 ));
             }
         }

@@ -9,6 +9,12 @@ use crate::model::{Motor, Robot};
 /// Largest gear ratio accepted.
 const MAX_GEAR_RATIO: f64 = 1.0e3;
 
+/// Largest motor stall torque at the shaft, N m.
+const MAX_STALL_TORQUE_NM: f64 = 1.0e4;
+
+/// Largest motor no-load speed at the shaft, rad/s (about 95 000 rpm).
+const MAX_NO_LOAD_SPEED_RADPS: f64 = 1.0e4;
+
 /// Largest rotor inertia accepted, kg m².
 const MAX_ROTOR_INERTIA_KGM2: f64 = 1.0;
 
@@ -25,10 +31,10 @@ pub struct DriveSection {
     /// radius (with their multipliers) are checked against the URDF; each bound applied and
     /// each mismatch is stated in the run's warnings.
     pub controller: Option<std::path::PathBuf>,
-    /// The motor's stall torque at its shaft, N m (finite, > 0; with `no_load_speed_radps`).
+    /// The motor's stall torque at its shaft, N m (in (0, 10000]; with `no_load_speed_radps`).
     /// The wheel gets `gear_ratio` times it.
     pub stall_torque_nm: Option<f64>,
-    /// The motor's no-load speed at its shaft, rad/s (finite, > 0; with `stall_torque_nm`). The
+    /// The motor's no-load speed at its shaft, rad/s (in (0, 10000]; with `stall_torque_nm`). The
     /// wheel's is it over `gear_ratio`.
     pub no_load_speed_radps: Option<f64>,
     /// Motor turns per wheel turn (default 1; in (0, 1000]).
@@ -72,6 +78,14 @@ impl DriveSection {
             (Some(t), Some(w)) => {
                 positive("stall_torque_nm", t)?;
                 positive("no_load_speed_radps", w)?;
+                crate::units::within("stall_torque_nm", t, 0.0, MAX_STALL_TORQUE_NM, "N m")?;
+                crate::units::within(
+                    "no_load_speed_radps",
+                    w,
+                    0.0,
+                    MAX_NO_LOAD_SPEED_RADPS,
+                    "rad/s",
+                )?;
             }
             (Some(_), None) => {
                 return Err(FieldError::new(

@@ -799,7 +799,8 @@ fn a_joint_name_with_a_bar_or_a_newline_keeps_the_reports_rows() {
 /// `slip.fraction_of_speed` (either switches slip detection off), `engine.max_speed_mps`,
 /// `max_airborne_s`, `abort_divergence_m`, `motor_damping_nms_per_rad` and
 /// `friction_relaxation_length_m`, and `inf` for the last. Each field has an upper bound its doc
-/// states, checked like the lower one: exit 2 naming the file and the field.
+/// states, checked like the lower one (also the `[tolerances]` and the motor's line of
+/// `[drive]`, which had none): exit 2 naming the file and the field.
 #[test]
 fn a_number_past_a_fields_upper_bound_is_refused() {
     let dir = scratch("rel_upper_bounds");
@@ -815,6 +816,18 @@ fn a_number_past_a_fields_upper_bound_is_refused() {
         ("engine", "friction_relaxation_length_m", "inf"),
         ("engine", "pi_kp_nm_per_radps", "1e308"),
         ("engine", "pi_ki_nm_per_rad", "1e308"),
+        ("tolerances", "max_path_divergence_m", "1e308"),
+        ("tolerances", "max_creep_fraction", "2"),
+        (
+            "drive",
+            "stall_torque_nm",
+            "1e308\nno_load_speed_radps = 60.0",
+        ),
+        (
+            "drive",
+            "no_load_speed_radps",
+            "1e308\nstall_torque_nm = 1.0",
+        ),
     ]
     .iter()
     .enumerate()
@@ -826,10 +839,9 @@ fn a_number_past_a_fields_upper_bound_is_refused() {
             &tiny_text(&format!("[{section}]\n{field} = {v}\n")),
         );
         let o = cosim(&["run", s(&f), "--out", s(&dir.join("out"))], &dir);
-        refused(
-            &o,
-            &[&name, &format!("{section}.{field}"), "must be at most"],
-        );
+        refused(&o, &[&name, &format!("{section}.{field}"), "must be"]);
+        let err = stderr(&o);
+        assert!(err.contains("at most") || err.contains("in [0, "), "{err}");
         assert!(!dir.join("out").exists(), "{name}: an output was written");
     }
 }
