@@ -25,8 +25,12 @@ pub(crate) enum JunitCase<'a> {
     },
 }
 
+/// `s` as XML text: control characters shown escaped as on a terminal ([`crate::text::terminal`];
+/// XML 1.0 cannot hold them at all, not even as character references), then the markup
+/// characters as entities.
 fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
+    crate::text::terminal(s)
+        .replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
         .replace('"', "&quot;")

@@ -740,7 +740,12 @@ fn control_characters_from_an_input_are_shown_escaped() {
     cases.push((vec!["run".into(), s(&named).into()], "ALL GATES PASS"));
     let folder = dir.join("suite");
     std::fs::create_dir_all(&folder).unwrap();
-    std::fs::write(folder.join(format!("a{esc}.toml")), "name = 1\n").unwrap();
+    // It loads, and cannot run (an engine-health error): the check writes its reports.
+    std::fs::write(
+        folder.join(format!("a{esc}.toml")),
+        tiny_text("[engine]\nmax_speed_mps = 0.1\n"),
+    )
+    .unwrap();
     cases.push((
         vec![
             "check".into(),
@@ -762,6 +767,14 @@ fn control_characters_from_an_input_are_shown_escaped() {
         assert_ne!(o.status.code(), Some(0), "{args:?}: {text}");
         assert!(!text.contains("panicked"), "{text}");
     }
+    // The check's JUnit XML (a CI log) holds the file name escaped too: XML cannot hold an ESC.
+    let junit = std::fs::read(dir.join("check/junit.xml")).unwrap();
+    assert!(
+        !junit.contains(&0x1b),
+        "{}",
+        String::from_utf8_lossy(&junit)
+    );
+    assert!(String::from_utf8_lossy(&junit).contains("\\u{1b}[2J"));
 }
 
 /// Issue 36 item 7: a URDF joint or link name holding `|` or a newline broke `report.md`'s
