@@ -613,16 +613,40 @@ fn an_undrawable_visual_is_named_with_what_is_drawn_instead() {
             assert!(!has(secret.trim()), "the garbage file is in the recording");
         }
     }
-    // A drawable OBJ is drawn without a word.
-    let case = dir.join("good_obj");
-    let u = deck_visual_robot(&case, "meshes/good.obj", "");
-    std::fs::write(
-        case.join("meshes/good.obj"),
-        "v 0 0 0\nv 0.1 0 0\nv 0 0.1 0\nf 1 2 3\n",
-    )
-    .unwrap();
-    let o = cosim(&["inspect", s(&u)], &case);
-    assert!(!stderr(&o).contains("warning"), "{}", stderr(&o));
+    // A drawable OBJ, glTF (its buffer inside it) and GLB are drawn without a word.
+    let json = r#"{"asset":{"version":"2.0"},"meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],"buffers":[{"uri":"data:application/octet-stream;base64,AAAAAAAAAAAAAAAA","byteLength":12}]}"#;
+    let mut glb_json = json
+        .replace(
+            r#""uri":"data:application/octet-stream;base64,AAAAAAAAAAAAAAAA","#,
+            "",
+        )
+        .into_bytes();
+    while glb_json.len() % 4 != 0 {
+        glb_json.push(b' ');
+    }
+    let mut glb = b"glTF".to_vec();
+    glb.extend(2u32.to_le_bytes());
+    glb.extend(((12 + 8 + glb_json.len() + 8 + 12) as u32).to_le_bytes());
+    glb.extend((glb_json.len() as u32).to_le_bytes());
+    glb.extend(0x4E4F_534Au32.to_le_bytes());
+    glb.extend(&glb_json);
+    glb.extend(12u32.to_le_bytes());
+    glb.extend(0x004E_4942u32.to_le_bytes());
+    glb.extend([0u8; 12]);
+    for (name, bytes) in [
+        (
+            "good.obj",
+            b"v 0 0 0\nv 0.1 0 0\nv 0 0.1 0\nf 1 2 3\n".to_vec(),
+        ),
+        ("good.gltf", json.as_bytes().to_vec()),
+        ("good.glb", glb),
+    ] {
+        let case = dir.join(name.replace('.', "_"));
+        let u = deck_visual_robot(&case, &format!("meshes/{name}"), "");
+        std::fs::write(case.join("meshes").join(name), bytes).unwrap();
+        let o = cosim(&["inspect", s(&u)], &case);
+        assert!(!stderr(&o).contains("warning"), "{name}: {}", stderr(&o));
+    }
 }
 
 /// Issue 36 item 10 (the visual part): a visual mesh scale of NaN or 0 was accepted without a
