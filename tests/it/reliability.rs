@@ -621,7 +621,7 @@ fn an_undrawable_visual_is_named_with_what_is_drawn_instead() {
             "",
         )
         .into_bytes();
-    while glb_json.len() % 4 != 0 {
+    while !glb_json.len().is_multiple_of(4) {
         glb_json.push(b' ');
     }
     let mut glb = b"glTF".to_vec();
