@@ -16,7 +16,7 @@ fn main() -> ExitCode {
         Ok(Outcome::Diverged) => ExitCode::from(1),
         Ok(Outcome::Errored) => ExitCode::from(2),
         Err(e) => {
-            cosim::errln!("error: {e:#}");
+            cosim::text::print_err(&format!("error: {e:#}"));
             ExitCode::from(2)
         }
     }

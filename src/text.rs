@@ -1,7 +1,7 @@
 //! The one place where text derived from an input (a file name, a TOML key, a CSV cell, a joint
 //! or topic name, an error message quoting any of them) is escaped on its way out: to a
 //! terminal ([`terminal`], and the print macros [`outln!`], [`out!`] and [`errln!`], the only
-//! way cosim prints: `clippy.toml` disallows `println!` and its kin), and into a Markdown table
+//! way cosim's library prints: `clippy.toml` disallows `println!` and its kin), and into a Markdown table
 //! cell ([`md_cell`]). A control character (ESC, a carriage return, a backspace, a bidi
 //! override) is shown escaped as Rust writes it, `\u{1b}`, so no input can clear a screen,
 //! colour a line or overwrite one; text without one is unchanged.
@@ -61,23 +61,22 @@ pub fn print_err(text: &str) {
 }
 
 /// `println!`, escaped: the line goes through [`terminal`].
-#[macro_export]
 macro_rules! outln {
     () => { $crate::text::print_out("", true) };
     ($($a:tt)*) => { $crate::text::print_out(&format!($($a)*), true) };
 }
 
 /// `print!`, escaped: the text goes through [`terminal`].
-#[macro_export]
 macro_rules! out {
     ($($a:tt)*) => { $crate::text::print_out(&format!($($a)*), false) };
 }
 
 /// `eprintln!`, escaped: the line goes through [`terminal`].
-#[macro_export]
 macro_rules! errln {
     ($($a:tt)*) => { $crate::text::print_err(&format!($($a)*)) };
 }
+
+pub(crate) use {errln, out, outln};
 
 #[cfg(test)]
 mod tests {

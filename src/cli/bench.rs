@@ -22,27 +22,27 @@ fn print_figures(s: &Scenario, f: &Figures, cores: usize) {
     } else {
         "release"
     };
-    crate::outln!(
+    crate::text::outln!(
         "benchmark on {} ({cores} cores, {profile}; medians)",
         s.name
     );
-    crate::outln!(
+    crate::text::outln!(
         "  build + sample reference at dt = {} s  {:>10.3} s ({} samples)",
         s.trajectory.dt_s,
         f.build_s,
         f.samples
     );
-    crate::outln!(
+    crate::text::outln!(
         "  analytic samples per second          {:>10.0}",
         f.analytic_samples_per_s
     );
-    crate::outln!(
+    crate::text::outln!(
         "  engine steps per second (readout)    {:>10.0} wall, {:.0} per CPU s; goal >= {GOAL_ENGINE_STEPS_PER_S}",
         f.engine.steps_per_wall_s,
         f.engine.steps_per_cpu_s
     );
     let timed = |what: &str, t: Timed, goal: &str| {
-        crate::outln!(
+        crate::text::outln!(
             "  {what:<36} {:>10.3} s wall, {:.3} s CPU; goal {goal}",
             t.wall_s,
             t.cpu_s
@@ -127,7 +127,7 @@ fn run_bench(file: &Path, out: &Path, force: bool) -> Result<Outcome> {
             serde_json::to_string_pretty(&figures).expect("plain data") + "\n",
         )
     })?;
-    crate::outln!("figures in {}", path.display());
+    crate::text::outln!("figures in {}", path.display());
     Ok(Outcome::Ok)
 }
 
@@ -142,7 +142,7 @@ fn backend_rates(s: &Scenario) -> Result<serde_json::Value> {
     };
     let r =
         crate::bench::formulation_rates(s, &[on(Backend::Rapier), on(Backend::Mujoco)], REPEATS)?;
-    crate::outln!(
+    crate::text::outln!(
         "  engine steps per second, rapier / MuJoCo (interleaved) {:>8.0} / {:.0} wall, {:.0} / {:.0} per CPU s",
         r[0].steps_per_wall_s,
         r[1].steps_per_wall_s,

@@ -62,7 +62,7 @@ impl CheckCommand {
         if let Some(file) = &summary {
             file.append(&summary_md(&results))?;
         }
-        crate::outln!(
+        crate::text::outln!(
             "{} scenarios, {} in {:.1} s; reports in {}",
             results.len(),
             if tally.all_pass {
@@ -91,7 +91,7 @@ fn print_results(results: &[Checked<'_>]) {
         match r {
             Ok((s, res)) => {
                 let c = &res.comparison;
-                crate::outln!(
+                crate::text::outln!(
                     "{:<28} {}  {}; {}  ({:.1} s)",
                     s.name,
                     if c.pass { "PASS" } else { "DIVERGED" },
@@ -100,7 +100,7 @@ fn print_results(results: &[Checked<'_>]) {
                     res.total_wall_s
                 );
                 for g in &c.gates {
-                    crate::outln!(
+                    crate::text::outln!(
                         "  {:<28} {:<9} {}",
                         s.name,
                         g.question.word(),
@@ -108,7 +108,7 @@ fn print_results(results: &[Checked<'_>]) {
                     );
                 }
             }
-            Err(e) => crate::outln!("{:<28} ERROR  {e}", path.display()),
+            Err(e) => crate::text::outln!("{:<28} ERROR  {e}", path.display()),
         }
     }
 }

@@ -71,8 +71,8 @@ pub(super) fn confirm_run(
 
 /// Prints the confirmation: its line, then its gates.
 pub(super) fn print(name: &str, c: &Confirmation) {
-    crate::outln!("  confirm:  {name}: {}", c.words());
-    crate::outln!(
+    crate::text::outln!("  confirm:  {name}: {}", c.words());
+    crate::text::outln!(
         "            steps/s {:.0} ({:?}) vs {:.0} ({:?}); final positions {:.4} m apart",
         c.steps_per_s[0],
         c.engines[0],
@@ -81,7 +81,7 @@ pub(super) fn print(name: &str, c: &Confirmation) {
         c.final_position_difference_m
     );
     for g in &c.gates {
-        crate::outln!(
+        crate::text::outln!(
             "  {:<6} {:<36} {:>12.6}  {}",
             if g.pass { "ok" } else { "FAIL" },
             g.metric,
@@ -123,7 +123,7 @@ pub(super) fn confirm_all(
                 );
             }
             Err(e) => {
-                crate::outln!("  confirm:  {name}: ERROR on the other engine: {e}");
+                crate::text::outln!("  confirm:  {name}: ERROR on the other engine: {e}");
                 all = false;
                 json.insert(name.clone(), serde_json::json!({ "error": e }));
             }
@@ -133,7 +133,7 @@ pub(super) fn confirm_all(
         .iter()
         .filter(|(_, c)| c.as_ref().is_ok_and(|c| c.agree))
         .count();
-    crate::outln!(
+    crate::text::outln!(
         "confirm: the engines agree on {agreeing} of {} scenarios",
         confirmed.len()
     );

@@ -20,7 +20,7 @@ pub(super) struct FindingsCommand {
 impl FindingsCommand {
     pub(super) fn run(&self) -> crate::Result<Outcome> {
         crate::findings::write(&self.scenarios, &self.out, self.force.force)?;
-        crate::outln!("findings -> {}", self.out.display());
+        crate::text::outln!("findings -> {}", self.out.display());
         Ok(Outcome::Ok)
     }
 }

@@ -23,14 +23,14 @@ impl FrictionCommand {
 fn run(file: &std::path::Path, json: bool) -> crate::Result<Outcome> {
     let est = LoadCellData::load(file)?.estimate();
     if json {
-        crate::outln!(
+        crate::text::outln!(
             "{}",
             serde_json::to_string_pretty(&est).expect("plain data serialises")
         );
         return Ok(Outcome::Ok);
     }
-    crate::outln!("friction identification (Eq. 7) from {}", file.display());
-    crate::outln!(
+    crate::text::outln!("friction identification (Eq. 7) from {}", file.display());
+    crate::text::outln!(
         "{:<24} {:>8} {:>6} {:>12} {:>8} {:>9}",
         "case",
         "load kg",
@@ -40,7 +40,7 @@ fn run(file: &std::path::Path, json: bool) -> crate::Result<Outcome> {
         "mu std"
     );
     for c in &est.cases {
-        crate::outln!(
+        crate::text::outln!(
             "{:<24} {:>8.1} {:>6} {:>12.4} {:>8.3} {:>9.4}",
             c.name,
             c.load_mass_kg,
@@ -50,7 +50,7 @@ fn run(file: &std::path::Path, json: bool) -> crate::Result<Outcome> {
             c.mu_std
         );
     }
-    crate::outln!(
+    crate::text::outln!(
         "mu_c = {:.3}  (between-case std {:.4}, range {:.3} .. {:.3})",
         est.mu_c,
         est.mu_between_case_std,

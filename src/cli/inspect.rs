@@ -70,9 +70,9 @@ impl InspectCommand {
             Inspected::of_urdf(file, &args.names(), &args.package_paths.package_path)?
         };
         // The model's numbers first: the engine's need a settling run.
-        crate::out!("{}", inspected.model_text());
+        crate::text::out!("{}", inspected.model_text());
         let (text, problem) = inspected.engine_report();
-        crate::out!("{text}");
+        crate::text::out!("{text}");
         match problem {
             None => Ok(Outcome::Ok),
             Some(message) => Err(Error::EngineHealth {

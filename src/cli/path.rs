@@ -39,7 +39,7 @@ fn run(file: &Path, out: Option<PathBuf>, force: bool) -> crate::Result<Outcome>
         t.write("reference.csv", reference_csv(&a.reference))?;
         t.write("features.csv", features_csv(&a.features))
     })?;
-    crate::outln!(
+    crate::text::outln!(
         "{} samples ({:.3} m, {:.3} s), {} marked points -> {}/{{reference,features}}.csv",
         a.reference.count,
         a.reference.path.as_ref().map_or(0.0, |p| p.length_m()),

@@ -78,7 +78,7 @@ fn run(file: &Path, out: Option<PathBuf>, force: bool) -> crate::Result<Outcome>
             series,
         )
     })?;
-    crate::outln!(
+    crate::text::outln!(
         "{}: friction-limited profile {:.3} s (η ≤ {:.2}, peak {:.3} m/s)",
         s.name,
         f.duration_s(),
@@ -86,7 +86,7 @@ fn run(file: &Path, out: Option<PathBuf>, force: bool) -> crate::Result<Outcome>
         f.points.iter().map(|p| p.v_mps).fold(0.0, f64::max)
     );
     for note in &s.drive_notes {
-        crate::outln!("  drive:    {note}");
+        crate::text::outln!("  drive:    {note}");
     }
     for (what, c) in [
         ("the critical speed (max η 1)", r.critical),
@@ -96,18 +96,18 @@ fn run(file: &Path, out: Option<PathBuf>, force: bool) -> crate::Result<Outcome>
         ),
     ] {
         match (c, r.saved_against(c)) {
-            (Some((v, t)), Some(saved)) => crate::outln!(
+            (Some((v, t)), Some(saved)) => crate::text::outln!(
                 "  constant cruise at {what}: {v:.3} m/s, {t:.3} s; the profile saves {saved:.3} s ({:.1} %)",
                 100.0 * saved / t
             ),
-            _ => crate::outln!(
+            _ => crate::text::outln!(
                 "  constant cruise at {what}: none (with this acceleration bound its ramps alone slip, or it never slips)"
             ),
         }
     }
     for c in &r.checks {
         if let Some(e) = &c.health_error {
-            crate::outln!("  engine at {:.2}x: an engine-health error: {e}", c.scale);
+            crate::text::outln!("  engine at {:.2}x: an engine-health error: {e}", c.scale);
             continue;
         }
         let tips = c
@@ -115,7 +115,7 @@ fn run(file: &Path, out: Option<PathBuf>, force: bool) -> crate::Result<Outcome>
             .filter(|_| c.outcome == "TIPS")
             .map(|p| format!("; the engine's robot lifts the {}", p.words()))
             .unwrap_or_default();
-        crate::outln!(
+        crate::text::outln!(
             "  engine at {:.2}x: {} (path {}, model max η {:.3}, final error {:.4} m){}{tips}",
             c.scale,
             if c.outcome == "TIPS" {
@@ -137,13 +137,13 @@ fn run(file: &Path, out: Option<PathBuf>, force: bool) -> crate::Result<Outcome>
         );
     }
     if !r.friction_binds() {
-        crate::outln!(
+        crate::text::outln!(
             "  friction never binds on this path (other limits hold the whole profile): nothing for the engine to confirm -> {}",
             dir.path().display()
         );
         return Ok(Outcome::Ok);
     }
-    crate::outln!(
+    crate::text::outln!(
         "  {}: the profile holds at 1x and slips at {ABOVE_LIMIT_SCALE}x where friction binds -> {}",
         if r.confirmed() {
             "CONFIRMED"

@@ -114,9 +114,9 @@ fn run(
     if let Some(c) = confirmation {
         super::confirm::print(&res.scenario.name, c);
     }
-    crate::outln!("outputs in {}", dir.display());
+    crate::text::outln!("outputs in {}", dir.display());
     if !crate::record::ENABLED {
-        crate::outln!(
+        crate::text::outln!(
             "  no recording.rrd: this cosim was built without the `record` feature (cargo install --path . with the default features writes one)"
         );
     }
@@ -133,19 +133,19 @@ fn run(
 fn print_verdict(res: &RunResult) {
     let c = &res.comparison;
     let a = &res.analytic;
-    crate::outln!(
+    crate::text::outln!(
         "{}: {}: {}",
         res.scenario.name,
         if c.pass { "PASS" } else { "DIVERGED" },
         crate::report::headline(res)
     );
     if let Some(w) = a.profile_reach().warning() {
-        crate::outln!("  warning:  {w}");
+        crate::text::outln!("  warning:  {w}");
     }
     for note in &res.scenario.drive_notes {
-        crate::outln!("  drive:    {note}");
+        crate::text::outln!("  drive:    {note}");
     }
-    crate::outln!(
+    crate::text::outln!(
         "  analytic: peak tau {:.4} / {:.4} N m, max eta {:.4}, {}, critical payload {}",
         a.prediction.peak_tau_nm[0],
         a.prediction.peak_tau_nm[1],
@@ -154,14 +154,14 @@ fn print_verdict(res: &RunResult) {
         res.critical.payload_words()
     );
     if let Some(f) = &res.fastest {
-        crate::outln!(
+        crate::text::outln!(
             "  fastest:  the friction-limited profile (η ≤ {:.2}) drives the path in {:.3} s, peak {:.3} m/s (profile.csv; `cosim profile` checks it in the engine)",
             f.eta_max,
             f.duration_s(),
             f.points.iter().map(|p| p.v_mps).fold(0.0, f64::max)
         );
     }
-    crate::outln!(
+    crate::text::outln!(
         "  engine:   {} steps ({} of the physics engine) in {:.2} s ({:.0} steps/s), final position error {:.4} m, max slip speed {:.4} / {:.4} m/s",
         res.engine.step_count,
         res.engine.physics_steps,
@@ -172,12 +172,12 @@ fn print_verdict(res: &RunResult) {
         c.slip[1].max_slip_speed_mps
     );
     if let Some(stop) = &c.engine_stop {
-        crate::outln!("  stopped:  {}", stop.describe());
+        crate::text::outln!("  stopped:  {}", stop.describe());
     }
     if let Some(slide) = &c.engine_slide {
-        crate::outln!("  slide:    {}", slide.words());
+        crate::text::outln!("  slide:    {}", slide.words());
     }
-    crate::outln!(
+    crate::text::outln!(
         "  slip:     predicted {}, engine {}; creep below the threshold {:.2} / {:.2} mm/s mean, {:.4} / {:.4} m ({:.3} / {:.3} % of the distance rolled)",
         c.predicted_slip,
         c.engine_slip,
@@ -189,6 +189,6 @@ fn print_verdict(res: &RunResult) {
         100.0 * c.slip[1].creep.fraction_of_rolled
     );
     for g in &c.gates {
-        crate::outln!("  {}", gate_columns(g, 28));
+        crate::text::outln!("  {}", gate_columns(g, 28));
     }
 }

@@ -87,7 +87,7 @@ impl SweepCommand {
         let swept = sweep.run(&out, || bar.inc(1));
         bar.finish_and_clear();
         let swept = swept?;
-        crate::outln!(
+        crate::text::outln!(
             "{} grid points in {:.1} s -> {}",
             swept.rows.len(),
             swept.grid_s,
@@ -97,7 +97,7 @@ impl SweepCommand {
         if !self.no_engine_critical && sweep.finds_critical() {
             let c = sweep.critical(&out)?;
             let mps = |v: Option<f64>| v.map_or("none".into(), |v| format!("{v:.3} m/s"));
-            crate::outln!(
+            crate::text::outln!(
                 "critical speed: predicted {}, engine {}, ratio {}",
                 mps(c.predicted_mps),
                 mps(c.engine_mps),

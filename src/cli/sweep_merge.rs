@@ -41,7 +41,7 @@ impl SweepMergeCommand {
             plot(&rows, by, t.path())
         })?;
         let csv_path = dir.path().join("sweep.csv");
-        crate::outln!(
+        crate::text::outln!(
             "{} rows from {} shards -> {}",
             rows.len(),
             self.shards.len(),

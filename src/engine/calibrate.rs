@@ -67,7 +67,7 @@ mod tests {
         let f = 1.2 * MU * m * g;
         let v = push_box(m, MU, f, 1.0, &s, DT);
         let expected = (f - MU * m * g) / m * 1.0;
-        crate::errln!(
+        crate::text::errln!(
             "box at 0.99 mu m g: {stuck:e} m/s; at 1.2 mu m g: {v} m/s (Coulomb {expected})"
         );
         assert!(

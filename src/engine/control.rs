@@ -309,7 +309,7 @@ mod tests {
             assert!((g.ki_nm_per_rad[k] - w * w * jk).abs() < 1e-12);
         }
         // The bundled robot keeps gains near the old fixed ones (kp 0.05, ki 0.5).
-        crate::errln!("paper robot: J {j:?} kg m², gains {g:?}");
+        crate::text::errln!("paper robot: J {j:?} kg m², gains {g:?}");
         assert!(
             g.ki_nm_per_rad[0] > 0.4 && g.ki_nm_per_rad[0] < 0.5,
             "{g:?}"

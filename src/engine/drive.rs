@@ -352,7 +352,7 @@ mod tests {
                 "L = {length} m: crept {held} m in 5 s at 10 deg"
             );
             let slid = creep_across_slope_m(25.0, length);
-            crate::errln!(
+            crate::text::errln!(
                 "L = {length} m: creep at 10 deg {held:.3e} m, travel at 25 deg {slid:.3} m"
             );
             // Sliding, it accelerates at more than 1 m/s²: ask for a metre.

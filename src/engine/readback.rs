@@ -438,7 +438,7 @@ mod tests {
             let miss = ((change - impulse) * Vector::new(1.0, 1.0, 0.0)).length();
             worst = worst.max(miss / weight_impulse_ns);
         }
-        crate::errln!("worst momentum miss per step: {worst:e} of the weight's impulse");
+        crate::text::errln!("worst momentum miss per step: {worst:e} of the weight's impulse");
         assert!(
             worst < 1e-9,
             "worst momentum miss {worst:e} of the weight's impulse per step"

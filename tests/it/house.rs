@@ -9,10 +9,11 @@ use std::path::Path;
 /// floors below it. `docs/house.md` draws them and gives the reason for each placement.
 const FLOORS: &[&[&str]] = &[
     // Foundations: errors and bounded reads, units and number formatting, the OS calls, series
-    // helpers, the TOML reader, the finiteness check, and output safety (which paths a command
-    // may write, writing them whole or not at all).
+    // helpers, the TOML reader, the finiteness check, output safety (which paths a command
+    // may write, writing them whole or not at all), and the escaping of input text on its way
+    // out (every print).
     &[
-        "error", "units", "os", "series", "config", "finite", "output",
+        "error", "units", "os", "series", "config", "finite", "output", "text",
     ],
     // File formats read as input: ROS 2 bags (their writer uses `output`).
     &["bag"],

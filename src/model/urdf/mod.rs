@@ -100,7 +100,7 @@ pub fn load_robot_with(
     };
     let robot = converter.robot(names)?;
     for w in robot.warnings.iter().chain(&robot.plausibility.warnings) {
-        crate::errln!("warning: {}: {w}", path.display());
+        crate::text::errln!("warning: {}: {w}", path.display());
     }
     Ok(robot)
 }
