@@ -15,6 +15,7 @@ mod urdf;
 
 pub(crate) use limits::check_com_height;
 pub use mass::RigidPart;
+#[cfg(feature = "record")]
 pub(crate) use mesh::drawable_bytes;
 pub use motor::{Motor, MotorExcess};
 pub use plausibility::{
