@@ -461,13 +461,26 @@ impl OutFile {
 
     /// Writes `body` through a temporary sibling and a rename (creating the parent folder): a
     /// failure or a signal never leaves a half-written file or a temporary behind.
+    /// Folders it created for the file are removed again when the write fails.
     pub(crate) fn write(&self, body: impl AsRef<[u8]>) -> Result<()> {
         let path = &self.path;
         let parent = path.parent().unwrap_or(Path::new("."));
+        let created = first_missing(parent);
         std::fs::create_dir_all(parent).map_err(|e| Error::write(parent, e))?;
-        let tmp = Temp::new_in(parent, "partial");
-        std::fs::write(tmp.path(), body).map_err(|e| Error::write(path, e))?;
-        tmp.commit(|t| std::fs::rename(t, path).map_err(|e| Error::write(path, e)))
+        let result = {
+            let tmp = Temp::new_in(parent, "partial");
+            std::fs::write(tmp.path(), body)
+                .map_err(|e| Error::write(path, e))
+                .and_then(|()| {
+                    tmp.commit(|t| std::fs::rename(t, path).map_err(|e| Error::write(path, e)))
+                })
+        };
+        if result.is_err()
+            && let Some(top) = created
+        {
+            remove_created(parent, &top);
+        }
+        result
     }
 }
 
