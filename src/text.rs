@@ -1,10 +1,10 @@
 //! The one place where text derived from an input (a file name, a TOML key, a CSV cell, a joint
 //! or topic name, an error message quoting any of them) is escaped on its way out: to a
-//! terminal ([`terminal`], and the print macros [`outln!`], [`out!`] and [`errln!`], the only
-//! way cosim's library prints: `clippy.toml` disallows `println!` and its kin), and into a Markdown table
-//! cell ([`md_cell`]). A control character (ESC, a carriage return, a backspace, a bidi
-//! override) is shown escaped as Rust writes it, `\u{1b}`, so no input can clear a screen,
-//! colour a line or overwrite one; text without one is unchanged.
+//! terminal ([`terminal`], and the print macros `outln!`, `out!` and `errln!`, the only way
+//! the library prints: `clippy.toml` disallows `println!` and its kin), into a Markdown table
+//! cell ([`md_cell`]), and into `junit.xml`. A control character (ESC, a carriage return, a
+//! backspace, a bidi override) is shown escaped as Rust writes it, `\u{1b}`, so no input can
+//! clear a screen, colour a line or overwrite one; text without one is unchanged.
 
 use std::borrow::Cow;
 
@@ -32,8 +32,8 @@ pub fn terminal(text: &str) -> Cow<'_, str> {
     Cow::Owned(out)
 }
 
-/// `text` as one cell of a Markdown table: escaped for a terminal, a newline (or carriage
-/// return) a space and a tab a space, and `|` escaped (`\|`), so the row keeps its cells.
+/// `text` as one cell of a Markdown table: escaped for a terminal, a newline (CRLF too) or a
+/// tab a space, and `|` escaped (`\|`), so the row keeps its cells.
 pub fn md_cell(text: &str) -> String {
     terminal(&text.replace("\r\n", " "))
         .replace(['\n', '\t'], " ")
