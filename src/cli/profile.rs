@@ -100,7 +100,7 @@ fn run(
             series,
         )
     })?;
-    println!(
+    crate::text::outln!(
         "{}: friction-limited profile {:.3} s (η ≤ {:.2}, peak {:.3} m/s)",
         s.name,
         f.duration_s(),
@@ -108,14 +108,14 @@ fn run(
         f.points.iter().map(|p| p.v_mps).fold(0.0, f64::max)
     );
     for note in &s.drive_notes {
-        println!("  drive:    {note}");
+        crate::text::outln!("  drive:    {note}");
     }
     match r.critical {
-        Some((v, t)) => println!(
+        Some((v, t)) => crate::text::outln!(
             "  constant cruise at the critical speed (max η 1, ramps {} m/s²): {v:.3} m/s, {t:.3} s",
             s.trajectory.accel_limit_mps2
         ),
-        None => println!(
+        None => crate::text::outln!(
             "  constant cruise at the critical speed: none (with this acceleration bound its ramps alone slip, or it never slips)"
         ),
     }
@@ -124,21 +124,21 @@ fn run(
         .max_speed_mps
         .unwrap_or(crate::trajectory::MAX_CRUISE_SPEED_MPS);
     match (r.margin_cruise, r.saved()) {
-        (Some((v, a, t)), Some(_)) if v >= cap - 1e-9 => println!(
+        (Some((v, a, t)), Some(_)) if v >= cap - 1e-9 => crate::text::outln!(
             "  fastest constant cruise within the same limits: its ramps at {a:.3} m/s² meet before any limit binds, {t:.3} s, the profile's own time"
         ),
-        (Some((v, a, t)), Some(saved)) => println!(
+        (Some((v, a, t)), Some(saved)) => crate::text::outln!(
             "  fastest constant cruise within the same limits (η ≤ {:.2}): {v:.3} m/s, ramps {a:.3} m/s², {t:.3} s; the profile saves {saved:.3} s ({:.1} %)",
             f.eta_max,
             100.0 * saved / t
         ),
-        _ => println!(
+        _ => crate::text::outln!(
             "  fastest constant cruise within the same limits: none keeps them (every ramp down to 1/64 of the bound breaks one)"
         ),
     }
     for c in &r.checks {
         if let Some(e) = &c.health_error {
-            println!("  engine at {:.2}x: an engine-health error: {e}", c.scale);
+            crate::text::outln!("  engine at {:.2}x: an engine-health error: {e}", c.scale);
             continue;
         }
         let model = if c.model_tips {
@@ -156,7 +156,7 @@ fn run(
             ("slips", Some(from), _) => format!("slips from s = {from:.2} m"),
             (w, _, _) => w.to_string(),
         };
-        println!(
+        crate::text::outln!(
             "  engine at {:.2}x: {engine}; model {model} (max η {:.3}); path {}, final error {:.4} m; {}",
             c.scale,
             c.model_max_eta,
@@ -168,18 +168,18 @@ fn run(
         );
     }
     if !r.friction_binds() {
-        println!(
+        crate::text::outln!(
             "  friction never binds on this path (other limits hold the whole profile): nothing for the engine to confirm -> {}",
             dir.path().display()
         );
         return Ok(Outcome::Ok);
     }
     match r.failed_part() {
-        None => println!(
+        None => crate::text::outln!(
             "  CONFIRMED: the engine does what the model predicts at 1x and at {ABOVE_LIMIT_SCALE}x -> {}",
             dir.path().display()
         ),
-        Some(part) => println!("  NOT CONFIRMED: {part} -> {}", dir.path().display()),
+        Some(part) => crate::text::outln!("  NOT CONFIRMED: {part} -> {}", dir.path().display()),
     }
     Ok(if r.confirmed() {
         Outcome::Ok

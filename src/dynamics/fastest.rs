@@ -280,7 +280,7 @@ impl Point<'_> {
             self.violated(x, 0.0).is_none()
         });
         let top = self.limits.speed_cap_mps.powi(2);
-        if !(x0 > 0.0) || x0 >= top || self.admissible_u(x0 * (1.0 + 1e-6)).is_none() {
+        if x0.is_nan() || x0 <= 0.0 || x0 >= top || self.admissible_u(x0 * (1.0 + 1e-6)).is_none() {
             return x0;
         }
         // A non-zero V̇ buys a few per cent at most: the search looks up to 20 % above x0.

@@ -313,7 +313,7 @@ impl<'a> Predictor<'a> {
         for w in 0..2 {
             // A load falling to zero before the wheel lifts sends |F| / (μN) to any size
             // (6349 on a tipping launch): past the lifted value it is written as lifted.
-            if d.normal_n[w] <= 0.0 || !(d.eta[w] <= LIFTED_WHEEL_ETA) {
+            if d.normal_n[w] <= 0.0 || d.eta[w].is_nan() || d.eta[w] > LIFTED_WHEEL_ETA {
                 d.eta[w] = LIFTED_WHEEL_ETA;
             }
         }
@@ -383,7 +383,7 @@ impl<'a> Predictor<'a> {
             }
             let limit = self.law.limit_n(d.normal_n[w]);
             let force = d.longitudinal_n[w].hypot(d.lateral_n[w]);
-            if !(force > 0.0) {
+            if force.is_nan() || force <= 0.0 {
                 continue;
             }
             let excess = force - limit;

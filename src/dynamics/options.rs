@@ -74,7 +74,7 @@ impl LateralSplit {
         let mut held = [false; 2];
         let cap = [0, 1].map(|i| law.lateral_room_n(longitudinal_n[i], normal_n[i]));
         let capacity = cap[0] + cap[1];
-        if normal_n.iter().any(|n| *n <= 0.0) || !(capacity > 0.0) {
+        if normal_n.iter().any(|n| *n <= 0.0) || capacity.is_nan() || capacity <= 0.0 {
             return (fy, held);
         }
         if fy_n.abs() > capacity {

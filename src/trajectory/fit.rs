@@ -155,6 +155,9 @@ const POSES_PER_SPAN: usize = 2;
 /// near straight line.
 const PENALTY_RANGE: [f64; 2] = [1e-8, 1e10];
 
+/// A fitted spline: its knot vector and control points, m.
+pub(super) type KnotsAndPoints = (Vec<f64>, Vec<[f64; 2]>);
+
 /// A log counts as clean when its noise σ is below this fraction of its mean pose spacing.
 pub(super) const CLEAN_NOISE_PER_SPACING: f64 = 0.02;
 
@@ -172,10 +175,10 @@ pub(super) fn fit_clean_log(
     points: &[[f64; 2]],
     degree: usize,
     length_m: f64,
-) -> Result<Option<(Vec<f64>, Vec<[f64; 2]>)>, String> {
+) -> Result<Option<KnotsAndPoints>, String> {
     let sigma = noise_sigma_m(points);
     let spacing_m = length_m / points.len().saturating_sub(1).max(1) as f64;
-    if !(sigma < CLEAN_NOISE_PER_SPACING * spacing_m) {
+    if sigma.partial_cmp(&(CLEAN_NOISE_PER_SPACING * spacing_m)) != Some(std::cmp::Ordering::Less) {
         return Ok(None);
     }
     let spans = (points.len() / POSES_PER_SPAN).max(1);

@@ -549,3 +549,544 @@ fn the_slip_table_and_an_appended_summary_keep_their_rows() {
         "{text}"
     );
 }
+
+/// `urdf/gallery/stl_visual.urdf` copied into `dir` with its caster's mesh, the deck's visual
+/// mesh `deck_mesh` (a path relative to `dir`) with the attributes `attrs` after its filename.
+fn deck_visual_robot(dir: &Path, deck_mesh: &str, attrs: &str) -> std::path::PathBuf {
+    std::fs::create_dir_all(dir.join("meshes")).unwrap();
+    std::fs::copy(
+        gallery("meshes/caster_cone.stl"),
+        dir.join("meshes/caster_cone.stl"),
+    )
+    .unwrap();
+    let text = std::fs::read_to_string(gallery("stl_visual.urdf")).unwrap();
+    let deck = "<mesh filename=\"package://gallery/meshes/deck.stl\"/>";
+    assert!(text.contains(deck), "the gallery deck changed");
+    write(
+        dir,
+        "robot.urdf",
+        &text.replace(deck, &format!("<mesh filename=\"{deck_mesh}\"{attrs}/>")),
+    )
+}
+
+/// Issue 36 items 16 and 4 (second part): an undrawable visual (a truncated or garbage STL, a
+/// garbage OBJ, glTF or GLB) gave exit 0 and no word, and its bytes went into the recording as
+/// they were. Each is named in a warning with what was drawn instead (the link's collision
+/// box), and a file that does not parse is not logged: its bytes are not in `recording.rrd`.
+#[test]
+fn an_undrawable_visual_is_named_with_what_is_drawn_instead() {
+    let dir = scratch("rel_undrawable");
+    let secret = "SECRET-36-not-a-mesh ";
+    let garbage = secret.repeat(8);
+    let mut truncated_stl = format!("{secret:<80}").into_bytes();
+    truncated_stl.extend(12u32.to_le_bytes());
+    truncated_stl.extend([0u8; 150]);
+    let mut garbage_glb = b"glTF".to_vec();
+    garbage_glb.extend(2u32.to_le_bytes());
+    garbage_glb.extend(((12 + garbage.len()) as u32).to_le_bytes());
+    garbage_glb.extend(garbage.as_bytes());
+    for (name, bytes) in [
+        ("cut.stl", truncated_stl),
+        ("garbage.stl", garbage.clone().into_bytes()),
+        ("garbage.obj", garbage.clone().into_bytes()),
+        ("garbage.gltf", garbage.clone().into_bytes()),
+        ("garbage.glb", garbage_glb),
+    ] {
+        let case = dir.join(name.replace('.', "_"));
+        let u = deck_visual_robot(&case, &format!("meshes/{name}"), "");
+        std::fs::write(case.join("meshes").join(name), bytes).unwrap();
+        let o = cosim(&["inspect", s(&u)], &case);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(0), "{name}: {err}");
+        assert!(
+            err.contains(&format!("meshes/{name}"))
+                && err.contains("link 'base_link'")
+                && err.contains("drawn as its 1 collision shape(s) instead"),
+            "{name}: {err}"
+        );
+        if cfg!(feature = "record") && name == "garbage.stl" {
+            let f = write(&case, "t.toml", &tiny_text("").replace(s(&urdf()), s(&u)));
+            let o = cosim(&["run", s(&f), "--out", "out"], &case);
+            assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+            let rrd = std::fs::read(case.join("out/recording.rrd")).unwrap();
+            let has = |n: &str| rrd.windows(n.len()).any(|w| w == n.as_bytes());
+            assert!(!has(secret.trim()), "the garbage file is in the recording");
+        }
+    }
+    // A drawable OBJ, glTF (its buffer inside it) and GLB are drawn without a word.
+    let json = r#"{"asset":{"version":"2.0"},"meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],"buffers":[{"uri":"data:application/octet-stream;base64,AAAAAAAAAAAAAAAA","byteLength":12}]}"#;
+    let mut glb_json = json
+        .replace(
+            r#""uri":"data:application/octet-stream;base64,AAAAAAAAAAAAAAAA","#,
+            "",
+        )
+        .into_bytes();
+    while !glb_json.len().is_multiple_of(4) {
+        glb_json.push(b' ');
+    }
+    let mut glb = b"glTF".to_vec();
+    glb.extend(2u32.to_le_bytes());
+    glb.extend(((12 + 8 + glb_json.len() + 8 + 12) as u32).to_le_bytes());
+    glb.extend((glb_json.len() as u32).to_le_bytes());
+    glb.extend(0x4E4F_534Au32.to_le_bytes());
+    glb.extend(&glb_json);
+    glb.extend(12u32.to_le_bytes());
+    glb.extend(0x004E_4942u32.to_le_bytes());
+    glb.extend([0u8; 12]);
+    for (name, bytes) in [
+        (
+            "good.obj",
+            b"v 0 0 0\nv 0.1 0 0\nv 0 0.1 0\nf 1 2 3\n".to_vec(),
+        ),
+        ("good.gltf", json.as_bytes().to_vec()),
+        ("good.glb", glb),
+    ] {
+        let case = dir.join(name.replace('.', "_"));
+        let u = deck_visual_robot(&case, &format!("meshes/{name}"), "");
+        std::fs::write(case.join("meshes").join(name), bytes).unwrap();
+        let o = cosim(&["inspect", s(&u)], &case);
+        assert!(!stderr(&o).contains("warning"), "{name}: {}", stderr(&o));
+    }
+}
+
+/// Issue 36 item 10 (the visual part): a visual mesh scale of NaN or 0 was accepted without a
+/// word. The docs say a scale must be finite and non-zero: the visual is named in a warning
+/// with its scale, and drawn as its link's collision instead.
+#[test]
+fn a_visual_mesh_scale_of_nan_or_zero_is_named() {
+    let dir = scratch("rel_visual_scale");
+    for (k, scale) in ["nan nan nan", "1 0 1"].iter().enumerate() {
+        let case = dir.join(format!("s{k}"));
+        let u = deck_visual_robot(&case, "meshes/deck.stl", &format!(" scale=\"{scale}\""));
+        std::fs::copy(gallery("meshes/deck.stl"), case.join("meshes/deck.stl")).unwrap();
+        let o = cosim(&["inspect", s(&u)], &case);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(0), "{err}");
+        assert!(
+            err.contains("'meshes/deck.stl': its mesh.scale must be finite and non-zero")
+                && err.contains("drawn as its 1 collision shape(s) instead"),
+            "{scale}: {err}"
+        );
+    }
+}
+
+/// Whether `o` printed a raw ESC anywhere, and its text.
+fn printed(o: &std::process::Output) -> (bool, String) {
+    let raw = o.stdout.contains(&0x1b) || o.stderr.contains(&0x1b);
+    (raw, format!("{}{}", stdout(o), stderr(o)))
+}
+
+/// Issue 36 item 6: raw ESC bytes from an input reached the terminal in messages (an unknown
+/// TOML key, a CSV cell and header, an MCAP topic and schema name, a joint name in `[robot]`
+/// and in a URDF, a scenario file name, also inside a `check` folder; one cleared the screen
+/// and printed a green "ALL GATES PASS" before its error). Every line cosim prints goes through
+/// one escaping layer: the ESC is shown as `\u{1b}`, the error still named.
+#[test]
+fn control_characters_from_an_input_are_shown_escaped() {
+    let dir = scratch("rel_escape");
+    let esc = "\u{1b}[2J\u{1b}[32mALL GATES PASS\u{1b}[0m";
+    let scenario = |name: &str, text: String| write(&dir, name, &text);
+    let mut cases: Vec<(Vec<String>, &str)> = Vec::new();
+    let key = scenario(
+        "key.toml",
+        tiny_text("").replace("[robot]", "\"k\\u001b[2J\" = 1\n[robot]"),
+    );
+    cases.push((vec!["run".into(), s(&key).into()], "key.toml"));
+    let joint = scenario(
+        "joint.toml",
+        tiny_text("").replace(
+            "[friction]",
+            "left_wheel_joint = \"gh\\u001b[2Jost\"\n[friction]",
+        ),
+    );
+    cases.push((
+        vec!["run".into(), s(&joint).into()],
+        "robot.left_wheel_joint",
+    ));
+    write(
+        &dir,
+        "cells.csv",
+        &format!("x_m,y\u{1b}[2J\n0,0\n1,{esc}\n"),
+    );
+    let csv = scenario(
+        "csv.toml",
+        tiny_text("").replace(
+            "points_m = [[0.0, 0.0], [0.2, 0.0], [0.4, 0.0], [0.6, 0.0]]",
+            "file = \"cells.csv\"",
+        ),
+    );
+    cases.push((vec!["path".into(), s(&csv).into()], "cells.csv"));
+    write(&dir, "cell.csv", &format!("x_m,y_m\n0,0\n1,{esc}\n"));
+    let cell = scenario(
+        "cell.toml",
+        tiny_text("").replace(
+            "points_m = [[0.0, 0.0], [0.2, 0.0], [0.4, 0.0], [0.6, 0.0]]",
+            "file = \"cell.csv\"",
+        ),
+    );
+    cases.push((vec!["path".into(), s(&cell).into()], "cell.csv"));
+    let topic = format!("/cmd{esc}");
+    let schema = format!("geometry_msgs/msg/Imu{esc}");
+    crate::plans::raw_bag(
+        &dir.join("topics.mcap"),
+        &[(&topic, &schema, vec![(1, vec![0, 1, 0, 0])])],
+    );
+    let bag = scenario(
+        "bag.toml",
+        tiny_text("").replace(
+            "points_m = [[0.0, 0.0], [0.2, 0.0], [0.4, 0.0], [0.6, 0.0]]",
+            "file = \"topics.mcap\"",
+        ),
+    );
+    cases.push((vec!["path".into(), s(&bag).into()], "trajectory.topic"));
+    let with_topic = scenario(
+        "bag_topic.toml",
+        tiny_text("").replace(
+            "points_m = [[0.0, 0.0], [0.2, 0.0], [0.4, 0.0], [0.6, 0.0]]",
+            &format!(
+                "file = \"topics.mcap\"\ntopic = \"{}\"",
+                topic.replace('\u{1b}', "\\u001b")
+            ),
+        ),
+    );
+    cases.push((vec!["path".into(), s(&with_topic).into()], "topics.mcap"));
+    let urdf_text = std::fs::read_to_string(urdf()).unwrap();
+    let u = write(
+        &dir,
+        "esc.urdf",
+        &urdf_text.replace("name=\"caster_joint\"", "name=\"cas\u{1b}[2Jter\""),
+    );
+    cases.push((vec!["inspect".into(), s(&u).into()], "esc.urdf"));
+    let on_run = scenario("urdf.toml", tiny_text("").replace(s(&urdf()), s(&u)));
+    cases.push((vec!["run".into(), s(&on_run).into()], "esc.urdf"));
+    let named = dir.join(format!("{esc}.toml"));
+    std::fs::write(&named, "name = 1\n").unwrap();
+    cases.push((vec!["run".into(), s(&named).into()], "ALL GATES PASS"));
+    let folder = dir.join("suite");
+    std::fs::create_dir_all(&folder).unwrap();
+    // It loads, and cannot run (an engine-health error): the check writes its reports.
+    std::fs::write(
+        folder.join(format!("a{esc}.toml")),
+        tiny_text("[engine]\nmax_speed_mps = 0.1\n"),
+    )
+    .unwrap();
+    cases.push((
+        vec![
+            "check".into(),
+            s(&folder).into(),
+            "--out".into(),
+            s(&dir.join("check")).into(),
+        ],
+        "ALL GATES PASS",
+    ));
+    for (args, named) in &cases {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let o = cosim(&args, &dir);
+        let (raw, text) = printed(&o);
+        assert!(!raw, "{args:?}: a raw ESC printed: {text:?}");
+        assert!(
+            text.contains("\\u{1b}[2J") && text.contains(named),
+            "{args:?}: {text}"
+        );
+        assert_ne!(o.status.code(), Some(0), "{args:?}: {text}");
+        assert!(!text.contains("panicked"), "{text}");
+    }
+    // The check's JUnit XML (a CI log) holds the file name escaped too: XML cannot hold an ESC.
+    let junit = std::fs::read(dir.join("check/junit.xml")).unwrap();
+    assert!(
+        !junit.contains(&0x1b),
+        "{}",
+        String::from_utf8_lossy(&junit)
+    );
+    assert!(String::from_utf8_lossy(&junit).contains("\\u{1b}[2J"));
+}
+
+/// Issue 36 item 7: a URDF joint or link name holding `|` or a newline broke `report.md`'s
+/// substitution and plausibility rows. Every input-derived cell goes through the same escaping
+/// layer, Markdown-aware: `|` is `\|` and a newline a space, and each row keeps its cells.
+#[test]
+fn a_joint_name_with_a_bar_or_a_newline_keeps_the_reports_rows() {
+    let dir = scratch("rel_md_cells");
+    let text = std::fs::read_to_string(urdf())
+        .unwrap()
+        .replace("\"left_wheel\"", "\"left|wheel\nx\"")
+        .replace("\"caster_joint\"", "\"caster|joint\nx\"");
+    let u = write(&dir, "bars.urdf", &text);
+    let f = write(&dir, "t.toml", &tiny_text("").replace(s(&urdf()), s(&u)));
+    let o = cosim(&["run", s(&f), "--out", "out"], &dir);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let report = std::fs::read_to_string(dir.join("out/report.md")).unwrap();
+    let mut seen = 0;
+    for table in report.split("\n\n").filter(|b| b.starts_with('|')) {
+        let rows: Vec<&str> = table.lines().collect();
+        let cells = |l: &str| l.replace("\\|", "").matches('|').count();
+        for row in &rows {
+            assert!(
+                row.starts_with('|') && row.ends_with('|'),
+                "{row:?} in\n{table}"
+            );
+            assert_eq!(cells(row), cells(rows[0]), "{row:?} in\n{table}");
+            seen += usize::from(row.contains("left\\|wheel x") || row.contains("caster\\|joint x"));
+        }
+    }
+    assert!(seen >= 3, "{report}");
+}
+
+/// Issue 36 item 11: 1e308 was accepted for `slip.speed_floor_mps` and
+/// `slip.fraction_of_speed` (either switches slip detection off), `engine.max_speed_mps`,
+/// `max_airborne_s`, `abort_divergence_m`, `motor_damping_nms_per_rad` and
+/// `friction_relaxation_length_m`, and `inf` for the last. Each field has an upper bound its doc
+/// states, checked like the lower one (also the `[tolerances]` and the motor's line of
+/// `[drive]`, which had none): exit 2 naming the file and the field.
+#[test]
+fn a_number_past_a_fields_upper_bound_is_refused() {
+    let dir = scratch("rel_upper_bounds");
+    for (k, (section, field, v)) in [
+        ("slip", "speed_floor_mps", "1e308"),
+        ("slip", "fraction_of_speed", "1e308"),
+        ("slip", "min_duration_s", "1e308"),
+        ("engine", "max_speed_mps", "1e308"),
+        ("engine", "max_airborne_s", "1e308"),
+        ("engine", "abort_divergence_m", "1e308"),
+        ("engine", "motor_damping_nms_per_rad", "1e308"),
+        ("engine", "friction_relaxation_length_m", "1e308"),
+        ("engine", "friction_relaxation_length_m", "inf"),
+        ("engine", "pi_kp_nm_per_radps", "1e308"),
+        ("engine", "pi_ki_nm_per_rad", "1e308"),
+        ("tolerances", "max_path_divergence_m", "1e308"),
+        ("tolerances", "max_creep_fraction", "2"),
+        (
+            "drive",
+            "stall_torque_nm",
+            "1e308\nno_load_speed_radps = 60.0",
+        ),
+        (
+            "drive",
+            "no_load_speed_radps",
+            "1e308\nstall_torque_nm = 1.0",
+        ),
+    ]
+    .iter()
+    .enumerate()
+    {
+        let name = format!("b{k}.toml");
+        let f = write(
+            &dir,
+            &name,
+            &tiny_text(&format!("[{section}]\n{field} = {v}\n")),
+        );
+        let o = cosim(&["run", s(&f), "--out", s(&dir.join("out"))], &dir);
+        refused(&o, &[&name, &format!("{section}.{field}"), "must be"]);
+        let err = stderr(&o);
+        assert!(err.contains("at most") || err.contains("in [0, "), "{err}");
+        assert!(!dir.join("out").exists(), "{name}: an output was written");
+    }
+}
+
+/// `tiny_text` with its waypoints replaced by `trajectory` lines.
+fn plan_scenario(dir: &Path, name: &str, trajectory: &str) -> std::path::PathBuf {
+    write(
+        dir,
+        name,
+        &tiny_text("").replace(
+            "points_m = [[0.0, 0.0], [0.2, 0.0], [0.4, 0.0], [0.6, 0.0]]",
+            trajectory,
+        ),
+    )
+}
+
+/// Issue 36 item 14: plans faster than the 50 m/s bound (a CSV, a `nav_msgs/Path` or Twist
+/// commands at 100 m/s) ended as "engine health: a body moves at 100 m/s", and Twist
+/// ω = 1e6 rad/s as "critical.ramp_alone_eta: the run produced inf". A plan is checked against
+/// the bounds of a waypoint scenario, and the message names the file and the sample.
+#[test]
+fn a_plan_past_a_waypoint_scenarios_bounds_is_refused_naming_its_sample() {
+    let dir = scratch("rel_plan_bounds");
+    let csv: String = (0..6)
+        .map(|i| format!("{},{},0\n", 0.1 * i as f64, 10.0 * i as f64))
+        .collect();
+    write(&dir, "fast.csv", &format!("t_s,x_m,y_m\n{csv}"));
+    let rows: Vec<[f64; 6]> = (0..40)
+        .map(|i| {
+            let t = 0.05 * i as f64;
+            [t, 100.0 * t, 0.0, 0.0, 100.0, 0.0]
+        })
+        .collect();
+    cosim::bag::write_plan_and_commands(&dir.join("fast.mcap"), &rows).unwrap();
+    let s_ns = 1_000_000_000u64;
+    crate::plans::raw_bag(
+        &dir.join("spin.mcap"),
+        &[(
+            "/cmd_vel",
+            "geometry_msgs/msg/Twist",
+            (0..6)
+                .map(|i| (i * s_ns / 10, crate::plans::twist_cdr(0.2, 1e6)))
+                .collect(),
+        )],
+    );
+    for (k, (trajectory, needles)) in [
+        (
+            "file = \"fast.csv\"",
+            vec!["fast.csv", "pose 1", "100 m/s", "50 m/s"],
+        ),
+        (
+            "file = \"fast.mcap\"\ntopic = \"/plan\"",
+            vec!["fast.mcap", "pose 1", "100 m/s", "50 m/s"],
+        ),
+        (
+            "file = \"fast.mcap\"\ntopic = \"/cmd_vel\"",
+            vec!["fast.mcap", "command 0", "100 m/s", "50 m/s"],
+        ),
+        (
+            "file = \"spin.mcap\"\ntopic = \"/cmd_vel\"",
+            vec!["spin.mcap", "command 0", "1.000e6 rad/s", "50 rad/s"],
+        ),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let f = plan_scenario(&dir, &format!("p{k}.toml"), trajectory);
+        for cmd in ["run", "path"] {
+            let o = cosim(&[cmd, s(&f), "--out", s(&dir.join("out"))], &dir);
+            refused(&o, &needles);
+            assert!(!stderr(&o).contains("engine health"), "{}", stderr(&o));
+        }
+    }
+}
+
+/// Issue 36 item 15: messages that blamed the wrong thing. A timed CSV lasting 5.9e8 s was
+/// blamed on `cruise_speed_mps` and one covering 1.18 m in 59 ns on `slip.min_duration_s`
+/// (`pi_kp`/`pi_ki` = 1e308, a wheel off the ground, are refused as numbers: see
+/// `a_number_past_a_fields_upper_bound_is_refused`); one joint named for both wheels gave
+/// "+y side"; a wheel mesh vertex at 1e38 was blamed on "no caster"; a DAE `<unit meter="0">`
+/// became a zero radius without the mesh's name. Each now names its file and what is wrong.
+/// (A bag over the bound: bags are bounded as meshes are, 512 MiB, as the README now says.)
+#[test]
+fn each_wrong_blame_names_what_is_wrong() {
+    let dir = scratch("rel_blame");
+    let times = |ts: [&str; 5]| {
+        let xs = ["0", "0.3", "0.6", "0.9", "1.18"];
+        let rows: String = ts
+            .iter()
+            .zip(xs)
+            .map(|(t, x)| format!("{t},{x},0\n"))
+            .collect();
+        format!("t_s,x_m,y_m\n{rows}")
+    };
+    write(
+        &dir,
+        "long.csv",
+        &times(["0", "1.5e8", "3e8", "4.5e8", "5.9e8"]),
+    );
+    write(
+        &dir,
+        "short.csv",
+        &times(["0", "1.5e-8", "3e-8", "4.5e-8", "5.9e-8"]),
+    );
+    let long = plan_scenario(&dir, "long.toml", "file = \"long.csv\"");
+    refused(
+        &cosim(&["path", s(&long)], &dir),
+        &["trajectory.file", "long.csv", "lasts 5.900e8 s"],
+    );
+    assert!(!stderr(&cosim(&["path", s(&long)], &dir)).contains("cruise_speed_mps ="));
+    let short = plan_scenario(&dir, "short.toml", "file = \"short.csv\"");
+    let o = cosim(&["run", s(&short)], &dir);
+    refused(&o, &["short.csv", "pose 1", "2.000e7 m/s"]);
+    assert!(!stderr(&o).contains("min_duration_s"), "{}", stderr(&o));
+    let twice = write(
+        &dir,
+        "twice.toml",
+        &tiny_text("").replace(
+            "[friction]",
+            "left_wheel_joint = \"left_wheel_joint\"\nright_wheel_joint = \"left_wheel_joint\"\n[friction]",
+        ),
+    );
+    let o = cosim(&["run", s(&twice)], &dir);
+    refused(
+        &o,
+        &["twice.toml", "robot.right_wheel_joint", "named twice"],
+    );
+    assert!(!stderr(&o).contains("+y side"), "{}", stderr(&o));
+    // A wheel's collision mesh with a vertex at 1e38.
+    let wheels = dir.join("wheels");
+    std::fs::create_dir_all(wheels.join("meshes")).unwrap();
+    std::fs::copy(gallery("mesh_wheels.urdf"), wheels.join("robot.urdf")).unwrap();
+    let mut tyre = std::fs::read(gallery("meshes/tyre.stl")).unwrap();
+    tyre[96..100].copy_from_slice(&1e38f32.to_le_bytes());
+    std::fs::write(wheels.join("meshes/tyre.stl"), tyre).unwrap();
+    let o = cosim(&["inspect", "robot.urdf"], &wheels);
+    refused(&o, &["collision[0].geometry.mesh", "tyre.stl", "1.000e38"]);
+    assert!(!stderr(&o).contains("no caster"), "{}", stderr(&o));
+    // A wheel whose collision is a COLLADA mesh of `<unit meter="0">`.
+    let dae = dir.join("dae");
+    std::fs::create_dir_all(dae.join("meshes")).unwrap();
+    let bumper = std::fs::read_to_string(gallery("meshes/bumper.dae")).unwrap();
+    assert!(bumper.contains("meter=\"1\""), "the gallery bumper changed");
+    std::fs::write(
+        dae.join("meshes/zero.dae"),
+        bumper.replace("meter=\"1\"", "meter=\"0\""),
+    )
+    .unwrap();
+    let text = std::fs::read_to_string(gallery("mesh_wheels.urdf")).unwrap();
+    std::fs::write(
+        dae.join("robot.urdf"),
+        text.replace("meshes/tyre.stl", "meshes/zero.dae"),
+    )
+    .unwrap();
+    let o = cosim(&["inspect", "robot.urdf"], &dae);
+    refused(&o, &["geometry.mesh", "zero.dae", "<unit meter=\"0\">"]);
+    assert!(!stderr(&o).contains("radius 0"), "{}", stderr(&o));
+    // A bag one past its bound (a sparse file: no disk) is refused before it is read.
+    let big = dir.join("big.mcap");
+    std::fs::File::create(&big)
+        .unwrap()
+        .set_len((512 << 20) + 10)
+        .unwrap();
+    let bag = plan_scenario(&dir, "big.toml", "file = \"big.mcap\"\ntopic = \"/plan\"");
+    refused(
+        &cosim(&["path", s(&bag)], &dir),
+        &["big.mcap", "larger than the 512 MiB"],
+    );
+}
+
+/// Runs cosim with writes limited to `blocks` blocks a file (`ulimit -f`) and SIGXFSZ ignored:
+/// a write past the limit fails as on a full disk ("File too large").
+fn cosim_on_a_full_disk(args: &[&str], cwd: &Path, blocks: u32) -> std::process::Output {
+    std::process::Command::new("bash")
+        .arg("-c")
+        .arg(format!(
+            "ulimit -f {blocks}; trap '' XFSZ; exec \"$0\" \"$@\""
+        ))
+        .arg(env!("CARGO_BIN_EXE_cosim"))
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .expect("bash runs")
+}
+
+/// Issue 36 item 5: on a full disk, `path` or `check` that failed with exit 2 left its new
+/// `--out` folder behind, empty and without the marker. A command that created a folder (and
+/// the folders above it) and failed removes them; a folder that was there stays.
+#[test]
+fn a_command_that_fails_removes_the_folder_it_created() {
+    let dir = scratch("rel_full_disk");
+    let f = write(&dir, "t.toml", &tiny_text(""));
+    for (cmd, out) in [
+        ("path", "p/deep/out"),
+        ("check", "c/out"),
+        ("run", "r/deep/out"),
+        ("profile", "f/out"),
+    ] {
+        let o = cosim_on_a_full_disk(&[cmd, s(&f), "--out", out], &dir, 1);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{cmd}: {err}");
+        assert!(err.contains("File too large"), "{cmd}: {err}");
+        let top = out.split('/').next().unwrap();
+        assert!(!dir.join(top).exists(), "{cmd}: {top} is left behind");
+    }
+    // A folder that was there before stays, and so does what it held.
+    std::fs::create_dir_all(dir.join("kept")).unwrap();
+    let o = cosim_on_a_full_disk(&["path", s(&f), "--out", "kept/out"], &dir, 1);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(dir.join("kept").is_dir() && !dir.join("kept/out").exists());
+}

@@ -162,7 +162,7 @@ pub fn load_robot_from(path: &Path, names: &JointNames, sources: &Sources) -> Re
     robot.detected.splice(0..0, xacro_note);
     robot.warnings.splice(0..0, xacro_warnings);
     for w in robot.warnings.iter().chain(&robot.plausibility.warnings) {
-        eprintln!("warning: {}: {w}", path.display());
+        crate::text::errln!("warning: {}: {w}", path.display());
     }
     Ok(robot)
 }
