@@ -163,7 +163,8 @@ pub struct Critical {
     /// The largest speed the profile reaches on this path at any cruise speed up to
     /// [`MAX_CRUISE_SPEED_MPS`](crate::trajectory::MAX_CRUISE_SPEED_MPS), m/s (`None`: a spin).
     pub profile_cap_mps: Option<f64>,
-    /// max η at a vanishing cruise speed when above 1: the acceleration limit alone slips.
+    /// max η at a vanishing cruise speed when above 1: the acceleration limit alone passes the
+    /// friction limit.
     pub ramp_alone_eta: Option<f64>,
     /// Which ramp that is: `start` or `braking`.
     pub ramp_alone_on: Option<&'static str>,
@@ -183,17 +184,17 @@ pub struct Critical {
 
 impl Critical {
     /// The critical-speed finding in words: `critical speed 1.190 m/s`, `the acceleration limit
-    /// alone slips (η 1.08 on the start ramp)`, `no slip: the profile never exceeds 1.66 m/s on
-    /// this path`.
+    /// alone passes the friction limit (η 1.08 on the start ramp)`, `within the friction limit at
+    /// any cruise speed, and the profile never exceeds 1.66 m/s on this path`.
     pub fn speed_words(&self) -> String {
         match (self.speed_mps, self.ramp_alone_eta, self.profile_cap_mps) {
             (Some(v), _, _) => format!("critical speed {v:.3} m/s"),
             (None, Some(eta), _) => format!(
-                "no critical speed: the acceleration limit alone slips (η {eta:.2} on the {} ramp)",
+                "no critical speed: the acceleration limit alone passes the friction limit (η {eta:.2} on the {} ramp)",
                 self.ramp_alone_on.unwrap_or("start")
             ),
             (None, None, Some(cap)) => format!(
-                "no critical speed: no slip at any cruise speed, and the profile never exceeds {cap:.2} m/s on this path"
+                "no critical speed: within the friction limit at any cruise speed, and the profile never exceeds {cap:.2} m/s on this path"
             ),
             (None, None, None) => "no critical speed (a spin in place)".into(),
         }

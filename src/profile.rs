@@ -1,7 +1,8 @@
 //! `cosim profile`: the friction-limited speed profile of a scenario's path, its time against
 //! the constant-cruise profile at the critical speed and at the profile's own bound, and the
 //! engine's check of it at 1× and at a factor above 1: at each factor the engine must do what
-//! the model predicts (hold where it holds, slip where it slips, within [`ONSET_WINDOW_M`]).
+//! the model predicts (hold where it holds, slip where it slips: first onsets within
+//! [`ONSET_WINDOW_M`] and [`ONSET_WINDOW_S`]).
 
 use std::fmt::Write as _;
 
@@ -21,10 +22,13 @@ use crate::trajectory::{ProfileKind, Reference};
 /// The speed factor of the engine's check above the limit (accelerations × its square).
 pub(crate) const ABOVE_LIMIT_SCALE: f64 = 1.15;
 
-/// How far apart along the path the engine's and the model's slip onsets may lie for the check
-/// to call them one slip, m: both are dated where the slide passes the same detection
+/// How far apart along the path the engine's and the model's first slip onsets may lie for the
+/// check to call them one slip, m: both are dated where the slide passes the same detection
 /// threshold, so this covers the few centimetres a slide builds up over.
 pub(crate) const ONSET_WINDOW_M: f64 = 0.25;
+
+/// How far apart in time the two first onsets may lie, s.
+pub(crate) const ONSET_WINDOW_S: f64 = 0.2;
 
 /// The engine run of the profile at one speed factor, against the model's prediction of it.
 #[derive(Debug, Clone, Serialize)]
@@ -40,10 +44,10 @@ pub(crate) struct EngineCheck {
     pub(crate) engine_slips: bool,
     /// Where the engine's first slip began, m of arc length.
     pub(crate) engine_slip_from_s_m: Option<f64>,
-    /// How far along the path the engine's first slip onset lies from the nearest onset of a
-    /// slip the model predicts, m, when both slip (the model may predict a slip earlier, which
-    /// the engine rides at its friction limit below the detection threshold).
+    /// |engine's first slip onset − model's first| along the path, m, when both slip.
     pub(crate) onset_difference_m: Option<f64>,
+    /// The same in time, s.
+    pub(crate) onset_difference_s: Option<f64>,
     /// Whether the model and the engine each lift a support (the robot pitches or tips).
     pub(crate) model_tips: bool,
     /// See `model_tips`.
@@ -75,6 +79,7 @@ impl EngineCheck {
             engine_slips: false,
             engine_slip_from_s_m: None,
             onset_difference_m: None,
+            onset_difference_s: None,
             model_tips: false,
             engine_tips: false,
             model_max_eta: f64::NAN,
@@ -93,19 +98,16 @@ impl EngineCheck {
         let path = &v.comparison.path;
         let model_from = path.predicted_slip_from.as_ref().map(|p| p.s_m);
         let engine_from = path.engine_slip_from.as_ref().map(|p| p.s_m);
-        let model_onsets_m = predicted_onsets_m(v);
+        let model_t = path.predicted_slip_from.as_ref().map(|p| p.t_s);
+        let engine_t = path.engine_slip_from.as_ref().map(|p| p.t_s);
         let mut c = EngineCheck {
             scale,
             model_slips: v.comparison.predicted_slip,
             model_slip_from_s_m: model_from,
             engine_slips: v.comparison.engine_slip,
             engine_slip_from_s_m: engine_from,
-            onset_difference_m: engine_from.and_then(|e| {
-                model_onsets_m
-                    .iter()
-                    .map(|m| (e - m).abs())
-                    .min_by(f64::total_cmp)
-            }),
+            onset_difference_m: model_from.zip(engine_from).map(|(m, e)| (e - m).abs()),
+            onset_difference_s: model_t.zip(engine_t).map(|(m, e)| (e - m).abs()),
             model_tips: path.model_tips(),
             engine_tips: path.engine_tips(),
             model_max_eta: v.analytic.prediction.max_eta,
@@ -142,14 +144,14 @@ impl EngineCheck {
                 "the engine slips{}, the model predicts none",
                 at(self.engine_slip_from_s_m)
             )),
-            (true, true) => match self.onset_difference_m {
-                Some(d) if d <= ONSET_WINDOW_M => None,
-                Some(d) => Some(format!(
-                    "both slip, but the engine's onset{} lies {d:.2} m from the nearest the model predicts (its first{}; window {ONSET_WINDOW_M} m)",
-                    at(self.engine_slip_from_s_m),
-                    at(self.model_slip_from_s_m)
+            (true, true) => match (self.onset_difference_m, self.onset_difference_s) {
+                (Some(d), Some(t)) if d <= ONSET_WINDOW_M && t <= ONSET_WINDOW_S => None,
+                (Some(d), Some(t)) => Some(format!(
+                    "both slip, but their first onsets lie {d:.2} m and {t:.3} s apart (model{}, engine{}; windows {ONSET_WINDOW_M} m and {ONSET_WINDOW_S} s)",
+                    at(self.model_slip_from_s_m),
+                    at(self.engine_slip_from_s_m)
                 )),
-                None => Some("both slip, but an onset is missing".into()),
+                _ => Some("both slip, but an onset is missing".into()),
             },
         }
     }
@@ -164,31 +166,6 @@ impl EngineCheck {
             "holds"
         }
     }
-}
-
-/// The arc length at the start of each slip the model predicts in the run `v`, m.
-fn predicted_onsets_m(v: &Verdict) -> Vec<f64> {
-    let mut starts: Vec<f64> = v
-        .analytic
-        .prediction
-        .slip_intervals
-        .iter()
-        .flatten()
-        .map(|iv| iv.start_s)
-        .collect();
-    starts.sort_by(f64::total_cmp);
-    let mut at = Vec::with_capacity(starts.len());
-    let mut next = starts.iter().peekable();
-    for x in v.analytic.reference.stream() {
-        while next.peek().is_some_and(|t| x.t_s >= **t - 1e-12) {
-            next.next();
-            at.push(x.s_m);
-        }
-        if next.peek().is_none() {
-            break;
-        }
-    }
-    at
 }
 
 /// Everything `cosim profile` finds.
@@ -271,7 +248,12 @@ pub(crate) fn profile(s: &Scenario) -> Result<ProfileReport> {
         ));
     };
     let mut constant = s.clone();
-    if constant.trajectory.profile == ProfileKind::FrictionLimited {
+    // The baseline ramps up from rest as the profile does: a trapezoid (the paper's constant
+    // profile starts at full speed, a step no limit check sees).
+    if matches!(
+        constant.trajectory.profile,
+        ProfileKind::FrictionLimited | ProfileKind::PaperConstant
+    ) {
         constant.trajectory.profile = ProfileKind::Trapezoidal;
     }
     let length = base.reference.path.as_ref().map_or(0.0, |p| p.length_m());

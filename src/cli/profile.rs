@@ -119,13 +119,9 @@ fn run(
             "  constant cruise at the critical speed: none (with this acceleration bound its ramps alone slip, or it never slips)"
         ),
     }
-    let cap = s
-        .trajectory
-        .max_speed_mps
-        .unwrap_or(crate::trajectory::MAX_CRUISE_SPEED_MPS);
     match (r.margin_cruise, r.saved()) {
-        (Some((v, a, t)), Some(_)) if v >= cap - 1e-9 => crate::text::outln!(
-            "  fastest constant cruise within the same limits: its ramps at {a:.3} m/s² meet before any limit binds, {t:.3} s, the profile's own time"
+        (Some((_, a, t)), Some(saved)) if saved.abs() < 5e-4 => crate::text::outln!(
+            "  fastest constant cruise within the same limits (ramps {a:.3} m/s²): {t:.3} s, the profile's own time (no limit but the ramps' binds)"
         ),
         (Some((v, a, t)), Some(saved)) => crate::text::outln!(
             "  fastest constant cruise within the same limits (η ≤ {:.2}): {v:.3} m/s, ramps {a:.3} m/s², {t:.3} s; the profile saves {saved:.3} s ({:.1} %)",

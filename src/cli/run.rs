@@ -146,10 +146,15 @@ fn print_verdict(res: &RunResult) {
         crate::text::outln!("  drive:    {note}");
     }
     crate::text::outln!(
-        "  analytic: peak tau {:.4} / {:.4} N m, max eta {:.4}, {}, critical payload {}",
+        "  analytic: peak tau {:.4} / {:.4} N m, max eta {:.4}{}, {}, critical payload {}",
         a.prediction.peak_tau_nm[0],
         a.prediction.peak_tau_nm[1],
         a.prediction.max_eta,
+        if a.prediction.max_eta == crate::dynamics::LIFTED_WHEEL_ETA {
+            " (a wheel lifted, or unloaded: the value written for it)"
+        } else {
+            ""
+        },
         res.critical.speed_words(),
         res.critical.payload_words()
     );

@@ -1,5 +1,6 @@
-//! Critical no-slip parameters: the cruise speed and payload at which max η reaches 1 (the
-//! critical μ is the friction law's [`FrictionLaw::critical_mu`] of max η).
+//! Critical no-slip parameters: the cruise speed and payload at which max η reaches 1, and the
+//! critical μ, searched ([`critical_mu`]: where the saturation rule holds a wheel at its limit
+//! the utilisations are not ∝ 1/μ).
 //!
 //! The path geometry does not depend on speed, so the speed search samples the geometry once on
 //! a fine arc-length grid and re-times it for each candidate speed.
@@ -234,7 +235,7 @@ impl PayloadLimit {
     /// The finding in words.
     pub fn words(&self) -> String {
         match self {
-            PayloadLimit::SlipsUnloaded => "none: slips without payload".into(),
+            PayloadLimit::SlipsUnloaded => "none: past the friction limit without payload".into(),
             PayloadLimit::Slips { kg } => format!("{kg:.3} kg"),
             PayloadLimit::Refused { beyond_kg, reason } => {
                 format!(
@@ -329,5 +330,40 @@ mod payload_tests {
             critical_payload_kg(refused_beyond(1e9, 1e-3), 100.0),
             PayloadLimit::NoneUpTo { kg: 100.0 }
         );
+    }
+}
+
+#[cfg(test)]
+mod critical_mu_tests {
+    use super::critical_mu;
+    use crate::dynamics::LateralSplit;
+    use crate::friction::FrictionLaw;
+
+    /// Loads 10 and 30 N, a lateral demand of 8 N and no longitudinal force: under the equal
+    /// split η = 4/(10 μ) on the lighter wheel, so μ · max η would give 0.4; the saturation rule
+    /// holds that wheel at its limit and passes the rest on, and the pair holds down to the μ at
+    /// which the two rooms carry 8 N together, μ (10 + 30) = 8: 0.2.
+    #[test]
+    fn a_held_pairs_critical_mu_is_the_pairs_capacity_not_the_scaled_eta() {
+        let max_eta = |mu: f64| {
+            let law = FrictionLaw::from(mu);
+            let (fy, held) = LateralSplit::Equal.share(8.0, [0.0, 0.0], [10.0, 30.0], &law);
+            (0..2)
+                .map(|i| {
+                    if held[i] {
+                        1.0
+                    } else {
+                        law.utilisation(0.0, fy[i], [10.0, 30.0][i])
+                    }
+                })
+                .fold(0.0, f64::max)
+        };
+        let mu = 1.0;
+        assert!((mu * max_eta(mu) - 0.4).abs() < 1e-12);
+        let c = critical_mu(max_eta, mu).unwrap();
+        assert!((c - 0.2).abs() <= 1e-6, "{c}");
+        assert!(max_eta(c) <= 1.0, "the answer holds");
+        assert!(max_eta(c - 1e-5) > 1.0, "and is the smallest that does");
+        assert_eq!(critical_mu(|_| f64::INFINITY, mu), None);
     }
 }

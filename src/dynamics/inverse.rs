@@ -62,9 +62,9 @@ pub struct DynSample {
 }
 
 /// The η [`predict`] gives a driving wheel whose normal load is zero or below (the no-slip
-/// motion lifts it, and |F| / (μN) is undefined), or whose load is so small that its η would
-/// pass this value (a wheel about to lift): ten times the limit, so it counts as slip and
-/// every output stays a finite number. A solved sample ([`solve_sample`]) keeps the
+/// motion lifts it, and |F| / (μN) is undefined), or whose load is below
+/// [`UNLOADED_FRACTION`] of its static load with an η past this value (a wheel about to lift):
+/// ten times the limit, so it counts as slip and every output stays a finite number. A solved sample ([`solve_sample`]) keeps the
 /// friction law's ∞.
 pub const LIFTED_WHEEL_ETA: f64 = 10.0;
 
@@ -114,6 +114,9 @@ impl SlipRule {
             .max(self.fraction_of_speed * v_mps.abs())
     }
 }
+
+/// The fraction of a wheel's static load below which a wheel is unloaded (about to lift).
+pub const UNLOADED_FRACTION: f64 = 0.01;
 
 /// The analytic prediction over a whole reference.
 #[derive(Debug, Clone)]
@@ -260,6 +263,8 @@ pub(crate) struct Predictor<'a> {
     opts: &'a ModelOptions,
     law: FrictionLaw,
     rule: SlipRule,
+    /// Each wheel's static load, N.
+    static_n: [f64; 2],
     kept: Vec<DynSample>,
     slip: [IntervalTracker<()>; 2],
     /// Each wheel's predicted slide speed built up so far (along, across), m/s, and the last
@@ -289,6 +294,10 @@ impl<'a> Predictor<'a> {
             opts,
             law,
             rule,
+            static_n: {
+                let n = normal_loads(p, 0.0, 0.0, 0.0, 0.0).normal_n;
+                [n[0], n[1]]
+            },
             kept: Vec::new(),
             slip: [
                 IntervalTracker::new(rule.min_duration_s),
@@ -312,8 +321,14 @@ impl<'a> Predictor<'a> {
         let mut d = solve_sample(self.p, self.opts, self.law, s);
         for w in 0..2 {
             // A load falling to zero before the wheel lifts sends |F| / (μN) to any size
-            // (6349 on a tipping launch): past the lifted value it is written as lifted.
-            if d.normal_n[w] <= 0.0 || d.eta[w].is_nan() || d.eta[w] > LIFTED_WHEEL_ETA {
+            // (6349 on a tipping launch): below [`UNLOADED_FRACTION`] of its static load, a
+            // wheel past the lifted value is written as lifted. A loaded wheel keeps its η,
+            // however far over its limit.
+            let unloaded = d.normal_n[w] < UNLOADED_FRACTION * self.static_n[w];
+            if d.normal_n[w] <= 0.0
+                || d.eta[w].is_nan()
+                || (unloaded && d.eta[w] > LIFTED_WHEEL_ETA)
+            {
                 d.eta[w] = LIFTED_WHEEL_ETA;
             }
         }

@@ -56,13 +56,15 @@ impl LateralSplit {
     /// - When the rule's share would take one wheel past its room while the other has room, the
     ///   saturated wheel holds at its limit (η = 1) and the other takes the rest.
     /// - Beyond both rooms together the axle slides: the wheels share the force in proportion to
-    ///   their rooms, so both are over their limit by the same factor (continuous with the rule
-    ///   above at the pair's capacity, where each wheel is exactly at its limit).
+    ///   their rooms (with no longitudinal force, both are then over their limit by the same
+    ///   factor; continuous with the rule above at the pair's capacity, where each wheel is
+    ///   exactly at its limit).
     ///
     /// A wheel whose longitudinal force alone reaches its limit has no lateral room: it spins
     /// or locks, its friction lies along its slide, and the other wheel takes the lateral force
-    /// (the engine shows this split: docs/findings.md). With a load of zero or less on either
-    /// wheel, or no room on both, the rule's share stands and nothing is held.
+    /// (the engine shows this split, though its spinning wheel keeps a little lateral force:
+    /// docs/physics.md). With a load of zero or less on either wheel, or no room on both
+    /// (both spin), the rule's share stands and nothing is held.
     pub fn share(
         self,
         fy_n: f64,

@@ -135,11 +135,13 @@ fn summary_json(res: &RunResult) -> Value {
                     .critical
                     .speed_mps
                     .map(|v| s.trajectory.path_profile(length, v).duration_s());
+                // The constant cruise at the critical speed keeps η ≤ 1, not the profile's bound:
+                // its time is given, no saving against it (`cosim profile` measures the saving
+                // against the fastest cruise within the same limits).
                 json!({
                     "eta_max": f.eta_max,
                     "duration_s": f.duration_s(),
                     "constant_at_critical_duration_s": at_critical,
-                    "time_saved_vs_critical_s": at_critical.map(|c| c - f.duration_s()),
                 })
             }),
             "friction_limited": a.fastest.as_ref().map(|f| json!({

@@ -6,6 +6,11 @@ fn json(path: &std::path::Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
 
+/// The paper path's fastest profile: at 1× engine and model hold; at 1.15× both slip, but the
+/// model's first slip (a slide it predicts on the right wheel from s = 0.44 m, where it gives the
+/// left wheel, spinning, no lateral room) comes 0.8 m before the engine's (whose spinning wheel
+/// keeps 1.6–2 N across, and whose right wheel stays at its limit below the slip threshold):
+/// NOT CONFIRMED, exit 1, the line naming the first onsets and the windows.
 #[test]
 fn the_paper_paths_fastest_profile_holds_in_the_engine_and_slips_above_it_where_friction_binds() {
     let out = scratch("profile_paper").join("out");
@@ -13,22 +18,28 @@ fn the_paper_paths_fastest_profile_holds_in_the_engine_and_slips_above_it_where_
         &["profile", "scenarios/paper_fastest.toml", "--out", s(&out)],
         &root(),
     );
-    assert!(o.status.success(), "{}{}", stdout(&o), stderr(&o));
-    assert!(stdout(&o).contains("CONFIRMED"), "{}", stdout(&o));
+    assert_eq!(o.status.code(), Some(1), "{}{}", stdout(&o), stderr(&o));
+    assert!(
+        stdout(&o).contains("NOT CONFIRMED: at 1.15x both slip, but their first onsets lie")
+            && stdout(&o).contains("windows 0.25 m and 0.2 s"),
+        "{}",
+        stdout(&o)
+    );
     let j = json(&out.join("profile.json"));
     let checks = j["engine_checks"].as_array().unwrap();
     assert_eq!(checks[0]["scale"], 1.0);
     assert_eq!(checks[0]["engine_slips"], false, "{j}");
     assert!(checks[1]["scale"].as_f64().unwrap() > 1.0);
     assert_eq!(checks[1]["engine_slips"], true, "{j}");
-    // The engine's first slip begins where the model predicts one (within the window), and
-    // the model predicts slip at 1.15x too: agreement, not just slip.
+    // Agreement at 1x; at 1.15x both slip and the first onsets are compared, s and t.
+    assert!(checks[0]["disagreement"].is_null(), "{j}");
     assert_eq!(checks[1]["model_slips"], true, "{j}");
     assert!(
-        checks[1]["onset_difference_m"].as_f64().unwrap() <= 0.25,
+        checks[1]["onset_difference_m"].as_f64().unwrap() > 0.25
+            && checks[1]["onset_difference_s"].as_f64().unwrap() > 0.2,
         "{j}"
     );
-    assert!(checks[1]["disagreement"].is_null(), "{j}");
+    assert!(checks[1]["disagreement"].is_string(), "{j}");
     // Faster than the fastest constant cruise within the same limits (like for like).
     assert!(
         j["time_saved_vs_margin_cruise_s"].as_f64().unwrap() > 0.0,
@@ -196,7 +207,7 @@ fn a_short_straight_has_a_profile_and_profile_takes_package_paths() {
     let closed = 2.0 * (1.05f64 / 0.5).sqrt();
     let t = j["duration_s"].as_f64().unwrap();
     assert!((t - closed).abs() < 1e-3 * closed, "{t} s vs {closed} s");
-    for sc in ["paper", "s_bend_slip", "paper_fastest"] {
+    for sc in ["paper", "s_bend_slip"] {
         let out = dir.join(sc);
         let o = cosim(
             &["profile", &format!("scenarios/{sc}.toml"), "--out", s(&out)],

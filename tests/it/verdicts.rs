@@ -295,10 +295,12 @@ fn the_profile_and_the_critical_speed_say_what_they_found() {
     let out = run(&dir, &ramp, &["--allow-slip"]);
     let text = stdout(&out);
     assert!(
-        text.contains("the acceleration limit alone slips (η 1.07 on the braking ramp)")
+        text.contains(
+            "the acceleration limit alone passes the friction limit (η 1.07 on the braking ramp)"
+        )
             && !text.contains("critical speed 0.000")
             // A payload search on a path that slips with none (issue 34).
-            && text.contains("critical payload none: slips without payload")
+            && text.contains("critical payload none: past the friction limit without payload")
             && !text.contains("0.000 kg"),
         "{text}"
     );
