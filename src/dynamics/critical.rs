@@ -46,10 +46,17 @@ pub fn profile_table(reference: &Reference, ds_m: f64) -> Vec<[f64; 3]> {
         return table;
     };
     let knots = path.knots();
+    let uniform = table.len();
     for u in knots.iter().skip(1).take(knots.len().saturating_sub(2)) {
         let s_k = path.arc_length_at(*u);
         for s in [s_k - KNOT_SIDE_M, s_k + KNOT_SIDE_M] {
-            if s > 0.0 && s < path.length_m() && table.iter().all(|r| (r[0] - s).abs() > 1e-9) {
+            // The uniform points are sorted: a binary search finds one already there.
+            let i = table[..uniform].partition_point(|r| r[0] < s);
+            let taken = [i.checked_sub(1), Some(i)]
+                .into_iter()
+                .flatten()
+                .any(|j| table.get(j).is_some_and(|r| (r[0] - s).abs() <= 1e-9));
+            if s > 0.0 && s < path.length_m() && !taken {
                 let g = path.point_at(s);
                 table.push([s, g.curvature_1pm, g.curvature_rate_1pm2]);
             }

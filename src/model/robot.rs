@@ -601,15 +601,22 @@ impl DdmrParams {
         moment_x_n_m: f64,
         moment_y_n_m: f64,
     ) -> [f64; super::MAX_SUPPORTS] {
+        // On the stack: the model asks this at every sample of every search.
         let l = self.half_track_m;
-        let points: Vec<[f64; 2]> = [[0.0, l], [0.0, -l]]
-            .into_iter()
-            .chain(self.caster_contacts_m.as_slice().iter().copied())
-            .collect();
-        let s = self.caster_contacts_m.stiffness_ratio();
-        let stiffness: Vec<f64> = (0..points.len())
-            .map(|k| if k < 2 { 1.0 } else { s })
-            .collect();
-        split_loads(&points, &stiffness, force_n, moment_x_n_m, moment_y_n_m)
+        let casters = self.caster_contacts_m.as_slice();
+        let n = 2 + casters.len();
+        let mut points = [[0.0; 2]; super::MAX_SUPPORTS];
+        points[0] = [0.0, l];
+        points[1] = [0.0, -l];
+        points[2..n].copy_from_slice(casters);
+        let mut stiffness = [self.caster_contacts_m.stiffness_ratio(); super::MAX_SUPPORTS];
+        stiffness[..2].fill(1.0);
+        split_loads(
+            &points[..n],
+            &stiffness[..n],
+            force_n,
+            moment_x_n_m,
+            moment_y_n_m,
+        )
     }
 }
