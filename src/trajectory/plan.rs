@@ -320,9 +320,10 @@ impl Plan {
     }
 
     /// The first pose where the plan drives backwards, and the evidence: a negative `v_mps`,
-    /// or a heading that points against the motion (more than 120° between them) to the next
-    /// pose at least [`REVERSAL_BASE_M`] away, so that a logged robot standing still in its
-    /// own noise is not called reversing (a pose's heading is only evidence where it is given).
+    /// or headings at both ends that point against the motion (more than 120° between them) to
+    /// the next pose at least [`REVERSAL_BASE_M`] away, so that a logged robot standing still in
+    /// its own noise, or turning on the spot, is not called reversing (a pose's heading is only
+    /// evidence where it is given).
     fn reversing_at(&self) -> Option<(usize, String)> {
         if let Some(v) = &self.v_mps
             && let Some(i) = v.iter().position(|v| *v < -STILL)
@@ -344,7 +345,9 @@ impl Plan {
                 break;
             }
             let motion = (self.y_m[j] - self.y_m[i]).atan2(self.x_m[j] - self.x_m[i]);
-            if (th_i - motion).cos() < -0.5 {
+            // Both ends' headings against the motion: a pivot turn in place (the heading
+            // swinging round before the robot drives off) is not a reversal.
+            if (th_i - motion).cos() < -0.5 && (th[j] - motion).cos() < -0.5 {
                 return Some((
                     i,
                     format!(
