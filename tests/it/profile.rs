@@ -33,6 +33,11 @@ fn the_paper_paths_fastest_profile_holds_in_the_engine_and_slips_above_it_where_
     assert_eq!(checks[1]["engine_slips"], true, "{j}");
     // Agreement at 1x; at 1.15x both slip and the first onsets are compared, s and t.
     assert!(checks[0]["disagreement"].is_null(), "{j}");
+    // η ≤ bound + 0.001 on the sampled reference at 1×.
+    assert!(
+        checks[0]["model_max_eta"].as_f64().unwrap() <= 0.9 + 1e-3,
+        "{j}"
+    );
     assert_eq!(checks[1]["model_slips"], true, "{j}");
     assert!(
         checks[1]["onset_difference_m"].as_f64().unwrap() > 0.25
@@ -220,5 +225,9 @@ fn a_short_straight_has_a_profile_and_profile_takes_package_paths() {
             "{sc}: {j}"
         );
         assert!(stdout(&o).contains("CONFIRMED: the engine does what the model predicts"));
+        // η ≤ bound + 0.001 on the sampled reference at 1× (every 1 ms of the run), not only
+        // at the profile's grid points.
+        let sampled = j["engine_checks"][0]["model_max_eta"].as_f64().unwrap();
+        assert!(sampled <= 0.9 + 1e-3, "{sc}: sampled max η {sampled}");
     }
 }
