@@ -166,7 +166,7 @@ pub(crate) fn measure(file: &Path, s: &Scenario, out: &Path) -> Result<Figures> 
     let (sweep, sweep_slip_count) = median_of(LONG_REPEATS, || sweep(s));
     let folder = file.parent().unwrap_or(Path::new("."));
     let suite = load_all(&scenarios_in(folder)?)?;
-    let (check, _) = median_of(LONG_REPEATS, || check_all(&suite).len());
+    let (check, _) = median_of(LONG_REPEATS, || check_all(&suite, None).len());
     Ok(Figures {
         build_s: build.wall_s,
         samples,

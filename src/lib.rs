@@ -20,7 +20,7 @@
 //! ([`model::load_robot`], [`trajectory::build_reference`], [`dynamics::predict`],
 //! [`engine::run`]). Everything else is crate-private: the TOML reader (`config`), the
 //! findings document (`findings`), the command logic under the CLI (`sweep`: a parameter grid,
-//! its CSV and plots; `suite`: many scenarios checked at once; `inspect`: a robot's parameters
+//! its CSV and plots; `suite`: many scenarios checked at once; `cache`: its verdict cache; `inspect`: a robot's parameters
 //! against the engine's view of them; `bench`: the speed figures), the operating-system calls
 //! (`os`, the only libc user), the finiteness check (`finite`) and the small series helpers
 //! (`series`).
@@ -28,6 +28,7 @@
 pub(crate) mod backend;
 pub mod bag;
 pub(crate) mod bench;
+pub(crate) mod cache;
 pub mod cli;
 pub mod compare;
 pub(crate) mod config;

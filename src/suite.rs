@@ -1,7 +1,9 @@
 //! A suite of scenarios checked together (`cosim check`, `cosim bench`): the scenario files a
 //! list of files and folders stands for, loaded before anything runs; every scenario's verdict
-//! on all cores, the longest first, each distinct reference built once; the tally; and the
-//! suite's reports (`check.json`, `junit.xml`).
+//! on all cores, the longest first, each distinct reference built once, or taken from the
+//! verdict cache ([`crate::cache`]) when nothing it reads changed; the tally; and the suite's
+//! reports (`check.json`, `junit.xml`), written from what is [`Reported`] of each verdict,
+//! fresh or cached alike.
 
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
@@ -9,6 +11,8 @@ use std::sync::OnceLock;
 use rayon::prelude::*;
 use serde_json::json;
 
+use crate::cache::VerdictCache;
+use crate::compare::{Gate, Question};
 use crate::error::{Error, Result};
 use crate::output::OutDir;
 use crate::pipeline::{BuiltReference, Verdict, verdict_with};
@@ -59,23 +63,149 @@ pub(crate) fn load_all(files: &[PathBuf]) -> Result<Vec<Scenario>> {
     files.iter().map(|f| Scenario::load(f)).collect()
 }
 
+/// What `check` reports of one scenario's verdict: everything its table, `check.json`,
+/// `junit.xml`, `--summary-md` and `timings.json` say, and all that a cache entry keeps.
+#[derive(Debug, Clone)]
+pub(crate) struct Reported {
+    /// The scenario's name.
+    pub(crate) name: String,
+    /// The path's verdict in one line.
+    pub(crate) headline: String,
+    /// The path's outcome in one word (`HOLDS`, `SLIPS`, ...).
+    pub(crate) outcome: String,
+    /// The agreement's verdict in words.
+    pub(crate) agreement: String,
+    /// Every agreement gate holds.
+    pub(crate) agree: bool,
+    /// Every gate holds.
+    pub(crate) pass: bool,
+    /// Every path gate holds.
+    pub(crate) path_pass: bool,
+    /// The gates.
+    pub(crate) gates: Vec<Gate>,
+    /// Wall time of the run that gave the verdict, s (for a cached one: of the run stored).
+    pub(crate) wall_s: f64,
+}
+
+impl Reported {
+    /// What is reported of the verdict `v` of `s`.
+    fn of(s: &Scenario, v: &Verdict) -> Reported {
+        let c = &v.comparison;
+        Reported {
+            name: s.name.clone(),
+            headline: c.path.headline(None),
+            outcome: c.path.outcome.word().to_string(),
+            agreement: c.agreement_words(),
+            agree: c.agree,
+            pass: c.pass,
+            path_pass: c.path_pass(),
+            gates: c.gates.clone(),
+            wall_s: v.total_wall_s,
+        }
+    }
+
+    /// The cache's payload: JSON, each number as the bits of its `f64` (exact both ways).
+    fn to_payload(&self) -> String {
+        let gates: Vec<serde_json::Value> = self
+            .gates
+            .iter()
+            .map(|g| {
+                json!({
+                    "question": g.question.word(),
+                    "metric": g.metric,
+                    "value_bits": g.value.to_bits(),
+                    "limit": g.limit,
+                    "pass": g.pass,
+                })
+            })
+            .collect();
+        let v = json!({
+            "name": self.name,
+            "headline": self.headline,
+            "outcome": self.outcome,
+            "agreement": self.agreement,
+            "agree": self.agree,
+            "pass": self.pass,
+            "path_pass": self.path_pass,
+            "gates": gates,
+            "wall_s_bits": self.wall_s.to_bits(),
+        });
+        serde_json::to_string(&v).expect("plain data") + "\n"
+    }
+
+    /// [`Reported::to_payload`] read back; `None` for anything else.
+    fn from_payload(payload: &str) -> Option<Reported> {
+        let v: serde_json::Value = serde_json::from_str(payload).ok()?;
+        let text = |v: &serde_json::Value, k: &str| v.get(k)?.as_str().map(str::to_string);
+        let flag = |v: &serde_json::Value, k: &str| v.get(k)?.as_bool();
+        let number = |v: &serde_json::Value, k: &str| v.get(k)?.as_u64().map(f64::from_bits);
+        let gates = v
+            .get("gates")?
+            .as_array()?
+            .iter()
+            .map(|g| {
+                Some(Gate {
+                    question: match g.get("question")?.as_str()? {
+                        "path" => Question::Path,
+                        "agreement" => Question::Agreement,
+                        _ => return None,
+                    },
+                    metric: text(g, "metric")?,
+                    value: number(g, "value_bits")?,
+                    limit: text(g, "limit")?,
+                    pass: flag(g, "pass")?,
+                })
+            })
+            .collect::<Option<Vec<Gate>>>()?;
+        Some(Reported {
+            name: text(&v, "name")?,
+            headline: text(&v, "headline")?,
+            outcome: text(&v, "outcome")?,
+            agreement: text(&v, "agreement")?,
+            agree: flag(&v, "agree")?,
+            pass: flag(&v, "pass")?,
+            path_pass: flag(&v, "path_pass")?,
+            gates,
+            wall_s: number(&v, "wall_s_bits")?,
+        })
+    }
+}
+
+/// A scenario that ran, or whose verdict came from the cache.
+#[derive(Debug)]
+pub(crate) struct Ran<'a> {
+    /// The scenario.
+    pub(crate) scenario: &'a Scenario,
+    /// What is reported of its verdict.
+    pub(crate) reported: Reported,
+    /// The whole verdict, when it ran here (`None`: taken from the cache).
+    pub(crate) verdict: Option<Verdict>,
+}
+
+impl Ran<'_> {
+    /// Whether the verdict came from the cache.
+    pub(crate) fn cached(&self) -> bool {
+        self.verdict.is_none()
+    }
+}
+
 /// One checked scenario: its file and its verdict (or the error it ended with).
-pub(crate) type Checked<'a> = (
-    PathBuf,
-    std::result::Result<(&'a Scenario, Verdict), String>,
-);
+pub(crate) type Checked<'a> = (PathBuf, std::result::Result<Ran<'a>, String>);
 
 /// The JUnit cases of a check's results.
 fn junit_cases<'a>(results: &'a [Checked<'a>]) -> Vec<JunitCase<'a>> {
     results
         .iter()
         .map(|(path, r)| match r {
-            Ok((s, res)) => JunitCase::Gates {
-                scenario: &s.name,
-                path: res.comparison.path.headline(None),
-                path_pass: res.comparison.path_pass(),
-                gates: &res.comparison.gates,
-            },
+            Ok(ran) => {
+                let res = &ran.reported;
+                JunitCase::Gates {
+                    scenario: &res.name,
+                    path: res.headline.clone(),
+                    path_pass: res.path_pass,
+                    gates: &res.gates,
+                }
+            }
             Err(e) => JunitCase::Error {
                 file: path.display().to_string(),
                 message: e,
@@ -135,10 +265,27 @@ fn estimated_steps(s: &Scenario) -> f64 {
 }
 
 /// Runs every scenario on all cores, the longest first (by engine steps), and returns the
-/// verdicts in the scenarios' order.
-pub(crate) fn check_all(scenarios: &[Scenario]) -> Vec<Checked<'_>> {
+/// verdicts in the scenarios' order. With a `cache`, a scenario whose key has a whole entry
+/// there is not run (its verdict is the entry's), and each verdict that ran is stored under its
+/// key; an error is never stored.
+pub(crate) fn check_all<'a>(
+    scenarios: &'a [Scenario],
+    cache: Option<&VerdictCache>,
+) -> Vec<Checked<'a>> {
+    let keys: Vec<Option<String>> = scenarios
+        .par_iter()
+        .map(|s| cache.and_then(|c| c.key(s)))
+        .collect();
+    let hits: Vec<Option<Reported>> = keys
+        .iter()
+        .zip(scenarios)
+        .map(|(k, s)| {
+            let hit = Reported::from_payload(&cache?.load(k.as_deref()?)?)?;
+            (hit.name == s.name).then_some(hit)
+        })
+        .collect();
     let shared = SharedReferences::of(scenarios);
-    let mut order: Vec<usize> = (0..scenarios.len()).collect();
+    let mut order: Vec<usize> = (0..scenarios.len()).filter(|&i| hits[i].is_none()).collect();
     let steps: Vec<f64> = scenarios.iter().map(estimated_steps).collect();
     order.sort_by(|&i, &j| steps[j].total_cmp(&steps[i]));
     let mut done: Vec<(usize, Checked)> = order
@@ -147,11 +294,34 @@ pub(crate) fn check_all(scenarios: &[Scenario]) -> Vec<Checked<'_>> {
         .map(|&i| {
             let s = &scenarios[i];
             let r = verdict_with(s, shared.reference(i))
-                .and_then(|v| check_finite_verdict(s, &v).map(|()| (s, v)))
+                .and_then(|v| check_finite_verdict(s, &v).map(|()| v))
+                .map(|v| Ran {
+                    scenario: s,
+                    reported: Reported::of(s, &v),
+                    verdict: Some(v),
+                })
                 .map_err(|e| format!("{e:#}"));
             (i, (s.path.clone(), r))
         })
         .collect();
+    if let Some(cache) = cache {
+        let fresh: Vec<(String, String)> = done
+            .iter()
+            .filter_map(|(i, (_, r))| Some((keys[*i].clone()?, r.as_ref().ok()?.reported.to_payload())))
+            .collect();
+        cache.store(&fresh);
+    }
+    for (i, hit) in hits.into_iter().enumerate() {
+        if let Some(reported) = hit {
+            let s = &scenarios[i];
+            let ran = Ran {
+                scenario: s,
+                reported,
+                verdict: None,
+            };
+            done.push((i, (s.path.clone(), Ok(ran))));
+        }
+    }
     done.sort_by_key(|(i, _)| *i);
     done.into_iter().map(|(_, c)| c).collect()
 }
@@ -171,7 +341,7 @@ impl Tally {
         Tally::of_outcomes(
             results
                 .iter()
-                .map(|(_, r)| r.as_ref().ok().map(|(_, v)| v.comparison.pass)),
+                .map(|(_, r)| r.as_ref().ok().map(|ran| ran.reported.pass)),
         )
     }
 
@@ -214,8 +384,8 @@ pub(crate) fn summary_md(results: &[Checked<'_>]) -> String {
     );
     for (path, r) in results {
         let row = match r {
-            Ok((s, res)) => {
-                let c = &res.comparison;
+            Ok(ran) => {
+                let c = &ran.reported;
                 let failed: Vec<String> = c
                     .gates
                     .iter()
@@ -224,8 +394,8 @@ pub(crate) fn summary_md(results: &[Checked<'_>]) -> String {
                     .collect();
                 format!(
                     "| {} | {} | {} | {} | {} |",
-                    cell(&s.name),
-                    c.path.outcome.word(),
+                    cell(&c.name),
+                    c.outcome,
                     if c.agree { "AGREE" } else { "DISAGREE" },
                     if c.pass { "pass" } else { "**diverged**" },
                     failed.join("; ")
@@ -252,12 +422,19 @@ pub(crate) fn summary_md(results: &[Checked<'_>]) -> String {
     md
 }
 
-/// `timings.json` of a check: its wall time and each scenario's.
+/// `timings.json` of a check: its wall time and each scenario's (for a cached verdict, the
+/// stored run's, marked `cached`).
 fn timings_json(results: &[Checked<'_>], wall_s: f64) -> String {
     let scenarios: Vec<serde_json::Value> = results
         .iter()
         .filter_map(|(_, r)| r.as_ref().ok())
-        .map(|(s, res)| json!({ "scenario": s.name, "wall_s": res.total_wall_s }))
+        .map(|ran| {
+            json!({
+                "scenario": ran.reported.name,
+                "wall_s": ran.reported.wall_s,
+                "cached": ran.cached(),
+            })
+        })
         .collect();
     let t = json!({ "wall_s": wall_s, "scenarios": scenarios });
     serde_json::to_string_pretty(&t).expect("plain data") + "\n"
@@ -300,12 +477,12 @@ pub(crate) fn check_json(results: &[Checked<'_>]) -> String {
     let report: Vec<Entry> = results
         .iter()
         .map(|(path, r)| match r {
-            Ok((s, res)) => {
-                let c = &res.comparison;
+            Ok(ran) => {
+                let c = &ran.reported;
                 Entry::Ran(CheckEntry {
-                    scenario: &s.name,
-                    path: c.path.headline(None),
-                    agreement: c.agreement_words(),
+                    scenario: &c.name,
+                    path: c.headline.clone(),
+                    agreement: c.agreement.clone(),
                     file: path.display().to_string(),
                     pass: c.pass,
                     gates: &c.gates,

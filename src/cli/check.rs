@@ -1,9 +1,11 @@
-//! `cosim check [SCENARIO...]`: run each scenario ([`crate::suite`]), apply its tolerances,
+//! `cosim check [SCENARIO...]`: run each scenario ([`crate::suite`]), or take its verdict from
+//! the verdict cache ([`crate::cache`]) when nothing it reads changed, apply its tolerances,
 //! report, exit 1 on any divergence.
 
 use std::path::{Path, PathBuf};
 
 use super::{Force, Outcome, gate_columns};
+use crate::cache::VerdictCache;
 use crate::error::Result;
 use crate::output::{AppendFile, Mode, OutDir};
 use crate::suite::{
@@ -28,6 +30,15 @@ pub(super) struct CheckCommand {
     force: Force,
     #[command(flatten)]
     confirm: super::confirm::ConfirmFlag,
+    /// The verdict cache: a folder of the verdicts of earlier checks (default: `cache` in
+    /// `--out`), each keyed on the bytes of every file its scenario reads, cosim's build and
+    /// the options that change a verdict. A scenario whose key is there is not run (its row says
+    /// `cached`); a CI cache step can keep the folder between jobs. Not used with `--confirm`.
+    #[arg(long, value_name = "DIR")]
+    cache: Option<PathBuf>,
+    /// Run every scenario: the verdict cache is neither read nor written.
+    #[arg(long, conflicts_with = "cache")]
+    no_cache: bool,
 }
 
 impl CheckCommand {
@@ -53,9 +64,30 @@ impl CheckCommand {
             .as_deref()
             .map(|p| AppendFile::check(p, &inputs))
             .transpose()?;
+        let cache = if self.no_cache || self.confirm.confirm {
+            None
+        } else {
+            let dir = self.cache.clone().unwrap_or_else(|| self.out.join("cache"));
+            // The options that change a verdict: `--allow-slip` (also in each loaded scenario's
+            // `[expect]`, which the key holds whole).
+            let options = format!("allow_slip={}", self.allow.allow_slip);
+            VerdictCache::open(&dir, self.force.force, &inputs, options)?
+        };
         let clock = std::time::Instant::now();
-        let results = check_all(&scenarios);
+        let results = check_all(&scenarios, cache.as_ref());
         print_results(&results);
+        if let Some(cache) = &cache {
+            let cached = results
+                .iter()
+                .filter(|(_, r)| r.as_ref().is_ok_and(|ran| ran.cached()))
+                .count();
+            println!(
+                "cache: {cached} of {} verdicts taken from {} (nothing they read changed), {} run",
+                results.len(),
+                cache.shown().display(),
+                results.len() - cached
+            );
+        }
         let tally = Tally::of(&results);
         let engines_agree = !self.confirm.confirm || super::confirm::confirm_all(out, &results)?;
         write_reports(out, &results, clock.elapsed().as_secs_f64())?;
@@ -85,24 +117,29 @@ impl CheckCommand {
     }
 }
 
-/// Prints each scenario's verdict and gates (or its error).
+/// Prints each scenario's verdict and gates (or its error); a verdict from the cache says
+/// `cached` where a run gives its wall time.
 fn print_results(results: &[Checked<'_>]) {
     for (path, r) in results {
         match r {
-            Ok((s, res)) => {
-                let c = &res.comparison;
+            Ok(ran) => {
+                let c = &ran.reported;
                 println!(
-                    "{:<28} {}  {}; {}  ({:.1} s)",
-                    s.name,
+                    "{:<28} {}  {}; {}  ({})",
+                    c.name,
                     if c.pass { "PASS" } else { "DIVERGED" },
-                    c.path.headline(None),
-                    c.agreement_words(),
-                    res.total_wall_s
+                    c.headline,
+                    c.agreement,
+                    if ran.cached() {
+                        "cached".to_string()
+                    } else {
+                        format!("{:.1} s", c.wall_s)
+                    }
                 );
                 for g in &c.gates {
                     println!(
                         "  {:<28} {:<9} {}",
-                        s.name,
+                        c.name,
                         g.question.word(),
                         gate_columns(g, 30)
                     );

@@ -91,7 +91,8 @@ pub(super) fn print(name: &str, c: &Confirmation) {
     }
 }
 
-/// `check --confirm`: every scenario that ran is run on the other engine too and confirmed;
+/// `check --confirm`: every scenario that ran is run on the other engine too and confirmed (a
+/// check with `--confirm` uses no verdict cache, so every scenario ran);
 /// prints each confirmation, writes them all to `confirm.json` in `out`, and says whether the
 /// engines agree on every scenario (a scenario the other engine could not run disagrees, with
 /// its error).
@@ -104,6 +105,7 @@ pub(super) fn confirm_all(
         .par_iter()
         .with_max_len(1)
         .filter_map(|(_, r)| r.as_ref().ok())
+        .filter_map(|ran| Some((ran.scenario, ran.verdict.as_ref()?)))
         .map(|(s, v)| {
             let c =
                 confirm_run(s, &v.analytic, &v.engine, &v.comparison).map_err(|e| format!("{e:#}"));

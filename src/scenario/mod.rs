@@ -694,13 +694,17 @@ impl Scenario {
         Ok(())
     }
 
-    /// The files the scenario reads: itself, the URDF, the meshes it names and the load-cell
-    /// data (if any).
+    /// The files the scenario reads: itself, the robot file (URDF or xacro source), the meshes
+    /// it names, the load-cell data, the plan file (CSV or bag) and the `[drive] controller`
+    /// file (each if any). The files a xacro source includes are not listed: their expansion is
+    /// in [`Robot::expanded_urdf`].
     pub fn input_files(&self) -> Vec<PathBuf> {
         let mut v = vec![self.path.clone(), self.urdf_robot.source.clone()];
         v.extend(self.load_cell_path.clone());
         v.extend(self.trajectory.plan.as_ref().map(|p| p.file.clone()));
         v.extend(self.urdf_robot.mesh_files.iter().cloned());
+        let dir = self.path.parent().unwrap_or(Path::new("."));
+        v.extend(self.drive.controller.as_ref().map(|c| dir.join(c)));
         v
     }
 

@@ -27,7 +27,7 @@ const FLOORS: &[&[&str]] = &[
     &["pipeline"],
     &["record"],
     &["report"],
-    &["profile", "inspect", "suite", "sweep", "findings", "bench"],
+    &["profile", "inspect", "suite", "cache", "sweep", "findings", "bench"],
     &["cli"],
 ];
 
