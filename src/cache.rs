@@ -67,7 +67,9 @@ impl Hash128 {
         let w1 = u64::from_le_bytes(b[8..16].try_into().expect("8 bytes"));
         let [a, c] = &mut self.lanes;
         *a = (*a ^ w0).wrapping_mul(M0).rotate_left(29);
-        *c = (*c ^ w1 ^ w0.rotate_left(17)).wrapping_mul(M1).rotate_left(31);
+        *c = (*c ^ w1 ^ w0.rotate_left(17))
+            .wrapping_mul(M1)
+            .rotate_left(31);
     }
 
     /// Hashes `bytes` after what was hashed before.
@@ -125,7 +127,8 @@ pub(crate) fn hash_hex(bytes: &[u8]) -> String {
 
 /// The running executable's identity for the key: version, features and the hash of its bytes.
 fn build_id() -> std::result::Result<String, String> {
-    let exe = std::env::current_exe().map_err(|e| format!("cannot locate cosim's executable: {e}"))?;
+    let exe =
+        std::env::current_exe().map_err(|e| format!("cannot locate cosim's executable: {e}"))?;
     let bytes = std::fs::read(&exe).map_err(|e| format!("cannot read {}: {e}", exe.display()))?;
     Ok(format!(
         "cosim {} features record={} mujoco={} executable {}",
@@ -167,7 +170,9 @@ impl VerdictCache {
         let unusable = |why: String| {
             Error::write(
                 dir,
-                format!("the cache folder is unusable: {why}; choose another --cache, or pass --no-cache"),
+                format!(
+                    "the cache folder is unusable: {why}; choose another --cache, or pass --no-cache"
+                ),
             )
         };
         let out = OutDir::check(dir, Mode::Add, force, inputs)?;

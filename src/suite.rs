@@ -285,7 +285,9 @@ pub(crate) fn check_all<'a>(
         })
         .collect();
     let shared = SharedReferences::of(scenarios);
-    let mut order: Vec<usize> = (0..scenarios.len()).filter(|&i| hits[i].is_none()).collect();
+    let mut order: Vec<usize> = (0..scenarios.len())
+        .filter(|&i| hits[i].is_none())
+        .collect();
     let steps: Vec<f64> = scenarios.iter().map(estimated_steps).collect();
     order.sort_by(|&i, &j| steps[j].total_cmp(&steps[i]));
     let mut done: Vec<(usize, Checked)> = order
@@ -307,7 +309,9 @@ pub(crate) fn check_all<'a>(
     if let Some(cache) = cache {
         let fresh: Vec<(String, String)> = done
             .iter()
-            .filter_map(|(i, (_, r))| Some((keys[*i].clone()?, r.as_ref().ok()?.reported.to_payload())))
+            .filter_map(|(i, (_, r))| {
+                Some((keys[*i].clone()?, r.as_ref().ok()?.reported.to_payload()))
+            })
             .collect();
         cache.store(&fresh);
     }

@@ -27,7 +27,9 @@ const FLOORS: &[&[&str]] = &[
     &["pipeline"],
     &["record"],
     &["report"],
-    &["profile", "inspect", "suite", "cache", "sweep", "findings", "bench"],
+    &[
+        "profile", "inspect", "suite", "cache", "sweep", "findings", "bench",
+    ],
     &["cli"],
 ];
 

@@ -1,5 +1,6 @@
 //! cosim's integration tests: one binary (see Cargo.toml `[[test]]`).
 
+mod cache;
 mod ci_templates;
 mod common;
 mod drive;
