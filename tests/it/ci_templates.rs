@@ -142,6 +142,26 @@ fn the_ci_templates_steps_run_on_a_copy_of_the_repository() {
     assert!(
         dir.join("out/cosim/junit.xml").is_file() && dir.join("out/cosim/check.json").is_file()
     );
+    // The verdict cache the template keeps between jobs (issue 38): the folder the check
+    // writes is the one the cache step saves, and a second job takes every verdict from it.
+    assert!(
+        gh.contains("path: .cosim-cache") && dir.join(".cosim-cache/.cosim-output").is_file(),
+        "{gh}"
+    );
+    let o = run_steps(
+        &steps[1..],
+        &dir,
+        &[("GITHUB_STEP_SUMMARY", summary.to_str().unwrap())],
+    );
+    assert!(o.status.success(), "{}\n{}", stdout(&o), stderr(&o));
+    let n = scenario_count(&dir);
+    assert!(
+        stdout(&o).contains(&format!(
+            "cache: {n} of {n} verdicts taken from .cosim-cache"
+        )),
+        "{}",
+        stdout(&o)
+    );
 
     let gl = std::fs::read_to_string(root().join("docs/ci/gitlab-ci.yml")).unwrap();
     let steps = gitlab_steps(&gl);
@@ -171,4 +191,21 @@ fn the_ci_templates_steps_run_on_a_copy_of_the_repository() {
         &[("CARGO_HOME", dir.join(".cargo").to_str().unwrap())],
     );
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    // Only the changed scenario ran again; the others came from the kept cache.
+    let n = scenario_count(&dir);
+    let taken = format!("cache: {} of {n} verdicts taken from .cosim-cache", n - 1);
+    assert!(
+        gl.contains("- .cosim-cache") && stdout(&o).contains(&taken),
+        "{}",
+        stdout(&o)
+    );
+}
+
+/// The scenario files of a repository copy.
+fn scenario_count(dir: &Path) -> usize {
+    std::fs::read_dir(dir.join("scenarios"))
+        .unwrap()
+        .flatten()
+        .filter(|e| e.path().extension().is_some_and(|x| x == "toml"))
+        .count()
 }
