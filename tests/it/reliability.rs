@@ -206,7 +206,8 @@ fn two_runs_write_byte_identical_results_apart_from_timings() {
         for e in std::fs::read_dir(dir.join(a)).unwrap().flatten() {
             let name = e.file_name().to_string_lossy().into_owned();
             // The recording carries its own id and clock (`rerun rrd compare` finds it equal).
-            if name == "timings.json" || name == "recording.rrd" {
+            // The verdict cache's folder holds each run's wall time too (tests/it/cache.rs).
+            if name == "timings.json" || name == "recording.rrd" || name == "cache" {
                 continue;
             }
             let (x, y) = (
