@@ -3,7 +3,8 @@
 //!
 //! - **The key** of a scenario hashes everything its verdict depends on: the cache's format,
 //!   cosim's build (its version, its enabled features and a hash of the running executable's
-//!   bytes, so that a rebuilt binary never serves an older one's verdicts), the check's options
+//!   bytes and of the shared libraries it runs with, so that a rebuilt binary or another C
+//!   library never serves an older one's verdicts), the check's options
 //!   that change verdicts, the scenario file's path as given (check's reports name it), the
 //!   bytes of every file the scenario reads ([`Scenario::input_files`]: the scenario, the robot
 //!   file, its meshes, the plan (CSV or bag), the load-cell data, the controller file), and the
@@ -125,18 +126,47 @@ pub(crate) fn hash_hex(bytes: &[u8]) -> String {
     h.hex()
 }
 
-/// The running executable's identity for the key: version, features and the hash of its bytes.
+/// The shared libraries mapped into this process (Linux: the files of `/proc/self/maps` named
+/// `*.so` or `*.so.N`), sorted; empty where that is not known. Their code is part of a
+/// verdict: the C library's `sin`, `exp` and `pow` give the model's numbers, and MuJoCo's
+/// library the second engine's.
+fn loaded_libraries() -> Vec<PathBuf> {
+    let Ok(maps) = std::fs::read_to_string("/proc/self/maps") else {
+        return Vec::new();
+    };
+    let mut libs: Vec<PathBuf> = maps
+        .lines()
+        .filter_map(|l| l.split_whitespace().nth(5))
+        .filter(|p| p.starts_with('/'))
+        .filter(|p| {
+            let name = p.rsplit('/').next().unwrap_or("");
+            name.ends_with(".so") || name.contains(".so.")
+        })
+        .map(PathBuf::from)
+        .collect();
+    libs.sort();
+    libs.dedup();
+    libs
+}
+
+/// The running build's identity for the key: version, features, and the hashes of the bytes of
+/// the executable and of every shared library it runs with (a rebuilt binary, or another C
+/// library under the same binary, never takes another build's verdicts).
 fn build_id() -> std::result::Result<String, String> {
     let exe =
         std::env::current_exe().map_err(|e| format!("cannot locate cosim's executable: {e}"))?;
-    let bytes = std::fs::read(&exe).map_err(|e| format!("cannot read {}: {e}", exe.display()))?;
-    Ok(format!(
-        "cosim {} features record={} mujoco={} executable {}",
+    let mut id = format!(
+        "cosim {} features record={} mujoco={}",
         env!("CARGO_PKG_VERSION"),
         cfg!(feature = "record"),
         cfg!(feature = "mujoco"),
-        hash_hex(&bytes)
-    ))
+    );
+    for file in std::iter::once(exe).chain(loaded_libraries()) {
+        let bytes =
+            std::fs::read(&file).map_err(|e| format!("cannot read {}: {e}", file.display()))?;
+        id.push_str(&format!("\n{} {}", file.display(), hash_hex(&bytes)));
+    }
+    Ok(id)
 }
 
 /// An entry's file name.
@@ -255,6 +285,21 @@ impl VerdictCache {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[cfg(target_os = "linux")]
+    #[test]
+    fn the_build_id_holds_the_executable_and_the_c_library_it_runs_with() {
+        let libs = loaded_libraries();
+        let is_libc = |l: &PathBuf| {
+            l.file_name()
+                .is_some_and(|n| n.to_string_lossy().starts_with("libc."))
+        };
+        assert!(libs.iter().any(is_libc), "{libs:?}");
+        let id = build_id().unwrap();
+        let exe = std::env::current_exe().unwrap();
+        assert!(id.contains(&exe.display().to_string()), "{id}");
+        assert_eq!(id.lines().count(), 2 + libs.len(), "{id}");
+    }
 
     #[test]
     fn the_hash_is_the_same_however_the_bytes_are_split_and_changes_with_any_one_byte() {
