@@ -213,13 +213,30 @@ impl VerdictCache {
         {
             return Err(unusable(format!("it holds the input file {}", i.display())));
         }
+        // The folders the probe creates are removed again until an entry is stored (`store`
+        // creates them then): a check that fails leaves none behind.
+        let created = out
+            .path()
+            .ancestors()
+            .take_while(|a| !a.exists())
+            .last()
+            .map(Path::to_path_buf);
         std::fs::create_dir_all(out.path()).map_err(|e| unusable(e.to_string()))?;
-        if !std::fs::metadata(out.path()).is_ok_and(|m| m.is_dir()) {
-            return Err(unusable("it is not a folder".into()));
+        let usable = if !std::fs::metadata(out.path()).is_ok_and(|m| m.is_dir()) {
+            Err(unusable("it is not a folder".into()))
+        } else if !crate::os::may_change_folder(out.path()) {
+            Err(unusable("no permission to write into it".into()))
+        } else {
+            Ok(())
+        };
+        if let Some(top) = &created {
+            for folder in out.path().ancestors() {
+                if std::fs::remove_dir(folder).is_err() || folder == top.as_path() {
+                    break;
+                }
+            }
         }
-        if !crate::os::may_change_folder(out.path()) {
-            return Err(unusable("no permission to write into it".into()));
-        }
+        usable?;
         match build_id() {
             Ok(build) => Ok(Some(VerdictCache {
                 dir: out,
@@ -228,7 +245,9 @@ impl VerdictCache {
                 options,
             })),
             Err(why) => {
-                crate::text::errln!("warning: the verdict cache is off ({why}): every scenario runs");
+                crate::text::errln!(
+                    "warning: the verdict cache is off ({why}): every scenario runs"
+                );
                 Ok(None)
             }
         }
