@@ -92,90 +92,14 @@ fn write_rows<C: AsRef<[[f64; COLUMNS]]>>(
 
 /// Rows of the time series in CSV, each ending in a newline, appended to `out`.
 fn format_rows(rows: &[[f64; COLUMNS]], out: &mut String) {
-    let mut digits = ryu::Buffer::new();
     for row in rows {
         for (i, v) in row.iter().enumerate() {
             if i > 0 {
                 out.push(',');
             }
-            push_f64(out, *v, &mut digits);
+            let _ = write!(out, "{v}");
         }
         out.push('\n');
-    }
-}
-
-/// Whether the finite, non-zero `v`'s exact decimal value may have 18 significant digits or
-/// fewer (a lower bound on their count, from its lowest set bit 2^q: −q fractional digits, less
-/// the zeros that can follow the point of a value below 1). An integer below 2^53 cannot tie
-/// (its shortest digits are its own).
-fn may_tie(v: f64) -> bool {
-    let bits = v.to_bits();
-    let biased = ((bits >> 52) & 0x7ff) as i32;
-    let fraction = bits & ((1u64 << 52) - 1);
-    if biased == 0 {
-        return true; // subnormal: rare, left to `{}`
-    }
-    let mantissa = fraction | (1u64 << 52);
-    let e = biased - 1023; // 2^e ≤ |v| < 2^(e+1)
-    let lowest = e - 52 + mantissa.trailing_zeros() as i32;
-    if lowest >= 0 {
-        return v.abs() >= 9_007_199_254_740_992.0;
-    }
-    let fraction_digits = -lowest;
-    let significant = if e >= 0 {
-        1 + fraction_digits
-    } else {
-        // |v| ≥ 2^e: at most ⌊−e log10 2⌋ zeros follow the point.
-        fraction_digits - ((-e) as f64 * std::f64::consts::LOG10_2).floor() as i32
-    };
-    significant <= 18
-}
-
-/// Appends `v` exactly as `format!("{v}")` writes it (the shortest digits that round-trip,
-/// positional, never an exponent: `0.0000001`, `1000000000000000000000`, `-0`, `NaN`, `inf`),
-/// from ryu's shortest digits: the formatting was most of the outputs' cost.
-///
-/// The two agree on the digits except where two shortest candidates are equally near the
-/// value: ryu rounds that tie to even, `{}` up. A tie needs the double's exact decimal value
-/// to end one digit past the shortest (at most 17), so at most 18 significant digits: a value
-/// that may have so few ([`may_tie`]) goes through `{}`.
-fn push_f64(out: &mut String, v: f64, digits: &mut ryu::Buffer) {
-    if !v.is_finite() || v == 0.0 || may_tie(v) {
-        let _ = write!(out, "{v}");
-        return;
-    }
-    let text = digits.format_finite(v);
-    let (negative, text) = match text.strip_prefix('-') {
-        Some(rest) => (true, rest),
-        None => (false, text),
-    };
-    let (mantissa, exponent) = match text.split_once('e') {
-        Some((m, e)) => (m, e.parse::<i32>().unwrap_or(0)),
-        None => (text, 0),
-    };
-    let (int_part, frac_part) = mantissa.split_once('.').unwrap_or((mantissa, ""));
-    // The significant digits D and where the point sits in them: v = 0.D × 10^point.
-    let all = [int_part.as_bytes(), frac_part.as_bytes()].concat();
-    let lead = all.iter().take_while(|b| **b == b'0').count();
-    let trail = all.iter().rev().take_while(|b| **b == b'0').count();
-    let d = &all[lead..all.len() - trail];
-    let point = int_part.len() as i32 - lead as i32 + exponent;
-    if negative {
-        out.push('-');
-    }
-    let d = std::str::from_utf8(d).unwrap_or("0");
-    if point <= 0 {
-        out.push_str("0.");
-        (0..-point).for_each(|_| out.push('0'));
-        out.push_str(d);
-    } else if point as usize >= d.len() {
-        out.push_str(d);
-        (0..point as usize - d.len()).for_each(|_| out.push('0'));
-    } else {
-        let (a, b) = d.split_at(point as usize);
-        out.push_str(a);
-        out.push('.');
-        out.push_str(b);
     }
 }
 
@@ -344,65 +268,5 @@ mod tests {
         assert!(text.lines().all(|l| l.split(',').count() == fields));
         let first = text.lines().nth(1).unwrap();
         assert!(first.starts_with("0,0,0,0,"), "{first}");
-    }
-}
-
-#[cfg(test)]
-mod number_tests {
-    use super::push_f64;
-
-    /// The fast path writes the bytes `{}` writes: special values, powers of ten at both ends
-    /// of the range, and a million doubles of random bit patterns (a fixed xorshift sequence).
-    #[test]
-    fn numbers_are_written_as_display_writes_them() {
-        let mut digits = ryu::Buffer::new();
-        let mut check = |v: f64| {
-            let mut out = String::new();
-            push_f64(&mut out, v, &mut digits);
-            assert_eq!(out, format!("{v}"), "bits {:#x}", v.to_bits());
-        };
-        for v in [
-            0.0,
-            -0.0,
-            f64::NAN,
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-            1.0,
-            -1.0,
-            0.1,
-            1e-7,
-            1e21,
-            1e22,
-            123456789012345680000.0,
-            f64::MAX,
-            f64::MIN_POSITIVE,
-            5e-324,
-            0.060000000000000026,
-            4.8180000000000005,
-            f64::from_bits(0x4317_9085_685d_83c9),
-            f64::from_bits(0xc30d_eb9e_e957_fc2a),
-            8_388_608.0 + 2f64.powi(-10),
-        ] {
-            check(v);
-        }
-        // Dyadic fractions at every scale: the values whose digits can tie.
-        for e in -60..60 {
-            for k in [1u64, 3, 5, 7, 1023, 4097, (1 << 40) + 1] {
-                let v = 2f64.powi(e) * k as f64 + 2f64.powi(e + 50);
-                check(v);
-                check(2f64.powi(e) * k as f64);
-            }
-        }
-        for e in -320..=308 {
-            check(10f64.powi(e));
-            check(-1.5 * 10f64.powi(e));
-        }
-        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
-        for _ in 0..1_000_000 {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            check(f64::from_bits(state));
-        }
     }
 }
