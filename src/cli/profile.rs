@@ -163,9 +163,11 @@ fn run(
                 .map_or("AGREE".to_string(), |d| format!("DISAGREE: {d}"))
         );
     }
-    if !r.friction_binds() {
+    // Where friction never binds there is no friction bound to confirm, but the engine must
+    // still do what the model predicts at each factor.
+    if !r.friction_binds() && r.failed_part().is_none() {
         crate::text::outln!(
-            "  friction never binds on this path (other limits hold the whole profile): nothing for the engine to confirm -> {}",
+            "  friction never binds on this path (other limits hold the whole profile), and the engine does what the model predicts -> {}",
             dir.path().display()
         );
         return Ok(Outcome::Ok);
