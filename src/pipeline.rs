@@ -8,9 +8,8 @@ use crate::compare::confirm::Confirmation;
 use crate::compare::{CompareInputs, Comparer, Comparison};
 use crate::dynamics::{
     CriticalSearch, DynSample, LOWEST_SEARCHED_SPEED_MPS, PayloadLimit, Prediction, Predictor,
-    ProfileLimits, ProfilePoint, critical_payload_kg, critical_speed_mps,
-    cruise_speed_at_bound_mps, friction_limited_profile, geometry_table, keeps_limits,
-    normal_loads, predict_stream, profile_table,
+    ProfileLimits, ProfilePoint, critical_payload_kg, critical_speed_mps, friction_limited_profile,
+    geometry_table, keeps_limits, normal_loads, predict_stream, profile_table,
 };
 use crate::engine::{DriveCommand, EngineRun, EngineStep, StartState};
 use crate::error::{Error, Result};
@@ -400,14 +399,8 @@ fn search<'a>(s: &'a Scenario, a: &'a Analytic, table: &'a [[f64; 3]]) -> Critic
 /// The model's critical speed of a scenario's analytic side alone (the first of
 /// [`critical`]'s searches), m/s.
 pub(crate) fn critical_speed(s: &Scenario, a: &Analytic) -> Option<f64> {
-    cruise_speed_at_bound(s, a, 1.0)
-}
-
-/// The largest cruise speed of a scenario's analytic side with max η ≤ `eta_bound` (the
-/// critical speed at 1), m/s: the same search, model and saturation rule at another bound.
-pub(crate) fn cruise_speed_at_bound(s: &Scenario, a: &Analytic, eta_bound: f64) -> Option<f64> {
     let table = geometry_table(&a.reference, CRITICAL_GRID_M);
-    cruise_speed_at_bound_mps(&search(s, a, &table), eta_bound)
+    critical_speed_mps(&search(s, a, &table))
 }
 
 /// Critical speed, μ and payload of a scenario, from slip only: a payload the model refuses

@@ -165,20 +165,12 @@ fn crossing(f: impl Fn(f64) -> f64, lo: f64, start: f64, hi_limit: f64, tol: f64
 /// reference's profile shape; `None` when the path does not slip up to
 /// [`MAX_CRUISE_SPEED_MPS`] or is a spin.
 pub fn critical_speed_mps(search: &CriticalSearch<'_>) -> Option<f64> {
-    cruise_speed_at_bound_mps(search, 1.0)
-}
-
-/// The largest cruise speed (m/s, to 1 mm/s) at which max η ≤ `eta_bound` along the path, with
-/// the reference's profile shape (the same model and saturation rule as the slip search at
-/// `eta_bound` = 1: a constant cruise at a profile's own bound); `None` as for
-/// [`critical_speed_mps`].
-pub fn cruise_speed_at_bound_mps(search: &CriticalSearch<'_>, eta_bound: f64) -> Option<f64> {
     if search.table.is_empty() {
         return None;
     }
     let start = search.reference.spec.cruise_speed_mps.max(0.01);
     crossing(
-        |v| search.max_eta_at_speed(v) / eta_bound,
+        |v| search.max_eta_at_speed(v),
         LOWEST_SEARCHED_SPEED_MPS,
         start,
         MAX_CRUISE_SPEED_MPS,

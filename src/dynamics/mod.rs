@@ -12,7 +12,7 @@ mod stability;
 
 pub use critical::{
     CriticalSearch, LOWEST_SEARCHED_SPEED_MPS, PayloadLimit, critical_mu, critical_payload_kg,
-    critical_speed_mps, cruise_speed_at_bound_mps, geometry_table, profile_table,
+    critical_speed_mps, geometry_table, profile_table,
 };
 pub use fastest::{Binding, ProfileLimits, ProfilePoint, friction_limited_profile, keeps_limits};
 pub(crate) use inverse::Predictor;
