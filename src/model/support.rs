@@ -93,21 +93,9 @@ pub fn split_loads(
     moment_x_n_m: f64,
     moment_y_n_m: f64,
 ) -> [f64; MAX_SUPPORTS] {
-    let basis = |p: &[f64; 2]| Vector3::new(1.0, p[0], p[1]);
-    let gram = points_m
-        .iter()
-        .zip(stiffness)
-        .fold(Matrix3::zeros(), |acc, (p, s)| {
-            acc + basis(p) * basis(p).transpose() * *s
-        });
     let rhs = Vector3::new(force_n, moment_x_n_m, moment_y_n_m);
+    let coeffs = gram_inverse(points_m, stiffness).map(|inv| inv * rhs);
     let mut out = [0.0; MAX_SUPPORTS];
-    // Collinear points make the Gram matrix singular (relative to its scale).
-    let scale = gram.norm().max(f64::MIN_POSITIVE);
-    let coeffs = gram
-        .try_inverse()
-        .filter(|_| gram.determinant().abs() > 1e-12 * scale.powi(3))
-        .map(|inv| inv * rhs);
     for (k, (p, s)) in points_m
         .iter()
         .zip(stiffness)
@@ -117,4 +105,73 @@ pub fn split_loads(
         out[k] = coeffs.map_or(f64::NAN, |c| basis(p).dot(&c) * s);
     }
     out
+}
+
+fn basis(p: &[f64; 2]) -> Vector3<f64> {
+    Vector3::new(1.0, p[0], p[1])
+}
+
+/// The supports (points and stiffnesses, bit for bit) whose Gram inverse a thread computed
+/// last, and that inverse.
+struct LastSupports {
+    count: usize,
+    bits: [[u64; 3]; MAX_SUPPORTS],
+    inverse: Option<Matrix3<f64>>,
+}
+
+impl LastSupports {
+    fn holds(&self, points_m: &[[f64; 2]], stiffness: &[f64]) -> bool {
+        self.count == points_m.len()
+            && points_m
+                .iter()
+                .zip(stiffness)
+                .zip(&self.bits)
+                .all(|((p, s), b)| *b == [p[0].to_bits(), p[1].to_bits(), s.to_bits()])
+    }
+}
+
+thread_local! {
+    /// The last supports' Gram inverse: it depends only on the robot, and the model asks for
+    /// the loads at every sample of every search.
+    static LAST_SUPPORTS: std::cell::RefCell<Option<LastSupports>> =
+        const { std::cell::RefCell::new(None) };
+}
+
+/// The inverse of the supports' stiffness-weighted Gram matrix Σ s_k b_k b_kᵀ (b_k = (1, x_k,
+/// y_k)), `None` when the points are collinear (singular relative to its scale): computed once
+/// per thread for each new set of supports (at most [`MAX_SUPPORTS`]; more are not kept).
+fn gram_inverse(points_m: &[[f64; 2]], stiffness: &[f64]) -> Option<Matrix3<f64>> {
+    let keep = points_m.len() <= MAX_SUPPORTS && stiffness.len() == points_m.len();
+    if keep
+        && let Some(inv) = LAST_SUPPORTS.with_borrow(|last| {
+            last.as_ref()
+                .filter(|l| l.holds(points_m, stiffness))
+                .map(|l| l.inverse)
+        })
+    {
+        return inv;
+    }
+    let gram = points_m
+        .iter()
+        .zip(stiffness)
+        .fold(Matrix3::zeros(), |acc, (p, s)| {
+            acc + basis(p) * basis(p).transpose() * *s
+        });
+    // Collinear points make the Gram matrix singular (relative to its scale).
+    let scale = gram.norm().max(f64::MIN_POSITIVE);
+    let inv = gram
+        .try_inverse()
+        .filter(|_| gram.determinant().abs() > 1e-12 * scale.powi(3));
+    if keep {
+        let mut bits = [[0u64; 3]; MAX_SUPPORTS];
+        for (b, (p, s)) in bits.iter_mut().zip(points_m.iter().zip(stiffness)) {
+            *b = [p[0].to_bits(), p[1].to_bits(), s.to_bits()];
+        }
+        LAST_SUPPORTS.set(Some(LastSupports {
+            count: points_m.len(),
+            bits,
+            inverse: inv,
+        }));
+    }
+    inv
 }

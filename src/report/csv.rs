@@ -97,7 +97,7 @@ fn format_rows(rows: &[[f64; COLUMNS]], out: &mut String) {
             if i > 0 {
                 out.push(',');
             }
-            let _ = write!(out, "{v}");
+            crate::units::push_shortest(out, *v);
         }
         out.push('\n');
     }

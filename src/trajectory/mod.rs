@@ -4,6 +4,7 @@
 //! `curvo` is used only in `path` and `fit`. Nothing here knows the robot: the
 //! friction-limited timing is computed by [`crate::dynamics`] and given back to [`retimed`].
 
+mod basis;
 mod features;
 mod fit;
 mod path;
@@ -18,7 +19,7 @@ pub use path::NurbsPath;
 pub use plan::{MAX_PLAN_POSES, Plan};
 pub use profile::{SpeedProfile, Timing, TimingNode, TimingTable};
 pub(crate) use sample::motion_duration_s;
-pub use sample::{PlanFit, Reference, Sample, build_reference, retimed};
+pub use sample::{PlanFit, Reference, Sample, Stream, build_reference, retimed};
 pub use spec::{
     DEFAULT_DT_S, MAX_CRUISE_SPEED_MPS, MAX_SAMPLES, OmegaConvention, ProfileKind, TrajectorySpec,
 };

@@ -4,6 +4,8 @@
 use curvo::prelude::{Interpolation, NurbsCurve2D};
 use nalgebra::{Point2, Vector2};
 
+use super::basis::Basis;
+
 /// Gauss–Legendre nodes and weights on [-1, 1], 10 points.
 const GL_X: [f64; 5] = [
     0.148_874_338_981_631_2,
@@ -45,6 +47,8 @@ pub struct PathPoint {
 #[derive(Debug, Clone)]
 pub struct NurbsPath {
     curve: NurbsCurve2D<f64>,
+    /// The same curve for the allocation-free evaluator (`None` past its largest degree).
+    basis: Option<Basis>,
     /// Parameter at each table node.
     table_u: Vec<f64>,
     /// Arc length at each table node, m.
@@ -116,8 +120,18 @@ impl NurbsPath {
         }
         table_u.push(*knots.last().expect("a clamped curve has knots"));
         let mut table_s = vec![0.0];
+        let basis = Basis::new(
+            curve.degree(),
+            curve.knots().iter().copied().collect(),
+            curve
+                .control_points()
+                .iter()
+                .map(|c| [c.x, c.y, c.z])
+                .collect(),
+        );
         let mut path = NurbsPath {
             curve,
+            basis,
             table_u: table_u.clone(),
             table_s: Vec::new(),
         };
@@ -166,12 +180,22 @@ impl NurbsPath {
 
     /// C(u) and its first three derivatives with respect to u.
     pub fn derivatives(&self, u: f64) -> [Vector2<f64>; 4] {
-        let d = self.curve.rational_derivatives(u.clamp(0.0, 1.0), 3);
-        [d[0], d[1], d[2], d[3]]
+        let u = u.clamp(0.0, 1.0);
+        match &self.basis {
+            Some(b) => b.derivatives::<4>(u),
+            None => {
+                let d = self.curve.rational_derivatives(u, 3);
+                [d[0], d[1], d[2], d[3]]
+            }
+        }
     }
 
+    /// |C'(u)|: the same number as `derivatives(u)[1].norm()`, from the first derivative alone.
     fn speed(&self, u: f64) -> f64 {
-        self.derivatives(u)[1].norm()
+        match &self.basis {
+            Some(b) => b.derivatives::<2>(u.clamp(0.0, 1.0))[1].norm(),
+            None => self.derivatives(u)[1].norm(),
+        }
     }
 
     /// Arc length between parameters a ≤ b inside one table interval (10-point Gauss–Legendre).

@@ -101,15 +101,38 @@ impl Reference {
         self.heading_drift_rad
     }
 
-    /// Every sample of the motion, in order, computed as it is read (the same numbers as the
-    /// kept ones).
-    pub fn stream(&self) -> SampleStream<'_> {
-        SampleStream::new(
+    /// Every sample of the motion, in order: the kept ones when every sample is kept (up to
+    /// [`MAX_KEPT_SAMPLES`](crate::series::MAX_KEPT_SAMPLES)), else computed as they are read
+    /// (the same numbers: the kept ones came from the same stream).
+    pub fn stream(&self) -> Stream<'_> {
+        if self.stride == 1 && self.samples.len() == self.count {
+            return Stream::Kept(self.samples.iter());
+        }
+        Stream::Computed(SampleStream::new(
             self.path.as_ref(),
             &self.profile,
             &self.spec,
             self.count - 1,
-        )
+        ))
+    }
+}
+
+/// Every sample of a reference ([`Reference::stream`]).
+pub enum Stream<'a> {
+    /// Read from the kept samples.
+    Kept(std::slice::Iter<'a, Sample>),
+    /// Computed as read.
+    Computed(SampleStream<'a>),
+}
+
+impl Iterator for Stream<'_> {
+    type Item = Sample;
+
+    fn next(&mut self) -> Option<Sample> {
+        match self {
+            Stream::Kept(it) => it.next().copied(),
+            Stream::Computed(it) => it.next(),
+        }
     }
 }
 
