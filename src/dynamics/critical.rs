@@ -5,7 +5,7 @@
 //! The path geometry does not depend on speed, so the speed search samples the geometry once on
 //! a fine arc-length grid and re-times it for each candidate speed.
 
-use super::inverse::solve_sample;
+use super::inverse::Solver;
 use super::options::ModelOptions;
 use crate::friction::FrictionLaw;
 use crate::model::DdmrParams;
@@ -96,6 +96,7 @@ impl CriticalSearch<'_> {
         let spec = &self.reference.spec;
         let profile = spec.path_profile(length, v_mps);
         let (mut max_eta, mut accel_there) = (0.0f64, 0.0);
+        let solver = Solver::new(self.params, self.options, self.law);
         for &[s, k, dk] in self.table {
             let (v, a) = profile.state_at_distance(s);
             let (omega_radps, omega_dot_radps2) = spec.omega.yaw_rate(v, a, k, dk);
@@ -112,7 +113,7 @@ impl CriticalSearch<'_> {
                 omega_radps,
                 omega_dot_radps2,
             };
-            let d = solve_sample(self.params, self.options, self.law, &sample);
+            let d = solver.solve(&sample);
             let eta = d.eta[0].max(d.eta[1]);
             if eta > max_eta {
                 (max_eta, accel_there) = (eta, a);

@@ -9,7 +9,7 @@
 //! uniform arc-length grid, with x = V² as the state and u = V̇ as the control, u constant and x
 //! linear in s over each segment: at grid point i and state x, the admissible controls form an
 //! interval [u_min(x), u_max(x)] (η is convex in u at fixed x), found by bisection against the
-//! model itself ([`solve_sample`]). A backward pass from rest at the end gives the largest x at
+//! model itself ([`super::solve_sample`]). A backward pass from rest at the end gives the largest x at
 //! each point from which the robot can still stop within the limits (the controllable set); a
 //! forward pass from rest at the start takes the largest reachable x inside it. The speed at a
 //! point is at most the largest x at which some control is admissible there (TOPP-RA's rule:
@@ -19,7 +19,7 @@
 
 use serde::Serialize;
 
-use super::inverse::solve_sample;
+use super::inverse::Solver;
 use super::options::ModelOptions;
 use crate::friction::FrictionLaw;
 use crate::model::{DdmrParams, Motor};
@@ -102,9 +102,8 @@ pub struct ProfilePoint {
 struct Point<'a> {
     kappa_1pm: f64,
     dkappa_1pm2: f64,
-    params: &'a DdmrParams,
-    options: &'a ModelOptions,
-    law: FrictionLaw,
+    /// The model, its support split made once for all the grid points.
+    solver: Solver<'a>,
     limits: &'a ProfileLimits,
     /// The least load the casters together may carry, N: (1 − η_max) of their static load
     /// (0 for a robot whose casters carry none at rest).
@@ -134,7 +133,7 @@ impl Point<'_> {
     }
 
     fn eta(&self, x: f64, u: f64) -> [f64; 2] {
-        solve_sample(self.params, self.options, self.law, &self.sample(x, u)).eta
+        self.solver.solve(&self.sample(x, u)).eta
     }
 
     /// The problem halfway to the next grid point `next` (κ and dκ/ds interpolated).
@@ -170,7 +169,7 @@ impl Point<'_> {
         if u.abs() > l.accel_mps2 {
             return (f64::INFINITY, Some(Binding::Accel));
         }
-        let d = solve_sample(self.params, self.options, self.law, &self.sample(x, u));
+        let d = self.solver.solve(&self.sample(x, u));
         let use_ = d.eta[0].max(d.eta[1]) / l.eta_max;
         (use_, self.broken(&d, eta_slack))
     }
@@ -355,14 +354,13 @@ fn grid_points<'a>(
     } else {
         0.0
     };
+    let solver = Solver::new(params, options, law);
     table
         .iter()
         .map(|&[_, k, dk]| Point {
             kappa_1pm: k,
             dkappa_1pm2: dk,
-            params,
-            options,
-            law,
+            solver,
             limits,
             caster_floor_n,
             last_u: std::cell::Cell::new(None),

@@ -25,7 +25,7 @@ use serde::Serialize;
 
 use super::options::ModelOptions;
 use crate::friction::FrictionLaw;
-use crate::model::{DdmrParams, MAX_CASTERS};
+use crate::model::{DdmrParams, MAX_CASTERS, SupportSplit};
 use crate::series::{Interval, IntervalTracker};
 use crate::trajectory::Sample;
 
@@ -160,9 +160,21 @@ impl Prediction {
 /// one caster; with more casters the loads follow the equal-stiffness rule of
 /// [`crate::model::split_loads`] (linear in the contact position), statically and in motion.
 pub fn normal_loads(p: &DdmrParams, a_x: f64, a_y: f64, hdot_x: f64, hdot_y: f64) -> WheelLoads {
+    loads_by(p, &p.support_split(), a_x, a_y, hdot_x, hdot_y)
+}
+
+/// [`normal_loads`] with the robot's support split made once.
+fn loads_by(
+    p: &DdmrParams,
+    split: &SupportSplit,
+    a_x: f64,
+    a_y: f64,
+    hdot_x: f64,
+    hdot_y: f64,
+) -> WheelLoads {
     let (m, g, h) = (p.mass_kg, p.gravity_mps2, p.com_height_m);
     let (d, e) = (p.com_m[0], p.com_m[1]);
-    let all = p.support_loads(
+    let all = split.loads(
         m * g,
         m * g * d - m * h * a_x - hdot_y,
         m * g * e - m * h * a_y + hdot_x,
@@ -183,7 +195,43 @@ pub fn solve_sample(
     law: impl Into<FrictionLaw>,
     s: &Sample,
 ) -> DynSample {
-    let law = law.into();
+    Solver::new(p, opts, law).solve(s)
+}
+
+/// The model of one robot under one friction law, made once for many samples (the searches
+/// solve millions): [`solve_sample`]'s answers, bit for bit.
+#[derive(Debug, Clone, Copy)]
+pub struct Solver<'a> {
+    p: &'a DdmrParams,
+    opts: &'a ModelOptions,
+    law: FrictionLaw,
+    split: SupportSplit,
+}
+
+impl<'a> Solver<'a> {
+    /// The model of robot `p` with `opts` under the friction law `law`.
+    pub fn new(p: &'a DdmrParams, opts: &'a ModelOptions, law: impl Into<FrictionLaw>) -> Self {
+        Solver {
+            p,
+            opts,
+            law: law.into(),
+            split: p.support_split(),
+        }
+    }
+
+    /// The analytic state for one reference sample.
+    pub fn solve(&self, s: &Sample) -> DynSample {
+        solve_by(self.p, &self.split, self.opts, self.law, s)
+    }
+}
+
+fn solve_by(
+    p: &DdmrParams,
+    split: &SupportSplit,
+    opts: &ModelOptions,
+    law: FrictionLaw,
+    s: &Sample,
+) -> DynSample {
     let (m, r, l) = (p.mass_kg, p.wheel_radius_m, p.half_track_m);
     let (d, e) = (p.com_m[0], p.com_m[1]);
     let iw = p.wheel_axial_inertia_kgm2;
@@ -198,7 +246,7 @@ pub fn solve_sample(
     let [ixz, iyz] = p.product_xz_yz_kgm2;
     let hdot_x = ixz * wd - iyz * w * w - w * iw * (phid[0] + phid[1]);
     let hdot_y = iyz * wd + ixz * w * w + iw * (phidd[0] + phidd[1]);
-    let loads = normal_loads(p, a_x, a_y, hdot_x, hdot_y).normal_n;
+    let loads = loads_by(p, split, a_x, a_y, hdot_x, hdot_y).normal_n;
     let c = opts.resist_coefficient(&law);
     let sgn = |x: f64| if x.abs() < 1e-12 { 0.0 } else { x.signum() };
     let tau = [0, 1].map(|i| r * f[i] + iw * phidd[i] + r * c * loads[i].max(0.0) * sgn(phid[i]));
@@ -260,7 +308,7 @@ pub fn predict_stream(
 /// The analytic model one reference sample at a time ([`predict`]), with the run's aggregates.
 pub(crate) struct Predictor<'a> {
     p: &'a DdmrParams,
-    opts: &'a ModelOptions,
+    solver: Solver<'a>,
     law: FrictionLaw,
     rule: SlipRule,
     /// Each wheel's static load, N.
@@ -291,7 +339,7 @@ impl<'a> Predictor<'a> {
     ) -> Self {
         Predictor {
             p,
-            opts,
+            solver: Solver::new(p, opts, law),
             law,
             rule,
             static_n: {
@@ -318,7 +366,7 @@ impl<'a> Predictor<'a> {
 
     /// The model at the reference sample `s` (a lifted wheel's η is [`LIFTED_WHEEL_ETA`]).
     pub(crate) fn sample(&self, s: &Sample) -> DynSample {
-        let mut d = solve_sample(self.p, self.opts, self.law, s);
+        let mut d = self.solver.solve(s);
         for w in 0..2 {
             // A load falling to zero before the wheel lifts sends |F| / (μN) to any size
             // (6349 on a tipping launch): below [`UNLOADED_FRACTION`] of its static load, a

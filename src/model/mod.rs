@@ -26,5 +26,5 @@ pub use robot::{
     Body, Caster, DdmrParams, GRAVITY_MPS2, JointNames, MIN_STAND_IN_SCALE,
     MIN_SUPPORT_LOAD_FRACTION, Robot, Shape, TriMesh, VisualShape, WHEEL_NAMES, Wheel,
 };
-pub use support::{CasterContacts, MAX_CASTERS, MAX_SUPPORTS, split_loads};
+pub use support::{CasterContacts, MAX_CASTERS, MAX_SUPPORTS, SupportSplit, split_loads};
 pub use urdf::{EXPANDED_URDF, Sources, load_robot, load_robot_from, load_robot_with};

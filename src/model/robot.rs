@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use nalgebra::{Isometry3, Matrix3, Vector3};
 
 use super::mass::RigidPart;
-use super::support::{CasterContacts, split_loads};
+use super::support::{CasterContacts, SupportSplit};
 
 /// Standard gravity used throughout, m/s² (the paper's g).
 pub const GRAVITY_MPS2: f64 = 9.81;
@@ -601,7 +601,13 @@ impl DdmrParams {
         moment_x_n_m: f64,
         moment_y_n_m: f64,
     ) -> [f64; super::MAX_SUPPORTS] {
-        // On the stack: the model asks this at every sample of every search.
+        self.support_split()
+            .loads(force_n, moment_x_n_m, moment_y_n_m)
+    }
+
+    /// The equal-stiffness split among the supports (left, right, then each caster), made once
+    /// for many loads ([`Self::support_loads`] makes it at each call).
+    pub fn support_split(&self) -> SupportSplit {
         let l = self.half_track_m;
         let casters = self.caster_contacts_m.as_slice();
         let n = 2 + casters.len();
@@ -611,12 +617,6 @@ impl DdmrParams {
         points[2..n].copy_from_slice(casters);
         let mut stiffness = [self.caster_contacts_m.stiffness_ratio(); super::MAX_SUPPORTS];
         stiffness[..2].fill(1.0);
-        split_loads(
-            &points[..n],
-            &stiffness[..n],
-            force_n,
-            moment_x_n_m,
-            moment_y_n_m,
-        )
+        SupportSplit::new(&points[..n], &stiffness[..n])
     }
 }

@@ -93,8 +93,82 @@ pub fn split_loads(
     moment_x_n_m: f64,
     moment_y_n_m: f64,
 ) -> [f64; MAX_SUPPORTS] {
-    let rhs = Vector3::new(force_n, moment_x_n_m, moment_y_n_m);
-    let coeffs = gram_inverse(points_m, stiffness).map(|inv| inv * rhs);
+    let inverse = gram_inverse(points_m, stiffness);
+    apply(
+        inverse,
+        points_m,
+        stiffness,
+        [force_n, moment_x_n_m, moment_y_n_m],
+    )
+}
+
+/// [`split_loads`] for supports fixed once: the same loads, bit for bit, with the Gram inverse
+/// computed when the split is made rather than at every call (the model asks for the loads at
+/// every sample of every search: measured with callgrind on the paper run, 1.3 G instructions
+/// went to rebuilding and inverting the same matrix).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SupportSplit {
+    count: usize,
+    points_m: [[f64; 2]; MAX_SUPPORTS],
+    stiffness: [f64; MAX_SUPPORTS],
+    inverse: Option<Matrix3<f64>>,
+}
+
+impl SupportSplit {
+    /// The split among `points_m` of relative stiffness `stiffness` (as [`split_loads`]; at
+    /// most [`MAX_SUPPORTS`] points, one stiffness each: extra entries are ignored).
+    pub fn new(points_m: &[[f64; 2]], stiffness: &[f64]) -> Self {
+        let count = points_m.len().min(stiffness.len()).min(MAX_SUPPORTS);
+        let mut split = SupportSplit {
+            count,
+            points_m: [[0.0; 2]; MAX_SUPPORTS],
+            stiffness: [0.0; MAX_SUPPORTS],
+            inverse: None,
+        };
+        split.points_m[..count].copy_from_slice(&points_m[..count]);
+        split.stiffness[..count].copy_from_slice(&stiffness[..count]);
+        split.inverse = gram_inverse(&points_m[..count], &stiffness[..count]);
+        split
+    }
+
+    /// The loads for a total vertical load `force_n` and the moments Σ x N and Σ y N, N (as
+    /// [`split_loads`]).
+    pub fn loads(&self, force_n: f64, moment_x_n_m: f64, moment_y_n_m: f64) -> [f64; MAX_SUPPORTS] {
+        apply(
+            self.inverse,
+            &self.points_m[..self.count],
+            &self.stiffness[..self.count],
+            [force_n, moment_x_n_m, moment_y_n_m],
+        )
+    }
+}
+
+fn basis(p: &[f64; 2]) -> Vector3<f64> {
+    Vector3::new(1.0, p[0], p[1])
+}
+
+/// The inverse of the supports' stiffness-weighted Gram matrix Σ s_k b_k b_kᵀ (b_k = (1, x_k,
+/// y_k)), `None` when the points are collinear (singular relative to its scale).
+fn gram_inverse(points_m: &[[f64; 2]], stiffness: &[f64]) -> Option<Matrix3<f64>> {
+    let gram = points_m
+        .iter()
+        .zip(stiffness)
+        .fold(Matrix3::zeros(), |acc, (p, s)| {
+            acc + basis(p) * basis(p).transpose() * *s
+        });
+    let scale = gram.norm().max(f64::MIN_POSITIVE);
+    gram.try_inverse()
+        .filter(|_| gram.determinant().abs() > 1e-12 * scale.powi(3))
+}
+
+/// Each support's load `s_k b_k · (G⁻¹ rhs)` (all NaN without an inverse).
+fn apply(
+    inverse: Option<Matrix3<f64>>,
+    points_m: &[[f64; 2]],
+    stiffness: &[f64],
+    rhs: [f64; 3],
+) -> [f64; MAX_SUPPORTS] {
+    let coeffs = inverse.map(|inv| inv * Vector3::from(rhs));
     let mut out = [0.0; MAX_SUPPORTS];
     for (k, (p, s)) in points_m
         .iter()
@@ -107,71 +181,56 @@ pub fn split_loads(
     out
 }
 
-fn basis(p: &[f64; 2]) -> Vector3<f64> {
-    Vector3::new(1.0, p[0], p[1])
-}
+#[cfg(test)]
+mod tests {
+    use super::*;
 
-/// The supports (points and stiffnesses, bit for bit) whose Gram inverse a thread computed
-/// last, and that inverse.
-struct LastSupports {
-    count: usize,
-    bits: [[u64; 3]; MAX_SUPPORTS],
-    inverse: Option<Matrix3<f64>>,
-}
-
-impl LastSupports {
-    fn holds(&self, points_m: &[[f64; 2]], stiffness: &[f64]) -> bool {
-        self.count == points_m.len()
-            && points_m
-                .iter()
-                .zip(stiffness)
-                .zip(&self.bits)
-                .all(|((p, s), b)| *b == [p[0].to_bits(), p[1].to_bits(), s.to_bits()])
-    }
-}
-
-thread_local! {
-    /// The last supports' Gram inverse: it depends only on the robot, and the model asks for
-    /// the loads at every sample of every search.
-    static LAST_SUPPORTS: std::cell::RefCell<Option<LastSupports>> =
-        const { std::cell::RefCell::new(None) };
-}
-
-/// The inverse of the supports' stiffness-weighted Gram matrix Σ s_k b_k b_kᵀ (b_k = (1, x_k,
-/// y_k)), `None` when the points are collinear (singular relative to its scale): computed once
-/// per thread for each new set of supports (at most [`MAX_SUPPORTS`]; more are not kept).
-fn gram_inverse(points_m: &[[f64; 2]], stiffness: &[f64]) -> Option<Matrix3<f64>> {
-    let keep = points_m.len() <= MAX_SUPPORTS && stiffness.len() == points_m.len();
-    if keep
-        && let Some(inv) = LAST_SUPPORTS.with_borrow(|last| {
-            last.as_ref()
-                .filter(|l| l.holds(points_m, stiffness))
-                .map(|l| l.inverse)
-        })
-    {
-        return inv;
-    }
-    let gram = points_m
-        .iter()
-        .zip(stiffness)
-        .fold(Matrix3::zeros(), |acc, (p, s)| {
-            acc + basis(p) * basis(p).transpose() * *s
-        });
-    // Collinear points make the Gram matrix singular (relative to its scale).
-    let scale = gram.norm().max(f64::MIN_POSITIVE);
-    let inv = gram
-        .try_inverse()
-        .filter(|_| gram.determinant().abs() > 1e-12 * scale.powi(3));
-    if keep {
-        let mut bits = [[0u64; 3]; MAX_SUPPORTS];
-        for (b, (p, s)) in bits.iter_mut().zip(points_m.iter().zip(stiffness)) {
-            *b = [p[0].to_bits(), p[1].to_bits(), s.to_bits()];
+    /// A split made once gives [`split_loads`]'s loads bit for bit, for three to six supports
+    /// of any stiffness, collinear ones (NaN) included.
+    #[test]
+    fn a_split_made_once_gives_the_same_loads_as_one_made_per_call() {
+        let layouts: [&[[f64; 2]]; 4] = [
+            &[[0.0, 0.2], [0.0, -0.2], [-0.3, 0.0]],
+            &[
+                [0.0, 0.16],
+                [0.0, -0.16],
+                [0.25, 0.1],
+                [0.25, -0.1],
+                [-0.2, 0.0],
+            ],
+            &[
+                [0.0, 0.2],
+                [0.0, -0.2],
+                [0.1, 0.1],
+                [0.1, -0.1],
+                [-0.1, 0.1],
+                [-0.1, -0.1],
+            ],
+            &[[0.0, 0.2], [0.0, -0.2], [0.0, 0.0]],
+        ];
+        let mut x: u64 = 0x2545_f491_4f6c_dd1d;
+        let mut next = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for points in layouts {
+            for ratio in [1.0, 0.05, 3.0] {
+                let mut stiffness = vec![ratio; points.len()];
+                stiffness[..2].fill(1.0);
+                let split = SupportSplit::new(points, &stiffness);
+                for _ in 0..2000 {
+                    let (f, mx, my) = (100.0 * (next() + 1.0), 20.0 * next(), 20.0 * next());
+                    let once = split.loads(f, mx, my);
+                    let each = split_loads(points, &stiffness, f, mx, my);
+                    for (a, b) in once.iter().zip(&each) {
+                        assert_eq!(a.to_bits(), b.to_bits(), "{points:?}: {a} vs {b}");
+                    }
+                }
+            }
         }
-        LAST_SUPPORTS.set(Some(LastSupports {
-            count: points_m.len(),
-            bits,
-            inverse: inv,
-        }));
+        let collinear = SupportSplit::new(layouts[3], &[1.0; 3]).loads(50.0, 0.0, 0.0);
+        assert!(collinear[..3].iter().all(|n| n.is_nan()), "{collinear:?}");
     }
-    inv
 }
