@@ -52,22 +52,29 @@ pub fn push_shortest(out: &mut String, v: f64) {
     if v.is_finite() && (integer || binary_exponent(v) <= -26) {
         let mut buf = ryu::Buffer::new();
         let s = buf.format_finite(v);
-        match s.split_once('e') {
+        match s.bytes().position(|c| c == b'e') {
             None => {
                 out.push_str(s.strip_suffix(".0").unwrap_or(s));
                 return;
             }
             // Below 1e-5 ryu writes `d.ddde-k`; `{}` writes `0.000ddd`.
-            Some((digits, exp)) if exp.starts_with('-') => {
-                if let Ok(k) = exp[1..].parse::<usize>() {
-                    let (sign, digits) = match digits.strip_prefix('-') {
-                        Some(d) => ("-", d),
-                        None => ("", digits),
+            Some(at) if s.as_bytes().get(at + 1) == Some(&b'-') => {
+                if let Ok(k) = s[at + 2..].parse::<usize>() {
+                    let digits = &s.as_bytes()[..at];
+                    let (negative, digits) = match digits.split_first() {
+                        Some((b'-', rest)) => (true, rest),
+                        _ => (false, digits),
                     };
-                    out.push_str(sign);
+                    if negative {
+                        out.push('-');
+                    }
                     out.push_str("0.");
-                    out.extend(std::iter::repeat_n('0', k - 1));
-                    out.extend(digits.chars().filter(|c| *c != '.'));
+                    for _ in 1..k {
+                        out.push('0');
+                    }
+                    for &c in digits.iter().filter(|c| **c != b'.') {
+                        out.push(char::from(c));
+                    }
                     return;
                 }
             }

@@ -4,15 +4,21 @@
 //! acceleration (trapezoidal speed) when it is infinite.
 
 /// The first time in [0, `duration_s`] at which the non-decreasing distance `distance_at(t)`
-/// reaches `s` (bisection, 100 halvings).
+/// reaches `s` (bisection, 100 halvings). A halving that leaves the bracket as it was leaves
+/// it so for good (the next is the same computation): the search stops there, with the number
+/// 100 halvings would give (about 55 suffice for a bracket of seconds).
 fn first_time_at(distance_at: impl Fn(f64) -> f64, duration_s: f64, s: f64) -> f64 {
     let (mut lo, mut hi) = (0.0, duration_s);
     for _ in 0..100 {
         let m = 0.5 * (lo + hi);
+        let before = (lo.to_bits(), hi.to_bits());
         if distance_at(m) < s {
             lo = m;
         } else {
             hi = m;
+        }
+        if (lo.to_bits(), hi.to_bits()) == before {
+            break;
         }
     }
     0.5 * (lo + hi)
