@@ -4,10 +4,12 @@
 //! has its origin at the midpoint of the driving-wheel axle, at axle height; x forward, y left,
 //! z up. The ground is the plane `z = -wheel_radius_m`.
 
+mod assess;
 mod limits;
 mod mass;
 mod mesh;
 mod motor;
+mod parts;
 mod plausibility;
 mod robot;
 mod support;
@@ -18,13 +20,13 @@ pub use mass::RigidPart;
 #[cfg(feature = "record")]
 pub(crate) use mesh::drawable_bytes;
 pub use motor::{Motor, MotorExcess};
+pub use parts::{Body, Caster, JointNames, Shape, TriMesh, VisualShape, Wheel};
 pub use plausibility::{
     ChassisGyration, MASSIVE_LINK_FRACTION, MIN_CHASSIS_GYRATION_RATIO, MIN_WHEEL_GYRATION_RATIO,
     MassWithoutGeometry, Plausibility, WheelGyration,
 };
 pub use robot::{
-    Body, Caster, DdmrParams, GRAVITY_MPS2, JointNames, MIN_STAND_IN_SCALE,
-    MIN_SUPPORT_LOAD_FRACTION, Robot, Shape, TriMesh, VisualShape, WHEEL_NAMES, Wheel,
+    DdmrParams, GRAVITY_MPS2, MIN_STAND_IN_SCALE, MIN_SUPPORT_LOAD_FRACTION, Robot, WHEEL_NAMES,
 };
 pub use support::{CasterContacts, MAX_CASTERS, MAX_SUPPORTS, split_loads};
 pub use urdf::{EXPANDED_URDF, Sources, load_robot, load_robot_from, load_robot_with};

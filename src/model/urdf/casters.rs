@@ -12,10 +12,10 @@ use std::collections::{BTreeMap, BTreeSet};
 
 use nalgebra::Vector3;
 
-use super::Converter;
+use super::converter::Converter;
 use super::tree::{Tree, is_fixed};
 use crate::error::{Error, FieldError, Result};
-use crate::model::robot::{Body, Caster, JointNames};
+use crate::model::parts::{Body, Caster, JointNames};
 use crate::model::support::MAX_CASTERS;
 
 /// A support up to this above the wheels' ground plane touches it, m.

@@ -3,7 +3,7 @@
 
 use nalgebra::{Isometry3, Point3, Vector3};
 
-use super::Converter;
+use super::converter::Converter;
 use super::tree::{Tree, iso};
 use crate::error::Result;
 use crate::model::mesh;

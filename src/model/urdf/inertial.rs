@@ -5,11 +5,12 @@ use std::collections::BTreeMap;
 
 use nalgebra::{Isometry3, Matrix3, Vector3};
 
-use super::Converter;
-use super::tree::{Tree, finite_pose, iso};
+use super::converter::Converter;
+use super::problems::finite_pose;
+use super::tree::{Tree, iso};
 use crate::error::Result;
 use crate::model::mass::{RigidPart, check_inertia};
-use crate::model::robot::Body;
+use crate::model::parts::Body;
 
 impl Converter<'_> {
     /// The mass properties of every link in `P` (`origin` in the root frame), per body, in link

@@ -8,7 +8,7 @@
 
 use nalgebra::{Point3, Vector3};
 
-use super::Converter;
+use super::converter::Converter;
 use super::tree::{Tree, iso};
 use crate::error::Result;
 use crate::model::mesh;

@@ -14,10 +14,10 @@ use std::collections::BTreeMap;
 
 use nalgebra::{Isometry3, Point3};
 
-use super::Converter;
+use super::converter::Converter;
 use super::tree::{Positions, Tree, iso, motion};
 use super::wheels::round_radius;
-use crate::model::robot::Body;
+use crate::model::parts::Body;
 
 /// Supports within this of the wheels' plane rest on it, m (as in `casters`).
 const LEVEL_M: f64 = 1e-3;

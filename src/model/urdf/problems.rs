@@ -12,11 +12,19 @@ use std::collections::BTreeSet;
 
 use nalgebra::Matrix3;
 
-use super::tree::finite_pose;
 use crate::error::FieldError;
 use crate::model::limits::MAX_LINK_MASS_KG;
 use crate::model::mass::check_inertia;
 use crate::units::fmt_num;
+
+/// Whether every number of `pose` is finite.
+pub(super) fn finite_pose(pose: &urdf_rs::Pose) -> bool {
+    pose.xyz
+        .0
+        .iter()
+        .chain(pose.rpy.0.iter())
+        .all(|v| v.is_finite())
+}
 
 /// A link lighter than this share of the whole robot's mass is repaired where its inertia or a
 /// collision geometry is invalid (PAL PMB2: a 1e-6 kg antenna on a 53 kg robot).

@@ -5,7 +5,8 @@ use std::collections::BTreeMap;
 
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 
-use super::Converter;
+use super::converter::Converter;
+use super::problems::finite_pose;
 use crate::error::Result;
 
 pub(super) fn iso(pose: &urdf_rs::Pose) -> Isometry3<f64> {
@@ -15,14 +16,6 @@ pub(super) fn iso(pose: &urdf_rs::Pose) -> Isometry3<f64> {
         Translation3::new(x, y, z),
         UnitQuaternion::from_euler_angles(r, p, yw),
     )
-}
-
-pub(super) fn finite_pose(pose: &urdf_rs::Pose) -> bool {
-    pose.xyz
-        .0
-        .iter()
-        .chain(pose.rpy.0.iter())
-        .all(|v| v.is_finite())
 }
 
 /// The motion of joint `j` at position `q` (m for a prismatic joint, rad for a rotating one), in

@@ -7,10 +7,10 @@ use std::sync::Arc;
 
 use nalgebra::{Isometry3, Translation3, Vector3};
 
-use super::Converter;
+use super::converter::Converter;
 use super::tree::{Tree, iso};
 use crate::model::mesh;
-use crate::model::robot::{Body, Shape, TriMesh, VisualShape};
+use crate::model::parts::{Body, Shape, TriMesh, VisualShape};
 
 /// A link's placement: where its shapes go and in which body's frame.
 struct Placement<'a> {

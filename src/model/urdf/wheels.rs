@@ -4,11 +4,11 @@
 
 use nalgebra::Vector3;
 
-use super::Converter;
+use super::converter::Converter;
 use super::tree::Tree;
 use crate::error::{Error, Result};
 use crate::model::mass::RigidPart;
-use crate::model::robot::{JointNames, Wheel};
+use crate::model::parts::{JointNames, Wheel};
 
 /// Two wheel joints mirror each other when their centres agree to this, m.
 const MIRROR_TOLERANCE_M: f64 = 1e-3;
