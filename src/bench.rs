@@ -15,7 +15,6 @@ use crate::report::check_and_write;
 use crate::scenario::Scenario;
 use crate::suite::{check_all, load_all, scenarios_in};
 use crate::sweep::engine_slip_count;
-use crate::trajectory::build_reference;
 
 /// Repetitions of the short figures (the sweep and the check run [`LONG_REPEATS`] times).
 pub(crate) const REPEATS: usize = 5;
@@ -144,7 +143,7 @@ fn sweep(s: &Scenario) -> usize {
 /// The figures of `s` (loaded from `file`; the check covers `file`'s folder). The whole run
 /// writes into `out/bench_run`, removed afterwards.
 pub(crate) fn measure(file: &Path, s: &Scenario, out: &Path) -> Result<Figures> {
-    let (build, reference) = median_of(REPEATS, || build_reference(&s.trajectory));
+    let (build, reference) = median_of(REPEATS, || s.reference());
     let reference = reference.map_err(|e| e.in_file(file, "trajectory"))?;
     let samples = reference.count;
     let p = s.params();

@@ -18,7 +18,7 @@ use crate::model::DdmrParams;
 use crate::scenario::Scenario;
 use crate::trajectory::{
     MAX_CRUISE_SPEED_MPS, PathFeature, ProfileKind, Reference, Sample, Timing, TimingTable,
-    build_reference, find_features, retimed,
+    find_features, retimed,
 };
 
 /// Arc-length grid of the critical-speed search, m.
@@ -310,10 +310,10 @@ impl Analytic {
 
 /// The analytic side alone.
 pub fn analytic(s: &Scenario) -> Result<Analytic> {
-    analytic_from(s, build_reference(&s.trajectory))
+    analytic_from(s, s.reference())
 }
 
-/// What [`build_reference`] made of a trajectory (its error: field, message).
+/// What [`Scenario::reference`] made of a trajectory (its error: field, message).
 pub(crate) type BuiltReference = std::result::Result<Reference, crate::error::FieldError>;
 
 /// The analytic side from the scenario's reference, already built (scenarios with the same
@@ -664,7 +664,7 @@ pub struct Verdict {
 
 /// Runs both sides of a scenario and compares them, without the critical searches.
 pub fn verdict(s: &Scenario) -> Result<Verdict> {
-    verdict_with(s, build_reference(&s.trajectory))
+    verdict_with(s, s.reference())
 }
 
 /// [`verdict`], with the reference `reference` (a shared one, for instance).

@@ -18,8 +18,6 @@ use crate::output::OutDir;
 use crate::pipeline::{BuiltReference, Verdict, verdict_with};
 use crate::report::{JunitCase, check_finite_verdict, junit};
 use crate::scenario::Scenario;
-use crate::trajectory::TrajectorySpec;
-use crate::trajectory::build_reference;
 
 /// Every `*.toml` in `dir`, sorted.
 pub(crate) fn scenarios_in(dir: &Path) -> Result<Vec<PathBuf>> {
@@ -214,37 +212,41 @@ fn junit_cases<'a>(results: &'a [Checked<'a>]) -> Vec<JunitCase<'a>> {
         .collect()
 }
 
-/// One reference per distinct `[trajectory]` among the scenarios, built once by whichever run
-/// needs it first (the others wait for it): the same spec gives the same reference bit for bit.
+/// One reference per distinct `[trajectory]` (and plan) among the scenarios, built once by
+/// whichever run needs it first (the others wait for it): the same spec and plan give the same
+/// reference bit for bit.
 struct SharedReferences<'a> {
     /// Per scenario, the index of its trajectory's slot.
     slot_of: Vec<usize>,
-    /// Per distinct trajectory: its spec and, once built, its reference.
-    slots: Vec<(&'a TrajectorySpec, OnceLock<BuiltReference>)>,
+    /// Per distinct trajectory: the first scenario with it and, once built, its reference.
+    slots: Vec<(&'a Scenario, OnceLock<BuiltReference>)>,
 }
 
 impl<'a> SharedReferences<'a> {
     fn of(scenarios: &'a [Scenario]) -> Self {
-        let mut slots: Vec<(&TrajectorySpec, OnceLock<BuiltReference>)> = Vec::new();
+        let mut slots: Vec<(&Scenario, OnceLock<BuiltReference>)> = Vec::new();
         let slot_of = scenarios
             .iter()
-            .map(
-                |s| match slots.iter().position(|(t, _)| **t == s.trajectory) {
+            .map(|s| {
+                match slots
+                    .iter()
+                    .position(|(t, _)| t.trajectory == s.trajectory && t.plan == s.plan)
+                {
                     Some(k) => k,
                     None => {
-                        slots.push((&s.trajectory, OnceLock::new()));
+                        slots.push((s, OnceLock::new()));
                         slots.len() - 1
                     }
-                },
-            )
+                }
+            })
             .collect();
         SharedReferences { slot_of, slots }
     }
 
     /// The reference of scenario `i` (a copy of the shared one).
     fn reference(&self, i: usize) -> BuiltReference {
-        let (spec, cell) = &self.slots[self.slot_of[i]];
-        cell.get_or_init(|| build_reference(spec)).clone()
+        let (scenario, cell) = &self.slots[self.slot_of[i]];
+        cell.get_or_init(|| scenario.reference()).clone()
     }
 }
 
@@ -525,7 +527,7 @@ mod tests {
         assert_eq!(shared.slots.len(), 2);
         assert_eq!(shared.slot_of, vec![0, 1, 0]);
         for (i, s) in scenarios.iter().enumerate() {
-            let own = build_reference(&s.trajectory).unwrap();
+            let own = s.reference().unwrap();
             let got = shared.reference(i).unwrap();
             assert_eq!(got.samples, own.samples, "{}", s.name);
         }

@@ -126,7 +126,7 @@ fn summary_json(res: &RunResult) -> Value {
             "samples": a.reference.count,
             "profile_reach": a.profile_reach(),
             "heading_drift_rad": a.reference.heading_drift_rad(),
-            "plan_file": s.trajectory.plan.as_ref().map(|p| p.file.display().to_string()),
+            "plan_file": s.plan.as_ref().map(|p| p.file.display().to_string()),
             "plan_topic": s.trajectory.topic,
             "plan_fit": a.reference.fit,
             "fastest_profile": res.fastest.as_ref().map(|f| {

@@ -2,7 +2,7 @@
 //! names the default output folder), the payload, the declared slip-onset window (the
 //! engine's own bounds are checked by `EngineSettings::validate`). Each bound is stated in the field's doc too.
 
-use super::Payload;
+use super::payload::Payload;
 use crate::compare::Expectations;
 use crate::error::FieldError;
 use crate::units::{fmt_num, within};

@@ -13,6 +13,8 @@ use std::path::Path;
 
 use serde::Serialize;
 
+use crate::trajectory::TrajectorySpec;
+
 /// The `diff_drive_controller` parameters cosim uses (`None`: not in the file, `.nan`, or its
 /// `has_*_limits` is false).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
@@ -204,6 +206,102 @@ impl DiffDriveParams {
         }
         out
     }
+}
+
+/// Bounds `t` by the controller's limits `c` (read from `file`); what changed, in words
+/// (`plan_is_timed`: `t`'s plan keeps its own timing unless the profile is friction-limited).
+pub(super) fn bound_by_controller(
+    c: &DiffDriveParams,
+    file: &Path,
+    t: &mut TrajectorySpec,
+    plan_is_timed: bool,
+) -> Vec<String> {
+    use crate::trajectory::ProfileKind;
+    let name = file.display();
+    let mut notes = Vec::new();
+    let mut lower = |what: &str, field: &str, value: &mut f64, limit: Option<f64>, unit: &str| {
+        if let Some(l) = limit
+            && *value > l
+        {
+            let was = if value.is_finite() {
+                value.to_string()
+            } else {
+                "none".to_string()
+            };
+            notes.push(format!(
+                "{name}: {what} {l} {unit} bounds trajectory.{field} ({was} -> {l})"
+            ));
+            *value = l;
+        }
+    };
+    lower(
+        "linear.x.max_acceleration",
+        "accel_limit_mps2",
+        &mut t.accel_limit_mps2,
+        c.max_acceleration_mps2,
+        "m/s²",
+    );
+    if t.profile == ProfileKind::FrictionLimited {
+        let mut cap = t.max_speed_mps.unwrap_or(f64::INFINITY);
+        lower(
+            "linear.x.max_velocity",
+            "max_speed_mps",
+            &mut cap,
+            c.max_velocity_mps,
+            "m/s",
+        );
+        t.max_speed_mps = cap.is_finite().then_some(cap);
+        let mut yaw = t.max_yaw_rate_radps.unwrap_or(f64::INFINITY);
+        lower(
+            "angular.z.max_velocity",
+            "max_yaw_rate_radps",
+            &mut yaw,
+            c.max_yaw_rate_radps,
+            "rad/s",
+        );
+        t.max_yaw_rate_radps = yaw.is_finite().then_some(yaw);
+    } else {
+        lower(
+            "linear.x.max_velocity",
+            "cruise_speed_mps",
+            &mut t.cruise_speed_mps,
+            c.max_velocity_mps,
+            "m/s",
+        );
+        if let Some(j) = c.max_jerk_mps3 {
+            let mut jerk = t.jerk_limit_mps3.unwrap_or(f64::INFINITY);
+            lower(
+                "linear.x.max_jerk",
+                "jerk_limit_mps3",
+                &mut jerk,
+                Some(j),
+                "m/s³",
+            );
+            t.jerk_limit_mps3 = jerk.is_finite().then_some(jerk);
+        }
+        if c.max_yaw_rate_radps.is_some() {
+            notes.push(format!(
+                "{name}: angular.z.max_velocity bounds only a friction_limited profile (this one is {:?})",
+                t.profile
+            ));
+        }
+    }
+    if t.profile != ProfileKind::FrictionLimited && plan_is_timed {
+        notes.push(format!(
+            "{name}: the plan keeps its own timing, which these limits do not change (profile = \"friction_limited\" times it within them)"
+        ));
+    }
+    if t.profile == ProfileKind::FrictionLimited && c.max_jerk_mps3.is_some() {
+        notes.push(format!(
+            "{name}: linear.x.max_jerk is not applied to a friction_limited profile"
+        ));
+    }
+    if c.max_yaw_accel_radps2.is_some() {
+        notes.push(format!(
+            "{name}: angular.z.max_acceleration is read but not applied"
+        ));
+    }
+    notes
 }
 
 #[cfg(test)]

@@ -212,7 +212,7 @@ impl Grid {
     /// duration over its time step, scaled up by base speed / point speed for slower points.
     pub(crate) fn estimated_steps(&self, base: &Scenario, points: &[usize]) -> Result<f64> {
         let t = &base.trajectory;
-        let duration_s = crate::trajectory::motion_duration_s(t)
+        let duration_s = crate::trajectory::motion_duration_s(t, base.plan.as_deref())
             .map_err(|e| e.in_file(&base.path, "trajectory"))?;
         let base_steps = duration_s / t.dt_s;
         let speed_axis = self.axes.iter().position(|a| a.param == Param::Speed);

@@ -113,10 +113,13 @@ impl Reference {
     }
 }
 
-/// How long the motion of a validated spec lasts, s: its profile's duration, without sampling
-/// it (for estimating the work of many runs up front).
-pub(crate) fn motion_duration_s(spec: &TrajectorySpec) -> Result<f64, FieldError> {
-    Ok(motion(spec)?.1.duration_s())
+/// How long the motion of a validated spec (with its plan, if it has a plan file) lasts, s: its
+/// profile's duration, without sampling it (for estimating the work of many runs up front).
+pub(crate) fn motion_duration_s(
+    spec: &TrajectorySpec,
+    plan: Option<&Plan>,
+) -> Result<f64, FieldError> {
+    Ok(motion(spec, plan)?.1.duration_s())
 }
 
 /// How well the path fitted to a plan's poses follows them.
@@ -142,9 +145,19 @@ pub struct PlanFit {
 /// rest-to-rest profile and, under the paper's Ω convention, the paper's Ω and Ω̇. Fails with
 /// (field, message) when the curve cannot be built or the motion has too many samples. A
 /// `friction_limited` profile is timed here as the trapezoidal one; [`retimed`] gives it its
-/// own timing once the robot is known.
+/// own timing once the robot is known. A spec with a plan `file` needs its plan read:
+/// [`build_reference_from`].
 pub fn build_reference(spec: &TrajectorySpec) -> Result<Reference, FieldError> {
-    let (path, timing, fit) = motion(spec)?;
+    build_reference_from(spec, None)
+}
+
+/// [`build_reference`] with the plan read from the spec's `file` (the scenario loader reads
+/// it): the path is fitted to the plan's poses instead of interpolated through `points_m`.
+pub fn build_reference_from(
+    spec: &TrajectorySpec,
+    plan: Option<&Plan>,
+) -> Result<Reference, FieldError> {
+    let (path, timing, fit) = motion(spec, plan)?;
     sample_reference(spec, path, timing, fit)
 }
 
@@ -347,10 +360,11 @@ impl Iterator for SampleStream<'_> {
 }
 
 /// The motion of a spec: for a spin its yaw-angle profile and no path; otherwise the curve
-/// through the points (or fitted to the plan's poses) and its timing. Fails on a curve that
+/// through the points (or fitted to `plan`'s poses) and its timing. Fails on a curve that
 /// cannot be built or has no usable length.
 fn motion(
     spec: &TrajectorySpec,
+    plan: Option<&Plan>,
 ) -> Result<(Option<NurbsPath>, Timing, Option<PlanFit>), FieldError> {
     if let Some(angle) = spec.spin_angle_rad {
         let p = match spec.profile {
@@ -365,7 +379,7 @@ fn motion(
         };
         return Ok((None, Timing::Profile(p), None));
     }
-    if let Some(plan) = &spec.plan {
+    if let Some(plan) = plan {
         return plan_motion(spec, plan);
     }
     let path = NurbsPath::interpolate(&spec.points_m, spec.degree)

@@ -144,9 +144,6 @@ pub struct TrajectorySpec {
     /// square), in [0.1, 3] (default 1): above 1, a check that the limit is real.
     #[serde(default = "default_profile_scale")]
     pub profile_scale: f64,
-    /// The plan read from `file` (by the scenario loader).
-    #[serde(skip)]
-    pub plan: Option<std::sync::Arc<super::plan::Plan>>,
 }
 
 fn default_knot_spacing_s() -> f64 {
