@@ -22,6 +22,13 @@ pub(crate) const REPEATS: usize = 5;
 /// Repetitions of the sweep and the check.
 const LONG_REPEATS: usize = 3;
 
+/// The speed goals of issue 13 (reported beside the figures, never asserted): engine steps
+/// per second at least, then a run's, the 20-point sweep's and the check's wall time at most, s.
+pub(crate) const GOAL_ENGINE_STEPS_PER_S: u32 = 184_000;
+pub(crate) const GOAL_RUN_WALL_S: f64 = 0.5;
+pub(crate) const GOAL_SWEEP_WALL_S: f64 = 4.0;
+pub(crate) const GOAL_CHECK_WALL_S: f64 = 3.0;
+
 /// A figure measured `n` times: the median wall time and the median CPU time, s (on a loaded
 /// machine the wall time grows, the CPU time much less: CPU / cores bounds an idle run's wall).
 #[derive(Debug, Clone, Copy)]
@@ -78,6 +85,39 @@ pub(crate) struct Figures {
     pub(crate) check: Timed,
     /// How many scenarios that folder holds.
     pub(crate) check_scenarios: usize,
+}
+
+impl Figures {
+    /// The figures as `bench.json` holds them: the scenario's `name`, the machine's `cores` and
+    /// profile, each figure, and the goals beside them.
+    pub(crate) fn json(&self, name: &str, cores: usize) -> serde_json::Value {
+        let f = self;
+        serde_json::json!({
+            "scenario": name,
+            "machine": { "cores": cores, "profile": if cfg!(debug_assertions) { "dev" } else { "release" } },
+            "repeats": REPEATS,
+            "reference_build_and_sample_s": f.build_s,
+            "reference_samples": f.samples,
+            "analytic_samples_per_s": f.analytic_samples_per_s,
+            "engine_steps_per_s": f.engine.steps_per_wall_s,
+            "engine_steps_per_cpu_s": f.engine.steps_per_cpu_s,
+            "engine_steps": f.engine.steps,
+            "run_wall_s": f.run.wall_s,
+            "run_cpu_s": f.run.cpu_s,
+            "sweep_20_speeds_wall_s": f.sweep.wall_s,
+            "sweep_20_speeds_cpu_s": f.sweep.cpu_s,
+            "sweep_engine_slip_count": f.sweep_slip_count,
+            "check_wall_s": f.check.wall_s,
+            "check_cpu_s": f.check.cpu_s,
+            "check_scenarios": f.check_scenarios,
+            "goals": {
+                "engine_steps_per_s_min": GOAL_ENGINE_STEPS_PER_S,
+                "run_wall_s_max": GOAL_RUN_WALL_S,
+                "sweep_20_speeds_wall_s_max": GOAL_SWEEP_WALL_S,
+                "check_wall_s_max": GOAL_CHECK_WALL_S,
+            },
+        })
+    }
 }
 
 /// Engine speed of one formulation: steps per wall second and per CPU second.

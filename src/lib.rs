@@ -21,7 +21,8 @@
 //! [`engine::run`]). Everything else is crate-private: the TOML reader (`config`), the
 //! findings document (`findings`), the command logic under the CLI (`sweep`: a parameter grid,
 //! its CSV and plots; `suite`: many scenarios checked at once; `cache`: its verdict cache; `inspect`: a robot's parameters
-//! against the engine's view of them; `bench`: the speed figures), the operating-system calls
+//! against the engine's view of them; `bench`: the speed figures; `confirm`: a run confirmed on
+//! the other engine), the operating-system calls
 //! (`os`, the only libc user), the finiteness check (`finite`) and the small series helpers
 //! (`series`).
 
@@ -32,6 +33,7 @@ pub(crate) mod cache;
 pub mod cli;
 pub mod compare;
 pub(crate) mod config;
+pub(crate) mod confirm;
 pub mod dynamics;
 pub mod engine;
 pub mod error;

@@ -351,6 +351,17 @@ impl Tally {
         )
     }
 
+    /// The check's outcome in words: `all hold`, `N could not run` or `some diverged`.
+    pub(crate) fn words(&self) -> String {
+        if self.all_pass {
+            "all hold".to_string()
+        } else if self.errored > 0 {
+            format!("{} could not run", self.errored)
+        } else {
+            "some diverged".to_string()
+        }
+    }
+
     /// The tally of per-scenario outcomes: `Some(pass)` for a run, `None` for an error.
     fn of_outcomes(outcomes: impl Iterator<Item = Option<bool>>) -> Tally {
         let mut t = Tally {

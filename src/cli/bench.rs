@@ -6,16 +6,14 @@ use std::path::{Path, PathBuf};
 use serde_json::json;
 
 use super::{Force, Outcome};
-use crate::bench::{Figures, REPEATS, Timed, measure};
+use crate::bench::{
+    Figures, GOAL_CHECK_WALL_S, GOAL_ENGINE_STEPS_PER_S, GOAL_RUN_WALL_S, GOAL_SWEEP_WALL_S,
+    REPEATS, Timed, measure,
+};
 use crate::error::Result;
 use crate::output::{Mode, OutDir};
 use crate::scenario::Scenario;
 
-/// The speed goals of issue 13 (reported beside the figures, never asserted).
-const GOAL_ENGINE_STEPS_PER_S: u32 = 184_000;
-const GOAL_RUN_WALL_S: f64 = 0.5;
-const GOAL_SWEEP_WALL_S: f64 = 4.0;
-const GOAL_CHECK_WALL_S: f64 = 3.0;
 fn print_figures(s: &Scenario, f: &Figures, cores: usize) {
     let profile = if cfg!(debug_assertions) {
         "dev profile"
@@ -91,31 +89,7 @@ fn run_bench(file: &Path, out: &Path, force: bool) -> Result<Outcome> {
     let out = OutDir::check(out, Mode::Add, force, &inputs)?;
     let f = measure(file, &s, out.path())?;
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let mut figures = json!({
-        "scenario": s.name,
-        "machine": { "cores": cores, "profile": if cfg!(debug_assertions) { "dev" } else { "release" } },
-        "repeats": REPEATS,
-        "reference_build_and_sample_s": f.build_s,
-        "reference_samples": f.samples,
-        "analytic_samples_per_s": f.analytic_samples_per_s,
-        "engine_steps_per_s": f.engine.steps_per_wall_s,
-        "engine_steps_per_cpu_s": f.engine.steps_per_cpu_s,
-        "engine_steps": f.engine.steps,
-        "run_wall_s": f.run.wall_s,
-        "run_cpu_s": f.run.cpu_s,
-        "sweep_20_speeds_wall_s": f.sweep.wall_s,
-        "sweep_20_speeds_cpu_s": f.sweep.cpu_s,
-        "sweep_engine_slip_count": f.sweep_slip_count,
-        "check_wall_s": f.check.wall_s,
-        "check_cpu_s": f.check.cpu_s,
-        "check_scenarios": f.check_scenarios,
-        "goals": {
-            "engine_steps_per_s_min": GOAL_ENGINE_STEPS_PER_S,
-            "run_wall_s_max": GOAL_RUN_WALL_S,
-            "sweep_20_speeds_wall_s_max": GOAL_SWEEP_WALL_S,
-            "check_wall_s_max": GOAL_CHECK_WALL_S,
-        },
-    });
+    let mut figures = f.json(&s.name, cores);
     print_figures(&s, &f, cores);
     if cfg!(feature = "mujoco") {
         figures["backend_steps_per_s"] = backend_rates(&s)?;

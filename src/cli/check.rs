@@ -97,13 +97,7 @@ impl CheckCommand {
         crate::text::outln!(
             "{} scenarios, {} in {:.1} s; reports in {}",
             results.len(),
-            if tally.all_pass {
-                "all hold".to_string()
-            } else if tally.errored > 0 {
-                format!("{} could not run", tally.errored)
-            } else {
-                "some diverged".to_string()
-            },
+            tally.words(),
             clock.elapsed().as_secs_f64(),
             out.path().display()
         );

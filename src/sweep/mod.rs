@@ -9,11 +9,11 @@
 //! - [`table`]: the CSV, from one table of columns (name, how a cell is written, how it is
 //!   read) that the header, the writer and the reader all use;
 //! - [`merge`]: the shards' CSVs read back into one grid's rows;
-//! - [`plots`] and [`critical`]: the plots and `critical.json`.
+//! - [`plots`] and [`critical`]: the plots and `critical.json`;
+//! - [`vary`]: the command line's `--vary` read into [`grid::Axis`] values.
 //!
-//! The command line's `--vary` and `--shard` (scheduler environments included) are parsed and
-//! checked by the CLI (`cli/sweep.rs`), which hands this module an [`Axis`] list, a [`Grid`] and
-//! a [`Shard`].
+//! The command line's `--shard` (scheduler environments included) is parsed and checked by the
+//! CLI (`cli/sweep.rs`), which hands this module the [`grid::Axis`] list, a [`Grid`] and a [`Shard`].
 
 pub(crate) mod critical;
 pub(crate) mod grid;
@@ -21,9 +21,11 @@ pub(crate) mod merge;
 pub(crate) mod plots;
 pub(crate) mod run;
 pub(crate) mod table;
+pub(crate) mod vary;
 
-pub(crate) use grid::{Axis, Grid, MAX_GRID_POINTS, Param, Shard};
+pub(crate) use grid::{Grid, Param, Shard};
 pub(crate) use merge::merge_shards;
 pub(crate) use plots::plot;
 pub(crate) use run::{MAX_SHARD_ENGINE_STEPS, Sweep, engine_slip_count};
 pub(crate) use table::csv;
+pub(crate) use vary::parse_axes;
