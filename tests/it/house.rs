@@ -322,11 +322,11 @@ fn use_tree(s: &[char], mut i: usize, prefix: &[String]) -> (Vec<(Vec<String>, S
             continue;
         }
         let mut name = segments.last().cloned().unwrap_or_default();
-        if let Some(("as", end)) = ident_at(s, i).as_ref().map(|(w, e)| (w.as_str(), *e)) {
-            if let Some((alias, end)) = ident_at(s, skip_space(s, end)) {
-                name = alias;
-                i = end;
-            }
+        if let Some(("as", end)) = ident_at(s, i).as_ref().map(|(w, e)| (w.as_str(), *e))
+            && let Some((alias, end)) = ident_at(s, skip_space(s, end))
+        {
+            name = alias;
+            i = end;
         }
         if name == "self" {
             segments.pop();
