@@ -568,7 +568,10 @@ fn section_critical_speed(o: &mut String, base: &Scenario, predicted: Option<f64
         vs_model(predicted, slipping),
     );
     if let Some(v) = slipping {
-        let steps = run_scenario(&base.with_speed(v)?, |_, _| {})?.engine.steps;
+        let steps = run_scenario(&base.with_speed(v)?, |_, _| {})?
+            .verdict
+            .engine
+            .steps;
         let _ = writeln!(
             o,
             "At {}, the last speed the slip criterion passes, the engine's two contacts are at the friction limit together for {:.3} s and its contact points reach {:.1} mm/s (the criterion: above {:.1} mm/s for {:.0} ms): the gap between the friction limit and detected slip is the time a short excess of demand needs to build a measurable sliding speed, not a difference in the physics.\n",

@@ -4,8 +4,9 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
+use crate::backend::settle_report;
 use crate::dynamics::{OpenLoopYaw, normal_loads};
-use crate::engine::{Consistency, EngineSettings, settle_report};
+use crate::engine::{Backend, Consistency, EngineSettings};
 use crate::error::Result;
 use crate::model::{DdmrParams, JointNames, Robot, Sources, load_robot_from};
 use crate::scenario::Scenario;
@@ -59,13 +60,14 @@ impl Inspected {
         model_text(&self.params, &self.robot)
     }
 
-    /// The engine's side of the report: it settles the robot in the engine (a short run) and
-    /// sets the engine's numbers against the model's.
+    /// The engine's side of the report: it settles the robot in the scenario's engine
+    /// (`engine.backend`, through [`crate::backend`]: a short run) and sets the engine's numbers
+    /// against the model's.
     /// Also what is wrong with the settled robot if the engine did not hold it up
     /// ([`settled_problem`]).
-    pub(crate) fn engine_report(&self) -> (String, Option<String>) {
-        let c = settle_report(&self.robot, self.mu, &self.settings, self.dt_s);
-        (engine_text(self, &c), settled_problem(self, &c))
+    pub(crate) fn engine_report(&self) -> Result<(String, Option<String>)> {
+        let c = settle_report(&self.robot, self.mu, &self.settings, self.dt_s)?;
+        Ok((engine_text(self, &c), settled_problem(self, &c)))
     }
 }
 
@@ -253,14 +255,23 @@ fn engine_text(i: &Inspected, c: &Consistency) -> String {
     let mut o = String::new();
     let both = robot.params();
     let engine_loads = normal_loads(&both, 0.0, 0.0, 0.0, 0.0).normal_n;
-    let _ = writeln!(
-        o,
-        "engine (rapier3d, mu = {}, step {} ms x {} solver iterations, after {:.2} s settling) vs model",
-        i.mu,
-        1e3 * i.dt_s,
-        settings.solver_iterations,
-        settings.settle_s
-    );
+    let _ = match settings.backend {
+        Backend::Rapier => writeln!(
+            o,
+            "engine (rapier3d, mu = {}, step {} ms x {} solver iterations, after {:.2} s settling) vs model",
+            i.mu,
+            1e3 * i.dt_s,
+            settings.solver_iterations,
+            settings.settle_s
+        ),
+        Backend::Mujoco => writeln!(
+            o,
+            "engine (MuJoCo, mu = {}, step {} ms, after {:.2} s settling) vs model",
+            i.mu,
+            1e3 * i.dt_s,
+            settings.settle_s
+        ),
+    };
     for sub in robot.substitutions.iter().chain(&c.substitutions) {
         let _ = writeln!(o, "  substitution: {sub}");
     }

@@ -18,14 +18,14 @@
 //! [`run_scenario`] and its [`RunResult`], the writers ([`report::check_and_write`] into an
 //! [`output::OutDir`], [`record::write_recording`]), and each side's own entry points for custom runs
 //! ([`model::load_robot`], [`trajectory::build_reference`], [`dynamics::predict`],
-//! [`engine::run`]). Everything else is crate-private: the TOML reader (`config`), the
+//! [`backend::run`], which runs the engine `[engine] backend` names). Everything else is crate-private: the TOML reader (`config`), the
 //! findings document (`findings`), the command logic under the CLI (`sweep`: a parameter grid,
 //! its CSV and plots; `suite`: many scenarios checked at once; `cache`: its verdict cache; `inspect`: a robot's parameters
 //! against the engine's view of them; `bench`: the speed figures), the operating-system calls
 //! (`os`, the only libc user), the finiteness check (`finite`) and the small series helpers
 //! (`series`).
 
-pub(crate) mod backend;
+pub mod backend;
 pub mod bag;
 pub(crate) mod bench;
 pub(crate) mod cache;

@@ -71,7 +71,7 @@ impl InspectCommand {
         };
         // The model's numbers first: the engine's need a settling run.
         crate::text::out!("{}", inspected.model_text());
-        let (text, problem) = inspected.engine_report();
+        let (text, problem) = inspected.engine_report()?;
         crate::text::out!("{text}");
         match problem {
             None => Ok(Outcome::Ok),

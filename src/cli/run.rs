@@ -158,7 +158,7 @@ fn print_verdict(res: &RunResult) {
         res.critical.speed_words(),
         res.critical.payload_words()
     );
-    if let Some(f) = &res.fastest {
+    if let Some(f) = res.fastest() {
         crate::text::outln!(
             "  fastest:  the friction-limited profile (η ≤ {:.2}) drives the path in {:.3} s, peak {:.3} m/s (profile.csv; `cosim profile` checks it in the engine)",
             f.eta_max,

@@ -7,6 +7,7 @@ use rapier3d_f64::math::{Pose, Rotation, Vector};
 use rapier3d_f64::prelude::*;
 
 use super::convert::{mat, vec};
+use super::physics::Drive;
 use super::settings::{
     CasterMount, DRIFT_TURN_PER_STEP_RAD, DriveMode, EngineSettings, FrictionFormulation,
     JointFormulation, SplitRule,
@@ -23,7 +24,7 @@ pub(super) const GROUND_HALF_EXTENT_M: f64 = 1.0e3;
 const SINKAGE_SETTLE_S: f64 = 0.3;
 
 /// Half thickness of the ground slab, m (its top face is z = 0).
-const GROUND_HALF_THICKNESS_M: f64 = 0.5;
+pub(super) const GROUND_HALF_THICKNESS_M: f64 = 0.5;
 
 /// An empty world with the physics of every cosim world: gravity along −z, the step `dt_s`,
 /// `settings.solver_iterations` substeps of `settings.pgs_iterations` and
@@ -119,7 +120,7 @@ fn insert_joint(
 /// The rapier world of one robot on flat ground, and what the read-back needs to know of it.
 pub(super) struct Sim {
     pub(super) world: PhysicsWorld,
-    pub(super) h: Handles,
+    pub(super) handles: Handles,
     /// One substitution statement per caster.
     pub(super) caster_words: Vec<String>,
     /// The wheel–ground friction law; rapier's contacts carry its Coulomb coefficient.
@@ -200,7 +201,7 @@ impl Sim {
             Growth {
                 wheels_m: sinkage_m.map(|d| 0.5 * d),
                 casters_m: probe
-                    .h
+                    .handles
                     .caster_colliders
                     .iter()
                     .map(|c| 0.5 * probe.sinkage_of_m(*c).max(0.0))
@@ -236,16 +237,16 @@ impl Sim {
     /// The colliders that touch the ground: each wheel's, then each caster's (the order of
     /// [`Sim::split_contacts`]).
     pub(super) fn support_colliders(&self) -> impl Iterator<Item = ColliderHandle> + '_ {
-        self.h
+        self.handles
             .wheel_colliders
             .iter()
-            .chain(&self.h.caster_colliders)
+            .chain(&self.handles.caster_colliders)
             .copied()
     }
 
     /// How far each wheel's centre is below its ball's radius, m (the contact's sinkage).
     pub(super) fn wheel_sinkage_m(&self) -> [f64; 2] {
-        self.h.wheel_colliders.map(|c| self.sinkage_of_m(c))
+        self.handles.wheel_colliders.map(|c| self.sinkage_of_m(c))
     }
 
     /// How far the ball collider `c`'s centre is below its radius, m.
@@ -304,7 +305,7 @@ impl Sim {
         Sim {
             world,
             caster_words: caster_words(robot, &robot.caster_stand_ins(), mount),
-            h: Handles {
+            handles: Handles {
                 chassis,
                 wheels,
                 joints,
@@ -327,18 +328,6 @@ impl Sim {
             solver_iterations: settings.solver_iterations,
             split_contacts: None,
             rapier_steps: 0,
-        }
-    }
-
-    /// Grows the ground to cover ±`half_extent_m` in x and y: a path reaching past the default
-    /// ±1 km drove off its edge (a wheel "off the ground" at the end of a 1 km path).
-    pub(super) fn fit_ground(&mut self, half_extent_m: f64) {
-        if half_extent_m > GROUND_HALF_EXTENT_M {
-            self.world.colliders[self.h.ground].set_shape(SharedShape::cuboid(
-                half_extent_m,
-                half_extent_m,
-                GROUND_HALF_THICKNESS_M,
-            ));
         }
     }
 }

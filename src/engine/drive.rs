@@ -4,8 +4,9 @@
 use rapier3d_f64::math::Vector;
 use rapier3d_f64::prelude::*;
 
-use super::build::{JointHandle, Sim};
+use super::build::{GROUND_HALF_EXTENT_M, GROUND_HALF_THICKNESS_M, JointHandle, Sim};
 use super::control::Actuation;
+use super::physics::{Drive, ReadBack};
 use super::settings::{DriveMode, EngineSettings};
 use super::types::StartState;
 use crate::friction::PAPER_MU_C;
@@ -18,9 +19,21 @@ pub(super) fn settle_steps(settle_s: f64, dt_s: f64) -> usize {
     (settle_s.max(dt_s) / dt_s).round() as usize
 }
 
-impl Sim {
+impl Drive for Sim {
+    /// Grows the ground to cover ±`half_extent_m` in x and y: a path reaching past the default
+    /// ±1 km drove off its edge (a wheel "off the ground" at the end of a 1 km path).
+    fn fit_ground(&mut self, half_extent_m: f64) {
+        if half_extent_m > GROUND_HALF_EXTENT_M {
+            self.world.colliders[self.handles.ground].set_shape(SharedShape::cuboid(
+                half_extent_m,
+                half_extent_m,
+                GROUND_HALF_THICKNESS_M,
+            ));
+        }
+    }
+
     /// Stands the robot on the ground for `settle_s` with no torque (see [`settle_steps`]).
-    pub(super) fn settle(&mut self, settle_s: f64) {
+    fn settle(&mut self, settle_s: f64) {
         self.apply_torques([0.0; 2]);
         for _ in 0..settle_steps(settle_s, self.dt_s) {
             self.step();
@@ -39,11 +52,12 @@ impl Sim {
     /// `dt_s / k`, each rebuilding the contacts, with the same torques or motor targets; the
     /// step's contact forces are then the average over them ([`Sim::split_contacts`]). A
     /// wheel rolling slowly costs nothing more.
-    pub(super) fn step(&mut self) {
-        let spin_radps = self
-            .wheel_spins()
-            .iter()
-            .fold(0.0f64, |m, w| m.max(w.abs()));
+    ///
+    /// The wheels' spins are projected on the axle once for the step's first rapier step (the
+    /// split's decision and its warm start read the same state).
+    fn step(&mut self) {
+        let spins_radps = self.wheel_spins();
+        let spin_radps = spins_radps.iter().fold(0.0f64, |m, w| m.max(w.abs()));
         let k = super::settings::split_with_hysteresis(
             spin_radps,
             self.dt_s,
@@ -56,13 +70,18 @@ impl Sim {
         let h_s = self.dt_s / k as f64;
         if k == 1 {
             self.split_contacts = None;
-            self.rapier_step(h_s);
+            self.rapier_step(h_s, spins_radps);
             return;
         }
         self.world.integration_parameters.dt = h_s;
         let mut sums = vec![(0.0, Vector::ZERO, f64::NAN); self.support_colliders().count()];
-        for _ in 0..k {
-            self.rapier_step(h_s);
+        for split_step in 0..k {
+            let spins_radps = if split_step == 0 {
+                spins_radps
+            } else {
+                self.wheel_spins()
+            };
+            self.rapier_step(h_s, spins_radps);
             for (sum, c) in sums.iter_mut().zip(self.support_colliders()) {
                 let (n, f, mu) = self.contact_over(c, h_s);
                 *sum = (sum.0 + n / k as f64, sum.1 + f / k as f64, mu);
@@ -73,37 +92,24 @@ impl Sim {
         self.split_contacts = Some(sums);
     }
 
-    /// One rapier step of `h_s` (the world's `dt` already set to it).
-    fn rapier_step(&mut self, h_s: f64) {
-        let c = super::relax::warmstart_coefficient(
-            self.rolling_speed_mps(),
-            h_s,
-            self.world.integration_parameters.num_solver_iterations,
-            self.relaxation_length_m,
-        );
-        self.world.integration_parameters.warmstart_coefficient = c;
-        self.world.step();
-        self.rapier_steps += 1;
-    }
-
     /// Gives the whole robot the forward speed `v` (m/s) along its heading and the yaw rate
     /// `omega` (rad/s), each wheel rolling without slip.
-    pub(super) fn set_twist(&mut self, v: f64, omega: f64) {
-        let chassis = &self.world.bodies[self.h.chassis];
+    fn set_twist(&mut self, v: f64, omega: f64) {
+        let chassis = &self.world.bodies[self.handles.chassis];
         let rot = *chassis.rotation();
         let p = chassis.translation();
         let heading = rot * Vector::X;
         let axle = rot * Vector::Y;
         let ang = Vector::new(0.0, 0.0, omega);
-        self.world.bodies[self.h.chassis].set_linvel(heading * v, true);
-        self.world.bodies[self.h.chassis].set_angvel(ang, true);
-        for h in &self.h.casters {
+        self.world.bodies[self.handles.chassis].set_linvel(heading * v, true);
+        self.world.bodies[self.handles.chassis].set_angvel(ang, true);
+        for h in &self.handles.casters {
             let b = &mut self.world.bodies[*h];
             let c = b.translation();
             b.set_linvel(heading * v + ang.cross(c - p), true);
             b.set_angvel(ang, true);
         }
-        for h in self.h.wheels {
+        for h in self.handles.wheels {
             let b = &mut self.world.bodies[h];
             let c = b.translation();
             let vel = heading * v + ang.cross(c - p);
@@ -114,7 +120,7 @@ impl Sim {
     }
 
     /// Gives the wheels what the controller asks for the next step.
-    pub(super) fn actuate(&mut self, actuation: &Actuation) {
+    fn actuate(&mut self, actuation: &Actuation) {
         match *actuation {
             Actuation::Torque { tau_nm, .. } => self.apply_torques(tau_nm),
             Actuation::MotorSpeed {
@@ -130,19 +136,42 @@ impl Sim {
         }
     }
 
+    fn resolved_wheel_spin_radps(&self) -> f64 {
+        self.resolved_spin_radps
+    }
+
+    fn physics_steps(&self) -> u64 {
+        self.rapier_steps
+    }
+}
+
+impl Sim {
+    /// One rapier step of `h_s` (the world's `dt` already set to it) from the wheels' spins
+    /// `spins_radps` (their state before it).
+    fn rapier_step(&mut self, h_s: f64, spins_radps: [f64; 2]) {
+        let c = super::relax::warmstart_coefficient(
+            self.rolling_speed_mps(spins_radps),
+            h_s,
+            self.world.integration_parameters.num_solver_iterations,
+            self.relaxation_length_m,
+        );
+        self.world.integration_parameters.warmstart_coefficient = c;
+        self.world.step();
+        self.rapier_steps += 1;
+    }
     /// Applies `tau` (left, right), N m, to the wheels about the axle and its reaction to the
     /// chassis, in place of any torque applied before.
     pub(super) fn apply_torques(&mut self, tau: [f64; 2]) {
-        let axle = *self.world.bodies[self.h.chassis].rotation() * Vector::Y;
-        self.world.bodies[self.h.chassis].reset_torques(true);
+        let axle = *self.world.bodies[self.handles.chassis].rotation() * Vector::Y;
+        self.world.bodies[self.handles.chassis].reset_torques(true);
         let mut reaction = Vector::ZERO;
-        for (i, h) in self.h.wheels.iter().enumerate() {
+        for (i, h) in self.handles.wheels.iter().enumerate() {
             let b = &mut self.world.bodies[*h];
             b.reset_torques(true);
             b.add_torque(axle * tau[i], true);
             reaction -= axle * tau[i];
         }
-        self.world.bodies[self.h.chassis].add_torque(reaction, true);
+        self.world.bodies[self.handles.chassis].add_torque(reaction, true);
     }
 
     /// The joint data of the wheel joint `h`, in either formulation.
@@ -165,7 +194,7 @@ impl Sim {
     /// Bounds each wheel joint's motor torque by `max_torque_nm` (N m; an infinite bound leaves
     /// the motor as it is).
     fn set_motor_max_torques(&mut self, max_torque_nm: [f64; 2]) {
-        let joints = self.h.joints;
+        let joints = self.handles.joints;
         for (h, max) in joints.into_iter().zip(max_torque_nm) {
             if max.is_infinite() {
                 continue;
@@ -180,7 +209,7 @@ impl Sim {
     /// Sets the wheel joints' motors to track `speeds` (rad/s, relative to the chassis) with
     /// `damping` (N m per rad/s).
     pub(super) fn set_motor_targets(&mut self, speeds: [f64; 2], damping: f64) {
-        let joints = self.h.joints;
+        let joints = self.handles.joints;
         for (h, v) in joints.into_iter().zip(speeds) {
             let joint = self.joint_data_mut(h);
             if let Some(j) = joint {
@@ -217,13 +246,13 @@ pub fn slope_creep_m(robot: &Robot, settings: &EngineSettings, slope_deg: f64) -
     let mut start = Vector::ZERO;
     for k in 0..5500 {
         if k == 500 {
-            start = sim.world.bodies[sim.h.chassis].translation();
+            start = sim.world.bodies[sim.handles.chassis].translation();
         }
         sim.set_motor_targets([0.0; 2], settings.motor_damping_nms_per_rad);
         sim.apply_torques([0.0; 2]);
         sim.step();
     }
-    (sim.world.bodies[sim.h.chassis].translation() - start).length()
+    (sim.world.bodies[sim.handles.chassis].translation() - start).length()
 }
 
 /// How rapier's contact holds a wheel spinning at `spin_radps` (a calibration of
@@ -286,8 +315,8 @@ pub fn spin_probe(
     }
     let rolled = sim.rapier_steps - before;
     let (mut sim, loads) = settled(settings);
-    let axle = *sim.world.bodies[sim.h.chassis].rotation() * Vector::Y;
-    for h in sim.h.wheels {
+    let axle = *sim.world.bodies[sim.handles.chassis].rotation() * Vector::Y;
+    for h in sim.handles.wheels {
         sim.world.bodies[h].set_angvel(axle * spin_radps, true);
     }
     let before = sim.rapier_steps;
@@ -379,7 +408,7 @@ mod tests {
         let mut sim = at_rest(&robot, &settings);
         sim.set_twist(0.5, 0.3);
         // Each wheel's lowest point is at rest while its centre moves.
-        for h in sim.h.wheels {
+        for h in sim.handles.wheels {
             let w = &sim.world.bodies[h];
             let contact = w.translation() - Vector::Z * sim.wheel_radius_m;
             let slip = w.velocity_at_point(contact).length();

@@ -9,8 +9,9 @@
 //! backend can reuse it), `build` (the physics every world shares, and the robot's world),
 //! `drive` (actuation and stepping), `relax` (the contacts' warm-start relaxation), `readback`
 //! (contacts, state, consistency, health), `physics` (the seam a backend implements: what the
-//! run loop needs of a world) and `run` (the run loop); with the tests only, `calibrate`
-//! (calibration worlds on the same physics).
+//! run loop needs of a world; `drive` and `readback` implement its two halves for rapier) and
+//! `run` (the run loop, `Session`, behind [`crate::backend`], the one place that builds a
+//! world). The tests' calibration worlds on the same physics are in `calibrate`.
 
 mod build;
 #[cfg(test)]
@@ -30,10 +31,10 @@ pub(crate) use control::Actuation;
 pub use control::PiGains;
 #[doc(hidden)]
 pub use drive::{SpinProbe, slope_creep_m, spin_probe};
-#[cfg(feature = "mujoco")]
 pub(crate) use physics::Physics;
-pub(crate) use run::reach_m;
-pub use run::{Session, run, run_session, settle_report};
+#[cfg(feature = "mujoco")]
+pub(crate) use physics::{Drive, ReadBack};
+pub(crate) use run::{Session, rapier_world};
 pub(crate) use settings::MAX_CONTACT_FREQUENCY_TIMES_DT;
 pub use settings::{
     Backend, CasterMount, DriveMode, EngineSettings, FrictionFormulation, JointFormulation,

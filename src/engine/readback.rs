@@ -8,17 +8,201 @@ use rapier3d_f64::utils::OrthonormalBasis;
 
 use super::build::Sim;
 use super::convert::{from_mat, to_na};
+use super::physics::ReadBack;
 use super::types::{ChassisReading, Consistency, EngineStep, WheelReading};
 use crate::error::{Error, Result};
 
+impl ReadBack for Sim {
+    /// The engine's robot as built and settled: mass, CoM, yaw inertia, contact radius, static
+    /// loads, contact μ, axle height, and what it substitutes for the URDF.
+    fn consistency(&self) -> Consistency {
+        let ch = &self.world.bodies[self.handles.chassis];
+        let world_from_p = *ch.position();
+        let p_from_world = world_from_p.inverse();
+        let bodies: Vec<RigidBodyHandle> = [
+            self.handles.chassis,
+            self.handles.wheels[0],
+            self.handles.wheels[1],
+        ]
+        .into_iter()
+        .chain(self.handles.casters.iter().copied())
+        .collect();
+        let mut mass = 0.0;
+        let mut moment = Vector3::zeros();
+        let mut yaw_about_p = 0.0;
+        for h in bodies {
+            let b = &self.world.bodies[h];
+            let m = b.mass();
+            let com = to_na(p_from_world.transform_point(b.mass_properties().world_com));
+            let local = &b.mass_properties().local_mprops;
+            let r_local = from_mat(&local.reconstruct_inertia_matrix());
+            let rel = p_from_world * *b.position();
+            let r = from_mat(&rapier3d_f64::math::Matrix::from_quat(rel.rotation));
+            let i_about_com = r * r_local * r.transpose();
+            yaw_about_p += i_about_com[(2, 2)] + m * (com.x * com.x + com.y * com.y);
+            mass += m;
+            moment += com * m;
+        }
+        let com = moment / mass;
+        let (nl, _, mu_l) = self.contact(self.handles.wheel_colliders[0]);
+        let (nr, _, mu_r) = self.contact(self.handles.wheel_colliders[1]);
+        let caster_loads = self.caster_loads();
+        let nc: f64 = caster_loads.iter().sum();
+        let mu_c = self
+            .handles
+            .caster_colliders
+            .iter()
+            .map(|h| self.contact(*h).2)
+            .fold(f64::NAN, f64::max);
+        Consistency {
+            mass_kg: mass,
+            com_m: [com.x, com.y, com.z],
+            yaw_inertia_about_axle_kgm2: yaw_about_p,
+            wheel_radius_m: self.world.colliders[self.handles.wheel_colliders[0]]
+                .shape()
+                .as_ball()
+                .map_or(f64::NAN, |b| b.radius),
+            static_normal_n: [nl, nr, nc],
+            caster_static_normal_n: caster_loads,
+            contact_mu: [mu_l, mu_r],
+            caster_contact_mu: mu_c,
+            axle_height_m: ch.translation().z,
+            substitutions: vec![
+                {
+                    let ball_m = self.world.colliders[self.handles.wheel_colliders[0]]
+                        .shape()
+                        .as_ball()
+                        .map_or(f64::NAN, |b| b.radius);
+                    let grown_m = ball_m - self.wheel_radius_m;
+                    if grown_m > 0.0 {
+                        format!(
+                            "wheel collision: a ball (one contact point, like the analytic point contact) instead of the URDF's cylinder, of radius {ball_m:.6} m: the URDF's {:.4} m plus {:.4} mm, half the sinkage of its settled contact, so that it rolls on the URDF's radius (engine.settled_rolling_radius)",
+                            self.wheel_radius_m,
+                            1e3 * grown_m
+                        )
+                    } else {
+                        format!(
+                            "wheel collision: a ball of radius {:.4} m (one contact point, like the analytic point contact) instead of the URDF's cylinder",
+                            self.wheel_radius_m
+                        )
+                    }
+                },
+                "chassis: no collider (only the wheels and the casters touch the ground)".into(),
+                format!(
+                    "contact memory: the solver's warm-start impulses decay as exp(-s / {} m) with the distance s the wheels roll (rapier keeps them in full, which locks an antisymmetric lateral pair between the wheels after a bend)",
+                    self.relaxation_length_m
+                ),
+            ]
+            .into_iter()
+            .chain(self.caster_words.iter().cloned())
+            .collect(),
+        }
+    }
+
+    /// Angular velocity of each wheel about the axle relative to the chassis, rad/s.
+    fn wheel_speeds(&self) -> [f64; 2] {
+        let ch = &self.world.bodies[self.handles.chassis];
+        let axle = *ch.rotation() * Vector::Y;
+        self.handles
+            .wheels
+            .map(|h| (self.world.bodies[h].angvel() - ch.angvel()).dot(axle))
+    }
+
+    /// Absolute angular velocity of each wheel about the axle, rad/s.
+    fn wheel_spins(&self) -> [f64; 2] {
+        let axle = *self.world.bodies[self.handles.chassis].rotation() * Vector::Y;
+        self.handles
+            .wheels
+            .map(|h| self.world.bodies[h].angvel().dot(axle))
+    }
+
+    /// An error at `t_s` if the chassis or a wheel has a non-finite pose or velocity, or moves
+    /// faster than `max_speed` (m/s).
+    fn health(&self, t_s: f64, max_speed: f64) -> Result<()> {
+        for h in [
+            self.handles.chassis,
+            self.handles.wheels[0],
+            self.handles.wheels[1],
+        ] {
+            let b = &self.world.bodies[h];
+            let finite =
+                b.translation().is_finite() && b.linvel().is_finite() && b.angvel().is_finite();
+            if !finite {
+                return Err(Error::EngineHealth {
+                    message: "a body's pose or velocity became NaN or infinite".into(),
+                    time_s: t_s,
+                });
+            }
+            if b.linvel().length() > max_speed {
+                return Err(Error::EngineHealth {
+                    message: format!(
+                        "a body moves at {:.2} m/s, above engine.max_speed_mps = {max_speed}",
+                        b.linvel().length()
+                    ),
+                    time_s: t_s,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// The state after the last step at time `t_s`, its heading unwrapped near `theta_prev_rad`;
+    /// the torques are left at zero for the caller, who knows what drove the wheels.
+    fn read(&self, t_s: f64, theta_prev_rad: f64) -> EngineStep {
+        let ch = &self.world.bodies[self.handles.chassis];
+        let rot = *ch.rotation();
+        let p = ch.translation();
+        let (yaw, pitch, roll) = rot.to_euler(rapier3d_f64::glamx::EulerRot::ZYX);
+        let theta = crate::series::unwrap_near(theta_prev_rad, yaw);
+        let heading = Vector::new(yaw.cos(), yaw.sin(), 0.0);
+        let lateral = Vector::new(-yaw.sin(), yaw.cos(), 0.0);
+        let vp = ch.velocity_at_point(p);
+        let wheel_speed = self.wheel_speeds();
+        let wheels = [0, 1].map(|i| {
+            let (n, f, _) = self.contact(self.handles.wheel_colliders[i]);
+            let w = &self.world.bodies[self.handles.wheels[i]];
+            let contact = w.translation() - Vector::Z * self.wheel_radius_m;
+            let vc = w.velocity_at_point(contact);
+            WheelReading {
+                normal_n: n,
+                friction_n: [f.dot(heading), f.dot(lateral)],
+                contact_velocity_mps: [vc.dot(heading), vc.dot(lateral)],
+                center_forward_mps: w.linvel().dot(heading),
+                wheel_speed_radps: wheel_speed[i],
+            }
+        });
+        let chassis = ChassisReading {
+            t_s,
+            position_m: [p.x, p.y],
+            axle_height_m: p.z,
+            theta_rad: theta,
+            roll_pitch_rad: [roll, pitch],
+            v_mps: vp.dot(heading),
+            v_lateral_mps: vp.dot(lateral),
+            omega_radps: ch.angvel().z,
+        };
+        EngineStep::from_readings(
+            chassis,
+            wheels,
+            self.caster_load_sum_n(),
+            &self.law,
+            self.wheel_radius_m,
+        )
+    }
+
+    fn wheel_radius_m(&self) -> f64 {
+        self.wheel_radius_m
+    }
+}
+
 impl Sim {
     /// The faster wheel's rolling speed: its centre's speed or its rim speed about the axle
-    /// (the spin read from the wheel's body), m/s.
-    pub(super) fn rolling_speed_mps(&self) -> f64 {
-        self.h
+    /// (`spins_radps`, the wheels' [`ReadBack::wheel_spins`]), m/s.
+    pub(super) fn rolling_speed_mps(&self, spins_radps: [f64; 2]) -> f64 {
+        self.handles
             .wheels
             .iter()
-            .zip(self.wheel_spins())
+            .zip(spins_radps)
             .map(|(h, w)| {
                 let v = self.world.bodies[*h].linvel().length();
                 v.max((w * self.wheel_radius_m).abs())
@@ -52,158 +236,18 @@ impl Sim {
     /// The last rapier step's contact forces on the collider `a` (see [`Sim::contact`]), that
     /// step being `h_s` long.
     pub(super) fn contact_over(&self, a: ColliderHandle, h_s: f64) -> (f64, Vector, f64) {
-        match self.world.contact_pair(a, self.h.ground) {
+        match self.world.contact_pair(a, self.handles.ground) {
             Some(pair) => pair_forces(pair, a, h_s),
             None => (0.0, Vector::ZERO, f64::NAN),
         }
     }
 
-    /// Absolute angular velocity of each wheel about the axle, rad/s.
-    pub(super) fn wheel_spins(&self) -> [f64; 2] {
-        let axle = *self.world.bodies[self.h.chassis].rotation() * Vector::Y;
-        self.h
-            .wheels
-            .map(|h| self.world.bodies[h].angvel().dot(axle))
-    }
-
-    /// Angular velocity of each wheel about the axle relative to the chassis, rad/s.
-    pub(super) fn wheel_speeds(&self) -> [f64; 2] {
-        let ch = &self.world.bodies[self.h.chassis];
-        let axle = *ch.rotation() * Vector::Y;
-        self.h
-            .wheels
-            .map(|h| (self.world.bodies[h].angvel() - ch.angvel()).dot(axle))
-    }
-
-    /// The state after the last step at time `t_s`, its heading unwrapped near `theta_prev_rad`;
-    /// the torques are left at zero for the caller, who knows what drove the wheels.
-    pub(super) fn read(&self, t_s: f64, theta_prev_rad: f64) -> EngineStep {
-        let ch = &self.world.bodies[self.h.chassis];
-        let rot = *ch.rotation();
-        let p = ch.translation();
-        let (yaw, pitch, roll) = rot.to_euler(rapier3d_f64::glamx::EulerRot::ZYX);
-        let theta = crate::series::unwrap_near(theta_prev_rad, yaw);
-        let heading = Vector::new(yaw.cos(), yaw.sin(), 0.0);
-        let lateral = Vector::new(-yaw.sin(), yaw.cos(), 0.0);
-        let vp = ch.velocity_at_point(p);
-        let wheel_speed = self.wheel_speeds();
-        let wheels = [0, 1].map(|i| {
-            let (n, f, _) = self.contact(self.h.wheel_colliders[i]);
-            let w = &self.world.bodies[self.h.wheels[i]];
-            let contact = w.translation() - Vector::Z * self.wheel_radius_m;
-            let vc = w.velocity_at_point(contact);
-            WheelReading {
-                normal_n: n,
-                friction_n: [f.dot(heading), f.dot(lateral)],
-                contact_velocity_mps: [vc.dot(heading), vc.dot(lateral)],
-                center_forward_mps: w.linvel().dot(heading),
-                wheel_speed_radps: wheel_speed[i],
-            }
-        });
-        let chassis = ChassisReading {
-            t_s,
-            position_m: [p.x, p.y],
-            axle_height_m: p.z,
-            theta_rad: theta,
-            roll_pitch_rad: [roll, pitch],
-            v_mps: vp.dot(heading),
-            v_lateral_mps: vp.dot(lateral),
-            omega_radps: ch.angvel().z,
-        };
-        EngineStep::from_readings(
-            chassis,
-            wheels,
-            self.caster_load_sum_n(),
-            &self.law,
-            self.wheel_radius_m,
-        )
-    }
-
-    /// The engine's robot as built and settled: mass, CoM, yaw inertia, contact radius, static
-    /// loads, contact μ, axle height, and what it substitutes for the URDF.
-    pub(super) fn consistency(&self) -> Consistency {
-        let ch = &self.world.bodies[self.h.chassis];
-        let world_from_p = *ch.position();
-        let p_from_world = world_from_p.inverse();
-        let bodies: Vec<RigidBodyHandle> = [self.h.chassis, self.h.wheels[0], self.h.wheels[1]]
-            .into_iter()
-            .chain(self.h.casters.iter().copied())
-            .collect();
-        let mut mass = 0.0;
-        let mut moment = Vector3::zeros();
-        let mut yaw_about_p = 0.0;
-        for h in bodies {
-            let b = &self.world.bodies[h];
-            let m = b.mass();
-            let com = to_na(p_from_world.transform_point(b.mass_properties().world_com));
-            let local = &b.mass_properties().local_mprops;
-            let r_local = from_mat(&local.reconstruct_inertia_matrix());
-            let rel = p_from_world * *b.position();
-            let r = from_mat(&rapier3d_f64::math::Matrix::from_quat(rel.rotation));
-            let i_about_com = r * r_local * r.transpose();
-            yaw_about_p += i_about_com[(2, 2)] + m * (com.x * com.x + com.y * com.y);
-            mass += m;
-            moment += com * m;
-        }
-        let com = moment / mass;
-        let (nl, _, mu_l) = self.contact(self.h.wheel_colliders[0]);
-        let (nr, _, mu_r) = self.contact(self.h.wheel_colliders[1]);
-        let caster_loads = self.caster_loads();
-        let nc: f64 = caster_loads.iter().sum();
-        let mu_c = self
-            .h
-            .caster_colliders
-            .iter()
-            .map(|h| self.contact(*h).2)
-            .fold(f64::NAN, f64::max);
-        Consistency {
-            mass_kg: mass,
-            com_m: [com.x, com.y, com.z],
-            yaw_inertia_about_axle_kgm2: yaw_about_p,
-            wheel_radius_m: self.world.colliders[self.h.wheel_colliders[0]]
-                .shape()
-                .as_ball()
-                .map_or(f64::NAN, |b| b.radius),
-            static_normal_n: [nl, nr, nc],
-            caster_static_normal_n: caster_loads,
-            contact_mu: [mu_l, mu_r],
-            caster_contact_mu: mu_c,
-            axle_height_m: ch.translation().z,
-            substitutions: vec![
-                {
-                    let ball_m = self.world.colliders[self.h.wheel_colliders[0]]
-                        .shape()
-                        .as_ball()
-                        .map_or(f64::NAN, |b| b.radius);
-                    let grown_m = ball_m - self.wheel_radius_m;
-                    if grown_m > 0.0 {
-                        format!(
-                            "wheel collision: a ball (one contact point, like the analytic point contact) instead of the URDF's cylinder, of radius {ball_m:.6} m: the URDF's {:.4} m plus {:.4} mm, half the sinkage of its settled contact, so that it rolls on the URDF's radius (engine.settled_rolling_radius)",
-                            self.wheel_radius_m,
-                            1e3 * grown_m
-                        )
-                    } else {
-                        format!(
-                            "wheel collision: a ball of radius {:.4} m (one contact point, like the analytic point contact) instead of the URDF's cylinder",
-                            self.wheel_radius_m
-                        )
-                    }
-                },
-                "chassis: no collider (only the wheels and the casters touch the ground)".into(),
-                format!(
-                    "contact memory: the solver's warm-start impulses decay as exp(-s / {} m) with the distance s the wheels roll (rapier keeps them in full, which locks an antisymmetric lateral pair between the wheels after a bend)",
-                    self.relaxation_length_m
-                ),
-            ]
-            .into_iter()
-            .chain(self.caster_words.iter().cloned())
-            .collect(),
-        }
-    }
-
     /// The normal load of each caster, N, in order.
     fn caster_normals_n(&self) -> impl Iterator<Item = f64> + '_ {
-        self.h.caster_colliders.iter().map(|h| self.contact(*h).0)
+        self.handles
+            .caster_colliders
+            .iter()
+            .map(|h| self.contact(*h).0)
     }
 
     /// Normal load of each caster, N.
@@ -214,32 +258,6 @@ impl Sim {
     /// Sum of the casters' normal loads, N (without a vector: this runs every step).
     fn caster_load_sum_n(&self) -> f64 {
         self.caster_normals_n().sum()
-    }
-
-    /// An error at `t_s` if the chassis or a wheel has a non-finite pose or velocity, or moves
-    /// faster than `max_speed` (m/s).
-    pub(super) fn health(&self, t_s: f64, max_speed: f64) -> Result<()> {
-        for h in [self.h.chassis, self.h.wheels[0], self.h.wheels[1]] {
-            let b = &self.world.bodies[h];
-            let finite =
-                b.translation().is_finite() && b.linvel().is_finite() && b.angvel().is_finite();
-            if !finite {
-                return Err(Error::EngineHealth {
-                    message: "a body's pose or velocity became NaN or infinite".into(),
-                    time_s: t_s,
-                });
-            }
-            if b.linvel().length() > max_speed {
-                return Err(Error::EngineHealth {
-                    message: format!(
-                        "a body moves at {:.2} m/s, above engine.max_speed_mps = {max_speed}",
-                        b.linvel().length()
-                    ),
-                    time_s: t_s,
-                });
-            }
-        }
-        Ok(())
     }
 }
 
@@ -281,6 +299,7 @@ mod tests {
     use crate::engine::build::Sim;
     use crate::engine::build::{GROUND_HALF_EXTENT_M, gripping, ground, physics_world};
     use crate::engine::control::Actuation;
+    use crate::engine::physics::{Drive, ReadBack};
     use crate::engine::settings::EngineSettings;
     use crate::friction::PAPER_MU_C as MU;
     use crate::model::GRAVITY_MPS2;

@@ -10,61 +10,22 @@ use crate::error::{Error, Result};
 use crate::friction::FrictionLaw;
 use crate::model::Robot;
 
-/// Builds the world, lets the robot settle for `settings.settle_s`, and reports the engine's
-/// robot against what the model says.
-pub fn settle_report(
+/// The rapier world of `robot` standing at `start` on the floor, wheels and floor gripping with
+/// the Coulomb coefficient of `law` (the backend `rapier`).
+pub(crate) fn rapier_world(
     robot: &Robot,
-    law: impl Into<FrictionLaw>,
-    settings: &EngineSettings,
-    dt_s: f64,
-) -> Consistency {
-    let mut sim = Sim::new(robot, law.into(), settings, dt_s, &StartState::default());
-    sim.settle(settings.settle_s);
-    sim.consistency()
-}
-
-/// Settles the robot at `start`, gives it the start twist, then steps once per command;
-/// `progress(step, total)` is called every 1000 steps. Every step is kept.
-///
-/// Fails with [`Error::EngineHealth`] on a NaN, a runaway velocity, or a wheel out of contact
-/// for longer than `settings.max_airborne_s`.
-pub fn run(
-    robot: &Robot,
-    law: impl Into<FrictionLaw>,
+    law: FrictionLaw,
     settings: &EngineSettings,
     dt_s: f64,
     start: &StartState,
-    commands: &[DriveCommand],
-    progress: impl FnMut(usize, usize),
-) -> Result<EngineRun> {
-    let session = Session::rapier(robot, law, settings, dt_s, start, reach_m(start, commands));
-    run_session(session, commands, progress)
-}
-
-/// The run loop of [`run`] on a session already started (any backend's world): one step per
-/// command, every step kept.
-pub fn run_session(
-    mut session: Session,
-    commands: &[DriveCommand],
-    mut progress: impl FnMut(usize, usize),
-) -> Result<EngineRun> {
-    let mut steps = Vec::with_capacity(commands.len());
-    for (k, cmd) in commands.iter().enumerate() {
-        steps.push(session.step(cmd)?);
-        if k % 1000 == 0 {
-            progress(k, commands.len());
-        }
-        if session.stopped_at_s().is_some() {
-            break;
-        }
-    }
-    Ok(session.finish(steps))
+) -> Box<dyn Physics> {
+    Box::new(Sim::new(robot, law, settings, dt_s, start))
 }
 
 /// An engine run one command at a time: the world built, settled and launched, then stepped by
-/// [`Session::step`] as the caller's commands come (a run's commands and read-back need not be
+/// [`Session::drive`] as the caller's commands come (a run's commands and read-back need not be
 /// held in memory), and closed by [`Session::finish`].
-pub struct Session {
+pub(crate) struct Session {
     sim: Box<dyn Physics>,
     stepper: Stepper,
     consistency: Consistency,
@@ -73,26 +34,13 @@ pub struct Session {
     resolved_spin_radps: f64,
     step_count: usize,
     stop: Option<EngineStop>,
-    /// Time spent in the steps, s.
+    /// Time spent in [`Session::drive`], s.
     wall_s: f64,
     /// The physics engine's steps before the first command (the settle's).
     physics_steps_at_start: u64,
 }
 
 impl Session {
-    /// The rapier world of `robot` standing at `start` (see [`Session::new`]).
-    pub fn rapier(
-        robot: &Robot,
-        law: impl Into<FrictionLaw>,
-        settings: &EngineSettings,
-        dt_s: f64,
-        start: &StartState,
-        reach_m: f64,
-    ) -> Session {
-        let sim = Sim::new(robot, law.into(), settings, dt_s, start);
-        Session::new(Box::new(sim), robot, settings, dt_s, start, reach_m)
-    }
-
     /// Grows the floor of `sim` (the robot standing at `start`, built from `robot` with
     /// `settings`) past `reach_m` (the farthest |x| or |y| the run goes), settles it, reads the
     /// consistency report and gives the robot the start twist.
@@ -123,13 +71,41 @@ impl Session {
         }
     }
 
+    /// The run loop: one step per item of `items` (`total` of them, for `progress`), driven by
+    /// the item's `command` and given to `on_step` with its index, until the items end or the
+    /// run stops (see [`Session::step`]): the items after the stop are left in `items`.
+    /// `progress(step, total)` is called every 1000 steps. The loop is timed as a whole (the
+    /// engine's wall time, with what `on_step` does), not step by step.
+    pub(crate) fn drive<T>(
+        &mut self,
+        items: &mut impl Iterator<Item = T>,
+        total: usize,
+        command: impl Fn(&T) -> DriveCommand,
+        mut on_step: impl FnMut(usize, T, EngineStep) -> Result<()>,
+        mut progress: impl FnMut(usize, usize),
+    ) -> Result<()> {
+        let clock = std::time::Instant::now();
+        for (k, item) in items.enumerate() {
+            let cmd = command(&item);
+            let step = self.step(&cmd)?;
+            on_step(k, item, step)?;
+            if k % 1000 == 0 {
+                progress(k, total);
+            }
+            if self.stop.is_some() {
+                break;
+            }
+        }
+        self.wall_s += clock.elapsed().as_secs_f64();
+        Ok(())
+    }
+
     /// One step driven by `cmd`, read back. Once the robot has left the path by more than
     /// `engine.abort_divergence_m`, or a wheel spins faster than the engine resolves,
-    /// [`Session::stopped_at_s`] says when: the caller stops there (the step is the last one).
-    pub fn step(&mut self, cmd: &DriveCommand) -> Result<EngineStep> {
-        let clock = std::time::Instant::now();
+    /// the run's [`EngineStop`] says why and when: the loop stops there (the step is the last
+    /// one).
+    fn step(&mut self, cmd: &DriveCommand) -> Result<EngineStep> {
         let step = self.stepper.step(self.sim.as_mut(), cmd)?;
-        self.wall_s += clock.elapsed().as_secs_f64();
         self.step_count += 1;
         let off_path_m = (step.position_m[0] - cmd.reference_position_m[0])
             .hypot(step.position_m[1] - cmd.reference_position_m[1]);
@@ -162,13 +138,8 @@ impl Session {
         Ok(step)
     }
 
-    /// When the run was stopped, s (`None`: it goes on).
-    pub fn stopped_at_s(&self) -> Option<f64> {
-        self.stop.map(|s| s.t_s())
-    }
-
     /// The run, with the steps the caller kept.
-    pub fn finish(self, kept_steps: Vec<EngineStep>) -> EngineRun {
+    pub(crate) fn finish(self, kept_steps: Vec<EngineStep>) -> EngineRun {
         EngineRun {
             physics_steps: match self.sim.physics_steps() - self.physics_steps_at_start {
                 0 => self.step_count as u64,
@@ -181,15 +152,6 @@ impl Session {
             stop: self.stop,
         }
     }
-}
-
-/// The farthest |x| or |y| the run reaches: the start and every reference position, m.
-pub(crate) fn reach_m(start: &StartState, commands: &[DriveCommand]) -> f64 {
-    commands
-        .iter()
-        .flat_map(|c| c.reference_position_m)
-        .chain([start.x_m, start.y_m])
-        .fold(0.0f64, |m, v| m.max(v.abs()))
 }
 
 /// What the run loop carries from one step to the next.
@@ -232,7 +194,9 @@ impl Stepper {
         let actuation = self
             .controller
             .actuation(cmd, || last_speeds.unwrap_or_else(|| sim.wheel_speeds()));
-        let spins_before = sim.wheel_spins();
+        // The absolute spins before the step, for the velocity mode's torque read-back only.
+        let spins_before =
+            matches!(actuation, Actuation::MotorSpeed { .. }).then(|| sim.wheel_spins());
         sim.actuate(&actuation);
         sim.step();
         sim.health(cmd.t_s, self.max_speed_mps)?;
@@ -241,7 +205,8 @@ impl Stepper {
             Actuation::Torque { tau_nm, tau_pi_nm } => (tau_nm, tau_pi_nm),
             Actuation::MotorSpeed { .. } => {
                 let spins = sim.wheel_spins();
-                let spin_change = [spins[0] - spins_before[0], spins[1] - spins_before[1]];
+                let before = spins_before.expect("read before a velocity-mode step");
+                let spin_change = [spins[0] - before[0], spins[1] - before[1]];
                 let tau = motor_torque_nm(
                     self.wheel_iw_kgm2,
                     spin_change,

@@ -179,6 +179,20 @@ pub enum Backend {
     Mujoco,
 }
 
+impl Backend {
+    /// Refuses a backend this build lacks (MuJoCo without the `mujoco` feature): the one
+    /// refusal, which the scenario's validation and [`crate::backend`] both give.
+    pub fn built(self) -> Result<(), FieldError> {
+        if self == Backend::Mujoco && !cfg!(feature = "mujoco") {
+            return Err(FieldError::new(
+                "backend",
+                "\"mujoco\" needs a cosim built with the MuJoCo backend: build with `--features mujoco` (after `eval \"$(scripts/install-mujoco.sh)\"`), or set backend = \"rapier\"",
+            ));
+        }
+        Ok(())
+    }
+}
+
 /// How the analytic torques drive the engine's wheels.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, Default)]
 #[serde(rename_all = "snake_case")]
@@ -387,12 +401,7 @@ impl EngineSettings {
     /// checked; the time step's bound `MAX_CONTACT_FREQUENCY_TIMES_DT` needs the trajectory and
     /// is checked with it); the error is (field, message).
     pub fn validate(&self) -> Result<(), FieldError> {
-        if self.backend == Backend::Mujoco && !cfg!(feature = "mujoco") {
-            return Err(FieldError::new(
-                "backend",
-                "\"mujoco\" needs a cosim built with the MuJoCo backend: build with `--features mujoco` (after `eval \"$(scripts/install-mujoco.sh)\"`), or set backend = \"rapier\"",
-            ));
-        }
+        self.backend.built()?;
         crate::units::within("settle_s", self.settle_s, 0.0, MAX_SETTLE_S, "s")?;
         crate::units::within(
             "contact_frequency_hz",

@@ -1,6 +1,6 @@
 //! The MuJoCo backend: the same [`Robot`](crate::model::Robot) as the rapier side, built as an
 //! MJCF model in memory, stepped by the MuJoCo library (through `mujoco-rs`, whose only home is
-//! this module), driven by the same run loop ([`crate::engine::Session`]) through the
+//! this module), driven by the same run loop (`engine`'s session, built by [`crate::backend`]) through the
 //! [`Physics`](crate::engine::Physics) seam, read back in the same units and signs.
 //!
 //! Files by job: `mjcf` (the model text from the robot, the contact settings), `world` (the
@@ -53,5 +53,4 @@
 mod mjcf;
 mod world;
 
-pub use world::settle_report;
 pub(crate) use world::world;

@@ -7,28 +7,15 @@ use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 
 use super::mjcf::{self, FLOOR, WHEELS};
 use crate::engine::{
-    Actuation, CasterMount, ChassisReading, Consistency, EngineSettings, EngineStep, Physics,
-    StartState, WheelReading,
+    Actuation, CasterMount, ChassisReading, Consistency, Drive, EngineSettings, EngineStep,
+    Physics, ReadBack, StartState, WheelReading,
 };
 use crate::error::{Error, Result};
 use crate::friction::FrictionLaw;
 use crate::model::Robot;
 
-/// Settles the MuJoCo robot for `settings.settle_s` and reports it against the model (the
-/// rapier side's [`crate::engine::settle_report`]).
-pub fn settle_report(
-    robot: &Robot,
-    law: impl Into<FrictionLaw>,
-    settings: &EngineSettings,
-    dt_s: f64,
-) -> Result<Consistency> {
-    let mut w = World::new(robot, law.into(), settings, dt_s, &StartState::default())?;
-    w.settle(settings.settle_s);
-    Ok(w.consistency())
-}
-
 /// The MuJoCo world of `robot` standing at `start`, behind the [`Physics`] seam that the run
-/// loop ([`crate::engine::Session`]) drives.
+/// loop drives (built through [`crate::backend`]).
 pub(crate) fn world(
     robot: &Robot,
     law: impl Into<FrictionLaw>,
@@ -224,7 +211,7 @@ impl World {
     }
 }
 
-impl Physics for World {
+impl Drive for World {
     fn fit_ground(&mut self, _half_extent_m: f64) {
         // The floor is an infinite plane.
     }
@@ -237,6 +224,48 @@ impl Physics for World {
         }
     }
 
+    fn set_twist(&mut self, v_mps: f64, omega_radps: f64) {
+        let rot = self.rotation();
+        let heading = rot * Vector3::x();
+        let p = self.origin();
+        let ang = Vector3::new(0.0, 0.0, omega_radps);
+        let spins = [0, 1].map(|i| {
+            let c = self.wheel_center(i);
+            (heading * v_mps + ang.cross(&(c - p))).dot(&heading) / self.wheel_radius_m
+        });
+        let ang_local = rot.inverse() * ang;
+        let dofs = self.wheel_dof;
+        let q = self.data.qvel_mut();
+        let lin = heading * v_mps;
+        q[..3].copy_from_slice(lin.as_slice());
+        q[3..6].copy_from_slice(ang_local.as_slice());
+        for (d, s) in dofs.into_iter().zip(spins) {
+            q[d] = s;
+        }
+    }
+
+    fn actuate(&mut self, actuation: &Actuation) {
+        match *actuation {
+            Actuation::Torque { tau_nm, .. } => self.apply_torques(tau_nm),
+            Actuation::MotorSpeed { speed_radps, .. } => {
+                // The gain (the damping) is the actuators' kv, set from the same settings.
+                self.apply_torques([0.0; 2]);
+                if self.velocity_actuators {
+                    self.data.ctrl_mut()[..2].copy_from_slice(&speed_radps);
+                }
+            }
+        }
+    }
+
+    fn step(&mut self) {
+        self.data.step();
+        // The step leaves the kinematics (xpos, xipos, ...) at the state it started from; bring
+        // them to the new state (the contacts and their forces stay the step's).
+        self.data.kinematics();
+    }
+}
+
+impl ReadBack for World {
     fn consistency(&self) -> Consistency {
         let m = self.data.model();
         let rot = self.rotation();
@@ -308,26 +337,6 @@ impl Physics for World {
         }
     }
 
-    fn set_twist(&mut self, v_mps: f64, omega_radps: f64) {
-        let rot = self.rotation();
-        let heading = rot * Vector3::x();
-        let p = self.origin();
-        let ang = Vector3::new(0.0, 0.0, omega_radps);
-        let spins = [0, 1].map(|i| {
-            let c = self.wheel_center(i);
-            (heading * v_mps + ang.cross(&(c - p))).dot(&heading) / self.wheel_radius_m
-        });
-        let ang_local = rot.inverse() * ang;
-        let dofs = self.wheel_dof;
-        let q = self.data.qvel_mut();
-        let lin = heading * v_mps;
-        q[..3].copy_from_slice(lin.as_slice());
-        q[3..6].copy_from_slice(ang_local.as_slice());
-        for (d, s) in dofs.into_iter().zip(spins) {
-            q[d] = s;
-        }
-    }
-
     fn wheel_speeds(&self) -> [f64; 2] {
         let v = self.data.qvel();
         self.wheel_dof.map(|d| v[d])
@@ -337,26 +346,6 @@ impl Physics for World {
         let (_, ang) = self.chassis_twist();
         let about_axle = ang.dot(&self.axle());
         self.wheel_speeds().map(|w| w + about_axle)
-    }
-
-    fn actuate(&mut self, actuation: &Actuation) {
-        match *actuation {
-            Actuation::Torque { tau_nm, .. } => self.apply_torques(tau_nm),
-            Actuation::MotorSpeed { speed_radps, .. } => {
-                // The gain (the damping) is the actuators' kv, set from the same settings.
-                self.apply_torques([0.0; 2]);
-                if self.velocity_actuators {
-                    self.data.ctrl_mut()[..2].copy_from_slice(&speed_radps);
-                }
-            }
-        }
-    }
-
-    fn step(&mut self) {
-        self.data.step();
-        // The step leaves the kinematics (xpos, xipos, ...) at the state it started from; bring
-        // them to the new state (the contacts and their forces stay the step's).
-        self.data.kinematics();
     }
 
     fn health(&self, t_s: f64, max_speed_mps: f64) -> Result<()> {

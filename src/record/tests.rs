@@ -188,7 +188,7 @@ fn slip_markers_are_the_comparisons_slip_intervals() {
     }
     // A run without engine slip intervals has no slip markers, whatever its slip speeds.
     let mut calm = res;
-    for sc in &mut calm.comparison.slip {
+    for sc in &mut calm.verdict.comparison.slip {
         sc.engine.clear();
     }
     let f = dir.join("calm.rrd");

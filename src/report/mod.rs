@@ -21,8 +21,6 @@ use summary::{summary_text, timings_json};
 use crate::finite::first_non_finite;
 pub(crate) use junit::{JunitCase, junit};
 
-use crate::compare::Comparison;
-use crate::engine::EngineRun;
 use crate::error::{Error, Result};
 use crate::output::{OutDir, Staging};
 use crate::pipeline::{Analytic, Critical, RunResult, Verdict};
@@ -32,37 +30,21 @@ use crate::scenario::Scenario;
 /// JSON cannot carry one (it would read as `null`, "not available"), and it means the inputs
 /// lie outside what the models cover.
 pub fn check_finite(res: &RunResult) -> Result<()> {
-    let sides = Sides {
-        analytic: &res.analytic,
-        engine: &res.engine,
-        comparison: &res.comparison,
-    };
     refuse_non_finite(
         &res.scenario,
-        first_non_finite_in(&sides, Some(&res.critical)),
+        first_non_finite_in(&res.verdict, Some(&res.critical)),
     )
 }
 
 /// [`check_finite`] for a verdict (no critical searches).
 pub(crate) fn check_finite_verdict(s: &Scenario, v: &Verdict) -> Result<()> {
-    let sides = Sides {
-        analytic: &v.analytic,
-        engine: &v.engine,
-        comparison: &v.comparison,
-    };
-    refuse_non_finite(s, first_non_finite_in(&sides, None))
+    refuse_non_finite(s, first_non_finite_in(v, None))
 }
 
-/// The parts of a run that every result has.
-struct Sides<'a> {
-    analytic: &'a Analytic,
-    engine: &'a EngineRun,
-    comparison: &'a Comparison,
-}
-
-fn first_non_finite_in(sides: &Sides, critical: Option<&Critical>) -> Option<(String, f64)> {
-    let a = sides.analytic;
-    let e = sides.engine;
+/// The one finiteness check of a run: its verdict and, when searched, its critical parameters.
+fn first_non_finite_in(v: &Verdict, critical: Option<&Critical>) -> Option<(String, f64)> {
+    let a = &v.analytic;
+    let e = &v.engine;
     first_non_finite("robot.params", &a.params)
         .or_else(|| first_non_finite("reference", &a.reference.samples))
         .or_else(|| first_non_finite("analytic.samples", &a.prediction.samples))
@@ -73,7 +55,7 @@ fn first_non_finite_in(sides: &Sides, critical: Option<&Critical>) -> Option<(St
         .or_else(|| critical.and_then(|c| first_non_finite("critical", c)))
         .or_else(|| first_non_finite("engine.consistency", &e.consistency))
         .or_else(|| first_non_finite("engine.steps", &e.steps))
-        .or_else(|| first_non_finite("comparison", sides.comparison))
+        .or_else(|| first_non_finite("comparison", &v.comparison))
         .or_else(|| {
             first_non_finite(
                 "trajectory.heading_drift_rad",
@@ -111,7 +93,7 @@ fn write_files(res: &RunResult, t: &Staging, timeseries_written: bool) -> Result
         if let Some(urdf) = &res.scenario.urdf_robot.expanded_urdf {
             file(crate::model::EXPANDED_URDF, urdf.as_bytes())?;
         }
-        if let Some(f) = &res.fastest {
+        if let Some(f) = res.fastest() {
             file("profile.csv", csv::profile_csv(f).as_bytes())?;
         }
         let json = serde_json::to_string_pretty(&timings_json(res)).expect("plain data serialises");

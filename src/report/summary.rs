@@ -129,7 +129,7 @@ fn summary_json(res: &RunResult) -> Value {
             "plan_file": s.trajectory.plan.as_ref().map(|p| p.file.display().to_string()),
             "plan_topic": s.trajectory.topic,
             "plan_fit": a.reference.fit,
-            "fastest_profile": res.fastest.as_ref().map(|f| {
+            "fastest_profile": res.fastest().map(|f| {
                 let length = a.reference.path.as_ref().map_or(0.0, |p| p.length_m());
                 let at_critical = res
                     .critical

@@ -12,7 +12,8 @@ use std::process::Output;
 
 use serde_json::Value;
 
-use cosim::engine::{DriveCommand, EngineSettings, StartState, run};
+use cosim::backend::run;
+use cosim::engine::{DriveCommand, EngineSettings, StartState};
 use cosim::model::{JointNames, Motor, load_robot};
 
 use crate::common::*;

@@ -1,7 +1,8 @@
 //! The rapier side against closed forms and the analytic model.
 
+use cosim::backend::{run, settle_report};
 use cosim::dynamics::{ModelOptions, solve_sample};
-use cosim::engine::{DriveCommand, EngineSettings, EngineStop, StartState, run, settle_report};
+use cosim::engine::{DriveCommand, EngineSettings, EngineStop, StartState};
 use cosim::model::{JointNames, Robot, load_robot};
 use cosim::pipeline::run_scenario;
 use cosim::scenario::Scenario;
@@ -135,7 +136,7 @@ fn traction_limit_torque_matches_the_analytic_limit_with_load_transfer() {
 /// The engine's static loads after settling against the closed form: the worst relative error.
 pub fn static_load_error(s: &EngineSettings) -> f64 {
     let r = robot();
-    let c = settle_report(&r, MU, s, DT);
+    let c = settle_report(&r, MU, s, DT).unwrap();
     let analytic = cosim::dynamics::normal_loads(&r.params(), 0.0, 0.0, 0.0, 0.0).normal_n;
     c.static_normal_n
         .iter()
@@ -150,7 +151,7 @@ fn static_loads_and_inertia_match_the_model() {
     let p = r.params();
     let err = static_load_error(&EngineSettings::default());
     assert!(err <= STATIC_LOAD_TOL, "static load error {err}");
-    let c = settle_report(&r, MU, &EngineSettings::default(), DT);
+    let c = settle_report(&r, MU, &EngineSettings::default(), DT).unwrap();
     assert_close(c.mass_kg, p.mass_kg, 1e-9, "engine mass");
     assert_close(
         c.yaw_inertia_about_axle_kgm2,

@@ -9,8 +9,9 @@ use std::path::{Path, PathBuf};
 use std::process::Output;
 
 use crate::common::*;
+use cosim::backend::{run, settle_report};
 use cosim::dynamics::normal_loads;
-use cosim::engine::{DriveCommand, EngineSettings, StartState, run, settle_report};
+use cosim::engine::{DriveCommand, EngineSettings, StartState};
 use cosim::model::Robot;
 use cosim::pipeline::run_scenario;
 use cosim::scenario::Scenario;
@@ -561,7 +562,7 @@ fn static_load_error(robot: &Robot) -> f64 {
     let weight = p.mass_kg * p.gravity_mps2;
     let sum: f64 = model.normal_n.iter().sum();
     assert_close(sum, weight, 1e-9 * weight, "model loads sum to m g");
-    let c = settle_report(&r, MU, &settings_for(robot), DT);
+    let c = settle_report(&r, MU, &settings_for(robot), DT).unwrap();
     let engine: Vec<f64> = c.static_normal_n[..2]
         .iter()
         .chain(&c.caster_static_normal_n)
@@ -789,7 +790,7 @@ fn the_engine_split_of_four_supports_converges_to_the_rule_as_the_substep_shrink
             solver_iterations: iters,
             ..EngineSettings::default()
         };
-        let c = settle_report(&r, MU, &s, DT);
+        let c = settle_report(&r, MU, &s, DT).unwrap();
         let engine = [c.static_normal_n[0], c.static_normal_n[1]]
             .into_iter()
             .chain(c.caster_static_normal_n.iter().copied());
