@@ -1,7 +1,10 @@
-//! The `[slip]`, `[tolerances]` and `[expect]` sections of a scenario.
+//! The `[slip]`, `[tolerances]` and `[expect]` sections of a scenario; the tolerances are one
+//! table ([`TOLERANCES`]), which the struct, its validation and the gates are made from.
 
-use crate::error::FieldError;
 use serde::{Deserialize, Serialize};
+
+use super::comparison::{Comparison, worst, worst_onset_error_s, worst_slip_iou};
+use crate::error::FieldError;
 
 /// Highest slip-speed floor, m/s.
 const MAX_SLIP_SPEED_FLOOR_MPS: f64 = 1.0;
@@ -109,43 +112,104 @@ impl SlipThresholds {
     }
 }
 
-/// The gates of `cosim check`. A tolerance that is not set makes no gate (its metric is still in
-/// `summary.json`).
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize, Default)]
-#[serde(deny_unknown_fields)]
-pub struct Tolerances {
-    /// Engine vs reference position of the axle midpoint at the end, m (in [0, 10000]).
-    pub max_final_position_error_m: Option<f64>,
-    /// Engine vs reference position, worst over the run, m (in [0, 10000]).
-    pub max_path_divergence_m: Option<f64>,
-    /// Engine vs reference heading, worst over the run, rad (in [0, 1000]).
-    pub max_heading_divergence_rad: Option<f64>,
-    /// Engine vs analytic static loads after settling, relative (in [0, 10]).
-    pub max_static_load_error_rel: Option<f64>,
-    /// Engine vs analytic normal loads over the run, RMS, N (in [0, 100000]).
-    pub max_normal_load_rms_n: Option<f64>,
-    /// Engine contact μ vs the scenario's μ, absolute (in [0, 10]).
-    pub max_contact_mu_error: Option<f64>,
+/// How a tolerance of [`TOLERANCES`] is gated.
+#[derive(Clone, Copy)]
+pub(crate) enum Held {
+    /// `metric <= limit`, the metric read from the comparison (`None`: not measurable in this
+    /// run, no gate).
+    AtMost(fn(&Comparison) -> Option<f64>),
+    /// `metric >= limit`, likewise.
+    AtLeast(fn(&Comparison) -> Option<f64>),
+    /// With the path's default bounds (a default applies when it is not set): not by the
+    /// table's walk.
+    WithThePath,
+}
+
+/// One tolerance of `[tolerances]`: its field, the metric it gates, the largest value the
+/// field takes, how it is gated, and its value in a section.
+pub(crate) struct Tolerance {
+    /// The field (`max_final_position_error_m`).
+    pub(crate) field: &'static str,
+    /// The gate's metric (`final_position_error_m`).
+    pub(crate) metric: &'static str,
+    /// The largest value the field takes.
+    pub(crate) most: f64,
+    /// How it is gated.
+    pub(crate) held: Held,
+    /// Its value in a section (`None`: not set).
+    pub(crate) limit: fn(&Tolerances) -> Option<f64>,
+}
+
+/// The tolerances, one row each: the struct's field (its doc, with the bound appended) and the
+/// row of [`TOLERANCES`] that [`Tolerances::validate`] and the gates walk. Adding a tolerance is
+/// adding a row.
+macro_rules! tolerances {
+    ($($(#[doc = $doc:expr])* $field:ident: $metric:literal, at most $most:literal, $held:expr;)*) => {
+        /// The gates of `cosim check`. A tolerance that is not set makes no gate (its metric is
+        /// still in `summary.json`).
+        #[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize, Default)]
+        #[serde(deny_unknown_fields)]
+        pub struct Tolerances {
+            $(
+                $(#[doc = $doc])*
+                #[doc = concat!("\n\nAt least 0, at most ", stringify!($most), ".")]
+                pub $field: Option<f64>,
+            )*
+            /// Whether predicted and engine must agree on whether a wheel slips at all (default:
+            /// yes, unless `[expect]` declares `engine_slip` or `predicted_slip`, which then gate
+            /// instead).
+            pub require_slip_agreement: Option<bool>,
+        }
+
+        /// Every tolerance of [`Tolerances`] but `require_slip_agreement`, in the gates' order.
+        pub(crate) const TOLERANCES: &[Tolerance] = &[$(Tolerance {
+            field: stringify!($field),
+            metric: $metric,
+            most: $most,
+            held: $held,
+            limit: |t| t.$field,
+        },)*];
+    };
+}
+
+tolerances! {
+    /// Engine vs reference position of the axle midpoint at the end, m.
+    max_final_position_error_m: "final_position_error_m", at most 1e4,
+        Held::AtMost(|c| Some(c.final_position_error_m));
+    /// Engine vs reference position, worst over the run, m.
+    max_path_divergence_m: "max_path_divergence_m", at most 1e4,
+        Held::AtMost(|c| Some(c.max_path_divergence_m));
+    /// Engine vs reference heading, worst over the run, rad.
+    max_heading_divergence_rad: "max_heading_divergence_rad", at most 1e3,
+        Held::AtMost(|c| Some(c.max_heading_divergence_rad));
+    /// Engine vs analytic static loads after settling, relative.
+    max_static_load_error_rel: "static_load_error_rel", at most 10.0,
+        Held::AtMost(|c| Some(c.static_load_error_rel));
+    /// Engine vs analytic normal loads over the run, RMS, N.
+    max_normal_load_rms_n: "normal_load_rms_n", at most 1e5,
+        Held::AtMost(|c| Some(worst(&c.normal_load_rms_n)));
+    /// Engine contact μ vs the scenario's μ, absolute.
+    max_contact_mu_error: "contact_mu_error", at most 10.0,
+        Held::AtMost(|c| Some(c.contact_mu_error));
     /// RMS of the PI's torque (the model residual), N m (`feedforward_pi`; with `velocity` the
-    /// motors' torque minus the feed-forward; refused with `open_loop`, where it is zero; in
-    /// [0, 10000]).
-    pub max_torque_residual_rms_nm: Option<f64>,
-    /// RMS over the run of engine η minus predicted η, worst wheel (each η capped at 2; in
-    /// [0, 2]).
-    pub max_eta_rms_difference: Option<f64>,
-    /// Intersection over union of predicted and engine slip time, when either has slip (in
-    /// [0, 1]).
-    pub min_slip_iou: Option<f64>,
-    /// |first engine slip onset − first predicted onset|, s (in [0, 100000]).
-    pub max_slip_onset_error_s: Option<f64>,
+    /// motors' torque minus the feed-forward; refused with `open_loop`, where it is zero).
+    max_torque_residual_rms_nm: "torque_residual_rms_nm", at most 1e4,
+        Held::AtMost(|c| Some(worst(&c.torque_residual_rms_nm)));
+    /// RMS over the run of engine η minus predicted η, worst wheel (each η capped at 2).
+    max_eta_rms_difference: "eta_rms_difference", at most 2.0,
+        Held::AtMost(|c| Some(worst(&c.eta_rms_difference)));
+    /// |first engine slip onset − first predicted onset|, s, worst wheel where both slip.
+    max_slip_onset_error_s: "slip_onset_error_s", at most 1e5,
+        Held::AtMost(|c| worst_onset_error_s(&c.slip));
+    /// Intersection over union of predicted and engine slip time, worst wheel where either has
+    /// slip.
+    min_slip_iou: "slip_iou", at most 1.0,
+        Held::AtLeast(|c| worst_slip_iou(&c.slip));
     /// The engine contacts' creep below the slip threshold (outside the slip intervals) as a
     /// fraction of the distance the wheel rolled, worst wheel (default
     /// [`DEFAULT_MAX_CREEP_FRACTION`](super::DEFAULT_MAX_CREEP_FRACTION), gated unless the
-    /// scenario declares engine slip or leaving the path; in [0, 1]).
-    pub max_creep_fraction: Option<f64>,
-    /// Whether predicted and engine must agree on whether a wheel slips at all (default: yes,
-    /// unless `[expect]` declares `engine_slip` or `predicted_slip`, which then gate instead).
-    pub require_slip_agreement: Option<bool>,
+    /// scenario declares engine slip or leaving the path).
+    max_creep_fraction: "creep_fraction", at most 1.0, Held::WithThePath;
 }
 
 impl Tolerances {
@@ -163,67 +227,38 @@ impl Tolerances {
         Ok(())
     }
 
-    /// Checks the section; the error is (field, message).
+    /// Checks the section against [`TOLERANCES`]: each set value finite and at least 0, and at
+    /// most its row's bound (an upper tolerance above it is a gate that cannot fail; the lower
+    /// one, `min_slip_iou`, one that cannot hold, checked last); the error is (field, message).
     pub fn validate(&self) -> Result<(), FieldError> {
-        // Each with the upper bound its doc states (a larger one is a gate that cannot fail).
-        let all = [
-            (
-                "max_final_position_error_m",
-                self.max_final_position_error_m,
-                1e4,
-            ),
-            ("max_path_divergence_m", self.max_path_divergence_m, 1e4),
-            (
-                "max_heading_divergence_rad",
-                self.max_heading_divergence_rad,
-                1e3,
-            ),
-            (
-                "max_static_load_error_rel",
-                self.max_static_load_error_rel,
-                10.0,
-            ),
-            ("max_normal_load_rms_n", self.max_normal_load_rms_n, 1e5),
-            ("max_contact_mu_error", self.max_contact_mu_error, 10.0),
-            (
-                "max_torque_residual_rms_nm",
-                self.max_torque_residual_rms_nm,
-                1e4,
-            ),
-            ("max_eta_rms_difference", self.max_eta_rms_difference, 2.0),
-            ("min_slip_iou", self.min_slip_iou, 1.0),
-            ("max_slip_onset_error_s", self.max_slip_onset_error_s, 1e5),
-            ("max_creep_fraction", self.max_creep_fraction, 1.0),
-        ];
-        for (n, v, hi) in all {
-            if let Some(v) = v
-                && !(v.is_finite() && v >= 0.0)
-            {
+        let set = || {
+            TOLERANCES
+                .iter()
+                .filter_map(|row| Some((row, (row.limit)(self)?)))
+        };
+        let lower = |row: &Tolerance| matches!(row.held, Held::AtLeast(_));
+        for (row, v) in set() {
+            if !(v.is_finite() && v >= 0.0) {
                 return Err(FieldError::new(
-                    n,
+                    row.field,
                     format!("must be a finite number >= 0, got {v}"),
                 ));
             }
-            if let Some(v) = v
-                && v > hi
-                && n != "min_slip_iou"
-            {
+            if v > row.most && !lower(row) {
                 return Err(FieldError::new(
-                    n,
+                    row.field,
                     format!(
                         "must be at most {} (a larger one is a gate that cannot fail), got {}",
-                        crate::units::fmt_num(hi),
+                        crate::units::fmt_num(row.most),
                         crate::units::fmt_num(v)
                     ),
                 ));
             }
         }
-        if let Some(v) = self.min_slip_iou
-            && v > 1.0
-        {
+        if let Some((row, v)) = set().find(|(row, v)| lower(row) && *v > row.most) {
             return Err(FieldError::new(
-                "min_slip_iou",
-                format!("must be <= 1, got {v}"),
+                row.field,
+                format!("must be <= {}, got {v}", row.most),
             ));
         }
         Ok(())

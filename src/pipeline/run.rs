@@ -97,7 +97,7 @@ fn engine_and_compare(
         thresholds: &s.slip,
         tolerances: &s.tolerances,
         expect: &s.expect,
-        track_m: 2.0 * a.params.half_track_m,
+        half_track_m: a.params.half_track_m,
         dt_s: s.trajectory.dt_s,
         lift_min_s: s.engine.max_airborne_s,
         motors: [s.robot.left.motor, s.robot.right.motor],
