@@ -5,6 +5,7 @@
 //! previous one). Which existing paths a run may replace is [`OutDir::check`]'s rule.
 
 mod chart;
+mod console;
 mod csv;
 mod junit;
 mod markdown;
@@ -14,6 +15,7 @@ mod summary;
 use rayon::prelude::*;
 
 pub(crate) use chart::xy_chart;
+pub(crate) use console::verdict_lines;
 pub(crate) use csv::{features_csv, profile_csv, reference_csv};
 pub(crate) use summary::headline;
 use summary::{summary_text, timings_json};

@@ -4,7 +4,7 @@
 //! the model predicts (hold where it holds, slip where it slips: first onsets within
 //! [`ONSET_WINDOW_M`] and [`ONSET_WINDOW_S`]).
 
-use std::fmt::Write as _;
+mod output;
 
 use serde::Serialize;
 
@@ -289,73 +289,4 @@ pub(crate) fn profile(s: &Scenario) -> Result<ProfileReport> {
         margin_cruise,
         checks,
     })
-}
-
-/// Period of the timed plan a planner takes, s.
-pub(crate) const PLAN_PERIOD_S: f64 = 0.02;
-
-/// The friction-limited motion every [`PLAN_PERIOD_S`] (and its last sample): (t, x, y, θ,
-/// V, Ω).
-pub(crate) fn plan_rows(r: &Reference) -> Vec<[f64; 6]> {
-    let stride = crate::series::samples_per_period(PLAN_PERIOD_S, r.dt_s());
-    let last = r.count.saturating_sub(1);
-    r.stream()
-        .enumerate()
-        .filter(|(k, _)| k % stride == 0 || *k == last)
-        .map(|(_, x)| [x.t_s, x.x_m, x.y_m, x.theta_rad, x.v_mps, x.omega_radps])
-        .collect()
-}
-
-/// The friction-limited motion as a timed plan (`t_s,x_m,y_m,theta_rad,v_mps,omega_radps`,
-/// [`plan_rows`]): the CSV plan cosim itself reads back.
-pub(crate) fn plan_csv(r: &Reference) -> String {
-    let mut text = String::from("t_s,x_m,y_m,theta_rad,v_mps,omega_radps\n");
-    for x in plan_rows(r) {
-        let _ = writeln!(
-            text,
-            "{},{},{},{},{},{}",
-            x[0], x[1], x[2], x[3], x[4], x[5]
-        );
-    }
-    text
-}
-
-/// The report as JSON.
-pub(crate) fn profile_json(r: &ProfileReport) -> String {
-    let count = |b: Binding| r.fastest.points.iter().filter(|p| p.binds == b).count();
-    let share: serde_json::Map<String, serde_json::Value> = [
-        Binding::Friction,
-        Binding::Tip,
-        Binding::Effort,
-        Binding::WheelSpeed,
-        Binding::Accel,
-        Binding::SpeedCap,
-        Binding::Braking,
-    ]
-    .iter()
-    .map(|b| {
-        (
-            b.name().to_string(),
-            serde_json::json!(count(*b) as f64 / r.fastest.points.len().max(1) as f64),
-        )
-    })
-    .collect();
-    let v = serde_json::json!({
-        "scenario": r.scenario.name,
-        "eta_max": r.fastest.eta_max,
-        "grid_m": crate::pipeline::PROFILE_GRID_M,
-        "duration_s": r.fastest.duration_s(),
-        "peak_speed_mps": r.fastest.points.iter().map(|p| p.v_mps).fold(0.0, f64::max),
-        "critical_speed_mps": r.critical.map(|c| c.0),
-        "constant_at_critical_duration_s": r.critical.map(|c| c.1),
-        "margin_cruise_speed_mps": r.margin_cruise.map(|c| c.0),
-        "margin_cruise_accel_mps2": r.margin_cruise.map(|c| c.1),
-        "constant_at_margin_duration_s": r.margin_cruise.map(|c| c.2),
-        "time_saved_vs_margin_cruise_s": r.saved(),
-        "friction_binds": r.friction_binds(),
-        "binding_share": share,
-        "engine_checks": r.checks,
-        "confirmed": r.confirmed(),
-    });
-    serde_json::to_string_pretty(&v).expect("JSON of plain values") + "\n"
 }
