@@ -97,7 +97,7 @@ pub fn run(
 fn reach_m(start: &StartState, commands: &[DriveCommand]) -> f64 {
     commands
         .iter()
-        .flat_map(|c| c.reference_position_m)
-        .chain([start.x_m, start.y_m])
-        .fold(0.0f64, |m, v| m.max(v.abs()))
+        .map(|c| c.reference_position_m)
+        .chain([[start.x_m, start.y_m]])
+        .fold(0.0, crate::trajectory::farther_reach_m)
 }

@@ -165,61 +165,64 @@ impl<'a> Comparer<'a> {
         }
     }
 
-    /// The next compared sample: the reference `r`, its prediction `d` and the engine's step `e`.
-    pub fn push(&mut self, r: &Sample, d: &DynSample, e: &EngineStep) {
-        self.push_lift(r, e);
+    /// The next compared sample: the reference sample, the model's prediction there and the
+    /// engine's step.
+    pub fn push(&mut self, reference: &Sample, model: &DynSample, step: &EngineStep) {
+        self.push_lift(reference, step);
         for (w, sum) in self.wheels.iter_mut().enumerate() {
-            let on = e.slip_speed_mps[w] > self.i.thresholds.threshold_mps(r.v_mps);
+            let on = step.slip_speed_mps[w] > self.i.thresholds.threshold_mps(reference.v_mps);
             if on {
-                self.last_sliding = Some((e.t_s, e.position_m));
+                self.last_sliding = Some((step.t_s, step.position_m));
             }
-            let state = sum.slip.push(e.t_s, on, || *r);
-            sum.creep.push(e.slip_speed_mps[w], r, state);
-            sum.max_slip_speed_mps = sum.max_slip_speed_mps.max(e.slip_speed_mps[w]);
-            sum.max_abs_slip_ratio = sum.max_abs_slip_ratio.max(e.slip_ratio[w].abs());
-            sum.torque_residual.push(e.tau_pi_nm[w]);
+            let state = sum.slip.push(step.t_s, on, || *reference);
+            sum.creep.push(step.slip_speed_mps[w], reference, state);
+            sum.max_slip_speed_mps = sum.max_slip_speed_mps.max(step.slip_speed_mps[w]);
+            sum.max_abs_slip_ratio = sum.max_abs_slip_ratio.max(step.slip_ratio[w].abs());
+            sum.torque_residual.push(step.tau_pi_nm[w]);
             sum.eta_difference
-                .push(e.eta[w].min(2.0) - d.eta[w].min(2.0));
+                .push(step.eta[w].min(2.0) - model.eta[w].min(2.0));
             sum.applied_vs_feedforward
-                .push(e.tau_applied_nm[w] - d.tau_nm[w]);
+                .push(step.tau_applied_nm[w] - model.tau_nm[w]);
         }
         for (c, acc) in self.normal_load.iter_mut().enumerate() {
-            acc.push(e.normal_n[c] - d.normal_n[c]);
+            acc.push(step.normal_n[c] - model.normal_n[c]);
         }
-        let pos_err = (e.position_m[0] - r.x_m).hypot(e.position_m[1] - r.y_m);
-        if self.points.left_path.is_none() && pos_err > self.i.track_m() {
-            self.points.left_path = Some((*r, self.i.track_m()));
+        let off_path_m =
+            (step.position_m[0] - reference.x_m).hypot(step.position_m[1] - reference.y_m);
+        if self.points.left_path.is_none() && off_path_m > self.i.track_m() {
+            self.points.left_path = Some((*reference, self.i.track_m()));
         }
-        self.final_position_error_m = pos_err;
-        self.max_path_divergence_m = self.max_path_divergence_m.max(pos_err);
-        let head_err = e.theta_rad - r.theta_rad;
-        self.final_heading_error_rad = head_err;
-        self.max_heading_divergence_rad = self.max_heading_divergence_rad.max(head_err.abs());
-        if self.engine_friction_limit_at_s.is_none() && both_contacts_at_limit(e) {
-            self.engine_friction_limit_at_s = Some(e.t_s);
+        self.final_position_error_m = off_path_m;
+        self.max_path_divergence_m = self.max_path_divergence_m.max(off_path_m);
+        let heading_error_rad = step.theta_rad - reference.theta_rad;
+        self.final_heading_error_rad = heading_error_rad;
+        self.max_heading_divergence_rad =
+            self.max_heading_divergence_rad.max(heading_error_rad.abs());
+        if self.engine_friction_limit_at_s.is_none() && both_contacts_at_limit(step) {
+            self.engine_friction_limit_at_s = Some(step.t_s);
         }
         while let Some(&f) = self.feature_order.get(self.next_feature) {
-            if r.t_s < self.i.features[f].t_s {
+            if reference.t_s < self.i.features[f].t_s {
                 break;
             }
-            self.feature_rows[f] = Some(feature_row(&self.i.features[f], d, e));
+            self.feature_rows[f] = Some(feature_row(&self.i.features[f], model, step));
             self.next_feature += 1;
         }
-        self.push_model(r, d);
-        self.last = Some((*r, *d, *e));
+        self.push_model(reference, model);
+        self.last = Some((*reference, *model, *step));
     }
 
     /// Tracks each engine support's time off the ground; the first to stay off for
     /// `lift_min_s` is the engine's lift, dated from when it left (the casters count only on a
     /// robot whose casters carry load at rest, as in the model's [`lifted`]).
-    fn push_lift(&mut self, r: &Sample, e: &EngineStep) {
+    fn push_lift(&mut self, reference: &Sample, step: &EngineStep) {
         for (c, (air_s, left_at)) in self.airborne.iter_mut().enumerate() {
-            if e.normal_n[c] > 0.0 || (c == 2 && self.i.static_loads_n[2] <= 0.0) {
+            if step.normal_n[c] > 0.0 || (c == 2 && self.i.static_loads_n[2] <= 0.0) {
                 *air_s = 0.0;
                 *left_at = None;
                 continue;
             }
-            let start = *left_at.get_or_insert(*r);
+            let start = *left_at.get_or_insert(*reference);
             *air_s += self.i.dt_s;
             if self.points.engine_lift.is_none() && *air_s >= self.i.lift_min_s - 1e-12 {
                 self.points.engine_lift = Some((c, start));
@@ -230,34 +233,35 @@ impl<'a> Comparer<'a> {
     /// One reference sample and the model's answer there, with no engine step: the samples after
     /// the engine run stopped, so that the path verdict (the model's tightest point, its slip
     /// onset, a lifted wheel) covers the whole path.
-    pub fn push_model(&mut self, r: &Sample, d: &DynSample) {
+    pub fn push_model(&mut self, reference: &Sample, model: &DynSample) {
         let k = self.n;
         self.n += 1;
-        if self.predicted_friction_limit_at_s.is_none() && d.eta[0].max(d.eta[1]) > 1.0 {
-            self.predicted_friction_limit_at_s = Some(d.t_s);
+        if self.predicted_friction_limit_at_s.is_none() && model.eta[0].max(model.eta[1]) > 1.0 {
+            self.predicted_friction_limit_at_s = Some(model.t_s);
         }
         let p = &mut self.points;
         if k == self.i.prediction.max_eta_at.0 {
-            p.tightest = Some(*r);
+            p.tightest = Some(*reference);
         }
         if p.predicted_onset.is_none()
             && let Some((w, t)) = self.predicted_onset_at
-            && r.t_s >= t
+            && reference.t_s >= t
         {
-            p.predicted_onset = Some((w, *r));
+            p.predicted_onset = Some((w, *reference));
         }
         if p.lift.is_none()
-            && let Some(w) = (0..3).find(|&w| lifted(d, w, self.i.static_loads_n[2]))
+            && let Some(w) = (0..3).find(|&w| lifted(model, w, self.i.static_loads_n[2]))
         {
-            p.lift = Some((w, *r));
+            p.lift = Some((w, *reference));
         }
         for (w, m) in self.i.motors.iter().enumerate() {
-            let Some(e) = m.and_then(|m| m.excess(d.tau_nm[w], d.wheel_speed_radps[w])) else {
+            let Some(step) = m.and_then(|m| m.excess(model.tau_nm[w], model.wheel_speed_radps[w]))
+            else {
                 continue;
             };
-            p.motor_first.get_or_insert((w, *r, e));
-            if p.motor_worst.is_none_or(|(_, _, x)| e.worse_than(&x)) {
-                p.motor_worst = Some((w, *r, e));
+            p.motor_first.get_or_insert((w, *reference, step));
+            if p.motor_worst.is_none_or(|(_, _, x)| step.worse_than(&x)) {
+                p.motor_worst = Some((w, *reference, step));
             }
         }
     }

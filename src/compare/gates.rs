@@ -131,8 +131,10 @@ fn default_path_gates(c: &Comparison, t: &Tolerances, e: &Expectations, track_m:
     let creep = worst(&c.slip.each_ref().map(|s| s.creep.fraction_of_rolled));
     let gate = match t.max_creep_fraction {
         Some(limit) => Gate::at_most("creep_fraction", creep, limit),
-        None => Gate::at_most("creep_fraction", creep, DEFAULT_MAX_CREEP_FRACTION)
-            .noted("default: 0.25 % of the distance rolled"),
+        None => Gate::at_most("creep_fraction", creep, DEFAULT_MAX_CREEP_FRACTION).noted(&format!(
+            "default: {} % of the distance rolled",
+            crate::units::fmt_num(100.0 * DEFAULT_MAX_CREEP_FRACTION)
+        )),
     };
     out.push(gate.about_path());
     out

@@ -269,8 +269,8 @@ impl Sim {
         let mut world = physics_world(settings, dt_s);
         let r = robot.left.radius_m;
         let rot = yaw_rotation(start.theta_rad);
-        let p_world = Vector::new(start.x_m, start.y_m, r - robot.left.center_m.z);
-        let world_from_p = Pose::from_parts(p_world, rot);
+        let robot_origin_m = Vector::new(start.x_m, start.y_m, r - robot.left.center_m.z);
+        let world_from_robot = Pose::from_parts(robot_origin_m, rot);
         let mount = settings.casters.for_casters(robot.casters.len());
         let parts = match mount {
             CasterMount::Body => robot.caster_stand_ins(),
@@ -278,7 +278,7 @@ impl Sim {
         };
         let c = robot.chassis.without(&parts);
         let chassis = world.insert_body(dynamic_body(
-            world_from_p,
+            world_from_robot,
             &c.com_m,
             c.mass_kg,
             &c.inertia_kgm2,
@@ -289,7 +289,7 @@ impl Sim {
             settings,
             mount,
             chassis,
-            world_from_p,
+            world_from_robot,
             &growth.casters_m,
         );
         let (wheels, joints, wheel_colliders) = insert_wheels(
@@ -298,7 +298,7 @@ impl Sim {
             mu,
             settings,
             chassis,
-            world_from_p,
+            world_from_robot,
             growth.wheels_m,
         );
         let ground = world.insert_collider(ground(GROUND_HALF_EXTENT_M, mu), None);
@@ -332,7 +332,7 @@ impl Sim {
     }
 }
 
-/// Each caster as a frictionless ball at its place in the robot frame `world_from_p`: with
+/// Each caster as a frictionless ball at its place in the robot frame `world_from_robot`: with
 /// `mount` `body` on its own body (the stand-in part, its mass taken out of the chassis) fixed
 /// to the chassis in the formulation of `engine.joints`, with `compound` a collider of the
 /// chassis itself. Returns the caster bodies (none when compound) and the colliders.
@@ -342,7 +342,7 @@ fn insert_casters(
     settings: &EngineSettings,
     mount: CasterMount,
     chassis: RigidBodyHandle,
-    world_from_p: Pose,
+    world_from_robot: Pose,
     growth_m: &[f64],
 ) -> (Vec<RigidBodyHandle>, Vec<ColliderHandle>) {
     let mut casters = Vec::new();
@@ -365,7 +365,7 @@ fn insert_casters(
             caster_colliders.push(world.insert_collider(collider, Some(chassis)));
             continue;
         }
-        let pose = placed(world_from_p, &caster.center_m);
+        let pose = placed(world_from_robot, &caster.center_m);
         let body = world.insert_body(dynamic_body(
             pose,
             &Vector3::zeros(),
@@ -385,20 +385,20 @@ fn insert_casters(
 
 /// The two wheels as balls of their radius gripping the ground with `mu`, on revolute joints
 /// about the chassis's y axis (with velocity motors in velocity mode), at their places in the
-/// robot frame `world_from_p`; returns (left, right) bodies, joints and colliders.
+/// robot frame `world_from_robot`; returns (left, right) bodies, joints and colliders.
 fn insert_wheels(
     world: &mut PhysicsWorld,
     robot: &Robot,
     mu: f64,
     settings: &EngineSettings,
     chassis: RigidBodyHandle,
-    world_from_p: Pose,
+    world_from_robot: Pose,
     growth_m: [f64; 2],
 ) -> ([RigidBodyHandle; 2], [JointHandle; 2], [ColliderHandle; 2]) {
     let inserted = [(&robot.left, growth_m[0]), (&robot.right, growth_m[1])].map(|(w, grow)| {
         let local_com = w.part.com_m - w.center_m;
         let body = world.insert_body(dynamic_body(
-            placed(world_from_p, &w.center_m),
+            placed(world_from_robot, &w.center_m),
             &local_com,
             w.part.mass_kg,
             &w.part.inertia_kgm2,
@@ -426,11 +426,11 @@ fn insert_wheels(
     )
 }
 
-/// The pose of a body centred at `center_m` in the robot frame `world_from_p`, aligned with it.
-fn placed(world_from_p: Pose, center_m: &Vector3<f64>) -> Pose {
+/// The pose of a body centred at `center_m` in the robot frame `world_from_robot`, aligned with it.
+fn placed(world_from_robot: Pose, center_m: &Vector3<f64>) -> Pose {
     Pose::from_parts(
-        world_from_p.transform_point(vec(center_m)),
-        world_from_p.rotation,
+        world_from_robot.transform_point(vec(center_m)),
+        world_from_robot.rotation,
     )
 }
 

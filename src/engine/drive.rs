@@ -97,7 +97,7 @@ impl Drive for Sim {
     fn set_twist(&mut self, v: f64, omega: f64) {
         let chassis = &self.world.bodies[self.handles.chassis];
         let rot = *chassis.rotation();
-        let p = chassis.translation();
+        let robot_m = chassis.translation();
         let heading = rot * Vector::X;
         let axle = rot * Vector::Y;
         let ang = Vector::new(0.0, 0.0, omega);
@@ -106,13 +106,13 @@ impl Drive for Sim {
         for h in &self.handles.casters {
             let b = &mut self.world.bodies[*h];
             let c = b.translation();
-            b.set_linvel(heading * v + ang.cross(c - p), true);
+            b.set_linvel(heading * v + ang.cross(c - robot_m), true);
             b.set_angvel(ang, true);
         }
         for h in self.handles.wheels {
             let b = &mut self.world.bodies[h];
             let c = b.translation();
-            let vel = heading * v + ang.cross(c - p);
+            let vel = heading * v + ang.cross(c - robot_m);
             let spin = vel.dot(heading) / self.wheel_radius_m;
             b.set_linvel(vel, true);
             b.set_angvel(ang + axle * spin, true);

@@ -17,8 +17,8 @@ impl ReadBack for Sim {
     /// loads, contact μ, axle height, and what it substitutes for the URDF.
     fn consistency(&self) -> Consistency {
         let ch = &self.world.bodies[self.handles.chassis];
-        let world_from_p = *ch.position();
-        let p_from_world = world_from_p.inverse();
+        let world_from_robot = *ch.position();
+        let robot_from_world = world_from_robot.inverse();
         let bodies: Vec<RigidBodyHandle> = [
             self.handles.chassis,
             self.handles.wheels[0],
@@ -33,10 +33,10 @@ impl ReadBack for Sim {
         for h in bodies {
             let b = &self.world.bodies[h];
             let m = b.mass();
-            let com = to_na(p_from_world.transform_point(b.mass_properties().world_com));
+            let com = to_na(robot_from_world.transform_point(b.mass_properties().world_com));
             let local = &b.mass_properties().local_mprops;
             let r_local = from_mat(&local.reconstruct_inertia_matrix());
-            let rel = p_from_world * *b.position();
+            let rel = robot_from_world * *b.position();
             let r = from_mat(&rapier3d_f64::math::Matrix::from_quat(rel.rotation));
             let i_about_com = r * r_local * r.transpose();
             yaw_about_p += i_about_com[(2, 2)] + m * (com.x * com.x + com.y * com.y);
@@ -151,12 +151,12 @@ impl ReadBack for Sim {
     fn read(&self, t_s: f64, theta_prev_rad: f64) -> EngineStep {
         let ch = &self.world.bodies[self.handles.chassis];
         let rot = *ch.rotation();
-        let p = ch.translation();
+        let robot_m = ch.translation();
         let (yaw, pitch, roll) = rot.to_euler(rapier3d_f64::glamx::EulerRot::ZYX);
         let theta = crate::series::unwrap_near(theta_prev_rad, yaw);
         let heading = Vector::new(yaw.cos(), yaw.sin(), 0.0);
         let lateral = Vector::new(-yaw.sin(), yaw.cos(), 0.0);
-        let vp = ch.velocity_at_point(p);
+        let robot_velocity_mps = ch.velocity_at_point(robot_m);
         let wheel_speed = self.wheel_speeds();
         let wheels = [0, 1].map(|i| {
             let (n, f, _) = self.contact(self.handles.wheel_colliders[i]);
@@ -173,12 +173,12 @@ impl ReadBack for Sim {
         });
         let chassis = ChassisReading {
             t_s,
-            position_m: [p.x, p.y],
-            axle_height_m: p.z,
+            position_m: [robot_m.x, robot_m.y],
+            axle_height_m: robot_m.z,
             theta_rad: theta,
             roll_pitch_rad: [roll, pitch],
-            v_mps: vp.dot(heading),
-            v_lateral_mps: vp.dot(lateral),
+            v_mps: robot_velocity_mps.dot(heading),
+            v_lateral_mps: robot_velocity_mps.dot(lateral),
             omega_radps: ch.angvel().z,
         };
         EngineStep::from_readings(

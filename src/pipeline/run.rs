@@ -119,20 +119,20 @@ fn engine_and_compare(
     session.drive(
         &mut samples,
         r.count,
-        |(x, d)| command(x, d),
-        |k, (x, d), e| {
-            comparer.push(&x, &d, &e);
-            observe(&x, &d, &e)?;
+        |(reference, model)| command(reference, model),
+        |k, (reference, model), step| {
+            comparer.push(&reference, &model, &step);
+            observe(&reference, &model, &step)?;
             if crate::series::kept(k, r.count, r.stride) {
-                kept.push(e);
+                kept.push(step);
             }
             Ok(())
         },
         progress,
     )?;
     // The model's side of the path verdict goes on to the path's end.
-    for (x, d) in samples {
-        comparer.push_model(&x, &d);
+    for (reference, model) in samples {
+        comparer.push_model(&reference, &model);
     }
     let engine = session.finish(kept);
     let comparison = comparer.finish(&engine);

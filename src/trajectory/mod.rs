@@ -17,8 +17,8 @@ pub use fit::TimingFit;
 pub use path::NurbsPath;
 pub use plan::{MAX_PLAN_POSES, Plan};
 pub use profile::{SpeedProfile, Timing, TimingNode, TimingTable};
-pub(crate) use sample::motion_duration_s;
 pub use sample::{PlanFit, Reference, Sample, build_reference, retimed};
+pub(crate) use sample::{farther_reach_m, motion_duration_s};
 pub use spec::{
     DEFAULT_DT_S, MAX_CRUISE_SPEED_MPS, MAX_SAMPLES, OmegaConvention, ProfileKind, TrajectorySpec,
 };

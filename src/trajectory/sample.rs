@@ -137,6 +137,12 @@ pub struct PlanFit {
     pub timed_by_plan: bool,
 }
 
+/// `reach_m` grown to the point `[x_m, y_m]`: the farthest |x| or |y| a run reaches, m (the
+/// one rule behind [`Reference::reach_m`] and an engine run's floor).
+pub(crate) fn farther_reach_m(reach_m: f64, [x_m, y_m]: [f64; 2]) -> f64 {
+    reach_m.max(x_m.abs()).max(y_m.abs())
+}
+
 /// Builds the reference from a validated spec: the motion (a path and its speed profile, or a
 /// spin's yaw profile), sampled every `dt_s`, checked for cusps, its end state at rest for a
 /// rest-to-rest profile and, under the paper's Ω convention, the paper's Ω and Ω̇. Fails with
@@ -183,7 +189,7 @@ fn sample_reference(
             }
             integral += 0.5 * (p.omega_radps + x.omega_radps) * spec.dt_s;
         }
-        reach_m = reach_m.max(x.x_m.abs()).max(x.y_m.abs());
+        reach_m = farther_reach_m(reach_m, [x.x_m, x.y_m]);
         if crate::series::kept(k, count, stride) {
             samples.push(x);
         }
