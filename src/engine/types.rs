@@ -178,7 +178,8 @@ pub struct EngineRun {
     pub physics_steps: u64,
     /// The engine's robot, read after settling.
     pub consistency: Consistency,
-    /// Wall time of the steps (the engine's own work), s.
+    /// Wall time of the run loop, s: the steps and what the caller did with each (the
+    /// comparison, the time series), read once around the loop.
     pub wall_s: f64,
     /// Why and when the run stopped before its last command (`None`: it ran to the end).
     pub stop: Option<EngineStop>,
