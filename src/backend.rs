@@ -1,10 +1,10 @@
-//! The one dispatch point between the engines: [`world`] builds the robot's world on the
-//! backend `settings.backend` names (rapier, or MuJoCo in a build with the `mujoco` feature),
-//! and every engine run goes through it, behind the same run loop: [`run`] (a library user's
-//! engine run, every step kept), `session` (the pipeline's, one command at a time) and
-//! [`settle_report`] (`cosim inspect`'s settled robot). A backend this build lacks is refused
-//! here, with the one message [`Backend::built`](crate::engine::Backend::built) gives (the scenario's validation refuses it
-//! with the same words, naming the file).
+//! The one dispatch point between the engines: `world` builds the robot's world on the backend
+//! `settings.backend` names (rapier, or MuJoCo in a build with the `mujoco` feature), and every
+//! engine run goes through it, behind the same run loop: [`run`] (a library user's engine run,
+//! every step kept), `session` (the pipeline's, one command at a time) and [`settle_report`]
+//! (`cosim inspect`'s settled robot). A backend this build lacks is refused here, with the one
+//! message [`Backend::built`](crate::engine::Backend::built) gives (the scenario's validation
+//! refuses it with the same words, naming the file).
 
 use crate::engine::{
     Consistency, DriveCommand, EngineRun, EngineSettings, Physics, Session, StartState,
@@ -37,7 +37,9 @@ fn world(
 }
 
 /// Builds the world of `settings.backend`, lets the robot settle for `settings.settle_s`, and
-/// reports the engine's robot against what the model says.
+/// reports the engine's robot against what the model says. Fails with
+/// [`Error::Invalid`](crate::error::Error::Invalid) (`engine.backend`) on a backend this build
+/// lacks.
 pub fn settle_report(
     robot: &Robot,
     law: impl Into<FrictionLaw>,

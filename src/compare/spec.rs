@@ -282,3 +282,26 @@ pub struct Expectations {
     #[serde(skip)]
     pub slip_allowed: bool,
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The section with only `field` set to `v`, read as a scenario's would be.
+    fn with(field: &str, v: f64) -> Tolerances {
+        serde_json::from_value(serde_json::json!({ field: v })).expect("a tolerance field")
+    }
+
+    #[test]
+    fn every_row_of_the_table_is_a_field_its_validation_bounds() {
+        for row in TOLERANCES {
+            let t = with(row.field, row.most);
+            assert_eq!((row.limit)(&t), Some(row.most), "{}", row.field);
+            assert_eq!(t.validate(), Ok(()), "{}", row.field);
+            for bad in [2.0 * row.most, -1.0] {
+                let e = with(row.field, bad).validate().unwrap_err();
+                assert_eq!(e.field, row.field, "{bad}");
+            }
+        }
+    }
+}
