@@ -7,6 +7,7 @@ use rapier3d_f64::math::{Pose, Rotation, Vector};
 use rapier3d_f64::prelude::*;
 
 use super::convert::{mat, vec};
+use super::physics::Drive;
 use super::settings::{
     CasterMount, DRIFT_TURN_PER_STEP_RAD, DriveMode, EngineSettings, FrictionFormulation,
     JointFormulation, SplitRule,
@@ -23,7 +24,7 @@ pub(super) const GROUND_HALF_EXTENT_M: f64 = 1.0e3;
 const SINKAGE_SETTLE_S: f64 = 0.3;
 
 /// Half thickness of the ground slab, m (its top face is z = 0).
-const GROUND_HALF_THICKNESS_M: f64 = 0.5;
+pub(super) const GROUND_HALF_THICKNESS_M: f64 = 0.5;
 
 /// An empty world with the physics of every cosim world: gravity along −z, the step `dt_s`,
 /// `settings.solver_iterations` substeps of `settings.pgs_iterations` and
@@ -119,7 +120,7 @@ fn insert_joint(
 /// The rapier world of one robot on flat ground, and what the read-back needs to know of it.
 pub(super) struct Sim {
     pub(super) world: PhysicsWorld,
-    pub(super) h: Handles,
+    pub(super) handles: Handles,
     /// One substitution statement per caster.
     pub(super) caster_words: Vec<String>,
     /// The wheel–ground friction law; rapier's contacts carry its Coulomb coefficient.
@@ -200,7 +201,7 @@ impl Sim {
             Growth {
                 wheels_m: sinkage_m.map(|d| 0.5 * d),
                 casters_m: probe
-                    .h
+                    .handles
                     .caster_colliders
                     .iter()
                     .map(|c| 0.5 * probe.sinkage_of_m(*c).max(0.0))
@@ -236,16 +237,16 @@ impl Sim {
     /// The colliders that touch the ground: each wheel's, then each caster's (the order of
     /// [`Sim::split_contacts`]).
     pub(super) fn support_colliders(&self) -> impl Iterator<Item = ColliderHandle> + '_ {
-        self.h
+        self.handles
             .wheel_colliders
             .iter()
-            .chain(&self.h.caster_colliders)
+            .chain(&self.handles.caster_colliders)
             .copied()
     }
 
     /// How far each wheel's centre is below its ball's radius, m (the contact's sinkage).
     pub(super) fn wheel_sinkage_m(&self) -> [f64; 2] {
-        self.h.wheel_colliders.map(|c| self.sinkage_of_m(c))
+        self.handles.wheel_colliders.map(|c| self.sinkage_of_m(c))
     }
 
     /// How far the ball collider `c`'s centre is below its radius, m.
@@ -268,8 +269,8 @@ impl Sim {
         let mut world = physics_world(settings, dt_s);
         let r = robot.left.radius_m;
         let rot = yaw_rotation(start.theta_rad);
-        let p_world = Vector::new(start.x_m, start.y_m, r - robot.left.center_m.z);
-        let world_from_p = Pose::from_parts(p_world, rot);
+        let robot_origin_m = Vector::new(start.x_m, start.y_m, r - robot.left.center_m.z);
+        let world_from_robot = Pose::from_parts(robot_origin_m, rot);
         let mount = settings.casters.for_casters(robot.casters.len());
         let parts = match mount {
             CasterMount::Body => robot.caster_stand_ins(),
@@ -277,7 +278,7 @@ impl Sim {
         };
         let c = robot.chassis.without(&parts);
         let chassis = world.insert_body(dynamic_body(
-            world_from_p,
+            world_from_robot,
             &c.com_m,
             c.mass_kg,
             &c.inertia_kgm2,
@@ -288,7 +289,7 @@ impl Sim {
             settings,
             mount,
             chassis,
-            world_from_p,
+            world_from_robot,
             &growth.casters_m,
         );
         let (wheels, joints, wheel_colliders) = insert_wheels(
@@ -297,14 +298,14 @@ impl Sim {
             mu,
             settings,
             chassis,
-            world_from_p,
+            world_from_robot,
             growth.wheels_m,
         );
         let ground = world.insert_collider(ground(GROUND_HALF_EXTENT_M, mu), None);
         Sim {
             world,
             caster_words: caster_words(robot, &robot.caster_stand_ins(), mount),
-            h: Handles {
+            handles: Handles {
                 chassis,
                 wheels,
                 joints,
@@ -329,21 +330,9 @@ impl Sim {
             rapier_steps: 0,
         }
     }
-
-    /// Grows the ground to cover ±`half_extent_m` in x and y: a path reaching past the default
-    /// ±1 km drove off its edge (a wheel "off the ground" at the end of a 1 km path).
-    pub(super) fn fit_ground(&mut self, half_extent_m: f64) {
-        if half_extent_m > GROUND_HALF_EXTENT_M {
-            self.world.colliders[self.h.ground].set_shape(SharedShape::cuboid(
-                half_extent_m,
-                half_extent_m,
-                GROUND_HALF_THICKNESS_M,
-            ));
-        }
-    }
 }
 
-/// Each caster as a frictionless ball at its place in the robot frame `world_from_p`: with
+/// Each caster as a frictionless ball at its place in the robot frame `world_from_robot`: with
 /// `mount` `body` on its own body (the stand-in part, its mass taken out of the chassis) fixed
 /// to the chassis in the formulation of `engine.joints`, with `compound` a collider of the
 /// chassis itself. Returns the caster bodies (none when compound) and the colliders.
@@ -353,7 +342,7 @@ fn insert_casters(
     settings: &EngineSettings,
     mount: CasterMount,
     chassis: RigidBodyHandle,
-    world_from_p: Pose,
+    world_from_robot: Pose,
     growth_m: &[f64],
 ) -> (Vec<RigidBodyHandle>, Vec<ColliderHandle>) {
     let mut casters = Vec::new();
@@ -376,7 +365,7 @@ fn insert_casters(
             caster_colliders.push(world.insert_collider(collider, Some(chassis)));
             continue;
         }
-        let pose = placed(world_from_p, &caster.center_m);
+        let pose = placed(world_from_robot, &caster.center_m);
         let body = world.insert_body(dynamic_body(
             pose,
             &Vector3::zeros(),
@@ -396,20 +385,20 @@ fn insert_casters(
 
 /// The two wheels as balls of their radius gripping the ground with `mu`, on revolute joints
 /// about the chassis's y axis (with velocity motors in velocity mode), at their places in the
-/// robot frame `world_from_p`; returns (left, right) bodies, joints and colliders.
+/// robot frame `world_from_robot`; returns (left, right) bodies, joints and colliders.
 fn insert_wheels(
     world: &mut PhysicsWorld,
     robot: &Robot,
     mu: f64,
     settings: &EngineSettings,
     chassis: RigidBodyHandle,
-    world_from_p: Pose,
+    world_from_robot: Pose,
     growth_m: [f64; 2],
 ) -> ([RigidBodyHandle; 2], [JointHandle; 2], [ColliderHandle; 2]) {
     let inserted = [(&robot.left, growth_m[0]), (&robot.right, growth_m[1])].map(|(w, grow)| {
         let local_com = w.part.com_m - w.center_m;
         let body = world.insert_body(dynamic_body(
-            placed(world_from_p, &w.center_m),
+            placed(world_from_robot, &w.center_m),
             &local_com,
             w.part.mass_kg,
             &w.part.inertia_kgm2,
@@ -437,11 +426,11 @@ fn insert_wheels(
     )
 }
 
-/// The pose of a body centred at `center_m` in the robot frame `world_from_p`, aligned with it.
-fn placed(world_from_p: Pose, center_m: &Vector3<f64>) -> Pose {
+/// The pose of a body centred at `center_m` in the robot frame `world_from_robot`, aligned with it.
+fn placed(world_from_robot: Pose, center_m: &Vector3<f64>) -> Pose {
     Pose::from_parts(
-        world_from_p.transform_point(vec(center_m)),
-        world_from_p.rotation,
+        world_from_robot.transform_point(vec(center_m)),
+        world_from_robot.rotation,
     )
 }
 

@@ -28,7 +28,7 @@ pub struct Basis {
 impl Basis {
     /// `None` when the degree is beyond [`MAX_ORDER`] (the caller then asks curvo).
     pub fn new(degree: usize, knots: Vec<f64>, points: Vec<[f64; 3]>) -> Option<Self> {
-        (degree + 1 <= MAX_ORDER && knots.len() == points.len() + degree + 1).then_some(Self {
+        (degree < MAX_ORDER && knots.len() == points.len() + degree + 1).then_some(Self {
             degree,
             knots,
             points,
