@@ -22,9 +22,7 @@ use crate::lateral::{
     CIRCLE_SPLIT_TOL, NEAR_CRITICAL_ETA_RMS_TOL, PAPER_ETA_RMS_TOL, REST_LATERAL_N,
     circle_split_error, scenario_with,
 };
-use crate::robot_physics::{
-    FOUR_SUPPORT_RMS_TOL, THREE_SUPPORT_RMS_TOL, four_and_three_support_rms,
-};
+use crate::supports::{FOUR_SUPPORT_RMS_TOL, THREE_SUPPORT_RMS_TOL, four_and_three_support_rms};
 
 /// Largest creep at 10° (the robot parked across the slope must hold), m in 5 s.
 const SLOPE_HELD_M: f64 = 1e-3;

@@ -34,7 +34,7 @@ fn write_named(dir: &Path, name: &str, text: &str) -> String {
 fn bad_urdfs_are_rejected_with_the_element_named() {
     let dir = scratch("bad_urdf");
     let good = std::fs::read_to_string(urdf()).unwrap();
-    // A named joint that is missing: tests/it/published.rs (joints are detected unless named).
+    // A named joint that is missing: tests/it/robot_detection.rs (joints are detected unless named).
     let cases: [(&str, &str, &str, &str); 7] = [
         (
             "fixed_wheel.urdf",
