@@ -142,6 +142,11 @@ fn the_ci_templates_steps_run_on_a_copy_of_the_repository() {
     assert!(
         dir.join("out/cosim/junit.xml").is_file() && dir.join("out/cosim/check.json").is_file()
     );
+    // Each shipped scenario's header states the verdict this check found.
+    crate::scenarios::expected_verdicts_are_the_checks(
+        &dir.join("scenarios"),
+        &dir.join("out/cosim/check.json"),
+    );
     // The verdict cache the template keeps between jobs (issue 38): the folder the check
     // writes is the one the cache step saves, and a second job takes every verdict from it.
     assert!(

@@ -5,6 +5,7 @@
 mod cache;
 mod ci_templates;
 mod common;
+mod docs;
 mod drive;
 mod dynamics;
 mod engine;
@@ -21,6 +22,7 @@ mod plans;
 mod profile;
 mod properties;
 mod robot_detection;
+mod scenarios;
 mod supports;
 mod sweep;
 mod trajectory;
