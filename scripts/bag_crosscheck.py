@@ -2,11 +2,11 @@
 # Cross-checks src/bag against the reference Python MCAP libraries (not run by CI or tests).
 #
 #   python3 -m venv /tmp/bag-venv && /tmp/bag-venv/bin/pip install mcap mcap-ros2-support
-#   COSIM_BAG_OUT=/tmp/cosim.mcap cargo test --lib bag::tests::write_a_bag_for_an_outside_decoder
+#   COSIM_BAG_OUT=/tmp/cosim.mcap cargo test --test it bag::write_a_bag_for_an_outside_decoder
 #   /tmp/bag-venv/bin/python scripts/bag_crosscheck.py decode /tmp/cosim.mcap   # cosim's bag, in Python
 #   /tmp/bag-venv/bin/python scripts/bag_crosscheck.py write out.mcap           # src/bag/testdata/mcap_ros2_python.mcap
 #
-# The bag `write` makes is the fixture src/bag/tests.rs reads (a path and Twists, zstd chunks).
+# The bag `write` makes is the fixture tests/it/bag.rs reads (a path and Twists, zstd chunks).
 import math, sys
 from mcap.reader import make_reader
 from mcap_ros2.decoder import DecoderFactory

@@ -2,6 +2,7 @@
 // A test's own diagnostics are not cosim's output (clippy.toml keeps that to src/text.rs).
 #![allow(clippy::disallowed_macros)]
 
+mod bag;
 mod cache;
 mod ci_templates;
 mod common;
