@@ -2,7 +2,8 @@
 //! repetitions: reference build and sampling, analytic samples per second, engine steps per
 //! wall and CPU second (with the per-step readout, the settle and the build), a whole run (both sides, critical searches, all
 //! outputs), a 20-point speed sweep and a check of the scenario's folder, on all cores.
-//! `cosim bench` prints them and writes them as `bench.json`.
+//! `cosim bench` prints them and writes them as `bench.json`; `cosim bench --formulations` measures
+//! the candidate engine formulations instead ([`formulations`]).
 
 use std::path::Path;
 use std::time::Instant;
@@ -16,6 +17,8 @@ use crate::scenario::Scenario;
 use crate::suite::{check_all, load_all, scenarios_in};
 use crate::sweep::engine_slip_count;
 use crate::trajectory::build_reference;
+
+pub(crate) mod formulations;
 
 /// Repetitions of the short figures (the sweep and the check run [`LONG_REPEATS`] times).
 pub(crate) const REPEATS: usize = 5;
@@ -83,20 +86,20 @@ pub(crate) struct Figures {
 
 /// Engine speed of one formulation: steps per wall second and per CPU second.
 #[derive(Debug, Clone, Copy)]
-pub struct Rate {
+pub(crate) struct Rate {
     /// Engine steps per wall-clock second (median of the rounds).
-    pub steps_per_wall_s: f64,
+    pub(crate) steps_per_wall_s: f64,
     /// Engine steps per CPU second of this process (median of the rounds).
-    pub steps_per_cpu_s: f64,
+    pub(crate) steps_per_cpu_s: f64,
     /// Engine steps of one run.
-    pub steps: usize,
+    pub(crate) steps: usize,
 }
 
 /// The engine loop of `s` under each of `candidates` (its `[engine]` section replaced), run in
 /// turn `rounds` times (candidate 1, 2, …, then again), so that a change of the machine's load
 /// falls on every candidate alike; the median rate of each. Settling and building the world are
 /// inside the timing (as they are in every run); the analytic side is computed once, outside.
-pub fn formulation_rates(
+pub(crate) fn formulation_rates(
     s: &Scenario,
     candidates: &[crate::engine::EngineSettings],
     rounds: usize,

@@ -56,8 +56,6 @@ pub mod text;
 pub mod trajectory;
 pub(crate) mod units;
 
-#[doc(hidden)]
-pub use bench::{Rate, formulation_rates};
 pub use error::{Error, Result};
 pub use pipeline::{RunResult, run_scenario};
 pub use scenario::Scenario;

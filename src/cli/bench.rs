@@ -74,12 +74,19 @@ pub(super) struct BenchCommand {
     /// empty).
     #[arg(long, default_value = "out/bench")]
     out: PathBuf,
+    /// Measure the engine formulations instead (those named with TEXT), into formulations.json.
+    #[arg(long, value_name = "TEXT", num_args = 0..=1, default_missing_value = "")]
+    formulations: Option<String>,
     #[command(flatten)]
     force: Force,
 }
 
 impl BenchCommand {
     pub(super) fn run(&self) -> Result<Outcome> {
+        if let Some(filter) = &self.formulations {
+            crate::bench::formulations::run(&self.scenario, &self.out, self.force.force, filter)?;
+            return Ok(Outcome::Ok);
+        }
         run_bench(&self.scenario, &self.out, self.force.force)
     }
 }

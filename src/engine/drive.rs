@@ -204,9 +204,8 @@ fn at_rest(robot: &Robot, settings: &EngineSettings) -> Sim {
 /// How far the chassis moves in 5 s on a slope of `slope_deg` whose downhill direction is along
 /// the axle (the robot parked across the slope), wheels held by their motors at zero speed
 /// (`settings` in velocity mode), after 0.5 s of settling; m. A calibration of stiction (the
-/// unit tests and the formulation table).
-#[doc(hidden)]
-pub fn slope_creep_m(robot: &Robot, settings: &EngineSettings, slope_deg: f64) -> f64 {
+/// unit tests and `cosim bench --formulations`).
+pub(crate) fn slope_creep_m(robot: &Robot, settings: &EngineSettings, slope_deg: f64) -> f64 {
     let settings = EngineSettings {
         drive: DriveMode::Velocity,
         ..*settings
@@ -227,33 +226,34 @@ pub fn slope_creep_m(robot: &Robot, settings: &EngineSettings, slope_deg: f64) -
 }
 
 /// How rapier's contact holds a wheel spinning at `spin_radps` (a calibration of
-/// [`Sim::step`]'s split: the unit tests and the onset table of docs/engine-formulation.md).
-#[doc(hidden)]
+/// [`Sim::step`]'s split: the unit tests of `calibrate` and the onset table of
+/// docs/engine-formulation.md).
+#[cfg(test)]
 #[derive(Debug, Clone, Copy)]
-pub struct SpinProbe {
+pub(super) struct SpinProbe {
     /// Rolling: the robot coasting (no torque) at the speed at which its wheels roll at the spin;
     /// the larger wheel's contact-point speed over the speed, averaged over 10 steps after 10.
-    pub rolling_slip_fraction: f64,
+    pub(super) rolling_slip_fraction: f64,
     /// Sliding: the wheels spun up to the spin under the robot at rest (no torque); the smaller
     /// wheel's friction use |F| / (μ N) over steps 2 to 10 (1 when the contact holds the slide).
-    pub sliding_eta: f64,
+    pub(super) sliding_eta: f64,
     /// ... and the normal loads over the same steps against the settled ones (1: no hop).
-    pub sliding_normal_ratio: f64,
+    pub(super) sliding_normal_ratio: f64,
     /// ... the two wheels' mean normal load over the same steps, N.
-    pub sliding_wheel_normal_n: f64,
+    pub(super) sliding_wheel_normal_n: f64,
     /// ... and the robot's forward acceleration over them, m/s².
-    pub sliding_accel_mps2: f64,
+    pub(super) sliding_accel_mps2: f64,
     /// rapier steps per step over both runs.
-    pub rapier_steps_per_step: f64,
+    pub(super) rapier_steps_per_step: f64,
     /// The smaller wheel's settled sinkage, m.
-    pub sinkage_m: f64,
+    pub(super) sinkage_m: f64,
     /// The turn per rapier step the run splits at, rad.
-    pub turn_per_step_rad: f64,
+    pub(super) turn_per_step_rad: f64,
 }
 
 /// [`SpinProbe`] of `robot` at `spin_radps` with `settings` and the step `dt_s`.
-#[doc(hidden)]
-pub fn spin_probe(
+#[cfg(test)]
+pub(super) fn spin_probe(
     robot: &Robot,
     settings: &EngineSettings,
     dt_s: f64,

@@ -28,8 +28,7 @@ mod types;
 #[cfg(feature = "mujoco")]
 pub(crate) use control::Actuation;
 pub use control::PiGains;
-#[doc(hidden)]
-pub use drive::{SpinProbe, slope_creep_m, spin_probe};
+pub(crate) use drive::slope_creep_m;
 #[cfg(feature = "mujoco")]
 pub(crate) use physics::Physics;
 pub(crate) use run::reach_m;

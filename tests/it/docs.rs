@@ -401,7 +401,7 @@ fn a_made_up_path_or_item_is_caught_and_real_ones_are_not() {
     let root = root();
     let doc = root.join("docs/physics.md");
     let real = "`output::OutFile`, `crate::engine::run`, `engine/drive.rs::Sim::step`, \
-        `it::engine::a_sliding_wheel_is_held_at_mu_n_with_its_closed_form_load_at_any_spin`, \
+        `it::engine::a_1000_m_straight_passes_the_default_gates`, \
         `mujoco::with_library::the_mujoco_robot_weighs_...`, `cosim run scenarios/paper.toml`, \
         `engine.spin_turn_per_step_rad`, `rapier::Whatever`, `ContactData::solver_dp1`, \
         `EngineStop::Overturned`, `out/run/x.csv`, [the house](house.md)";

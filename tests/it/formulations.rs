@@ -7,7 +7,9 @@
 //! ```
 //!
 //! prints the Markdown table of `docs/engine-formulation.md` (`COSIM_FORMULATIONS=TEXT`: only
-//! the candidates whose name contains TEXT, beside the baseline).
+//! the candidates whose name contains TEXT, beside the baseline). The candidates, their speed
+//! and their slope creep come from `cosim bench --formulations` (`src/bench/formulations.rs`,
+//! its `formulations.json`); the fidelity figures are measured here.
 
 use cosim::engine::{CasterMount, EngineSettings, FrictionFormulation, JointFormulation};
 use cosim::pipeline::run_scenario;
@@ -27,136 +29,64 @@ use crate::supports::{FOUR_SUPPORT_RMS_TOL, THREE_SUPPORT_RMS_TOL, four_and_thre
 /// Largest creep at 10° (the robot parked across the slope must hold), m in 5 s.
 const SLOPE_HELD_M: f64 = 1e-3;
 
-/// The formulation fields of `[engine]`: (substeps, PGS passes, stabilization passes, joints,
-/// friction model, casters, CCD).
-type Formulation = (
-    usize,
-    usize,
-    usize,
-    JointFormulation,
-    FrictionFormulation,
-    CasterMount,
-    bool,
-);
+/// The formulation fields of `[engine]` that a candidate sets (`formulations.json`'s
+/// `formulation`, by their `[engine]` names).
+#[derive(Debug, Clone, Copy, serde::Deserialize)]
+struct Formulation {
+    solver_iterations: usize,
+    pgs_iterations: usize,
+    stabilization_iterations: usize,
+    joints: JointFormulation,
+    friction_model: FrictionFormulation,
+    casters: CasterMount,
+    ccd: bool,
+}
 
-/// One candidate: its name and the formulation it sets on each scenario's `[engine]` (`None`:
-/// `EngineSettings::default()`'s).
+/// One candidate as `cosim bench --formulations` measured it.
+#[derive(Debug, Clone, serde::Deserialize)]
 struct Candidate {
-    name: &'static str,
-    formulation: Option<Formulation>,
+    name: String,
+    formulation: Formulation,
+    steps_per_cpu_s: f64,
+    steps_per_wall_s: f64,
+    speed_vs_baseline: f64,
+    slope_creep_m: f64,
 }
 
 impl Candidate {
     /// Sets the candidate's formulation fields on `e`, leaving the others.
     fn apply(&self, e: &mut EngineSettings) {
-        let d = EngineSettings::default();
-        let (n, pgs, stab, joints, friction, casters, ccd) = self.formulation.unwrap_or((
-            d.solver_iterations,
-            d.pgs_iterations,
-            d.stabilization_iterations,
-            d.joints,
-            d.friction_model,
-            d.casters,
-            d.ccd,
-        ));
-        e.solver_iterations = n;
-        e.pgs_iterations = pgs;
-        e.stabilization_iterations = stab;
-        e.joints = joints;
-        e.friction_model = friction;
-        e.casters = casters;
-        e.ccd = ccd;
+        let f = self.formulation;
+        e.solver_iterations = f.solver_iterations;
+        e.pgs_iterations = f.pgs_iterations;
+        e.stabilization_iterations = f.stabilization_iterations;
+        e.joints = f.joints;
+        e.friction_model = f.friction_model;
+        e.casters = f.casters;
+        e.ccd = f.ccd;
     }
 }
 
-use CasterMount::{Auto, Body, Compound};
-use FrictionFormulation::{Coulomb, Simplified};
-use JointFormulation::{Impulse, Multibody};
-
-/// A candidate named `name` of `formulation`.
-const fn candidate(name: &'static str, formulation: Formulation) -> Candidate {
-    Candidate {
-        name,
-        formulation: Some(formulation),
-    }
-}
-
-/// The baseline first (issue 22: impulse joints, 4 substeps × 1 PGS + 1 stabilization pass,
-/// Coulomb friction, CCD on, casters on their own bodies), the unit of the speed ratios.
-const CANDIDATES: &[Candidate] = &[
-    candidate(
-        "issue 22: impulse, 4 × (1 + 1), Coulomb, CCD, caster bodies",
-        (4, 1, 1, Impulse, Coulomb, Body, true),
-    ),
-    Candidate {
-        name: "default now",
-        formulation: None,
-    },
-    candidate("CCD off", (4, 1, 1, Impulse, Coulomb, Body, false)),
-    candidate(
-        "Simplified friction",
-        (4, 1, 1, Impulse, Simplified, Body, true),
-    ),
-    candidate(
-        "4 substeps, no stabilization, CCD off",
-        (4, 1, 0, Impulse, Coulomb, Body, false),
-    ),
-    candidate(
-        "2 substeps, CCD off",
-        (2, 1, 1, Impulse, Coulomb, Body, false),
-    ),
-    candidate(
-        "2 substeps × 2 PGS, CCD off",
-        (2, 2, 1, Impulse, Coulomb, Body, false),
-    ),
-    candidate(
-        "1 substep × 4 PGS, CCD off",
-        (1, 4, 1, Impulse, Coulomb, Body, false),
-    ),
-    candidate(
-        "compound casters, CCD off",
-        (4, 1, 1, Impulse, Coulomb, Compound, false),
-    ),
-    candidate(
-        "multibody joints, CCD off",
-        (4, 1, 1, Multibody, Coulomb, Body, false),
-    ),
-    candidate(
-        "multibody, compound casters, CCD off",
-        (4, 1, 1, Multibody, Coulomb, Compound, false),
-    ),
-    candidate(
-        "casters auto, CCD off",
-        (4, 1, 1, Impulse, Coulomb, Auto, false),
-    ),
-    candidate(
-        "casters auto, CCD off, 3 substeps",
-        (3, 1, 1, Impulse, Coulomb, Auto, false),
-    ),
-    candidate(
-        "casters auto, CCD off, 2 substeps × 2 PGS",
-        (2, 2, 1, Impulse, Coulomb, Auto, false),
-    ),
-    candidate(
-        "casters auto, CCD off, 2 substeps × 2 PGS + 2 stabilization",
-        (2, 2, 2, Impulse, Coulomb, Auto, false),
-    ),
-    candidate(
-        "casters auto, CCD off, 2 substeps × 3 PGS",
-        (2, 3, 1, Impulse, Coulomb, Auto, false),
-    ),
-];
-
-/// The candidates whose name contains `COSIM_FORMULATIONS` (all without it), and always the
-/// first (the issue's baseline, the unit of the speed ratios).
-fn chosen() -> Vec<&'static Candidate> {
+/// The candidates whose name contains `COSIM_FORMULATIONS` (all without it) and the baseline,
+/// measured by `cosim bench --formulations` on the paper run.
+fn measured() -> Vec<Candidate> {
     let filter = std::env::var("COSIM_FORMULATIONS").unwrap_or_default();
-    CANDIDATES
-        .iter()
-        .enumerate()
-        .filter(|(k, c)| *k == 0 || c.name.contains(filter.as_str()))
-        .map(|(_, c)| c)
-        .collect()
+    let out = scratch("formulations_bench");
+    let o = cosim(
+        &[
+            "bench",
+            "scenarios/paper.toml",
+            &format!("--formulations={filter}"),
+            "--out",
+            s(&out),
+        ],
+        &root(),
+    );
+    assert!(o.status.success(), "{}{}", stdout(&o), stderr(&o));
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("formulations.json")).unwrap())
+            .unwrap();
+    serde_json::from_value(json["candidates"].clone()).unwrap()
 }
 
 /// The paper's path at a constant 20 m/s (tests/it/common.rs): the model's demand lifts a
@@ -213,24 +143,13 @@ fn shipped_scenarios(apply: impl Fn(&mut EngineSettings)) -> (usize, usize, Vec<
 #[test]
 #[ignore = "a measurement (minutes): cargo test --test it formulation_table -- --ignored --nocapture"]
 fn formulation_table() {
-    let paper = Scenario::load(&root().join("scenarios/paper.toml")).unwrap();
-    let candidates = chosen();
-    let settings: Vec<EngineSettings> = candidates
-        .iter()
-        .map(|c| {
-            let mut e = paper.engine;
-            c.apply(&mut e);
-            e
-        })
-        .collect();
-    let rates = cosim::formulation_rates(&paper, &settings, 3).unwrap();
-    let base = rates[0].steps_per_cpu_s;
+    let candidates = measured();
 
     println!(
         "| candidate | steps / CPU s (× issue 22) | steps / wall s | static loads ≤ {STATIC_LOAD_TOL} | acceleration ≤ {ACCELERATION_TOL}, slip < {ACCELERATION_SLIP_MPS} m/s | traction limit ≤ {TRACTION_LIMIT_TOL} | circle split ≤ {CIRCLE_SPLIT_TOL} | 10° slope creep < {SLOPE_HELD_M} m | paper η RMS ≤ {PAPER_ETA_RMS_TOL} | 1 m/s η RMS ≤ {NEAR_CRITICAL_ETA_RMS_TOL}, rest lateral ≤ {REST_LATERAL_N} N | s_bend_slip onset error (gates) | four / three supports RMS ≤ {FOUR_SUPPORT_RMS_TOL} / {THREE_SUPPORT_RMS_TOL} m g | bit-identical | shipped scenarios hold | 20 m/s tipping a result |"
     );
     println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
-    for (c, rate) in candidates.iter().zip(&rates) {
+    for c in &candidates {
         let mut e = EngineSettings::default();
         c.apply(&mut e);
         let apply = |e: &mut EngineSettings| c.apply(e);
@@ -239,10 +158,7 @@ fn formulation_table() {
         let traction = traction_limit_error(&e);
         let circle = run_scenario(&scenario_with("circle_arc", apply), |_, _| {}).unwrap();
         let (split, _, _) = circle_split_error(&circle);
-        let urdf_robot = cosim::model::load_robot(&urdf(), &cosim::model::JointNames::default())
-            .unwrap()
-            .with_isotropic_wheels();
-        let creep = cosim::engine::slope_creep_m(&urdf_robot, &e, 10.0);
+        let creep = c.slope_creep_m;
         let paper_res = run_scenario(&scenario_with("paper", apply), |_, _| {}).unwrap();
         let paper_eta = worst(paper_res.comparison.eta_rms_difference);
         let near = run_scenario(&scenario_with("paper_near_critical", apply), |_, _| {}).unwrap();
@@ -265,9 +181,9 @@ fn formulation_table() {
         println!(
             "| {} | {:.0} ({:.2}×) | {:.0} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             c.name,
-            rate.steps_per_cpu_s,
-            rate.steps_per_cpu_s / base,
-            rate.steps_per_wall_s,
+            c.steps_per_cpu_s,
+            c.speed_vs_baseline,
+            c.steps_per_wall_s,
             cell(format!("{:.3} %", 100.0 * stat), stat <= STATIC_LOAD_TOL),
             cell(
                 format!("{:.3} %, {:.1e} m/s", 100.0 * acc, slip),
