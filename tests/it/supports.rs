@@ -16,7 +16,7 @@ use cosim::pipeline::run_scenario;
 use cosim::scenario::Scenario;
 
 /// `cosim` run from the repository root without `ROS_PACKAGE_PATH`.
-fn cosim_clean(args: &[&str]) -> Output {
+pub fn cosim_clean(args: &[&str]) -> Output {
     let mut cmd = std::process::Command::new(env!("CARGO_BIN_EXE_cosim"));
     cmd.args(args)
         .current_dir(root())
@@ -26,14 +26,14 @@ fn cosim_clean(args: &[&str]) -> Output {
 
 /// `cosim inspect FILE`, which must succeed; returns stdout and stderr.
 #[track_caller]
-fn inspect_ok(file: &Path) -> (String, String) {
+pub fn inspect_ok(file: &Path) -> (String, String) {
     let o = cosim_clean(&["inspect", file.to_str().unwrap()]);
     assert!(o.status.success(), "{}: {}", file.display(), stderr(&o));
     (stdout(&o), stderr(&o))
 }
 
 #[track_caller]
-fn assert_input_error(o: &Output, needles: &[&str]) -> String {
+pub fn assert_input_error(o: &Output, needles: &[&str]) -> String {
     let err = stderr(o);
     assert_eq!(o.status.code(), Some(2), "exit code; stderr: {err}");
     assert!(!err.contains("panicked"), "panic: {err}");
@@ -44,7 +44,7 @@ fn assert_input_error(o: &Output, needles: &[&str]) -> String {
 }
 
 /// The engine-vs-model relative errors of every static load `inspect` prints, %.
-fn static_load_errors_pct(out: &str) -> Vec<(String, f64)> {
+pub fn static_load_errors_pct(out: &str) -> Vec<(String, f64)> {
     out.lines()
         .filter(|l| l.trim_start().starts_with("static load ") && l.contains(" model "))
         .map(|l| {
@@ -55,7 +55,7 @@ fn static_load_errors_pct(out: &str) -> Vec<(String, f64)> {
 }
 
 /// A scenario file in `dir` that drives `urdf` along a gentle S-bend (the wheel-speed PI on).
-fn scenario(dir: &Path, name: &str, urdf: &Path, dt_s: f64) -> PathBuf {
+pub fn scenario(dir: &Path, name: &str, urdf: &Path, dt_s: f64) -> PathBuf {
     let f = dir.join(format!("{name}.toml"));
     std::fs::write(
         &f,
@@ -70,7 +70,7 @@ fn scenario(dir: &Path, name: &str, urdf: &Path, dt_s: f64) -> PathBuf {
 
 /// `cosim run SCENARIO --out DIR`, which must succeed; returns stderr.
 #[track_caller]
-fn run_ok(scenario: &Path, out: &Path) -> String {
+pub fn run_ok(scenario: &Path, out: &Path) -> String {
     let o = cosim_clean(&[
         "run",
         scenario.to_str().unwrap(),
@@ -87,7 +87,7 @@ fn run_ok(scenario: &Path, out: &Path) -> String {
     stderr(&o)
 }
 
-fn summary(out: &Path) -> serde_json::Value {
+pub fn summary(out: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap()
 }
 
@@ -199,272 +199,11 @@ fn heavy_wheels_run_and_hold_their_gates() {
     assert_eq!(s["verdict"], "pass", "{}", s["comparison"]);
 }
 
-#[test]
-fn a_huge_wheel_inertia_is_named_on_the_wheel_link_and_no_longer_refuses_the_chassis() {
-    let dir = scratch("robot_physics_huge_wheel_inertia");
-    let f = dir.join("huge_iw.urdf");
-    let text = std::fs::read_to_string(gallery("front_rear_casters.urdf")).unwrap();
-    let huge = text.replace(
-        "ixx=\"1.975e-4\" ixy=\"0\" ixz=\"0\" iyy=\"3.75e-4\" iyz=\"0\" izz=\"1.975e-4\"",
-        "ixx=\"4.6\" ixy=\"0\" ixz=\"0\" iyy=\"9\" iyz=\"0\" izz=\"4.6\"",
-    );
-    assert_ne!(huge, text);
-    std::fs::write(&f, huge).unwrap();
-    let (out, err) = inspect_ok(&f);
-    for text in [&out, &err] {
-        assert!(
-            text.contains("link 'left_tyre'.inertial.inertia: the wheel's inertia about its axle Iw = 9.0000e0 kg m^2"),
-            "{text}"
-        );
-        assert!(!text.contains("link 'base_link'.inertial.mass"), "{text}");
-    }
-}
-
 // ---- item 7: mesh wheel collisions ----------------------------------------------------------
-
-#[test]
-fn a_mesh_wheel_collision_gives_its_cylinder_from_the_mesh_extent_about_the_axle() {
-    let (out, _) = inspect_ok(&gallery("mesh_wheels.urdf"));
-    // tyre.stl: a 72-segment cylinder r = 0.06 m, width 0.04 m (f32 vertices).
-    assert!(
-        out.contains("wheel radius r              0.0600 m"),
-        "{out}"
-    );
-    for side in ["l", "r"] {
-        assert!(
-            out.contains(&format!(
-                "substitution: wheel '{side}_wheel_link': its collision mesh "
-            )),
-            "{out}"
-        );
-    }
-    assert!(
-        out.contains("is taken as a cylinder r = 0.0600 m (the largest distance of a vertex from the joint axis), width 0.0400 m"),
-        "{out}"
-    );
-    for (line, pct) in static_load_errors_pct(&out) {
-        assert!(pct.abs() <= 0.5, "{line}");
-    }
-    assert!(
-        out.contains("wheel radius                0.0600 m"),
-        "{out}"
-    );
-    let dir = scratch("robot_physics_mesh_wheels");
-    let f = scenario(&dir, "mesh_wheels", &gallery("mesh_wheels.urdf"), 0.001);
-    run_ok(&f, &dir.join("out"));
-    let s = summary(&dir.join("out"));
-    assert_close(
-        s["robot"]["params"]["wheel_radius_m"].as_f64().unwrap(),
-        0.06,
-        1e-6,
-        "wheel radius from the mesh",
-    );
-    let report = std::fs::read_to_string(dir.join("out/report.md")).unwrap();
-    assert!(
-        report.contains("is taken as a cylinder r = 0.0600 m"),
-        "{report}"
-    );
-}
-
-/// A copy of `stl_visual.urdf` with its meshes in `dir`, the caster's collision line edited by
-/// `edit`, and the caster mesh replaced by `caster_stl` when given.
-fn stl_visual_copy(
-    dir: &Path,
-    edit: impl Fn(&str) -> String,
-    caster_stl: Option<&[u8]>,
-) -> PathBuf {
-    std::fs::create_dir_all(dir.join("meshes")).unwrap();
-    for m in ["deck.stl", "caster_cone.stl"] {
-        std::fs::copy(gallery("meshes").join(m), dir.join("meshes").join(m)).unwrap();
-    }
-    if let Some(bytes) = caster_stl {
-        std::fs::write(dir.join("meshes/caster_cone.stl"), bytes).unwrap();
-    }
-    let f = dir.join("robot.urdf");
-    let text = std::fs::read_to_string(gallery("stl_visual.urdf")).unwrap();
-    std::fs::write(&f, edit(&text)).unwrap();
-    f
-}
-
-#[test]
-fn a_truncated_stl_or_a_nan_mesh_scale_says_which_file_and_what_is_wrong() {
-    // A binary STL cut short: detection leaves the caster out and the refusal says why.
-    let tyre = std::fs::read(gallery("meshes/tyre.stl")).unwrap();
-    let dir = scratch("robot_physics_truncated_stl");
-    let f = stl_visual_copy(&dir, |t| t.to_string(), Some(&tyre[..1000]));
-    let o = cosim_clean(&["inspect", f.to_str().unwrap()]);
-    assert_input_error(
-        &o,
-        &[
-            "robot.urdf",
-            "no caster",
-            "caster_cone.stl: a binary STL whose header counts 288 triangles is 84 + 50 x 288 = 14484 bytes, this file has 1000 (truncated?)",
-        ],
-    );
-    // Named, the same file is the caster's error.
-    let o = cosim_clean(&[
-        "inspect",
-        f.to_str().unwrap(),
-        "--caster-joint",
-        "caster_joint",
-    ]);
-    assert_input_error(&o, &["link 'caster_link'.collision.mesh", "truncated?"]);
-    // A NaN scale on the caster's collision mesh.
-    let dir = scratch("robot_physics_nan_scale");
-    let f = stl_visual_copy(
-        &dir,
-        |t| {
-            let visual = "<geometry><mesh filename=\"meshes/caster_cone.stl\"/></geometry>\n    </collision>";
-            assert!(t.contains(visual), "the gallery file changed");
-            t.replace(
-                visual,
-                "<geometry><mesh filename=\"meshes/caster_cone.stl\" scale=\"NaN 1 1\"/></geometry>\n    </collision>",
-            )
-        },
-        None,
-    );
-    let o = cosim_clean(&["inspect", f.to_str().unwrap()]);
-    assert_input_error(
-        &o,
-        &[
-            "no caster",
-            "link 'caster_link'.collision[0].geometry.mesh.scale",
-            "got [NaN, 1.0, 1.0]",
-        ],
-    );
-}
 
 // ---- item 8: COLLADA visuals ----------------------------------------------------------------
 
-#[test]
-fn collada_visuals_are_drawn_and_an_undrawable_one_is_said_so_truthfully() {
-    let (out, err) = inspect_ok(&gallery("dae_visuals.urdf"));
-    assert!(!out.contains("warning"), "{out}");
-    assert!(!err.contains("warning"), "{err}");
-    let dir = scratch("robot_physics_dae");
-    let f = scenario(&dir, "dae_visuals", &gallery("dae_visuals.urdf"), 0.001);
-    let err = run_ok(&f, &dir.join("out"));
-    assert!(!err.contains("warning"), "{err}");
-    assert_eq!(
-        dir.join("out/recording.rrd").is_file(),
-        cfg!(feature = "record")
-    );
-    // Broken COLLADA files: the body (a cylinder collision) is drawn as its collision; the bumper
-    // (COLLADA visual and collision) is not drawn at all, and the warning says so.
-    let copy = dir.join("broken");
-    std::fs::create_dir_all(copy.join("meshes")).unwrap();
-    std::fs::write(copy.join("meshes/body.dae"), "<COLLADA>cut").unwrap();
-    std::fs::write(copy.join("meshes/bumper.dae"), "not xml").unwrap();
-    let urdf = copy.join("dae_visuals.urdf");
-    std::fs::copy(gallery("dae_visuals.urdf"), &urdf).unwrap();
-    let (_, err) = inspect_ok(&urdf);
-    let warning = err
-        .lines()
-        .find(|l| l.contains("mesh visual(s) not found or not drawable"))
-        .unwrap_or_else(|| panic!("no warning: {err}"));
-    assert!(warning.contains("2 mesh visual(s)"), "{warning}");
-    assert!(
-        warning.contains("link 'base_link': ")
-            && warning.contains("body.dae: not a readable COLLADA file"),
-        "{warning}"
-    );
-    assert!(
-        warning.contains("drawn as its 1 collision shape(s) instead"),
-        "{warning}"
-    );
-    assert!(
-        warning.contains("link 'bumper': ")
-            && warning.contains("not drawn: its collision cannot be drawn either"),
-        "{warning}"
-    );
-}
-
 // ---- item 9: plausibility -------------------------------------------------------------------
-
-#[test]
-fn placeholder_inertias_are_flagged_with_the_number_that_gives_them_away_and_what_they_move() {
-    let (out, err) = inspect_ok(&gallery("placeholder_inertia.urdf"));
-    assert!(
-        out.contains("plausibility (the URDF's mass numbers against its geometry)"),
-        "{out}"
-    );
-    assert!(out.contains("total mass 4.700 kg"), "{out}");
-    // 0.030 kg m^2 on 0.51 kg: k = 0.2425 m = 2.69 r.
-    let wheel = "link 'left_hub'.inertial.inertia: the wheel's inertia about its axle Iw = 3.0000e-2 kg m^2 on 0.5100 kg gives a radius of gyration of 0.2425 m = 2.69 r (r = 0.0900 m)";
-    let chassis =
-        "link 'base_link'.inertial.inertia (the heaviest chassis link): the chassis's Izz";
-    let dummy = "link 'left_sonar_mount'.inertial.mass: 0.200 kg (4.3 % of the robot's 4.700 kg) on a link with neither a visual nor a collision";
-    for text in [&out, &err] {
-        for needle in [
-            wheel,
-            chassis,
-            dummy,
-            "it moves the feed-forward torques, eta and the critical speed",
-        ] {
-            assert!(text.contains(needle), "{needle:?} not in {text}");
-        }
-    }
-    // The effective mass the placeholder gives: m + 2 Iw / r^2 = 4.7 + 7.407 kg.
-    assert!(
-        out.contains("m + 2 Iw / r^2 = 12.107 kg (7.407 kg of it from both wheels' Iw"),
-        "{out}"
-    );
-    let dir = scratch("robot_physics_placeholder");
-    let f = scenario(
-        &dir,
-        "placeholder",
-        &gallery("placeholder_inertia.urdf"),
-        0.001,
-    );
-    run_ok(&f, &dir.join("out"));
-    let s = summary(&dir.join("out"));
-    let p = &s["plausibility"];
-    assert_close(
-        p["wheels"][0]["gyration_over_radius"].as_f64().unwrap(),
-        (0.030_f64 / 0.51).sqrt() / 0.09,
-        1e-9,
-        "wheel k / r",
-    );
-    assert!(
-        p["chassis"]["gyration_over_reach"].as_f64().unwrap() > 1.0,
-        "{p}"
-    );
-    assert_eq!(
-        p["mass_without_geometry"].as_array().unwrap().len(),
-        2,
-        "{p}"
-    );
-    assert_eq!(p["warnings"].as_array().unwrap().len(), 5, "{p}");
-    let report = std::fs::read_to_string(dir.join("out/report.md")).unwrap();
-    assert!(
-        report.contains("## Plausibility of the URDF's mass numbers"),
-        "{report}"
-    );
-    assert!(
-        report.contains("- **warning:** link 'left_hub'.inertial.inertia"),
-        "{report}"
-    );
-}
-
-#[test]
-fn the_shipped_robots_raise_no_plausibility_warning() {
-    for file in [
-        "ros_box_caster.urdf",
-        "two_rear_casters.urdf",
-        "front_rear_casters.urdf",
-        "stl_visual.urdf",
-        "heavy_wheels.urdf",
-        "mesh_wheels.urdf",
-        "dae_visuals.urdf",
-    ] {
-        let (out, _) = inspect_ok(&gallery(file));
-        let section = out.split("plausibility (").nth(1).unwrap();
-        assert!(!section.contains("warning:"), "{file}: {section}");
-    }
-    let (out, _) = inspect_ok(&urdf());
-    let section = out.split("plausibility (").nth(1).unwrap();
-    assert!(!section.contains("warning:"), "ddmr.urdf: {section}");
-}
 
 #[test]
 fn the_chassis_left_after_the_stand_ins_is_always_a_valid_rigid_body() {
@@ -805,58 +544,6 @@ fn the_engine_split_of_four_supports_converges_to_the_rule_as_the_substep_shrink
     );
     assert!(errors[0] > errors[1] && errors[1] > errors[2], "{errors:?}");
     assert!(errors[2] < 0.001, "{errors:?}");
-}
-
-#[test]
-fn resolved_meshes_are_drawn_in_the_recording_and_missing_ones_are_not_fatal() {
-    let dir = scratch("robots_recording");
-    let scenario = |package_path: &str| {
-        format!(
-            "name = \"stl\"\n[robot]\nurdf = {:?}\n{package_path}\n[friction]\nmu = 0.355\n[trajectory]\npoints_m = [[0.0, 0.0], [0.3, 0.0], [0.6, 0.0], [0.9, 0.0]]\ncruise_speed_mps = 0.2\naccel_limit_mps2 = 0.3\n",
-            gallery("stl_visual.urdf").to_str().unwrap()
-        )
-    };
-    let urdf_dir = root().join("urdf");
-    let urdf_dir = urdf_dir.to_str().unwrap();
-    let in_scenario = format!("package_path = [{urdf_dir:?}]");
-    // The package root in `[robot]`, on the command line, or nowhere.
-    for (name, package_path, option, deck_drawn) in [
-        ("found", in_scenario.as_str(), None, true),
-        ("option", "", Some(urdf_dir), true),
-        ("missing", "", None, false),
-    ] {
-        let f = dir.join(format!("{name}.toml"));
-        std::fs::write(&f, scenario(package_path)).unwrap();
-        let out = dir.join(name);
-        let mut args = vec!["run", f.to_str().unwrap(), "--out", out.to_str().unwrap()];
-        if let Some(p) = option {
-            args.extend(["--package-path", p]);
-        }
-        let o = cosim_env(&args, None);
-        assert!(o.status.success(), "{name}: {}", stderr(&o));
-        assert_eq!(
-            stderr(&o).matches("warning:").count(),
-            usize::from(!deck_drawn),
-            "{}",
-            stderr(&o)
-        );
-        if cfg!(feature = "record") {
-            let rrd = std::fs::read(out.join("recording.rrd")).unwrap();
-            let has = |needle: &str| rrd.windows(needle.len()).any(|w| w == needle.as_bytes());
-            // The STL bytes are in the recording (its header survives the compression).
-            assert_eq!(has("solid deck"), deck_drawn, "{name}: the deck's STL");
-        }
-    }
-    // A collision mesh that does not resolve: detection skips it with a warning (here leaving no
-    // caster, an input error); named, the caster's mesh is an input error naming the element.
-    let copy = dir.join("moved.urdf");
-    std::fs::copy(gallery("stl_visual.urdf"), &copy).unwrap();
-    let copy = copy.to_str().unwrap();
-    let o = cosim_env(&["inspect", copy], None);
-    assert_input_error_naming(&o, "moved.urdf", "robot (caster joints)");
-    assert!(stderr(&o).contains("caster_cone.stl"), "{}", stderr(&o));
-    let o = cosim_env(&["inspect", copy, "--caster-joint", "caster_joint"], None);
-    assert_input_error_naming(&o, "moved.urdf", "link 'caster_link'.collision.mesh");
 }
 
 #[test]

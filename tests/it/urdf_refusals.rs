@@ -13,12 +13,12 @@ use std::process::Output;
 
 use crate::common::*;
 
-fn inspect(file: &Path) -> Output {
+pub fn inspect(file: &Path) -> Output {
     cosim(&["inspect", s(file)], &root())
 }
 
 #[track_caller]
-fn ok(o: &Output) -> String {
+pub fn ok(o: &Output) -> String {
     assert_eq!(
         o.status.code(),
         Some(0),
@@ -30,7 +30,7 @@ fn ok(o: &Output) -> String {
 }
 
 /// `name` from the gallery with `edits` (each `from` must be there), written as `dir/file`.
-fn variant(dir: &Path, name: &str, file: &str, edits: &[(&str, &str)]) -> PathBuf {
+pub fn variant(dir: &Path, name: &str, file: &str, edits: &[(&str, &str)]) -> PathBuf {
     let mut text = std::fs::read_to_string(gallery(name)).unwrap();
     for (from, to) in edits {
         assert!(text.contains(from), "{name} has no {from:?}");
@@ -312,104 +312,4 @@ fn four_supports_in_a_line_with_light_wheels_load_split_by_the_engines_stiffness
     let o = cosim(&["run", s(&f), "--out", s(&dir.join("out"))], &root());
     assert_eq!(o.status.code(), Some(0), "{}\n{}", stdout(&o), stderr(&o));
     assert!(stdout(&o).contains("four: PASS"), "{}", stdout(&o));
-}
-
-#[test]
-fn a_placeholder_wheel_mass_and_a_com_near_the_floor_are_flagged_and_named_by_the_creep_gate() {
-    // 0.01 kg wheels of radius 0.036 m and width 0.024 m: 0.10 of a solid disc of their size.
-    let o = inspect(&gallery("placeholder_wheels.urdf"));
-    let out = ok(&o);
-    for wheel in ["wheel_left_link", "wheel_right_link"] {
-        let needle = format!(
-            "warning: link '{wheel}'.inertial.mass: the wheel weighs 0.0100 kg, 0.10 of a solid disc of its size (r = 0.0360 m, width 0.0240 m) at 1000 kg/m^3 (0.0977 kg; rule: >= 0.15); it looks like a placeholder"
-        );
-        assert!(out.contains(&needle), "{needle:?} not in {out}");
-    }
-    assert!(!out.contains("above the floor"), "{out}");
-    // A CoM 6 mm above the floor (base_link's CoM given 30 mm below its origin).
-    let dir = scratch("sources_plausibility");
-    let low = variant(
-        &dir,
-        "placeholder_wheels.urdf",
-        "low_com.urdf",
-        &[(
-            "<origin xyz=\"0.02 0 0.025\"/>",
-            "<origin xyz=\"0.02 0 -0.03\"/>",
-        )],
-    );
-    let out = ok(&inspect(&low));
-    assert!(
-        out.contains("warning: link 'base_link'.inertial.origin (the heaviest chassis link): the robot's CoM is 6.3 mm above the floor, 0.18 of the wheel radius 0.0360 m (rule: >= 0.5)"),
-        "{out}"
-    );
-    // A creep gate that fails names the placeholder wheel masses (a bound below the creep).
-    let f = write(
-        &dir,
-        "creep.toml",
-        &format!(
-            "name = \"creep\"\n[robot]\nurdf = {:?}\n[friction]\nmu = 0.355\n[trajectory]\npoints_m = [[0.0, 0.0], [0.5, 0.15], [1.0, 0.0], [1.5, -0.15], [2.0, 0.0]]\ncruise_speed_mps = 0.3\naccel_limit_mps2 = 0.5\n[tolerances]\nmax_creep_fraction = 1e-6\n",
-            s(&gallery("placeholder_wheels.urdf"))
-        ),
-    );
-    let o = cosim(&["run", s(&f), "--out", s(&dir.join("out"))], &root());
-    assert_eq!(o.status.code(), Some(1), "{}\n{}", stdout(&o), stderr(&o));
-    let line = stdout(&o)
-        .lines()
-        .find(|l| l.contains("creep_fraction"))
-        .map(str::to_string)
-        .unwrap_or_default();
-    assert!(line.trim_start().starts_with("FAIL"), "{line}");
-    assert!(
-        line.contains("the wheels' masses look like placeholders, 'wheel_left_link' 0.0100 kg, 0.10 of a solid disc of its size, 'wheel_right_link' 0.0100 kg, 0.10 of a solid disc of its size"),
-        "{line}"
-    );
-}
-
-#[test]
-fn a_dae_whose_declared_up_axis_contradicts_its_links_other_mesh_is_read_as_written_and_reported() {
-    // Each cover's collision DAE declares Y_UP while its vertices, as written, are its STL
-    // visual's: read with the declared axis it would reach 44 mm below the ground plane.
-    let o = inspect(&gallery("dae_up_axis.urdf"));
-    let out = ok(&o);
-    for cover in ["front_cover_link", "rear_cover_link"] {
-        let needle = format!(
-            "warning: link '{cover}': collision mesh {} declares Y_UP, but its vertices as written match the link's other mesh {} (bounding boxes 0.00 mm apart; turned by the declared axis, 90.00 mm apart): read as written, lowest point z = 0.0460 m in the root frame (declared reading: -0.0440 m). Rule: a COLLADA file whose declared up axis turns it away from its link's other mesh while its vertices as written match that mesh is read as written",
-            s(&gallery("meshes/cover_y_up.dae")),
-            s(&gallery("meshes/cover.stl"))
-        );
-        assert!(out.contains(&needle), "{needle:?} not in {out}");
-    }
-    // Without the STL to compare with, the declared axis holds (as assimp and RViz read it), and
-    // the cover reaches below the ground: both covers in one message.
-    let dir = scratch("sources_dae_up");
-    std::fs::create_dir_all(dir.join("meshes")).unwrap();
-    std::fs::copy(
-        gallery("meshes/cover_y_up.dae"),
-        dir.join("meshes/cover_y_up.dae"),
-    )
-    .unwrap();
-    let f = variant(
-        &dir,
-        "dae_up_axis.urdf",
-        "no_visual.urdf",
-        &[
-            (
-                "<visual><geometry><mesh filename=\"meshes/cover.stl\"/></geometry></visual>",
-                "",
-            ),
-            (
-                "<visual><geometry><mesh filename=\"meshes/cover.stl\"/></geometry></visual>",
-                "",
-            ),
-        ],
-    );
-    refused(
-        &inspect(&f),
-        &[
-            "no_visual.urdf",
-            "2 problems",
-            "link 'front_cover_link'.collision: reaches 44.00 mm below the wheels' ground plane",
-            "link 'rear_cover_link'.collision: reaches 44.00 mm below the wheels' ground plane",
-        ],
-    );
 }
