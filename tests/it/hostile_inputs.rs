@@ -1,7 +1,7 @@
-//! Hostile inputs of the second sweep (issue 23): no input hangs or is read without bound and
-//! nothing is silently truncated (the grid that cannot finish and the spreadsheet-safe sweep
-//! CSV are tested in `sweep.rs`); and those of the first (issue 14): extreme numbers never
-//! panic, unbounded work is refused up front.
+//! Hostile inputs: no input hangs or is read without bound and nothing is silently truncated
+//! (the grid that cannot finish and the spreadsheet-safe sweep CSV are tested in `sweep.rs`,
+//! hostile meshes in `meshes.rs`); extreme numbers never panic, unbounded work is refused up
+//! front, control characters are shown escaped and a full disk leaves no folder.
 
 use std::path::Path;
 
@@ -220,28 +220,6 @@ fn two_runs_write_byte_identical_results_apart_from_timings() {
         assert!(dir.join(a).join("timings.json").is_file());
     }
     assert!(compared >= 8, "compared {compared} files");
-}
-
-#[test]
-fn a_cylinder_wheel_that_does_not_turn_about_its_joint_is_refused() {
-    let dir = scratch("rel_puck");
-    let text = std::fs::read_to_string(urdf()).unwrap();
-    // The left wheel's collision without the rotation that turns its axis onto the joint axis.
-    let i = text
-        .find("<collision>\n      <!-- [paper] r = 0.0475 m")
-        .unwrap();
-    let j = i + text[i..].find("</collision>").unwrap();
-    let puck = text[i..j].replace("rpy=\"1.5707963267948966 0 0\"", "rpy=\"0 0 0\"");
-    assert_ne!(puck, text[i..j], "the wheel's collision has its rotation");
-    let u = write(
-        &dir,
-        "puck.urdf",
-        &format!("{}{}{}", &text[..i], puck, &text[j..]),
-    );
-    refused(
-        &cosim(&["inspect", s(&u)], &dir),
-        &["link 'left_wheel'.collision[0].origin.rpy", "flat puck"],
-    );
 }
 
 #[test]

@@ -5,7 +5,7 @@ use std::path::Path;
 use crate::common::*;
 
 #[track_caller]
-fn expect_input_error(args: &[&str], file: &str, field: &str) {
+pub fn expect_input_error(args: &[&str], file: &str, field: &str) {
     let o = cosim(args, &root());
     let err = stderr(&o);
     assert_eq!(
@@ -24,64 +24,10 @@ fn expect_input_error(args: &[&str], file: &str, field: &str) {
     );
 }
 
-fn write_named(dir: &Path, name: &str, text: &str) -> String {
+pub fn write_named(dir: &Path, name: &str, text: &str) -> String {
     let p = dir.join(name);
     std::fs::write(&p, text).unwrap();
     p.to_str().unwrap().to_string()
-}
-
-#[test]
-fn bad_urdfs_are_rejected_with_the_element_named() {
-    let dir = scratch("bad_urdf");
-    let good = std::fs::read_to_string(urdf()).unwrap();
-    // A named joint that is missing: tests/it/robot_detection.rs (joints are detected unless named).
-    let cases: [(&str, &str, &str, &str); 7] = [
-        (
-            "fixed_wheel.urdf",
-            "name=\"left_wheel_joint\" type=\"continuous\"",
-            "name=\"left_wheel_joint\" type=\"fixed\"",
-            "joint 'left_wheel_joint'.type",
-        ),
-        (
-            "radius.urdf",
-            "<!-- [paper] r = 0.0475 m -->\n      <origin xyz=\"0 0 0\" rpy=\"1.5707963267948966 0 0\"/>\n      <geometry><cylinder radius=\"0.0475\"",
-            "<!-- [paper] r = 0.0475 m -->\n      <origin xyz=\"0 0 0\" rpy=\"1.5707963267948966 0 0\"/>\n      <geometry><cylinder radius=\"0.05\"",
-            "differ in radius",
-        ),
-        (
-            "negative_mass.urdf",
-            "<mass value=\"9.870\"/>",
-            "<mass value=\"-1\"/>",
-            "link 'base_link'.inertial.mass",
-        ),
-        (
-            "inertia.urdf",
-            "ixx=\"0.114\"",
-            "ixx=\"-0.114\"",
-            "link 'base_link'.inertial.inertia",
-        ),
-        (
-            "com_outside.urdf",
-            "<origin xyz=\"0.05 0 0.03\" rpy=\"0 0 0\"/>",
-            "<origin xyz=\"-0.5 0 0.03\" rpy=\"0 0 0\"/>",
-            "outside the support triangle",
-        ),
-        ("malformed.urdf", "</robot>", "", "malformed URDF"),
-        (
-            "zero_axis.urdf",
-            "<axis xyz=\"0 1 0\"/>",
-            "<axis xyz=\"0 0 0\"/>",
-            "'.axis",
-        ),
-    ];
-    for (name, from, to, field) in cases {
-        assert!(
-            good.contains(from),
-            "test fixture: {from:?} not in the URDF"
-        );
-        let f = write_named(&dir, name, &good.replacen(from, to, 1));
-        expect_input_error(&["inspect", &f], name, field);
-    }
 }
 
 fn scenario(urdf_line: &str, trajectory: &str) -> String {
@@ -422,31 +368,6 @@ fn messages_blame_the_right_field() {
         let u = write(&dir, name, &text);
         refused(&cosim(&["inspect", s(&u)], &dir), &[name, needle]);
     }
-}
-
-#[test]
-fn a_robot_balancing_on_its_wheels_is_refused_with_the_support_named() {
-    let dir = scratch("hostile_balance");
-    // The paper robot with 5 kg on the chassis: at x = -0.09 m the caster keeps 1.4 % of the
-    // weight (under the 2 % bound), at x = -0.08 m 3 %.
-    let at = |x: f64| format!("[payload]\nmass_kg = 5.0\nposition_m = [{x}, 0.0, 0.05]\n");
-    let tipping = write(
-        &dir,
-        "tipping.toml",
-        &tiny_scenario("tipping", "", &at(-0.09)),
-    );
-    refused(
-        &cosim(&["run", s(&tipping)], &dir),
-        &[
-            "tipping.toml",
-            "payload.position_m",
-            "2 % of the weight",
-            "caster",
-        ],
-    );
-    let held = write(&dir, "held.toml", &tiny_scenario("held", "", &at(-0.08)));
-    let o = cosim(&["inspect", s(&held)], &dir);
-    assert!(o.status.success(), "{}", stderr(&o));
 }
 
 #[test]

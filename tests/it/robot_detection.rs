@@ -1,5 +1,6 @@
-//! Robots as published: the structures of real differential-drive descriptions (issue 19), each
-//! on a gallery robot written for the tests with the same structure, through the binary.
+//! How cosim reads a published robot: the structures of real differential-drive descriptions,
+//! each on a gallery robot written for the tests with the same structure, through the binary
+//! (the URDFs it refuses are in `urdf_refusals.rs`).
 //!
 //! - wheels behind passive joints (`wheel_drop`, `suspension`): found, the passive joints held
 //!   where the wheels and the chassis's supports rest on one plane, every continuous joint
@@ -9,7 +10,7 @@
 //! - not a differential drive (`four_wheels`): refused, unless the others are named casters;
 //! - already-expanded files with the xacro namespace (`expanded_caster`) load; urdf-rs's parse
 //!   errors name the element and line;
-//! - every problem of a file in one message; a light link with a bad inertia repaired;
+//! - a light link with a bad inertia repaired;
 //! - real ROS-style trees (the gallery in `urdf/gallery`): wheels and casters detected whatever
 //!   their names, overrides and package URIs through `inspect`, the gallery
 //!   scenarios run and hold their gates.
@@ -22,7 +23,7 @@ use cosim::model::{JointNames, Shape, load_robot, load_robot_with};
 use cosim::pipeline::run_scenario;
 use cosim::scenario::Scenario;
 
-fn inspect(file: &std::path::Path, extra: &[&str]) -> Output {
+pub fn inspect(file: &std::path::Path, extra: &[&str]) -> Output {
     let mut args = vec!["inspect", file.to_str().unwrap()];
     args.extend(extra);
     cosim(&args, &root())
@@ -41,7 +42,7 @@ fn assert_ok(o: &Output) -> String {
 }
 
 #[track_caller]
-fn assert_refused(o: &Output, needles: &[&str]) -> String {
+pub fn assert_refused(o: &Output, needles: &[&str]) -> String {
     let err = stderr(o);
     assert_eq!(o.status.code(), Some(2), "exit code; stderr: {err}");
     assert!(!err.contains("panicked"), "panic: {err}");
@@ -398,82 +399,6 @@ fn an_expanded_file_with_the_xacro_namespace_loads_and_parse_errors_name_their_e
 }
 
 #[test]
-fn every_problem_of_a_file_is_in_one_message() {
-    let dir = scratch("published_problems");
-    // Five boxes of a negative size: one run names all five (a zero-size box is left out
-    // instead: `xacro_robots::zero_size_collisions_are_left_out_with_a_warning`).
-    let boxes = variant(
-        &dir,
-        "expanded_caster.urdf",
-        "boxes.urdf",
-        &[
-            (
-                "<box size=\"0.42 0.3 0.18\"/></geometry>\n    </collision>",
-                "<box size=\"-1 0 0\"/></geometry>\n    </collision>",
-            ),
-            (
-                "<box size=\"0.45 0.38 0.01\"/></geometry>\n    </collision>",
-                "<box size=\"-1 0 0\"/></geometry>\n    </collision>",
-            ),
-            (
-                "<box size=\"0.04 0.26 0.05\"/></geometry>\n    </collision>",
-                "<box size=\"-1 0 0\"/></geometry>\n    </collision>",
-            ),
-            (
-                "<box size=\"0.04 0.26 0.05\"/></geometry>\n    </collision>",
-                "<box size=\"-1 0 0\"/></geometry>\n    </collision>",
-            ),
-            (
-                "<box size=\"0.03 0.02 0.02\"/></geometry>\n    </collision>",
-                "<box size=\"-1 0 0\"/></geometry>\n    </collision>",
-            ),
-        ],
-    );
-    let err = assert_refused(&inspect(&boxes, &[]), &["5 problems", "boxes.urdf"]);
-    for link in [
-        "chassis",
-        "top_plate",
-        "front_sonar",
-        "rear_sonar",
-        "swivel",
-    ] {
-        assert!(
-            err.contains(&format!(
-                "link '{link}'.collision[0].geometry.box.size: must be > 0 m, got [-1, 0, 0]"
-            )),
-            "{link}: {err}"
-        );
-    }
-    // Two heavy links fixed to the chassis with an inertia that is not positive-definite: each
-    // judged after folding; folded, the chassis is still invalid (a large negative moment).
-    let inertias = variant(
-        &dir,
-        "expanded_caster.urdf",
-        "inertias.urdf",
-        &[
-            (
-                "ixx=\"0.0012\" ixy=\"0\" ixz=\"0\" iyy=\"0.0012\"",
-                "ixx=\"-12\" ixy=\"0\" ixz=\"0\" iyy=\"0.0012\"",
-            ),
-            (
-                "ixx=\"0.0012\" ixy=\"0\" ixz=\"0\" iyy=\"0.0012\"",
-                "ixx=\"-12\" ixy=\"0\" ixz=\"0\" iyy=\"0.0012\"",
-            ),
-        ],
-    );
-    assert_refused(
-        &inspect(&inertias, &[]),
-        &[
-            "2 problems",
-            "link 'front_sonar'.inertial.inertia: inertia is not positive-definite",
-            "link 'rear_sonar'.inertial.inertia: inertia is not positive-definite",
-            "folded into the chassis",
-            "the body is still invalid",
-        ],
-    );
-}
-
-#[test]
 fn a_light_link_with_a_bad_collision_is_repaired_and_stated() {
     let dir = scratch("published_light_collision");
     let f = variant(
@@ -492,65 +417,6 @@ fn a_light_link_with_a_bad_collision_is_repaired_and_stated() {
     );
     assert!(l.contains("this collision is left out"), "{l}");
     line_with(&out, "substitution: link 'antenna_link'.inertial.inertia");
-}
-
-#[test]
-fn a_light_wheel_an_axis_along_the_robot_and_deep_nesting_are_refused_by_name() {
-    let dir = scratch("published_reliability");
-    // A 1e-12 kg wheel: the field, not an engine-health error.
-    let light = variant(
-        &dir,
-        "back_caster_above.urdf",
-        "light_wheel.urdf",
-        &[(
-            "<mass value=\"0.1\"/>\n      <inertia ixx=\"3.45e-5\"",
-            "<mass value=\"1e-12\"/>\n      <inertia ixx=\"3.45e-5\"",
-        )],
-    );
-    assert_refused(
-        &inspect(&light, &[]),
-        &[
-            "link 'wheel_left_link'.inertial.mass",
-            "a wheel must weigh at least",
-        ],
-    );
-    // Both wheel axes along x: detection says what it saw.
-    let along = variant(
-        &dir,
-        "expanded_caster.urdf",
-        "along.urdf",
-        &[
-            (
-                "<origin xyz=\"0 0.158 0.09\" rpy=\"0 0 0\"/>\n    <axis xyz=\"0 1 0\"/>",
-                "<origin xyz=\"0 0.158 0.09\" rpy=\"0 0 0\"/>\n    <axis xyz=\"1 0 0\"/>",
-            ),
-            (
-                "<origin xyz=\"0 -0.158 0.09\" rpy=\"0 0 0\"/>\n    <axis xyz=\"0 1 0\"/>",
-                "<origin xyz=\"0 -0.158 0.09\" rpy=\"0 0 0\"/>\n    <axis xyz=\"1 0 0\"/>",
-            ),
-        ],
-    );
-    assert_refused(
-        &inspect(&along, &[]),
-        &[
-            "continuous joint 'left_wheel_joint': left out: its axis runs along (1.000, 0.000, 0.000)",
-        ],
-    );
-    // 20 000 nested elements: refused by the bound, not a stack overflow.
-    let deep = dir.join("deep.urdf");
-    std::fs::write(
-        &deep,
-        format!(
-            "<robot name=\"d\">{}{}</robot>",
-            "<a>".repeat(20_000),
-            "</a>".repeat(20_000)
-        ),
-    )
-    .unwrap();
-    assert_refused(
-        &inspect(&deep, &[]),
-        &["deep.urdf", "nests deeper than 100 elements"],
-    );
 }
 
 #[test]

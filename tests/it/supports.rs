@@ -1,14 +1,13 @@
-//! Robots as published (issue 19, items 3, 7, 8, 9), through the binary on gallery robots
-//! written for the tests: heavy wheels on a light chassis (the caster stand-ins' share), wheels
-//! that collide as meshes, COLLADA visuals in the recording, and the plausibility report on
-//! placeholder inertias; and one to four casters of any shape: where they touch, static loads
-//! and acceleration against closed forms, the equal-stiffness rule of four supports, meshes in
-//! the recording.
+//! Wheels and casters as supports, through the binary on gallery robots written for the tests:
+//! heavy wheels on a light chassis (the caster stand-ins' share), one to four casters of any
+//! shape (where they touch, static loads and acceleration against closed forms), the
+//! equal-stiffness rule of four supports (in line or not, in motion, as the substep shrinks).
 
 use std::path::{Path, PathBuf};
 use std::process::Output;
 
 use crate::common::*;
+use crate::urdf_refusals::{inspect, ok};
 use cosim::dynamics::normal_loads;
 use cosim::engine::{DriveCommand, EngineSettings, StartState, run, settle_report};
 use cosim::model::Robot;
@@ -671,4 +670,47 @@ fn measure_rolling_drift() {
             );
         }
     }
+}
+
+#[test]
+fn four_supports_in_a_line_with_light_wheels_load_split_by_the_engines_stiffnesses() {
+    // The ros2_control diffbot's structure: a front and a rear caster on the centreline, 0.3 kg
+    // wheels and base_link. The 0.5 kg chassis (its casters folded in, and said) gives each
+    // caster stand-in 0.306 of a wheel's mass: both sides split the load by those stiffnesses.
+    let out = ok(&inspect(&gallery("four_in_line.urdf")));
+    let sub = out
+        .lines()
+        .find(|l| l.contains("substitution: caster stand-ins:"))
+        .unwrap_or_else(|| panic!("no stand-in substitution: {out}"));
+    for needle in [
+        "0.306 of a wheel's 0.3000 kg",
+        "the most the 0.5000 kg chassis (base_link 0.3000 kg, caster_front 0.1000 kg, caster_rear 0.1000 kg)",
+        "both sides split the load by these stiffnesses",
+        "a chassis of at least 0.8000 kg would give every caster a wheel's mass",
+    ] {
+        assert!(sub.contains(needle), "{needle:?} not in {sub}");
+    }
+    // The model's split (equal stiffness would give each support 2.70 N) and the engine's.
+    assert!(
+        out.contains("static loads            left 4.132 N, right 4.132 N, caster 2.527 N"),
+        "{out}"
+    );
+    let errors = static_load_errors_pct(&out);
+    assert_eq!(errors.len(), 5, "{out}");
+    for (line, pct) in errors {
+        assert!(pct.abs() <= 3.0, "{line}");
+    }
+    // A run along an S-bend holds and agrees.
+    let dir = scratch("sources_four_in_line");
+    let f = write(
+        &dir,
+        "four.toml",
+        &format!(
+            "name = \"four\"\n[robot]\nurdf = {:?}\n[friction]\nmu = 0.355\n[trajectory]\npoints_m = [[0.0, 0.0], [0.5, 0.1], [1.0, 0.0], [1.5, -0.1], [2.0, 0.0]]\ncruise_speed_mps = 0.15\naccel_limit_mps2 = 0.3\n",
+            s(&gallery("four_in_line.urdf"))
+        ),
+    );
+    let o = cosim(&["run", s(&f), "--out", s(&dir.join("out"))], &root());
+    assert_eq!(o.status.code(), Some(0), "{}\n{}", stdout(&o), stderr(&o));
+    assert!(stdout(&o).contains("four: PASS"), "{}", stdout(&o));
 }

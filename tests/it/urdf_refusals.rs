@@ -1,6 +1,9 @@
-//! Robots as published, the refusals that were cosim's own (issue 35, items 2 and 5), through
-//! the binary on gallery robots written for the tests:
+//! URDFs refused or repaired, naming the element, through the binary (most on gallery robots
+//! written for the tests):
 //!
+//! - bad URDFs and every problem of a file in one message; a light wheel, an axis along the
+//!   robot, deep nesting and a cylinder wheel that does not turn about its joint refused by name;
+//!   a robot balancing on its wheels refused naming the support;
 //! - `covered_base`: light covers fixed to a heavy base with invalid inertias of their own, judged
 //!   after folding (the body's combined mass, CoM and inertia);
 //! - `zero_size_collisions`: `<box size="0 0 0"/>` collisions, left out with a warning;
@@ -12,6 +15,8 @@ use std::path::{Path, PathBuf};
 use std::process::Output;
 
 use crate::common::*;
+use crate::inputs::{expect_input_error, write_named};
+use crate::robot_detection::{assert_refused, inspect as inspect_with};
 
 pub fn inspect(file: &Path) -> Output {
     cosim(&["inspect", s(file)], &root())
@@ -260,56 +265,238 @@ fn a_mimic_that_couples_a_drive_wheel_is_refused_with_the_reason() {
     );
 }
 
-/// Each `static load ... model ... (+x %)` line of `inspect` with its percentage.
-fn static_load_errors_pct(out: &str) -> Vec<(String, f64)> {
-    out.lines()
-        .filter(|l| l.trim_start().starts_with("static load ") && l.contains(" model "))
-        .map(|l| {
-            let pct = l.rsplit_once('(').unwrap().1.trim_end_matches(" %)");
-            (l.trim().to_string(), pct.parse::<f64>().unwrap())
-        })
-        .collect()
+#[test]
+fn a_cylinder_wheel_that_does_not_turn_about_its_joint_is_refused() {
+    let dir = scratch("rel_puck");
+    let text = std::fs::read_to_string(urdf()).unwrap();
+    // The left wheel's collision without the rotation that turns its axis onto the joint axis.
+    let i = text
+        .find("<collision>\n      <!-- [paper] r = 0.0475 m")
+        .unwrap();
+    let j = i + text[i..].find("</collision>").unwrap();
+    let puck = text[i..j].replace("rpy=\"1.5707963267948966 0 0\"", "rpy=\"0 0 0\"");
+    assert_ne!(puck, text[i..j], "the wheel's collision has its rotation");
+    let u = write(
+        &dir,
+        "puck.urdf",
+        &format!("{}{}{}", &text[..i], puck, &text[j..]),
+    );
+    refused(
+        &cosim(&["inspect", s(&u)], &dir),
+        &["link 'left_wheel'.collision[0].origin.rpy", "flat puck"],
+    );
 }
 
 #[test]
-fn four_supports_in_a_line_with_light_wheels_load_split_by_the_engines_stiffnesses() {
-    // The ros2_control diffbot's structure: a front and a rear caster on the centreline, 0.3 kg
-    // wheels and base_link. The 0.5 kg chassis (its casters folded in, and said) gives each
-    // caster stand-in 0.306 of a wheel's mass: both sides split the load by those stiffnesses.
-    let out = ok(&inspect(&gallery("four_in_line.urdf")));
-    let sub = out
-        .lines()
-        .find(|l| l.contains("substitution: caster stand-ins:"))
-        .unwrap_or_else(|| panic!("no stand-in substitution: {out}"));
-    for needle in [
-        "0.306 of a wheel's 0.3000 kg",
-        "the most the 0.5000 kg chassis (base_link 0.3000 kg, caster_front 0.1000 kg, caster_rear 0.1000 kg)",
-        "both sides split the load by these stiffnesses",
-        "a chassis of at least 0.8000 kg would give every caster a wheel's mass",
-    ] {
-        assert!(sub.contains(needle), "{needle:?} not in {sub}");
-    }
-    // The model's split (equal stiffness would give each support 2.70 N) and the engine's.
-    assert!(
-        out.contains("static loads            left 4.132 N, right 4.132 N, caster 2.527 N"),
-        "{out}"
-    );
-    let errors = static_load_errors_pct(&out);
-    assert_eq!(errors.len(), 5, "{out}");
-    for (line, pct) in errors {
-        assert!(pct.abs() <= 3.0, "{line}");
-    }
-    // A run along an S-bend holds and agrees.
-    let dir = scratch("sources_four_in_line");
-    let f = write(
+fn every_problem_of_a_file_is_in_one_message() {
+    let dir = scratch("published_problems");
+    // Five boxes of a negative size: one run names all five (a zero-size box is left out
+    // instead: `xacro_robots::zero_size_collisions_are_left_out_with_a_warning`).
+    let boxes = variant(
         &dir,
-        "four.toml",
-        &format!(
-            "name = \"four\"\n[robot]\nurdf = {:?}\n[friction]\nmu = 0.355\n[trajectory]\npoints_m = [[0.0, 0.0], [0.5, 0.1], [1.0, 0.0], [1.5, -0.1], [2.0, 0.0]]\ncruise_speed_mps = 0.15\naccel_limit_mps2 = 0.3\n",
-            s(&gallery("four_in_line.urdf"))
-        ),
+        "expanded_caster.urdf",
+        "boxes.urdf",
+        &[
+            (
+                "<box size=\"0.42 0.3 0.18\"/></geometry>\n    </collision>",
+                "<box size=\"-1 0 0\"/></geometry>\n    </collision>",
+            ),
+            (
+                "<box size=\"0.45 0.38 0.01\"/></geometry>\n    </collision>",
+                "<box size=\"-1 0 0\"/></geometry>\n    </collision>",
+            ),
+            (
+                "<box size=\"0.04 0.26 0.05\"/></geometry>\n    </collision>",
+                "<box size=\"-1 0 0\"/></geometry>\n    </collision>",
+            ),
+            (
+                "<box size=\"0.04 0.26 0.05\"/></geometry>\n    </collision>",
+                "<box size=\"-1 0 0\"/></geometry>\n    </collision>",
+            ),
+            (
+                "<box size=\"0.03 0.02 0.02\"/></geometry>\n    </collision>",
+                "<box size=\"-1 0 0\"/></geometry>\n    </collision>",
+            ),
+        ],
     );
-    let o = cosim(&["run", s(&f), "--out", s(&dir.join("out"))], &root());
-    assert_eq!(o.status.code(), Some(0), "{}\n{}", stdout(&o), stderr(&o));
-    assert!(stdout(&o).contains("four: PASS"), "{}", stdout(&o));
+    let err = assert_refused(&inspect_with(&boxes, &[]), &["5 problems", "boxes.urdf"]);
+    for link in [
+        "chassis",
+        "top_plate",
+        "front_sonar",
+        "rear_sonar",
+        "swivel",
+    ] {
+        assert!(
+            err.contains(&format!(
+                "link '{link}'.collision[0].geometry.box.size: must be > 0 m, got [-1, 0, 0]"
+            )),
+            "{link}: {err}"
+        );
+    }
+    // Two heavy links fixed to the chassis with an inertia that is not positive-definite: each
+    // judged after folding; folded, the chassis is still invalid (a large negative moment).
+    let inertias = variant(
+        &dir,
+        "expanded_caster.urdf",
+        "inertias.urdf",
+        &[
+            (
+                "ixx=\"0.0012\" ixy=\"0\" ixz=\"0\" iyy=\"0.0012\"",
+                "ixx=\"-12\" ixy=\"0\" ixz=\"0\" iyy=\"0.0012\"",
+            ),
+            (
+                "ixx=\"0.0012\" ixy=\"0\" ixz=\"0\" iyy=\"0.0012\"",
+                "ixx=\"-12\" ixy=\"0\" ixz=\"0\" iyy=\"0.0012\"",
+            ),
+        ],
+    );
+    assert_refused(
+        &inspect_with(&inertias, &[]),
+        &[
+            "2 problems",
+            "link 'front_sonar'.inertial.inertia: inertia is not positive-definite",
+            "link 'rear_sonar'.inertial.inertia: inertia is not positive-definite",
+            "folded into the chassis",
+            "the body is still invalid",
+        ],
+    );
+}
+
+#[test]
+fn a_light_wheel_an_axis_along_the_robot_and_deep_nesting_are_refused_by_name() {
+    let dir = scratch("published_reliability");
+    // A 1e-12 kg wheel: the field, not an engine-health error.
+    let light = variant(
+        &dir,
+        "back_caster_above.urdf",
+        "light_wheel.urdf",
+        &[(
+            "<mass value=\"0.1\"/>\n      <inertia ixx=\"3.45e-5\"",
+            "<mass value=\"1e-12\"/>\n      <inertia ixx=\"3.45e-5\"",
+        )],
+    );
+    assert_refused(
+        &inspect_with(&light, &[]),
+        &[
+            "link 'wheel_left_link'.inertial.mass",
+            "a wheel must weigh at least",
+        ],
+    );
+    // Both wheel axes along x: detection says what it saw.
+    let along = variant(
+        &dir,
+        "expanded_caster.urdf",
+        "along.urdf",
+        &[
+            (
+                "<origin xyz=\"0 0.158 0.09\" rpy=\"0 0 0\"/>\n    <axis xyz=\"0 1 0\"/>",
+                "<origin xyz=\"0 0.158 0.09\" rpy=\"0 0 0\"/>\n    <axis xyz=\"1 0 0\"/>",
+            ),
+            (
+                "<origin xyz=\"0 -0.158 0.09\" rpy=\"0 0 0\"/>\n    <axis xyz=\"0 1 0\"/>",
+                "<origin xyz=\"0 -0.158 0.09\" rpy=\"0 0 0\"/>\n    <axis xyz=\"1 0 0\"/>",
+            ),
+        ],
+    );
+    assert_refused(
+        &inspect_with(&along, &[]),
+        &[
+            "continuous joint 'left_wheel_joint': left out: its axis runs along (1.000, 0.000, 0.000)",
+        ],
+    );
+    // 20 000 nested elements: refused by the bound, not a stack overflow.
+    let deep = dir.join("deep.urdf");
+    std::fs::write(
+        &deep,
+        format!(
+            "<robot name=\"d\">{}{}</robot>",
+            "<a>".repeat(20_000),
+            "</a>".repeat(20_000)
+        ),
+    )
+    .unwrap();
+    assert_refused(
+        &inspect_with(&deep, &[]),
+        &["deep.urdf", "nests deeper than 100 elements"],
+    );
+}
+
+#[test]
+fn bad_urdfs_are_rejected_with_the_element_named() {
+    let dir = scratch("bad_urdf");
+    let good = std::fs::read_to_string(urdf()).unwrap();
+    // A named joint that is missing: tests/it/robot_detection.rs (joints are detected unless named).
+    let cases: [(&str, &str, &str, &str); 7] = [
+        (
+            "fixed_wheel.urdf",
+            "name=\"left_wheel_joint\" type=\"continuous\"",
+            "name=\"left_wheel_joint\" type=\"fixed\"",
+            "joint 'left_wheel_joint'.type",
+        ),
+        (
+            "radius.urdf",
+            "<!-- [paper] r = 0.0475 m -->\n      <origin xyz=\"0 0 0\" rpy=\"1.5707963267948966 0 0\"/>\n      <geometry><cylinder radius=\"0.0475\"",
+            "<!-- [paper] r = 0.0475 m -->\n      <origin xyz=\"0 0 0\" rpy=\"1.5707963267948966 0 0\"/>\n      <geometry><cylinder radius=\"0.05\"",
+            "differ in radius",
+        ),
+        (
+            "negative_mass.urdf",
+            "<mass value=\"9.870\"/>",
+            "<mass value=\"-1\"/>",
+            "link 'base_link'.inertial.mass",
+        ),
+        (
+            "inertia.urdf",
+            "ixx=\"0.114\"",
+            "ixx=\"-0.114\"",
+            "link 'base_link'.inertial.inertia",
+        ),
+        (
+            "com_outside.urdf",
+            "<origin xyz=\"0.05 0 0.03\" rpy=\"0 0 0\"/>",
+            "<origin xyz=\"-0.5 0 0.03\" rpy=\"0 0 0\"/>",
+            "outside the support triangle",
+        ),
+        ("malformed.urdf", "</robot>", "", "malformed URDF"),
+        (
+            "zero_axis.urdf",
+            "<axis xyz=\"0 1 0\"/>",
+            "<axis xyz=\"0 0 0\"/>",
+            "'.axis",
+        ),
+    ];
+    for (name, from, to, field) in cases {
+        assert!(
+            good.contains(from),
+            "test fixture: {from:?} not in the URDF"
+        );
+        let f = write_named(&dir, name, &good.replacen(from, to, 1));
+        expect_input_error(&["inspect", &f], name, field);
+    }
+}
+
+#[test]
+fn a_robot_balancing_on_its_wheels_is_refused_with_the_support_named() {
+    let dir = scratch("hostile_balance");
+    // The paper robot with 5 kg on the chassis: at x = -0.09 m the caster keeps 1.4 % of the
+    // weight (under the 2 % bound), at x = -0.08 m 3 %.
+    let at = |x: f64| format!("[payload]\nmass_kg = 5.0\nposition_m = [{x}, 0.0, 0.05]\n");
+    let tipping = write(
+        &dir,
+        "tipping.toml",
+        &tiny_scenario("tipping", "", &at(-0.09)),
+    );
+    refused(
+        &cosim(&["run", s(&tipping)], &dir),
+        &[
+            "tipping.toml",
+            "payload.position_m",
+            "2 % of the weight",
+            "caster",
+        ],
+    );
+    let held = write(&dir, "held.toml", &tiny_scenario("held", "", &at(-0.08)));
+    let o = cosim(&["inspect", s(&held)], &dir);
+    assert!(o.status.success(), "{}", stderr(&o));
 }
