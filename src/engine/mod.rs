@@ -29,8 +29,7 @@ mod types;
 #[cfg(feature = "mujoco")]
 pub(crate) use control::Actuation;
 pub use control::PiGains;
-#[doc(hidden)]
-pub use drive::{SpinProbe, slope_creep_m, spin_probe};
+pub(crate) use drive::slope_creep_m;
 pub(crate) use physics::Physics;
 #[cfg(feature = "mujoco")]
 pub(crate) use physics::{Drive, ReadBack};

@@ -1,7 +1,7 @@
-//! Hostile inputs of the second sweep (issue 23): no input hangs or is read without bound and
-//! nothing is silently truncated (the grid that cannot finish and the spreadsheet-safe sweep
-//! CSV are tested in `sweep.rs`); and those of the first (issue 14): extreme numbers never
-//! panic, unbounded work is refused up front.
+//! Hostile inputs: no input hangs or is read without bound and nothing is silently truncated
+//! (the grid that cannot finish and the spreadsheet-safe sweep CSV are tested in `sweep.rs`,
+//! hostile meshes in `meshes.rs`); extreme numbers never panic, unbounded work is refused up
+//! front, control characters are shown escaped and a full disk leaves no folder.
 
 use std::path::Path;
 
@@ -223,28 +223,6 @@ fn two_runs_write_byte_identical_results_apart_from_timings() {
 }
 
 #[test]
-fn a_cylinder_wheel_that_does_not_turn_about_its_joint_is_refused() {
-    let dir = scratch("rel_puck");
-    let text = std::fs::read_to_string(urdf()).unwrap();
-    // The left wheel's collision without the rotation that turns its axis onto the joint axis.
-    let i = text
-        .find("<collision>\n      <!-- [paper] r = 0.0475 m")
-        .unwrap();
-    let j = i + text[i..].find("</collision>").unwrap();
-    let puck = text[i..j].replace("rpy=\"1.5707963267948966 0 0\"", "rpy=\"0 0 0\"");
-    assert_ne!(puck, text[i..j], "the wheel's collision has its rotation");
-    let u = write(
-        &dir,
-        "puck.urdf",
-        &format!("{}{}{}", &text[..i], puck, &text[j..]),
-    );
-    refused(
-        &cosim(&["inspect", s(&u)], &dir),
-        &["link 'left_wheel'.collision[0].origin.rpy", "flat puck"],
-    );
-}
-
-#[test]
 fn a_urdf_with_more_links_than_the_bound_is_refused_at_once() {
     let dir = scratch("rel_links");
     let text = std::fs::read_to_string(urdf()).unwrap();
@@ -325,60 +303,6 @@ fn a_path_longer_than_a_kilometre_stays_on_the_ground() {
         &dir,
     );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-}
-
-/// Issue 36 item 3: a COLLADA `<p>` index past its source (999999999) made mesh-loader panic.
-/// Every mesh parser runs guarded: the panic becomes the file's error. As a visual (and the
-/// bumper's collision) it is a warning naming the file and the parser's failure, exit 0; as a
-/// wheel's collision it is exit 2 naming the field and the file; never a panic.
-#[test]
-fn a_mesh_parsers_panic_is_the_files_error() {
-    let dir = scratch("reliability_dae_index");
-    std::fs::create_dir_all(dir.join("meshes")).unwrap();
-    let gallery_dir = root().join("urdf/gallery");
-    let urdf = std::fs::read_to_string(gallery_dir.join("dae_visuals.urdf")).unwrap();
-    std::fs::copy(
-        gallery_dir.join("meshes/body.dae"),
-        dir.join("meshes/body.dae"),
-    )
-    .unwrap();
-    let bumper = std::fs::read_to_string(gallery_dir.join("meshes/bumper.dae")).unwrap();
-    assert!(bumper.contains("<p>2 6 7"), "the gallery bumper changed");
-    std::fs::write(
-        dir.join("meshes/bumper.dae"),
-        bumper.replacen("<p>2 6 7", "<p>999999999 6 7", 1),
-    )
-    .unwrap();
-    std::fs::write(dir.join("visual.urdf"), &urdf).unwrap();
-    let o = cosim(&["inspect", "visual.urdf"], &dir);
-    let text = format!("{}{}", stdout(&o), stderr(&o));
-    assert_eq!(o.status.code(), Some(0), "{text}");
-    assert!(
-        text.contains("bumper.dae: not a readable COLLADA file: the COLLADA parser failed on")
-            && !text.contains("panicked"),
-        "{text}"
-    );
-    let start = urdf.find("<link name=\"left_wheel\">").unwrap();
-    let end = start + urdf[start..].find("</link>").unwrap();
-    let wheel = urdf[start..end].replace(
-        "<collision>\n      <origin rpy=\"1.5707963267948966 0 0\"/>\n      <geometry><cylinder radius=\"0.036\" length=\"0.02\"/></geometry>\n    </collision>",
-        "<collision>\n      <geometry><mesh filename=\"meshes/bumper.dae\"/></geometry>\n    </collision>",
-    );
-    assert!(wheel.contains("bumper.dae"), "the gallery wheel changed");
-    std::fs::write(
-        dir.join("wheel.urdf"),
-        format!("{}{}{}", &urdf[..start], wheel, &urdf[end..]),
-    )
-    .unwrap();
-    let o = cosim(&["inspect", "wheel.urdf"], &dir);
-    refused(
-        &o,
-        &[
-            "'left_wheel'.collision[0].geometry.mesh",
-            "bumper.dae",
-            "the COLLADA parser failed",
-        ],
-    );
 }
 
 /// An MCAP file of one chunk (`uncompressed_size` declared, `compression`, `records` its bytes),
@@ -467,46 +391,6 @@ fn a_bag_chunk_that_lies_about_its_size_is_refused_at_once() {
     }
 }
 
-/// Issue 36 item 4: a `package://` visual that is a link to a file outside its package was read
-/// and its bytes copied into the recording. A package-relative path must stay inside its
-/// package once links are resolved: the visual is not opened, and the warning says why.
-#[test]
-fn a_package_mesh_that_links_out_of_its_package_is_not_read() {
-    let dir = scratch("rel_package_link");
-    let meshes = dir.join("pkgs/gallery_description/meshes");
-    std::fs::create_dir_all(&meshes).unwrap();
-    std::fs::create_dir_all(dir.join("secret")).unwrap();
-    std::fs::copy(
-        root().join("urdf/gallery/meshes/deck.stl"),
-        dir.join("secret/base.stl"),
-    )
-    .unwrap();
-    std::os::unix::fs::symlink(dir.join("secret/base.stl"), meshes.join("base.stl")).unwrap();
-    // A link that stays inside the package is read as before.
-    std::fs::copy(
-        root().join("urdf/gallery/meshes/deck.stl"),
-        meshes.join("lds_real.stl"),
-    )
-    .unwrap();
-    std::os::unix::fs::symlink(meshes.join("lds_real.stl"), meshes.join("lds.stl")).unwrap();
-    let urdf = root().join("urdf/gallery/ros_box_caster.urdf");
-    let o = cosim(
-        &["inspect", s(&urdf), "--package-path", s(&dir.join("pkgs"))],
-        &dir,
-    );
-    let err = stderr(&o);
-    assert_eq!(o.status.code(), Some(0), "{err}");
-    assert!(
-        err.contains("'package://gallery_description/meshes/base.stl'")
-            && err.contains("is a link to a file outside its package"),
-        "{err}"
-    );
-    assert!(
-        !err.contains("meshes/lds.stl"),
-        "the link inside the package is read: {err}"
-    );
-}
-
 /// Issue 36 items 8 and 9: `report.md`'s slip table has as many cells in its header as in its
 /// rows, and `check --summary-md F` on a file F whose last line has no newline starts its table
 /// on a line of its own.
@@ -549,126 +433,6 @@ fn the_slip_table_and_an_appended_summary_keep_their_rows() {
         text.len() > "# my CI summary\nno newline at the end\n".len() + 20,
         "{text}"
     );
-}
-
-/// `urdf/gallery/stl_visual.urdf` copied into `dir` with its caster's mesh, the deck's visual
-/// mesh `deck_mesh` (a path relative to `dir`) with the attributes `attrs` after its filename.
-fn deck_visual_robot(dir: &Path, deck_mesh: &str, attrs: &str) -> std::path::PathBuf {
-    std::fs::create_dir_all(dir.join("meshes")).unwrap();
-    std::fs::copy(
-        gallery("meshes/caster_cone.stl"),
-        dir.join("meshes/caster_cone.stl"),
-    )
-    .unwrap();
-    let text = std::fs::read_to_string(gallery("stl_visual.urdf")).unwrap();
-    let deck = "<mesh filename=\"package://gallery/meshes/deck.stl\"/>";
-    assert!(text.contains(deck), "the gallery deck changed");
-    write(
-        dir,
-        "robot.urdf",
-        &text.replace(deck, &format!("<mesh filename=\"{deck_mesh}\"{attrs}/>")),
-    )
-}
-
-/// Issue 36 items 16 and 4 (second part): an undrawable visual (a truncated or garbage STL, a
-/// garbage OBJ, glTF or GLB) gave exit 0 and no word, and its bytes went into the recording as
-/// they were. Each is named in a warning with what was drawn instead (the link's collision
-/// box), and a file that does not parse is not logged: its bytes are not in `recording.rrd`.
-#[test]
-fn an_undrawable_visual_is_named_with_what_is_drawn_instead() {
-    let dir = scratch("rel_undrawable");
-    let secret = "SECRET-36-not-a-mesh ";
-    let garbage = secret.repeat(8);
-    let mut truncated_stl = format!("{secret:<80}").into_bytes();
-    truncated_stl.extend(12u32.to_le_bytes());
-    truncated_stl.extend([0u8; 150]);
-    let mut garbage_glb = b"glTF".to_vec();
-    garbage_glb.extend(2u32.to_le_bytes());
-    garbage_glb.extend(((12 + garbage.len()) as u32).to_le_bytes());
-    garbage_glb.extend(garbage.as_bytes());
-    for (name, bytes) in [
-        ("cut.stl", truncated_stl),
-        ("garbage.stl", garbage.clone().into_bytes()),
-        ("garbage.obj", garbage.clone().into_bytes()),
-        ("garbage.gltf", garbage.clone().into_bytes()),
-        ("garbage.glb", garbage_glb),
-    ] {
-        let case = dir.join(name.replace('.', "_"));
-        let u = deck_visual_robot(&case, &format!("meshes/{name}"), "");
-        std::fs::write(case.join("meshes").join(name), bytes).unwrap();
-        let o = cosim(&["inspect", s(&u)], &case);
-        let err = stderr(&o);
-        assert_eq!(o.status.code(), Some(0), "{name}: {err}");
-        assert!(
-            err.contains(&format!("meshes/{name}"))
-                && err.contains("link 'base_link'")
-                && err.contains("drawn as its 1 collision shape(s) instead"),
-            "{name}: {err}"
-        );
-        if cfg!(feature = "record") && name == "garbage.stl" {
-            let f = write(&case, "t.toml", &tiny_text("").replace(s(&urdf()), s(&u)));
-            let o = cosim(&["run", s(&f), "--out", "out"], &case);
-            assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-            let rrd = std::fs::read(case.join("out/recording.rrd")).unwrap();
-            let has = |n: &str| rrd.windows(n.len()).any(|w| w == n.as_bytes());
-            assert!(!has(secret.trim()), "the garbage file is in the recording");
-        }
-    }
-    // A drawable OBJ, glTF (its buffer inside it) and GLB are drawn without a word.
-    let json = r#"{"asset":{"version":"2.0"},"meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],"buffers":[{"uri":"data:application/octet-stream;base64,AAAAAAAAAAAAAAAA","byteLength":12}]}"#;
-    let mut glb_json = json
-        .replace(
-            r#""uri":"data:application/octet-stream;base64,AAAAAAAAAAAAAAAA","#,
-            "",
-        )
-        .into_bytes();
-    while !glb_json.len().is_multiple_of(4) {
-        glb_json.push(b' ');
-    }
-    let mut glb = b"glTF".to_vec();
-    glb.extend(2u32.to_le_bytes());
-    glb.extend(((12 + 8 + glb_json.len() + 8 + 12) as u32).to_le_bytes());
-    glb.extend((glb_json.len() as u32).to_le_bytes());
-    glb.extend(0x4E4F_534Au32.to_le_bytes());
-    glb.extend(&glb_json);
-    glb.extend(12u32.to_le_bytes());
-    glb.extend(0x004E_4942u32.to_le_bytes());
-    glb.extend([0u8; 12]);
-    for (name, bytes) in [
-        (
-            "good.obj",
-            b"v 0 0 0\nv 0.1 0 0\nv 0 0.1 0\nf 1 2 3\n".to_vec(),
-        ),
-        ("good.gltf", json.as_bytes().to_vec()),
-        ("good.glb", glb),
-    ] {
-        let case = dir.join(name.replace('.', "_"));
-        let u = deck_visual_robot(&case, &format!("meshes/{name}"), "");
-        std::fs::write(case.join("meshes").join(name), bytes).unwrap();
-        let o = cosim(&["inspect", s(&u)], &case);
-        assert!(!stderr(&o).contains("warning"), "{name}: {}", stderr(&o));
-    }
-}
-
-/// Issue 36 item 10 (the visual part): a visual mesh scale of NaN or 0 was accepted without a
-/// word. The docs say a scale must be finite and non-zero: the visual is named in a warning
-/// with its scale, and drawn as its link's collision instead.
-#[test]
-fn a_visual_mesh_scale_of_nan_or_zero_is_named() {
-    let dir = scratch("rel_visual_scale");
-    for (k, scale) in ["nan nan nan", "1 0 1"].iter().enumerate() {
-        let case = dir.join(format!("s{k}"));
-        let u = deck_visual_robot(&case, "meshes/deck.stl", &format!(" scale=\"{scale}\""));
-        std::fs::copy(gallery("meshes/deck.stl"), case.join("meshes/deck.stl")).unwrap();
-        let o = cosim(&["inspect", s(&u)], &case);
-        let err = stderr(&o);
-        assert_eq!(o.status.code(), Some(0), "{err}");
-        assert!(
-            err.contains("'meshes/deck.stl': its mesh.scale must be finite and non-zero")
-                && err.contains("drawn as its 1 collision shape(s) instead"),
-            "{scale}: {err}"
-        );
-    }
 }
 
 /// Whether `o` printed a raw ESC anywhere, and its text.
