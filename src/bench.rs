@@ -18,6 +18,7 @@ use crate::suite::{check_all, load_all, scenarios_in};
 use crate::sweep::engine_slip_count;
 
 pub(crate) mod formulations;
+pub(crate) mod instructions;
 
 /// Repetitions of the short figures (the sweep and the check run [`LONG_REPEATS`] times).
 pub(crate) const REPEATS: usize = 5;

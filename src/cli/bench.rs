@@ -75,6 +75,9 @@ pub(super) struct BenchCommand {
     /// Measure the engine formulations instead (those named with TEXT), into formulations.json.
     #[arg(long, value_name = "TEXT", num_args = 0..=1, default_missing_value = "")]
     formulations: Option<String>,
+    /// Also count one run's instructions under callgrind (valgrind; ~60 times a run's time).
+    #[arg(long)]
+    instructions: bool,
     #[command(flatten)]
     force: Force,
 }
@@ -85,11 +88,16 @@ impl BenchCommand {
             crate::bench::formulations::run(&self.scenario, &self.out, self.force.force, filter)?;
             return Ok(Outcome::Ok);
         }
-        run_bench(&self.scenario, &self.out, self.force.force)
+        run_bench(
+            &self.scenario,
+            &self.out,
+            self.force.force,
+            self.instructions,
+        )
     }
 }
 
-fn run_bench(file: &Path, out: &Path, force: bool) -> Result<Outcome> {
+fn run_bench(file: &Path, out: &Path, force: bool, instructions: bool) -> Result<Outcome> {
     let s = Scenario::load(file)?;
     let inputs = s.input_files();
     let inputs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
@@ -100,6 +108,9 @@ fn run_bench(file: &Path, out: &Path, force: bool) -> Result<Outcome> {
     print_figures(&s, &f, cores);
     if cfg!(feature = "mujoco") {
         figures["backend_steps_per_s"] = backend_rates(&s)?;
+    }
+    if instructions {
+        figures["run_instructions"] = crate::bench::instructions::report(file, out.path())?;
     }
     let path = out.path().join("bench.json");
     out.add(|t| {
