@@ -122,7 +122,7 @@ fn settled_problem(i: &Inspected, c: &Consistency) -> Option<String> {
 /// than three supports.
 /// rapier's split of an indeterminate support converges to the equal-stiffness rule in
 /// proportion to the substep (measured worst static error 0.86 % at 1 ms x 4, 0.22 % at 1 ms x 8;
-/// tests/it/robot_physics.rs).
+/// tests/it/supports.rs).
 fn bare_urdf_iterations(casters: usize) -> usize {
     let default = EngineSettings::default().solver_iterations;
     if casters > 1 { 2 * default } else { default }
