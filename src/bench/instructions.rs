@@ -39,8 +39,9 @@ fn available(program: &str) -> bool {
     Command::new(program).arg("--version").output().is_ok()
 }
 
-/// Counts the instructions of `cosim run scenario` (outputs into `work/run`, callgrind's
-/// profile into `work/callgrind.out`; both removed afterwards). `Ok(None)` when valgrind or
+/// Counts the instructions of `cosim run scenario` (outputs into `work/instructions_run`,
+/// callgrind's profile into `work/instructions.callgrind`; both removed afterwards, `work` being
+/// the bench's own checked output folder). `Ok(None)` when valgrind or
 /// callgrind_annotate is not installed.
 pub(crate) fn count(scenario: &Path, work: &Path) -> Result<Option<Instructions>> {
     if !available("valgrind") || !available("callgrind_annotate") {
@@ -48,8 +49,8 @@ pub(crate) fn count(scenario: &Path, work: &Path) -> Result<Option<Instructions>
     }
     let exe =
         std::env::current_exe().map_err(|e| Error::write(work, format!("this binary: {e}")))?;
-    let profile: PathBuf = work.join("callgrind.out");
-    let run_dir = work.join("run");
+    let profile: PathBuf = work.join("instructions.callgrind");
+    let run_dir = work.join("instructions_run");
     let status = Command::new("valgrind")
         .arg("--tool=callgrind")
         .arg(format!("--callgrind-out-file={}", profile.display()))
@@ -119,10 +120,7 @@ fn parse(text: &str) -> Option<Instructions> {
         .and_then(count)?;
     let engine = text
         .lines()
-        .filter(|l| {
-            l.split_whitespace()
-                .any(|w| w.ends_with(ENGINE_STEP) || w.ends_with(&format!(":{ENGINE_STEP}")))
-        })
+        .filter(|l| l.split_whitespace().any(|w| w.ends_with(ENGINE_STEP)))
         .filter_map(count)
         .max()
         .unwrap_or(0);

@@ -278,7 +278,58 @@ pub(super) fn chart(
 ) -> Result<()> {
     register_font();
     let mut rgb = vec![0u8; (WIDTH_PX * HEIGHT_PX * 3) as usize];
-    draw_chart(&mut rgb, path, title, xl, yl, series, shade, equal)?;
+    // The backend borrows the pixels until it is dropped, before they are encoded.
+    {
+        let io = |e: &dyn std::fmt::Display| Error::write(path, format!("plot: {e}"));
+        let root = BitMapBackend::with_buffer(&mut rgb, (WIDTH_PX, HEIGHT_PX)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| io(&e))?;
+        let ((x0, x1), (y0, y1)) = axes(&series, equal);
+        let mut c = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 24))
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(70)
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(|e| io(&e))?;
+        c.configure_mesh()
+            .x_desc(xl)
+            .y_desc(yl)
+            .label_style(("sans-serif", 14))
+            .draw()
+            .map_err(|e| io(&e))?;
+        // Shading clipped to the drawn range: an interval past it (the model's slip after an engine
+        // run that stopped early) maps to pixels beyond i32 and overflows plotters.
+        for iv in shade.iter().filter(|iv| iv.end_s > x0 && iv.start_s < x1) {
+            c.draw_series(std::iter::once(Rectangle::new(
+                [(iv.start_s.max(x0), y0), (iv.end_s.min(x1), y1)],
+                RGBColor(255, 200, 200).mix(0.5).filled(),
+            )))
+            .map_err(|e| io(&e))?;
+        }
+        // The legend goes where it covers the fewest drawn segments, so it hides no data it can avoid.
+        let lines_px = pixel_lines(&c, &series);
+        let font: TextStyle = ("sans-serif", 14).into_font().into();
+        let labels: Vec<&str> = series
+            .iter()
+            .filter(|s| !s.name.is_empty())
+            .map(|s| s.name.as_str())
+            .collect();
+        let (area_w, area_h) = c.plotting_area().dim_in_pixel();
+        let place = legend_place(
+            &lines_px,
+            legend_size_px(&labels, &font),
+            (area_w as i32, area_h as i32),
+        );
+        draw_lines(&mut c, series, &lines_px, path)?;
+        c.configure_series_labels()
+            .position(place)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font(font)
+            .draw()
+            .map_err(|e| io(&e))?;
+        root.present().map_err(|e| io(&e))?;
+    }
     encode_png(path, &rgb)
 }
 
@@ -300,70 +351,6 @@ fn encode_png(path: &Path, rgb: &[u8]) -> Result<()> {
         .write_image(rgb, WIDTH_PX, HEIGHT_PX, image::ColorType::Rgb8)
         .map_err(|e| io(&e))?;
     std::io::Write::flush(&mut w).map_err(|e| io(&e))
-}
-
-/// [`chart`]'s drawing into the RGB pixels `rgb`.
-#[allow(clippy::too_many_arguments)]
-fn draw_chart(
-    rgb: &mut [u8],
-    path: &Path,
-    title: &str,
-    xl: &str,
-    yl: &str,
-    series: Vec<Series>,
-    shade: &[Interval],
-    equal: bool,
-) -> Result<()> {
-    let io = |e: &dyn std::fmt::Display| Error::write(path, format!("plot: {e}"));
-    let root = BitMapBackend::with_buffer(rgb, (WIDTH_PX, HEIGHT_PX)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| io(&e))?;
-    let ((x0, x1), (y0, y1)) = axes(&series, equal);
-    let mut c = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 24))
-        .margin(12)
-        .x_label_area_size(40)
-        .y_label_area_size(70)
-        .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(|e| io(&e))?;
-    c.configure_mesh()
-        .x_desc(xl)
-        .y_desc(yl)
-        .label_style(("sans-serif", 14))
-        .draw()
-        .map_err(|e| io(&e))?;
-    // Shading clipped to the drawn range: an interval past it (the model's slip after an engine
-    // run that stopped early) maps to pixels beyond i32 and overflows plotters.
-    for iv in shade.iter().filter(|iv| iv.end_s > x0 && iv.start_s < x1) {
-        c.draw_series(std::iter::once(Rectangle::new(
-            [(iv.start_s.max(x0), y0), (iv.end_s.min(x1), y1)],
-            RGBColor(255, 200, 200).mix(0.5).filled(),
-        )))
-        .map_err(|e| io(&e))?;
-    }
-    // The legend goes where it covers the fewest drawn segments, so it hides no data it can avoid.
-    let lines_px = pixel_lines(&c, &series);
-    let font: TextStyle = ("sans-serif", 14).into_font().into();
-    let labels: Vec<&str> = series
-        .iter()
-        .filter(|s| !s.name.is_empty())
-        .map(|s| s.name.as_str())
-        .collect();
-    let (area_w, area_h) = c.plotting_area().dim_in_pixel();
-    let place = legend_place(
-        &lines_px,
-        legend_size_px(&labels, &font),
-        (area_w as i32, area_h as i32),
-    );
-    draw_lines(&mut c, series, &lines_px, path)?;
-    c.configure_series_labels()
-        .position(place)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(font)
-        .draw()
-        .map_err(|e| io(&e))?;
-    root.present().map_err(|e| io(&e))?;
-    Ok(())
 }
 
 pub(super) const BLUE: Colour = RGBColor(40, 90, 220);
@@ -456,5 +443,25 @@ mod tests {
     fn legend_box_matches_plotters_layout() {
         let b = legend_box(&SeriesLabelPosition::LowerRight, (200, 100), (1000, 600));
         assert_eq!(b, [795, 495, 995, 595]);
+    }
+
+    /// The encoder loses nothing: a chart's pixels (every colour, with the noise of an
+    /// anti-aliased line) decode from the PNG it writes as they were.
+    #[test]
+    fn the_png_holds_the_pixels_it_was_given() {
+        let mut rgb = vec![255u8; (WIDTH_PX * HEIGHT_PX * 3) as usize];
+        let mut x: u32 = 12345;
+        for (i, v) in rgb.iter_mut().enumerate().filter(|(i, _)| i % 7 < 3) {
+            x = x.wrapping_mul(1_103_515_245).wrapping_add(12_345);
+            *v = (x >> 16) as u8 ^ (i as u8);
+        }
+        let dir = std::env::temp_dir().join(format!("cosim-png-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("c.png");
+        encode_png(&path, &rgb).unwrap();
+        let back = image::open(&path).unwrap().to_rgb8();
+        let _ = std::fs::remove_dir_all(&dir);
+        assert_eq!(back.dimensions(), (WIDTH_PX, HEIGHT_PX));
+        assert!(back.as_raw() == &rgb, "decoded pixels differ");
     }
 }

@@ -26,13 +26,16 @@ pub struct Basis {
 }
 
 impl Basis {
-    /// `None` when the degree is beyond [`MAX_ORDER`] (the caller then asks curvo).
+    /// `None` when the degree is 0 or its order beyond [`MAX_ORDER`] (the caller then asks
+    /// curvo).
     pub fn new(degree: usize, knots: Vec<f64>, points: Vec<[f64; 3]>) -> Option<Self> {
-        (degree < MAX_ORDER && knots.len() == points.len() + degree + 1).then_some(Self {
-            degree,
-            knots,
-            points,
-        })
+        ((1..MAX_ORDER).contains(&degree) && knots.len() == points.len() + degree + 1).then_some(
+            Self {
+                degree,
+                knots,
+                points,
+            },
+        )
     }
 
     /// The knot span of `u` as curvo's `KnotVector::find_knot_span_index` gives it: the end
@@ -73,6 +76,7 @@ impl Basis {
             4 => self.derivatives_of_order::<5, D>(u),
             5 => self.derivatives_of_order::<6, D>(u),
             6 => self.derivatives_of_order::<7, D>(u),
+            // `new` keeps the degree in 1..MAX_ORDER: this is 7.
             _ => self.derivatives_of_order::<MAX_ORDER, D>(u),
         }
     }
